@@ -1,0 +1,13 @@
+//! blade-couple: dry-friction damping of a turbine blade couple under phase-delayed excitation.
+//!
+//! The engine is UI-free: [`model`] says what is simulated, [`sim`] how, [`preset`] loads the
+//! paper's figures as families of runs and [`export`] writes them. Front ends (the CLI and the
+//! TUI) are thin views onto it.
+
+// Index loops over the three bodies read like the equations they implement.
+#![allow(clippy::needless_range_loop)]
+
+pub mod export;
+pub mod model;
+pub mod preset;
+pub mod sim;

@@ -1,0 +1,187 @@
+//! Friction laws s(v): the friction force of a contact is g = Ft·s(v), v the relative velocity.
+
+/// The friction law of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Law {
+    /// Coulomb with true stick (eq. 9): |g| = Ft while slipping; a stuck contact has v = 0
+    /// exactly and carries whatever force within ±Ft keeps it stuck.
+    Coulomb,
+    /// Plain sign function, s(0) = 0, as the paper's fixed-step RK4 evaluated eq. 9;
+    /// it chatters around v = 0.
+    Sign,
+    /// Modified Coulomb (eq. 10): s = v/vr for |v| < vr, sign(v) above. vr = 0 is Coulomb with stick.
+    Modified,
+    /// Smooth saturating s = (2/π)·atan(π v / (2 vr)): slope 1/vr at v = 0, like `modified`.
+    Atan,
+    /// Smooth saturating s = tanh(v / vr): slope 1/vr at v = 0.
+    Tanh,
+}
+
+impl Law {
+    /// Parameter values, in the order the TUI cycles them.
+    pub const NAMES: &'static [&'static str] = &["coulomb", "sign", "modified", "atan", "tanh"];
+
+    /// The parameter value naming this law.
+    pub fn name(self) -> &'static str {
+        match self {
+            Law::Coulomb => "coulomb",
+            Law::Sign => "sign",
+            Law::Modified => "modified",
+            Law::Atan => "atan",
+            Law::Tanh => "tanh",
+        }
+    }
+
+    /// The law named `name`, if any.
+    pub fn from_name(name: &str) -> Option<Law> {
+        Some(match name {
+            "coulomb" => Law::Coulomb,
+            "sign" => Law::Sign,
+            "modified" => Law::Modified,
+            "atan" => Law::Atan,
+            "tanh" => Law::Tanh,
+            _ => return None,
+        })
+    }
+
+    /// The next law in [`Law::NAMES`] order, wrapping.
+    pub fn next(self) -> Law {
+        let i = Law::NAMES.iter().position(|n| *n == self.name()).unwrap();
+        Law::from_name(Law::NAMES[(i + 1) % Law::NAMES.len()]).unwrap()
+    }
+}
+
+/// A friction law with its velocity scale, ready to evaluate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Friction {
+    /// The law.
+    pub law: Law,
+    /// Critical velocity / velocity scale vr [m/s].
+    pub vr_m_s: f64,
+    /// Relative change of slip force per m/s of slip above vr [s/m] (§4's linear rise or fall).
+    pub rise_s_m: f64,
+}
+
+impl Friction {
+    /// Whether the law needs true stick handling (Coulomb, or modified with vr = 0).
+    pub fn has_stick(&self) -> bool {
+        matches!(self.law, Law::Coulomb) || (self.law == Law::Modified && self.vr_m_s == 0.0)
+    }
+
+    /// Multiplier of the slip force for |v| above the threshold `v_on`: 1 + rise·(|v| − v_on),
+    /// never below 0.
+    #[inline(always)]
+    fn rise_factor(&self, speed: f64, v_on: f64) -> f64 {
+        if self.rise_s_m == 0.0 {
+            1.0
+        } else {
+            (1.0 + self.rise_s_m * (speed - v_on).max(0.0)).max(0.0)
+        }
+    }
+
+    /// Magnitude of s for a Coulomb contact slipping at `speed` ≥ 0: 1 + rise·speed (≥ 0).
+    #[inline(always)]
+    pub fn coulomb_slip(&self, speed: f64) -> f64 {
+        self.rise_factor(speed, 0.0)
+    }
+
+    /// s(v) for a slipping contact, dimensionless, so that g = Ft·s(v).
+    /// For the stick laws this is the slip branch: sign(v)·(1 + rise·|v|).
+    #[inline(always)]
+    pub fn s(&self, v: f64) -> f64 {
+        let speed = v.abs();
+        match self.law {
+            Law::Coulomb | Law::Sign => sign0(v) * self.rise_factor(speed, 0.0),
+            Law::Modified => {
+                if speed < self.vr_m_s {
+                    v / self.vr_m_s
+                } else {
+                    sign0(v) * self.rise_factor(speed, self.vr_m_s)
+                }
+            }
+            Law::Atan => {
+                let k = std::f64::consts::FRAC_PI_2 / self.vr_m_s;
+                std::f64::consts::FRAC_2_PI * (k * v).atan() * self.rise_factor(speed, self.vr_m_s)
+            }
+            Law::Tanh => (v / self.vr_m_s).tanh() * self.rise_factor(speed, self.vr_m_s),
+        }
+    }
+
+    /// Slope ds/dv at v = 0 [s/m] for the smooth laws (the stiffest friction slope is Ft·this);
+    /// `None` for the stick and sign laws, whose slope is unbounded.
+    pub fn slope_at_zero(&self) -> Option<f64> {
+        match self.law {
+            Law::Modified | Law::Atan | Law::Tanh if self.vr_m_s > 0.0 => Some(1.0 / self.vr_m_s),
+            _ => None,
+        }
+    }
+}
+
+/// sign(v) with sign(0) = 0.
+#[inline(always)]
+pub fn sign0(v: f64) -> f64 {
+    if v > 0.0 {
+        1.0
+    } else if v < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn f(law: Law, vr: f64) -> Friction {
+        Friction {
+            law,
+            vr_m_s: vr,
+            rise_s_m: 0.0,
+        }
+    }
+
+    #[test]
+    fn laws_saturate_at_one_and_are_odd() {
+        for law in [Law::Modified, Law::Atan, Law::Tanh, Law::Sign] {
+            let fr = f(law, 0.5);
+            assert!((fr.s(100.0) - 1.0).abs() < 0.01, "{law:?}");
+            assert_eq!(fr.s(-0.3), -fr.s(0.3), "{law:?}");
+            assert_eq!(fr.s(0.0), 0.0, "{law:?}");
+        }
+    }
+
+    #[test]
+    fn smooth_laws_share_the_slope_one_over_vr() {
+        let h = 1e-7;
+        for law in [Law::Modified, Law::Atan, Law::Tanh] {
+            let fr = f(law, 0.2);
+            let slope = fr.s(h) / h;
+            assert!((slope - 5.0).abs() < 1e-4, "{law:?}: {slope}");
+        }
+    }
+
+    #[test]
+    fn rise_raises_force_above_vr_only() {
+        let fr = Friction {
+            law: Law::Modified,
+            vr_m_s: 0.1,
+            rise_s_m: 0.5,
+        };
+        assert_eq!(fr.s(0.05), 0.5);
+        assert!((fr.s(1.1) - 1.5).abs() < 1e-12);
+        let fall = Friction {
+            rise_s_m: -2.0,
+            ..fr
+        };
+        assert_eq!(fall.s(5.0), 0.0, "falling force is clamped at zero");
+    }
+
+    #[test]
+    fn modified_with_zero_vr_is_coulomb_with_stick() {
+        assert!(f(Law::Modified, 0.0).has_stick());
+        assert!(!f(Law::Modified, 0.1).has_stick());
+        assert!(f(Law::Coulomb, 0.1).has_stick());
+        assert!(!f(Law::Sign, 0.0).has_stick());
+    }
+}

@@ -1,0 +1,157 @@
+//! Per-period response measures: amplitude a_i = max |y_i| over each excitation period, the
+//! relative displacement amplitude of each contact, and the phase of each response's first
+//! harmonic against F1.
+
+use super::couple::{Couple, State};
+
+/// Amplitudes and phases over one excitation period (or one held frequency).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeriodPoint {
+    /// Excitation frequency at the middle of the period [Hz].
+    pub f_hz: f64,
+    /// Time at the end of the period [s].
+    pub t_s: f64,
+    /// a1, a2, a3: max |y_i| over the period [m] (a3 = 0 for direct contact).
+    pub amp_m: [f64; 3],
+    /// Max |u_c − u_partner| of each contact over the period [m].
+    pub arel_m: [f64; 2],
+    /// Phase of each response's first harmonic relative to F1, in (−180°, 180°]
+    /// (negative: the response lags the force).
+    pub phase_deg: [f64; 3],
+}
+
+/// Accumulates one period at a time from the samples after each step.
+#[derive(Debug, Clone)]
+pub struct PeriodTracker {
+    index: i64,
+    started: bool,
+    amp: [f64; 3],
+    arel: [f64; 2],
+    c: [f64; 3],
+    s: [f64; 3],
+    t_first: f64,
+    t_last: f64,
+}
+
+impl Default for PeriodTracker {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl PeriodTracker {
+    /// An empty tracker.
+    pub fn new() -> Self {
+        PeriodTracker {
+            index: 0,
+            started: false,
+            amp: [0.0; 3],
+            arel: [0.0; 2],
+            c: [0.0; 3],
+            s: [0.0; 3],
+            t_first: 0.0,
+            t_last: 0.0,
+        }
+    }
+
+    /// Forgets the period in progress; the next sample starts a new one.
+    pub fn reset(&mut self) {
+        *self = Self::new();
+    }
+
+    /// Adds the sample at time `t` with phase `theta` (and its cos, sin). Returns the finished
+    /// period when `theta` has crossed into the next multiple of 2π. `omega_at` gives ω(t) [rad/s].
+    #[inline]
+    pub fn observe(
+        &mut self,
+        couple: &Couple,
+        state: &State,
+        t: f64,
+        theta: f64,
+        cos_sin: (f64, f64),
+        omega_at: impl Fn(f64) -> f64,
+    ) -> Option<PeriodPoint> {
+        let k = (theta / std::f64::consts::TAU).floor() as i64;
+        let mut done = None;
+        if !self.started {
+            self.started = true;
+            self.index = k;
+            self.t_first = t;
+        } else if k != self.index {
+            done = Some(self.finish(&omega_at));
+            *self = Self::new();
+            self.started = true;
+            self.index = k;
+            self.t_first = t;
+        }
+        self.t_last = t;
+        for i in 0..3 {
+            let y = state.y[i];
+            self.amp[i] = self.amp[i].max(y.abs());
+            self.c[i] += y * cos_sin.0;
+            self.s[i] += y * cos_sin.1;
+        }
+        for c in 0..couple.contacts {
+            self.arel[c] = self.arel[c].max(couple.relative_displacement(state, c).abs());
+        }
+        done
+    }
+
+    fn finish(&self, omega_at: &impl Fn(f64) -> f64) -> PeriodPoint {
+        let t_mid = 0.5 * (self.t_first + self.t_last);
+        PeriodPoint {
+            f_hz: omega_at(t_mid) / std::f64::consts::TAU,
+            t_s: self.t_last,
+            amp_m: self.amp,
+            arel_m: self.arel,
+            phase_deg: std::array::from_fn(|i| {
+                if self.amp[i] == 0.0 {
+                    0.0
+                } else {
+                    (-self.s[i]).atan2(self.c[i]).to_degrees()
+                }
+            }),
+        }
+    }
+}
+
+/// Why a run stopped early.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// The state became non-finite or grew past any physical bound.
+    #[error("the run diverged at t = {t_s:.4} s (f = {f_hz:.4} Hz): {what}; likely cause: {cause}")]
+    Diverged {
+        /// Time [s].
+        t_s: f64,
+        /// Excitation frequency [Hz].
+        f_hz: f64,
+        /// What was seen.
+        what: String,
+        /// The likely cause.
+        cause: String,
+    },
+}
+
+/// Largest displacement taken as physical [m]: a blade tip does not move a metre.
+pub const MAX_PHYSICAL_DISPLACEMENT_M: f64 = 1.0;
+
+/// Checks a finished period for divergence.
+pub fn check_finite(p: &PeriodPoint, couple: &Couple) -> Result<(), SimError> {
+    for (i, &a) in p.amp_m.iter().enumerate() {
+        if !a.is_finite() || a > MAX_PHYSICAL_DISPLACEMENT_M {
+            let cause = if couple.friction.rise_s_m < 0.0 {
+                "a falling friction force (rise < 0) feeds energy in; reduce |rise|".to_string()
+            } else {
+                "the step dt is too large for this system, or the friction slope is too stiff"
+                    .to_string()
+            };
+            return Err(SimError::Diverged {
+                t_s: p.t_s,
+                f_hz: p.f_hz,
+                what: format!("|y{}| reached {a:e} m", i + 1),
+                cause,
+            });
+        }
+    }
+    Ok(())
+}
