@@ -258,7 +258,7 @@ impl Default for Params {
             dt_s: 1e-4,
             direction: Direction::Up,
             duration_s: 1.0,
-            tol: 1e-4,
+            tol: 1e-5,
             max_periods: 20_000,
             decimate: 10,
         }

@@ -21,16 +21,25 @@ pub struct PeriodPoint {
 }
 
 /// Accumulates one period at a time from the samples after each step.
+///
+/// With peak refinement on (the steady-state mode), each local maximum of |y| between samples
+/// is taken as the vertex of the parabola through its three samples, which removes the
+/// dependence of the raw sample maximum on where the samples fall in the period
+/// (up to 1 − cos(ωh/2) ≈ 6e-4 at 112 Hz and h = 1e-4 s; after refinement ≈ (ωh)⁴/64).
 #[derive(Debug, Clone)]
 pub struct PeriodTracker {
     index: i64,
     started: bool,
-    amp: [f64; 3],
-    arel: [f64; 2],
+    /// Max over the period of |y1|, |y2|, |y3|, |u1|, |u2| (u: relative displacement).
+    peak: [f64; 5],
     c: [f64; 3],
     s: [f64; 3],
     t_first: f64,
     t_last: f64,
+    refine: bool,
+    /// The two previous samples of the five measures (for refinement).
+    prev: [[f64; 5]; 2],
+    samples: u64,
 }
 
 impl Default for PeriodTracker {
@@ -40,23 +49,37 @@ impl Default for PeriodTracker {
 }
 
 impl PeriodTracker {
-    /// An empty tracker.
+    /// An empty tracker taking the raw sample maxima.
     pub fn new() -> Self {
         PeriodTracker {
             index: 0,
             started: false,
-            amp: [0.0; 3],
-            arel: [0.0; 2],
+            peak: [0.0; 5],
             c: [0.0; 3],
             s: [0.0; 3],
             t_first: 0.0,
             t_last: 0.0,
+            refine: false,
+            prev: [[0.0; 5]; 2],
+            samples: 0,
         }
     }
 
-    /// Forgets the period in progress; the next sample starts a new one.
-    pub fn reset(&mut self) {
-        *self = Self::new();
+    /// An empty tracker that refines peaks between samples.
+    pub fn refined() -> Self {
+        PeriodTracker {
+            refine: true,
+            ..Self::new()
+        }
+    }
+
+    fn start_period(&mut self, k: i64, t: f64) {
+        self.started = true;
+        self.index = k;
+        self.t_first = t;
+        self.peak = [0.0; 5];
+        self.c = [0.0; 3];
+        self.s = [0.0; 3];
     }
 
     /// Adds the sample at time `t` with phase `theta` (and its cos, sin). Returns the finished
@@ -74,25 +97,45 @@ impl PeriodTracker {
         let k = (theta / std::f64::consts::TAU).floor() as i64;
         let mut done = None;
         if !self.started {
-            self.started = true;
-            self.index = k;
-            self.t_first = t;
+            self.start_period(k, t);
         } else if k != self.index {
             done = Some(self.finish(&omega_at));
-            *self = Self::new();
-            self.started = true;
-            self.index = k;
-            self.t_first = t;
+            self.start_period(k, t);
         }
         self.t_last = t;
         for i in 0..3 {
             let y = state.y[i];
-            self.amp[i] = self.amp[i].max(y.abs());
             self.c[i] += y * cos_sin.0;
             self.s[i] += y * cos_sin.1;
         }
-        for c in 0..couple.contacts {
-            self.arel[c] = self.arel[c].max(couple.relative_displacement(state, c).abs());
+        let q = [
+            state.y[0].abs(),
+            state.y[1].abs(),
+            state.y[2].abs(),
+            couple.relative_displacement(state, 0).abs(),
+            if couple.contacts > 1 {
+                couple.relative_displacement(state, 1).abs()
+            } else {
+                0.0
+            },
+        ];
+        for j in 0..5 {
+            self.peak[j] = self.peak[j].max(q[j]);
+        }
+        if self.refine {
+            if self.samples >= 2 {
+                for j in 0..5 {
+                    let (a, b, c) = (self.prev[1][j], self.prev[0][j], q[j]);
+                    let curvature = 2.0 * b - a - c;
+                    if b >= a && b >= c && curvature > 0.0 {
+                        let vertex = b + (a - c) * (a - c) / (8.0 * curvature);
+                        self.peak[j] = self.peak[j].max(vertex);
+                    }
+                }
+            }
+            self.prev[1] = self.prev[0];
+            self.prev[0] = q;
+            self.samples += 1;
         }
         done
     }
@@ -102,10 +145,10 @@ impl PeriodTracker {
         PeriodPoint {
             f_hz: omega_at(t_mid) / std::f64::consts::TAU,
             t_s: self.t_last,
-            amp_m: self.amp,
-            arel_m: self.arel,
+            amp_m: [self.peak[0], self.peak[1], self.peak[2]],
+            arel_m: [self.peak[3], self.peak[4]],
             phase_deg: std::array::from_fn(|i| {
-                if self.amp[i] == 0.0 {
+                if self.peak[i] == 0.0 {
                     0.0
                 } else {
                     (-self.s[i]).atan2(self.c[i]).to_degrees()

@@ -1,9 +1,9 @@
 //! Stepped-sine steady state: each frequency is held until the per-period amplitudes settle,
 //! starting from the previous frequency's final state.
 
-use std::f64::consts::TAU;
+use std::f64::consts::{FRAC_PI_2, TAU};
 
-use super::couple::Couple;
+use super::couple::{Couple, State};
 use super::integrator::Integrator;
 use super::period::{PeriodPoint, PeriodTracker, SimError, check_finite};
 use crate::model::excitation::Chirp;
@@ -80,14 +80,16 @@ impl Steady {
     fn hold(&mut self, f_hz: f64) -> Result<SteadyPoint, SimError> {
         let it = &mut self.integrator;
         it.hold_frequency(TAU * f_hz);
-        let mut tracker = PeriodTracker::new();
+        let mut tracker = PeriodTracker::refined();
         let mut window = Window::default();
-        let mut previous: Option<Window> = None;
+        let mut strobe = Strobe::new(it.state(), it.theta_rad());
+        let mut previous: Option<[[f64; 2]; 3]> = None;
         let mut calm = 0;
         let mut periods = 0;
         let mut last_phase;
         loop {
             it.step();
+            strobe.update(it.state(), it.theta_rad(), it.step_s());
             let done = tracker.observe(
                 it.couple(),
                 it.state(),
@@ -112,7 +114,7 @@ impl Steady {
                 continue;
             }
             if let Some(prev) = previous {
-                if window.relative_change(&prev) < self.tol {
+                if strobe.relative_change(&prev) < self.tol {
                     calm += 1;
                 } else {
                     calm = 0;
@@ -126,7 +128,7 @@ impl Steady {
                     settled,
                 });
             }
-            previous = Some(window);
+            previous = Some(strobe.z);
             window = Window::default();
         }
         Ok(SteadyPoint {
@@ -134,6 +136,68 @@ impl Steady {
             periods,
             settled: false,
         })
+    }
+}
+
+/// Stroboscopic samples of the displacements at the excitation phases 0 and π/2 (mod 2π),
+/// interpolated between steps by cubic Hermite from y and ẏ (error O(h⁴)). In a periodic steady
+/// state they stand still. A decaying transient moves them by a complex factor that never
+/// vanishes, whereas the change of a peak amplitude can pause while the transient's phase
+/// rotates against the response, which would stop the settling too early.
+#[derive(Debug, Clone, Copy)]
+struct Strobe {
+    prev: State,
+    prev_theta: f64,
+    /// (y at θ ≡ 0, y at θ ≡ π/2) of each body [m].
+    z: [[f64; 2]; 3],
+}
+
+impl Strobe {
+    fn new(s: &State, theta: f64) -> Self {
+        Strobe {
+            prev: *s,
+            prev_theta: theta,
+            z: [[0.0; 2]; 3],
+        }
+    }
+
+    fn update(&mut self, s: &State, theta: f64, h: f64) {
+        for (q, phase) in [0.0, FRAC_PI_2].into_iter().enumerate() {
+            let before = ((self.prev_theta - phase) / TAU).floor();
+            let after = ((theta - phase) / TAU).floor();
+            if after > before {
+                let target = after * TAU + phase;
+                let u = (target - self.prev_theta) / (theta - self.prev_theta);
+                let (u2, u3) = (u * u, u * u * u);
+                let (h00, h10, h01, h11) = (
+                    2.0 * u3 - 3.0 * u2 + 1.0,
+                    u3 - 2.0 * u2 + u,
+                    -2.0 * u3 + 3.0 * u2,
+                    u3 - u2,
+                );
+                for j in 0..3 {
+                    self.z[j][q] = h00 * self.prev.y[j]
+                        + h10 * h * self.prev.v[j]
+                        + h01 * s.y[j]
+                        + h11 * h * s.v[j];
+                }
+            }
+        }
+        self.prev = *s;
+        self.prev_theta = theta;
+    }
+
+    /// Largest change of any body's strobe point against `prev`, relative to the largest one.
+    fn relative_change(&self, prev: &[[f64; 2]; 3]) -> f64 {
+        let norm = |z: [f64; 2]| z[0].hypot(z[1]);
+        let scale = self.z.iter().map(|&z| norm(z)).fold(0.0, f64::max);
+        if scale == 0.0 {
+            return 0.0;
+        }
+        (0..3)
+            .map(|j| norm([self.z[j][0] - prev[j][0], self.z[j][1] - prev[j][1]]))
+            .fold(0.0, f64::max)
+            / scale
     }
 }
 
@@ -153,27 +217,6 @@ impl Window {
             self.arel[c] = self.arel[c].max(p.arel_m[c]);
         }
         self.count += 1;
-    }
-
-    /// Largest relative change of any amplitude against `prev`, relative to the largest amplitude.
-    fn relative_change(&self, prev: &Window) -> f64 {
-        let scale = self
-            .amp
-            .iter()
-            .chain(&self.arel)
-            .copied()
-            .fold(0.0, f64::max);
-        if scale == 0.0 {
-            return 0.0;
-        }
-        let mut worst: f64 = 0.0;
-        for i in 0..3 {
-            worst = worst.max((self.amp[i] - prev.amp[i]).abs());
-        }
-        for c in 0..2 {
-            worst = worst.max((self.arel[c] - prev.arel[c]).abs());
-        }
-        worst / scale
     }
 
     fn point(&self, f_hz: f64, t_s: f64, phase_deg: [f64; 3]) -> PeriodPoint {
