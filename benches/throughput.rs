@@ -1,1 +1,66 @@
-fn main() {}
+//! Engine throughput in RK4 steps per second on the reference workload of
+//! ../shared/bench/README.md (2-DOF, modified Coulomb vr = 2 m/s, 111.5 → 113.5 Hz at
+//! 0.25 rad/s², dt = 1e-4 s: 502 655 steps) and its friction-element variant, plus the same
+//! sweeps with true-stick Coulomb friction (event handling).
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+
+use blade_couple::model::Params;
+use blade_couple::sim::Sweep;
+
+fn workload(sets: &[(&str, &str)]) -> Params {
+    let mut p = Params::default();
+    for (k, v) in [("ft", "0.3"), ("f_start", "111.5"), ("f_end", "113.5")]
+        .iter()
+        .chain(sets)
+    {
+        p.set(k, v).unwrap();
+    }
+    p.validate().unwrap();
+    p
+}
+
+fn sweeps(c: &mut Criterion) {
+    let cases = [
+        (
+            "direct_modified_vr2",
+            workload(&[("law", "modified"), ("vr", "2"), ("ratio", "0.7")]),
+        ),
+        (
+            "element_modified_vr0.2",
+            workload(&[
+                ("model", "element"),
+                ("law", "modified"),
+                ("vr", "0.2"),
+                ("ratio", "0.8"),
+            ]),
+        ),
+        (
+            "direct_coulomb_stick",
+            workload(&[("law", "coulomb"), ("ratio", "0.7")]),
+        ),
+        (
+            "element_coulomb_stick",
+            workload(&[("model", "element"), ("law", "coulomb"), ("ratio", "0.8")]),
+        ),
+    ];
+    let mut g = c.benchmark_group("sweep_rk4_steps");
+    g.sample_size(20);
+    for (name, p) in &cases {
+        let steps = Sweep::new(p).unwrap().total_steps();
+        g.throughput(Throughput::Elements(steps));
+        g.bench_function(*name, |b| {
+            b.iter(|| {
+                let mut peak: f64 = 0.0;
+                for pt in Sweep::new(p).unwrap() {
+                    peak = peak.max(pt.unwrap().amp_m[0]);
+                }
+                peak
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, sweeps);
+criterion_main!(benches);

@@ -198,3 +198,33 @@ pub fn check_finite(p: &PeriodPoint, couple: &Couple) -> Result<(), SimError> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Params;
+
+    #[test]
+    fn divergence_is_reported_with_time_frequency_and_cause() {
+        let couple = Couple::new(&Params::default());
+        let mut p = PeriodPoint {
+            f_hz: 112.0,
+            t_s: 3.5,
+            amp_m: [1e-3, 2e-3, 0.0],
+            arel_m: [0.0; 2],
+            phase_deg: [0.0; 3],
+        };
+        assert!(check_finite(&p, &couple).is_ok());
+        p.amp_m[1] = f64::NAN;
+        let msg = check_finite(&p, &couple).unwrap_err().to_string();
+        assert!(
+            msg.contains("t = 3.5000 s") && msg.contains("|y2|") && msg.contains("likely cause"),
+            "{msg}"
+        );
+        p.amp_m[1] = 2.0;
+        assert!(
+            check_finite(&p, &couple).is_err(),
+            "growth past a metre is not physical"
+        );
+    }
+}
