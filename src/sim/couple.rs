@@ -117,20 +117,42 @@ impl Couple {
 
     /// Accelerations, forces and powers at state `s` under excitation forces `f` [N], with
     /// contact modes `modes` (used only by stick laws).
-    #[inline(always)]
     pub fn eval(&self, s: &State, f: [f64; 2], modes: &[ContactMode; 2]) -> Eval {
+        match (self.model, self.stick) {
+            (Model::Direct, false) => self.eval_for::<false, false>(s, f, modes),
+            (Model::Direct, true) => self.eval_for::<false, true>(s, f, modes),
+            (Model::Element, false) => self.eval_for::<true, false>(s, f, modes),
+            (Model::Element, true) => self.eval_for::<true, true>(s, f, modes),
+        }
+    }
+
+    /// [`Couple::eval`] compiled for one model (`ELEMENT`) and friction kind (`STICK`), so the
+    /// hot loop carries no unused body and no law it does not use.
+    #[inline(always)]
+    pub fn eval_for<const ELEMENT: bool, const STICK: bool>(
+        &self,
+        s: &State,
+        f: [f64; 2],
+        modes: &[ContactMode; 2],
+    ) -> Eval {
+        let (contacts, b) = if ELEMENT { (2, 2) } else { (1, 1) };
         // Applied forces without friction.
         let mut force = [
             f[0] - self.damping[0] * s.v[0] - self.stiffness[0] * s.y[0],
             f[1] - self.damping[1] * s.v[1] - self.stiffness[1] * s.y[1],
-            -self.stiffness[2] * s.y[2],
+            if ELEMENT {
+                -self.stiffness[2] * s.y[2]
+            } else {
+                0.0
+            },
         ];
         let mut g = [0.0; 2];
         let mut stuck = [false; 2];
-        let b = self.partner;
-        for c in 0..self.contacts {
+        let mut vrel = [0.0; 2];
+        for c in 0..contacts {
             let v = s.v[c] - s.v[b];
-            g[c] = if !self.stick {
+            vrel[c] = v;
+            g[c] = if !STICK {
                 self.ft[c] * self.friction.s(v)
             } else {
                 match modes[c] {
@@ -148,29 +170,34 @@ impl Couple {
         let mut acc = [
             force[0] * self.inv_mass[0],
             force[1] * self.inv_mass[1],
-            force[2] * self.inv_mass[2],
+            if ELEMENT {
+                force[2] * self.inv_mass[2]
+            } else {
+                0.0
+            },
         ];
-        if stuck[0] || stuck[1] {
+        if STICK && (stuck[0] || stuck[1]) {
             // Bodies joined by stuck contacts move as one: the group's acceleration is its
             // total force over its total mass; a stuck contact's force is what makes body c
             // follow the group: g_c = force_c − m_c·a.
-            let a = match (self.model, stuck) {
-                (Model::Direct, _) => (force[0] + force[1]) / (m[0] + m[1]),
-                (Model::Element, [true, false]) => (force[0] + force[2]) / (m[0] + m[2]),
-                (Model::Element, [false, true]) => (force[1] + force[2]) / (m[1] + m[2]),
-                (Model::Element, _) => (force[0] + force[1] + force[2]) / (m[0] + m[1] + m[2]),
+            let a = match (ELEMENT, stuck) {
+                (false, _) => (force[0] + force[1]) / (m[0] + m[1]),
+                (true, [true, false]) => (force[0] + force[2]) / (m[0] + m[2]),
+                (true, [false, true]) => (force[1] + force[2]) / (m[1] + m[2]),
+                (true, _) => (force[0] + force[1] + force[2]) / (m[0] + m[1] + m[2]),
             };
             acc[b] = a;
-            for c in 0..self.contacts {
+            for c in 0..contacts {
                 if stuck[c] {
                     acc[c] = a;
                     g[c] = force[c] - m[c] * a;
                 }
             }
         }
-        let p_fric = (0..self.contacts)
-            .map(|c| g[c] * (s.v[c] - s.v[b]))
-            .sum::<f64>();
+        let mut p_fric = g[0] * vrel[0];
+        if ELEMENT {
+            p_fric += g[1] * vrel[1];
+        }
         Eval {
             acc,
             g,

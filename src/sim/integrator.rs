@@ -25,6 +25,7 @@
 
 use super::couple::{ContactMode, Couple, Eval, State};
 use crate::model::excitation::{Chirp, Phasor};
+use crate::model::params::Model;
 
 /// Cumulative energies since the start [J].
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -62,27 +63,6 @@ pub struct Integrator {
     phasor: Phasor,
     work: [f64; 3],
     events: u64,
-}
-
-#[inline(always)]
-fn axpy(s: &State, h: f64, k: &State) -> State {
-    State {
-        y: [
-            s.y[0] + h * k.y[0],
-            s.y[1] + h * k.y[1],
-            s.y[2] + h * k.y[2],
-        ],
-        v: [
-            s.v[0] + h * k.v[0],
-            s.v[1] + h * k.v[1],
-            s.v[2] + h * k.v[2],
-        ],
-    }
-}
-
-#[inline(always)]
-fn slope(s: &State, e: &Eval) -> State {
-    State { y: s.v, v: e.acc }
 }
 
 impl Integrator {
@@ -207,7 +187,6 @@ impl Integrator {
 
     /// One RK4 step of length `h` from `s` with forces at its start, middle and end.
     /// Returns the new state and the increments of input, viscous and friction work.
-    #[inline(always)]
     fn rk4(
         &self,
         s: &State,
@@ -215,23 +194,45 @@ impl Integrator {
         f: [[f64; 2]; 3],
         modes: &[ContactMode; 2],
     ) -> (State, [f64; 3]) {
+        match (self.couple.model, self.couple.stick) {
+            (Model::Direct, false) => self.rk4_for::<false, false>(s, h, f, modes),
+            (Model::Direct, true) => self.rk4_for::<false, true>(s, h, f, modes),
+            (Model::Element, false) => self.rk4_for::<true, false>(s, h, f, modes),
+            (Model::Element, true) => self.rk4_for::<true, true>(s, h, f, modes),
+        }
+    }
+
+    /// [`Integrator::rk4`] compiled for one model and friction kind.
+    #[inline(always)]
+    fn rk4_for<const ELEMENT: bool, const STICK: bool>(
+        &self,
+        s: &State,
+        h: f64,
+        f: [[f64; 2]; 3],
+        modes: &[ContactMode; 2],
+    ) -> (State, [f64; 3]) {
         let cp = &self.couple;
-        let e1 = cp.eval(s, f[0], modes);
-        let k1 = slope(s, &e1);
-        let s2 = axpy(s, 0.5 * h, &k1);
-        let e2 = cp.eval(&s2, f[1], modes);
-        let k2 = slope(&s2, &e2);
-        let s3 = axpy(s, 0.5 * h, &k2);
-        let e3 = cp.eval(&s3, f[1], modes);
-        let k3 = slope(&s3, &e3);
-        let s4 = axpy(s, h, &k3);
-        let e4 = cp.eval(&s4, f[2], modes);
-        let k4 = slope(&s4, &e4);
+        let nb = if ELEMENT { 3 } else { 2 };
+        let axpy = |s: &State, h: f64, e: &Eval, v: &[f64; 3]| {
+            let mut out = *s;
+            for i in 0..nb {
+                out.y[i] += h * v[i];
+                out.v[i] += h * e.acc[i];
+            }
+            out
+        };
+        let e1 = cp.eval_for::<ELEMENT, STICK>(s, f[0], modes);
+        let s2 = axpy(s, 0.5 * h, &e1, &s.v);
+        let e2 = cp.eval_for::<ELEMENT, STICK>(&s2, f[1], modes);
+        let s3 = axpy(s, 0.5 * h, &e2, &s2.v);
+        let e3 = cp.eval_for::<ELEMENT, STICK>(&s3, f[1], modes);
+        let s4 = axpy(s, h, &e3, &s3.v);
+        let e4 = cp.eval_for::<ELEMENT, STICK>(&s4, f[2], modes);
         let w = h / 6.0;
         let mut out = *s;
-        for i in 0..3 {
-            out.y[i] += w * (k1.y[i] + 2.0 * (k2.y[i] + k3.y[i]) + k4.y[i]);
-            out.v[i] += w * (k1.v[i] + 2.0 * (k2.v[i] + k3.v[i]) + k4.v[i]);
+        for i in 0..nb {
+            out.y[i] += w * (s.v[i] + 2.0 * (s2.v[i] + s3.v[i]) + s4.v[i]);
+            out.v[i] += w * (e1.acc[i] + 2.0 * (e2.acc[i] + e3.acc[i]) + e4.acc[i]);
         }
         let work = [
             w * (e1.p_in + 2.0 * (e2.p_in + e3.p_in) + e4.p_in),
@@ -244,13 +245,23 @@ impl Integrator {
     /// Advances one step of `dt`.
     #[inline]
     pub fn step(&mut self) {
+        match (self.couple.model, self.couple.stick) {
+            (Model::Direct, false) => self.step_for::<false, false>(),
+            (Model::Direct, true) => self.step_for::<false, true>(),
+            (Model::Element, false) => self.step_for::<true, false>(),
+            (Model::Element, true) => self.step_for::<true, true>(),
+        }
+    }
+
+    #[inline(always)]
+    fn step_for<const ELEMENT: bool, const STICK: bool>(&mut self) {
         let exc = self.couple.excitation;
         let (c0, s0) = self.phasor.current();
         let (cm, sm) = self.phasor.advance();
         let (c1, s1) = self.phasor.advance();
         let f = [exc.forces(c0, s0), exc.forces(cm, sm), exc.forces(c1, s1)];
-        let (next, work) = self.rk4(&self.state, self.h, f, &self.modes);
-        if !self.couple.stick || self.events_ok(&next, f[2], &self.modes) {
+        let (next, work) = self.rk4_for::<ELEMENT, STICK>(&self.state, self.h, f, &self.modes);
+        if !STICK || self.events_ok(&next, f[2], &self.modes) {
             self.state = next;
             for i in 0..3 {
                 self.work[i] += work[i];
