@@ -54,15 +54,40 @@ impl Law {
 /// A friction law with its velocity scale, ready to evaluate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Friction {
-    /// The law.
-    pub law: Law,
-    /// Critical velocity / velocity scale vr [m/s].
-    pub vr_m_s: f64,
-    /// Relative change of slip force per m/s of slip above vr [s/m] (§4's linear rise or fall).
-    pub rise_s_m: f64,
+    law: Law,
+    vr_m_s: f64,
+    rise_s_m: f64,
+    /// 1/vr [s/m] (0 when vr = 0), so the hot loop multiplies instead of dividing.
+    inv_vr: f64,
 }
 
 impl Friction {
+    /// A law with its critical velocity vr [m/s] and rise [s/m].
+    pub fn new(law: Law, vr_m_s: f64, rise_s_m: f64) -> Self {
+        let inv_vr = if vr_m_s > 0.0 { 1.0 / vr_m_s } else { 0.0 };
+        Friction {
+            law,
+            vr_m_s,
+            rise_s_m,
+            inv_vr,
+        }
+    }
+
+    /// The law.
+    pub fn law(&self) -> Law {
+        self.law
+    }
+
+    /// Critical velocity / velocity scale vr [m/s].
+    pub fn vr_m_s(&self) -> f64 {
+        self.vr_m_s
+    }
+
+    /// Relative change of slip force per m/s of slip above vr [s/m] (§4's linear rise or fall).
+    pub fn rise_s_m(&self) -> f64 {
+        self.rise_s_m
+    }
+
     /// Whether the law needs true stick handling (Coulomb, or modified with vr = 0).
     pub fn has_stick(&self) -> bool {
         matches!(self.law, Law::Coulomb) || (self.law == Law::Modified && self.vr_m_s == 0.0)
@@ -94,16 +119,16 @@ impl Friction {
             Law::Coulomb | Law::Sign => sign0(v) * self.rise_factor(speed, 0.0),
             Law::Modified => {
                 if speed < self.vr_m_s {
-                    v / self.vr_m_s
+                    v * self.inv_vr
                 } else {
                     sign0(v) * self.rise_factor(speed, self.vr_m_s)
                 }
             }
             Law::Atan => {
-                let k = std::f64::consts::FRAC_PI_2 / self.vr_m_s;
+                let k = std::f64::consts::FRAC_PI_2 * self.inv_vr;
                 std::f64::consts::FRAC_2_PI * (k * v).atan() * self.rise_factor(speed, self.vr_m_s)
             }
-            Law::Tanh => (v / self.vr_m_s).tanh() * self.rise_factor(speed, self.vr_m_s),
+            Law::Tanh => (v * self.inv_vr).tanh() * self.rise_factor(speed, self.vr_m_s),
         }
     }
 
@@ -134,11 +159,7 @@ mod tests {
     use super::*;
 
     fn f(law: Law, vr: f64) -> Friction {
-        Friction {
-            law,
-            vr_m_s: vr,
-            rise_s_m: 0.0,
-        }
+        Friction::new(law, vr, 0.0)
     }
 
     #[test]
@@ -163,17 +184,10 @@ mod tests {
 
     #[test]
     fn rise_raises_force_above_vr_only() {
-        let fr = Friction {
-            law: Law::Modified,
-            vr_m_s: 0.1,
-            rise_s_m: 0.5,
-        };
+        let fr = Friction::new(Law::Modified, 0.1, 0.5);
         assert_eq!(fr.s(0.05), 0.5);
         assert!((fr.s(1.1) - 1.5).abs() < 1e-12);
-        let fall = Friction {
-            rise_s_m: -2.0,
-            ..fr
-        };
+        let fall = Friction::new(Law::Modified, 0.1, -2.0);
         assert_eq!(fall.s(5.0), 0.0, "falling force is clamped at zero");
     }
 

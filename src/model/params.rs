@@ -423,11 +423,7 @@ impl Params {
 
     /// The friction law with its velocity scales.
     pub fn friction(&self) -> super::friction::Friction {
-        super::friction::Friction {
-            law: self.law,
-            vr_m_s: self.vr_m_s,
-            rise_s_m: self.rise_s_m,
-        }
+        super::friction::Friction::new(self.law, self.vr_m_s, self.rise_s_m)
     }
 
     /// Number of contacts of the model.

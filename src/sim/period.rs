@@ -182,7 +182,7 @@ pub const MAX_PHYSICAL_DISPLACEMENT_M: f64 = 1.0;
 pub fn check_finite(p: &PeriodPoint, couple: &Couple) -> Result<(), SimError> {
     for (i, &a) in p.amp_m.iter().enumerate() {
         if !a.is_finite() || a > MAX_PHYSICAL_DISPLACEMENT_M {
-            let cause = if couple.friction.rise_s_m < 0.0 {
+            let cause = if couple.friction.rise_s_m() < 0.0 {
                 "a falling friction force (rise < 0) feeds energy in; reduce |rise|".to_string()
             } else {
                 "the step dt is too large for this system, or the friction slope is too stiff"
