@@ -1,0 +1,187 @@
+//! The terminal explorer: live sweeps on a worker thread, charts, keys for every parameter.
+//!
+//! [`app`] holds pure state and the key table, [`draw`] renders it (a pure function),
+//! [`worker`] owns the engine on its own thread, [`scope`] triggers the time-history window on
+//! the excitation phase. This module owns the terminal: set-up, the event loop, signals.
+
+pub mod app;
+pub mod draw;
+pub mod scope;
+pub mod worker;
+
+use std::io;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::TryRecvError;
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
+use ratatui::DefaultTerminal;
+use ratatui::crossterm::event::{self, Event, KeyEventKind};
+use ratatui::crossterm::execute;
+use ratatui::crossterm::terminal::{BeginSynchronizedUpdate, EndSynchronizedUpdate};
+
+use crate::export::atomic::write_atomic;
+use crate::preset::Preset;
+
+use app::{App, DisplayOptions, MarkerChoice, RunState};
+use worker::WorkerHandle;
+
+/// Largest redraw rate.
+pub const MAX_FPS: u32 = 30;
+/// How long demo mode shows a finished figure before the next.
+const DEMO_HOLD: Duration = Duration::from_secs(4);
+
+/// What to show.
+#[derive(Debug, Clone)]
+pub enum Start {
+    /// Play this preset's family.
+    Preset(Box<Preset>),
+    /// Play every embedded preset in turn, unattended.
+    Demo,
+}
+
+/// Options of the terminal UI.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// What to play first.
+    pub start: Start,
+    /// Redraw rate cap [frames/s], 1 to [`MAX_FPS`].
+    pub fps: u32,
+    /// Chart marker.
+    pub marker: MarkerChoice,
+}
+
+/// Runs the TUI until the user quits or SIGTERM/SIGHUP arrives; the terminal is restored on
+/// every way out (including panics, by ratatui's hook).
+pub fn run(opts: Options) -> anyhow::Result<()> {
+    let display = DisplayOptions::from_env(opts.marker);
+    let presets = Preset::all_embedded().context("embedded presets")?;
+    let mut app = match opts.start {
+        Start::Preset(p) => App::new(display, *p, presets),
+        Start::Demo => App::new_demo(display, presets),
+    };
+    // SIGTERM / SIGHUP (a dropped SSH link) only set a flag; the loop looks at it at least
+    // every 100 ms and leaves through the normal restore path.
+    let hangup = Arc::new(AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGTERM, signal_hook::consts::SIGHUP] {
+        signal_hook::flag::register(sig, Arc::clone(&hangup)).context("register signal")?;
+    }
+    let worker = worker::spawn();
+    let mut terminal = ratatui::try_init().context("terminal set-up")?;
+    let result = event_loop(&mut terminal, &mut app, &worker, &hangup, opts.fps);
+    ratatui::restore();
+    worker.stop();
+    result
+}
+
+fn event_loop(
+    terminal: &mut DefaultTerminal,
+    app: &mut App,
+    worker: &WorkerHandle,
+    hangup: &AtomicBool,
+    fps: u32,
+) -> anyhow::Result<()> {
+    let frame_interval = Duration::from_secs_f64(1.0 / f64::from(fps.clamp(1, MAX_FPS)));
+    let mut dirty = true;
+    let mut draw_now = true;
+    let mut last_draw = Instant::now();
+    let mut finished_at: Option<Instant> = None;
+    loop {
+        if hangup.load(Ordering::Relaxed) {
+            return Ok(());
+        }
+        for cmd in app.take_commands() {
+            let _ = worker.commands.send(cmd);
+        }
+        loop {
+            match worker.reports.try_recv() {
+                Ok(tagged) => dirty |= app.apply_report(tagged),
+                Err(TryRecvError::Empty) => break,
+                Err(TryRecvError::Disconnected) => {
+                    if !matches!(app.run_state, RunState::Error(_)) {
+                        app.run_state = RunState::Error("simulation worker stopped".into());
+                        dirty = true;
+                    }
+                    break;
+                }
+            }
+        }
+        if app.demo && app.all_finished() {
+            let t = *finished_at.get_or_insert_with(Instant::now);
+            if t.elapsed() >= DEMO_HOLD {
+                finished_at = None;
+                app.demo_next();
+                dirty = true;
+                continue;
+            }
+        } else {
+            finished_at = None;
+        }
+        if app.export_requested {
+            app.export_requested = false;
+            app.message = Some(export_csv(app));
+            dirty = true;
+        }
+        if app.should_quit {
+            return Ok(());
+        }
+        if dirty && (draw_now || last_draw.elapsed() >= frame_interval) {
+            draw_synchronized(terminal, app)?;
+            last_draw = Instant::now();
+            dirty = false;
+            draw_now = false;
+        }
+        let timeout = if dirty {
+            frame_interval.saturating_sub(last_draw.elapsed())
+        } else {
+            frame_interval
+        };
+        if event::poll(timeout.min(Duration::from_millis(100)))? {
+            // Drain everything pending before the next draw.
+            loop {
+                match event::read()? {
+                    Event::Key(key) if key.kind != KeyEventKind::Release => {
+                        app.handle_key(&key);
+                        dirty = true;
+                        draw_now = true;
+                    }
+                    Event::Resize(..) => {
+                        dirty = true;
+                        draw_now = true;
+                    }
+                    _ => {}
+                }
+                if !event::poll(Duration::ZERO)? {
+                    break;
+                }
+            }
+        }
+    }
+}
+
+/// Draws one frame inside a synchronized update, so terminals that support it show it at once
+/// (the others ignore the sequences).
+fn draw_synchronized(terminal: &mut DefaultTerminal, app: &App) -> io::Result<()> {
+    execute!(terminal.backend_mut(), BeginSynchronizedUpdate)?;
+    terminal.draw(|frame| draw::draw(frame, app))?;
+    execute!(terminal.backend_mut(), EndSynchronizedUpdate)?;
+    Ok(())
+}
+
+/// Writes the curves to `blade-couple-curves-<unix s>.csv` in the working directory; returns
+/// the message for the footer.
+fn export_csv(app: &App) -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
+    let path = PathBuf::from(format!("blade-couple-curves-{secs}.csv"));
+    let bytes = app::curves_csv(app);
+    let curves = app.curves().iter().filter(|c| !c.is_empty()).count();
+    match write_atomic(&path, &bytes) {
+        Ok(()) => format!("exported {curves} curve(s) to {}", path.display()),
+        Err(e) => format!("export to {} failed: {e}", path.display()),
+    }
+}
