@@ -1,4 +1,4 @@
-//! Command-line front end: headless runs to CSV and the preset list.
+//! Command-line front end: the terminal explorer (default), headless runs to CSV, the preset list.
 //! Exit codes: 0 success, 1 a run that diverged or failed to write, 2 bad input.
 
 use std::io::{IsTerminal, Write};
@@ -12,6 +12,7 @@ use blade_couple::export::csv::{Table, is_element, to_csv};
 use blade_couple::model::params::Params;
 use blade_couple::preset::{EMBEDDED, Preset};
 use blade_couple::sim::family::{RunError, RunMode, run_family};
+use blade_couple::tui::{self, app::MarkerChoice};
 
 /// Dry-friction damping of a turbine blade couple under phase-delayed excitation.
 #[derive(Debug, Parser)]
@@ -27,6 +28,30 @@ enum Command {
     Presets,
     /// Run a preset's family (or one run from --set alone) headless and write CSV.
     Sweep(SweepArgs),
+    /// Open the terminal explorer (the default with no subcommand).
+    Tui(TuiArgs),
+    /// Play every preset one after another, unattended; any key takes over.
+    Demo(ScreenArgs),
+}
+
+#[derive(Debug, Clone, clap::Args)]
+struct ScreenArgs {
+    /// Redraw rate cap in frames per second (1 to 30).
+    #[arg(long, default_value_t = blade_couple::tui::MAX_FPS,
+          value_parser = clap::value_parser!(u32).range(1..=30))]
+    fps: u32,
+    /// Chart marker; halfblock, dot or block for fonts without braille.
+    #[arg(long, value_enum, default_value = "braille")]
+    marker: MarkerChoice,
+}
+
+#[derive(Debug, clap::Args)]
+struct TuiArgs {
+    /// Embedded preset name (see `presets`) or path to a preset TOML file; default `demo`.
+    #[arg(long, default_value = "demo")]
+    preset: String,
+    #[command(flatten)]
+    screen: ScreenArgs,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -60,10 +85,46 @@ pub fn run(cli: Cli) -> i32 {
     match cli.command {
         Some(Command::Presets) => presets(),
         Some(Command::Sweep(args)) => sweep(args),
-        None => {
-            let mut cmd = <Cli as clap::CommandFactory>::command();
-            let _ = cmd.print_help();
-            0
+        Some(Command::Tui(args)) => tui(Some(&args.preset), args.screen),
+        Some(Command::Demo(screen)) => tui(None, screen),
+        None => tui(
+            Some("demo"),
+            ScreenArgs {
+                fps: blade_couple::tui::MAX_FPS,
+                marker: MarkerChoice::Braille,
+            },
+        ),
+    }
+}
+
+/// The terminal explorer on `preset`, or the demo of all presets when `None`.
+fn tui(preset: Option<&str>, screen: ScreenArgs) -> i32 {
+    let start = match preset {
+        Some(name) => match Preset::load(name, &[]) {
+            Ok(p) => tui::Start::Preset(Box::new(p)),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return 2;
+            }
+        },
+        None => tui::Start::Demo,
+    };
+    if !std::io::stdout().is_terminal() {
+        eprintln!(
+            "error: the explorer needs a terminal; for headless runs use `blade-couple sweep`"
+        );
+        return 2;
+    }
+    let opts = tui::Options {
+        start,
+        fps: screen.fps,
+        marker: screen.marker,
+    };
+    match tui::run(opts) {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            1
         }
     }
 }
