@@ -8,9 +8,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod export;
-pub mod figure;
 pub mod model;
 pub mod preset;
-pub mod report;
 pub mod sim;
 pub mod tui;
