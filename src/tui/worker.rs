@@ -153,6 +153,10 @@ pub struct Chunk {
 /// Advances `sweep` by up to `n` RK4 steps.
 pub fn drive(sweep: &mut Sweep, n: u64, sampler: &mut Sampler) -> Chunk {
     let mut chunk = Chunk::default();
+    // Stop where the sweep ends, so that the tail sampled is the sweep's last periods.
+    let total = sweep.total_steps();
+    let done = (sweep.progress() * total as f64).round() as u64;
+    let n = n.min(total.saturating_sub(done));
     for i in 0..n {
         if sweep.is_finished() {
             break;
@@ -429,6 +433,11 @@ mod tests {
         );
         let last = chunk.samples.last().unwrap();
         assert!((last.t_s - 10.0).abs() < 1e-3);
+        // A chunk longer than what is left ends with the sweep and still samples its tail.
+        let left = sweep.total_steps() - 100_000;
+        let chunk = drive(&mut sweep, 10 * left, &mut s);
+        assert!(sweep.is_finished());
+        assert!(chunk.samples.len() as u64 >= s.tail_steps / s.decimation - 1);
     }
 
     #[test]
