@@ -138,7 +138,7 @@ const fn nonneg(max: f64) -> Kind {
 #[rustfmt::skip]
 pub const SPECS: &[Spec] = &[
     Spec { key: "model", unit: "", help: "couple model: direct contact (2-DOF) or friction element (3-DOF)", kind: Kind::Choice(&["direct", "element"]) },
-    Spec { key: "law", unit: "", help: "friction law", kind: Kind::Choice(Law::NAMES) },
+    Spec { key: "law", unit: "", help: "friction law: coulomb (true stick), sign (the paper's plain sign), modified (eq. 10), atan, tanh", kind: Kind::Choice(Law::NAMES) },
     Spec { key: "m1", unit: "kg", help: "modal mass of blade 1", kind: pos(1e3) },
     Spec { key: "m2", unit: "kg", help: "modal mass of blade 2", kind: pos(1e3) },
     Spec { key: "k1", unit: "N/m", help: "bending stiffness of blade 1", kind: pos(1e9) },
