@@ -1,0 +1,191 @@
+//! End-to-end: the real binary in a pseudo-terminal, its screen parsed by vt100. Switches the
+//! model, changes a parameter, quits, and checks the screen and a clean exit. Also measures
+//! the bytes the explorer writes per second while a sweep runs at 120x40.
+
+use std::io::{Read, Write};
+use std::num::NonZeroU16;
+use std::sync::mpsc;
+use std::thread;
+use std::time::{Duration, Instant};
+
+use portable_pty::{Child, CommandBuilder, MasterPty, PtySize, native_pty_system};
+
+struct Session {
+    child: Box<dyn Child + Send + Sync>,
+    writer: Box<dyn Write + Send>,
+    output: mpsc::Receiver<Vec<u8>>,
+    parser: vt100::Parser,
+    bytes: usize,
+    _master: Box<dyn MasterPty + Send>,
+}
+
+impl Session {
+    fn start(rows: u16, cols: u16, args: &[&str]) -> Self {
+        let pair = native_pty_system()
+            .openpty(PtySize {
+                rows,
+                cols,
+                pixel_width: 0,
+                pixel_height: 0,
+            })
+            .expect("openpty");
+        let mut cmd = CommandBuilder::new(env!("CARGO_BIN_EXE_blade-couple"));
+        cmd.args(args);
+        cmd.env("TERM", "xterm-256color");
+        cmd.env("LANG", "C.UTF-8");
+        cmd.env_remove("LC_ALL");
+        cmd.env_remove("NO_COLOR");
+        let child = pair.slave.spawn_command(cmd).expect("spawn");
+        drop(pair.slave); // so reads end once the child exits
+        let mut reader = pair.master.try_clone_reader().expect("reader");
+        let writer = pair.master.take_writer().expect("writer");
+        let (tx, output) = mpsc::channel();
+        thread::spawn(move || {
+            let mut buf = [0u8; 16384];
+            while let Ok(n) = reader.read(&mut buf) {
+                if n == 0 || tx.send(buf[..n].to_vec()).is_err() {
+                    break;
+                }
+            }
+        });
+        let parser = vt100::Parser::new(
+            NonZeroU16::new(rows).unwrap(),
+            NonZeroU16::new(cols).unwrap(),
+            0,
+        );
+        Session {
+            child,
+            writer,
+            output,
+            parser,
+            bytes: 0,
+            _master: pair.master,
+        }
+    }
+
+    fn pump(&mut self, wait: Duration) {
+        if let Ok(b) = self.output.recv_timeout(wait) {
+            self.bytes += b.len();
+            self.parser.process(&b);
+        }
+    }
+
+    fn wait_for(&mut self, what: &str, pred: impl Fn(&str) -> bool) -> String {
+        let deadline = Instant::now() + Duration::from_secs(20);
+        loop {
+            let screen = self.parser.screen().contents();
+            if pred(&screen) {
+                return screen;
+            }
+            assert!(
+                Instant::now() < deadline,
+                "timed out waiting for {what}; screen:\n{screen}"
+            );
+            self.pump(Duration::from_millis(50));
+        }
+    }
+
+    fn send(&mut self, keys: &[u8]) {
+        self.writer.write_all(keys).unwrap();
+        self.writer.flush().unwrap();
+    }
+
+    fn wait_exit(&mut self) -> portable_pty::ExitStatus {
+        let deadline = Instant::now() + Duration::from_secs(10);
+        loop {
+            if let Some(status) = self.child.try_wait().expect("try_wait") {
+                while let Ok(b) = self.output.recv_timeout(Duration::from_millis(200)) {
+                    self.parser.process(&b);
+                }
+                return status;
+            }
+            if Instant::now() > deadline {
+                self.child.kill().ok();
+                panic!("process did not exit");
+            }
+            self.pump(Duration::from_millis(20));
+        }
+    }
+}
+
+#[test]
+fn switches_model_changes_a_parameter_and_quits_cleanly() {
+    let mut s = Session::start(30, 100, &[]);
+    s.wait_for("start-up screen", |t| {
+        t.contains("direct contact") && t.contains("parameters") && t.contains("demo run 1/3")
+    });
+    s.send(b"m");
+    s.wait_for("element model", |t| {
+        t.contains("friction element") && t.contains("a1 a2 a3 [mm]") && t.contains("ft2")
+    });
+    // Select `ft1` (the 11th row of the element panel) and type a value.
+    let down = "j".repeat(10);
+    s.send(down.as_bytes());
+    s.send(b"\r0.5\r");
+    s.wait_for("ft1 = 0.5", |t| t.contains("Ft 0.5/0.3 N"));
+    // A wrong value is refused in place.
+    s.send(b"\rabc\r");
+    s.wait_for("rejection", |t| {
+        t.contains("parameter `ft1` = `abc`") && t.contains("not allowed")
+    });
+    s.send(b"\x1b"); // cancel typing
+    s.wait_for("typing cancelled", |t| !t.contains("`abc`"));
+    s.send(b"q");
+    let status = s.wait_exit();
+    assert!(status.success(), "exit status {status:?}");
+    assert!(
+        !s.parser.screen().alternate_screen(),
+        "terminal not restored"
+    );
+}
+
+#[test]
+fn bytes_per_second_while_sweeping_at_120x40() {
+    let mut s = Session::start(40, 120, &[]);
+    s.wait_for("start-up", |t| t.contains("demo run 1/3"));
+    // Let the first frames go by, then count 5 s of steady sweeping.
+    let settle = Instant::now();
+    while settle.elapsed() < Duration::from_secs(1) {
+        s.pump(Duration::from_millis(20));
+    }
+    let (start, b0) = (Instant::now(), s.bytes);
+    while start.elapsed() < Duration::from_secs(5) {
+        s.pump(Duration::from_millis(20));
+    }
+    let rate = (s.bytes - b0) as f64 / start.elapsed().as_secs_f64();
+    eprintln!("bytes written to the terminal: {rate:.0} B/s at 120x40, 1x real time");
+    assert!(rate < 100_000.0, "{rate:.0} B/s");
+    assert!(rate > 1_000.0, "the screen must be changing: {rate:.0} B/s");
+    s.send(b"q");
+    assert!(s.wait_exit().success());
+}
+
+#[test]
+fn sigterm_restores_the_terminal() {
+    let mut s = Session::start(24, 80, &["tui", "--preset", "fig06", "--marker", "dot"]);
+    s.wait_for("start-up", |t| t.contains("fig06 run 1/6"));
+    let pid = s.child.process_id().expect("pid");
+    // The `kill` command sends SIGTERM to our own child only.
+    let ok = std::process::Command::new("kill")
+        .args(["-TERM", &pid.to_string()])
+        .status()
+        .unwrap();
+    assert!(ok.success());
+    let status = s.wait_exit();
+    assert!(status.success(), "{status:?}");
+    assert!(!s.parser.screen().alternate_screen());
+}
+
+#[test]
+fn bad_preset_is_a_clear_error_with_exit_code_2() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_blade-couple"))
+        .args(["tui", "--preset", "fig99"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("unknown preset `fig99`") && err.contains("fig06"),
+        "{err}"
+    );
+}
