@@ -8,7 +8,9 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod export;
+pub mod figure;
 pub mod model;
 pub mod preset;
+pub mod report;
 pub mod sim;
 pub mod tui;

@@ -1,0 +1,186 @@
+//! Heat maps of a response's peak amplitude over a grid of two parameters.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::{FONT_FAMILY, Format, encode_png, err, register_font};
+
+/// A grid of values to draw: `panels[k].1[iy * xs.len() + ix]` is the value at (xs[ix], ys[iy]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeatMap {
+    /// Title line.
+    pub title: String,
+    /// Second line (fixed parameters).
+    pub subtitle: String,
+    /// Caption of the x axis.
+    pub x_desc: String,
+    /// Caption of the y axis.
+    pub y_desc: String,
+    /// Grid values along x.
+    pub xs: Vec<f64>,
+    /// Grid values along y.
+    pub ys: Vec<f64>,
+    /// (caption, values in mm) per panel.
+    pub panels: Vec<(String, Vec<f64>)>,
+}
+
+const PANEL_W: u32 = 470;
+const H: u32 = 500;
+
+impl HeatMap {
+    /// Image size (width, height) in pixels.
+    pub fn size(&self) -> (u32, u32) {
+        (20 + PANEL_W * self.panels.len().max(1) as u32, H)
+    }
+}
+
+/// A perceptually ordered colour scale (viridis by its anchor colours), t in [0, 1].
+pub fn colour_scale(t: f64) -> RGBColor {
+    const STOPS: [(u8, u8, u8); 6] = [
+        (68, 1, 84),
+        (65, 68, 135),
+        (42, 120, 142),
+        (34, 168, 132),
+        (122, 209, 81),
+        (253, 231, 37),
+    ];
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let x = t * (STOPS.len() - 1) as f64;
+    let i = (x.floor() as usize).min(STOPS.len() - 2);
+    let u = x - i as f64;
+    let lerp = |a: u8, b: u8| (a as f64 + (b as f64 - a as f64) * u).round() as u8;
+    let (a, b) = (STOPS[i], STOPS[i + 1]);
+    RGBColor(lerp(a.0, b.0), lerp(a.1, b.1), lerp(a.2, b.2))
+}
+
+/// Renders the heat map as SVG or PNG bytes.
+pub fn render(map: &HeatMap, format: Format) -> Result<Vec<u8>, String> {
+    register_font();
+    let (w, h) = map.size();
+    match format {
+        Format::Svg => {
+            let mut s = String::new();
+            {
+                let root = SVGBackend::with_string(&mut s, (w, h)).into_drawing_area();
+                draw(&root, map)?;
+                root.present().map_err(err)?;
+            }
+            Ok(s.into_bytes())
+        }
+        Format::Png => {
+            let mut buf = vec![0u8; (w * h * 3) as usize];
+            {
+                let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+                draw(&root, map)?;
+                root.present().map_err(err)?;
+            }
+            encode_png(&buf, w, h)
+        }
+    }
+}
+
+fn edges(v: &[f64]) -> Vec<f64> {
+    // Cell edges half-way between grid values; a single value gets a unit-wide cell.
+    match v.len() {
+        0 => vec![0.0, 1.0],
+        1 => vec![v[0] - 0.5, v[0] + 0.5],
+        n => {
+            let mut e = Vec::with_capacity(n + 1);
+            e.push(v[0] - (v[1] - v[0]) / 2.0);
+            for i in 0..n - 1 {
+                e.push((v[i] + v[i + 1]) / 2.0);
+            }
+            e.push(v[n - 1] + (v[n - 1] - v[n - 2]) / 2.0);
+            e
+        }
+    }
+}
+
+fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, map: &HeatMap) -> Result<(), String> {
+    root.fill(&WHITE).map_err(err)?;
+    root.draw(&Text::new(
+        map.title.clone(),
+        (16, 8),
+        (FONT_FAMILY, 18).into_font().color(&BLACK),
+    ))
+    .map_err(err)?;
+    root.draw(&Text::new(
+        map.subtitle.clone(),
+        (16, 32),
+        (FONT_FAMILY, 12).into_font().color(&RGBColor(60, 60, 60)),
+    ))
+    .map_err(err)?;
+    let body = root.margin(52, 0, 10, 10);
+    let areas = body.split_evenly((1, map.panels.len().max(1)));
+    let (xe, ye) = (edges(&map.xs), edges(&map.ys));
+    let nx = map.xs.len();
+    for ((caption, values), area) in map.panels.iter().zip(areas.iter()) {
+        let (plot, bar) = area.split_horizontally(PANEL_W - 70);
+        let (lo, hi) = values
+            .iter()
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (0.0, 1.0) };
+        let span = if hi > lo { hi - lo } else { 1.0 };
+        let mut chart = ChartBuilder::on(&plot)
+            .caption(caption, (FONT_FAMILY, 14))
+            .margin(6)
+            .x_label_area_size(38)
+            .y_label_area_size(48)
+            .build_cartesian_2d(xe[0]..xe[nx], ye[0]..ye[map.ys.len()])
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(map.x_desc.clone())
+            .y_desc(map.y_desc.clone())
+            .label_style((FONT_FAMILY, 11))
+            .axis_desc_style((FONT_FAMILY, 12))
+            .x_label_formatter(&|x| format!("{x:.2}"))
+            .y_label_formatter(&|y| format!("{y:.2}"))
+            .draw()
+            .map_err(err)?;
+        chart
+            .draw_series(values.iter().enumerate().map(|(idx, &v)| {
+                let (ix, iy) = (idx % nx, idx / nx);
+                Rectangle::new(
+                    [(xe[ix], ye[iy]), (xe[ix + 1], ye[iy + 1])],
+                    colour_scale((v - lo) / span).filled(),
+                )
+            }))
+            .map_err(err)?;
+        // Colour bar with its range in mm.
+        let mut cb = ChartBuilder::on(&bar)
+            .margin_top(30)
+            .margin_bottom(44)
+            .margin_right(6)
+            .y_label_area_size(40)
+            .build_cartesian_2d(0.0..1.0, lo..lo + span)
+            .map_err(err)?;
+        cb.configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_labels(5)
+            .label_style((FONT_FAMILY, 10))
+            .y_label_formatter(&|y| format!("{y:.2}"))
+            .draw()
+            .map_err(err)?;
+        let steps = 64;
+        cb.draw_series((0..steps).map(|i| {
+            let a = lo + span * i as f64 / steps as f64;
+            let b = lo + span * (i + 1) as f64 / steps as f64;
+            Rectangle::new(
+                [(0.0, a), (1.0, b)],
+                colour_scale((i as f64 + 0.5) / steps as f64).filled(),
+            )
+        }))
+        .map_err(err)?;
+    }
+    Ok(())
+}

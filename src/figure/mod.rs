@@ -1,0 +1,403 @@
+//! Figures: a preset's family drawn the way the paper draws it (one panel per response,
+//! frequency in Hz across, amplitude in mm up, one curve per family member) and heat maps of
+//! peak amplitudes over a parameter grid. SVG or PNG, with an embedded font, so rendering never
+//! depends on the fonts installed on the machine.
+
+pub mod heatmap;
+
+use std::sync::Once;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::model::params::{Model, Params};
+use crate::preset::Preset;
+use crate::sim::PeriodPoint;
+
+/// DejaVu Sans (Bitstream Vera licence, see assets/fonts/DejaVuSans-LICENSE.txt), built into the
+/// binary and registered as plotters' "sans-serif".
+static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
+/// The font family name all text uses.
+pub const FONT_FAMILY: &str = "sans-serif";
+
+/// Registers the embedded font with plotters (once per process).
+pub fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        plotters::style::register_font(FONT_FAMILY, FontStyle::Normal, FONT)
+            .unwrap_or_else(|_| panic!("the embedded DejaVuSans.ttf is a valid font"));
+    });
+}
+
+/// Output format of an image.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// Scalable vector graphics (text as `<text>` elements).
+    Svg,
+    /// 8-bit RGB PNG.
+    Png,
+}
+
+impl Format {
+    /// The usual file extension.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Format::Svg => "svg",
+            Format::Png => "png",
+        }
+    }
+}
+
+/// Series colours, in member order (RGB). None of them is a grey, so a pixel of one of these
+/// colours in a PNG can only come from that series.
+pub const PALETTE: [(u8, u8, u8); 8] = [
+    (0x1f, 0x77, 0xb4),
+    (0xd6, 0x27, 0x28),
+    (0x2c, 0xa0, 0x2c),
+    (0xff, 0x7f, 0x0e),
+    (0x94, 0x67, 0xbd),
+    (0x8c, 0x56, 0x4b),
+    (0xe3, 0x77, 0xc2),
+    (0x17, 0xbe, 0xcf),
+];
+
+/// The colour of series `i`.
+pub fn series_colour(i: usize) -> RGBColor {
+    let (r, g, b) = PALETTE[i % PALETTE.len()];
+    RGBColor(r, g, b)
+}
+
+/// One curve per panel for one family member.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend text.
+    pub label: String,
+    /// Frequencies [Hz].
+    pub f_hz: Vec<f64>,
+    /// Per panel, the amplitude at each frequency [mm].
+    pub y_mm: Vec<Vec<f64>>,
+}
+
+/// A figure: a title, panels side by side, and the series drawn on every panel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    /// First title line.
+    pub title: String,
+    /// Second title line: the fixed parameters.
+    pub subtitle: String,
+    /// Caption of each panel's y axis.
+    pub panels: Vec<String>,
+    /// The curves.
+    pub series: Vec<Series>,
+    /// Vertical shift between consecutive curves [mm] (the paper's Fig. 12 a, b).
+    pub offset_mm: f64,
+}
+
+/// Width of one panel [px].
+pub const PANEL_W: u32 = 460;
+/// Height of the whole figure [px].
+pub const FIG_H: u32 = 520;
+/// Extra width besides the panels [px].
+pub const MARGIN_W: u32 = 40;
+
+impl Figure {
+    /// The image size in pixels (width, height).
+    pub fn size(&self) -> (u32, u32) {
+        (MARGIN_W + PANEL_W * self.panels.len() as u32, FIG_H)
+    }
+}
+
+/// Captions of the responses drawn for `model`: a1, a2 and the relative displacement for the
+/// direct contact; a1, a2, a3 for the friction element.
+pub fn panel_captions(model: Model) -> Vec<String> {
+    match model {
+        Model::Direct => vec![
+            "a) a1 of blade 1 [mm]".into(),
+            "b) a2 of blade 2 [mm]".into(),
+            "c) relative |u1 - u2| [mm]".into(),
+        ],
+        Model::Element => vec![
+            "a) a1 of blade 1 [mm]".into(),
+            "b) a2 of blade 2 [mm]".into(),
+            "c) a3 of friction element [mm]".into(),
+        ],
+    }
+}
+
+/// The three responses of a point that `model`'s panels show [m].
+pub fn responses(model: Model, p: &PeriodPoint) -> [f64; 3] {
+    match model {
+        Model::Direct => [p.amp_m[0], p.amp_m[1], p.arel_m[0]],
+        Model::Element => [p.amp_m[0], p.amp_m[1], p.amp_m[2]],
+    }
+}
+
+/// Short response names, in panel order.
+pub fn response_names(model: Model) -> [&'static str; 3] {
+    match model {
+        Model::Direct => ["a1", "a2", "arel"],
+        Model::Element => ["a1", "a2", "a3"],
+    }
+}
+
+/// Legend text of a member: the varied key, its value and unit (and the phase delay for ls/lr).
+pub fn member_label(vary_key: Option<&str>, value: &str, p: &Params) -> String {
+    match vary_key {
+        None => "single run".into(),
+        Some("ratio") | Some("ls") | Some("lr") => format!(
+            "ls/lr = {} (phi = {:.0} deg)",
+            trim_num(p.blade_ratio()),
+            (p.blade_ratio() * 360.0) % 360.0
+        ),
+        Some("direction") => format!("sweep {value}"),
+        Some("ft") => format!("Ft = {value} N"),
+        Some("vr") => format!("vr = {value} m/s"),
+        Some(k) => {
+            let unit = crate::model::params::spec(k).map(|s| s.unit).unwrap_or("");
+            format!("{k} = {value} {unit}").trim_end().to_string()
+        }
+    }
+}
+
+fn trim_num(x: f64) -> String {
+    let s = format!("{x:.4}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// The fixed parameters of a family as one line (the varied key left out).
+pub fn fixed_params_line(base: &Params, vary_key: Option<&str>) -> String {
+    let varied = |k: &str| {
+        vary_key == Some(k)
+            || (vary_key == Some("ratio") && (k == "ls" || k == "lr"))
+            || (vary_key == Some("direction") && (k == "f_start" || k == "f_end"))
+    };
+    let mut parts = vec![
+        format!("model {}", base.model.name()),
+        format!("law {}", base.law.name()),
+    ];
+    if !varied("ft") {
+        if base.ft_n[0] == base.ft_n[1] || base.model == Model::Direct {
+            parts.push(format!("Ft = {} N", trim_num(base.ft_n[0])));
+        } else {
+            parts.push(format!(
+                "Ft1 = {} N, Ft2 = {} N",
+                trim_num(base.ft_n[0]),
+                trim_num(base.ft_n[1])
+            ));
+        }
+    }
+    if !varied("ratio") {
+        parts.push(format!("ls/lr = {}", trim_num(base.blade_ratio())));
+    }
+    if !varied("vr") && base.law.name() != "coulomb" && base.law.name() != "sign" {
+        parts.push(format!("vr = {} m/s", trim_num(base.vr_m_s)));
+    }
+    parts.push(format!("m = {} kg", trim_num(base.mass_kg[0])));
+    parts.push(format!("k = {} N/m", trim_num(base.stiffness_n_m[0])));
+    parts.push(format!("b = {} Ns/m", trim_num(base.damping_ns_m[0])));
+    parts.push(format!("F0 = {} N", trim_num(base.f0_n)));
+    if base.model == Model::Element {
+        parts.push(format!("m3 = {} kg", trim_num(base.m3_kg)));
+        parts.push(format!("k3 = {} N/m", trim_num(base.k3_n_m)));
+    }
+    if !varied("accel") {
+        parts.push(format!("accel = {} rad/s^2", trim_num(base.accel_rad_s2)));
+    }
+    parts.join(", ")
+}
+
+/// The figure of a preset's sweeps (`sweeps[i]` is member `i`'s output).
+pub fn from_sweeps(preset: &Preset, sweeps: &[&[PeriodPoint]], offset_mm: f64) -> Figure {
+    let model = preset.base.model;
+    let series = preset
+        .members
+        .iter()
+        .zip(sweeps)
+        .map(|(m, pts)| {
+            let mut y_mm: Vec<Vec<f64>> = (0..3).map(|_| Vec::with_capacity(pts.len())).collect();
+            for p in pts.iter() {
+                let r = responses(model, p);
+                for k in 0..3 {
+                    y_mm[k].push(r[k] * 1e3);
+                }
+            }
+            Series {
+                label: member_label(preset.vary_key.as_deref(), &m.value, &m.params),
+                f_hz: pts.iter().map(|p| p.f_hz).collect(),
+                y_mm,
+            }
+        })
+        .collect();
+    Figure {
+        title: format!("{} [{}]", preset.title, preset.name),
+        subtitle: fixed_params_line(&preset.base, preset.vary_key.as_deref()),
+        panels: panel_captions(model),
+        series,
+        offset_mm,
+    }
+}
+
+/// Renders `fig` as SVG text or PNG bytes.
+pub fn render(fig: &Figure, format: Format) -> Result<Vec<u8>, String> {
+    register_font();
+    let (w, h) = fig.size();
+    match format {
+        Format::Svg => {
+            let mut s = String::new();
+            {
+                let root = SVGBackend::with_string(&mut s, (w, h)).into_drawing_area();
+                draw_figure(&root, fig)?;
+                root.present().map_err(|e| e.to_string())?;
+            }
+            Ok(s.into_bytes())
+        }
+        Format::Png => {
+            let mut buf = vec![0u8; (w * h * 3) as usize];
+            {
+                let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+                draw_figure(&root, fig)?;
+                root.present().map_err(|e| e.to_string())?;
+            }
+            encode_png(&buf, w, h)
+        }
+    }
+}
+
+/// Encodes an RGB buffer as PNG.
+pub fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, String> {
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, w, h);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut writer = enc.write_header().map_err(|e| e.to_string())?;
+        writer.write_image_data(rgb).map_err(|e| e.to_string())?;
+    }
+    Ok(out)
+}
+
+fn err<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
+}
+
+fn draw_figure<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    fig: &Figure,
+) -> Result<(), String> {
+    root.fill(&WHITE).map_err(err)?;
+    let (w, _) = fig.size();
+    root.draw(&Text::new(
+        fig.title.clone(),
+        (20, 10),
+        (FONT_FAMILY, 20).into_font().color(&BLACK),
+    ))
+    .map_err(err)?;
+    let sub = wrap(&fig.subtitle, (w as usize - 40) / 7);
+    for (i, line) in sub.iter().enumerate() {
+        root.draw(&Text::new(
+            line.clone(),
+            (20, 38 + 16 * i as i32),
+            (FONT_FAMILY, 13).into_font().color(&RGBColor(60, 60, 60)),
+        ))
+        .map_err(err)?;
+    }
+    let top = 44 + 16 * sub.len() as u32;
+    let body = root.margin(top, 0, MARGIN_W / 2, MARGIN_W / 2);
+    let areas = body.split_evenly((1, fig.panels.len()));
+    let (f_lo, f_hi) = x_range(fig);
+    for (k, area) in areas.iter().enumerate() {
+        let n = fig.series.len();
+        let y_max = fig
+            .series
+            .iter()
+            .enumerate()
+            .flat_map(|(i, s)| s.y_mm[k].iter().map(move |y| y + i as f64 * fig.offset_mm))
+            .fold(0.0_f64, f64::max);
+        let y_hi = if y_max > 0.0 { y_max * 1.08 } else { 1.0 };
+        let mut chart = ChartBuilder::on(area)
+            .caption(&fig.panels[k], (FONT_FAMILY, 15))
+            .margin(8)
+            .x_label_area_size(40)
+            .y_label_area_size(56)
+            .build_cartesian_2d(f_lo..f_hi, 0.0..y_hi)
+            .map_err(err)?;
+        let y_desc = if fig.offset_mm > 0.0 {
+            format!("amplitude [mm], curves shifted by {} mm", fig.offset_mm)
+        } else {
+            "amplitude [mm]".into()
+        };
+        chart
+            .configure_mesh()
+            .x_desc("excitation frequency f [Hz]")
+            .y_desc(y_desc)
+            .x_labels(5)
+            .y_labels(6)
+            .label_style((FONT_FAMILY, 12))
+            .axis_desc_style((FONT_FAMILY, 13))
+            .x_label_formatter(&|x| format!("{x:.2}"))
+            .y_label_formatter(&|y| format!("{y:.2}"))
+            .draw()
+            .map_err(err)?;
+        for (i, s) in fig.series.iter().enumerate() {
+            let colour = series_colour(i);
+            let shift = i as f64 * fig.offset_mm;
+            let pts = s.f_hz.iter().zip(&s.y_mm[k]).map(|(&f, &y)| (f, y + shift));
+            let drawn = chart
+                .draw_series(LineSeries::new(pts, colour.stroke_width(2)))
+                .map_err(err)?;
+            if k == 0 {
+                drawn.label(s.label.clone()).legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 4), (x + 16, y + 4)], colour.filled())
+                });
+            }
+        }
+        if k == 0 && n > 0 {
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperLeft)
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(160, 160, 160))
+                .label_font((FONT_FAMILY, 12))
+                .draw()
+                .map_err(err)?;
+        }
+    }
+    Ok(())
+}
+
+fn x_range(fig: &Figure) -> (f64, f64) {
+    let (lo, hi) = fig
+        .series
+        .iter()
+        .flat_map(|s| s.f_hz.iter().copied())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), f| {
+            (a.min(f), b.max(f))
+        });
+    if lo.is_finite() && hi > lo {
+        (lo, hi)
+    } else if lo.is_finite() {
+        (lo - 0.5, lo + 0.5)
+    } else {
+        (0.0, 1.0)
+    }
+}
+
+/// Splits `text` at ", " into lines of at most about `width` characters.
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut cur = String::new();
+    for part in text.split(", ") {
+        if !cur.is_empty() && cur.len() + part.len() + 2 > width {
+            lines.push(std::mem::take(&mut cur) + ",");
+        }
+        if !cur.is_empty() {
+            cur.push_str(", ");
+        }
+        cur.push_str(part);
+    }
+    if !cur.is_empty() {
+        lines.push(cur);
+    }
+    lines
+}

@@ -1,0 +1,473 @@
+//! Parameter maps: the sweep's peak amplitude of each response over a grid of two parameters,
+//! computed in parallel, optionally as a deterministic shard of the grid, and merged back.
+
+use rayon::prelude::*;
+
+use crate::figure::heatmap::HeatMap;
+use crate::figure::{fixed_params_line, response_names};
+use crate::model::params::{Kind, Params, spec};
+use crate::sim::family::{RunError, RunMode, RunOutput, run};
+
+use super::sweep_peaks;
+
+/// A bad map request; the message names the flag, the value and what is allowed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct MapError(pub String);
+
+/// One axis of the grid: `key` from `from` to `to` by `step`, both ends included.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    /// Parameter key.
+    pub key: String,
+    /// The spec text as given (`a:b:step`).
+    pub spec: String,
+    /// Grid values.
+    pub values: Vec<f64>,
+}
+
+/// Rounds away the binary noise of `a + i·step` so values print as people wrote them.
+fn clean(x: f64) -> f64 {
+    let r = (x * 1e9).round() / 1e9;
+    if r == 0.0 { 0.0 } else { r }
+}
+
+/// Parses `KEY=a:b:step` for flag `flag`: the key must be a real-valued parameter, the range
+/// non-empty and increasing, the step positive, and every value within the key's range.
+pub fn parse_axis(flag: &str, text: &str) -> Result<Axis, MapError> {
+    let bad = |why: String| MapError(format!("{flag} `{text}`: {why}"));
+    let (key, range) = text
+        .split_once('=')
+        .ok_or_else(|| bad("not of the form KEY=from:to:step".into()))?;
+    let key = key.trim();
+    let s = spec(key).ok_or_else(|| {
+        bad(format!(
+            "unknown parameter `{key}`; real-valued parameters: {}",
+            real_keys().join(", ")
+        ))
+    })?;
+    if !matches!(s.kind, Kind::Real { .. }) {
+        return Err(bad(format!(
+            "parameter `{key}` is not a real number; real-valued parameters: {}",
+            real_keys().join(", ")
+        )));
+    }
+    let parts: Vec<&str> = range.split(':').collect();
+    if parts.len() != 3 {
+        return Err(bad("the range must be from:to:step".into()));
+    }
+    let num = |i: usize, what: &str| {
+        parts[i]
+            .trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| bad(format!("{what} `{}` is not a number", parts[i])))
+    };
+    let (a, b, step) = (num(0, "from")?, num(1, "to")?, num(2, "step")?);
+    if step <= 0.0 {
+        return Err(bad(format!("step {step} must be > 0")));
+    }
+    if b < a {
+        return Err(bad(format!("reversed range: to {b} < from {a}")));
+    }
+    if b == a {
+        return Err(bad(format!("empty range: from = to = {a}")));
+    }
+    let n = ((b - a) / step + 1e-9).floor() as usize + 1;
+    if n > 100_000 {
+        return Err(bad(format!("{n} values is too many (at most 100000)")));
+    }
+    let values: Vec<f64> = (0..n).map(|i| clean(a + i as f64 * step)).collect();
+    let mut probe = Params::default();
+    for v in &values {
+        probe
+            .set(key, &v.to_string())
+            .map_err(|e| bad(e.to_string()))?;
+    }
+    Ok(Axis {
+        key: key.to_string(),
+        spec: range.trim().to_string(),
+        values,
+    })
+}
+
+fn real_keys() -> Vec<&'static str> {
+    crate::model::params::SPECS
+        .iter()
+        .filter(|s| matches!(s.kind, Kind::Real { .. }))
+        .map(|s| s.key)
+        .collect()
+}
+
+/// A shard `index` of `count` (0-based index, as `--shard i/n` with 0 <= i < n).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// Which slice.
+    pub index: usize,
+    /// How many slices.
+    pub count: usize,
+}
+
+/// Parses `i/n`.
+pub fn parse_shard(text: &str) -> Result<Shard, MapError> {
+    let bad = |why: &str| MapError(format!("--shard `{text}`: {why}"));
+    let (i, n) = text
+        .split_once('/')
+        .ok_or_else(|| bad("not of the form i/n"))?;
+    let i: usize = i
+        .trim()
+        .parse()
+        .map_err(|_| bad("i is not a whole number"))?;
+    let n: usize = n
+        .trim()
+        .parse()
+        .map_err(|_| bad("n is not a whole number"))?;
+    if n == 0 {
+        return Err(bad("n must be at least 1"));
+    }
+    if i >= n {
+        return Err(bad(&format!("index {i} out of range: 0 <= i < {n}")));
+    }
+    Ok(Shard { index: i, count: n })
+}
+
+/// A map request: base parameters and two axes.
+#[derive(Debug, Clone)]
+pub struct MapSpec {
+    /// Parameters with `--set` applied.
+    pub base: Params,
+    /// The `--set` pairs as given (recorded in shard files).
+    pub sets: Vec<(String, String)>,
+    /// The x axis.
+    pub x: Axis,
+    /// The y axis.
+    pub y: Axis,
+}
+
+impl MapSpec {
+    /// Checks the axes against each other and every cell's parameters before anything runs.
+    pub fn new(
+        base: Params,
+        sets: Vec<(String, String)>,
+        x: Axis,
+        y: Axis,
+    ) -> Result<Self, MapError> {
+        if x.key == y.key {
+            return Err(MapError(format!(
+                "--x and --y both vary `{}`; choose two different parameters",
+                x.key
+            )));
+        }
+        let spec = MapSpec { base, sets, x, y };
+        for c in 0..spec.cells() {
+            let p = spec.params(c)?;
+            crate::sim::Sweep::new(&p).map_err(|e| {
+                MapError(format!(
+                    "cell {} = {}, {} = {}: {e}",
+                    spec.x.key,
+                    spec.x_value(c),
+                    spec.y.key,
+                    spec.y_value(c)
+                ))
+            })?;
+        }
+        Ok(spec)
+    }
+
+    /// Number of grid cells.
+    pub fn cells(&self) -> usize {
+        self.x.values.len() * self.y.values.len()
+    }
+
+    fn x_value(&self, cell: usize) -> f64 {
+        self.x.values[cell % self.x.values.len()]
+    }
+    fn y_value(&self, cell: usize) -> f64 {
+        self.y.values[cell / self.x.values.len()]
+    }
+
+    /// The parameters of cell `cell` (x fastest).
+    pub fn params(&self, cell: usize) -> Result<Params, MapError> {
+        let mut p = self.base.clone();
+        for (axis, v) in [(&self.x, self.x_value(cell)), (&self.y, self.y_value(cell))] {
+            p.set(&axis.key, &v.to_string())
+                .map_err(|e| MapError(e.to_string()))?;
+        }
+        p.validate().map_err(|e| MapError(e.to_string()))?;
+        Ok(p)
+    }
+
+    /// The cells of a shard: every `count`-th cell from `index` (balanced, deterministic).
+    pub fn shard_cells(&self, shard: Option<Shard>) -> Vec<usize> {
+        let s = shard.unwrap_or(Shard { index: 0, count: 1 });
+        (s.index..self.cells()).step_by(s.count).collect()
+    }
+
+    /// The line that identifies the grid in shard files.
+    pub fn identity(&self) -> String {
+        let sets: Vec<String> = self.sets.iter().map(|(k, v)| format!("{k}={v}")).collect();
+        format!(
+            "x={}={} y={}={} cells={} set={}",
+            self.x.key,
+            self.x.spec,
+            self.y.key,
+            self.y.spec,
+            self.cells(),
+            sets.join(",")
+        )
+    }
+}
+
+/// The computed value of one cell.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cell {
+    /// Cell index (x fastest).
+    pub cell: usize,
+    /// The CSV row.
+    pub row: Vec<String>,
+}
+
+/// The CSV header of a map.
+pub fn header(spec: &MapSpec) -> Vec<String> {
+    let names = response_names(spec.base.model);
+    let mut h = vec![
+        "ix".to_string(),
+        "iy".into(),
+        spec.x.key.clone(),
+        spec.y.key.clone(),
+    ];
+    for n in names {
+        h.push(format!("{n}_peak_m"));
+        h.push(format!("{n}_f_hz"));
+    }
+    h
+}
+
+/// Computes the given cells in parallel; rows in cell order.
+pub fn compute(spec: &MapSpec, cells: &[usize]) -> Result<Vec<Cell>, RunError> {
+    cells
+        .par_iter()
+        .map(|&c| {
+            let p = spec.params(c).expect("cells were checked in MapSpec::new");
+            let out = match run(&p, RunMode::Sweep)? {
+                RunOutput::Sweep(v) => v,
+                _ => unreachable!("sweep mode gives period points"),
+            };
+            let pk = sweep_peaks(p.model, &out);
+            let nx = spec.x.values.len();
+            let mut row = vec![
+                (c % nx).to_string(),
+                (c / nx).to_string(),
+                spec.x_value(c).to_string(),
+                spec.y_value(c).to_string(),
+            ];
+            for k in pk {
+                row.push(format!("{:.6e}", k.a_m));
+                row.push(format!("{:.4}", k.f_hz));
+            }
+            Ok(Cell { cell: c, row })
+        })
+        .collect()
+}
+
+/// The comment line that starts a shard file.
+pub fn shard_line(spec: &MapSpec, shard: Shard) -> String {
+    format!(
+        "# blade-couple map shard {}/{} {}",
+        shard.index,
+        shard.count,
+        spec.identity()
+    )
+}
+
+/// A map's CSV: the shard comment line (for shards), the header, the rows.
+pub fn to_csv(spec: &MapSpec, shard: Option<Shard>, cells: &[Cell]) -> Vec<u8> {
+    let mut out = Vec::new();
+    if let Some(s) = shard {
+        out.extend(shard_line(spec, s).into_bytes());
+        out.push(b'\n');
+    }
+    let mut w = csv::Writer::from_writer(out);
+    w.write_record(header(spec)).expect("memory");
+    for c in cells {
+        w.write_record(&c.row).expect("memory");
+    }
+    w.into_inner().expect("memory")
+}
+
+/// Joins shard files (their contents) into the unsharded CSV, checking that they belong to the
+/// same grid and that every shard is present exactly once.
+pub fn merge(files: &[(String, Vec<u8>)]) -> Result<Vec<u8>, MapError> {
+    if files.is_empty() {
+        return Err(MapError("--merge needs at least one shard file".into()));
+    }
+    let mut identity: Option<String> = None;
+    let mut count: Option<usize> = None;
+    let mut seen: Vec<bool> = Vec::new();
+    let mut header: Option<csv::StringRecord> = None;
+    let mut rows: Vec<(usize, csv::StringRecord)> = Vec::new();
+    for (name, bytes) in files {
+        let text = std::str::from_utf8(bytes)
+            .map_err(|_| MapError(format!("shard `{name}` is not UTF-8 text")))?;
+        let first = text.lines().next().unwrap_or("");
+        let rest = first
+            .strip_prefix("# blade-couple map shard ")
+            .ok_or_else(|| {
+                MapError(format!(
+                    "`{name}` is not a map shard (no `# blade-couple map shard i/n` first line)"
+                ))
+            })?;
+        let (sh, id) = rest
+            .split_once(' ')
+            .ok_or_else(|| MapError(format!("`{name}`: malformed shard line")))?;
+        let shard = parse_shard(sh).map_err(|e| MapError(format!("`{name}`: {e}")))?;
+        match (&identity, count) {
+            (None, _) => {
+                identity = Some(id.to_string());
+                count = Some(shard.count);
+                seen = vec![false; shard.count];
+            }
+            (Some(i), Some(n)) => {
+                if i != id || n != shard.count {
+                    return Err(MapError(format!(
+                        "`{name}` belongs to another map ({} shards of {id}) than the first \
+                         ({n} shards of {i})",
+                        shard.count
+                    )));
+                }
+            }
+            _ => unreachable!(),
+        }
+        if seen[shard.index] {
+            return Err(MapError(format!(
+                "shard {}/{} given twice (`{name}`)",
+                shard.index, shard.count
+            )));
+        }
+        seen[shard.index] = true;
+        let body = &text[first.len()..].trim_start_matches(['\r', '\n']);
+        let mut rdr = csv::ReaderBuilder::new().from_reader(body.as_bytes());
+        let h = rdr
+            .headers()
+            .map_err(|e| MapError(format!("`{name}`: {e}")))?
+            .clone();
+        if let Some(prev) = &header {
+            if *prev != h {
+                return Err(MapError(format!(
+                    "`{name}`: header differs from the first shard"
+                )));
+            }
+        } else {
+            header = Some(h);
+        }
+        for r in rdr.records() {
+            let r = r.map_err(|e| MapError(format!("`{name}`: {e}")))?;
+            rows.push((0, r));
+        }
+    }
+    if let Some(missing) = seen.iter().position(|s| !s) {
+        return Err(MapError(format!(
+            "shard {missing}/{} is missing",
+            seen.len()
+        )));
+    }
+    let cells: usize = identity
+        .as_deref()
+        .and_then(|id| id.split(' ').find_map(|w| w.strip_prefix("cells=")))
+        .and_then(|c| c.parse().ok())
+        .ok_or_else(|| MapError("shard line lacks cells=N".into()))?;
+    let nx = rows
+        .iter()
+        .filter_map(|(_, r)| r.get(0)?.parse::<usize>().ok())
+        .max()
+        .map_or(1, |m| m + 1);
+    for (idx, r) in &mut rows {
+        let ix: usize = r.get(0).and_then(|v| v.parse().ok()).unwrap_or(usize::MAX);
+        let iy: usize = r.get(1).and_then(|v| v.parse().ok()).unwrap_or(usize::MAX);
+        *idx = iy.saturating_mul(nx).saturating_add(ix);
+    }
+    rows.sort_by_key(|(i, _)| *i);
+    if rows.len() != cells || rows.iter().enumerate().any(|(i, (c, _))| i != *c) {
+        return Err(MapError(format!(
+            "the shards hold {} rows, the grid has {cells} cells",
+            rows.len()
+        )));
+    }
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(header.as_ref().expect("at least one file"))
+        .expect("memory");
+    for (_, r) in &rows {
+        w.write_record(r).expect("memory");
+    }
+    Ok(w.into_inner().expect("memory"))
+}
+
+/// The heat map of an unsharded map CSV (as written by [`to_csv`] or [`merge`]).
+pub fn heatmap_from_csv(bytes: &[u8], title: &str, subtitle: &str) -> Result<HeatMap, MapError> {
+    let mut rdr = csv::Reader::from_reader(bytes);
+    let h = rdr.headers().map_err(|e| MapError(e.to_string()))?.clone();
+    if h.len() < 6 || &h[0] != "ix" || &h[1] != "iy" {
+        return Err(MapError("not a map CSV".into()));
+    }
+    let mut xs: Vec<f64> = Vec::new();
+    let mut ys: Vec<f64> = Vec::new();
+    let mut recs = Vec::new();
+    for r in rdr.records() {
+        let r = r.map_err(|e| MapError(e.to_string()))?;
+        let num = |i: usize| {
+            r.get(i)
+                .and_then(|v| v.parse::<f64>().ok())
+                .unwrap_or(f64::NAN)
+        };
+        let (ix, iy) = (num(0) as usize, num(1) as usize);
+        if xs.len() <= ix {
+            xs.resize(ix + 1, f64::NAN);
+        }
+        if ys.len() <= iy {
+            ys.resize(iy + 1, f64::NAN);
+        }
+        xs[ix] = num(2);
+        ys[iy] = num(3);
+        recs.push(r);
+    }
+    let responses = (h.len() - 4) / 2;
+    let mut panels: Vec<(String, Vec<f64>)> = Vec::new();
+    for k in 0..responses {
+        let name = h[4 + 2 * k].trim_end_matches("_peak_m").to_string();
+        let mut v = vec![f64::NAN; xs.len() * ys.len()];
+        let mut any = false;
+        for r in &recs {
+            let ix: usize = r[0].parse().unwrap_or(0);
+            let iy: usize = r[1].parse().unwrap_or(0);
+            let a: f64 = r[4 + 2 * k].parse().unwrap_or(f64::NAN);
+            any |= a > 0.0;
+            v[iy * xs.len() + ix] = a * 1e3;
+        }
+        if any {
+            panels.push((format!("peak {name} [mm]"), v));
+        }
+    }
+    Ok(HeatMap {
+        title: title.to_string(),
+        subtitle: subtitle.to_string(),
+        x_desc: h[2].to_string(),
+        y_desc: h[3].to_string(),
+        xs,
+        ys,
+        panels,
+    })
+}
+
+/// Title and subtitle of a map's heat map.
+pub fn titles(spec: &MapSpec) -> (String, String) {
+    (
+        format!(
+            "Sweep peak amplitudes over {} x {} ({} model)",
+            spec.x.key,
+            spec.y.key,
+            spec.base.model.name()
+        ),
+        fixed_params_line(&spec.base, None),
+    )
+}
