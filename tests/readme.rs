@@ -20,14 +20,25 @@ fn row(key: &str) -> String {
 #[test]
 fn readme_lists_every_parameter_key_with_unit_and_default() {
     let text = readme();
-    let missing: Vec<String> = SPECS.iter().map(|s| row(s.key)).filter(|r| !text.contains(r.as_str())).collect();
-    assert!(missing.is_empty(), "README lacks these rows:\n{}", missing.join("\n"));
+    let missing: Vec<String> = SPECS
+        .iter()
+        .map(|s| row(s.key))
+        .filter(|r| !text.contains(r.as_str()))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "README lacks these rows:\n{}",
+        missing.join("\n")
+    );
 }
 
 #[test]
 fn readme_lists_every_preset() {
     let text = readme();
     for (name, _) in EMBEDDED {
-        assert!(text.contains(&format!("`{name}`")), "README does not name preset {name}");
+        assert!(
+            text.contains(&format!("`{name}`")),
+            "README does not name preset {name}"
+        );
     }
 }

@@ -2,6 +2,8 @@
 //! relative displacement amplitude of each contact, and the phase of each response's first
 //! harmonic against F1.
 
+use std::f64::consts::TAU;
+
 use super::couple::{Couple, State};
 
 /// Amplitudes and phases over one excitation period (or one held frequency).
@@ -28,7 +30,8 @@ pub struct PeriodPoint {
 /// (up to 1 − cos(ωh/2) ≈ 6e-4 at 112 Hz and h = 1e-4 s; after refinement ≈ (ωh)⁴/64).
 #[derive(Debug, Clone)]
 pub struct PeriodTracker {
-    index: i64,
+    /// The phase [rad] at which the current period ends.
+    next_boundary: f64,
     started: bool,
     /// Max over the period of |y1|, |y2|, |y3|, |u1|, |u2| (u: relative displacement).
     peak: [f64; 5],
@@ -52,7 +55,7 @@ impl PeriodTracker {
     /// An empty tracker taking the raw sample maxima.
     pub fn new() -> Self {
         PeriodTracker {
-            index: 0,
+            next_boundary: 0.0,
             started: false,
             peak: [0.0; 5],
             c: [0.0; 3],
@@ -73,9 +76,9 @@ impl PeriodTracker {
         }
     }
 
-    fn start_period(&mut self, k: i64, t: f64) {
+    fn start_period(&mut self, theta: f64, t: f64) {
         self.started = true;
-        self.index = k;
+        self.next_boundary = ((theta / TAU).floor() + 1.0) * TAU;
         self.t_first = t;
         self.peak = [0.0; 5];
         self.c = [0.0; 3];
@@ -94,13 +97,14 @@ impl PeriodTracker {
         cos_sin: (f64, f64),
         omega_at: impl Fn(f64) -> f64,
     ) -> Option<PeriodPoint> {
-        let k = (theta / std::f64::consts::TAU).floor() as i64;
+        // θ only grows (ω > 0), so a period ends when θ passes the next multiple of 2π;
+        // the floor is taken only then.
         let mut done = None;
         if !self.started {
-            self.start_period(k, t);
-        } else if k != self.index {
+            self.start_period(theta, t);
+        } else if theta >= self.next_boundary {
             done = Some(self.finish(&omega_at));
-            self.start_period(k, t);
+            self.start_period(theta, t);
         }
         self.t_last = t;
         for i in 0..3 {
@@ -143,7 +147,7 @@ impl PeriodTracker {
     fn finish(&self, omega_at: &impl Fn(f64) -> f64) -> PeriodPoint {
         let t_mid = 0.5 * (self.t_first + self.t_last);
         PeriodPoint {
-            f_hz: omega_at(t_mid) / std::f64::consts::TAU,
+            f_hz: omega_at(t_mid) / TAU,
             t_s: self.t_last,
             amp_m: [self.peak[0], self.peak[1], self.peak[2]],
             arel_m: [self.peak[3], self.peak[4]],
