@@ -189,3 +189,44 @@ fn bad_preset_is_a_clear_error_with_exit_code_2() {
         "{err}"
     );
 }
+
+#[test]
+fn a_dropped_terminal_ends_the_process_within_a_second() {
+    let pair = native_pty_system()
+        .openpty(PtySize {
+            rows: 24,
+            cols: 80,
+            pixel_width: 0,
+            pixel_height: 0,
+        })
+        .expect("openpty");
+    let mut cmd = CommandBuilder::new(env!("CARGO_BIN_EXE_blade-couple"));
+    cmd.env("TERM", "xterm-256color");
+    cmd.env("LANG", "C.UTF-8");
+    let mut child = pair.slave.spawn_command(cmd).expect("spawn");
+    drop(pair.slave);
+    let mut reader = pair.master.try_clone_reader().expect("reader");
+    // Wait until it has drawn something, then hang up: close every handle on the master side,
+    // as sshd does when the connection drops.
+    let mut buf = [0u8; 4096];
+    let mut seen = 0;
+    while seen < 2000 {
+        seen += reader.read(&mut buf).expect("read");
+    }
+    let writer = pair.master.take_writer().expect("writer");
+    drop(writer);
+    drop(reader);
+    drop(pair.master);
+    let closed = Instant::now();
+    loop {
+        if child.try_wait().expect("try_wait").is_some() {
+            break;
+        }
+        if closed.elapsed() > Duration::from_secs(1) {
+            child.kill().ok();
+            panic!("still running 1 s after the terminal went away");
+        }
+        thread::sleep(Duration::from_millis(20));
+    }
+    eprintln!("exited {:?} after the hang-up", closed.elapsed());
+}

@@ -89,7 +89,7 @@ fn event_loop(
     let mut last_draw = Instant::now();
     let mut finished_at: Option<Instant> = None;
     loop {
-        if hangup.load(Ordering::Relaxed) {
+        if hangup.load(Ordering::Relaxed) || terminal_hung_up() {
             return Ok(());
         }
         for cmd in app.take_commands() {
@@ -138,7 +138,7 @@ fn event_loop(
         } else {
             frame_interval
         };
-        if event::poll(timeout.min(Duration::from_millis(100)))? {
+        if input_ready(timeout.min(Duration::from_millis(100)))? {
             // Drain everything pending before the next draw.
             loop {
                 match event::read()? {
@@ -159,6 +159,66 @@ fn event_loop(
             }
         }
     }
+}
+
+/// Waits up to `timeout` for terminal input. Checks for a hang-up first: on a terminal that
+/// went away crossterm's own poll reads end-of-file in a loop and never returns.
+fn input_ready(timeout: Duration) -> io::Result<bool> {
+    if terminal_hung_up() {
+        return Ok(false);
+    }
+    if event::poll(Duration::ZERO)? {
+        return Ok(true);
+    }
+    wait_readable(timeout)?;
+    if terminal_hung_up() {
+        return Ok(false);
+    }
+    event::poll(Duration::ZERO)
+}
+
+/// Blocks until standard input is readable (or hung up) or `timeout` passes.
+#[cfg(unix)]
+fn wait_readable(timeout: Duration) -> io::Result<()> {
+    let mut fd = libc::pollfd {
+        fd: libc::STDIN_FILENO,
+        events: libc::POLLIN,
+        revents: 0,
+    };
+    let ms = i32::try_from(timeout.as_millis()).unwrap_or(i32::MAX);
+    // SAFETY: one valid pollfd.
+    let n = unsafe { libc::poll(&mut fd, 1, ms) };
+    if n < 0 {
+        let e = io::Error::last_os_error();
+        if e.kind() != io::ErrorKind::Interrupted {
+            return Err(e);
+        }
+    }
+    Ok(())
+}
+
+#[cfg(not(unix))]
+fn wait_readable(timeout: Duration) -> io::Result<()> {
+    event::poll(timeout).map(|_| ())
+}
+
+/// Whether the terminal on standard input has hung up (a dropped SSH link or a killed tmux
+/// may close it without a SIGHUP reaching us; crossterm then reads end-of-file forever).
+#[cfg(unix)]
+fn terminal_hung_up() -> bool {
+    let mut fd = libc::pollfd {
+        fd: libc::STDIN_FILENO,
+        events: 0,
+        revents: 0,
+    };
+    // SAFETY: one valid pollfd, zero timeout.
+    let n = unsafe { libc::poll(&mut fd, 1, 0) };
+    n > 0 && fd.revents & (libc::POLLHUP | libc::POLLERR | libc::POLLNVAL) != 0
+}
+
+#[cfg(not(unix))]
+fn terminal_hung_up() -> bool {
+    false
 }
 
 /// Draws one frame inside a synchronized update, so terminals that support it show it at once
