@@ -106,6 +106,9 @@ pub struct SteadyPeaks {
 }
 
 fn steady_window(p: &Params, lo: f64, hi: f64, step: f64, plan: &SteadyPlan) -> Params {
+    // Stay within the figure's own frequency range.
+    let (a, b) = (p.f_start_hz.min(p.f_end_hz), p.f_start_hz.max(p.f_end_hz));
+    let (lo, hi) = (lo.clamp(a, b), hi.clamp(a, b));
     let mut q = p.clone();
     q.direction = crate::model::params::Direction::Up;
     q.f_start_hz = lo.max(1e-3);
@@ -159,6 +162,50 @@ pub fn steady_peaks(
             plan.coarse_step_hz,
             plan,
         ))?);
+    }
+    // A sweep lags the stationary response, so the true peak may lie outside the window:
+    // while a response's maximum sits on the window's edge, extend the window past that edge.
+    for _ in 0..4 {
+        let lo = all
+            .iter()
+            .map(|s| s.point.f_hz)
+            .fold(f64::INFINITY, f64::min);
+        let hi = all
+            .iter()
+            .map(|s| s.point.f_hz)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let best = best_points(model, &all);
+        let at = |f: f64| {
+            best.iter()
+                .flatten()
+                .any(|b| (b - f).abs() < plan.coarse_step_hz / 2.0)
+        };
+        let w = 2.0 * plan.half_width_hz;
+        let mut grown = false;
+        let (fa, fb) = (p.f_start_hz.min(p.f_end_hz), p.f_start_hz.max(p.f_end_hz));
+        if at(lo) && lo - plan.coarse_step_hz >= fa - 1e-9 {
+            all.extend(run_steady(&steady_window(
+                p,
+                lo - w,
+                lo - plan.coarse_step_hz,
+                plan.coarse_step_hz,
+                plan,
+            ))?);
+            grown = true;
+        }
+        if at(hi) && hi + plan.coarse_step_hz <= fb + 1e-9 {
+            all.extend(run_steady(&steady_window(
+                p,
+                hi + plan.coarse_step_hz,
+                hi + w,
+                plan.coarse_step_hz,
+                plan,
+            ))?);
+            grown = true;
+        }
+        if !grown {
+            break;
+        }
     }
     let coarse_best = best_points(model, &all);
     let mut fine: [Vec<SteadyPoint>; 3] = Default::default();
@@ -437,6 +484,21 @@ pub fn reproduce_all(
             })
         })
         .collect();
+    // Longest first (the friction element and the plain sign law settle slowest), so that
+    // no long curve starts last and leaves the other cores idle.
+    let cost = |j: &Job| {
+        let p = &presets[j.figure].members[j.member].params;
+        let mut c = 1;
+        if p.model == Model::Element {
+            c += 2;
+        }
+        if p.law == Law::Sign || (p.law == Law::Modified && p.vr_m_s > 0.0) {
+            c += 2;
+        }
+        c
+    };
+    let mut jobs = jobs;
+    jobs.sort_by_key(|j| std::cmp::Reverse(cost(j)));
     let remaining: Vec<AtomicUsize> = presets
         .iter()
         .map(|p| AtomicUsize::new(p.members.len()))

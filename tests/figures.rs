@@ -1,0 +1,161 @@
+//! Figures and peak tables: rendered files have the promised structure, and steady-state peaks
+//! agree with the closed form of the linear oscillator.
+
+#![allow(clippy::needless_range_loop)]
+
+use blade_couple::figure::{self, Format, PALETTE};
+use blade_couple::preset::Preset;
+use blade_couple::report::{self, SteadyPlan, doc::linear_peak_mm};
+use blade_couple::sim::family::{RunMode, RunOutput, run_family};
+
+/// A preset's figure from fast sweeps.
+fn quick_figure(name: &str, offset: f64) -> (Preset, figure::Figure) {
+    let p = Preset::load(name, &[("accel".into(), "8".into())]).unwrap();
+    let params: Vec<_> = p.members.iter().map(|m| m.params.clone()).collect();
+    let outs: Vec<_> = run_family(&params, RunMode::Sweep, &|_| {})
+        .into_iter()
+        .map(|r| match r.unwrap() {
+            RunOutput::Sweep(v) => v,
+            _ => unreachable!(),
+        })
+        .collect();
+    let refs: Vec<&[_]> = outs.iter().map(|v| v.as_slice()).collect();
+    let fig = figure::from_sweeps(&p, &refs, offset);
+    (p, fig)
+}
+
+fn hex(c: (u8, u8, u8)) -> String {
+    format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
+}
+
+#[test]
+fn svg_is_valid_xml_with_one_curve_per_member_per_panel() {
+    for name in ["fig06", "fig13"] {
+        let (p, fig) = quick_figure(name, 0.0);
+        let text = String::from_utf8(figure::render(&fig, Format::Svg).unwrap()).unwrap();
+        let xml = roxmltree::Document::parse(&text).expect("well-formed SVG");
+        let root = xml.root_element();
+        assert_eq!(root.tag_name().name(), "svg");
+        let (w, h) = fig.size();
+        assert_eq!(root.attribute("width"), Some(w.to_string().as_str()));
+        assert_eq!(root.attribute("height"), Some(h.to_string().as_str()));
+        let n = p.members.len();
+        for (i, &c) in PALETTE.iter().enumerate() {
+            let curves = xml
+                .descendants()
+                .filter(|d| d.has_tag_name("polyline"))
+                .filter(|d| {
+                    d.attribute("stroke")
+                        .is_some_and(|s| s.eq_ignore_ascii_case(&hex(c)))
+                })
+                .count();
+            let want = if i < n { fig.panels.len() } else { 0 };
+            assert_eq!(curves, want, "{name}: curves of colour {i}");
+        }
+        // The legend names every varied value.
+        for m in &p.members {
+            assert!(text.contains(&m.value), "{name}: legend lacks {}", m.value);
+        }
+        assert_eq!(fig.panels.len(), 3);
+    }
+}
+
+#[test]
+fn png_has_the_figure_size_and_pixels_of_every_series_colour() {
+    let (p, fig) = quick_figure("fig12", 1.0);
+    let bytes = figure::render(&fig, Format::Png).unwrap();
+    let dec = png::Decoder::new(std::io::Cursor::new(bytes));
+    let mut r = dec.read_info().unwrap();
+    let mut buf = vec![0; r.output_buffer_size()];
+    let info = r.next_frame(&mut buf).unwrap();
+    assert_eq!((info.width, info.height), fig.size());
+    let px = &buf[..info.buffer_size()];
+    let step = info.color_type.samples();
+    for (i, &c) in PALETTE.iter().enumerate() {
+        let count = px.chunks(step).filter(|q| (q[0], q[1], q[2]) == c).count();
+        if i < p.members.len() {
+            assert!(count > 200, "series {i}: only {count} pixels");
+        } else {
+            assert_eq!(count, 0, "colour {i} drawn without a series");
+        }
+    }
+}
+
+#[test]
+fn steady_peak_of_the_linear_oscillator_matches_theory() {
+    // Ft = 0: each blade is a linear oscillator. Peak of the displacement amplitude:
+    // omega_p = sqrt(k/m - b^2/(2 m^2)), a = F0 / (b sqrt(k/m - b^2/(4 m^2))).
+    for (m, b) in [(0.2_f64, 0.1_f64), (0.25, 0.4)] {
+        let k = 1e5_f64;
+        let fp = (k / m - b * b / (2.0 * m * m)).sqrt() / std::f64::consts::TAU;
+        let sets: Vec<(String, String)> = [
+            ("ft", "0".to_string()),
+            ("m1", m.to_string()),
+            ("m2", m.to_string()),
+            ("b1", b.to_string()),
+            ("b2", b.to_string()),
+            ("f_start", format!("{:.2}", fp - 0.5)),
+            ("f_end", format!("{:.2}", fp + 0.5)),
+        ]
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect();
+        let mut p = Preset::load("demo", &sets).unwrap();
+        p.members.truncate(2);
+        let params = &p.members[1].params; // ratio 0.75: the blades move differently
+        let outs = run_family(std::slice::from_ref(params), RunMode::Sweep, &|_| {});
+        let RunOutput::Sweep(sweep) = outs.into_iter().next().unwrap().unwrap() else {
+            unreachable!()
+        };
+        let sp = report::sweep_peaks(params.model, &sweep);
+        let st = report::steady_peaks(params, &sp, &SteadyPlan::FULL).unwrap();
+        let want = linear_peak_mm(params) * 1e-3;
+        for k in 0..2 {
+            let got = st.peaks[k];
+            let rel = (got.a_m - want).abs() / want;
+            assert!(
+                rel < 5e-3,
+                "m {m} b {b} blade {k}: {} vs {want} ({rel:.2e})",
+                got.a_m
+            );
+            assert!(
+                (got.f_hz - fp).abs() < 0.01,
+                "m {m} b {b}: f {} vs {fp}",
+                got.f_hz
+            );
+            // The sweep cannot exceed the stationary peak of a linear system by much.
+            assert!(sp[k].a_m < want * 1.01);
+        }
+        assert_eq!(st.unsettled, 0);
+    }
+}
+
+#[test]
+fn decimation_keeps_every_peak() {
+    let (p, _) = quick_figure("fig09", 0.0);
+    let params = p.members[0].params.clone();
+    let RunOutput::Sweep(s) = blade_couple::sim::family::run(&params, RunMode::Sweep).unwrap()
+    else {
+        unreachable!()
+    };
+    let d = report::decimate(params.model, &s, 10);
+    assert!(d.len() < s.len() / 2);
+    assert_eq!(
+        report::sweep_peaks(params.model, &d),
+        report::sweep_peaks(params.model, &s)
+    );
+}
+
+#[test]
+fn jaggedness_is_one_for_a_smooth_peak_and_large_for_noise() {
+    let smooth: Vec<f64> = (0..200)
+        .map(|i| 1.0 / (1.0 + ((i as f64 - 80.0) / 10.0).powi(2)))
+        .collect();
+    assert!((report::jaggedness(&smooth) - 1.0).abs() < 1e-9);
+    let noisy: Vec<f64> = smooth
+        .iter()
+        .enumerate()
+        .map(|(i, y)| y + 0.2 * (i % 2) as f64)
+        .collect();
+    assert!(report::jaggedness(&noisy) > 10.0);
+}
