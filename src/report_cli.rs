@@ -1,0 +1,423 @@
+//! Command-line handlers of `figure`, `reproduce` and `map` (see `blade_couple::figure` and
+//! `blade_couple::report`). Exit codes: 0 success, 1 a run that diverged, 2 bad input or an
+//! output that cannot be written; nothing is left half-written.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use clap::ValueEnum;
+
+use blade_couple::export::atomic::write_atomic;
+use blade_couple::figure::{self, Format};
+use blade_couple::model::params::Params;
+use blade_couple::preset::Preset;
+use blade_couple::report::map::{self, MapSpec};
+use blade_couple::report::{self, FigureResult, SteadyPlan, doc};
+use blade_couple::sim::family::{RunError, RunMode, RunOutput, run_family};
+
+/// Image format flag.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum FormatArg {
+    /// Scalable vector graphics.
+    Svg,
+    /// PNG bitmap.
+    Png,
+}
+
+impl From<FormatArg> for Format {
+    fn from(f: FormatArg) -> Self {
+        match f {
+            FormatArg::Svg => Format::Svg,
+            FormatArg::Png => Format::Png,
+        }
+    }
+}
+
+/// Arguments of `figure`.
+#[derive(Debug, clap::Args)]
+pub struct FigureArgs {
+    /// Embedded preset name (see `presets`) or path to a preset TOML file.
+    pub preset: String,
+    /// Image format; default from the --out extension, else svg.
+    #[arg(long, value_enum)]
+    pub format: Option<FormatArg>,
+    /// Output file; default NAME.svg (or .png) in the current directory.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Vertical shift between consecutive curves in mm (the paper's Fig. 12 a, b), all panels.
+    #[arg(long, default_value_t = 0.0)]
+    pub offset: f64,
+    /// Set a parameter, key=value (repeatable); overrides the preset's base values.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+/// Arguments of `reproduce`.
+#[derive(Debug, clap::Args)]
+pub struct ReproduceArgs {
+    /// Output directory (created if missing).
+    #[arg(long, default_value = "reproduction")]
+    pub out: PathBuf,
+    /// Test mode: sweeps 20 times faster and a coarse, loosely settled steady state.
+    #[arg(long)]
+    pub quick: bool,
+    /// Also write the Markdown report (docs/REPRODUCTION.md) to this file.
+    #[arg(long)]
+    pub doc: Option<PathBuf>,
+}
+
+/// Arguments of `map`.
+#[derive(Debug, clap::Args)]
+pub struct MapArgs {
+    /// x axis: KEY=from:to:step (a real-valued parameter).
+    #[arg(long, default_value = "ratio=0.5:1:0.05")]
+    pub x: String,
+    /// y axis: KEY=from:to:step.
+    #[arg(long, default_value = "ft=0:0.6:0.05")]
+    pub y: String,
+    /// Fix a parameter, key=value (repeatable), e.g. model=element.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Output CSV; the heat map is written next to it with the image extension.
+    #[arg(long, default_value = "map.csv")]
+    pub out: PathBuf,
+    /// Compute only slice i of n (0 <= i < n) of the grid; writes a shard CSV, no image.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Join shard CSVs into the unsharded CSV (and its heat map) instead of computing.
+    #[arg(long, num_args = 1.., value_name = "FILE")]
+    pub merge: Vec<PathBuf>,
+    /// Heat-map image format.
+    #[arg(long, value_enum, default_value = "svg")]
+    pub image: FormatArg,
+}
+
+fn bad(msg: impl std::fmt::Display) -> i32 {
+    eprintln!("error: {msg}");
+    2
+}
+
+/// Checks that `path` can be created: its directory exists and is a directory.
+fn check_writable(path: &Path) -> Result<(), String> {
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    if !parent.is_dir() {
+        return Err(format!(
+            "cannot write `{}`: directory `{}` does not exist",
+            path.display(),
+            parent.display()
+        ));
+    }
+    if path.is_dir() {
+        return Err(format!(
+            "cannot write `{}`: it is a directory",
+            path.display()
+        ));
+    }
+    Ok(())
+}
+
+fn write(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    write_atomic(path, bytes).map_err(|e| format!("cannot write `{}`: {e}", path.display()))
+}
+
+/// `figure`: renders a preset's family.
+pub fn figure(args: FigureArgs) -> i32 {
+    let overrides = match crate::cli::parse_sets(&args.set) {
+        Ok(o) => o,
+        Err(e) => return bad(e),
+    };
+    if !(args.offset >= 0.0 && args.offset.is_finite()) {
+        return bad(format!(
+            "--offset `{}` is not allowed: a number >= 0 (mm)",
+            args.offset
+        ));
+    }
+    let preset = match Preset::load(&args.preset, &overrides) {
+        Ok(p) => p,
+        Err(e) => return bad(e),
+    };
+    let format: Format = match (args.format, &args.out) {
+        (Some(f), _) => f.into(),
+        (None, Some(p)) if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")) => {
+            Format::Png
+        }
+        _ => Format::Svg,
+    };
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("{}.{}", preset.name, format.extension())));
+    if let Err(e) = check_writable(&out) {
+        return bad(e);
+    }
+    for m in &preset.members {
+        if let Err(e) = blade_couple::sim::Sweep::new(&m.params) {
+            return bad(format!("preset `{}`: {e}", preset.name));
+        }
+    }
+    let params: Vec<Params> = preset.members.iter().map(|m| m.params.clone()).collect();
+    let results = run_family(&params, RunMode::Sweep, &|_| {});
+    let mut sweeps = Vec::new();
+    for r in results {
+        match r {
+            Ok(RunOutput::Sweep(v)) => sweeps.push(v),
+            Ok(_) => unreachable!("sweep mode gives period points"),
+            Err(RunError::Param(e)) => return bad(e),
+            Err(RunError::Sim(e)) => {
+                eprintln!("error: {e}");
+                return 1;
+            }
+        }
+    }
+    let model = preset.base.model;
+    let dec: Vec<_> = sweeps
+        .iter()
+        .map(|s| report::decimate(model, s, FIGURE_BUCKETS))
+        .collect();
+    let refs: Vec<&[_]> = dec.iter().map(|v| v.as_slice()).collect();
+    let fig = figure::from_sweeps(&preset, &refs, args.offset);
+    let bytes = match figure::render(&fig, format) {
+        Ok(b) => b,
+        Err(e) => {
+            eprintln!("error: rendering failed: {e}");
+            return 1;
+        }
+    };
+    match write(&out, &bytes) {
+        Ok(()) => {
+            eprintln!("wrote {}", out.display());
+            0
+        }
+        Err(e) => bad(e),
+    }
+}
+
+/// Min/max buckets per curve in figures (keeps the SVGs small and the peaks exact).
+pub const FIGURE_BUCKETS: usize = 400;
+
+/// `reproduce`: every preset (and its plain-sign variant), figures, CSVs and peak tables.
+pub fn reproduce(args: ReproduceArgs) -> i32 {
+    let started = Instant::now();
+    let mut presets = match Preset::all_embedded() {
+        Ok(p) => p,
+        Err(e) => return bad(e),
+    };
+    let signs: Vec<Preset> = presets.iter().filter_map(report::sign_preset).collect();
+    presets.extend(signs);
+    let plan = if args.quick {
+        for p in &mut presets {
+            report::quicken(p, 20.0);
+        }
+        SteadyPlan::QUICK
+    } else {
+        SteadyPlan::FULL
+    };
+    if let Err(e) = std::fs::create_dir_all(&args.out) {
+        return bad(format!(
+            "cannot create output directory `{}`: {e}",
+            args.out.display()
+        ));
+    }
+    if let Some(d) = &args.doc
+        && let Err(e) = check_writable(d)
+    {
+        return bad(e);
+    }
+    let total = presets.len();
+    let done = AtomicUsize::new(0);
+    let curves: usize = presets.iter().map(|p| p.members.len()).sum();
+    eprintln!(
+        "reproduce: {total} figures, {curves} curves on {} threads",
+        rayon::current_num_threads()
+    );
+    let on_figure = |i: usize, r: &Result<FigureResult, RunError>| {
+        let n = done.fetch_add(1, Ordering::SeqCst) + 1;
+        let status = match r {
+            Ok(f) => format!("{} curves", f.curves.len()),
+            Err(e) => format!("FAILED: {e}"),
+        };
+        eprintln!(
+            "[{n}/{total}] {} {status} ({:.1} s)",
+            presets[i].name,
+            started.elapsed().as_secs_f64()
+        );
+    };
+    let results = report::reproduce_all(&presets, &plan, &on_figure);
+    let mut figs = Vec::new();
+    for (p, r) in presets.iter().zip(results) {
+        match r {
+            Ok(f) => figs.push(f),
+            Err(RunError::Param(e)) => return bad(format!("{}: {e}", p.name)),
+            Err(RunError::Sim(e)) => {
+                eprintln!("error: {}: {e}", p.name);
+                return 1;
+            }
+        }
+    }
+    for f in &figs {
+        let svg = match figure::render(&f.figure(0.0, FIGURE_BUCKETS), Format::Svg) {
+            Ok(b) => b,
+            Err(e) => {
+                eprintln!("error: rendering {} failed: {e}", f.preset.name);
+                return 1;
+            }
+        };
+        for (ext, bytes) in [("csv", f.csv()), ("svg", svg)] {
+            if let Err(e) = write(&args.out.join(format!("{}.{ext}", f.preset.name)), &bytes) {
+                return bad(e);
+            }
+        }
+    }
+    if let Err(e) = write(&args.out.join("peaks.csv"), &report::peaks_csv(&figs)).and_then(|_| {
+        write(
+            &args.out.join("peaks.md"),
+            report::peaks_md(&figs, &plan).as_bytes(),
+        )
+    }) {
+        return bad(e);
+    }
+    let wall = started.elapsed().as_secs_f64();
+    if let Some(d) = &args.doc {
+        let rel = doc::relative_dir(d, &args.out);
+        let text = doc::reproduction_md(
+            &figs,
+            &plan,
+            &rel,
+            &doc::RunInfo {
+                wall_s: wall,
+                threads: rayon::current_num_threads(),
+                quick: args.quick,
+            },
+        );
+        if let Err(e) = write(d, text.as_bytes()) {
+            return bad(e);
+        }
+    }
+    eprintln!(
+        "reproduce: wrote {} figures to {} in {wall:.1} s",
+        figs.len(),
+        args.out.display()
+    );
+    0
+}
+
+/// `map`: peak amplitudes over a two-parameter grid, or the merge of shard files.
+pub fn map(args: MapArgs) -> i32 {
+    let format: Format = args.image.into();
+    let image_path = args.out.with_extension(format.extension());
+    if let Err(e) = check_writable(&args.out) {
+        return bad(e);
+    }
+    if !args.merge.is_empty() {
+        if args.shard.is_some() {
+            return bad("--merge and --shard exclude each other");
+        }
+        let mut files = Vec::new();
+        for p in &args.merge {
+            match std::fs::read(p) {
+                Ok(b) => files.push((p.display().to_string(), b)),
+                Err(e) => return bad(format!("cannot read shard `{}`: {e}", p.display())),
+            }
+        }
+        let merged = match map::merge(&files) {
+            Ok(m) => m,
+            Err(e) => return bad(e),
+        };
+        return write_map(&args.out, &image_path, &merged, format, "Merged map", "");
+    }
+    let sets = match crate::cli::parse_sets(&args.set) {
+        Ok(s) => s,
+        Err(e) => return bad(e),
+    };
+    let mut base = Params::default();
+    if let Some((_, v)) = sets.iter().find(|(k, _)| k == "model")
+        && let Err(e) = base.set("model", v)
+    {
+        return bad(format!("--set: {e}"));
+    }
+    for (k, v) in &sets {
+        if let Err(e) = base.set(k, v) {
+            return bad(format!("--set: {e}"));
+        }
+    }
+    let shard = match args.shard.as_deref().map(map::parse_shard).transpose() {
+        Ok(s) => s,
+        Err(e) => return bad(e),
+    };
+    let (x, y) = match (
+        map::parse_axis("--x", &args.x),
+        map::parse_axis("--y", &args.y),
+    ) {
+        (Ok(x), Ok(y)) => (x, y),
+        (Err(e), _) | (_, Err(e)) => return bad(e),
+    };
+    let spec = match MapSpec::new(base, sets, x, y) {
+        Ok(s) => s,
+        Err(e) => return bad(e),
+    };
+    let cells = spec.shard_cells(shard);
+    let started = Instant::now();
+    eprintln!(
+        "map: {} of {} cells ({} x {}) on {} threads",
+        cells.len(),
+        spec.cells(),
+        spec.x.values.len(),
+        spec.y.values.len(),
+        rayon::current_num_threads()
+    );
+    let rows = match map::compute(&spec, &cells) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return if matches!(e, RunError::Param(_)) {
+                2
+            } else {
+                1
+            };
+        }
+    };
+    eprintln!("map: computed in {:.1} s", started.elapsed().as_secs_f64());
+    let csv = map::to_csv(&spec, shard, &rows);
+    if shard.is_some() {
+        return match write(&args.out, &csv) {
+            Ok(()) => {
+                eprintln!("wrote {}", args.out.display());
+                0
+            }
+            Err(e) => bad(e),
+        };
+    }
+    let (title, subtitle) = map::titles(&spec);
+    write_map(&args.out, &image_path, &csv, format, &title, &subtitle)
+}
+
+fn write_map(
+    out: &Path,
+    image: &Path,
+    csv: &[u8],
+    format: Format,
+    title: &str,
+    subtitle: &str,
+) -> i32 {
+    let hm = match map::heatmap_from_csv(csv, title, subtitle) {
+        Ok(h) => h,
+        Err(e) => return bad(e),
+    };
+    let img = match figure::heatmap::render(&hm, format) {
+        Ok(b) => b,
+        Err(e) => {
+            eprintln!("error: rendering the heat map failed: {e}");
+            return 1;
+        }
+    };
+    if let Err(e) = write(out, csv).and_then(|_| write(image, &img)) {
+        let _ = std::fs::remove_file(out);
+        return bad(e);
+    }
+    eprintln!("wrote {} and {}", out.display(), image.display());
+    0
+}
