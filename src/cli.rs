@@ -32,6 +32,12 @@ enum Command {
     Tui(TuiArgs),
     /// Play every preset one after another, unattended; any key takes over.
     Demo(ScreenArgs),
+    /// Render a preset's family as a figure (SVG or PNG), one panel per response.
+    Figure(crate::report_cli::FigureArgs),
+    /// Run every preset: per figure its CSV and SVG, plus peaks.csv and peaks.md.
+    Reproduce(crate::report_cli::ReproduceArgs),
+    /// Peak amplitudes over a grid of two parameters: CSV and heat map; shards and merge.
+    Map(crate::report_cli::MapArgs),
 }
 
 #[derive(Debug, Clone, clap::Args)]
@@ -87,6 +93,9 @@ pub fn run(cli: Cli) -> i32 {
         Some(Command::Sweep(args)) => sweep(args),
         Some(Command::Tui(args)) => tui(Some(&args.preset), args.screen),
         Some(Command::Demo(screen)) => tui(None, screen),
+        Some(Command::Figure(args)) => crate::report_cli::figure(args),
+        Some(Command::Reproduce(args)) => crate::report_cli::reproduce(args),
+        Some(Command::Map(args)) => crate::report_cli::map(args),
         None => tui(
             Some("demo"),
             ScreenArgs {

@@ -1,6 +1,7 @@
 //! The `blade-couple` binary: parses the command line and dispatches.
 
 mod cli;
+mod report_cli;
 
 use clap::Parser;
 

@@ -1,0 +1,248 @@
+//! `reproduce`, `map` and `figure` from the command line: promised files, shard/merge identity,
+//! and bad input that exits 2 without writing anything.
+
+use std::path::Path;
+use std::process::Command;
+
+use blade_couple::preset::Preset;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_blade-couple"))
+}
+
+fn files_in(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn reproduce_quick_writes_every_promised_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("repro");
+    let doc = dir.path().join("REPRODUCTION.md");
+    let o = bin()
+        .args(["reproduce", "--quick", "--out"])
+        .arg(&out)
+        .arg("--doc")
+        .arg(&doc)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut names: Vec<String> = Preset::all_embedded()
+        .unwrap()
+        .iter()
+        .flat_map(|p| {
+            let mut v = vec![p.name.clone()];
+            v.extend(blade_couple::report::sign_preset(p).map(|s| s.name));
+            v
+        })
+        .collect();
+    names.sort();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    let mut want = vec!["peaks.csv".to_string(), "peaks.md".to_string()];
+    for n in &names {
+        want.push(format!("{n}.csv"));
+        want.push(format!("{n}.svg"));
+        assert!(
+            stderr.contains(&format!("] {n} ")),
+            "no progress line for {n}"
+        );
+        let svg = std::fs::read_to_string(out.join(format!("{n}.svg"))).unwrap();
+        roxmltree::Document::parse(&svg).unwrap();
+    }
+    want.sort();
+    assert_eq!(files_in(&out), want);
+    let peaks = std::fs::read_to_string(out.join("peaks.csv")).unwrap();
+    let rows = peaks.lines().count() - 1;
+    let curves: usize = Preset::all_embedded()
+        .unwrap()
+        .iter()
+        .map(|p| p.members.len() * (1 + blade_couple::report::sign_preset(p).is_some() as usize))
+        .sum();
+    assert_eq!(rows, 3 * curves);
+    let md = std::fs::read_to_string(&doc).unwrap();
+    assert!(md.contains("repro/fig06.svg"));
+    assert!(md.contains("confirmed"));
+}
+
+fn map_args(extra: &[&str]) -> Vec<String> {
+    let x = if extra.contains(&"--x") {
+        vec![]
+    } else {
+        vec!["--x", "ratio=0.5:1:0.25"]
+    };
+    let mut v: Vec<String> = ["map", "--y", "ft=0:0.5:0.25", "--set", "accel=8"]
+        .iter()
+        .chain(x.iter())
+        .map(|s| s.to_string())
+        .collect();
+    v.extend(extra.iter().map(|s| s.to_string()));
+    v
+}
+
+#[test]
+fn map_sharded_in_three_and_merged_equals_the_unsharded_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let whole = dir.path().join("whole.csv");
+    let o = bin()
+        .args(map_args(&["--out", whole.to_str().unwrap()]))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(dir.path().join("whole.svg").is_file());
+    let mut shards = Vec::new();
+    for i in [2, 0, 1] {
+        let s = dir.path().join(format!("s{i}.csv"));
+        let o = bin()
+            .args(map_args(&[
+                "--shard",
+                &format!("{i}/3"),
+                "--out",
+                s.to_str().unwrap(),
+            ]))
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        shards.push(s);
+    }
+    let merged = dir.path().join("merged.csv");
+    let o = bin()
+        .args(["map", "--out", merged.to_str().unwrap(), "--merge"])
+        .args(&shards)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (a, b) = (
+        std::fs::read(&whole).unwrap(),
+        std::fs::read(&merged).unwrap(),
+    );
+    assert_eq!(String::from_utf8_lossy(&a), String::from_utf8_lossy(&b));
+    assert_eq!(a.lines_count(), 10);
+    // Peaks fall as ft grows at ls/lr = 0.5 (a check that the cells hold real results).
+    let text = String::from_utf8(a).unwrap();
+    let a1_at_half: Vec<f64> = text
+        .lines()
+        .skip(1)
+        .filter(|l| l.split(',').nth(2) == Some("0.5"))
+        .map(|l| l.split(',').nth(4).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(a1_at_half.len(), 3);
+    assert!(a1_at_half[0] > a1_at_half[1] && a1_at_half[1] > a1_at_half[2]);
+    // A missing shard is an error, not a short map.
+    let o = bin()
+        .args([
+            "map",
+            "--out",
+            dir.path().join("bad.csv").to_str().unwrap(),
+            "--merge",
+        ])
+        .args(&shards[..2])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("missing"));
+    assert!(!dir.path().join("bad.csv").exists());
+}
+
+trait LinesCount {
+    fn lines_count(&self) -> usize;
+}
+impl LinesCount for Vec<u8> {
+    fn lines_count(&self) -> usize {
+        self.iter().filter(|&&b| b == b'\n').count()
+    }
+}
+
+#[test]
+fn bad_input_exits_2_with_a_clear_message_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("m.csv");
+    let o = out.to_str().unwrap();
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            map_args(&["--x", "foo=0:1:0.1", "--out", o]),
+            "unknown parameter `foo`",
+        ),
+        (
+            map_args(&["--x", "law=0:1:0.1", "--out", o]),
+            "not a real number",
+        ),
+        (
+            map_args(&["--x", "ratio=1:0.5:0.1", "--out", o]),
+            "reversed range",
+        ),
+        (
+            map_args(&["--x", "ratio=1:1:0.1", "--out", o]),
+            "empty range",
+        ),
+        (map_args(&["--x", "ratio=0:1:0", "--out", o]), "step"),
+        (
+            map_args(&["--x", "ft=0:1:0.5", "--out", o]),
+            "both vary `ft`",
+        ),
+        (map_args(&["--shard", "3/3", "--out", o]), "out of range"),
+        (
+            map_args(&["--set", "nope=1", "--out", o]),
+            "unknown parameter `nope`",
+        ),
+        (
+            map_args(&[
+                "--out",
+                dir.path().join("no/such/dir/m.csv").to_str().unwrap(),
+            ]),
+            "does not exist",
+        ),
+        (
+            vec!["figure".into(), "fig99".into(), "--out".into(), o.into()],
+            "unknown preset `fig99`",
+        ),
+        (
+            vec![
+                "figure".into(),
+                "fig06".into(),
+                "--set".into(),
+                "ft=-1".into(),
+                "--out".into(),
+                o.into(),
+            ],
+            "`ft` = `-1`",
+        ),
+    ];
+    for (args, needle) in cases {
+        let r = bin().args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: `{err}` lacks `{needle}`");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(
+            files_in(dir.path()).is_empty(),
+            "{args:?} wrote {:?}",
+            files_in(dir.path())
+        );
+    }
+}
+
+#[test]
+fn figure_writes_png_and_svg() {
+    let dir = tempfile::tempdir().unwrap();
+    for ext in ["png", "svg"] {
+        let out = dir.path().join(format!("f.{ext}"));
+        let r = bin()
+            .args([
+                "figure", "fig05", "--set", "accel=10", "--offset", "1", "--out",
+            ])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        let b = std::fs::read(&out).unwrap();
+        match ext {
+            "png" => assert_eq!(&b[1..4], b"PNG"),
+            _ => assert!(String::from_utf8_lossy(&b).contains("sweep down")),
+        }
+    }
+}
