@@ -1,4 +1,5 @@
-//! CSV tables of runs, units in the column names. Formatting is fixed, so the same run gives
+//! CSV tables of runs, units in the column names. Amplitudes are written in the shortest form
+//! that reads back to the same f64 (round-trip exact); formatting is fixed, so the same run gives
 //! byte-identical files.
 
 use crate::model::params::Model;
@@ -36,7 +37,7 @@ fn amplitude_header(element: bool, steady: bool) -> Vec<&'static str> {
 }
 
 fn amplitude_row(p: &PeriodPoint, element: bool) -> Vec<String> {
-    let e = |x: f64| format!("{x:.9e}");
+    let e = |x: f64| format!("{x:e}");
     let d = |x: f64| format!("{x:.3}");
     let mut r = vec![format!("{:.6}", p.f_hz), e(p.amp_m[0]), e(p.amp_m[1])];
     if element {
@@ -69,7 +70,7 @@ fn time_header(element: bool) -> Vec<&'static str> {
 }
 
 fn time_row(s: &TimeSample, element: bool) -> Vec<String> {
-    let e = |x: f64| format!("{x:.9e}");
+    let e = |x: f64| format!("{x:e}");
     let mut r = vec![format!("{:.6}", s.t_s), e(s.y_m[0]), e(s.y_m[1])];
     if element {
         r.extend([e(s.y_m[2]), e(s.v_m_s[0]), e(s.v_m_s[1]), e(s.v_m_s[2])]);

@@ -41,7 +41,7 @@ impl TimeSample {
             v_m_s: s.v,
             vrel_m_s: [cp.relative_velocity(&s, 0), cp.relative_velocity(&s, 1)],
             g_n: [e.g[0], if cp.contacts > 1 { e.g[1] } else { 0.0 }],
-            energy: it.energy(),
+            energy: it.energy().unwrap_or_default(), // zeros only for an integrator without audit
         }
     }
 }

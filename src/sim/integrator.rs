@@ -63,6 +63,7 @@ pub struct Integrator {
     phasor: Phasor,
     work: [f64; 3],
     events: u64,
+    audit: bool,
 }
 
 impl Integrator {
@@ -79,6 +80,7 @@ impl Integrator {
             phasor: Phasor::new(chirp, chirp.t0_s, h),
             work: [0.0; 3],
             events: 0,
+            audit: true,
         };
         if it.couple.stick {
             let f = it.forces_exact(it.time_s());
@@ -88,6 +90,13 @@ impl Integrator {
             it.work[2] += loss;
         }
         it
+    }
+
+    /// The same integrator without the energy audit: the sweeps and steady states, which do not
+    /// report energies, save its power integrals in the hot loop.
+    pub fn without_audit(mut self) -> Self {
+        self.audit = false;
+        self
     }
 
     /// The couple being integrated.
@@ -152,14 +161,14 @@ impl Integrator {
         )
     }
 
-    /// The energy audit now.
-    pub fn energy(&self) -> Energy {
-        Energy {
+    /// The energy audit now; `None` for an integrator made [`Integrator::without_audit`].
+    pub fn energy(&self) -> Option<Energy> {
+        self.audit.then(|| Energy {
             input_j: self.work[0],
             viscous_j: self.work[1],
             friction_j: self.work[2],
             stored_j: self.couple.stored_energy(&self.state),
-        }
+        })
     }
 
     /// Holds the frequency at `omega_rad_s` from now on, with the phase continuous.
@@ -195,16 +204,17 @@ impl Integrator {
         modes: &[ContactMode; 2],
     ) -> (State, [f64; 3]) {
         match (self.couple.model, self.couple.stick) {
-            (Model::Direct, false) => self.rk4_for::<false, false>(s, h, f, modes),
-            (Model::Direct, true) => self.rk4_for::<false, true>(s, h, f, modes),
-            (Model::Element, false) => self.rk4_for::<true, false>(s, h, f, modes),
-            (Model::Element, true) => self.rk4_for::<true, true>(s, h, f, modes),
+            (Model::Direct, false) => self.rk4_for::<false, false, true>(s, h, f, modes),
+            (Model::Direct, true) => self.rk4_for::<false, true, true>(s, h, f, modes),
+            (Model::Element, false) => self.rk4_for::<true, false, true>(s, h, f, modes),
+            (Model::Element, true) => self.rk4_for::<true, true, true>(s, h, f, modes),
         }
     }
 
-    /// [`Integrator::rk4`] compiled for one model and friction kind.
+    /// [`Integrator::rk4`] compiled for one model and friction kind, with or without the
+    /// energy audit's power integrals.
     #[inline(always)]
-    fn rk4_for<const ELEMENT: bool, const STICK: bool>(
+    fn rk4_for<const ELEMENT: bool, const STICK: bool, const AUDIT: bool>(
         &self,
         s: &State,
         h: f64,
@@ -234,6 +244,9 @@ impl Integrator {
             out.y[i] += w * (s.v[i] + 2.0 * (s2.v[i] + s3.v[i]) + s4.v[i]);
             out.v[i] += w * (e1.acc[i] + 2.0 * (e2.acc[i] + e3.acc[i]) + e4.acc[i]);
         }
+        if !AUDIT {
+            return (out, [0.0; 3]);
+        }
         let work = [
             w * (e1.p_in + 2.0 * (e2.p_in + e3.p_in) + e4.p_in),
             w * (e1.p_visc + 2.0 * (e2.p_visc + e3.p_visc) + e4.p_visc),
@@ -245,22 +258,27 @@ impl Integrator {
     /// Advances one step of `dt`.
     #[inline]
     pub fn step(&mut self) {
-        match (self.couple.model, self.couple.stick) {
-            (Model::Direct, false) => self.step_for::<false, false>(),
-            (Model::Direct, true) => self.step_for::<false, true>(),
-            (Model::Element, false) => self.step_for::<true, false>(),
-            (Model::Element, true) => self.step_for::<true, true>(),
+        match (self.couple.model, self.couple.stick, self.audit) {
+            (Model::Direct, false, false) => self.step_for::<false, false, false>(),
+            (Model::Direct, true, false) => self.step_for::<false, true, false>(),
+            (Model::Element, false, false) => self.step_for::<true, false, false>(),
+            (Model::Element, true, false) => self.step_for::<true, true, false>(),
+            (Model::Direct, false, true) => self.step_for::<false, false, true>(),
+            (Model::Direct, true, true) => self.step_for::<false, true, true>(),
+            (Model::Element, false, true) => self.step_for::<true, false, true>(),
+            (Model::Element, true, true) => self.step_for::<true, true, true>(),
         }
     }
 
-    #[inline(always)]
-    fn step_for<const ELEMENT: bool, const STICK: bool>(&mut self) {
+    #[inline(never)]
+    fn step_for<const ELEMENT: bool, const STICK: bool, const AUDIT: bool>(&mut self) {
         let exc = self.couple.excitation;
         let (c0, s0) = self.phasor.current();
         let (cm, sm) = self.phasor.advance();
         let (c1, s1) = self.phasor.advance();
         let f = [exc.forces(c0, s0), exc.forces(cm, sm), exc.forces(c1, s1)];
-        let (next, work) = self.rk4_for::<ELEMENT, STICK>(&self.state, self.h, f, &self.modes);
+        let (next, work) =
+            self.rk4_for::<ELEMENT, STICK, AUDIT>(&self.state, self.h, f, &self.modes);
         if !STICK || self.events_ok(&next, f[2], &self.modes) {
             self.state = next;
             for i in 0..3 {

@@ -87,7 +87,7 @@ impl PeriodTracker {
 
     /// Adds the sample at time `t` with phase `theta` (and its cos, sin). Returns the finished
     /// period when `theta` has crossed into the next multiple of 2π. `omega_at` gives ω(t) [rad/s].
-    #[inline]
+    #[inline(always)]
     pub fn observe(
         &mut self,
         couple: &Couple,

@@ -58,7 +58,7 @@ impl Steady {
             t0_s: 0.0,
         };
         Ok(Steady {
-            integrator: Integrator::new(Couple::new(p), p.dt_s, chirp),
+            integrator: Integrator::new(Couple::new(p), p.dt_s, chirp).without_audit(),
             frequencies_hz,
             next: 0,
             tol: p.tol,

@@ -44,7 +44,7 @@ impl Sweep {
             t0_s: 0.0,
         };
         Ok(Sweep {
-            integrator: Integrator::new(Couple::new(p), p.dt_s, chirp),
+            integrator: Integrator::new(Couple::new(p), p.dt_s, chirp).without_audit(),
             tracker: PeriodTracker::new(),
             total_steps,
             steps_done: 0,
