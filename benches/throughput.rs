@@ -62,5 +62,11 @@ fn sweeps(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, sweeps);
+// No plots: plotters is built with an embedded-font backend for our figures, and criterion's
+// plots would look for system fonts.
+criterion_group! {
+    name = benches;
+    config = Criterion::default().without_plots();
+    targets = sweeps
+}
 criterion_main!(benches);
