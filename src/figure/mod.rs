@@ -165,12 +165,16 @@ fn trim_num(x: f64) -> String {
     s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
-/// The fixed parameters of a family as one line (the varied key left out).
-pub fn fixed_params_line(base: &Params, vary_key: Option<&str>) -> String {
+/// The fixed parameters of a family or map as one line (the varied keys left out).
+pub fn fixed_params_line(base: &Params, varied_keys: &[&str]) -> String {
     let varied = |k: &str| {
-        vary_key == Some(k)
-            || (vary_key == Some("ratio") && (k == "ls" || k == "lr"))
-            || (vary_key == Some("direction") && (k == "f_start" || k == "f_end"))
+        varied_keys.iter().any(|&v| {
+            v == k
+                || (v == "ratio" && (k == "ls" || k == "lr"))
+                || (v == "direction" && (k == "f_start" || k == "f_end"))
+                || (v == "ft" && (k == "ft1" || k == "ft2"))
+                || ((v == "ft1" || v == "ft2") && k == "ft")
+        })
     };
     let mut parts = vec![
         format!("model {}", base.model.name()),
@@ -231,7 +235,10 @@ pub fn from_sweeps(preset: &Preset, sweeps: &[&[PeriodPoint]], offset_mm: f64) -
         .collect();
     Figure {
         title: format!("{} [{}]", preset.title, preset.name),
-        subtitle: fixed_params_line(&preset.base, preset.vary_key.as_deref()),
+        subtitle: fixed_params_line(
+            &preset.base,
+            &preset.vary_key.as_deref().into_iter().collect::<Vec<_>>(),
+        ),
         panels: panel_captions(model),
         series,
         offset_mm,

@@ -168,15 +168,46 @@ pub fn verdicts(figs: &[FigureResult], suffix: &str) -> Vec<(String, Vec<Verdict
         if fs.len() == 3 {
             let mut ok = true;
             let mut ev = String::new();
+            let mut locks = String::new();
             for i in 1..fs[0].curves.len() {
                 let p: Vec<f64> = fs.iter().map(|f| blade_peaks(f, true)[i]).collect();
                 ok &= decreasing(&p);
                 let _ = write!(ev, "ls/lr = {}: {}; ", fs[0].curves[i].value, list(&p));
+                // Identical blades stay stuck as long as Ft covers |F1 - F2|/2 = F0 |sin(pi ls/lr)|;
+                // a locked pair moves as one body under (F1 + F2)/2 and friction dissipates
+                // nothing: its steady peak is |cos(pi ls/lr)| F0/(b w).
+                let params = &fs[0].curves[i].params;
+                let r = params.blade_ratio();
+                let lock_n = params.f0_n * (std::f64::consts::PI * r).sin().abs();
+                let locked: Vec<String> = fs
+                    .iter()
+                    .map(|f| f.curves[i].params.ft_n[0])
+                    .filter(|&ft| ft >= lock_n)
+                    .map(|ft| format!("{ft}"))
+                    .collect();
+                if !locked.is_empty() {
+                    let _ = write!(
+                        locks,
+                        "at ls/lr = {r} the contact locks for Ft >= F0 |sin(pi ls/lr)| = {lock_n:.3} N \
+                         (here Ft = {} N), and a locked pair's steady peak is |cos(pi ls/lr)| F0/(b w) \
+                         = {:.3} mm; ",
+                        locked.join(", "),
+                        linear_peak_mm(params) * (std::f64::consts::PI * r).cos().abs()
+                    );
+                }
             }
+            let why = if locks.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    " Why it can fail: a stuck contact dissipates nothing, so a friction force \
+                     large enough to lock the contact removes the friction damping: {locks}"
+                )
+            };
             v.push(Verdict {
                 claim: claim.into(),
                 confirmed: Some(ok),
-                evidence: format!("steady max(a1, a2) peaks [mm] at Ft = 0.2, 0.3, 0.4: {ev}"),
+                evidence: format!("steady max(a1, a2) peaks [mm] at Ft = 0.2, 0.3, 0.4: {ev}{why}"),
             });
         } else {
             v.push(none(claim));

@@ -468,6 +468,6 @@ pub fn titles(spec: &MapSpec) -> (String, String) {
             spec.y.key,
             spec.base.model.name()
         ),
-        fixed_params_line(&spec.base, None),
+        fixed_params_line(&spec.base, &[spec.x.key.as_str(), spec.y.key.as_str()]),
     )
 }
