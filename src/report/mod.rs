@@ -154,7 +154,12 @@ pub fn steady_peaks(
         .filter(|pk| pk.a_m > 0.0)
         .map(|pk| (pk.f_hz - plan.half_width_hz, pk.f_hz + plan.half_width_hz))
         .collect();
-    for (lo, hi) in merge_intervals(wins) {
+    let (fa, fb) = (p.f_start_hz.min(p.f_end_hz), p.f_start_hz.max(p.f_end_hz));
+    let mut intervals: Vec<(f64, f64)> = merge_intervals(wins)
+        .into_iter()
+        .map(|(lo, hi)| (lo.max(fa), hi.min(fb)))
+        .collect();
+    for &(lo, hi) in &intervals {
         all.extend(run_steady(&steady_window(
             p,
             lo,
@@ -163,45 +168,45 @@ pub fn steady_peaks(
             plan,
         ))?);
     }
-    // A sweep lags the stationary response, so the true peak may lie outside the window:
-    // while a response's maximum sits on the window's edge, extend the window past that edge.
+    // A sweep lags the stationary response, so the true peak may lie outside its window: while
+    // a response's maximum sits on the edge of the window it came from, extend that window past
+    // the edge (each window on its own: a response that peaks at the start of the range must
+    // not hide another window's edge).
+    let w = 2.0 * plan.half_width_hz;
     for _ in 0..4 {
-        let lo = all
-            .iter()
-            .map(|s| s.point.f_hz)
-            .fold(f64::INFINITY, f64::min);
-        let hi = all
-            .iter()
-            .map(|s| s.point.f_hz)
-            .fold(f64::NEG_INFINITY, f64::max);
         let best = best_points(model, &all);
         let at = |f: f64| {
             best.iter()
                 .flatten()
                 .any(|b| (b - f).abs() < plan.coarse_step_hz / 2.0)
         };
-        let w = 2.0 * plan.half_width_hz;
         let mut grown = false;
-        let (fa, fb) = (p.f_start_hz.min(p.f_end_hz), p.f_start_hz.max(p.f_end_hz));
-        if at(lo) && lo - plan.coarse_step_hz >= fa - 1e-9 {
-            all.extend(run_steady(&steady_window(
-                p,
-                lo - w,
-                lo - plan.coarse_step_hz,
-                plan.coarse_step_hz,
-                plan,
-            ))?);
-            grown = true;
-        }
-        if at(hi) && hi + plan.coarse_step_hz <= fb + 1e-9 {
-            all.extend(run_steady(&steady_window(
-                p,
-                hi + plan.coarse_step_hz,
-                hi + w,
-                plan.coarse_step_hz,
-                plan,
-            ))?);
-            grown = true;
+        for iv in intervals.iter_mut() {
+            let (lo, hi) = *iv;
+            if at(lo) && lo - plan.coarse_step_hz >= fa - 1e-9 {
+                let new_lo = (lo - w).max(fa);
+                all.extend(run_steady(&steady_window(
+                    p,
+                    new_lo,
+                    lo - plan.coarse_step_hz,
+                    plan.coarse_step_hz,
+                    plan,
+                ))?);
+                iv.0 = new_lo;
+                grown = true;
+            }
+            if at(hi) && hi + plan.coarse_step_hz <= fb + 1e-9 {
+                let new_hi = (hi + w).min(fb);
+                all.extend(run_steady(&steady_window(
+                    p,
+                    hi + plan.coarse_step_hz,
+                    new_hi,
+                    plan.coarse_step_hz,
+                    plan,
+                ))?);
+                iv.1 = new_hi;
+                grown = true;
+            }
         }
         if !grown {
             break;
