@@ -58,6 +58,15 @@ fn list(v: &[f64]) -> String {
         .collect::<Vec<_>>()
         .join(", ")
 }
+/// "unsettled/points" of each curve's steady-state search.
+fn unsettled(f: &FigureResult) -> String {
+    f.curves
+        .iter()
+        .map(|c| format!("{}/{}", c.steady.unsettled, c.steady.points))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// Smallest relative change that counts as a rise or fall: well above the steady state's
 /// settling tolerance, so that two equal peaks (a locked contact, say) are not read as a trend.
 const TREND: f64 = 1e-3;
@@ -317,11 +326,7 @@ pub fn verdicts(figs: &[FigureResult], suffix: &str) -> Vec<(String, Vec<Verdict
                 evidence: format!(
                     "jaggedness of a3 (1 = smooth): {}; steady points unsettled: {}",
                     list(&j),
-                    f.curves
-                        .iter()
-                        .map(|c| format!("{}/{}", c.steady.unsettled, c.steady.points))
-                        .collect::<Vec<_>>()
-                        .join(", ")
+                    unsettled(f)
                 ),
             });
         } else {
@@ -378,11 +383,7 @@ pub fn verdicts(figs: &[FigureResult], suffix: &str) -> Vec<(String, Vec<Verdict
                 evidence: format!(
                     "jaggedness of a3 for vr = 0, 0.2, … 0.8: {}; steady points unsettled: {}",
                     list(&j),
-                    f.curves
-                        .iter()
-                        .map(|c| format!("{}/{}", c.steady.unsettled, c.steady.points))
-                        .collect::<Vec<_>>()
-                        .join(", ")
+                    unsettled(f)
                 ),
             });
         } else {
