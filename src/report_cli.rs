@@ -45,7 +45,7 @@ pub struct FigureArgs {
     /// Output file; default NAME.svg (or .png) in the current directory.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Vertical shift between consecutive curves in mm (the paper's Fig. 12 a, b), all panels.
+    /// Vertical shift between consecutive curves in mm on the blades' panels a1, a2 (the paper's Fig. 12 a, b).
     #[arg(long, default_value_t = 0.0)]
     pub offset: f64,
     /// Set a parameter, key=value (repeatable); overrides the preset's base values.

@@ -159,3 +159,17 @@ fn jaggedness_is_one_for_a_smooth_peak_and_large_for_noise() {
         .collect();
     assert!(report::jaggedness(&noisy) > 10.0);
 }
+
+#[test]
+fn offset_shifts_the_blade_panels_only() {
+    let (_, fig) = quick_figure("fig12", 2.0);
+    let text = String::from_utf8(figure::render(&fig, Format::Svg).unwrap()).unwrap();
+    assert_eq!(
+        text.matches("curves shifted by 2 mm").count(),
+        2,
+        "a1 and a2 are shifted, a3 is not"
+    );
+    let (_, plain) = quick_figure("fig12", 0.0);
+    let text = String::from_utf8(figure::render(&plain, Format::Svg).unwrap()).unwrap();
+    assert!(!text.contains("shifted"));
+}

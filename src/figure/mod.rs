@@ -90,7 +90,8 @@ pub struct Figure {
     pub panels: Vec<String>,
     /// The curves.
     pub series: Vec<Series>,
-    /// Vertical shift between consecutive curves [mm] (the paper's Fig. 12 a, b).
+    /// Vertical shift between consecutive curves of the blades' panels a1, a2 [mm] (the paper's
+    /// Fig. 12 a, b).
     pub offset_mm: f64,
 }
 
@@ -315,11 +316,13 @@ fn draw_figure<DB: DrawingBackend>(
     let (f_lo, f_hi) = x_range(fig);
     for (k, area) in areas.iter().enumerate() {
         let n = fig.series.len();
+        // As in the paper's Fig. 12 a, b: only the blades' panels are shifted.
+        let offset_mm = if k < 2 { fig.offset_mm } else { 0.0 };
         let y_max = fig
             .series
             .iter()
             .enumerate()
-            .flat_map(|(i, s)| s.y_mm[k].iter().map(move |y| y + i as f64 * fig.offset_mm))
+            .flat_map(|(i, s)| s.y_mm[k].iter().map(move |y| y + i as f64 * offset_mm))
             .fold(0.0_f64, f64::max);
         let y_hi = if y_max > 0.0 { y_max * 1.08 } else { 1.0 };
         let mut chart = ChartBuilder::on(area)
@@ -329,8 +332,8 @@ fn draw_figure<DB: DrawingBackend>(
             .y_label_area_size(56)
             .build_cartesian_2d(f_lo..f_hi, 0.0..y_hi)
             .map_err(err)?;
-        let y_desc = if fig.offset_mm > 0.0 {
-            format!("amplitude [mm], curves shifted by {} mm", fig.offset_mm)
+        let y_desc = if offset_mm > 0.0 {
+            format!("amplitude [mm], curves shifted by {offset_mm} mm")
         } else {
             "amplitude [mm]".into()
         };
@@ -348,7 +351,7 @@ fn draw_figure<DB: DrawingBackend>(
             .map_err(err)?;
         for (i, s) in fig.series.iter().enumerate() {
             let colour = series_colour(i);
-            let shift = i as f64 * fig.offset_mm;
+            let shift = i as f64 * offset_mm;
             let pts = s.f_hz.iter().zip(&s.y_mm[k]).map(|(&f, &y)| (f, y + shift));
             let drawn = chart
                 .draw_series(LineSeries::new(pts, colour.stroke_width(2)))
