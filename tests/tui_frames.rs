@@ -100,10 +100,10 @@ fn help_overlay() {
     insta::assert_snapshot!(s);
 }
 
-/// Fig. 6 played to the end. accel = 5 rad/s² instead of the paper's 0.25 keeps the test
-/// short (six sweeps of 1.9 s simulated each); the curves lag more, the frame is the same.
+/// Fig. 6 played to the end at the paper's sweep rate (six sweeps of 37.7 s simulated each,
+/// driven synchronously), so the frame shows the figure as the paper draws it.
 fn fig06_finished() -> App {
-    let mut a = app("fig06", &[("accel", "5")]);
+    let mut a = app("fig06", &[]);
     SyncDriver::new().run_to_end(&mut a);
     assert_eq!(a.run_state, RunState::Finished);
     assert!(a.all_finished());
