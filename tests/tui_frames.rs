@@ -174,7 +174,17 @@ fn ascii_and_no_color_element_with_kept_curve() {
             .all(|c| c.fg == Color::Reset && c.bg == Color::Reset)
     );
     assert!(buf.content().iter().all(|c| c.symbol().is_ascii()));
-    insta::assert_snapshot!(screen(&t));
+    // Without colour, kept curves are drawn with their digit, and the legend names it.
+    let s = screen(&t);
+    assert!(
+        s.contains("1:model = direct") && s.contains("2:before"),
+        "{s}"
+    );
+    assert!(
+        s.matches('1').count() > 20,
+        "curve 1 drawn with its digit:\n{s}"
+    );
+    insta::assert_snapshot!(s);
 }
 
 #[test]

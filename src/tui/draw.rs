@@ -551,7 +551,7 @@ fn draw_response(frame: &mut Frame, app: &App, theme: &Theme, area: Rect) {
     let kept_marker = theme.marker(app.display.marker, true);
     let has_ghost = app.ghost.is_some();
     // (label, colour) of each curve for the legend, current last.
-    let mut legend: Vec<(String, Vec<Color>)> = Vec::new();
+    let mut legend: Vec<LegendEntry> = Vec::new();
     let mut datasets = Vec::new();
     let n_old = curves.len() - 1;
     for (k, c) in curves[..n_old].iter().enumerate() {
@@ -566,14 +566,14 @@ fn draw_response(frame: &mut Frame, app: &App, theme: &Theme, area: Rect) {
         } else {
             2
         };
+        // Without colour, each kept curve is drawn with its own digit, named in the legend.
+        let mark = (!theme.color).then(|| char::from_digit((k % 9) as u32 + 1, 10).unwrap());
         for r in &c.series_mm[..b] {
-            datasets.push(
-                Dataset::default()
-                    .marker(kept_marker)
-                    .graph_type(GraphType::Line)
-                    .style(theme.fg(colour))
-                    .data(r),
-            );
+            let d = Dataset::default().style(theme.fg(colour)).data(r);
+            datasets.push(match mark {
+                Some(ch) => d.marker(Marker::Custom(ch)).graph_type(GraphType::Scatter),
+                None => d.marker(kept_marker).graph_type(GraphType::Line),
+            });
         }
         let label = match (&labels[k], ghost) {
             (l, true) if l.is_empty() => "before".to_string(),
@@ -581,7 +581,7 @@ fn draw_response(frame: &mut Frame, app: &App, theme: &Theme, area: Rect) {
             (l, false) if l.is_empty() => format!("kept {}", k + 1),
             (l, false) => l.clone(),
         };
-        legend.push((label, vec![colour]));
+        legend.push((label, vec![colour], mark));
     }
     let marker = theme.marker(app.display.marker, false);
     for (i, r) in app.current.series_mm[..bodies].iter().enumerate() {
@@ -611,6 +611,7 @@ fn draw_response(frame: &mut Frame, app: &App, theme: &Theme, area: Rect) {
         legend.push((
             if l.is_empty() { "now".into() } else { l },
             RESPONSE[..bodies].to_vec(),
+            None,
         ));
     }
     let names = ["a1", "a2", "a3"];
@@ -664,25 +665,29 @@ fn draw_response(frame: &mut Frame, app: &App, theme: &Theme, area: Rect) {
     }
 }
 
+/// One legend entry: label, the colours of its curve's responses, and the digit that marks the
+/// curve when there is no colour.
+type LegendEntry = (String, Vec<Color>, Option<char>);
+
+/// The swatch of a legend entry: a line in each colour, or the curve's digit without colour.
+fn swatch(theme: &Theme, colours: &[Color], mark: Option<char>) -> Vec<Span<'static>> {
+    match mark {
+        Some(ch) => vec![Span::raw(format!("{ch}:"))],
+        None => colours
+            .iter()
+            .map(|c| Span::styled(theme.line_glyph(), theme.fg(*c)))
+            .collect(),
+    }
+}
+
 /// The legend as one line for the chart's bottom border, if it fits in `width`. Labels that
 /// all name the same single key are written once: "ratio = ━1 ━0.9 ━━0.5".
-fn legend_line(
-    legend: &[(String, Vec<Color>)],
-    theme: &Theme,
-    width: usize,
-) -> Option<Line<'static>> {
-    let g = theme.line_glyph();
-    let swatch = |colours: &[Color]| -> Vec<Span<'static>> {
-        colours
-            .iter()
-            .map(|c| Span::styled(g, theme.fg(*c)))
-            .collect()
-    };
-    let single_key = legend.first().and_then(|(l, _)| {
+fn legend_line(legend: &[LegendEntry], theme: &Theme, width: usize) -> Option<Line<'static>> {
+    let single_key = legend.first().and_then(|(l, _, _)| {
         let (k, _) = l.split_once(" = ")?;
         legend
             .iter()
-            .all(|(l, _)| {
+            .all(|(l, _, _)| {
                 l.split_once(" = ")
                     .is_some_and(|(k2, v)| k2 == k && !v.contains(", "))
             })
@@ -692,8 +697,8 @@ fn legend_line(
     if let Some(k) = &single_key {
         spans.push(Span::raw(format!("{k} = ")));
     }
-    for (label, colours) in legend {
-        spans.extend(swatch(colours));
+    for (label, colours, mark) in legend {
+        spans.extend(swatch(theme, colours, *mark));
         let text = match &single_key {
             Some(_) => label.split_once(" = ").map_or(label.as_str(), |x| x.1),
             None => label.as_str(),
@@ -709,7 +714,7 @@ fn draw_legend_box(
     app: &App,
     theme: &Theme,
     area: Rect,
-    legend: &[(String, Vec<Color>)],
+    legend: &[LegendEntry],
     (f_lo, f_hi): (f64, f64),
 ) {
     let max_w = (area.width as usize / 2).max(10);
@@ -719,12 +724,9 @@ fn draw_legend_box(
     if skip > 0 {
         lines.push(Line::styled(format!("+{skip} more"), theme.dim()));
     }
-    for (label, colours) in legend.iter().skip(skip + usize::from(skip > 0)) {
-        let mut spans: Vec<Span> = colours
-            .iter()
-            .map(|c| Span::styled(theme.line_glyph(), theme.fg(*c)))
-            .collect();
-        let room = max_w.saturating_sub(colours.len() + 3);
+    for (label, colours, mark) in legend.iter().skip(skip + usize::from(skip > 0)) {
+        let mut spans = swatch(theme, colours, *mark);
+        let room = max_w.saturating_sub(spans.len() + 3);
         let text: String = if label.chars().count() > room {
             label
                 .chars()
