@@ -181,8 +181,8 @@ fn ascii_and_no_color_element_with_kept_curve() {
         "{s}"
     );
     assert!(
-        s.matches('1').count() > 20,
-        "curve 1 drawn with its digit:\n{s}"
+        s.contains("2222"),
+        "the ghost curve is drawn with its digit 2:\n{s}"
     );
     insta::assert_snapshot!(s);
 }
