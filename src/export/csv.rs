@@ -16,7 +16,8 @@ pub struct Table<'a> {
     pub runs: Vec<(&'a str, &'a RunOutput)>,
 }
 
-fn amplitude_header(element: bool, steady: bool) -> Vec<&'static str> {
+/// Column names of per-period (or per-frequency) points; `steady` adds `periods, settled`.
+pub fn amplitude_header(element: bool, steady: bool) -> Vec<&'static str> {
     let mut h = vec!["f_hz", "a1_m", "a2_m"];
     if element {
         h.extend([
@@ -36,7 +37,8 @@ fn amplitude_header(element: bool, steady: bool) -> Vec<&'static str> {
     h
 }
 
-fn amplitude_row(p: &PeriodPoint, element: bool) -> Vec<String> {
+/// One point's fields, in [`amplitude_header`]'s order (without the steady columns).
+pub fn amplitude_row(p: &PeriodPoint, element: bool) -> Vec<String> {
     let e = |x: f64| format!("{x:e}");
     let d = |x: f64| format!("{x:.3}");
     let mut r = vec![format!("{:.6}", p.f_hz), e(p.amp_m[0]), e(p.amp_m[1])];

@@ -1000,40 +1000,19 @@ pub fn curves_csv(app: &App) -> Vec<u8> {
     let curves = app.curves();
     let labels = curve_labels(&curves.iter().map(|c| &c.params).collect::<Vec<_>>());
     let mut w = csv::Writer::from_writer(Vec::new());
-    let header = [
-        "curve",
-        "label",
-        "model",
-        "f_hz",
-        "a1_m",
-        "a2_m",
-        "a3_m",
-        "arel1_m",
-        "arel2_m",
-        "phase1_deg",
-        "phase2_deg",
-        "phase3_deg",
-    ];
-    w.write_record(header).expect("memory");
+    // The engine's element columns for every curve (a3 and contact 2 are zero for direct contact).
+    let mut header = vec!["curve", "label", "model"];
+    header.extend(crate::export::csv::amplitude_header(true, false));
+    w.write_record(&header).expect("memory");
     for (i, (c, label)) in curves.iter().zip(&labels).enumerate() {
         for p in &c.points {
-            let e = |x: f64| format!("{x:.9e}");
-            let d = |x: f64| format!("{x:.3}");
-            w.write_record([
+            let mut row = vec![
                 (i + 1).to_string(),
                 label.clone(),
                 c.params.model.name().to_string(),
-                format!("{:.6}", p.f_hz),
-                e(p.amp_m[0]),
-                e(p.amp_m[1]),
-                e(p.amp_m[2]),
-                e(p.arel_m[0]),
-                e(p.arel_m[1]),
-                d(p.phase_deg[0]),
-                d(p.phase_deg[1]),
-                d(p.phase_deg[2]),
-            ])
-            .expect("memory");
+            ];
+            row.extend(crate::export::csv::amplitude_row(p, true));
+            w.write_record(&row).expect("memory");
         }
     }
     w.into_inner().expect("memory")
@@ -1344,7 +1323,7 @@ mod tests {
         );
         assert_eq!(
             lines.next().unwrap(),
-            "1,,direct,112.000000,1.000000000e-3,1.000000000e-3,0.000000000e0,0.000000000e0,0.000000000e0,0.000,0.000,0.000"
+            "1,,direct,112.000000,1e-3,1e-3,0e0,0e0,0e0,0.000,0.000,0.000"
         );
         assert_eq!(lines.count(), 1);
     }
