@@ -3,7 +3,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{FONT_FAMILY, Format, encode_png, err, register_font};
+use super::{FONT_FAMILY, Format, err};
 
 /// A grid of values to draw: `panels[k].1[iy * xs.len() + ix]` is the value at (xs[ix], ys[iy]).
 #[derive(Debug, Clone, PartialEq)]
@@ -57,30 +57,18 @@ pub fn colour_scale(t: f64) -> RGBColor {
     RGBColor(lerp(a.0, b.0), lerp(a.1, b.1), lerp(a.2, b.2))
 }
 
+impl super::Drawing for HeatMap {
+    fn size(&self) -> (u32, u32) {
+        HeatMap::size(self)
+    }
+    fn draw_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        draw(root, self)
+    }
+}
+
 /// Renders the heat map as SVG or PNG bytes.
 pub fn render(map: &HeatMap, format: Format) -> Result<Vec<u8>, String> {
-    register_font();
-    let (w, h) = map.size();
-    match format {
-        Format::Svg => {
-            let mut s = String::new();
-            {
-                let root = SVGBackend::with_string(&mut s, (w, h)).into_drawing_area();
-                draw(&root, map)?;
-                root.present().map_err(err)?;
-            }
-            Ok(s.into_bytes())
-        }
-        Format::Png => {
-            let mut buf = vec![0u8; (w * h * 3) as usize];
-            {
-                let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-                draw(&root, map)?;
-                root.present().map_err(err)?;
-            }
-            encode_png(&buf, w, h)
-        }
-    }
+    super::render_drawing(map, format)
 }
 
 fn edges(v: &[f64]) -> Vec<f64> {

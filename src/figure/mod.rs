@@ -246,17 +246,34 @@ pub fn from_sweeps(preset: &Preset, sweeps: &[&[PeriodPoint]], offset_mm: f64) -
     }
 }
 
-/// Renders `fig` as SVG text or PNG bytes.
-pub fn render(fig: &Figure, format: Format) -> Result<Vec<u8>, String> {
+/// Something drawn onto a plotters area of a fixed size: a figure or a heat map.
+pub trait Drawing {
+    /// Width and height [px].
+    fn size(&self) -> (u32, u32);
+    /// Draws onto `root`, which has [`Drawing::size`].
+    fn draw_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
+}
+
+impl Drawing for Figure {
+    fn size(&self) -> (u32, u32) {
+        Figure::size(self)
+    }
+    fn draw_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        draw_figure(root, self)
+    }
+}
+
+/// Renders a drawing as SVG text or PNG bytes, with the embedded font.
+pub fn render_drawing(d: &impl Drawing, format: Format) -> Result<Vec<u8>, String> {
     register_font();
-    let (w, h) = fig.size();
+    let (w, h) = d.size();
     match format {
         Format::Svg => {
             let mut s = String::new();
             {
                 let root = SVGBackend::with_string(&mut s, (w, h)).into_drawing_area();
-                draw_figure(&root, fig)?;
-                root.present().map_err(|e| e.to_string())?;
+                d.draw_on(&root)?;
+                root.present().map_err(err)?;
             }
             Ok(s.into_bytes())
         }
@@ -264,12 +281,17 @@ pub fn render(fig: &Figure, format: Format) -> Result<Vec<u8>, String> {
             let mut buf = vec![0u8; (w * h * 3) as usize];
             {
                 let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-                draw_figure(&root, fig)?;
-                root.present().map_err(|e| e.to_string())?;
+                d.draw_on(&root)?;
+                root.present().map_err(err)?;
             }
             encode_png(&buf, w, h)
         }
     }
+}
+
+/// Renders `fig` as SVG text or PNG bytes.
+pub fn render(fig: &Figure, format: Format) -> Result<Vec<u8>, String> {
+    render_drawing(fig, format)
 }
 
 /// Encodes an RGB buffer as PNG.
