@@ -29,8 +29,9 @@ pub struct TimeSample {
 }
 
 impl TimeSample {
-    /// The sample of `it`'s current state.
-    pub fn of(it: &Integrator) -> Self {
+    /// The sample of `it`'s current state (`it` must keep the energy audit, as a
+    /// [`TimeHistory`]'s does).
+    fn of(it: &Integrator) -> Self {
         let s = *it.state();
         let cp = it.couple();
         let e = it.eval_now();
@@ -41,7 +42,9 @@ impl TimeSample {
             v_m_s: s.v,
             vrel_m_s: [cp.relative_velocity(&s, 0), cp.relative_velocity(&s, 1)],
             g_n: [e.g[0], if cp.contacts > 1 { e.g[1] } else { 0.0 }],
-            energy: it.energy().unwrap_or_default(), // zeros only for an integrator without audit
+            energy: it
+                .energy()
+                .expect("time histories are integrated with the energy audit"),
         }
     }
 }
