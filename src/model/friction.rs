@@ -44,6 +44,16 @@ impl Law {
         })
     }
 
+    /// Whether the law reads the velocity scale `vr` (modified, atan, tanh).
+    pub fn reads_velocity_scale(self) -> bool {
+        matches!(self, Law::Modified | Law::Atan | Law::Tanh)
+    }
+
+    /// Whether the law cannot work without a velocity scale vr > 0 (atan, tanh).
+    pub fn needs_velocity_scale(self) -> bool {
+        matches!(self, Law::Atan | Law::Tanh)
+    }
+
     /// The next law in [`Law::NAMES`] order, wrapping.
     pub fn next(self) -> Law {
         let i = Law::NAMES.iter().position(|n| *n == self.name()).unwrap();
@@ -91,6 +101,12 @@ impl Friction {
     /// Whether the law needs true stick handling (Coulomb, or modified with vr = 0).
     pub fn has_stick(&self) -> bool {
         matches!(self.law, Law::Coulomb) || (self.law == Law::Modified && self.vr_m_s == 0.0)
+    }
+
+    /// Whether the force jumps at v = 0 (Coulomb with stick, plain sign, modified with vr = 0):
+    /// the laws a fixed-step integrator cannot resolve without event handling.
+    pub fn jumps_at_zero(&self) -> bool {
+        self.has_stick() || self.law == Law::Sign
     }
 
     /// Multiplier of the slip force for |v| above the threshold `v_on`: 1 + rise·(|v| − v_on),

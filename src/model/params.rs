@@ -461,7 +461,7 @@ impl Params {
                 "rpm needs the blade counts ls and lr",
             ));
         }
-        if matches!(self.law, Law::Atan | Law::Tanh) && self.vr_m_s <= 0.0 {
+        if self.law.needs_velocity_scale() && self.vr_m_s <= 0.0 {
             return Err(ParamError::bad(
                 "vr",
                 self.vr_m_s,

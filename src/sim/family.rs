@@ -41,6 +41,16 @@ pub enum RunError {
     Sim(#[from] SimError),
 }
 
+/// Checks that `p` can be run in `mode` (parameters, and the solver's own limits such as the
+/// RK4 step), without running it.
+pub fn check(p: &Params, mode: RunMode) -> Result<(), ParamError> {
+    match mode {
+        RunMode::Sweep => Sweep::new(p).map(|_| ()),
+        RunMode::Steady => Steady::new(p).map(|_| ()),
+        RunMode::Time => TimeHistory::new(p).map(|_| ()),
+    }
+}
+
 /// Runs `p` in `mode` to the end.
 pub fn run(p: &Params, mode: RunMode) -> Result<RunOutput, RunError> {
     Ok(match mode {
