@@ -11,7 +11,7 @@ use blade_couple::export::atomic::write_atomic;
 use blade_couple::export::csv::{Table, is_element, to_csv};
 use blade_couple::model::params::Params;
 use blade_couple::preset::{EMBEDDED, Preset};
-use blade_couple::sim::family::{RunError, RunMode, run_family};
+use blade_couple::sim::study::{RunError, StudyKind, run_family};
 use blade_couple::tui::{self, app::MarkerChoice};
 
 /// Dry-friction damping of a turbine blade couple under phase-delayed excitation.
@@ -201,15 +201,15 @@ fn sweep(args: SweepArgs) -> i32 {
         }
     };
     let mode = match args.mode {
-        ModeArg::Sweep => RunMode::Sweep,
-        ModeArg::Steady => RunMode::Steady,
-        ModeArg::Time => RunMode::Time,
+        ModeArg::Sweep => StudyKind::Sweep,
+        ModeArg::Steady => StudyKind::Steady,
+        ModeArg::Time => StudyKind::Time,
     };
     let params: Vec<Params> = preset.members.iter().map(|m| m.params.clone()).collect();
     // Mode-specific checks before anything runs.
     for (m, p) in preset.members.iter().zip(&params) {
         let check = match mode {
-            RunMode::Sweep => blade_couple::sim::Sweep::new(p).map(|_| ()),
+            StudyKind::Sweep => blade_couple::sim::Sweep::new(p).map(|_| ()),
             _ => Ok(()),
         };
         if let Err(e) = check {

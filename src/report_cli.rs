@@ -14,7 +14,7 @@ use blade_couple::model::params::Params;
 use blade_couple::preset::Preset;
 use blade_couple::report::map::{self, MapSpec};
 use blade_couple::report::{self, FigureResult, SteadyPlan, doc};
-use blade_couple::sim::family::{RunError, RunMode, RunOutput, run_family};
+use blade_couple::sim::study::{RunError, RunOutput, StudyKind, run_family};
 
 /// Image format flag.
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -160,7 +160,7 @@ pub fn figure(args: FigureArgs) -> i32 {
         }
     }
     let params: Vec<Params> = preset.members.iter().map(|m| m.params.clone()).collect();
-    let results = run_family(&params, RunMode::Sweep, &|_| {});
+    let results = run_family(&params, StudyKind::Sweep, &|_| {});
     let mut sweeps = Vec::new();
     for r in results {
         match r {

@@ -6,13 +6,13 @@
 use blade_couple::figure::{self, Format, PALETTE};
 use blade_couple::preset::Preset;
 use blade_couple::report::{self, SteadyPlan, doc::linear_peak_mm};
-use blade_couple::sim::family::{RunMode, RunOutput, run_family};
+use blade_couple::sim::study::{RunOutput, StudyKind, run_family};
 
 /// A preset's figure from fast sweeps.
 fn quick_figure(name: &str, offset: f64) -> (Preset, figure::Figure) {
     let p = Preset::load(name, &[("accel".into(), "8".into())]).unwrap();
     let params: Vec<_> = p.members.iter().map(|m| m.params.clone()).collect();
-    let outs: Vec<_> = run_family(&params, RunMode::Sweep, &|_| {})
+    let outs: Vec<_> = run_family(&params, StudyKind::Sweep, &|_| {})
         .into_iter()
         .map(|r| match r.unwrap() {
             RunOutput::Sweep(v) => v,
@@ -103,7 +103,7 @@ fn steady_peak_of_the_linear_oscillator_matches_theory() {
         let mut p = Preset::load("demo", &sets).unwrap();
         p.members.truncate(2);
         let params = &p.members[1].params; // ratio 0.75: the blades move differently
-        let outs = run_family(std::slice::from_ref(params), RunMode::Sweep, &|_| {});
+        let outs = run_family(std::slice::from_ref(params), StudyKind::Sweep, &|_| {});
         let RunOutput::Sweep(sweep) = outs.into_iter().next().unwrap().unwrap() else {
             unreachable!()
         };
@@ -134,7 +134,7 @@ fn steady_peak_of_the_linear_oscillator_matches_theory() {
 fn decimation_keeps_every_peak() {
     let (p, _) = quick_figure("fig09", 0.0);
     let params = p.members[0].params.clone();
-    let RunOutput::Sweep(s) = blade_couple::sim::family::run(&params, RunMode::Sweep).unwrap()
+    let RunOutput::Sweep(s) = blade_couple::sim::study::run(&params, StudyKind::Sweep).unwrap()
     else {
         unreachable!()
     };

@@ -4,8 +4,8 @@
 use std::f64::consts::TAU;
 
 use blade_couple::model::{Law, Model, Params};
-use blade_couple::sim::family::{RunMode, RunOutput, run};
-use blade_couple::sim::{ContactMode, Steady, Sweep, TimeHistory, TimeSample};
+use blade_couple::sim::study::{RunOutput, StudyKind, run};
+use blade_couple::sim::{ContactState, Steady, Sweep, TimeHistory, TimeSample};
 
 fn params(sets: &[(&str, &str)]) -> Params {
     let mut p = Params::default();
@@ -278,7 +278,7 @@ fn element_contacts_stick_and_slip_independently() {
         slid = slid.max(s.vrel_m_s[1].abs());
     }
     assert!(slid > 1e-3, "contact 2 slides: max |v2 - v3| = {slid:e}");
-    assert_eq!(it.integrator().modes()[0], ContactMode::Stick);
+    assert_eq!(it.modes()[0], ContactState::Stick);
 }
 
 /// RK4's own numerical dissipation of an oscillator: |R(iωh)|² = 1 − (ωh)⁶/72 + …, so over N
@@ -428,7 +428,7 @@ fn blade_counts_and_rpm_give_the_same_delay_as_the_ratio() {
             ("f_start", "112.4667"),
             ("duration", "0.05"),
         ]),
-        RunMode::Time,
+        StudyKind::Time,
     )
     .unwrap();
     let b = run(
@@ -438,7 +438,7 @@ fn blade_counts_and_rpm_give_the_same_delay_as_the_ratio() {
             ("f_start", "112.4667"),
             ("duration", "0.05"),
         ]),
-        RunMode::Time,
+        StudyKind::Time,
     )
     .unwrap();
     let (RunOutput::Time(a), RunOutput::Time(b)) = (a, b) else {

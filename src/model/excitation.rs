@@ -1,5 +1,6 @@
 //! Phase-delayed harmonic excitation (paper eq. 1–5): F1 = F0 cos θ, F2 = F0 cos(θ − φ),
-//! φ = 2π·ls/lr, with the sweep phase θ(t) the integral of ω(t).
+//! φ = 2π·ls/lr, with the sweep phase θ(t) the integral of ω(t). The forcing of each body is
+//! part of the [`super::system::System`].
 
 use std::f64::consts::TAU;
 
@@ -19,47 +20,10 @@ pub fn cos_sin_turns(turns: f64) -> (f64, f64) {
     }
 }
 
-/// The two excitation forces' shape: amplitude and delay.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Excitation {
-    /// Force amplitude F0 [N].
-    pub f0_n: f64,
-    /// Blade-number ratio ls/lr; the phase delay is φ = 2π·ratio.
-    pub ratio: f64,
-    cos_phi: f64,
-    sin_phi: f64,
-}
-
-impl Excitation {
-    /// Excitation of amplitude `f0_n` with the second force delayed by φ = 2π·`ratio`.
-    pub fn new(f0_n: f64, ratio: f64) -> Self {
-        let (cos_phi, sin_phi) = cos_sin_turns(ratio);
-        Excitation {
-            f0_n,
-            ratio,
-            cos_phi,
-            sin_phi,
-        }
-    }
-
-    /// Phase delay φ [rad], reduced to [0, 2π).
-    pub fn phase_delay_rad(&self) -> f64 {
-        TAU * self.ratio.rem_euclid(1.0)
-    }
-
-    /// Time delay Δt = φ/ω [s] at angular frequency ω (eq. 4: Δt = (2π/ω)·ls/lr).
-    pub fn time_delay_s(&self, omega_rad_s: f64) -> f64 {
-        TAU * self.ratio / omega_rad_s
-    }
-
-    /// (F1, F2) [N] given cos θ and sin θ.
-    #[inline(always)]
-    pub fn forces(&self, cos_theta: f64, sin_theta: f64) -> [f64; 2] {
-        [
-            self.f0_n * cos_theta,
-            self.f0_n * (cos_theta * self.cos_phi + sin_theta * self.sin_phi),
-        ]
-    }
+/// Time delay Δt = φ/ω [s] of a phase delay of `delay_turns` turns (φ = 2π·ls/lr) at angular
+/// frequency ω (eq. 4: Δt = (2π/ω)·ls/lr).
+pub fn time_delay_s(delay_turns: f64, omega_rad_s: f64) -> f64 {
+    TAU * delay_turns / omega_rad_s
 }
 
 /// Excitation phase with constant angular acceleration:
@@ -181,8 +145,7 @@ mod tests {
         // eq. 3-4: ω = 2π n ls/60 and Δt = 60/(lr n) describe the same delay as φ = 2π ls/lr.
         let (ls, lr, n) = (56.0, 80.0, 3000.0);
         let omega = TAU * n * ls / 60.0;
-        let e = Excitation::new(1.0, ls / lr);
-        assert!((e.time_delay_s(omega) - 60.0 / (lr * n)).abs() < 1e-15);
+        assert!((time_delay_s(ls / lr, omega) - 60.0 / (lr * n)).abs() < 1e-15);
     }
 
     #[test]

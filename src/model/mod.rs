@@ -1,10 +1,14 @@
-//! What is simulated: parameters, friction laws, excitation and delay, RK4 stability limits.
+//! What is simulated: parameters, friction laws, excitation and delay, the general system
+//! description, the one builder of shapes, and RK4 stability limits.
 
 pub mod excitation;
 pub mod friction;
+pub mod grid;
 pub mod params;
 pub mod stability;
+pub mod system;
+pub mod topology;
 
-pub use excitation::Excitation;
 pub use friction::{Friction, Law};
 pub use params::{Direction, Model, ParamError, Params};
+pub use system::System;

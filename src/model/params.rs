@@ -443,7 +443,8 @@ impl Params {
     }
 
     /// Checks the relations between fields that no single value can: blade counts, rpm,
-    /// the velocity scale of the smooth laws, sweep directions, and RK4 stability at `dt`.
+    /// the velocity scale of the smooth laws and sweep directions. (The step `dt` is a solver
+    /// setting: the studies check it against the system, see [`super::stability::check_step`].)
     pub fn validate(&self) -> Result<(), ParamError> {
         match (self.ls, self.lr) {
             (Some(_), None) => {
@@ -469,7 +470,6 @@ impl Params {
             ));
         }
         self.check_direction()?;
-        self.check_rk4_stability()?;
         Ok(())
     }
 
@@ -496,20 +496,6 @@ impl Params {
                 Direction::Down => format!("f_end <= f_start = {fs} Hz when direction = down"),
             };
             return Err(ParamError::bad("f_end", fe, need));
-        }
-        Ok(())
-    }
-
-    fn check_rk4_stability(&self) -> Result<(), ParamError> {
-        let eig = super::stability::linear_eigenvalues(self);
-        let h_max = super::stability::rk4_max_step(&eig);
-        if self.dt_s > h_max {
-            let cause = super::stability::dominant_cause(&eig, self);
-            return Err(ParamError::bad(
-                "dt",
-                self.dt_s,
-                format!("a step <= {h_max:.3e} s: larger steps make RK4 unstable at {cause}"),
-            ));
         }
         Ok(())
     }

@@ -1,50 +1,45 @@
-//! RK4 stability of the linearised couple: the step must keep every eigenvalue λ of the
+//! RK4 stability of the linearised system: the step must keep every eigenvalue λ of the
 //! linearised system inside RK4's stability region |R(hλ)| ≤ 1, R(z) = 1 + z + z²/2 + z³/6 + z⁴/24.
 //! The smooth friction laws enter as a viscous coupling Ft·s'(0) = Ft/vr between the contact's
 //! bodies, which is their stiffest slope; the stick and sign laws add no linear term.
 
 use nalgebra::{Complex, DMatrix};
 
-use super::params::{Model, Params};
+use super::params::ParamError;
+use super::system::System;
 
-/// Eigenvalues [1/s] of the linearised first-order system of `p`.
-pub fn linear_eigenvalues(p: &Params) -> Vec<Complex<f64>> {
-    let n = match p.model {
-        Model::Direct => 2,
-        Model::Element => 3,
-    };
-    let mut mass = vec![p.mass_kg[0], p.mass_kg[1]];
-    let mut stiff = vec![p.stiffness_n_m[0], p.stiffness_n_m[1]];
-    let mut damp = DMatrix::<f64>::zeros(n, n);
-    damp[(0, 0)] = p.damping_ns_m[0];
-    damp[(1, 1)] = p.damping_ns_m[1];
-    if n == 3 {
-        mass.push(p.m3_kg);
-        stiff.push(p.k3_n_m);
-    }
-    let friction = p.friction();
-    if let Some(slope) = friction.slope_at_zero() {
-        let contacts: &[(usize, usize)] = match p.model {
-            Model::Direct => &[(0, 1)],
-            Model::Element => &[(0, 2), (1, 2)],
-        };
-        for (c, &(a, b)) in contacts.iter().enumerate() {
-            let coeff = p.ft_n[c] * slope;
-            damp[(a, a)] += coeff;
-            damp[(b, b)] += coeff;
-            damp[(a, b)] -= coeff;
-            damp[(b, a)] -= coeff;
-        }
-    }
-    let mut sys = DMatrix::<f64>::zeros(2 * n, 2 * n);
+/// Eigenvalues [1/s] of the linearised first-order system ẋ = A x, A = [0 I; −M⁻¹K −M⁻¹D], with
+/// the smooth friction laws' stiffest slope in D.
+pub fn linear_eigenvalues(sys: &System) -> Vec<Complex<f64>> {
+    let n = sys.dof();
+    let (mass, damp, stiff) = sys.linear_matrices();
+    let damp = sys.damping_with_friction_slope().unwrap_or(damp);
+    let mut a = DMatrix::<f64>::zeros(2 * n, 2 * n);
     for i in 0..n {
-        sys[(i, n + i)] = 1.0;
-        sys[(n + i, i)] = -stiff[i] / mass[i];
+        a[(i, n + i)] = 1.0;
+        let m = mass[(i, i)];
         for j in 0..n {
-            sys[(n + i, n + j)] = -damp[(i, j)] / mass[i];
+            a[(n + i, j)] = -stiff[(i, j)] / m;
+            a[(n + i, n + j)] = -damp[(i, j)] / m;
         }
     }
-    sys.complex_eigenvalues().iter().copied().collect()
+    a.complex_eigenvalues().iter().copied().collect()
+}
+
+/// Checks that RK4 with step `dt_s` [s] is stable on `sys`; the error names `dt`, its value,
+/// the largest stable step and what limits it.
+pub fn check_step(sys: &System, dt_s: f64) -> Result<(), ParamError> {
+    let eig = linear_eigenvalues(sys);
+    let h_max = rk4_max_step(&eig);
+    if dt_s > h_max {
+        let cause = dominant_cause(&eig, sys);
+        return Err(ParamError::BadValue {
+            key: "dt".into(),
+            value: dt_s.to_string(),
+            allowed: format!("a step <= {h_max:.3e} s: larger steps make RK4 unstable at {cause}"),
+        });
+    }
+    Ok(())
 }
 
 /// |R(z)| of classic RK4.
@@ -80,20 +75,16 @@ pub fn rk4_max_step(eigenvalues: &[Complex<f64>]) -> f64 {
 }
 
 /// Says which eigenvalue limits the step, in physical words.
-pub fn dominant_cause(eigenvalues: &[Complex<f64>], p: &Params) -> String {
+pub fn dominant_cause(eigenvalues: &[Complex<f64>], sys: &System) -> String {
     let worst = eigenvalues
         .iter()
         .copied()
         .min_by(|a, b| max_step_for(*a).total_cmp(&max_step_for(*b)))
         .unwrap_or_default();
     if worst.re.abs() > worst.im.abs() {
-        let ft = p.ft_n[..p.contact_count()]
-            .iter()
-            .copied()
-            .fold(0.0, f64::max);
         format!(
             "the stiffest friction slope Ft/vr = {:.4} N s/m (decay rate {:.4e} 1/s)",
-            ft / p.vr_m_s,
+            sys.max_ft_n() / sys.friction.vr_m_s(),
             worst.re.abs()
         )
     } else {
@@ -122,11 +113,11 @@ mod tests {
 
     #[test]
     fn blade_eigenvalue_is_its_natural_frequency() {
-        let p = Params {
+        let p = crate::model::Params {
             ft_n: [0.0; 2],
-            ..Params::default()
+            ..Default::default()
         };
-        let eig = linear_eigenvalues(&p);
+        let eig = linear_eigenvalues(&crate::model::topology::build(&p));
         let w = (1e5f64 / 0.2).sqrt();
         assert!(
             eig.iter().all(|l| (l.im.abs() - w).abs() < 0.01 * w),

@@ -6,7 +6,7 @@ use rayon::prelude::*;
 use crate::figure::heatmap::HeatMap;
 use crate::figure::{fixed_params_line, response_names};
 use crate::model::params::{Kind, Params, spec};
-use crate::sim::family::{RunError, RunMode, RunOutput, run};
+use crate::sim::study::{RunError, RunOutput, StudyKind, run};
 
 use super::sweep_peaks;
 
@@ -250,7 +250,7 @@ pub fn compute(spec: &MapSpec, cells: &[usize]) -> Result<Vec<Cell>, RunError> {
         .par_iter()
         .map(|&c| {
             let p = spec.params(c).expect("cells were checked in MapSpec::new");
-            let out = match run(&p, RunMode::Sweep)? {
+            let out = match run(&p, StudyKind::Sweep)? {
                 RunOutput::Sweep(v) => v,
                 _ => unreachable!("sweep mode gives period points"),
             };

@@ -9,8 +9,8 @@ use crate::model::friction::Law;
 use crate::model::params::{Model, Params};
 use crate::preset::Preset;
 use crate::sim::PeriodPoint;
-use crate::sim::family::{RunError, RunMode, RunOutput, run};
 use crate::sim::steady::SteadyPoint;
+use crate::sim::study::{RunError, RunOutput, StudyKind, run};
 
 /// A resonance peak: the largest amplitude of one response and where it occurs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -120,7 +120,7 @@ fn steady_window(p: &Params, lo: f64, hi: f64, step: f64, plan: &SteadyPlan) -> 
 }
 
 fn run_steady(q: &Params) -> Result<Vec<SteadyPoint>, RunError> {
-    match run(q, RunMode::Steady)? {
+    match run(q, StudyKind::Steady)? {
         RunOutput::Steady(v) => Ok(v),
         _ => unreachable!("steady mode gives steady points"),
     }
@@ -230,7 +230,7 @@ pub fn steady_peaks(
                 plan,
             );
             fine[k] = run_steady(&q)?;
-            all.extend(fine[k].iter().copied());
+            all.extend(fine[k].iter().cloned());
             done.push((fc, k));
         }
     }
@@ -425,7 +425,7 @@ pub fn decimate(model: Model, pts: &[PeriodPoint], buckets: usize) -> Vec<Period
         }
         keep.sort_unstable();
         keep.dedup();
-        out.extend(keep.into_iter().map(|i| chunk[i]));
+        out.extend(keep.into_iter().map(|i| chunk[i].clone()));
     }
     out
 }
@@ -446,7 +446,7 @@ pub fn run_curve(
     plan: &SteadyPlan,
 ) -> Result<CurveResult, RunError> {
     let m = &preset.members[member];
-    let sweep = match run(&m.params, RunMode::Sweep)? {
+    let sweep = match run(&m.params, StudyKind::Sweep)? {
         RunOutput::Sweep(v) => v,
         _ => unreachable!("sweep mode gives period points"),
     };

@@ -3,45 +3,55 @@
 
 use std::f64::consts::TAU;
 
-use super::couple::Couple;
+use super::dynamics::{Layout, Pair, Star};
 use super::integrator::{Energy, Integrator};
-use super::period::{MAX_PHYSICAL_DISPLACEMENT_M, SimError};
+use super::period::{SimError, check_finite};
+use super::shape::BySize;
+use super::snapshot::Snapshot;
+use super::study::{Study, rk4_system};
 use crate::model::excitation::Chirp;
 use crate::model::params::{ParamError, Params};
+use crate::model::system::System;
+use crate::{build_by_size, by_size};
 
 /// One written sample of a time history.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct TimeSample {
     /// Time [s].
     pub t_s: f64,
     /// Excitation phase θ [rad].
     pub theta_rad: f64,
-    /// Displacements [m].
-    pub y_m: [f64; 3],
-    /// Velocities [m/s].
-    pub v_m_s: [f64; 3],
+    /// Displacement of each body [m].
+    pub y_m: Vec<f64>,
+    /// Velocity of each body [m/s].
+    pub v_m_s: Vec<f64>,
     /// Relative velocity of each contact [m/s].
-    pub vrel_m_s: [f64; 2],
+    pub vrel_m_s: Vec<f64>,
     /// Friction force of each contact [N].
-    pub g_n: [f64; 2],
+    pub g_n: Vec<f64>,
     /// Energy audit.
     pub energy: Energy,
 }
 
 impl TimeSample {
-    /// The sample of `it`'s current state (`it` must keep the energy audit, as a
-    /// [`TimeHistory`]'s does).
-    fn of(it: &Integrator) -> Self {
-        let s = *it.state();
-        let cp = it.couple();
-        let e = it.eval_now();
+    /// The sample of `it`'s current state (`it` keeps the energy audit, as a [`TimeHistory`]'s
+    /// does).
+    fn of<const N: usize, const C: usize, L: Layout<C>>(it: &Integrator<N, C, L>) -> Self {
+        let Snapshot {
+            t_s,
+            theta_rad,
+            y_m,
+            v_m_s,
+            vrel_m_s,
+            g_n,
+        } = Snapshot::of(it);
         TimeSample {
-            t_s: it.time_s(),
-            theta_rad: it.theta_rad(),
-            y_m: s.y,
-            v_m_s: s.v,
-            vrel_m_s: [cp.relative_velocity(&s, 0), cp.relative_velocity(&s, 1)],
-            g_n: [e.g[0], if cp.contacts > 1 { e.g[1] } else { 0.0 }],
+            t_s,
+            theta_rad,
+            y_m,
+            v_m_s,
+            vrel_m_s,
+            g_n,
             energy: it
                 .energy()
                 .expect("time histories are integrated with the energy audit"),
@@ -49,10 +59,19 @@ impl TimeSample {
     }
 }
 
-/// A time-history run; an iterator of samples every `decimate` steps, starting at t = 0.
+fn integrator<const N: usize, const C: usize, L: Layout<C>>(
+    sys: &System,
+    h: f64,
+    chirp: Chirp,
+) -> Integrator<N, C, L> {
+    Integrator::new(sys, h, chirp)
+}
+
+/// A time-history run: samples every `decimate` steps, starting at t = 0; a [`Study`] and an
+/// iterator of samples.
 #[derive(Debug, Clone)]
 pub struct TimeHistory {
-    integrator: Integrator,
+    integrator: BySize<Integrator<2, 1, Pair>, Integrator<3, 2, Star>>,
     total_steps: u64,
     steps_done: u64,
     decimate: u64,
@@ -63,7 +82,7 @@ pub struct TimeHistory {
 impl TimeHistory {
     /// Holds `p`'s start frequency (or the rpm frequency) for `duration`. Validates `p`.
     pub fn new(p: &Params) -> Result<Self, ParamError> {
-        p.validate()?;
+        let system = rk4_system(p)?;
         let (f, _) = p.frequency_range_hz();
         let chirp = Chirp {
             theta0_rad: 0.0,
@@ -72,7 +91,7 @@ impl TimeHistory {
             t0_s: 0.0,
         };
         Ok(TimeHistory {
-            integrator: Integrator::new(Couple::new(p), p.dt_s, chirp),
+            integrator: build_by_size!(system, integrator(&system, p.dt_s, chirp))?,
             total_steps: (p.duration_s / p.dt_s).round() as u64,
             steps_done: 0,
             decimate: p.decimate,
@@ -81,9 +100,69 @@ impl TimeHistory {
         })
     }
 
-    /// The integrator.
-    pub fn integrator(&self) -> &Integrator {
-        &self.integrator
+    /// Contact states now (meaningful for stick laws).
+    pub fn modes(&self) -> Vec<super::dynamics::ContactState> {
+        by_size!(&self.integrator, it => it.modes().to_vec())
+    }
+
+    fn sample(&self) -> TimeSample {
+        by_size!(&self.integrator, it => TimeSample::of(it))
+    }
+
+    /// The next sample: the start, then every `decimate` steps (fewer at the end).
+    fn next_sample(&mut self) -> Option<Result<TimeSample, SimError>> {
+        if self.failed {
+            return None;
+        }
+        if !self.started {
+            self.started = true;
+            return Some(Ok(self.sample()));
+        }
+        if self.steps_done >= self.total_steps {
+            return None;
+        }
+        let n = self.decimate.min(self.total_steps - self.steps_done);
+        by_size!(&mut self.integrator, it => for _ in 0..n { it.step() });
+        self.steps_done += n;
+        let s = self.sample();
+        let friction = by_size!(&self.integrator, it => it.dynamics().friction);
+        let f_hz = by_size!(&self.integrator, it => it.omega_rad_s()) / TAU;
+        if let Err(e) = check_finite(&s.y_m, s.t_s, f_hz, &friction) {
+            self.failed = true;
+            return Some(Err(e));
+        }
+        Some(Ok(s))
+    }
+}
+
+impl Study for TimeHistory {
+    type Point = TimeSample;
+
+    /// Budgets are rounded up to whole samples of `decimate` steps.
+    fn advance(&mut self, budget: u64, emit: &mut dyn FnMut(TimeSample)) -> Result<(), SimError> {
+        let mut spent = 0;
+        while spent < budget && !self.is_finished() {
+            let before = self.steps_done;
+            match self.next_sample() {
+                Some(Ok(s)) => emit(s),
+                Some(Err(e)) => return Err(e),
+                None => break,
+            }
+            spent += (self.steps_done - before).max(1);
+        }
+        Ok(())
+    }
+
+    fn progress(&self) -> f64 {
+        if self.total_steps == 0 {
+            1.0
+        } else {
+            self.steps_done as f64 / self.total_steps as f64
+        }
+    }
+
+    fn is_finished(&self) -> bool {
+        self.failed || (self.started && self.steps_done >= self.total_steps)
     }
 }
 
@@ -91,38 +170,6 @@ impl Iterator for TimeHistory {
     type Item = Result<TimeSample, SimError>;
 
     fn next(&mut self) -> Option<Self::Item> {
-        if self.failed {
-            return None;
-        }
-        if !self.started {
-            self.started = true;
-            return Some(Ok(TimeSample::of(&self.integrator)));
-        }
-        if self.steps_done >= self.total_steps {
-            return None;
-        }
-        let n = self.decimate.min(self.total_steps - self.steps_done);
-        for _ in 0..n {
-            self.integrator.step();
-        }
-        self.steps_done += n;
-        let s = TimeSample::of(&self.integrator);
-        if let Some((i, y)) = s
-            .y_m
-            .iter()
-            .enumerate()
-            .find(|(_, y)| !y.is_finite() || y.abs() > MAX_PHYSICAL_DISPLACEMENT_M)
-        {
-            self.failed = true;
-            return Some(Err(SimError::Diverged {
-                t_s: s.t_s,
-                f_hz: self.integrator.omega_rad_s() / TAU,
-                what: format!("|y{}| reached {:e} m", i + 1, y.abs()),
-                cause: "the step dt is too large for this system, or the friction slope is too \
-                        stiff, or a falling friction force (rise < 0) feeds energy in"
-                    .into(),
-            }));
-        }
-        Some(Ok(s))
+        self.next_sample()
     }
 }

@@ -11,10 +11,14 @@
 //! the step is redone from its start: the earliest event time is found by the Illinois
 //! (regula falsi) method on re-integrated sub-steps, the state is advanced there, the contact's
 //! bodies are given their common (momentum-preserving) velocity, and the new modes are chosen as
-//! the solution of the small complementarity problem: every combination of stick and slip
-//! (±) for the contacts at zero relative velocity is tried, most sticking first, and the first
-//! consistent one is taken (stuck: |g_c| ≤ Ft; slipping: relative acceleration in the slip sense).
-//! The two contacts of the friction element stick and slip independently. The rest of the step is
+//! the solution of the small complementarity problem over the contacts at zero relative velocity
+//! (stuck: |g_c| ≤ Ft; slipping: relative acceleration in the slip sense), found by principal
+//! pivoting: all of them start stuck, and the first inconsistent one is switched (a stuck one
+//! whose force exceeds Ft slips in the sense of that force, a slipping one whose relative
+//! acceleration opposes its slip sticks) until none is. The cost grows with the number of such
+//! contacts, not with the 3^k combinations; the problem's matrix W M⁻¹ Wᵀ is positive definite,
+//! so the consistent set is unique and the pivoting finds it. Contacts stick and slip
+//! independently; bodies joined by stuck contacts move as groups (see [`Groups`]). The rest of the step is
 //! then integrated in the new modes. Sub-steps use exact trigonometry for the excitation; full
 //! steps use the [`Phasor`].
 //!
@@ -23,10 +27,9 @@
 //! input = viscous + friction + Δstored holds to the integrator's accuracy; the kinetic energy
 //! removed when a contact is snapped to a common velocity is booked as friction dissipation.
 
-use super::couple::{ContactMode, Couple, Eval, State};
+use super::dynamics::{ContactState, Dynamics, Eval, Groups, Layout, State, components};
 use crate::model::excitation::{Chirp, Phasor};
-use crate::model::params::Model;
-
+use crate::model::system::System;
 /// Cumulative energies since the start [J].
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Energy {
@@ -50,42 +53,43 @@ impl Energy {
 const MAX_EVENTS_PER_STEP: usize = 8;
 const ROOT_ITERATIONS: usize = 10;
 
-/// Time integrator of one couple from rest.
+/// Time integrator of a system of `N` bodies and `C` contacts from rest.
 #[derive(Debug, Clone)]
-pub struct Integrator {
-    couple: Couple,
-    state: State,
-    modes: [ContactMode; 2],
+pub struct Integrator<const N: usize, const C: usize, L: Layout<C>> {
+    dynamics: Dynamics<N, C, L>,
+    state: State<N>,
+    modes: [ContactState; C],
+    groups: Groups<N, C>,
     h: f64,
     t_base: f64,
     n: u64,
     chirp: Chirp,
     phasor: Phasor,
     work: [f64; 3],
-    events: u64,
     audit: bool,
 }
 
-impl Integrator {
+impl<const N: usize, const C: usize, L: Layout<C>> Integrator<N, C, L> {
     /// An integrator at rest at t = 0 with steps of `h` [s] and excitation phase `chirp`.
-    pub fn new(couple: Couple, h: f64, chirp: Chirp) -> Self {
+    pub fn new(system: &System, h: f64, chirp: Chirp) -> Self {
         let mut it = Integrator {
-            couple,
+            dynamics: Dynamics::new(system),
             state: State::default(),
-            modes: [ContactMode::Stick; 2],
+            modes: [ContactState::Stick; C],
+            groups: Groups::none(),
             h,
             t_base: chirp.t0_s,
             n: 0,
             chirp,
             phasor: Phasor::new(chirp, chirp.t0_s, h),
             work: [0.0; 3],
-            events: 0,
             audit: true,
         };
-        if it.couple.stick {
+        it.groups = it.dynamics.groups(&it.stuck());
+        if it.dynamics.stick {
             let f = it.forces_exact(it.time_s());
             let mut s = it.state;
-            let loss = it.decide_modes(&mut s, f, [true, true]);
+            let loss = it.decide_modes(&mut s, &f, [true; C]);
             it.state = s;
             it.work[2] += loss;
         }
@@ -99,13 +103,13 @@ impl Integrator {
         self
     }
 
-    /// The couple being integrated.
-    pub fn couple(&self) -> &Couple {
-        &self.couple
+    /// The equations being integrated.
+    pub fn dynamics(&self) -> &Dynamics<N, C, L> {
+        &self.dynamics
     }
 
     /// Current state.
-    pub fn state(&self) -> &State {
+    pub fn state(&self) -> &State<N> {
         &self.state
     }
 
@@ -141,24 +145,17 @@ impl Integrator {
         self.phasor.current()
     }
 
-    /// Contact modes now (meaningful for stick laws).
-    pub fn modes(&self) -> [ContactMode; 2] {
-        self.modes
-    }
-
-    /// How many stick/slip events have been handled.
-    pub fn event_count(&self) -> u64 {
-        self.events
+    /// Contact states now (meaningful for stick laws).
+    pub fn modes(&self) -> &[ContactState; C] {
+        &self.modes
     }
 
     /// Accelerations, friction forces and powers at the current state.
-    pub fn eval_now(&self) -> Eval {
+    pub fn eval_now(&self) -> Eval<N, C> {
         let (c, s) = self.phasor.current();
-        self.couple.eval(
-            &self.state,
-            self.couple.excitation.forces(c, s),
-            &self.modes,
-        )
+        let f = self.dynamics.forces(c, s);
+        self.dynamics
+            .eval(&self.state, &f, &self.modes, &self.groups)
     }
 
     /// The energy audit now; `None` for an integrator made [`Integrator::without_audit`].
@@ -167,7 +164,7 @@ impl Integrator {
             input_j: self.work[0],
             viscous_j: self.work[1],
             friction_j: self.work[2],
-            stored_j: self.couple.stored_energy(&self.state),
+            stored_j: self.dynamics.stored_energy(&self.state),
         })
     }
 
@@ -189,60 +186,67 @@ impl Integrator {
         self.phasor = Phasor::new(chirp, self.t_base, self.h);
     }
 
-    fn forces_exact(&self, t: f64) -> [f64; 2] {
+    fn forces_exact(&self, t: f64) -> [f64; N] {
         let (s, c) = self.chirp.theta(t).sin_cos();
-        self.couple.excitation.forces(c, s)
+        self.dynamics.forces(c, s)
     }
 
-    /// One RK4 step of length `h` from `s` with forces at its start, middle and end.
-    /// Returns the new state and the increments of input, viscous and friction work.
-    fn rk4(
-        &self,
-        s: &State,
-        h: f64,
-        f: [[f64; 2]; 3],
-        modes: &[ContactMode; 2],
-    ) -> (State, [f64; 3]) {
-        match (self.couple.model, self.couple.stick) {
-            (Model::Direct, false) => self.rk4_for::<false, false, true>(s, h, f, modes),
-            (Model::Direct, true) => self.rk4_for::<false, true, true>(s, h, f, modes),
-            (Model::Element, false) => self.rk4_for::<true, false, true>(s, h, f, modes),
-            (Model::Element, true) => self.rk4_for::<true, true, true>(s, h, f, modes),
+    fn stuck(&self) -> [bool; C] {
+        self.modes.map(|m| m == ContactState::Stick)
+    }
+
+    fn set_modes(&mut self, modes: [ContactState; C]) {
+        self.modes = modes;
+        self.groups = self.dynamics.groups(&self.stuck());
+    }
+
+    fn eval_in(&self, s: &State<N>, f: &[f64; N], modes: &[ContactState; C]) -> Eval<N, C> {
+        let stuck = modes.map(|m| m == ContactState::Stick);
+        let groups = self.dynamics.groups(&stuck);
+        self.dynamics.eval(s, f, modes, &groups)
+    }
+
+    /// One RK4 step of length `h` from `s` with forces at its start, middle and end, in the
+    /// current modes. Returns the new state and the increments of input, viscous and friction
+    /// work.
+    fn rk4(&self, s: &State<N>, h: f64, f: &[[f64; N]; 3]) -> (State<N>, [f64; 3]) {
+        match self.dynamics.stick {
+            false => self.rk4_for::<false, true>(s, h, f),
+            true => self.rk4_for::<true, true>(s, h, f),
         }
     }
 
-    /// [`Integrator::rk4`] compiled for one model and friction kind, with or without the
-    /// energy audit's power integrals.
+    /// [`Integrator::rk4`] compiled for one friction kind, with or without the energy audit's
+    /// power integrals.
     #[inline(always)]
-    fn rk4_for<const ELEMENT: bool, const STICK: bool, const AUDIT: bool>(
+    fn rk4_for<const STICK: bool, const AUDIT: bool>(
         &self,
-        s: &State,
+        s: &State<N>,
         h: f64,
-        f: [[f64; 2]; 3],
-        modes: &[ContactMode; 2],
-    ) -> (State, [f64; 3]) {
-        let cp = &self.couple;
-        let nb = if ELEMENT { 3 } else { 2 };
-        let axpy = |s: &State, h: f64, e: &Eval, v: &[f64; 3]| {
-            let mut out = *s;
-            for i in 0..nb {
-                out.y[i] += h * v[i];
-                out.v[i] += h * e.acc[i];
+        f: &[[f64; N]; 3],
+    ) -> (State<N>, [f64; 3]) {
+        let dy = &self.dynamics;
+        let (modes, groups) = (&self.modes, &self.groups);
+        let axpy = |s: &State<N>, h: f64, e: &Eval<N, C>, v: &[f64; N]| {
+            let mut out = State::default();
+            for i in 0..N {
+                out.y[i] = s.y[i] + h * v[i];
+                out.v[i] = s.v[i] + h * e.acc[i];
             }
             out
         };
-        let e1 = cp.eval_for::<ELEMENT, STICK>(s, f[0], modes);
+        let e1 = dy.eval_for::<STICK>(s, &f[0], modes, groups);
         let s2 = axpy(s, 0.5 * h, &e1, &s.v);
-        let e2 = cp.eval_for::<ELEMENT, STICK>(&s2, f[1], modes);
+        let e2 = dy.eval_for::<STICK>(&s2, &f[1], modes, groups);
         let s3 = axpy(s, 0.5 * h, &e2, &s2.v);
-        let e3 = cp.eval_for::<ELEMENT, STICK>(&s3, f[1], modes);
+        let e3 = dy.eval_for::<STICK>(&s3, &f[1], modes, groups);
         let s4 = axpy(s, h, &e3, &s3.v);
-        let e4 = cp.eval_for::<ELEMENT, STICK>(&s4, f[2], modes);
+        let e4 = dy.eval_for::<STICK>(&s4, &f[2], modes, groups);
         let w = h / 6.0;
-        let mut out = *s;
-        for i in 0..nb {
-            out.y[i] += w * (s.v[i] + 2.0 * (s2.v[i] + s3.v[i]) + s4.v[i]);
-            out.v[i] += w * (e1.acc[i] + 2.0 * (e2.acc[i] + e3.acc[i]) + e4.acc[i]);
+        let mut out = State::default();
+        for i in 0..N {
+            out.y[i] = s.y[i] + w * (s.v[i] + 2.0 * (s2.v[i] + s3.v[i]) + s4.v[i]);
+            out.v[i] = s.v[i] + w * (e1.acc[i] + 2.0 * (e2.acc[i] + e3.acc[i]) + e4.acc[i]);
         }
         if !AUDIT {
             return (out, [0.0; 3]);
@@ -258,28 +262,23 @@ impl Integrator {
     /// Advances one step of `dt`.
     #[inline]
     pub fn step(&mut self) {
-        match (self.couple.model, self.couple.stick, self.audit) {
-            (Model::Direct, false, false) => self.step_for::<false, false, false>(),
-            (Model::Direct, true, false) => self.step_for::<false, true, false>(),
-            (Model::Element, false, false) => self.step_for::<true, false, false>(),
-            (Model::Element, true, false) => self.step_for::<true, true, false>(),
-            (Model::Direct, false, true) => self.step_for::<false, false, true>(),
-            (Model::Direct, true, true) => self.step_for::<false, true, true>(),
-            (Model::Element, false, true) => self.step_for::<true, false, true>(),
-            (Model::Element, true, true) => self.step_for::<true, true, true>(),
+        match (self.dynamics.stick, self.audit) {
+            (false, false) => self.step_for::<false, false>(),
+            (true, false) => self.step_for::<true, false>(),
+            (false, true) => self.step_for::<false, true>(),
+            (true, true) => self.step_for::<true, true>(),
         }
     }
 
     #[inline(never)]
-    fn step_for<const ELEMENT: bool, const STICK: bool, const AUDIT: bool>(&mut self) {
-        let exc = self.couple.excitation;
+    fn step_for<const STICK: bool, const AUDIT: bool>(&mut self) {
+        let dy = &self.dynamics;
         let (c0, s0) = self.phasor.current();
         let (cm, sm) = self.phasor.advance();
         let (c1, s1) = self.phasor.advance();
-        let f = [exc.forces(c0, s0), exc.forces(cm, sm), exc.forces(c1, s1)];
-        let (next, work) =
-            self.rk4_for::<ELEMENT, STICK, AUDIT>(&self.state, self.h, f, &self.modes);
-        if !STICK || self.events_ok(&next, f[2], &self.modes) {
+        let f = [dy.forces(c0, s0), dy.forces(cm, sm), dy.forces(c1, s1)];
+        let (next, work) = self.rk4_for::<STICK, AUDIT>(&self.state, self.h, &f);
+        if !STICK || self.events_ok(&next, &f[2]) {
             self.state = next;
             for i in 0..3 {
                 self.work[i] += work[i];
@@ -290,42 +289,53 @@ impl Integrator {
         self.n += 1;
     }
 
-    /// Event function values: ≥ 0 while the current modes hold.
-    fn event_values(&self, s: &State, f: [f64; 2], modes: &[ContactMode; 2]) -> [f64; 2] {
-        let cp = &self.couple;
-        let mut out = [f64::INFINITY; 2];
-        let mut eval: Option<Eval> = None;
-        for (c, slot) in out.iter_mut().enumerate().take(cp.contacts) {
-            if cp.ft[c] == 0.0 {
-                continue;
+    /// Event function values in the current modes: ≥ 0 while they hold.
+    #[inline]
+    fn event_values(&self, s: &State<N>, f: &[f64; N]) -> [f64; C] {
+        let dy = &self.dynamics;
+        // Stuck contacts exist exactly when groups do; only then are constraint forces needed.
+        let g = if self.groups.any() {
+            self.constraint_forces(s, f)
+        } else {
+            [0.0; C]
+        };
+        std::array::from_fn(|c| {
+            if dy.ft[c] == 0.0 {
+                return f64::INFINITY;
             }
-            *slot = match modes[c] {
-                ContactMode::Slip(d) => d * cp.relative_velocity(s, c),
-                ContactMode::Stick => {
-                    let e = *eval.get_or_insert_with(|| cp.eval(s, f, modes));
-                    cp.ft[c] - e.g[c].abs()
-                }
-            };
-        }
-        out
+            match self.modes[c] {
+                ContactState::Slip(d) => d * dy.relative_velocity(s, c),
+                ContactState::Stick => dy.ft[c] - g[c].abs(),
+            }
+        })
     }
 
-    fn events_ok(&self, s: &State, f: [f64; 2], modes: &[ContactMode; 2]) -> bool {
-        let e = self.event_values(s, f, modes);
-        e[0] >= 0.0 && e[1] >= 0.0
+    /// The contact forces at `s` in the current modes (constraint forces where stuck).
+    #[inline(never)]
+    fn constraint_forces(&self, s: &State<N>, f: &[f64; N]) -> [f64; C] {
+        self.dynamics
+            .eval_for::<true>(s, f, &self.modes, &self.groups)
+            .g
     }
 
-    fn forces3(&self, t: f64, tau: f64) -> [[f64; 2]; 3] {
+    fn events_ok(&self, s: &State<N>, f: &[f64; N]) -> bool {
+        self.event_values(s, f).iter().all(|&e| e >= 0.0)
+    }
+
+    /// Forces at the start, middle and end of a sub-step of `tau` from `t`, given those at `t`.
+    fn forces3(&self, f_t: &[f64; N], t: f64, tau: f64) -> [[f64; N]; 3] {
         [
-            self.forces_exact(t),
+            *f_t,
             self.forces_exact(t + 0.5 * tau),
             self.forces_exact(t + tau),
         ]
     }
 
-    fn min_event(&self, s: &State, f: [f64; 2]) -> f64 {
-        let e = self.event_values(s, f, &self.modes);
-        e[0].min(e[1])
+    fn min_event(&self, s: &State<N>, f: &[f64; N]) -> f64 {
+        self.event_values(s, f)
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// Redoes the current step locating stick/slip events (see the module docs).
@@ -337,14 +347,15 @@ impl Integrator {
             if h_rem <= 0.0 {
                 return;
             }
-            let (end, work) = self.rk4(&self.state, h_rem, self.forces3(t, h_rem), &self.modes);
-            let phi_hi_full = self.min_event(&end, self.forces_exact(t_end));
+            let f_t = self.forces_exact(t);
+            let (end, work) = self.rk4(&self.state, h_rem, &self.forces3(&f_t, t, h_rem));
+            let phi_hi_full = self.min_event(&end, &self.forces_exact(t_end));
             if phi_hi_full >= 0.0 {
                 self.accept(end, work);
                 return;
             }
             // Bracket [lo, hi] of the earliest event within the remaining step.
-            let mut phi_lo = self.min_event(&self.state, self.forces_exact(t)).max(0.0);
+            let mut phi_lo = self.min_event(&self.state, &f_t).max(0.0);
             let (mut lo, mut hi, mut phi_hi) = (0.0, h_rem, phi_hi_full);
             let mut hi_state = (end, work);
             let mut side = 0i8;
@@ -355,8 +366,9 @@ impl Integrator {
                 } else {
                     0.5 * (lo + hi)
                 };
-                let trial = self.rk4(&self.state, tau, self.forces3(t, tau), &self.modes);
-                let phi = self.min_event(&trial.0, self.forces_exact(t + tau));
+                let f3 = self.forces3(&f_t, t, tau);
+                let trial = self.rk4(&self.state, tau, &f3);
+                let phi = self.min_event(&trial.0, &f3[2]);
                 if phi >= 0.0 {
                     lo = tau;
                     phi_lo = phi;
@@ -380,118 +392,127 @@ impl Integrator {
             // Advance to just past the event and switch modes there.
             let (mut s, work) = hi_state;
             let f_event = self.forces_exact(t + hi);
-            let ev = self.event_values(&s, f_event, &self.modes);
-            let mut candidates = [false; 2];
-            for c in 0..self.couple.contacts {
-                candidates[c] = ev[c] < 0.0 || self.modes[c] == ContactMode::Stick;
-            }
+            let ev = self.event_values(&s, &f_event);
+            let candidates: [bool; C] =
+                std::array::from_fn(|c| ev[c] < 0.0 || self.modes[c] == ContactState::Stick);
             for i in 0..3 {
                 self.work[i] += work[i];
             }
-            let loss = self.decide_modes(&mut s, f_event, candidates);
+            let loss = self.decide_modes(&mut s, &f_event, candidates);
             self.work[2] += loss;
             self.state = s;
-            self.events += 1;
             t += hi;
         }
         // Too many events in one step (a pathological case): finish in the current modes.
         let h_rem = t_end - t;
         if h_rem > 0.0 {
-            let (end, work) = self.rk4(&self.state, h_rem, self.forces3(t, h_rem), &self.modes);
+            let f3 = self.forces3(&self.forces_exact(t), t, h_rem);
+            let (end, work) = self.rk4(&self.state, h_rem, &f3);
             self.accept(end, work);
         }
     }
 
-    fn accept(&mut self, s: State, work: [f64; 3]) {
+    fn accept(&mut self, s: State<N>, work: [f64; 3]) {
         self.state = s;
         for i in 0..3 {
             self.work[i] += work[i];
         }
     }
 
-    /// Gives the bodies joined by candidate contacts their common velocity, then picks the
-    /// contact modes that are consistent at `s`. Returns the kinetic energy removed [J].
-    fn decide_modes(&mut self, s: &mut State, f: [f64; 2], candidates: [bool; 2]) -> f64 {
-        let cp = &self.couple;
-        let n_c = cp.contacts;
-        let b = cp.partner;
-        let ke = |s: &State| -> f64 { (0..3).map(|i| 0.5 * cp.mass[i] * s.v[i] * s.v[i]).sum() };
-        let before = ke(s);
-        let mut group = [false; 3];
-        for c in 0..n_c {
-            if candidates[c] && cp.ft[c] > 0.0 {
-                group[c] = true;
-                group[b] = true;
+    /// Gives the bodies joined by candidate contacts their group's common (momentum-preserving)
+    /// velocity, then sets the contact modes that are consistent at `s` (see the module docs).
+    /// Returns the kinetic energy removed [J].
+    fn decide_modes(&mut self, s: &mut State<N>, f: &[f64; N], candidates: [bool; C]) -> f64 {
+        let dy = &self.dynamics;
+        let active: [bool; C] = std::array::from_fn(|c| candidates[c] && dy.ft[c] > 0.0);
+        let before = dy.kinetic_energy(s);
+        let root = components::<N, C, L>(&active);
+        let mut momentum = [0.0; N];
+        let mut mass = [0.0; N];
+        let mut size = [0usize; N];
+        for i in 0..N {
+            let r = root[i];
+            momentum[r] = if size[r] == 0 {
+                dy.mass[i] * s.v[i]
+            } else {
+                momentum[r] + dy.mass[i] * s.v[i]
+            };
+            mass[r] = if size[r] == 0 {
+                dy.mass[i]
+            } else {
+                mass[r] + dy.mass[i]
+            };
+            size[r] += 1;
+        }
+        for i in 0..N {
+            let r = root[i];
+            if size[r] > 1 {
+                s.v[i] = momentum[r] / mass[r];
             }
         }
-        let (mut p, mut m) = (0.0, 0.0);
-        for i in 0..3 {
-            if group[i] {
-                p += cp.mass[i] * s.v[i];
-                m += cp.mass[i];
+        let loss = (before - dy.kinetic_energy(s)).max(0.0);
+        let modes = self.consistent_modes(s, f, &active);
+        self.set_modes(modes);
+        loss
+    }
+
+    /// The consistent states of the `active` contacts at `s` by principal pivoting; the others
+    /// keep theirs, and frictionless contacts always slip.
+    fn consistent_modes(
+        &self,
+        s: &State<N>,
+        f: &[f64; N],
+        active: &[bool; C],
+    ) -> [ContactState; C] {
+        let dy = &self.dynamics;
+        let mut modes = self.modes;
+        for c in 0..C {
+            if active[c] {
+                modes[c] = ContactState::Stick;
             }
         }
-        if m > 0.0 {
-            let v = p / m;
-            for i in 0..3 {
-                if group[i] {
-                    s.v[i] = v;
+        let k = active.iter().filter(|&&a| a).count();
+        let mut solved = false;
+        // A P-matrix problem ends in finitely many pivots; the cap only guards degenerate ties.
+        for _ in 0..(4 * k + 4) {
+            let e = self.eval_in(s, f, &modes);
+            let wrong = (0..C).filter(|&c| active[c]).find_map(|c| match modes[c] {
+                ContactState::Stick if e.g[c].abs() > dy.ft[c] * (1.0 + 1e-12) => Some((
+                    c,
+                    ContactState::Slip(if e.g[c] >= 0.0 { 1.0 } else { -1.0 }),
+                )),
+                ContactState::Slip(d) if d * (e.acc[L::ENDS[c].0] - e.acc[L::ENDS[c].1]) < 0.0 => {
+                    Some((c, ContactState::Stick))
+                }
+                _ => None,
+            });
+            match wrong {
+                None => {
+                    solved = true;
+                    break;
+                }
+                Some((c, m)) => modes[c] = m,
+            }
+        }
+        if !solved {
+            // No consistent set found (a degenerate tie): slip in the sense the stick force pushes.
+            for c in 0..C {
+                if active[c] {
+                    modes[c] = ContactState::Stick;
+                }
+            }
+            let e = self.eval_in(s, f, &modes);
+            for c in 0..C {
+                if active[c] {
+                    modes[c] = ContactState::Slip(if e.g[c] >= 0.0 { 1.0 } else { -1.0 });
                 }
             }
         }
-        let loss = (before - ke(s)).max(0.0);
-
-        // Candidate combinations, most sticking first.
-        const OPTIONS: [ContactMode; 3] = [
-            ContactMode::Stick,
-            ContactMode::Slip(1.0),
-            ContactMode::Slip(-1.0),
-        ];
-        let active: Vec<usize> = (0..n_c)
-            .filter(|&c| candidates[c] && cp.ft[c] > 0.0)
-            .collect();
-        let mut chosen = None;
-        let combos = 3usize.pow(active.len() as u32);
-        let mut order: Vec<usize> = (0..combos).collect();
-        let sticks = |k: usize| -> usize {
-            (0..active.len())
-                .filter(|&j| (k / 3usize.pow(j as u32)).is_multiple_of(3))
-                .count()
-        };
-        order.sort_by_key(|&k| std::cmp::Reverse(sticks(k)));
-        for k in order {
-            let mut modes = self.modes;
-            for (j, &c) in active.iter().enumerate() {
-                modes[c] = OPTIONS[(k / 3usize.pow(j as u32)) % 3];
-            }
-            let e = cp.eval(s, f, &modes);
-            let ok = active.iter().all(|&c| match modes[c] {
-                ContactMode::Stick => e.g[c].abs() <= cp.ft[c] * (1.0 + 1e-12),
-                ContactMode::Slip(d) => d * (e.acc[c] - e.acc[b]) >= 0.0,
-            });
-            if ok {
-                chosen = Some(modes);
-                break;
+        for c in 0..C {
+            if dy.ft[c] == 0.0 {
+                modes[c] = ContactState::Slip(1.0);
             }
         }
-        self.modes = chosen.unwrap_or_else(|| {
-            // No consistent combination (a degenerate tie): slip in the sense the stick force pushes.
-            let mut modes = self.modes;
-            for &c in &active {
-                modes[c] = ContactMode::Stick;
-            }
-            let e = cp.eval(s, f, &modes);
-            for &c in &active {
-                modes[c] = ContactMode::Slip(if e.g[c] >= 0.0 { 1.0 } else { -1.0 });
-            }
-            modes
-        });
-        // Frictionless contacts are never stuck.
-        for c in 0..n_c {
-            if cp.ft[c] == 0.0 {
-                self.modes[c] = ContactMode::Slip(1.0);
-            }
-        }
-        loss
+        modes
     }
 }

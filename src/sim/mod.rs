@@ -1,17 +1,22 @@
-//! How the couple is simulated: RK4 with stick/slip events, and the drivers that pull
-//! amplitude points and time samples out of it.
+//! How a system is solved: the RK4 integrator with stick/slip events and stuck groups,
+//! specialised to fixed sizes, and the studies (sweep, steady, time history) that pull response
+//! points and time samples out of it behind one [`Study`] interface.
 
-pub mod couple;
-pub mod family;
+pub mod dynamics;
 pub mod history;
 pub mod integrator;
 pub mod period;
+pub mod shape;
+pub mod snapshot;
 pub mod steady;
+pub mod study;
 pub mod sweep;
 
-pub use couple::{ContactMode, Couple, State};
+pub use dynamics::{ContactState, State};
 pub use history::{TimeHistory, TimeSample};
 pub use integrator::{Energy, Integrator};
 pub use period::{PeriodPoint, SimError};
+pub use snapshot::Snapshot;
 pub use steady::{Steady, SteadyPoint};
+pub use study::{RunError, RunOutput, Study, StudyKind};
 pub use sweep::Sweep;

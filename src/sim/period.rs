@@ -4,22 +4,24 @@
 
 use std::f64::consts::TAU;
 
-use super::couple::{Couple, State};
+use crate::model::friction::Friction;
+
+use super::dynamics::{Dynamics, Layout, State};
 
 /// Amplitudes and phases over one excitation period (or one held frequency).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct PeriodPoint {
     /// Excitation frequency at the middle of the period [Hz].
     pub f_hz: f64,
     /// Time at the end of the period [s].
     pub t_s: f64,
-    /// a1, a2, a3: max |y_i| over the period [m] (a3 = 0 for direct contact).
-    pub amp_m: [f64; 3],
-    /// Max |u_c − u_partner| of each contact over the period [m].
-    pub arel_m: [f64; 2],
-    /// Phase of each response's first harmonic relative to F1, in (−180°, 180°]
+    /// a_i: max |y_i| over the period, one per body [m].
+    pub amp_m: Vec<f64>,
+    /// Max |u_a − u_b| of each contact over the period [m].
+    pub arel_m: Vec<f64>,
+    /// Phase of each body's first harmonic relative to F1, in (−180°, 180°]
     /// (negative: the response lags the force).
-    pub phase_deg: [f64; 3],
+    pub phase_deg: Vec<f64>,
 }
 
 /// Accumulates one period at a time from the samples after each step.
@@ -29,41 +31,55 @@ pub struct PeriodPoint {
 /// dependence of the raw sample maximum on where the samples fall in the period
 /// (up to 1 − cos(ωh/2) ≈ 6e-4 at 112 Hz and h = 1e-4 s; after refinement ≈ (ωh)⁴/64).
 #[derive(Debug, Clone)]
-pub struct PeriodTracker {
+pub struct PeriodTracker<const N: usize, const C: usize> {
     /// The phase [rad] at which the current period ends.
     next_boundary: f64,
     started: bool,
-    /// Max over the period of |y1|, |y2|, |y3|, |u1|, |u2| (u: relative displacement).
-    peak: [f64; 5],
-    c: [f64; 3],
-    s: [f64; 3],
+    /// Max over the period of |y_i| and of |u_c| (u: relative displacement).
+    peak_y: [f64; N],
+    peak_u: [f64; C],
+    c: [f64; N],
+    s: [f64; N],
     t_first: f64,
     t_last: f64,
     refine: bool,
-    /// The two previous samples of the five measures (for refinement).
-    prev: [[f64; 5]; 2],
+    /// The two previous samples of |y| and |u| (for refinement).
+    prev_y: [[f64; N]; 2],
+    prev_u: [[f64; C]; 2],
     samples: u64,
 }
 
-impl Default for PeriodTracker {
+impl<const N: usize, const C: usize> Default for PeriodTracker<N, C> {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl PeriodTracker {
+/// Raises `peak` to the vertex of the parabola through three samples a, b, c that peak at b.
+#[inline(always)]
+fn refine_peak(peak: &mut f64, a: f64, b: f64, c: f64) {
+    let curvature = 2.0 * b - a - c;
+    if b >= a && b >= c && curvature > 0.0 {
+        let vertex = b + (a - c) * (a - c) / (8.0 * curvature);
+        *peak = peak.max(vertex);
+    }
+}
+
+impl<const N: usize, const C: usize> PeriodTracker<N, C> {
     /// An empty tracker taking the raw sample maxima.
     pub fn new() -> Self {
         PeriodTracker {
             next_boundary: 0.0,
             started: false,
-            peak: [0.0; 5],
-            c: [0.0; 3],
-            s: [0.0; 3],
+            peak_y: [0.0; N],
+            peak_u: [0.0; C],
+            c: [0.0; N],
+            s: [0.0; N],
             t_first: 0.0,
             t_last: 0.0,
             refine: false,
-            prev: [[0.0; 5]; 2],
+            prev_y: [[0.0; N]; 2],
+            prev_u: [[0.0; C]; 2],
             samples: 0,
         }
     }
@@ -80,18 +96,19 @@ impl PeriodTracker {
         self.started = true;
         self.next_boundary = ((theta / TAU).floor() + 1.0) * TAU;
         self.t_first = t;
-        self.peak = [0.0; 5];
-        self.c = [0.0; 3];
-        self.s = [0.0; 3];
+        self.peak_y = [0.0; N];
+        self.peak_u = [0.0; C];
+        self.c = [0.0; N];
+        self.s = [0.0; N];
     }
 
     /// Adds the sample at time `t` with phase `theta` (and its cos, sin). Returns the finished
     /// period when `theta` has crossed into the next multiple of 2π. `omega_at` gives ω(t) [rad/s].
     #[inline(always)]
-    pub fn observe(
+    pub fn observe<L: Layout<C>>(
         &mut self,
-        couple: &Couple,
-        state: &State,
+        dynamics: &Dynamics<N, C, L>,
+        state: &State<N>,
         t: f64,
         theta: f64,
         cos_sin: (f64, f64),
@@ -107,38 +124,40 @@ impl PeriodTracker {
             self.start_period(theta, t);
         }
         self.t_last = t;
-        for i in 0..3 {
+        for i in 0..N {
             let y = state.y[i];
             self.c[i] += y * cos_sin.0;
             self.s[i] += y * cos_sin.1;
         }
-        let q = [
-            state.y[0].abs(),
-            state.y[1].abs(),
-            state.y[2].abs(),
-            couple.relative_displacement(state, 0).abs(),
-            if couple.contacts > 1 {
-                couple.relative_displacement(state, 1).abs()
-            } else {
-                0.0
-            },
-        ];
-        for j in 0..5 {
-            self.peak[j] = self.peak[j].max(q[j]);
+        let mut qy = [0.0; N];
+        for i in 0..N {
+            qy[i] = state.y[i].abs();
+        }
+        let mut qu = [0.0; C];
+        for c in 0..C {
+            qu[c] = dynamics.relative_displacement(state, c).abs();
+        }
+        for i in 0..N {
+            self.peak_y[i] = self.peak_y[i].max(qy[i]);
+        }
+        for c in 0..C {
+            self.peak_u[c] = self.peak_u[c].max(qu[c]);
         }
         if self.refine {
             if self.samples >= 2 {
-                for j in 0..5 {
-                    let (a, b, c) = (self.prev[1][j], self.prev[0][j], q[j]);
-                    let curvature = 2.0 * b - a - c;
-                    if b >= a && b >= c && curvature > 0.0 {
-                        let vertex = b + (a - c) * (a - c) / (8.0 * curvature);
-                        self.peak[j] = self.peak[j].max(vertex);
-                    }
+                for i in 0..N {
+                    let (a, b) = (self.prev_y[1][i], self.prev_y[0][i]);
+                    refine_peak(&mut self.peak_y[i], a, b, qy[i]);
+                }
+                for c in 0..C {
+                    let (a, b) = (self.prev_u[1][c], self.prev_u[0][c]);
+                    refine_peak(&mut self.peak_u[c], a, b, qu[c]);
                 }
             }
-            self.prev[1] = self.prev[0];
-            self.prev[0] = q;
+            self.prev_y[1] = self.prev_y[0];
+            self.prev_y[0] = qy;
+            self.prev_u[1] = self.prev_u[0];
+            self.prev_u[0] = qu;
             self.samples += 1;
         }
         done
@@ -149,15 +168,17 @@ impl PeriodTracker {
         PeriodPoint {
             f_hz: omega_at(t_mid) / TAU,
             t_s: self.t_last,
-            amp_m: [self.peak[0], self.peak[1], self.peak[2]],
-            arel_m: [self.peak[3], self.peak[4]],
-            phase_deg: std::array::from_fn(|i| {
-                if self.peak[i] == 0.0 {
-                    0.0
-                } else {
-                    (-self.s[i]).atan2(self.c[i]).to_degrees()
-                }
-            }),
+            amp_m: self.peak_y.to_vec(),
+            arel_m: self.peak_u.to_vec(),
+            phase_deg: (0..N)
+                .map(|i| {
+                    if self.peak_y[i] == 0.0 {
+                        0.0
+                    } else {
+                        (-self.s[i]).atan2(self.c[i]).to_degrees()
+                    }
+                })
+                .collect(),
         }
     }
 }
@@ -182,25 +203,31 @@ pub enum SimError {
 /// Largest displacement taken as physical [m]: a blade tip does not move a metre.
 pub const MAX_PHYSICAL_DISPLACEMENT_M: f64 = 1.0;
 
-/// Checks a finished period for divergence.
-pub fn check_finite(p: &PeriodPoint, couple: &Couple) -> Result<(), SimError> {
-    for (i, &a) in p.amp_m.iter().enumerate() {
-        if !a.is_finite() || a > MAX_PHYSICAL_DISPLACEMENT_M {
-            let cause = if couple.friction.rise_s_m() < 0.0 {
-                "a falling friction force (rise < 0) feeds energy in; reduce |rise|".to_string()
-            } else {
-                "the step dt is too large for this system, or the friction slope is too stiff"
-                    .to_string()
-            };
-            return Err(SimError::Diverged {
-                t_s: p.t_s,
-                f_hz: p.f_hz,
-                what: format!("|y{}| reached {a:e} m", i + 1),
-                cause,
-            });
-        }
+/// The likely cause of a divergence under `friction`, in words.
+pub fn divergence_cause(friction: &Friction) -> &'static str {
+    if friction.rise_s_m() < 0.0 {
+        "a falling friction force (rise < 0) feeds energy in; reduce |rise|"
+    } else {
+        "the step dt is too large for this system, or the friction slope is too stiff"
     }
-    Ok(())
+}
+
+/// Checks displacements (or their amplitudes) `y` [m] at time `t_s` and frequency `f_hz`
+/// for divergence: non-finite, or past [`MAX_PHYSICAL_DISPLACEMENT_M`].
+pub fn check_finite(y: &[f64], t_s: f64, f_hz: f64, friction: &Friction) -> Result<(), SimError> {
+    match y
+        .iter()
+        .enumerate()
+        .find(|(_, a)| !a.is_finite() || a.abs() > MAX_PHYSICAL_DISPLACEMENT_M)
+    {
+        None => Ok(()),
+        Some((i, a)) => Err(SimError::Diverged {
+            t_s,
+            f_hz,
+            what: format!("|y{}| reached {:e} m", i + 1, a.abs()),
+            cause: divergence_cause(friction).to_string(),
+        }),
+    }
 }
 
 #[cfg(test)]
@@ -210,25 +237,17 @@ mod tests {
 
     #[test]
     fn divergence_is_reported_with_time_frequency_and_cause() {
-        let couple = Couple::new(&Params::default());
-        let mut p = PeriodPoint {
-            f_hz: 112.0,
-            t_s: 3.5,
-            amp_m: [1e-3, 2e-3, 0.0],
-            arel_m: [0.0; 2],
-            phase_deg: [0.0; 3],
-        };
-        assert!(check_finite(&p, &couple).is_ok());
-        p.amp_m[1] = f64::NAN;
-        let msg = check_finite(&p, &couple).unwrap_err().to_string();
+        let friction = Params::default().friction();
+        let check = |a: &[f64]| check_finite(a, 3.5, 112.0, &friction);
+        let mut amp = vec![1e-3, 2e-3, 0.0];
+        assert!(check(&amp).is_ok());
+        amp[1] = f64::NAN;
+        let msg = check(&amp).unwrap_err().to_string();
         assert!(
             msg.contains("t = 3.5000 s") && msg.contains("|y2|") && msg.contains("likely cause"),
             "{msg}"
         );
-        p.amp_m[1] = 2.0;
-        assert!(
-            check_finite(&p, &couple).is_err(),
-            "growth past a metre is not physical"
-        );
+        amp[1] = 2.0;
+        assert!(check(&amp).is_err(), "growth past a metre is not physical");
     }
 }

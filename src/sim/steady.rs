@@ -3,11 +3,16 @@
 
 use std::f64::consts::{FRAC_PI_2, TAU};
 
-use super::couple::{Couple, State};
+use super::dynamics::{Layout, Pair, Star, State};
 use super::integrator::Integrator;
 use super::period::{PeriodPoint, PeriodTracker, SimError, check_finite};
+use super::shape::BySize;
+use super::study::{Study, rk4_system};
 use crate::model::excitation::Chirp;
+use crate::model::grid;
 use crate::model::params::{ParamError, Params};
+use crate::model::system::System;
+use crate::{build_by_size, by_size};
 
 /// Periods per settling window: amplitudes are the maxima over a window.
 pub const WINDOW_PERIODS: u64 = 10;
@@ -15,7 +20,7 @@ pub const WINDOW_PERIODS: u64 = 10;
 pub const SETTLED_WINDOWS: u32 = 3;
 
 /// The steady response at one held frequency.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SteadyPoint {
     /// Amplitudes over the last window (max over its periods) and the last period's phases.
     pub point: PeriodPoint,
@@ -25,31 +30,148 @@ pub struct SteadyPoint {
     pub settled: bool,
 }
 
-/// A stepped-sine run in progress; an iterator of one [`SteadyPoint`] per frequency.
-#[derive(Debug, Clone)]
-pub struct Steady {
-    integrator: Integrator,
-    frequencies_hz: Vec<f64>,
-    next: usize,
-    tol: f64,
-    max_periods: u64,
-    failed: bool,
-}
-
 /// The frequencies of a stepped-sine run: f_start to f_end by f_step (both ends included).
 pub fn frequency_grid(p: &Params) -> Vec<f64> {
     let (fs, fe) = p.frequency_range_hz();
-    let n = ((fe - fs).abs() / p.f_step_hz + 1e-9).floor() as usize;
-    let sign = if fe >= fs { 1.0 } else { -1.0 };
-    (0..=n)
-        .map(|i| fs + sign * i as f64 * p.f_step_hz)
-        .collect()
+    grid::inclusive(fs, fe, p.f_step_hz)
+}
+
+/// Settling rules of a hold.
+#[derive(Debug, Clone, Copy)]
+struct Rules {
+    tol: f64,
+    max_periods: u64,
+}
+
+/// One frequency being held, resumable between budgets.
+#[derive(Debug, Clone)]
+struct Hold<const N: usize, const C: usize> {
+    f_hz: f64,
+    tracker: PeriodTracker<N, C>,
+    window: Window<N, C>,
+    strobe: Strobe<N>,
+    previous: Option<[[f64; 2]; N]>,
+    calm: u32,
+    periods: u64,
+    last_phase: Vec<f64>,
+}
+
+/// The stepped-sine run compiled for `N` bodies and `C` contacts.
+#[derive(Debug, Clone)]
+struct Core<const N: usize, const C: usize, L: Layout<C>> {
+    integrator: Integrator<N, C, L>,
+    hold: Option<Hold<N, C>>,
+}
+
+fn core<const N: usize, const C: usize, L: Layout<C>>(
+    sys: &System,
+    h: f64,
+    chirp: Chirp,
+) -> Core<N, C, L> {
+    Core {
+        integrator: Integrator::new(sys, h, chirp).without_audit(),
+        hold: None,
+    }
+}
+
+impl<const N: usize, const C: usize, L: Layout<C>> Core<N, C, L> {
+    fn start(&mut self, f_hz: f64) {
+        let it = &mut self.integrator;
+        it.hold_frequency(TAU * f_hz);
+        self.hold = Some(Hold {
+            f_hz,
+            tracker: PeriodTracker::refined(),
+            window: Window::default(),
+            strobe: Strobe::new(it.state(), it.theta_rad()),
+            previous: None,
+            calm: 0,
+            periods: 0,
+            last_phase: vec![0.0; N],
+        });
+    }
+
+    /// Up to `budget` steps of the current hold; the point once the hold has ended.
+    fn run(
+        &mut self,
+        budget: u64,
+        steps: &mut u64,
+        rules: Rules,
+    ) -> Result<Option<SteadyPoint>, SimError> {
+        let it = &mut self.integrator;
+        let h = self.hold.as_mut().expect("a hold in progress");
+        let f_hz = h.f_hz;
+        for _ in 0..budget {
+            it.step();
+            *steps += 1;
+            h.strobe.update(it.state(), it.theta_rad(), it.step_s());
+            let done = h.tracker.observe(
+                it.dynamics(),
+                it.state(),
+                it.time_s(),
+                it.theta_rad(),
+                it.cos_sin_theta(),
+                |_| TAU * f_hz,
+            );
+            let Some(p) = done else { continue };
+            check_finite(&p.amp_m, p.t_s, p.f_hz, &it.dynamics().friction)?;
+            h.periods += 1;
+            // The first period after a change of frequency is partial: skip it.
+            if h.periods == 1 {
+                continue;
+            }
+            h.window.add(&p);
+            h.last_phase = p.phase_deg;
+            if h.window.count < WINDOW_PERIODS {
+                if h.periods >= rules.max_periods {
+                    return Ok(Some(self.finish(false)));
+                }
+                continue;
+            }
+            if let Some(prev) = h.previous {
+                if h.strobe.relative_change(&prev) < rules.tol {
+                    h.calm += 1;
+                } else {
+                    h.calm = 0;
+                }
+            }
+            let settled = h.calm >= SETTLED_WINDOWS;
+            if settled || h.periods >= rules.max_periods {
+                return Ok(Some(self.finish(settled)));
+            }
+            h.previous = Some(h.strobe.z);
+            h.window = Window::default();
+        }
+        Ok(None)
+    }
+
+    fn finish(&mut self, settled: bool) -> SteadyPoint {
+        let h = self.hold.take().expect("a hold in progress");
+        SteadyPoint {
+            point: h
+                .window
+                .point(h.f_hz, self.integrator.time_s(), h.last_phase),
+            periods: h.periods,
+            settled,
+        }
+    }
+}
+
+/// A stepped-sine run in progress: a [`Study`], and an iterator of one [`SteadyPoint`] per
+/// frequency.
+#[derive(Debug, Clone)]
+pub struct Steady {
+    core: BySize<Core<2, 1, Pair>, Core<3, 2, Star>>,
+    frequencies_hz: Vec<f64>,
+    next: usize,
+    rules: Rules,
+    steps: u64,
+    failed: bool,
 }
 
 impl Steady {
     /// A stepped-sine run over `p`'s grid. Validates `p`.
     pub fn new(p: &Params) -> Result<Self, ParamError> {
-        p.validate()?;
+        let system = rk4_system(p)?;
         let frequencies_hz = frequency_grid(p);
         let chirp = Chirp {
             theta0_rad: 0.0,
@@ -58,84 +180,80 @@ impl Steady {
             t0_s: 0.0,
         };
         Ok(Steady {
-            integrator: Integrator::new(Couple::new(p), p.dt_s, chirp).without_audit(),
+            core: build_by_size!(system, core(&system, p.dt_s, chirp))?,
             frequencies_hz,
             next: 0,
-            tol: p.tol,
-            max_periods: p.max_periods,
+            rules: Rules {
+                tol: p.tol,
+                max_periods: p.max_periods,
+            },
+            steps: 0,
             failed: false,
         })
     }
 
-    /// The frequencies [Hz] this run visits.
-    pub fn frequencies_hz(&self) -> &[f64] {
-        &self.frequencies_hz
+    /// RK4 steps taken so far.
+    pub fn steps(&self) -> u64 {
+        self.steps
     }
 
-    /// The integrator (state, time, energy).
-    pub fn integrator(&self) -> &Integrator {
-        &self.integrator
-    }
-
-    fn hold(&mut self, f_hz: f64) -> Result<SteadyPoint, SimError> {
-        let it = &mut self.integrator;
-        it.hold_frequency(TAU * f_hz);
-        let mut tracker = PeriodTracker::refined();
-        let mut window = Window::default();
-        let mut strobe = Strobe::new(it.state(), it.theta_rad());
-        let mut previous: Option<[[f64; 2]; 3]> = None;
-        let mut calm = 0;
-        let mut periods = 0;
-        let mut last_phase;
-        loop {
-            it.step();
-            strobe.update(it.state(), it.theta_rad(), it.step_s());
-            let done = tracker.observe(
-                it.couple(),
-                it.state(),
-                it.time_s(),
-                it.theta_rad(),
-                it.cos_sin_theta(),
-                |_| TAU * f_hz,
-            );
-            let Some(p) = done else { continue };
-            check_finite(&p, it.couple())?;
-            periods += 1;
-            // The first period after a change of frequency is partial: skip it.
-            if periods == 1 {
-                continue;
-            }
-            window.add(&p);
-            last_phase = p.phase_deg;
-            if window.count < WINDOW_PERIODS {
-                if periods >= self.max_periods {
-                    break;
-                }
-                continue;
-            }
-            if let Some(prev) = previous {
-                if strobe.relative_change(&prev) < self.tol {
-                    calm += 1;
-                } else {
-                    calm = 0;
-                }
-            }
-            let settled = calm >= SETTLED_WINDOWS;
-            if settled || periods >= self.max_periods {
-                return Ok(SteadyPoint {
-                    point: window.point(f_hz, it.time_s(), last_phase),
-                    periods,
-                    settled,
-                });
-            }
-            previous = Some(strobe.z);
-            window = Window::default();
+    /// Up to `budget` steps: starts the next frequency if none is held; the point of a hold
+    /// that ended.
+    fn run(&mut self, budget: u64) -> Result<Option<SteadyPoint>, SimError> {
+        let holding = by_size!(&self.core, c => c.hold.is_some());
+        if !holding {
+            let f = self.frequencies_hz[self.next];
+            self.next += 1;
+            by_size!(&mut self.core, c => c.start(f));
         }
-        Ok(SteadyPoint {
-            point: window.point(f_hz, it.time_s(), last_phase),
-            periods,
-            settled: false,
-        })
+        let rules = self.rules;
+        let r = by_size!(&mut self.core, c => c.run(budget, &mut self.steps, rules));
+        self.failed |= r.is_err();
+        r
+    }
+
+    fn holding(&self) -> bool {
+        by_size!(&self.core, c => c.hold.is_some())
+    }
+}
+
+impl Study for Steady {
+    type Point = SteadyPoint;
+
+    fn advance(&mut self, budget: u64, emit: &mut dyn FnMut(SteadyPoint)) -> Result<(), SimError> {
+        let start = self.steps;
+        while !self.is_finished() && self.steps - start < budget {
+            if let Some(p) = self.run(budget - (self.steps - start))? {
+                emit(p);
+            }
+        }
+        Ok(())
+    }
+
+    /// Frequencies done, plus the one being held counted as half done.
+    fn progress(&self) -> f64 {
+        let n = self.frequencies_hz.len() as f64;
+        let done = self.next as f64 - if self.holding() { 0.5 } else { 0.0 };
+        (done / n).clamp(0.0, 1.0)
+    }
+
+    fn is_finished(&self) -> bool {
+        self.failed || (self.next >= self.frequencies_hz.len() && !self.holding())
+    }
+}
+
+impl Iterator for Steady {
+    type Item = Result<SteadyPoint, SimError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        while !self.is_finished() {
+            match self.run(u64::MAX) {
+                Ok(Some(p)) => return Some(Ok(p)),
+                Ok(None) => {}
+                Err(e) => return Some(Err(e)),
+            }
+        }
+        None
     }
 }
 
@@ -145,23 +263,23 @@ impl Steady {
 /// vanishes, whereas the change of a peak amplitude can pause while the transient's phase
 /// rotates against the response, which would stop the settling too early.
 #[derive(Debug, Clone, Copy)]
-struct Strobe {
-    prev: State,
+struct Strobe<const N: usize> {
+    prev: State<N>,
     prev_theta: f64,
     /// (y at θ ≡ 0, y at θ ≡ π/2) of each body [m].
-    z: [[f64; 2]; 3],
+    z: [[f64; 2]; N],
 }
 
-impl Strobe {
-    fn new(s: &State, theta: f64) -> Self {
+impl<const N: usize> Strobe<N> {
+    fn new(s: &State<N>, theta: f64) -> Self {
         Strobe {
             prev: *s,
             prev_theta: theta,
-            z: [[0.0; 2]; 3],
+            z: [[0.0; 2]; N],
         }
     }
 
-    fn update(&mut self, s: &State, theta: f64, h: f64) {
+    fn update(&mut self, s: &State<N>, theta: f64, h: f64) {
         for (q, phase) in [0.0, FRAC_PI_2].into_iter().enumerate() {
             let before = ((self.prev_theta - phase) / TAU).floor();
             let after = ((theta - phase) / TAU).floor();
@@ -175,7 +293,7 @@ impl Strobe {
                     -2.0 * u3 + 3.0 * u2,
                     u3 - u2,
                 );
-                for j in 0..3 {
+                for j in 0..N {
                     self.z[j][q] = h00 * self.prev.y[j]
                         + h10 * h * self.prev.v[j]
                         + h01 * s.y[j]
@@ -188,59 +306,55 @@ impl Strobe {
     }
 
     /// Largest change of any body's strobe point against `prev`, relative to the largest one.
-    fn relative_change(&self, prev: &[[f64; 2]; 3]) -> f64 {
+    fn relative_change(&self, prev: &[[f64; 2]; N]) -> f64 {
         let norm = |z: [f64; 2]| z[0].hypot(z[1]);
         let scale = self.z.iter().map(|&z| norm(z)).fold(0.0, f64::max);
         if scale == 0.0 {
             return 0.0;
         }
-        (0..3)
+        (0..N)
             .map(|j| norm([self.z[j][0] - prev[j][0], self.z[j][1] - prev[j][1]]))
             .fold(0.0, f64::max)
             / scale
     }
 }
 
-#[derive(Debug, Clone, Copy, Default)]
-struct Window {
-    amp: [f64; 3],
-    arel: [f64; 2],
+/// Maxima over a settling window of periods.
+#[derive(Debug, Clone, Copy)]
+struct Window<const N: usize, const K: usize> {
+    amp: [f64; N],
+    arel: [f64; K],
     count: u64,
 }
 
-impl Window {
+impl<const N: usize, const K: usize> Default for Window<N, K> {
+    fn default() -> Self {
+        Window {
+            amp: [0.0; N],
+            arel: [0.0; K],
+            count: 0,
+        }
+    }
+}
+
+impl<const N: usize, const K: usize> Window<N, K> {
     fn add(&mut self, p: &PeriodPoint) {
-        for i in 0..3 {
+        for i in 0..N {
             self.amp[i] = self.amp[i].max(p.amp_m[i]);
         }
-        for c in 0..2 {
+        for c in 0..K {
             self.arel[c] = self.arel[c].max(p.arel_m[c]);
         }
         self.count += 1;
     }
 
-    fn point(&self, f_hz: f64, t_s: f64, phase_deg: [f64; 3]) -> PeriodPoint {
+    fn point(&self, f_hz: f64, t_s: f64, phase_deg: Vec<f64>) -> PeriodPoint {
         PeriodPoint {
             f_hz,
             t_s,
-            amp_m: self.amp,
-            arel_m: self.arel,
+            amp_m: self.amp.to_vec(),
+            arel_m: self.arel.to_vec(),
             phase_deg,
         }
-    }
-}
-
-impl Iterator for Steady {
-    type Item = Result<SteadyPoint, SimError>;
-
-    fn next(&mut self) -> Option<Self::Item> {
-        if self.failed || self.next >= self.frequencies_hz.len() {
-            return None;
-        }
-        let f = self.frequencies_hz[self.next];
-        self.next += 1;
-        let r = self.hold(f);
-        self.failed = r.is_err();
-        Some(r)
     }
 }

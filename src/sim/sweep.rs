@@ -2,18 +2,65 @@
 
 use std::f64::consts::TAU;
 
-use super::couple::Couple;
+use super::dynamics::{Layout, Pair, Star};
 use super::integrator::Integrator;
 use super::period::{PeriodPoint, PeriodTracker, SimError, check_finite};
+use super::shape::BySize;
+use super::snapshot::Snapshot;
+use super::study::{Study, rk4_system};
 use crate::model::excitation::Chirp;
 use crate::model::params::{ParamError, Params};
+use crate::model::system::System;
+use crate::{build_by_size, by_size};
 
-/// A sweep in progress. Pull it step by step ([`Sweep::step`]) or a period at a time (as an
-/// iterator); it can be dropped at any moment.
+/// The sweep compiled for `N` bodies and `C` contacts.
+#[derive(Debug, Clone)]
+struct Core<const N: usize, const C: usize, L: Layout<C>> {
+    integrator: Integrator<N, C, L>,
+    tracker: PeriodTracker<N, C>,
+}
+
+fn core<const N: usize, const C: usize, L: Layout<C>>(
+    sys: &System,
+    h: f64,
+    chirp: Chirp,
+) -> Core<N, C, L> {
+    Core {
+        integrator: Integrator::new(sys, h, chirp).without_audit(),
+        tracker: PeriodTracker::new(),
+    }
+}
+
+impl<const N: usize, const C: usize, L: Layout<C>> Core<N, C, L> {
+    /// Up to `n` steps, stopping after the first that completes a period.
+    #[inline]
+    fn run(&mut self, n: u64, done: &mut u64) -> Result<Option<PeriodPoint>, SimError> {
+        for _ in 0..n {
+            self.integrator.step();
+            *done += 1;
+            let it = &self.integrator;
+            let point = self.tracker.observe(
+                it.dynamics(),
+                it.state(),
+                it.time_s(),
+                it.theta_rad(),
+                it.cos_sin_theta(),
+                |t| it.omega_at(t),
+            );
+            if let Some(p) = point {
+                check_finite(&p.amp_m, p.t_s, p.f_hz, &it.dynamics().friction)?;
+                return Ok(Some(p));
+            }
+        }
+        Ok(None)
+    }
+}
+
+/// A sweep in progress. Pull it step by step ([`Sweep::step`]), in budgets ([`Study`]) or a
+/// period at a time (as an iterator); it can be dropped at any moment.
 #[derive(Debug, Clone)]
 pub struct Sweep {
-    integrator: Integrator,
-    tracker: PeriodTracker,
+    core: BySize<Core<2, 1, Pair>, Core<3, 2, Star>>,
     total_steps: u64,
     steps_done: u64,
     failed: bool,
@@ -22,7 +69,7 @@ pub struct Sweep {
 impl Sweep {
     /// A sweep over `p`'s frequency range in its direction. Validates `p`.
     pub fn new(p: &Params) -> Result<Self, ParamError> {
-        p.validate()?;
+        let system = rk4_system(p)?;
         if let Some(rpm) = p.rpm {
             return Err(ParamError::BadValue {
                 key: "rpm".into(),
@@ -44,17 +91,11 @@ impl Sweep {
             t0_s: 0.0,
         };
         Ok(Sweep {
-            integrator: Integrator::new(Couple::new(p), p.dt_s, chirp).without_audit(),
-            tracker: PeriodTracker::new(),
+            core: build_by_size!(system, core(&system, p.dt_s, chirp))?,
             total_steps,
             steps_done: 0,
             failed: false,
         })
-    }
-
-    /// The integrator (state, time, energy).
-    pub fn integrator(&self) -> &Integrator {
-        &self.integrator
     }
 
     /// Steps the whole sweep takes.
@@ -62,8 +103,60 @@ impl Sweep {
         self.total_steps
     }
 
-    /// Fraction done, 0 to 1.
-    pub fn progress(&self) -> f64 {
+    /// Steps not yet taken.
+    pub fn steps_left(&self) -> u64 {
+        if self.failed {
+            0
+        } else {
+            self.total_steps - self.steps_done
+        }
+    }
+
+    /// Time now [s].
+    pub fn time_s(&self) -> f64 {
+        by_size!(&self.core, c => c.integrator.time_s())
+    }
+
+    /// Excitation frequency now [Hz].
+    pub fn frequency_hz(&self) -> f64 {
+        by_size!(&self.core, c => c.integrator.omega_rad_s()) / TAU
+    }
+
+    /// The state now, as a [`Snapshot`].
+    pub fn snapshot(&self) -> Snapshot {
+        by_size!(&self.core, c => Snapshot::of(&c.integrator))
+    }
+
+    /// One RK4 step; returns the period that it completed, if any.
+    pub fn step(&mut self) -> Result<Option<PeriodPoint>, SimError> {
+        self.run(1)
+    }
+
+    /// Up to `n` steps, stopping after the first that completes a period.
+    fn run(&mut self, n: u64) -> Result<Option<PeriodPoint>, SimError> {
+        let n = n.min(self.steps_left());
+        let r = by_size!(&mut self.core, c => c.run(n, &mut self.steps_done));
+        self.failed |= r.is_err();
+        r
+    }
+}
+
+impl Study for Sweep {
+    type Point = PeriodPoint;
+
+    fn advance(&mut self, budget: u64, emit: &mut dyn FnMut(PeriodPoint)) -> Result<(), SimError> {
+        let end = self
+            .steps_done
+            .saturating_add(budget.min(self.steps_left()));
+        while self.steps_done < end {
+            if let Some(p) = self.run(end - self.steps_done)? {
+                emit(p);
+            }
+        }
+        Ok(())
+    }
+
+    fn progress(&self) -> f64 {
         if self.total_steps == 0 {
             1.0
         } else {
@@ -71,39 +164,8 @@ impl Sweep {
         }
     }
 
-    /// Whether the sweep has reached its end frequency (or failed).
-    pub fn is_finished(&self) -> bool {
+    fn is_finished(&self) -> bool {
         self.failed || self.steps_done >= self.total_steps
-    }
-
-    /// Excitation frequency now [Hz].
-    pub fn frequency_hz(&self) -> f64 {
-        self.integrator.omega_rad_s() / TAU
-    }
-
-    /// One RK4 step; returns the period that it completed, if any.
-    #[inline]
-    pub fn step(&mut self) -> Result<Option<PeriodPoint>, SimError> {
-        if self.is_finished() {
-            return Ok(None);
-        }
-        self.integrator.step();
-        self.steps_done += 1;
-        let it = &self.integrator;
-        let t = it.time_s();
-        let done = self.tracker.observe(
-            it.couple(),
-            it.state(),
-            t,
-            it.theta_rad(),
-            it.cos_sin_theta(),
-            |t| it.omega_at(t),
-        );
-        if let Some(Err(e)) = done.as_ref().map(|p| check_finite(p, it.couple())) {
-            self.failed = true;
-            return Err(e);
-        }
-        Ok(done)
     }
 }
 
@@ -113,7 +175,7 @@ impl Iterator for Sweep {
     /// Runs to the end of the next excitation period.
     fn next(&mut self) -> Option<Self::Item> {
         while !self.is_finished() {
-            match self.step() {
+            match self.run(u64::MAX) {
                 Ok(Some(p)) => return Some(Ok(p)),
                 Ok(None) => {}
                 Err(e) => return Some(Err(e)),

@@ -228,7 +228,7 @@ impl Curve {
     }
     fn push(&mut self, p: PeriodPoint) {
         for i in 0..3 {
-            self.series_mm[i].push((p.f_hz, p.amp_m[i] * 1e3));
+            self.series_mm[i].push((p.f_hz, p.amp_m.get(i).copied().unwrap_or(0.0) * 1e3));
         }
         self.points.push(p);
     }
@@ -592,8 +592,10 @@ impl App {
 
     /// Time delay Δt = φ/ω of the second force at the current frequency [s].
     pub fn delay_s(&self) -> f64 {
-        let ex = crate::model::Excitation::new(self.params.f0_n, self.params.blade_ratio());
-        ex.time_delay_s(std::f64::consts::TAU * self.frequency_hz.max(1e-9))
+        crate::model::excitation::time_delay_s(
+            self.params.blade_ratio(),
+            std::f64::consts::TAU * self.frequency_hz.max(1e-9),
+        )
     }
 
     /// Map a key to an action given the mode.
@@ -1056,9 +1058,9 @@ mod tests {
         a.current.push(PeriodPoint {
             f_hz: 112.0,
             t_s: 1.0,
-            amp_m: [1e-3, 1e-3, 0.0],
-            arel_m: [0.0; 2],
-            phase_deg: [0.0; 3],
+            amp_m: vec![1e-3, 1e-3, 0.0],
+            arel_m: vec![0.0; 2],
+            phase_deg: vec![0.0; 3],
         });
     }
 

@@ -10,7 +10,7 @@ use std::thread::{self, JoinHandle};
 use std::time::{Duration, Instant};
 
 use crate::model::params::Params;
-use crate::sim::{PeriodPoint, Sweep};
+use crate::sim::{PeriodPoint, Study, Sweep};
 
 use super::app::App;
 
@@ -41,22 +41,14 @@ pub struct Sample {
 impl Sample {
     /// The sample of the sweep's current state.
     pub fn of(sweep: &Sweep) -> Self {
-        let it = sweep.integrator();
-        let s = it.state();
-        let c = it.couple();
-        let vrel = |k: usize| {
-            if k < c.contacts {
-                c.relative_velocity(s, k)
-            } else {
-                0.0
-            }
-        };
+        let s = sweep.snapshot();
+        let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0);
         Sample {
-            t_s: it.time_s(),
-            theta_rad: it.theta_rad(),
-            y_m: s.y,
-            vrel_m_s: [vrel(0), vrel(1)],
-            g_n: it.eval_now().g,
+            t_s: s.t_s,
+            theta_rad: s.theta_rad,
+            y_m: std::array::from_fn(|i| at(&s.y_m, i)),
+            vrel_m_s: std::array::from_fn(|i| at(&s.vrel_m_s, i)),
+            g_n: std::array::from_fn(|i| at(&s.g_n, i)),
         }
     }
 }
@@ -307,7 +299,7 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
             let mut ok = send(Report::Chunk {
                 samples: chunk.samples,
                 points: chunk.points,
-                t_s: r.sweep.integrator().time_s(),
+                t_s: r.sweep.time_s(),
                 f_hz: r.sweep.frequency_hz(),
                 progress: r.sweep.progress(),
                 achieved_speed,
@@ -380,7 +372,7 @@ impl SyncDriver {
                 report: Report::Chunk {
                     samples: chunk.samples,
                     points: chunk.points,
-                    t_s: r.sweep.integrator().time_s(),
+                    t_s: r.sweep.time_s(),
                     f_hz: r.sweep.frequency_hz(),
                     progress: r.sweep.progress(),
                     achieved_speed: None,

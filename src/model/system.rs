@@ -1,0 +1,202 @@
+//! The system: *what* is simulated, in one general description that every solver reads.
+//!
+//! Bodies (mass, stiffness to ground, viscous damping to ground), linear couplings between two
+//! bodies (spring and damper), friction contacts between two bodies, and harmonic forcing per
+//! body. A contact `c` joins bodies `a` and `b`: its relative velocity is v_c = ẏ_a − ẏ_b and its
+//! friction force g_c acts as −g_c on body a and +g_c on body b, so friction power Σ g_c·v_c is
+//! never negative. The shapes (direct contact, friction element, …) are built from parameters in
+//! [`super::topology`]; nothing else knows them.
+
+use nalgebra::DMatrix;
+
+use super::excitation::cos_sin_turns;
+use super::friction::Friction;
+
+/// One body: a 1-DOF oscillator to ground.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Body {
+    /// Mass [kg].
+    pub mass_kg: f64,
+    /// Stiffness to ground [N/m].
+    pub stiffness_n_m: f64,
+    /// Viscous damping to ground [N s/m].
+    pub damping_ns_m: f64,
+}
+
+/// A linear spring and damper between bodies `a` and `b` (a disk coupling, for instance).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coupling {
+    /// First body.
+    pub a: usize,
+    /// Second body.
+    pub b: usize,
+    /// Spring stiffness [N/m], acting on y_a − y_b.
+    pub stiffness_n_m: f64,
+    /// Damper coefficient [N s/m], acting on ẏ_a − ẏ_b.
+    pub damping_ns_m: f64,
+}
+
+/// A dry-friction contact between bodies `a` and `b` (see the module docs for signs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Contact {
+    /// The body on which −g acts.
+    pub a: usize,
+    /// The body on which +g acts.
+    pub b: usize,
+    /// Coulomb friction force f·FN [N].
+    pub ft_n: f64,
+}
+
+/// Harmonic forcing of one body: F = amplitude·cos(θ − 2π·delay_turns).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Forcing {
+    /// The body forced.
+    pub body: usize,
+    /// Amplitude [N].
+    pub amplitude_n: f64,
+    /// Phase delay in turns (the paper's ls/lr for the second blade); the delay is 2π·this.
+    pub delay_turns: f64,
+}
+
+impl Forcing {
+    /// (cos φ, sin φ) of the delay φ = 2π·delay_turns, exact at quarter turns.
+    pub fn cos_sin_delay(&self) -> (f64, f64) {
+        cos_sin_turns(self.delay_turns)
+    }
+}
+
+/// The whole description: bodies, couplings, contacts, forcing and the friction law.
+#[derive(Debug, Clone, PartialEq)]
+pub struct System {
+    /// The bodies; a body's index is its number minus one (y1 is body 0).
+    pub bodies: Vec<Body>,
+    /// Linear couplings between bodies.
+    pub couplings: Vec<Coupling>,
+    /// Friction contacts.
+    pub contacts: Vec<Contact>,
+    /// Forcing, at most one entry per body.
+    pub forcing: Vec<Forcing>,
+    /// The friction law of every contact.
+    pub friction: Friction,
+}
+
+impl System {
+    /// Number of bodies (degrees of freedom).
+    pub fn dof(&self) -> usize {
+        self.bodies.len()
+    }
+
+    /// Mass, damping and stiffness matrices (M, D, K) of the linear part: bodies and couplings,
+    /// friction left out.
+    pub fn linear_matrices(&self) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+        let n = self.dof();
+        let mut m = DMatrix::zeros(n, n);
+        let mut d = DMatrix::zeros(n, n);
+        let mut k = DMatrix::zeros(n, n);
+        for (i, b) in self.bodies.iter().enumerate() {
+            m[(i, i)] = b.mass_kg;
+            d[(i, i)] = b.damping_ns_m;
+            k[(i, i)] = b.stiffness_n_m;
+        }
+        for c in &self.couplings {
+            add_between(&mut k, c.a, c.b, c.stiffness_n_m);
+            add_between(&mut d, c.a, c.b, c.damping_ns_m);
+        }
+        (m, d, k)
+    }
+
+    /// The damping matrix with each contact's friction replaced by its stiffest linear slope
+    /// Ft·s′(0) (smooth laws only; `None` for the stick and sign laws, whose slope is unbounded).
+    pub fn damping_with_friction_slope(&self) -> Option<DMatrix<f64>> {
+        let slope = self.friction.slope_at_zero()?;
+        let (_, mut d, _) = self.linear_matrices();
+        for c in &self.contacts {
+            add_between(&mut d, c.a, c.b, c.ft_n * slope);
+        }
+        Some(d)
+    }
+
+    /// Kinetic plus potential energy [J] of displacements `y` [m] and velocities `v` [m/s].
+    pub fn stored_energy(&self, y: &[f64], v: &[f64]) -> f64 {
+        let bodies: f64 = self
+            .bodies
+            .iter()
+            .enumerate()
+            .map(|(i, b)| 0.5 * (b.mass_kg * v[i] * v[i] + b.stiffness_n_m * y[i] * y[i]))
+            .sum();
+        let springs: f64 = self
+            .couplings
+            .iter()
+            .map(|c| 0.5 * c.stiffness_n_m * (y[c.a] - y[c.b]).powi(2))
+            .sum();
+        bodies + springs
+    }
+
+    /// The largest friction force of any contact [N].
+    pub fn max_ft_n(&self) -> f64 {
+        self.contacts.iter().map(|c| c.ft_n).fold(0.0, f64::max)
+    }
+}
+
+/// Adds `x` between bodies a and b: +x on the diagonal entries, −x off the diagonal.
+fn add_between(m: &mut DMatrix<f64>, a: usize, b: usize, x: f64) {
+    m[(a, a)] += x;
+    m[(b, b)] += x;
+    m[(a, b)] -= x;
+    m[(b, a)] -= x;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::friction::Law;
+
+    fn two_bodies() -> System {
+        let body = Body {
+            mass_kg: 0.2,
+            stiffness_n_m: 1e5,
+            damping_ns_m: 0.1,
+        };
+        System {
+            bodies: vec![body, body],
+            couplings: vec![Coupling {
+                a: 0,
+                b: 1,
+                stiffness_n_m: 50.0,
+                damping_ns_m: 0.0,
+            }],
+            contacts: vec![Contact {
+                a: 0,
+                b: 1,
+                ft_n: 0.3,
+            }],
+            forcing: vec![],
+            friction: Friction::new(Law::Tanh, 0.5, 0.0),
+        }
+    }
+
+    #[test]
+    fn couplings_enter_stiffness_as_a_symmetric_pair() {
+        let (m, d, k) = two_bodies().linear_matrices();
+        assert_eq!(m[(0, 0)], 0.2);
+        assert_eq!(d[(1, 1)], 0.1);
+        assert_eq!(k[(0, 0)], 1e5 + 50.0);
+        assert_eq!(k[(0, 1)], -50.0);
+        assert_eq!(k, k.transpose());
+    }
+
+    #[test]
+    fn friction_slope_is_a_damper_between_the_contact_bodies() {
+        let d = two_bodies().damping_with_friction_slope().unwrap();
+        assert!((d[(0, 1)] + 0.3 / 0.5).abs() < 1e-15);
+        assert!((d[(0, 0)] - (0.1 + 0.3 / 0.5)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn stored_energy_counts_the_coupling_spring() {
+        let s = two_bodies();
+        let e = s.stored_energy(&[1e-3, -1e-3], &[0.0, 0.0]);
+        let expect = 2.0 * 0.5 * 1e5 * 1e-6 + 0.5 * 50.0 * 4e-6;
+        assert!((e - expect).abs() < 1e-15);
+    }
+}
