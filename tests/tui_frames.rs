@@ -4,7 +4,7 @@
 use blade_couple::preset::Preset;
 use blade_couple::tui::app::{Action, App, DisplayOptions, Mode, RunState};
 use blade_couple::tui::draw::draw;
-use blade_couple::tui::worker::SyncDriver;
+use blade_couple::tui::driver::SyncDriver;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};

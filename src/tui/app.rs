@@ -10,7 +10,7 @@ use crate::model::params::{Kind, Model, ParamError, Params, SPECS, Spec};
 use crate::preset::Preset;
 use crate::sim::{PeriodPoint, Sweep};
 
-use super::worker::{Command, Report, Sample, Tagged};
+use super::protocol::{Command, Report, Sample, Tagged};
 
 /// Simulation run state as last reported by the worker.
 #[derive(Debug, Clone, PartialEq)]

@@ -13,8 +13,8 @@ use crate::model::{Direction, Params};
 use super::app::{
     App, KEY_TABLE, MarkerChoice, Mode, RunState, Signal, curve_labels, format_number,
 };
+use super::protocol::SCOPE_PERIODS;
 use super::scope;
-use super::worker::SCOPE_PERIODS;
 
 type Series = Vec<(f64, f64)>;
 

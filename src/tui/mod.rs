@@ -1,11 +1,15 @@
 //! The terminal explorer: live sweeps on a worker thread, charts, keys for every parameter.
 //!
 //! [`app`] holds pure state and the key table, [`draw`] renders it (a pure function),
-//! [`worker`] owns the engine on its own thread, [`scope`] triggers the time-history window on
-//! the excitation phase. This module owns the terminal: set-up, the event loop, signals.
+//! [`worker`] owns the engine on its own thread and talks to the UI only through the messages
+//! of [`protocol`], [`driver`] plays an app synchronously (tests, frames), [`scope`] triggers
+//! the time-history window on the excitation phase. This module owns the terminal: set-up, the
+//! event loop, signals.
 
 pub mod app;
 pub mod draw;
+pub mod driver;
+pub mod protocol;
 pub mod scope;
 pub mod worker;
 

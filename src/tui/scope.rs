@@ -3,7 +3,7 @@
 use std::collections::VecDeque;
 use std::f64::consts::TAU;
 
-use super::worker::Sample;
+use super::protocol::Sample;
 
 /// Start of the triggered window in excitation periods (an integer k, the
 /// window is θ ∈ [2πk, 2π(k+n)]). It is the most recent rising crossing of θ

@@ -2,8 +2,10 @@
 //!
 //! The UI sends [`Command`]s over one channel and drains [`Tagged`] reports from another with
 //! `try_recv`; the worker polls its commands with `try_recv` between engine chunks. Neither side
-//! ever blocks on the other. [`drive`] is the one place that steps the engine; tests call it
-//! synchronously through [`SyncDriver`], so frames are deterministic.
+//! ever blocks on the other. [`drive`] is the one place that steps the engine and [`Run`] the one
+//! place that turns its chunks into reports; tests run both synchronously through
+//! [`SyncDriver`](super::driver::SyncDriver), so frames are deterministic. The messages are in
+//! [`protocol`](super::protocol); this module knows nothing of the UI's state.
 
 use std::sync::mpsc::{self, Receiver, Sender, TryRecvError};
 use std::thread::{self, JoinHandle};
@@ -12,10 +14,8 @@ use std::time::{Duration, Instant};
 use crate::model::params::Params;
 use crate::sim::{PeriodPoint, Sweep};
 
-use super::app::App;
+use super::protocol::{Command, Report, SCOPE_PERIODS, Sample, Tagged};
 
-/// Excitation periods shown in the triggered time-history window.
-pub const SCOPE_PERIODS: usize = 4;
 /// Decimated time-history samples per excitation period (about what a wide chart resolves).
 const SAMPLES_PER_PERIOD: f64 = 48.0;
 /// Wall time the worker aims to spend in one engine chunk at full speed.
@@ -23,95 +23,25 @@ const CHUNK_WALL: Duration = Duration::from_millis(15);
 /// Window over which the achieved speed is measured.
 const SPEED_WINDOW: Duration = Duration::from_millis(500);
 
-/// One decimated time-history sample.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Sample {
-    /// Time [s].
-    pub t_s: f64,
-    /// Excitation phase θ [rad] (grows by 2π per period); the scope triggers on it.
-    pub theta_rad: f64,
-    /// Displacements y1, y2, y3 [m] (y3 = 0 for direct contact).
-    pub y_m: [f64; 3],
-    /// Relative velocity of each contact [m/s]: v1 − v2 (direct), or v1 − v3 and v2 − v3.
-    pub vrel_m_s: [f64; 2],
-    /// Friction force of each contact [N].
-    pub g_n: [f64; 2],
-}
-
-impl Sample {
-    /// The sample of the sweep's current state.
-    pub fn of(sweep: &Sweep) -> Self {
-        let it = sweep.integrator();
-        let s = it.state();
-        let c = it.couple();
-        let vrel = |k: usize| {
-            if k < c.contacts {
-                c.relative_velocity(s, k)
-            } else {
-                0.0
-            }
-        };
-        Sample {
-            t_s: it.time_s(),
-            theta_rad: it.theta_rad(),
-            y_m: s.y,
-            vrel_m_s: [vrel(0), vrel(1)],
-            g_n: it.eval_now().g,
+/// The sample of the sweep's current state.
+fn sample_of(sweep: &Sweep) -> Sample {
+    let it = sweep.integrator();
+    let s = it.state();
+    let c = it.couple();
+    let vrel = |k: usize| {
+        if k < c.contacts {
+            c.relative_velocity(s, k)
+        } else {
+            0.0
         }
+    };
+    Sample {
+        t_s: it.time_s(),
+        theta_rad: it.theta_rad(),
+        y_m: s.y,
+        vrel_m_s: [vrel(0), vrel(1)],
+        g_n: it.eval_now().g,
     }
-}
-
-/// UI → worker.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Command {
-    /// (Re)start a sweep; reports carry `run_id`, so the UI drops those of older runs.
-    Start {
-        /// Tag of the run.
-        run_id: u64,
-        /// Its parameters.
-        params: Box<Params>,
-    },
-    /// Stop stepping until [`Command::Resume`].
-    Pause,
-    /// Continue stepping.
-    Resume,
-    /// Simulated seconds per wall second; `None` = as fast as the machine goes.
-    SetSpeed(Option<f64>),
-    /// End the worker thread.
-    Stop,
-}
-
-/// Worker → UI.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Report {
-    /// What one engine chunk produced.
-    Chunk {
-        /// Decimated time samples (only the chunk's tail at high speed).
-        samples: Vec<Sample>,
-        /// Completed excitation periods.
-        points: Vec<PeriodPoint>,
-        /// Simulated time [s].
-        t_s: f64,
-        /// Excitation frequency [Hz].
-        f_hz: f64,
-        /// Fraction of the sweep done.
-        progress: f64,
-        /// Measured simulated seconds per wall second, when a window completed.
-        achieved_speed: Option<f64>,
-    },
-    /// The sweep reached its end frequency.
-    Finished,
-    /// The parameters were refused or the run diverged.
-    Failed(String),
-}
-
-/// A report with the run it belongs to.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Tagged {
-    /// The run.
-    pub run_id: u64,
-    /// What happened.
-    pub report: Report,
 }
 
 /// Which steps of the engine become time samples.
@@ -171,7 +101,7 @@ pub fn drive(sweep: &mut Sweep, n: u64, sampler: &mut Sampler) -> Chunk {
         }
         sampler.counter += 1;
         if n - i <= sampler.tail_steps && sampler.counter.is_multiple_of(sampler.decimation) {
-            chunk.samples.push(Sample::of(sweep));
+            chunk.samples.push(sample_of(sweep));
         }
     }
     chunk
@@ -211,7 +141,9 @@ pub fn spawn() -> WorkerHandle {
     }
 }
 
-struct Run {
+/// One sweep being played: the engine, its sampler and the run's tag. The worker thread and
+/// [`SyncDriver`](super::driver::SyncDriver) step it the same way.
+pub struct Run {
     id: u64,
     sweep: Sweep,
     sampler: Sampler,
@@ -219,15 +151,58 @@ struct Run {
     done: bool,
 }
 
-fn start(run_id: u64, params: &Params) -> Result<Run, String> {
-    let sweep = Sweep::new(params).map_err(|e| e.to_string())?;
-    Ok(Run {
-        id: run_id,
-        sweep,
-        sampler: Sampler::for_params(params),
-        dt_s: params.dt_s,
-        done: false,
-    })
+impl Run {
+    /// A run of `params` tagged `run_id`; the engine's refusal as text.
+    pub fn start(run_id: u64, params: &Params) -> Result<Self, String> {
+        let sweep = Sweep::new(params).map_err(|e| e.to_string())?;
+        Ok(Run {
+            id: run_id,
+            sweep,
+            sampler: Sampler::for_params(params),
+            dt_s: params.dt_s,
+            done: false,
+        })
+    }
+
+    /// RK4 step [s].
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+
+    /// Whether the run finished or failed (it steps no further).
+    pub fn is_done(&self) -> bool {
+        self.done
+    }
+
+    /// Advances the sweep by up to `n` RK4 steps.
+    pub fn drive(&mut self, n: u64) -> Chunk {
+        drive(&mut self.sweep, n, &mut self.sampler)
+    }
+
+    /// The reports of a chunk just driven: the chunk itself, then [`Report::Failed`] or
+    /// [`Report::Finished`] if the run ended with it.
+    pub fn reports(&mut self, chunk: Chunk, achieved_speed: Option<f64>) -> Vec<Tagged> {
+        let tag = |report| Tagged {
+            run_id: self.id,
+            report,
+        };
+        let mut out = vec![tag(Report::Chunk {
+            samples: chunk.samples,
+            points: chunk.points,
+            t_s: self.sweep.integrator().time_s(),
+            f_hz: self.sweep.frequency_hz(),
+            progress: self.sweep.progress(),
+            achieved_speed,
+        })];
+        if let Some(msg) = chunk.error {
+            self.done = true;
+            out.push(tag(Report::Failed(msg)));
+        } else if self.sweep.is_finished() {
+            self.done = true;
+            out.push(tag(Report::Finished));
+        }
+        out
+    }
 }
 
 fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
@@ -244,7 +219,7 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
                 Ok(Command::Start { run_id, params }) => {
                     paused = false;
                     budget_s = 0.0;
-                    run = match start(run_id, &params) {
+                    run = match Run::start(run_id, &params) {
                         Ok(r) => Some(r),
                         Err(msg) => {
                             let _ = reports.send(Tagged {
@@ -286,7 +261,7 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
         };
         if n > 0 {
             let started = Instant::now();
-            let chunk = drive(&mut r.sweep, n, &mut r.sampler);
+            let chunk = r.drive(n);
             let took = started.elapsed();
             if n == max_chunk {
                 if took < CHUNK_WALL / 2 {
@@ -302,22 +277,9 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
                 (window_start, window_sim_s) = (Instant::now(), 0.0);
                 a
             });
-            let id = r.id;
-            let send = |report| reports.send(Tagged { run_id: id, report }).is_ok();
-            let mut ok = send(Report::Chunk {
-                samples: chunk.samples,
-                points: chunk.points,
-                t_s: r.sweep.integrator().time_s(),
-                f_hz: r.sweep.frequency_hz(),
-                progress: r.sweep.progress(),
-                achieved_speed,
-            });
-            if let Some(msg) = chunk.error {
-                r.done = true;
-                ok &= send(Report::Failed(msg));
-            } else if r.sweep.is_finished() {
-                r.done = true;
-                ok &= send(Report::Finished);
+            let mut ok = true;
+            for t in r.reports(chunk, achieved_speed) {
+                ok &= reports.send(t).is_ok();
             }
             if !ok {
                 return; // The UI is gone.
@@ -326,85 +288,6 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
         if speed.is_some() {
             thread::sleep(Duration::from_millis(5));
         }
-    }
-}
-
-/// Runs the app's commands on the calling thread, for deterministic tests and frames: the
-/// same [`drive`] as the worker, with no clock.
-#[derive(Default)]
-pub struct SyncDriver {
-    run: Option<Run>,
-}
-
-impl SyncDriver {
-    /// A driver with no run.
-    pub fn new() -> Self {
-        Self::default()
-    }
-
-    fn take_commands(&mut self, app: &mut App) {
-        for cmd in app.take_commands() {
-            if let Command::Start { run_id, params } = cmd {
-                self.run = match start(run_id, &params) {
-                    Ok(r) => Some(r),
-                    Err(msg) => {
-                        app.apply_report(Tagged {
-                            run_id,
-                            report: Report::Failed(msg),
-                        });
-                        None
-                    }
-                };
-            }
-        }
-    }
-
-    /// Simulates up to `sim_s` seconds (over as many runs as the app starts on its own, as a
-    /// preset family does), feeding every report to `app`. Returns the seconds simulated.
-    pub fn run_for(&mut self, app: &mut App, sim_s: f64) -> f64 {
-        let mut left = sim_s;
-        loop {
-            self.take_commands(app);
-            let Some(r) = self.run.as_mut().filter(|r| !r.done) else {
-                return sim_s - left;
-            };
-            let n = ((left / r.dt_s).round() as u64).min(20_000);
-            if n == 0 {
-                return sim_s - left;
-            }
-            let chunk = drive(&mut r.sweep, n, &mut r.sampler);
-            left -= n as f64 * r.dt_s;
-            let id = r.id;
-            app.apply_report(Tagged {
-                run_id: id,
-                report: Report::Chunk {
-                    samples: chunk.samples,
-                    points: chunk.points,
-                    t_s: r.sweep.integrator().time_s(),
-                    f_hz: r.sweep.frequency_hz(),
-                    progress: r.sweep.progress(),
-                    achieved_speed: None,
-                },
-            });
-            if let Some(msg) = chunk.error {
-                r.done = true;
-                app.apply_report(Tagged {
-                    run_id: id,
-                    report: Report::Failed(msg),
-                });
-            } else if r.sweep.is_finished() {
-                r.done = true;
-                app.apply_report(Tagged {
-                    run_id: id,
-                    report: Report::Finished,
-                });
-            }
-        }
-    }
-
-    /// Runs until the app starts no further run.
-    pub fn run_to_end(&mut self, app: &mut App) {
-        self.run_for(app, f64::INFINITY.min(1e7));
     }
 }
 

@@ -1,0 +1,62 @@
+//! Runs an [`App`]'s commands on the calling thread, for deterministic tests and frames: the
+//! worker's own [`Run`], with no clock and no thread.
+
+use super::app::App;
+use super::protocol::{Command, Report, Tagged};
+use super::worker::Run;
+
+/// Plays what an [`App`] asks for, synchronously.
+#[derive(Default)]
+pub struct SyncDriver {
+    run: Option<Run>,
+}
+
+impl SyncDriver {
+    /// A driver with no run.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    fn take_commands(&mut self, app: &mut App) {
+        for cmd in app.take_commands() {
+            if let Command::Start { run_id, params } = cmd {
+                self.run = match Run::start(run_id, &params) {
+                    Ok(r) => Some(r),
+                    Err(msg) => {
+                        app.apply_report(Tagged {
+                            run_id,
+                            report: Report::Failed(msg),
+                        });
+                        None
+                    }
+                };
+            }
+        }
+    }
+
+    /// Simulates up to `sim_s` seconds (over as many runs as the app starts on its own, as a
+    /// preset family does), feeding every report to `app`. Returns the seconds simulated.
+    pub fn run_for(&mut self, app: &mut App, sim_s: f64) -> f64 {
+        let mut left = sim_s;
+        loop {
+            self.take_commands(app);
+            let Some(r) = self.run.as_mut().filter(|r| !r.is_done()) else {
+                return sim_s - left;
+            };
+            let n = ((left / r.dt_s()).round() as u64).min(20_000);
+            if n == 0 {
+                return sim_s - left;
+            }
+            let chunk = r.drive(n);
+            left -= n as f64 * r.dt_s();
+            for t in r.reports(chunk, None) {
+                app.apply_report(t);
+            }
+        }
+    }
+
+    /// Runs until the app starts no further run.
+    pub fn run_to_end(&mut self, app: &mut App) {
+        self.run_for(app, f64::INFINITY.min(1e7));
+    }
+}

@@ -1,0 +1,80 @@
+//! The messages between the UI thread and the simulation worker, and what both sides agree on.
+//!
+//! The UI sends [`Command`]s; the worker answers with [`Report`]s, each [`Tagged`] with the run it
+//! belongs to so the UI can drop those of older runs. Plain data: neither side's code is needed
+//! to read or build them.
+
+use crate::model::params::Params;
+use crate::sim::PeriodPoint;
+
+/// Excitation periods shown in the triggered time-history window (the worker samples enough
+/// of each chunk's tail to fill it).
+pub const SCOPE_PERIODS: usize = 4;
+
+/// One decimated time-history sample.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Sample {
+    /// Time [s].
+    pub t_s: f64,
+    /// Excitation phase θ [rad] (grows by 2π per period); the scope triggers on it.
+    pub theta_rad: f64,
+    /// Displacements y1, y2, y3 [m] (y3 = 0 for direct contact).
+    pub y_m: [f64; 3],
+    /// Relative velocity of each contact [m/s]: v1 − v2 (direct), or v1 − v3 and v2 − v3.
+    pub vrel_m_s: [f64; 2],
+    /// Friction force of each contact [N].
+    pub g_n: [f64; 2],
+}
+
+/// UI → worker.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Command {
+    /// (Re)start a sweep; reports carry `run_id`, so the UI drops those of older runs.
+    Start {
+        /// Tag of the run.
+        run_id: u64,
+        /// Its parameters.
+        params: Box<Params>,
+    },
+    /// Stop stepping until [`Command::Resume`].
+    Pause,
+    /// Continue stepping.
+    Resume,
+    /// Simulated seconds per wall second; `None` = as fast as the machine goes.
+    SetSpeed(Option<f64>),
+    /// End the worker thread.
+    Stop,
+}
+
+/// Worker → UI.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Report {
+    /// What one engine chunk produced.
+    Chunk {
+        /// Decimated time samples (only the chunk's tail at high speed).
+        samples: Vec<Sample>,
+        /// Completed excitation periods.
+        points: Vec<PeriodPoint>,
+        /// Simulated time [s].
+        t_s: f64,
+        /// Excitation frequency [Hz].
+        f_hz: f64,
+        /// Fraction of the sweep done.
+        progress: f64,
+        /// Measured simulated seconds per wall second, when a window completed.
+        achieved_speed: Option<f64>,
+    },
+    /// The sweep reached its end frequency.
+    Finished,
+    /// The parameters were refused or the run diverged.
+    Failed(String),
+}
+
+/// A report with the run it belongs to.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tagged {
+    /// The run.
+    pub run_id: u64,
+    /// What happened.
+    pub report: Report,
+}
