@@ -2,9 +2,11 @@
 //! simulated time (no clock, no threads), so every frame is deterministic.
 
 use blade_couple::preset::Preset;
-use blade_couple::tui::app::{Action, App, DisplayOptions, Mode, RunState};
+use blade_couple::tui::app::{App, Mode, RunState};
+use blade_couple::tui::display::DisplayOptions;
 use blade_couple::tui::draw::draw;
 use blade_couple::tui::driver::SyncDriver;
+use blade_couple::tui::keys::Action;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};

@@ -10,11 +10,13 @@ use ratatui::widgets::{Axis, Block, Borders, Chart, Clear, Dataset, GraphType, P
 use crate::model::params::{Kind, Model};
 use crate::model::{Direction, Params};
 
-use super::app::{
-    App, KEY_TABLE, MarkerChoice, Mode, RunState, Signal, curve_labels, format_number,
-};
+use super::app::{App, Mode, RunState, Signal};
+use super::curves::curve_labels;
+use super::display::MarkerChoice;
+use super::keys::KEY_TABLE;
 use super::protocol::SCOPE_PERIODS;
 use super::scope;
+use super::stepping::format_number;
 
 type Series = Vec<(f64, f64)>;
 

@@ -1,16 +1,23 @@
 //! The terminal explorer: live sweeps on a worker thread, charts, keys for every parameter.
 //!
-//! [`app`] holds pure state and the key table, [`draw`] renders it (a pure function),
-//! [`worker`] owns the engine on its own thread and talks to the UI only through the messages
-//! of [`protocol`], [`driver`] plays an app synchronously (tests, frames), [`scope`] triggers
-//! the time-history window on the excitation phase. This module owns the terminal: set-up, the
-//! event loop, signals.
+//! [`app`] holds pure state and how actions change it, [`keys`] the one key table,
+//! [`display`] the start-up display options, [`curves`] the response curves and their labels,
+//! [`stepping`] the parameter rows, [`export`] the curves' CSV; [`draw`] renders the state (a
+//! pure function). [`worker`] owns the engine on its own thread and talks to the UI only through
+//! the messages of [`protocol`]; [`driver`] plays an app synchronously (tests, frames); [`scope`]
+//! triggers the time-history window on the excitation phase. This module owns the terminal:
+//! set-up, the event loop, signals.
 
 pub mod app;
+pub mod curves;
+pub mod display;
 pub mod draw;
 pub mod driver;
+pub mod export;
+pub mod keys;
 pub mod protocol;
 pub mod scope;
+pub mod stepping;
 pub mod worker;
 
 use std::io;
@@ -29,7 +36,8 @@ use ratatui::crossterm::terminal::{BeginSynchronizedUpdate, EndSynchronizedUpdat
 use crate::export::atomic::write_atomic;
 use crate::preset::Preset;
 
-use app::{App, DisplayOptions, MarkerChoice, RunState};
+use app::{App, RunState};
+use display::{DisplayOptions, MarkerChoice};
 use worker::WorkerHandle;
 
 /// Largest redraw rate.
@@ -242,8 +250,9 @@ fn export_csv(app: &App) -> String {
         .map(|d| d.as_secs())
         .unwrap_or(0);
     let path = PathBuf::from(format!("blade-couple-curves-{secs}.csv"));
-    let bytes = app::curves_csv(app);
-    let curves = app.curves().iter().filter(|c| !c.is_empty()).count();
+    let curves = app.curves();
+    let bytes = export::curves_csv(&curves);
+    let curves = curves.iter().filter(|c| !c.is_empty()).count();
     match write_atomic(&path, &bytes) {
         Ok(()) => format!("exported {curves} curve(s) to {}", path.display()),
         Err(e) => format!("export to {} failed: {e}", path.display()),

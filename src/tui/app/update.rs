@@ -1,0 +1,471 @@
+//! What keys and actions do to the [`App`]: the key → action mapping per mode, and each
+//! action's effect on the state (parameter changes, which restart the run, included).
+
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+
+use crate::model::params::{Model, ParamError, Params};
+use crate::sim::Sweep;
+use crate::tui::keys::{Action, KEY_TABLE};
+use crate::tui::protocol::Command;
+use crate::tui::stepping::stepped;
+
+use super::{App, Mode, RunState, SPEED_STEPS, Signal};
+
+impl App {
+    /// Map a key to an action given the mode.
+    pub fn action_for_key(&self, ev: &KeyEvent) -> Option<Action> {
+        if ev.code == KeyCode::Char('c') && ev.modifiers.contains(KeyModifiers::CONTROL) {
+            return Some(Action::ForceQuit);
+        }
+        match &self.mode {
+            Mode::Input { .. } => match ev.code {
+                KeyCode::Enter => Some(Action::Accept),
+                KeyCode::Esc => Some(Action::Cancel),
+                KeyCode::Backspace => Some(Action::InputBackspace),
+                KeyCode::Char(c) => Some(Action::InputChar(c)),
+                _ => None,
+            },
+            Mode::Presets { .. } => match ev.code {
+                KeyCode::Enter => Some(Action::Accept),
+                KeyCode::Esc | KeyCode::Char('q') | KeyCode::Char('p') => Some(Action::Cancel),
+                KeyCode::Down | KeyCode::Char('j') => Some(Action::SelectNext),
+                KeyCode::Up | KeyCode::Char('k') => Some(Action::SelectPrev),
+                _ => None,
+            },
+            Mode::Normal if self.show_help => match ev.code {
+                KeyCode::Esc | KeyCode::Char('q') | KeyCode::Char('?') => Some(Action::ToggleHelp),
+                _ => None,
+            },
+            Mode::Normal => KEY_TABLE
+                .iter()
+                .find(|b| b.keys.iter().any(|k| k.matches(ev)))
+                .map(|b| b.action),
+        }
+    }
+
+    /// A key event: the action it maps to, if any, applied. Any key ends the demo.
+    pub fn handle_key(&mut self, ev: &KeyEvent) {
+        if self.demo {
+            self.demo = false;
+            self.message = Some("demo stopped: the keys are yours".into());
+        }
+        if let Some(a) = self.action_for_key(ev) {
+            self.update(a);
+        }
+    }
+
+    /// Applies one action.
+    pub fn update(&mut self, action: Action) {
+        if action == Action::ForceQuit {
+            self.should_quit = true;
+            return;
+        }
+        match self.mode.clone() {
+            Mode::Input { text } => self.update_input(action, text),
+            Mode::Presets { selected } => self.update_presets(action, selected),
+            Mode::Normal => self.update_normal(action),
+        }
+    }
+
+    fn update_normal(&mut self, action: Action) {
+        use Action::*;
+        if self.show_help {
+            if action == ToggleHelp {
+                self.show_help = false;
+            }
+            return;
+        }
+        self.param_error = None;
+        let n = self.visible().len();
+        match action {
+            SelectNext => self.selected = (self.selected + 1) % n,
+            SelectPrev => self.selected = (self.selected + n - 1) % n,
+            IncreaseFine => self.nudge(1, false),
+            DecreaseFine => self.nudge(-1, false),
+            IncreaseCoarse => self.nudge(1, true),
+            DecreaseCoarse => self.nudge(-1, true),
+            StartInput => {
+                self.mode = Mode::Input {
+                    text: String::new(),
+                }
+            }
+            SwitchModel => {
+                let other = match self.params.model {
+                    Model::Direct => "element",
+                    Model::Element => "direct",
+                };
+                self.change("model", other);
+            }
+            CycleLaw => self.cycle_law(),
+            TogglePause => match self.run_state {
+                RunState::Running => {
+                    self.run_state = RunState::Paused;
+                    self.commands.push(Command::Pause);
+                }
+                RunState::Paused => {
+                    self.run_state = RunState::Running;
+                    self.commands.push(Command::Resume);
+                }
+                RunState::Finished | RunState::Error(_) => self.restart(),
+            },
+            Restart => self.restart(),
+            FlipDirection => {
+                let other = match self.params.direction {
+                    crate::model::Direction::Up => "down",
+                    crate::model::Direction::Down => "up",
+                };
+                self.change("direction", other);
+            }
+            Slower => {
+                self.speed_index = self.speed_index.saturating_sub(1);
+                self.commands.push(Command::SetSpeed(self.speed()));
+            }
+            Faster => {
+                self.speed_index = (self.speed_index + 1).min(SPEED_STEPS.len() - 1);
+                self.commands.push(Command::SetSpeed(self.speed()));
+            }
+            KeepCurve => {
+                if self.current.is_empty() {
+                    self.message = Some("nothing to keep yet".into());
+                } else {
+                    self.keep(self.current.clone());
+                    self.message = Some(format!("kept curve {}", self.kept.len()));
+                }
+            }
+            ClearKept => {
+                self.kept.clear();
+                self.ghost = None;
+                self.message = Some("cleared kept curves".into());
+            }
+            OpenPresets => {
+                let selected = self
+                    .family
+                    .as_ref()
+                    .and_then(|f| self.presets.iter().position(|p| p.name == f.name))
+                    .unwrap_or(0);
+                self.mode = Mode::Presets { selected }
+            }
+            ExportCsv => self.export_requested = true,
+            CycleSignals => {
+                self.signal = match self.signal {
+                    Signal::Displacement => Signal::RelativeVelocity,
+                    Signal::RelativeVelocity => Signal::FrictionForce,
+                    Signal::FrictionForce => Signal::Displacement,
+                }
+            }
+            ToggleHelp => self.show_help = true,
+            Quit | ForceQuit => self.should_quit = true,
+            InputChar(_) | InputBackspace | Accept | Cancel => {}
+        }
+    }
+
+    fn update_input(&mut self, action: Action, mut text: String) {
+        match action {
+            Action::InputChar(c) => {
+                text.push(c);
+                self.mode = Mode::Input { text };
+            }
+            Action::InputBackspace => {
+                text.pop();
+                self.mode = Mode::Input { text };
+            }
+            Action::Cancel => {
+                self.mode = Mode::Normal;
+                self.param_error = None;
+            }
+            Action::Accept => {
+                let key = self.selected_spec().key;
+                if self.change(key, text.trim()) {
+                    self.mode = Mode::Normal;
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn update_presets(&mut self, action: Action, selected: usize) {
+        let n = self.presets.len().max(1);
+        match action {
+            Action::SelectNext => {
+                self.mode = Mode::Presets {
+                    selected: (selected + 1) % n,
+                }
+            }
+            Action::SelectPrev => {
+                self.mode = Mode::Presets {
+                    selected: (selected + n - 1) % n,
+                }
+            }
+            Action::Cancel => self.mode = Mode::Normal,
+            Action::Accept => {
+                self.mode = Mode::Normal;
+                if let Some(p) = self.presets.get(selected).cloned() {
+                    self.play(p);
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn nudge(&mut self, steps: i32, coarse: bool) {
+        let spec = self.selected_spec();
+        if let Some(v) = stepped(&self.params, spec, steps, coarse) {
+            self.change(spec.key, &v);
+        }
+    }
+
+    fn cycle_law(&mut self) {
+        // Skip laws the current vr cannot serve (atan and tanh need vr > 0), saying so.
+        let mut law = self.params.law;
+        let mut skipped = Vec::new();
+        for _ in 0..crate::model::Law::NAMES.len() {
+            law = law.next();
+            let mut p = self.params.clone();
+            p.law = law;
+            if p.validate().is_ok() {
+                break;
+            }
+            skipped.push(law.name());
+        }
+        self.change("law", law.name());
+        if !skipped.is_empty() {
+            self.message = Some(format!("skipped {} (they need vr > 0)", skipped.join(", ")));
+        }
+    }
+
+    /// Sets `key` to `value` if the engine accepts it (the value's range, the cross-field
+    /// checks and RK4 stability); the sweep then restarts and the old curve stays as a ghost.
+    /// A refusal changes nothing and is shown in place. Returns whether it was accepted.
+    pub fn change(&mut self, key: &str, value: &str) -> bool {
+        match self.try_change(key, value) {
+            Ok(p) => {
+                if p != self.params {
+                    self.params = p;
+                    self.param_error = None;
+                    self.parameters_changed();
+                }
+                true
+            }
+            Err(e) => {
+                self.param_error = Some(e.to_string());
+                false
+            }
+        }
+    }
+
+    fn try_change(&self, key: &str, value: &str) -> Result<Params, ParamError> {
+        let mut p = self.params.clone();
+        p.set(key, value)?;
+        if key == "direction" {
+            // The sweep runs from f_start to f_end: flipping the direction swaps them.
+            let (a, b) = (p.f_start_hz, p.f_end_hz);
+            let wrong = match p.direction {
+                crate::model::Direction::Up => b < a,
+                crate::model::Direction::Down => b > a,
+            };
+            if wrong {
+                (p.f_start_hz, p.f_end_hz) = (b, a);
+            }
+        }
+        Sweep::new(&p)?;
+        Ok(p)
+    }
+
+    /// A parameter changed: the current curve becomes the ghost and the sweep restarts.
+    fn parameters_changed(&mut self) {
+        if !self.current.is_empty() {
+            self.ghost = Some(self.current.clone());
+        }
+        self.family = None;
+        // The selection follows the key across models (rows differ).
+        let n = self.visible().len();
+        self.selected = self.selected.min(n - 1);
+        self.restart();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::tests::{app, fake_point, key, press, select, started_params};
+    use super::*;
+    use crate::model::{Direction, Law};
+    use crate::preset::Preset;
+    use crate::tui::display::DisplayOptions;
+
+    #[test]
+    fn every_table_key_maps_to_its_action() {
+        let a = app();
+        for b in KEY_TABLE {
+            for k in b.keys {
+                assert_eq!(
+                    a.action_for_key(&key(k.0, k.1)),
+                    Some(b.action),
+                    "{}",
+                    b.label
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn fine_and_coarse_steps_restart_and_leave_a_ghost() {
+        let mut a = app();
+        fake_point(&mut a);
+        select(&mut a, "ratio");
+        let id = a.run_id;
+        press(&mut a, KeyCode::Right);
+        assert_eq!(a.params.blade_ratio(), 1.01);
+        assert!(a.ghost.is_some() && a.current.is_empty());
+        assert!(a.family.is_none(), "a user change ends the preset family");
+        assert_eq!(a.run_id, id + 1);
+        assert_eq!(started_params(&a).unwrap().blade_ratio(), 1.01);
+        press(&mut a, KeyCode::Char('H'));
+        assert_eq!(a.params.blade_ratio(), 0.91);
+        a.handle_key(&key(KeyCode::Left, KeyModifiers::SHIFT));
+        assert_eq!(a.params.blade_ratio(), 0.81);
+        select(&mut a, "m1");
+        press(&mut a, KeyCode::Char('l'));
+        assert_eq!(a.params.mass_kg[0], 0.202);
+    }
+
+    #[test]
+    fn a_step_past_a_bound_or_into_instability_changes_nothing() {
+        let mut a = app();
+        select(&mut a, "ft");
+        a.change("ft", "0");
+        let id = a.run_id;
+        press(&mut a, KeyCode::Left);
+        assert_eq!(a.params.ft_n[0], 0.0);
+        assert_eq!(a.run_id, id, "no restart at the bound");
+        select(&mut a, "dt");
+        for _ in 0..40 {
+            press(&mut a, KeyCode::Char('L'));
+        }
+        let err = a.param_error.clone().expect("unstable dt refused in place");
+        assert!(err.contains("`dt`") && err.contains("unstable"), "{err}");
+        assert!(a.params.validate().is_ok());
+    }
+
+    #[test]
+    fn model_law_and_direction_switch() {
+        let mut a = app();
+        press(&mut a, KeyCode::Char('m'));
+        assert_eq!(a.params.model, Model::Element);
+        assert!(a.visible().iter().any(|s| s.key == "m3"));
+        press(&mut a, KeyCode::Char('m'));
+        assert_eq!(a.params.model, Model::Direct);
+        assert_eq!(a.params.vr_m_s, 0.0);
+        press(&mut a, KeyCode::Char('f'));
+        assert_eq!(a.params.law, Law::Sign);
+        press(&mut a, KeyCode::Char('f'));
+        assert_eq!(a.params.law, Law::Modified);
+        press(&mut a, KeyCode::Char('f'));
+        assert_eq!(a.params.law, Law::Coulomb, "atan, tanh skipped at vr = 0");
+        assert!(a.message.as_deref().unwrap().contains("atan, tanh"));
+        press(&mut a, KeyCode::Char('d'));
+        assert_eq!(a.params.direction, Direction::Down);
+        assert_eq!((a.params.f_start_hz, a.params.f_end_hz), (113.25, 111.75));
+        assert_eq!(a.frequency_hz, 113.25);
+    }
+
+    #[test]
+    fn pause_resume_and_speed_limits() {
+        let mut a = app();
+        press(&mut a, KeyCode::Char(' '));
+        assert_eq!(a.run_state, RunState::Paused);
+        assert_eq!(a.commands.last(), Some(&Command::Pause));
+        press(&mut a, KeyCode::Char(' '));
+        assert_eq!(a.run_state, RunState::Running);
+        for _ in 0..30 {
+            press(&mut a, KeyCode::Char(']'));
+        }
+        assert_eq!(a.speed(), None);
+        assert_eq!(a.commands.last(), Some(&Command::SetSpeed(None)));
+        for _ in 0..30 {
+            press(&mut a, KeyCode::Char('['));
+        }
+        assert_eq!(a.speed(), Some(0.01));
+    }
+
+    #[test]
+    fn typed_value_rejected_in_place_then_accepted() {
+        let mut a = app();
+        select(&mut a, "ft");
+        press(&mut a, KeyCode::Enter);
+        for c in "-1".chars() {
+            press(&mut a, KeyCode::Char(c));
+        }
+        let id = a.run_id;
+        press(&mut a, KeyCode::Enter);
+        assert_eq!(a.mode, Mode::Input { text: "-1".into() });
+        let err = a.param_error.clone().unwrap();
+        assert!(
+            err.contains("`ft`") && err.contains("`-1`") && err.contains(">= 0"),
+            "{err}"
+        );
+        assert_eq!((a.params.ft_n[0], a.run_id), (0.3, id), "nothing changed");
+        // q while typing is text, not quit.
+        press(&mut a, KeyCode::Char('q'));
+        assert!(!a.should_quit);
+        for _ in 0..3 {
+            press(&mut a, KeyCode::Backspace);
+        }
+        for c in "0.5".chars() {
+            press(&mut a, KeyCode::Char(c));
+        }
+        press(&mut a, KeyCode::Enter);
+        assert_eq!(a.mode, Mode::Normal);
+        assert_eq!(a.params.ft_n, [0.5, 0.5]);
+        assert!(a.param_error.is_none());
+    }
+
+    #[test]
+    fn keep_clear_and_preset_picker() {
+        let mut a = app();
+        fake_point(&mut a);
+        press(&mut a, KeyCode::Char('c'));
+        assert_eq!(a.kept.len(), 1);
+        press(&mut a, KeyCode::Char('x'));
+        assert!(a.kept.is_empty());
+        press(&mut a, KeyCode::Char('p'));
+        assert_eq!(a.mode, Mode::Presets { selected: 0 });
+        press(&mut a, KeyCode::Down);
+        press(&mut a, KeyCode::Down);
+        press(&mut a, KeyCode::Enter);
+        assert_eq!(a.mode, Mode::Normal);
+        let f = a.family.as_ref().unwrap();
+        assert_eq!((f.name.as_str(), f.count), ("fig06", 6));
+        assert_eq!(a.params.ft_n[0], 0.2);
+    }
+
+    #[test]
+    fn help_quit_and_ctrl_c() {
+        let mut a = app();
+        press(&mut a, KeyCode::Char('?'));
+        assert!(a.show_help);
+        press(&mut a, KeyCode::Char('m'));
+        assert_eq!(a.params.model, Model::Direct, "help swallows other keys");
+        press(&mut a, KeyCode::Esc);
+        assert!(!a.show_help && !a.should_quit);
+        press(&mut a, KeyCode::Esc);
+        assert!(a.should_quit);
+        let mut b = app();
+        b.mode = Mode::Input {
+            text: String::new(),
+        };
+        b.handle_key(&key(KeyCode::Char('c'), KeyModifiers::CONTROL));
+        assert!(b.should_quit);
+    }
+
+    #[test]
+    fn any_key_ends_the_demo() {
+        let mut a = App::new_demo(DisplayOptions::default(), Preset::all_embedded().unwrap());
+        assert!(a.demo);
+        assert_eq!(a.speed(), Some(20.0));
+        a.demo_next();
+        assert_eq!(a.family.as_ref().unwrap().name, "fig05");
+        press(&mut a, KeyCode::Char('t'));
+        assert!(!a.demo);
+        assert_eq!(a.signal, Signal::RelativeVelocity);
+    }
+}

@@ -1,0 +1,144 @@
+//! Response curves: the points of one run, the labels that tell curves apart, and the preset
+//! family whose runs play one after another.
+
+use std::collections::VecDeque;
+
+use crate::model::params::{Model, Params, SPECS};
+use crate::preset::Preset;
+use crate::sim::PeriodPoint;
+
+use super::stepping::HIDDEN_KEYS;
+
+/// One response curve: the parameters it ran with and its period points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Curve {
+    /// Parameters of the run.
+    pub params: Params,
+    /// Amplitude points as they came from the engine (exported as is).
+    pub points: Vec<PeriodPoint>,
+    /// a1, a2, a3 against f: (f [Hz], a [mm]), for the chart.
+    pub series_mm: [Vec<(f64, f64)>; 3],
+}
+
+impl Curve {
+    /// An empty curve of a run with `params`.
+    pub fn new(params: Params) -> Self {
+        Self {
+            params,
+            points: Vec::new(),
+            series_mm: Default::default(),
+        }
+    }
+    /// Whether it has no points yet.
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+    /// Appends one period point.
+    pub(super) fn push(&mut self, p: PeriodPoint) {
+        for i in 0..3 {
+            self.series_mm[i].push((p.f_hz, p.amp_m[i] * 1e3));
+        }
+        self.points.push(p);
+    }
+}
+
+/// Labels naming what differs between curves: for each curve, `key = value` of every shown
+/// key whose value is not the same in all of them ("" when they are all alike).
+pub fn curve_labels(params: &[&Params]) -> Vec<String> {
+    let mut keys: Vec<&str> = Vec::new();
+    for s in SPECS.iter().filter(|s| !HIDDEN_KEYS.contains(&s.key)) {
+        // ft is ft1 for direct contact; show it once.
+        if s.key == "ft1" && params.iter().all(|p| p.model == Model::Direct) {
+            continue;
+        }
+        if s.key == "ft" && params.iter().any(|p| p.model == Model::Element) {
+            continue;
+        }
+        if matches!(s.key, "ft2" | "m3" | "k3") && params.iter().all(|p| p.model == Model::Direct) {
+            continue;
+        }
+        let first = params.first().and_then(|p| p.get(s.key));
+        if params.iter().any(|p| p.get(s.key) != first) {
+            keys.push(s.key);
+        }
+    }
+    // A swept direction also swaps f_start and f_end: name the direction only.
+    if keys.contains(&"direction") {
+        keys.retain(|k| !matches!(*k, "f_start" | "f_end"));
+    }
+    params
+        .iter()
+        .map(|p| {
+            keys.iter()
+                .map(|k| format!("{k} = {}", p.get(k).unwrap_or_default()))
+                .collect::<Vec<_>>()
+                .join(", ")
+        })
+        .collect()
+}
+
+/// The preset being played: its runs one after another.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Family {
+    /// Preset name.
+    pub name: String,
+    /// Its title.
+    pub title: String,
+    /// Index of the run now playing.
+    pub index: usize,
+    /// Runs in the family.
+    pub count: usize,
+    queue: VecDeque<Params>,
+}
+
+impl Family {
+    /// The family of `preset`, and the parameters of its first run (the base when it has no
+    /// members).
+    pub(super) fn start(preset: &Preset) -> (Self, Params) {
+        let mut queue: VecDeque<Params> = preset.members.iter().map(|m| m.params.clone()).collect();
+        let first = queue.pop_front().unwrap_or_else(|| preset.base.clone());
+        let family = Family {
+            name: preset.name.clone(),
+            title: preset.title.clone(),
+            index: 0,
+            count: preset.members.len().max(1),
+            queue,
+        };
+        (family, first)
+    }
+
+    /// The parameters of the next run, which becomes the one playing; `None` after the last.
+    pub(super) fn next_run(&mut self) -> Option<Params> {
+        let p = self.queue.pop_front()?;
+        self.index += 1;
+        Some(p)
+    }
+
+    /// Whether the run playing is the last one.
+    pub fn is_last(&self) -> bool {
+        self.queue.is_empty()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn labels_name_only_what_differs() {
+        let a = Params::default();
+        let mut b = a.clone();
+        b.set("ratio", "0.5").unwrap();
+        let mut c = b.clone();
+        c.set("ft", "0.4").unwrap();
+        assert_eq!(curve_labels(&[&a, &b]), ["ratio = 0.7", "ratio = 0.5"]);
+        assert_eq!(
+            curve_labels(&[&a, &c]),
+            ["ratio = 0.7, ft = 0.3", "ratio = 0.5, ft = 0.4"]
+        );
+        assert_eq!(curve_labels(&[&a, &a]), ["", ""]);
+        let fig05 = Preset::load("fig05", &[]).unwrap();
+        let ps: Vec<&Params> = fig05.members.iter().map(|m| &m.params).collect();
+        assert_eq!(curve_labels(&ps), ["direction = up", "direction = down"]);
+    }
+}
