@@ -2,11 +2,12 @@
 //!
 //! [`app`] holds pure state and how actions change it, [`keys`] the one key table,
 //! [`display`] the start-up display options, [`curves`] the response curves and their labels,
-//! [`stepping`] the parameter rows, [`export`] the curves' CSV; [`draw`] renders the state (a
-//! pure function). [`worker`] owns the engine on its own thread and talks to the UI only through
-//! the messages of [`protocol`]; [`driver`] plays an app synchronously (tests, frames); [`scope`]
-//! triggers the time-history window on the excitation phase. This module owns the terminal:
-//! set-up, the event loop, signals.
+//! [`stepping`] the parameter rows, [`export`] the curves' CSV. [`draw`] renders the state (a
+//! pure function) by laying out the panels, each a widget in `panels/` styled by `theme`.
+//! [`worker`] owns the engine on its own thread and talks to the UI only through the messages
+//! of [`protocol`]; [`driver`] plays an app synchronously (tests, frames); [`scope`] triggers
+//! the time-history window on the excitation phase. This module owns the terminal: set-up, the
+//! event loop, signals.
 
 pub mod app;
 pub mod curves;
@@ -15,9 +16,11 @@ pub mod draw;
 pub mod driver;
 pub mod export;
 pub mod keys;
+mod panels;
 pub mod protocol;
 pub mod scope;
 pub mod stepping;
+mod theme;
 pub mod worker;
 
 use std::io;

@@ -1,0 +1,121 @@
+//! The time-history chart: the last periods of displacements, relative velocities or
+//! friction forces, triggered on the phase of F1 so the waveform stands still.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Widget};
+
+use crate::model::params::Model;
+use crate::tui::app::{App, Signal};
+use crate::tui::protocol::SCOPE_PERIODS;
+use crate::tui::scope;
+use crate::tui::theme::{RESPONSE, Theme, coloured_names};
+
+use super::text::short;
+
+type Series = Vec<(f64, f64)>;
+
+/// The time history of `app` over [`SCOPE_PERIODS`] excitation periods.
+pub struct HistoryChart<'a> {
+    app: &'a App,
+    theme: &'a Theme,
+}
+
+impl<'a> HistoryChart<'a> {
+    /// The chart of `app`'s history.
+    pub fn new(app: &'a App, theme: &'a Theme) -> Self {
+        Self { app, theme }
+    }
+}
+
+impl Widget for HistoryChart<'_> {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let (app, theme) = (self.app, self.theme);
+        let n = SCOPE_PERIODS;
+        let element = app.params.model == Model::Element;
+        let bodies = if element { 3 } else { 2 };
+        let h = &app.history;
+        let (names, unit, series): (Vec<&str>, &str, Vec<Series>) = match app.signal {
+            Signal::Displacement => (
+                ["y1", "y2", "y3"][..bodies].to_vec(),
+                "mm",
+                (0..bodies)
+                    .map(|i| scope::window_points(h, n, |s| s.y_m[i] * 1e3))
+                    .collect(),
+            ),
+            Signal::RelativeVelocity => {
+                let names = if element {
+                    vec!["v1-v3", "v2-v3"]
+                } else {
+                    vec!["v1-v2"]
+                };
+                let k = names.len();
+                (
+                    names,
+                    "mm/s",
+                    (0..k)
+                        .map(|i| scope::window_points(h, n, |s| s.vrel_m_s[i] * 1e3))
+                        .collect(),
+                )
+            }
+            Signal::FrictionForce => {
+                let names = if element { vec!["g1", "g2"] } else { vec!["g"] };
+                let k = names.len();
+                (
+                    names,
+                    "N",
+                    (0..k)
+                        .map(|i| scope::window_points(h, n, |s| s.g_n[i]))
+                        .collect(),
+                )
+            }
+        };
+        let m = series
+            .iter()
+            .flatten()
+            .map(|p| p.1.abs())
+            .fold(0.0, f64::max);
+        let y_max = if m > 0.0 { m * 1.1 } else { 1.0 };
+        let marker = theme.marker(app.display.marker, false);
+        let datasets = series
+            .iter()
+            .enumerate()
+            .map(|(i, data)| {
+                Dataset::default()
+                    .marker(marker)
+                    .graph_type(GraphType::Line)
+                    .style(theme.fg(RESPONSE[i]))
+                    .data(data)
+            })
+            .collect();
+        let mut title = vec![Span::raw(" ")];
+        title.extend(coloured_names(&names, theme));
+        title.push(Span::raw(format!(
+            "[{unit}], last {n} periods, on F1 phase (t) "
+        )));
+        let chart = Chart::new(datasets)
+            .block(theme.block(Line::from(title)))
+            .x_axis(
+                Axis::default()
+                    .bounds([0.0, n as f64])
+                    .labels(vec![
+                        Line::from("0"),
+                        Line::from(format!("{}", n / 2)),
+                        Line::from(format!("{n} T")),
+                    ])
+                    .style(theme.dim()),
+            )
+            .y_axis(
+                Axis::default()
+                    .bounds([-y_max, y_max])
+                    .labels(vec![
+                        Line::from(short(-y_max)),
+                        Line::from("0"),
+                        Line::from(short(y_max)),
+                    ])
+                    .style(theme.dim()),
+            );
+        chart.render(area, buf);
+    }
+}

@@ -1,0 +1,24 @@
+//! The panels of the explorer's screen, each a ratatui [`Widget`](ratatui::widgets::Widget)
+//! that borrows the [`App`](super::app::App) (or what it shows) and the
+//! [`Theme`](super::theme::Theme) and only reads them. [`draw`](super::draw::draw) lays them
+//! out.
+
+mod footer;
+mod help;
+mod history;
+mod legend;
+mod params;
+mod presets;
+mod response;
+mod status;
+mod text;
+mod too_small;
+
+pub use footer::Footer;
+pub use help::HelpOverlay;
+pub use history::HistoryChart;
+pub use params::ParamPanel;
+pub use presets::PresetPicker;
+pub use response::ResponseChart;
+pub use status::StatusBar;
+pub use too_small::TooSmall;

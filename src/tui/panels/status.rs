@@ -1,0 +1,167 @@
+//! The status bar: model, law, delay, friction, frequency, progress, speed, run state.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Paragraph, Widget};
+
+use crate::model::Direction;
+use crate::model::params::Model;
+use crate::tui::app::{App, RunState};
+use crate::tui::stepping::format_number;
+use crate::tui::theme::Theme;
+
+/// Status pieces packed greedily into as many lines as the width needs (at most three).
+pub struct StatusBar<'a> {
+    app: &'a App,
+    theme: &'a Theme,
+}
+
+impl<'a> StatusBar<'a> {
+    /// The status of `app`.
+    pub fn new(app: &'a App, theme: &'a Theme) -> Self {
+        Self { app, theme }
+    }
+
+    /// Lines the status takes at `width`.
+    pub fn height(&self, width: u16) -> u16 {
+        self.lines(width).len() as u16
+    }
+
+    fn lines(&self, width: u16) -> Vec<Line<'static>> {
+        let (app, theme) = (self.app, self.theme);
+        let u = theme.unicode;
+        let p = &app.params;
+        let dir = match (p.direction, u) {
+            (Direction::Up, true) => "↑",
+            (Direction::Down, true) => "↓",
+            (Direction::Up, false) => "up",
+            (Direction::Down, false) => "down",
+        };
+        let requested = app.speed();
+        // The achieved speed while running; the requested one until it is measured.
+        let speed = match (app.achieved_speed, requested, &app.run_state) {
+            (Some(a), None, RunState::Running) => format!("max {} real time", speed_text(a, u)),
+            (Some(a), Some(r), RunState::Running) if a < 0.8 * r => {
+                format!("{} real time (set {})", speed_text(a, u), speed_text(r, u))
+            }
+            (_, Some(r), _) => format!("{} real time", speed_text(r, u)),
+            (_, None, _) => "max speed".to_string(),
+        };
+        let (state, state_style) = match &app.run_state {
+            RunState::Running => ("running".to_string(), theme.fg(Color::LightGreen)),
+            RunState::Paused => (
+                "PAUSED".to_string(),
+                theme.fg(Color::Yellow).add_modifier(Modifier::BOLD),
+            ),
+            RunState::Finished => ("finished".to_string(), theme.fg(Color::LightBlue)),
+            RunState::Error(e) => (format!("ERROR: {e}"), theme.error()),
+        };
+        let ratio = format_number(p.blade_ratio());
+        let phi = app.phase_deg();
+        let phi_red = phi.rem_euclid(360.0);
+        let phi_text = if (phi - phi_red).abs() > 1e-9 {
+            format!(
+                "{phi:.0}{0} = {phi_red:.0}{0}",
+                if u { "°" } else { " deg" }
+            )
+        } else {
+            format!("{phi:.0}{}", if u { "°" } else { " deg" })
+        };
+        let delay = format!(
+            "ls/lr {ratio} {} {phi_text} {} {:.2} ms",
+            if u { "φ" } else { "phi" },
+            if u { "Δt" } else { "dt" },
+            app.delay_s() * 1e3
+        );
+        let ft = match p.model {
+            Model::Direct => format!("Ft {} N", format_number(p.ft_n[0])),
+            Model::Element => format!(
+                "Ft {}/{} N",
+                format_number(p.ft_n[0]),
+                format_number(p.ft_n[1])
+            ),
+        };
+        let mut pieces: Vec<(String, Style)> = vec![
+            (
+                model_name(p.model).to_string(),
+                Style::new().add_modifier(Modifier::BOLD),
+            ),
+            (p.law.name().to_string(), Style::new()),
+            (delay, Style::new()),
+            (ft, Style::new()),
+            (format!("vr {} m/s", format_number(p.vr_m_s)), Style::new()),
+            (
+                format!("f {:.3} Hz {dir}", app.frequency_hz),
+                Style::new().add_modifier(Modifier::BOLD),
+            ),
+            (format!("{:.0}%", 100.0 * app.progress), Style::new()),
+            (speed, Style::new()),
+            (state, state_style),
+        ];
+        if let Some(f) = &app.family {
+            pieces.push((
+                format!("{} run {}/{}", f.name, f.index + 1, f.count),
+                theme.fg(Color::LightBlue),
+            ));
+        }
+        if app.demo {
+            pieces.push((
+                "DEMO: any key takes over".into(),
+                theme.fg(Color::LightGreen).add_modifier(Modifier::BOLD),
+            ));
+        }
+        let text_w: usize = pieces.iter().map(|p| p.0.chars().count()).sum();
+        let one_line = |sep_w: usize| text_w + sep_w * (pieces.len() - 1) <= width as usize;
+        let sep = if !one_line(3) && one_line(2) {
+            "  "
+        } else {
+            theme.sep()
+        };
+        let mut lines = Vec::new();
+        let mut spans: Vec<Span<'static>> = Vec::new();
+        let mut used = 0usize;
+        for (text, style) in pieces {
+            let w = text.chars().count();
+            if used > 0 && used + sep.chars().count() + w > width as usize {
+                lines.push(Line::from(std::mem::take(&mut spans)));
+                used = 0;
+            }
+            if used > 0 {
+                spans.push(Span::styled(sep, theme.dim()));
+                used += sep.chars().count();
+            }
+            spans.push(Span::styled(text, style));
+            used += w;
+        }
+        lines.push(Line::from(spans));
+        lines.truncate(3);
+        lines
+    }
+}
+
+impl Widget for StatusBar<'_> {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        Paragraph::new(self.lines(area.width)).render(area, buf);
+    }
+}
+
+fn model_name(m: Model) -> &'static str {
+    match m {
+        Model::Direct => "direct contact",
+        Model::Element => "friction element",
+    }
+}
+
+fn speed_text(x: f64, u: bool) -> String {
+    let times = if u { "×" } else { "x" };
+    let v = if x >= 10.0 {
+        format!("{x:.0}")
+    } else if x >= 0.095 {
+        format!("{x:.1}")
+    } else {
+        format!("{x:.2}")
+    };
+    format!("{v}{times}")
+}
