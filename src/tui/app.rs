@@ -1,6 +1,6 @@
 //! Pure UI state: the engine's parameters, curves, time history, modes. No terminal, no clock,
 //! no threads: side effects leave through `commands` (to the worker) and `export_requested`.
-//! What keys do to it is in [`update`]; the key table itself in [`keys`](super::keys).
+//! What keys do to it is in `app/update.rs`; the key table itself in [`keys`](super::keys).
 
 mod update;
 

@@ -14,7 +14,7 @@ pub enum MarkerChoice {
 }
 
 /// Display options fixed at start-up (environment, command line), so that drawing stays a
-/// pure function of [`App`].
+/// pure function of [`App`](super::app::App).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct DisplayOptions {
     /// False when NO_COLOR is set: no colours at all.
