@@ -164,6 +164,10 @@ impl Study for TimeHistory {
     fn is_finished(&self) -> bool {
         self.failed || (self.started && self.steps_done >= self.total_steps)
     }
+
+    fn snapshot(&self) -> Option<Snapshot> {
+        Some(by_size!(&self.integrator, it => Snapshot::of(it)))
+    }
 }
 
 impl Iterator for TimeHistory {

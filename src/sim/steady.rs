@@ -7,6 +7,7 @@ use super::dynamics::{Layout, Pair, Star, State};
 use super::integrator::Integrator;
 use super::period::{PeriodPoint, PeriodTracker, SimError, check_finite};
 use super::shape::BySize;
+use super::snapshot::Snapshot;
 use super::study::{Study, rk4_system};
 use crate::model::excitation::Chirp;
 use crate::model::grid;
@@ -239,6 +240,21 @@ impl Study for Steady {
 
     fn is_finished(&self) -> bool {
         self.failed || (self.next >= self.frequencies_hz.len() && !self.holding())
+    }
+
+    fn snapshot(&self) -> Option<Snapshot> {
+        Some(by_size!(&self.core, c => Snapshot::of(&c.integrator)))
+    }
+
+    fn frequency_hz(&self) -> Option<f64> {
+        Some(by_size!(&self.core, c => c.integrator.omega_rad_s()) / TAU)
+    }
+}
+
+impl From<SteadyPoint> for PeriodPoint {
+    /// The steady amplitudes and phases at the held frequency.
+    fn from(s: SteadyPoint) -> Self {
+        s.point
     }
 }
 

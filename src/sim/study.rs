@@ -7,6 +7,7 @@ use rayon::prelude::*;
 
 use super::history::{TimeHistory, TimeSample};
 use super::period::{PeriodPoint, SimError};
+use super::snapshot::Snapshot;
 use super::steady::{Steady, SteadyPoint};
 use super::sweep::Sweep;
 use crate::model::params::{ParamError, Params};
@@ -26,6 +27,30 @@ pub trait Study {
     /// Whether the study has finished (or failed).
     fn is_finished(&self) -> bool;
 
+    /// Units of work left, when the study knows them in advance (a sweep does).
+    fn work_left(&self) -> Option<u64> {
+        None
+    }
+
+    /// The state of every body now, for studies that integrate in time.
+    fn snapshot(&self) -> Option<Snapshot> {
+        None
+    }
+
+    /// Excitation frequency now [Hz], for studies that move along the frequency.
+    fn frequency_hz(&self) -> Option<f64> {
+        None
+    }
+
+    /// The same study with every point passed through `f` (a steady state drawn as a response
+    /// curve, say).
+    fn map_points<P>(self, f: fn(Self::Point) -> P) -> MapPoints<Self, P>
+    where
+        Self: Sized,
+    {
+        MapPoints { study: self, f }
+    }
+
     /// Runs to the end and collects every point.
     fn run_to_end(mut self) -> Result<Vec<Self::Point>, SimError>
     where
@@ -36,6 +61,41 @@ pub trait Study {
             self.advance(u64::MAX, &mut |p| out.push(p))?;
         }
         Ok(out)
+    }
+}
+
+/// A study whose points are mapped by a function (see [`Study::map_points`]).
+pub struct MapPoints<S: Study, P> {
+    study: S,
+    f: fn(S::Point) -> P,
+}
+
+impl<S: Study, P> Study for MapPoints<S, P> {
+    type Point = P;
+
+    fn advance(&mut self, budget: u64, emit: &mut dyn FnMut(P)) -> Result<(), SimError> {
+        let f = self.f;
+        self.study.advance(budget, &mut |p| emit(f(p)))
+    }
+
+    fn progress(&self) -> f64 {
+        self.study.progress()
+    }
+
+    fn is_finished(&self) -> bool {
+        self.study.is_finished()
+    }
+
+    fn work_left(&self) -> Option<u64> {
+        self.study.work_left()
+    }
+
+    fn snapshot(&self) -> Option<Snapshot> {
+        self.study.snapshot()
+    }
+
+    fn frequency_hz(&self) -> Option<f64> {
+        self.study.frequency_hz()
     }
 }
 

@@ -167,6 +167,18 @@ impl Study for Sweep {
     fn is_finished(&self) -> bool {
         self.failed || self.steps_done >= self.total_steps
     }
+
+    fn work_left(&self) -> Option<u64> {
+        Some(self.steps_left())
+    }
+
+    fn snapshot(&self) -> Option<Snapshot> {
+        Some(Sweep::snapshot(self))
+    }
+
+    fn frequency_hz(&self) -> Option<f64> {
+        Some(Sweep::frequency_hz(self))
+    }
 }
 
 impl Iterator for Sweep {

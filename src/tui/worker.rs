@@ -1,21 +1,21 @@
-//! The simulation worker: owns the engine's [`Sweep`] on its own thread.
+//! The simulation worker: owns the engine's studies (a [`Sweep`] by default) on its own thread.
 //!
 //! The UI sends [`Command`]s over one channel and drains [`Tagged`] reports from another with
 //! `try_recv`; the worker polls its commands with `try_recv` between engine chunks. Neither side
-//! ever blocks on the other. [`drive`] is the one place that steps the engine; tests call it
-//! synchronously through [`SyncDriver`], so frames are deterministic.
+//! ever blocks on the other. [`drive`] is the one place that steps the engine and [`Run`] the one
+//! place that turns its chunks into reports; tests run both synchronously through
+//! [`SyncDriver`](super::driver::SyncDriver), so frames are deterministic. The messages are in
+//! [`protocol`](super::protocol); this module knows nothing of the UI's state.
 
 use std::sync::mpsc::{self, Receiver, Sender, TryRecvError};
 use std::thread::{self, JoinHandle};
 use std::time::{Duration, Instant};
 
 use crate::model::params::Params;
-use crate::sim::{PeriodPoint, Study, Sweep};
+use crate::sim::{PeriodPoint, Snapshot, Study, Sweep};
 
-use super::app::App;
+use super::protocol::{Command, Report, SCOPE_PERIODS, Sample, Tagged};
 
-/// Excitation periods shown in the triggered time-history window.
-pub const SCOPE_PERIODS: usize = 4;
 /// Decimated time-history samples per excitation period (about what a wide chart resolves).
 const SAMPLES_PER_PERIOD: f64 = 48.0;
 /// Wall time the worker aims to spend in one engine chunk at full speed.
@@ -23,88 +23,22 @@ const CHUNK_WALL: Duration = Duration::from_millis(15);
 /// Window over which the achieved speed is measured.
 const SPEED_WINDOW: Duration = Duration::from_millis(500);
 
-/// One decimated time-history sample.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Sample {
-    /// Time [s].
-    pub t_s: f64,
-    /// Excitation phase θ [rad] (grows by 2π per period); the scope triggers on it.
-    pub theta_rad: f64,
-    /// Displacements y1, y2, y3 [m] (y3 = 0 for direct contact).
-    pub y_m: [f64; 3],
-    /// Relative velocity of each contact [m/s]: v1 − v2 (direct), or v1 − v3 and v2 − v3.
-    pub vrel_m_s: [f64; 2],
-    /// Friction force of each contact [N].
-    pub g_n: [f64; 2],
-}
-
-impl Sample {
-    /// The sample of the sweep's current state.
-    pub fn of(sweep: &Sweep) -> Self {
-        let s = sweep.snapshot();
-        let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0);
-        Sample {
-            t_s: s.t_s,
-            theta_rad: s.theta_rad,
-            y_m: std::array::from_fn(|i| at(&s.y_m, i)),
-            vrel_m_s: std::array::from_fn(|i| at(&s.vrel_m_s, i)),
-            g_n: std::array::from_fn(|i| at(&s.g_n, i)),
-        }
+/// The explorer's sample of a snapshot (the engine's one sample builder), with the
+/// displacements, relative velocities and contact forces of up to three bodies and two contacts.
+fn sample_of(s: &Snapshot) -> Sample {
+    let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0);
+    Sample {
+        t_s: s.t_s,
+        theta_rad: s.theta_rad,
+        y_m: std::array::from_fn(|i| at(&s.y_m, i)),
+        vrel_m_s: std::array::from_fn(|i| at(&s.vrel_m_s, i)),
+        g_n: std::array::from_fn(|i| at(&s.g_n, i)),
     }
 }
 
-/// UI → worker.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Command {
-    /// (Re)start a sweep; reports carry `run_id`, so the UI drops those of older runs.
-    Start {
-        /// Tag of the run.
-        run_id: u64,
-        /// Its parameters.
-        params: Box<Params>,
-    },
-    /// Stop stepping until [`Command::Resume`].
-    Pause,
-    /// Continue stepping.
-    Resume,
-    /// Simulated seconds per wall second; `None` = as fast as the machine goes.
-    SetSpeed(Option<f64>),
-    /// End the worker thread.
-    Stop,
-}
-
-/// Worker → UI.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Report {
-    /// What one engine chunk produced.
-    Chunk {
-        /// Decimated time samples (only the chunk's tail at high speed).
-        samples: Vec<Sample>,
-        /// Completed excitation periods.
-        points: Vec<PeriodPoint>,
-        /// Simulated time [s].
-        t_s: f64,
-        /// Excitation frequency [Hz].
-        f_hz: f64,
-        /// Fraction of the sweep done.
-        progress: f64,
-        /// Measured simulated seconds per wall second, when a window completed.
-        achieved_speed: Option<f64>,
-    },
-    /// The sweep reached its end frequency.
-    Finished,
-    /// The parameters were refused or the run diverged.
-    Failed(String),
-}
-
-/// A report with the run it belongs to.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Tagged {
-    /// The run.
-    pub run_id: u64,
-    /// What happened.
-    pub report: Report,
-}
+/// A study the explorer draws as a response curve: any study whose points are response points
+/// (a sweep, a stepped-sine steady state mapped to its points, …).
+pub type ResponseStudy = Box<dyn Study<Point = PeriodPoint> + Send>;
 
 /// Which steps of the engine become time samples.
 #[derive(Debug, Clone)]
@@ -136,36 +70,40 @@ impl Sampler {
 pub struct Chunk {
     /// Time samples.
     pub samples: Vec<Sample>,
-    /// Completed periods.
+    /// Completed points.
     pub points: Vec<PeriodPoint>,
     /// The engine's error, if the run diverged.
     pub error: Option<String>,
 }
 
-/// Advances `sweep` by up to `n` RK4 steps.
-pub fn drive(sweep: &mut Sweep, n: u64, sampler: &mut Sampler) -> Chunk {
+/// Advances `study` by up to `n` units of work (RK4 steps), sampling the chunk's tail.
+pub fn drive(study: &mut dyn Study<Point = PeriodPoint>, n: u64, sampler: &mut Sampler) -> Chunk {
     let mut chunk = Chunk::default();
-    // Stop where the sweep ends, so that the tail sampled is the sweep's last periods.
-    let total = sweep.total_steps();
-    let done = (sweep.progress() * total as f64).round() as u64;
-    let n = n.min(total.saturating_sub(done));
-    for i in 0..n {
-        if sweep.is_finished() {
-            break;
-        }
-        match sweep.step() {
-            Ok(Some(p)) => chunk.points.push(p),
-            Ok(None) => {}
-            Err(e) => {
-                chunk.error = Some(e.to_string());
-                break;
-            }
-        }
-        sampler.counter += 1;
-        if n - i <= sampler.tail_steps && sampler.counter.is_multiple_of(sampler.decimation) {
-            chunk.samples.push(Sample::of(sweep));
+    // Stop where the study ends, so that the tail sampled is its last periods.
+    let n = study.work_left().map_or(n, |left| n.min(left));
+    let mut points = Vec::new();
+    let mut advance = |study: &mut dyn Study<Point = PeriodPoint>, k: u64| {
+        study.advance(k, &mut |p| points.push(p))
+    };
+    // Only the last `tail_steps` steps are sampled, every `decimation`-th step.
+    let head = n.saturating_sub(sampler.tail_steps);
+    let mut result = advance(study, head);
+    sampler.counter += head;
+    let mut done = head;
+    while result.is_ok() && done < n && !study.is_finished() {
+        let to_sample = sampler.decimation - sampler.counter % sampler.decimation;
+        let k = to_sample.min(n - done);
+        result = advance(study, k);
+        sampler.counter += k;
+        done += k;
+        if sampler.counter.is_multiple_of(sampler.decimation)
+            && let Some(s) = study.snapshot()
+        {
+            chunk.samples.push(sample_of(&s));
         }
     }
+    chunk.points = points;
+    chunk.error = result.err().map(|e| e.to_string());
     chunk
 }
 
@@ -203,23 +141,94 @@ pub fn spawn() -> WorkerHandle {
     }
 }
 
-struct Run {
+/// The studies being played for one set of parameters: the first is drawn as the running
+/// curve and sampled for the scope; the others (a steady-state curve under the sweep, say) are
+/// advanced by the same budgets. The worker thread and
+/// [`SyncDriver`](super::driver::SyncDriver) step it the same way.
+pub struct Run {
     id: u64,
-    sweep: Sweep,
+    studies: Vec<ResponseStudy>,
     sampler: Sampler,
     dt_s: f64,
     done: bool,
 }
 
-fn start(run_id: u64, params: &Params) -> Result<Run, String> {
-    let sweep = Sweep::new(params).map_err(|e| e.to_string())?;
-    Ok(Run {
-        id: run_id,
-        sweep,
-        sampler: Sampler::for_params(params),
-        dt_s: params.dt_s,
-        done: false,
-    })
+impl Run {
+    /// A sweep of `params` tagged `run_id`; the engine's refusal as text.
+    pub fn start(run_id: u64, params: &Params) -> Result<Self, String> {
+        let sweep = Sweep::new(params).map_err(|e| e.to_string())?;
+        Ok(Self::of_studies(run_id, params, vec![Box::new(sweep)]))
+    }
+
+    /// A run of `studies` (at least one) of `params`, tagged `run_id`.
+    pub fn of_studies(run_id: u64, params: &Params, studies: Vec<ResponseStudy>) -> Self {
+        assert!(!studies.is_empty(), "a run needs a study");
+        Run {
+            id: run_id,
+            studies,
+            sampler: Sampler::for_params(params),
+            dt_s: params.dt_s,
+            done: false,
+        }
+    }
+
+    /// RK4 step [s].
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+
+    /// Whether the run finished or failed (it steps no further).
+    pub fn is_done(&self) -> bool {
+        self.done
+    }
+
+    /// Advances every study by up to `n` units of work; the first one's samples and points,
+    /// then each other study's points in [`Chunk`]s of their own.
+    pub fn drive_all(&mut self, n: u64) -> Vec<Chunk> {
+        let (first, rest) = self.studies.split_first_mut().expect("a run has a study");
+        let mut chunks = vec![drive(first.as_mut(), n, &mut self.sampler)];
+        for s in rest {
+            let mut points = Vec::new();
+            let r = s.advance(n, &mut |p| points.push(p));
+            chunks.push(Chunk {
+                samples: Vec::new(),
+                points,
+                error: r.err().map(|e| e.to_string()),
+            });
+        }
+        chunks
+    }
+
+    /// Advances the first study by up to `n` units of work (the others by as much).
+    pub fn drive(&mut self, n: u64) -> Chunk {
+        self.drive_all(n).swap_remove(0)
+    }
+
+    /// The reports of a chunk of the first study just driven: the chunk itself, then
+    /// [`Report::Failed`] or [`Report::Finished`] if the run ended with it.
+    pub fn reports(&mut self, chunk: Chunk, achieved_speed: Option<f64>) -> Vec<Tagged> {
+        let tag = |report| Tagged {
+            run_id: self.id,
+            report,
+        };
+        let first = &self.studies[0];
+        let mut out = vec![tag(Report::Chunk {
+            samples: chunk.samples,
+            points: chunk.points,
+            t_s: first.snapshot().map_or(0.0, |s| s.t_s),
+            f_hz: first.frequency_hz().unwrap_or(0.0),
+            progress: first.progress(),
+            achieved_speed,
+        })];
+        if let Some(msg) = chunk.error {
+            self.done = true;
+            out.push(tag(Report::Failed(msg)));
+        } else if first.is_finished() {
+            self.done = true;
+            out.push(tag(Report::Finished));
+        }
+        out
+    }
 }
 
 fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
@@ -236,7 +245,7 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
                 Ok(Command::Start { run_id, params }) => {
                     paused = false;
                     budget_s = 0.0;
-                    run = match start(run_id, &params) {
+                    run = match Run::start(run_id, &params) {
                         Ok(r) => Some(r),
                         Err(msg) => {
                             let _ = reports.send(Tagged {
@@ -278,7 +287,7 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
         };
         if n > 0 {
             let started = Instant::now();
-            let chunk = drive(&mut r.sweep, n, &mut r.sampler);
+            let chunk = r.drive(n);
             let took = started.elapsed();
             if n == max_chunk {
                 if took < CHUNK_WALL / 2 {
@@ -294,22 +303,9 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
                 (window_start, window_sim_s) = (Instant::now(), 0.0);
                 a
             });
-            let id = r.id;
-            let send = |report| reports.send(Tagged { run_id: id, report }).is_ok();
-            let mut ok = send(Report::Chunk {
-                samples: chunk.samples,
-                points: chunk.points,
-                t_s: r.sweep.time_s(),
-                f_hz: r.sweep.frequency_hz(),
-                progress: r.sweep.progress(),
-                achieved_speed,
-            });
-            if let Some(msg) = chunk.error {
-                r.done = true;
-                ok &= send(Report::Failed(msg));
-            } else if r.sweep.is_finished() {
-                r.done = true;
-                ok &= send(Report::Finished);
+            let mut ok = true;
+            for t in r.reports(chunk, achieved_speed) {
+                ok &= reports.send(t).is_ok();
             }
             if !ok {
                 return; // The UI is gone.
@@ -318,85 +314,6 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
         if speed.is_some() {
             thread::sleep(Duration::from_millis(5));
         }
-    }
-}
-
-/// Runs the app's commands on the calling thread, for deterministic tests and frames: the
-/// same [`drive`] as the worker, with no clock.
-#[derive(Default)]
-pub struct SyncDriver {
-    run: Option<Run>,
-}
-
-impl SyncDriver {
-    /// A driver with no run.
-    pub fn new() -> Self {
-        Self::default()
-    }
-
-    fn take_commands(&mut self, app: &mut App) {
-        for cmd in app.take_commands() {
-            if let Command::Start { run_id, params } = cmd {
-                self.run = match start(run_id, &params) {
-                    Ok(r) => Some(r),
-                    Err(msg) => {
-                        app.apply_report(Tagged {
-                            run_id,
-                            report: Report::Failed(msg),
-                        });
-                        None
-                    }
-                };
-            }
-        }
-    }
-
-    /// Simulates up to `sim_s` seconds (over as many runs as the app starts on its own, as a
-    /// preset family does), feeding every report to `app`. Returns the seconds simulated.
-    pub fn run_for(&mut self, app: &mut App, sim_s: f64) -> f64 {
-        let mut left = sim_s;
-        loop {
-            self.take_commands(app);
-            let Some(r) = self.run.as_mut().filter(|r| !r.done) else {
-                return sim_s - left;
-            };
-            let n = ((left / r.dt_s).round() as u64).min(20_000);
-            if n == 0 {
-                return sim_s - left;
-            }
-            let chunk = drive(&mut r.sweep, n, &mut r.sampler);
-            left -= n as f64 * r.dt_s;
-            let id = r.id;
-            app.apply_report(Tagged {
-                run_id: id,
-                report: Report::Chunk {
-                    samples: chunk.samples,
-                    points: chunk.points,
-                    t_s: r.sweep.time_s(),
-                    f_hz: r.sweep.frequency_hz(),
-                    progress: r.sweep.progress(),
-                    achieved_speed: None,
-                },
-            });
-            if let Some(msg) = chunk.error {
-                r.done = true;
-                app.apply_report(Tagged {
-                    run_id: id,
-                    report: Report::Failed(msg),
-                });
-            } else if r.sweep.is_finished() {
-                r.done = true;
-                app.apply_report(Tagged {
-                    run_id: id,
-                    report: Report::Finished,
-                });
-            }
-        }
-    }
-
-    /// Runs until the app starts no further run.
-    pub fn run_to_end(&mut self, app: &mut App) {
-        self.run_for(app, f64::INFINITY.min(1e7));
     }
 }
 
@@ -430,6 +347,35 @@ mod tests {
         let chunk = drive(&mut sweep, 10 * left, &mut s);
         assert!(sweep.is_finished());
         assert!(chunk.samples.len() as u64 >= s.tail_steps / s.decimation - 1);
+    }
+
+    #[test]
+    fn a_run_drives_a_sweep_and_a_steady_state_at_once() {
+        let mut p = Params::default();
+        p.set("f_step", "0.25").unwrap();
+        p.set("max_periods", "300").unwrap();
+        let sweep = Sweep::new(&p).unwrap();
+        let steady = crate::sim::Steady::new(&p)
+            .unwrap()
+            .map_points(PeriodPoint::from);
+        let mut run = Run::of_studies(1, &p, vec![Box::new(sweep), Box::new(steady)]);
+        let (mut swept, mut held) = (0, Vec::new());
+        while !run.is_done() {
+            let mut chunks = run.drive_all(200_000);
+            held.extend(chunks.pop().unwrap().points);
+            let first = chunks.pop().unwrap();
+            swept += first.points.len();
+            run.reports(first, None);
+        }
+        // One point per period: 1.5 Hz at 0.25 rad/s² takes 37.7 s, about 4240 periods.
+        assert!((4200..4290).contains(&swept), "{swept}");
+        // The steady state gets the same budgets: its 7 frequencies of at most 300 periods each
+        // (187 k steps) are done before the sweep's 377 k steps, each point at its grid frequency.
+        assert_eq!(held.len(), 7);
+        for (k, pt) in held.iter().enumerate() {
+            assert!((pt.f_hz - (p.f_start_hz + 0.25 * k as f64)).abs() < 1e-9);
+            assert!(pt.amp_m[0] > 0.0);
+        }
     }
 
     #[test]
