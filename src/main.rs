@@ -1,7 +1,6 @@
 //! The `blade-couple` binary: parses the command line and dispatches.
 
 mod cli;
-mod report_cli;
 
 use clap::Parser;
 

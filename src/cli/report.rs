@@ -8,13 +8,14 @@ use std::time::Instant;
 
 use clap::ValueEnum;
 
-use blade_couple::export::atomic::write_atomic;
 use blade_couple::figure::{self, Format};
 use blade_couple::model::params::Params;
 use blade_couple::preset::Preset;
 use blade_couple::report::map::{self, MapSpec};
 use blade_couple::report::{self, FigureResult, SteadyPlan, doc};
 use blade_couple::sim::family::{RunError, RunMode, RunOutput, run_family};
+
+use super::args::{check_writable, parse_sets, write};
 
 /// Image format flag.
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -98,35 +99,9 @@ fn bad(msg: impl std::fmt::Display) -> i32 {
     2
 }
 
-/// Checks that `path` can be created: its directory exists and is a directory.
-fn check_writable(path: &Path) -> Result<(), String> {
-    let parent = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    if !parent.is_dir() {
-        return Err(format!(
-            "cannot write `{}`: directory `{}` does not exist",
-            path.display(),
-            parent.display()
-        ));
-    }
-    if path.is_dir() {
-        return Err(format!(
-            "cannot write `{}`: it is a directory",
-            path.display()
-        ));
-    }
-    Ok(())
-}
-
-fn write(path: &Path, bytes: &[u8]) -> Result<(), String> {
-    write_atomic(path, bytes).map_err(|e| format!("cannot write `{}`: {e}", path.display()))
-}
-
 /// `figure`: renders a preset's family.
 pub fn figure(args: FigureArgs) -> i32 {
-    let overrides = match crate::cli::parse_sets(&args.set) {
+    let overrides = match parse_sets(&args.set) {
         Ok(o) => o,
         Err(e) => return bad(e),
     };
@@ -197,7 +172,7 @@ pub fn figure(args: FigureArgs) -> i32 {
 }
 
 /// Min/max buckets per curve in figures (keeps the SVGs small and the peaks exact).
-pub const FIGURE_BUCKETS: usize = 400;
+const FIGURE_BUCKETS: usize = 400;
 
 /// `reproduce`: every preset (and its plain-sign variant), figures, CSVs and peak tables.
 pub fn reproduce(args: ReproduceArgs) -> i32 {
@@ -329,7 +304,7 @@ pub fn map(args: MapArgs) -> i32 {
         };
         return write_map(&args.out, &image_path, &merged, format, "Merged map", "");
     }
-    let sets = match crate::cli::parse_sets(&args.set) {
+    let sets = match parse_sets(&args.set) {
         Ok(s) => s,
         Err(e) => return bad(e),
     };

@@ -1,0 +1,61 @@
+//! Argument helpers shared by the subcommands: `--set` pairs, preset loading, output paths.
+
+use std::path::Path;
+
+use blade_couple::export::atomic::write_atomic;
+use blade_couple::preset::{Preset, PresetError};
+
+/// Parses `key=value` pairs.
+pub fn parse_sets(sets: &[String]) -> Result<Vec<(String, String)>, String> {
+    sets.iter()
+        .map(|s| match s.split_once('=') {
+            Some((k, v)) if !k.trim().is_empty() => {
+                Ok((k.trim().to_string(), v.trim().to_string()))
+            }
+            _ => Err(format!("--set `{s}` is not of the form key=value")),
+        })
+        .collect()
+}
+
+/// The preset `name` (embedded, or a path) with `overrides`; without a name, the one run that
+/// the overrides describe on top of the defaults (named `--set` in messages).
+pub fn load_preset(
+    name: Option<&str>,
+    overrides: &[(String, String)],
+) -> Result<Preset, PresetError> {
+    match name {
+        Some(name) => Preset::load(name, overrides),
+        None => Preset::parse(
+            "--set",
+            "title = \"\"\ndescription = \"\"\n[base]\n",
+            overrides,
+        ),
+    }
+}
+
+/// Checks that `path` can be created: its directory exists and is a directory.
+pub fn check_writable(path: &Path) -> Result<(), String> {
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    if !parent.is_dir() {
+        return Err(format!(
+            "cannot write `{}`: directory `{}` does not exist",
+            path.display(),
+            parent.display()
+        ));
+    }
+    if path.is_dir() {
+        return Err(format!(
+            "cannot write `{}`: it is a directory",
+            path.display()
+        ));
+    }
+    Ok(())
+}
+
+/// Writes `bytes` to `path` atomically (a temporary name, then a rename).
+pub fn write(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    write_atomic(path, bytes).map_err(|e| format!("cannot write `{}`: {e}", path.display()))
+}

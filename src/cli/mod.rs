@@ -1,0 +1,52 @@
+//! Command-line front end: the terminal explorer (default), headless runs to CSV, the preset list,
+//! figures, the reproduction and parameter maps. One file per group of subcommands; the helpers
+//! they share are in [`args`].
+//! Exit codes: 0 success, 1 a run that diverged or failed to write, 2 bad input.
+
+mod args;
+mod presets;
+mod report;
+mod run;
+mod screen;
+
+use clap::{Parser, Subcommand};
+
+/// Dry-friction damping of a turbine blade couple under phase-delayed excitation.
+#[derive(Debug, Parser)]
+#[command(name = "blade-couple", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// List the embedded presets with their descriptions.
+    Presets,
+    /// Run a preset's family (or one run from --set alone) headless and write CSV.
+    Sweep(run::SweepArgs),
+    /// Open the terminal explorer (the default with no subcommand).
+    Tui(screen::TuiArgs),
+    /// Play every preset one after another, unattended; any key takes over.
+    Demo(screen::ScreenArgs),
+    /// Render a preset's family as a figure (SVG or PNG), one panel per response.
+    Figure(report::FigureArgs),
+    /// Run every preset: per figure its CSV and SVG, plus peaks.csv and peaks.md.
+    Reproduce(report::ReproduceArgs),
+    /// Peak amplitudes over a grid of two parameters: CSV and heat map; shards and merge.
+    Map(report::MapArgs),
+}
+
+/// Runs the parsed command; returns the process exit code.
+pub fn run(cli: Cli) -> i32 {
+    match cli.command {
+        Some(Command::Presets) => presets::presets(),
+        Some(Command::Sweep(args)) => run::sweep(args),
+        Some(Command::Tui(args)) => screen::tui(Some(&args.preset), args.screen),
+        Some(Command::Demo(screen)) => screen::tui(None, screen),
+        Some(Command::Figure(args)) => report::figure(args),
+        Some(Command::Reproduce(args)) => report::reproduce(args),
+        Some(Command::Map(args)) => report::map(args),
+        None => screen::tui(Some("demo"), screen::ScreenArgs::default()),
+    }
+}

@@ -1,0 +1,146 @@
+//! `sweep`: a preset's family (or one run from `--set` alone) headless, to CSV.
+
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use clap::ValueEnum;
+
+use blade_couple::export::csv::{Table, is_element, to_csv};
+use blade_couple::model::params::Params;
+use blade_couple::preset::Preset;
+use blade_couple::sim::family::{RunError, RunMode, run_family};
+
+use super::args::{load_preset, parse_sets, write};
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum ModeArg {
+    /// Slow frequency sweep from rest (one row per excitation period).
+    Sweep,
+    /// Stepped-sine steady state (one row per frequency).
+    Steady,
+    /// Time history at f_start for `duration` seconds.
+    Time,
+}
+
+/// Arguments of `sweep`.
+#[derive(Debug, clap::Args)]
+pub struct SweepArgs {
+    /// Embedded preset name (see `presets`) or path to a preset TOML file.
+    #[arg(long)]
+    preset: Option<String>,
+    /// Set a parameter, key=value (repeatable); overrides the preset's base values.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// What to compute.
+    #[arg(long, value_enum, default_value = "sweep")]
+    mode: ModeArg,
+    /// Output CSV file, or - for standard output.
+    #[arg(long, default_value = "-")]
+    out: PathBuf,
+}
+
+/// Runs the family and writes its CSV.
+pub fn sweep(args: SweepArgs) -> i32 {
+    let overrides = match parse_sets(&args.set) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 2;
+        }
+    };
+    let preset = match load_preset(args.preset.as_deref(), &overrides) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 2;
+        }
+    };
+    let mode = match args.mode {
+        ModeArg::Sweep => RunMode::Sweep,
+        ModeArg::Steady => RunMode::Steady,
+        ModeArg::Time => RunMode::Time,
+    };
+    let params: Vec<Params> = preset.members.iter().map(|m| m.params.clone()).collect();
+    // Mode-specific checks before anything runs.
+    for (m, p) in preset.members.iter().zip(&params) {
+        let check = match mode {
+            RunMode::Sweep => blade_couple::sim::Sweep::new(p).map(|_| ()),
+            _ => Ok(()),
+        };
+        if let Err(e) = check {
+            let member = if m.value.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    " ({} = {})",
+                    preset.vary_key.as_deref().unwrap_or(""),
+                    m.value
+                )
+            };
+            eprintln!("error: preset `{}`{member}: {e}", preset.name);
+            return 2;
+        }
+    }
+    let show_progress = std::io::stderr().is_terminal();
+    let finished = AtomicUsize::new(0);
+    let total = params.len();
+    let on_done = |i: usize| {
+        let n = finished.fetch_add(1, Ordering::SeqCst) + 1;
+        if show_progress {
+            eprintln!("[{n}/{total}] {} done", member_label(&preset, i));
+        }
+    };
+    let results = run_family(&params, mode, &on_done);
+    let mut outputs = Vec::new();
+    for (i, r) in results.into_iter().enumerate() {
+        match r {
+            Ok(o) => outputs.push(o),
+            Err(RunError::Param(e)) => {
+                eprintln!("error: {}: {e}", member_label(&preset, i));
+                return 2;
+            }
+            Err(RunError::Sim(e)) => {
+                eprintln!("error: {}: {e}", member_label(&preset, i));
+                return 1;
+            }
+        }
+    }
+    let table = Table {
+        vary_key: preset.vary_key.as_deref(),
+        element: params.iter().any(|p| is_element(p.model)),
+        runs: preset
+            .members
+            .iter()
+            .map(|m| m.value.as_str())
+            .zip(outputs.iter())
+            .collect(),
+    };
+    let bytes = to_csv(&table);
+    if args.out.as_os_str() == "-" {
+        let mut out = std::io::stdout().lock();
+        if out.write_all(&bytes).and_then(|_| out.flush()).is_err() {
+            return 1;
+        }
+        return 0;
+    }
+    match write(&args.out, &bytes) {
+        Ok(()) => {
+            if show_progress {
+                eprintln!("wrote {} ({} bytes)", args.out.display(), bytes.len());
+            }
+            0
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            2
+        }
+    }
+}
+
+fn member_label(p: &Preset, i: usize) -> String {
+    match &p.vary_key {
+        Some(k) => format!("{} ({k} = {})", p.name, p.members[i].value),
+        None => p.name.clone(),
+    }
+}

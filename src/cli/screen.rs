@@ -1,0 +1,70 @@
+//! `tui` and `demo`: the terminal explorer.
+
+use std::io::IsTerminal;
+
+use blade_couple::preset::Preset;
+use blade_couple::tui::{self, app::MarkerChoice};
+
+/// Options of the explorer's screen.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ScreenArgs {
+    /// Redraw rate cap in frames per second (1 to 30).
+    #[arg(long, default_value_t = blade_couple::tui::MAX_FPS,
+          value_parser = clap::value_parser!(u32).range(1..=30))]
+    fps: u32,
+    /// Chart marker; halfblock, dot or block for fonts without braille.
+    #[arg(long, value_enum, default_value = "braille")]
+    marker: MarkerChoice,
+}
+
+impl Default for ScreenArgs {
+    /// The flags' defaults, for the explorer started without a subcommand.
+    fn default() -> Self {
+        ScreenArgs {
+            fps: blade_couple::tui::MAX_FPS,
+            marker: MarkerChoice::Braille,
+        }
+    }
+}
+
+/// Arguments of `tui`.
+#[derive(Debug, clap::Args)]
+pub struct TuiArgs {
+    /// Embedded preset name (see `presets`) or path to a preset TOML file; default `demo`.
+    #[arg(long, default_value = "demo")]
+    pub preset: String,
+    #[command(flatten)]
+    pub screen: ScreenArgs,
+}
+
+/// The terminal explorer on `preset`, or the demo of all presets when `None`.
+pub fn tui(preset: Option<&str>, screen: ScreenArgs) -> i32 {
+    let start = match preset {
+        Some(name) => match Preset::load(name, &[]) {
+            Ok(p) => tui::Start::Preset(Box::new(p)),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return 2;
+            }
+        },
+        None => tui::Start::Demo,
+    };
+    if !std::io::stdout().is_terminal() {
+        eprintln!(
+            "error: the explorer needs a terminal; for headless runs use `blade-couple sweep`"
+        );
+        return 2;
+    }
+    let opts = tui::Options {
+        start,
+        fps: screen.fps,
+        marker: screen.marker,
+    };
+    match tui::run(opts) {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            1
+        }
+    }
+}
