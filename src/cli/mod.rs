@@ -1,15 +1,21 @@
 //! Command-line front end: the terminal explorer (default), headless runs to CSV, the preset list,
 //! figures, the reproduction and parameter maps. One file per group of subcommands; the helpers
-//! they share are in [`args`].
-//! Exit codes: 0 success, 1 a run that diverged or failed to write, 2 bad input.
+//! they share are in [`args`]. Every handler returns `Result<(), CliError>`, and the exit code
+//! comes from [`CliError`] alone: 0 success; 1 a run that diverged, a rendering or the explorer
+//! that failed, or standard output that closed; 2 bad input, including an output file that
+//! cannot be written. Bad input is found before anything runs where it can be, and files are
+//! written atomically, so a failure leaves no half-written file.
 
 mod args;
+mod error;
 mod presets;
 mod report;
 mod run;
 mod screen;
 
 use clap::{Parser, Subcommand};
+
+pub use error::CliError;
 
 /// Dry-friction damping of a turbine blade couple under phase-delayed excitation.
 #[derive(Debug, Parser)]
@@ -37,8 +43,8 @@ enum Command {
     Map(report::MapArgs),
 }
 
-/// Runs the parsed command; returns the process exit code.
-pub fn run(cli: Cli) -> i32 {
+/// Runs the parsed command.
+pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Some(Command::Presets) => presets::presets(),
         Some(Command::Sweep(args)) => run::sweep(args),

@@ -1,6 +1,6 @@
 //! Command-line handlers of `figure`, `reproduce` and `map` (see `blade_couple::figure` and
-//! `blade_couple::report`). Exit codes: 0 success, 1 a run that diverged, 2 bad input or an
-//! output that cannot be written; nothing is left half-written.
+//! `blade_couple::report`). Paths are checked before anything runs, and files are written
+//! atomically: nothing is left half-written.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -16,6 +16,7 @@ use blade_couple::report::{self, FigureResult, SteadyPlan, doc};
 use blade_couple::sim::family::{RunError, RunMode, RunOutput, run_family};
 
 use super::args::{check_writable, parse_sets, write};
+use super::error::CliError;
 
 /// Image format flag.
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -94,27 +95,16 @@ pub struct MapArgs {
     pub image: FormatArg,
 }
 
-fn bad(msg: impl std::fmt::Display) -> i32 {
-    eprintln!("error: {msg}");
-    2
-}
-
 /// `figure`: renders a preset's family.
-pub fn figure(args: FigureArgs) -> i32 {
-    let overrides = match parse_sets(&args.set) {
-        Ok(o) => o,
-        Err(e) => return bad(e),
-    };
+pub fn figure(args: FigureArgs) -> Result<(), CliError> {
+    let overrides = parse_sets(&args.set)?;
     if !(args.offset >= 0.0 && args.offset.is_finite()) {
-        return bad(format!(
+        return Err(CliError::bad(format!(
             "--offset `{}` is not allowed: a number >= 0 (mm)",
             args.offset
-        ));
+        )));
     }
-    let preset = match Preset::load(&args.preset, &overrides) {
-        Ok(p) => p,
-        Err(e) => return bad(e),
-    };
+    let preset = Preset::load(&args.preset, &overrides)?;
     let format: Format = match (args.format, &args.out) {
         (Some(f), _) => f.into(),
         (None, Some(p)) if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")) => {
@@ -126,26 +116,19 @@ pub fn figure(args: FigureArgs) -> i32 {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("{}.{}", preset.name, format.extension())));
-    if let Err(e) = check_writable(&out) {
-        return bad(e);
-    }
+    check_writable(&out)?;
     for m in &preset.members {
         if let Err(e) = blade_couple::sim::Sweep::new(&m.params) {
-            return bad(format!("preset `{}`: {e}", preset.name));
+            return Err(CliError::bad(format!("preset `{}`: {e}", preset.name)));
         }
     }
     let params: Vec<Params> = preset.members.iter().map(|m| m.params.clone()).collect();
     let results = run_family(&params, RunMode::Sweep, &|_| {});
     let mut sweeps = Vec::new();
     for r in results {
-        match r {
-            Ok(RunOutput::Sweep(v)) => sweeps.push(v),
-            Ok(_) => unreachable!("sweep mode gives period points"),
-            Err(RunError::Param(e)) => return bad(e),
-            Err(RunError::Sim(e)) => {
-                eprintln!("error: {e}");
-                return 1;
-            }
+        match r? {
+            RunOutput::Sweep(v) => sweeps.push(v),
+            _ => unreachable!("sweep mode gives period points"),
         }
     }
     let model = preset.base.model;
@@ -155,32 +138,20 @@ pub fn figure(args: FigureArgs) -> i32 {
         .collect();
     let refs: Vec<&[_]> = dec.iter().map(|v| v.as_slice()).collect();
     let fig = figure::from_sweeps(&preset, &refs, args.offset);
-    let bytes = match figure::render(&fig, format) {
-        Ok(b) => b,
-        Err(e) => {
-            eprintln!("error: rendering failed: {e}");
-            return 1;
-        }
-    };
-    match write(&out, &bytes) {
-        Ok(()) => {
-            eprintln!("wrote {}", out.display());
-            0
-        }
-        Err(e) => bad(e),
-    }
+    let bytes = figure::render(&fig, format)
+        .map_err(|e| CliError::failed(format!("rendering failed: {e}")))?;
+    write(&out, &bytes)?;
+    eprintln!("wrote {}", out.display());
+    Ok(())
 }
 
 /// Min/max buckets per curve in figures (keeps the SVGs small and the peaks exact).
 const FIGURE_BUCKETS: usize = 400;
 
 /// `reproduce`: every preset (and its plain-sign variant), figures, CSVs and peak tables.
-pub fn reproduce(args: ReproduceArgs) -> i32 {
+pub fn reproduce(args: ReproduceArgs) -> Result<(), CliError> {
     let started = Instant::now();
-    let mut presets = match Preset::all_embedded() {
-        Ok(p) => p,
-        Err(e) => return bad(e),
-    };
+    let mut presets = Preset::all_embedded()?;
     let signs: Vec<Preset> = presets.iter().filter_map(report::sign_preset).collect();
     presets.extend(signs);
     let plan = if args.quick {
@@ -191,16 +162,14 @@ pub fn reproduce(args: ReproduceArgs) -> i32 {
     } else {
         SteadyPlan::FULL
     };
-    if let Err(e) = std::fs::create_dir_all(&args.out) {
-        return bad(format!(
+    std::fs::create_dir_all(&args.out).map_err(|e| {
+        CliError::bad(format!(
             "cannot create output directory `{}`: {e}",
             args.out.display()
-        ));
-    }
-    if let Some(d) = &args.doc
-        && let Err(e) = check_writable(d)
-    {
-        return bad(e);
+        ))
+    })?;
+    if let Some(d) = &args.doc {
+        check_writable(d)?;
     }
     let total = presets.len();
     let done = AtomicUsize::new(0);
@@ -224,37 +193,20 @@ pub fn reproduce(args: ReproduceArgs) -> i32 {
     let results = report::reproduce_all(&presets, &plan, &on_figure);
     let mut figs = Vec::new();
     for (p, r) in presets.iter().zip(results) {
-        match r {
-            Ok(f) => figs.push(f),
-            Err(RunError::Param(e)) => return bad(format!("{}: {e}", p.name)),
-            Err(RunError::Sim(e)) => {
-                eprintln!("error: {}: {e}", p.name);
-                return 1;
-            }
-        }
+        figs.push(r.map_err(|e| CliError::from(e).context(&p.name))?);
     }
     for f in &figs {
-        let svg = match figure::render(&f.figure(0.0, FIGURE_BUCKETS), Format::Svg) {
-            Ok(b) => b,
-            Err(e) => {
-                eprintln!("error: rendering {} failed: {e}", f.preset.name);
-                return 1;
-            }
-        };
+        let svg = figure::render(&f.figure(0.0, FIGURE_BUCKETS), Format::Svg)
+            .map_err(|e| CliError::failed(format!("rendering {} failed: {e}", f.preset.name)))?;
         for (ext, bytes) in [("csv", f.csv()), ("svg", svg)] {
-            if let Err(e) = write(&args.out.join(format!("{}.{ext}", f.preset.name)), &bytes) {
-                return bad(e);
-            }
+            write(&args.out.join(format!("{}.{ext}", f.preset.name)), &bytes)?;
         }
     }
-    if let Err(e) = write(&args.out.join("peaks.csv"), &report::peaks_csv(&figs)).and_then(|_| {
-        write(
-            &args.out.join("peaks.md"),
-            report::peaks_md(&figs, &plan).as_bytes(),
-        )
-    }) {
-        return bad(e);
-    }
+    write(&args.out.join("peaks.csv"), &report::peaks_csv(&figs))?;
+    write(
+        &args.out.join("peaks.md"),
+        report::peaks_md(&figs, &plan).as_bytes(),
+    )?;
     let wall = started.elapsed().as_secs_f64();
     if let Some(d) = &args.doc {
         let rel = doc::relative_dir(d, &args.out);
@@ -268,72 +220,47 @@ pub fn reproduce(args: ReproduceArgs) -> i32 {
                 quick: args.quick,
             },
         );
-        if let Err(e) = write(d, text.as_bytes()) {
-            return bad(e);
-        }
+        write(d, text.as_bytes())?;
     }
     eprintln!(
         "reproduce: wrote {} figures to {} in {wall:.1} s",
         figs.len(),
         args.out.display()
     );
-    0
+    Ok(())
 }
 
 /// `map`: peak amplitudes over a two-parameter grid, or the merge of shard files.
-pub fn map(args: MapArgs) -> i32 {
+pub fn map(args: MapArgs) -> Result<(), CliError> {
     let format: Format = args.image.into();
     let image_path = args.out.with_extension(format.extension());
-    if let Err(e) = check_writable(&args.out) {
-        return bad(e);
-    }
+    check_writable(&args.out)?;
     if !args.merge.is_empty() {
         if args.shard.is_some() {
-            return bad("--merge and --shard exclude each other");
+            return Err(CliError::bad("--merge and --shard exclude each other"));
         }
         let mut files = Vec::new();
         for p in &args.merge {
-            match std::fs::read(p) {
-                Ok(b) => files.push((p.display().to_string(), b)),
-                Err(e) => return bad(format!("cannot read shard `{}`: {e}", p.display())),
-            }
+            let bytes = std::fs::read(p)
+                .map_err(|e| CliError::bad(format!("cannot read shard `{}`: {e}", p.display())))?;
+            files.push((p.display().to_string(), bytes));
         }
-        let merged = match map::merge(&files) {
-            Ok(m) => m,
-            Err(e) => return bad(e),
-        };
+        let merged = map::merge(&files)?;
         return write_map(&args.out, &image_path, &merged, format, "Merged map", "");
     }
-    let sets = match parse_sets(&args.set) {
-        Ok(s) => s,
-        Err(e) => return bad(e),
-    };
+    let sets = parse_sets(&args.set)?;
     let mut base = Params::default();
-    if let Some((_, v)) = sets.iter().find(|(k, _)| k == "model")
-        && let Err(e) = base.set("model", v)
-    {
-        return bad(format!("--set: {e}"));
+    let set_error = |e| CliError::bad(format!("--set: {e}"));
+    if let Some((_, v)) = sets.iter().find(|(k, _)| k == "model") {
+        base.set("model", v).map_err(set_error)?;
     }
     for (k, v) in &sets {
-        if let Err(e) = base.set(k, v) {
-            return bad(format!("--set: {e}"));
-        }
+        base.set(k, v).map_err(set_error)?;
     }
-    let shard = match args.shard.as_deref().map(map::parse_shard).transpose() {
-        Ok(s) => s,
-        Err(e) => return bad(e),
-    };
-    let (x, y) = match (
-        map::parse_axis("--x", &args.x),
-        map::parse_axis("--y", &args.y),
-    ) {
-        (Ok(x), Ok(y)) => (x, y),
-        (Err(e), _) | (_, Err(e)) => return bad(e),
-    };
-    let spec = match MapSpec::new(base, sets, x, y) {
-        Ok(s) => s,
-        Err(e) => return bad(e),
-    };
+    let shard = args.shard.as_deref().map(map::parse_shard).transpose()?;
+    let x = map::parse_axis("--x", &args.x)?;
+    let y = map::parse_axis("--y", &args.y)?;
+    let spec = MapSpec::new(base, sets, x, y)?;
     let cells = spec.shard_cells(shard);
     let started = Instant::now();
     eprintln!(
@@ -344,32 +271,19 @@ pub fn map(args: MapArgs) -> i32 {
         spec.y.values.len(),
         rayon::current_num_threads()
     );
-    let rows = match map::compute(&spec, &cells) {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return if matches!(e, RunError::Param(_)) {
-                2
-            } else {
-                1
-            };
-        }
-    };
+    let rows = map::compute(&spec, &cells)?;
     eprintln!("map: computed in {:.1} s", started.elapsed().as_secs_f64());
     let csv = map::to_csv(&spec, shard, &rows);
     if shard.is_some() {
-        return match write(&args.out, &csv) {
-            Ok(()) => {
-                eprintln!("wrote {}", args.out.display());
-                0
-            }
-            Err(e) => bad(e),
-        };
+        write(&args.out, &csv)?;
+        eprintln!("wrote {}", args.out.display());
+        return Ok(());
     }
     let (title, subtitle) = map::titles(&spec);
     write_map(&args.out, &image_path, &csv, format, &title, &subtitle)
 }
 
+/// Writes a map's CSV and its heat map; if the image cannot be written, the CSV is removed again.
 fn write_map(
     out: &Path,
     image: &Path,
@@ -377,22 +291,14 @@ fn write_map(
     format: Format,
     title: &str,
     subtitle: &str,
-) -> i32 {
-    let hm = match map::heatmap_from_csv(csv, title, subtitle) {
-        Ok(h) => h,
-        Err(e) => return bad(e),
-    };
-    let img = match figure::heatmap::render(&hm, format) {
-        Ok(b) => b,
-        Err(e) => {
-            eprintln!("error: rendering the heat map failed: {e}");
-            return 1;
-        }
-    };
+) -> Result<(), CliError> {
+    let hm = map::heatmap_from_csv(csv, title, subtitle)?;
+    let img = figure::heatmap::render(&hm, format)
+        .map_err(|e| CliError::failed(format!("rendering the heat map failed: {e}")))?;
     if let Err(e) = write(out, csv).and_then(|_| write(image, &img)) {
         let _ = std::fs::remove_file(out);
-        return bad(e);
+        return Err(e);
     }
     eprintln!("wrote {} and {}", out.display(), image.display());
-    0
+    Ok(())
 }

@@ -9,9 +9,10 @@ use clap::ValueEnum;
 use blade_couple::export::csv::{Table, is_element, to_csv};
 use blade_couple::model::params::Params;
 use blade_couple::preset::Preset;
-use blade_couple::sim::family::{RunError, RunMode, run_family};
+use blade_couple::sim::family::{RunMode, run_family};
 
 use super::args::{load_preset, parse_sets, write};
+use super::error::CliError;
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum ModeArg {
@@ -40,22 +41,10 @@ pub struct SweepArgs {
     out: PathBuf,
 }
 
-/// Runs the family and writes its CSV.
-pub fn sweep(args: SweepArgs) -> i32 {
-    let overrides = match parse_sets(&args.set) {
-        Ok(o) => o,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return 2;
-        }
-    };
-    let preset = match load_preset(args.preset.as_deref(), &overrides) {
-        Ok(p) => p,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return 2;
-        }
-    };
+/// Runs the family and writes its CSV (to standard output with `--out -`).
+pub fn sweep(args: SweepArgs) -> Result<(), CliError> {
+    let overrides = parse_sets(&args.set)?;
+    let preset = load_preset(args.preset.as_deref(), &overrides)?;
     let mode = match args.mode {
         ModeArg::Sweep => RunMode::Sweep,
         ModeArg::Steady => RunMode::Steady,
@@ -78,8 +67,10 @@ pub fn sweep(args: SweepArgs) -> i32 {
                     m.value
                 )
             };
-            eprintln!("error: preset `{}`{member}: {e}", preset.name);
-            return 2;
+            return Err(CliError::bad(format!(
+                "preset `{}`{member}: {e}",
+                preset.name
+            )));
         }
     }
     let show_progress = std::io::stderr().is_terminal();
@@ -94,17 +85,7 @@ pub fn sweep(args: SweepArgs) -> i32 {
     let results = run_family(&params, mode, &on_done);
     let mut outputs = Vec::new();
     for (i, r) in results.into_iter().enumerate() {
-        match r {
-            Ok(o) => outputs.push(o),
-            Err(RunError::Param(e)) => {
-                eprintln!("error: {}: {e}", member_label(&preset, i));
-                return 2;
-            }
-            Err(RunError::Sim(e)) => {
-                eprintln!("error: {}: {e}", member_label(&preset, i));
-                return 1;
-            }
-        }
+        outputs.push(r.map_err(|e| CliError::from(e).context(member_label(&preset, i)))?);
     }
     let table = Table {
         vary_key: preset.vary_key.as_deref(),
@@ -119,23 +100,16 @@ pub fn sweep(args: SweepArgs) -> i32 {
     let bytes = to_csv(&table);
     if args.out.as_os_str() == "-" {
         let mut out = std::io::stdout().lock();
-        if out.write_all(&bytes).and_then(|_| out.flush()).is_err() {
-            return 1;
-        }
-        return 0;
+        return out
+            .write_all(&bytes)
+            .and_then(|_| out.flush())
+            .map_err(|_| CliError::Stdout);
     }
-    match write(&args.out, &bytes) {
-        Ok(()) => {
-            if show_progress {
-                eprintln!("wrote {} ({} bytes)", args.out.display(), bytes.len());
-            }
-            0
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            2
-        }
+    write(&args.out, &bytes)?;
+    if show_progress {
+        eprintln!("wrote {} ({} bytes)", args.out.display(), bytes.len());
     }
+    Ok(())
 }
 
 fn member_label(p: &Preset, i: usize) -> String {

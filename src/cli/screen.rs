@@ -5,6 +5,8 @@ use std::io::IsTerminal;
 use blade_couple::preset::Preset;
 use blade_couple::tui::{self, app::MarkerChoice};
 
+use super::error::CliError;
+
 /// Options of the explorer's screen.
 #[derive(Debug, Clone, clap::Args)]
 pub struct ScreenArgs {
@@ -38,33 +40,20 @@ pub struct TuiArgs {
 }
 
 /// The terminal explorer on `preset`, or the demo of all presets when `None`.
-pub fn tui(preset: Option<&str>, screen: ScreenArgs) -> i32 {
+pub fn tui(preset: Option<&str>, screen: ScreenArgs) -> Result<(), CliError> {
     let start = match preset {
-        Some(name) => match Preset::load(name, &[]) {
-            Ok(p) => tui::Start::Preset(Box::new(p)),
-            Err(e) => {
-                eprintln!("error: {e}");
-                return 2;
-            }
-        },
+        Some(name) => tui::Start::Preset(Box::new(Preset::load(name, &[])?)),
         None => tui::Start::Demo,
     };
     if !std::io::stdout().is_terminal() {
-        eprintln!(
-            "error: the explorer needs a terminal; for headless runs use `blade-couple sweep`"
-        );
-        return 2;
+        return Err(CliError::bad(
+            "the explorer needs a terminal; for headless runs use `blade-couple sweep`",
+        ));
     }
     let opts = tui::Options {
         start,
         fps: screen.fps,
         marker: screen.marker,
     };
-    match tui::run(opts) {
-        Ok(()) => 0,
-        Err(e) => {
-            eprintln!("error: {e:#}");
-            1
-        }
-    }
+    tui::run(opts).map_err(|e| CliError::failed(format!("{e:#}")))
 }
