@@ -189,6 +189,24 @@ fn family_csv_is_deterministic_with_units_and_a_varied_column() {
 }
 
 #[test]
+fn run_and_its_alias_sweep_give_the_same_bytes() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("run.csv"), dir.path().join("sweep.csv"));
+    for (cmd, out) in [("run", &a), ("sweep", &b)] {
+        let o = run_with(&[cmd, "--preset", "fig06", "--set", "accel=20"], out);
+        assert!(o.status.success(), "{cmd}: {}", stderr(&o));
+    }
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    let help = bin().arg("--help").output().unwrap();
+    let help = String::from_utf8(help.stdout).unwrap();
+    assert!(
+        help.lines()
+            .any(|l| l.trim_start().starts_with("run ") && l.contains("sweep")),
+        "{help}"
+    );
+}
+
+#[test]
 fn element_steady_and_time_modes_have_their_columns() {
     let o = bin()
         .args([

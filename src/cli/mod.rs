@@ -1,4 +1,5 @@
-//! Command-line front end: the terminal explorer (default), headless runs to CSV, the preset list,
+//! Command-line front end: the terminal explorer (default), headless studies to CSV (`run`, alias
+//! `sweep`: a sweep, the stepped-sine steady state or a time history), the preset list,
 //! figures, the reproduction and parameter maps. One file per group of subcommands; the helpers
 //! they share are in [`args`]. Every handler returns `Result<(), CliError>`, and the exit code
 //! comes from [`CliError`] alone: 0 success; 1 a run that diverged, a rendering or the explorer
@@ -29,8 +30,9 @@ pub struct Cli {
 enum Command {
     /// List the embedded presets with their descriptions.
     Presets,
-    /// Run a preset's family (or one run from --set alone) headless and write CSV.
-    Sweep(run::SweepArgs),
+    /// Run a study (sweep, steady or time) of a preset's family, or of one --set run, to CSV.
+    #[command(visible_alias = "sweep")]
+    Run(run::RunArgs),
     /// Open the terminal explorer (the default with no subcommand).
     Tui(screen::TuiArgs),
     /// Play every preset one after another, unattended; any key takes over.
@@ -47,7 +49,7 @@ enum Command {
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Some(Command::Presets) => presets::presets(),
-        Some(Command::Sweep(args)) => run::sweep(args),
+        Some(Command::Run(args)) => run::run(args),
         Some(Command::Tui(args)) => screen::tui(Some(&args.preset), args.screen),
         Some(Command::Demo(screen)) => screen::tui(None, screen),
         Some(Command::Figure(args)) => report::figure(args),

@@ -1,4 +1,5 @@
-//! `sweep`: a preset's family (or one run from `--set` alone) headless, to CSV.
+//! `run` (alias `sweep`): one study — sweep, steady or time — of a preset's family (or of one
+//! run from `--set` alone), headless, to CSV.
 
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
@@ -14,8 +15,9 @@ use blade_couple::sim::family::{RunMode, run_family};
 use super::args::{load_preset, parse_sets, write};
 use super::error::CliError;
 
+/// The study `--mode` names.
 #[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum ModeArg {
+pub enum StudyArg {
     /// Slow frequency sweep from rest (one row per excitation period).
     Sweep,
     /// Stepped-sine steady state (one row per frequency).
@@ -24,34 +26,41 @@ pub enum ModeArg {
     Time,
 }
 
-/// Arguments of `sweep`.
+impl From<StudyArg> for RunMode {
+    fn from(s: StudyArg) -> Self {
+        match s {
+            StudyArg::Sweep => RunMode::Sweep,
+            StudyArg::Steady => RunMode::Steady,
+            StudyArg::Time => RunMode::Time,
+        }
+    }
+}
+
+/// Arguments of `run`.
 #[derive(Debug, clap::Args)]
-pub struct SweepArgs {
+pub struct RunArgs {
     /// Embedded preset name (see `presets`) or path to a preset TOML file.
     #[arg(long)]
     preset: Option<String>,
     /// Set a parameter, key=value (repeatable); overrides the preset's base values.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
-    /// What to compute.
-    #[arg(long, value_enum, default_value = "sweep")]
-    mode: ModeArg,
+    /// The study to run.
+    #[arg(long, value_enum, value_name = "STUDY", default_value = "sweep")]
+    mode: StudyArg,
     /// Output CSV file, or - for standard output.
     #[arg(long, default_value = "-")]
     out: PathBuf,
 }
 
-/// Runs the family and writes its CSV (to standard output with `--out -`).
-pub fn sweep(args: SweepArgs) -> Result<(), CliError> {
+/// Runs the study on every member of the family and writes their CSV (to standard output with
+/// `--out -`).
+pub fn run(args: RunArgs) -> Result<(), CliError> {
     let overrides = parse_sets(&args.set)?;
     let preset = load_preset(args.preset.as_deref(), &overrides)?;
-    let mode = match args.mode {
-        ModeArg::Sweep => RunMode::Sweep,
-        ModeArg::Steady => RunMode::Steady,
-        ModeArg::Time => RunMode::Time,
-    };
+    let mode = RunMode::from(args.mode);
     let params: Vec<Params> = preset.members.iter().map(|m| m.params.clone()).collect();
-    // Mode-specific checks before anything runs.
+    // The study's own checks before anything runs.
     for (m, p) in preset.members.iter().zip(&params) {
         let check = match mode {
             RunMode::Sweep => blade_couple::sim::Sweep::new(p).map(|_| ()),
