@@ -106,6 +106,18 @@ pub struct Preset {
     pub members: Vec<Member>,
 }
 
+/// ` (key = value)`: how messages name a member of a family, after its preset's name.
+fn member_suffix(key: &str, value: &str) -> String {
+    format!(" ({key} = {value})")
+}
+
+/// `x` with at most four decimals and no trailing zeros (`0.7`, `112.5`, `0.3333`): numbers in
+/// legends and figure subtitles.
+pub(crate) fn trim_num(x: f64) -> String {
+    let s = format!("{x:.4}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
 fn value_text(v: &toml::Value) -> String {
     match v {
         toml::Value::String(s) => s.clone(),
@@ -176,7 +188,7 @@ impl Preset {
                         }
                         _ => (value_text(v), Vec::new()),
                     };
-                    let label = format!(" ({} = {value})", vary.key);
+                    let label = member_suffix(&vary.key, &value);
                     for (k, x) in extra {
                         p.set(k, &value_text(x)).map_err(param_err(label.clone()))?;
                     }
@@ -235,11 +247,84 @@ impl Preset {
         })
     }
 
+    /// How messages name member `i`: the preset and, for a family, the varied key's value —
+    /// `fig06 (ratio = 0.5)`, or `fig06` for a single run. Loading errors name members the same
+    /// way.
+    pub fn member_label(&self, i: usize) -> String {
+        format!("{}{}", self.name, self.member_part(i))
+    }
+
+    /// The parameter error `source` of member `i`, named as loading names it:
+    /// ``preset `fig06` (ratio = 0.5): …``.
+    pub fn member_error(&self, i: usize, source: ParamError) -> PresetError {
+        PresetError::Param {
+            name: self.name.clone(),
+            member: self.member_part(i),
+            source,
+        }
+    }
+
+    /// ` (ratio = 0.5)` for member `i` of a family, `` for a single run.
+    fn member_part(&self, i: usize) -> String {
+        match &self.vary_key {
+            Some(k) => member_suffix(k, &self.members[i].value),
+            None => String::new(),
+        }
+    }
+
+    /// The legend text of member `i` in figures and reports: the varied key, its value and unit
+    /// (`Ft = 0.3 N`; for the blade ratio also the phase delay, `ls/lr = 0.5 (phi = 180 deg)`), or
+    /// `single run`.
+    pub fn member_legend(&self, i: usize) -> String {
+        let Member { value, params: p } = &self.members[i];
+        match self.vary_key.as_deref() {
+            None => "single run".into(),
+            Some("ratio") | Some("ls") | Some("lr") => format!(
+                "ls/lr = {} (phi = {:.0} deg)",
+                trim_num(p.blade_ratio()),
+                (p.blade_ratio() * 360.0) % 360.0
+            ),
+            Some("direction") => format!("sweep {value}"),
+            Some("ft") => format!("Ft = {value} N"),
+            Some("vr") => format!("vr = {value} m/s"),
+            Some(k) => {
+                let unit = crate::model::params::spec(k).map(|s| s.unit).unwrap_or("");
+                format!("{k} = {value} {unit}").trim_end().to_string()
+            }
+        }
+    }
+
     /// Every embedded preset, parsed.
     pub fn all_embedded() -> Result<Vec<Preset>, PresetError> {
         EMBEDDED
             .iter()
             .map(|(n, t)| Self::parse(n, t, &[]))
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn members_are_named_one_way_in_messages_and_one_way_in_legends() {
+        let fig06 = Preset::load("fig06", &[]).unwrap();
+        assert_eq!(fig06.member_label(5), "fig06 (ratio = 0.5)");
+        assert_eq!(fig06.member_legend(5), "ls/lr = 0.5 (phi = 180 deg)");
+        let bad = ParamError::BadValue {
+            key: "dt".into(),
+            value: "1".into(),
+            allowed: "a step".into(),
+        };
+        assert_eq!(
+            fig06.member_error(1, bad.clone()).to_string(),
+            format!("preset `fig06` (ratio = 0.9): {bad}")
+        );
+        let fig13 = Preset::load("fig13", &[]).unwrap();
+        assert_eq!(fig13.member_legend(0), "Ft = 0.2 N");
+        let one = Preset::load("fig06", &[("ratio".into(), "0.7".into())]).unwrap();
+        assert_eq!(one.member_label(0), "fig06");
+        assert_eq!(one.member_legend(0), "single run");
     }
 }

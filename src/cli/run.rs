@@ -9,7 +9,6 @@ use clap::ValueEnum;
 
 use blade_couple::export::csv::{Table, is_element, to_csv};
 use blade_couple::model::params::Params;
-use blade_couple::preset::Preset;
 use blade_couple::sim::family::{RunMode, run_family};
 
 use super::args::{load_preset, parse_sets, write};
@@ -61,26 +60,12 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
     let mode = RunMode::from(args.mode);
     let params: Vec<Params> = preset.members.iter().map(|m| m.params.clone()).collect();
     // The study's own checks before anything runs.
-    for (m, p) in preset.members.iter().zip(&params) {
+    for (i, p) in params.iter().enumerate() {
         let check = match mode {
             RunMode::Sweep => blade_couple::sim::Sweep::new(p).map(|_| ()),
             _ => Ok(()),
         };
-        if let Err(e) = check {
-            let member = if m.value.is_empty() {
-                String::new()
-            } else {
-                format!(
-                    " ({} = {})",
-                    preset.vary_key.as_deref().unwrap_or(""),
-                    m.value
-                )
-            };
-            return Err(CliError::bad(format!(
-                "preset `{}`{member}: {e}",
-                preset.name
-            )));
-        }
+        check.map_err(|e| preset.member_error(i, e))?;
     }
     let show_progress = std::io::stderr().is_terminal();
     let finished = AtomicUsize::new(0);
@@ -88,13 +73,13 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
     let on_done = |i: usize| {
         let n = finished.fetch_add(1, Ordering::SeqCst) + 1;
         if show_progress {
-            eprintln!("[{n}/{total}] {} done", member_label(&preset, i));
+            eprintln!("[{n}/{total}] {} done", preset.member_label(i));
         }
     };
     let results = run_family(&params, mode, &on_done);
     let mut outputs = Vec::new();
     for (i, r) in results.into_iter().enumerate() {
-        outputs.push(r.map_err(|e| CliError::from(e).context(member_label(&preset, i)))?);
+        outputs.push(r.map_err(|e| CliError::from(e).context(preset.member_label(i)))?);
     }
     let table = Table {
         vary_key: preset.vary_key.as_deref(),
@@ -119,11 +104,4 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
         eprintln!("wrote {} ({} bytes)", args.out.display(), bytes.len());
     }
     Ok(())
-}
-
-fn member_label(p: &Preset, i: usize) -> String {
-    match &p.vary_key {
-        Some(k) => format!("{} ({k} = {})", p.name, p.members[i].value),
-        None => p.name.clone(),
-    }
 }

@@ -11,7 +11,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::model::params::{Model, Params};
-use crate::preset::Preset;
+use crate::preset::{Preset, trim_num};
 use crate::sim::PeriodPoint;
 
 /// DejaVu Sans (Bitstream Vera licence, see assets/fonts/DejaVuSans-LICENSE.txt), built into the
@@ -142,30 +142,6 @@ pub fn response_names(model: Model) -> [&'static str; 3] {
     }
 }
 
-/// Legend text of a member: the varied key, its value and unit (and the phase delay for ls/lr).
-pub fn member_label(vary_key: Option<&str>, value: &str, p: &Params) -> String {
-    match vary_key {
-        None => "single run".into(),
-        Some("ratio") | Some("ls") | Some("lr") => format!(
-            "ls/lr = {} (phi = {:.0} deg)",
-            trim_num(p.blade_ratio()),
-            (p.blade_ratio() * 360.0) % 360.0
-        ),
-        Some("direction") => format!("sweep {value}"),
-        Some("ft") => format!("Ft = {value} N"),
-        Some("vr") => format!("vr = {value} m/s"),
-        Some(k) => {
-            let unit = crate::model::params::spec(k).map(|s| s.unit).unwrap_or("");
-            format!("{k} = {value} {unit}").trim_end().to_string()
-        }
-    }
-}
-
-fn trim_num(x: f64) -> String {
-    let s = format!("{x:.4}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
-}
-
 /// The fixed parameters of a family or map as one line (the varied keys left out).
 pub fn fixed_params_line(base: &Params, varied_keys: &[&str]) -> String {
     let varied = |k: &str| {
@@ -215,11 +191,9 @@ pub fn fixed_params_line(base: &Params, varied_keys: &[&str]) -> String {
 /// The figure of a preset's sweeps (`sweeps[i]` is member `i`'s output).
 pub fn from_sweeps(preset: &Preset, sweeps: &[&[PeriodPoint]], offset_mm: f64) -> Figure {
     let model = preset.base.model;
-    let series = preset
-        .members
-        .iter()
+    let series = (0..preset.members.len())
         .zip(sweeps)
-        .map(|(m, pts)| {
+        .map(|(i, pts)| {
             let mut y_mm: Vec<Vec<f64>> = (0..3).map(|_| Vec::with_capacity(pts.len())).collect();
             for p in pts.iter() {
                 let r = responses(model, p);
@@ -228,7 +202,7 @@ pub fn from_sweeps(preset: &Preset, sweeps: &[&[PeriodPoint]], offset_mm: f64) -
                 }
             }
             Series {
-                label: member_label(preset.vary_key.as_deref(), &m.value, &m.params),
+                label: preset.member_legend(i),
                 f_hz: pts.iter().map(|p| p.f_hz).collect(),
                 y_mm,
             }

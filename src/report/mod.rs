@@ -460,7 +460,7 @@ pub fn run_curve(
     }
     Ok(CurveResult {
         value: m.value.clone(),
-        label: crate::figure::member_label(preset.vary_key.as_deref(), &m.value, &m.params),
+        label: preset.member_legend(member),
         params: m.params.clone(),
         sweep,
         sweep_peaks: sp,
