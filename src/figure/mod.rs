@@ -171,7 +171,7 @@ pub fn fixed_params_line(base: &Params, varied_keys: &[&str]) -> String {
     if !varied("ratio") {
         parts.push(format!("ls/lr = {}", trim_num(base.blade_ratio())));
     }
-    if !varied("vr") && base.law.name() != "coulomb" && base.law.name() != "sign" {
+    if !varied("vr") && base.law.reads_velocity_scale() {
         parts.push(format!("vr = {} m/s", trim_num(base.vr_m_s)));
     }
     parts.push(format!("m = {} kg", trim_num(base.mass_kg[0])));
@@ -406,4 +406,28 @@ fn wrap(text: &str, width: usize) -> Vec<String> {
         lines.push(cur);
     }
     lines
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::friction::Law;
+
+    #[test]
+    fn the_subtitle_names_vr_for_the_laws_that_read_it() {
+        for law in [Law::Coulomb, Law::Sign, Law::Modified, Law::Atan, Law::Tanh] {
+            let p = Params {
+                law,
+                vr_m_s: 0.5,
+                ..Params::default()
+            };
+            let line = fixed_params_line(&p, &[]);
+            assert_eq!(
+                line.contains("vr = 0.5 m/s"),
+                matches!(law, Law::Modified | Law::Atan | Law::Tanh),
+                "{line}"
+            );
+            assert!(!fixed_params_line(&p, &["vr"]).contains("vr ="));
+        }
+    }
 }

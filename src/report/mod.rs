@@ -301,15 +301,11 @@ fn refine(model: Model, k: usize, pts: &[SteadyPoint]) -> Option<Peak> {
 }
 
 /// The law the paper's fixed-step RK4 evidently used for a member: the plain sign function
-/// wherever the member's friction jumps at v = 0 (Coulomb with stick, or modified with vr = 0).
-/// `None` when the member's law is smooth, so the variant would not differ.
+/// wherever the member's friction has true stick (Coulomb, or modified with vr = 0), whose force
+/// jumps at v = 0. `None` when it has no stick (a smooth law, or already the plain sign), so the
+/// variant would not differ.
 pub fn plain_sign_variant(p: &Params) -> Option<Params> {
-    let jumps = match p.law {
-        Law::Coulomb => true,
-        Law::Modified => p.vr_m_s == 0.0,
-        _ => false,
-    };
-    jumps.then(|| {
+    p.friction().has_stick().then(|| {
         let mut q = p.clone();
         q.law = Law::Sign;
         q
@@ -489,15 +485,16 @@ pub fn reproduce_all(
             })
         })
         .collect();
-    // Longest first (the friction element and the plain sign law settle slowest), so that
-    // no long curve starts last and leaves the other cores idle.
+    // Longest first (the friction element, and friction without true stick — the plain sign
+    // law's chatter, a smooth law's creep — settle slowest), so that no long curve starts last
+    // and leaves the other cores idle.
     let cost = |j: &Job| {
         let p = &presets[j.figure].members[j.member].params;
         let mut c = 1;
         if p.model == Model::Element {
             c += 2;
         }
-        if p.law == Law::Sign || (p.law == Law::Modified && p.vr_m_s > 0.0) {
+        if !p.friction().has_stick() {
             c += 2;
         }
         c
@@ -659,4 +656,34 @@ pub fn plan_text(plan: &SteadyPlan) -> String {
         crate::sim::steady::SETTLED_WINDOWS,
         plan.max_periods
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_plain_sign_variant_replaces_true_stick_only() {
+        let cases = [
+            (Law::Coulomb, 0.0, true),
+            (Law::Coulomb, 0.5, true),
+            (Law::Modified, 0.0, true),
+            (Law::Modified, 0.5, false),
+            (Law::Sign, 0.0, false),
+            (Law::Atan, 0.5, false),
+            (Law::Tanh, 0.5, false),
+        ];
+        for (law, vr, variant) in cases {
+            let p = Params {
+                law,
+                vr_m_s: vr,
+                ..Params::default()
+            };
+            let v = plain_sign_variant(&p);
+            assert_eq!(v.is_some(), variant, "{law:?}, vr = {vr}");
+            if let Some(q) = v {
+                assert_eq!((q.law, q.vr_m_s), (Law::Sign, vr));
+            }
+        }
+    }
 }
