@@ -13,7 +13,7 @@ use blade_couple::model::params::Params;
 use blade_couple::preset::Preset;
 use blade_couple::report::map::{self, MapSpec};
 use blade_couple::report::{self, FigureResult, SteadyPlan, doc};
-use blade_couple::sim::family::{RunError, RunMode, RunOutput, run_family};
+use blade_couple::sim::family::{RunError, RunMode, RunOutput, check, run_family};
 
 use super::args::{check_writable, parse_sets, write};
 use super::error::CliError;
@@ -118,9 +118,8 @@ pub fn figure(args: FigureArgs) -> Result<(), CliError> {
         .unwrap_or_else(|| PathBuf::from(format!("{}.{}", preset.name, format.extension())));
     check_writable(&out)?;
     for m in &preset.members {
-        if let Err(e) = blade_couple::sim::Sweep::new(&m.params) {
-            return Err(CliError::bad(format!("preset `{}`: {e}", preset.name)));
-        }
+        check(&m.params, RunMode::Sweep)
+            .map_err(|e| CliError::bad(format!("preset `{}`: {e}", preset.name)))?;
     }
     let params: Vec<Params> = preset.members.iter().map(|m| m.params.clone()).collect();
     let results = run_family(&params, RunMode::Sweep, &|_| {});

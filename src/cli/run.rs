@@ -9,7 +9,7 @@ use clap::ValueEnum;
 
 use blade_couple::export::csv::{Table, is_element, to_csv};
 use blade_couple::model::params::Params;
-use blade_couple::sim::family::{RunMode, run_family};
+use blade_couple::sim::family::{RunMode, check, run_family};
 
 use super::args::{load_preset, parse_sets, write};
 use super::error::CliError;
@@ -61,11 +61,7 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
     let params: Vec<Params> = preset.members.iter().map(|m| m.params.clone()).collect();
     // The study's own checks before anything runs.
     for (i, p) in params.iter().enumerate() {
-        let check = match mode {
-            RunMode::Sweep => blade_couple::sim::Sweep::new(p).map(|_| ()),
-            _ => Ok(()),
-        };
-        check.map_err(|e| preset.member_error(i, e))?;
+        check(p, mode).map_err(|e| preset.member_error(i, e))?;
     }
     let show_progress = std::io::stderr().is_terminal();
     let finished = AtomicUsize::new(0);

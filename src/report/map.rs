@@ -6,7 +6,7 @@ use rayon::prelude::*;
 use crate::figure::heatmap::HeatMap;
 use crate::figure::{fixed_params_line, response_names};
 use crate::model::params::{Kind, Params, spec};
-use crate::sim::family::{RunError, RunMode, RunOutput, run};
+use crate::sim::family::{RunError, RunMode, RunOutput, check, run};
 
 use super::sweep_peaks;
 
@@ -162,7 +162,7 @@ impl MapSpec {
         let spec = MapSpec { base, sets, x, y };
         for c in 0..spec.cells() {
             let p = spec.params(c)?;
-            crate::sim::Sweep::new(&p).map_err(|e| {
+            check(&p, RunMode::Sweep).map_err(|e| {
                 MapError(format!(
                     "cell {} = {}, {} = {}: {e}",
                     spec.x.key,

@@ -428,11 +428,11 @@ pub fn decimate(model: Model, pts: &[PeriodPoint], buckets: usize) -> Vec<Period
 
 /// A unit of `reproduce` work: member `member` of figure `figure`.
 #[derive(Debug, Clone, Copy)]
-pub struct Job {
+struct Job {
     /// Index into the figure list.
-    pub figure: usize,
+    figure: usize,
     /// Member index.
-    pub member: usize,
+    member: usize,
 }
 
 /// Runs one curve: its sweep, the sweep's peaks, and the steady peaks around them.
