@@ -4,9 +4,15 @@
 /// `from`, `from ± step`, … up to `to` (included when the range is a whole number of steps,
 /// within 1e-9 of a step); the direction follows the sign of `to − from`. `step` > 0.
 pub fn inclusive(from: f64, to: f64, step: f64) -> Vec<f64> {
-    let n = ((to - from).abs() / step + 1e-9).floor() as usize;
     let sign = if to >= from { 1.0 } else { -1.0 };
-    (0..=n).map(|i| from + sign * i as f64 * step).collect()
+    (0..count(from, to, step))
+        .map(|i| from + sign * i as f64 * step)
+        .collect()
+}
+
+/// How many values [`inclusive`] gives.
+pub fn count(from: f64, to: f64, step: f64) -> usize {
+    ((to - from).abs() / step + 1e-9).floor() as usize + 1
 }
 
 #[cfg(test)]

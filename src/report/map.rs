@@ -5,8 +5,10 @@ use rayon::prelude::*;
 
 use crate::figure::heatmap::HeatMap;
 use crate::figure::{fixed_params_line, response_names};
+use crate::model::grid;
 use crate::model::params::{Kind, Params, spec};
-use crate::sim::study::{RunError, RunOutput, StudyKind, run};
+use crate::sim::Sweep;
+use crate::sim::study::{RunError, StudyKind, check, run_typed};
 
 use super::sweep_peaks;
 
@@ -74,11 +76,11 @@ pub fn parse_axis(flag: &str, text: &str) -> Result<Axis, MapError> {
     if b == a {
         return Err(bad(format!("empty range: from = to = {a}")));
     }
-    let n = ((b - a) / step + 1e-9).floor() as usize + 1;
+    let n = grid::count(a, b, step);
     if n > 100_000 {
         return Err(bad(format!("{n} values is too many (at most 100000)")));
     }
-    let values: Vec<f64> = (0..n).map(|i| clean(a + i as f64 * step)).collect();
+    let values: Vec<f64> = grid::inclusive(a, b, step).into_iter().map(clean).collect();
     let mut probe = Params::default();
     for v in &values {
         probe
@@ -162,7 +164,7 @@ impl MapSpec {
         let spec = MapSpec { base, sets, x, y };
         for c in 0..spec.cells() {
             let p = spec.params(c)?;
-            crate::sim::Sweep::new(&p).map_err(|e| {
+            check(&p, StudyKind::Sweep).map_err(|e| {
                 MapError(format!(
                     "cell {} = {}, {} = {}: {e}",
                     spec.x.key,
@@ -250,10 +252,7 @@ pub fn compute(spec: &MapSpec, cells: &[usize]) -> Result<Vec<Cell>, RunError> {
         .par_iter()
         .map(|&c| {
             let p = spec.params(c).expect("cells were checked in MapSpec::new");
-            let out = match run(&p, StudyKind::Sweep)? {
-                RunOutput::Sweep(v) => v,
-                _ => unreachable!("sweep mode gives period points"),
-            };
+            let out = run_typed(&p, Sweep::new)?;
             let pk = sweep_peaks(p.model, &out);
             let nx = spec.x.values.len();
             let mut row = vec![

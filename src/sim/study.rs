@@ -151,6 +151,25 @@ pub fn run(p: &Params, kind: StudyKind) -> Result<RunOutput, RunError> {
     })
 }
 
+/// Runs the study `start` makes of `p` to the end, with its own typed points.
+pub fn run_typed<S: Study>(
+    p: &Params,
+    start: fn(&Params) -> Result<S, ParamError>,
+) -> Result<Vec<S::Point>, RunError> {
+    Ok(start(p)?.run_to_end()?)
+}
+
+/// [`run_typed`] on every member in parallel; results in member order.
+pub fn run_family_typed<S: Study>(
+    members: &[Params],
+    start: fn(&Params) -> Result<S, ParamError>,
+) -> Vec<Result<Vec<S::Point>, RunError>>
+where
+    S::Point: Send,
+{
+    members.par_iter().map(|p| run_typed(p, start)).collect()
+}
+
 /// Runs every member in parallel; results in member order. `on_done(i)` is called as member
 /// `i` finishes (from a worker thread).
 pub fn run_family(

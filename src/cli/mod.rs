@@ -1,0 +1,60 @@
+//! Command-line front end: the terminal explorer (default), headless studies to CSV (`run`, alias
+//! `sweep`: a sweep, the stepped-sine steady state or a time history), the preset list,
+//! figures, the reproduction and parameter maps. One file per group of subcommands; the helpers
+//! they share are in [`args`]. Every handler returns `Result<(), CliError>`, and the exit code
+//! comes from [`CliError`] alone: 0 success; 1 a run that diverged, a rendering or the explorer
+//! that failed, or standard output that closed; 2 bad input, including an output file that
+//! cannot be written. Bad input is found before anything runs where it can be, and files are
+//! written atomically, so a failure leaves no half-written file.
+
+mod args;
+mod error;
+mod presets;
+mod report;
+mod run;
+mod screen;
+
+use clap::{Parser, Subcommand};
+
+pub use error::CliError;
+
+/// Dry-friction damping of a turbine blade couple under phase-delayed excitation.
+#[derive(Debug, Parser)]
+#[command(name = "blade-couple", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// List the embedded presets with their descriptions.
+    Presets,
+    /// Run a study (sweep, steady or time) of a preset's family, or of one --set run, to CSV.
+    #[command(visible_alias = "sweep")]
+    Run(run::RunArgs),
+    /// Open the terminal explorer (the default with no subcommand).
+    Tui(screen::TuiArgs),
+    /// Play every preset one after another, unattended; any key takes over.
+    Demo(screen::ScreenArgs),
+    /// Render a preset's family as a figure (SVG or PNG), one panel per response.
+    Figure(report::FigureArgs),
+    /// Run every preset: per figure its CSV and SVG, plus peaks.csv and peaks.md.
+    Reproduce(report::ReproduceArgs),
+    /// Peak amplitudes over a grid of two parameters: CSV and heat map; shards and merge.
+    Map(report::MapArgs),
+}
+
+/// Runs the parsed command.
+pub fn run(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        Some(Command::Presets) => presets::presets(),
+        Some(Command::Run(args)) => run::run(args),
+        Some(Command::Tui(args)) => screen::tui(Some(&args.preset), args.screen),
+        Some(Command::Demo(screen)) => screen::tui(None, screen),
+        Some(Command::Figure(args)) => report::figure(args),
+        Some(Command::Reproduce(args)) => report::reproduce(args),
+        Some(Command::Map(args)) => report::map(args),
+        None => screen::tui(Some("demo"), screen::ScreenArgs::default()),
+    }
+}

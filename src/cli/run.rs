@@ -1,0 +1,103 @@
+//! `run` (alias `sweep`): one study — sweep, steady or time — of a preset's family (or of one
+//! run from `--set` alone), headless, to CSV.
+
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use clap::ValueEnum;
+
+use blade_couple::export::csv::{Table, is_element, to_csv};
+use blade_couple::model::params::Params;
+use blade_couple::sim::study::{StudyKind, check, run_family};
+
+use super::args::{load_preset, parse_sets, write};
+use super::error::CliError;
+
+/// The study `--mode` names.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum StudyArg {
+    /// Slow frequency sweep from rest (one row per excitation period).
+    Sweep,
+    /// Stepped-sine steady state (one row per frequency).
+    Steady,
+    /// Time history at f_start for `duration` seconds.
+    Time,
+}
+
+impl From<StudyArg> for StudyKind {
+    fn from(s: StudyArg) -> Self {
+        match s {
+            StudyArg::Sweep => StudyKind::Sweep,
+            StudyArg::Steady => StudyKind::Steady,
+            StudyArg::Time => StudyKind::Time,
+        }
+    }
+}
+
+/// Arguments of `run`.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// Embedded preset name (see `presets`) or path to a preset TOML file.
+    #[arg(long)]
+    preset: Option<String>,
+    /// Set a parameter, key=value (repeatable); overrides the preset's base values.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// The study to run.
+    #[arg(long, value_enum, value_name = "STUDY", default_value = "sweep")]
+    mode: StudyArg,
+    /// Output CSV file, or - for standard output.
+    #[arg(long, default_value = "-")]
+    out: PathBuf,
+}
+
+/// Runs the study on every member of the family and writes their CSV (to standard output with
+/// `--out -`).
+pub fn run(args: RunArgs) -> Result<(), CliError> {
+    let overrides = parse_sets(&args.set)?;
+    let preset = load_preset(args.preset.as_deref(), &overrides)?;
+    let mode = StudyKind::from(args.mode);
+    let params: Vec<Params> = preset.members.iter().map(|m| m.params.clone()).collect();
+    // The study's own checks before anything runs.
+    for (i, p) in params.iter().enumerate() {
+        check(p, mode).map_err(|e| preset.member_error(i, e))?;
+    }
+    let show_progress = std::io::stderr().is_terminal();
+    let finished = AtomicUsize::new(0);
+    let total = params.len();
+    let on_done = |i: usize| {
+        let n = finished.fetch_add(1, Ordering::SeqCst) + 1;
+        if show_progress {
+            eprintln!("[{n}/{total}] {} done", preset.member_label(i));
+        }
+    };
+    let results = run_family(&params, mode, &on_done);
+    let mut outputs = Vec::new();
+    for (i, r) in results.into_iter().enumerate() {
+        outputs.push(r.map_err(|e| CliError::from(e).context(preset.member_label(i)))?);
+    }
+    let table = Table {
+        vary_key: preset.vary_key.as_deref(),
+        element: params.iter().any(|p| is_element(p.model)),
+        runs: preset
+            .members
+            .iter()
+            .map(|m| m.value.as_str())
+            .zip(outputs.iter())
+            .collect(),
+    };
+    let bytes = to_csv(&table);
+    if args.out.as_os_str() == "-" {
+        let mut out = std::io::stdout().lock();
+        return out
+            .write_all(&bytes)
+            .and_then(|_| out.flush())
+            .map_err(|_| CliError::Stdout);
+    }
+    write(&args.out, &bytes)?;
+    if show_progress {
+        eprintln!("wrote {} ({} bytes)", args.out.display(), bytes.len());
+    }
+    Ok(())
+}
