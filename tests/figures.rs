@@ -6,7 +6,7 @@
 use blade_couple::figure::{self, Format, PALETTE};
 use blade_couple::preset::Preset;
 use blade_couple::report::{self, SteadyPlan, doc::linear_peak_mm};
-use blade_couple::sim::study::{RunOutput, StudyKind, run_family};
+use blade_couple::sim::run::{RunOutput, StudyKind, run_family};
 
 /// A preset's figure from fast sweeps.
 fn quick_figure(name: &str, offset: f64) -> (Preset, figure::Figure) {
@@ -134,7 +134,7 @@ fn steady_peak_of_the_linear_oscillator_matches_theory() {
 fn decimation_keeps_every_peak() {
     let (p, _) = quick_figure("fig09", 0.0);
     let params = p.members[0].params.clone();
-    let RunOutput::Sweep(s) = blade_couple::sim::study::run(&params, StudyKind::Sweep).unwrap()
+    let RunOutput::Sweep(s) = blade_couple::sim::run::run(&params, StudyKind::Sweep).unwrap()
     else {
         unreachable!()
     };

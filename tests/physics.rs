@@ -4,7 +4,7 @@
 use std::f64::consts::TAU;
 
 use blade_couple::model::{Law, Model, Params};
-use blade_couple::sim::study::{RunOutput, StudyKind, run};
+use blade_couple::sim::run::{RunOutput, StudyKind, run};
 use blade_couple::sim::{ContactState, Steady, Sweep, TimeHistory, TimeSample};
 
 fn params(sets: &[(&str, &str)]) -> Params {

@@ -4,7 +4,7 @@ use std::fmt;
 
 use blade_couple::preset::PresetError;
 use blade_couple::report::map::MapError;
-use blade_couple::sim::study::RunError;
+use blade_couple::sim::run::RunError;
 
 /// Why a command did not succeed. The variant alone decides the exit code; `main` prints the
 /// message once on stderr, as `error: …`.

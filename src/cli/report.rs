@@ -14,7 +14,7 @@ use blade_couple::preset::Preset;
 use blade_couple::report::map::{self, MapSpec};
 use blade_couple::report::{self, FigureResult, SteadyPlan, doc};
 use blade_couple::sim::Sweep;
-use blade_couple::sim::study::{RunError, StudyKind, check, run_family_typed};
+use blade_couple::sim::run::{RunError, StudyKind, check, run_family_typed};
 
 use super::args::{check_writable, parse_sets, write};
 use super::error::CliError;

@@ -9,7 +9,7 @@ use clap::ValueEnum;
 
 use blade_couple::export::csv::{Table, is_element, to_csv};
 use blade_couple::model::params::Params;
-use blade_couple::sim::study::{StudyKind, check, run_family};
+use blade_couple::sim::run::{StudyKind, check, run_family};
 
 use super::args::{load_preset, parse_sets, write};
 use super::error::CliError;

@@ -3,7 +3,7 @@
 //! byte-identical files.
 
 use crate::model::params::Model;
-use crate::sim::study::RunOutput;
+use crate::sim::run::RunOutput;
 use crate::sim::{PeriodPoint, TimeSample};
 
 /// One table's worth of runs: the varied key (if any) and (value, output) per run.

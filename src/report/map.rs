@@ -8,7 +8,7 @@ use crate::figure::{fixed_params_line, response_names};
 use crate::model::grid;
 use crate::model::params::{Kind, Params, spec};
 use crate::sim::Sweep;
-use crate::sim::study::{RunError, StudyKind, check, run_typed};
+use crate::sim::run::{RunError, StudyKind, check, run_typed};
 
 use super::sweep_peaks;
 

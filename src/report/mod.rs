@@ -9,8 +9,8 @@ use crate::model::friction::Law;
 use crate::model::params::{Model, Params};
 use crate::preset::Preset;
 use crate::sim::PeriodPoint;
+use crate::sim::run::{RunError, RunOutput, run_typed};
 use crate::sim::steady::SteadyPoint;
-use crate::sim::study::{RunError, RunOutput, run_typed};
 use crate::sim::{Steady, Sweep};
 
 /// A resonance peak: the largest amplitude of one response and where it occurs.

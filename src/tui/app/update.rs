@@ -4,7 +4,7 @@
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
 use crate::model::params::{Model, ParamError, Params};
-use crate::sim::study::{self, StudyKind};
+use crate::sim::run::{self, StudyKind};
 use crate::tui::keys::{Action, KEY_TABLE};
 use crate::tui::protocol::Command;
 use crate::tui::stepping::stepped;
@@ -267,7 +267,7 @@ impl App {
                 (p.f_start_hz, p.f_end_hz) = (b, a);
             }
         }
-        study::check(&p, StudyKind::Sweep)?;
+        run::check(&p, StudyKind::Sweep)?;
         Ok(p)
     }
 

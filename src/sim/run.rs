@@ -1,0 +1,100 @@
+//! Headless runs: a parameter set solved by one study to the end, and families of them in
+//! parallel on all cores. The entry points of the CLI and the reports.
+
+use rayon::prelude::*;
+
+use super::history::{TimeHistory, TimeSample};
+use super::period::{PeriodPoint, SimError};
+use super::steady::{Steady, SteadyPoint};
+use super::study::Study;
+use super::sweep::Sweep;
+use crate::model::params::{ParamError, Params};
+
+/// Which study a headless run performs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StudyKind {
+    /// Slow frequency sweep from rest, one point per excitation period.
+    Sweep,
+    /// Stepped-sine steady state, one point per frequency.
+    Steady,
+    /// Time history at the start frequency.
+    Time,
+}
+
+/// The result of one run, typed by its study.
+#[derive(Debug, Clone)]
+pub enum RunOutput {
+    /// Per-period points of a sweep.
+    Sweep(Vec<PeriodPoint>),
+    /// Per-frequency steady points.
+    Steady(Vec<SteadyPoint>),
+    /// Decimated time samples.
+    Time(Vec<TimeSample>),
+}
+
+/// Why a run did not complete.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RunError {
+    /// Bad parameters.
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// The simulation diverged.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+}
+
+/// Checks that `p` can be run as `kind` (parameters, and the solver's own limits such as the
+/// RK4 step), without running it.
+pub fn check(p: &Params, kind: StudyKind) -> Result<(), ParamError> {
+    match kind {
+        StudyKind::Sweep => Sweep::new(p).map(|_| ()),
+        StudyKind::Steady => Steady::new(p).map(|_| ()),
+        StudyKind::Time => TimeHistory::new(p).map(|_| ()),
+    }
+}
+
+/// Runs `p` as `kind` to the end.
+pub fn run(p: &Params, kind: StudyKind) -> Result<RunOutput, RunError> {
+    Ok(match kind {
+        StudyKind::Sweep => RunOutput::Sweep(Sweep::new(p)?.run_to_end()?),
+        StudyKind::Steady => RunOutput::Steady(Steady::new(p)?.run_to_end()?),
+        StudyKind::Time => RunOutput::Time(TimeHistory::new(p)?.run_to_end()?),
+    })
+}
+
+/// Runs the study `start` makes of `p` to the end, with its own typed points.
+pub fn run_typed<S: Study>(
+    p: &Params,
+    start: fn(&Params) -> Result<S, ParamError>,
+) -> Result<Vec<S::Point>, RunError> {
+    Ok(start(p)?.run_to_end()?)
+}
+
+/// [`run_typed`] on every member in parallel; results in member order.
+pub fn run_family_typed<S: Study>(
+    members: &[Params],
+    start: fn(&Params) -> Result<S, ParamError>,
+) -> Vec<Result<Vec<S::Point>, RunError>>
+where
+    S::Point: Send,
+{
+    members.par_iter().map(|p| run_typed(p, start)).collect()
+}
+
+/// Runs every member in parallel; results in member order. `on_done(i)` is called as member
+/// `i` finishes (from a worker thread).
+pub fn run_family(
+    members: &[Params],
+    kind: StudyKind,
+    on_done: &(dyn Fn(usize) + Sync),
+) -> Vec<Result<RunOutput, RunError>> {
+    members
+        .par_iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let r = run(p, kind);
+            on_done(i);
+            r
+        })
+        .collect()
+}
