@@ -16,17 +16,10 @@ fn params(sets: &[(&str, &str)]) -> Params {
     p
 }
 
-/// Steady amplitude of m ÿ + b ẏ + k y = F0 cos ωt.
-fn linear_amplitude(m: f64, k: f64, b: f64, f0: f64, f_hz: f64) -> f64 {
-    let w = TAU * f_hz;
-    f0 / ((k - m * w * w).powi(2) + (b * w).powi(2)).sqrt()
-}
-
-/// Phase of that steady response against the force [deg].
-fn linear_phase_deg(m: f64, k: f64, b: f64, f_hz: f64) -> f64 {
-    let w = TAU * f_hz;
-    -(b * w).atan2(k - m * w * w).to_degrees()
-}
+use blade_couple::model::samples::{
+    anti_phase_coulomb_peak_m, linear_amplitude_m as linear_amplitude, linear_peak_hz,
+    linear_phase_deg, lock_threshold_n,
+};
 
 fn wrap_deg(x: f64) -> f64 {
     (x + 180.0).rem_euclid(360.0) - 180.0
@@ -125,7 +118,7 @@ fn frictionless_steady_state_matches_the_linear_oscillator() {
         );
         // Peak frequency of blade 1: closed form ω_p² = k/m − b²/(2m²).
         let (m, k, b) = (fine.mass_kg[0], fine.stiffness_n_m[0], fine.damping_ns_m[0]);
-        let f_peak = (k / m - b * b / (2.0 * m * m)).sqrt() / TAU;
+        let f_peak = linear_peak_hz(m, k, b);
         let pts = steady(&fine);
         let best = pts
             .iter()
@@ -455,4 +448,60 @@ fn the_model_enum_and_law_cycle_round_trip() {
     }
     assert_eq!(l, Law::Coulomb);
     assert_eq!(params(&[("model", "element")]).model, Model::Element);
+}
+
+#[test]
+fn anti_phase_direct_contact_peaks_at_the_coulomb_energy_balance() {
+    // ls/lr = 1/2: the blades move as ±y and each is an oscillator with Coulomb friction Ft.
+    let (m, k, b, f0, ft): (f64, f64, f64, f64, f64) = (0.2, 1e5, 0.1, 1.0, 0.3);
+    let f_res = (k / m).sqrt() / TAU;
+    let f = format!("{f_res}");
+    let p = params(&[
+        ("ratio", "0.5"),
+        ("ft", "0.3"),
+        ("f_start", &f),
+        ("f_end", &f),
+        ("tol", "1e-7"),
+    ]);
+    let pt = &steady(&p)[0];
+    let exact = anti_phase_coulomb_peak_m(m, k, b, f0, ft);
+    // The friction force's odd harmonics (4Ft/πn at nω, far off resonance) add ~2e-5 relative.
+    for a in [pt.point.amp_m[0], pt.point.amp_m[1]] {
+        assert!((a / exact - 1.0).abs() < 1e-4, "{a:e} vs {exact:e}");
+    }
+    assert!((pt.point.arel_m[0] / (2.0 * exact) - 1.0).abs() < 1e-4);
+}
+
+#[test]
+fn a_contact_above_the_lock_threshold_is_the_glued_linear_pair() {
+    // ls/lr = 0.9: the contact must carry F0 |sin(0.9 π)| = 0.31 N, less than Ft = 0.4 N.
+    let (m, k, b, f0, ratio) = (0.2, 1e5, 0.1, 1.0, 0.9);
+    assert!(lock_threshold_n(f0, ratio) < 0.4);
+    let p = params(&[
+        ("ratio", "0.9"),
+        ("ft", "0.4"),
+        ("f_start", "112.3"),
+        ("f_end", "112.7"),
+        ("f_step", "0.2"),
+        ("tol", "1e-7"),
+    ]);
+    // RK4 at ωh = 0.07 shifts the natural frequency by about (ωh)⁴/120 = 2e-7, which the
+    // resonance (Q ≈ 1400) amplifies to a few 1e-4 of amplitude near the peak.
+    for pt in steady(&p) {
+        let exact = blade_couple::model::samples::locked_pair_amplitude_m(
+            m,
+            k,
+            b,
+            f0,
+            ratio,
+            pt.point.f_hz,
+        );
+        assert!(
+            (pt.point.amp_m[0] / exact - 1.0).abs() < 1e-3,
+            "{} Hz: {:e} vs glued {exact:e}",
+            pt.point.f_hz,
+            pt.point.amp_m[0]
+        );
+        assert!(pt.point.arel_m[0] < 1e-12, "no relative motion");
+    }
 }

@@ -5,6 +5,7 @@ pub mod excitation;
 pub mod friction;
 pub mod grid;
 pub mod params;
+pub mod samples;
 pub mod stability;
 pub mod system;
 pub mod topology;

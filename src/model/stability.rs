@@ -124,4 +124,34 @@ mod tests {
             "{eig:?}"
         );
     }
+
+    #[test]
+    fn a_coupling_spring_splits_the_pair_into_its_two_modes() {
+        use crate::model::samples::coupled_pair_modes_rad_s;
+        use crate::model::system::Coupling;
+        let p = crate::model::Params {
+            ft_n: [0.0; 2],
+            damping_ns_m: [0.0; 2],
+            ..Default::default()
+        };
+        let mut sys = crate::model::topology::build(&p);
+        sys.couplings.push(Coupling {
+            a: 0,
+            b: 1,
+            stiffness_n_m: 2e3,
+            damping_ns_m: 0.0,
+        });
+        let (ws, wa) = coupled_pair_modes_rad_s(0.2, 1e5, 2e3);
+        let mut w: Vec<f64> = linear_eigenvalues(&sys)
+            .iter()
+            .filter(|l| l.im > 0.0)
+            .map(|l| l.im)
+            .collect();
+        w.sort_by(f64::total_cmp);
+        // The eigenvalue solver (Schur) is good to a few 1e-12 here.
+        assert!(
+            (w[0] / ws - 1.0).abs() < 1e-10 && (w[1] / wa - 1.0).abs() < 1e-10,
+            "{w:?}"
+        );
+    }
 }

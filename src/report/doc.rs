@@ -193,7 +193,7 @@ pub fn verdicts(figs: &[FigureResult], suffix: &str) -> Vec<(String, Vec<Verdict
                 // nothing: its steady peak is |cos(pi ls/lr)| F0/(b w).
                 let params = &fs[0].curves[i].params;
                 let r = params.blade_ratio();
-                let lock_n = params.f0_n * (std::f64::consts::PI * r).sin().abs();
+                let lock_n = crate::model::samples::lock_threshold_n(params.f0_n, r);
                 let locked: Vec<String> = fs
                     .iter()
                     .map(|f| f.curves[i].params.ft_n[0])
@@ -397,7 +397,7 @@ pub fn verdicts(figs: &[FigureResult], suffix: &str) -> Vec<(String, Vec<Verdict
 /// Linear steady-state peak F0 / (b·sqrt(k/m − b²/4m²)) of blade 1 [mm].
 pub fn linear_peak_mm(p: &crate::model::params::Params) -> f64 {
     let (m, k, b) = (p.mass_kg[0], p.stiffness_n_m[0], p.damping_ns_m[0]);
-    p.f0_n / (b * (k / m - b * b / (4.0 * m * m)).sqrt()) * 1e3
+    crate::model::samples::linear_peak_m(m, k, b, p.f0_n) * 1e3
 }
 
 fn mark(c: Option<bool>) -> &'static str {

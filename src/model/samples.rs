@@ -1,0 +1,91 @@
+//! Reference problems with closed-form answers, shared by the tests of every solver and by the
+//! reports: each function is the exact (or, where said, first-harmonic) truth of one case.
+//! SI units; frequencies in Hz where named so.
+
+use std::f64::consts::{PI, TAU};
+
+/// Steady amplitude [m] of m ÿ + b ẏ + k y = F0 cos ωt at `f_hz`.
+pub fn linear_amplitude_m(m: f64, k: f64, b: f64, f0: f64, f_hz: f64) -> f64 {
+    let w = TAU * f_hz;
+    f0 / ((k - m * w * w).powi(2) + (b * w).powi(2)).sqrt()
+}
+
+/// Phase [deg] of that steady response against the force (negative: it lags).
+pub fn linear_phase_deg(m: f64, k: f64, b: f64, f_hz: f64) -> f64 {
+    let w = TAU * f_hz;
+    -(b * w).atan2(k - m * w * w).to_degrees()
+}
+
+/// Frequency [Hz] of the amplitude peak of that oscillator: ω_p² = k/m − b²/(2m²).
+pub fn linear_peak_hz(m: f64, k: f64, b: f64) -> f64 {
+    (k / m - b * b / (2.0 * m * m)).sqrt() / TAU
+}
+
+/// Height [m] of that peak: F0 / (b·sqrt(k/m − b²/4m²)).
+pub fn linear_peak_m(m: f64, k: f64, b: f64, f0: f64) -> f64 {
+    f0 / (b * (k / m - b * b / (4.0 * m * m)).sqrt())
+}
+
+/// Anti-phase direct contact (ls/lr = 1/2, identical blades): the blades move as ±y, the contact
+/// slides at 2ẏ, and each blade is an oscillator with viscous damping b and Coulomb friction Ft.
+/// The energy balance per cycle at resonance, π b ω0 Y² + 4 Ft Y = π F0 Y, gives the peak
+/// Y = (F0 − 4Ft/π)/(b ω0) [m] (first harmonic; zero once Ft ≥ πF0/4).
+pub fn anti_phase_coulomb_peak_m(m: f64, k: f64, b: f64, f0: f64, ft: f64) -> f64 {
+    let w0 = (k / m).sqrt();
+    ((f0 - 4.0 * ft / PI) / (b * w0)).max(0.0)
+}
+
+/// The friction force [N] below which a direct contact between identical blades must slip:
+/// held together they move as one under (F1 + F2)/2, and the contact must carry
+/// (F1 − F2)/2 of amplitude F0·|sin(π ls/lr)|. With Ft at or above it the contact never slips.
+pub fn lock_threshold_n(f0: f64, ratio: f64) -> f64 {
+    f0 * (PI * ratio).sin().abs()
+}
+
+/// Steady amplitude [m] of the glued (locked) pair of identical blades: one body 2m, 2k, 2b
+/// under F1 + F2, of amplitude 2F0·|cos(π ls/lr)|.
+pub fn locked_pair_amplitude_m(m: f64, k: f64, b: f64, f0: f64, ratio: f64, f_hz: f64) -> f64 {
+    linear_amplitude_m(
+        2.0 * m,
+        2.0 * k,
+        2.0 * b,
+        2.0 * f0 * (PI * ratio).cos().abs(),
+        f_hz,
+    )
+}
+
+/// Natural frequencies [rad/s] of two identical oscillators (m, k) joined by a spring kc:
+/// the symmetric mode at √(k/m) and the antisymmetric one at √((k + 2kc)/m).
+pub fn coupled_pair_modes_rad_s(m: f64, k: f64, kc: f64) -> (f64, f64) {
+    ((k / m).sqrt(), ((k + 2.0 * kc) / m).sqrt())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn peak_formulas_agree_with_the_response_curve() {
+        let (m, k, b, f0) = (0.2, 1e5, 0.1, 1.0);
+        let fp = linear_peak_hz(m, k, b);
+        let at = |f: f64| linear_amplitude_m(m, k, b, f0, f);
+        assert!(at(fp) >= at(fp * (1.0 + 1e-7)) && at(fp) >= at(fp * (1.0 - 1e-7)));
+        assert!((at(fp) / linear_peak_m(m, k, b, f0) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn anti_phase_peak_falls_by_the_coulomb_share() {
+        let (m, k, b) = (0.2, 1e5, 0.1);
+        let free = anti_phase_coulomb_peak_m(m, k, b, 1.0, 0.0);
+        assert!((free - 1.0 / (b * (k / m).sqrt())).abs() < 1e-15);
+        // The value the harmonic-balance memo quotes for Ft = 0.3 N.
+        let with = anti_phase_coulomb_peak_m(m, k, b, 1.0, 0.3);
+        assert!((with - 8.740238e-3).abs() < 1e-9, "{with}");
+    }
+
+    #[test]
+    fn in_phase_forces_need_no_contact_force() {
+        assert!(lock_threshold_n(1.0, 1.0).abs() < 1e-15);
+        assert!((lock_threshold_n(1.0, 0.5) - 1.0).abs() < 1e-15);
+    }
+}
