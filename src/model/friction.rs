@@ -83,11 +83,6 @@ impl Friction {
         }
     }
 
-    /// The law.
-    pub fn law(&self) -> Law {
-        self.law
-    }
-
     /// Critical velocity / velocity scale vr [m/s].
     pub fn vr_m_s(&self) -> f64 {
         self.vr_m_s

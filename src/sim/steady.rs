@@ -193,11 +193,6 @@ impl Steady {
         })
     }
 
-    /// RK4 steps taken so far.
-    pub fn steps(&self) -> u64 {
-        self.steps
-    }
-
     /// Up to `budget` steps: starts the next frequency if none is held; the point of a hold
     /// that ended.
     fn run(&mut self, budget: u64) -> Result<Option<SteadyPoint>, SimError> {
