@@ -1,6 +1,9 @@
 //! blade-couple: dry-friction damping of a turbine blade couple under phase-delayed excitation.
 //!
-//! The engine is UI-free: [`model`] says what is simulated, [`sim`] how, [`preset`] loads the
+//! The engine is UI-free. [`model`] says *what* is simulated: parameters, and the one general
+//! [`model::System`] (bodies, couplings, contacts, forcing) that [`model::topology`] builds from
+//! them. [`sim`] says *how*: studies (sweep, stepped-sine steady state, time history) behind
+//! one [`sim::Study`] interface, over an RK4 integrator with true stick. [`preset`] loads the
 //! paper's figures as families of runs and [`export`] writes them. Front ends (the CLI and the
 //! TUI) are thin views onto it.
 
