@@ -210,9 +210,11 @@ impl<const N: usize, const C: usize, L: Layout<C>> Integrator<N, C, L> {
     /// current modes. Returns the new state and the increments of input, viscous and friction
     /// work.
     fn rk4(&self, s: &State<N>, h: f64, f: &[[f64; N]; 3]) -> (State<N>, [f64; 3]) {
-        match self.dynamics.stick {
-            false => self.rk4_for::<false, true>(s, h, f),
-            true => self.rk4_for::<true, true>(s, h, f),
+        match (self.dynamics.stick, self.audit) {
+            (false, false) => self.rk4_for::<false, false>(s, h, f),
+            (true, false) => self.rk4_for::<true, false>(s, h, f),
+            (false, true) => self.rk4_for::<false, true>(s, h, f),
+            (true, true) => self.rk4_for::<true, true>(s, h, f),
         }
     }
 
