@@ -143,6 +143,44 @@ impl Friction {
         }
     }
 
+    /// d(rise factor)/d|v| above the threshold `v_on`: `rise` while the factor is positive.
+    fn rise_slope(&self, speed: f64, v_on: f64) -> f64 {
+        if self.rise_s_m != 0.0 && speed > v_on && 1.0 + self.rise_s_m * (speed - v_on) > 0.0 {
+            self.rise_s_m
+        } else {
+            0.0
+        }
+    }
+
+    /// ds/dv [s/m] of the slip branch [`Friction::s`] at `v` (for v = 0 under the jumping laws,
+    /// where it is unbounded, the slope of the branch beside it).
+    pub fn ds_dv(&self, v: f64) -> f64 {
+        let speed = v.abs();
+        let sg = sign0(v);
+        match self.law {
+            Law::Coulomb | Law::Sign => self.rise_slope(speed, 0.0),
+            Law::Modified => {
+                if speed < self.vr_m_s {
+                    self.inv_vr
+                } else {
+                    self.rise_slope(speed, self.vr_m_s)
+                }
+            }
+            Law::Atan => {
+                let k = std::f64::consts::FRAC_PI_2 * self.inv_vr;
+                let base = std::f64::consts::FRAC_2_PI * (k * v).atan();
+                std::f64::consts::FRAC_2_PI * k / (1.0 + (k * v).powi(2))
+                    * self.rise_factor(speed, self.vr_m_s)
+                    + base * sg * self.rise_slope(speed, self.vr_m_s)
+            }
+            Law::Tanh => {
+                let t = (v * self.inv_vr).tanh();
+                (1.0 - t * t) * self.inv_vr * self.rise_factor(speed, self.vr_m_s)
+                    + t * sg * self.rise_slope(speed, self.vr_m_s)
+            }
+        }
+    }
+
     /// Slope ds/dv at v = 0 [s/m] for the smooth laws (the stiffest friction slope is Ft·this);
     /// `None` for the stick and sign laws, whose slope is unbounded.
     pub fn slope_at_zero(&self) -> Option<f64> {
@@ -200,6 +238,24 @@ mod tests {
         assert!((fr.s(1.1) - 1.5).abs() < 1e-12);
         let fall = Friction::new(Law::Modified, 0.1, -2.0);
         assert_eq!(fall.s(5.0), 0.0, "falling force is clamped at zero");
+    }
+
+    #[test]
+    fn slope_matches_finite_differences_for_every_law() {
+        for law in [Law::Modified, Law::Atan, Law::Tanh, Law::Coulomb] {
+            for rise in [0.0, 0.4, -0.3] {
+                let fr = Friction::new(law, 0.2, rise);
+                for v in [-1.3, -0.15, 0.05, 0.3, 2.0] {
+                    let h = 1e-7;
+                    let fd = (fr.s(v + h) - fr.s(v - h)) / (2.0 * h);
+                    assert!(
+                        (fr.ds_dv(v) - fd).abs() < 1e-5 * (1.0 + fd.abs()),
+                        "{law:?} rise {rise} v {v}: {} vs {fd}",
+                        fr.ds_dv(v)
+                    );
+                }
+            }
+        }
     }
 
     #[test]

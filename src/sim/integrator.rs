@@ -96,6 +96,40 @@ impl<const N: usize, const C: usize, L: Layout<C>> Integrator<N, C, L> {
         it
     }
 
+    /// An integrator started from `state` at t = `chirp.t0_s`: contacts whose relative velocity
+    /// is below `stick_speed` [m/s] may stick (the complementarity decides), the others slip in
+    /// the sense of their relative velocity.
+    pub fn from_state(
+        system: &System,
+        h: f64,
+        chirp: Chirp,
+        state: State<N>,
+        stick_speed: f64,
+    ) -> Self {
+        let mut it = Self::new(system, h, chirp);
+        it.state = state;
+        it.work = [0.0; 3];
+        if it.dynamics.stick {
+            let dy = &it.dynamics;
+            let mut modes = it.modes;
+            let mut candidates = [false; C];
+            for c in 0..C {
+                let v = dy.relative_velocity(&state, c);
+                if v.abs() <= stick_speed {
+                    candidates[c] = true;
+                } else {
+                    modes[c] = ContactState::Slip(v.signum());
+                }
+            }
+            it.set_modes(modes);
+            let f = it.forces_exact(it.time_s());
+            let mut s = it.state;
+            it.decide_modes(&mut s, &f, candidates);
+            it.state = s;
+        }
+        it
+    }
+
     /// The same integrator without the energy audit: the sweeps and steady states, which do not
     /// report energies, save its power integrals in the hot loop.
     pub fn without_audit(mut self) -> Self {

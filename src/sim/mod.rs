@@ -3,6 +3,7 @@
 //! points and time samples out of it behind one [`Study`] interface.
 
 pub mod dynamics;
+pub mod hb;
 pub mod history;
 pub mod integrator;
 pub mod period;

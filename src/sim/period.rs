@@ -198,6 +198,14 @@ pub enum SimError {
         /// The likely cause.
         cause: String,
     },
+    /// A continuation could not go on.
+    #[error("the continuation stopped at f = {f_hz:.4} Hz: {why}")]
+    Stopped {
+        /// Frequency of the last point [Hz].
+        f_hz: f64,
+        /// Why.
+        why: String,
+    },
 }
 
 /// Largest displacement taken as physical [m]: a blade tip does not move a metre.

@@ -1,0 +1,516 @@
+//! Harmonic balance with pseudo-arclength continuation: the periodic steady state of a system
+//! over a band of frequencies, point by point along the curve (which may turn back at folds).
+//!
+//! - [`balance`]: the residual over odd harmonics with alternating frequency–time friction
+//!   (smooth laws directly, Coulomb stick by the dynamic Lagrangian) and its analytic Jacobian.
+//! - Newton with backtracking, started from the better of the free-slip and the fully stuck
+//!   linear solutions.
+//! - Continuation in scaled unknowns (displacements by a reference amplitude, Ω by the
+//!   resonance's half-power bandwidth b/m): predictor along the tangent, corrector on the
+//!   hyperplane normal to it, step control by Newton iterations, by the turn of the tangent and
+//!   by the change of amplitude, so a sharp (Q ≈ 1400) peak gets enough points.
+//! - [`stability`]: Floquet multipliers of every point from the event-driven integrator over
+//!   one period started on the solution.
+
+pub mod balance;
+pub mod stability;
+
+use std::f64::consts::TAU;
+
+use nalgebra::{DMatrix, DVector};
+
+use self::balance::Balance;
+use super::period::{PeriodPoint, SimError};
+use super::study::Study;
+use crate::model::params::{ParamError, Params};
+use crate::model::system::System;
+use crate::model::topology;
+
+/// Numerical settings of the harmonic balance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HbSettings {
+    /// Highest (odd) harmonic H.
+    pub harmonics: usize,
+    /// Time samples per period for the friction forces.
+    pub samples: usize,
+    /// Whether to compute each point's stability.
+    pub stability: bool,
+}
+
+impl Default for HbSettings {
+    fn default() -> Self {
+        HbSettings {
+            harmonics: 7,
+            samples: 256,
+            stability: true,
+        }
+    }
+}
+
+/// One point of a harmonic-balance curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HbPoint {
+    /// Frequency, amplitudes (max |y| over the synthesised period), relative displacements of
+    /// the contacts and first-harmonic phases against F1, as every study reports them.
+    pub point: PeriodPoint,
+    /// Whether the periodic solution is stable (`None` when not computed).
+    pub stable: Option<bool>,
+    /// Largest Floquet multiplier modulus (`NaN` when not computed).
+    pub multiplier: f64,
+    /// Share of the highest harmonic in the response's energy Σ h²(a² + b²): the convergence
+    /// indicator (small when the harmonics suffice).
+    pub top_harmonic_share: f64,
+    /// Newton iterations the point took.
+    pub iterations: usize,
+    /// Work per period [J]: input by the forcing, viscous and friction dissipation.
+    pub energy_j: [f64; 3],
+}
+
+/// Largest share of the highest harmonic before a point is flagged as under-resolved.
+pub const HARMONIC_SHARE_WARNING: f64 = 1e-4;
+
+const MAX_NEWTON: usize = 40;
+const MAX_CORRECTOR: usize = 12;
+const MIN_STEP: f64 = 1e-7;
+const MAX_TURN_COS: f64 = 0.984_807_753; // cos 10°
+const MAX_AMPLITUDE_CHANGE: f64 = 0.05;
+
+/// A harmonic-balance run over `p`'s band; a [`Study`] (one unit of work = one continuation
+/// step) and an iterator of points in continuation order.
+#[derive(Debug, Clone)]
+pub struct Hb {
+    system: System,
+    balance: Balance,
+    settings: HbSettings,
+    dt_s: f64,
+    /// Current solution (X, Ω).
+    y: DVector<f64>,
+    /// Unit tangent in scaled unknowns.
+    tangent: DVector<f64>,
+    /// Scale of each unknown (displacements, then Ω).
+    scale: DVector<f64>,
+    step: f64,
+    omega_start: f64,
+    omega_end: f64,
+    started: bool,
+    finished: bool,
+    failed: bool,
+    residual_tol: f64,
+}
+
+/// The result of a Newton solve.
+struct Solved {
+    y: DVector<f64>,
+    iterations: usize,
+    force_n: Vec<Vec<f64>>,
+}
+
+impl Hb {
+    /// A run over `p`'s frequency range (f_start = f_end solves one frequency). Validates `p`.
+    pub fn new(p: &Params, settings: HbSettings) -> Result<Self, ParamError> {
+        p.validate()?;
+        let system = topology::build(p);
+        let balance = Balance::new(&system, settings.harmonics, settings.samples)?;
+        let (fs, fe) = p.frequency_range_hz();
+        let (omega_start, omega_end) = (TAU * fs, TAU * fe);
+        // Reference amplitude: the free linear response at the band's ends and middle.
+        let m = balance.unknowns();
+        let mut x_ref: f64 = 0.0;
+        for w in [omega_start, 0.5 * (omega_start + omega_end), omega_end] {
+            for stuck in [false, true] {
+                let g = balance.linear_guess(w, stuck);
+                x_ref = x_ref.max(g.iter().fold(0.0, |a, v| a.max(v.abs())));
+            }
+        }
+        let x_ref = if x_ref > 0.0 { x_ref } else { 1e-6 };
+        let (mass, damping, _) = system.linear_matrices();
+        let bandwidth = (0..system.dof())
+            .filter(|&i| damping[(i, i)] > 0.0)
+            .map(|i| damping[(i, i)] / mass[(i, i)])
+            .fold(f64::INFINITY, f64::min);
+        let omega_scale = if bandwidth.is_finite() {
+            bandwidth.max(1e-6 * omega_start)
+        } else {
+            1e-3 * omega_start
+        };
+        let mut scale = DVector::from_element(m + 1, x_ref);
+        scale[m] = omega_scale;
+        let f_ref = system
+            .forcing
+            .iter()
+            .map(|f| f.amplitude_n.abs())
+            .fold(0.0, f64::max)
+            .max(system.max_ft_n())
+            .max(1e-12);
+        Ok(Hb {
+            system,
+            balance,
+            settings,
+            dt_s: p.dt_s,
+            y: DVector::zeros(m + 1),
+            tangent: DVector::zeros(m + 1),
+            scale,
+            step: 0.5,
+            omega_start,
+            omega_end,
+            started: false,
+            finished: false,
+            failed: false,
+            residual_tol: 1e-10 * f_ref,
+        })
+    }
+
+    /// The discretised balance (for checks and the energy audit).
+    pub fn balance(&self) -> &Balance {
+        &self.balance
+    }
+
+    /// Direction of the run along Ω: +1 up, −1 down.
+    fn direction(&self) -> f64 {
+        if self.omega_end >= self.omega_start {
+            1.0
+        } else {
+            -1.0
+        }
+    }
+
+    /// Newton at fixed Ω from `x0`, with backtracking on the residual norm.
+    fn solve_at(&self, x0: &[f64], omega: f64) -> Option<Solved> {
+        let m = self.balance.unknowns();
+        let mut x = DVector::from_column_slice(x0);
+        let mut ev = self.balance.evaluate(x.as_slice(), omega);
+        let mut norm = ev.residual.norm();
+        for it in 0..MAX_NEWTON {
+            if norm <= self.residual_tol {
+                let mut y = DVector::zeros(m + 1);
+                y.rows_mut(0, m).copy_from(&x);
+                y[m] = omega;
+                return Some(Solved {
+                    y,
+                    iterations: it,
+                    force_n: ev.force_n,
+                });
+            }
+            let jx = ev.jacobian.columns(0, m).into_owned();
+            let dx = jx.lu().solve(&(-&ev.residual))?;
+            let mut lambda = 1.0;
+            loop {
+                let trial = &x + &dx * lambda;
+                let tev = self.balance.evaluate(trial.as_slice(), omega);
+                let tnorm = tev.residual.norm();
+                if tnorm < norm || lambda < 1e-4 {
+                    x = trial;
+                    ev = tev;
+                    norm = tnorm;
+                    break;
+                }
+                lambda *= 0.5;
+            }
+        }
+        None
+    }
+
+    /// The first point: the better start of the free and stuck linear solutions, then Newton.
+    fn first_point(&mut self) -> Option<Solved> {
+        let w = self.omega_start;
+        let mut starts: Vec<(f64, Vec<f64>)> = [false, true]
+            .iter()
+            .map(|&stuck| {
+                let g = self.balance.linear_guess(w, stuck);
+                (self.balance.evaluate(&g, w).residual.norm(), g)
+            })
+            .collect();
+        starts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        starts.iter().find_map(|(_, g)| self.solve_at(g, w))
+    }
+
+    /// Unit tangent of the curve at `y` in scaled unknowns, oriented like `previous`.
+    fn tangent_at(&self, jacobian: &DMatrix<f64>, previous: &DVector<f64>) -> Option<DVector<f64>> {
+        let m = self.balance.unknowns();
+        // Scaled Jacobian: J·diag(scale).
+        let mut a = DMatrix::zeros(m + 1, m + 1);
+        for c in 0..=m {
+            for r in 0..m {
+                a[(r, c)] = jacobian[(r, c)] * self.scale[c];
+            }
+            a[(m, c)] = previous[c];
+        }
+        let mut rhs = DVector::zeros(m + 1);
+        rhs[m] = 1.0;
+        let t = a.lu().solve(&rhs)?;
+        let norm = t.norm();
+        (norm > 0.0 && norm.is_finite()).then(|| t / norm)
+    }
+
+    /// Corrector: Newton on R(Y) = 0 and tᵀ(Ỹ − Ỹ_pred) = 0.
+    fn correct(&self, predicted: &DVector<f64>) -> Option<Solved> {
+        let m = self.balance.unknowns();
+        let mut y = predicted.clone();
+        for it in 0..MAX_CORRECTOR {
+            let ev = self.balance.evaluate(&y.as_slice()[..m], y[m]);
+            let plane: f64 = (0..=m)
+                .map(|c| self.tangent[c] * (y[c] - predicted[c]) / self.scale[c])
+                .sum();
+            if ev.residual.norm() <= self.residual_tol && plane.abs() < 1e-12 {
+                return Some(Solved {
+                    y,
+                    iterations: it,
+                    force_n: ev.force_n,
+                });
+            }
+            let mut a = DMatrix::zeros(m + 1, m + 1);
+            let mut rhs = DVector::zeros(m + 1);
+            for r in 0..m {
+                for c in 0..=m {
+                    a[(r, c)] = ev.jacobian[(r, c)] * self.scale[c];
+                }
+                rhs[r] = -ev.residual[r];
+            }
+            for c in 0..=m {
+                a[(m, c)] = self.tangent[c];
+            }
+            rhs[m] = -plane;
+            let dz = a.lu().solve(&rhs)?;
+            for c in 0..=m {
+                y[c] += dz[c] * self.scale[c];
+            }
+            if !y.iter().all(|v| v.is_finite()) {
+                return None;
+            }
+        }
+        None
+    }
+
+    /// Largest blade amplitude of a solution [m].
+    fn amplitude(&self, y: &DVector<f64>) -> f64 {
+        let m = self.balance.unknowns();
+        let x = &y.as_slice()[..m];
+        (0..self.balance.dof())
+            .map(|i| {
+                (0..self.balance.harmonic_count())
+                    .map(|k| x[self.balance.index(k, i, 0)].hypot(x[self.balance.index(k, i, 1)]))
+                    .sum::<f64>()
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// The reported point of a solution.
+    fn point(&self, s: &Solved) -> HbPoint {
+        let b = &self.balance;
+        let m = b.unknowns();
+        let x = &s.y.as_slice()[..m];
+        let omega = s.y[m];
+        let n = b.dof();
+        let fine = 8 * b.samples();
+        let peak = |f: &dyn Fn(f64) -> f64| -> f64 {
+            let vals: Vec<f64> = (0..fine)
+                .map(|j| f(TAU * j as f64 / fine as f64).abs())
+                .collect();
+            let (jmax, &vmax) = vals
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1.total_cmp(b.1))
+                .unwrap_or((0, &0.0));
+            let (a, c) = (vals[(jmax + fine - 1) % fine], vals[(jmax + 1) % fine]);
+            let curvature = 2.0 * vmax - a - c;
+            if curvature > 0.0 {
+                vmax + (a - c) * (a - c) / (8.0 * curvature)
+            } else {
+                vmax
+            }
+        };
+        let amp_m: Vec<f64> = (0..n).map(|i| peak(&|t| b.displacement(x, i, t))).collect();
+        let arel_m: Vec<f64> = self
+            .system
+            .contacts
+            .iter()
+            .map(|c| peak(&|t| b.displacement(x, c.a, t) - b.displacement(x, c.b, t)))
+            .collect();
+        let phase_deg: Vec<f64> = (0..n)
+            .map(|i| {
+                let (a1, b1) = (x[b.index(0, i, 0)], x[b.index(0, i, 1)]);
+                if a1 == 0.0 && b1 == 0.0 {
+                    0.0
+                } else {
+                    (-b1).atan2(a1).to_degrees()
+                }
+            })
+            .collect();
+        let energy = |k: usize| -> f64 {
+            let h = (2 * k + 1) as f64;
+            (0..n)
+                .map(|i| h * h * (x[b.index(k, i, 0)].powi(2) + x[b.index(k, i, 1)].powi(2)))
+                .sum()
+        };
+        let total: f64 = (0..b.harmonic_count()).map(energy).sum();
+        let top = if total > 0.0 {
+            energy(b.harmonic_count() - 1) / total
+        } else {
+            0.0
+        };
+        let (stable, multiplier) = if self.settings.stability {
+            match stability::largest_multiplier(&self.system, &self.balance, x, omega, self.dt_s) {
+                Some(mu) => (Some(mu <= 1.0 + stability::MULTIPLIER_TOLERANCE), mu),
+                None => (None, f64::NAN),
+            }
+        } else {
+            (None, f64::NAN)
+        };
+        HbPoint {
+            point: PeriodPoint {
+                f_hz: omega / TAU,
+                t_s: 0.0,
+                amp_m,
+                arel_m,
+                phase_deg,
+            },
+            stable,
+            multiplier,
+            top_harmonic_share: top,
+            iterations: s.iterations,
+            energy_j: b.energy_per_period(x, omega, &s.force_n),
+        }
+    }
+
+    fn stopped(&mut self, why: &str) -> SimError {
+        self.failed = true;
+        SimError::Stopped {
+            f_hz: self.y[self.balance.unknowns()] / TAU,
+            why: why.into(),
+        }
+    }
+
+    /// One continuation step: the next point, or `None` at the end of the band.
+    fn next_point(&mut self) -> Result<Option<HbPoint>, SimError> {
+        let m = self.balance.unknowns();
+        if !self.started {
+            self.started = true;
+            let Some(s) = self.first_point() else {
+                self.y[m] = self.omega_start;
+                return Err(
+                    self.stopped("Newton found no periodic solution at the first frequency")
+                );
+            };
+            self.y = s.y.clone();
+            if self.omega_end == self.omega_start {
+                self.finished = true;
+                return Ok(Some(self.point(&s)));
+            }
+            let ev = self.balance.evaluate(&self.y.as_slice()[..m], self.y[m]);
+            let mut seed = DVector::zeros(m + 1);
+            seed[m] = self.direction();
+            match self.tangent_at(&ev.jacobian, &seed) {
+                Some(t) => self.tangent = t,
+                None => return Err(self.stopped("the Jacobian is singular at the first point")),
+            }
+            return Ok(Some(self.point(&s)));
+        }
+        if self.finished {
+            return Ok(None);
+        }
+        let old_amp = self.amplitude(&self.y);
+        loop {
+            if self.step < MIN_STEP {
+                return Err(self.stopped(
+                    "the continuation step fell below its minimum (a branch point or a \
+                     non-smooth corner the corrector cannot pass)",
+                ));
+            }
+            let mut predicted = self.y.clone();
+            for c in 0..=m {
+                predicted[c] += self.step * self.tangent[c] * self.scale[c];
+            }
+            let Some(s) = self.correct(&predicted) else {
+                self.step *= 0.5;
+                continue;
+            };
+            let ev = self.balance.evaluate(&s.y.as_slice()[..m], s.y[m]);
+            let Some(t_new) = self.tangent_at(&ev.jacobian, &self.tangent) else {
+                self.step *= 0.5;
+                continue;
+            };
+            let turn = t_new.dot(&self.tangent);
+            let new_amp = self.amplitude(&s.y);
+            let change = (new_amp - old_amp).abs() / old_amp.max(new_amp).max(1e-300);
+            if (turn < MAX_TURN_COS || change > MAX_AMPLITUDE_CHANGE) && self.step > 1e-4 {
+                self.step *= 0.5;
+                continue;
+            }
+            // Past the end of the band: finish exactly on it.
+            let w_new = s.y[m];
+            if (w_new - self.omega_end) * self.direction() >= 0.0 {
+                let u = (self.omega_end - self.y[m]) / (w_new - self.y[m]);
+                let guess: Vec<f64> = (0..m)
+                    .map(|c| self.y[c] + u * (s.y[c] - self.y[c]))
+                    .collect();
+                self.finished = true;
+                return match self.solve_at(&guess, self.omega_end) {
+                    Some(end) => {
+                        self.y = end.y.clone();
+                        Ok(Some(self.point(&end)))
+                    }
+                    None => Err(self.stopped("Newton found no solution at the band's end")),
+                };
+            }
+            self.tangent = t_new;
+            self.y = s.y.clone();
+            if s.iterations <= 3 && turn > 0.998 && change < 0.5 * MAX_AMPLITUDE_CHANGE {
+                self.step = (self.step * 1.6).min(20.0);
+            } else if s.iterations > 6 {
+                self.step *= 0.6;
+            }
+            return Ok(Some(self.point(&s)));
+        }
+    }
+}
+
+impl Study for Hb {
+    type Point = HbPoint;
+
+    fn advance(&mut self, budget: u64, emit: &mut dyn FnMut(HbPoint)) -> Result<(), SimError> {
+        for _ in 0..budget {
+            match self.next_point()? {
+                Some(p) => emit(p),
+                None => break,
+            }
+            if self.finished {
+                break;
+            }
+        }
+        Ok(())
+    }
+
+    fn progress(&self) -> f64 {
+        if self.finished || self.omega_end == self.omega_start {
+            return if self.finished { 1.0 } else { 0.0 };
+        }
+        let m = self.balance.unknowns();
+        ((self.y[m] - self.omega_start) / (self.omega_end - self.omega_start)).clamp(0.0, 1.0)
+    }
+
+    fn is_finished(&self) -> bool {
+        self.finished || self.failed
+    }
+
+    fn frequency_hz(&self) -> Option<f64> {
+        Some(self.y[self.balance.unknowns()] / TAU)
+    }
+}
+
+impl Iterator for Hb {
+    type Item = Result<HbPoint, SimError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.is_finished() {
+            return None;
+        }
+        self.next_point().transpose()
+    }
+}
+
+impl From<HbPoint> for PeriodPoint {
+    /// The amplitudes and phases of a harmonic-balance point.
+    fn from(p: HbPoint) -> Self {
+        p.point
+    }
+}
