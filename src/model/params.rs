@@ -1,5 +1,9 @@
 //! Run parameters: one flat set of named keys, the same in presets, in `--set key=value` and in
 //! the TUI. SI units throughout; frequencies in Hz (the only non-SI edge, as people read them).
+//!
+//! Each key is declared once, in the table `PARAMS`: its spec (unit, help, allowed values), its
+//! default and the field it reads and writes. [`SPECS`], [`Params::default`], [`Params::set`]
+//! and [`Params::get`] all come from that table.
 
 use std::fmt;
 
@@ -119,59 +123,207 @@ pub struct Spec {
     pub kind: Kind,
 }
 
-const fn pos(max: f64) -> Kind {
-    Kind::Real {
+/// The allowed interval of a real parameter: `(min, max]` when `min_open`, else `[min, max]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Range {
+    min: f64,
+    max: f64,
+    min_open: bool,
+}
+
+const fn pos(max: f64) -> Range {
+    Range {
         min: 0.0,
         max,
         min_open: true,
     }
 }
-const fn nonneg(max: f64) -> Kind {
-    Kind::Real {
+const fn nonneg(max: f64) -> Range {
+    Range {
         min: 0.0,
         max,
         min_open: false,
     }
 }
+const fn closed(min: f64, max: f64) -> Range {
+    Range {
+        min,
+        max,
+        min_open: false,
+    }
+}
+
+/// Where a parameter lives in [`Params`]: the type and allowed values of its text, how to read
+/// the field and how to store a checked value. `get` gives `None` for an unset option.
+#[derive(Clone, Copy)]
+enum Field {
+    /// A real number within a range.
+    Real {
+        range: Range,
+        get: fn(&Params) -> Option<f64>,
+        set: fn(&mut Params, f64),
+    },
+    /// A whole number within `[min, max]`.
+    Int {
+        min: u64,
+        max: u64,
+        get: fn(&Params) -> Option<u64>,
+        set: fn(&mut Params, u64),
+    },
+    /// One word of a fixed list; `set` is given one of `words`.
+    Choice {
+        words: &'static [&'static str],
+        get: fn(&Params) -> &'static str,
+        set: fn(&mut Params, &str),
+    },
+}
+
+impl Field {
+    /// The allowed values, as the spec shows them.
+    const fn kind(&self) -> Kind {
+        match *self {
+            Field::Real { range, .. } => Kind::Real {
+                min: range.min,
+                max: range.max,
+                min_open: range.min_open,
+            },
+            Field::Int { min, max, .. } => Kind::Int { min, max },
+            Field::Choice { words, .. } => Kind::Choice(words),
+        }
+    }
+
+    /// Parses and range-checks `value`, then stores it.
+    fn write(&self, p: &mut Params, key: &str, value: &str) -> Result<(), ParamError> {
+        match *self {
+            Field::Real { range, set, .. } => set(p, parse_real(key, value, range)?),
+            Field::Int { min, max, set, .. } => set(p, parse_int(key, value, min, max)?),
+            Field::Choice { words, set, .. } => set(p, parse_choice(key, value, words)?),
+        }
+        Ok(())
+    }
+
+    /// The value as text, in the form `write` accepts: reals by `Display`, which round-trips.
+    fn read(&self, p: &Params) -> Option<String> {
+        match *self {
+            Field::Real { get, .. } => get(p).map(|x| format!("{x}")),
+            Field::Int { get, .. } => get(p).map(|x| x.to_string()),
+            Field::Choice { get, .. } => Some(get(p).to_string()),
+        }
+    }
+}
+
+/// One parameter, declared once: its spec, its default and its field.
+struct Param {
+    key: &'static str,
+    unit: &'static str,
+    help: &'static str,
+    /// The default as text, applied through the field's own setter by [`Params::default`];
+    /// `None` leaves an option unset. Written as `get` reports it (a unit test checks).
+    default: Option<&'static str>,
+    field: Field,
+}
+
+impl Param {
+    const fn spec(&self) -> Spec {
+        Spec {
+            key: self.key,
+            unit: self.unit,
+            help: self.help,
+            kind: self.field.kind(),
+        }
+    }
+}
+
+/// A plain real field of [`Params`] (`$($place)+` after `p.`), read and written in place.
+macro_rules! real {
+    ($range:expr, $($place:tt)+) => {
+        Field::Real { range: $range, get: |p| Some(p.$($place)+), set: |p, x| p.$($place)+ = x }
+    };
+}
+
+/// A plain whole-number field of [`Params`], read and written in place.
+macro_rules! int {
+    ($min:expr, $max:expr, $($place:tt)+) => {
+        Field::Int { min: $min, max: $max, get: |p| Some(p.$($place)+), set: |p, x| p.$($place)+ = x }
+    };
+}
+
+/// Every parameter, in the order people read them. The one place a key is declared.
+#[rustfmt::skip]
+const PARAMS: &[Param] = &[
+    Param { key: "model", unit: "", default: Some("direct"), help: "couple model: direct contact (2-DOF) or friction element (3-DOF)",
+        field: Field::Choice { words: &["direct", "element"], get: |p| p.model.name(),
+            set: |p, w| p.model = if w == "direct" { Model::Direct } else { Model::Element } } },
+    Param { key: "law", unit: "", default: Some("coulomb"), help: "friction law: coulomb (true stick), sign (the paper's plain sign), modified (eq. 10), atan, tanh",
+        field: Field::Choice { words: Law::NAMES, get: |p| p.law.name(),
+            // `w` is one of `Law::NAMES`, each of which names a law (a unit test sets every one).
+            set: |p, w| p.law = Law::from_name(w).unwrap_or(p.law) } },
+    Param { key: "m1", unit: "kg", default: Some("0.2"), help: "modal mass of blade 1", field: real!(pos(1e3), mass_kg[0]) },
+    Param { key: "m2", unit: "kg", default: Some("0.2"), help: "modal mass of blade 2", field: real!(pos(1e3), mass_kg[1]) },
+    Param { key: "k1", unit: "N/m", default: Some("100000"), help: "bending stiffness of blade 1", field: real!(pos(1e9), stiffness_n_m[0]) },
+    Param { key: "k2", unit: "N/m", default: Some("100000"), help: "bending stiffness of blade 2", field: real!(pos(1e9), stiffness_n_m[1]) },
+    Param { key: "b1", unit: "N s/m", default: Some("0.1"), help: "viscous damping of blade 1", field: real!(nonneg(1e4), damping_ns_m[0]) },
+    Param { key: "b2", unit: "N s/m", default: Some("0.1"), help: "viscous damping of blade 2", field: real!(nonneg(1e4), damping_ns_m[1]) },
+    Param { key: "f0", unit: "N", default: Some("1"), help: "excitation force amplitude on each blade", field: real!(nonneg(1e4), f0_n) },
+    // Reads the ratio in force (ls/lr when both are given); writing it drops the blade counts.
+    Param { key: "ratio", unit: "", default: Some("0.7"), help: "stator/rotor blade-number ratio ls/lr; phase delay phi = 2 pi ls/lr",
+        field: Field::Real { range: nonneg(100.0), get: |p| Some(p.blade_ratio()),
+            set: |p, x| { p.ratio = x; p.ls = None; p.lr = None; } } },
+    Param { key: "ls", unit: "", default: None, help: "number of stator blades (with lr sets the ratio)",
+        field: Field::Int { min: 1, max: 100_000, get: |p| p.ls, set: |p, x| p.ls = Some(x) } },
+    Param { key: "lr", unit: "", default: None, help: "number of rotor blades (with ls sets the ratio)",
+        field: Field::Int { min: 1, max: 100_000, get: |p| p.lr, set: |p, x| p.lr = Some(x) } },
+    Param { key: "rpm", unit: "1/min", default: None, help: "disk speed n; fixes the excitation frequency f = n ls / 60 (needs ls, lr)",
+        field: Field::Real { range: pos(1e6), get: |p| p.rpm, set: |p, x| p.rpm = Some(x) } },
+    // Writes both contacts; reads contact 1.
+    Param { key: "ft", unit: "N", default: Some("0.3"), help: "Coulomb friction force f FN of every contact",
+        field: Field::Real { range: nonneg(1e4), get: |p| Some(p.ft_n[0]), set: |p, x| p.ft_n = [x; 2] } },
+    Param { key: "ft1", unit: "N", default: Some("0.3"), help: "friction force of contact 1 (blade 1 - head, or blade 1 - element)", field: real!(nonneg(1e4), ft_n[0]) },
+    Param { key: "ft2", unit: "N", default: Some("0.3"), help: "friction force of contact 2 (blade 2 - element)", field: real!(nonneg(1e4), ft_n[1]) },
+    Param { key: "vr", unit: "m/s", default: Some("0"), help: "critical velocity of the modified law; velocity scale of atan and tanh", field: real!(nonneg(1e3), vr_m_s) },
+    Param { key: "rise", unit: "s/m", default: Some("0"), help: "relative rise (>0) or fall (<0) of the slip force per m/s above vr", field: real!(closed(-10.0, 10.0), rise_s_m) },
+    Param { key: "m3", unit: "kg", default: Some("0.02"), help: "mass of the friction element", field: real!(pos(1e3), m3_kg) },
+    Param { key: "k3", unit: "N/m", default: Some("100"), help: "stiffness of the element's weak support spring", field: real!(pos(1e9), k3_n_m) },
+    Param { key: "f_start", unit: "Hz", default: Some("111.75"), help: "first excitation frequency", field: real!(pos(1e5), f_start_hz) },
+    Param { key: "f_end", unit: "Hz", default: Some("113.25"), help: "last excitation frequency", field: real!(pos(1e5), f_end_hz) },
+    Param { key: "f_step", unit: "Hz", default: Some("0.02"), help: "frequency step of the stepped-sine steady state", field: real!(pos(1e4), f_step_hz) },
+    Param { key: "accel", unit: "rad/s^2", default: Some("0.25"), help: "sweep rate d omega / dt", field: real!(pos(1e6), accel_rad_s2) },
+    Param { key: "dt", unit: "s", default: Some("0.0001"), help: "fixed RK4 time step", field: real!(pos(0.01), dt_s) },
+    Param { key: "direction", unit: "", default: Some("up"), help: "sweep direction",
+        field: Field::Choice { words: &["up", "down"], get: |p| p.direction.name(),
+            set: |p, w| p.direction = if w == "up" { Direction::Up } else { Direction::Down } } },
+    Param { key: "duration", unit: "s", default: Some("1"), help: "length of a time-history run", field: real!(pos(1e5), duration_s) },
+    Param { key: "tol", unit: "", default: Some("0.00001"), help: "steady state: relative change of the amplitudes that counts as settled", field: real!(pos(0.1), tol) },
+    Param { key: "max_periods", unit: "", default: Some("20000"), help: "steady state: cap on excitation periods held at one frequency", field: int!(10, 10_000_000, max_periods) },
+    Param { key: "decimate", unit: "", default: Some("10"), help: "time history: RK4 steps between written samples", field: int!(1, 1_000_000, decimate) },
+];
+
+/// The specs of [`PARAMS`], in its order, as a constant.
+const SPEC_ARRAY: [Spec; PARAMS.len()] = {
+    let mut out = [Spec {
+        key: "",
+        unit: "",
+        help: "",
+        kind: Kind::Choice(&[]),
+    }; PARAMS.len()];
+    let mut i = 0;
+    while i < PARAMS.len() {
+        out[i] = PARAMS[i].spec();
+        i += 1;
+    }
+    out
+};
 
 /// Every parameter key, in the order people read them.
-#[rustfmt::skip]
-pub const SPECS: &[Spec] = &[
-    Spec { key: "model", unit: "", help: "couple model: direct contact (2-DOF) or friction element (3-DOF)", kind: Kind::Choice(&["direct", "element"]) },
-    Spec { key: "law", unit: "", help: "friction law: coulomb (true stick), sign (the paper's plain sign), modified (eq. 10), atan, tanh", kind: Kind::Choice(Law::NAMES) },
-    Spec { key: "m1", unit: "kg", help: "modal mass of blade 1", kind: pos(1e3) },
-    Spec { key: "m2", unit: "kg", help: "modal mass of blade 2", kind: pos(1e3) },
-    Spec { key: "k1", unit: "N/m", help: "bending stiffness of blade 1", kind: pos(1e9) },
-    Spec { key: "k2", unit: "N/m", help: "bending stiffness of blade 2", kind: pos(1e9) },
-    Spec { key: "b1", unit: "N s/m", help: "viscous damping of blade 1", kind: nonneg(1e4) },
-    Spec { key: "b2", unit: "N s/m", help: "viscous damping of blade 2", kind: nonneg(1e4) },
-    Spec { key: "f0", unit: "N", help: "excitation force amplitude on each blade", kind: nonneg(1e4) },
-    Spec { key: "ratio", unit: "", help: "stator/rotor blade-number ratio ls/lr; phase delay phi = 2 pi ls/lr", kind: nonneg(100.0) },
-    Spec { key: "ls", unit: "", help: "number of stator blades (with lr sets the ratio)", kind: Kind::Int { min: 1, max: 100_000 } },
-    Spec { key: "lr", unit: "", help: "number of rotor blades (with ls sets the ratio)", kind: Kind::Int { min: 1, max: 100_000 } },
-    Spec { key: "rpm", unit: "1/min", help: "disk speed n; fixes the excitation frequency f = n ls / 60 (needs ls, lr)", kind: pos(1e6) },
-    Spec { key: "ft", unit: "N", help: "Coulomb friction force f FN of every contact", kind: nonneg(1e4) },
-    Spec { key: "ft1", unit: "N", help: "friction force of contact 1 (blade 1 - head, or blade 1 - element)", kind: nonneg(1e4) },
-    Spec { key: "ft2", unit: "N", help: "friction force of contact 2 (blade 2 - element)", kind: nonneg(1e4) },
-    Spec { key: "vr", unit: "m/s", help: "critical velocity of the modified law; velocity scale of atan and tanh", kind: nonneg(1e3) },
-    Spec { key: "rise", unit: "s/m", help: "relative rise (>0) or fall (<0) of the slip force per m/s above vr", kind: Kind::Real { min: -10.0, max: 10.0, min_open: false } },
-    Spec { key: "m3", unit: "kg", help: "mass of the friction element", kind: pos(1e3) },
-    Spec { key: "k3", unit: "N/m", help: "stiffness of the element's weak support spring", kind: pos(1e9) },
-    Spec { key: "f_start", unit: "Hz", help: "first excitation frequency", kind: pos(1e5) },
-    Spec { key: "f_end", unit: "Hz", help: "last excitation frequency", kind: pos(1e5) },
-    Spec { key: "f_step", unit: "Hz", help: "frequency step of the stepped-sine steady state", kind: pos(1e4) },
-    Spec { key: "accel", unit: "rad/s^2", help: "sweep rate d omega / dt", kind: pos(1e6) },
-    Spec { key: "dt", unit: "s", help: "fixed RK4 time step", kind: Kind::Real { min: 0.0, max: 0.01, min_open: true } },
-    Spec { key: "direction", unit: "", help: "sweep direction", kind: Kind::Choice(&["up", "down"]) },
-    Spec { key: "duration", unit: "s", help: "length of a time-history run", kind: pos(1e5) },
-    Spec { key: "tol", unit: "", help: "steady state: relative change of the amplitudes that counts as settled", kind: Kind::Real { min: 0.0, max: 0.1, min_open: true } },
-    Spec { key: "max_periods", unit: "", help: "steady state: cap on excitation periods held at one frequency", kind: Kind::Int { min: 10, max: 10_000_000 } },
-    Spec { key: "decimate", unit: "", help: "time history: RK4 steps between written samples", kind: Kind::Int { min: 1, max: 1_000_000 } },
-];
+pub const SPECS: &[Spec] = &SPEC_ARRAY;
 
 /// Looks up the spec of a key.
 pub fn spec(key: &str) -> Option<&'static Spec> {
     SPECS.iter().find(|s| s.key == key)
+}
+
+fn param(key: &str) -> Option<&'static Param> {
+    PARAMS.iter().find(|p| p.key == key)
 }
 
 fn known_keys() -> String {
@@ -234,41 +386,23 @@ pub struct Params {
 }
 
 impl Default for Params {
+    /// Every parameter's default text, applied through its own setter.
     fn default() -> Self {
-        Params {
-            model: Model::Direct,
-            law: Law::Coulomb,
-            mass_kg: [0.2, 0.2],
-            stiffness_n_m: [1e5, 1e5],
-            damping_ns_m: [0.1, 0.1],
-            f0_n: 1.0,
-            ratio: 0.7,
-            ls: None,
-            lr: None,
-            rpm: None,
-            ft_n: [0.3, 0.3],
-            vr_m_s: 0.0,
-            rise_s_m: 0.0,
-            m3_kg: 0.02,
-            k3_n_m: 100.0,
-            f_start_hz: 111.75,
-            f_end_hz: 113.25,
-            f_step_hz: 0.02,
-            accel_rad_s2: 0.25,
-            dt_s: 1e-4,
-            direction: Direction::Up,
-            duration_s: 1.0,
-            tol: 1e-5,
-            max_periods: 20_000,
-            decimate: 10,
+        let mut p = Params::blank();
+        for param in PARAMS {
+            if let Some(text) = param.default {
+                param
+                    .field
+                    .write(&mut p, param.key, text)
+                    .unwrap_or_else(|e| panic!("default of `{}`: {e}", param.key));
+            }
         }
+        p
     }
 }
 
-fn parse_real(key: &str, value: &str, kind: Kind) -> Result<f64, ParamError> {
-    let Kind::Real { min, max, min_open } = kind else {
-        unreachable!("parse_real on a non-real key")
-    };
+fn parse_real(key: &str, value: &str, range: Range) -> Result<f64, ParamError> {
+    let Range { min, max, min_open } = range;
     let range = if min_open {
         format!("a number > {min} and <= {max}")
     } else {
@@ -285,10 +419,7 @@ fn parse_real(key: &str, value: &str, kind: Kind) -> Result<f64, ParamError> {
     Ok(x)
 }
 
-fn parse_int(key: &str, value: &str, kind: Kind) -> Result<u64, ParamError> {
-    let Kind::Int { min, max } = kind else {
-        unreachable!("parse_int on a non-integer key")
-    };
+fn parse_int(key: &str, value: &str, min: u64, max: u64) -> Result<u64, ParamError> {
     let range = format!("a whole number from {min} to {max}");
     let x: u64 = value
         .trim()
@@ -310,102 +441,54 @@ fn parse_choice<'a>(key: &str, value: &str, choices: &[&'a str]) -> Result<&'a s
 }
 
 impl Params {
+    /// The set [`Params::default`] starts from: every real NaN and every count `u64::MAX`, so a
+    /// field no parameter's default reaches shows (a unit test looks for them).
+    fn blank() -> Self {
+        let nan = f64::NAN;
+        Params {
+            model: Model::Direct,
+            law: Law::Coulomb,
+            mass_kg: [nan; 2],
+            stiffness_n_m: [nan; 2],
+            damping_ns_m: [nan; 2],
+            f0_n: nan,
+            ratio: nan,
+            ls: None,
+            lr: None,
+            rpm: None,
+            ft_n: [nan; 2],
+            vr_m_s: nan,
+            rise_s_m: nan,
+            m3_kg: nan,
+            k3_n_m: nan,
+            f_start_hz: nan,
+            f_end_hz: nan,
+            f_step_hz: nan,
+            accel_rad_s2: nan,
+            dt_s: nan,
+            direction: Direction::Up,
+            duration_s: nan,
+            tol: nan,
+            max_periods: u64::MAX,
+            decimate: u64::MAX,
+        }
+    }
+
     /// Sets one key from its text value, checking the value's own range.
     /// Cross-field checks (directions, stability) are in [`Params::validate`].
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), ParamError> {
-        let Some(spec) = spec(key) else {
+        let Some(param) = param(key) else {
             return Err(ParamError::UnknownKey {
                 key: key.to_string(),
                 known: known_keys(),
             });
         };
-        let real = || parse_real(key, value, spec.kind);
-        let int = || parse_int(key, value, spec.kind);
-        match key {
-            "model" => {
-                self.model = match parse_choice(key, value, &["direct", "element"])? {
-                    "direct" => Model::Direct,
-                    _ => Model::Element,
-                }
-            }
-            "law" => self.law = Law::from_name(parse_choice(key, value, Law::NAMES)?).unwrap(),
-            "direction" => {
-                self.direction = match parse_choice(key, value, &["up", "down"])? {
-                    "up" => Direction::Up,
-                    _ => Direction::Down,
-                }
-            }
-            "m1" => self.mass_kg[0] = real()?,
-            "m2" => self.mass_kg[1] = real()?,
-            "k1" => self.stiffness_n_m[0] = real()?,
-            "k2" => self.stiffness_n_m[1] = real()?,
-            "b1" => self.damping_ns_m[0] = real()?,
-            "b2" => self.damping_ns_m[1] = real()?,
-            "f0" => self.f0_n = real()?,
-            "ratio" => {
-                self.ratio = real()?;
-                self.ls = None;
-                self.lr = None;
-            }
-            "ls" => self.ls = Some(int()?),
-            "lr" => self.lr = Some(int()?),
-            "rpm" => self.rpm = Some(real()?),
-            "ft" => self.ft_n = [real()?; 2],
-            "ft1" => self.ft_n[0] = real()?,
-            "ft2" => self.ft_n[1] = real()?,
-            "vr" => self.vr_m_s = real()?,
-            "rise" => self.rise_s_m = real()?,
-            "m3" => self.m3_kg = real()?,
-            "k3" => self.k3_n_m = real()?,
-            "f_start" => self.f_start_hz = real()?,
-            "f_end" => self.f_end_hz = real()?,
-            "f_step" => self.f_step_hz = real()?,
-            "accel" => self.accel_rad_s2 = real()?,
-            "dt" => self.dt_s = real()?,
-            "duration" => self.duration_s = real()?,
-            "tol" => self.tol = real()?,
-            "max_periods" => self.max_periods = int()?,
-            "decimate" => self.decimate = int()?,
-            _ => unreachable!("spec without setter: {key}"),
-        }
-        Ok(())
+        param.field.write(self, key, value)
     }
 
     /// The current value of a key as text (the form `set` accepts); `None` for an unset option.
     pub fn get(&self, key: &str) -> Option<String> {
-        let r = |x: f64| Some(format!("{x}"));
-        match key {
-            "model" => Some(self.model.name().into()),
-            "law" => Some(self.law.name().into()),
-            "direction" => Some(self.direction.name().into()),
-            "m1" => r(self.mass_kg[0]),
-            "m2" => r(self.mass_kg[1]),
-            "k1" => r(self.stiffness_n_m[0]),
-            "k2" => r(self.stiffness_n_m[1]),
-            "b1" => r(self.damping_ns_m[0]),
-            "b2" => r(self.damping_ns_m[1]),
-            "f0" => r(self.f0_n),
-            "ratio" => r(self.blade_ratio()),
-            "ls" => self.ls.map(|x| x.to_string()),
-            "lr" => self.lr.map(|x| x.to_string()),
-            "rpm" => self.rpm.map(|x| x.to_string()),
-            "ft" | "ft1" => r(self.ft_n[0]),
-            "ft2" => r(self.ft_n[1]),
-            "vr" => r(self.vr_m_s),
-            "rise" => r(self.rise_s_m),
-            "m3" => r(self.m3_kg),
-            "k3" => r(self.k3_n_m),
-            "f_start" => r(self.f_start_hz),
-            "f_end" => r(self.f_end_hz),
-            "f_step" => r(self.f_step_hz),
-            "accel" => r(self.accel_rad_s2),
-            "dt" => r(self.dt_s),
-            "duration" => r(self.duration_s),
-            "tol" => r(self.tol),
-            "max_periods" => Some(self.max_periods.to_string()),
-            "decimate" => Some(self.decimate.to_string()),
-            _ => None,
-        }
+        param(key)?.field.read(self)
     }
 
     /// The blade-number ratio ls/lr in force: from the blade counts when both are given.
@@ -498,5 +581,155 @@ impl Params {
             return Err(ParamError::bad("f_end", fe, need));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn specs_follow_the_table() {
+        assert_eq!(SPECS.len(), PARAMS.len());
+        for (s, p) in SPECS.iter().zip(PARAMS) {
+            assert_eq!(*s, p.spec());
+            assert_eq!(spec(p.key), Some(s));
+        }
+        for (i, s) in SPECS.iter().enumerate() {
+            assert!(
+                !SPECS[..i].iter().any(|t| t.key == s.key),
+                "`{}` twice",
+                s.key
+            );
+        }
+    }
+
+    #[test]
+    fn default_is_what_get_reports() {
+        let d = Params::default();
+        for p in PARAMS {
+            assert_eq!(d.get(p.key).as_deref(), p.default, "default of `{}`", p.key);
+        }
+    }
+
+    #[test]
+    fn every_field_has_a_default() {
+        let text = format!("{:?}", Params::default());
+        assert!(!text.contains("NaN"), "a real left blank: {text}");
+        assert!(
+            !text.contains(&u64::MAX.to_string()),
+            "a count left blank: {text}"
+        );
+    }
+
+    #[test]
+    fn set_of_get_round_trips_on_the_default() {
+        let d = Params::default();
+        for p in PARAMS {
+            let Some(text) = d.get(p.key) else {
+                assert_eq!(p.default, None, "`{}` unset but has a default", p.key);
+                continue;
+            };
+            let mut q = d.clone();
+            q.set(p.key, &text).unwrap();
+            assert_eq!(q, d, "`{}` = `{text}`", p.key);
+        }
+    }
+
+    #[test]
+    fn options_round_trip_once_set() {
+        for (key, value) in [("ls", "7"), ("lr", "10"), ("rpm", "958.5")] {
+            let mut q = Params::default();
+            q.set(key, value).unwrap();
+            assert_eq!(q.get(key).as_deref(), Some(value));
+            let before = q.clone();
+            q.set(key, &before.get(key).unwrap()).unwrap();
+            assert_eq!(q, before, "`{key}`");
+        }
+    }
+
+    #[test]
+    fn every_choice_word_sets_and_reads_back() {
+        for p in PARAMS {
+            if let Kind::Choice(words) = p.spec().kind {
+                for w in words {
+                    let mut q = Params::default();
+                    q.set(p.key, w).unwrap();
+                    assert_eq!(q.get(p.key).as_deref(), Some(*w), "`{}`", p.key);
+                }
+            }
+        }
+    }
+
+    /// Asserts `key = value` is rejected, names the key and leaves the set alone.
+    fn rejected(key: &str, value: &str) {
+        let d = Params::default();
+        let mut q = d.clone();
+        let err = q.set(key, value).unwrap_err();
+        match &err {
+            ParamError::BadValue {
+                key: k, value: v, ..
+            } => {
+                assert_eq!((k.as_str(), v.as_str()), (key, value));
+            }
+            other => panic!("`{key}` = `{value}`: {other:?}"),
+        }
+        assert!(
+            err.to_string().contains(&format!("parameter `{key}`")),
+            "{err}"
+        );
+        assert_eq!(q, d, "`{key}` = `{value}` changed the set");
+    }
+
+    #[test]
+    fn out_of_range_values_are_rejected_naming_the_key() {
+        for p in PARAMS {
+            match p.spec().kind {
+                Kind::Real { min, max, min_open } => {
+                    rejected(p.key, &format!("{}", max * 2.0));
+                    let below = if min_open { min } else { min - 1.0 };
+                    rejected(p.key, &format!("{below}"));
+                    rejected(p.key, "inf");
+                    rejected(p.key, "NaN");
+                    rejected(p.key, "abc");
+                }
+                Kind::Int { min, max } => {
+                    rejected(p.key, &(max + 1).to_string());
+                    rejected(p.key, &(min - 1).to_string());
+                    rejected(p.key, "1.5");
+                }
+                Kind::Choice(_) => rejected(p.key, "nonsense"),
+            }
+        }
+    }
+
+    #[test]
+    fn unknown_keys_are_named_with_the_known_ones() {
+        let mut d = Params::default();
+        let err = d.set("nope", "1").unwrap_err();
+        assert_eq!(
+            err,
+            ParamError::UnknownKey {
+                key: "nope".into(),
+                known: known_keys(),
+            }
+        );
+        assert!(known_keys().starts_with("model, law, m1, m2,"));
+        assert_eq!(d.get("nope"), None);
+    }
+
+    #[test]
+    fn ratio_drops_the_blade_counts_and_ft_writes_both_contacts() {
+        let mut p = Params::default();
+        p.set("ls", "7").unwrap();
+        p.set("lr", "10").unwrap();
+        assert_eq!(p.get("ratio").as_deref(), Some("0.7"));
+        p.set("ratio", "0.5").unwrap();
+        assert_eq!((p.ls, p.lr, p.ratio), (None, None, 0.5));
+        p.set("ft", "0.4").unwrap();
+        assert_eq!(p.ft_n, [0.4, 0.4]);
+        p.set("ft2", "0.1").unwrap();
+        assert_eq!(p.get("ft").as_deref(), Some("0.4"));
+        assert_eq!(p.ft_n, [0.4, 0.1]);
     }
 }
