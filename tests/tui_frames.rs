@@ -2,7 +2,7 @@
 //! simulated time (no clock, no threads), so every frame is deterministic.
 
 use blade_couple::preset::Preset;
-use blade_couple::tui::app::{App, Mode, RunState};
+use blade_couple::tui::app::{App, InputMode, RunState};
 use blade_couple::tui::display::DisplayOptions;
 use blade_couple::tui::draw::draw;
 use blade_couple::tui::driver::SyncDriver;
@@ -143,7 +143,7 @@ fn typed_value_rejected() {
     a.update(Action::Accept);
     assert_eq!(
         a.mode,
-        Mode::Input {
+        InputMode::Input {
             text: "-0.3".into()
         }
     );

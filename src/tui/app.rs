@@ -42,9 +42,9 @@ pub enum Signal {
     FrictionForce,
 }
 
-/// Input mode.
+/// Input mode of the explorer: what keys do right now.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Mode {
+pub enum InputMode {
     /// Keys from the key table.
     Normal,
     /// Typing an exact value for the selected parameter.
@@ -110,7 +110,7 @@ pub struct App {
     /// Which signals the time history shows.
     pub signal: Signal,
     /// Input mode.
-    pub mode: Mode,
+    pub mode: InputMode,
     /// Help overlay open.
     pub show_help: bool,
     /// Presets offered by `p`.
@@ -155,7 +155,7 @@ impl App {
             ghost: None,
             history: VecDeque::with_capacity(HISTORY_CAPACITY),
             signal: Signal::Displacement,
-            mode: Mode::Normal,
+            mode: InputMode::Normal,
             show_help: false,
             presets,
             family: None,

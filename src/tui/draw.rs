@@ -5,7 +5,7 @@ use ratatui::Frame;
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout};
 
-use super::app::{App, Mode};
+use super::app::{App, InputMode};
 use super::panels::{
     Footer, HelpOverlay, HistoryChart, ParamPanel, PresetPicker, ResponseChart, StatusBar, TooSmall,
 };
@@ -47,7 +47,7 @@ pub fn draw(frame: &mut Frame, app: &App) {
         if app.show_help {
             frame.render_widget(HelpOverlay::new(&theme), area);
         }
-        if let Mode::Presets { selected } = app.mode {
+        if let InputMode::Presets { selected } = app.mode {
             frame.render_widget(PresetPicker::new(app, &theme, selected), area);
         }
     }

@@ -9,7 +9,7 @@ use crate::tui::keys::{Action, KEY_TABLE};
 use crate::tui::protocol::Command;
 use crate::tui::stepping::stepped;
 
-use super::{App, Mode, RunState, SPEED_STEPS, Signal};
+use super::{App, InputMode, RunState, SPEED_STEPS, Signal};
 
 impl App {
     /// Map a key to an action given the mode.
@@ -18,25 +18,25 @@ impl App {
             return Some(Action::ForceQuit);
         }
         match &self.mode {
-            Mode::Input { .. } => match ev.code {
+            InputMode::Input { .. } => match ev.code {
                 KeyCode::Enter => Some(Action::Accept),
                 KeyCode::Esc => Some(Action::Cancel),
                 KeyCode::Backspace => Some(Action::InputBackspace),
                 KeyCode::Char(c) => Some(Action::InputChar(c)),
                 _ => None,
             },
-            Mode::Presets { .. } => match ev.code {
+            InputMode::Presets { .. } => match ev.code {
                 KeyCode::Enter => Some(Action::Accept),
                 KeyCode::Esc | KeyCode::Char('q') | KeyCode::Char('p') => Some(Action::Cancel),
                 KeyCode::Down | KeyCode::Char('j') => Some(Action::SelectNext),
                 KeyCode::Up | KeyCode::Char('k') => Some(Action::SelectPrev),
                 _ => None,
             },
-            Mode::Normal if self.show_help => match ev.code {
+            InputMode::Normal if self.show_help => match ev.code {
                 KeyCode::Esc | KeyCode::Char('q') | KeyCode::Char('?') => Some(Action::ToggleHelp),
                 _ => None,
             },
-            Mode::Normal => KEY_TABLE
+            InputMode::Normal => KEY_TABLE
                 .iter()
                 .find(|b| b.keys.iter().any(|k| k.matches(ev)))
                 .map(|b| b.action),
@@ -61,9 +61,9 @@ impl App {
             return;
         }
         match self.mode.clone() {
-            Mode::Input { text } => self.update_input(action, text),
-            Mode::Presets { selected } => self.update_presets(action, selected),
-            Mode::Normal => self.update_normal(action),
+            InputMode::Input { text } => self.update_input(action, text),
+            InputMode::Presets { selected } => self.update_presets(action, selected),
+            InputMode::Normal => self.update_normal(action),
         }
     }
 
@@ -85,7 +85,7 @@ impl App {
             IncreaseCoarse => self.nudge(1, true),
             DecreaseCoarse => self.nudge(-1, true),
             StartInput => {
-                self.mode = Mode::Input {
+                self.mode = InputMode::Input {
                     text: String::new(),
                 }
             }
@@ -143,7 +143,7 @@ impl App {
                     .as_ref()
                     .and_then(|f| self.presets.iter().position(|p| p.name == f.name))
                     .unwrap_or(0);
-                self.mode = Mode::Presets { selected }
+                self.mode = InputMode::Presets { selected }
             }
             ExportCsv => self.export_requested = true,
             CycleSignals => {
@@ -163,20 +163,20 @@ impl App {
         match action {
             Action::InputChar(c) => {
                 text.push(c);
-                self.mode = Mode::Input { text };
+                self.mode = InputMode::Input { text };
             }
             Action::InputBackspace => {
                 text.pop();
-                self.mode = Mode::Input { text };
+                self.mode = InputMode::Input { text };
             }
             Action::Cancel => {
-                self.mode = Mode::Normal;
+                self.mode = InputMode::Normal;
                 self.param_error = None;
             }
             Action::Accept => {
                 let key = self.selected_spec().key;
                 if self.change(key, text.trim()) {
-                    self.mode = Mode::Normal;
+                    self.mode = InputMode::Normal;
                 }
             }
             _ => {}
@@ -187,18 +187,18 @@ impl App {
         let n = self.presets.len().max(1);
         match action {
             Action::SelectNext => {
-                self.mode = Mode::Presets {
+                self.mode = InputMode::Presets {
                     selected: (selected + 1) % n,
                 }
             }
             Action::SelectPrev => {
-                self.mode = Mode::Presets {
+                self.mode = InputMode::Presets {
                     selected: (selected + n - 1) % n,
                 }
             }
-            Action::Cancel => self.mode = Mode::Normal,
+            Action::Cancel => self.mode = InputMode::Normal,
             Action::Accept => {
-                self.mode = Mode::Normal;
+                self.mode = InputMode::Normal;
                 if let Some(p) = self.presets.get(selected).cloned() {
                     self.play(p);
                 }
@@ -397,7 +397,7 @@ mod tests {
         }
         let id = a.run_id;
         press(&mut a, KeyCode::Enter);
-        assert_eq!(a.mode, Mode::Input { text: "-1".into() });
+        assert_eq!(a.mode, InputMode::Input { text: "-1".into() });
         let err = a.param_error.clone().unwrap();
         assert!(
             err.contains("`ft`") && err.contains("`-1`") && err.contains(">= 0"),
@@ -414,7 +414,7 @@ mod tests {
             press(&mut a, KeyCode::Char(c));
         }
         press(&mut a, KeyCode::Enter);
-        assert_eq!(a.mode, Mode::Normal);
+        assert_eq!(a.mode, InputMode::Normal);
         assert_eq!(a.params.ft_n, [0.5, 0.5]);
         assert!(a.param_error.is_none());
     }
@@ -428,11 +428,11 @@ mod tests {
         press(&mut a, KeyCode::Char('x'));
         assert!(a.kept.is_empty());
         press(&mut a, KeyCode::Char('p'));
-        assert_eq!(a.mode, Mode::Presets { selected: 0 });
+        assert_eq!(a.mode, InputMode::Presets { selected: 0 });
         press(&mut a, KeyCode::Down);
         press(&mut a, KeyCode::Down);
         press(&mut a, KeyCode::Enter);
-        assert_eq!(a.mode, Mode::Normal);
+        assert_eq!(a.mode, InputMode::Normal);
         let f = a.family.as_ref().unwrap();
         assert_eq!((f.name.as_str(), f.count), ("fig06", 6));
         assert_eq!(a.params.ft_n[0], 0.2);
@@ -450,7 +450,7 @@ mod tests {
         press(&mut a, KeyCode::Esc);
         assert!(a.should_quit);
         let mut b = app();
-        b.mode = Mode::Input {
+        b.mode = InputMode::Input {
             text: String::new(),
         };
         b.handle_key(&key(KeyCode::Char('c'), KeyModifiers::CONTROL));

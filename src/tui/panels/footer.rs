@@ -6,7 +6,7 @@ use ratatui::style::Color;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
-use crate::tui::app::{App, Mode};
+use crate::tui::app::{App, InputMode};
 use crate::tui::keys::KEY_TABLE;
 use crate::tui::theme::Theme;
 
@@ -25,16 +25,16 @@ impl<'a> Footer<'a> {
     fn line(&self, width: u16) -> Line<'static> {
         let (app, theme) = (self.app, self.theme);
         let pairs: Vec<(&str, &str)> = match app.mode {
-            Mode::Input { .. } => vec![
+            InputMode::Input { .. } => vec![
                 ("Enter", "accept"),
                 ("Esc", "cancel"),
                 ("Backspace", "delete"),
             ],
-            Mode::Presets { .. } => {
+            InputMode::Presets { .. } => {
                 vec![("Up/Down", "choose"), ("Enter", "play"), ("Esc", "cancel")]
             }
-            Mode::Normal if app.show_help => vec![("?/Esc", "close help")],
-            Mode::Normal => {
+            InputMode::Normal if app.show_help => vec![("?/Esc", "close help")],
+            InputMode::Normal => {
                 let arrows = if theme.unicode {
                     [("↑↓", "select"), ("←→", "change")]
                 } else {

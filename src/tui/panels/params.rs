@@ -8,7 +8,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
 use crate::model::params::Kind;
-use crate::tui::app::{App, Mode};
+use crate::tui::app::{App, InputMode};
 use crate::tui::stepping::format_number;
 use crate::tui::theme::Theme;
 
@@ -50,7 +50,7 @@ impl Widget for ParamPanel<'_> {
             if i == selected {
                 sel_first = rows.len();
             }
-            if let (true, Mode::Input { text }) = (i == selected, &app.mode) {
+            if let (true, InputMode::Input { text }) = (i == selected, &app.mode) {
                 let cursor = if theme.unicode { "▏" } else { "_" };
                 rows.push(Line::from(vec![
                     Span::styled(format!("{:<key_w$}", s.key), theme.selected()),
