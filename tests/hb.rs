@@ -118,3 +118,210 @@ fn frictionless_curve_is_the_linear_closed_form_and_stable() {
         }
     }
 }
+
+fn one_frequency(sets: &[(&str, &str)], f_hz: f64, settings: HbSettings) -> HbPoint {
+    let f = format!("{f_hz}");
+    let mut all = sets.to_vec();
+    all.extend([("f_start", f.as_str()), ("f_end", f.as_str())]);
+    let pts = curve(&params(&all), settings);
+    assert_eq!(pts.len(), 1);
+    pts[0].clone()
+}
+
+#[test]
+fn anti_phase_direct_contact_matches_the_coulomb_energy_balance() {
+    let (m, k, b, f0, ft) = (0.2_f64, 1e5_f64, 0.1, 1.0, 0.3);
+    let f_res = (k / m).sqrt() / TAU;
+    let exact = anti_phase_coulomb_peak_m(m, k, b, f0, ft);
+    for law in ["coulomb", "sign"] {
+        let settings = HbSettings {
+            samples: 1024,
+            ..HbSettings::default()
+        };
+        let q = one_frequency(
+            &[("ratio", "0.5"), ("ft", "0.3"), ("law", law)],
+            f_res,
+            settings,
+        );
+        // Switch instants fall between samples: an error of order 1/N² (2e-6 at N = 1024).
+        for a in &q.point.amp_m {
+            assert!((a / exact - 1.0).abs() < 2e-5, "{law}: {a:e} vs {exact:e}");
+        }
+        assert_eq!(q.stable, Some(true));
+    }
+}
+
+#[test]
+fn a_contact_above_the_lock_threshold_is_the_glued_pair() {
+    let sets = [("ratio", "0.9"), ("ft", "0.4")];
+    for f in [112.3, 112.5, 112.54, 112.7] {
+        let q = one_frequency(&sets, f, HbSettings::default());
+        let exact = locked_pair_amplitude_m(0.2, 1e5, 0.1, 1.0, 0.9, f);
+        assert!(
+            (q.point.amp_m[0] / exact - 1.0).abs() < 1e-9,
+            "{f} Hz: {:e} vs {exact:e}",
+            q.point.amp_m[0]
+        );
+        assert!(
+            q.point.arel_m[0] < 1e-12 * exact,
+            "no relative motion: {:e}",
+            q.point.arel_m[0]
+        );
+    }
+}
+
+#[test]
+fn in_phase_identical_blades_have_no_relative_motion() {
+    for model in ["direct", "element"] {
+        for law in ["coulomb", "tanh"] {
+            let p = params(&[
+                ("model", model),
+                ("law", law),
+                ("vr", "0.1"),
+                ("ratio", "1"),
+            ]);
+            for q in curve(
+                &p,
+                HbSettings {
+                    stability: false,
+                    ..HbSettings::default()
+                },
+            ) {
+                // The blades move as one (the element, if any, may still slide on both).
+                assert!(
+                    (q.point.amp_m[0] - q.point.amp_m[1]).abs() <= 1e-15,
+                    "{model} {law}"
+                );
+                assert!((q.point.phase_deg[0] - q.point.phase_deg[1]).abs() <= 1e-9);
+                if model == "direct" {
+                    assert!(q.point.arel_m[0] < 1e-12, "{law}: {:e}", q.point.arel_m[0]);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn work_per_period_balances_at_every_point() {
+    for (model, law, ratio) in [
+        ("direct", "coulomb", "0.7"),
+        ("element", "coulomb", "0.8"),
+        ("direct", "atan", "0.6"),
+        ("element", "modified", "0.8"),
+    ] {
+        let p = params(&[
+            ("model", model),
+            ("law", law),
+            ("vr", "0.2"),
+            ("ratio", ratio),
+        ]);
+        let pts = curve(
+            &p,
+            HbSettings {
+                stability: false,
+                ..HbSettings::default()
+            },
+        );
+        for q in &pts {
+            let [input, viscous, friction] = q.energy_j;
+            assert!(
+                friction >= -1e-12 * input.abs(),
+                "{model} {law}: friction feeds energy {friction:e}"
+            );
+            assert!(
+                (input - viscous - friction).abs() <= 1e-7 * input.abs(),
+                "{model} {law} at {} Hz: in {input:e}, viscous {viscous:e}, friction {friction:e}",
+                q.point.f_hz
+            );
+        }
+    }
+}
+
+#[test]
+fn agrees_with_the_stepped_sine_steady_state() {
+    // Tolerances from the convergence study (the next test): HB at N = 1024 is within 3e-4
+    // (direct) and 9e-4 (element) of its N → ∞ limit in stick–slip, and the steady state at
+    // dt = 1e-4 s within 1e-4 of its dt → 0 limit.
+    for (model, ratio, tol_blade, tol_a3) in
+        [("direct", "0.7", 1e-3, 0.0), ("element", "0.8", 2e-3, 1e-2)]
+    {
+        for f in ["112.2", "112.5", "112.8"] {
+            let sets = [
+                ("model", model),
+                ("ratio", ratio),
+                ("ft", "0.3"),
+                ("f_start", f),
+                ("f_end", f),
+                ("tol", "1e-7"),
+            ];
+            let p = params(&sets);
+            let st = Steady::new(&p).unwrap().next().unwrap().unwrap();
+            let hb = curve(
+                &p,
+                HbSettings {
+                    stability: false,
+                    ..HbSettings::default()
+                },
+            );
+            let q = &hb[0].point;
+            for i in 0..2 {
+                let (a, b) = (q.amp_m[i], st.point.amp_m[i]);
+                assert!(
+                    (a / b - 1.0).abs() < tol_blade,
+                    "{model} {f} Hz a{}: HB {a:e}, steady {b:e}",
+                    i + 1
+                );
+            }
+            if model == "element" {
+                let (a, b) = (q.amp_m[2], st.point.amp_m[2]);
+                assert!(
+                    (a / b - 1.0).abs() < tol_a3,
+                    "{model} {f} Hz a3: HB {a:e}, steady {b:e}"
+                );
+            }
+        }
+    }
+}
+
+/// The convergence study behind the default harmonics and samples, as a regression test:
+/// errors against a fine reference (H = 15, N = 4096) fall as N grows, and the share of the
+/// highest harmonic falls as H grows.
+#[test]
+fn results_settle_as_harmonics_and_samples_grow() {
+    let cases = [("direct", "0.7", 112.2), ("element", "0.8", 112.5)];
+    for (model, ratio, f) in cases {
+        let sets = [("model", model), ("ratio", ratio), ("ft", "0.3")];
+        let at = |h: usize, n: usize| {
+            one_frequency(
+                &sets,
+                f,
+                HbSettings {
+                    harmonics: h,
+                    samples: n,
+                    stability: false,
+                },
+            )
+        };
+        let reference = at(15, 4096);
+        let err = |q: &HbPoint| {
+            (0..2)
+                .map(|i| (q.point.amp_m[i] / reference.point.amp_m[i] - 1.0).abs())
+                .fold(0.0, f64::max)
+        };
+        let (e256, e1024) = (err(&at(7, 256)), err(&at(7, 1024)));
+        eprintln!("{model} at {f} Hz: blade error N=256 {e256:.2e}, N=1024 {e1024:.2e}");
+        assert!(e1024 < e256, "{model}: {e1024:e} !< {e256:e}");
+        assert!(e1024 < 1.5e-3, "{model}: {e1024:e}");
+        let shares: Vec<f64> = [3, 7, 15]
+            .iter()
+            .map(|&h| at(h, 1024).top_harmonic_share)
+            .collect();
+        eprintln!("{model}: top-harmonic share at H = 3, 7, 15: {shares:?}");
+        assert!(shares[0] > shares[1] && shares[1] > shares[2], "{shares:?}");
+        assert!(shares[1] < hb_warning(), "{shares:?}");
+    }
+}
+
+fn hb_warning() -> f64 {
+    blade_couple::sim::hb::HARMONIC_SHARE_WARNING
+}

@@ -444,6 +444,19 @@ impl Balance {
         (g, dg)
     }
 
+    /// Displacement of body `i` on every sample [m].
+    pub fn synthesise(&self, x: &[f64], i: usize) -> Vec<f64> {
+        let ns = self.samples;
+        let mut y = vec![0.0; ns];
+        for k in 0..self.harmonics.len() {
+            let (a, b) = (x[self.index(k, i, 0)], x[self.index(k, i, 1)]);
+            for (j, yj) in y.iter_mut().enumerate() {
+                *yj += a * self.cos_t[k * ns + j] + b * self.sin_t[k * ns + j];
+            }
+        }
+        y
+    }
+
     /// Displacement of body `i` at phase τ [m].
     pub fn displacement(&self, x: &[f64], i: usize, tau: f64) -> f64 {
         self.harmonics

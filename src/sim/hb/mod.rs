@@ -39,9 +39,12 @@ pub struct HbSettings {
 
 impl Default for HbSettings {
     fn default() -> Self {
+        // H = 7 holds the element's a3 to ~0.1 %; the blades' stick–slip amplitudes need
+        // N = 1024 samples for ~3e-4 (N = 256 gives ~2e-3; the switch instants fall between
+        // samples), measured against the stepped-sine steady state (tests/hb.rs).
         HbSettings {
             harmonics: 7,
-            samples: 256,
+            samples: 1024,
             stability: true,
         }
     }
@@ -74,6 +77,7 @@ const MAX_CORRECTOR: usize = 12;
 const MIN_STEP: f64 = 1e-7;
 const MAX_TURN_COS: f64 = 0.984_807_753; // cos 10°
 const MAX_AMPLITUDE_CHANGE: f64 = 0.05;
+const TURN_FREE_STEP: f64 = 0.05;
 
 /// A harmonic-balance run over `p`'s band; a [`Study`] (one unit of work = one continuation
 /// step) and an iterator of points in continuation order.
@@ -242,15 +246,23 @@ impl Hb {
         (norm > 0.0 && norm.is_finite()).then(|| t / norm)
     }
 
-    /// Corrector: Newton on R(Y) = 0 and tᵀ(Ỹ − Ỹ_pred) = 0.
+    /// Corrector: Newton on R(Y) = 0 and tᵀ(Ỹ − Ỹ_pred) = 0, with backtracking (the stick
+    /// laws make R piecewise linear, where full Newton steps can cycle between two sides).
     fn correct(&self, predicted: &DVector<f64>) -> Option<Solved> {
         let m = self.balance.unknowns();
-        let mut y = predicted.clone();
-        for it in 0..MAX_CORRECTOR {
-            let ev = self.balance.evaluate(&y.as_slice()[..m], y[m]);
-            let plane: f64 = (0..=m)
+        let plane_of = |y: &DVector<f64>| -> f64 {
+            (0..=m)
                 .map(|c| self.tangent[c] * (y[c] - predicted[c]) / self.scale[c])
-                .sum();
+                .sum()
+        };
+        let merit = |r: &DVector<f64>, plane: f64| -> f64 {
+            (r.norm_squared() / (self.residual_tol * self.residual_tol) + plane * plane / 1e-24)
+                .sqrt()
+        };
+        let mut y = predicted.clone();
+        let mut ev = self.balance.evaluate(&y.as_slice()[..m], y[m]);
+        let mut plane = plane_of(&y);
+        for it in 0..MAX_CORRECTOR {
             if ev.residual.norm() <= self.residual_tol && plane.abs() < 1e-12 {
                 return Some(Solved {
                     y,
@@ -271,11 +283,25 @@ impl Hb {
             }
             rhs[m] = -plane;
             let dz = a.lu().solve(&rhs)?;
-            for c in 0..=m {
-                y[c] += dz[c] * self.scale[c];
-            }
-            if !y.iter().all(|v| v.is_finite()) {
-                return None;
+            let before = merit(&ev.residual, plane);
+            let mut lambda = 1.0;
+            loop {
+                let mut trial = y.clone();
+                for c in 0..=m {
+                    trial[c] += lambda * dz[c] * self.scale[c];
+                }
+                if !trial.iter().all(|v| v.is_finite()) {
+                    return None;
+                }
+                let tev = self.balance.evaluate(&trial.as_slice()[..m], trial[m]);
+                let tplane = plane_of(&trial);
+                if merit(&tev.residual, tplane) < before || lambda < 1e-3 {
+                    y = trial;
+                    ev = tev;
+                    plane = tplane;
+                    break;
+                }
+                lambda *= 0.5;
             }
         }
         None
@@ -301,17 +327,20 @@ impl Hb {
         let x = &s.y.as_slice()[..m];
         let omega = s.y[m];
         let n = b.dof();
-        let fine = 8 * b.samples();
-        let peak = |f: &dyn Fn(f64) -> f64| -> f64 {
-            let vals: Vec<f64> = (0..fine)
-                .map(|j| f(TAU * j as f64 / fine as f64).abs())
-                .collect();
-            let (jmax, &vmax) = vals
+        // Max |·| over the period on the balance's samples, refined between them by the vertex
+        // of the parabola through the largest sample and its neighbours.
+        let peak = |vals: Vec<f64>| -> f64 {
+            let ns = vals.len();
+            let (jmax, vmax) = vals
                 .iter()
+                .map(|v| v.abs())
                 .enumerate()
-                .max_by(|a, b| a.1.total_cmp(b.1))
-                .unwrap_or((0, &0.0));
-            let (a, c) = (vals[(jmax + fine - 1) % fine], vals[(jmax + 1) % fine]);
+                .max_by(|a, b| a.1.total_cmp(&b.1))
+                .unwrap_or((0, 0.0));
+            let (a, c) = (
+                vals[(jmax + ns - 1) % ns].abs(),
+                vals[(jmax + 1) % ns].abs(),
+            );
             let curvature = 2.0 * vmax - a - c;
             if curvature > 0.0 {
                 vmax + (a - c) * (a - c) / (8.0 * curvature)
@@ -319,12 +348,13 @@ impl Hb {
                 vmax
             }
         };
-        let amp_m: Vec<f64> = (0..n).map(|i| peak(&|t| b.displacement(x, i, t))).collect();
+        let y: Vec<Vec<f64>> = (0..n).map(|i| b.synthesise(x, i)).collect();
+        let amp_m: Vec<f64> = y.iter().map(|yi| peak(yi.clone())).collect();
         let arel_m: Vec<f64> = self
             .system
             .contacts
             .iter()
-            .map(|c| peak(&|t| b.displacement(x, c.a, t) - b.displacement(x, c.b, t)))
+            .map(|c| peak(y[c.a].iter().zip(&y[c.b]).map(|(p, q)| p - q).collect()))
             .collect();
         let phase_deg: Vec<f64> = (0..n)
             .map(|i| {
@@ -429,10 +459,20 @@ impl Hb {
                 self.step *= 0.5;
                 continue;
             };
-            let turn = t_new.dot(&self.tangent);
+            // The turn of the curve over the step, measured by the secant against the tangent
+            // it started from: the tangent itself jumps a little wherever a sample of a stick
+            // law changes between stick and slip, the secant does not.
+            let mut secant = DVector::zeros(m + 1);
+            for c in 0..=m {
+                secant[c] = (s.y[c] - self.y[c]) / self.scale[c];
+            }
+            let turn = secant.dot(&self.tangent) / secant.norm().max(1e-300);
             let new_amp = self.amplitude(&s.y);
             let change = (new_amp - old_amp).abs() / old_amp.max(new_amp).max(1e-300);
-            if (turn < MAX_TURN_COS || change > MAX_AMPLITUDE_CHANGE) && self.step > 1e-4 {
+            // (At steps below TURN_FREE_STEP the turn is not judged: the curve of a stick law
+            // has corners where a sample changes between stick and slip.)
+            let too_sharp = turn < MAX_TURN_COS && self.step > TURN_FREE_STEP;
+            if (too_sharp || change > MAX_AMPLITUDE_CHANGE) && self.step > 1e-4 {
                 self.step *= 0.5;
                 continue;
             }
@@ -454,7 +494,10 @@ impl Hb {
             }
             self.tangent = t_new;
             self.y = s.y.clone();
-            if s.iterations <= 3 && turn > 0.998 && change < 0.5 * MAX_AMPLITUDE_CHANGE {
+            if s.iterations <= 4
+                && (turn > 0.999 || self.step <= TURN_FREE_STEP)
+                && change < 0.5 * MAX_AMPLITUDE_CHANGE
+            {
                 self.step = (self.step * 1.6).min(20.0);
             } else if s.iterations > 6 {
                 self.step *= 0.6;
