@@ -9,7 +9,7 @@ use clap::ValueEnum;
 
 use blade_couple::export::csv::{Table, is_element, to_csv};
 use blade_couple::model::params::Params;
-use blade_couple::sim::run::{StudyKind, check, run_family};
+use blade_couple::sim::run::{RunOutput, StudyKind, check, run_family};
 
 use super::args::{load_preset, parse_sets, write};
 use super::error::CliError;
@@ -23,6 +23,8 @@ pub enum StudyArg {
     Steady,
     /// Time history at f_start for `duration` seconds.
     Time,
+    /// Harmonic balance with continuation and stability (one row per continuation point).
+    Hb,
 }
 
 impl From<StudyArg> for StudyKind {
@@ -31,6 +33,7 @@ impl From<StudyArg> for StudyKind {
             StudyArg::Sweep => StudyKind::Sweep,
             StudyArg::Steady => StudyKind::Steady,
             StudyArg::Time => StudyKind::Time,
+            StudyArg::Hb => StudyKind::Hb,
         }
     }
 }
@@ -88,6 +91,19 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
             .collect(),
     };
     let bytes = to_csv(&table);
+    let stopped: Vec<String> = outputs
+        .iter()
+        .enumerate()
+        .filter_map(|(i, o)| match o {
+            RunOutput::Hb {
+                stopped: Some(e), ..
+            } => Some(format!("{}: {e}", preset.member_label(i))),
+            _ => None,
+        })
+        .collect();
+    if mode == StudyKind::Hb {
+        hb_notes(&params, &outputs);
+    }
     if args.out.as_os_str() == "-" {
         let mut out = std::io::stdout().lock();
         return out
@@ -99,5 +115,41 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
     if show_progress {
         eprintln!("wrote {} ({} bytes)", args.out.display(), bytes.len());
     }
+    if !stopped.is_empty() {
+        return Err(CliError::Failed(format!(
+            "the points found so far were written; {}",
+            stopped.join("; ")
+        )));
+    }
     Ok(())
+}
+
+/// What a user of harmonic balance should know about the run, on stderr.
+fn hb_notes(params: &[Params], outputs: &[RunOutput]) {
+    if params
+        .iter()
+        .any(|p| p.law == blade_couple::model::Law::Sign)
+    {
+        eprintln!(
+            "note: law sign is solved as coulomb with true stick: its chatter is an artifact of \
+             fixed-step RK4 that a periodic solution does not have"
+        );
+    }
+    let coarse: usize = outputs
+        .iter()
+        .map(|o| match o {
+            RunOutput::Hb { points, .. } => points
+                .iter()
+                .filter(|q| q.top_harmonic_share > blade_couple::sim::hb::HARMONIC_SHARE_WARNING)
+                .count(),
+            _ => 0,
+        })
+        .sum();
+    if coarse > 0 {
+        eprintln!(
+            "warning: at {coarse} points the highest harmonic holds more than {:e} of the \
+             response's energy: raise `harmonics`",
+            blade_couple::sim::hb::HARMONIC_SHARE_WARNING
+        );
+    }
 }

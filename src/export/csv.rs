@@ -106,6 +106,11 @@ pub fn to_csv(table: &Table) -> Vec<u8> {
         RunOutput::Sweep(_) => amplitude_header(table.element, false),
         RunOutput::Steady(_) => amplitude_header(table.element, true),
         RunOutput::Time(_) => time_header(table.element),
+        RunOutput::Hb { .. } => {
+            let mut h = amplitude_header(table.element, false);
+            h.extend(["stable", "multiplier", "top_harmonic_share"]);
+            h
+        }
     });
     w.write_record(&header).expect("writing to memory");
     for (value, out) in &table.runs {
@@ -134,6 +139,15 @@ pub fn to_csv(table: &Table) -> Vec<u8> {
                 for s in samples {
                     w.write_record(lead(time_row(s, table.element)))
                         .expect("memory");
+                }
+            }
+            RunOutput::Hb { points, .. } => {
+                for q in points {
+                    let mut r = amplitude_row(&q.point, table.element);
+                    r.push(q.stable.map_or(String::new(), |s| u8::from(s).to_string()));
+                    r.push(format!("{:.6}", q.multiplier));
+                    r.push(format!("{:e}", q.top_harmonic_share));
+                    w.write_record(lead(r)).expect("memory");
                 }
             }
         }

@@ -296,6 +296,8 @@ const PARAMS: &[Param] = &[
     Param { key: "tol", unit: "", default: Some("0.00001"), help: "steady state: relative change of the amplitudes that counts as settled", field: real!(pos(0.1), tol) },
     Param { key: "max_periods", unit: "", default: Some("20000"), help: "steady state: cap on excitation periods held at one frequency", field: int!(10, 10_000_000, max_periods) },
     Param { key: "decimate", unit: "", default: Some("10"), help: "time history: RK4 steps between written samples", field: int!(1, 1_000_000, decimate) },
+    Param { key: "harmonics", unit: "", default: Some("7"), help: "harmonic balance: highest odd harmonic H (harmonics 1, 3, ..., H)", field: int!(1, 99, harmonics) },
+    Param { key: "samples", unit: "", default: Some("1024"), help: "harmonic balance: time samples per period for the friction forces (>= 2 H + 2)", field: int!(8, 65_536, samples) },
 ];
 
 /// The specs of [`PARAMS`], in its order, as a constant.
@@ -383,6 +385,10 @@ pub struct Params {
     pub max_periods: u64,
     /// Time-history decimation in steps.
     pub decimate: u64,
+    /// Harmonic balance: highest odd harmonic H.
+    pub harmonics: u64,
+    /// Harmonic balance: time samples per period.
+    pub samples: u64,
 }
 
 impl Default for Params {
@@ -471,6 +477,8 @@ impl Params {
             tol: nan,
             max_periods: u64::MAX,
             decimate: u64::MAX,
+            harmonics: u64::MAX,
+            samples: u64::MAX,
         }
     }
 

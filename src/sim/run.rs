@@ -3,6 +3,7 @@
 
 use rayon::prelude::*;
 
+use super::hb::{Hb, HbPoint, HbSettings};
 use super::history::{TimeHistory, TimeSample};
 use super::period::{PeriodPoint, SimError};
 use super::steady::{Steady, SteadyPoint};
@@ -19,6 +20,8 @@ pub enum StudyKind {
     Steady,
     /// Time history at the start frequency.
     Time,
+    /// Harmonic balance with continuation over the band, one point per continuation step.
+    Hb,
 }
 
 /// The result of one run, typed by its study.
@@ -30,6 +33,14 @@ pub enum RunOutput {
     Steady(Vec<SteadyPoint>),
     /// Decimated time samples.
     Time(Vec<TimeSample>),
+    /// Harmonic-balance points in continuation order, and why the continuation stopped early
+    /// (if it did: the points are those it had).
+    Hb {
+        /// The points.
+        points: Vec<HbPoint>,
+        /// The reason it stopped before the band's end.
+        stopped: Option<SimError>,
+    },
 }
 
 /// Why a run did not complete.
@@ -50,6 +61,7 @@ pub fn check(p: &Params, kind: StudyKind) -> Result<(), ParamError> {
         StudyKind::Sweep => Sweep::new(p).map(|_| ()),
         StudyKind::Steady => Steady::new(p).map(|_| ()),
         StudyKind::Time => TimeHistory::new(p).map(|_| ()),
+        StudyKind::Hb => Hb::new(p, HbSettings::of(p)).map(|_| ()),
     }
 }
 
@@ -59,6 +71,20 @@ pub fn run(p: &Params, kind: StudyKind) -> Result<RunOutput, RunError> {
         StudyKind::Sweep => RunOutput::Sweep(Sweep::new(p)?.run_to_end()?),
         StudyKind::Steady => RunOutput::Steady(Steady::new(p)?.run_to_end()?),
         StudyKind::Time => RunOutput::Time(TimeHistory::new(p)?.run_to_end()?),
+        StudyKind::Hb => {
+            let mut points = Vec::new();
+            let mut stopped = None;
+            for r in Hb::new(p, HbSettings::of(p))? {
+                match r {
+                    Ok(q) => points.push(q),
+                    Err(e) => {
+                        stopped = Some(e);
+                        break;
+                    }
+                }
+            }
+            RunOutput::Hb { points, stopped }
+        }
     })
 }
 

@@ -37,6 +37,17 @@ pub struct HbSettings {
     pub stability: bool,
 }
 
+impl HbSettings {
+    /// The settings of `p` (keys `harmonics` and `samples`), with stability.
+    pub fn of(p: &Params) -> Self {
+        HbSettings {
+            harmonics: p.harmonics as usize,
+            samples: p.samples as usize,
+            stability: true,
+        }
+    }
+}
+
 impl Default for HbSettings {
     fn default() -> Self {
         // H = 7 holds the element's a3 to ~0.1 %; the blades' stick–slip amplitudes need
