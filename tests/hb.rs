@@ -325,3 +325,29 @@ fn results_settle_as_harmonics_and_samples_grow() {
 fn hb_warning() -> f64 {
     blade_couple::sim::hb::HARMONIC_SHARE_WARNING
 }
+
+#[test]
+fn floquet_multipliers_of_the_linear_couple_are_its_decay_per_period() {
+    // Ft = 0: every free vibration decays as e^{-(b/2m) t}, so over one forcing period
+    // T = 2π/Ω every multiplier has modulus e^{-(b/2m) T}.
+    for model in ["direct", "element"] {
+        let p = params(&[
+            ("model", model),
+            ("ft", "0"),
+            ("f_start", "112.0"),
+            ("f_end", "113.0"),
+        ]);
+        for q in curve(&p, HbSettings::default()).iter().step_by(7) {
+            let t = 1.0 / q.point.f_hz;
+            let blade = (-(0.1 / (2.0 * 0.2)) * t).exp();
+            // The undamped friction element (k3 = 100 N/m) has |mu| = 1.
+            let exact = if model == "element" { 1.0 } else { blade };
+            assert!(
+                (q.multiplier - exact).abs() < 1e-5,
+                "{model} at {} Hz: |mu| {} vs {exact}",
+                q.point.f_hz,
+                q.multiplier
+            );
+        }
+    }
+}

@@ -78,6 +78,8 @@ pub struct HbPoint {
     pub iterations: usize,
     /// Work per period [J]: input by the forcing, viscous and friction dissipation.
     pub energy_j: [f64; 3],
+    /// The solution's coefficients X (see [`balance`] for their order).
+    pub coefficients: Vec<f64>,
 }
 
 /// Largest share of the highest harmonic before a point is flagged as under-resolved.
@@ -410,6 +412,7 @@ impl Hb {
             top_harmonic_share: top,
             iterations: s.iterations,
             energy_j: b.energy_per_period(x, omega, &s.force_n),
+            coefficients: x.to_vec(),
         }
     }
 
