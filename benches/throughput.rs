@@ -62,11 +62,54 @@ fn sweeps(c: &mut Criterion) {
     g.finish();
 }
 
+/// Whole harmonic-balance curves with stability at default settings (H = 7, N = 1024): the
+/// direct couple over the fig07 band, the element over the fig12 band; and the same bands by
+/// the stepped-sine steady state at f_step = 0.05 Hz, for the ratio.
+fn hb_curves(c: &mut Criterion) {
+    use blade_couple::sim::Steady;
+    use blade_couple::sim::hb::{Hb, HbSettings};
+    let direct = workload(&[("ratio", "0.7"), ("f_start", "111.75"), ("f_end", "113.25")]);
+    let element = workload(&[
+        ("model", "element"),
+        ("ratio", "0.8"),
+        ("f_start", "111.75"),
+        ("f_end", "113.25"),
+    ]);
+    let mut g = c.benchmark_group("steady_curve");
+    g.sample_size(10);
+    for (name, p) in [("direct_hb", &direct), ("element_hb", &element)] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                Hb::new(p, HbSettings::of(p))
+                    .unwrap()
+                    .map(|r| r.unwrap().point.amp_m[0])
+                    .fold(0.0, f64::max)
+            })
+        });
+    }
+    for (name, p) in [
+        ("direct_stepped_sine", &direct),
+        ("element_stepped_sine", &element),
+    ] {
+        let mut p = p.clone();
+        p.set("f_step", "0.05").unwrap();
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                Steady::new(&p)
+                    .unwrap()
+                    .map(|r| r.unwrap().point.amp_m[0])
+                    .fold(0.0, f64::max)
+            })
+        });
+    }
+    g.finish();
+}
+
 // No plots: plotters is built with an embedded-font backend for our figures, and criterion's
 // plots would look for system fonts.
 criterion_group! {
     name = benches;
     config = Criterion::default().without_plots();
-    targets = sweeps
+    targets = sweeps, hb_curves
 }
 criterion_main!(benches);

@@ -60,6 +60,10 @@ pub struct Balance {
     /// cos(h_k τ_j) and sin(h_k τ_j), k-major: [k·N + j].
     cos_t: Vec<f64>,
     sin_t: Vec<f64>,
+    /// cos(q τ_j) and sin(q τ_j) for every q = 0 … 2H (for the Jacobian's product-to-sum
+    /// identities), q-major.
+    cos_q: Vec<f64>,
+    sin_q: Vec<f64>,
     samples: usize,
 }
 
@@ -152,6 +156,14 @@ impl Balance {
                 sin_t.push(s);
             }
         }
+        let (mut cos_q, mut sin_q) = (Vec::new(), Vec::new());
+        for q in 0..=2 * harmonics {
+            for j in 0..samples {
+                let (s, c) = (q as f64 * TAU * j as f64 / samples as f64).sin_cos();
+                cos_q.push(c);
+                sin_q.push(s);
+            }
+        }
         Ok(Balance {
             n,
             harmonics: harmonics_h,
@@ -166,6 +178,8 @@ impl Balance {
             epsilon,
             cos_t,
             sin_t,
+            cos_q,
+            sin_q,
             samples,
         })
     }
@@ -290,33 +304,17 @@ impl Balance {
         // Friction, contact by contact, by alternating frequency–time.
         let mut forces = Vec::with_capacity(self.contacts.len());
         for c in &self.contacts {
-            let (g, dg) = self.contact_force(c, x, omega);
+            let (g, gh, dgh) = self.contact_force(c, x, omega);
             let nk = self.harmonics.len();
-            let scale = 2.0 / self.samples as f64;
             for k in 0..nk {
-                let (mut gc, mut gs) = (0.0, 0.0);
-                let mut dgc = vec![0.0; m + 1];
-                let mut dgs = vec![0.0; m + 1];
-                for j in 0..self.samples {
-                    let (co, si) = (
-                        self.cos_t[k * self.samples + j],
-                        self.sin_t[k * self.samples + j],
-                    );
-                    gc += co * g[j];
-                    gs += si * g[j];
-                    let row = &dg[j * (m + 1)..(j + 1) * (m + 1)];
-                    for col in 0..=m {
-                        dgc[col] += co * row[col];
-                        dgs[col] += si * row[col];
-                    }
-                }
                 for (body, sign) in [(c.a, 1.0), (c.b, -1.0)] {
-                    let (ic, is) = (self.index(k, body, 0), self.index(k, body, 1));
-                    residual[ic] += sign * scale * gc;
-                    residual[is] += sign * scale * gs;
-                    for col in 0..=m {
-                        jacobian[(ic, col)] += sign * scale * dgc[col];
-                        jacobian[(is, col)] += sign * scale * dgs[col];
+                    for cs in 0..2 {
+                        let r = self.index(k, body, cs);
+                        residual[r] += sign * gh[2 * k + cs];
+                        let d = &dgh[(2 * k + cs) * (m + 1)..(2 * k + cs + 1) * (m + 1)];
+                        for col in 0..=m {
+                            jacobian[(r, col)] += sign * d[col];
+                        }
                     }
                 }
             }
@@ -329,119 +327,209 @@ impl Balance {
         }
     }
 
-    /// The relative velocity of contact `c` on every sample, with its derivative by Y (rows of
-    /// length m + 1, sample-major).
-    fn relative_velocity(&self, c: &ContactTerm, x: &[f64], omega: f64) -> (Vec<f64>, Vec<f64>) {
-        let m = self.unknowns();
+    /// The relative velocity of contact `c` on every sample [m/s].
+    fn relative_velocity(&self, c: &ContactTerm, x: &[f64], omega: f64) -> Vec<f64> {
         let ns = self.samples;
         let mut v = vec![0.0; ns];
-        let mut dv = vec![0.0; ns * (m + 1)];
         for (k, &h) in self.harmonics.iter().enumerate() {
             let da = x[self.index(k, c.a, 0)] - x[self.index(k, c.b, 0)];
             let db = x[self.index(k, c.a, 1)] - x[self.index(k, c.b, 1)];
+            let (wa, wb) = (-omega * h * da, omega * h * db);
+            let (co, si) = (
+                &self.cos_t[k * ns..(k + 1) * ns],
+                &self.sin_t[k * ns..(k + 1) * ns],
+            );
             for j in 0..ns {
-                let (co, si) = (self.cos_t[k * ns + j], self.sin_t[k * ns + j]);
-                v[j] += omega * h * (-da * si + db * co);
-                let row = &mut dv[j * (m + 1)..(j + 1) * (m + 1)];
-                for (body, sign) in [(c.a, 1.0), (c.b, -1.0)] {
-                    row[self.index(k, body, 0)] += -sign * omega * h * si;
-                    row[self.index(k, body, 1)] += sign * omega * h * co;
-                }
+                v[j] += wa * si[j] + wb * co[j];
             }
         }
-        for j in 0..ns {
-            dv[j * (m + 1) + m] = if omega != 0.0 { v[j] / omega } else { 0.0 };
-        }
-        (v, dv)
+        v
     }
 
-    /// The friction force of contact `c` on every sample and its derivative by Y.
-    fn contact_force(&self, c: &ContactTerm, x: &[f64], omega: f64) -> (Vec<f64>, Vec<f64>) {
+    /// Σ_j w_j cos(q τ_j) and Σ_j w_j sin(q τ_j) for q = 0 … 2H. Only even q enter the
+    /// products of two odd harmonics (their sums and differences are even), so the odd ones are
+    /// left at zero.
+    fn spectrum(&self, w: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let ns = self.samples;
+        let nq = self.cos_q.len() / ns;
+        let mut cw = vec![0.0; nq];
+        let mut sw = vec![0.0; nq];
+        for q in (0..nq).step_by(2) {
+            let (co, si) = (
+                &self.cos_q[q * ns..(q + 1) * ns],
+                &self.sin_q[q * ns..(q + 1) * ns],
+            );
+            let (mut a, mut b) = (0.0, 0.0);
+            for j in 0..ns {
+                a += w[j] * co[j];
+                b += w[j] * si[j];
+            }
+            cw[q] = a;
+            sw[q] = b;
+        }
+        (cw, sw)
+    }
+
+    /// The four weighted products Σ_j w_j f_k(τ_j) f_l(τ_j) of harmonics k and l (f = cos or
+    /// sin), from the weights' spectrum by the product-to-sum identities: (cc, cs, sc, ss).
+    fn products(&self, cw: &[f64], sw: &[f64], k: usize, l: usize) -> [f64; 4] {
+        let (hk, hl) = (2 * k + 1, 2 * l + 1);
+        let sum = hk + hl;
+        let (diff, sign) = if hk >= hl {
+            (hk - hl, 1.0)
+        } else {
+            (hl - hk, -1.0)
+        };
+        // sin((hk − hl)τ) = sign · sin(diff τ).
+        [
+            0.5 * (cw[diff] + cw[sum]),
+            0.5 * (sw[sum] - sign * sw[diff]),
+            0.5 * (sw[sum] + sign * sw[diff]),
+            0.5 * (cw[diff] - cw[sum]),
+        ]
+    }
+
+    /// Contact `c`'s friction force on every sample, its harmonics (cos, sin per harmonic, as
+    /// 2k + cs) and their derivatives by Y (rows of length m + 1).
+    fn contact_force(
+        &self,
+        c: &ContactTerm,
+        x: &[f64],
+        omega: f64,
+    ) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         let m = self.unknowns();
         let ns = self.samples;
-        let (v, dv) = self.relative_velocity(c, x, omega);
+        let nk = self.harmonics.len();
+        let v = self.relative_velocity(c, x, omega);
         let mut g = vec![0.0; ns];
-        let mut dg = vec![0.0; ns * (m + 1)];
+        // Per sample: the slope of g along the relative velocity (smooth laws, and the rise of
+        // a slipping stick law), and whether the sample is stuck (dynamic Lagrangian).
+        let mut slope = vec![0.0; ns];
+        let mut stuck = vec![0.0; ns];
+        let mut dpc = vec![vec![0.0; m + 1]; nk];
+        let mut dps = vec![vec![0.0; m + 1]; nk];
         if !self.stick {
             for j in 0..ns {
                 g[j] = c.ft * self.friction.s(v[j]);
-                let slope = c.ft * self.friction.ds_dv(v[j]);
-                for col in 0..=m {
-                    dg[j * (m + 1) + col] = slope * dv[j * (m + 1) + col];
-                }
+                slope[j] = c.ft * self.friction.ds_dv(v[j]);
             }
-            return (g, dg);
-        }
-        // Dynamic Lagrangian: the predicted force −s·R_lin,own + ε·V, harmonic by harmonic …
-        let nk = self.harmonics.len();
-        let mut pc = vec![0.0; nk];
-        let mut ps = vec![0.0; nk];
-        let mut dpc = vec![vec![0.0; m + 1]; nk];
-        let mut dps = vec![vec![0.0; m + 1]; nk];
-        for k in 0..nk {
-            let h = self.harmonics[k];
-            let mut out = [0.0; 2];
-            let mut d_omega = [0.0; 2];
-            let (rc, rs) = (&mut dpc[k], &mut dps[k]);
-            {
-                let (rc_x, rc_w) = rc.split_at_mut(m);
-                let (rs_x, rs_w) = rs.split_at_mut(m);
-                self.linear_rows(
-                    x,
-                    omega,
-                    k,
-                    c.own,
-                    -c.own_sign,
-                    &mut out,
-                    Some((rc_x, rs_x)),
-                    &mut d_omega,
-                );
-                rc_w[0] += d_omega[0];
-                rs_w[0] += d_omega[1];
-            }
-            pc[k] = out[0];
-            ps[k] = out[1];
-            // + ε·V̂: V̂_cos = Ω h Δb, V̂_sin = −Ω h Δa.
-            let eps = self.epsilon;
-            let da = x[self.index(k, c.a, 0)] - x[self.index(k, c.b, 0)];
-            let db = x[self.index(k, c.a, 1)] - x[self.index(k, c.b, 1)];
-            pc[k] += eps * omega * h * db;
-            ps[k] -= eps * omega * h * da;
-            for (body, sign) in [(c.a, 1.0), (c.b, -1.0)] {
-                dpc[k][self.index(k, body, 1)] += eps * omega * h * sign;
-                dps[k][self.index(k, body, 0)] -= eps * omega * h * sign;
-            }
-            dpc[k][m] += eps * h * db;
-            dps[k][m] -= eps * h * da;
-        }
-        // … synthesised on the samples and projected onto the friction cone.
-        for j in 0..ns {
-            let mut arg = 0.0;
+        } else {
+            // Dynamic Lagrangian: the predicted force −s·R_lin,own + ε·V, harmonic by harmonic …
+            let mut pc = vec![0.0; nk];
+            let mut ps = vec![0.0; nk];
             for k in 0..nk {
-                arg += pc[k] * self.cos_t[k * ns + j] + ps[k] * self.sin_t[k * ns + j];
-            }
-            let row = &mut dg[j * (m + 1)..(j + 1) * (m + 1)];
-            let limit = c.ft * self.friction.coulomb_slip(v[j].abs());
-            if arg.abs() <= limit {
-                g[j] = arg;
-                for k in 0..nk {
-                    let (co, si) = (self.cos_t[k * ns + j], self.sin_t[k * ns + j]);
-                    for col in 0..=m {
-                        row[col] += co * dpc[k][col] + si * dps[k][col];
-                    }
+                let h = self.harmonics[k];
+                let mut out = [0.0; 2];
+                let mut d_omega = [0.0; 2];
+                {
+                    let (rc_x, rc_w) = dpc[k].split_at_mut(m);
+                    let (rs_x, rs_w) = dps[k].split_at_mut(m);
+                    self.linear_rows(
+                        x,
+                        omega,
+                        k,
+                        c.own,
+                        -c.own_sign,
+                        &mut out,
+                        Some((rc_x, rs_x)),
+                        &mut d_omega,
+                    );
+                    rc_w[0] += d_omega[0];
+                    rs_w[0] += d_omega[1];
                 }
-            } else {
-                let sg = arg.signum();
-                g[j] = sg * limit;
-                let slope = c.ft * self.friction.ds_dv(v[j]) * v[j].signum() * sg;
-                if slope != 0.0 {
-                    for col in 0..=m {
-                        row[col] = slope * dv[j * (m + 1) + col];
-                    }
+                pc[k] = out[0];
+                ps[k] = out[1];
+                // + ε·V̂: V̂_cos = Ω h Δb, V̂_sin = −Ω h Δa.
+                let eps = self.epsilon;
+                let da = x[self.index(k, c.a, 0)] - x[self.index(k, c.b, 0)];
+                let db = x[self.index(k, c.a, 1)] - x[self.index(k, c.b, 1)];
+                pc[k] += eps * omega * h * db;
+                ps[k] -= eps * omega * h * da;
+                for (body, sign) in [(c.a, 1.0), (c.b, -1.0)] {
+                    dpc[k][self.index(k, body, 1)] += eps * omega * h * sign;
+                    dps[k][self.index(k, body, 0)] -= eps * omega * h * sign;
+                }
+                dpc[k][m] += eps * h * db;
+                dps[k][m] -= eps * h * da;
+            }
+            // … synthesised on the samples and projected onto the friction cone.
+            let mut arg = vec![0.0; ns];
+            for k in 0..nk {
+                let (co, si) = (
+                    &self.cos_t[k * ns..(k + 1) * ns],
+                    &self.sin_t[k * ns..(k + 1) * ns],
+                );
+                for j in 0..ns {
+                    arg[j] += pc[k] * co[j] + ps[k] * si[j];
+                }
+            }
+            for j in 0..ns {
+                let limit = c.ft * self.friction.coulomb_slip(v[j].abs());
+                if arg[j].abs() <= limit {
+                    g[j] = arg[j];
+                    stuck[j] = 1.0;
+                } else {
+                    let sg = arg[j].signum();
+                    g[j] = sg * limit;
+                    slope[j] = c.ft * self.friction.ds_dv(v[j]) * v[j].signum() * sg;
                 }
             }
         }
-        (g, dg)
+        // Harmonics of g, and the Jacobian from the spectra of the weights.
+        let scale = 2.0 / ns as f64;
+        let mut gh = vec![0.0; 2 * nk];
+        let mut dgh = vec![0.0; 2 * nk * (m + 1)];
+        let weighted_v: Vec<f64> = (0..ns).map(|j| slope[j] * v[j]).collect();
+        let (cw, sw) = self.spectrum(&slope);
+        let (cm, sm) = if self.stick {
+            self.spectrum(&stuck)
+        } else {
+            (Vec::new(), Vec::new())
+        };
+        for k in 0..nk {
+            let (co, si) = (
+                &self.cos_t[k * ns..(k + 1) * ns],
+                &self.sin_t[k * ns..(k + 1) * ns],
+            );
+            let (mut gc, mut gs, mut uc, mut us) = (0.0, 0.0, 0.0, 0.0);
+            for j in 0..ns {
+                gc += co[j] * g[j];
+                gs += si[j] * g[j];
+                uc += co[j] * weighted_v[j];
+                us += si[j] * weighted_v[j];
+            }
+            gh[2 * k] = scale * gc;
+            gh[2 * k + 1] = scale * gs;
+            let (row_c, row_s) = dgh[2 * k * (m + 1)..(2 * k + 2) * (m + 1)].split_at_mut(m + 1);
+            // Along the relative velocity: dv_j = Σ_l Ω h_l (−sin_lj dΔa_l + cos_lj dΔb_l)
+            // + (v_j/Ω) dΩ.
+            for l in 0..nk {
+                let hl = self.harmonics[l];
+                let [cc, cs, sc, ss] = self.products(&cw, &sw, k, l);
+                for (body, sign) in [(c.a, 1.0), (c.b, -1.0)] {
+                    let (ia, ib) = (self.index(l, body, 0), self.index(l, body, 1));
+                    row_c[ia] += sign * scale * omega * hl * -cs;
+                    row_c[ib] += sign * scale * omega * hl * cc;
+                    row_s[ia] += sign * scale * omega * hl * -ss;
+                    row_s[ib] += sign * scale * omega * hl * sc;
+                }
+                if self.stick {
+                    let [mcc, mcs, msc, mss] = self.products(&cm, &sm, k, l);
+                    for col in 0..=m {
+                        let (p_c, p_s) = (dpc[l][col], dps[l][col]);
+                        if p_c != 0.0 || p_s != 0.0 {
+                            row_c[col] += scale * (mcc * p_c + mcs * p_s);
+                            row_s[col] += scale * (msc * p_c + mss * p_s);
+                        }
+                    }
+                }
+            }
+            if omega != 0.0 {
+                row_c[m] += scale * uc / omega;
+                row_s[m] += scale * us / omega;
+            }
+        }
+        (g, gh, dgh)
     }
 
     /// Displacement of body `i` on every sample [m].
@@ -534,7 +622,7 @@ impl Balance {
         }
         let mut friction = 0.0;
         for (c, g) in self.contacts.iter().zip(force_n) {
-            let (v, _) = self.relative_velocity(c, x, omega);
+            let v = self.relative_velocity(c, x, omega);
             let dt = TAU / (omega * self.samples as f64);
             friction += g.iter().zip(&v).map(|(g, v)| g * v).sum::<f64>() * dt;
         }
