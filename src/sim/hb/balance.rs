@@ -88,13 +88,14 @@ impl Balance {
                 allowed: "an odd number of harmonics H >= 1 (odd harmonics 1, 3, ..., H)".into(),
             });
         }
-        // Products of the highest harmonic with itself must stay below the Nyquist frequency.
-        if samples < 2 * harmonics + 2 {
+        // Products of the highest harmonic with itself must stay below the Nyquist frequency,
+        // and an even count puts τ + π on the grid (half-wave symmetry).
+        if samples < 2 * harmonics + 2 || !samples.is_multiple_of(2) {
             return Err(ParamError::BadValue {
                 key: "samples".into(),
                 value: samples.to_string(),
                 allowed: format!(
-                    "at least 2 H + 2 = {} samples per period for H = {harmonics}",
+                    "an even number of at least 2 H + 2 = {} samples per period for H = {harmonics}",
                     2 * harmonics + 2
                 ),
             });
@@ -330,6 +331,7 @@ impl Balance {
     /// The relative velocity of contact `c` on every sample [m/s].
     fn relative_velocity(&self, c: &ContactTerm, x: &[f64], omega: f64) -> Vec<f64> {
         let ns = self.samples;
+        let hs = ns / 2;
         let mut v = vec![0.0; ns];
         for (k, &h) in self.harmonics.iter().enumerate() {
             let da = x[self.index(k, c.a, 0)] - x[self.index(k, c.b, 0)];
@@ -339,9 +341,13 @@ impl Balance {
                 &self.cos_t[k * ns..(k + 1) * ns],
                 &self.sin_t[k * ns..(k + 1) * ns],
             );
-            for j in 0..ns {
+            for j in 0..hs {
                 v[j] += wa * si[j] + wb * co[j];
             }
+        }
+        // Odd harmonics only: v(τ + π) = −v(τ).
+        for j in 0..hs {
+            v[hs + j] = -v[j];
         }
         v
     }
@@ -359,13 +365,14 @@ impl Balance {
                 &self.cos_q[q * ns..(q + 1) * ns],
                 &self.sin_q[q * ns..(q + 1) * ns],
             );
+            // The weights repeat every half period, as do even orders: one half, twice.
             let (mut a, mut b) = (0.0, 0.0);
-            for j in 0..ns {
+            for j in 0..ns / 2 {
                 a += w[j] * co[j];
                 b += w[j] * si[j];
             }
-            cw[q] = a;
-            sw[q] = b;
+            cw[q] = 2.0 * a;
+            sw[q] = 2.0 * b;
         }
         (cw, sw)
     }
@@ -400,16 +407,18 @@ impl Balance {
         let m = self.unknowns();
         let ns = self.samples;
         let nk = self.harmonics.len();
+        let hs = ns / 2;
         let v = self.relative_velocity(c, x, omega);
         let mut g = vec![0.0; ns];
-        // Per sample: the slope of g along the relative velocity (smooth laws, and the rise of
+        // Every per-sample quantity below is computed on the first half period: g is odd,
+        // g(τ + π) = −g(τ), and the weights are even. Per sample: the slope of g along the relative velocity (smooth laws, and the rise of
         // a slipping stick law), and whether the sample is stuck (dynamic Lagrangian).
         let mut slope = vec![0.0; ns];
         let mut stuck = vec![0.0; ns];
         let mut dpc = vec![vec![0.0; m + 1]; nk];
         let mut dps = vec![vec![0.0; m + 1]; nk];
         if !self.stick {
-            for j in 0..ns {
+            for j in 0..hs {
                 g[j] = c.ft * self.friction.s(v[j]);
                 slope[j] = c.ft * self.friction.ds_dv(v[j]);
             }
@@ -459,11 +468,11 @@ impl Balance {
                     &self.cos_t[k * ns..(k + 1) * ns],
                     &self.sin_t[k * ns..(k + 1) * ns],
                 );
-                for j in 0..ns {
+                for j in 0..hs {
                     arg[j] += pc[k] * co[j] + ps[k] * si[j];
                 }
             }
-            for j in 0..ns {
+            for j in 0..hs {
                 let limit = c.ft * self.friction.coulomb_slip(v[j].abs());
                 if arg[j].abs() <= limit {
                     g[j] = arg[j];
@@ -479,7 +488,10 @@ impl Balance {
         let scale = 2.0 / ns as f64;
         let mut gh = vec![0.0; 2 * nk];
         let mut dgh = vec![0.0; 2 * nk * (m + 1)];
-        let weighted_v: Vec<f64> = (0..ns).map(|j| slope[j] * v[j]).collect();
+        for j in 0..hs {
+            g[hs + j] = -g[j];
+        }
+        let weighted_v: Vec<f64> = (0..hs).map(|j| slope[j] * v[j]).collect();
         let (cw, sw) = self.spectrum(&slope);
         let (cm, sm) = if self.stick {
             self.spectrum(&stuck)
@@ -492,12 +504,14 @@ impl Balance {
                 &self.sin_t[k * ns..(k + 1) * ns],
             );
             let (mut gc, mut gs, mut uc, mut us) = (0.0, 0.0, 0.0, 0.0);
-            for j in 0..ns {
+            for j in 0..hs {
                 gc += co[j] * g[j];
                 gs += si[j] * g[j];
                 uc += co[j] * weighted_v[j];
                 us += si[j] * weighted_v[j];
             }
+            // Both halves of the period contribute alike.
+            let (gc, gs, uc, us) = (2.0 * gc, 2.0 * gs, 2.0 * uc, 2.0 * us);
             gh[2 * k] = scale * gc;
             gh[2 * k + 1] = scale * gs;
             let (row_c, row_s) = dgh[2 * k * (m + 1)..(2 * k + 2) * (m + 1)].split_at_mut(m + 1);
