@@ -1,8 +1,9 @@
 //! Argument helpers shared by the subcommands: `--set` pairs, preset loading, output paths.
 
-use std::path::Path;
+use std::io::Write;
+use std::path::{Path, PathBuf};
 
-use blade_couple::export::atomic::write_atomic;
+use blade_couple::export::output::{self, Target};
 use blade_couple::preset::{Preset, PresetError};
 
 use super::error::CliError;
@@ -37,33 +38,70 @@ pub fn load_preset(
     }
 }
 
-/// Checks that `path` can be created: its directory exists and is a directory. Run before the
-/// work, so that a bad path costs nothing.
-pub fn check_writable(path: &Path) -> Result<(), CliError> {
-    let parent = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    if !parent.is_dir() {
-        return Err(CliError::bad(format!(
-            "cannot write `{}`: directory `{}` does not exist",
-            path.display(),
-            parent.display()
-        )));
-    }
-    if path.is_dir() {
-        return Err(CliError::bad(format!(
-            "cannot write `{}`: it is a directory",
-            path.display()
-        )));
-    }
-    Ok(())
+/// Where a command's one output goes: standard output (`-`), or a path and what writing it
+/// will do.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Out {
+    /// `-`: standard output.
+    Stdout,
+    /// A path as given, and where it leads.
+    Path(PathBuf, Target),
 }
 
-/// Writes `bytes` to `path` atomically (a temporary name, then a rename), so that a failure
-/// leaves no half-written file. A file that cannot be written is bad input (exit code 2): the
-/// path was the user's choice.
+impl Out {
+    /// Whether this is `-`.
+    pub fn is_stdout(&self) -> bool {
+        matches!(self, Out::Stdout)
+    }
+
+    /// Whether the output is a regular file (new or existing), which may get sibling files.
+    pub fn is_file(&self) -> bool {
+        matches!(self, Out::Path(_, t) if t.is_file())
+    }
+
+    /// How messages name it.
+    pub fn shown(&self) -> String {
+        match self {
+            Out::Stdout => "standard output".into(),
+            Out::Path(p, _) => p.display().to_string(),
+        }
+    }
+}
+
+/// Checks an output before the work, so that a bad path costs nothing: `-` is standard output;
+/// a directory, or a path whose directory does not exist, is bad input naming it (see
+/// `blade_couple::export::output`).
+pub fn check_out(path: &Path) -> Result<Out, CliError> {
+    if path.as_os_str() == "-" {
+        return Ok(Out::Stdout);
+    }
+    let target = output::plan(path).map_err(CliError::bad)?;
+    Ok(Out::Path(path.to_path_buf(), target))
+}
+
+/// Checks that `path` can be written (see [`check_out`]); `-` is not a path here.
+pub fn check_writable(path: &Path) -> Result<(), CliError> {
+    output::plan(path).map(|_| ()).map_err(CliError::bad)
+}
+
+/// Writes `bytes` to `out`: standard output (a closed one is [`CliError::Stdout`]), or the path
+/// by `blade_couple::export::output::write`'s rules. A file that cannot be written is bad input
+/// (exit code 2): the path was the user's choice.
+pub fn write_out(out: &Out, bytes: &[u8]) -> Result<(), CliError> {
+    match out {
+        Out::Stdout => {
+            let mut o = std::io::stdout().lock();
+            o.write_all(bytes)
+                .and_then(|_| o.flush())
+                .map_err(|_| CliError::Stdout)
+        }
+        Out::Path(p, _) => write(p, bytes),
+    }
+}
+
+/// Writes `bytes` to `path`: atomically for a regular file (a temporary name, then a rename),
+/// so that a failure leaves no half-written file; links followed; devices and pipes written
+/// directly.
 pub fn write(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
-    write_atomic(path, bytes)
-        .map_err(|e| CliError::bad(format!("cannot write `{}`: {e}", path.display())))
+    output::write(path, bytes).map_err(CliError::bad)
 }

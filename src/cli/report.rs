@@ -16,7 +16,7 @@ use blade_couple::report::{self, FigureResult, SteadyPlan, doc};
 use blade_couple::sim::Sweep;
 use blade_couple::sim::run::{RunError, StudyKind, check, run_family_typed};
 
-use super::args::{check_writable, parse_sets, write};
+use super::args::{Out, check_out, check_writable, parse_sets, write, write_out};
 use super::error::CliError;
 
 /// Image format flag.
@@ -42,10 +42,12 @@ impl From<FormatArg> for Format {
 pub struct FigureArgs {
     /// Embedded preset name (see `presets`) or path to a preset TOML file.
     pub preset: String,
-    /// Image format; default from the --out extension, else svg.
+    /// Image format; default from the --out extension (.svg or .png), else svg. A format
+    /// that contradicts the extension is an error.
     #[arg(long, value_enum)]
     pub format: Option<FormatArg>,
-    /// Output file; default NAME.svg (or .png) in the current directory.
+    /// Output file (.svg or .png), or - for standard output; default NAME.svg (or .png) in the
+    /// current directory.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Vertical shift between consecutive curves in mm on the blades' panels a1, a2 (the paper's Fig. 12 a, b).
@@ -59,13 +61,14 @@ pub struct FigureArgs {
 /// Arguments of `reproduce`.
 #[derive(Debug, clap::Args)]
 pub struct ReproduceArgs {
-    /// Output directory (created if missing).
+    /// Output directory (created if missing); not -, as it holds many files.
     #[arg(long, default_value = "reproduction")]
     pub out: PathBuf,
     /// Test mode: sweeps 20 times faster and a coarse, loosely settled steady state.
     #[arg(long)]
     pub quick: bool,
-    /// Also write the Markdown report (docs/REPRODUCTION.md) to this file.
+    /// Also write the Markdown report (docs/REPRODUCTION.md) to this file, or - for standard
+    /// output.
     #[arg(long)]
     pub doc: Option<PathBuf>,
 }
@@ -82,7 +85,8 @@ pub struct MapArgs {
     /// Fix a parameter, key=value (repeatable), e.g. model=element.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
-    /// Output CSV; the heat map is written next to it with the image extension.
+    /// Output CSV; the heat map is written next to it with the image extension. With - (standard
+    /// output) or a device or pipe, only the CSV is written, no heat map.
     #[arg(long, default_value = "map.csv")]
     pub out: PathBuf,
     /// Compute only slice i of n (0 <= i < n) of the grid; writes a shard CSV, no image.
@@ -106,18 +110,13 @@ pub fn figure(args: FigureArgs) -> Result<(), CliError> {
         )));
     }
     let preset = Preset::load(&args.preset, &overrides)?;
-    let format: Format = match (args.format, &args.out) {
-        (Some(f), _) => f.into(),
-        (None, Some(p)) if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")) => {
-            Format::Png
-        }
-        _ => Format::Svg,
-    };
-    let out = args
+    let format = Format::for_output(args.format.map(Format::from), args.out.as_deref())
+        .map_err(CliError::bad)?;
+    let out_path = args
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("{}.{}", preset.name, format.extension())));
-    check_writable(&out)?;
+    let out = check_out(&out_path)?;
     for m in &preset.members {
         check(&m.params, StudyKind::Sweep)
             .map_err(|e| CliError::bad(format!("preset `{}`: {e}", preset.name)))?;
@@ -136,8 +135,10 @@ pub fn figure(args: FigureArgs) -> Result<(), CliError> {
     let fig = figure::from_sweeps(&preset, &refs, args.offset);
     let bytes = figure::render(&fig, format)
         .map_err(|e| CliError::failed(format!("rendering failed: {e}")))?;
-    write(&out, &bytes)?;
-    eprintln!("wrote {}", out.display());
+    write_out(&out, &bytes)?;
+    if !out.is_stdout() {
+        eprintln!("wrote {}", out.shown());
+    }
     Ok(())
 }
 
@@ -147,6 +148,14 @@ const FIGURE_BUCKETS: usize = 400;
 /// `reproduce`: every preset (and its plain-sign variant), figures, CSVs and peak tables.
 pub fn reproduce(args: ReproduceArgs) -> Result<(), CliError> {
     let started = Instant::now();
+    if args.out.as_os_str() == "-" {
+        return Err(CliError::bad(
+            "reproduce --out takes a directory, not - (standard output): it writes a CSV and an \
+             SVG per figure, peaks.csv and peaks.md; --doc - sends the Markdown report to \
+             standard output",
+        ));
+    }
+    let doc_out = args.doc.as_deref().map(check_out).transpose()?;
     let mut presets = Preset::all_embedded()?;
     let signs: Vec<Preset> = presets.iter().filter_map(report::sign_preset).collect();
     presets.extend(signs);
@@ -164,9 +173,6 @@ pub fn reproduce(args: ReproduceArgs) -> Result<(), CliError> {
             args.out.display()
         ))
     })?;
-    if let Some(d) = &args.doc {
-        check_writable(d)?;
-    }
     let total = presets.len();
     let done = AtomicUsize::new(0);
     let curves: usize = presets.iter().map(|p| p.members.len()).sum();
@@ -204,7 +210,7 @@ pub fn reproduce(args: ReproduceArgs) -> Result<(), CliError> {
         report::peaks_md(&figs, &plan).as_bytes(),
     )?;
     let wall = started.elapsed().as_secs_f64();
-    if let Some(d) = &args.doc {
+    if let (Some(d), Some(d_out)) = (&args.doc, &doc_out) {
         let rel = doc::relative_dir(d, &args.out);
         let text = doc::reproduction_md(
             &figs,
@@ -216,7 +222,7 @@ pub fn reproduce(args: ReproduceArgs) -> Result<(), CliError> {
                 quick: args.quick,
             },
         );
-        write(d, text.as_bytes())?;
+        write_out(d_out, text.as_bytes())?;
     }
     eprintln!(
         "reproduce: wrote {} figures to {} in {wall:.1} s",
@@ -229,8 +235,23 @@ pub fn reproduce(args: ReproduceArgs) -> Result<(), CliError> {
 /// `map`: peak amplitudes over a two-parameter grid, or the merge of shard files.
 pub fn map(args: MapArgs) -> Result<(), CliError> {
     let format: Format = args.image.into();
-    let image_path = args.out.with_extension(format.extension());
-    check_writable(&args.out)?;
+    let out = check_out(&args.out)?;
+    // The heat map goes beside a CSV file; a CSV sent to standard output, a device or a pipe
+    // comes alone.
+    let image = if out.is_file() && args.shard.is_none() {
+        let image = args.out.with_extension(format.extension());
+        if image == args.out {
+            return Err(CliError::bad(format!(
+                "--out `{}` is where the heat map would go; give the CSV another extension, \
+                 such as .csv",
+                args.out.display()
+            )));
+        }
+        check_writable(&image)?;
+        Some(image)
+    } else {
+        None
+    };
     if !args.merge.is_empty() {
         if args.shard.is_some() {
             return Err(CliError::bad("--merge and --shard exclude each other"));
@@ -242,9 +263,11 @@ pub fn map(args: MapArgs) -> Result<(), CliError> {
             files.push((p.display().to_string(), bytes));
         }
         let merged = map::merge(&files)?;
-        return write_map(&args.out, &image_path, &merged, format, "Merged map", "");
+        return write_map(&out, image.as_deref(), &merged, format, "Merged map", "");
     }
     let sets = parse_sets(&args.set)?;
+    let x = map::parse_axis("--x", &args.x)?;
+    let y = map::parse_axis("--y", &args.y)?;
     let mut base = Params::default();
     let set_error = |e| CliError::bad(format!("--set: {e}"));
     if let Some((_, v)) = sets.iter().find(|(k, _)| k == "model") {
@@ -254,8 +277,6 @@ pub fn map(args: MapArgs) -> Result<(), CliError> {
         base.set(k, v).map_err(set_error)?;
     }
     let shard = args.shard.as_deref().map(map::parse_shard).transpose()?;
-    let x = map::parse_axis("--x", &args.x)?;
-    let y = map::parse_axis("--y", &args.y)?;
     let spec = MapSpec::new(base, sets, x, y)?;
     let cells = spec.shard_cells(shard);
     let started = Instant::now();
@@ -271,30 +292,45 @@ pub fn map(args: MapArgs) -> Result<(), CliError> {
     eprintln!("map: computed in {:.1} s", started.elapsed().as_secs_f64());
     let csv = map::to_csv(&spec, shard, &rows);
     if shard.is_some() {
-        write(&args.out, &csv)?;
-        eprintln!("wrote {}", args.out.display());
+        write_out(&out, &csv)?;
+        if !out.is_stdout() {
+            eprintln!("wrote {}", out.shown());
+        }
         return Ok(());
     }
     let (title, subtitle) = map::titles(&spec);
-    write_map(&args.out, &image_path, &csv, format, &title, &subtitle)
+    write_map(&out, image.as_deref(), &csv, format, &title, &subtitle)
 }
 
-/// Writes a map's CSV and its heat map; if the image cannot be written, the CSV is removed again.
+/// Writes a map's heat map (when `image` is given), then its CSV: if the image cannot be
+/// written, nothing is.
 fn write_map(
-    out: &Path,
-    image: &Path,
+    out: &Out,
+    image: Option<&Path>,
     csv: &[u8],
     format: Format,
     title: &str,
     subtitle: &str,
 ) -> Result<(), CliError> {
     let hm = map::heatmap_from_csv(csv, title, subtitle)?;
+    let Some(image) = image else {
+        write_out(out, csv)?;
+        eprintln!(
+            "map: wrote the CSV to {}; no heat map (it is written beside a CSV file: --out \
+             FILE.csv)",
+            out.shown()
+        );
+        return Ok(());
+    };
     let img = figure::heatmap::render(&hm, format)
         .map_err(|e| CliError::failed(format!("rendering the heat map failed: {e}")))?;
-    if let Err(e) = write(out, csv).and_then(|_| write(image, &img)) {
-        let _ = std::fs::remove_file(out);
-        return Err(e);
-    }
-    eprintln!("wrote {} and {}", out.display(), image.display());
+    write(image, &img)?;
+    write_out(out, csv).map_err(|e| {
+        e.context(format!(
+            "the heat map {} was written, the CSV not",
+            image.display()
+        ))
+    })?;
+    eprintln!("wrote {} and {}", out.shown(), image.display());
     Ok(())
 }

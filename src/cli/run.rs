@@ -1,7 +1,7 @@
 //! `run` (alias `sweep`): one study — sweep, steady or time — of a preset's family (or of one
 //! run from `--set` alone), headless, to CSV.
 
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -11,7 +11,7 @@ use blade_couple::export::csv::{Table, is_element, to_csv};
 use blade_couple::model::params::Params;
 use blade_couple::sim::run::{StudyKind, check, run_family};
 
-use super::args::{load_preset, parse_sets, write};
+use super::args::{check_out, load_preset, parse_sets, write_out};
 use super::error::CliError;
 
 /// The study `--mode` names.
@@ -57,6 +57,7 @@ pub struct RunArgs {
 pub fn run(args: RunArgs) -> Result<(), CliError> {
     let overrides = parse_sets(&args.set)?;
     let preset = load_preset(args.preset.as_deref(), &overrides)?;
+    let out = check_out(&args.out)?;
     let mode = StudyKind::from(args.mode);
     let params: Vec<Params> = preset.members.iter().map(|m| m.params.clone()).collect();
     // The study's own checks before anything runs.
@@ -88,16 +89,9 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
             .collect(),
     };
     let bytes = to_csv(&table);
-    if args.out.as_os_str() == "-" {
-        let mut out = std::io::stdout().lock();
-        return out
-            .write_all(&bytes)
-            .and_then(|_| out.flush())
-            .map_err(|_| CliError::Stdout);
-    }
-    write(&args.out, &bytes)?;
-    if show_progress {
-        eprintln!("wrote {} ({} bytes)", args.out.display(), bytes.len());
+    write_out(&out, &bytes)?;
+    if show_progress && !out.is_stdout() {
+        eprintln!("wrote {} ({} bytes)", out.shown(), bytes.len());
     }
     Ok(())
 }

@@ -1,29 +1,99 @@
-//! Files are written under a temporary name beside the target and renamed into place, so a
-//! failed or interrupted run never leaves a half-written or truncated file.
+//! Regular files are written under a temporary name beside the target and renamed into place,
+//! so a failed or interrupted run never leaves a half-written or truncated file. Only regular
+//! files (and new names) are replaced that way: [`write_atomic`] follows links and writes
+//! devices, pipes and sockets directly (see [`super::output`]).
 
 use std::fs;
 use std::io::{self, Write};
+use std::os::unix::fs::{MetadataExt, OpenOptionsExt, PermissionsExt};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU32, Ordering};
 
-fn temp_name(target: &Path) -> PathBuf {
+/// A fresh temporary name in `target`'s directory: `.NAME.tmp-PID-N`.
+fn temp_name(target: &Path, n: u32) -> PathBuf {
     let name = target
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
-    target.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+    target.with_file_name(format!(".{name}.tmp-{}-{n}", std::process::id()))
 }
 
-/// Writes `bytes` to `target` atomically (temporary file, then rename).
+/// Writes `bytes` to `target` by [`super::output::write`]'s rules: atomically where it is (or
+/// will be) a regular file, links followed, devices and pipes written directly.
 pub fn write_atomic(target: &Path, bytes: &[u8]) -> io::Result<()> {
-    let tmp = temp_name(target);
+    super::output::write(target, bytes).map_err(io::Error::other)
+}
+
+/// Replaces the regular file `target` (or creates it) atomically: a temporary file in the same
+/// directory, written and fsynced, given the old file's permissions (and owner, where the
+/// process may), then renamed over it, and the directory fsynced. `target` must not be a link,
+/// a device or a directory: [`super::output::plan`] decides that.
+pub fn replace(target: &Path, bytes: &[u8]) -> io::Result<()> {
+    static COUNTER: AtomicU32 = AtomicU32::new(0);
+    let old = match fs::metadata(target) {
+        Ok(m) => Some(m),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => None,
+        Err(e) => return Err(e),
+    };
+    let (tmp, mut f) = loop {
+        let tmp = temp_name(target, COUNTER.fetch_add(1, Ordering::Relaxed));
+        // A new file gets 0666 less the umask, as `File::create` would give.
+        let mode = old
+            .as_ref()
+            .map_or(0o666, |m| m.permissions().mode() & 0o7777);
+        match fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .mode(mode)
+            .open(&tmp)
+        {
+            Ok(f) => break (tmp, f),
+            Err(e) if e.kind() == io::ErrorKind::AlreadyExists => continue,
+            Err(e) => return Err(e),
+        }
+    };
     let result = (|| {
-        let mut f = fs::File::create(&tmp)?;
+        if let Some(m) = &old {
+            // The umask applied to `mode` above; the old file's bits are set exactly.
+            f.set_permissions(fs::Permissions::from_mode(m.permissions().mode() & 0o7777))?;
+            // Keep the owner where allowed (root writing someone's file); otherwise the
+            // writer owns the new file, as with any editor that saves by rename.
+            let _ = std::os::unix::fs::fchown(&f, Some(m.uid()), Some(m.gid()));
+        }
         f.write_all(bytes)?;
         f.sync_all()?;
-        fs::rename(&tmp, target)
+        drop(f);
+        fs::rename(&tmp, target)?;
+        if let Some(dir) = target.parent().filter(|d| !d.as_os_str().is_empty()) {
+            // The rename itself is durable once the directory is on disk.
+            if let Ok(d) = fs::File::open(dir) {
+                let _ = d.sync_all();
+            }
+        }
+        Ok(())
     })();
     if result.is_err() {
         let _ = fs::remove_file(&tmp);
     }
     result
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_existing_file_keeps_its_mode_and_no_temporary_file_is_left() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("x.csv");
+        fs::write(&p, "old").unwrap();
+        fs::set_permissions(&p, fs::Permissions::from_mode(0o600)).unwrap();
+        replace(&p, b"new").unwrap();
+        assert_eq!(fs::read_to_string(&p).unwrap(), "new");
+        assert_eq!(
+            fs::metadata(&p).unwrap().permissions().mode() & 0o7777,
+            0o600
+        );
+        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
 }

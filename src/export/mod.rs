@@ -1,4 +1,6 @@
-//! Sinks for results: CSV tables and atomic file writing.
+//! Sinks for results: CSV tables, and output files written without damaging what is there
+//! (atomically for regular files, directly for devices and pipes, links followed).
 
 pub mod atomic;
 pub mod csv;
+pub mod output;

@@ -5,6 +5,7 @@
 
 pub mod heatmap;
 
+use std::path::Path;
 use std::sync::Once;
 
 use plotters::coord::Shift;
@@ -45,6 +46,48 @@ impl Format {
         match self {
             Format::Svg => "svg",
             Format::Png => "png",
+        }
+    }
+
+    /// The format an output file's name asks for: `Ok(None)` for a name without an extension
+    /// (or `-`, standard output), an error naming it for an extension that is neither `.svg` nor
+    /// `.png` (any case).
+    pub fn from_path(path: &Path) -> Result<Option<Format>, String> {
+        if path.as_os_str() == "-" {
+            return Ok(None);
+        }
+        let Some(ext) = path.extension() else {
+            return Ok(None);
+        };
+        let ext = ext.to_string_lossy();
+        if ext.eq_ignore_ascii_case("svg") {
+            Ok(Some(Format::Svg))
+        } else if ext.eq_ignore_ascii_case("png") {
+            Ok(Some(Format::Png))
+        } else {
+            Err(format!(
+                "--out `{}`: unknown image extension `.{ext}`; figures are .svg or .png",
+                path.display()
+            ))
+        }
+    }
+
+    /// The format to write: the `--format` flag and the output's extension must agree; either
+    /// alone decides, and SVG is the default. Never a PNG inside a file named .svg.
+    pub fn for_output(flag: Option<Format>, out: Option<&Path>) -> Result<Format, String> {
+        let by_name = match out {
+            Some(p) => Format::from_path(p)?,
+            None => None,
+        };
+        match (flag, by_name) {
+            (Some(f), Some(n)) if f != n => Err(format!(
+                "--format {} contradicts --out `{}`: give a .{} file, or leave --format out",
+                f.extension(),
+                out.map(|p| p.display().to_string()).unwrap_or_default(),
+                f.extension()
+            )),
+            (Some(f), _) | (None, Some(f)) => Ok(f),
+            (None, None) => Ok(Format::Svg),
         }
     }
 }
