@@ -211,6 +211,37 @@ fn bad_input_exits_2_with_a_clear_message_and_writes_nothing() {
             ],
             "`ft` = `-1`",
         ),
+        // Formats: the extension decides, a contradicting --format or another extension is
+        // refused.
+        (
+            vec![
+                "figure".into(),
+                "demo".into(),
+                "--format".into(),
+                "png".into(),
+                "--out".into(),
+                dir.path().join("f.svg").to_str().unwrap().into(),
+            ],
+            "--format png contradicts",
+        ),
+        (
+            vec![
+                "figure".into(),
+                "demo".into(),
+                "--out".into(),
+                dir.path().join("f.pdf").to_str().unwrap().into(),
+            ],
+            "unknown image extension `.pdf`",
+        ),
+        (
+            vec![
+                "figure".into(),
+                "demo".into(),
+                "--out".into(),
+                dir.path().to_str().unwrap().into(),
+            ],
+            "is a directory",
+        ),
     ];
     for (args, needle) in cases {
         let r = bin().args(&args).output().unwrap();
@@ -244,5 +275,26 @@ fn figure_writes_png_and_svg() {
             "png" => assert_eq!(&b[1..4], b"PNG"),
             _ => assert!(String::from_utf8_lossy(&b).contains("sweep down")),
         }
+    }
+    // The extension decides without --format, in any case; --format agreeing is fine.
+    for (name, flag, png) in [
+        ("a.PNG", None, true),
+        ("b.svg", Some("svg"), false),
+        ("c.png", Some("png"), true),
+        ("d", Some("png"), true),
+        ("e", None, false),
+    ] {
+        let out = dir.path().join(name);
+        let mut cmd = bin();
+        cmd.args(["figure", "demo", "--set", "accel=20", "--out"])
+            .arg(&out);
+        if let Some(f) = flag {
+            cmd.args(["--format", f]);
+        }
+        let r = cmd.output().unwrap();
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        let b = std::fs::read(&out).unwrap();
+        assert_eq!(b.starts_with(b"\x89PNG"), png, "{name}");
+        assert_eq!(b.starts_with(b"<svg"), !png, "{name}");
     }
 }
