@@ -1,11 +1,13 @@
 //! Presets: TOML files describing a family of runs (base parameters plus the values of one
 //! varied parameter), embedded in the binary and also loadable from a path.
 
+use std::collections::BTreeMap;
 use std::path::Path;
 
 use serde::Deserialize;
+use toml::Spanned;
 
-use crate::model::params::{ParamError, Params};
+use crate::model::params::{Direction, ParamError, Params};
 
 /// The embedded presets: (name, TOML text).
 pub const EMBEDDED: &[(&str, &str)] = &[
@@ -45,29 +47,51 @@ pub enum PresetError {
     Malformed {
         /// The preset.
         name: String,
-        /// What the parser said.
+        /// What the parser said, after the line and the field it happened at.
         message: String,
     },
     /// A parameter in it is bad.
-    #[error("preset `{name}`{member}: {source}")]
+    #[error("{at}: {source}")]
     Param {
-        /// The preset.
-        name: String,
-        /// " (ratio = 0.5)" naming the member, or "".
-        member: String,
+        /// Where: ``preset `fig06` (ratio = 0.5), line 12`` — the preset, the member of a
+        /// family, the line of the file that set the value — or `--set` for the run of `--set`
+        /// values alone.
+        at: String,
         /// The parameter error.
         source: ParamError,
     },
+    /// Two inputs that say one thing two ways, or a sweep whose ends face the wrong way.
+    #[error("{}{message}", if at.is_empty() { String::new() } else { format!("{at}: ") })]
+    Conflict {
+        /// Where, as for [`PresetError::Param`]; empty for the `--set` values alone, which the
+        /// message names.
+        at: String,
+        /// What conflicts, naming both inputs, and what to do.
+        message: String,
+    },
+}
+
+/// How errors name where they happened: ``preset `fig06` (ratio = 0.5), line 12``, or `--set`
+/// for the run of `--set` values alone.
+fn place(name: Option<&str>, member: &str, line: Option<usize>) -> String {
+    match name {
+        Some(n) => {
+            let line = line.map(|l| format!(", line {l}")).unwrap_or_default();
+            format!("preset `{n}`{member}{line}")
+        }
+        None => "--set".into(),
+    }
 }
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct PresetFile {
-    title: String,
-    description: String,
+    title: Option<String>,
+    description: Option<String>,
     #[serde(default)]
     note: String,
-    base: toml::Table,
+    #[serde(default)]
+    base: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
     vary: Option<VaryFile>,
 }
 
@@ -75,7 +99,18 @@ struct PresetFile {
 #[serde(deny_unknown_fields)]
 struct VaryFile {
     key: String,
-    values: Vec<toml::Value>,
+    values: Vec<Spanned<toml::Value>>,
+}
+
+/// Where a preset comes from.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Source {
+    /// Built into the binary.
+    Embedded,
+    /// A file the user named.
+    File(String),
+    /// No preset: the one run that `--set` values describe.
+    Sets,
 }
 
 /// One run of a family.
@@ -92,6 +127,8 @@ pub struct Member {
 pub struct Preset {
     /// Short name (file stem).
     pub name: String,
+    /// Where it was loaded from.
+    pub source: Source,
     /// Title, as the figure's.
     pub title: String,
     /// One line on what the figure shows.
@@ -128,6 +165,192 @@ fn value_text(v: &toml::Value) -> String {
     }
 }
 
+/// The 1-based line of byte `offset` in `text`.
+fn line_of(text: &str, offset: usize) -> usize {
+    let end = offset.min(text.len());
+    text.as_bytes()[..end]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
+}
+
+/// A TOML error as "line N, `field`: what is wrong" (the field being the key or table header
+/// that the line starts with).
+fn toml_message(text: &str, e: &toml::de::Error) -> String {
+    let what = e
+        .message()
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join("; ");
+    let Some(span) = e.span() else {
+        return what;
+    };
+    let line = line_of(text, span.start);
+    let content = text.lines().nth(line - 1).unwrap_or("").trim();
+    let field = if content.starts_with('[') {
+        content
+    } else {
+        content.split_once('=').map_or(content, |(k, _)| k.trim())
+    };
+    if field.is_empty() {
+        format!("line {line}: {what}")
+    } else {
+        format!("line {line}, `{field}`: {what}")
+    }
+}
+
+/// Where a value was given, for messages and for the line of a parameter error.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Origin {
+    /// `[base]` of the preset, at a line.
+    Base(usize),
+    /// `--set`.
+    Set,
+    /// A `[vary]` value, at a line.
+    Vary(usize),
+}
+
+/// One value as given: key, value text and where.
+#[derive(Debug, Clone)]
+struct Given {
+    key: String,
+    value: String,
+    origin: Origin,
+}
+
+impl Given {
+    fn describe(&self) -> String {
+        match self.origin {
+            Origin::Base(l) => format!("`{} = {}` (line {l})", self.key, self.value),
+            Origin::Set => format!("`--set {}={}`", self.key, self.value),
+            Origin::Vary(l) => format!("`{} = {}` of [vary] (line {l})", self.key, self.value),
+        }
+    }
+
+    fn line(&self) -> Option<usize> {
+        match self.origin {
+            Origin::Base(l) | Origin::Vary(l) => Some(l),
+            Origin::Set => None,
+        }
+    }
+}
+
+/// The keys that say the same thing two ways: the blade ratio and the blade counts, and the
+/// friction force of every contact and that of one contact.
+const GROUPS: [&[&str]; 2] = [&["ratio", "ls", "lr"], &["ft", "ft1", "ft2"]];
+
+fn same_group(a: &str, b: &str) -> bool {
+    a == b || GROUPS.iter().any(|g| g.contains(&a) && g.contains(&b))
+}
+
+/// Why `a = va` and `b = vb`, given together, contradict each other (`None` if they do not):
+/// `ratio` with `ls` or `lr`; `ft` with `ft1` or `ft2` at another value; a key given twice with
+/// two values.
+pub fn conflict(a: &str, va: &str, b: &str, vb: &str) -> Option<&'static str> {
+    let pair = |x: &str, y: &str| (a == x && b == y) || (a == y && b == x);
+    let differ = || match (va.trim().parse::<f64>(), vb.trim().parse::<f64>()) {
+        (Ok(x), Ok(y)) => x != y,
+        _ => va.trim() != vb.trim(),
+    };
+    if a == b {
+        return differ().then_some("the same key with two values; give it once");
+    }
+    if pair("ratio", "ls") || pair("ratio", "lr") {
+        return Some("ratio is ls/lr; give either ratio, or both ls and lr");
+    }
+    if (pair("ft", "ft1") || pair("ft", "ft2")) && differ() {
+        return Some(
+            "ft sets the friction force of every contact; give ft, or ft1 and ft2, not both at \
+             other values",
+        );
+    }
+    None
+}
+
+/// Refuses two values of one layer (the base table, the `--set` values, or one `[vary]`
+/// value) that contradict each other.
+fn check_layer(layer: &[Given]) -> Result<(), String> {
+    for (i, a) in layer.iter().enumerate() {
+        for b in &layer[i + 1..] {
+            if let Some(why) = conflict(&a.key, &a.value, &b.key, &b.value) {
+                return Err(format!(
+                    "{} and {} conflict: {why}",
+                    a.describe(),
+                    b.describe()
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Lays `layer` over `effective`: a key replaces its own earlier value, `ratio` replaces the
+/// blade counts and either count the ratio, and `ft` replaces `ft1` and `ft2` (which refine an
+/// earlier `ft`).
+fn lay(effective: &mut Vec<Given>, layer: &[Given]) {
+    for g in layer {
+        let replaces = |k: &str| match g.key.as_str() {
+            "ratio" => k == "ratio" || k == "ls" || k == "lr",
+            "ls" | "lr" => k == g.key || k == "ratio",
+            "ft" => k == "ft" || k == "ft1" || k == "ft2",
+            own => k == own,
+        };
+        effective.retain(|e| !replaces(&e.key));
+        effective.push(g.clone());
+    }
+}
+
+/// The relations between keys that no single value can break: each blade count needs the
+/// other, and rpm needs both.
+fn check_counts(effective: &[Given]) -> Result<(), String> {
+    let find = |k: &str| effective.iter().find(|g| g.key == k);
+    match (find("ls"), find("lr")) {
+        (Some(g), None) => {
+            return Err(format!(
+                "{} needs `lr` as well: the blade ratio is ls/lr (or give `ratio` alone)",
+                g.describe()
+            ));
+        }
+        (None, Some(g)) => {
+            return Err(format!(
+                "{} needs `ls` as well: the blade ratio is ls/lr (or give `ratio` alone)",
+                g.describe()
+            ));
+        }
+        _ => {}
+    }
+    if let (Some(g), None) = (find("rpm"), find("ls")) {
+        return Err(format!(
+            "{} needs the blade counts `ls` and `lr`: f = n ls / 60",
+            g.describe()
+        ));
+    }
+    Ok(())
+}
+
+/// Refuses a sweep whose ends face the other way than its direction, saying to swap them
+/// (the explorer's `d` key swaps them itself).
+fn check_ends(p: &Params) -> Result<(), String> {
+    if p.rpm.is_some() {
+        return Ok(());
+    }
+    let (fs, fe) = (p.f_start_hz, p.f_end_hz);
+    match p.direction {
+        Direction::Down if fs < fe => Err(format!(
+            "direction = down sweeps from f_start down to f_end, but f_start = {fs} Hz < f_end = \
+             {fe} Hz: swap the ends (f_start = {fe}, f_end = {fs})"
+        )),
+        Direction::Up if fe < fs => Err(format!(
+            "direction = up sweeps from f_start up to f_end, but f_end = {fe} Hz < f_start = \
+             {fs} Hz: swap the ends (f_start = {fe}, f_end = {fs}), or sweep with direction = down"
+        )),
+        _ => Ok(()),
+    }
+}
+
 impl Preset {
     /// Parses a preset from TOML text, applying `overrides` (key, value) to its base values.
     /// Overriding the varied key leaves a single run with that value.
@@ -136,29 +359,90 @@ impl Preset {
         text: &str,
         overrides: &[(String, String)],
     ) -> Result<Self, PresetError> {
+        Self::parse_from(name, Source::Embedded, text, overrides)
+    }
+
+    /// The one run that `overrides` describe on top of the defaults, without a preset; its
+    /// errors are named `--set`, not as a preset's.
+    pub fn from_sets(overrides: &[(String, String)]) -> Result<Self, PresetError> {
+        Self::parse_from("--set", Source::Sets, "", overrides)
+    }
+
+    /// [`Preset::parse`] for a preset from `source`. Only `[base]` (and `[vary]`, for a family)
+    /// is needed: the title defaults to the name and the description to where it came from.
+    /// Inputs that contradict each other are refused, naming both (see [`conflict`]): within
+    /// `[base]`, within the `--set` values or within one `[vary]` value, and a `--set` value that
+    /// a `[vary]` value would override. `--set` values override `[base]`.
+    pub fn parse_from(
+        name: &str,
+        source: Source,
+        text: &str,
+        overrides: &[(String, String)],
+    ) -> Result<Self, PresetError> {
         let file: PresetFile = toml::from_str(text).map_err(|e| PresetError::Malformed {
             name: name.to_string(),
-            message: e.to_string(),
+            message: toml_message(text, &e),
         })?;
-        let param_err = |member: String| {
-            let name = name.to_string();
-            move |source| PresetError::Param {
-                name,
-                member,
-                source,
-            }
+        let shown = (source != Source::Sets).then(|| name.to_string());
+        let conflict_err = |member: String| {
+            let at = match &shown {
+                Some(n) => place(Some(n), &member, None),
+                None => String::new(),
+            };
+            move |message| PresetError::Conflict { at, message }
         };
-        let mut base = Params::default();
-        // Model first, so that the rest is read in its context; then in file order.
-        let mut entries: Vec<(&String, &toml::Value)> = file.base.iter().collect();
-        entries.sort_by_key(|(k, _)| k.as_str() != "model");
-        for (k, v) in entries {
-            base.set(k, &value_text(v))
-                .map_err(param_err(String::new()))?;
-        }
-        for (k, v) in overrides {
-            base.set(k, v).map_err(param_err(" (--set)".into()))?;
-        }
+        let mut base_layer: Vec<Given> = file
+            .base
+            .iter()
+            .map(|(k, v)| Given {
+                key: k.get_ref().clone(),
+                value: value_text(v.get_ref()),
+                origin: Origin::Base(line_of(text, k.span().start)),
+            })
+            .collect();
+        // In file order, so that messages name the earlier line first.
+        base_layer.sort_by_key(|g| g.line());
+        let set_layer: Vec<Given> = overrides
+            .iter()
+            .map(|(k, v)| Given {
+                key: k.clone(),
+                value: v.clone(),
+                origin: Origin::Set,
+            })
+            .collect();
+        check_layer(&base_layer).map_err(conflict_err(String::new()))?;
+        check_layer(&set_layer).map_err(conflict_err(String::new()))?;
+        let mut effective = Vec::new();
+        lay(&mut effective, &base_layer);
+        lay(&mut effective, &set_layer);
+        let build = |effective: &[Given], member: &str| -> Result<Params, PresetError> {
+            let mut p = Params::default();
+            // Model first, so that the rest is read in its context; then in order.
+            let mut ordered: Vec<&Given> = effective.iter().collect();
+            ordered.sort_by_key(|g| g.key != "model");
+            for g in ordered {
+                p.set(&g.key, &g.value).map_err(|source| {
+                    let member = match (g.origin, member) {
+                        (Origin::Set, "") => " (--set)",
+                        _ => member,
+                    };
+                    PresetError::Param {
+                        at: place(shown.as_deref(), member, g.line()),
+                        source,
+                    }
+                })?;
+            }
+            Ok(p)
+        };
+        let base = build(&effective, "")?;
+        let validate = |effective: &[Given], p: &Params, member: &str| {
+            check_counts(effective).map_err(conflict_err(member.to_string()))?;
+            check_ends(p).map_err(conflict_err(member.to_string()))?;
+            p.validate().map_err(|source| PresetError::Param {
+                at: place(shown.as_deref(), member, None),
+                source,
+            })
+        };
         let overridden = |key: &str| overrides.iter().any(|(k, _)| k == key);
         let (vary_key, members) = match &file.vary {
             Some(vary) if !overridden(&vary.key) => {
@@ -170,36 +454,62 @@ impl Preset {
                 }
                 let mut members = Vec::new();
                 for v in &vary.values {
-                    let mut p = base.clone();
+                    let line = line_of(text, v.span().start);
+                    let given = |key: &str, x: &toml::Value| Given {
+                        key: key.to_string(),
+                        value: value_text(x),
+                        origin: Origin::Vary(line),
+                    };
                     // A value is either the varied key's value, or a table that sets it
                     // together with the keys that must change with it.
-                    let (value, extra) = match v {
+                    let (value, mut layer) = match v.get_ref() {
                         toml::Value::Table(t) => {
                             let Some(own) = t.get(&vary.key) else {
                                 return Err(PresetError::Malformed {
                                     name: name.into(),
-                                    message: format!("a [vary] table value lacks `{}`", vary.key),
+                                    message: format!(
+                                        "line {line}: a [vary] table value lacks `{}`",
+                                        vary.key
+                                    ),
                                 });
                             };
-                            (
-                                value_text(own),
-                                t.iter().filter(|(k, _)| **k != vary.key).collect(),
-                            )
+                            let extra: Vec<Given> = t
+                                .iter()
+                                .filter(|(k, _)| **k != vary.key)
+                                .map(|(k, x)| given(k, x))
+                                .collect();
+                            (value_text(own), extra)
                         }
-                        _ => (value_text(v), Vec::new()),
+                        other => (value_text(other), Vec::new()),
                     };
+                    layer.push(Given {
+                        key: vary.key.clone(),
+                        value: value.clone(),
+                        origin: Origin::Vary(line),
+                    });
                     let label = member_suffix(&vary.key, &value);
-                    for (k, x) in extra {
-                        p.set(k, &value_text(x)).map_err(param_err(label.clone()))?;
+                    check_layer(&layer).map_err(conflict_err(label.clone()))?;
+                    for g in &layer {
+                        if let Some(s) = set_layer.iter().find(|s| same_group(&s.key, &g.key)) {
+                            return Err(conflict_err(label)(format!(
+                                "{} would be overridden by the varied value {}; set the varied \
+                                 key `{}` itself for one run, or write a preset of your own",
+                                s.describe(),
+                                g.describe(),
+                                vary.key
+                            )));
+                        }
                     }
-                    p.set(&vary.key, &value).map_err(param_err(label.clone()))?;
-                    p.validate().map_err(param_err(label))?;
+                    let mut own = effective.clone();
+                    lay(&mut own, &layer);
+                    let p = build(&own, &label)?;
+                    validate(&own, &p, &label)?;
                     members.push(Member { value, params: p });
                 }
                 (Some(vary.key.clone()), members)
             }
             _ => {
-                base.validate().map_err(param_err(String::new()))?;
+                validate(&effective, &base, "")?;
                 (
                     None,
                     vec![Member {
@@ -209,11 +519,17 @@ impl Preset {
                 )
             }
         };
+        let description = file.description.unwrap_or_else(|| match &source {
+            Source::File(path) => format!("preset file {path}"),
+            Source::Sets => "the --set values".into(),
+            Source::Embedded => String::new(),
+        });
         Ok(Preset {
             name: name.to_string(),
-            title: file.title,
-            description: file.description,
+            title: file.title.unwrap_or_else(|| name.to_string()),
+            description,
             note: file.note,
+            source,
             base,
             vary_key,
             members,
@@ -235,7 +551,7 @@ impl Preset {
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_default();
-            return Self::parse(&name, &text, overrides);
+            return Self::parse_from(&name, Source::File(name_or_path.into()), &text, overrides);
         }
         Err(PresetError::Unknown {
             name: name_or_path.to_string(),
@@ -257,9 +573,9 @@ impl Preset {
     /// The parameter error `source` of member `i`, named as loading names it:
     /// ``preset `fig06` (ratio = 0.5): …``.
     pub fn member_error(&self, i: usize, source: ParamError) -> PresetError {
+        let name = (self.source != Source::Sets).then_some(self.name.as_str());
         PresetError::Param {
-            name: self.name.clone(),
-            member: self.member_part(i),
+            at: place(name, &self.member_part(i), None),
             source,
         }
     }
@@ -326,5 +642,65 @@ mod tests {
         let one = Preset::load("fig06", &[("ratio".into(), "0.7".into())]).unwrap();
         assert_eq!(one.member_label(0), "fig06");
         assert_eq!(one.member_legend(0), "single run");
+    }
+
+    fn sets(pairs: &[(&str, &str)]) -> Vec<(String, String)> {
+        pairs
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect()
+    }
+
+    #[test]
+    fn conflicts_are_the_two_ways_of_saying_one_thing() {
+        assert!(conflict("ratio", "0.5", "ls", "3").is_some());
+        assert!(conflict("lr", "4", "ratio", "0.5").is_some());
+        assert!(conflict("ft", "0.3", "ft1", "0.2").is_some());
+        assert!(conflict("ft2", "0.2", "ft", "0.3").is_some());
+        assert!(conflict("ft", "0.3", "ft1", "0.30").is_none(), "same value");
+        assert!(conflict("ft", "0.3", "ft", "0.4").is_some());
+        assert!(conflict("ft", "0.3", "ft", "0.3").is_none());
+        assert!(conflict("ls", "3", "lr", "4").is_none());
+        assert!(conflict("ft1", "0.1", "ft2", "0.2").is_none());
+        assert!(conflict("ratio", "0.5", "ft", "0.2").is_none());
+    }
+
+    #[test]
+    fn set_values_override_base_values_whichever_way_they_say_it() {
+        let text = "[base]\nratio = 0.8\nft = 0.3\nmodel = \"element\"\n";
+        let p = Preset::parse("x", text, &sets(&[("ls", "3"), ("lr", "4")])).unwrap();
+        assert_eq!(p.base.blade_ratio(), 0.75);
+        let p = Preset::parse("x", text, &sets(&[("ft1", "0.1")])).unwrap();
+        assert_eq!(p.base.ft_n, [0.1, 0.3]);
+        let counts = "[base]\nls = 3\nlr = 4\nft1 = 0.1\n";
+        let p = Preset::parse("x", counts, &sets(&[("ratio", "0.5"), ("ft", "0.2")])).unwrap();
+        assert_eq!((p.base.blade_ratio(), p.base.ft_n), (0.5, [0.2, 0.2]));
+        // Half of the counts over a ratio leaves a count without its partner.
+        let e = Preset::parse("x", text, &sets(&[("ls", "3")])).unwrap_err();
+        assert!(e.to_string().contains("needs `lr`"), "{e}");
+    }
+
+    #[test]
+    fn set_errors_name_set_and_file_errors_their_line() {
+        let e = Preset::from_sets(&sets(&[("m1", "0")])).unwrap_err();
+        assert!(e.to_string().starts_with("--set: parameter `m1`"), "{e}");
+        let e = Preset::parse("x", "[base]\nf0 = 1\n\nm2 = -1\n", &[]).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("preset `x`, line 4: parameter `m2`"),
+            "{e}"
+        );
+        let e = Preset::parse("x", "[base]\nf0 = 1\n", &sets(&[("m2", "-1")])).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("preset `x` (--set): parameter `m2`"),
+            "{e}"
+        );
+        let e = Preset::parse("x", "[base]\nf0 = = 1\n", &[]).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("preset `x` is malformed: line 2, `f0`"),
+            "{e}"
+        );
     }
 }

@@ -72,8 +72,73 @@ const BAD: &[(&[&str], &[&str])] = &[
         ],
         &["rpm", "steady or time"],
     ),
-    (&["sweep", "--set", "ls=56"], &["lr"]),
+    (&["sweep", "--set", "ls=56"], &["ls=56", "lr"]),
+    (&["sweep", "--set", "lr=80"], &["lr=80", "ls"]),
     (&["sweep", "--mode", "bogus"], &["bogus"]),
+    // Conflicting inputs are refused, naming both, not settled by their order.
+    (
+        &[
+            "sweep",
+            "--set",
+            "ratio=0.5",
+            "--set",
+            "ls=56",
+            "--set",
+            "lr=80",
+        ],
+        &["ratio=0.5", "ls=56", "conflict"],
+    ),
+    (
+        &["sweep", "--set", "lr=80", "--set", "ratio=0.5"],
+        &["ratio=0.5", "lr=80", "conflict"],
+    ),
+    (
+        &["sweep", "--mode", "steady", "--set", "rpm=3000"],
+        &["rpm=3000", "ls", "lr"],
+    ),
+    (
+        &[
+            "sweep",
+            "--mode",
+            "steady",
+            "--set",
+            "rpm=3000",
+            "--set",
+            "ratio=0.7",
+        ],
+        &["rpm=3000", "ls", "lr"],
+    ),
+    (
+        &["sweep", "--set", "ft=0.3", "--set", "ft2=0.1"],
+        &["ft=0.3", "ft2=0.1", "conflict"],
+    ),
+    (
+        &["sweep", "--set", "ft1=0.2", "--set", "ft=0.4"],
+        &["ft1=0.2", "ft=0.4"],
+    ),
+    (
+        &["sweep", "--set", "ft=0.3", "--set", "ft=0.4"],
+        &["ft=0.3", "ft=0.4", "once"],
+    ),
+    (
+        &["sweep", "--preset", "fig13", "--set", "ft1=0.25"],
+        &["ft1=0.25", "fig13", "varied", "ft"],
+    ),
+    (
+        &[
+            "sweep", "--preset", "fig06", "--set", "ls=3", "--set", "lr=4",
+        ],
+        &["ls=3", "ratio"],
+    ),
+    (
+        &["sweep", "--preset", "fig05", "--set", "f_end=113"],
+        &["f_end=113", "direction = down", "overridden"],
+    ),
+    // A sweep down from the low end: swap the ends, says the message.
+    (
+        &["sweep", "--preset", "fig05", "--set", "direction=down"],
+        &["direction = down", "swap", "f_start = 113.25"],
+    ),
 ];
 
 #[test]
@@ -132,7 +197,26 @@ fn malformed_preset_files_exit_2() {
             "title = \"x\"\ndescription = \n",
             "malformed",
         ),
-        ("missing.toml", "description = \"x\"\n[base]\n", "title"),
+        (
+            "line.toml",
+            "[base]\nft = 0.2\nratio = \n",
+            "line 3, `ratio`",
+        ),
+        (
+            "type.toml",
+            "[base]\n[vary]\nkey = \"ft\"\nvalues = 0.2\n",
+            "line 4, `values`",
+        ),
+        (
+            "conflict.toml",
+            "[base]\nratio = 0.5\nls = 3\nlr = 4\n",
+            "`ratio = 0.5` (line 2) and `ls = 3` (line 3) conflict",
+        ),
+        (
+            "badline.toml",
+            "[base]\nmodel = \"element\"\n\nft2 = -0.1\n",
+            "line 4: parameter `ft2`",
+        ),
         (
             "unknown.toml",
             "title = \"x\"\ndescription = \"y\"\nextra = 1\n[base]\n",
@@ -151,7 +235,12 @@ fn malformed_preset_files_exit_2() {
         (
             "badvalue.toml",
             "title = \"x\"\ndescription = \"y\"\n[base]\n[vary]\nkey = \"ft\"\nvalues = [0.2, -1]\n",
-            "ft = -1",
+            "(ft = -1), line 6",
+        ),
+        (
+            "downup.toml",
+            "[base]\nf_start = 111\nf_end = 112\n[vary]\nkey = \"direction\"\nvalues = [\"up\", \"down\"]\n",
+            "(direction = down): direction = down sweeps",
         ),
     ];
     for (name, text, word) in cases {
@@ -162,6 +251,54 @@ fn malformed_preset_files_exit_2() {
         assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
         assert!(stderr(&o).contains(word), "{name}: {}", stderr(&o));
         assert!(!out.exists());
+    }
+}
+
+#[test]
+fn an_own_preset_needs_only_base_and_vary() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("my_blades.toml");
+    std::fs::write(
+        &path,
+        "[base]\naccel = 20\n\n[vary]\nkey = \"ft\"\nvalues = [0.1, 0.3]\n",
+    )
+    .unwrap();
+    let p = blade_couple::preset::Preset::load(path.to_str().unwrap(), &[]).unwrap();
+    assert_eq!(p.name, "my_blades");
+    assert_eq!(p.title, "my_blades");
+    assert!(
+        p.description.contains("my_blades.toml"),
+        "{}",
+        p.description
+    );
+    assert_eq!(p.members.len(), 2);
+    let out = dir.path().join("out.csv");
+    let o = run_with(&["run", "--preset", path.to_str().unwrap()], &out);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        std::fs::read_to_string(&out)
+            .unwrap()
+            .starts_with("ft,f_hz,")
+    );
+    // A single run needs only [base]; an empty [base] is the defaults.
+    std::fs::write(&path, "[base]\n").unwrap();
+    let p = blade_couple::preset::Preset::load(path.to_str().unwrap(), &[]).unwrap();
+    assert_eq!(p.members.len(), 1);
+    assert_eq!(p.members[0].params, blade_couple::model::Params::default());
+}
+
+#[test]
+fn set_errors_without_a_preset_do_not_say_preset() {
+    for args in [
+        &["run", "--set", "m1=0"][..],
+        &["run", "--set", "ls=3"],
+        &["run", "--set", "direction=down"],
+        &["run", "--set", "colour=red"],
+        &["run", "--set", "dt=0.005"],
+    ] {
+        let o = bin().args(args).output().unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(!stderr(&o).contains("preset"), "{args:?}: {}", stderr(&o));
     }
 }
 

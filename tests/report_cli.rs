@@ -186,6 +186,18 @@ fn bad_input_exits_2_with_a_clear_message_and_writes_nothing() {
         ),
         (map_args(&["--shard", "3/3", "--out", o]), "out of range"),
         (
+            map_args(&["--set", "ls=3", "--set", "lr=4", "--out", o]),
+            "--x varies `ratio`, and `--set ls=3` sets it too",
+        ),
+        (
+            map_args(&["--set", "ft2=0.1", "--out", o]),
+            "--y varies `ft`, and `--set ft2=0.1` sets it too",
+        ),
+        (
+            map_args(&["--set", "ft=0.1", "--set", "ft=0.2", "--out", o]),
+            "`--set ft=0.1` and `--set ft=0.2` conflict",
+        ),
+        (
             map_args(&["--set", "nope=1", "--out", o]),
             "unknown parameter `nope`",
         ),

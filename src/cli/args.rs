@@ -30,11 +30,7 @@ pub fn load_preset(
 ) -> Result<Preset, PresetError> {
     match name {
         Some(name) => Preset::load(name, overrides),
-        None => Preset::parse(
-            "--set",
-            "title = \"\"\ndescription = \"\"\n[base]\n",
-            overrides,
-        ),
+        None => Preset::from_sets(overrides),
     }
 }
 

@@ -266,8 +266,11 @@ pub fn map(args: MapArgs) -> Result<(), CliError> {
         return write_map(&out, image.as_deref(), &merged, format, "Merged map", "");
     }
     let sets = parse_sets(&args.set)?;
+    // The same refusals as a preset's: --set values that contradict each other (checked by
+    // building the run they describe, without its cross-field checks, which the cells do).
     let x = map::parse_axis("--x", &args.x)?;
     let y = map::parse_axis("--y", &args.y)?;
+    check_map_inputs(&sets, &x.key, &y.key)?;
     let mut base = Params::default();
     let set_error = |e| CliError::bad(format!("--set: {e}"));
     if let Some((_, v)) = sets.iter().find(|(k, _)| k == "model") {
@@ -300,6 +303,38 @@ pub fn map(args: MapArgs) -> Result<(), CliError> {
     }
     let (title, subtitle) = map::titles(&spec);
     write_map(&out, image.as_deref(), &csv, format, &title, &subtitle)
+}
+
+/// Refuses `--set` values that contradict each other or an axis: `ratio` with `ls`/`lr`, `ft`
+/// with `ft1`/`ft2` at other values, a key twice; an axis over a key that a `--set` value (or
+/// the other axis) also sets, one way or another.
+fn check_map_inputs(sets: &[(String, String)], x: &str, y: &str) -> Result<(), CliError> {
+    for (i, (a, va)) in sets.iter().enumerate() {
+        for (b, vb) in &sets[i + 1..] {
+            if let Some(why) = blade_couple::preset::conflict(a, va, b, vb) {
+                return Err(CliError::bad(format!(
+                    "--set: `--set {a}={va}` and `--set {b}={vb}` conflict: {why}"
+                )));
+            }
+        }
+    }
+    let axes = [("--x", x), ("--y", y)];
+    for (flag, key) in axes {
+        for (k, v) in sets {
+            if blade_couple::preset::conflict(key, "varies", k, v).is_some() {
+                return Err(CliError::bad(format!(
+                    "{flag} varies `{key}`, and `--set {k}={v}` sets it too; drop one of them"
+                )));
+            }
+        }
+    }
+    if blade_couple::preset::conflict(x, "x", y, "y").is_some() && x != y {
+        return Err(CliError::bad(format!(
+            "--x varies `{x}` and --y varies `{y}`, two names of one thing; choose two \
+             independent parameters"
+        )));
+    }
+    Ok(())
 }
 
 /// Writes a map's heat map (when `image` is given), then its CSV: if the image cannot be
