@@ -310,3 +310,36 @@ fn figure_writes_png_and_svg() {
         assert_eq!(b.starts_with(b"<svg"), !png, "{name}");
     }
 }
+
+#[test]
+fn map_leaves_the_frequency_empty_where_a_response_has_no_peak() {
+    let r = bin()
+        .args(["map", "--x", "ratio=0.5:1:0.5", "--y", "f0=0:1:1"])
+        .args(["--set", "accel=20", "--out", "-"])
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let text = String::from_utf8(r.stdout).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "ix,iy,ratio,f0,a1_peak_m,a1_f_hz,a2_peak_m,a2_f_hz,arel_peak_m,arel_f_hz"
+    );
+    for line in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        for k in 0..3 {
+            let (peak, freq) = (f[4 + 2 * k].parse::<f64>().unwrap(), f[5 + 2 * k]);
+            if peak == 0.0 {
+                assert_eq!(freq, "", "{line}");
+            } else {
+                assert!(freq.parse::<f64>().unwrap() > 100.0, "{line}");
+            }
+        }
+        if f[3] == "0" {
+            assert!(
+                line.ends_with(",0.000000e0,"),
+                "no force, no motion: {line}"
+            );
+        }
+    }
+}

@@ -263,7 +263,12 @@ pub fn compute(spec: &MapSpec, cells: &[usize]) -> Result<Vec<Cell>, RunError> {
             ];
             for k in pk {
                 row.push(format!("{:.6e}", k.a_m));
-                row.push(format!("{:.4}", k.f_hz));
+                // A response that never moved has no peak, so no frequency of one.
+                row.push(if k.a_m > 0.0 {
+                    format!("{:.4}", k.f_hz)
+                } else {
+                    String::new()
+                });
             }
             Ok(Cell { cell: c, row })
         })
