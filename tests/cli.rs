@@ -395,6 +395,33 @@ fn element_steady_and_time_modes_have_their_columns() {
 }
 
 #[test]
+fn completions_and_man_page_come_from_the_parser() {
+    for shell in ["bash", "zsh", "fish", "elvish", "powershell"] {
+        let o = bin().args(["completions", shell]).output().unwrap();
+        assert!(o.status.success(), "{shell}: {}", stderr(&o));
+        let text = String::from_utf8(o.stdout).unwrap();
+        for word in ["blade-couple", "reproduce", "preset", "completions"] {
+            assert!(text.contains(word), "{shell} completion lacks {word}");
+        }
+    }
+    let o = bin().arg("man").output().unwrap();
+    assert!(o.status.success());
+    let page = String::from_utf8(o.stdout).unwrap();
+    assert!(page.contains(".TH blade-couple 1"), "{page}");
+    assert!(page.contains("blade\\-couple\\-run(1)"), "{page}");
+    let o = bin().args(["man", "run"]).output().unwrap();
+    assert!(o.status.success());
+    let page = String::from_utf8(o.stdout).unwrap();
+    assert!(page.contains(".TH blade-couple-run 1"), "{page}");
+    assert!(page.contains("\\-\\-preset"), "{page}");
+    let o = bin().args(["man", "nope"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("figure"), "{}", stderr(&o));
+    let o = bin().args(["completions", "tcsh"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
 fn presets_lists_every_figure() {
     let o = bin().arg("presets").output().unwrap();
     assert!(o.status.success());
@@ -428,8 +455,10 @@ fn every_preset_parses_and_validates() {
     );
 }
 
-/// Cross-check against the independent C reference in ../shared/bench (skipped where that or
-/// gcc is missing): the same fixed-step scheme must give the same peaks.
+/// Cross-check against the independent C reference in ../shared/bench: the same fixed-step
+/// scheme must give the same peaks. Where that file or gcc is missing the test says SKIPPED on
+/// stderr (shown even when the harness captures output), and fails instead with
+/// BLADE_COUPLE_REQUIRE_C_REFERENCE set.
 #[test]
 fn sweep_matches_the_c_reference() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/bench/sweep.c");
@@ -444,7 +473,21 @@ fn sweep_matches_the_c_reference() {
             .status()
             .is_ok_and(|s| s.success());
     if !built {
-        eprintln!("skipped: no gcc or no ../shared/bench/sweep.c");
+        let why = if src.exists() {
+            "gcc is missing or failed to build it"
+        } else {
+            "../shared/bench/sweep.c is not there"
+        };
+        if std::env::var_os("BLADE_COUPLE_REQUIRE_C_REFERENCE").is_some() {
+            panic!("the C reference is required (BLADE_COUPLE_REQUIRE_C_REFERENCE) but {why}");
+        }
+        // Straight to stderr, past the test harness's capture: a skip is never silent.
+        use std::io::Write;
+        let _ = writeln!(
+            std::io::stderr(),
+            "SKIPPED sweep_matches_the_c_reference: {why}; nothing was compared \
+             (set BLADE_COUPLE_REQUIRE_C_REFERENCE=1 to make this a failure)"
+        );
         return;
     }
     let cases: [(&[&str], &[&str]); 2] = [

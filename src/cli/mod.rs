@@ -1,6 +1,6 @@
 //! Command-line front end: the terminal explorer (default), headless studies to CSV (`run`, alias
 //! `sweep`: a sweep, the stepped-sine steady state or a time history), the preset list,
-//! figures, the reproduction and parameter maps. One file per group of subcommands; the helpers
+//! figures, the reproduction and parameter maps; shell completions and the man page. One file per group of subcommands; the helpers
 //! they share are in [`args`]. Every handler returns `Result<(), CliError>`, and the exit code
 //! comes from [`CliError`] alone: 0 success; 1 a run that diverged, a rendering or the explorer
 //! that failed, or standard output that closed; 2 bad input, including an output file that
@@ -13,6 +13,7 @@ mod presets;
 mod report;
 mod run;
 mod screen;
+mod shell;
 
 use clap::{Parser, Subcommand};
 
@@ -43,6 +44,10 @@ enum Command {
     Reproduce(report::ReproduceArgs),
     /// Peak amplitudes over a grid of two parameters: CSV and heat map; shards and merge.
     Map(report::MapArgs),
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell) to standard output.
+    Completions(shell::CompletionsArgs),
+    /// Print the man page (roff) to standard output; of a subcommand if one is named.
+    Man(shell::ManArgs),
 }
 
 /// Runs the parsed command.
@@ -55,6 +60,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Figure(args)) => report::figure(args),
         Some(Command::Reproduce(args)) => report::reproduce(args),
         Some(Command::Map(args)) => report::map(args),
+        Some(Command::Completions(args)) => shell::completions(args),
+        Some(Command::Man(args)) => shell::man(args),
         None => screen::tui(Some("demo"), screen::ScreenArgs::default()),
     }
 }
