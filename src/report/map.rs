@@ -76,6 +76,19 @@ pub fn parse_axis(flag: &str, text: &str) -> Result<Axis, MapError> {
     if b == a {
         return Err(bad(format!("empty range: from = to = {a}")));
     }
+    // In f64 first: a span of ±1e308 overflows to infinity, and its count to usize::MAX.
+    let steps = (b - a) / step;
+    if !steps.is_finite() {
+        return Err(bad(
+            "the range is too wide for its step (at most 100000 values)".into(),
+        ));
+    }
+    if steps > 100_000.0 {
+        return Err(bad(format!(
+            "{:.0} values is too many (at most 100000)",
+            steps.floor() + 1.0
+        )));
+    }
     let n = grid::count(a, b, step);
     if n > 100_000 {
         return Err(bad(format!("{n} values is too many (at most 100000)")));
@@ -414,26 +427,64 @@ pub fn heatmap_from_csv(bytes: &[u8], title: &str, subtitle: &str) -> Result<Hea
     if h.len() < 6 || &h[0] != "ix" || &h[1] != "iy" {
         return Err(MapError("not a map CSV".into()));
     }
-    let mut xs: Vec<f64> = Vec::new();
-    let mut ys: Vec<f64> = Vec::new();
     let mut recs = Vec::new();
-    for r in rdr.records() {
+    let mut cells: Vec<(usize, usize)> = Vec::new();
+    for (i, r) in rdr.records().enumerate() {
         let r = r.map_err(|e| MapError(e.to_string()))?;
-        let num = |i: usize| {
-            r.get(i)
-                .and_then(|v| v.parse::<f64>().ok())
-                .unwrap_or(f64::NAN)
+        let index = |k: usize| {
+            r.get(k)
+                .and_then(|v| v.parse::<usize>().ok())
+                .ok_or_else(|| {
+                    MapError(format!(
+                        "map CSV row {}: `{}` is not a grid index",
+                        i + 2,
+                        r.get(k).unwrap_or("")
+                    ))
+                })
         };
-        let (ix, iy) = (num(0) as usize, num(1) as usize);
-        if xs.len() <= ix {
-            xs.resize(ix + 1, f64::NAN);
-        }
-        if ys.len() <= iy {
-            ys.resize(iy + 1, f64::NAN);
-        }
-        xs[ix] = num(2);
-        ys[iy] = num(3);
+        cells.push((index(0)?, index(1)?));
         recs.push(r);
+    }
+    // The grid must be whole: every (ix, iy) of an nx by ny grid exactly once.
+    let nx = cells.iter().map(|c| c.0 + 1).max().unwrap_or(0);
+    let ny = cells.iter().map(|c| c.1 + 1).max().unwrap_or(0);
+    if recs.is_empty() {
+        return Err(MapError("the map CSV has no rows".into()));
+    }
+    if nx.checked_mul(ny) != Some(recs.len()) {
+        return Err(MapError(format!(
+            "not a whole map grid: {} rows for indices up to {} x {}",
+            recs.len(),
+            nx,
+            ny
+        )));
+    }
+    let mut seen = vec![false; recs.len()];
+    for &(ix, iy) in &cells {
+        let c = iy * nx + ix;
+        if std::mem::replace(&mut seen[c], true) {
+            return Err(MapError(format!("map CSV: cell ({ix}, {iy}) given twice")));
+        }
+    }
+    let num = |r: &csv::StringRecord, i: usize| {
+        r.get(i)
+            .and_then(|v| v.parse::<f64>().ok())
+            .unwrap_or(f64::NAN)
+    };
+    let mut xs = vec![f64::NAN; nx];
+    let mut ys = vec![f64::NAN; ny];
+    for (i, (r, &(ix, iy))) in recs.iter().zip(&cells).enumerate() {
+        let (x, y) = (num(r, 2), num(r, 3));
+        if !(x.is_finite() && y.is_finite()) {
+            return Err(MapError(format!(
+                "map CSV row {}: the grid values `{}`, `{}` are not both numbers",
+                i + 2,
+                &r[2],
+                &r[3]
+            )));
+        }
+        xs[ix] = x;
+        ys[iy] = y;
     }
     let responses = (h.len() - 4) / 2;
     let mut panels: Vec<(String, Vec<f64>)> = Vec::new();
@@ -441,10 +492,8 @@ pub fn heatmap_from_csv(bytes: &[u8], title: &str, subtitle: &str) -> Result<Hea
         let name = h[4 + 2 * k].trim_end_matches("_peak_m").to_string();
         let mut v = vec![f64::NAN; xs.len() * ys.len()];
         let mut any = false;
-        for r in &recs {
-            let ix: usize = r[0].parse().unwrap_or(0);
-            let iy: usize = r[1].parse().unwrap_or(0);
-            let a: f64 = r[4 + 2 * k].parse().unwrap_or(f64::NAN);
+        for (r, &(ix, iy)) in recs.iter().zip(&cells) {
+            let a = num(r, 4 + 2 * k);
             any |= a > 0.0;
             v[iy * xs.len() + ix] = a * 1e3;
         }
