@@ -1,9 +1,12 @@
 //! Figures: a preset's family drawn the way the paper draws it (one panel per response,
 //! frequency in Hz across, amplitude in mm up, one curve per family member) and heat maps of
-//! peak amplitudes over a parameter grid. SVG or PNG, with an embedded font, so rendering never
-//! depends on the fonts installed on the machine.
+//! peak amplitudes over a parameter grid. SVG or PNG. Text is laid out with the embedded DejaVu
+//! Sans; a PNG is drawn with it (through [`text::GlyphText`]), so it looks the same on any
+//! machine; an SVG keeps its text as `<text>` elements in the viewer's sans-serif (the font
+//! is not embedded in the file: it would add about 1 MB to every figure).
 
 pub mod heatmap;
+pub mod text;
 
 use std::path::Path;
 use std::sync::Once;
@@ -34,7 +37,7 @@ pub fn register_font() {
 /// Output format of an image.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
-    /// Scalable vector graphics (text as `<text>` elements).
+    /// Scalable vector graphics (text as `<text>` elements, in the viewer's sans-serif).
     Svg,
     /// 8-bit RGB PNG.
     Png,
@@ -280,7 +283,8 @@ impl Drawing for Figure {
     }
 }
 
-/// Renders a drawing as SVG text or PNG bytes, with the embedded font.
+/// Renders a drawing as SVG text or PNG bytes, laid out with the embedded font (and drawn with it
+/// in a PNG).
 pub fn render_drawing(d: &impl Drawing, format: Format) -> Result<Vec<u8>, String> {
     register_font();
     let (w, h) = d.size();
@@ -297,7 +301,9 @@ pub fn render_drawing(d: &impl Drawing, format: Format) -> Result<Vec<u8>, Strin
         Format::Png => {
             let mut buf = vec![0u8; (w * h * 3) as usize];
             {
-                let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+                // Text through GlyphText: plotters' own glyph placement leaves gaps in words.
+                let root = text::GlyphText::new(BitMapBackend::with_buffer(&mut buf, (w, h)), FONT)
+                    .into_drawing_area();
                 d.draw_on(&root)?;
                 root.present().map_err(err)?;
             }
