@@ -287,6 +287,51 @@ fn an_own_preset_needs_only_base_and_vary() {
     assert_eq!(p.members[0].params, blade_couple::model::Params::default());
 }
 
+/// The README's minimal preset file works, and its errors read as the README says.
+#[test]
+fn the_readme_minimal_preset_runs_and_its_errors_name_line_and_field() {
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let start = readme
+        .find("```toml\n# my_blades.toml")
+        .expect("README shows my_blades.toml")
+        + 8;
+    let text = &readme[start..start + readme[start..].find("```").unwrap()];
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("my_blades.toml");
+    let load = |t: &str| {
+        std::fs::write(&path, t).unwrap();
+        blade_couple::preset::Preset::load(path.to_str().unwrap(), &[])
+    };
+    let p = load(text).unwrap();
+    assert_eq!(
+        (p.title.as_str(), p.vary_key.as_deref()),
+        ("my_blades", Some("ft"))
+    );
+    assert_eq!(p.members.len(), 2);
+    assert!(
+        p.members
+            .iter()
+            .all(|m| m.params.model == blade_couple::model::Model::Element)
+    );
+    let e = load(&text.replace("ratio = 0.8", "ratio = "))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("preset `my_blades` is malformed: line 4, `ratio`: "),
+        "{e}"
+    );
+    let e = load(&text.replace("[0.2, 0.4]", "[0.2, -1]"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with(
+            "preset `my_blades` (ft = -1), line 8: parameter `ft` = `-1` is not allowed: "
+        ),
+        "{e}"
+    );
+}
+
 #[test]
 fn set_errors_without_a_preset_do_not_say_preset() {
     for args in [
