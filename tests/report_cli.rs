@@ -186,6 +186,18 @@ fn bad_input_exits_2_with_a_clear_message_and_writes_nothing() {
         ),
         (map_args(&["--shard", "3/3", "--out", o]), "out of range"),
         (
+            map_args(&["--set", "ls=3", "--set", "lr=4", "--out", o]),
+            "--x varies `ratio`, and `--set ls=3` sets it too",
+        ),
+        (
+            map_args(&["--set", "ft2=0.1", "--out", o]),
+            "--y varies `ft`, and `--set ft2=0.1` sets it too",
+        ),
+        (
+            map_args(&["--set", "ft=0.1", "--set", "ft=0.2", "--out", o]),
+            "`--set ft=0.1` and `--set ft=0.2` conflict",
+        ),
+        (
             map_args(&["--set", "nope=1", "--out", o]),
             "unknown parameter `nope`",
         ),
@@ -210,6 +222,37 @@ fn bad_input_exits_2_with_a_clear_message_and_writes_nothing() {
                 o.into(),
             ],
             "`ft` = `-1`",
+        ),
+        // Formats: the extension decides, a contradicting --format or another extension is
+        // refused.
+        (
+            vec![
+                "figure".into(),
+                "demo".into(),
+                "--format".into(),
+                "png".into(),
+                "--out".into(),
+                dir.path().join("f.svg").to_str().unwrap().into(),
+            ],
+            "--format png contradicts",
+        ),
+        (
+            vec![
+                "figure".into(),
+                "demo".into(),
+                "--out".into(),
+                dir.path().join("f.pdf").to_str().unwrap().into(),
+            ],
+            "unknown image extension `.pdf`",
+        ),
+        (
+            vec![
+                "figure".into(),
+                "demo".into(),
+                "--out".into(),
+                dir.path().to_str().unwrap().into(),
+            ],
+            "is a directory",
         ),
     ];
     for (args, needle) in cases {
@@ -243,6 +286,60 @@ fn figure_writes_png_and_svg() {
         match ext {
             "png" => assert_eq!(&b[1..4], b"PNG"),
             _ => assert!(String::from_utf8_lossy(&b).contains("sweep down")),
+        }
+    }
+    // The extension decides without --format, in any case; --format agreeing is fine.
+    for (name, flag, png) in [
+        ("a.PNG", None, true),
+        ("b.svg", Some("svg"), false),
+        ("c.png", Some("png"), true),
+        ("d", Some("png"), true),
+        ("e", None, false),
+    ] {
+        let out = dir.path().join(name);
+        let mut cmd = bin();
+        cmd.args(["figure", "demo", "--set", "accel=20", "--out"])
+            .arg(&out);
+        if let Some(f) = flag {
+            cmd.args(["--format", f]);
+        }
+        let r = cmd.output().unwrap();
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        let b = std::fs::read(&out).unwrap();
+        assert_eq!(b.starts_with(b"\x89PNG"), png, "{name}");
+        assert_eq!(b.starts_with(b"<svg"), !png, "{name}");
+    }
+}
+
+#[test]
+fn map_leaves_the_frequency_empty_where_a_response_has_no_peak() {
+    let r = bin()
+        .args(["map", "--x", "ratio=0.5:1:0.5", "--y", "f0=0:1:1"])
+        .args(["--set", "accel=20", "--out", "-"])
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let text = String::from_utf8(r.stdout).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "ix,iy,ratio,f0,a1_peak_m,a1_f_hz,a2_peak_m,a2_f_hz,arel_peak_m,arel_f_hz"
+    );
+    for line in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        for k in 0..3 {
+            let (peak, freq) = (f[4 + 2 * k].parse::<f64>().unwrap(), f[5 + 2 * k]);
+            if peak == 0.0 {
+                assert_eq!(freq, "", "{line}");
+            } else {
+                assert!(freq.parse::<f64>().unwrap() > 100.0, "{line}");
+            }
+        }
+        if f[3] == "0" {
+            assert!(
+                line.ends_with(",0.000000e0,"),
+                "no force, no motion: {line}"
+            );
         }
     }
 }
