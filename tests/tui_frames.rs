@@ -178,10 +178,14 @@ fn ascii_and_no_color_element_with_kept_curve() {
     assert!(buf.content().iter().all(|c| c.symbol().is_ascii()));
     // Without colour, kept curves are drawn with their digit, and the legend names it.
     let s = screen(&t);
-    assert!(
-        s.contains("1:model = direct") && s.contains("2:before"),
-        "{s}"
-    );
+    // In one line ("1:model = direct") or in a box ("1: model = direct").
+    let named = |digit: &str, label: &str| {
+        s.contains(&format!("{digit}:{label}")) || s.contains(&format!("{digit}: {label}"))
+    };
+    assert!(named("1", "model = direct") && named("2", "before"), "{s}");
+    // The steady-state curves: '+' stable, 'x' unstable, both named in the legend.
+    assert!(named("+", "steady (HB)") && named("x", "unstable"), "{s}");
+    assert!(s.contains("+++") && s.contains("xxx"), "{s}");
     assert!(
         s.contains("2222"),
         "the ghost curve is drawn with its digit 2:\n{s}"

@@ -131,6 +131,11 @@ pub struct App {
     pub progress: f64,
     /// Display options.
     pub display: DisplayOptions,
+    /// Whether the steady-state (HB) curves are drawn.
+    pub show_steady: bool,
+    /// A note on the current run's steady-state curve (not computed, stopped, `sign` solved
+    /// as `coulomb`).
+    pub steady_note: Option<String>,
     /// Id of the latest run; reports of older ones are dropped.
     pub run_id: u64,
     /// Set by quit keys.
@@ -166,6 +171,8 @@ impl App {
             sim_time_s: 0.0,
             progress: 0.0,
             display,
+            show_steady: true,
+            steady_note: None,
             run_id: 0,
             should_quit: false,
             export_requested: false,
@@ -253,6 +260,7 @@ impl App {
     /// Restarts the sweep with the current parameters.
     fn restart(&mut self) {
         self.current = Curve::new(self.params.clone());
+        self.steady_note = None;
         self.history.clear();
         self.frequency_hz = self.params.f_start_hz;
         self.sim_time_s = 0.0;
@@ -299,6 +307,11 @@ impl App {
                     self.achieved_speed = achieved_speed;
                 }
             }
+            Report::Steady { points, finished } => {
+                self.current.steady.extend(points);
+                self.current.steady_finished = finished;
+            }
+            Report::SteadyNote(note) => self.steady_note = Some(note),
             Report::Finished => {
                 self.run_state = RunState::Finished;
                 self.progress = 1.0;

@@ -7,9 +7,11 @@ use crate::model::params::{Model, Params, SPECS};
 use crate::preset::Preset;
 use crate::sim::PeriodPoint;
 
+use super::protocol::SteadyPoint;
 use super::stepping::HIDDEN_KEYS;
 
-/// One response curve: the parameters it ran with and its period points.
+/// One response curve: the parameters it ran with and its period points, and the steady-state
+/// (harmonic-balance) curve of the same parameters.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Curve {
     /// Parameters of the run.
@@ -18,6 +20,10 @@ pub struct Curve {
     pub points: Vec<PeriodPoint>,
     /// a1, a2, a3 against f: (f [Hz], a [mm]), for the chart.
     pub series_mm: [Vec<(f64, f64)>; 3],
+    /// The steady-state curve, in continuation order (may turn back at folds).
+    pub steady: Vec<SteadyPoint>,
+    /// Whether the steady-state curve is complete.
+    pub steady_finished: bool,
 }
 
 impl Curve {
@@ -27,6 +33,8 @@ impl Curve {
             params,
             points: Vec::new(),
             series_mm: Default::default(),
+            steady: Vec::new(),
+            steady_finished: false,
         }
     }
     /// Whether it has no points yet.
@@ -39,6 +47,42 @@ impl Curve {
             self.series_mm[i].push((p.f_hz, p.amp_m.get(i).copied().unwrap_or(0.0) * 1e3));
         }
         self.points.push(p);
+    }
+
+    /// The steady-state curve of body `i` cut into stretches of one stability, each as
+    /// (stable, [(f [Hz], a [mm])]); neighbouring stretches share their boundary point so the
+    /// line stays whole. A point of unknown stability counts as stable.
+    pub fn steady_stretches(&self, i: usize) -> Vec<(bool, Vec<(f64, f64)>)> {
+        let mut out: Vec<(bool, Vec<(f64, f64)>)> = Vec::new();
+        for p in &self.steady {
+            let stable = p.stable != Some(false);
+            let xy = (
+                p.point.f_hz,
+                p.point.amp_m.get(i).copied().unwrap_or(0.0) * 1e3,
+            );
+            match out.last_mut() {
+                Some((s, v)) if *s == stable => v.push(xy),
+                Some((_, v)) => {
+                    let join = *v.last().unwrap();
+                    out.push((stable, vec![join, xy]));
+                }
+                None => out.push((stable, vec![xy])),
+            }
+        }
+        out
+    }
+
+    /// The peak of body `i` on the steady-state curve: (f [Hz], a [mm]).
+    pub fn steady_peak(&self, i: usize) -> Option<(f64, f64)> {
+        self.steady
+            .iter()
+            .map(|p| {
+                (
+                    p.point.f_hz,
+                    p.point.amp_m.get(i).copied().unwrap_or(0.0) * 1e3,
+                )
+            })
+            .max_by(|a, b| a.1.total_cmp(&b.1))
     }
 }
 

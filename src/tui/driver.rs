@@ -1,5 +1,6 @@
 //! Runs an [`App`]'s commands on the calling thread, for deterministic tests and frames: the
-//! worker's own [`Run`], with no clock and no thread.
+//! worker's own [`Run`], with no clock and no thread. A run's steady-state curve is computed
+//! whole as the run starts (the worker spreads it over its first passes).
 
 use super::app::App;
 use super::protocol::{Command, Report, Tagged};
@@ -40,6 +41,11 @@ impl SyncDriver {
         let mut left = sim_s;
         loop {
             self.take_commands(app);
+            if let Some(r) = self.run.as_mut().filter(|r| r.steady_pending()) {
+                for t in r.drive_steady(u64::MAX, None) {
+                    app.apply_report(t);
+                }
+            }
             let Some(r) = self.run.as_mut().filter(|r| !r.is_done()) else {
                 return sim_s - left;
             };

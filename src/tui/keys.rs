@@ -43,6 +43,8 @@ pub enum Action {
     OpenPresets,
     /// Write the curves to CSV.
     ExportCsv,
+    /// Show or hide the steady-state (HB) curves.
+    ToggleSteady,
     /// Next time-history signal set.
     CycleSignals,
     /// Open or close the help overlay.
@@ -141,6 +143,7 @@ pub static KEY_TABLE: &[KeyBinding] = &[
     kb(&[K::ch('x')], "x", Action::ClearKept, "clear kept curves", None),
     kb(&[K::ch('p')], "p", Action::OpenPresets, "presets (paper figures)", Some("presets")),
     kb(&[K::ch('e')], "e", Action::ExportCsv, "export curves to CSV", Some("export")),
+    kb(&[K::ch('s')], "s", Action::ToggleSteady, "steady (HB) curve on / off", Some("steady")),
     kb(&[K::ch('t')], "t", Action::CycleSignals, "time history: y, v, g", Some("signals")),
     kb(&[K::ch('q'), K::key(KeyCode::Esc)], "q/Esc", Action::Quit, "quit", Some("quit")),
     kb(&[K(KeyCode::Char('c'), KeyModifiers::CONTROL)], "Ctrl-C", Action::ForceQuit, "quit (always)", None),

@@ -26,6 +26,15 @@ pub struct Sample {
     pub g_n: [f64; 2],
 }
 
+/// One point of the steady-state (harmonic-balance) curve drawn under the sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SteadyPoint {
+    /// Frequency and amplitudes, as every study reports them.
+    pub point: PeriodPoint,
+    /// Whether the periodic solution is stable (`None` when not computed).
+    pub stable: Option<bool>,
+}
+
 /// UI → worker.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Command {
@@ -64,6 +73,16 @@ pub enum Report {
         /// Measured simulated seconds per wall second, when a window completed.
         achieved_speed: Option<f64>,
     },
+    /// Points of the run's steady-state (harmonic-balance) curve, computed beside the sweep.
+    Steady {
+        /// New points in continuation order.
+        points: Vec<SteadyPoint>,
+        /// Whether the curve is complete.
+        finished: bool,
+    },
+    /// A note on the steady-state curve: it could not be computed or stopped early, or how a
+    /// law was solved. The sweep is not affected.
+    SteadyNote(String),
     /// The sweep reached its end frequency.
     Finished,
     /// The parameters were refused or the run diverged.

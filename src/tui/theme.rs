@@ -21,6 +21,10 @@ const ASCII_BORDER: border::Set = border::Set {
 
 /// Colours of a1, a2, a3 of the current curve.
 pub const RESPONSE: [Color; 3] = [Color::LightCyan, Color::LightYellow, Color::LightMagenta];
+/// Colour of the stable stretches of a steady-state (HB) curve.
+pub const STEADY: Color = Color::Gray;
+/// Colour of its unstable stretches.
+pub const UNSTABLE: Color = Color::LightRed;
 /// Colours of kept curves (the non-bright ANSI colours: dimmer, and theme-following).
 pub const KEPT: [Color; 6] = [
     Color::Green,

@@ -11,10 +11,12 @@ use std::sync::mpsc::{self, Receiver, Sender, TryRecvError};
 use std::thread::{self, JoinHandle};
 use std::time::{Duration, Instant};
 
+use crate::model::friction::Law;
 use crate::model::params::Params;
+use crate::sim::hb::{Hb, HbSettings};
 use crate::sim::{PeriodPoint, Snapshot, Study, Sweep};
 
-use super::protocol::{Command, Report, SCOPE_PERIODS, Sample, Tagged};
+use super::protocol::{Command, Report, SCOPE_PERIODS, Sample, SteadyPoint, Tagged};
 
 /// Decimated time-history samples per excitation period (about what a wide chart resolves).
 const SAMPLES_PER_PERIOD: f64 = 48.0;
@@ -22,6 +24,16 @@ const SAMPLES_PER_PERIOD: f64 = 48.0;
 const CHUNK_WALL: Duration = Duration::from_millis(15);
 /// Window over which the achieved speed is measured.
 const SPEED_WINDOW: Duration = Duration::from_millis(500);
+/// Settings of the steady-state curve under the sweep: fewer samples than the CLI's default
+/// (amplitudes within ~0.2 %, a whole curve in tens of milliseconds), with stability.
+pub const STEADY_SETTINGS: HbSettings = HbSettings {
+    harmonics: 7,
+    samples: 256,
+    stability: true,
+};
+/// Wall time the worker spends on the steady-state curve per pass of its loop, so that the
+/// sweep's pacing hardly notices it.
+const STEADY_WALL: Duration = Duration::from_millis(20);
 
 /// The explorer's sample of a snapshot (the engine's one sample builder), with the
 /// displacements, relative velocities and contact forces of up to three bodies and two contacts.
@@ -151,13 +163,84 @@ pub struct Run {
     sampler: Sampler,
     dt_s: f64,
     done: bool,
+    /// The steady-state (harmonic-balance) curve of the same parameters, while unfinished.
+    steady: Option<Hb>,
+    /// Notes on it not yet reported.
+    steady_notes: Vec<String>,
 }
 
 impl Run {
     /// A sweep of `params` tagged `run_id`; the engine's refusal as text.
     pub fn start(run_id: u64, params: &Params) -> Result<Self, String> {
         let sweep = Sweep::new(params).map_err(|e| e.to_string())?;
-        Ok(Self::of_studies(run_id, params, vec![Box::new(sweep)]))
+        Ok(Self::of_studies(run_id, params, vec![Box::new(sweep)]).with_steady(params))
+    }
+
+    /// The same run with the steady-state curve of `params` beside it (advanced by
+    /// [`Run::drive_steady`]); when harmonic balance refuses `params`, a note instead.
+    pub fn with_steady(mut self, params: &Params) -> Self {
+        match Hb::new(params, STEADY_SETTINGS) {
+            Ok(hb) => {
+                if params.law == Law::Sign {
+                    self.steady_notes
+                        .push("steady (HB) solves law sign as coulomb".into());
+                }
+                self.steady = Some(hb);
+            }
+            Err(e) => self.steady_notes.push(format!("no steady (HB): {e}")),
+        }
+        self
+    }
+
+    /// Whether the steady-state curve has work or notes left.
+    pub fn steady_pending(&self) -> bool {
+        self.steady.is_some() || !self.steady_notes.is_empty()
+    }
+
+    /// Advances the steady-state curve by up to `steps` continuation steps, stopping early once
+    /// `until` has passed; its reports (none when there is nothing to say). A curve that
+    /// cannot go on ends with a note; the sweep is not affected.
+    pub fn drive_steady(&mut self, steps: u64, until: Option<Instant>) -> Vec<Tagged> {
+        let tag = |report| Tagged {
+            run_id: self.id,
+            report,
+        };
+        let mut out: Vec<Tagged> = self
+            .steady_notes
+            .drain(..)
+            .map(|n| tag(Report::SteadyNote(n)))
+            .collect();
+        let Some(hb) = self.steady.as_mut() else {
+            return out;
+        };
+        let mut points = Vec::new();
+        let mut error = None;
+        for _ in 0..steps {
+            let r = hb.advance(1, &mut |p| {
+                points.push(SteadyPoint {
+                    stable: p.stable,
+                    point: p.point,
+                })
+            });
+            if let Err(e) = r {
+                error = Some(e.to_string());
+                break;
+            }
+            if hb.is_finished() || until.is_some_and(|t| Instant::now() >= t) {
+                break;
+            }
+        }
+        let finished = hb.is_finished();
+        if finished {
+            self.steady = None;
+        }
+        if !points.is_empty() || finished {
+            out.push(tag(Report::Steady { points, finished }));
+        }
+        if let Some(e) = error {
+            out.push(tag(Report::SteadyNote(format!("steady (HB) {e}"))));
+        }
+        out
     }
 
     /// A run of `studies` (at least one) of `params`, tagged `run_id`.
@@ -169,6 +252,8 @@ impl Run {
             sampler: Sampler::for_params(params),
             dt_s: params.dt_s,
             done: false,
+            steady: None,
+            steady_notes: Vec::new(),
         }
     }
 
@@ -265,6 +350,16 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
                 }
                 Ok(Command::Stop) | Err(TryRecvError::Disconnected) => return,
                 Err(TryRecvError::Empty) => break,
+            }
+        }
+        if let Some(r) = run.as_mut().filter(|r| r.steady_pending()) {
+            let until = Instant::now() + STEADY_WALL;
+            let mut ok = true;
+            for t in r.drive_steady(u64::MAX, Some(until)) {
+                ok &= reports.send(t).is_ok();
+            }
+            if !ok {
+                return; // The UI is gone.
             }
         }
         let now = Instant::now();

@@ -146,6 +146,17 @@ impl App {
                 self.mode = InputMode::Presets { selected }
             }
             ExportCsv => self.export_requested = true,
+            ToggleSteady => {
+                self.show_steady = !self.show_steady;
+                self.message = Some(
+                    if self.show_steady {
+                        "steady (HB) curve shown"
+                    } else {
+                        "steady (HB) curve hidden"
+                    }
+                    .into(),
+                );
+            }
             CycleSignals => {
                 self.signal = match self.signal {
                     Signal::Displacement => Signal::RelativeVelocity,

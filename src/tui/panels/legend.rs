@@ -24,9 +24,15 @@ fn swatch(theme: &Theme, colours: &[Color], mark: Option<char>) -> Vec<Span<'sta
     }
 }
 
-/// The legend as one line for the chart's bottom border, if it fits in `width`. Labels that
-/// all name the same single key are written once: "ratio = ━1 ━0.9 ━━0.5".
-pub fn legend_line(legend: &[LegendEntry], theme: &Theme, width: usize) -> Option<Line<'static>> {
+/// The legend as one line for the chart's bottom border, if it fits in `width`: the curves'
+/// entries, then `extra` ones (the steady-state curve's). Curve labels that all name the same
+/// single key are written once: "ratio = ━1 ━0.9 ━━0.5".
+pub fn legend_line(
+    legend: &[LegendEntry],
+    extra: &[LegendEntry],
+    theme: &Theme,
+    width: usize,
+) -> Option<Line<'static>> {
     let single_key = legend.first().and_then(|(l, _, _)| {
         let (k, _) = l.split_once(" = ")?;
         legend
@@ -48,6 +54,10 @@ pub fn legend_line(legend: &[LegendEntry], theme: &Theme, width: usize) -> Optio
             None => label.as_str(),
         };
         spans.push(Span::raw(format!("{text} ")));
+    }
+    for (label, colours, mark) in extra {
+        spans.extend(swatch(theme, colours, *mark));
+        spans.push(Span::raw(format!("{label} ")));
     }
     let line = Line::from(spans);
     (line.width() <= width).then_some(line)

@@ -1,5 +1,6 @@
 //! The response chart: amplitudes against frequency of the current curve (with its live
-//! point), the kept curves and the ghost, and a legend naming what differs between them.
+//! point), the kept curves and the ghost, the steady-state (HB) curves under them, and a legend
+//! naming what differs between them.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -11,8 +12,8 @@ use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Widget};
 use crate::model::Params;
 use crate::model::params::Model;
 use crate::tui::app::App;
-use crate::tui::curves::curve_labels;
-use crate::tui::theme::{KEPT, RESPONSE, Theme, coloured_names};
+use crate::tui::curves::{Curve, curve_labels};
+use crate::tui::theme::{KEPT, RESPONSE, STEADY, Theme, UNSTABLE, coloured_names};
 
 use super::legend::{LegendBox, LegendEntry, legend_line};
 use super::text::short;
@@ -39,25 +40,64 @@ impl Widget for ResponseChart<'_> {
         let params: Vec<&Params> = curves.iter().map(|c| &c.params).collect();
         let labels = curve_labels(&params);
         let (f_lo, f_hi) = freq_bounds(&params);
+        let has_ghost = app.ghost.is_some();
+        let n_old = curves.len() - 1;
+        // The steady-state curves drawn: every curve's but the ghost's.
+        let steady: Vec<&Curve> = if app.show_steady {
+            curves
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| !(has_ghost && *k + 1 == n_old))
+                .map(|(_, c)| *c)
+                .filter(|c| !c.steady.is_empty())
+                .collect()
+        } else {
+            Vec::new()
+        };
         let a_max = curves
             .iter()
-            .flat_map(|c| {
-                let b = if c.params.model == Model::Element {
-                    3
-                } else {
-                    2
-                };
-                c.series_mm[..b].iter().flatten()
-            })
-            .map(|p| p.1)
+            .flat_map(|c| c.series_mm[..bodies_of(c)].iter().flatten().map(|p| p.1))
+            .chain(
+                steady
+                    .iter()
+                    .flat_map(|c| (0..bodies_of(c)).filter_map(|i| c.steady_peak(i).map(|p| p.1))),
+            )
             .fold(0.0, f64::max);
         let a_max = if a_max > 0.0 { a_max * 1.1 } else { 1.0 };
         let kept_marker = theme.marker(app.display.marker, true);
-        let has_ghost = app.ghost.is_some();
         // (label, colour) of each curve for the legend, current last.
         let mut legend: Vec<LegendEntry> = Vec::new();
         let mut datasets = Vec::new();
-        let n_old = curves.len() - 1;
+        // Steady-state curves first, so the sweeps run over them: stable stretches grey,
+        // unstable ones red; without colour (or outside UTF-8) '+' and 'x', named in the legend.
+        let stretches: Vec<(bool, Vec<(f64, f64)>)> = steady
+            .iter()
+            .flat_map(|c| (0..bodies_of(c)).flat_map(|i| c.steady_stretches(i)))
+            .collect();
+        let steady_mark = |stable: bool| {
+            (!theme.color || !theme.unicode).then_some(if stable { '+' } else { 'x' })
+        };
+        for (stable, r) in &stretches {
+            let colour = if *stable { STEADY } else { UNSTABLE };
+            let marker = match steady_mark(*stable) {
+                Some(ch) => Marker::Custom(ch),
+                None => theme.marker(app.display.marker, false),
+            };
+            datasets.push(
+                Dataset::default()
+                    .marker(marker)
+                    .graph_type(GraphType::Line)
+                    .style(theme.fg(colour))
+                    .data(r),
+            );
+        }
+        let mut steady_legend: Vec<LegendEntry> = Vec::new();
+        if !steady.is_empty() {
+            steady_legend.push(("steady (HB)".into(), vec![STEADY], steady_mark(true)));
+            if stretches.iter().any(|(s, _)| !s) {
+                steady_legend.push(("unstable".into(), vec![UNSTABLE], steady_mark(false)));
+            }
+        }
         for (k, c) in curves[..n_old].iter().enumerate() {
             let ghost = has_ghost && k == n_old - 1;
             let colour = if ghost {
@@ -65,11 +105,7 @@ impl Widget for ResponseChart<'_> {
             } else {
                 KEPT[k % KEPT.len()]
             };
-            let b = if c.params.model == Model::Element {
-                3
-            } else {
-                2
-            };
+            let b = bodies_of(c);
             // Without colour, each kept curve is drawn with its own digit, named in the legend.
             let mark = (!theme.color).then(|| char::from_digit((k % 9) as u32 + 1, 10).unwrap());
             for r in &c.series_mm[..b] {
@@ -117,6 +153,8 @@ impl Widget for ResponseChart<'_> {
                 RESPONSE[..bodies].to_vec(),
                 None,
             ));
+        } else if !steady_legend.is_empty() {
+            legend.push(("sweep".into(), RESPONSE[..bodies].to_vec(), None));
         }
         let names = ["a1", "a2", "a3"];
         let mut title = vec![Span::raw(" ")];
@@ -141,14 +179,28 @@ impl Widget for ResponseChart<'_> {
             Line::from(short(a_max)),
         ];
         let mut block = theme.block(Line::from(title));
+        // Short steady labels when the long ones do not fit in the border.
+        let width = area.width.saturating_sub(4) as usize;
+        let short_steady: Vec<LegendEntry> = steady_legend
+            .iter()
+            .map(|(l, c, m)| {
+                let l = if l.starts_with("steady") {
+                    "HB"
+                } else {
+                    "unst."
+                };
+                (l.to_string(), c.clone(), *m)
+            })
+            .collect();
         let overlay = if legend.is_empty() {
             None
-        } else if let Some(line) =
-            legend_line(&legend, theme, area.width.saturating_sub(4) as usize)
+        } else if let Some(line) = legend_line(&legend, &steady_legend, theme, width)
+            .or_else(|| legend_line(&legend, &short_steady, theme, width))
         {
             block = block.title_bottom(line);
             None
         } else {
+            legend.extend(steady_legend);
             Some(legend)
         };
         let chart = Chart::new(datasets)
@@ -171,6 +223,15 @@ impl Widget for ResponseChart<'_> {
             let left = app.frequency_hz > (f_lo + f_hi) / 2.0;
             LegendBox::new(&legend, theme, left).render(area, buf);
         }
+    }
+}
+
+/// Bodies drawn of a curve: a1, a2 (and a3 for the friction element).
+fn bodies_of(c: &Curve) -> usize {
+    if c.params.model == Model::Element {
+        3
+    } else {
+        2
     }
 }
 

@@ -1,4 +1,5 @@
-//! The status bar: model, law, delay, friction, frequency, progress, speed, run state.
+//! The status bar: model, law, delay, friction, frequency, progress, speed, run state, the
+//! steady-state (HB) peaks.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -100,6 +101,9 @@ impl<'a> StatusBar<'a> {
             (speed, Style::new()),
             (state, state_style),
         ];
+        if app.show_steady {
+            pieces.extend(steady_pieces(app, theme));
+        }
         if let Some(f) = &app.family {
             pieces.push((
                 format!("{} run {}/{}", f.name, f.index + 1, f.count),
@@ -145,6 +149,39 @@ impl Widget for StatusBar<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         Paragraph::new(self.lines(area.width)).render(area, buf);
     }
+}
+
+/// The steady-state peaks of the current curve, "steady a1 0.62 mm @ 112.41 Hz, a2 …", and the
+/// note on it if any.
+fn steady_pieces(app: &App, theme: &Theme) -> Vec<(String, Style)> {
+    let c = &app.current;
+    let mut out = Vec::new();
+    let peaks: Vec<String> = (0..2)
+        .filter_map(|i| {
+            let (f, a) = c.steady_peak(i)?;
+            let a = if a >= 10.0 {
+                format!("{a:.1}")
+            } else if a >= 1.0 {
+                format!("{a:.2}")
+            } else {
+                format!("{a:.3}")
+            };
+            Some(format!("a{} {a} mm @ {f:.2} Hz", i + 1))
+        })
+        .collect();
+    if !peaks.is_empty() {
+        let partial = if c.steady_finished { "" } else { "so far " };
+        out.push((
+            format!("steady peak {partial}{}", peaks.join(", ")),
+            theme.fg(crate::tui::theme::STEADY),
+        ));
+    } else if app.steady_note.is_none() {
+        out.push(("steady (HB) ...".into(), theme.dim()));
+    }
+    if let Some(n) = &app.steady_note {
+        out.push((n.clone(), theme.fg(Color::Yellow)));
+    }
+    out
 }
 
 fn model_name(m: Model) -> &'static str {
