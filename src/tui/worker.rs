@@ -499,6 +499,46 @@ mod tests {
     }
 
     #[test]
+    fn worker_reports_the_steady_curve_beside_the_sweep() {
+        let w = spawn();
+        for (run_id, model) in [(1, "direct"), (2, "element")] {
+            let mut p = Params::default();
+            p.set("model", model).unwrap();
+            let started = Instant::now();
+            w.commands
+                .send(Command::Start {
+                    run_id,
+                    params: Box::new(p),
+                })
+                .unwrap();
+            let deadline = started + Duration::from_secs(10);
+            let (mut steady, mut swept, mut done) = (0, 0, None);
+            while Instant::now() < deadline && done.is_none() {
+                while let Ok(t) = w.reports.try_recv() {
+                    match t.report {
+                        Report::Steady { points, finished } if t.run_id == run_id => {
+                            steady += points.len();
+                            if finished {
+                                done = Some(started.elapsed());
+                            }
+                        }
+                        Report::Chunk { points, .. } if t.run_id == run_id => swept += points.len(),
+                        Report::SteadyNote(n) => panic!("{n}"),
+                        _ => {}
+                    }
+                }
+                thread::sleep(Duration::from_millis(1));
+            }
+            let took = done.expect("the steady curve finished");
+            eprintln!(
+                "{model}: {steady} steady points in {took:?}, {swept} swept points meanwhile"
+            );
+            assert!(steady > 20, "{steady}");
+        }
+        w.stop();
+    }
+
+    #[test]
     fn refused_parameters_are_reported_as_failure() {
         let w = spawn();
         let p = Params {
