@@ -18,16 +18,10 @@ fn temp_name(target: &Path, n: u32) -> PathBuf {
     target.with_file_name(format!(".{name}.tmp-{}-{n}", std::process::id()))
 }
 
-/// Writes `bytes` to `target` by [`super::output::write`]'s rules: atomically where it is (or
-/// will be) a regular file, links followed, devices and pipes written directly.
-pub fn write_atomic(target: &Path, bytes: &[u8]) -> io::Result<()> {
-    super::output::write(target, bytes).map_err(io::Error::other)
-}
-
 /// Replaces the regular file `target` (or creates it) atomically: a temporary file in the same
 /// directory, written and fsynced, given the old file's permissions (and owner, where the
 /// process may), then renamed over it, and the directory fsynced. `target` must not be a link,
-/// a device or a directory: [`super::output::plan`] decides that.
+/// a device or a directory: `export::output::plan` decides that.
 pub fn replace(target: &Path, bytes: &[u8]) -> io::Result<()> {
     static COUNTER: AtomicU32 = AtomicU32::new(0);
     let old = match fs::metadata(target) {

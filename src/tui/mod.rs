@@ -36,7 +36,7 @@ use ratatui::crossterm::event::{self, Event, KeyEventKind};
 use ratatui::crossterm::execute;
 use ratatui::crossterm::terminal::{BeginSynchronizedUpdate, EndSynchronizedUpdate};
 
-use crate::export::atomic::write_atomic;
+use crate::export::output;
 use crate::preset::Preset;
 
 use app::{App, RunState};
@@ -256,7 +256,7 @@ fn export_csv(app: &App) -> String {
     let curves = app.curves();
     let bytes = export::curves_csv(&curves);
     let curves = curves.iter().filter(|c| !c.is_empty()).count();
-    match write_atomic(&path, &bytes) {
+    match output::write(&path, &bytes) {
         Ok(()) => format!("exported {curves} curve(s) to {}", path.display()),
         Err(e) => format!("export to {} failed: {e}", path.display()),
     }
