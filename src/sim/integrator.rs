@@ -96,15 +96,15 @@ impl<const N: usize, const C: usize, L: Layout<C>> Integrator<N, C, L> {
         it
     }
 
-    /// An integrator started from `state` at t = `chirp.t0_s`: contacts whose relative velocity
-    /// is below `stick_speed` [m/s] may stick (the complementarity decides), the others slip in
-    /// the sense of their relative velocity.
+    /// An integrator started from `state` at t = `chirp.t0_s`: the contacts marked in
+    /// `may_stick` get their bodies' common velocity and the complementarity decides whether
+    /// they stick; the others slip in the sense of their relative velocity.
     pub fn from_state(
         system: &System,
         h: f64,
         chirp: Chirp,
         state: State<N>,
-        stick_speed: f64,
+        may_stick: [bool; C],
     ) -> Self {
         let mut it = Self::new(system, h, chirp);
         it.state = state;
@@ -112,19 +112,16 @@ impl<const N: usize, const C: usize, L: Layout<C>> Integrator<N, C, L> {
         if it.dynamics.stick {
             let dy = &it.dynamics;
             let mut modes = it.modes;
-            let mut candidates = [false; C];
             for c in 0..C {
-                let v = dy.relative_velocity(&state, c);
-                if v.abs() <= stick_speed {
-                    candidates[c] = true;
-                } else {
-                    modes[c] = ContactState::Slip(v.signum());
+                if !may_stick[c] {
+                    let v = dy.relative_velocity(&state, c);
+                    modes[c] = ContactState::Slip(if v >= 0.0 { 1.0 } else { -1.0 });
                 }
             }
             it.set_modes(modes);
             let f = it.forces_exact(it.time_s());
             let mut s = it.state;
-            it.decide_modes(&mut s, &f, candidates);
+            it.decide_modes(&mut s, &f, may_stick);
             it.state = s;
         }
         it

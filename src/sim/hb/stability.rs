@@ -21,8 +21,8 @@ use crate::sim::shape::BySize;
 const MAX_BODIES: usize = 3;
 
 /// A multiplier modulus above 1 + this is called unstable. The tightest physical margin here is
-/// the lightly damped blade's e^{−πb/(mω)} ≈ 0.9978; the finite differences and RK4 are good to
-/// about 1e-6.
+/// the lightly damped blade's e^{−πb/(mω)} ≈ 0.9978 (tests/hb.rs checks the linear couple's to
+/// 1e-5).
 pub const MULTIPLIER_TOLERANCE: f64 = 1e-4;
 
 /// The largest Floquet multiplier modulus of the solution `x` at Ω, integrating with steps of
@@ -81,6 +81,13 @@ fn monodromy<const N: usize, const C: usize, L: Layout<C>>(
         .fold(0.0, f64::max)
         .max(1e-9);
     let vmax = v0.iter().fold(0.0, |a: f64, v| a.max(v.abs())).max(1e-12);
+    // Which contacts are stuck at τ = 0 is decided once, on the solution itself, so that every
+    // perturbed run starts in the same contact states (a perturbation of the relative velocity
+    // of a stuck contact is then projected away, as the stuck contact does).
+    let may_stick: [bool; C] = std::array::from_fn(|c| {
+        let (a, b) = L::ENDS[c];
+        (v0[a] - v0[b]).abs() <= 1e-6 * vmax
+    });
     let run = |dy: Option<(usize, f64)>| -> [f64; 2 * MAX_BODIES] {
         let mut s = State::<N>::default();
         s.y.copy_from_slice(&y0[..N]);
@@ -93,7 +100,7 @@ fn monodromy<const N: usize, const C: usize, L: Layout<C>>(
             }
         }
         let mut it =
-            Integrator::<N, C, L>::from_state(system, h, chirp, s, 1e-6 * vmax).without_audit();
+            Integrator::<N, C, L>::from_state(system, h, chirp, s, may_stick).without_audit();
         for _ in 0..steps {
             it.step();
         }
@@ -104,7 +111,11 @@ fn monodromy<const N: usize, const C: usize, L: Layout<C>>(
         }
         out
     };
-    let d = 1e-6 * scale;
+    // Central differences of 1e-3 of the motion: small enough for the smooth stretches (error
+    // ~1e-6), large enough that the flow's tiny discontinuities where a perturbation changes
+    // a stick/slip decision (event tolerances of 1e-10 of a step) do not dominate; 1e-6 of the
+    // motion gave spurious multipliers of 17 to 360 on the element at ls/lr = 1 and 0.5.
+    let d = 1e-3 * scale;
     let mut m = DMatrix::zeros(2 * N, 2 * N);
     for k in 0..2 * N {
         let plus = run(Some((k, d)));
