@@ -1,7 +1,7 @@
 //! Regular files are written under a temporary name beside the target and renamed into place,
 //! so a failed or interrupted run never leaves a half-written or truncated file. Only regular
-//! files (and new names) are replaced that way: [`write_atomic`] follows links and writes
-//! devices, pipes and sockets directly (see [`super::output`]).
+//! files (and new names) are replaced that way; `export::output` follows links and writes
+//! devices, pipes and sockets directly.
 
 use std::fs;
 use std::io::{self, Write};
