@@ -168,6 +168,12 @@ fn ascii_and_no_color_element_with_kept_curve() {
     SyncDriver::new().run_for(&mut a, 3.0);
     a.display.unicode = false;
     a.display.color = false;
+    // The element's steady curve is stable here; mark the stretch above its resonance unstable
+    // (drawing is a pure function of state), so that the frame shows how unstable stretches
+    // are told apart without colour.
+    for q in a.current.steady.iter_mut().filter(|q| q.point.f_hz > 112.7) {
+        q.stable = Some(false);
+    }
     let t = render(&a, 100, 30);
     let buf = t.backend().buffer();
     assert!(
