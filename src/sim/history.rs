@@ -14,44 +14,30 @@ use crate::model::params::{ParamError, Params};
 use crate::model::system::System;
 use crate::{build_by_size, by_size};
 
-/// One written sample of a time history.
+/// One written sample of a time history: the state (read its fields directly, `s.t_s`,
+/// `s.y_m`, …) and the energy audit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimeSample {
-    /// Time [s].
-    pub t_s: f64,
-    /// Excitation phase θ [rad].
-    pub theta_rad: f64,
-    /// Displacement of each body [m].
-    pub y_m: Vec<f64>,
-    /// Velocity of each body [m/s].
-    pub v_m_s: Vec<f64>,
-    /// Relative velocity of each contact [m/s].
-    pub vrel_m_s: Vec<f64>,
-    /// Friction force of each contact [N].
-    pub g_n: Vec<f64>,
+    /// Time, phase, displacements, velocities, relative velocities and contact forces.
+    pub state: Snapshot,
     /// Energy audit.
     pub energy: Energy,
+}
+
+impl std::ops::Deref for TimeSample {
+    type Target = Snapshot;
+
+    fn deref(&self) -> &Snapshot {
+        &self.state
+    }
 }
 
 impl TimeSample {
     /// The sample of `it`'s current state (`it` keeps the energy audit, as a [`TimeHistory`]'s
     /// does).
     fn of<const N: usize, const C: usize, L: Layout<C>>(it: &Integrator<N, C, L>) -> Self {
-        let Snapshot {
-            t_s,
-            theta_rad,
-            y_m,
-            v_m_s,
-            vrel_m_s,
-            g_n,
-        } = Snapshot::of(it);
         TimeSample {
-            t_s,
-            theta_rad,
-            y_m,
-            v_m_s,
-            vrel_m_s,
-            g_n,
+            state: Snapshot::of(it),
             energy: it
                 .energy()
                 .expect("time histories are integrated with the energy audit"),
