@@ -19,6 +19,15 @@ use blade_couple::sim::run::{RunError, StudyKind, check, run_family_typed};
 use super::args::{Out, check_out, check_writable, parse_sets, write, write_out};
 use super::error::CliError;
 
+/// The study `map --mode` names.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum MapStudyArg {
+    /// Peaks of the slow sweep (as the paper's figures).
+    Sweep,
+    /// Steady peaks by harmonic balance (stability left out; much faster per cell).
+    Hb,
+}
+
 /// Image format flag.
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum FormatArg {
@@ -98,6 +107,9 @@ pub struct MapArgs {
     /// Heat-map image format.
     #[arg(long, value_enum, default_value = "svg")]
     pub image: FormatArg,
+    /// How each cell is solved: the sweep's peaks, or the steady peaks by harmonic balance.
+    #[arg(long, value_enum, value_name = "STUDY", default_value = "sweep")]
+    pub mode: MapStudyArg,
 }
 
 /// `figure`: renders a preset's family.
@@ -280,7 +292,11 @@ pub fn map(args: MapArgs) -> Result<(), CliError> {
         base.set(k, v).map_err(set_error)?;
     }
     let shard = args.shard.as_deref().map(map::parse_shard).transpose()?;
-    let spec = MapSpec::new(base, sets, x, y)?;
+    let study = match args.mode {
+        MapStudyArg::Sweep => StudyKind::Sweep,
+        MapStudyArg::Hb => StudyKind::Hb,
+    };
+    let spec = MapSpec::new(base, sets, x, y, study)?;
     let cells = spec.shard_cells(shard);
     let started = Instant::now();
     eprintln!(

@@ -7,8 +7,9 @@ use crate::figure::heatmap::HeatMap;
 use crate::figure::{fixed_params_line, response_names};
 use crate::model::grid;
 use crate::model::params::{Kind, Params, spec};
-use crate::sim::Sweep;
+use crate::sim::hb::{Hb, HbSettings};
 use crate::sim::run::{RunError, StudyKind, check, run_typed};
+use crate::sim::{PeriodPoint, Sweep};
 
 use super::sweep_peaks;
 
@@ -158,6 +159,8 @@ pub struct MapSpec {
     pub x: Axis,
     /// The y axis.
     pub y: Axis,
+    /// How each cell is solved: a sweep (its swept peaks) or harmonic balance (steady peaks).
+    pub study: StudyKind,
 }
 
 impl MapSpec {
@@ -167,17 +170,30 @@ impl MapSpec {
         sets: Vec<(String, String)>,
         x: Axis,
         y: Axis,
+        study: StudyKind,
     ) -> Result<Self, MapError> {
+        if !matches!(study, StudyKind::Sweep | StudyKind::Hb) {
+            return Err(MapError(
+                "a map's cells are solved by the sweep or by harmonic balance (--mode sweep|hb)"
+                    .into(),
+            ));
+        }
         if x.key == y.key {
             return Err(MapError(format!(
                 "--x and --y both vary `{}`; choose two different parameters",
                 x.key
             )));
         }
-        let spec = MapSpec { base, sets, x, y };
+        let spec = MapSpec {
+            base,
+            sets,
+            x,
+            y,
+            study,
+        };
         for c in 0..spec.cells() {
             let p = spec.params(c)?;
-            check(&p, StudyKind::Sweep).map_err(|e| {
+            check(&p, spec.study).map_err(|e| {
                 MapError(format!(
                     "cell {} = {}, {} = {}: {e}",
                     spec.x.key,
@@ -222,8 +238,14 @@ impl MapSpec {
     /// The line that identifies the grid in shard files.
     pub fn identity(&self) -> String {
         let sets: Vec<String> = self.sets.iter().map(|(k, v)| format!("{k}={v}")).collect();
+        // A harmonic-balance map names its study, so its shards never merge with a sweep's.
+        let study = if self.study == StudyKind::Hb {
+            " study=hb"
+        } else {
+            ""
+        };
         format!(
-            "x={}={} y={}={} cells={} set={}",
+            "x={}={} y={}={} cells={} set={}{study}",
             self.x.key,
             self.x.spec,
             self.y.key,
@@ -265,7 +287,19 @@ pub fn compute(spec: &MapSpec, cells: &[usize]) -> Result<Vec<Cell>, RunError> {
         .par_iter()
         .map(|&c| {
             let p = spec.params(c).expect("cells were checked in MapSpec::new");
-            let out = run_typed(&p, Sweep::new)?;
+            let out = match spec.study {
+                StudyKind::Hb => {
+                    let settings = HbSettings {
+                        stability: false,
+                        ..HbSettings::of(&p)
+                    };
+                    run_typed(&p, |p| Hb::new(p, settings))?
+                        .into_iter()
+                        .map(PeriodPoint::from)
+                        .collect()
+                }
+                _ => run_typed(&p, Sweep::new)?,
+            };
             let pk = sweep_peaks(p.model, &out);
             let nx = spec.x.values.len();
             let mut row = vec![

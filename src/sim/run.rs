@@ -91,7 +91,7 @@ pub fn run(p: &Params, kind: StudyKind) -> Result<RunOutput, RunError> {
 /// Runs the study `start` makes of `p` to the end, with its own typed points.
 pub fn run_typed<S: Study>(
     p: &Params,
-    start: fn(&Params) -> Result<S, ParamError>,
+    start: impl Fn(&Params) -> Result<S, ParamError>,
 ) -> Result<Vec<S::Point>, RunError> {
     Ok(start(p)?.run_to_end()?)
 }
@@ -104,7 +104,7 @@ pub fn run_family_typed<S: Study>(
 where
     S::Point: Send,
 {
-    members.par_iter().map(|p| run_typed(p, start)).collect()
+    members.par_iter().map(|p| run_typed(p, &start)).collect()
 }
 
 /// Runs every member in parallel; results in member order. `on_done(i)` is called as member

@@ -1,0 +1,153 @@
+//! The harmonic-balance study from the command line: `run --mode hb` and `map --mode hb`.
+
+use std::process::Command;
+
+use blade_couple::model::samples::linear_peak_m;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_blade-couple"))
+}
+
+#[test]
+fn run_hb_writes_stability_and_convergence_columns() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("hb.csv");
+    let st = bin()
+        .args(["run", "--mode", "hb", "--set", "ratio=0.7", "--out"])
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let text = std::fs::read_to_string(&out).unwrap();
+    let header = text.lines().next().unwrap();
+    assert_eq!(
+        header,
+        "f_hz,a1_m,a2_m,arel_m,phase1_deg,phase2_deg,stable,multiplier,top_harmonic_share"
+    );
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert!(rows.len() > 50, "{} points", rows.len());
+    let f: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+    assert_eq!(
+        (f[0], *f.last().unwrap()),
+        (111.75, 113.25),
+        "from f_start to f_end"
+    );
+    assert!(
+        rows.iter().all(|r| r[6] == 1.0 && r[7] <= 1.0001),
+        "stable everywhere"
+    );
+}
+
+#[test]
+fn bad_harmonic_balance_settings_exit_2_naming_the_field() {
+    for (set, field) in [
+        ("harmonics=4", "harmonics"),
+        ("samples=15", "samples"),
+        ("samples=10", "samples"),
+    ] {
+        let o = bin()
+            .args(["run", "--mode", "hb", "--set", set])
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{set}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(&format!("`{field}`")), "{set}: {err}");
+        assert!(o.stdout.is_empty(), "{set}: nothing half-written");
+    }
+}
+
+#[test]
+fn map_hb_gives_the_steady_peak_and_shards_merge_to_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = |n: &str| dir.path().join(n);
+    let grid = [
+        "--x",
+        "ratio=0.5:1:0.25",
+        "--y",
+        "ft=0:0.3:0.3",
+        "--mode",
+        "hb",
+    ];
+    assert!(
+        bin()
+            .arg("map")
+            .args(grid)
+            .arg("--out")
+            .arg(path("all.csv"))
+            .status()
+            .unwrap()
+            .success()
+    );
+    for i in 0..2 {
+        let shard = format!("{i}/2");
+        assert!(
+            bin()
+                .arg("map")
+                .args(grid)
+                .args(["--shard", &shard, "--out"])
+                .arg(path(&format!("s{i}.csv")))
+                .status()
+                .unwrap()
+                .success()
+        );
+    }
+    assert!(
+        bin()
+            .args(["map", "--merge"])
+            .arg(path("s0.csv"))
+            .arg(path("s1.csv"))
+            .arg("--out")
+            .arg(path("merged.csv"))
+            .status()
+            .unwrap()
+            .success()
+    );
+    let all = std::fs::read_to_string(path("all.csv")).unwrap();
+    assert_eq!(all, std::fs::read_to_string(path("merged.csv")).unwrap());
+    // Ft = 0 cells: the linear steady peak (the continuation's highest point lies within its
+    // steps of the exact maximum).
+    let exact = linear_peak_m(0.2, 1e5, 0.1, 1.0);
+    for line in all
+        .lines()
+        .skip(1)
+        .filter(|l| l.split(',').nth(3) == Some("0"))
+    {
+        let a1: f64 = line.split(',').nth(4).unwrap().parse().unwrap();
+        assert!(
+            (a1 / exact - 1.0).abs() < 1e-3,
+            "{line}: {a1:e} vs {exact:e}"
+        );
+    }
+    // A sweep's shards and a harmonic balance's do not mix.
+    let sweep_shard = path("sweep0.csv");
+    assert!(
+        bin()
+            .args([
+                "map",
+                "--x",
+                "ratio=0.5:1:0.25",
+                "--y",
+                "ft=0:0.3:0.3",
+                "--shard",
+                "0/2",
+                "--out"
+            ])
+            .arg(&sweep_shard)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let o = bin()
+        .args(["map", "--merge"])
+        .arg(&sweep_shard)
+        .arg(path("s1.csv"))
+        .arg("--out")
+        .arg(path("mixed.csv"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+}
