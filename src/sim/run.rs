@@ -104,7 +104,7 @@ pub fn run_family_typed<S: Study>(
 where
     S::Point: Send,
 {
-    members.par_iter().map(|p| run_typed(p, &start)).collect()
+    members.par_iter().map(|p| run_typed(p, start)).collect()
 }
 
 /// Runs every member in parallel; results in member order. `on_done(i)` is called as member
