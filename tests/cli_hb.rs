@@ -108,8 +108,8 @@ fn map_hb_gives_the_steady_peak_and_shards_merge_to_it() {
     );
     let all = std::fs::read_to_string(path("all.csv")).unwrap();
     assert_eq!(all, std::fs::read_to_string(path("merged.csv")).unwrap());
-    // Ft = 0 cells: the linear steady peak (the continuation's highest point lies within its
-    // steps of the exact maximum).
+    // Ft = 0 cells: the linear steady peak (the continuation's highest point refined by the
+    // parabola through its neighbours).
     let exact = linear_peak_m(0.2, 1e5, 0.1, 1.0);
     for line in all
         .lines()

@@ -11,7 +11,7 @@ use crate::sim::hb::{Hb, HbSettings};
 use crate::sim::run::{RunError, StudyKind, check, run_typed};
 use crate::sim::{PeriodPoint, Sweep};
 
-use super::sweep_peaks;
+use super::{refined_peaks, sweep_peaks};
 
 /// A bad map request; the message names the flag, the value and what is allowed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -287,20 +287,20 @@ pub fn compute(spec: &MapSpec, cells: &[usize]) -> Result<Vec<Cell>, RunError> {
         .par_iter()
         .map(|&c| {
             let p = spec.params(c).expect("cells were checked in MapSpec::new");
-            let out = match spec.study {
+            let pk = match spec.study {
                 StudyKind::Hb => {
                     let settings = HbSettings {
                         stability: false,
                         ..HbSettings::of(&p)
                     };
-                    run_typed(&p, |p| Hb::new(p, settings))?
+                    let curve: Vec<PeriodPoint> = run_typed(&p, |p| Hb::new(p, settings))?
                         .into_iter()
                         .map(PeriodPoint::from)
-                        .collect()
+                        .collect();
+                    refined_peaks(p.model, &curve)
                 }
-                _ => run_typed(&p, Sweep::new)?,
+                _ => sweep_peaks(p.model, &run_typed(&p, Sweep::new)?),
             };
-            let pk = sweep_peaks(p.model, &out);
             let nx = spec.x.values.len();
             let mut row = vec![
                 (c % nx).to_string(),

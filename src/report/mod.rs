@@ -42,6 +42,48 @@ pub fn sweep_peaks(model: Model, pts: &[PeriodPoint]) -> [Peak; 3] {
     best
 }
 
+/// [`sweep_peaks`] of a smooth curve (a harmonic-balance continuation), each refined to the
+/// vertex of the parabola through the highest point and its two neighbours in (f, a), where
+/// that vertex lies between them.
+pub fn refined_peaks(model: Model, pts: &[PeriodPoint]) -> [Peak; 3] {
+    let mut best = sweep_peaks(model, pts);
+    for (k, peak) in best.iter_mut().enumerate() {
+        let Some(i) = pts
+            .iter()
+            .position(|p| responses(model, p)[k] == peak.a_m && p.f_hz == peak.f_hz)
+        else {
+            continue;
+        };
+        if i == 0 || i + 1 >= pts.len() {
+            continue;
+        }
+        let (x0, x1, x2) = (pts[i - 1].f_hz, pts[i].f_hz, pts[i + 1].f_hz);
+        let (y0, y1, y2) = (
+            responses(model, &pts[i - 1])[k],
+            responses(model, &pts[i])[k],
+            responses(model, &pts[i + 1])[k],
+        );
+        // Vertex of the parabola through three points (divided differences).
+        let d01 = (y1 - y0) / (x1 - x0);
+        let d12 = (y2 - y1) / (x2 - x1);
+        let c2 = (d12 - d01) / (x2 - x0);
+        // A maximum (c2 < 0, false for NaN) between ordered neighbours only.
+        let concave = c2 < 0.0;
+        if !(concave && x0 < x1 && x1 < x2) {
+            continue;
+        }
+        let xv = 0.5 * (x0 + x1) - d01 / (2.0 * c2);
+        if xv <= x0 || xv >= x2 {
+            continue;
+        }
+        let yv = y0 + d01 * (xv - x0) + c2 * (xv - x0) * (xv - x1);
+        if yv >= y1 && yv <= 1.01 * y1 {
+            *peak = Peak { f_hz: xv, a_m: yv };
+        }
+    }
+    best
+}
+
 /// Jaggedness of a response curve: its total variation over that of the smooth unimodal curve
 /// through the same first, largest and last values. 1 for a smooth single-peaked curve, large
 /// when the amplitude jumps from period to period (irregular, possibly chaotic motion).
