@@ -283,6 +283,8 @@ pub fn components<const N: usize, const C: usize, L: Layout<C>>(joined: &[bool; 
 /// The system's equations specialised to `N` bodies and `C` contacts.
 #[derive(Debug, Clone)]
 pub struct Dynamics<const N: usize, const C: usize, L: Layout<C>> {
+    /// The general description it was specialised from (read off the hot loop only).
+    system: System,
     /// Masses [kg].
     pub mass: [f64; N],
     inv_mass: [f64; N],
@@ -335,6 +337,7 @@ impl<const N: usize, const C: usize, L: Layout<C>> Dynamics<N, C, L> {
             L::ENDS
         );
         let mut d = Dynamics {
+            system: system.clone(),
             mass,
             inv_mass: mass.map(|m| 1.0 / m),
             stiffness: body(|b| b.stiffness_n_m),
@@ -381,15 +384,7 @@ impl<const N: usize, const C: usize, L: Layout<C>> Dynamics<N, C, L> {
 
     /// Kinetic plus potential energy [J].
     pub fn stored_energy(&self, s: &State<N>) -> f64 {
-        let bodies: f64 = (0..N)
-            .map(|i| 0.5 * (self.mass[i] * s.v[i] * s.v[i] + self.stiffness[i] * s.y[i] * s.y[i]))
-            .sum();
-        let springs: f64 = self
-            .couplings
-            .iter()
-            .map(|c| 0.5 * c.stiffness_n_m * (s.y[c.a] - s.y[c.b]).powi(2))
-            .sum();
-        bodies + springs
+        self.system.stored_energy(&s.y, &s.v)
     }
 
     /// Kinetic energy [J].

@@ -8,7 +8,7 @@ use super::integrator::{Energy, Integrator};
 use super::period::{SimError, check_finite};
 use super::shape::BySize;
 use super::snapshot::Snapshot;
-use super::study::{Study, rk4_system};
+use super::study::{Study, fraction, rk4_system};
 use crate::model::excitation::Chirp;
 use crate::model::params::{ParamError, Params};
 use crate::model::system::System;
@@ -140,11 +140,7 @@ impl Study for TimeHistory {
     }
 
     fn progress(&self) -> f64 {
-        if self.total_steps == 0 {
-            1.0
-        } else {
-            self.steps_done as f64 / self.total_steps as f64
-        }
+        fraction(self.steps_done, self.total_steps)
     }
 
     fn is_finished(&self) -> bool {

@@ -8,7 +8,7 @@ use super::integrator::Integrator;
 use super::period::{PeriodPoint, PeriodTracker, SimError, check_finite};
 use super::shape::BySize;
 use super::snapshot::Snapshot;
-use super::study::{Study, rk4_system};
+use super::study::{Study, next_point, rk4_system};
 use crate::model::excitation::Chirp;
 use crate::model::grid;
 use crate::model::params::{ParamError, Params};
@@ -257,14 +257,7 @@ impl Iterator for Steady {
     type Item = Result<SteadyPoint, SimError>;
 
     fn next(&mut self) -> Option<Self::Item> {
-        while !self.is_finished() {
-            match self.run(u64::MAX) {
-                Ok(Some(p)) => return Some(Ok(p)),
-                Ok(None) => {}
-                Err(e) => return Some(Err(e)),
-            }
-        }
-        None
+        next_point(self, |s, n| s.run(n))
     }
 }
 

@@ -102,3 +102,28 @@ pub fn rk4_system(p: &Params) -> Result<crate::model::System, ParamError> {
     crate::model::stability::check_step(&system, p.dt_s)?;
     Ok(system)
 }
+
+/// Fraction `done` of `total` units of work, 1 for an empty study.
+pub(crate) fn fraction(done: u64, total: u64) -> f64 {
+    if total == 0 {
+        1.0
+    } else {
+        done as f64 / total as f64
+    }
+}
+
+/// The iterator step of a study that yields points from `run` (up to a budget of work, `None`
+/// while the budget ran out before a point): runs until the next point, the end or an error.
+pub(crate) fn next_point<S: Study, P>(
+    study: &mut S,
+    run: impl Fn(&mut S, u64) -> Result<Option<P>, SimError>,
+) -> Option<Result<P, SimError>> {
+    while !study.is_finished() {
+        match run(study, u64::MAX) {
+            Ok(Some(p)) => return Some(Ok(p)),
+            Ok(None) => {}
+            Err(e) => return Some(Err(e)),
+        }
+    }
+    None
+}

@@ -7,7 +7,7 @@ use super::integrator::Integrator;
 use super::period::{PeriodPoint, PeriodTracker, SimError, check_finite};
 use super::shape::BySize;
 use super::snapshot::Snapshot;
-use super::study::{Study, rk4_system};
+use super::study::{Study, fraction, next_point, rk4_system};
 use crate::model::excitation::Chirp;
 use crate::model::params::{ParamError, Params};
 use crate::model::system::System;
@@ -157,11 +157,7 @@ impl Study for Sweep {
     }
 
     fn progress(&self) -> f64 {
-        if self.total_steps == 0 {
-            1.0
-        } else {
-            self.steps_done as f64 / self.total_steps as f64
-        }
+        fraction(self.steps_done, self.total_steps)
     }
 
     fn is_finished(&self) -> bool {
@@ -186,13 +182,6 @@ impl Iterator for Sweep {
 
     /// Runs to the end of the next excitation period.
     fn next(&mut self) -> Option<Self::Item> {
-        while !self.is_finished() {
-            match self.run(u64::MAX) {
-                Ok(Some(p)) => return Some(Ok(p)),
-                Ok(None) => {}
-                Err(e) => return Some(Err(e)),
-            }
-        }
-        None
+        next_point(self, |s, n| s.run(n))
     }
 }
