@@ -108,25 +108,26 @@ fn steady_peak_of_the_linear_oscillator_matches_theory() {
             unreachable!()
         };
         let sp = report::sweep_peaks(params.model, &sweep);
-        let st = report::steady_peaks(params, &sp, &SteadyPlan::FULL).unwrap();
+        let st = report::steady::steady_curve(params, SteadyPlan::FULL.hb).unwrap();
         let want = linear_peak_mm(params) * 1e-3;
         for k in 0..2 {
             let got = st.peaks[k];
             let rel = (got.a_m - want).abs() / want;
             assert!(
-                rel < 5e-3,
+                rel < 1e-4,
                 "m {m} b {b} blade {k}: {} vs {want} ({rel:.2e})",
                 got.a_m
             );
             assert!(
-                (got.f_hz - fp).abs() < 0.01,
+                (got.f_hz - fp).abs() < 2e-3,
                 "m {m} b {b}: f {} vs {fp}",
                 got.f_hz
             );
             // The sweep cannot exceed the stationary peak of a linear system by much.
             assert!(sp[k].a_m < want * 1.01);
         }
-        assert_eq!(st.unsettled, 0);
+        assert_eq!(st.unstable, 0);
+        assert!(st.stopped.is_none());
     }
 }
 

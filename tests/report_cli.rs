@@ -32,8 +32,9 @@ fn reproduce_quick_writes_every_promised_file() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let mut names: Vec<String> = Preset::all_embedded()
-        .unwrap()
+    let mut presets = Preset::all_embedded().unwrap();
+    presets.push(blade_couple::report::fig14_text_reading().unwrap());
+    let mut names: Vec<String> = presets
         .iter()
         .flat_map(|p| {
             let mut v = vec![p.name.clone()];
@@ -43,7 +44,11 @@ fn reproduce_quick_writes_every_promised_file() {
         .collect();
     names.sort();
     let stderr = String::from_utf8_lossy(&o.stderr);
-    let mut want = vec!["peaks.csv".to_string(), "peaks.md".to_string()];
+    let mut want = vec![
+        "checks.csv".to_string(),
+        "peaks.csv".to_string(),
+        "peaks.md".to_string(),
+    ];
     for n in &names {
         want.push(format!("{n}.csv"));
         want.push(format!("{n}.svg"));
@@ -58,15 +63,41 @@ fn reproduce_quick_writes_every_promised_file() {
     assert_eq!(files_in(&out), want);
     let peaks = std::fs::read_to_string(out.join("peaks.csv")).unwrap();
     let rows = peaks.lines().count() - 1;
-    let curves: usize = Preset::all_embedded()
-        .unwrap()
+    let curves: usize = presets
         .iter()
         .map(|p| p.members.len() * (1 + blade_couple::report::sign_preset(p).is_some() as usize))
         .sum();
     assert_eq!(rows, 3 * curves);
+    // The steady state of every curve is drawn as a dashed line.
+    let svg = std::fs::read_to_string(out.join("fig07.svg")).unwrap();
+    assert!(svg.contains("steady state (HB)"));
+    // (plotters draws a dash as its own polyline: 6 curves × 3 panels are 18 sweep polylines,
+    // the dashes many more.)
+    assert!(svg.matches("<polyline").count() > 10 * 18);
+    // The cross-check: HB against the stepped sine at a few frequencies per figure (the quick
+    // plan holds the stepped sine too briefly to settle; tests/hb.rs compares the numbers).
+    let checks = std::fs::read_to_string(out.join("checks.csv")).unwrap();
+    let mut r = csv::Reader::from_reader(checks.as_bytes());
+    let h = r.headers().unwrap().clone();
+    let col = |n: &str| h.iter().position(|x| x == n).unwrap();
+    let mut figures = std::collections::BTreeSet::new();
+    for rec in r.records() {
+        let rec = rec.unwrap();
+        for c in ["f_hz", "hb_m", "hb_fine_m", "stepped_m"] {
+            let v: f64 = rec[col(c)].parse().unwrap();
+            assert!(v.is_finite() && v >= 0.0, "{c} = {v}");
+        }
+        figures.insert(rec[col("figure")].to_string());
+    }
+    // Every figure whose curves are not all of the plain sign law is checked.
+    for n in ["demo", "fig05", "fig07", "fig12", "fig14", "fig14-ft0.8"] {
+        assert!(figures.contains(n), "{n} not cross-checked: {figures:?}");
+    }
+    assert!(!figures.contains("fig07-sign"));
     let md = std::fs::read_to_string(&doc).unwrap();
     assert!(md.contains("repro/fig06.svg"));
     assert!(md.contains("confirmed"));
+    assert!(md.contains("text's Ft = 0.8 N"));
 }
 
 fn map_args(extra: &[&str]) -> Vec<String> {

@@ -12,8 +12,9 @@ use blade_couple::figure::{self, Format};
 use blade_couple::model::params::Params;
 use blade_couple::preset::Preset;
 use blade_couple::report::map::{self, MapSpec};
-use blade_couple::report::{self, FigureResult, SteadyPlan, doc};
+use blade_couple::report::{self, FigureResult, SteadyCurve, SteadyPlan, doc};
 use blade_couple::sim::Sweep;
+use blade_couple::sim::hb::HbSettings;
 use blade_couple::sim::run::{RunError, StudyKind, check, run_family_typed};
 
 use super::args::{Out, check_out, check_writable, parse_sets, write, write_out};
@@ -65,6 +66,10 @@ pub struct FigureArgs {
     /// Set a parameter, key=value (repeatable); overrides the preset's base values.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+    /// Also draw each member's steady state by harmonic balance (keys `harmonics`, `samples`)
+    /// as a dashed line in its colour, dotted where unstable.
+    #[arg(long)]
+    pub steady: bool,
 }
 
 /// Arguments of `reproduce`.
@@ -144,7 +149,25 @@ pub fn figure(args: FigureArgs) -> Result<(), CliError> {
         .map(|s| report::decimate(model, s, FIGURE_BUCKETS))
         .collect();
     let refs: Vec<&[_]> = dec.iter().map(|v| v.as_slice()).collect();
-    let fig = figure::from_sweeps(&preset, &refs, args.offset);
+    let mut fig = figure::from_sweeps(&preset, &refs, args.offset);
+    if args.steady {
+        use rayon::prelude::*;
+        let curves: Vec<Result<SteadyCurve, RunError>> = params
+            .par_iter()
+            .map(|p| report::steady::steady_curve(p, HbSettings::of(p)))
+            .collect();
+        for (s, c) in fig.series.iter_mut().zip(curves) {
+            let c = c?;
+            if let Some(why) = &c.stopped {
+                eprintln!("warning: {}: the steady curve stops early: {why}", s.label);
+            }
+            s.steady = Some(figure::SteadyLine::of(
+                model,
+                &c.period_points(),
+                &c.stable_flags(),
+            ));
+        }
+    }
     let bytes = figure::render(&fig, format)
         .map_err(|e| CliError::failed(format!("rendering failed: {e}")))?;
     write_out(&out, &bytes)?;
@@ -169,6 +192,7 @@ pub fn reproduce(args: ReproduceArgs) -> Result<(), CliError> {
     }
     let doc_out = args.doc.as_deref().map(check_out).transpose()?;
     let mut presets = Preset::all_embedded()?;
+    presets.push(report::fig14_text_reading()?);
     let signs: Vec<Preset> = presets.iter().filter_map(report::sign_preset).collect();
     presets.extend(signs);
     let plan = if args.quick {
@@ -217,6 +241,7 @@ pub fn reproduce(args: ReproduceArgs) -> Result<(), CliError> {
         }
     }
     write(&args.out.join("peaks.csv"), &report::peaks_csv(&figs))?;
+    write(&args.out.join("checks.csv"), &report::checks_csv(&figs))?;
     write(
         &args.out.join("peaks.md"),
         report::peaks_md(&figs, &plan).as_bytes(),

@@ -123,6 +123,53 @@ pub struct Series {
     pub f_hz: Vec<f64>,
     /// Per panel, the amplitude at each frequency [mm].
     pub y_mm: Vec<Vec<f64>>,
+    /// The member's steady-state curve, drawn dashed in the same colour (dotted where unstable).
+    pub steady: Option<SteadyLine>,
+}
+
+/// A steady-state (harmonic-balance) curve in continuation order: it may turn back at folds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SteadyLine {
+    /// Frequencies [Hz].
+    pub f_hz: Vec<f64>,
+    /// Per panel, the amplitude at each frequency [mm].
+    pub y_mm: Vec<Vec<f64>>,
+    /// Whether each point is stable.
+    pub stable: Vec<bool>,
+}
+
+impl SteadyLine {
+    /// The panels' responses of `points` (stable where `stable` says so).
+    pub fn of(model: Model, points: &[PeriodPoint], stable: &[bool]) -> Self {
+        let mut y_mm: Vec<Vec<f64>> = (0..3).map(|_| Vec::with_capacity(points.len())).collect();
+        for p in points {
+            let r = responses(model, p);
+            for k in 0..3 {
+                y_mm[k].push(r[k] * 1e3);
+            }
+        }
+        SteadyLine {
+            f_hz: points.iter().map(|p| p.f_hz).collect(),
+            y_mm,
+            stable: stable.to_vec(),
+        }
+    }
+
+    /// Runs of consecutive points `[i, j]` of one stability (a segment is unstable when either
+    /// end is), as (first, last, stable).
+    pub fn runs(&self) -> Vec<(usize, usize, bool)> {
+        let n = self.f_hz.len();
+        let mut out: Vec<(usize, usize, bool)> = Vec::new();
+        for i in 0..n.saturating_sub(1) {
+            let st = self.stable.get(i).copied().unwrap_or(true)
+                && self.stable.get(i + 1).copied().unwrap_or(true);
+            match out.last_mut() {
+                Some(r) if r.2 == st && r.1 == i => r.1 = i + 1,
+                _ => out.push((i, i + 1, st)),
+            }
+        }
+        out
+    }
 }
 
 /// A figure: a title, panels side by side, and the series drawn on every panel.
@@ -251,6 +298,7 @@ pub fn from_sweeps(preset: &Preset, sweeps: &[&[PeriodPoint]], offset_mm: f64) -
                 label: preset.member_legend(i),
                 f_hz: pts.iter().map(|p| p.f_hz).collect(),
                 y_mm,
+                steady: None,
             }
         })
         .collect();
@@ -367,9 +415,32 @@ fn draw_figure<DB: DrawingBackend>(
             .series
             .iter()
             .enumerate()
-            .flat_map(|(i, s)| s.y_mm[k].iter().map(move |y| y + i as f64 * offset_mm))
+            .flat_map(|(i, s)| {
+                let steady = s.steady.iter().flat_map(move |l| l.y_mm[k].iter());
+                s.y_mm[k]
+                    .iter()
+                    .chain(steady)
+                    .map(move |y| y + i as f64 * offset_mm)
+            })
             .fold(0.0_f64, f64::max);
-        let y_hi = if y_max > 0.0 { y_max * 1.08 } else { 1.0 };
+        // The first panel carries the legend in its upper left: head room above the curves
+        // for its rows, so that it never covers a peak.
+        let legend_rows = if k == 0 {
+            n + usize::from(fig.series.iter().any(|s| s.steady.is_some()))
+        } else {
+            0
+        };
+        let plot_h = (FIG_H - top) as f64 - 90.0;
+        let legend_share = if legend_rows > 0 {
+            ((legend_rows as f64 * 16.0 + 16.0) / plot_h).min(0.6)
+        } else {
+            0.0
+        };
+        let y_hi = if y_max > 0.0 {
+            y_max * 1.05 / (1.0 - legend_share)
+        } else {
+            1.0
+        };
         let mut chart = ChartBuilder::on(area)
             .caption(&fig.panels[k], (FONT_FAMILY, 15))
             .margin(8)
@@ -406,6 +477,37 @@ fn draw_figure<DB: DrawingBackend>(
                     Rectangle::new([(x, y - 4), (x + 16, y + 4)], colour.filled())
                 });
             }
+            if let Some(line) = &s.steady {
+                for (a, b, stable) in line.runs() {
+                    let pts: Vec<(f64, f64)> = (a..=b)
+                        .map(|j| (line.f_hz[j], line.y_mm[k][j] + shift))
+                        .collect();
+                    // Dashed where stable; short dots, lighter, where unstable.
+                    let (dash, gap, style) = if stable {
+                        (7, 4, colour.stroke_width(2))
+                    } else {
+                        (2, 4, colour.mix(0.6).stroke_width(2))
+                    };
+                    chart
+                        .draw_series(DashedLineSeries::new(pts, dash, gap, style))
+                        .map_err(err)?;
+                }
+            }
+        }
+        if k == 0 && fig.series.iter().any(|s| s.steady.is_some()) {
+            let grey = RGBColor(90, 90, 90);
+            chart
+                .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+                .map_err(err)?
+                .label("steady state (HB), dashed; dotted: unstable")
+                .legend(move |(x, y)| {
+                    plotters::element::DashedPathElement::new(
+                        vec![(x, y), (x + 16, y)],
+                        4,
+                        2,
+                        grey.stroke_width(2),
+                    )
+                });
         }
         if k == 0 && n > 0 {
             chart

@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::{CurveResult, FigureResult, SteadyPlan, peaks_table_md, plan_text};
+use super::{CurveResult, FigureResult, SteadyPlan, checks_table_md, peaks_table_md, plan_text};
 
 /// How the report's run was made.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,14 +58,21 @@ fn list(v: &[f64]) -> String {
         .collect::<Vec<_>>()
         .join(", ")
 }
-/// "unsettled/points" of each curve's steady-state search.
-fn unsettled(f: &FigureResult) -> String {
+/// "unstable/points" of each curve's harmonic-balance steady state.
+fn unstable(f: &FigureResult) -> String {
     f.curves
         .iter()
-        .map(|c| format!("{}/{}", c.steady.unsettled, c.steady.points))
+        .map(|c| format!("{}/{}", c.steady.unstable, c.steady.points.len()))
         .collect::<Vec<_>>()
         .join(", ")
 }
+
+/// The name of Fig. 14 run with the friction force of the paper's text (0.8 N) instead of its
+/// caption's (0.3 N).
+pub const FIG14_TEXT: &str = "fig14-ft0.8";
+
+/// A total rise [%] that reads as "moderate": clearly more than no change, less than doubling.
+const MODERATE_PCT: (f64, f64) = (1.0, 100.0);
 
 /// Smallest relative change that counts as a rise or fall: well above the steady state's
 /// settling tolerance, so that two equal peaks (a locked contact, say) are not read as a trend.
@@ -324,9 +331,9 @@ pub fn verdicts(figs: &[FigureResult], suffix: &str) -> Vec<(String, Vec<Verdict
                 claim: "fig12: a3 contains chaotic components".into(),
                 confirmed: Some(j.iter().any(|&x| x > 5.0)),
                 evidence: format!(
-                    "jaggedness of a3 (1 = smooth): {}; steady points unsettled: {}",
+                    "jaggedness of a3 (1 = smooth): {}; unstable/all points of the steady curves (HB): {}",
                     list(&j),
-                    unsettled(f)
+                    unstable(f)
                 ),
             });
         } else {
@@ -361,35 +368,52 @@ pub fn verdicts(figs: &[FigureResult], suffix: &str) -> Vec<(String, Vec<Verdict
         }
         out.push((name("fig13"), v));
     }
-    // fig14
-    {
+    // fig14, under both readings of its friction force
+    for (fig, reading) in [
+        ("fig14", "caption's Ft = 0.3 N"),
+        (FIG14_TEXT, "text's Ft = 0.8 N"),
+    ] {
         let mut v = Vec::new();
-        let claim = "fig14: vr = 0 … 0.8 m/s moderately raises the peaks of both blades";
-        if let Some(f) = find(figs, &name("fig14")) {
-            let s = blade_peaks(f, true);
+        let claim = format!(
+            "fig14 ({reading}): vr = 0 … 0.8 m/s moderately raises the peaks of both blades"
+        );
+        if let Some(f) = find(figs, &name(fig)) {
+            let (s, w) = (blade_peaks(f, true), blade_peaks(f, false));
+            let rise = super::pct(*s.last().unwrap_or(&0.0), s[0]);
+            let rise_w = super::pct(*w.last().unwrap_or(&0.0), w[0]);
             v.push(Verdict {
-                claim: claim.into(),
-                confirmed: Some(increasing(&s) && spread(&s) < 50.0),
-                evidence: format!("steady max(a1, a2) peaks [mm]: {}", list(&s)),
+                claim,
+                confirmed: Some(increasing(&s) && (MODERATE_PCT.0..MODERATE_PCT.1).contains(&rise)),
+                evidence: format!(
+                    "steady max(a1, a2) peaks [mm] for vr = 0 … 0.8: {} ({rise:+.1} %); sweep \
+                     peaks: {} ({rise_w:+.1} %); \"moderately\" read as a steady rise at every \
+                     step, by {} … {} % in all",
+                    list(&s),
+                    list(&w),
+                    MODERATE_PCT.0,
+                    MODERATE_PCT.1
+                ),
             });
             let j: Vec<f64> = f.curves.iter().map(|c| c.jaggedness[2]).collect();
             let j0 = j[0];
             let rest = j[1..].iter().copied().fold(0.0, f64::max);
             v.push(Verdict {
-                claim: "fig14: at vr = 0 the element moves irregularly (chaotic); at vr > 0 it \
-                        oscillates harmonically with smoothly varying amplitude"
-                    .into(),
+                claim: format!(
+                    "fig14 ({reading}): at vr = 0 the element moves irregularly (chaotic); at \
+                     vr > 0 it oscillates harmonically with smoothly varying amplitude"
+                ),
                 confirmed: Some(j0 > 5.0 && j0 > 2.0 * rest),
                 evidence: format!(
-                    "jaggedness of a3 for vr = 0, 0.2, … 0.8: {}; steady points unsettled: {}",
+                    "jaggedness of a3 for vr = 0, 0.2, … 0.8: {}; unstable/all points of the \
+                     steady curves (HB): {}",
                     list(&j),
-                    unsettled(f)
+                    unstable(f)
                 ),
             });
         } else {
-            v.push(none(claim));
+            v.push(none(&claim));
         }
-        out.push((name("fig14"), v));
+        out.push((name(fig), v));
     }
     out
 }
@@ -440,9 +464,15 @@ pub fn reproduction_md(
         "\n\nThe presets use Coulomb friction with true stick (a stuck contact has zero relative \
          velocity). The paper's fixed-step RK4 evidently used a plain sign function; every preset \
          whose friction jumps at v = 0 is therefore also run with `law=sign` (`figNN-sign`), and \
-         the claims are judged on both. Sweep CSVs are written next to the images by the command \
-         but not committed (they are large and regenerated in about a minute).\n\n",
+         the claims are judged on both; the harmonic balance solves the plain sign law as \
+         Coulomb with true stick (the sign law's chatter is an artifact of the fixed-step RK4 that \
+         a periodic solution does not have), so the `-sign` figures' steady curves are those of \
+         true stick. Fig. 14 is run under both readings of its friction force (the caption's \
+         Ft = 0.3 N as `fig14`, the text's 0.8 N as `fig14-ft0.8`). The figures draw the steady \
+         state as dashed lines over the sweeps. Sweep CSVs are written next to the images by \
+         the command but not committed (they are large and regenerated in seconds).\n\n",
     );
+    s.push_str(&checks_summary(figs));
     s.push_str("## Claims and verdicts\n\n");
     s.push_str("| claim | true stick (presets) | plain sign (paper's RK4) |\n|---|---|---|\n");
     let a = verdicts(figs, "");
@@ -487,7 +517,69 @@ pub fn reproduction_md(
             f.preset.name
         );
         s.push_str(&peaks_table_md(f));
+        let checks = checks_table_md(f);
+        if !checks.is_empty() {
+            s.push_str("\nHarmonic balance against the stepped sine at single frequencies:\n\n");
+            s.push_str(&checks);
+        }
     }
+    s
+}
+
+/// The cross-check in one paragraph: how many frequencies, and the largest differences of the
+/// blades' amplitudes between harmonic balance and stepped sine.
+fn checks_summary(figs: &[FigureResult]) -> String {
+    let all: Vec<(&FigureResult, &super::CrossCheck)> = figs
+        .iter()
+        .flat_map(|f| f.checks.iter().map(move |c| (f, c)))
+        .collect();
+    if all.is_empty() {
+        return String::new();
+    }
+    let settled: Vec<_> = all.iter().filter(|(_, c)| c.settled).collect();
+    let worst = settled.iter().max_by(|a, b| {
+        a.1.blade_difference()
+            .abs()
+            .total_cmp(&b.1.blade_difference().abs())
+    });
+    let mut s = format!(
+        "**Cross-check.** At {} frequencies ({} figures, the first and last curve of each, at the \
+         steady a1 peak and halfway to it from the band's start) the harmonic balance was solved \
+         alone and compared with the stepped sine; {} of them settled",
+        all.len(),
+        figs.iter().filter(|f| !f.checks.is_empty()).count(),
+        settled.len()
+    );
+    if let Some((f, c)) = worst {
+        let _ = write!(
+            s,
+            ", and among those the largest difference of a blade amplitude is {:+.3} % ({}, {}, \
+             {:.3} Hz)",
+            100.0 * c.blade_difference(),
+            f.preset.name,
+            f.curves[c.curve].label,
+            c.f_hz
+        );
+    }
+    let refined = all.iter().max_by(|a, b| {
+        a.1.blade_refinement()
+            .abs()
+            .total_cmp(&b.1.blade_refinement().abs())
+    });
+    if let Some((f, c)) = refined {
+        let _ = write!(
+            s,
+            ". The largest change of a blade amplitude from H to 2H + 1 harmonics is {:+.3} % \
+             ({}, {}, {:.3} Hz): where the two differ, the harmonic balance is not converged in H \
+             (the friction element's stick–slip motion has corners whose harmonics fall off \
+             slowly) and the stepped sine is the better answer",
+            100.0 * c.blade_refinement(),
+            f.preset.name,
+            f.curves[c.curve].label,
+            c.f_hz
+        );
+    }
+    s.push_str(". Every figure's table below lists its checks.\n\n");
     s
 }
 

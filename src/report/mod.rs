@@ -1,17 +1,20 @@
-//! Reproduction of the paper: resonance peaks from sweeps and from the stepped-sine steady state,
-//! the `reproduce` run over every preset, parameter maps and the generated report.
+//! Reproduction of the paper: resonance peaks from sweeps and from the steady state (harmonic
+//! balance, cross-checked by the stepped sine), the `reproduce` run over every preset,
+//! parameter maps and the generated report.
 
 pub mod doc;
 pub mod map;
+pub mod steady;
 
 use crate::figure::responses;
 use crate::model::friction::Law;
 use crate::model::params::{Model, Params};
 use crate::preset::Preset;
 use crate::sim::PeriodPoint;
+use crate::sim::Sweep;
 use crate::sim::run::{RunError, RunOutput, run_typed};
-use crate::sim::steady::SteadyPoint;
-use crate::sim::{Steady, Sweep};
+
+pub use steady::{CrossCheck, SteadyCurve, SteadyPlan};
 
 /// A resonance peak: the largest amplitude of one response and where it occurs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -98,248 +101,6 @@ pub fn jaggedness(values: &[f64]) -> f64 {
     tv / smooth.max(floor)
 }
 
-/// How the stepped-sine peak search samples frequencies around a sweep's peak.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SteadyPlan {
-    /// Half-width of the coarse window around each response's sweep peak [Hz].
-    pub half_width_hz: f64,
-    /// Coarse step [Hz].
-    pub coarse_step_hz: f64,
-    /// Half-width of the fine window around the coarse maximum [Hz]; 0 skips the fine stage.
-    pub fine_half_hz: f64,
-    /// Fine step [Hz].
-    pub fine_step_hz: f64,
-    /// Settling tolerance (the engine's `tol`).
-    pub tol: f64,
-    /// Cap on periods per frequency (the engine's `max_periods`).
-    pub max_periods: u64,
-}
-
-impl SteadyPlan {
-    /// The plan `reproduce` uses: ±0.1 Hz at 0.01 Hz, then ±0.01 Hz at 0.002 Hz, and a parabola
-    /// through the three highest fine points.
-    pub const FULL: SteadyPlan = SteadyPlan {
-        half_width_hz: 0.1,
-        coarse_step_hz: 0.01,
-        fine_half_hz: 0.01,
-        fine_step_hz: 0.002,
-        tol: 1e-5,
-        max_periods: 6000,
-    };
-    /// A cheap plan for tests (`--quick`).
-    pub const QUICK: SteadyPlan = SteadyPlan {
-        half_width_hz: 0.04,
-        coarse_step_hz: 0.02,
-        fine_half_hz: 0.0,
-        fine_step_hz: 0.01,
-        tol: 1e-3,
-        max_periods: 400,
-    };
-}
-
-/// The stepped-sine peaks of the three responses, with how well the points settled.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SteadyPeaks {
-    /// Peak of each response.
-    pub peaks: [Peak; 3],
-    /// Frequencies held in all.
-    pub points: usize,
-    /// How many of them reached `max_periods` without settling.
-    pub unsettled: usize,
-}
-
-fn steady_window(p: &Params, lo: f64, hi: f64, step: f64, plan: &SteadyPlan) -> Params {
-    // Stay within the figure's own frequency range.
-    let (a, b) = (p.f_start_hz.min(p.f_end_hz), p.f_start_hz.max(p.f_end_hz));
-    let (lo, hi) = (lo.clamp(a, b), hi.clamp(a, b));
-    let mut q = p.clone();
-    q.direction = crate::model::params::Direction::Up;
-    q.f_start_hz = lo.max(1e-3);
-    q.f_end_hz = hi.max(q.f_start_hz);
-    q.f_step_hz = step;
-    q.tol = plan.tol;
-    q.max_periods = plan.max_periods;
-    q
-}
-
-fn run_steady(q: &Params) -> Result<Vec<SteadyPoint>, RunError> {
-    run_typed(q, Steady::new)
-}
-
-/// Merges overlapping intervals.
-fn merge_intervals(mut v: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
-    v.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut out: Vec<(f64, f64)> = Vec::new();
-    for (lo, hi) in v {
-        match out.last_mut() {
-            Some(last) if lo <= last.1 + 1e-9 => last.1 = last.1.max(hi),
-            _ => out.push((lo, hi)),
-        }
-    }
-    out
-}
-
-/// The stepped-sine peaks of `p` near the given sweep peaks: a coarse window around each
-/// response's sweep peak, then a fine window around each coarse maximum, and a parabola through
-/// the highest fine point and its neighbours.
-pub fn steady_peaks(
-    p: &Params,
-    around: &[Peak; 3],
-    plan: &SteadyPlan,
-) -> Result<SteadyPeaks, RunError> {
-    let model = p.model;
-    let mut all: Vec<SteadyPoint> = Vec::new();
-    let wins: Vec<(f64, f64)> = around
-        .iter()
-        .filter(|pk| pk.a_m > 0.0)
-        .map(|pk| (pk.f_hz - plan.half_width_hz, pk.f_hz + plan.half_width_hz))
-        .collect();
-    let (fa, fb) = (p.f_start_hz.min(p.f_end_hz), p.f_start_hz.max(p.f_end_hz));
-    let mut intervals: Vec<(f64, f64)> = merge_intervals(wins)
-        .into_iter()
-        .map(|(lo, hi)| (lo.max(fa), hi.min(fb)))
-        .collect();
-    for &(lo, hi) in &intervals {
-        all.extend(run_steady(&steady_window(
-            p,
-            lo,
-            hi,
-            plan.coarse_step_hz,
-            plan,
-        ))?);
-    }
-    // A sweep lags the stationary response, so the true peak may lie outside its window: while
-    // a response's maximum sits on the edge of the window it came from, extend that window past
-    // the edge (each window on its own: a response that peaks at the start of the range must
-    // not hide another window's edge).
-    let w = 2.0 * plan.half_width_hz;
-    for _ in 0..4 {
-        let best = best_points(model, &all);
-        let at = |f: f64| {
-            best.iter()
-                .flatten()
-                .any(|b| (b - f).abs() < plan.coarse_step_hz / 2.0)
-        };
-        let mut grown = false;
-        for iv in intervals.iter_mut() {
-            let (lo, hi) = *iv;
-            if at(lo) && lo - plan.coarse_step_hz >= fa - 1e-9 {
-                let new_lo = (lo - w).max(fa);
-                all.extend(run_steady(&steady_window(
-                    p,
-                    new_lo,
-                    lo - plan.coarse_step_hz,
-                    plan.coarse_step_hz,
-                    plan,
-                ))?);
-                iv.0 = new_lo;
-                grown = true;
-            }
-            if at(hi) && hi + plan.coarse_step_hz <= fb + 1e-9 {
-                let new_hi = (hi + w).min(fb);
-                all.extend(run_steady(&steady_window(
-                    p,
-                    hi + plan.coarse_step_hz,
-                    new_hi,
-                    plan.coarse_step_hz,
-                    plan,
-                ))?);
-                iv.1 = new_hi;
-                grown = true;
-            }
-        }
-        if !grown {
-            break;
-        }
-    }
-    let coarse_best = best_points(model, &all);
-    let mut fine: [Vec<SteadyPoint>; 3] = Default::default();
-    if plan.fine_half_hz > 0.0 {
-        let mut done: Vec<(f64, usize)> = Vec::new();
-        for k in 0..3 {
-            let Some(fc) = coarse_best[k] else { continue };
-            if let Some(&(_, j)) = done.iter().find(|(f, _)| (f - fc).abs() < 1e-9) {
-                fine[k] = fine[j].clone();
-                continue;
-            }
-            let q = steady_window(
-                p,
-                fc - plan.fine_half_hz,
-                fc + plan.fine_half_hz,
-                plan.fine_step_hz,
-                plan,
-            );
-            fine[k] = run_steady(&q)?;
-            all.extend(fine[k].iter().cloned());
-            done.push((fc, k));
-        }
-    }
-    let mut peaks = [Peak {
-        f_hz: 0.0,
-        a_m: 0.0,
-    }; 3];
-    for k in 0..3 {
-        let from_all = all
-            .iter()
-            .map(|s| (s.point.f_hz, responses(model, &s.point)[k]))
-            .fold(
-                Peak {
-                    f_hz: 0.0,
-                    a_m: 0.0,
-                },
-                |b, (f, a)| {
-                    if a > b.a_m {
-                        Peak { f_hz: f, a_m: a }
-                    } else {
-                        b
-                    }
-                },
-            );
-        peaks[k] = refine(model, k, &fine[k])
-            .filter(|r| r.a_m >= from_all.a_m)
-            .unwrap_or(from_all);
-    }
-    Ok(SteadyPeaks {
-        peaks,
-        points: all.len(),
-        unsettled: all.iter().filter(|s| !s.settled).count(),
-    })
-}
-
-fn best_points(model: Model, pts: &[SteadyPoint]) -> [Option<f64>; 3] {
-    let mut best: [Option<(f64, f64)>; 3] = [None; 3];
-    for s in pts {
-        let r = responses(model, &s.point);
-        for k in 0..3 {
-            if r[k] > 0.0 && best[k].is_none_or(|(_, a)| r[k] > a) {
-                best[k] = Some((s.point.f_hz, r[k]));
-            }
-        }
-    }
-    best.map(|b| b.map(|(f, _)| f))
-}
-
-/// The vertex of the parabola through the highest interior point of an evenly spaced run and
-/// its two neighbours.
-fn refine(model: Model, k: usize, pts: &[SteadyPoint]) -> Option<Peak> {
-    let ys: Vec<f64> = pts.iter().map(|s| responses(model, &s.point)[k]).collect();
-    let (i, _) = ys.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1))?;
-    if i == 0 || i + 1 >= ys.len() {
-        return None;
-    }
-    let (y0, y1, y2) = (ys[i - 1], ys[i], ys[i + 1]);
-    let h = pts[i + 1].point.f_hz - pts[i].point.f_hz;
-    let denom = y0 - 2.0 * y1 + y2;
-    if denom >= 0.0 {
-        return None;
-    }
-    let d = 0.5 * (y0 - y2) / denom;
-    Some(Peak {
-        f_hz: pts[i].point.f_hz + d * h,
-        a_m: y1 - 0.25 * (y0 - y2) * d,
-    })
-}
-
 /// The law the paper's fixed-step RK4 evidently used for a member: the plain sign function
 /// wherever the member's friction has true stick (Coulomb, or modified with vr = 0), whose force
 /// jumps at v = 0. `None` when it has no stick (a smooth law, or already the plain sign), so the
@@ -373,6 +134,18 @@ pub fn sign_preset(p: &Preset) -> Option<Preset> {
     })
 }
 
+/// Fig. 14 under the friction force of the paper's text (Ft = 0.8 N) rather than its caption's
+/// (0.3 N), named [`doc::FIG14_TEXT`].
+pub fn fig14_text_reading() -> Result<Preset, crate::preset::PresetError> {
+    let mut p = Preset::load("fig14", &[("ft".to_string(), "0.8".to_string())])?;
+    p.name = doc::FIG14_TEXT.into();
+    p.title = p
+        .title
+        .replace("Ft = 0.3 N", "Ft = 0.8 N (the text's reading)");
+    p.note = "The text's reading of Fig. 14: Ft = 0.8 N instead of the caption's 0.3 N.".into();
+    Ok(p)
+}
+
 /// Makes a preset cheap to run for tests: a sweep `accel_factor` times faster.
 pub fn quicken(p: &mut Preset, accel_factor: f64) {
     p.base.accel_rad_s2 *= accel_factor;
@@ -394,8 +167,8 @@ pub struct CurveResult {
     pub sweep: Vec<PeriodPoint>,
     /// Peaks of the sweep.
     pub sweep_peaks: [Peak; 3],
-    /// Peaks of the stepped-sine steady state.
-    pub steady: SteadyPeaks,
+    /// The steady state by harmonic balance, with its peaks.
+    pub steady: SteadyCurve,
     /// Jaggedness of each response's sweep curve.
     pub jaggedness: [f64; 3],
 }
@@ -407,6 +180,9 @@ pub struct FigureResult {
     pub preset: Preset,
     /// Its curves in member order.
     pub curves: Vec<CurveResult>,
+    /// Harmonic balance against the stepped sine at a few frequencies (none for the plain-sign
+    /// variants, whose stepped sine chatters where the periodic solution sticks).
+    pub checks: Vec<CrossCheck>,
 }
 
 impl FigureResult {
@@ -438,7 +214,16 @@ impl FigureResult {
             .map(|c| decimate(self.preset.base.model, &c.sweep, buckets))
             .collect();
         let refs: Vec<&[PeriodPoint]> = pts.iter().map(|v| v.as_slice()).collect();
-        crate::figure::from_sweeps(&self.preset, &refs, offset_mm)
+        let mut fig = crate::figure::from_sweeps(&self.preset, &refs, offset_mm);
+        let model = self.preset.base.model;
+        for (s, c) in fig.series.iter_mut().zip(&self.curves) {
+            s.steady = Some(crate::figure::SteadyLine::of(
+                model,
+                &c.steady.period_points(),
+                &c.steady.stable_flags(),
+            ));
+        }
+        fig
     }
 }
 
@@ -475,7 +260,7 @@ struct Job {
     member: usize,
 }
 
-/// Runs one curve: its sweep, the sweep's peaks, and the steady peaks around them.
+/// Runs one curve: its sweep, the sweep's peaks, and the steady-state curve.
 pub fn run_curve(
     preset: &Preset,
     member: usize,
@@ -485,7 +270,7 @@ pub fn run_curve(
     let sweep = run_typed(&m.params, Sweep::new)?;
     let model = m.params.model;
     let sp = sweep_peaks(model, &sweep);
-    let steady = steady_peaks(&m.params, &sp, plan)?;
+    let steady = steady::steady_curve(&m.params, plan.hb)?;
     let mut jag = [1.0; 3];
     for k in 0..3 {
         let v: Vec<f64> = sweep.iter().map(|p| responses(model, p)[k]).collect();
@@ -500,6 +285,21 @@ pub fn run_curve(
         steady,
         jaggedness: jag,
     })
+}
+
+/// The cross-checks of one figure's curves (see [`steady::check_frequencies`]); none for curves
+/// of the plain sign law, whose stepped sine chatters where the periodic solution sticks.
+pub fn figure_checks(
+    curves: &[CurveResult],
+    plan: &SteadyPlan,
+) -> Result<Vec<CrossCheck>, RunError> {
+    let pairs: Vec<(&Params, &SteadyCurve)> =
+        curves.iter().map(|c| (&c.params, &c.steady)).collect();
+    steady::check_frequencies(&pairs)
+        .into_iter()
+        .filter(|&(i, _)| curves[i].params.law != Law::Sign)
+        .map(|(i, f)| steady::cross_check(&curves[i].params, i, f, plan))
+        .collect()
 }
 
 /// Runs every member of every preset in one parallel pool; `on_figure(i)` is called when all
@@ -561,9 +361,13 @@ pub fn reproduce_all(
             let fig = curves
                 .into_iter()
                 .collect::<Result<Vec<_>, _>>()
-                .map(|curves| FigureResult {
-                    preset: presets[j.figure].clone(),
-                    curves,
+                .and_then(|curves| {
+                    let checks = figure_checks(&curves, plan)?;
+                    Ok(FigureResult {
+                        preset: presets[j.figure].clone(),
+                        curves,
+                        checks,
+                    })
                 });
             on_figure(j.figure, &fig);
             finished.lock().unwrap()[j.figure] = Some(fig);
@@ -590,11 +394,12 @@ pub const PEAKS_HEADER: &[&str] = &[
     "steady_peak_m",
     "sweep_minus_steady_pct",
     "steady_points",
-    "steady_unsettled",
+    "steady_unstable",
+    "steady_under_resolved",
     "jaggedness",
 ];
 
-/// `peaks.csv`: one row per curve and response.
+/// `peaks.csv`: one row per curve and response; the steady columns are the harmonic balance.
 pub fn peaks_csv(figs: &[FigureResult]) -> Vec<u8> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(PEAKS_HEADER).expect("memory");
@@ -614,9 +419,59 @@ pub fn peaks_csv(figs: &[FigureResult]) -> Vec<u8> {
                     format!("{:.4}", t.f_hz),
                     format!("{:.6e}", t.a_m),
                     format!("{:.2}", pct(s.a_m, t.a_m)),
-                    c.steady.points.to_string(),
-                    c.steady.unsettled.to_string(),
+                    c.steady.points.len().to_string(),
+                    c.steady.unstable.to_string(),
+                    c.steady.under_resolved.to_string(),
                     format!("{:.2}", c.jaggedness[k]),
+                ])
+                .expect("memory");
+            }
+        }
+    }
+    w.into_inner().expect("memory")
+}
+
+/// Header of `checks.csv`.
+pub const CHECKS_HEADER: &[&str] = &[
+    "figure",
+    "law",
+    "vary_key",
+    "value",
+    "f_hz",
+    "response",
+    "hb_m",
+    "hb_fine_m",
+    "stepped_m",
+    "hb_minus_stepped_pct",
+    "hb_minus_fine_pct",
+    "stepped_periods",
+    "stepped_settled",
+];
+
+/// `checks.csv`: harmonic balance against the stepped sine, one row per checked frequency and
+/// response.
+pub fn checks_csv(figs: &[FigureResult]) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(CHECKS_HEADER).expect("memory");
+    for fig in figs {
+        let names = crate::figure::response_names(fig.preset.base.model);
+        for x in &fig.checks {
+            let c = &fig.curves[x.curve];
+            for k in 0..3 {
+                w.write_record([
+                    fig.preset.name.clone(),
+                    c.params.law.name().to_string(),
+                    fig.preset.vary_key.clone().unwrap_or_default(),
+                    c.value.clone(),
+                    format!("{:.4}", x.f_hz),
+                    names[k].to_string(),
+                    format!("{:.6e}", x.hb_m[k]),
+                    format!("{:.6e}", x.hb_fine_m[k]),
+                    format!("{:.6e}", x.stepped_m[k]),
+                    format!("{:.3}", pct(x.hb_m[k], x.stepped_m[k])),
+                    format!("{:.3}", pct(x.hb_m[k], x.hb_fine_m[k])),
+                    x.periods.to_string(),
+                    u8::from(x.settled).to_string(),
                 ])
                 .expect("memory");
             }
@@ -634,13 +489,13 @@ pub fn pct(a: f64, b: f64) -> f64 {
 pub fn peaks_table_md(fig: &FigureResult) -> String {
     let names = crate::figure::response_names(fig.preset.base.model);
     let mut s = String::from(
-        "| curve | response | sweep peak [mm] at f [Hz] | steady peak [mm] at f [Hz] | sweep vs steady | jaggedness | steady unsettled |\n|---|---|---|---|---|---|---|\n",
+        "| curve | response | sweep peak [mm] at f [Hz] | steady peak (HB) [mm] at f [Hz] | sweep vs steady | jaggedness | HB points, unstable |\n|---|---|---|---|---|---|---|\n",
     );
     for c in &fig.curves {
         for k in 0..3 {
             let (a, b) = (c.sweep_peaks[k], c.steady.peaks[k]);
             s.push_str(&format!(
-                "| {} | {} | {:.4} at {:.3} | {:.4} at {:.3} | {:+.1} % | {:.1} | {}/{} |\n",
+                "| {} | {} | {:.4} at {:.3} | {:.4} at {:.3} | {:+.1} % | {:.1} | {}, {} |\n",
                 c.label,
                 names[k],
                 a.a_m * 1e3,
@@ -649,49 +504,76 @@ pub fn peaks_table_md(fig: &FigureResult) -> String {
                 b.f_hz,
                 pct(a.a_m, b.a_m),
                 c.jaggedness[k],
-                c.steady.unsettled,
-                c.steady.points
+                c.steady.points.len(),
+                c.steady.unstable,
             ));
         }
+    }
+    for c in fig.curves.iter().filter(|c| c.steady.stopped.is_some()) {
+        s.push_str(&format!(
+            "\n*{}: the continuation stopped early: {}.*\n",
+            c.label,
+            c.steady.stopped.as_deref().unwrap_or_default()
+        ));
+    }
+    s
+}
+
+/// The cross-check table of one figure as Markdown (empty without checks).
+pub fn checks_table_md(fig: &FigureResult) -> String {
+    if fig.checks.is_empty() {
+        return String::new();
+    }
+    let names = crate::figure::response_names(fig.preset.base.model);
+    let mut s = format!(
+        "| curve | f [Hz] | {n0} HB / stepped [mm] | {n1} HB / stepped [mm] | {n2} HB / stepped [mm] | blades: HB vs stepped | blades: H vs 2H+1 | stepped periods |\n|---|---|---|---|---|---|---|---|\n",
+        n0 = names[0],
+        n1 = names[1],
+        n2 = names[2]
+    );
+    for x in &fig.checks {
+        let cell = |k: usize| format!("{:.4} / {:.4}", x.hb_m[k] * 1e3, x.stepped_m[k] * 1e3);
+        s.push_str(&format!(
+            "| {} | {:.3} | {} | {} | {} | {:+.3} % | {:+.3} % | {}{} |\n",
+            fig.curves[x.curve].label,
+            x.f_hz,
+            cell(0),
+            cell(1),
+            cell(2),
+            100.0 * x.blade_difference(),
+            100.0 * x.blade_refinement(),
+            x.periods,
+            if x.settled { "" } else { " (unsettled)" }
+        ));
     }
     s
 }
 
 /// `peaks.md`: every figure's peak table.
 pub fn peaks_md(figs: &[FigureResult], plan: &SteadyPlan) -> String {
-    let mut s = String::from("# Resonance peaks: sweep against stepped-sine steady state\n\n");
+    let mut s = String::from("# Resonance peaks: sweep against the steady state\n\n");
     s.push_str(&plan_text(plan));
     s.push_str("\n\n");
     for f in figs {
         s.push_str(&format!("## {} — {}\n\n", f.preset.name, f.preset.title));
         s.push_str(&peaks_table_md(f));
         s.push('\n');
+        let checks = checks_table_md(f);
+        if !checks.is_empty() {
+            s.push_str("Harmonic balance against the stepped sine:\n\n");
+            s.push_str(&checks);
+            s.push('\n');
+        }
     }
     s
 }
 
 /// How the steady peaks were found, in words.
 pub fn plan_text(plan: &SteadyPlan) -> String {
-    let fine = if plan.fine_half_hz > 0.0 {
-        format!(
-            ", then ±{} Hz at {} Hz around each coarse maximum and a parabola through the highest \
-             fine point and its neighbours",
-            plan.fine_half_hz, plan.fine_step_hz
-        )
-    } else {
-        String::new()
-    };
     format!(
-        "Steady peaks: stepped sine only near the sweep's peak of each response (±{} Hz at {} Hz{}), \
-         each frequency held until the stroboscopic amplitudes change by less than {:e} over {} \
-         windows, at most {} periods. Jaggedness: total variation of the sweep curve over that of \
-         a smooth single-peaked curve through the same first, largest and last values (1 = smooth).",
-        plan.half_width_hz,
-        plan.coarse_step_hz,
-        fine,
-        plan.tol,
-        crate::sim::steady::SETTLED_WINDOWS,
-        plan.max_periods
+        "{} Jaggedness: total variation of the sweep curve over that of a smooth single-peaked \
+         curve through the same first, largest and last values (1 = smooth).",
+        plan.text()
     )
 }
 

@@ -22,6 +22,7 @@ use nalgebra::{DMatrix, DVector};
 use self::balance::Balance;
 use super::period::{PeriodPoint, SimError};
 use super::study::Study;
+use crate::model::friction::Law;
 use crate::model::params::{ParamError, Params};
 use crate::model::system::System;
 use crate::model::topology;
@@ -71,8 +72,8 @@ pub struct HbPoint {
     pub stable: Option<bool>,
     /// Largest Floquet multiplier modulus (`NaN` when not computed).
     pub multiplier: f64,
-    /// Share of the highest harmonic in the response's energy Σ h²(a² + b²): the convergence
-    /// indicator (small when the harmonics suffice).
+    /// Share of the highest harmonic in Σ h²(a² + b²), the largest over the bodies: the
+    /// convergence indicator (small when the harmonics suffice).
     pub top_harmonic_share: f64,
     /// Newton iterations the point took.
     pub iterations: usize,
@@ -126,7 +127,14 @@ impl Hb {
     /// A run over `p`'s frequency range (f_start = f_end solves one frequency). Validates `p`.
     pub fn new(p: &Params, settings: HbSettings) -> Result<Self, ParamError> {
         p.validate()?;
-        let system = topology::build(p);
+        // The plain sign law is solved as Coulomb with true stick: its chatter is an artifact of
+        // the fixed-step RK4 that a periodic solution does not have. The stability is then that
+        // of true stick too (the event-driven integrator would chatter under the sign law).
+        let mut q = p.clone();
+        if q.law == Law::Sign {
+            q.law = Law::Coulomb;
+        }
+        let system = topology::build(&q);
         let balance = Balance::new(&system, settings.harmonics, settings.samples)?;
         let (fs, fe) = p.frequency_range_hz();
         let (omega_start, omega_end) = (TAU * fs, TAU * fe);
@@ -379,18 +387,23 @@ impl Hb {
                 }
             })
             .collect();
-        let energy = |k: usize| -> f64 {
+        // The convergence indicator: per body, the highest harmonic's share of Σ h²(a² + b²)
+        // (the kinetic energy of the harmonics); the largest over the bodies, so that a light
+        // friction element's sharp motion is not hidden behind the blades' near-sine one.
+        let energy = |k: usize, i: usize| -> f64 {
             let h = (2 * k + 1) as f64;
-            (0..n)
-                .map(|i| h * h * (x[b.index(k, i, 0)].powi(2) + x[b.index(k, i, 1)].powi(2)))
-                .sum()
+            h * h * (x[b.index(k, i, 0)].powi(2) + x[b.index(k, i, 1)].powi(2))
         };
-        let total: f64 = (0..b.harmonic_count()).map(energy).sum();
-        let top = if total > 0.0 {
-            energy(b.harmonic_count() - 1) / total
-        } else {
-            0.0
-        };
+        let top = (0..n)
+            .map(|i| {
+                let total: f64 = (0..b.harmonic_count()).map(|k| energy(k, i)).sum();
+                if total > 0.0 {
+                    energy(b.harmonic_count() - 1, i) / total
+                } else {
+                    0.0
+                }
+            })
+            .fold(0.0, f64::max);
         let (stable, multiplier) = if self.settings.stability {
             match stability::largest_multiplier(&self.system, &self.balance, x, omega, self.dt_s) {
                 Some(mu) => (Some(mu <= 1.0 + stability::MULTIPLIER_TOLERANCE), mu),
