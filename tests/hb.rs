@@ -351,3 +351,158 @@ fn floquet_multipliers_of_the_linear_couple_are_its_decay_per_period() {
         }
     }
 }
+
+#[test]
+fn hill_agrees_with_the_monodromy_on_smooth_laws() {
+    // Two independent routes to the Floquet multipliers of the same periodic solution: Hill's
+    // method (an eigenproblem in the harmonics, no time integration) and the monodromy matrix
+    // of the event-driven integrator over one period. The monodromy's error shrinks with its
+    // step (steep friction slopes need short steps), so it is taken at dt/16, and it must have
+    // moved towards Hill's value from its error at dt.
+    use blade_couple::sim::hb::{hill, stability};
+    for (model, law, rise, tol) in [
+        ("direct", "tanh", "0", 5e-6),
+        ("direct", "atan", "-0.5", 5e-5),
+        // The element (m3 = 0.01 kg) on a 1/vr = 20 s/m slope is the stiffest case.
+        ("element", "modified", "0", 5e-4),
+    ] {
+        let p = params(&[
+            ("model", model),
+            ("law", law),
+            ("vr", "0.05"),
+            ("rise", rise),
+            ("ratio", "0.7"),
+            ("f_start", "111.8"),
+            ("f_end", "113.2"),
+        ]);
+        let settings = HbSettings {
+            stability: false,
+            ..HbSettings::default()
+        };
+        let hb = Hb::new(&p, settings).unwrap();
+        let balance = hb.balance().clone();
+        let system = topology::build(&p);
+        let pts: Vec<HbPoint> = hb.map(|r| r.unwrap()).collect();
+        for q in pts.iter().step_by(pts.len() / 4 + 1) {
+            let w = TAU * q.point.f_hz;
+            let x = &q.coefficients;
+            let by_hill = hill::largest_multiplier(&system, &balance, x, w, 7).unwrap();
+            let finer = hill::largest_multiplier(&system, &balance, x, w, 15).unwrap();
+            // K = H holds the multiplier within the stability call's tolerance.
+            assert!(
+                (by_hill - finer).abs() < stability::MULTIPLIER_TOLERANCE,
+                "Hill not converged in K: {by_hill} vs {finer}"
+            );
+            let by_hill = finer;
+            let mono = |d: f64| {
+                stability::largest_multiplier(&system, &balance, x, w, p.dt_s * d).unwrap()
+            };
+            let (coarse, fine) = (mono(1.0), mono(1.0 / 16.0));
+            assert!(
+                (fine - by_hill).abs() < tol,
+                "{model} {law} rise {rise} at {:.3} Hz: Hill {by_hill:.6}, monodromy {fine:.6}",
+                q.point.f_hz
+            );
+            assert!((fine - by_hill).abs() <= (coarse - by_hill).abs() + 1e-6);
+        }
+    }
+}
+
+#[test]
+fn falling_friction_points_called_unstable_grow_away_under_time_integration() {
+    // A friction force that falls with the sliding speed (rise < 0) is a negative damping:
+    // the curve has a stretch of unstable periodic solutions. Started on the solution, the
+    // time integrator (independent of the harmonic balance) must leave an unstable one —
+    // the distance from the start after n periods grows like |μ|^n — and stay on a stable one.
+    use blade_couple::model::excitation::Chirp;
+    use blade_couple::sim::dynamics::{Pair, State};
+    use blade_couple::sim::integrator::Integrator;
+    let p = params(&[
+        ("law", "atan"),
+        ("vr", "0.05"),
+        ("rise", "-1"),
+        ("ratio", "0.5"),
+        ("f_start", "111"),
+        ("f_end", "114"),
+    ]);
+    let pts = curve(&p, HbSettings::default());
+    let unstable: Vec<&HbPoint> = pts.iter().filter(|q| q.stable == Some(false)).collect();
+    assert!(unstable.len() >= 5, "{} unstable points", unstable.len());
+    let worst = unstable
+        .iter()
+        .max_by(|a, b| a.multiplier.total_cmp(&b.multiplier))
+        .unwrap();
+    let stable = pts
+        .iter()
+        .filter(|q| q.stable == Some(true) && q.multiplier < 0.999)
+        .max_by(|a, b| a.point.amp_m[0].total_cmp(&b.point.amp_m[0]))
+        .unwrap();
+    let system = topology::build(&p);
+    let balance = Hb::new(&p, HbSettings::default())
+        .unwrap()
+        .balance()
+        .clone();
+    // The stroboscopic increment |x((n+1)T) − x(nT)| relative to the amplitude, period by
+    // period: it shrinks like |μ|^n towards a stable orbit (whatever the harmonic balance's
+    // small truncation error put into the start) and grows like |μ|^n away from an unstable one.
+    let increments = |q: &HbPoint, periods: u64| -> Vec<f64> {
+        let w = TAU * q.point.f_hz;
+        let x = &q.coefficients;
+        let mut s = State::<2>::default();
+        for i in 0..2 {
+            for k in 0..balance.harmonic_count() {
+                let h = (2 * k + 1) as f64;
+                s.y[i] += x[balance.index(k, i, 0)];
+                s.v[i] += w * h * x[balance.index(k, i, 1)];
+            }
+        }
+        let steps = ((TAU / w) / p.dt_s).ceil() as u64;
+        let chirp = Chirp {
+            theta0_rad: 0.0,
+            omega0_rad_s: w,
+            alpha_rad_s2: 0.0,
+            t0_s: 0.0,
+        };
+        let h = TAU / w / steps as f64;
+        let mut it = Integrator::<2, 1, Pair>::from_state(&system, h, chirp, s, [false]);
+        let a = q.point.amp_m[0];
+        let mut last = s;
+        (0..periods)
+            .map(|_| {
+                for _ in 0..steps {
+                    it.step();
+                }
+                let e = *it.state();
+                let d = (0..2)
+                    .map(|i| {
+                        (e.y[i] - last.y[i])
+                            .abs()
+                            .max((e.v[i] - last.v[i]).abs() / w)
+                    })
+                    .fold(0.0, f64::max);
+                last = e;
+                d / a
+            })
+            .collect()
+    };
+    // Long enough for |μ|^n = 100 on the unstable point.
+    let n = (100.0_f64.ln() / worst.multiplier.ln()).ceil() as u64;
+    let growth = |d: &[f64]| d[d.len() - 10..].iter().sum::<f64>() / d[..10].iter().sum::<f64>();
+    let up = growth(&increments(worst, n));
+    let down = growth(&increments(stable, n));
+    // Predicted: |μ|^(n − 10) over the run, 100/|μ|^10 for the unstable point.
+    let predicted = worst.multiplier.powf((n - 10) as f64);
+    assert!(
+        up > 0.3 * predicted && up < 3.0 * predicted,
+        "unstable |mu| {} at {:.3} Hz: increments grew {up:.3e}-fold over {n} periods, \
+         predicted {predicted:.3e}",
+        worst.multiplier,
+        worst.point.f_hz
+    );
+    assert!(
+        down < 0.1,
+        "stable |mu| {} at {:.3} Hz: increments changed {down:.3e}-fold",
+        stable.multiplier,
+        stable.point.f_hz
+    );
+}

@@ -9,10 +9,12 @@
 //!   resonance's half-power bandwidth b/m): predictor along the tangent, corrector on the
 //!   hyperplane normal to it, step control by Newton iterations, by the turn of the tangent and
 //!   by the change of amplitude, so a sharp (Q ≈ 1400) peak gets enough points.
-//! - [`stability`]: Floquet multipliers of every point from the event-driven integrator over
-//!   one period started on the solution.
+//! - Stability of every point from its Floquet multipliers: [`hill`]'s method for the smooth
+//!   laws, the monodromy of the event-driven integrator over one period ([`stability`]) where
+//!   contacts stick.
 
 pub mod balance;
+pub mod hill;
 pub mod stability;
 
 use std::f64::consts::TAU;
@@ -405,7 +407,20 @@ impl Hb {
             })
             .fold(0.0, f64::max);
         let (stable, multiplier) = if self.settings.stability {
-            match stability::largest_multiplier(&self.system, &self.balance, x, omega, self.dt_s) {
+            // Hill's method where the friction is smooth; the monodromy of the event-driven
+            // integrator where contacts stick.
+            let mu = if self.balance.has_stick() {
+                stability::largest_multiplier(&self.system, &self.balance, x, omega, self.dt_s)
+            } else {
+                hill::largest_multiplier(
+                    &self.system,
+                    &self.balance,
+                    x,
+                    omega,
+                    self.settings.harmonics,
+                )
+            };
+            match mu {
                 Some(mu) => (Some(mu <= 1.0 + stability::MULTIPLIER_TOLERANCE), mu),
                 None => (None, f64::NAN),
             }
