@@ -362,7 +362,7 @@ fn hill_agrees_with_the_monodromy_on_smooth_laws() {
     use blade_couple::sim::hb::{hill, stability};
     for (model, law, rise, tol) in [
         ("direct", "tanh", "0", 5e-6),
-        ("direct", "atan", "-0.5", 5e-5),
+        ("direct", "atan", "-0.5", 3e-5),
         // The element (m3 = 0.01 kg) on a 1/vr = 20 s/m slope is the stiffest case.
         ("element", "modified", "0", 5e-4),
     ] {
@@ -377,7 +377,11 @@ fn hill_agrees_with_the_monodromy_on_smooth_laws() {
         ]);
         let settings = HbSettings {
             stability: false,
-            ..HbSettings::default()
+            // Both routes linearise about the solution, so it must be converged: the steep
+            // slope of atan at vr = 0.05 needs H = 15 (at H = 7 Hill's multiplier is 1e-4 off,
+            // and moves onto the monodromy's as H grows).
+            harmonics: 15,
+            samples: 2048,
         };
         let hb = Hb::new(&p, settings).unwrap();
         let balance = hb.balance().clone();
@@ -386,8 +390,8 @@ fn hill_agrees_with_the_monodromy_on_smooth_laws() {
         for q in pts.iter().step_by(pts.len() / 4 + 1) {
             let w = TAU * q.point.f_hz;
             let x = &q.coefficients;
-            let by_hill = hill::largest_multiplier(&system, &balance, x, w, 7).unwrap();
-            let finer = hill::largest_multiplier(&system, &balance, x, w, 15).unwrap();
+            let by_hill = hill::largest_multiplier(&system, &balance, x, w, 15).unwrap();
+            let finer = hill::largest_multiplier(&system, &balance, x, w, 31).unwrap();
             // K = H holds the multiplier within the stability call's tolerance.
             assert!(
                 (by_hill - finer).abs() < stability::MULTIPLIER_TOLERANCE,

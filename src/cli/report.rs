@@ -64,7 +64,7 @@ pub struct FigureArgs {
     #[arg(long, default_value_t = 0.0)]
     pub offset: f64,
     /// Set a parameter, key=value (repeatable); overrides the preset's base values.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
+    #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
     pub set: Vec<String>,
     /// Also draw each member's steady state by harmonic balance (keys `harmonics`, `samples`)
     /// as a dashed line in its colour, dotted where unstable.
@@ -97,7 +97,7 @@ pub struct MapArgs {
     #[arg(long, default_value = "ft=0:0.6:0.05")]
     pub y: String,
     /// Fix a parameter, key=value (repeatable), e.g. model=element.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
+    #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
     pub set: Vec<String>,
     /// Output CSV; the heat map is written next to it with the image extension. With - (standard
     /// output) or a device or pipe, only the CSV is written, no heat map.

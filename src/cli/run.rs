@@ -45,7 +45,7 @@ pub struct RunArgs {
     #[arg(long)]
     preset: Option<String>,
     /// Set a parameter, key=value (repeatable); overrides the preset's base values.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
+    #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
     set: Vec<String>,
     /// The study to run.
     #[arg(long, value_enum, value_name = "STUDY", default_value = "sweep")]

@@ -377,6 +377,46 @@ impl Balance {
         (cw, sw)
     }
 
+    /// [`Balance::spectrum`] of 0/1 weights (the stuck samples), run by run: over a run of
+    /// consecutive samples j0 … j0 + L − 1 the sum of e^{iqτ_j} is the geometric series
+    /// e^{iqτ_j0}·(1 − e^{iqθL})/(1 − e^{iqθ}), θ = 2π/N, so the cost goes with the number of
+    /// stick–slip switches instead of the samples.
+    fn indicator_spectrum(&self, w: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let ns = self.samples;
+        let hs = ns / 2;
+        let nq = self.cos_q.len() / ns;
+        let mut cw = vec![0.0; nq];
+        let mut sw = vec![0.0; nq];
+        let mut j = 0;
+        while j < hs {
+            if w[j] == 0.0 {
+                j += 1;
+                continue;
+            }
+            let j0 = j;
+            while j < hs && w[j] != 0.0 {
+                j += 1;
+            }
+            let len = j - j0;
+            cw[0] += 2.0 * len as f64;
+            for q in (2..nq).step_by(2) {
+                let row = q * ns;
+                // e^{iqθ j0}, e^{iqθ L} and e^{iqθ} from the tables (L < N).
+                let (c0, s0) = (self.cos_q[row + j0], self.sin_q[row + j0]);
+                let (cl, sl) = (self.cos_q[row + len], self.sin_q[row + len]);
+                let (c1, s1) = (self.cos_q[row + 1], self.sin_q[row + 1]);
+                // (1 − e^{iqθL}) / (1 − e^{iqθ})
+                let (nr, ni) = (1.0 - cl, -sl);
+                let (dr, di) = (1.0 - c1, -s1);
+                let d2 = dr * dr + di * di;
+                let (qr, qi) = ((nr * dr + ni * di) / d2, (ni * dr - nr * di) / d2);
+                cw[q] += 2.0 * (c0 * qr - s0 * qi);
+                sw[q] += 2.0 * (c0 * qi + s0 * qr);
+            }
+        }
+        (cw, sw)
+    }
+
     /// The four weighted products Σ_j w_j f_k(τ_j) f_l(τ_j) of harmonics k and l (f = cos or
     /// sin), from the weights' spectrum by the product-to-sum identities: (cc, cs, sc, ss).
     fn products(&self, cw: &[f64], sw: &[f64], k: usize, l: usize) -> [f64; 4] {
@@ -491,10 +531,18 @@ impl Balance {
         for j in 0..hs {
             g[hs + j] = -g[j];
         }
+        // Under Coulomb friction without rise the slope vanishes on every sample: its terms are
+        // skipped.
+        let sloped = slope[..hs].iter().any(|&w| w != 0.0);
         let weighted_v: Vec<f64> = (0..hs).map(|j| slope[j] * v[j]).collect();
-        let (cw, sw) = self.spectrum(&slope);
+        let (cw, sw) = if sloped {
+            self.spectrum(&slope)
+        } else {
+            let nq = self.cos_q.len() / ns;
+            (vec![0.0; nq], vec![0.0; nq])
+        };
         let (cm, sm) = if self.stick {
-            self.spectrum(&stuck)
+            self.indicator_spectrum(&stuck)
         } else {
             (Vec::new(), Vec::new())
         };
@@ -504,11 +552,18 @@ impl Balance {
                 &self.sin_t[k * ns..(k + 1) * ns],
             );
             let (mut gc, mut gs, mut uc, mut us) = (0.0, 0.0, 0.0, 0.0);
-            for j in 0..hs {
-                gc += co[j] * g[j];
-                gs += si[j] * g[j];
-                uc += co[j] * weighted_v[j];
-                us += si[j] * weighted_v[j];
+            if sloped {
+                for j in 0..hs {
+                    gc += co[j] * g[j];
+                    gs += si[j] * g[j];
+                    uc += co[j] * weighted_v[j];
+                    us += si[j] * weighted_v[j];
+                }
+            } else {
+                for j in 0..hs {
+                    gc += co[j] * g[j];
+                    gs += si[j] * g[j];
+                }
             }
             // Both halves of the period contribute alike.
             let (gc, gs, uc, us) = (2.0 * gc, 2.0 * gs, 2.0 * uc, 2.0 * us);
@@ -641,5 +696,38 @@ impl Balance {
             friction += g.iter().zip(&v).map(|(g, v)| g * v).sum::<f64>() * dt;
         }
         [input, viscous, friction]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::params::Params;
+    use crate::model::topology;
+
+    #[test]
+    fn the_run_by_run_spectrum_of_stuck_samples_is_the_sample_sum() {
+        let b = Balance::new(&topology::build(&Params::default()), 7, 64).unwrap();
+        // Runs touching the first and the last sample of the half period, and single samples.
+        let pattern = |j: usize| [0..3, 7..8, 12..20, 29..32].iter().any(|r| r.contains(&j));
+        let w: Vec<f64> = (0..64)
+            .map(|j| f64::from(u8::from(pattern(j % 32))))
+            .collect();
+        let (c1, s1) = b.spectrum(&w);
+        let (c2, s2) = b.indicator_spectrum(&w);
+        for q in 0..c1.len() {
+            assert!(
+                (c1[q] - c2[q]).abs() < 1e-12,
+                "cos q = {q}: {} vs {}",
+                c1[q],
+                c2[q]
+            );
+            assert!(
+                (s1[q] - s2[q]).abs() < 1e-12,
+                "sin q = {q}: {} vs {}",
+                s1[q],
+                s2[q]
+            );
+        }
     }
 }

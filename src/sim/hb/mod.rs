@@ -92,8 +92,9 @@ const MAX_NEWTON: usize = 40;
 const MAX_CORRECTOR: usize = 12;
 const MIN_STEP: f64 = 1e-7;
 const MAX_TURN_COS: f64 = 0.984_807_753; // cos 10°
-const MAX_AMPLITUDE_CHANGE: f64 = 0.05;
+const MAX_AMPLITUDE_CHANGE: f64 = 0.1;
 const TURN_FREE_STEP: f64 = 0.05;
+const GROW_TURN_COS: f64 = 0.996_194_698; // cos 5°
 
 /// A harmonic-balance run over `p`'s band; a [`Study`] (one unit of work = one continuation
 /// step) and an iterator of points in continuation order.
@@ -107,6 +108,10 @@ pub struct Hb {
     y: DVector<f64>,
     /// Unit tangent in scaled unknowns.
     tangent: DVector<f64>,
+    /// Unit secant of the last accepted step in scaled unknowns (zero before the first): the
+    /// turn of the curve is measured secant to secant, which the tangent's jitter at stick–slip
+    /// corners does not disturb.
+    secant: DVector<f64>,
     /// Scale of each unknown (displacements, then Ω).
     scale: DVector<f64>,
     step: f64,
@@ -176,6 +181,7 @@ impl Hb {
             dt_s: p.dt_s,
             y: DVector::zeros(m + 1),
             tangent: DVector::zeros(m + 1),
+            secant: DVector::zeros(m + 1),
             scale,
             step: 0.5,
             omega_start,
@@ -501,14 +507,21 @@ impl Hb {
                 self.step *= 0.5;
                 continue;
             };
-            // The turn of the curve over the step, measured by the secant against the tangent
-            // it started from: the tangent itself jumps a little wherever a sample of a stick
-            // law changes between stick and slip, the secant does not.
+            // The turn of the curve over the step, measured by this step's secant against the
+            // last one (against the tangent on the first step): the tangent itself jumps a
+            // little wherever a sample of a stick law changes between stick and slip, the
+            // secants do not.
             let mut secant = DVector::zeros(m + 1);
             for c in 0..=m {
                 secant[c] = (s.y[c] - self.y[c]) / self.scale[c];
             }
-            let turn = secant.dot(&self.tangent) / secant.norm().max(1e-300);
+            let secant = &secant / secant.norm().max(1e-300);
+            let reference = if self.secant.norm() > 0.0 {
+                &self.secant
+            } else {
+                &self.tangent
+            };
+            let turn = secant.dot(reference);
             let new_amp = self.amplitude(&s.y);
             let change = (new_amp - old_amp).abs() / old_amp.max(new_amp).max(1e-300);
             // (At steps below TURN_FREE_STEP the turn is not judged: the curve of a stick law
@@ -535,9 +548,10 @@ impl Hb {
                 };
             }
             self.tangent = t_new;
+            self.secant = secant;
             self.y = s.y.clone();
             if s.iterations <= 4
-                && (turn > 0.999 || self.step <= TURN_FREE_STEP)
+                && (turn > GROW_TURN_COS || self.step <= TURN_FREE_STEP)
                 && change < 0.5 * MAX_AMPLITUDE_CHANGE
             {
                 self.step = (self.step * 1.6).min(20.0);
