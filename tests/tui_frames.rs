@@ -75,16 +75,8 @@ fn element_model() {
     press(&mut a, 'm');
     d.run_for(&mut a, 6.0);
     let s = screen(&render(&a, 120, 40));
-    for k in [
-        "friction element",
-        "m3",
-        "k3",
-        "ft1",
-        "ft2",
-        "y3",
-        "a3",
-        "before",
-    ] {
+    // a3 has its own axis (key `a`, see friction_element_a3_on_its_own_axis).
+    for k in ["friction element", "m3", "k3", "ft1", "ft2", "y3", "before"] {
         assert!(s.contains(k), "{k} missing:\n{s}");
     }
     insta::assert_snapshot!(s);
@@ -116,10 +108,17 @@ fn fig06_finished() -> App {
 #[test]
 fn finished_preset_family_120x40() {
     let s = screen(&render(&fig06_finished(), 120, 40));
-    assert!(
-        s.contains("ratio = ━1 ━0.9 ━0.8 ━0.7 ━0.6 ━━0.5"),
-        "legend names the six ratios:\n{s}"
-    );
+    // The read-out table names the six ratios, each with its peak.
+    for r in [
+        "━━ 1 ",
+        "━━ 0.9 ",
+        "━━ 0.8 ",
+        "━━ 0.7 ",
+        "━━ 0.6 ",
+        "━━ 0.5 ",
+    ] {
+        assert!(s.contains(r), "{r} missing:\n{s}");
+    }
     assert!(s.contains("fig06 run 6/6") && s.contains("finished"), "{s}");
     insta::assert_snapshot!(s);
 }
@@ -127,7 +126,8 @@ fn finished_preset_family_120x40() {
 #[test]
 fn finished_preset_family_80x24() {
     let s = screen(&render(&fig06_finished(), 80, 24));
-    assert!(s.contains("ratio = ━1 ━0.9 ━0.8 ━0.7 ━0.6 ━━0.5"), "{s}");
+    // At 80x24 the table keeps the newest rows and counts the rest.
+    assert!(s.contains("━━ 0.5 ") && s.contains(" more"), "{s}");
     insta::assert_snapshot!(s);
 }
 
@@ -144,7 +144,8 @@ fn typed_value_rejected() {
     assert_eq!(
         a.mode,
         InputMode::Input {
-            text: "-0.3".into()
+            text: "-0.3".into(),
+            selected: false
         }
     );
     assert_eq!((a.params.ft_n[0], a.run_id), (0.3, run), "nothing changed");
@@ -182,15 +183,25 @@ fn ascii_and_no_color_element_with_kept_curve() {
             .all(|c| c.fg == Color::Reset && c.bg == Color::Reset)
     );
     assert!(buf.content().iter().all(|c| c.symbol().is_ascii()));
-    // Without colour, kept curves are drawn with their digit, and the legend names it.
+    // Without colour, kept curves are drawn with their digit, and the read-out table (the
+    // legend) names it.
     let s = screen(&t);
-    // In one line ("1:model = direct") or in a box ("1: model = direct").
-    let named = |digit: &str, label: &str| {
-        s.contains(&format!("{digit}:{label}")) || s.contains(&format!("{digit}: {label}"))
-    };
-    assert!(named("1", "model = direct") && named("2", "before"), "{s}");
-    // The steady-state curves: '+' stable, 'x' unstable, both named in the legend.
-    assert!(named("+", "steady (HB)") && named("x", "unstable"), "{s}");
+    assert!(
+        s.contains("11 direct") && s.contains("22 before direct"),
+        "{s}"
+    );
+    // The steady-state curves: '+' stable, 'x' unstable, both named in the bottom border.
+    assert!(s.contains("++ steady (HB)"), "{s}");
+    assert!(
+        s.contains("+: steady (HB)") && s.contains("x: unstable"),
+        "{s}"
+    );
+    // a1 and a2 are told apart by their line, named there too; the ASCII swatch of a line is
+    // "==", which cannot read as a minus sign.
+    assert!(
+        s.contains("a1 solid  a2 dashed") && s.contains("== element"),
+        "{s}"
+    );
     assert!(s.contains("+++") && s.contains("xxx"), "{s}");
     assert!(
         s.contains("2222"),
@@ -206,5 +217,164 @@ fn preset_picker() {
     a.update(Action::SelectNext);
     let s = screen(&render(&a, 80, 24));
     assert!(s.contains("fig05") && s.contains("fig14"), "{s}");
+    insta::assert_snapshot!(s);
+}
+
+/// The demo played to the end: three sweeps (ls/lr = 1, 0.75, 0.5), the first two kept.
+fn demo_finished() -> App {
+    let mut a = app("demo", &[]);
+    SyncDriver::new().run_to_end(&mut a);
+    assert_eq!(a.kept.len(), 2);
+    a
+}
+
+/// The text of the current curve's `a1` (in mm) at `f`, as the read-out prints it.
+fn a1_at(a: &App, f: f64) -> f64 {
+    let s: Vec<(f64, f64)> = a
+        .current
+        .points
+        .iter()
+        .map(|p| (p.f_hz, p.amp_m[0] * 1e3))
+        .collect();
+    blade_couple::tui::view::value_at(&s, f).unwrap()
+}
+
+#[test]
+fn cursor_with_readouts() {
+    let mut a = demo_finished();
+    // The first press shows the cursor mid-band, each further one moves it 1 % of the band.
+    for _ in 0..5 {
+        press(&mut a, '.');
+    }
+    let f = a.view.cursor_hz.unwrap();
+    assert!((f - 112.56).abs() < 1e-9, "{f}");
+    let s = screen(&render(&a, 120, 40));
+    assert!(s.contains("cursor 112.560 Hz"), "{s}");
+    // The current curve's row (ls/lr = 0.5) reads a1 at the cursor and its peak.
+    let row = s
+        .lines()
+        .find(|l| l.contains("0.5 ") && l.contains('│') && l.contains("112."))
+        .unwrap_or_else(|| panic!("no 0.5 row:\n{s}"));
+    let v = blade_couple::tui::axis::value_text(a1_at(&a, f));
+    assert!(row.contains(&v), "{v} not in {row}");
+    let (pf, pa) = a
+        .current
+        .points
+        .iter()
+        .map(|p| (p.f_hz, p.amp_m[0] * 1e3))
+        .max_by(|x, y| x.1.total_cmp(&y.1))
+        .unwrap();
+    let peak = format!("{} {pf:.2}", blade_couple::tui::axis::value_text(pa));
+    assert!(row.contains(&peak), "{peak} not in {row}");
+    insta::assert_snapshot!(s);
+}
+
+#[test]
+fn log_axis() {
+    let mut a = demo_finished();
+    press(&mut a, 'g');
+    let s = screen(&render(&a, 120, 40));
+    assert!(s.contains("a1 a2 [dB re 1 mm]"), "{s}");
+    // Round dB ticks: some multiple of 10 below 0 dB is labelled.
+    assert!(s.contains("-20") || s.contains("-30"), "{s}");
+    insta::assert_snapshot!(s);
+}
+
+#[test]
+fn zoom_around_the_cursor() {
+    let mut a = demo_finished();
+    press(&mut a, '.');
+    let run = a.run_id;
+    press(&mut a, 'z');
+    let (lo, hi) = a.view.zoom_hz.unwrap();
+    assert!((hi - lo - 0.375).abs() < 1e-9);
+    assert_eq!(a.run_id, run, "zooming does not restart the run");
+    let s = screen(&render(&a, 120, 40));
+    assert!(s.contains("zoom (Z: whole band)"), "{s}");
+    // Tick labels are inside the zoomed band (112.3125 .. 112.6875).
+    let ticks = s.lines().find(|l| l.contains("f [Hz]│")).unwrap();
+    assert!(
+        ticks.contains("112.40") && ticks.contains("112.60"),
+        "{ticks}"
+    );
+    assert!(
+        !ticks.contains("111.75") && !ticks.contains("113.00"),
+        "{ticks}"
+    );
+    insta::assert_snapshot!(s);
+}
+
+#[test]
+fn friction_element_a3_on_its_own_axis() {
+    let mut a = app("demo", &[("model", "element")]);
+    SyncDriver::new().run_for(&mut a, 20.0);
+    press(&mut a, 'a');
+    let s = screen(&render(&a, 120, 40));
+    // a3 is tens of µm: drawn on a µm axis, its peak read in µm.
+    assert!(s.contains("a3 [µm]"), "{s}");
+    let peak_um = a
+        .current
+        .points
+        .iter()
+        .map(|p| p.amp_m[2] * 1e6)
+        .fold(0.0, f64::max);
+    assert!(peak_um > 1.0 && peak_um < 500.0, "{peak_um}");
+    let v = blade_couple::tui::axis::value_text(peak_um);
+    assert!(s.contains(&v), "{v}:\n{s}");
+    insta::assert_snapshot!(s);
+}
+
+#[test]
+fn legend_leaves_a_peak_in_the_top_right_free() {
+    // The band ends just past the resonance (112.54 Hz): the peak is at the top right.
+    let mut a = app("demo", &[("f_start", "111.3"), ("f_end", "112.6")]);
+    SyncDriver::new().run_to_end(&mut a);
+    let t = render(&a, 120, 40);
+    let s = screen(&t);
+    // The top rows of the response plot, right quarter: the curve's peak is drawn there.
+    let lines: Vec<&str> = s.lines().collect();
+    let top = lines
+        .iter()
+        .position(|l| l.contains("a1 a2 [mm]"))
+        .expect("response plot");
+    let braille = |l: &str| {
+        let cells: Vec<char> = l.chars().collect();
+        cells[cells.len() * 3 / 4..]
+            .iter()
+            .any(|c| ('\u{2801}'..='\u{28ff}').contains(c))
+    };
+    assert!(
+        lines[top + 1..top + 4].iter().any(|l| braille(l)),
+        "peak not drawn in the top right:\n{s}"
+    );
+    insta::assert_snapshot!(s);
+}
+
+#[test]
+fn footer_message_at_80x24_keeps_help_and_quit() {
+    let mut a = demo_at_6s();
+    press(&mut a, 's');
+    let s = screen(&render(&a, 80, 24));
+    let footer = s.lines().last().unwrap();
+    assert!(footer.contains("steady (HB) curve hidden"), "{footer}");
+    assert!(
+        footer.contains("? help") && footer.contains("q quit"),
+        "{footer}"
+    );
+    press(&mut a, 'j');
+    let s = screen(&render(&a, 80, 24));
+    assert!(!s.contains("curve hidden"), "the next key clears it");
+    insta::assert_snapshot!(s);
+}
+
+#[test]
+fn quit_confirmation() {
+    let mut a = demo_at_6s();
+    press(&mut a, 'c');
+    press(&mut a, 'q');
+    assert!(a.confirm_quit && !a.should_quit);
+    let s = screen(&render(&a, 80, 24));
+    assert!(s.contains("Quit and lose 1 kept curve?"), "{s}");
+    assert!(s.lines().last().unwrap().contains("q/y quit"), "{s}");
     insta::assert_snapshot!(s);
 }

@@ -13,6 +13,7 @@ use super::curves::{Curve, Family};
 use super::display::DisplayOptions;
 use super::protocol::{Command, Report, Sample, Tagged};
 use super::stepping::visible_specs;
+use super::view::ChartView;
 
 // src/cli.rs (not the explorer's) imports the marker by this path; it can move to
 // `tui::display::MarkerChoice` and this re-export go.
@@ -49,8 +50,10 @@ pub enum InputMode {
     Normal,
     /// Typing an exact value for the selected parameter.
     Input {
-        /// What was typed.
+        /// What was typed (at first the current value).
         text: String,
+        /// Whether `text` is selected: the next character replaces it, Backspace clears it.
+        selected: bool,
     },
     /// The preset list with the highlighted entry.
     Presets {
@@ -78,7 +81,11 @@ pub const SPEED_STEPS: &[Option<f64>] = &[
     Some(500.0),
     None,
 ];
-const DEFAULT_SPEED_INDEX: usize = 6;
+/// The default: 10× real time, so the demo's three sweeps (37.7 s simulated each) are drawn
+/// in about 11 s; `1` switches to real time.
+pub const DEFAULT_SPEED_INDEX: usize = 9;
+/// Index of 1× real time in [`SPEED_STEPS`].
+pub const REAL_TIME_INDEX: usize = 6;
 /// Demo mode plays at this speed so a whole figure takes tens of seconds.
 const DEMO_SPEED_INDEX: usize = 10;
 /// Kept curves beyond this drop the oldest.
@@ -121,8 +128,15 @@ pub struct App {
     pub demo: bool,
     /// Rejection of the last change, shown in place under the selected parameter.
     pub param_error: Option<String>,
-    /// One-line message in the footer (export file name, …).
+    /// One-line message in the footer (export file name, …); cleared by the next key, and by
+    /// the run loop a few seconds after it appeared.
     pub message: Option<String>,
+    /// Counts the messages set, so the run loop can tell a new one from an old one.
+    pub message_seq: u64,
+    /// Quitting would lose kept curves: asking once (q or y quits, any other key stays).
+    pub confirm_quit: bool,
+    /// Cursors, zoom, amplitude scale and responses of the charts.
+    pub view: ChartView,
     /// Excitation frequency [Hz] (from the worker).
     pub frequency_hz: f64,
     /// Simulated time [s].
@@ -167,6 +181,9 @@ impl App {
             demo: false,
             param_error: None,
             message: None,
+            message_seq: 0,
+            confirm_quit: false,
+            view: ChartView::default(),
             frequency_hz: 0.0,
             sim_time_s: 0.0,
             progress: 0.0,
@@ -220,6 +237,27 @@ impl App {
             self.params.blade_ratio(),
             std::f64::consts::TAU * self.frequency_hz.max(1e-9),
         )
+    }
+
+    /// Shows `msg` in the footer.
+    pub fn say(&mut self, msg: impl Into<String>) {
+        self.message = Some(msg.into());
+        self.message_seq += 1;
+    }
+
+    /// The whole frequency band of the curves on the chart [Hz] (what zooming narrows).
+    pub fn full_band(&self) -> (f64, f64) {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for c in self.curves() {
+            let (a, b) = c.params.frequency_range_hz();
+            lo = lo.min(a.min(b));
+            hi = hi.max(a.max(b));
+        }
+        if hi > lo {
+            (lo, hi)
+        } else {
+            (lo - 0.5, lo + 0.5)
+        }
     }
 
     fn keep(&mut self, c: Curve) {
@@ -404,7 +442,7 @@ mod tests {
         let f = a.family.as_ref().unwrap();
         assert_eq!((f.name.as_str(), f.index, f.count), ("demo", 0, 3));
         assert_eq!(started_params(&a).unwrap().blade_ratio(), 1.0);
-        assert!(matches!(a.commands[0], Command::SetSpeed(Some(1.0))));
+        assert!(matches!(a.commands[0], Command::SetSpeed(Some(10.0))));
     }
 
     #[test]

@@ -9,6 +9,7 @@ use crate::sim::PeriodPoint;
 
 use super::protocol::SteadyPoint;
 use super::stepping::HIDDEN_KEYS;
+use super::view::{Response, peak};
 
 /// One response curve: the parameters it ran with and its period points, and the steady-state
 /// (harmonic-balance) curve of the same parameters.
@@ -18,8 +19,6 @@ pub struct Curve {
     pub params: Params,
     /// Amplitude points as they came from the engine (exported as is).
     pub points: Vec<PeriodPoint>,
-    /// a1, a2, a3 against f: (f [Hz], a [mm]), for the chart.
-    pub series_mm: [Vec<(f64, f64)>; 3],
     /// The steady-state curve, in continuation order (may turn back at folds).
     pub steady: Vec<SteadyPoint>,
     /// Whether the steady-state curve is complete.
@@ -32,7 +31,6 @@ impl Curve {
         Self {
             params,
             points: Vec::new(),
-            series_mm: Default::default(),
             steady: Vec::new(),
             steady_finished: false,
         }
@@ -43,23 +41,22 @@ impl Curve {
     }
     /// Appends one period point.
     pub(super) fn push(&mut self, p: PeriodPoint) {
-        for i in 0..3 {
-            self.series_mm[i].push((p.f_hz, p.amp_m.get(i).copied().unwrap_or(0.0) * 1e3));
-        }
         self.points.push(p);
     }
 
-    /// The steady-state curve of body `i` cut into stretches of one stability, each as
-    /// (stable, [(f [Hz], a [mm])]); neighbouring stretches share their boundary point so the
-    /// line stays whole. A point of unknown stability counts as stable.
-    pub fn steady_stretches(&self, i: usize) -> Vec<(bool, Vec<(f64, f64)>)> {
+    /// The sweep's points of `r`: (f [Hz], value [m]).
+    pub fn series(&self, r: Response) -> Vec<(f64, f64)> {
+        self.points.iter().map(|p| (p.f_hz, r.of(p))).collect()
+    }
+
+    /// The steady-state curve of `r` [m] cut into stretches of one stability, each as
+    /// (stable, [(f [Hz], value [m])]); neighbouring stretches share their boundary point so
+    /// the line stays whole. A point of unknown stability counts as stable.
+    pub fn steady_stretches(&self, r: Response) -> Vec<(bool, Vec<(f64, f64)>)> {
         let mut out: Vec<(bool, Vec<(f64, f64)>)> = Vec::new();
         for p in &self.steady {
             let stable = p.stable != Some(false);
-            let xy = (
-                p.point.f_hz,
-                p.point.amp_m.get(i).copied().unwrap_or(0.0) * 1e3,
-            );
+            let xy = (p.point.f_hz, r.of(&p.point));
             match out.last_mut() {
                 Some((s, v)) if *s == stable => v.push(xy),
                 Some((_, v)) => {
@@ -72,17 +69,17 @@ impl Curve {
         out
     }
 
-    /// The peak of body `i` on the steady-state curve: (f [Hz], a [mm]).
-    pub fn steady_peak(&self, i: usize) -> Option<(f64, f64)> {
+    /// The whole steady-state curve of `r`: (f [Hz], value [m]) in continuation order.
+    pub fn steady_series(&self, r: Response) -> Vec<(f64, f64)> {
         self.steady
             .iter()
-            .map(|p| {
-                (
-                    p.point.f_hz,
-                    p.point.amp_m.get(i).copied().unwrap_or(0.0) * 1e3,
-                )
-            })
-            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|p| (p.point.f_hz, r.of(&p.point)))
+            .collect()
+    }
+
+    /// The peak of body `i` on the steady-state curve: (f [Hz], a [mm]).
+    pub fn steady_peak(&self, i: usize) -> Option<(f64, f64)> {
+        peak(&self.steady_series(Response::Body(i))).map(|(f, a)| (f, a * 1e3))
     }
 }
 

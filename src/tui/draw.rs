@@ -7,7 +7,8 @@ use ratatui::layout::{Constraint, Layout};
 
 use super::app::{App, InputMode};
 use super::panels::{
-    Footer, HelpOverlay, HistoryChart, ParamPanel, PresetPicker, ResponseChart, StatusBar, TooSmall,
+    Footer, HelpOverlay, HistoryChart, ParamPanel, PresetPicker, QuitQuestion, ResponseChart,
+    StatusBar, TooSmall,
 };
 use super::theme::Theme;
 
@@ -29,7 +30,7 @@ pub fn draw(frame: &mut Frame, app: &App) {
     } else {
         let status = StatusBar::new(app, &theme);
         let [status_area, body, footer_area] = Layout::vertical([
-            Constraint::Length(status.height(area.width)),
+            Constraint::Length(StatusBar::height(area.width)),
             Constraint::Fill(1),
             Constraint::Length(1),
         ])
@@ -49,6 +50,9 @@ pub fn draw(frame: &mut Frame, app: &App) {
         }
         if let InputMode::Presets { selected } = app.mode {
             frame.render_widget(PresetPicker::new(app, &theme, selected), area);
+        }
+        if app.confirm_quit {
+            frame.render_widget(QuitQuestion::new(app, &theme), area);
         }
     }
     if !theme.unicode {

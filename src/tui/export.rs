@@ -1,28 +1,58 @@
-//! The explorer's CSV export: every curve on the chart, in the engine's amplitude columns.
+//! The explorer's CSV export: every curve on the chart, in the command line's amplitude
+//! columns for the model (`arel_m` for direct contact; a3 and each contact for the element),
+//! and a file name that is never taken twice.
+
+use std::path::{Path, PathBuf};
+
+use crate::export::csv::{amplitude_header, amplitude_row};
+use crate::model::params::Model;
 
 use super::curves::{Curve, curve_labels};
 
 /// CSV of `curves` (the kept ones, the ghost and the current one, as on the chart), units in
-/// the column names.
+/// the column names. The columns are `run`'s for the model; when direct-contact and element
+/// curves are exported together, the element's, with the fields direct contact has not (a3,
+/// the second contact, phase 3) left empty.
 pub fn curves_csv(curves: &[&Curve]) -> Vec<u8> {
     let labels = curve_labels(&curves.iter().map(|c| &c.params).collect::<Vec<_>>());
+    let element = curves.iter().any(|c| c.params.model == Model::Element);
     let mut w = csv::Writer::from_writer(Vec::new());
-    // The engine's element columns for every curve (a3 and contact 2 are zero for direct contact).
     let mut header = vec!["curve", "label", "model"];
-    header.extend(crate::export::csv::amplitude_header(true, false));
+    header.extend(amplitude_header(element, false));
     w.write_record(&header).expect("memory");
     for (i, (c, label)) in curves.iter().zip(&labels).enumerate() {
+        let direct_among_element = element && c.params.model == Model::Direct;
         for p in &c.points {
             let mut row = vec![
                 (i + 1).to_string(),
                 label.clone(),
                 c.params.model.name().to_string(),
             ];
-            row.extend(crate::export::csv::amplitude_row(p, true));
+            if direct_among_element {
+                // f, a1, a2, a3, arel1, arel2, phase1..3 from the direct columns.
+                let d = amplitude_row(p, false);
+                row.extend([&d[0], &d[1], &d[2]].map(String::clone));
+                row.extend([String::new(), d[3].clone(), String::new()]);
+                row.extend([d[4].clone(), d[5].clone(), String::new()]);
+            } else {
+                row.extend(amplitude_row(p, element));
+            }
             w.write_record(&row).expect("memory");
         }
     }
     w.into_inner().expect("memory")
+}
+
+/// `dir/blade-couple-curves-<secs>.csv`, or with `-2`, `-3`, … the first name not taken.
+pub fn free_path(dir: &Path, secs: u64) -> PathBuf {
+    let base = format!("blade-couple-curves-{secs}");
+    let mut p = dir.join(format!("{base}.csv"));
+    let mut n = 2;
+    while p.exists() {
+        p = dir.join(format!("{base}-{n}.csv"));
+        n += 1;
+    }
+    p
 }
 
 #[cfg(test)]
@@ -31,32 +61,61 @@ mod tests {
     use crate::model::params::Params;
     use crate::sim::PeriodPoint;
 
-    #[test]
-    fn csv_has_units_and_one_row_per_point() {
-        let mut kept = Curve::new(Params::default());
-        kept.push(PeriodPoint {
+    fn point() -> PeriodPoint {
+        PeriodPoint {
             f_hz: 112.0,
             t_s: 1.0,
-            amp_m: vec![1e-3, 1e-3, 0.0],
-            arel_m: vec![0.0; 2],
+            amp_m: vec![1e-3, 1e-3, 2e-5],
+            arel_m: vec![5e-4, 3e-4],
             phase_deg: vec![0.0; 3],
-        });
+        }
+    }
+
+    #[test]
+    fn direct_contact_has_the_cli_columns() {
+        let mut kept = Curve::new(Params::default());
+        kept.push(point());
         // A kept copy of the current curve: two curves alike, so no labels.
         let current = kept.clone();
         let text = String::from_utf8(curves_csv(&[&kept, &current])).unwrap();
         let mut lines = text.lines();
         assert_eq!(
             lines.next().unwrap(),
-            "curve,label,model,f_hz,a1_m,a2_m,a3_m,arel1_m,arel2_m,phase1_deg,phase2_deg,phase3_deg"
+            "curve,label,model,f_hz,a1_m,a2_m,arel_m,phase1_deg,phase2_deg"
         );
         assert_eq!(
             lines.next().unwrap(),
-            "1,,direct,112.000000,1e-3,1e-3,0e0,0e0,0e0,0.000,0.000,0.000"
+            "1,,direct,112.000000,1e-3,1e-3,5e-4,0.000,0.000"
         );
-        assert_eq!(
-            lines.next().unwrap(),
-            "2,,direct,112.000000,1e-3,1e-3,0e0,0e0,0e0,0.000,0.000,0.000"
+        assert_eq!(lines.count(), 1);
+    }
+
+    #[test]
+    fn mixed_models_leave_what_direct_contact_has_not_empty() {
+        let mut direct = Curve::new(Params::default());
+        direct.push(point());
+        let mut p = Params::default();
+        p.set("model", "element").unwrap();
+        let mut element = Curve::new(p);
+        element.push(point());
+        let text = String::from_utf8(curves_csv(&[&direct, &element])).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert!(lines[0].ends_with("a3_m,arel1_m,arel2_m,phase1_deg,phase2_deg,phase3_deg"));
+        assert!(
+            lines[1].ends_with(",112.000000,1e-3,1e-3,,5e-4,,0.000,0.000,"),
+            "{}",
+            lines[1]
         );
-        assert_eq!(lines.count(), 0);
+        assert!(lines[2].ends_with(",112.000000,1e-3,1e-3,2e-5,5e-4,3e-4,0.000,0.000,0.000"));
+    }
+
+    #[test]
+    fn a_taken_name_gets_a_number() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = free_path(dir.path(), 7);
+        assert!(a.ends_with("blade-couple-curves-7.csv"));
+        std::fs::write(&a, "x").unwrap();
+        let b = free_path(dir.path(), 7);
+        assert!(b.ends_with("blade-couple-curves-7-2.csv"));
     }
 }

@@ -49,14 +49,40 @@ pub enum Action {
     CycleSignals,
     /// Open or close the help overlay.
     ToggleHelp,
-    /// Quit (q, Esc).
+    /// Move the cursor of the focused chart right (fine).
+    CursorRight,
+    /// Move it left (fine).
+    CursorLeft,
+    /// Move it right (coarse).
+    CursorRightCoarse,
+    /// Move it left (coarse).
+    CursorLeftCoarse,
+    /// Move the cursor between the response chart and the time history.
+    CursorFocus,
+    /// Zoom into the frequency band around the cursor.
+    ZoomIn,
+    /// Back to the whole band.
+    ZoomOut,
+    /// Linear / logarithmic (dB re 1 mm) amplitude axis.
+    ToggleLogAxis,
+    /// Next set of responses on the chart: blades, element, relative displacement.
+    CycleResponses,
+    /// 1× real time, or back to the default speed.
+    RealTime,
+    /// Esc: closes what is open; never quits.
+    Dismiss,
+    /// Quit (q); asks once when kept curves would be lost.
     Quit,
+    /// Confirms a quit question (y).
+    ConfirmQuit,
     /// Ctrl-C: quits from any mode.
     ForceQuit,
     /// A typed character (input mode).
     InputChar(char),
     /// Backspace (input mode).
     InputBackspace,
+    /// An arrow, Home or End while typing: keeps the text, no longer selected.
+    InputKeep,
     /// Enter in input mode or the preset list.
     Accept,
     /// Esc in input mode or the preset list.
@@ -137,6 +163,7 @@ pub static KEY_TABLE: &[KeyBinding] = &[
     kb(&[K::ch(' ')], "Space", Action::TogglePause, "pause / resume", Some("pause")),
     kb(&[K::ch('r')], "r", Action::Restart, "restart the sweep", None),
     kb(&[K::ch('d')], "d", Action::FlipDirection, "flip sweep direction", None),
+    kb(&[K::ch('1')], "1", Action::RealTime, "1x real time / default 10x", Some("1x")),
     kb(&[K::ch('[')], "[", Action::Slower, "slower (down to 0.01x)", Some("slower")),
     kb(&[K::ch(']')], "]", Action::Faster, "faster (up to max)", Some("faster")),
     kb(&[K::ch('c')], "c", Action::KeepCurve, "keep current curve", Some("keep")),
@@ -145,7 +172,17 @@ pub static KEY_TABLE: &[KeyBinding] = &[
     kb(&[K::ch('e')], "e", Action::ExportCsv, "export curves to CSV", Some("export")),
     kb(&[K::ch('s')], "s", Action::ToggleSteady, "steady (HB) curve on / off", Some("steady")),
     kb(&[K::ch('t')], "t", Action::CycleSignals, "time history: y, v, g", Some("signals")),
-    kb(&[K::ch('q'), K::key(KeyCode::Esc)], "q/Esc", Action::Quit, "quit", Some("quit")),
+    kb(&[K::ch(',')], ",", Action::CursorLeft, "cursor left (fine)", None),
+    kb(&[K::ch('.')], ".", Action::CursorRight, "cursor right (fine)", None),
+    kb(&[K::ch('<')], "<", Action::CursorLeftCoarse, "cursor left (coarse)", None),
+    kb(&[K::ch('>')], ">", Action::CursorRightCoarse, "cursor right (coarse)", None),
+    kb(&[K::key(KeyCode::Tab)], "Tab", Action::CursorFocus, "cursor: response / time chart", None),
+    kb(&[K::ch('z')], "z", Action::ZoomIn, "zoom in around the cursor", Some("zoom")),
+    kb(&[K::ch('Z')], "Z", Action::ZoomOut, "whole band (zoom out)", None),
+    kb(&[K::ch('g')], "g", Action::ToggleLogAxis, "amplitude axis: linear / dB", Some("log")),
+    kb(&[K::ch('a')], "a", Action::CycleResponses, "responses: blades/a3/relative", Some("resp")),
+    kb(&[K::key(KeyCode::Esc)], "Esc", Action::Dismiss, "close / cancel (never quits)", None),
+    kb(&[K::ch('q')], "q", Action::Quit, "quit (asks if curves kept)", Some("quit")),
     kb(&[K(KeyCode::Char('c'), KeyModifiers::CONTROL)], "Ctrl-C", Action::ForceQuit, "quit (always)", None),
 ];
 

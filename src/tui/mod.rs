@@ -10,6 +10,7 @@
 //! event loop, signals.
 
 pub mod app;
+pub mod axis;
 pub mod curves;
 pub mod display;
 pub mod draw;
@@ -21,10 +22,10 @@ pub mod protocol;
 pub mod scope;
 pub mod stepping;
 mod theme;
+pub mod view;
 pub mod worker;
 
 use std::io;
-use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::TryRecvError;
@@ -47,6 +48,8 @@ use worker::WorkerHandle;
 pub const MAX_FPS: u32 = 30;
 /// How long demo mode shows a finished figure before the next.
 const DEMO_HOLD: Duration = Duration::from_secs(4);
+/// How long a footer message stays (the next key clears it sooner).
+const MESSAGE_HOLD: Duration = Duration::from_secs(4);
 
 /// What to show.
 #[derive(Debug, Clone)]
@@ -103,6 +106,8 @@ fn event_loop(
     let mut draw_now = true;
     let mut last_draw = Instant::now();
     let mut finished_at: Option<Instant> = None;
+    // The message on screen and when it appeared.
+    let mut message_since: (u64, Instant) = (app.message_seq, Instant::now());
     loop {
         if hangup.load(Ordering::Relaxed) || terminal_hung_up() {
             return Ok(());
@@ -136,7 +141,15 @@ fn event_loop(
         }
         if app.export_requested {
             app.export_requested = false;
-            app.message = Some(export_csv(app));
+            let msg = export_csv(app, std::path::Path::new("."));
+            app.say(msg);
+            dirty = true;
+        }
+        // Footer messages fade after a few seconds, so the key hints come back.
+        if app.message_seq != message_since.0 {
+            message_since = (app.message_seq, Instant::now());
+        } else if app.message.is_some() && message_since.1.elapsed() >= MESSAGE_HOLD {
+            app.message = None;
             dirty = true;
         }
         if app.should_quit {
@@ -245,19 +258,25 @@ fn draw_synchronized(terminal: &mut DefaultTerminal, app: &App) -> io::Result<()
     Ok(())
 }
 
-/// Writes the curves to `blade-couple-curves-<unix s>.csv` in the working directory; returns
-/// the message for the footer.
-fn export_csv(app: &App) -> String {
+/// Writes the curves to `blade-couple-curves-<unix s>.csv` in `dir` (with `-2`, `-3`, …
+/// when that name is taken, so two exports in one second keep both); returns the message for
+/// the footer.
+fn export_csv(app: &App, dir: &std::path::Path) -> String {
     let secs = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map(|d| d.as_secs())
         .unwrap_or(0);
-    let path = PathBuf::from(format!("blade-couple-curves-{secs}.csv"));
+    let path = export::free_path(dir, secs);
     let curves = app.curves();
     let bytes = export::curves_csv(&curves);
     let curves = curves.iter().filter(|c| !c.is_empty()).count();
     match output::write(&path, &bytes) {
-        Ok(()) => format!("exported {curves} curve(s) to {}", path.display()),
-        Err(e) => format!("export to {} failed: {e}", path.display()),
+        Ok(()) => format!("exported {curves} curve(s) to {}", shown(&path)),
+        Err(e) => format!("export to {} failed: {e}", shown(&path)),
     }
+}
+
+/// A path in the working directory without its "./".
+fn shown(p: &std::path::Path) -> String {
+    p.strip_prefix(".").unwrap_or(p).display().to_string()
 }

@@ -29,11 +29,12 @@ pub fn visible_specs(model: Model) -> Vec<&'static Spec> {
         .collect()
 }
 
-/// How a number steps: fixed amounts, or a relative factor.
+/// How a number steps: by fixed amounts (fine, coarse) to their multiples, or on round values
+/// (fine: two significant digits; coarse: the 1-2-5 series).
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum StepRule {
     Linear(f64, f64),
-    Relative(f64, f64),
+    Round,
 }
 
 fn step_rule(key: &str) -> StepRule {
@@ -42,7 +43,7 @@ fn step_rule(key: &str) -> StepRule {
         "f_start" | "f_end" => StepRule::Linear(0.05, 0.5),
         "ft" | "ft1" | "ft2" | "b1" | "b2" | "rise" => StepRule::Linear(0.01, 0.1),
         "vr" | "f0" => StepRule::Linear(0.1, 1.0),
-        _ => StepRule::Relative(0.01, 0.1),
+        _ => StepRule::Round,
     }
 }
 
@@ -54,6 +55,49 @@ fn round_sig(x: f64) -> f64 {
     let e = 8 - x.abs().log10().floor() as i32;
     let s = 10f64.powi(e);
     (x * s).round() / s
+}
+
+/// One step of `v` up (`up`) or down to the next multiple of `step` (from a value off the
+/// grid, the nearest multiple that way).
+fn linear_step(v: f64, step: f64, up: bool) -> f64 {
+    let k = v / step;
+    let on_grid = (k - k.round()).abs() < 1e-6;
+    let k = match (on_grid, up) {
+        (true, true) => k.round() + 1.0,
+        (true, false) => k.round() - 1.0,
+        (false, true) => k.ceil(),
+        (false, false) => k.floor(),
+    };
+    round_sig(k * step)
+}
+
+/// One fine step of a positive `v` on values of two significant digits (0.2 → 0.21,
+/// 0.2 → 0.19, 1e-4 → 1.1e-4, 1e-4 → 9.9e-5).
+fn fine_round_step(v: f64, up: bool) -> f64 {
+    let decade = 10f64.powf(v.log10().floor());
+    let mantissa = v / decade;
+    // At the start of a decade a step down uses the finer grid of the decade below.
+    let grid = if !up && (mantissa - 1.0).abs() < 1e-9 {
+        decade / 100.0
+    } else {
+        decade / 10.0
+    };
+    linear_step(v, grid, up)
+}
+
+/// One coarse step of a positive `v` along 1, 2, 5, 10, 20, … (from a value between them,
+/// the nearest one that way).
+fn coarse_round_step(v: f64, up: bool) -> f64 {
+    let decade = 10f64.powf(v.log10().floor() - 1.0);
+    let series: Vec<f64> = (0..3)
+        .flat_map(|d| [1.0, 2.0, 5.0].map(|m| round_sig(m * decade * 10f64.powi(d))))
+        .collect();
+    let next = if up {
+        series.iter().copied().find(|s| *s > v * (1.0 + 1e-9))
+    } else {
+        series.iter().rev().copied().find(|s| *s < v * (1.0 - 1e-9))
+    };
+    next.unwrap_or(v)
 }
 
 /// The value of `key` moved `steps` fine or coarse steps, as text for [`Params::set`];
@@ -77,10 +121,16 @@ pub(super) fn stepped(params: &Params, spec: &Spec, steps: i32, coarse: bool) ->
         }
         Kind::Real { min, max, min_open } => {
             let v: f64 = now.parse().ok()?;
-            let new = match step_rule(spec.key) {
-                StepRule::Linear(f, c) => v + f64::from(steps) * if coarse { c } else { f },
-                StepRule::Relative(f, c) => v * (1.0 + if coarse { c } else { f }).powi(steps),
-            };
+            let up = steps > 0;
+            let mut new = v;
+            for _ in 0..steps.unsigned_abs() {
+                new = match step_rule(spec.key) {
+                    StepRule::Linear(f, c) => linear_step(new, if coarse { c } else { f }, up),
+                    StepRule::Round if new <= 0.0 => return None,
+                    StepRule::Round if coarse => coarse_round_step(new, up),
+                    StepRule::Round => fine_round_step(new, up),
+                };
+            }
             let new = round_sig(new).min(max);
             let new = if new < min || (min_open && new <= min) {
                 if min_open { return None } else { min }
@@ -143,5 +193,24 @@ mod tests {
         assert_eq!(format_number(2.5e-4), "2.5e-4");
         assert_eq!(format_number(0.7), "0.7");
         assert_eq!(round_sig(0.1 + 0.2), 0.3);
+    }
+
+    #[test]
+    fn steps_go_to_round_values() {
+        assert_eq!(fine_round_step(0.2, true), 0.21);
+        assert_eq!(fine_round_step(0.2, false), 0.19);
+        assert_eq!(fine_round_step(0.198, false), 0.19);
+        assert_eq!(fine_round_step(1e-4, true), 1.1e-4);
+        assert_eq!(fine_round_step(1e-4, false), 9.9e-5);
+        assert_eq!(fine_round_step(100000.0, true), 110000.0);
+        assert_eq!(coarse_round_step(0.2, true), 0.5);
+        assert_eq!(coarse_round_step(0.2, false), 0.1);
+        assert_eq!(coarse_round_step(0.25, true), 0.5);
+        assert_eq!(coarse_round_step(0.25, false), 0.2);
+        assert_eq!(coarse_round_step(1e-4, true), 2e-4);
+        assert_eq!(coarse_round_step(100.0, false), 50.0);
+        assert_eq!(linear_step(0.3, 0.01, true), 0.31);
+        assert_eq!(linear_step(1.01, 0.1, false), 1.0);
+        assert_eq!(linear_step(111.75, 0.5, true), 112.0);
     }
 }

@@ -94,7 +94,8 @@ impl Theme {
     }
     /// The line drawn as a legend swatch.
     pub fn line_glyph(&self) -> &'static str {
-        if self.unicode { "━" } else { "-" }
+        // Not "-": "-1" would read as a negative number.
+        if self.unicode { "━" } else { "=" }
     }
     /// The chart marker for `choice`; a kept curve gets `.` instead of `*` in ASCII.
     pub fn marker(&self, choice: MarkerChoice, kept: bool) -> Marker {

@@ -9,7 +9,8 @@ use crate::tui::keys::{Action, KEY_TABLE};
 use crate::tui::protocol::Command;
 use crate::tui::stepping::stepped;
 
-use super::{App, InputMode, RunState, SPEED_STEPS, Signal};
+use super::{App, DEFAULT_SPEED_INDEX, InputMode, REAL_TIME_INDEX, RunState, SPEED_STEPS, Signal};
+use crate::tui::view::{Focus, ResponseSet};
 
 impl App {
     /// Map a key to an action given the mode.
@@ -17,12 +18,23 @@ impl App {
         if ev.code == KeyCode::Char('c') && ev.modifiers.contains(KeyModifiers::CONTROL) {
             return Some(Action::ForceQuit);
         }
+        if self.confirm_quit {
+            // Asking whether to quit: q or y quits, any other key stays.
+            return Some(match ev.code {
+                KeyCode::Char('q') => Action::Quit,
+                KeyCode::Char('y') | KeyCode::Char('Y') => Action::ConfirmQuit,
+                _ => Action::Dismiss,
+            });
+        }
         match &self.mode {
             InputMode::Input { .. } => match ev.code {
                 KeyCode::Enter => Some(Action::Accept),
                 KeyCode::Esc => Some(Action::Cancel),
                 KeyCode::Backspace => Some(Action::InputBackspace),
                 KeyCode::Char(c) => Some(Action::InputChar(c)),
+                KeyCode::Left | KeyCode::Right | KeyCode::Home | KeyCode::End => {
+                    Some(Action::InputKeep)
+                }
                 _ => None,
             },
             InputMode::Presets { .. } => match ev.code {
@@ -43,11 +55,13 @@ impl App {
         }
     }
 
-    /// A key event: the action it maps to, if any, applied. Any key ends the demo.
+    /// A key event: the action it maps to, if any, applied. Any key ends the demo and clears
+    /// the footer message.
     pub fn handle_key(&mut self, ev: &KeyEvent) {
+        self.message = None;
         if self.demo {
             self.demo = false;
-            self.message = Some("demo stopped: the keys are yours".into());
+            self.say("demo stopped: the keys are yours");
         }
         if let Some(a) = self.action_for_key(ev) {
             self.update(a);
@@ -60,8 +74,17 @@ impl App {
             self.should_quit = true;
             return;
         }
+        if self.confirm_quit {
+            self.confirm_quit = false;
+            if matches!(action, Action::Quit | Action::ConfirmQuit) {
+                self.should_quit = true;
+            } else {
+                self.say("still running: nothing was lost");
+            }
+            return;
+        }
         match self.mode.clone() {
-            InputMode::Input { text } => self.update_input(action, text),
+            InputMode::Input { text, selected } => self.update_input(action, text, selected),
             InputMode::Presets { selected } => self.update_presets(action, selected),
             InputMode::Normal => self.update_normal(action),
         }
@@ -85,8 +108,17 @@ impl App {
             IncreaseCoarse => self.nudge(1, true),
             DecreaseCoarse => self.nudge(-1, true),
             StartInput => {
+                let spec = self.selected_spec();
+                let value = self.params.get(spec.key).unwrap_or_default();
+                let text = match spec.kind {
+                    crate::model::params::Kind::Real { .. } => value
+                        .parse::<f64>()
+                        .map_or(value.clone(), crate::tui::stepping::format_number),
+                    _ => value,
+                };
                 self.mode = InputMode::Input {
-                    text: String::new(),
+                    text,
+                    selected: true,
                 }
             }
             SwitchModel => {
@@ -116,6 +148,51 @@ impl App {
                 };
                 self.change("direction", other);
             }
+            RealTime => {
+                self.speed_index = if self.speed_index == REAL_TIME_INDEX {
+                    DEFAULT_SPEED_INDEX
+                } else {
+                    REAL_TIME_INDEX
+                };
+                self.commands.push(Command::SetSpeed(self.speed()));
+            }
+            CursorLeft => self.view.move_cursor(self.full_band(), -0.01),
+            CursorRight => self.view.move_cursor(self.full_band(), 0.01),
+            CursorLeftCoarse => self.view.move_cursor(self.full_band(), -0.1),
+            CursorRightCoarse => self.view.move_cursor(self.full_band(), 0.1),
+            CursorFocus => {
+                self.view.focus = match self.view.focus {
+                    Focus::Response => Focus::History,
+                    Focus::History => Focus::Response,
+                };
+                let full = self.full_band();
+                self.view.move_cursor(full, 0.0);
+                self.say(match self.view.focus {
+                    Focus::Response => "cursor keys , . < > move the response cursor",
+                    Focus::History => "cursor keys , . < > move the time-history cursor",
+                });
+            }
+            ZoomIn => {
+                self.view.zoom_in(self.full_band());
+                if let Some((lo, hi)) = self.view.zoom_hz {
+                    self.say(format!("zoom {lo:.3} - {hi:.3} Hz (Z: whole band)"));
+                }
+            }
+            ZoomOut => self.view.zoom_out(),
+            ToggleLogAxis => {
+                self.view.log_amplitude = !self.view.log_amplitude;
+                self.say(if self.view.log_amplitude {
+                    "amplitude axis in dB re 1 mm"
+                } else {
+                    "amplitude axis linear"
+                });
+            }
+            CycleResponses => {
+                self.view.responses = self.view.responses.next(self.params.model);
+                self.say(format!("showing {}", self.view.responses.describe()));
+            }
+            Dismiss => self.message = None,
+            ConfirmQuit => {}
             Slower => {
                 self.speed_index = self.speed_index.saturating_sub(1);
                 self.commands.push(Command::SetSpeed(self.speed()));
@@ -126,16 +203,16 @@ impl App {
             }
             KeepCurve => {
                 if self.current.is_empty() {
-                    self.message = Some("nothing to keep yet".into());
+                    self.say("nothing to keep yet");
                 } else {
                     self.keep(self.current.clone());
-                    self.message = Some(format!("kept curve {}", self.kept.len()));
+                    self.say(format!("kept curve {}", self.kept.len()));
                 }
             }
             ClearKept => {
                 self.kept.clear();
                 self.ghost = None;
-                self.message = Some("cleared kept curves".into());
+                self.say("cleared kept curves");
             }
             OpenPresets => {
                 let selected = self
@@ -148,14 +225,11 @@ impl App {
             ExportCsv => self.export_requested = true,
             ToggleSteady => {
                 self.show_steady = !self.show_steady;
-                self.message = Some(
-                    if self.show_steady {
-                        "steady (HB) curve shown"
-                    } else {
-                        "steady (HB) curve hidden"
-                    }
-                    .into(),
-                );
+                self.say(if self.show_steady {
+                    "steady (HB) curve shown"
+                } else {
+                    "steady (HB) curve hidden"
+                });
             }
             CycleSignals => {
                 self.signal = match self.signal {
@@ -165,20 +239,39 @@ impl App {
                 }
             }
             ToggleHelp => self.show_help = true,
+            Quit if !self.kept.is_empty() => self.confirm_quit = true,
             Quit | ForceQuit => self.should_quit = true,
-            InputChar(_) | InputBackspace | Accept | Cancel => {}
+            InputChar(_) | InputBackspace | InputKeep | Accept | Cancel => {}
         }
     }
 
-    fn update_input(&mut self, action: Action, mut text: String) {
+    fn update_input(&mut self, action: Action, mut text: String, selected: bool) {
         match action {
             Action::InputChar(c) => {
+                if selected {
+                    text.clear();
+                }
                 text.push(c);
-                self.mode = InputMode::Input { text };
+                self.mode = InputMode::Input {
+                    text,
+                    selected: false,
+                };
             }
             Action::InputBackspace => {
+                if selected {
+                    text.clear();
+                }
                 text.pop();
-                self.mode = InputMode::Input { text };
+                self.mode = InputMode::Input {
+                    text,
+                    selected: false,
+                };
+            }
+            Action::InputKeep => {
+                self.mode = InputMode::Input {
+                    text,
+                    selected: false,
+                }
             }
             Action::Cancel => {
                 self.mode = InputMode::Normal;
@@ -240,7 +333,7 @@ impl App {
         }
         self.change("law", law.name());
         if !skipped.is_empty() {
-            self.message = Some(format!("skipped {} (they need vr > 0)", skipped.join(", ")));
+            self.say(format!("skipped {} (they need vr > 0)", skipped.join(", ")));
         }
     }
 
@@ -291,6 +384,14 @@ impl App {
         // The selection follows the key across models (rows differ).
         let n = self.visible().len();
         self.selected = self.selected.min(n - 1);
+        if self.view.responses.responses(self.params.model).is_empty() {
+            self.view.responses = ResponseSet::Blades;
+        }
+        // A zoom outside the new band goes.
+        let (lo, hi) = self.full_band();
+        if self.view.zoom_hz.is_some_and(|(a, b)| b < lo || a > hi) {
+            self.view.zoom_out();
+        }
         self.restart();
     }
 }
@@ -330,13 +431,21 @@ mod tests {
         assert!(a.family.is_none(), "a user change ends the preset family");
         assert_eq!(a.run_id, id + 1);
         assert_eq!(started_params(&a).unwrap().blade_ratio(), 1.01);
+        // Coarse steps go to multiples of 0.1, fine ones to two significant digits or 1-2-5.
         press(&mut a, KeyCode::Char('H'));
-        assert_eq!(a.params.blade_ratio(), 0.91);
+        assert_eq!(a.params.blade_ratio(), 1.0);
         a.handle_key(&key(KeyCode::Left, KeyModifiers::SHIFT));
-        assert_eq!(a.params.blade_ratio(), 0.81);
+        assert_eq!(a.params.blade_ratio(), 0.9);
         select(&mut a, "m1");
         press(&mut a, KeyCode::Char('l'));
-        assert_eq!(a.params.mass_kg[0], 0.202);
+        assert_eq!(a.params.mass_kg[0], 0.21);
+        press(&mut a, KeyCode::Char('h'));
+        press(&mut a, KeyCode::Char('h'));
+        assert_eq!(a.params.mass_kg[0], 0.19, "not 0.19802");
+        press(&mut a, KeyCode::Char('L'));
+        assert_eq!(a.params.mass_kg[0], 0.2);
+        press(&mut a, KeyCode::Char('L'));
+        assert_eq!(a.params.mass_kg[0], 0.5);
     }
 
     #[test]
@@ -403,12 +512,26 @@ mod tests {
         let mut a = app();
         select(&mut a, "ft");
         press(&mut a, KeyCode::Enter);
+        assert_eq!(
+            a.mode,
+            InputMode::Input {
+                text: "0.3".into(),
+                selected: true
+            },
+            "opens with the current value, selected"
+        );
         for c in "-1".chars() {
             press(&mut a, KeyCode::Char(c));
         }
         let id = a.run_id;
         press(&mut a, KeyCode::Enter);
-        assert_eq!(a.mode, InputMode::Input { text: "-1".into() });
+        assert_eq!(
+            a.mode,
+            InputMode::Input {
+                text: "-1".into(),
+                selected: false
+            }
+        );
         let err = a.param_error.clone().unwrap();
         assert!(
             err.contains("`ft`") && err.contains("`-1`") && err.contains(">= 0"),
@@ -459,13 +582,80 @@ mod tests {
         press(&mut a, KeyCode::Esc);
         assert!(!a.show_help && !a.should_quit);
         press(&mut a, KeyCode::Esc);
-        assert!(a.should_quit);
+        assert!(!a.should_quit, "Esc never quits");
+        press(&mut a, KeyCode::Char('q'));
+        assert!(a.should_quit, "no kept curves: q quits at once");
         let mut b = app();
         b.mode = InputMode::Input {
             text: String::new(),
+            selected: false,
         };
         b.handle_key(&key(KeyCode::Char('c'), KeyModifiers::CONTROL));
         assert!(b.should_quit);
+    }
+
+    #[test]
+    fn quitting_with_kept_curves_asks_once() {
+        let mut a = app();
+        fake_point(&mut a);
+        press(&mut a, KeyCode::Char('c'));
+        press(&mut a, KeyCode::Esc);
+        assert!(!a.should_quit && !a.confirm_quit);
+        press(&mut a, KeyCode::Char('q'));
+        assert!(a.confirm_quit && !a.should_quit);
+        press(&mut a, KeyCode::Char('n'));
+        assert!(!a.confirm_quit && !a.should_quit, "any other key stays");
+        assert_eq!(a.kept.len(), 1);
+        press(&mut a, KeyCode::Char('q'));
+        press(&mut a, KeyCode::Char('y'));
+        assert!(a.should_quit);
+        let mut b = app();
+        fake_point(&mut b);
+        press(&mut b, KeyCode::Char('c'));
+        press(&mut b, KeyCode::Char('q'));
+        press(&mut b, KeyCode::Char('q'));
+        assert!(b.should_quit, "q twice quits");
+    }
+
+    #[test]
+    fn messages_go_on_the_next_key() {
+        let mut a = app();
+        press(&mut a, KeyCode::Char('s'));
+        assert!(a.message.is_some());
+        press(&mut a, KeyCode::Char('j'));
+        assert!(a.message.is_none());
+    }
+
+    #[test]
+    fn cursor_zoom_log_and_responses_do_not_restart_the_run() {
+        let mut a = app();
+        let id = a.run_id;
+        press(&mut a, KeyCode::Char('.'));
+        assert_eq!(a.view.cursor_hz, Some(112.5));
+        press(&mut a, KeyCode::Char('>'));
+        assert!((a.view.cursor_hz.unwrap() - 112.65).abs() < 1e-9);
+        press(&mut a, KeyCode::Char('z'));
+        assert!(a.view.zoom_hz.is_some());
+        press(&mut a, KeyCode::Char('g'));
+        assert!(a.view.log_amplitude);
+        press(&mut a, KeyCode::Char('a'));
+        assert_eq!(
+            a.view.responses,
+            ResponseSet::Relative,
+            "no a3 for direct contact"
+        );
+        press(&mut a, KeyCode::Char('Z'));
+        assert!(a.view.zoom_hz.is_none());
+        press(&mut a, KeyCode::Tab);
+        assert_eq!(a.view.focus, Focus::History);
+        assert_eq!(a.view.history_cursor, Some(2.0));
+        press(&mut a, KeyCode::Char('.'));
+        assert!((a.view.history_cursor.unwrap() - 2.04).abs() < 1e-9);
+        assert_eq!(a.run_id, id);
+        press(&mut a, KeyCode::Char('1'));
+        assert_eq!(a.speed(), Some(1.0));
+        press(&mut a, KeyCode::Char('1'));
+        assert_eq!(a.speed(), Some(10.0));
     }
 
     #[test]

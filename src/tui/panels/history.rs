@@ -3,16 +3,19 @@
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
+use ratatui::style::{Color, Modifier};
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Widget};
+use ratatui::widgets::{Dataset, GraphType, Widget};
 
 use crate::model::params::Model;
 use crate::tui::app::{App, Signal};
+use crate::tui::axis::{label, rounded_top, ticks_within, value_text};
 use crate::tui::protocol::SCOPE_PERIODS;
 use crate::tui::scope;
 use crate::tui::theme::{RESPONSE, Theme, coloured_names};
+use crate::tui::view::value_at;
 
-use super::text::short;
+use super::plot::{AxisSpec, Plot};
 
 type Series = Vec<(f64, f64)>;
 
@@ -76,7 +79,12 @@ impl Widget for HistoryChart<'_> {
             .flatten()
             .map(|p| p.1.abs())
             .fold(0.0, f64::max);
-        let y_max = if m > 0.0 { m * 1.1 } else { 1.0 };
+        let inner_h = area.height.saturating_sub(5).max(1) as usize;
+        let (top, step) = rounded_top(m * 1.05, (inner_h / 2).clamp(1, 3));
+        let y_ticks: Vec<(f64, String)> = ticks_within(-top, top, step)
+            .into_iter()
+            .map(|v| (v, label(v, step)))
+            .collect();
         let marker = theme.marker(app.display.marker, false);
         let datasets = series
             .iter()
@@ -94,28 +102,41 @@ impl Widget for HistoryChart<'_> {
         title.push(Span::raw(format!(
             "[{unit}], last {n} periods, on F1 phase (t) "
         )));
-        let chart = Chart::new(datasets)
-            .block(theme.block(Line::from(title)))
-            .x_axis(
-                Axis::default()
-                    .bounds([0.0, n as f64])
-                    .labels(vec![
-                        Line::from("0"),
-                        Line::from(format!("{}", n / 2)),
-                        Line::from(format!("{n} T")),
-                    ])
-                    .style(theme.dim()),
-            )
-            .y_axis(
-                Axis::default()
-                    .bounds([-y_max, y_max])
-                    .labels(vec![
-                        Line::from(short(-y_max)),
-                        Line::from("0"),
-                        Line::from(short(y_max)),
-                    ])
-                    .style(theme.dim()),
-            );
-        chart.render(area, buf);
+        let mut block = theme.block(Line::from(title));
+        // The cursor's read-out: every trace at its phase.
+        let cursor = app.view.history_cursor;
+        if let Some(c) = cursor {
+            let values: Vec<String> = names
+                .iter()
+                .zip(&series)
+                .map(|(name, s)| {
+                    let v = value_at(s, c).map_or("-".into(), value_text);
+                    format!("{name} {v}")
+                })
+                .collect();
+            block = block.title_bottom(Line::styled(
+                format!(" at {c:.2} T: {} {unit} ", values.join("  ")),
+                theme.fg(Color::White).add_modifier(Modifier::BOLD),
+            ));
+        }
+        let inner = block.inner(area);
+        block.render(area, buf);
+        let x_ticks = (0..=n).map(|k| (k as f64, k.to_string())).collect();
+        Plot {
+            datasets,
+            x: AxisSpec {
+                bounds: (0.0, n as f64),
+                ticks: x_ticks,
+                title: "phase [T]".into(),
+            },
+            y: AxisSpec {
+                bounds: (-top, top),
+                ticks: y_ticks,
+                title: String::new(),
+            },
+            cursor,
+            theme,
+        }
+        .render(inner, buf);
     }
 }

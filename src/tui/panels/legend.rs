@@ -1,128 +1,76 @@
-//! The response chart's legend: one line in the bottom border when it fits, else a box over the
-//! plot.
+//! How the responses of one curve are told apart without relying on colour: the first drawn
+//! solid, the second dashed, and the key naming them in the chart's bottom border.
 
-use ratatui::buffer::Buffer;
-use ratatui::layout::Rect;
-use ratatui::style::Color;
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Clear, Paragraph, Widget};
 
-use crate::tui::theme::Theme;
+use crate::tui::theme::{STEADY, Theme, UNSTABLE};
 
-/// One legend entry: label, the colours of its curve's responses, and the digit that marks the
-/// curve when there is no colour.
-pub type LegendEntry = (String, Vec<Color>, Option<char>);
-
-/// The swatch of a legend entry: a line in each colour, or the curve's digit without colour.
-fn swatch(theme: &Theme, colours: &[Color], mark: Option<char>) -> Vec<Span<'static>> {
-    match mark {
-        Some(ch) => vec![Span::raw(format!("{ch}:"))],
-        None => colours
-            .iter()
-            .map(|c| Span::styled(theme.line_glyph(), theme.fg(*c)))
-            .collect(),
+/// `series` cut into dashes: the pieces whose frequency falls in the first two thirds of each
+/// `period_hz` counted from `f0` (two cells on, one off on the screen).
+pub fn dashed(series: &[(f64, f64)], f0: f64, period_hz: f64) -> Vec<Vec<(f64, f64)>> {
+    let on = |f: f64| ((f - f0) / period_hz).rem_euclid(1.0) < 2.0 / 3.0;
+    let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut open = false;
+    for p in series {
+        if on(p.0) {
+            if !open {
+                out.push(Vec::new());
+                open = true;
+            }
+            out.last_mut().unwrap().push(*p);
+        } else {
+            open = false;
+        }
     }
+    out
 }
 
-/// The legend as one line for the chart's bottom border, if it fits in `width`: the curves'
-/// entries, then `extra` ones (the steady-state curve's). Curve labels that all name the same
-/// single key are written once: "ratio = ━1 ━0.9 ━━0.5".
-pub fn legend_line(
-    legend: &[LegendEntry],
-    extra: &[LegendEntry],
+/// The key of the line styles, " a1 ━━━  a2 ╍╍╍  grey: steady (HB) ", if it fits in `width`.
+pub fn style_key(
+    names: &[&str],
+    unstable: bool,
     theme: &Theme,
     width: usize,
 ) -> Option<Line<'static>> {
-    let single_key = legend.first().and_then(|(l, _, _)| {
-        let (k, _) = l.split_once(" = ")?;
-        legend
-            .iter()
-            .all(|(l, _, _)| {
-                l.split_once(" = ")
-                    .is_some_and(|(k2, v)| k2 == k && !v.contains(", "))
-            })
-            .then(|| k.to_string())
-    });
-    let mut spans = vec![Span::raw(" ")];
-    if let Some(k) = &single_key {
-        spans.push(Span::raw(format!("{k} = ")));
+    let styles: [&str; 2] = if theme.unicode {
+        ["━━━", "╍╍╍"]
+    } else {
+        ["solid", "dashed"]
+    };
+    let mut long = vec![Span::raw(" ")];
+    for (j, n) in names.iter().enumerate() {
+        long.push(Span::raw(format!("{n} {}  ", styles[j.min(1)])));
     }
-    for (label, colours, mark) in legend {
-        spans.extend(swatch(theme, colours, *mark));
-        let text = match &single_key {
-            Some(_) => label.split_once(" = ").map_or(label.as_str(), |x| x.1),
-            None => label.as_str(),
-        };
-        spans.push(Span::raw(format!("{text} ")));
-    }
-    for (label, colours, mark) in extra {
-        spans.extend(swatch(theme, colours, *mark));
-        spans.push(Span::raw(format!("{label} ")));
-    }
-    let line = Line::from(spans);
-    (line.width() <= width).then_some(line)
-}
-
-/// The legend as a box in an upper corner of the chart area, newest entries last ("+N more"
-/// when they do not all fit).
-pub struct LegendBox<'a> {
-    legend: &'a [LegendEntry],
-    theme: &'a Theme,
-    left: bool,
-}
-
-impl<'a> LegendBox<'a> {
-    /// A box listing `legend`, in the upper left corner of the plot if `left`, else the right.
-    pub fn new(legend: &'a [LegendEntry], theme: &'a Theme, left: bool) -> Self {
-        Self {
-            legend,
-            theme,
-            left,
+    let mut short = long.clone();
+    if theme.color {
+        long.push(Span::styled("grey: steady (HB) ", theme.fg(STEADY)));
+        short.push(Span::styled("grey: HB ", theme.fg(STEADY)));
+        if unstable {
+            long.push(Span::styled("red: unstable ", theme.fg(UNSTABLE)));
+            short.push(Span::styled("red: unst. ", theme.fg(UNSTABLE)));
+        }
+    } else {
+        long.push(Span::raw("+: steady (HB) "));
+        short.push(Span::raw("+: HB "));
+        if unstable {
+            long.push(Span::raw("x: unstable "));
+            short.push(Span::raw("x: unst. "));
         }
     }
+    [Line::from(long), Line::from(short)]
+        .into_iter()
+        .find(|l| l.width() <= width)
 }
 
-impl Widget for LegendBox<'_> {
-    fn render(self, area: Rect, buf: &mut Buffer) {
-        let Self {
-            legend,
-            theme,
-            left,
-        } = self;
-        let max_w = (area.width as usize / 2).max(10);
-        let rows = (area.height as usize).saturating_sub(6).max(1);
-        let mut lines: Vec<Line> = Vec::new();
-        let skip = legend.len().saturating_sub(rows);
-        if skip > 0 {
-            lines.push(Line::styled(format!("+{skip} more"), theme.dim()));
-        }
-        for (label, colours, mark) in legend.iter().skip(skip + usize::from(skip > 0)) {
-            let mut spans = swatch(theme, colours, *mark);
-            let room = max_w.saturating_sub(spans.len() + 3);
-            let text: String = if label.chars().count() > room {
-                label
-                    .chars()
-                    .take(room.saturating_sub(1))
-                    .chain(['~'])
-                    .collect()
-            } else {
-                label.clone()
-            };
-            spans.push(Span::raw(format!(" {text}")));
-            lines.push(Line::from(spans));
-        }
-        let w = lines.iter().map(Line::width).max().unwrap_or(0) as u16 + 2;
-        let h = lines.len() as u16 + 2;
-        // Inside the plot, right of the y labels, on the side asked for.
-        let x = if left {
-            area.x + 8
-        } else {
-            (area.x + area.width).saturating_sub(w + 1)
-        };
-        let rect = Rect::new(x, area.y + 1, w, h).intersection(area);
-        Clear.render(rect, buf);
-        Paragraph::new(lines)
-            .block(theme.block(""))
-            .render(rect, buf);
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dashes_leave_gaps() {
+        let s: Vec<(f64, f64)> = (0..32).map(|i| (i as f64 / 8.0, 1.0)).collect();
+        let d = dashed(&s, 0.0, 0.5);
+        assert_eq!(d.len(), 8);
+        assert!(d.iter().all(|p| p.len() == 3), "{d:?}");
     }
 }

@@ -50,15 +50,19 @@ impl Widget for ParamPanel<'_> {
             if i == selected {
                 sel_first = rows.len();
             }
-            if let (true, InputMode::Input { text }) = (i == selected, &app.mode) {
+            if let (true, InputMode::Input { text, selected }) = (i == selected, &app.mode) {
                 let cursor = if theme.unicode { "▏" } else { "_" };
+                // The current value, selected (reversed) until a key replaces or keeps it.
+                let text_style = if *selected {
+                    Style::new().add_modifier(Modifier::REVERSED | Modifier::UNDERLINED)
+                } else {
+                    Style::new().add_modifier(Modifier::UNDERLINED)
+                };
                 rows.push(Line::from(vec![
                     Span::styled(format!("{:<key_w$}", s.key), theme.selected()),
                     Span::raw(" "),
-                    Span::styled(
-                        format!("{text}{cursor}"),
-                        Style::new().add_modifier(Modifier::UNDERLINED),
-                    ),
+                    Span::styled(text.clone(), text_style),
+                    Span::styled(cursor, Style::new().add_modifier(Modifier::UNDERLINED)),
                     Span::styled(format!(" {}", s.unit), theme.dim()),
                 ]));
             } else {
@@ -87,21 +91,43 @@ impl Widget for ParamPanel<'_> {
                 sel_last = rows.len() - 1;
             }
         }
-        // The last two lines describe the selected parameter.
+        // The last lines describe the selected parameter, wrapped whole (up to a third of
+        // the panel; beyond that cut with an ellipsis).
         let spec = specs[selected];
         let mut help = wrap(spec.help, w);
-        help.truncate(2);
+        let max_help = (inner.height as usize / 3).max(2);
+        if help.len() > max_help {
+            help.truncate(max_help);
+            if let Some(last) = help.last_mut() {
+                let keep: String = last.chars().take(w.saturating_sub(1)).collect();
+                *last = format!("{keep}…");
+            }
+        }
         let visible = (inner.height as usize).saturating_sub(help.len() + 1);
         let offset = if sel_last + 1 > visible {
             (sel_last + 1 - visible).min(sel_first)
         } else {
             0
         };
+        let total = rows.len();
         let mut lines: Vec<Line> = rows.into_iter().skip(offset).take(visible).collect();
+        let below = total.saturating_sub(offset + lines.len());
         while lines.len() < visible {
             lines.push(Line::default());
         }
-        lines.push(Line::default());
+        // The line between the list and the help says how many rows are out of sight.
+        let (up, down) = if theme.unicode {
+            ("▲", "▼")
+        } else {
+            ("^", "v")
+        };
+        let more = match (offset, below) {
+            (0, 0) => String::new(),
+            (0, b) => format!("{down} {b} more"),
+            (a, 0) => format!("{up} {a} more"),
+            (a, b) => format!("{up} {a} {down} {b} more"),
+        };
+        lines.push(Line::styled(format!("{more:>w$}"), theme.dim()));
         lines.extend(help.into_iter().map(|h| Line::styled(h, theme.dim())));
         Paragraph::new(lines).render(inner, buf);
     }

@@ -1,24 +1,32 @@
-//! The response chart: amplitudes against frequency of the current curve (with its live
-//! point), the kept curves and the ghost, the steady-state (HB) curves under them, and a legend
-//! naming what differs between them.
+//! The response chart: the chosen responses against frequency of the current curve (with its
+//! live point), the kept curves and the ghost, the steady-state (HB) curves under them, on
+//! round-valued axes (linear or dB re 1 mm) over the whole band or a zoomed one, with the
+//! cursor; the read-out table under it names every curve and reads it off.
 
 use ratatui::buffer::Buffer;
-use ratatui::layout::Rect;
+use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Color, Modifier};
 use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Widget};
+use ratatui::widgets::{Dataset, GraphType, Widget};
 
 use crate::model::Params;
 use crate::model::params::Model;
 use crate::tui::app::App;
+use crate::tui::axis::{DB_SPAN, db_re_1mm, label, nice_step, rounded_top, ticks_within};
 use crate::tui::curves::{Curve, curve_labels};
-use crate::tui::theme::{KEPT, RESPONSE, STEADY, Theme, UNSTABLE, coloured_names};
+use crate::tui::theme::{KEPT, RESPONSE, STEADY, Theme, UNSTABLE};
+use crate::tui::view::{Response, peak, value_at};
 
-use super::legend::{LegendBox, LegendEntry, legend_line};
-use super::text::short;
+use super::legend::{dashed, style_key};
+use super::plot::{AxisSpec, Plot};
+use super::readout::{Readout, ReadoutRow};
 
-/// Amplitude response curves of `app`.
+type Series = Vec<(f64, f64)>;
+/// A peak: (f [Hz], value).
+type Peak = Option<(f64, f64)>;
+
+/// Response curves of `app`.
 pub struct ResponseChart<'a> {
     app: &'a App,
     theme: &'a Theme,
@@ -31,220 +39,426 @@ impl<'a> ResponseChart<'a> {
     }
 }
 
+/// How one curve is drawn.
+enum Role {
+    Kept(usize),
+    Ghost,
+    Current,
+}
+
 impl Widget for ResponseChart<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let (app, theme) = (self.app, self.theme);
-        let element = app.params.model == Model::Element;
-        let bodies = if element { 3 } else { 2 };
+        let view = &app.view;
+        let model = app.params.model;
+        let responses = view.responses.responses(model);
+        let names: Vec<&str> = responses.iter().map(|r| r.name(model)).collect();
         let curves = app.curves();
         let params: Vec<&Params> = curves.iter().map(|c| &c.params).collect();
         let labels = curve_labels(&params);
-        let (f_lo, f_hi) = freq_bounds(&params);
+        let full = app.full_band();
+        let (f_lo, f_hi) = view.band(full);
         let has_ghost = app.ghost.is_some();
         let n_old = curves.len() - 1;
+        let roles: Vec<Role> = (0..curves.len())
+            .map(|k| match k {
+                k if k == n_old => Role::Current,
+                k if has_ghost && k + 1 == n_old => Role::Ghost,
+                k => Role::Kept(k),
+            })
+            .collect();
+        // Responses a curve has (a3 only for the element).
+        let has = |c: &Curve, r: Response| match r {
+            Response::Body(2) | Response::Relative(1) => c.params.model == Model::Element,
+            _ => true,
+        };
         // The steady-state curves drawn: every curve's but the ghost's.
-        let steady: Vec<&Curve> = if app.show_steady {
+        let steady: Vec<(usize, &Curve)> = if app.show_steady {
             curves
                 .iter()
                 .enumerate()
-                .filter(|(k, _)| !(has_ghost && *k + 1 == n_old))
-                .map(|(_, c)| *c)
-                .filter(|c| !c.steady.is_empty())
+                .filter(|(k, c)| !matches!(roles[*k], Role::Ghost) && !c.steady.is_empty())
+                .map(|(k, c)| (k, *c))
                 .collect()
         } else {
             Vec::new()
         };
-        let a_max = curves
+        // Display unit: mm, or µm when everything shown is below half a millimetre.
+        let in_band = |s: &Series| -> Series {
+            s.iter()
+                .copied()
+                .filter(|p| p.0 >= f_lo - 1e-9 && p.0 <= f_hi + 1e-9)
+                .collect()
+        };
+        let max_m = curves
             .iter()
-            .flat_map(|c| c.series_mm[..bodies_of(c)].iter().flatten().map(|p| p.1))
-            .chain(
-                steady
+            .flat_map(|c| {
+                responses
                     .iter()
-                    .flat_map(|c| (0..bodies_of(c)).filter_map(|i| c.steady_peak(i).map(|p| p.1))),
-            )
+                    .filter(|r| has(c, **r))
+                    .flat_map(|r| in_band(&c.series(*r)))
+            })
+            .chain(steady.iter().flat_map(|(_, c)| {
+                responses
+                    .iter()
+                    .filter(|r| has(c, **r))
+                    .flat_map(|r| in_band(&c.steady_series(*r)))
+            }))
+            .map(|p| p.1)
             .fold(0.0, f64::max);
-        let a_max = if a_max > 0.0 { a_max * 1.1 } else { 1.0 };
-        let kept_marker = theme.marker(app.display.marker, true);
-        // (label, colour) of each curve for the legend, current last.
-        let mut legend: Vec<LegendEntry> = Vec::new();
-        let mut datasets = Vec::new();
-        // Steady-state curves first, so the sweeps run over them: stable stretches grey,
-        // unstable ones red; without colour (or outside UTF-8) '+' and 'x', named in the legend.
-        let stretches: Vec<(bool, Vec<(f64, f64)>)> = steady
+        let (unit, scale) = if max_m > 0.0 && max_m < 0.5e-3 {
+            (if theme.unicode { "µm" } else { "um" }, 1e6)
+        } else {
+            ("mm", 1e3)
+        };
+        let mm = |v_m: f64| v_m * 1e3;
+
+        // Layout: title, plot, read-out table under it.
+        let y_title_unit = if view.log_amplitude {
+            "dB re 1 mm".to_string()
+        } else {
+            unit.to_string()
+        };
+        // The top border's right end: the zoom and the cursor's frequency.
+        let cursor = view.cursor_hz;
+        let mut note = String::new();
+        if view.zoom_hz.is_some() {
+            note.push_str(" zoom (Z: whole band) ");
+        }
+        if let Some(f) = cursor {
+            note.push_str(&format!(" cursor {f:.3} Hz "));
+        }
+        let reserve = note.chars().count() as u16;
+        let mut block = theme.block(title(
+            app,
+            theme,
+            &names,
+            &y_title_unit,
+            area.width.saturating_sub(reserve),
+        ));
+        if !note.is_empty() {
+            block = block.title(
+                Line::styled(note, theme.fg(Color::White).add_modifier(Modifier::BOLD))
+                    .right_aligned(),
+            );
+        }
+        let table_rows = curves.len() + steady.len().min(1);
+        let inner = block.inner(area);
+        let cap = if inner.height >= 16 {
+            inner.height / 2
+        } else {
+            (inner.height * 2 / 5).max(2)
+        };
+        let table_h = Readout::height(table_rows).min(cap);
+        let [plot_area, table_area] = if inner.height >= 9 {
+            Layout::vertical([Constraint::Fill(1), Constraint::Length(table_h)]).areas(inner)
+        } else {
+            [inner, Rect::default()]
+        };
+
+        // y axis: round ticks, linear or dB.
+        let plot_rows = plot_area.height.saturating_sub(2).max(1) as usize;
+        let max_ticks = (plot_rows / 3).clamp(2, 6);
+        let (y_bounds, y_ticks, to_plot): (_, _, Box<dyn Fn(f64) -> f64>) = if view.log_amplitude {
+            let top = (db_re_1mm(mm(max_m), -200.0) / 10.0).ceil() * 10.0;
+            let top = if max_m > 0.0 { top } else { 0.0 };
+            let lo = top - DB_SPAN;
+            let step = nice_step(DB_SPAN, max_ticks).max(10.0);
+            let ticks = ticks_within(lo, top, step)
+                .into_iter()
+                .map(|v| (v, label(v, step)))
+                .collect::<Vec<_>>();
+            (
+                (lo, top),
+                ticks,
+                Box::new(move |v_m: f64| db_re_1mm(v_m * 1e3, lo)),
+            )
+        } else {
+            let (top, step) = rounded_top(max_m * scale * 1.05, max_ticks);
+            let ticks = ticks_within(0.0, top, step)
+                .into_iter()
+                .map(|v| (v, label(v, step)))
+                .collect::<Vec<_>>();
+            ((0.0, top), ticks, Box::new(move |v_m: f64| v_m * scale))
+        };
+        let label_w = y_ticks
             .iter()
-            .flat_map(|c| (0..bodies_of(c)).flat_map(|i| c.steady_stretches(i)))
+            .map(|t| t.1.chars().count())
+            .max()
+            .unwrap_or(1);
+        let graph_w = (plot_area.width as usize)
+            .saturating_sub(label_w + 2)
+            .max(1);
+        let x_step = nice_step(f_hi - f_lo, (graph_w / 9).clamp(2, 10));
+        let x_ticks = ticks_within(f_lo, f_hi, x_step)
+            .into_iter()
+            .map(|v| (v, label(v, x_step)))
             .collect();
+        // Screen-space of the band, with a neighbour each side so lines reach the edges.
+        let clip = |s: &Series| -> Series {
+            let inside = |f: f64| f >= f_lo && f <= f_hi;
+            let n = s.len();
+            (0..n)
+                .filter(|&i| {
+                    inside(s[i].0)
+                        || (i + 1 < n && inside(s[i + 1].0))
+                        || (i > 0 && inside(s[i - 1].0))
+                })
+                .map(|i| (s[i].0, to_plot(s[i].1)))
+                .collect()
+        };
+        let dash_hz = (f_hi - f_lo) / graph_w as f64 * 3.0;
+
+        // Curves: steady-state ones first, so the sweeps run over them; then kept, ghost,
+        // current. Response j is solid (j = 0) or dashed (j = 1); colour (or digit) per curve.
+        let mut owned: Vec<(Series, Marker, GraphType, ratatui::style::Style)> = Vec::new();
+        let mut push = |s: Series, j: usize, marker: Marker, gt: GraphType, st| {
+            if j == 0 {
+                owned.push((s, marker, gt, st));
+            } else {
+                for piece in dashed(&s, f_lo, dash_hz) {
+                    owned.push((piece, marker, gt, st));
+                }
+            }
+        };
         let steady_mark = |stable: bool| {
             (!theme.color || !theme.unicode).then_some(if stable { '+' } else { 'x' })
         };
-        for (stable, r) in &stretches {
-            let colour = if *stable { STEADY } else { UNSTABLE };
-            let marker = match steady_mark(*stable) {
-                Some(ch) => Marker::Custom(ch),
-                None => theme.marker(app.display.marker, false),
-            };
-            datasets.push(
-                Dataset::default()
-                    .marker(marker)
-                    .graph_type(GraphType::Line)
-                    .style(theme.fg(colour))
-                    .data(r),
-            );
-        }
-        let mut steady_legend: Vec<LegendEntry> = Vec::new();
-        if !steady.is_empty() {
-            steady_legend.push(("steady (HB)".into(), vec![STEADY], steady_mark(true)));
-            if stretches.iter().any(|(s, _)| !s) {
-                steady_legend.push(("unstable".into(), vec![UNSTABLE], steady_mark(false)));
+        let mut any_unstable = false;
+        for (_, c) in &steady {
+            for (j, r) in responses.iter().enumerate().filter(|(_, r)| has(c, **r)) {
+                for (stable, s) in c.steady_stretches(*r) {
+                    any_unstable |= !stable;
+                    let (marker, gt) = match steady_mark(stable) {
+                        Some(ch) => (Marker::Custom(ch), GraphType::Scatter),
+                        None => (theme.marker(app.display.marker, false), GraphType::Line),
+                    };
+                    let colour = if stable { STEADY } else { UNSTABLE };
+                    push(clip(&s), j, marker, gt, theme.fg(colour));
+                }
             }
         }
-        for (k, c) in curves[..n_old].iter().enumerate() {
-            let ghost = has_ghost && k == n_old - 1;
-            let colour = if ghost {
-                Color::DarkGray
-            } else {
-                KEPT[k % KEPT.len()]
+        let kept_marker = theme.marker(app.display.marker, true);
+        for (k, c) in curves.iter().enumerate() {
+            let (colour, mark) = match roles[k] {
+                Role::Current => continue,
+                Role::Ghost => (Color::DarkGray, None),
+                Role::Kept(i) => (KEPT[i % KEPT.len()], None),
             };
-            let b = bodies_of(c);
-            // Without colour, each kept curve is drawn with its own digit, named in the legend.
-            let mark = (!theme.color).then(|| char::from_digit((k % 9) as u32 + 1, 10).unwrap());
-            for r in &c.series_mm[..b] {
-                let d = Dataset::default().style(theme.fg(colour)).data(r);
-                datasets.push(match mark {
-                    Some(ch) => d.marker(Marker::Custom(ch)).graph_type(GraphType::Scatter),
-                    None => d.marker(kept_marker).graph_type(GraphType::Line),
-                });
+            // Without colour, each kept curve is drawn with its own digit.
+            let mark = mark.or((!theme.color).then(|| digit(k)));
+            for (j, r) in responses.iter().enumerate().filter(|(_, r)| has(c, **r)) {
+                let s = clip(&c.series(*r));
+                match mark {
+                    Some(ch) => push(
+                        s,
+                        j,
+                        Marker::Custom(ch),
+                        GraphType::Scatter,
+                        theme.fg(colour),
+                    ),
+                    None => push(s, j, kept_marker, GraphType::Line, theme.fg(colour)),
+                }
             }
-            let label = match (&labels[k], ghost) {
-                (l, true) if l.is_empty() => "before".to_string(),
-                (l, true) => format!("before: {l}"),
-                (l, false) if l.is_empty() => format!("kept {}", k + 1),
-                (l, false) => l.clone(),
-            };
-            legend.push((label, vec![colour], mark));
         }
         let marker = theme.marker(app.display.marker, false);
-        for (i, r) in app.current.series_mm[..bodies].iter().enumerate() {
-            datasets.push(
-                Dataset::default()
-                    .marker(marker)
-                    .graph_type(GraphType::Line)
-                    .style(theme.fg(RESPONSE[i]))
-                    .data(r),
-            );
+        let current = &app.current;
+        for (j, r) in responses.iter().enumerate() {
+            let s = clip(&current.series(*r));
+            push(s, j, marker, GraphType::Line, theme.fg(colour_of(*r)));
         }
-        let current_points: Vec<[(f64, f64); 1]> = app.current.series_mm[..bodies]
-            .iter()
-            .filter_map(|r| r.last().map(|p| [*p]))
-            .collect();
-        for (i, p) in current_points.iter().enumerate() {
-            datasets.push(
-                Dataset::default()
-                    .marker(theme.point_marker())
-                    .graph_type(GraphType::Scatter)
-                    .style(theme.fg(RESPONSE[i]).add_modifier(Modifier::BOLD))
-                    .data(p),
-            );
-        }
-        if n_old > 0 {
-            let l = labels[n_old].clone();
-            legend.push((
-                if l.is_empty() { "now".into() } else { l },
-                RESPONSE[..bodies].to_vec(),
-                None,
-            ));
-        } else if !steady_legend.is_empty() {
-            legend.push(("sweep".into(), RESPONSE[..bodies].to_vec(), None));
-        }
-        let names = ["a1", "a2", "a3"];
-        let mut title = vec![Span::raw(" ")];
-        title.extend(coloured_names(&names[..bodies], theme));
-        title.push(Span::raw("[mm] vs f "));
-        if let Some(f) = &app.family {
-            let t = format!("- {} ", f.title);
-            if title.iter().map(|s| s.width()).sum::<usize>() + t.chars().count() + 4
-                <= area.width as usize
+        for r in &responses {
+            if let Some(p) = current
+                .points
+                .last()
+                .filter(|p| p.f_hz >= f_lo && p.f_hz <= f_hi)
             {
-                title.push(Span::styled(t, theme.fg(Color::LightBlue)));
+                owned.push((
+                    vec![(p.f_hz, to_plot(r.of(p)))],
+                    theme.point_marker(),
+                    GraphType::Scatter,
+                    theme.fg(colour_of(*r)).add_modifier(Modifier::BOLD),
+                ));
             }
         }
-        let x_labels = vec![
-            Line::from(format!("{f_lo:.2}")),
-            Line::from(format!("{:.2}", (f_lo + f_hi) / 2.0)),
-            Line::from(format!("{f_hi:.2} Hz")),
-        ];
-        let y_labels = vec![
-            Line::from("0"),
-            Line::from(short(a_max / 2.0)),
-            Line::from(short(a_max)),
-        ];
-        let mut block = theme.block(Line::from(title));
-        // Short steady labels when the long ones do not fit in the border.
-        let width = area.width.saturating_sub(4) as usize;
-        let short_steady: Vec<LegendEntry> = steady_legend
+        let datasets: Vec<Dataset> = owned
             .iter()
-            .map(|(l, c, m)| {
-                let l = if l.starts_with("steady") {
-                    "HB"
-                } else {
-                    "unst."
-                };
-                (l.to_string(), c.clone(), *m)
+            .map(|(s, m, gt, st)| {
+                Dataset::default()
+                    .marker(*m)
+                    .graph_type(*gt)
+                    .style(*st)
+                    .data(s)
             })
             .collect();
-        let overlay = if legend.is_empty() {
-            None
-        } else if let Some(line) = legend_line(&legend, &steady_legend, theme, width)
-            .or_else(|| legend_line(&legend, &short_steady, theme, width))
-        {
-            block = block.title_bottom(line);
-            None
-        } else {
-            legend.extend(steady_legend);
-            Some(legend)
+
+        // The read-out rows: every curve, then the current curve's steady state.
+        let single_key = single_key(&labels);
+        let swatch = |colours: &[Color], mark: Option<char>| -> Vec<Span<'static>> {
+            match mark {
+                Some(ch) => vec![Span::raw(format!("{ch}{ch}"))],
+                None => colours
+                    .iter()
+                    .map(|c| {
+                        Span::styled(
+                            theme.line_glyph().repeat(2 / colours.len().max(1)),
+                            theme.fg(*c),
+                        )
+                    })
+                    .collect(),
+            }
         };
-        let chart = Chart::new(datasets)
-            .block(block)
-            .x_axis(
-                Axis::default()
-                    .bounds([f_lo, f_hi])
-                    .labels(x_labels)
-                    .style(theme.dim()),
-            )
-            .y_axis(
-                Axis::default()
-                    .bounds([0.0, a_max])
-                    .labels(y_labels)
-                    .style(theme.dim()),
-            );
-        chart.render(area, buf);
-        if let Some(legend) = overlay {
-            // Away from the live end of the curve.
-            let left = app.frequency_hz > (f_lo + f_hi) / 2.0;
-            LegendBox::new(&legend, theme, left).render(area, buf);
+        let row_of = |c: &Curve, steady: bool| -> (Vec<Option<f64>>, Vec<Peak>) {
+            responses
+                .iter()
+                .map(|r| {
+                    if !has(c, *r) {
+                        return (None, None);
+                    }
+                    let s: Series = if steady {
+                        c.steady_series(*r)
+                    } else {
+                        c.series(*r)
+                    };
+                    let s: Series = s.into_iter().map(|(f, v)| (f, v * scale)).collect();
+                    (cursor.and_then(|f| value_at(&s, f)), peak(&s))
+                })
+                .unzip()
+        };
+        let mut rows: Vec<ReadoutRow> = Vec::new();
+        for (k, c) in curves.iter().enumerate() {
+            let base = match &single_key {
+                Some(_) => labels[k]
+                    .split_once(" = ")
+                    .map_or(labels[k].clone(), |x| x.1.to_string()),
+                None => labels[k].clone(),
+            };
+            let (sw, label) = match roles[k] {
+                Role::Current => {
+                    let cols: Vec<Color> = responses.iter().map(|r| colour_of(*r)).collect();
+                    let l = if base.is_empty() {
+                        "sweep".to_string()
+                    } else {
+                        base
+                    };
+                    (swatch(&cols, None), l)
+                }
+                Role::Ghost => (
+                    swatch(&[Color::DarkGray], (!theme.color).then(|| digit(k))),
+                    if base.is_empty() {
+                        "before".into()
+                    } else {
+                        format!("before {base}")
+                    },
+                ),
+                Role::Kept(i) => (
+                    swatch(&[KEPT[i % KEPT.len()]], (!theme.color).then(|| digit(k))),
+                    if base.is_empty() {
+                        format!("kept {}", i + 1)
+                    } else {
+                        base
+                    },
+                ),
+            };
+            let (at_cursor, peaks) = row_of(c, false);
+            rows.push(ReadoutRow {
+                swatch: sw,
+                label,
+                at_cursor,
+                peaks,
+                current: matches!(roles[k], Role::Current),
+            });
+        }
+        if let Some((_, c)) = steady.iter().find(|(k, _)| *k == n_old) {
+            let (at_cursor, peaks) = row_of(c, true);
+            let mark = steady_mark(true);
+            rows.push(ReadoutRow {
+                swatch: swatch(&[STEADY], mark),
+                label: "steady (HB)".into(),
+                at_cursor,
+                peaks,
+                current: false,
+            });
+        }
+        // The bottom border names the line styles (and the unstable stretches).
+        if let Some(key) = style_key(
+            &names,
+            any_unstable,
+            theme,
+            area.width.saturating_sub(4) as usize,
+        ) {
+            block = block.title_bottom(key);
+        }
+        block.render(area, buf);
+        let plot = Plot {
+            datasets,
+            x: AxisSpec {
+                bounds: (f_lo, f_hi),
+                ticks: x_ticks,
+                title: "f [Hz]".into(),
+            },
+            y: AxisSpec {
+                bounds: y_bounds,
+                ticks: y_ticks,
+                title: String::new(),
+            },
+            cursor,
+            theme,
+        };
+        plot.render(plot_area, buf);
+        if table_area.height > 0 {
+            let heading = single_key.as_deref().unwrap_or("curve");
+            Readout {
+                names: &names,
+                unit,
+                label_heading: heading,
+                cursor: cursor.is_some(),
+                rows: &rows,
+                theme,
+            }
+            .render(table_area, buf);
         }
     }
 }
 
-/// Bodies drawn of a curve: a1, a2 (and a3 for the friction element).
-fn bodies_of(c: &Curve) -> usize {
-    if c.params.model == Model::Element {
-        3
-    } else {
-        2
+/// The title: which responses, against what, and the family playing.
+fn title(app: &App, theme: &Theme, names: &[&str], unit: &str, width: u16) -> Line<'static> {
+    let mut title = vec![Span::raw(" ")];
+    for (i, n) in names.iter().enumerate() {
+        let r = app.view.responses.responses(app.params.model)[i];
+        title.push(Span::styled(format!("{n} "), theme.fg(colour_of(r))));
+    }
+    title.push(Span::raw(format!("[{unit}] vs f [Hz] ")));
+    if let Some(f) = &app.family {
+        let t = format!("- {} ", f.title);
+        if title.iter().map(|s| s.width()).sum::<usize>() + t.chars().count() + 4 <= width as usize
+        {
+            title.push(Span::styled(t, theme.fg(Color::LightBlue)));
+        }
+    }
+    Line::from(title)
+}
+
+/// The key all labels name when they name exactly one ("ratio" of "ratio = 1", …).
+fn single_key(labels: &[String]) -> Option<String> {
+    let (k, _) = labels.first()?.split_once(" = ")?;
+    labels
+        .iter()
+        .all(|l| {
+            l.split_once(" = ")
+                .is_some_and(|(k2, v)| k2 == k && !v.contains(", "))
+        })
+        .then(|| k.to_string())
+}
+
+/// Colour of a response of the current curve.
+fn colour_of(r: Response) -> Color {
+    match r {
+        Response::Body(i) | Response::Relative(i) => RESPONSE[i.min(2)],
     }
 }
 
-fn freq_bounds(curves: &[&Params]) -> (f64, f64) {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for p in curves {
-        let (a, b) = p.frequency_range_hz();
-        lo = lo.min(a.min(b));
-        hi = hi.max(a.max(b));
-    }
-    if hi > lo {
-        (lo, hi)
-    } else {
-        (lo - 0.5, lo + 0.5)
-    }
+/// The digit of the `k`th curve without colour.
+fn digit(k: usize) -> char {
+    char::from_digit((k % 9) as u32 + 1, 10).unwrap()
 }

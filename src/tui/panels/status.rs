@@ -25,9 +25,15 @@ impl<'a> StatusBar<'a> {
         Self { app, theme }
     }
 
-    /// Lines the status takes at `width`.
-    pub fn height(&self, width: u16) -> u16 {
-        self.lines(width).len() as u16
+    /// Lines the status takes at `width`: a function of the width alone, so that a changed
+    /// parameter or a new note never makes the layout below it jump (what does not fit is
+    /// left off the end).
+    pub fn height(width: u16) -> u16 {
+        match width {
+            200.. => 1,
+            100.. => 2,
+            _ => 3,
+        }
     }
 
     fn lines(&self, width: u16) -> Vec<Line<'static>> {
@@ -73,7 +79,7 @@ impl<'a> StatusBar<'a> {
         let delay = format!(
             "ls/lr {ratio} {} {phi_text} {} {:.2} ms",
             if u { "φ" } else { "phi" },
-            if u { "Δt" } else { "dt" },
+            if u { "Δt" } else { "delay" },
             app.delay_s() * 1e3
         );
         let ft = match p.model {
@@ -140,7 +146,7 @@ impl<'a> StatusBar<'a> {
             used += w;
         }
         lines.push(Line::from(spans));
-        lines.truncate(3);
+        lines.truncate(Self::height(width) as usize);
         lines
     }
 }

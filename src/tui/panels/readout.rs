@@ -1,0 +1,179 @@
+//! The read-out table under the response chart, which is also its legend: one row per curve
+//! with its swatch and label, its values at the cursor's frequency, and its peak (value and
+//! frequency) per response, updated as the curve grows.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::style::{Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Paragraph, Widget};
+
+use crate::tui::axis::value_text;
+use crate::tui::theme::Theme;
+
+/// One curve's row.
+#[derive(Debug, Clone)]
+pub struct ReadoutRow {
+    /// How the curve is drawn (coloured line, digit, marker).
+    pub swatch: Vec<Span<'static>>,
+    /// What tells it apart ("1", "before", "steady (HB)").
+    pub label: String,
+    /// Each response at the cursor [display unit], `None` where the curve does not reach it.
+    pub at_cursor: Vec<Option<f64>>,
+    /// Each response's peak: (f [Hz], value [display unit]).
+    pub peaks: Vec<Option<(f64, f64)>>,
+    /// The row of the curve growing now (bold).
+    pub current: bool,
+}
+
+/// The table: column names, unit, whether the cursor is shown, and the rows (oldest first).
+pub struct Readout<'a> {
+    /// Response names (a1, a2, …).
+    pub names: &'a [&'a str],
+    /// Display unit of the values (mm, µm).
+    pub unit: &'a str,
+    /// Heading of the label column ("ratio", "curve").
+    pub label_heading: &'a str,
+    /// Whether the cursor values are shown.
+    pub cursor: bool,
+    /// The rows.
+    pub rows: &'a [ReadoutRow],
+    /// Styles.
+    pub theme: &'a Theme,
+}
+
+impl Readout<'_> {
+    /// Rows the table takes for `n` curves: a heading and one row each.
+    pub fn height(n: usize) -> u16 {
+        n as u16 + 1
+    }
+
+    fn lines(&self, width: usize, height: usize) -> Vec<Line<'static>> {
+        let theme = self.theme;
+        let sw = self
+            .rows
+            .iter()
+            .map(|r| r.swatch.iter().map(Span::width).sum::<usize>())
+            .max()
+            .unwrap_or(0);
+        let n = self.names.len();
+        // Fixed columns: values 5 wide, frequencies 6 ("112.54").
+        let fixed = if self.cursor { 6 * n } else { 0 } + 3 + n * 13;
+        let label_w = self
+            .rows
+            .iter()
+            .map(|r| r.label.chars().count())
+            .chain([self.label_heading.chars().count()])
+            .max()
+            .unwrap_or(4)
+            .min(width.saturating_sub(fixed + sw + 1).max(3));
+        let mut head = format!("{:<w$} ", self.label_heading, w = label_w + sw + 1);
+        if self.cursor {
+            for name in self.names {
+                head.push_str(&format!("{name:>5} "));
+            }
+        }
+        head.push_str("│ ");
+        for name in self.names {
+            head.push_str(&format!("{:<12} ", format!("{name} peak at")));
+        }
+        head.push_str(&format!("[{}, Hz]", self.unit));
+        let head = if theme.unicode {
+            head
+        } else {
+            head.replace('│', "|")
+        };
+        let mut lines = vec![Line::styled(head, theme.dim())];
+        // The newest rows when they do not all fit, with a count of the rest.
+        let room = height.saturating_sub(1).max(1);
+        let skip = self.rows.len().saturating_sub(room);
+        for (k, r) in self.rows.iter().enumerate().skip(skip) {
+            let more = k == skip && skip > 0;
+            let mut spans = if more { Vec::new() } else { r.swatch.clone() };
+            let pad = sw - spans.iter().map(Span::width).sum::<usize>();
+            let label = if more {
+                format!("+{} more", skip + 1)
+            } else {
+                fit(&r.label, label_w)
+            };
+            let style = if r.current {
+                Style::new().add_modifier(Modifier::BOLD)
+            } else {
+                Style::new()
+            };
+            spans.push(Span::styled(
+                format!("{} {label:<label_w$} ", " ".repeat(pad)),
+                style,
+            ));
+            if more {
+                lines.push(Line::from(spans));
+                continue;
+            }
+            let mut rest = String::new();
+            if self.cursor {
+                for v in &r.at_cursor {
+                    rest.push_str(&format!("{:>5} ", v.map_or("-".into(), value_text)));
+                }
+            }
+            rest.push_str(if theme.unicode { "│ " } else { "| " });
+            for p in &r.peaks {
+                match p {
+                    Some((f, v)) => rest.push_str(&format!("{:>5} {f:<6.2} ", value_text(*v))),
+                    None => rest.push_str(&format!("{:>5} {:<6} ", "-", "")),
+                }
+            }
+            spans.push(Span::styled(rest, style));
+            lines.push(Line::from(spans));
+        }
+        lines
+    }
+}
+
+/// `s` in at most `w` characters, cut at a ", " between items (never inside a value) and
+/// marked with "…" when shortened.
+pub fn fit(s: &str, w: usize) -> String {
+    if s.chars().count() <= w {
+        return s.to_string();
+    }
+    let mut out = String::new();
+    for item in s.split(", ") {
+        let next = if out.is_empty() {
+            item.to_string()
+        } else {
+            format!("{out}, {item}")
+        };
+        if next.chars().count() + 1 > w {
+            break;
+        }
+        out = next;
+    }
+    if out.is_empty() {
+        // One item that does not fit: keep its value, drop the key.
+        let v = s.split(", ").next().unwrap_or(s);
+        let v = v.split_once(" = ").map_or(v, |x| x.1);
+        if v.chars().count() < w {
+            return format!("{v}…");
+        }
+        return "…".into();
+    }
+    format!("{out}…")
+}
+
+impl Widget for Readout<'_> {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let lines = self.lines(area.width as usize, area.height as usize);
+        Paragraph::new(lines).render(area, buf);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn labels_are_cut_between_values_only() {
+        assert_eq!(fit("ratio = 0.5", 20), "ratio = 0.5");
+        assert_eq!(fit("ratio = 0.5, ft = 0.4", 14), "ratio = 0.5…");
+        assert_eq!(fit("ratio = 0.75", 6), "0.75…");
+    }
+}
