@@ -127,7 +127,7 @@ fn finished_preset_family_120x40() {
 fn finished_preset_family_80x24() {
     let s = screen(&render(&fig06_finished(), 80, 24));
     // At 80x24 the table keeps the newest rows and counts the rest.
-    assert!(s.contains("━━ 0.5 ") && s.contains(" more"), "{s}");
+    assert!(s.contains("━━ 0.5 ") && s.contains("ratio (+"), "{s}");
     insta::assert_snapshot!(s);
 }
 

@@ -21,6 +21,11 @@ struct Session {
 
 impl Session {
     fn start(rows: u16, cols: u16, args: &[&str]) -> Self {
+        Self::start_in(rows, cols, args, None)
+    }
+
+    /// Starts the binary with its working directory `cwd` (where exports go).
+    fn start_in(rows: u16, cols: u16, args: &[&str], cwd: Option<&std::path::Path>) -> Self {
         let pair = native_pty_system()
             .openpty(PtySize {
                 rows,
@@ -35,6 +40,9 @@ impl Session {
         cmd.env("LANG", "C.UTF-8");
         cmd.env_remove("LC_ALL");
         cmd.env_remove("NO_COLOR");
+        if let Some(dir) = cwd {
+            cmd.cwd(dir);
+        }
         let child = pair.slave.spawn_command(cmd).expect("spawn");
         drop(pair.slave); // so reads end once the child exits
         let mut reader = pair.master.try_clone_reader().expect("reader");
@@ -116,7 +124,7 @@ fn switches_model_changes_a_parameter_and_quits_cleanly() {
     });
     s.send(b"m");
     s.wait_for("element model", |t| {
-        t.contains("friction element") && t.contains("a1 a2 a3 [mm]") && t.contains("ft2")
+        t.contains("friction element") && t.contains("y1 y2 y3 [mm]") && t.contains("ft2")
     });
     // Select `ft1` (the 11th row of the element panel) and type a value.
     let down = "j".repeat(10);
@@ -137,6 +145,78 @@ fn switches_model_changes_a_parameter_and_quits_cleanly() {
         !s.parser.screen().alternate_screen(),
         "terminal not restored"
     );
+}
+
+/// The CSV files exported into `dir`.
+fn exports(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let mut v: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "csv"))
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn cursor_zoom_two_exports_and_esc_with_kept_curves() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut s = Session::start_in(40, 120, &[], Some(dir.path()));
+    s.wait_for("start-up", |t| t.contains("demo run 1/3"));
+    // The cursor: shown mid-band, then moved 1 % of the band.
+    s.send(b".");
+    s.wait_for("cursor shown", |t| t.contains("cursor 112.500 Hz"));
+    s.send(b".");
+    s.wait_for("cursor moved", |t| t.contains("cursor 112.515 Hz"));
+    // Zoom around it, and back.
+    s.send(b"z");
+    s.wait_for("zoomed", |t| t.contains("zoom (Z: whole band)"));
+    // Two exports in one write (well within a second): two files.
+    s.send(b"ee");
+    let deadline = Instant::now() + Duration::from_secs(20);
+    while exports(dir.path()).len() < 2 {
+        assert!(
+            Instant::now() < deadline,
+            "files: {:?}",
+            exports(dir.path())
+        );
+        s.pump(Duration::from_millis(50));
+    }
+    let files = exports(dir.path());
+    assert_eq!(files.len(), 2, "{files:?}");
+    for f in &files {
+        let text = std::fs::read_to_string(f).unwrap();
+        assert!(
+            text.starts_with("curve,label,model,f_hz,a1_m,a2_m,arel_m,phase1_deg,phase2_deg\n"),
+            "{f:?}: {text:.200}"
+        );
+    }
+    s.send(b"Z");
+    s.wait_for("whole band", |t| !t.contains("zoom (Z: whole band)"));
+    // Keep the curve (once the family's first sweep is done and kept, so there is one to
+    // keep), then Esc: it must not quit.
+    s.wait_for("second sweep under way", |t| {
+        t.contains("demo run 2/3") && t.contains("f 112.")
+    });
+    s.send(b"c");
+    s.wait_for("kept", |t| t.contains("kept curve "));
+    s.send(b"\x1b");
+    // Esc clears the footer message (and nothing else); then a key that changes the screen,
+    // sent apart so it does not read as Alt-g: once it shows, the explorer is still running.
+    s.wait_for("message cleared by Esc", |t| !t.contains("kept curve "));
+    s.send(b"g");
+    s.wait_for("log axis after Esc", |t| t.contains("[dB re 1 mm]"));
+    assert!(
+        s.child.try_wait().unwrap().is_none(),
+        "Esc quit the explorer"
+    );
+    // q asks once (kept curves would be lost); y quits.
+    s.send(b"q");
+    s.wait_for("quit question", |t| {
+        t.contains("Quit and lose") && t.contains("kept curve")
+    });
+    s.send(b"y");
+    assert!(s.wait_exit().success());
 }
 
 #[test]

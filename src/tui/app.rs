@@ -1,5 +1,5 @@
 //! Pure UI state: the engine's parameters, curves, time history, modes. No terminal, no clock,
-//! no threads: side effects leave through `commands` (to the worker) and `export_requested`.
+//! no threads: side effects leave through `commands` (to the worker) and `exports_requested`.
 //! What keys do to it is in `app/update.rs`; the key table itself in [`keys`](super::keys).
 
 mod update;
@@ -135,6 +135,9 @@ pub struct App {
     pub message_seq: u64,
     /// Quitting would lose kept curves: asking once (q or y quits, any other key stays).
     pub confirm_quit: bool,
+    /// Kept curves the user made (with `c`, or a finished family's after a change) that were
+    /// not exported since: quitting asks first. A preset's own curves come back with it.
+    pub unsaved_kept: bool,
     /// Cursors, zoom, amplitude scale and responses of the charts.
     pub view: ChartView,
     /// Excitation frequency [Hz] (from the worker).
@@ -154,8 +157,8 @@ pub struct App {
     pub run_id: u64,
     /// Set by quit keys.
     pub should_quit: bool,
-    /// Set by the export key; the run loop writes the file.
-    pub export_requested: bool,
+    /// Exports asked for by the export key; the run loop writes one file each.
+    pub exports_requested: u32,
     /// Outbox for the worker, drained by the run loop.
     pub commands: Vec<Command>,
 }
@@ -183,6 +186,7 @@ impl App {
             message: None,
             message_seq: 0,
             confirm_quit: false,
+            unsaved_kept: false,
             view: ChartView::default(),
             frequency_hz: 0.0,
             sim_time_s: 0.0,
@@ -192,7 +196,7 @@ impl App {
             steady_note: None,
             run_id: 0,
             should_quit: false,
-            export_requested: false,
+            exports_requested: 0,
             commands: Vec::new(),
         };
         app.commands.push(Command::SetSpeed(app.speed()));
@@ -271,6 +275,7 @@ impl App {
     pub fn play(&mut self, preset: Preset) {
         let (family, first) = Family::start(&preset);
         self.kept.clear();
+        self.unsaved_kept = false;
         self.ghost = None;
         self.params = first;
         self.selected = self.selected.min(self.visible().len() - 1);

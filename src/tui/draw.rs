@@ -39,8 +39,11 @@ pub fn draw(frame: &mut Frame, app: &App) {
         let panel_width = if area.width >= 110 { 34 } else { 28 };
         let [panel, right] =
             Layout::horizontal([Constraint::Length(panel_width), Constraint::Fill(1)]).areas(body);
-        let [history_area, response_area] =
-            Layout::vertical([Constraint::Percentage(42), Constraint::Fill(1)]).areas(right);
+        let [history_area, response_area] = Layout::vertical([
+            Constraint::Percentage(if area.height < 30 { 36 } else { 42 }),
+            Constraint::Fill(1),
+        ])
+        .areas(right);
         frame.render_widget(ParamPanel::new(app, &theme), panel);
         frame.render_widget(HistoryChart::new(app, &theme), history_area);
         frame.render_widget(ResponseChart::new(app, &theme), response_area);

@@ -139,8 +139,9 @@ fn event_loop(
         } else {
             finished_at = None;
         }
-        if app.export_requested {
-            app.export_requested = false;
+        // Every export asked for writes its own file (two key presses, two files).
+        while app.exports_requested > 0 {
+            app.exports_requested -= 1;
             let msg = export_csv(app, std::path::Path::new("."));
             app.say(msg);
             dirty = true;
@@ -261,7 +262,7 @@ fn draw_synchronized(terminal: &mut DefaultTerminal, app: &App) -> io::Result<()
 /// Writes the curves to `blade-couple-curves-<unix s>.csv` in `dir` (with `-2`, `-3`, …
 /// when that name is taken, so two exports in one second keep both); returns the message for
 /// the footer.
-fn export_csv(app: &App, dir: &std::path::Path) -> String {
+fn export_csv(app: &mut App, dir: &std::path::Path) -> String {
     let secs = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map(|d| d.as_secs())
@@ -271,7 +272,10 @@ fn export_csv(app: &App, dir: &std::path::Path) -> String {
     let bytes = export::curves_csv(&curves);
     let curves = curves.iter().filter(|c| !c.is_empty()).count();
     match output::write(&path, &bytes) {
-        Ok(()) => format!("exported {curves} curve(s) to {}", shown(&path)),
+        Ok(()) => {
+            app.unsaved_kept = false;
+            format!("exported {curves} curve(s) to {}", shown(&path))
+        }
         Err(e) => format!("export to {} failed: {e}", shown(&path)),
     }
 }

@@ -206,11 +206,13 @@ impl App {
                     self.say("nothing to keep yet");
                 } else {
                     self.keep(self.current.clone());
+                    self.unsaved_kept = true;
                     self.say(format!("kept curve {}", self.kept.len()));
                 }
             }
             ClearKept => {
                 self.kept.clear();
+                self.unsaved_kept = false;
                 self.ghost = None;
                 self.say("cleared kept curves");
             }
@@ -222,7 +224,7 @@ impl App {
                     .unwrap_or(0);
                 self.mode = InputMode::Presets { selected }
             }
-            ExportCsv => self.export_requested = true,
+            ExportCsv => self.exports_requested += 1,
             ToggleSteady => {
                 self.show_steady = !self.show_steady;
                 self.say(if self.show_steady {
@@ -239,7 +241,7 @@ impl App {
                 }
             }
             ToggleHelp => self.show_help = true,
-            Quit if !self.kept.is_empty() => self.confirm_quit = true,
+            Quit if self.unsaved_kept && !self.kept.is_empty() => self.confirm_quit = true,
             Quit | ForceQuit => self.should_quit = true,
             InputChar(_) | InputBackspace | InputKeep | Accept | Cancel => {}
         }
@@ -380,6 +382,8 @@ impl App {
         if !self.current.is_empty() {
             self.ghost = Some(self.current.clone());
         }
+        // A family's kept curves become the user's comparison once its parameters change.
+        self.unsaved_kept |= self.family.is_some() && !self.kept.is_empty();
         self.family = None;
         // The selection follows the key across models (rows differ).
         let n = self.visible().len();

@@ -67,7 +67,15 @@ impl Readout<'_> {
             .max()
             .unwrap_or(4)
             .min(width.saturating_sub(fixed + sw + 1).max(3));
-        let mut head = format!("{:<w$} ", self.label_heading, w = label_w + sw + 1);
+        // The newest rows when they do not all fit; the heading counts the rest.
+        let room = height.saturating_sub(1).max(1);
+        let skip = self.rows.len().saturating_sub(room);
+        let heading = if skip > 0 {
+            format!("{} (+{skip})", self.label_heading)
+        } else {
+            self.label_heading.to_string()
+        };
+        let mut head = format!("{heading:<w$} ", w = label_w + sw + 1);
         if self.cursor {
             for name in self.names {
                 head.push_str(&format!("{name:>5} "));
@@ -77,25 +85,21 @@ impl Readout<'_> {
         for name in self.names {
             head.push_str(&format!("{:<12} ", format!("{name} peak at")));
         }
-        head.push_str(&format!("[{}, Hz]", self.unit));
+        // The unit when it fits (the chart's title names it too).
+        let unit = format!("[{}, Hz]", self.unit);
+        if head.chars().count() + unit.chars().count() <= width {
+            head.push_str(&unit);
+        }
         let head = if theme.unicode {
             head
         } else {
             head.replace('│', "|")
         };
         let mut lines = vec![Line::styled(head, theme.dim())];
-        // The newest rows when they do not all fit, with a count of the rest.
-        let room = height.saturating_sub(1).max(1);
-        let skip = self.rows.len().saturating_sub(room);
-        for (k, r) in self.rows.iter().enumerate().skip(skip) {
-            let more = k == skip && skip > 0;
-            let mut spans = if more { Vec::new() } else { r.swatch.clone() };
+        for r in self.rows.iter().skip(skip) {
+            let mut spans = r.swatch.clone();
             let pad = sw - spans.iter().map(Span::width).sum::<usize>();
-            let label = if more {
-                format!("+{} more", skip + 1)
-            } else {
-                fit(&r.label, label_w)
-            };
+            let label = fit(&r.label, label_w);
             let style = if r.current {
                 Style::new().add_modifier(Modifier::BOLD)
             } else {
@@ -105,10 +109,6 @@ impl Readout<'_> {
                 format!("{} {label:<label_w$} ", " ".repeat(pad)),
                 style,
             ));
-            if more {
-                lines.push(Line::from(spans));
-                continue;
-            }
             let mut rest = String::new();
             if self.cursor {
                 for v in &r.at_cursor {

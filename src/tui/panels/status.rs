@@ -31,7 +31,7 @@ impl<'a> StatusBar<'a> {
     pub fn height(width: u16) -> u16 {
         match width {
             200.. => 1,
-            100.. => 2,
+            80.. => 2,
             _ => 3,
         }
     }
@@ -104,12 +104,9 @@ impl<'a> StatusBar<'a> {
                 Style::new().add_modifier(Modifier::BOLD),
             ),
             (format!("{:.0}%", 100.0 * app.progress), Style::new()),
-            (speed, Style::new()),
             (state, state_style),
+            (speed, Style::new()),
         ];
-        if app.show_steady {
-            pieces.extend(steady_pieces(app, theme));
-        }
         if let Some(f) = &app.family {
             pieces.push((
                 format!("{} run {}/{}", f.name, f.index + 1, f.count),
@@ -121,6 +118,9 @@ impl<'a> StatusBar<'a> {
                 "DEMO: any key takes over".into(),
                 theme.fg(Color::LightGreen).add_modifier(Modifier::BOLD),
             ));
+        }
+        if app.show_steady {
+            pieces.extend(steady_pieces(app, theme));
         }
         let text_w: usize = pieces.iter().map(|p| p.0.chars().count()).sum();
         let one_line = |sep_w: usize| text_w + sep_w * (pieces.len() - 1) <= width as usize;
@@ -157,31 +157,12 @@ impl Widget for StatusBar<'_> {
     }
 }
 
-/// The steady-state peaks of the current curve, "steady a1 0.62 mm @ 112.41 Hz, a2 …", and the
-/// note on it if any.
+/// Where the steady-state (HB) curve is (its peaks are in the read-out table under the
+/// response chart): "steady (HB) ..." while it is computed, and the note on it if any.
 fn steady_pieces(app: &App, theme: &Theme) -> Vec<(String, Style)> {
     let c = &app.current;
     let mut out = Vec::new();
-    let peaks: Vec<String> = (0..2)
-        .filter_map(|i| {
-            let (f, a) = c.steady_peak(i)?;
-            let a = if a >= 10.0 {
-                format!("{a:.1}")
-            } else if a >= 1.0 {
-                format!("{a:.2}")
-            } else {
-                format!("{a:.3}")
-            };
-            Some(format!("a{} {a} mm @ {f:.2} Hz", i + 1))
-        })
-        .collect();
-    if !peaks.is_empty() {
-        let partial = if c.steady_finished { "" } else { "so far " };
-        out.push((
-            format!("steady peak {partial}{}", peaks.join(", ")),
-            theme.fg(crate::tui::theme::STEADY),
-        ));
-    } else if app.steady_note.is_none() {
+    if !c.steady_finished && app.steady_note.is_none() {
         out.push(("steady (HB) ...".into(), theme.dim()));
     }
     if let Some(n) = &app.steady_note {
