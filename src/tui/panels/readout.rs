@@ -18,6 +18,8 @@ pub struct ReadoutRow {
     pub swatch: Vec<Span<'static>>,
     /// What tells it apart ("1", "before", "steady (HB)").
     pub label: String,
+    /// A shorter label for narrow tables ("HB"), when the label is not a list of values.
+    pub short: Option<String>,
     /// Each response at the cursor [display unit], `None` where the curve does not reach it.
     pub at_cursor: Vec<Option<f64>>,
     /// Each response's peak: (f [Hz], value [display unit]).
@@ -59,23 +61,31 @@ impl Readout<'_> {
         let n = self.names.len();
         // Fixed columns: values 5 wide, frequencies 6 ("112.54").
         let fixed = if self.cursor { 6 * n } else { 0 } + 3 + n * 13;
-        let label_w = self
-            .rows
-            .iter()
-            .map(|r| r.label.chars().count())
-            .chain([self.label_heading.chars().count()])
-            .max()
-            .unwrap_or(4)
-            .min(width.saturating_sub(fixed + sw + 1).max(3));
+        let longest = |short: bool| {
+            self.rows
+                .iter()
+                .map(|r| match (&r.short, short) {
+                    (Some(s), true) => s.chars().count(),
+                    _ => r.label.chars().count(),
+                })
+                .chain([self.label_heading.chars().count()])
+                .max()
+                .unwrap_or(4)
+        };
+        let room_w = width.saturating_sub(fixed + sw + 1);
+        let label_w = longest(false).min(room_w.max(longest(true).min(8)).max(3));
         // The newest rows when they do not all fit; the heading counts the rest.
         let room = height.saturating_sub(1).max(1);
         let skip = self.rows.len().saturating_sub(room);
-        let heading = if skip > 0 {
-            format!("{} (+{skip})", self.label_heading)
-        } else {
-            self.label_heading.to_string()
+        let col = label_w + sw + 1;
+        let heading = match skip {
+            0 => self.label_heading.to_string(),
+            n if self.label_heading.chars().count() + 5 <= col => {
+                format!("{} (+{n})", self.label_heading)
+            }
+            n => format!("+{n} more"),
         };
-        let mut head = format!("{heading:<w$} ", w = label_w + sw + 1);
+        let mut head = format!("{heading:<col$} ");
         if self.cursor {
             for name in self.names {
                 head.push_str(&format!("{name:>5} "));
@@ -99,7 +109,10 @@ impl Readout<'_> {
         for r in self.rows.iter().skip(skip) {
             let mut spans = r.swatch.clone();
             let pad = sw - spans.iter().map(Span::width).sum::<usize>();
-            let label = fit(&r.label, label_w);
+            let label = match &r.short {
+                Some(short) if r.label.chars().count() > label_w => short.clone(),
+                _ => fit(&r.label, label_w),
+            };
             let style = if r.current {
                 Style::new().add_modifier(Modifier::BOLD)
             } else {

@@ -321,7 +321,11 @@ impl Widget for ResponseChart<'_> {
                         c.series(*r)
                     };
                     let s: Series = s.into_iter().map(|(f, v)| (f, v * scale)).collect();
-                    (cursor.and_then(|f| value_at(&s, f)), peak(&s))
+                    // A response that never moved has no peak.
+                    (
+                        cursor.and_then(|f| value_at(&s, f)),
+                        peak(&s).filter(|p| p.1 > 0.0),
+                    )
                 })
                 .unzip()
         };
@@ -364,6 +368,7 @@ impl Widget for ResponseChart<'_> {
             rows.push(ReadoutRow {
                 swatch: sw,
                 label,
+                short: None,
                 at_cursor,
                 peaks,
                 current: matches!(roles[k], Role::Current),
@@ -375,6 +380,7 @@ impl Widget for ResponseChart<'_> {
             rows.push(ReadoutRow {
                 swatch: swatch(&[STEADY], mark),
                 label: "steady (HB)".into(),
+                short: Some("HB".into()),
                 at_cursor,
                 peaks,
                 current: false,
