@@ -187,11 +187,12 @@ fn ascii_and_no_color_element_with_kept_curve() {
     // legend) names it.
     let s = screen(&t);
     assert!(
-        s.contains("11 direct") && s.contains("22 before direct"),
+        s.contains("1: direct") && s.contains("2: before direct"),
         "{s}"
     );
-    // The steady-state curves: '+' stable, 'x' unstable, both named in the bottom border.
-    assert!(s.contains("++ steady (HB)"), "{s}");
+    // The steady-state curves: '+' stable, 'x' unstable, both named in the bottom border (and
+    // the current one's row in the table).
+    assert_eq!(s.matches("+: steady (HB)").count(), 2, "{s}");
     assert!(
         s.contains("+: steady (HB)") && s.contains("x: unstable"),
         "{s}"

@@ -97,10 +97,11 @@ impl Theme {
         // Not "-": "-1" would read as a negative number.
         if self.unicode { "━" } else { "=" }
     }
-    /// The chart marker for `choice`; a kept curve gets `.` instead of `*` in ASCII.
+    /// The chart marker for `choice`; a kept curve gets `o` instead of `*` in ASCII (where the
+    /// grid is dotted).
     pub fn marker(&self, choice: MarkerChoice, kept: bool) -> Marker {
         if !self.unicode {
-            return Marker::Custom(if kept { '.' } else { '*' });
+            return Marker::Custom(if kept { 'o' } else { '*' });
         }
         match choice {
             MarkerChoice::Braille => Marker::Braille,

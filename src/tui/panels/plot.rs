@@ -109,7 +109,7 @@ impl Plot<'_> {
         let (hline, vline, cross) = if theme.unicode {
             ("┈", "┊", "┼")
         } else {
-            ("-", ":", "+")
+            (".", ":", "+")
         };
         let blank = |buf: &Buffer, x: u16, y: u16| buf[(x, y)].symbol() == " ";
         // Light grid on the ticks, in cells no curve uses.
@@ -119,7 +119,9 @@ impl Plot<'_> {
                 continue; // the zero line is the axis
             }
             for x in g.left()..g.right() {
-                if blank(buf, x, r) && (x - g.left()).is_multiple_of(2) {
+                // Every other cell, every fourth in ASCII (its dots are coarser).
+                let every = if theme.unicode { 2 } else { 4 };
+                if blank(buf, x, r) && (x - g.left()).is_multiple_of(every) {
                     buf[(x, r)].set_symbol(hline).set_style(grid_style);
                 }
             }

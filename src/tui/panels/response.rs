@@ -296,7 +296,7 @@ impl Widget for ResponseChart<'_> {
         let single_key = single_key(&labels);
         let swatch = |colours: &[Color], mark: Option<char>| -> Vec<Span<'static>> {
             match mark {
-                Some(ch) => vec![Span::raw(format!("{ch}{ch}"))],
+                Some(ch) => vec![Span::raw(format!("{ch}:"))],
                 None => colours
                     .iter()
                     .map(|c| {
