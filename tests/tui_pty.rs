@@ -223,6 +223,9 @@ fn cursor_zoom_two_exports_and_esc_with_kept_curves() {
 fn bytes_per_second_while_sweeping_at_120x40() {
     let mut s = Session::start(40, 120, &[]);
     s.wait_for("start-up", |t| t.contains("demo run 1/3"));
+    // At 1x real time (the default is 10x), as docs/PERFORMANCE.md measures it.
+    s.send(b"1");
+    s.wait_for("1x", |t| t.contains("1.0× real time"));
     // Let the first frames go by, then count 5 s of steady sweeping.
     let settle = Instant::now();
     while settle.elapsed() < Duration::from_secs(1) {
