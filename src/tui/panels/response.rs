@@ -123,7 +123,12 @@ impl Widget for ResponseChart<'_> {
         let cursor = view.cursor_hz;
         let mut note = String::new();
         if view.zoom_hz.is_some() {
-            note.push_str(" zoom (Z: whole band) ");
+            // Shorter where the title needs the room.
+            note.push_str(if area.width >= 80 {
+                " zoom (Z: whole band) "
+            } else {
+                " zoom "
+            });
         }
         if let Some(f) = cursor {
             note.push_str(&format!(" cursor {f:.3} Hz "));
@@ -160,10 +165,15 @@ impl Widget for ResponseChart<'_> {
         let plot_rows = plot_area.height.saturating_sub(2).max(1) as usize;
         let max_ticks = (plot_rows / 3).clamp(2, 6);
         let (y_bounds, y_ticks, to_plot): (_, _, Box<dyn Fn(f64) -> f64>) = if view.log_amplitude {
-            let top = (db_re_1mm(mm(max_m), -200.0) / 10.0).ceil() * 10.0;
+            // 10, 20 or 30 dB ticks (60 dB is a whole number of each), the top on one.
+            let step = match plot_rows {
+                12.. => 10.0,
+                6.. => 20.0,
+                _ => 30.0,
+            };
+            let top = (db_re_1mm(mm(max_m), -200.0) / step).ceil() * step;
             let top = if max_m > 0.0 { top } else { 0.0 };
             let lo = top - DB_SPAN;
-            let step = nice_step(DB_SPAN, max_ticks).max(10.0);
             let ticks = ticks_within(lo, top, step)
                 .into_iter()
                 .map(|v| (v, label(v, step)))
