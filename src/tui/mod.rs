@@ -2,8 +2,10 @@
 //!
 //! [`app`] holds pure state and how actions change it, [`keys`] the one key table,
 //! [`display`] the start-up display options, [`curves`] the response curves and their labels,
-//! [`stepping`] the parameter rows, [`export`] the curves' CSV. [`draw`] renders the state (a
-//! pure function) by laying out the panels, each a widget in `panels/` styled by `theme`.
+//! [`stepping`] the parameter rows, [`export`] the curves' CSV, [`view`] how the charts are
+//! looked at (cursors, zoom, amplitude scale, responses shown), [`axis`] round ticks and dB.
+//! [`draw`] renders the state (a pure function) by laying out the panels, each a widget in
+//! `panels/` styled by `theme`.
 //! [`worker`] owns the engine on its own thread and talks to the UI only through the messages
 //! of [`protocol`]; [`driver`] plays an app synchronously (tests, frames); [`scope`] triggers
 //! the time-history window on the excitation phase. This module owns the terminal: set-up, the
