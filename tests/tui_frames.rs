@@ -395,3 +395,21 @@ fn time_history_cursor_reads_every_trace() {
     assert!(s.contains(&text), "{text}:\n{s}");
     assert!(s.contains(" y2 ") && s.contains(" mm "), "{s}");
 }
+
+#[test]
+fn the_header_keeps_its_height_when_parameters_change() {
+    let mut a = demo_at_6s();
+    let top = |a: &App, w: u16, h: u16| {
+        screen(&render(a, w, h))
+            .lines()
+            .position(|l| l.contains("┌ parameters"))
+            .unwrap()
+    };
+    let before = [top(&a, 120, 40), top(&a, 80, 24)];
+    // A longer model name, two friction forces, a law with a note on the steady state.
+    a.update(Action::SwitchModel);
+    a.update(Action::CycleLaw);
+    SyncDriver::new().run_for(&mut a, 0.5);
+    assert!(a.steady_note.is_some(), "sign is solved as coulomb: a note");
+    assert_eq!([top(&a, 120, 40), top(&a, 80, 24)], before);
+}
