@@ -49,42 +49,54 @@ pub fn sweep_peaks(model: Model, pts: &[PeriodPoint]) -> [Peak; 3] {
 /// vertex of the parabola through the highest point and its two neighbours in (f, a), where
 /// that vertex lies between them.
 pub fn refined_peaks(model: Model, pts: &[PeriodPoint]) -> [Peak; 3] {
-    let mut best = sweep_peaks(model, pts);
-    for (k, peak) in best.iter_mut().enumerate() {
-        let Some(i) = pts
+    std::array::from_fn(|k| {
+        let series: Vec<(f64, f64)> = pts
             .iter()
-            .position(|p| responses(model, p)[k] == peak.a_m && p.f_hz == peak.f_hz)
-        else {
-            continue;
-        };
-        if i == 0 || i + 1 >= pts.len() {
-            continue;
+            .map(|p| (p.f_hz, responses(model, p)[k]))
+            .collect();
+        let (f_hz, a_m) = refined_peak(&series).unwrap_or((0.0, 0.0));
+        if a_m > 0.0 {
+            Peak { f_hz, a_m }
+        } else {
+            Peak {
+                f_hz: 0.0,
+                a_m: 0.0,
+            }
         }
-        let (x0, x1, x2) = (pts[i - 1].f_hz, pts[i].f_hz, pts[i + 1].f_hz);
-        let (y0, y1, y2) = (
-            responses(model, &pts[i - 1])[k],
-            responses(model, &pts[i])[k],
-            responses(model, &pts[i + 1])[k],
-        );
-        // Vertex of the parabola through three points (divided differences).
-        let d01 = (y1 - y0) / (x1 - x0);
-        let d12 = (y2 - y1) / (x2 - x1);
-        let c2 = (d12 - d01) / (x2 - x0);
-        // A maximum (c2 < 0, false for NaN) between ordered neighbours only.
-        let concave = c2 < 0.0;
-        if !(concave && x0 < x1 && x1 < x2) {
-            continue;
-        }
-        let xv = 0.5 * (x0 + x1) - d01 / (2.0 * c2);
-        if xv <= x0 || xv >= x2 {
-            continue;
-        }
-        let yv = y0 + d01 * (xv - x0) + c2 * (xv - x0) * (xv - x1);
-        if yv >= y1 && yv <= 1.01 * y1 {
-            *peak = Peak { f_hz: xv, a_m: yv };
-        }
+    })
+}
+
+/// The peak (x, y) of a smooth curve given as points in order along it: its highest point,
+/// refined to the vertex of the parabola through it and its two neighbours where they are
+/// ordered in x, the parabola opens downwards and its vertex lies between them (and within 1 %
+/// above the point). `None` for no points.
+pub fn refined_peak(series: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let i = (0..series.len()).max_by(|&a, &b| series[a].1.total_cmp(&series[b].1))?;
+    // The first of equal maxima, as a scan would find it.
+    let i = (0..=i).find(|&j| series[j].1 == series[i].1).unwrap_or(i);
+    let best = series[i];
+    if i == 0 || i + 1 >= series.len() {
+        return Some(best);
     }
-    best
+    let ((x0, y0), (x1, y1), (x2, y2)) = (series[i - 1], series[i], series[i + 1]);
+    // Vertex of the parabola through three points (divided differences).
+    let d01 = (y1 - y0) / (x1 - x0);
+    let d12 = (y2 - y1) / (x2 - x1);
+    let c2 = (d12 - d01) / (x2 - x0);
+    // A maximum (c2 < 0, false for NaN) between ordered neighbours only.
+    if !(c2 < 0.0 && x0 < x1 && x1 < x2) {
+        return Some(best);
+    }
+    let xv = 0.5 * (x0 + x1) - d01 / (2.0 * c2);
+    if xv <= x0 || xv >= x2 {
+        return Some(best);
+    }
+    let yv = y0 + d01 * (xv - x0) + c2 * (xv - x0) * (xv - x1);
+    if yv >= y1 && yv <= 1.01 * y1 {
+        Some((xv, yv))
+    } else {
+        Some(best)
+    }
 }
 
 /// Jaggedness of a response curve: its total variation over that of the smooth unimodal curve
@@ -580,6 +592,25 @@ pub fn plan_text(plan: &SteadyPlan) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn refined_peak_finds_the_vertex_of_a_sampled_parabola() {
+        let y = |x: f64| 2.0 - 3.0 * (x - 0.31) * (x - 0.31);
+        let s: Vec<(f64, f64)> = [0.0, 0.1, 0.25, 0.4, 0.6]
+            .iter()
+            .map(|&x| (x, y(x)))
+            .collect();
+        let (x, v) = refined_peak(&s).unwrap();
+        assert!(
+            (x - 0.31).abs() < 1e-12 && (v - 2.0).abs() < 1e-12,
+            "{x} {v}"
+        );
+        // At an end, or along a fold (neighbours out of order), the highest point itself.
+        assert_eq!(refined_peak(&s[..2]), Some(s[1]));
+        let fold = [(0.0, 1.0), (0.5, 3.0), (0.2, 2.0)];
+        assert_eq!(refined_peak(&fold), Some((0.5, 3.0)));
+        assert_eq!(refined_peak(&[]), None);
+    }
 
     #[test]
     fn the_plain_sign_variant_replaces_true_stick_only() {

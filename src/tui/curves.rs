@@ -9,7 +9,7 @@ use crate::sim::PeriodPoint;
 
 use super::protocol::SteadyPoint;
 use super::stepping::HIDDEN_KEYS;
-use super::view::{Response, peak};
+use super::view::Response;
 
 /// One response curve: the parameters it ran with and its period points, and the steady-state
 /// (harmonic-balance) curve of the same parameters.
@@ -79,7 +79,8 @@ impl Curve {
 
     /// The peak of body `i` on the steady-state curve: (f [Hz], a [mm]).
     pub fn steady_peak(&self, i: usize) -> Option<(f64, f64)> {
-        peak(&self.steady_series(Response::Body(i))).map(|(f, a)| (f, a * 1e3))
+        crate::report::refined_peak(&self.steady_series(Response::Body(i)))
+            .map(|(f, a)| (f, a * 1e3))
     }
 }
 

@@ -332,9 +332,15 @@ impl Widget for ResponseChart<'_> {
                     };
                     let s: Series = s.into_iter().map(|(f, v)| (f, v * scale)).collect();
                     // A response that never moved has no peak.
+                    // The steady curve is smooth: its peak is refined between points.
+                    let top = if steady {
+                        crate::report::refined_peak(&s)
+                    } else {
+                        peak(&s)
+                    };
                     (
                         cursor.and_then(|f| value_at(&s, f)),
-                        peak(&s).filter(|p| p.1 > 0.0),
+                        top.filter(|p| p.1 > 0.0),
                     )
                 })
                 .unzip()
