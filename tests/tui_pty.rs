@@ -187,7 +187,9 @@ fn cursor_zoom_two_exports_and_esc_with_kept_curves() {
     for f in &files {
         let text = std::fs::read_to_string(f).unwrap();
         assert!(
-            text.starts_with("curve,label,model,f_hz,a1_m,a2_m,arel_m,phase1_deg,phase2_deg\n"),
+            text.starts_with(
+                "curve,label,model,study,f_hz,a1_m,a2_m,arel_m,phase1_deg,phase2_deg,stable\n"
+            ),
             "{f:?}: {text:.200}"
         );
     }

@@ -10,23 +10,29 @@ use crate::model::params::Model;
 use super::curves::{Curve, curve_labels};
 
 /// CSV of `curves` (the kept ones, the ghost and the current one, as on the chart), units in
-/// the column names. The columns are `run`'s for the model; when direct-contact and element
-/// curves are exported together, the element's, with the fields direct contact has not (a3,
-/// the second contact, phase 3) left empty.
+/// the column names: each curve's sweep rows (`study` = sweep), then its steady-state rows in
+/// continuation order (`study` = hb, with `stable` 1 or 0). The amplitude columns are `run`'s
+/// for the model; when direct-contact and element curves are exported together, the
+/// element's, with the fields direct contact has not (a3, the second contact, phase 3) left
+/// empty.
 pub fn curves_csv(curves: &[&Curve]) -> Vec<u8> {
     let labels = curve_labels(&curves.iter().map(|c| &c.params).collect::<Vec<_>>());
     let element = curves.iter().any(|c| c.params.model == Model::Element);
     let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header = vec!["curve", "label", "model"];
+    let mut header = vec!["curve", "label", "model", "study"];
     header.extend(amplitude_header(element, false));
+    header.push("stable");
     w.write_record(&header).expect("memory");
     for (i, (c, label)) in curves.iter().zip(&labels).enumerate() {
         let direct_among_element = element && c.params.model == Model::Direct;
-        for p in &c.points {
+        let sweep = c.points.iter().map(|p| (p, "sweep", None));
+        let steady = c.steady.iter().map(|q| (&q.point, "hb", q.stable));
+        for (p, study, stable) in sweep.chain(steady) {
             let mut row = vec![
                 (i + 1).to_string(),
                 label.clone(),
                 c.params.model.name().to_string(),
+                study.to_string(),
             ];
             if direct_among_element {
                 // f, a1, a2, a3, arel1, arel2, phase1..3 from the direct columns.
@@ -37,6 +43,7 @@ pub fn curves_csv(curves: &[&Curve]) -> Vec<u8> {
             } else {
                 row.extend(amplitude_row(p, element));
             }
+            row.push(stable.map(|s| u8::from(s).to_string()).unwrap_or_default());
             w.write_record(&row).expect("memory");
         }
     }
@@ -81,13 +88,32 @@ mod tests {
         let mut lines = text.lines();
         assert_eq!(
             lines.next().unwrap(),
-            "curve,label,model,f_hz,a1_m,a2_m,arel_m,phase1_deg,phase2_deg"
+            "curve,label,model,study,f_hz,a1_m,a2_m,arel_m,phase1_deg,phase2_deg,stable"
         );
         assert_eq!(
             lines.next().unwrap(),
-            "1,,direct,112.000000,1e-3,1e-3,5e-4,0.000,0.000"
+            "1,,direct,sweep,112.000000,1e-3,1e-3,5e-4,0.000,0.000,"
         );
         assert_eq!(lines.count(), 1);
+    }
+
+    #[test]
+    fn steady_rows_follow_each_curve_with_their_stability() {
+        use crate::tui::protocol::SteadyPoint;
+        let mut c = Curve::new(Params::default());
+        c.push(point());
+        for stable in [Some(true), Some(false)] {
+            c.steady.push(SteadyPoint {
+                point: point(),
+                stable,
+            });
+        }
+        let text = String::from_utf8(curves_csv(&[&c])).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 4);
+        assert!(lines[1].starts_with("1,,direct,sweep,") && lines[1].ends_with(','));
+        assert!(lines[2].starts_with("1,,direct,hb,") && lines[2].ends_with(",1"));
+        assert!(lines[3].ends_with(",0"), "{}", lines[3]);
     }
 
     #[test]
@@ -100,13 +126,13 @@ mod tests {
         element.push(point());
         let text = String::from_utf8(curves_csv(&[&direct, &element])).unwrap();
         let lines: Vec<&str> = text.lines().collect();
-        assert!(lines[0].ends_with("a3_m,arel1_m,arel2_m,phase1_deg,phase2_deg,phase3_deg"));
+        assert!(lines[0].ends_with("a3_m,arel1_m,arel2_m,phase1_deg,phase2_deg,phase3_deg,stable"));
         assert!(
-            lines[1].ends_with(",112.000000,1e-3,1e-3,,5e-4,,0.000,0.000,"),
+            lines[1].ends_with(",112.000000,1e-3,1e-3,,5e-4,,0.000,0.000,,"),
             "{}",
             lines[1]
         );
-        assert!(lines[2].ends_with(",112.000000,1e-3,1e-3,2e-5,5e-4,3e-4,0.000,0.000,0.000"));
+        assert!(lines[2].ends_with(",112.000000,1e-3,1e-3,2e-5,5e-4,3e-4,0.000,0.000,0.000,"));
     }
 
     #[test]
