@@ -169,6 +169,11 @@ pub fn panel_captions(model: Model) -> Vec<String> {
             "b) a2 of blade 2 [mm]".into(),
             "c) a3 of friction element [mm]".into(),
         ],
+        Model::Ring => vec![
+            "a) largest amplitude of any body [mm]".into(),
+            "b) a1 of blade 1 [mm]".into(),
+            "c) largest relative displacement of a contact [mm]".into(),
+        ],
     }
 }
 
@@ -177,6 +182,11 @@ pub fn responses(model: Model, p: &PeriodPoint) -> [f64; 3] {
     match model {
         Model::Direct => [p.amp_m[0], p.amp_m[1], p.arel_m[0]],
         Model::Element => [p.amp_m[0], p.amp_m[1], p.amp_m[2]],
+        Model::Ring => [
+            p.amp_m.iter().copied().fold(0.0, f64::max),
+            p.amp_m[0],
+            p.arel_m.iter().copied().fold(0.0, f64::max),
+        ],
     }
 }
 
@@ -185,6 +195,7 @@ pub fn response_names(model: Model) -> [&'static str; 3] {
     match model {
         Model::Direct => ["a1", "a2", "arel"],
         Model::Element => ["a1", "a2", "a3"],
+        Model::Ring => ["amax", "a1", "arel_max"],
     }
 }
 

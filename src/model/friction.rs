@@ -15,11 +15,20 @@ pub enum Law {
     Atan,
     /// Smooth saturating s = tanh(v / vr): slope 1/vr at v = 0.
     Tanh,
+    /// Jenkins element (elastic dry friction): a tangential spring kt in series with a Coulomb
+    /// slider. While the slider sticks the contact force is kt·(u − w), u the contact's
+    /// relative displacement and w the slider's; it slips, at force ±Ft, once |kt·(u − w)|
+    /// reaches Ft, and sticks again when the relative velocity changes sign.
+    Jenkins,
 }
 
 impl Law {
     /// Parameter values, in the order the TUI cycles them.
     pub const NAMES: &'static [&'static str] = &["coulomb", "sign", "modified", "atan", "tanh"];
+
+    /// Every parameter value of `law`: [`Law::NAMES`] and `jenkins`.
+    pub const WORDS: &'static [&'static str] =
+        &["coulomb", "sign", "modified", "atan", "tanh", "jenkins"];
 
     /// The parameter value naming this law.
     pub fn name(self) -> &'static str {
@@ -29,6 +38,7 @@ impl Law {
             Law::Modified => "modified",
             Law::Atan => "atan",
             Law::Tanh => "tanh",
+            Law::Jenkins => "jenkins",
         }
     }
 
@@ -40,6 +50,7 @@ impl Law {
             "modified" => Law::Modified,
             "atan" => Law::Atan,
             "tanh" => Law::Tanh,
+            "jenkins" => Law::Jenkins,
             _ => return None,
         })
     }
@@ -54,10 +65,13 @@ impl Law {
         matches!(self, Law::Atan | Law::Tanh)
     }
 
-    /// The next law in [`Law::NAMES`] order, wrapping.
+    /// The next law in [`Law::NAMES`] order, wrapping (from `jenkins`, which is not in the
+    /// cycle, the first).
     pub fn next(self) -> Law {
-        let i = Law::NAMES.iter().position(|n| *n == self.name()).unwrap();
-        Law::from_name(Law::NAMES[(i + 1) % Law::NAMES.len()]).unwrap()
+        match Law::NAMES.iter().position(|n| *n == self.name()) {
+            Some(i) => Law::from_name(Law::NAMES[(i + 1) % Law::NAMES.len()]).unwrap(),
+            None => Law::Coulomb,
+        }
     }
 }
 
@@ -69,6 +83,8 @@ pub struct Friction {
     rise_s_m: f64,
     /// 1/vr [s/m] (0 when vr = 0), so the hot loop multiplies instead of dividing.
     inv_vr: f64,
+    /// Tangential contact stiffness kt of the Jenkins law [N/m] (0 for the other laws).
+    kt_n_m: f64,
 }
 
 impl Friction {
@@ -80,7 +96,26 @@ impl Friction {
             vr_m_s,
             rise_s_m,
             inv_vr,
+            kt_n_m: 0.0,
         }
+    }
+
+    /// The Jenkins law with tangential contact stiffness `kt_n_m` [N/m] (other laws ignore it).
+    pub fn with_tangential_stiffness(mut self, kt_n_m: f64) -> Self {
+        if self.law == Law::Jenkins {
+            self.kt_n_m = kt_n_m;
+        }
+        self
+    }
+
+    /// The law.
+    pub fn law(&self) -> Law {
+        self.law
+    }
+
+    /// Tangential contact stiffness of the Jenkins law [N/m]; `None` for the other laws.
+    pub fn tangential_stiffness(&self) -> Option<f64> {
+        (self.law == Law::Jenkins).then_some(self.kt_n_m)
     }
 
     /// Critical velocity / velocity scale vr [m/s].
@@ -98,10 +133,11 @@ impl Friction {
         matches!(self.law, Law::Coulomb) || (self.law == Law::Modified && self.vr_m_s == 0.0)
     }
 
-    /// Whether the force jumps at v = 0 (Coulomb with stick, plain sign, modified with vr = 0):
-    /// the laws a fixed-step integrator cannot resolve without event handling.
+    /// Whether the force jumps at v = 0 (Coulomb with stick, plain sign, modified with vr = 0)
+    /// or is no function of v at all (Jenkins, whose force has a memory): the laws a
+    /// fixed-step integrator cannot resolve without event handling.
     pub fn jumps_at_zero(&self) -> bool {
-        self.has_stick() || self.law == Law::Sign
+        self.has_stick() || matches!(self.law, Law::Sign | Law::Jenkins)
     }
 
     /// Multiplier of the slip force for |v| above the threshold `v_on`: 1 + rise·(|v| − v_on),
@@ -127,7 +163,7 @@ impl Friction {
     pub fn s(&self, v: f64) -> f64 {
         let speed = v.abs();
         match self.law {
-            Law::Coulomb | Law::Sign => sign0(v) * self.rise_factor(speed, 0.0),
+            Law::Coulomb | Law::Sign | Law::Jenkins => sign0(v) * self.rise_factor(speed, 0.0),
             Law::Modified => {
                 if speed < self.vr_m_s {
                     v * self.inv_vr
@@ -158,7 +194,7 @@ impl Friction {
         let speed = v.abs();
         let sg = sign0(v);
         match self.law {
-            Law::Coulomb | Law::Sign => self.rise_slope(speed, 0.0),
+            Law::Coulomb | Law::Sign | Law::Jenkins => self.rise_slope(speed, 0.0),
             Law::Modified => {
                 if speed < self.vr_m_s {
                     self.inv_vr

@@ -1,9 +1,10 @@
 //! What is simulated: parameters, friction laws, excitation and delay, the general system
-//! description, the one builder of shapes, and RK4 stability limits.
+//! description, the one builder of shapes, mistuning draws, and RK4 stability limits.
 
 pub mod excitation;
 pub mod friction;
 pub mod grid;
+pub mod mistuning;
 pub mod params;
 pub mod samples;
 pub mod stability;
@@ -11,5 +12,5 @@ pub mod system;
 pub mod topology;
 
 pub use friction::{Friction, Law};
-pub use params::{Direction, Model, ParamError, Params};
+pub use params::{Coupling, Direction, Model, ParamError, Params};
 pub use system::System;

@@ -16,6 +16,8 @@ pub enum Model {
     Direct,
     /// 3-DOF: a friction element is wedged between the heads (paper eq. 11, dissipative sign).
     Element,
+    /// A bladed wheel: `blades` blades in a ring, neighbours coupled across every gap.
+    Ring,
 }
 
 impl Model {
@@ -24,6 +26,36 @@ impl Model {
         match self {
             Model::Direct => "direct",
             Model::Element => "element",
+            Model::Ring => "ring",
+        }
+    }
+
+    /// The model a parameter value names.
+    fn from_name(w: &str) -> Model {
+        match w {
+            "element" => Model::Element,
+            "ring" => Model::Ring,
+            _ => Model::Direct,
+        }
+    }
+}
+
+/// The friction coupling across each gap of a ring.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Coupling {
+    /// Neighbouring heads touch directly (a shroud contact).
+    Shroud,
+    /// A friction element (m3, k3) sits in each gap with a contact to each neighbour
+    /// (an under-platform damper).
+    Element,
+}
+
+impl Coupling {
+    /// The parameter value naming this coupling.
+    pub fn name(self) -> &'static str {
+        match self {
+            Coupling::Shroud => "shroud",
+            Coupling::Element => "element",
         }
     }
 }
@@ -108,6 +140,13 @@ pub enum Kind {
     },
     /// One word of a fixed list.
     Choice(&'static [&'static str]),
+    /// A comma-separated list of real numbers, each within `[min, max]` (presets and `--set`).
+    List {
+        /// Lower bound of every entry (inclusive).
+        min: f64,
+        /// Upper bound of every entry (inclusive).
+        max: f64,
+    },
 }
 
 /// Description of one parameter key.
@@ -176,6 +215,19 @@ enum Field {
         get: fn(&Params) -> &'static str,
         set: fn(&mut Params, &str),
     },
+    /// A real number whose store can refuse it (a relation with another field).
+    Checked {
+        range: Range,
+        get: fn(&Params) -> Option<f64>,
+        set: fn(&mut Params, &str, f64) -> Result<(), ParamError>,
+    },
+    /// A list of reals, each within `[min, max]`; `get` gives `None` while unset.
+    List {
+        min: f64,
+        max: f64,
+        get: fn(&Params) -> Option<&[f64]>,
+        set: fn(&mut Params, Vec<f64>),
+    },
 }
 
 impl Field {
@@ -189,6 +241,12 @@ impl Field {
             },
             Field::Int { min, max, .. } => Kind::Int { min, max },
             Field::Choice { words, .. } => Kind::Choice(words),
+            Field::Checked { range, .. } => Kind::Real {
+                min: range.min,
+                max: range.max,
+                min_open: range.min_open,
+            },
+            Field::List { min, max, .. } => Kind::List { min, max },
         }
     }
 
@@ -198,6 +256,13 @@ impl Field {
             Field::Real { range, set, .. } => set(p, parse_real(key, value, range)?),
             Field::Int { min, max, set, .. } => set(p, parse_int(key, value, min, max)?),
             Field::Choice { words, set, .. } => set(p, parse_choice(key, value, words)?),
+            Field::Checked { range, set, .. } => {
+                let x = parse_real(key, value, range)?;
+                let mut q = p.clone();
+                set(&mut q, value, x)?;
+                *p = q;
+            }
+            Field::List { min, max, set, .. } => set(p, parse_list(key, value, min, max)?),
         }
         Ok(())
     }
@@ -208,6 +273,13 @@ impl Field {
             Field::Real { get, .. } => get(p).map(|x| format!("{x}")),
             Field::Int { get, .. } => get(p).map(|x| x.to_string()),
             Field::Choice { get, .. } => Some(get(p).to_string()),
+            Field::Checked { get, .. } => get(p).map(|x| format!("{x}")),
+            Field::List { get, .. } => get(p).map(|xs| {
+                xs.iter()
+                    .map(|x| format!("{x}"))
+                    .collect::<Vec<_>>()
+                    .join(",")
+            }),
         }
     }
 }
@@ -251,11 +323,11 @@ macro_rules! int {
 /// Every parameter, in the order people read them. The one place a key is declared.
 #[rustfmt::skip]
 const PARAMS: &[Param] = &[
-    Param { key: "model", unit: "", default: Some("direct"), help: "couple model: direct contact (2-DOF) or friction element (3-DOF)",
-        field: Field::Choice { words: &["direct", "element"], get: |p| p.model.name(),
-            set: |p, w| p.model = if w == "direct" { Model::Direct } else { Model::Element } } },
+    Param { key: "model", unit: "", default: Some("direct"), help: "couple model: direct contact (2-DOF) or friction element (3-DOF); ring: a wheel of N blades",
+        field: Field::Choice { words: &["direct", "element", "ring"], get: |p| p.model.name(),
+            set: |p, w| p.model = Model::from_name(w) } },
     Param { key: "law", unit: "", default: Some("coulomb"), help: "friction law: coulomb (true stick), sign (the paper's plain sign), modified (eq. 10), atan, tanh",
-        field: Field::Choice { words: Law::NAMES, get: |p| p.law.name(),
+        field: Field::Choice { words: Law::WORDS, get: |p| p.law.name(),
             // `w` is one of `Law::NAMES`, each of which names a law (a unit test sets every one).
             set: |p, w| p.law = Law::from_name(w).unwrap_or(p.law) } },
     Param { key: "m1", unit: "kg", default: Some("0.2"), help: "modal mass of blade 1", field: real!(pos(1e3), mass_kg[0]) },
@@ -265,10 +337,10 @@ const PARAMS: &[Param] = &[
     Param { key: "b1", unit: "N s/m", default: Some("0.1"), help: "viscous damping of blade 1", field: real!(nonneg(1e4), damping_ns_m[0]) },
     Param { key: "b2", unit: "N s/m", default: Some("0.1"), help: "viscous damping of blade 2", field: real!(nonneg(1e4), damping_ns_m[1]) },
     Param { key: "f0", unit: "N", default: Some("1"), help: "excitation force amplitude on each blade", field: real!(nonneg(1e4), f0_n) },
-    // Reads the ratio in force (ls/lr when both are given); writing it drops the blade counts.
+    // Reads the ratio in force (ls/lr when both are given; eo/blades on a ring); writing it
+    // drops the blade counts, and on a ring sets eo (ratio·blades must be whole).
     Param { key: "ratio", unit: "", default: Some("0.7"), help: "stator/rotor blade-number ratio ls/lr; phase delay phi = 2 pi ls/lr",
-        field: Field::Real { range: nonneg(100.0), get: |p| Some(p.blade_ratio()),
-            set: |p, x| { p.ratio = x; p.ls = None; p.lr = None; } } },
+        field: Field::Checked { range: nonneg(100.0), get: |p| Some(p.blade_ratio()), set: set_ratio } },
     Param { key: "ls", unit: "", default: None, help: "number of stator blades (with lr sets the ratio)",
         field: Field::Int { min: 1, max: 100_000, get: |p| p.ls, set: |p, x| p.ls = Some(x) } },
     Param { key: "lr", unit: "", default: None, help: "number of rotor blades (with ls sets the ratio)",
@@ -282,6 +354,17 @@ const PARAMS: &[Param] = &[
     Param { key: "ft2", unit: "N", default: Some("0.3"), help: "friction force of contact 2 (blade 2 - element)", field: real!(nonneg(1e4), ft_n[1]) },
     Param { key: "vr", unit: "m/s", default: Some("0"), help: "critical velocity of the modified law; velocity scale of atan and tanh", field: real!(nonneg(1e3), vr_m_s) },
     Param { key: "rise", unit: "s/m", default: Some("0"), help: "relative rise (>0) or fall (<0) of the slip force per m/s above vr", field: real!(closed(-10.0, 10.0), rise_s_m) },
+    Param { key: "blades", unit: "", default: Some("24"), help: "ring: number of blades N (lr sets it too)", field: int!(2, 1000, blades) },
+    Param { key: "eo", unit: "", default: Some("1"), help: "ring: engine order; blade j is forced with the delay 2 pi eo (j-1)/N (ls sets it too)", field: int!(0, 100_000, eo) },
+    Param { key: "coupling", unit: "", default: Some("shroud"), help: "ring: friction in each gap, shroud (heads touch) or element (a friction element per gap)",
+        field: Field::Choice { words: &["shroud", "element"], get: |p| p.coupling.name(),
+            set: |p, w| p.coupling = if w == "shroud" { Coupling::Shroud } else { Coupling::Element } } },
+    Param { key: "kc", unit: "N/m", default: Some("0"), help: "ring: linear disk coupling spring across each gap", field: real!(nonneg(1e9), kc_n_m) },
+    Param { key: "kt", unit: "N/m", default: Some("10000"), help: "jenkins law: tangential contact stiffness in series with the slider", field: real!(pos(1e10), kt_n_m) },
+    Param { key: "mistuning", unit: "", default: Some("0"), help: "ring: relative standard deviation of the blade stiffnesses, k_j = k1 (1 + delta_j)", field: real!(nonneg(0.3), mistuning) },
+    Param { key: "seed", unit: "", default: Some("1"), help: "ring: seed of the mistuning draw (the same seed, the same ring)", field: int!(0, u64::MAX - 1, seed) },
+    Param { key: "deltas", unit: "", default: None, help: "ring: explicit relative stiffness deviations delta_1, ..., delta_N (replaces the draw)",
+        field: Field::List { min: -0.9, max: 0.9, get: |p| p.deltas.as_deref(), set: |p, xs| p.deltas = Some(xs) } },
     Param { key: "m3", unit: "kg", default: Some("0.02"), help: "mass of the friction element", field: real!(pos(1e3), m3_kg) },
     Param { key: "k3", unit: "N/m", default: Some("100"), help: "stiffness of the element's weak support spring", field: real!(pos(1e9), k3_n_m) },
     Param { key: "f_start", unit: "Hz", default: Some("111.75"), help: "first excitation frequency", field: real!(pos(1e5), f_start_hz) },
@@ -389,6 +472,22 @@ pub struct Params {
     pub harmonics: u64,
     /// Harmonic balance: time samples per period.
     pub samples: u64,
+    /// Ring: number of blades N when no blade counts are given.
+    pub blades: u64,
+    /// Ring: engine order when no blade counts are given.
+    pub eo: u64,
+    /// Ring: the friction coupling across each gap.
+    pub coupling: Coupling,
+    /// Ring: linear coupling spring across each gap [N/m].
+    pub kc_n_m: f64,
+    /// Jenkins law: tangential contact stiffness [N/m].
+    pub kt_n_m: f64,
+    /// Ring: relative standard deviation of the blade stiffnesses.
+    pub mistuning: f64,
+    /// Ring: seed of the mistuning draw.
+    pub seed: u64,
+    /// Ring: explicit relative stiffness deviations, one per blade (replace the draw).
+    pub deltas: Option<Vec<f64>>,
 }
 
 impl Default for Params {
@@ -437,6 +536,41 @@ fn parse_int(key: &str, value: &str, min: u64, max: u64) -> Result<u64, ParamErr
     Ok(x)
 }
 
+fn parse_list(key: &str, value: &str, min: f64, max: f64) -> Result<Vec<f64>, ParamError> {
+    let allowed = format!("a comma-separated list of numbers, each >= {min} and <= {max}");
+    let inner = value.trim().trim_start_matches('[').trim_end_matches(']');
+    let xs: Result<Vec<f64>, _> = inner.split(',').map(|t| t.trim().parse::<f64>()).collect();
+    match xs {
+        Ok(xs) if xs.iter().all(|x| x.is_finite() && (min..=max).contains(x)) => Ok(xs),
+        _ => Err(ParamError::bad(key, value, allowed)),
+    }
+}
+
+/// Stores `ratio`: on a ring it must be a whole number of engine orders per blade count
+/// (ratio·blades whole), and sets eo; elsewhere it is the ratio itself. Drops ls and lr.
+fn set_ratio(p: &mut Params, text: &str, x: f64) -> Result<(), ParamError> {
+    if p.model == Model::Ring {
+        let n = p.ring_blades();
+        let eo = x * n as f64;
+        if (eo - eo.round()).abs() > 1e-9 * eo.max(1.0) {
+            return Err(ParamError::bad(
+                "ratio",
+                text,
+                format!(
+                    "on a ring ratio = eo/blades, so ratio x blades = {n} must be a whole number \
+                     (ratio = k/{n})"
+                ),
+            ));
+        }
+        p.eo = eo.round() as u64;
+        p.blades = n;
+    }
+    p.ratio = x;
+    p.ls = None;
+    p.lr = None;
+    Ok(())
+}
+
 fn parse_choice<'a>(key: &str, value: &str, choices: &[&'a str]) -> Result<&'a str, ParamError> {
     let v = value.trim();
     choices
@@ -479,6 +613,14 @@ impl Params {
             decimate: u64::MAX,
             harmonics: u64::MAX,
             samples: u64::MAX,
+            blades: u64::MAX,
+            eo: u64::MAX,
+            coupling: Coupling::Shroud,
+            kc_n_m: nan,
+            kt_n_m: nan,
+            mistuning: nan,
+            seed: u64::MAX,
+            deltas: None,
         }
     }
 
@@ -499,12 +641,44 @@ impl Params {
         param(key)?.field.read(self)
     }
 
-    /// The blade-number ratio ls/lr in force: from the blade counts when both are given.
+    /// The blade-number ratio ls/lr in force: from the blade counts when both are given; on a
+    /// ring eo/blades.
     pub fn blade_ratio(&self) -> f64 {
         match (self.ls, self.lr) {
             (Some(ls), Some(lr)) => ls as f64 / lr as f64,
+            _ if self.model == Model::Ring => self.eo as f64 / self.blades as f64,
             _ => self.ratio,
         }
+    }
+
+    /// Ring: the number of blades N in force (lr when the blade counts are given).
+    pub fn ring_blades(&self) -> u64 {
+        match (self.ls, self.lr) {
+            (Some(_), Some(lr)) => lr,
+            _ => self.blades,
+        }
+    }
+
+    /// Ring: the engine order in force (ls when the blade counts are given).
+    pub fn engine_order(&self) -> u64 {
+        match (self.ls, self.lr) {
+            (Some(ls), Some(_)) => ls,
+            _ => self.eo,
+        }
+    }
+
+    /// Ring: the relative stiffness deviation δ_j of each blade: the explicit `deltas`, or
+    /// `mistuning`·z_j with z_j standard normal drawn from `seed` (all 0 when mistuning = 0).
+    pub fn blade_deltas(&self) -> Vec<f64> {
+        let n = self.ring_blades() as usize;
+        if let Some(d) = &self.deltas {
+            return d.clone();
+        }
+        if self.mistuning == 0.0 {
+            return vec![0.0; n];
+        }
+        let mut normal = super::mistuning::Normal::new(self.seed);
+        (0..n).map(|_| self.mistuning * normal.draw()).collect()
     }
 
     /// Phase delay φ = 2π·ls/lr of the second force [rad].
@@ -515,13 +689,16 @@ impl Params {
     /// The friction law with its velocity scales.
     pub fn friction(&self) -> super::friction::Friction {
         super::friction::Friction::new(self.law, self.vr_m_s, self.rise_s_m)
+            .with_tangential_stiffness(self.kt_n_m)
     }
 
     /// Number of contacts of the model.
     pub fn contact_count(&self) -> usize {
-        match self.model {
-            Model::Direct => 1,
-            Model::Element => 2,
+        match (self.model, self.coupling) {
+            (Model::Direct, _) => 1,
+            (Model::Element, _) => 2,
+            (Model::Ring, Coupling::Shroud) => self.ring_blades() as usize,
+            (Model::Ring, Coupling::Element) => 2 * self.ring_blades() as usize,
         }
     }
 
@@ -561,6 +738,47 @@ impl Params {
             ));
         }
         self.check_direction()?;
+        if self.model == Model::Ring {
+            self.check_ring()?;
+        }
+        Ok(())
+    }
+
+    /// The ring's own relations: blade count from lr, the explicit deviations' length, and
+    /// every blade stiffness positive.
+    fn check_ring(&self) -> Result<(), ParamError> {
+        let n = self.ring_blades();
+        if !(2..=1000).contains(&n) {
+            return Err(ParamError::bad(
+                "lr",
+                n,
+                "on a ring lr is the number of blades: a whole number from 2 to 1000",
+            ));
+        }
+        if let Some(d) = &self.deltas
+            && d.len() as u64 != n
+        {
+            return Err(ParamError::bad(
+                "deltas",
+                format!("{} values", d.len()),
+                format!("one deviation per blade: {n} values"),
+            ));
+        }
+        if let Some((j, dj)) = self
+            .blade_deltas()
+            .iter()
+            .enumerate()
+            .find(|(_, d)| 1.0 + **d <= 0.0)
+        {
+            return Err(ParamError::bad(
+                "mistuning",
+                self.mistuning,
+                format!(
+                    "every blade stiffness must stay > 0; blade {} got delta = {dj}",
+                    j + 1
+                ),
+            ));
+        }
         Ok(())
     }
 
@@ -593,151 +811,4 @@ impl Params {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn specs_follow_the_table() {
-        assert_eq!(SPECS.len(), PARAMS.len());
-        for (s, p) in SPECS.iter().zip(PARAMS) {
-            assert_eq!(*s, p.spec());
-            assert_eq!(spec(p.key), Some(s));
-        }
-        for (i, s) in SPECS.iter().enumerate() {
-            assert!(
-                !SPECS[..i].iter().any(|t| t.key == s.key),
-                "`{}` twice",
-                s.key
-            );
-        }
-    }
-
-    #[test]
-    fn default_is_what_get_reports() {
-        let d = Params::default();
-        for p in PARAMS {
-            assert_eq!(d.get(p.key).as_deref(), p.default, "default of `{}`", p.key);
-        }
-    }
-
-    #[test]
-    fn every_field_has_a_default() {
-        let text = format!("{:?}", Params::default());
-        assert!(!text.contains("NaN"), "a real left blank: {text}");
-        assert!(
-            !text.contains(&u64::MAX.to_string()),
-            "a count left blank: {text}"
-        );
-    }
-
-    #[test]
-    fn set_of_get_round_trips_on_the_default() {
-        let d = Params::default();
-        for p in PARAMS {
-            let Some(text) = d.get(p.key) else {
-                assert_eq!(p.default, None, "`{}` unset but has a default", p.key);
-                continue;
-            };
-            let mut q = d.clone();
-            q.set(p.key, &text).unwrap();
-            assert_eq!(q, d, "`{}` = `{text}`", p.key);
-        }
-    }
-
-    #[test]
-    fn options_round_trip_once_set() {
-        for (key, value) in [("ls", "7"), ("lr", "10"), ("rpm", "958.5")] {
-            let mut q = Params::default();
-            q.set(key, value).unwrap();
-            assert_eq!(q.get(key).as_deref(), Some(value));
-            let before = q.clone();
-            q.set(key, &before.get(key).unwrap()).unwrap();
-            assert_eq!(q, before, "`{key}`");
-        }
-    }
-
-    #[test]
-    fn every_choice_word_sets_and_reads_back() {
-        for p in PARAMS {
-            if let Kind::Choice(words) = p.spec().kind {
-                for w in words {
-                    let mut q = Params::default();
-                    q.set(p.key, w).unwrap();
-                    assert_eq!(q.get(p.key).as_deref(), Some(*w), "`{}`", p.key);
-                }
-            }
-        }
-    }
-
-    /// Asserts `key = value` is rejected, names the key and leaves the set alone.
-    fn rejected(key: &str, value: &str) {
-        let d = Params::default();
-        let mut q = d.clone();
-        let err = q.set(key, value).unwrap_err();
-        match &err {
-            ParamError::BadValue {
-                key: k, value: v, ..
-            } => {
-                assert_eq!((k.as_str(), v.as_str()), (key, value));
-            }
-            other => panic!("`{key}` = `{value}`: {other:?}"),
-        }
-        assert!(
-            err.to_string().contains(&format!("parameter `{key}`")),
-            "{err}"
-        );
-        assert_eq!(q, d, "`{key}` = `{value}` changed the set");
-    }
-
-    #[test]
-    fn out_of_range_values_are_rejected_naming_the_key() {
-        for p in PARAMS {
-            match p.spec().kind {
-                Kind::Real { min, max, min_open } => {
-                    rejected(p.key, &format!("{}", max * 2.0));
-                    let below = if min_open { min } else { min - 1.0 };
-                    rejected(p.key, &format!("{below}"));
-                    rejected(p.key, "inf");
-                    rejected(p.key, "NaN");
-                    rejected(p.key, "abc");
-                }
-                Kind::Int { min, max } => {
-                    rejected(p.key, &(max + 1).to_string());
-                    rejected(p.key, &(min - 1).to_string());
-                    rejected(p.key, "1.5");
-                }
-                Kind::Choice(_) => rejected(p.key, "nonsense"),
-            }
-        }
-    }
-
-    #[test]
-    fn unknown_keys_are_named_with_the_known_ones() {
-        let mut d = Params::default();
-        let err = d.set("nope", "1").unwrap_err();
-        assert_eq!(
-            err,
-            ParamError::UnknownKey {
-                key: "nope".into(),
-                known: known_keys(),
-            }
-        );
-        assert!(known_keys().starts_with("model, law, m1, m2,"));
-        assert_eq!(d.get("nope"), None);
-    }
-
-    #[test]
-    fn ratio_drops_the_blade_counts_and_ft_writes_both_contacts() {
-        let mut p = Params::default();
-        p.set("ls", "7").unwrap();
-        p.set("lr", "10").unwrap();
-        assert_eq!(p.get("ratio").as_deref(), Some("0.7"));
-        p.set("ratio", "0.5").unwrap();
-        assert_eq!((p.ls, p.lr, p.ratio), (None, None, 0.5));
-        p.set("ft", "0.4").unwrap();
-        assert_eq!(p.ft_n, [0.4, 0.4]);
-        p.set("ft2", "0.1").unwrap();
-        assert_eq!(p.get("ft").as_deref(), Some("0.4"));
-        assert_eq!(p.ft_n, [0.4, 0.1]);
-    }
-}
+mod tests;

@@ -60,6 +60,36 @@ pub fn coupled_pair_modes_rad_s(m: f64, k: f64, kc: f64) -> (f64, f64) {
     ((k / m).sqrt(), ((k + 2.0 * kc) / m).sqrt())
 }
 
+/// Natural frequencies [rad/s] of a tuned ring of N blades (m, k) with springs kc across its
+/// gaps, one per nodal diameter n = 0 … N−1: ω_n² = (k + 4·kc·sin²(πn/N))/m.
+pub fn ring_natural_frequencies_rad_s(m: f64, k: f64, kc: f64, blades: usize) -> Vec<f64> {
+    (0..blades)
+        .map(|n| ((k + 4.0 * kc * (PI * n as f64 / blades as f64).sin().powi(2)) / m).sqrt())
+        .collect()
+}
+
+/// Steady amplitude [m] of every blade of a tuned linear ring under engine order `eo`
+/// (inter-blade phase σ = 2π·eo/N): F0/|k + 4·kc·sin²(σ/2) − mω² + iωb| at `f_hz`.
+pub fn ring_engine_order_amplitude_m(
+    (m, k, b, kc): (f64, f64, f64, f64),
+    f0: f64,
+    (eo, blades): (u64, usize),
+    f_hz: f64,
+) -> f64 {
+    let sigma = TAU * eo as f64 / blades as f64;
+    let k_eff = k + 4.0 * kc * (0.5 * sigma).sin().powi(2);
+    linear_amplitude_m(m, k_eff, b, f0, f_hz)
+}
+
+/// A tuned shroud ring at σ = π (eo = N/2, N even): neighbours move as ±y, each gap slides at
+/// 2ẏ and each blade feels both its contacts, 2Ft, and its two springs, 4kc. At the resonance
+/// ω0² = (k + 4kc)/m the balance per cycle π b ω0 Y² + 8 Ft Y = π F0 Y gives the peak
+/// Y = (F0 − 8Ft/π)/(b ω0) [m] (first harmonic; zero once Ft ≥ πF0/8).
+pub fn ring_anti_phase_coulomb_peak_m(m: f64, k: f64, b: f64, kc: f64, f0: f64, ft: f64) -> f64 {
+    let w0 = ((k + 4.0 * kc) / m).sqrt();
+    ((f0 - 8.0 * ft / PI) / (b * w0)).max(0.0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

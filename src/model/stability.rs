@@ -1,7 +1,17 @@
 //! RK4 stability of the linearised system: the step must keep every eigenvalue λ of the
 //! linearised system inside RK4's stability region |R(hλ)| ≤ 1, R(z) = 1 + z + z²/2 + z³/6 + z⁴/24.
 //! The smooth friction laws enter as a viscous coupling Ft·s'(0) = Ft/vr between the contact's
-//! bodies, which is their stiffest slope; the stick and sign laws add no linear term.
+//! bodies, which is their stiffest slope; the stick and sign laws add no linear term; the
+//! Jenkins law's stuck contacts are springs kt between their bodies.
+//!
+//! Systems of more than [`EXACT_DOF`] bodies (large rings) are checked against bounds instead
+//! of eigenvalues: with diagonal masses, Gershgorin's theorem on M^{-1/2} K M^{-1/2} and
+//! M^{-1/2} D M^{-1/2} bounds ω² and the damping rate from above, and the step must be stable for
+//! λ = i·ω_max and for λ = −δ_max (each conservative alone; lightly damped wheels are limited by
+//! the first).
+
+/// Bodies up to which the step is checked on the exact eigenvalues.
+pub const EXACT_DOF: usize = 64;
 
 use nalgebra::{Complex, DMatrix};
 
@@ -12,7 +22,8 @@ use super::system::System;
 /// the smooth friction laws' stiffest slope in D.
 pub fn linear_eigenvalues(sys: &System) -> Vec<Complex<f64>> {
     let n = sys.dof();
-    let (mass, damp, stiff) = sys.linear_matrices();
+    let (mass, damp, _) = sys.linear_matrices();
+    let stiff = sys.stiffness_with_contact_springs();
     let damp = sys.damping_with_friction_slope().unwrap_or(damp);
     let mut a = DMatrix::<f64>::zeros(2 * n, 2 * n);
     for i in 0..n {
@@ -29,7 +40,11 @@ pub fn linear_eigenvalues(sys: &System) -> Vec<Complex<f64>> {
 /// Checks that RK4 with step `dt_s` [s] is stable on `sys`; the error names `dt`, its value,
 /// the largest stable step and what limits it.
 pub fn check_step(sys: &System, dt_s: f64) -> Result<(), ParamError> {
-    let eig = linear_eigenvalues(sys);
+    let eig = if sys.dof() > EXACT_DOF {
+        eigenvalue_bounds(sys)
+    } else {
+        linear_eigenvalues(sys)
+    };
     let h_max = rk4_max_step(&eig);
     if dt_s > h_max {
         let cause = dominant_cause(&eig, sys);
@@ -40,6 +55,27 @@ pub fn check_step(sys: &System, dt_s: f64) -> Result<(), ParamError> {
         });
     }
     Ok(())
+}
+
+/// The bounds i·ω_max and −δ_max of the linearised system's eigenvalues (see the module docs).
+pub fn eigenvalue_bounds(sys: &System) -> Vec<Complex<f64>> {
+    let (mass, damp, _) = sys.linear_matrices();
+    let stiff = sys.stiffness_with_contact_springs();
+    let damp = sys.damping_with_friction_slope().unwrap_or(damp);
+    let n = sys.dof();
+    let row_bound = |a: &DMatrix<f64>| {
+        (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| a[(i, j)].abs() / (mass[(i, i)] * mass[(j, j)]).sqrt())
+                    .sum::<f64>()
+            })
+            .fold(0.0, f64::max)
+    };
+    vec![
+        Complex::new(0.0, row_bound(&stiff).sqrt()),
+        Complex::new(-row_bound(&damp), 0.0),
+    ]
 }
 
 /// |R(z)| of classic RK4.

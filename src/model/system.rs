@@ -116,6 +116,18 @@ impl System {
         Some(d)
     }
 
+    /// The stiffness matrix with each contact's tangential spring kt added between its bodies
+    /// (the Jenkins law, whose stuck contacts are springs; the other laws add nothing).
+    pub fn stiffness_with_contact_springs(&self) -> DMatrix<f64> {
+        let (_, _, mut k) = self.linear_matrices();
+        if let Some(kt) = self.friction.tangential_stiffness() {
+            for c in self.contacts.iter().filter(|c| c.ft_n > 0.0) {
+                add_between(&mut k, c.a, c.b, kt);
+            }
+        }
+        k
+    }
+
     /// Kinetic plus potential energy [J] of displacements `y` [m] and velocities `v` [m/s].
     pub fn stored_energy(&self, y: &[f64], v: &[f64]) -> f64 {
         let bodies: f64 = self

@@ -4,14 +4,22 @@
 //! - `element` (paper eq. 11, dissipative sign): a friction element m3 on a weak spring k3 is
 //!   wedged between the heads; one contact from each blade to it.
 //!
-//! Blade 1 is forced by F0 cos θ and blade 2 by F0 cos(θ − 2π·ls/lr) (eq. 5).
+//! - `ring`: N blades (bodies 0 … N−1) in a wheel; gap j lies between blade j and blade
+//!   j + 1 (mod N). Across each gap a disk spring kc (when kc > 0) and either a shroud contact
+//!   (blade j – blade j+1, Ft1) or a friction element (body N + j, m3 on k3) with a contact to
+//!   each neighbour (blade j – element Ft1, blade j+1 – element Ft2).
+//!
+//! Blade 1 is forced by F0 cos θ and blade 2 by F0 cos(θ − 2π·ls/lr) (eq. 5); on a ring blade
+//! j + 1 by F0 cos(θ − 2π·eo·j/N).
 
-use super::friction::Friction;
-use super::params::{Model, Params};
-use super::system::{Body, Contact, Forcing, System};
+use super::params::{Coupling as GapFriction, Model, Params};
+use super::system::{Body, Contact, Coupling, Forcing, System};
 
 /// The system described by `p` (its values are not validated here).
 pub fn build(p: &Params) -> System {
+    if p.model == Model::Ring {
+        return ring(p);
+    }
     let blade = |i: usize| Body {
         mass_kg: p.mass_kg[i],
         stiffness_n_m: p.stiffness_n_m[i],
@@ -20,12 +28,8 @@ pub fn build(p: &Params) -> System {
     let mut bodies = vec![blade(0), blade(1)];
     let contacts = match p.model {
         Model::Direct => vec![contact(0, 1, p.ft_n[0])],
-        Model::Element => {
-            bodies.push(Body {
-                mass_kg: p.m3_kg,
-                stiffness_n_m: p.k3_n_m,
-                damping_ns_m: 0.0,
-            });
+        Model::Element | Model::Ring => {
+            bodies.push(element(p));
             vec![contact(0, 2, p.ft_n[0]), contact(1, 2, p.ft_n[1])]
         }
     };
@@ -45,7 +49,72 @@ pub fn build(p: &Params) -> System {
                 delay_turns: p.blade_ratio(),
             },
         ],
-        friction: Friction::new(p.law, p.vr_m_s, p.rise_s_m),
+        friction: p.friction(),
+    }
+}
+
+/// The friction element of the element couple and of each gap of an element ring.
+fn element(p: &Params) -> Body {
+    Body {
+        mass_kg: p.m3_kg,
+        stiffness_n_m: p.k3_n_m,
+        damping_ns_m: 0.0,
+    }
+}
+
+/// The ring of `p` (see the module docs); blade j's stiffness is k1·(1 + δ_j).
+fn ring(p: &Params) -> System {
+    let n = p.ring_blades() as usize;
+    let eo = p.engine_order();
+    let deltas = p.blade_deltas();
+    let mut bodies: Vec<Body> = (0..n)
+        .map(|j| Body {
+            mass_kg: p.mass_kg[0],
+            stiffness_n_m: p.stiffness_n_m[0] * (1.0 + deltas.get(j).copied().unwrap_or(0.0)),
+            damping_ns_m: p.damping_ns_m[0],
+        })
+        .collect();
+    let next = |j: usize| (j + 1) % n;
+    let couplings = if p.kc_n_m > 0.0 {
+        (0..n)
+            .map(|j| Coupling {
+                a: j,
+                b: next(j),
+                stiffness_n_m: p.kc_n_m,
+                damping_ns_m: 0.0,
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let contacts = match p.coupling {
+        GapFriction::Shroud => (0..n).map(|j| contact(j, next(j), p.ft_n[0])).collect(),
+        GapFriction::Element => {
+            bodies.extend((0..n).map(|_| element(p)));
+            (0..n)
+                .flat_map(|j| {
+                    [
+                        contact(j, n + j, p.ft_n[0]),
+                        contact(next(j), n + j, p.ft_n[1]),
+                    ]
+                })
+                .collect()
+        }
+    };
+    // The delay eo·j/N in turns, reduced to [0, 1) in whole numbers first so that it is exact.
+    let forcing = (0..n)
+        .map(|j| Forcing {
+            body: j,
+            amplitude_n: p.f0_n,
+            delay_turns: ((eo % n as u64) * j as u64 % n as u64) as f64 / n as f64,
+        })
+        .collect();
+    System {
+        bodies,
+        couplings,
+        contacts,
+        forcing,
+        friction: p.friction(),
     }
 }
 

@@ -6,13 +6,14 @@ use std::f64::consts::TAU;
 use super::dynamics::{Layout, Pair, Star};
 use super::integrator::{Energy, Integrator};
 use super::period::{SimError, check_finite};
-use super::shape::BySize;
-use super::snapshot::Snapshot;
+use super::shape::Shaped;
+use super::snapshot::{Observe, Snapshot};
 use super::study::{Study, fraction, rk4_system};
+use super::wide::WideIntegrator;
 use crate::model::excitation::Chirp;
 use crate::model::params::{ParamError, Params};
 use crate::model::system::System;
-use crate::{build_by_size, by_size};
+use crate::{build_by_shape, by_shape};
 
 /// One written sample of a time history: the state (read its fields directly, `s.t_s`,
 /// `s.y_m`, …) and the energy audit.
@@ -33,14 +34,12 @@ impl std::ops::Deref for TimeSample {
 }
 
 impl TimeSample {
-    /// The sample of `it`'s current state (`it` keeps the energy audit, as a [`TimeHistory`]'s
-    /// does).
-    fn of<const N: usize, const C: usize, L: Layout<C>>(it: &Integrator<N, C, L>) -> Self {
+    /// The sample of a state and the energy audit of an integrator that keeps it (as a
+    /// [`TimeHistory`]'s does).
+    fn of(state: Snapshot, energy: Option<Energy>) -> Self {
         TimeSample {
-            state: Snapshot::of(it),
-            energy: it
-                .energy()
-                .expect("time histories are integrated with the energy audit"),
+            state,
+            energy: energy.expect("time histories are integrated with the energy audit"),
         }
     }
 }
@@ -57,7 +56,7 @@ fn integrator<const N: usize, const C: usize, L: Layout<C>>(
 /// iterator of samples.
 #[derive(Debug, Clone)]
 pub struct TimeHistory {
-    integrator: BySize<Integrator<2, 1, Pair>, Integrator<3, 2, Star>>,
+    integrator: Shaped<Integrator<2, 1, Pair>, Integrator<3, 2, Star>, WideIntegrator>,
     total_steps: u64,
     steps_done: u64,
     decimate: u64,
@@ -77,7 +76,11 @@ impl TimeHistory {
             t0_s: 0.0,
         };
         Ok(TimeHistory {
-            integrator: build_by_size!(system, integrator(&system, p.dt_s, chirp))?,
+            integrator: build_by_shape!(
+                system,
+                integrator(&system, p.dt_s, chirp),
+                WideIntegrator::new
+            ),
             total_steps: (p.duration_s / p.dt_s).round() as u64,
             steps_done: 0,
             decimate: p.decimate,
@@ -88,11 +91,11 @@ impl TimeHistory {
 
     /// Contact states now (meaningful for stick laws).
     pub fn modes(&self) -> Vec<super::dynamics::ContactState> {
-        by_size!(&self.integrator, it => it.modes().to_vec())
+        by_shape!(&self.integrator, it => it.modes().to_vec())
     }
 
     fn sample(&self) -> TimeSample {
-        by_size!(&self.integrator, it => TimeSample::of(it))
+        by_shape!(&self.integrator, it => TimeSample::of(it.snapshot(), it.energy()))
     }
 
     /// The next sample: the start, then every `decimate` steps (fewer at the end).
@@ -108,11 +111,11 @@ impl TimeHistory {
             return None;
         }
         let n = self.decimate.min(self.total_steps - self.steps_done);
-        by_size!(&mut self.integrator, it => for _ in 0..n { it.step() });
+        by_shape!(&mut self.integrator, it => for _ in 0..n { it.step() });
         self.steps_done += n;
         let s = self.sample();
-        let friction = by_size!(&self.integrator, it => it.dynamics().friction);
-        let f_hz = by_size!(&self.integrator, it => it.omega_rad_s()) / TAU;
+        let friction = by_shape!(&self.integrator, it => it.dynamics().friction);
+        let f_hz = by_shape!(&self.integrator, it => it.omega_rad_s()) / TAU;
         if let Err(e) = check_finite(&s.y_m, s.t_s, f_hz, &friction) {
             self.failed = true;
             return Some(Err(e));
@@ -148,7 +151,7 @@ impl Study for TimeHistory {
     }
 
     fn snapshot(&self) -> Option<Snapshot> {
-        Some(by_size!(&self.integrator, it => Snapshot::of(it)))
+        Some(by_shape!(&self.integrator, it => it.snapshot()))
     }
 }
 

@@ -8,11 +8,13 @@ pub mod history;
 pub mod integrator;
 pub mod period;
 pub mod run;
+pub mod settle;
 pub mod shape;
 pub mod snapshot;
 pub mod steady;
 pub mod study;
 pub mod sweep;
+pub mod wide;
 
 pub use dynamics::{ContactState, State};
 pub use history::{TimeHistory, TimeSample};

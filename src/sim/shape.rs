@@ -55,3 +55,45 @@ pub fn unsupported(sys: &System) -> ParamError {
             .into(),
     }
 }
+
+/// A study core for any system: compiled for a fixed-size layout ([`BySize`]'s two), or on the
+/// dynamically sized path of [`crate::sim::wide`] (rings, and every system under the Jenkins
+/// law, whose contacts carry a slider state).
+#[derive(Debug, Clone)]
+pub enum Shaped<A, B, W> {
+    /// 2 bodies, 1 contact.
+    B2C1(A),
+    /// 3 bodies, 2 contacts.
+    B3C2(B),
+    /// Any size, on vectors.
+    Wide(W),
+}
+
+/// Evaluates `$body` with `$v` bound to the core inside a [`Shaped`].
+#[macro_export]
+macro_rules! by_shape {
+    ($x:expr, $v:ident => $body:expr) => {
+        match $x {
+            $crate::sim::shape::Shaped::B2C1($v) => $body,
+            $crate::sim::shape::Shaped::B3C2($v) => $body,
+            $crate::sim::shape::Shaped::Wide($v) => $body,
+        }
+    };
+}
+
+/// Builds a [`Shaped`]: `$make::<N, C, L>(args…)` for the fixed layout that fits `$sys`, else
+/// (and always under the Jenkins law) `$wide(args…)`.
+#[macro_export]
+macro_rules! build_by_shape {
+    ($sys:expr, $make:ident ( $($arg:expr),* ), $wide:path) => {{
+        use $crate::sim::dynamics::{Layout, Pair, Star};
+        let fixed = $sys.friction.tangential_stiffness().is_none();
+        if fixed && $sys.dof() == 2 && Pair::fits(&$sys) {
+            $crate::sim::shape::Shaped::B2C1($make::<2, 1, Pair>($($arg),*))
+        } else if fixed && $sys.dof() == 3 && Star::fits(&$sys) {
+            $crate::sim::shape::Shaped::B3C2($make::<3, 2, Star>($($arg),*))
+        } else {
+            $crate::sim::shape::Shaped::Wide($wide($($arg),*))
+        }
+    }};
+}

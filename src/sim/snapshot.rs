@@ -36,3 +36,15 @@ impl Snapshot {
         }
     }
 }
+
+/// An integrator whose state can be sampled (the fixed-size and the dynamically sized ones).
+pub trait Observe {
+    /// The state now.
+    fn snapshot(&self) -> Snapshot;
+}
+
+impl<const N: usize, const C: usize, L: Layout<C>> Observe for Integrator<N, C, L> {
+    fn snapshot(&self) -> Snapshot {
+        Snapshot::of(self)
+    }
+}

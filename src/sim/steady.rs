@@ -6,42 +6,21 @@ use std::f64::consts::{FRAC_PI_2, TAU};
 use super::dynamics::{Layout, Pair, Star, State};
 use super::integrator::Integrator;
 use super::period::{PeriodPoint, PeriodTracker, SimError, check_finite};
-use super::shape::BySize;
-use super::snapshot::Snapshot;
+pub use super::settle::{Rules, SETTLED_WINDOWS, SteadyPoint, WINDOW_PERIODS};
+use super::shape::Shaped;
+use super::snapshot::{Observe, Snapshot};
 use super::study::{Study, next_point, rk4_system};
+use super::wide::cores::SteadyCore;
 use crate::model::excitation::Chirp;
 use crate::model::grid;
 use crate::model::params::{ParamError, Params};
 use crate::model::system::System;
-use crate::{build_by_size, by_size};
-
-/// Periods per settling window: amplitudes are the maxima over a window.
-pub const WINDOW_PERIODS: u64 = 10;
-/// Consecutive windows whose change must stay below the tolerance.
-pub const SETTLED_WINDOWS: u32 = 3;
-
-/// The steady response at one held frequency.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SteadyPoint {
-    /// Amplitudes over the last window (max over its periods) and the last period's phases.
-    pub point: PeriodPoint,
-    /// Periods held at this frequency.
-    pub periods: u64,
-    /// Whether the amplitudes settled within the tolerance before the cap on periods.
-    pub settled: bool,
-}
+use crate::{build_by_shape, by_shape};
 
 /// The frequencies of a stepped-sine run: f_start to f_end by f_step (both ends included).
 pub fn frequency_grid(p: &Params) -> Vec<f64> {
     let (fs, fe) = p.frequency_range_hz();
     grid::inclusive(fs, fe, p.f_step_hz)
-}
-
-/// Settling rules of a hold.
-#[derive(Debug, Clone, Copy)]
-struct Rules {
-    tol: f64,
-    max_periods: u64,
 }
 
 /// One frequency being held, resumable between budgets.
@@ -161,7 +140,7 @@ impl<const N: usize, const C: usize, L: Layout<C>> Core<N, C, L> {
 /// frequency.
 #[derive(Debug, Clone)]
 pub struct Steady {
-    core: BySize<Core<2, 1, Pair>, Core<3, 2, Star>>,
+    core: Shaped<Core<2, 1, Pair>, Core<3, 2, Star>, SteadyCore>,
     frequencies_hz: Vec<f64>,
     next: usize,
     rules: Rules,
@@ -181,7 +160,7 @@ impl Steady {
             t0_s: 0.0,
         };
         Ok(Steady {
-            core: build_by_size!(system, core(&system, p.dt_s, chirp))?,
+            core: build_by_shape!(system, core(&system, p.dt_s, chirp), SteadyCore::new),
             frequencies_hz,
             next: 0,
             rules: Rules {
@@ -196,20 +175,20 @@ impl Steady {
     /// Up to `budget` steps: starts the next frequency if none is held; the point of a hold
     /// that ended.
     fn run(&mut self, budget: u64) -> Result<Option<SteadyPoint>, SimError> {
-        let holding = by_size!(&self.core, c => c.hold.is_some());
+        let holding = by_shape!(&self.core, c => c.hold.is_some());
         if !holding {
             let f = self.frequencies_hz[self.next];
             self.next += 1;
-            by_size!(&mut self.core, c => c.start(f));
+            by_shape!(&mut self.core, c => c.start(f));
         }
         let rules = self.rules;
-        let r = by_size!(&mut self.core, c => c.run(budget, &mut self.steps, rules));
+        let r = by_shape!(&mut self.core, c => c.run(budget, &mut self.steps, rules));
         self.failed |= r.is_err();
         r
     }
 
     fn holding(&self) -> bool {
-        by_size!(&self.core, c => c.hold.is_some())
+        by_shape!(&self.core, c => c.hold.is_some())
     }
 }
 
@@ -238,11 +217,11 @@ impl Study for Steady {
     }
 
     fn snapshot(&self) -> Option<Snapshot> {
-        Some(by_size!(&self.core, c => Snapshot::of(&c.integrator)))
+        Some(by_shape!(&self.core, c => c.integrator.snapshot()))
     }
 
     fn frequency_hz(&self) -> Option<f64> {
-        Some(by_size!(&self.core, c => c.integrator.omega_rad_s()) / TAU)
+        Some(by_shape!(&self.core, c => c.integrator.omega_rad_s()) / TAU)
     }
 }
 

@@ -5,13 +5,14 @@ use std::f64::consts::TAU;
 use super::dynamics::{Layout, Pair, Star};
 use super::integrator::Integrator;
 use super::period::{PeriodPoint, PeriodTracker, SimError, check_finite};
-use super::shape::BySize;
-use super::snapshot::Snapshot;
+use super::shape::Shaped;
+use super::snapshot::{Observe, Snapshot};
 use super::study::{Study, fraction, next_point, rk4_system};
+use super::wide::cores::SweepCore;
 use crate::model::excitation::Chirp;
 use crate::model::params::{ParamError, Params};
 use crate::model::system::System;
-use crate::{build_by_size, by_size};
+use crate::{build_by_shape, by_shape};
 
 /// The sweep compiled for `N` bodies and `C` contacts.
 #[derive(Debug, Clone)]
@@ -60,7 +61,7 @@ impl<const N: usize, const C: usize, L: Layout<C>> Core<N, C, L> {
 /// period at a time (as an iterator); it can be dropped at any moment.
 #[derive(Debug, Clone)]
 pub struct Sweep {
-    core: BySize<Core<2, 1, Pair>, Core<3, 2, Star>>,
+    core: Shaped<Core<2, 1, Pair>, Core<3, 2, Star>, SweepCore>,
     total_steps: u64,
     steps_done: u64,
     failed: bool,
@@ -91,7 +92,7 @@ impl Sweep {
             t0_s: 0.0,
         };
         Ok(Sweep {
-            core: build_by_size!(system, core(&system, p.dt_s, chirp))?,
+            core: build_by_shape!(system, core(&system, p.dt_s, chirp), SweepCore::new),
             total_steps,
             steps_done: 0,
             failed: false,
@@ -114,17 +115,17 @@ impl Sweep {
 
     /// Time now [s].
     pub fn time_s(&self) -> f64 {
-        by_size!(&self.core, c => c.integrator.time_s())
+        by_shape!(&self.core, c => c.integrator.time_s())
     }
 
     /// Excitation frequency now [Hz].
     pub fn frequency_hz(&self) -> f64 {
-        by_size!(&self.core, c => c.integrator.omega_rad_s()) / TAU
+        by_shape!(&self.core, c => c.integrator.omega_rad_s()) / TAU
     }
 
     /// The state now, as a [`Snapshot`].
     pub fn snapshot(&self) -> Snapshot {
-        by_size!(&self.core, c => Snapshot::of(&c.integrator))
+        by_shape!(&self.core, c => c.integrator.snapshot())
     }
 
     /// One RK4 step; returns the period that it completed, if any.
@@ -135,7 +136,7 @@ impl Sweep {
     /// Up to `n` steps, stopping after the first that completes a period.
     fn run(&mut self, n: u64) -> Result<Option<PeriodPoint>, SimError> {
         let n = n.min(self.steps_left());
-        let r = by_size!(&mut self.core, c => c.run(n, &mut self.steps_done));
+        let r = by_shape!(&mut self.core, c => c.run(n, &mut self.steps_done));
         self.failed |= r.is_err();
         r
     }

@@ -23,10 +23,19 @@ pub fn visible_specs(model: Model) -> Vec<&'static Spec> {
         .iter()
         .filter(|s| !HIDDEN_KEYS.contains(&s.key))
         .filter(|s| match model {
-            Model::Direct => !matches!(s.key, "m3" | "k3" | "ft1" | "ft2"),
-            Model::Element => s.key != "ft",
+            Model::Direct => !matches!(s.key, "m3" | "k3" | "ft1" | "ft2") && !ring_key(s.key),
+            Model::Element => s.key != "ft" && !ring_key(s.key),
+            Model::Ring => !matches!(s.key, "m2" | "k2" | "b2" | "ft" | "deltas"),
         })
         .collect()
+}
+
+/// Keys only a ring (or the Jenkins law) reads, hidden from the couples' panel.
+fn ring_key(key: &str) -> bool {
+    matches!(
+        key,
+        "blades" | "eo" | "coupling" | "kc" | "kt" | "mistuning" | "seed" | "deltas"
+    )
 }
 
 /// How a number steps: fixed amounts, or a relative factor.
@@ -66,6 +75,7 @@ pub(super) fn stepped(params: &Params, spec: &Spec, steps: i32, coarse: bool) ->
             let n = options.len() as i32;
             Some(options[(i + steps).rem_euclid(n) as usize].to_string())
         }
+        Kind::List { .. } => None,
         Kind::Int { min, max } => {
             let v: i64 = now.parse().ok()?;
             let d = if coarse { 10 } else { 1 };

@@ -92,7 +92,7 @@ impl App {
             SwitchModel => {
                 let other = match self.params.model {
                     Model::Direct => "element",
-                    Model::Element => "direct",
+                    Model::Element | Model::Ring => "direct",
                 };
                 self.change("model", other);
             }

@@ -77,7 +77,7 @@ impl<'a> StatusBar<'a> {
             app.delay_s() * 1e3
         );
         let ft = match p.model {
-            Model::Direct => format!("Ft {} N", format_number(p.ft_n[0])),
+            Model::Direct | Model::Ring => format!("Ft {} N", format_number(p.ft_n[0])),
             Model::Element => format!(
                 "Ft {}/{} N",
                 format_number(p.ft_n[0]),
@@ -188,6 +188,7 @@ fn model_name(m: Model) -> &'static str {
     match m {
         Model::Direct => "direct contact",
         Model::Element => "friction element",
+        Model::Ring => "ring (the explorer shows blades 1 and 2 only; use the CLI for the wheel)",
     }
 }
 

@@ -1,0 +1,546 @@
+//! Fixed-step RK4 over a [`WideDynamics`], with the same stick/slip event method and energy
+//! audit as [`crate::sim::integrator`] (see there): events located by the Illinois method on
+//! re-integrated sub-steps; rigid contacts snapped to their group's common velocity and their
+//! modes chosen by principal pivoting; Jenkins contacts switch without a jump (stick → slip when
+//! |kt·(u − w)| reaches Ft, slip → stick, with the anchor w = u ∓ Ft/kt, when the relative
+//! velocity reaches zero). The Jenkins springs' energy ½ g²/kt is part of the stored energy.
+
+use super::dynamics::{
+    ContactKind, WideDynamics, WideEval, WideGroups, WideState, wide_components,
+};
+use crate::model::excitation::{Chirp, Phasor};
+use crate::model::system::System;
+use crate::sim::dynamics::ContactState;
+use crate::sim::integrator::Energy;
+use crate::sim::snapshot::{Observe, Snapshot};
+
+const MAX_EVENTS_PER_STEP: usize = 8;
+const ROOT_ITERATIONS: usize = 10;
+
+/// Contact modes with the Jenkins anchors, and the rigid groups they form.
+#[derive(Debug, Clone)]
+struct Modes {
+    state: Vec<ContactState>,
+    anchor: Vec<f64>,
+    groups: WideGroups,
+}
+
+/// Time integrator of any system from rest, sized at run time.
+#[derive(Debug, Clone)]
+pub struct WideIntegrator {
+    dynamics: WideDynamics,
+    state: WideState,
+    modes: Modes,
+    h: f64,
+    t_base: f64,
+    n: u64,
+    chirp: Chirp,
+    phasor: Phasor,
+    work: [f64; 3],
+    audit: bool,
+    /// Scratch of the four RK4 stages.
+    stages: [WideEval; 4],
+}
+
+fn sign(x: f64) -> f64 {
+    if x >= 0.0 { 1.0 } else { -1.0 }
+}
+
+impl WideIntegrator {
+    /// An integrator at rest at t = 0 with steps of `h` [s] and excitation phase `chirp`.
+    pub fn new(system: &System, h: f64, chirp: Chirp) -> Self {
+        let dynamics = WideDynamics::new(system);
+        let (n, c) = (dynamics.bodies(), dynamics.contacts());
+        let state = (0..c)
+            .map(|k| match dynamics.kind {
+                ContactKind::Smooth => ContactState::Slip(1.0),
+                _ if dynamics.ft[k] == 0.0 => ContactState::Slip(1.0),
+                _ => ContactState::Stick,
+            })
+            .collect();
+        let stages = std::array::from_fn(|_| WideEval::sized(n, c));
+        let mut it = WideIntegrator {
+            dynamics,
+            state: WideState::rest(n),
+            modes: Modes {
+                state,
+                anchor: vec![0.0; c],
+                groups: WideGroups::default(),
+            },
+            h,
+            t_base: chirp.t0_s,
+            n: 0,
+            chirp,
+            phasor: Phasor::new(chirp, chirp.t0_s, h),
+            work: [0.0; 3],
+            audit: true,
+            stages,
+        };
+        if it.dynamics.kind == ContactKind::Rigid {
+            let f = it.forces_exact(it.time_s());
+            let mut s = it.state.clone();
+            let loss = it.decide_modes(&mut s, &f, &vec![true; c]);
+            it.state = s;
+            it.work[2] += loss;
+        }
+        it
+    }
+
+    /// The same integrator without the energy audit.
+    pub fn without_audit(mut self) -> Self {
+        self.audit = false;
+        self
+    }
+
+    /// The equations being integrated.
+    pub fn dynamics(&self) -> &WideDynamics {
+        &self.dynamics
+    }
+
+    /// Current state.
+    pub fn state(&self) -> &WideState {
+        &self.state
+    }
+
+    /// Current time [s].
+    #[inline]
+    pub fn time_s(&self) -> f64 {
+        self.t_base + self.n as f64 * self.h
+    }
+
+    /// Step size [s].
+    pub fn step_s(&self) -> f64 {
+        self.h
+    }
+
+    /// Excitation phase θ now [rad].
+    pub fn theta_rad(&self) -> f64 {
+        self.chirp.theta(self.time_s())
+    }
+
+    /// Excitation angular frequency ω now [rad/s].
+    pub fn omega_rad_s(&self) -> f64 {
+        self.chirp.omega(self.time_s())
+    }
+
+    /// ω at time `t` [rad/s].
+    pub fn omega_at(&self, t: f64) -> f64 {
+        self.chirp.omega(t)
+    }
+
+    /// (cos θ, sin θ) now.
+    pub fn cos_sin_theta(&self) -> (f64, f64) {
+        self.phasor.current()
+    }
+
+    /// Contact states now.
+    pub fn modes(&self) -> &[ContactState] {
+        &self.modes.state
+    }
+
+    /// Accelerations, friction forces and powers at the current state.
+    pub fn eval_now(&self) -> WideEval {
+        let (c, s) = self.phasor.current();
+        let f = self.dynamics.forces(c, s);
+        let mut e = self.stages[0].clone();
+        self.eval_with(&self.state, &f, &self.modes, &mut e);
+        e
+    }
+
+    /// The energy audit now; `None` without the audit.
+    pub fn energy(&self) -> Option<Energy> {
+        self.audit.then(|| Energy {
+            input_j: self.work[0],
+            viscous_j: self.work[1],
+            friction_j: self.work[2],
+            stored_j: self.stored_energy(),
+        })
+    }
+
+    /// Bodies, couplings and Jenkins springs ½ g²/kt [J].
+    fn stored_energy(&self) -> f64 {
+        let base = self.dynamics.stored_energy(&self.state);
+        match self.dynamics.kind {
+            ContactKind::Jenkins(kt) => {
+                let g = self.eval_now().g;
+                base + g.iter().map(|g| 0.5 * g * g / kt).sum::<f64>()
+            }
+            _ => base,
+        }
+    }
+
+    /// Holds the frequency at `omega_rad_s` from now on, with the phase continuous.
+    pub fn hold_frequency(&mut self, omega_rad_s: f64) {
+        let t = self.time_s();
+        let chirp = Chirp {
+            theta0_rad: self.chirp.theta(t),
+            omega0_rad_s: omega_rad_s,
+            alpha_rad_s2: 0.0,
+            t0_s: t,
+        };
+        self.t_base = t;
+        self.n = 0;
+        self.chirp = chirp;
+        self.phasor = Phasor::new(chirp, t, self.h);
+    }
+
+    fn forces_exact(&self, t: f64) -> Vec<f64> {
+        let (s, c) = self.chirp.theta(t).sin_cos();
+        self.dynamics.forces(c, s)
+    }
+
+    fn eval_with(&self, s: &WideState, f: &[f64], m: &Modes, out: &mut WideEval) {
+        self.dynamics
+            .eval(s, f, &m.state, &m.anchor, &m.groups, out);
+    }
+
+    /// One RK4 step of `h` from `s` in modes `m`, forces at start, middle and end; the new
+    /// state and the increments of input, viscous and friction work.
+    fn rk4(
+        &mut self,
+        s: &WideState,
+        h: f64,
+        f: &[Vec<f64>; 3],
+        m: &Modes,
+    ) -> (WideState, [f64; 3]) {
+        let n = s.y.len();
+        let mut stages = std::mem::take(&mut self.stages);
+        let axpy = |h: f64, e: &WideEval, v: &[f64]| WideState {
+            y: (0..n).map(|i| s.y[i] + h * v[i]).collect(),
+            v: (0..n).map(|i| s.v[i] + h * e.acc[i]).collect(),
+        };
+        self.eval_with(s, &f[0], m, &mut stages[0]);
+        let s2 = axpy(0.5 * h, &stages[0], &s.v);
+        self.eval_with(&s2, &f[1], m, &mut stages[1]);
+        let s3 = axpy(0.5 * h, &stages[1], &s2.v);
+        self.eval_with(&s3, &f[1], m, &mut stages[2]);
+        let s4 = axpy(h, &stages[2], &s3.v);
+        self.eval_with(&s4, &f[2], m, &mut stages[3]);
+        let w = h / 6.0;
+        let [e1, e2, e3, e4] = &stages;
+        let out = WideState {
+            y: (0..n)
+                .map(|i| s.y[i] + w * (s.v[i] + 2.0 * (s2.v[i] + s3.v[i]) + s4.v[i]))
+                .collect(),
+            v: (0..n)
+                .map(|i| s.v[i] + w * (e1.acc[i] + 2.0 * (e2.acc[i] + e3.acc[i]) + e4.acc[i]))
+                .collect(),
+        };
+        let work = if self.audit {
+            [
+                w * (e1.p_in + 2.0 * (e2.p_in + e3.p_in) + e4.p_in),
+                w * (e1.p_visc + 2.0 * (e2.p_visc + e3.p_visc) + e4.p_visc),
+                w * (e1.p_fric + 2.0 * (e2.p_fric + e3.p_fric) + e4.p_fric),
+            ]
+        } else {
+            [0.0; 3]
+        };
+        self.stages = stages;
+        (out, work)
+    }
+
+    /// Advances one step of `dt`.
+    pub fn step(&mut self) {
+        let (c0, s0) = self.phasor.current();
+        let (cm, sm) = self.phasor.advance();
+        let (c1, s1) = self.phasor.advance();
+        let d = &self.dynamics;
+        let f = [d.forces(c0, s0), d.forces(cm, sm), d.forces(c1, s1)];
+        let state = std::mem::take(&mut self.state);
+        let modes = self.modes.clone();
+        let (next, work) = self.rk4(&state, self.h, &f, &modes);
+        self.state = state;
+        if self.dynamics.kind == ContactKind::Smooth || self.min_event(&next, &f[2]) >= 0.0 {
+            self.accept(next, work);
+        } else {
+            self.step_with_events();
+        }
+        self.n += 1;
+    }
+
+    fn accept(&mut self, s: WideState, work: [f64; 3]) {
+        self.state = s;
+        for i in 0..3 {
+            self.work[i] += work[i];
+        }
+    }
+
+    /// Event function values in the current modes: ≥ 0 while they hold.
+    fn event_values(&self, s: &WideState, f: &[f64]) -> Vec<f64> {
+        let d = &self.dynamics;
+        // Rigidly stuck contacts exist exactly when groups do; only then are constraint forces
+        // needed. A stuck Jenkins contact's force is its spring's.
+        let g = if self.modes.groups.any() {
+            let mut e = self.stages[0].clone();
+            self.eval_with(s, f, &self.modes, &mut e);
+            e.g
+        } else {
+            Vec::new()
+        };
+        (0..d.contacts())
+            .map(|c| {
+                if d.ft[c] == 0.0 || d.kind == ContactKind::Smooth {
+                    return f64::INFINITY;
+                }
+                match (self.modes.state[c], d.kind) {
+                    (ContactState::Slip(dir), _) => dir * d.relative_velocity(s, c),
+                    (ContactState::Stick, ContactKind::Jenkins(kt)) => {
+                        let u = d.relative_displacement(s, c);
+                        d.ft[c] - (kt * (u - self.modes.anchor[c])).abs()
+                    }
+                    (ContactState::Stick, _) => d.ft[c] - g[c].abs(),
+                }
+            })
+            .collect()
+    }
+
+    fn min_event(&self, s: &WideState, f: &[f64]) -> f64 {
+        self.event_values(s, f)
+            .into_iter()
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    fn forces3(&self, f_t: &[f64], t: f64, tau: f64) -> [Vec<f64>; 3] {
+        [
+            f_t.to_vec(),
+            self.forces_exact(t + 0.5 * tau),
+            self.forces_exact(t + tau),
+        ]
+    }
+
+    fn rk4_now(&mut self, h: f64, f: &[Vec<f64>; 3]) -> (WideState, [f64; 3]) {
+        let state = std::mem::take(&mut self.state);
+        let modes = self.modes.clone();
+        let r = self.rk4(&state, h, f, &modes);
+        self.state = state;
+        r
+    }
+
+    /// Redoes the current step locating stick/slip events.
+    fn step_with_events(&mut self) {
+        let t_end = self.t_base + (self.n + 1) as f64 * self.h;
+        let mut t = self.time_s();
+        for _ in 0..MAX_EVENTS_PER_STEP {
+            let h_rem = t_end - t;
+            if h_rem <= 0.0 {
+                return;
+            }
+            let f_t = self.forces_exact(t);
+            let f3 = self.forces3(&f_t, t, h_rem);
+            let (end, work) = self.rk4_now(h_rem, &f3);
+            let phi_hi_full = self.min_event(&end, &self.forces_exact(t_end));
+            if phi_hi_full >= 0.0 {
+                self.accept(end, work);
+                return;
+            }
+            let mut phi_lo = self.min_event(&self.state, &f_t).max(0.0);
+            let (mut lo, mut hi, mut phi_hi) = (0.0, h_rem, phi_hi_full);
+            let mut hi_state = (end, work);
+            let mut side = 0i8;
+            for _ in 0..ROOT_ITERATIONS {
+                let tau = if phi_lo > 0.0 {
+                    let x = lo + (hi - lo) * phi_lo / (phi_lo - phi_hi);
+                    x.clamp(lo + 1e-3 * (hi - lo), hi - 1e-3 * (hi - lo))
+                } else {
+                    0.5 * (lo + hi)
+                };
+                let f3 = self.forces3(&f_t, t, tau);
+                let trial = self.rk4_now(tau, &f3);
+                let phi = self.min_event(&trial.0, &f3[2]);
+                if phi >= 0.0 {
+                    lo = tau;
+                    phi_lo = phi;
+                    if side == 1 {
+                        phi_hi *= 0.5;
+                    }
+                    side = 1;
+                } else {
+                    hi = tau;
+                    phi_hi = phi;
+                    hi_state = trial;
+                    if side == -1 {
+                        phi_lo *= 0.5;
+                    }
+                    side = -1;
+                }
+                if hi - lo <= 1e-10 * self.h {
+                    break;
+                }
+            }
+            let (mut s, work) = hi_state;
+            let f_event = self.forces_exact(t + hi);
+            let ev = self.event_values(&s, &f_event);
+            for i in 0..3 {
+                self.work[i] += work[i];
+            }
+            if self.dynamics.kind == ContactKind::Rigid {
+                let candidates: Vec<bool> = (0..ev.len())
+                    .map(|c| ev[c] < 0.0 || self.modes.state[c] == ContactState::Stick)
+                    .collect();
+                let loss = self.decide_modes(&mut s, &f_event, &candidates);
+                self.work[2] += loss;
+            } else {
+                self.switch_jenkins(&s, &f_event, &ev);
+            }
+            self.state = s;
+            t += hi;
+        }
+        let h_rem = t_end - t;
+        if h_rem > 0.0 {
+            let f3 = self.forces3(&self.forces_exact(t), t, h_rem);
+            let (end, work) = self.rk4_now(h_rem, &f3);
+            self.accept(end, work);
+        }
+    }
+
+    /// Switches the Jenkins contacts whose event function went negative: a stuck one slips in
+    /// the sense of its force; a slipping one sticks with the anchor that keeps its force.
+    fn switch_jenkins(&mut self, s: &WideState, f: &[f64], ev: &[f64]) {
+        let ContactKind::Jenkins(kt) = self.dynamics.kind else {
+            return;
+        };
+        let mut e = self.stages[0].clone();
+        self.eval_with(s, f, &self.modes, &mut e);
+        for c in (0..ev.len()).filter(|&c| ev[c] < 0.0) {
+            match self.modes.state[c] {
+                ContactState::Stick => {
+                    // Located just past the event, the spring holds a little more than Ft:
+                    // the slider gives way to Ft at once, dissipating the excess.
+                    let ft = self.dynamics.ft[c];
+                    self.work[2] += (0.5 * (e.g[c] * e.g[c] - ft * ft) / kt).max(0.0);
+                    self.modes.state[c] = ContactState::Slip(sign(e.g[c]));
+                }
+                ContactState::Slip(dir) => {
+                    let u = self.dynamics.relative_displacement(s, c);
+                    self.modes.anchor[c] = u - dir * self.dynamics.ft[c] / kt;
+                    self.modes.state[c] = ContactState::Stick;
+                }
+            }
+        }
+    }
+
+    fn set_modes(&mut self, state: Vec<ContactState>) {
+        let stuck: Vec<bool> = state.iter().map(|m| *m == ContactState::Stick).collect();
+        self.modes.groups = WideGroups::of(&self.dynamics, &stuck);
+        self.modes.state = state;
+    }
+
+    /// Rigid contacts: gives the bodies joined by candidate contacts their common velocity,
+    /// then sets consistent modes. Returns the kinetic energy removed [J].
+    fn decide_modes(&mut self, s: &mut WideState, f: &[f64], candidates: &[bool]) -> f64 {
+        let d = &self.dynamics;
+        let n = d.bodies();
+        let active: Vec<bool> = (0..candidates.len())
+            .map(|c| candidates[c] && d.ft[c] > 0.0)
+            .collect();
+        let before = d.kinetic_energy(s);
+        let root = wide_components(n, &d.ends, &active);
+        let (mut momentum, mut mass, mut size) = (vec![0.0; n], vec![0.0; n], vec![0usize; n]);
+        for i in 0..n {
+            let r = root[i];
+            momentum[r] = if size[r] == 0 {
+                d.mass[i] * s.v[i]
+            } else {
+                momentum[r] + d.mass[i] * s.v[i]
+            };
+            mass[r] = if size[r] == 0 {
+                d.mass[i]
+            } else {
+                mass[r] + d.mass[i]
+            };
+            size[r] += 1;
+        }
+        for i in 0..n {
+            let r = root[i];
+            if size[r] > 1 {
+                s.v[i] = momentum[r] / mass[r];
+            }
+        }
+        let loss = (before - d.kinetic_energy(s)).max(0.0);
+        let modes = self.consistent_modes(s, f, &active);
+        self.set_modes(modes);
+        loss
+    }
+
+    fn eval_in(&self, s: &WideState, f: &[f64], state: &[ContactState]) -> WideEval {
+        let stuck: Vec<bool> = state.iter().map(|m| *m == ContactState::Stick).collect();
+        let m = Modes {
+            state: state.to_vec(),
+            anchor: self.modes.anchor.clone(),
+            groups: WideGroups::of(&self.dynamics, &stuck),
+        };
+        let mut e = self.stages[0].clone();
+        self.eval_with(s, f, &m, &mut e);
+        e
+    }
+
+    /// The consistent states of the `active` rigid contacts by principal pivoting.
+    fn consistent_modes(&self, s: &WideState, f: &[f64], active: &[bool]) -> Vec<ContactState> {
+        let d = &self.dynamics;
+        let mut modes = self.modes.state.clone();
+        for c in 0..active.len() {
+            if active[c] {
+                modes[c] = ContactState::Stick;
+            }
+        }
+        let k = active.iter().filter(|&&a| a).count();
+        let mut solved = false;
+        for _ in 0..(4 * k + 4) {
+            let e = self.eval_in(s, f, &modes);
+            let wrong = (0..active.len())
+                .filter(|&c| active[c])
+                .find_map(|c| match modes[c] {
+                    ContactState::Stick if e.g[c].abs() > d.ft[c] * (1.0 + 1e-12) => {
+                        Some((c, ContactState::Slip(sign(e.g[c]))))
+                    }
+                    ContactState::Slip(dir) => {
+                        let (a, b) = d.ends[c];
+                        (dir * (e.acc[a] - e.acc[b]) < 0.0).then_some((c, ContactState::Stick))
+                    }
+                    _ => None,
+                });
+            match wrong {
+                None => {
+                    solved = true;
+                    break;
+                }
+                Some((c, m)) => modes[c] = m,
+            }
+        }
+        if !solved {
+            for c in 0..active.len() {
+                if active[c] {
+                    modes[c] = ContactState::Stick;
+                }
+            }
+            let e = self.eval_in(s, f, &modes);
+            for c in 0..active.len() {
+                if active[c] {
+                    modes[c] = ContactState::Slip(sign(e.g[c]));
+                }
+            }
+        }
+        for c in 0..active.len() {
+            if d.ft[c] == 0.0 {
+                modes[c] = ContactState::Slip(1.0);
+            }
+        }
+        modes
+    }
+}
+
+impl Observe for WideIntegrator {
+    fn snapshot(&self) -> Snapshot {
+        let d = &self.dynamics;
+        Snapshot {
+            t_s: self.time_s(),
+            theta_rad: self.theta_rad(),
+            y_m: self.state.y.clone(),
+            v_m_s: self.state.v.clone(),
+            vrel_m_s: (0..d.contacts())
+                .map(|c| d.relative_velocity(&self.state, c))
+                .collect(),
+            g_n: self.eval_now().g,
+        }
+    }
+}

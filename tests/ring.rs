@@ -1,0 +1,456 @@
+//! The ring of N blades checked against independent truth: the tuned linear ring's natural
+//! frequencies and travelling-wave response (closed forms), the σ = π Coulomb ring (energy
+//! balance), a fully stuck Jenkins ring (= the linear ring with kc + kt), the energy audit,
+//! mistuning draws, the dynamically sized integrator against the fixed-size one on the couples,
+//! and the CLI's refusals.
+
+use std::f64::consts::TAU;
+
+use blade_couple::model::excitation::Chirp;
+use blade_couple::model::samples::{
+    ring_anti_phase_coulomb_peak_m, ring_engine_order_amplitude_m, ring_natural_frequencies_rad_s,
+};
+use blade_couple::model::stability::linear_eigenvalues;
+use blade_couple::model::{Params, topology};
+use blade_couple::sim::wide::WideIntegrator;
+use blade_couple::sim::{Integrator, Steady, SteadyPoint, TimeHistory, TimeSample};
+
+fn params(sets: &[(&str, &str)]) -> Params {
+    let mut p = Params::default();
+    for (k, v) in sets {
+        p.set(k, v).unwrap_or_else(|e| panic!("{k} = {v}: {e}"));
+    }
+    p.validate().unwrap();
+    p
+}
+
+fn steady(p: &Params) -> Vec<SteadyPoint> {
+    Steady::new(p).unwrap().map(|r| r.unwrap()).collect()
+}
+
+fn time_history(p: &Params) -> Vec<TimeSample> {
+    TimeHistory::new(p).unwrap().map(|r| r.unwrap()).collect()
+}
+
+fn wrap_deg(x: f64) -> f64 {
+    (x + 180.0).rem_euclid(360.0) - 180.0
+}
+
+#[test]
+fn tuned_linear_ring_has_the_closed_form_natural_frequencies() {
+    for (n, kc) in [(12usize, 2000.0), (7, 500.0), (2, 3000.0)] {
+        let p = params(&[
+            ("model", "ring"),
+            ("blades", &n.to_string()),
+            ("kc", &kc.to_string()),
+            ("ft", "0"),
+            ("b1", "0"),
+        ]);
+        let mut got: Vec<f64> = linear_eigenvalues(&topology::build(&p))
+            .iter()
+            .filter(|l| l.im > 0.0)
+            .map(|l| l.im)
+            .collect();
+        let mut want = ring_natural_frequencies_rad_s(0.2, 1e5, kc, n);
+        got.sort_by(f64::total_cmp);
+        want.sort_by(f64::total_cmp);
+        assert_eq!(got.len(), n, "N = {n}: {got:?}");
+        for (g, w) in got.iter().zip(&want) {
+            assert!((g / w - 1.0).abs() < 1e-10, "N = {n}: {g} vs {w}");
+        }
+    }
+}
+
+/// Steady amplitudes and phases of every blade of a tuned linear ring against the travelling
+/// wave's closed form, for engine orders below, at and above N/2 (aliased).
+#[test]
+fn engine_order_drives_a_travelling_wave_of_equal_amplitudes() {
+    let n = 8usize;
+    for eo in [1u64, 3, 4, 11] {
+        let p = params(&[
+            ("model", "ring"),
+            ("blades", &n.to_string()),
+            ("eo", &eo.to_string()),
+            ("kc", "2000"),
+            ("ft", "0"),
+            ("b1", "20"),
+            ("f_start", "110"),
+            ("f_end", "118"),
+            ("f_step", "4"),
+            ("tol", "1e-7"),
+        ]);
+        let sigma_deg = 360.0 * eo as f64 / n as f64;
+        for pt in steady(&p) {
+            let exact = ring_engine_order_amplitude_m(
+                (0.2, 1e5, 20.0, 2000.0),
+                1.0,
+                (eo, n),
+                pt.point.f_hz,
+            );
+            assert!(pt.settled, "eo {eo} at {} Hz did not settle", pt.point.f_hz);
+            for j in 0..n {
+                let a = pt.point.amp_m[j];
+                assert!(
+                    (a / exact - 1.0).abs() < 2e-4,
+                    "eo {eo} blade {}: {a:e} vs {exact:e}",
+                    j + 1
+                );
+                // Phases are first harmonics summed over one period's samples; the window
+                // misses up to one step (ωh ≈ 4°) of the period, which biases each by up to
+                // about ωh/2π of a radian (< 1.5°). The exact wave is checked in the time
+                // domain below.
+                let step =
+                    wrap_deg(pt.point.phase_deg[j] - pt.point.phase_deg[0] + sigma_deg * j as f64);
+                assert!(
+                    step.abs() < 1.5,
+                    "eo {eo} blade {}: phase off by {step} deg",
+                    j + 1
+                );
+            }
+        }
+    }
+}
+
+/// After the transient has decayed (e^-25), every blade's state is the travelling wave
+/// y_j = A cos(θ − σ(j−1) − φ) exactly, A and φ those of the linear oscillator k + 4kc sin²(σ/2).
+#[test]
+fn time_history_ends_on_the_travelling_wave() {
+    let (n, eo, f) = (9usize, 2u64, 113.0);
+    let p = params(&[
+        ("model", "ring"),
+        ("blades", &n.to_string()),
+        ("eo", &eo.to_string()),
+        ("kc", "3000"),
+        ("ft", "0"),
+        ("b1", "20"),
+        ("f_start", &f.to_string()),
+        ("duration", "0.5"),
+        ("decimate", "1000"),
+    ]);
+    let last = time_history(&p).pop().unwrap();
+    let sigma = TAU * eo as f64 / n as f64;
+    let k_eff = 1e5 + 4.0 * 3000.0 * (0.5 * sigma).sin().powi(2);
+    let w = TAU * f;
+    let a = ring_engine_order_amplitude_m((0.2, 1e5, 20.0, 3000.0), 1.0, (eo, n), f);
+    let phi = (20.0 * w).atan2(k_eff - 0.2 * w * w);
+    for j in 0..n {
+        let arg = last.theta_rad - sigma * j as f64 - phi;
+        let (y, v) = (a * arg.cos(), -a * w * arg.sin());
+        assert!(
+            (last.y_m[j] - y).abs() < 1e-5 * a,
+            "blade {}: y {:e} vs {y:e}",
+            j + 1,
+            last.y_m[j]
+        );
+        assert!(
+            (last.v_m_s[j] - v).abs() < 1e-5 * a * w,
+            "blade {}: v",
+            j + 1
+        );
+    }
+}
+
+#[test]
+fn anti_phase_coulomb_ring_meets_the_energy_balance() {
+    // σ = π: every gap slides at 2ẏ and each blade is an oscillator with friction 2Ft.
+    let (m, k, b, kc, ft): (f64, f64, f64, f64, f64) = (0.2, 1e5, 2.0, 1000.0, 0.2);
+    let f_res = ((k + 4.0 * kc) / m).sqrt() / TAU;
+    let f = format!("{f_res}");
+    let p = params(&[
+        ("model", "ring"),
+        ("blades", "6"),
+        ("eo", "3"),
+        ("kc", "1000"),
+        ("b1", "2"),
+        ("ft", "0.2"),
+        ("f_start", &f),
+        ("f_end", &f),
+        ("tol", "1e-7"),
+    ]);
+    let pt = &steady(&p)[0];
+    let exact = ring_anti_phase_coulomb_peak_m(m, k, b, kc, 1.0, ft);
+    for (j, a) in pt.point.amp_m.iter().enumerate() {
+        // The friction force's odd harmonics, off resonance, move the peak by ~1e-4.
+        assert!(
+            (a / exact - 1.0).abs() < 1e-3,
+            "blade {}: {a:e} vs {exact:e}",
+            j + 1
+        );
+    }
+    for (c, u) in pt.point.arel_m.iter().enumerate() {
+        assert!(
+            (u / (2.0 * exact) - 1.0).abs() < 1e-3,
+            "gap {}: {u:e}",
+            c + 1
+        );
+    }
+}
+
+#[test]
+fn fully_stuck_jenkins_ring_is_the_linear_ring_with_kc_plus_kt() {
+    let (n, eo, kc, kt) = (6usize, 2u64, 1000.0, 3000.0);
+    let p = params(&[
+        ("model", "ring"),
+        ("law", "jenkins"),
+        ("blades", &n.to_string()),
+        ("eo", &eo.to_string()),
+        ("kc", &kc.to_string()),
+        ("kt", &kt.to_string()),
+        ("ft", "10000"),
+        ("b1", "20"),
+        ("f_start", "112"),
+        ("f_end", "120"),
+        ("f_step", "4"),
+        ("tol", "1e-7"),
+    ]);
+    for pt in steady(&p) {
+        let exact =
+            ring_engine_order_amplitude_m((0.2, 1e5, 20.0, kc + kt), 1.0, (eo, n), pt.point.f_hz);
+        for (j, a) in pt.point.amp_m.iter().enumerate() {
+            assert!(
+                (a / exact - 1.0).abs() < 2e-4,
+                "blade {}: {a:e} vs {exact:e}",
+                j + 1
+            );
+        }
+    }
+}
+
+#[test]
+fn jenkins_with_a_slider_that_never_sticks_is_the_frictionless_ring() {
+    // kt → 0 makes the contact force kt·(u − w) vanish: the linear ring without friction.
+    let p = params(&[
+        ("model", "ring"),
+        ("law", "jenkins"),
+        ("blades", "4"),
+        ("eo", "1"),
+        ("kt", "1e-9"),
+        ("ft", "0.3"),
+        ("b1", "20"),
+        ("f_start", "112.5"),
+        ("f_end", "112.5"),
+        ("tol", "1e-7"),
+    ]);
+    let pt = &steady(&p)[0];
+    let exact = ring_engine_order_amplitude_m((0.2, 1e5, 20.0, 0.0), 1.0, (1, 4), 112.5);
+    for a in &pt.point.amp_m {
+        assert!((a / exact - 1.0).abs() < 2e-4, "{a:e} vs {exact:e}");
+    }
+}
+
+/// RK4's numerical dissipation bound (README): N·(ωh)⁶/72 of the stored energy, twice.
+fn audit_tolerance_j(p: &Params, omega_max: f64, max_stored_j: f64) -> f64 {
+    let steps = p.duration_s / p.dt_s;
+    2.0 * steps * (omega_max * p.dt_s).powi(6) / 72.0 * max_stored_j + 1e-12
+}
+
+#[test]
+fn energy_audit_closes_on_rings_for_every_kind_of_contact() {
+    for (coupling, law) in [
+        ("shroud", &[("law", "coulomb")][..]),
+        ("element", &[("law", "coulomb")][..]),
+        ("shroud", &[("law", "tanh"), ("vr", "0.05")][..]),
+        ("shroud", &[("law", "jenkins"), ("kt", "5000")][..]),
+        ("element", &[("law", "jenkins"), ("kt", "5000")][..]),
+    ] {
+        let sets = [
+            law,
+            &[
+                ("model", "ring"),
+                ("coupling", coupling),
+                ("blades", "5"),
+                ("eo", "2"),
+                ("kc", "500"),
+                ("ft", "0.1"),
+                ("f_start", "112.5"),
+                ("duration", "1"),
+                ("decimate", "100"),
+            ],
+        ]
+        .concat();
+        let p = params(&sets);
+        let s = time_history(&p);
+        let last = s.last().unwrap().energy;
+        assert!(
+            last.friction_j > 1e-5,
+            "{coupling} {law:?}: friction dissipated"
+        );
+        let max_stored = s.iter().map(|x| x.energy.stored_j).fold(0.0, f64::max);
+        // The stiffest mode: k + 4kc, and with Jenkins the stuck springs too.
+        let kt = if law[0].1 == "jenkins" { 5000.0 } else { 0.0 };
+        let w = ((1e5 + 4.0 * (500.0 + kt)) / 0.2f64).sqrt();
+        let tol = audit_tolerance_j(&p, w, max_stored);
+        assert!(
+            last.residual_j().abs() < tol,
+            "{coupling} {law:?}: residual {:e} J, tolerance {tol:e} J, input {:e} J",
+            last.residual_j(),
+            last.input_j
+        );
+        for w in s.windows(2) {
+            assert!(
+                w[1].energy.friction_j >= w[0].energy.friction_j - 1e-15,
+                "{coupling} {law:?}: friction gave energy back at t = {}",
+                w[1].t_s
+            );
+        }
+    }
+}
+
+#[test]
+fn energy_per_period_balances_in_the_steady_state() {
+    // Over one period of the steady state the stored energy returns, so input = dissipation.
+    let p = params(&[
+        ("model", "ring"),
+        ("law", "jenkins"),
+        ("blades", "4"),
+        ("eo", "1"),
+        ("kt", "5000"),
+        ("ft", "0.2"),
+        ("b1", "20"),
+        ("f_start", "112.5"),
+        ("duration", "0.8"),
+        ("decimate", "1"),
+    ]);
+    let s = time_history(&p);
+    let period_steps = (1.0 / 112.5 / p.dt_s).round() as usize;
+    // 8000 steps; 0.8 s is 16 decay times 2m/b. One period at the end, a whole number of steps
+    // long only approximately: compare over 9 periods, 800 steps = 7.11 ms ≈ 0.8 periods... so
+    // take the exact period multiple closest to a whole number of steps instead.
+    let periods = 9usize;
+    let span = (periods as f64 / 112.5 / p.dt_s).round() as usize;
+    assert!(span > period_steps);
+    let (a, b) = (&s[s.len() - 1 - span].energy, &s[s.len() - 1].energy);
+    let input = b.input_j - a.input_j;
+    let lost = (b.viscous_j - a.viscous_j) + (b.friction_j - a.friction_j);
+    let stored = b.stored_j - a.stored_j;
+    assert!(input > 0.0);
+    // 9 periods of 112.5 Hz are 800 steps exactly; the stored energy returns to within the
+    // transient left (e^-16) and the audit's residual.
+    assert!(
+        (input - lost).abs() < 1e-4 * input,
+        "input {input:e} lost {lost:e}"
+    );
+    assert!(stored.abs() < 1e-4 * input, "stored changed by {stored:e}");
+}
+
+#[test]
+fn mistuning_zero_is_the_tuned_ring_and_the_seed_fixes_the_draw() {
+    let tuned = topology::build(&params(&[("model", "ring"), ("blades", "10")]));
+    let zero = topology::build(&params(&[
+        ("model", "ring"),
+        ("blades", "10"),
+        ("mistuning", "0"),
+        ("seed", "99"),
+    ]));
+    let listed = topology::build(&params(&[
+        ("model", "ring"),
+        ("blades", "10"),
+        ("deltas", "0,0,0,0,0,0,0,0,0,0"),
+    ]));
+    assert_eq!(tuned, zero);
+    assert_eq!(tuned, listed);
+    assert!(tuned.bodies.iter().all(|b| b.stiffness_n_m == 1e5));
+    let draw = |seed: &str| {
+        topology::build(&params(&[
+            ("model", "ring"),
+            ("blades", "400"),
+            ("mistuning", "0.02"),
+            ("seed", seed),
+        ]))
+    };
+    let (a, b, c) = (draw("5"), draw("5"), draw("6"));
+    assert_eq!(a, b, "the same seed, the same ring");
+    assert_ne!(a, c, "another seed, another ring");
+    // The deviations have the requested spread: std 0.02 within its sampling error (3.5%).
+    let d: Vec<f64> = a
+        .bodies
+        .iter()
+        .map(|x| x.stiffness_n_m / 1e5 - 1.0)
+        .collect();
+    let mean = d.iter().sum::<f64>() / d.len() as f64;
+    let std = (d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / d.len() as f64).sqrt();
+    assert!(mean.abs() < 0.003, "{mean}");
+    assert!((std / 0.02 - 1.0).abs() < 0.15, "{std}");
+    // An explicit list is taken as it is.
+    let listed = topology::build(&params(&[
+        ("model", "ring"),
+        ("blades", "3"),
+        ("deltas", "[0.01, -0.02, 0.03]"),
+    ]));
+    let k: Vec<f64> = listed.bodies.iter().map(|x| x.stiffness_n_m).collect();
+    assert_eq!(k, vec![1e5 * 1.01, 1e5 * 0.98, 1e5 * 1.03]);
+}
+
+#[test]
+fn blade_counts_set_the_ring_and_ratio_reads_eo_over_blades() {
+    let p = params(&[("model", "ring"), ("ls", "3"), ("lr", "8")]);
+    let s = topology::build(&p);
+    assert_eq!(s.dof(), 8);
+    assert_eq!(s.contacts.len(), 8);
+    for (j, f) in s.forcing.iter().enumerate() {
+        assert_eq!(f.delay_turns, (3 * j % 8) as f64 / 8.0);
+    }
+    assert_eq!(p.get("ratio").as_deref(), Some("0.375"));
+    let mut q = params(&[("model", "ring"), ("blades", "24")]);
+    q.set("ratio", "0.25").unwrap();
+    assert_eq!((q.eo, q.get("ratio").as_deref()), (6, Some("0.25")));
+    let err = q.set("ratio", "0.3").unwrap_err().to_string();
+    assert!(
+        err.contains("ratio") && err.contains("0.3") && err.contains("24"),
+        "{err}"
+    );
+    assert_eq!(q.eo, 6, "a refused ratio changes nothing");
+    let e = params(&[("model", "ring"), ("coupling", "element"), ("blades", "5")]);
+    let s = topology::build(&e);
+    assert_eq!((s.dof(), s.contacts.len()), (10, 10));
+    // Gap 5 wraps round: blade 5 and blade 1 both touch element 5 (body 9).
+    assert_eq!((s.contacts[8].a, s.contacts[8].b), (4, 9));
+    assert_eq!((s.contacts[9].a, s.contacts[9].b), (0, 9));
+}
+
+/// The dynamically sized integrator integrates the couples as the fixed-size one does.
+#[test]
+fn wide_integrator_agrees_with_the_fixed_size_one_on_the_couples() {
+    for sets in [
+        &[("model", "direct"), ("law", "coulomb")][..],
+        &[("model", "element"), ("law", "coulomb"), ("ft2", "0.2")][..],
+        &[("model", "direct"), ("law", "tanh"), ("vr", "0.05")][..],
+    ] {
+        let p = params(sets);
+        let sys = topology::build(&p);
+        let chirp = Chirp {
+            theta0_rad: 0.0,
+            omega0_rad_s: TAU * 112.5,
+            alpha_rad_s2: 0.0,
+            t0_s: 0.0,
+        };
+        let mut wide = WideIntegrator::new(&sys, p.dt_s, chirp);
+        let (y, e) = if sys.dof() == 2 {
+            let mut f =
+                Integrator::<2, 1, blade_couple::sim::dynamics::Pair>::new(&sys, p.dt_s, chirp);
+            for _ in 0..20_000 {
+                f.step();
+            }
+            (f.state().y.to_vec(), f.energy().unwrap())
+        } else {
+            let mut f =
+                Integrator::<3, 2, blade_couple::sim::dynamics::Star>::new(&sys, p.dt_s, chirp);
+            for _ in 0..20_000 {
+                f.step();
+            }
+            (f.state().y.to_vec(), f.energy().unwrap())
+        };
+        for _ in 0..20_000 {
+            wide.step();
+        }
+        let scale = y.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        for (a, b) in y.iter().zip(&wide.state().y) {
+            assert!((a - b).abs() < 1e-9 * scale, "{sets:?}: {a:e} vs {b:e}");
+        }
+        let we = wide.energy().unwrap();
+        assert!(
+            (we.friction_j / e.friction_j - 1.0).abs() < 1e-9,
+            "{sets:?}"
+        );
+    }
+}
