@@ -454,3 +454,113 @@ fn wide_integrator_agrees_with_the_fixed_size_one_on_the_couples() {
         );
     }
 }
+
+fn bin() -> std::process::Command {
+    std::process::Command::new(env!("CARGO_BIN_EXE_blade-couple"))
+}
+
+#[test]
+fn cli_refuses_bad_ring_input_with_exit_2_naming_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("never.csv");
+    let cases: &[(&[&str], &[&str])] = &[
+        (
+            &["--set", "model=ring", "--set", "blades=1"],
+            &["blades", "`1`", "2 to 1000"],
+        ),
+        (
+            &["--set", "model=ring", "--set", "blades=1001"],
+            &["blades", "1001"],
+        ),
+        (
+            &["--set", "model=ring", "--set", "ratio=0.3"],
+            &["ratio", "0.3", "24"],
+        ),
+        (&["--set", "model=ring", "--set", "eo=-1"], &["eo", "-1"]),
+        (
+            &["--set", "model=ring", "--set", "coupling=glue"],
+            &["coupling", "glue", "shroud"],
+        ),
+        (
+            &["--set", "model=ring", "--set", "deltas=0.1,0.2"],
+            &["deltas", "24 values"],
+        ),
+        (
+            &["--set", "model=ring", "--set", "mistuning=0.5"],
+            &["mistuning", "0.5"],
+        ),
+        (
+            &["--set", "model=ring", "--set", "ls=3", "--set", "lr=1"],
+            &["lr", "2 to 1000"],
+        ),
+        (&["--set", "law=jenkins", "--set", "kt=0"], &["kt", "> 0"]),
+        (
+            &["--set", "model=ring", "--mode", "hb"],
+            &["model", "ring", "harmonic balance"],
+        ),
+        (
+            &["--set", "law=jenkins", "--mode", "hb"],
+            &["law", "jenkins", "harmonic balance"],
+        ),
+    ];
+    for (args, words) in cases {
+        let o = bin()
+            .arg("run")
+            .args(*args)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        for w in *words {
+            assert!(err.contains(w), "{args:?}: `{w}` not in {err}");
+        }
+        assert!(!out.exists(), "{args:?} wrote the output");
+    }
+}
+
+#[test]
+fn cli_writes_the_ring_columns_with_the_largest_blade() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("ring.csv");
+    let o = bin()
+        .args([
+            "run",
+            "--set",
+            "model=ring",
+            "--set",
+            "blades=5",
+            "--set",
+            "mistuning=0.03",
+        ])
+        .args([
+            "--set",
+            "f_start=111",
+            "--set",
+            "f_end=111.5",
+            "--set",
+            "accel=5",
+        ])
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "f_hz,amax_m,blade_max,a1_m,a2_m,a3_m,a4_m,a5_m,arel_max_m"
+    );
+    let mut rows = 0;
+    for line in lines {
+        let x: Vec<f64> = line.split(',').map(|t| t.parse().unwrap()).collect();
+        let a = &x[3..8];
+        let top = a.iter().copied().fold(0.0, f64::max);
+        assert_eq!(x[1], top, "{line}");
+        assert_eq!(a[x[2] as usize - 1], top, "{line}");
+        rows += 1;
+    }
+    assert!(rows > 10, "{rows} periods");
+}

@@ -8,6 +8,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use clap::ValueEnum;
 
 use blade_couple::export::csv::{Table, is_element, to_csv};
+use blade_couple::export::ring_csv::{RingTable, ring_to_csv};
+use blade_couple::model::params::Model;
 use blade_couple::model::params::Params;
 use blade_couple::sim::run::{RunOutput, StudyKind, check, run_family};
 
@@ -64,6 +66,14 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
     let mode = StudyKind::from(args.mode);
     let params: Vec<Params> = preset.members.iter().map(|m| m.params.clone()).collect();
     // The study's own checks before anything runs.
+    let rings = params.iter().filter(|p| p.model == Model::Ring).count();
+    if rings > 0 && rings < params.len() {
+        return Err(CliError::bad(blade_couple::model::ParamError::BadValue {
+            key: "model".into(),
+            value: "ring and a couple".into(),
+            allowed: "one kind of model per family: every member a ring, or none".into(),
+        }));
+    }
     for (i, p) in params.iter().enumerate() {
         check(p, mode).map_err(|e| preset.member_error(i, e))?;
     }
@@ -81,17 +91,30 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
     for (i, r) in results.into_iter().enumerate() {
         outputs.push(r.map_err(|e| CliError::from(e).context(preset.member_label(i)))?);
     }
-    let table = Table {
-        vary_key: preset.vary_key.as_deref(),
-        element: params.iter().any(|p| is_element(p.model)),
-        runs: preset
-            .members
-            .iter()
-            .map(|m| m.value.as_str())
-            .zip(outputs.iter())
-            .collect(),
+    let bytes = if params.iter().any(|p| p.model == Model::Ring) {
+        ring_to_csv(&RingTable {
+            vary_key: preset.vary_key.as_deref(),
+            runs: preset
+                .members
+                .iter()
+                .zip(&params)
+                .map(|(m, p)| (m.value.as_str(), p.ring_blades() as usize))
+                .zip(outputs.iter())
+                .map(|((v, n), o)| (v, n, o))
+                .collect(),
+        })
+    } else {
+        to_csv(&Table {
+            vary_key: preset.vary_key.as_deref(),
+            element: params.iter().any(|p| is_element(p.model)),
+            runs: preset
+                .members
+                .iter()
+                .map(|m| m.value.as_str())
+                .zip(outputs.iter())
+                .collect(),
+        })
     };
-    let bytes = to_csv(&table);
     let stopped: Vec<String> = outputs
         .iter()
         .enumerate()
