@@ -23,6 +23,18 @@ pub const EMBEDDED: &[(&str, &str)] = &[
     ("fig14", include_str!("../presets/fig14.toml")),
 ];
 
+/// The embedded ring presets, (name, TOML text): loaded by name and listed by `presets`, kept
+/// apart from [`EMBEDDED`] (which the explorer and the reproduction report play) until those
+/// can show a wheel.
+pub const EMBEDDED_RINGS: &[(&str, &str)] = &[
+    ("ring-eo", include_str!("../presets/ring-eo.toml")),
+    ("ring-damper", include_str!("../presets/ring-damper.toml")),
+    (
+        "ring-mistuned",
+        include_str!("../presets/ring-mistuned.toml"),
+    ),
+];
+
 /// A problem with a preset.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PresetError {
@@ -538,7 +550,11 @@ impl Preset {
 
     /// An embedded preset by name, or a preset file by path, with `overrides`.
     pub fn load(name_or_path: &str, overrides: &[(String, String)]) -> Result<Self, PresetError> {
-        if let Some((name, text)) = EMBEDDED.iter().find(|(n, _)| *n == name_or_path) {
+        if let Some((name, text)) = EMBEDDED
+            .iter()
+            .chain(EMBEDDED_RINGS)
+            .find(|(n, _)| *n == name_or_path)
+        {
             return Self::parse(name, text, overrides);
         }
         let path = Path::new(name_or_path);
@@ -557,6 +573,7 @@ impl Preset {
             name: name_or_path.to_string(),
             known: EMBEDDED
                 .iter()
+                .chain(EMBEDDED_RINGS)
                 .map(|(n, _)| *n)
                 .collect::<Vec<_>>()
                 .join(", "),

@@ -564,3 +564,24 @@ fn cli_writes_the_ring_columns_with_the_largest_blade() {
     }
     assert!(rows > 10, "{rows} periods");
 }
+
+/// The explorer runs a ring without panicking and says that it shows blades 1 and 2 only.
+#[test]
+fn explorer_runs_a_ring_and_says_what_it_shows() {
+    use blade_couple::preset::Preset;
+    use blade_couple::tui::{app::App, display::DisplayOptions, draw::draw, driver::SyncDriver};
+    let preset = Preset::load("ring-eo", &[]).unwrap();
+    let mut app = App::new(
+        DisplayOptions::default(),
+        preset,
+        Preset::all_embedded().unwrap(),
+    );
+    SyncDriver::new().run_for(&mut app, 0.5);
+    let mut t = ratatui::Terminal::new(ratatui::backend::TestBackend::new(160, 40)).unwrap();
+    t.draw(|f| draw(f, &app)).unwrap();
+    let screen = t.backend().to_string();
+    assert!(
+        screen.contains("ring (the explorer shows blades 1 and 2"),
+        "{screen}"
+    );
+}

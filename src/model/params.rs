@@ -326,7 +326,7 @@ const PARAMS: &[Param] = &[
     Param { key: "model", unit: "", default: Some("direct"), help: "couple model: direct contact (2-DOF) or friction element (3-DOF); ring: a wheel of N blades",
         field: Field::Choice { words: &["direct", "element", "ring"], get: |p| p.model.name(),
             set: |p, w| p.model = Model::from_name(w) } },
-    Param { key: "law", unit: "", default: Some("coulomb"), help: "friction law: coulomb (true stick), sign (the paper's plain sign), modified (eq. 10), atan, tanh",
+    Param { key: "law", unit: "", default: Some("coulomb"), help: "friction law: coulomb (true stick), sign (the paper's plain sign), modified (eq. 10), atan, tanh, jenkins (spring kt in series with a slider)",
         field: Field::Choice { words: Law::WORDS, get: |p| p.law.name(),
             // `w` is one of `Law::NAMES`, each of which names a law (a unit test sets every one).
             set: |p, w| p.law = Law::from_name(w).unwrap_or(p.law) } },
