@@ -1,7 +1,9 @@
 //! Engine throughput in RK4 steps per second on the reference workload of
 //! ../shared/bench/README.md (2-DOF, modified Coulomb vr = 2 m/s, 111.5 → 113.5 Hz at
 //! 0.25 rad/s², dt = 1e-4 s: 502 655 steps) and its friction-element variant, plus the same
-//! sweeps with true-stick Coulomb friction (event handling).
+//! sweeps with true-stick Coulomb friction (event handling); and rings of 24 and 120 blades on
+//! the dynamically sized path in blade-steps per second (RK4 steps × blades), against the
+//! couple's on the same short sweep.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
@@ -49,6 +51,50 @@ fn sweeps(c: &mut Criterion) {
     for (name, p) in &cases {
         let steps = Sweep::new(p).unwrap().total_steps();
         g.throughput(Throughput::Elements(steps));
+        g.bench_function(*name, |b| {
+            b.iter(|| {
+                let mut peak: f64 = 0.0;
+                for pt in Sweep::new(p).unwrap() {
+                    peak = peak.max(pt.unwrap().amp_m[0]);
+                }
+                peak
+            })
+        });
+    }
+    g.finish();
+}
+
+/// RK4 throughput in blade-steps/s (steps × blades): a short sweep (112 → 112.5 Hz at
+/// 2 rad/s², 15 708 steps) of shroud rings with Jenkins contacts (kt 2000 N/m, Ft 0.3 N,
+/// eo = 3) and with rigid Coulomb contacts, against the direct couple (fixed-size path) on the
+/// same sweep.
+fn rings(c: &mut Criterion) {
+    let short = [
+        ("f_start", "112"),
+        ("f_end", "112.5"),
+        ("accel", "2"),
+        ("ratio", "0.7"),
+    ];
+    let ring = |n: &str, law: &[(&'static str, &'static str)]| {
+        let mut sets: Vec<(&str, &str)> = short.to_vec();
+        sets.extend([("model", "ring"), ("blades", n), ("eo", "3")]);
+        sets.extend_from_slice(law);
+        workload(&sets)
+    };
+    let jenkins = [("law", "jenkins"), ("kt", "2000")];
+    let coulomb = [("law", "coulomb")];
+    let cases = [
+        ("couple_direct_coulomb", workload(&short), 2u64),
+        ("ring24_jenkins", ring("24", &jenkins), 24),
+        ("ring120_jenkins", ring("120", &jenkins), 120),
+        ("ring24_coulomb", ring("24", &coulomb), 24),
+        ("ring120_coulomb", ring("120", &coulomb), 120),
+    ];
+    let mut g = c.benchmark_group("blade_steps");
+    g.sample_size(10);
+    for (name, p, blades) in &cases {
+        let steps = Sweep::new(p).unwrap().total_steps();
+        g.throughput(Throughput::Elements(steps * blades));
         g.bench_function(*name, |b| {
             b.iter(|| {
                 let mut peak: f64 = 0.0;
@@ -110,6 +156,6 @@ fn hb_curves(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().without_plots();
-    targets = sweeps, hb_curves
+    targets = sweeps, rings, hb_curves
 }
 criterion_main!(benches);
