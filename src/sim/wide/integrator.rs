@@ -14,6 +14,9 @@ use crate::sim::dynamics::ContactState;
 use crate::sim::integrator::Energy;
 use crate::sim::snapshot::{Observe, Snapshot};
 
+/// Events located per step before the rest of a step is finished in the current modes: as for
+/// the couples, plus two per contact, since a ring of many contacts has many events per step
+/// (each contact switches about four times per period).
 const MAX_EVENTS_PER_STEP: usize = 8;
 const ROOT_ITERATIONS: usize = 10;
 
@@ -38,8 +41,94 @@ pub struct WideIntegrator {
     phasor: Phasor,
     work: [f64; 3],
     audit: bool,
-    /// Scratch of the four RK4 stages.
+    /// Buffers reused by every step.
+    scratch: Scratch,
+    /// The excitation forces at a step's start, middle and end [N].
+    forces: [Vec<f64>; 3],
+    /// The state a step ends in, before it is accepted.
+    next: WideState,
+}
+
+/// The RK4 stages' evaluations and states, and an evaluation for event checks.
+#[derive(Debug, Clone)]
+struct Scratch {
     stages: [WideEval; 4],
+    states: [WideState; 3],
+    probe: WideEval,
+}
+
+/// One RK4 step of `h` from `s` in modes `m` into `out`; the increments of input, viscous and
+/// friction work (zero without the audit).
+#[allow(clippy::too_many_arguments)]
+fn rk4_into(
+    d: &WideDynamics,
+    m: &Modes,
+    audit: bool,
+    sc: &mut Scratch,
+    s: &WideState,
+    h: f64,
+    f: &[Vec<f64>; 3],
+    out: &mut WideState,
+) -> [f64; 3] {
+    let n = s.y.len();
+    let eval = |x: &WideState, f: &[f64], e: &mut WideEval| {
+        d.eval(x, f, &m.state, &m.anchor, &m.groups, e)
+    };
+    let axpy = |h: f64, e: &WideEval, v: &[f64], x: &mut WideState| {
+        for i in 0..n {
+            x.y[i] = s.y[i] + h * v[i];
+            x.v[i] = s.v[i] + h * e.acc[i];
+        }
+    };
+    let [e1, e2, e3, e4] = &mut sc.stages;
+    let [s2, s3, s4] = &mut sc.states;
+    eval(s, &f[0], e1);
+    axpy(0.5 * h, e1, &s.v, s2);
+    eval(s2, &f[1], e2);
+    axpy(0.5 * h, e2, &s2.v, s3);
+    eval(s3, &f[1], e3);
+    axpy(h, e3, &s3.v, s4);
+    eval(s4, &f[2], e4);
+    let w = h / 6.0;
+    for i in 0..n {
+        out.y[i] = s.y[i] + w * (s.v[i] + 2.0 * (s2.v[i] + s3.v[i]) + s4.v[i]);
+        out.v[i] = s.v[i] + w * (e1.acc[i] + 2.0 * (e2.acc[i] + e3.acc[i]) + e4.acc[i]);
+    }
+    if !audit {
+        return [0.0; 3];
+    }
+    [
+        w * (e1.p_in + 2.0 * (e2.p_in + e3.p_in) + e4.p_in),
+        w * (e1.p_visc + 2.0 * (e2.p_visc + e3.p_visc) + e4.p_visc),
+        w * (e1.p_fric + 2.0 * (e2.p_fric + e3.p_fric) + e4.p_fric),
+    ]
+}
+
+/// The smallest event function value at `s` in modes `m` (≥ 0 while every mode holds), without
+/// allocating; `probe` takes the constraint forces when rigid groups exist.
+fn min_event(d: &WideDynamics, m: &Modes, probe: &mut WideEval, s: &WideState, f: &[f64]) -> f64 {
+    if d.kind == ContactKind::Smooth {
+        return f64::INFINITY;
+    }
+    if m.groups.any() {
+        d.eval(s, f, &m.state, &m.anchor, &m.groups, probe);
+    }
+    let mut least = f64::INFINITY;
+    for c in 0..d.contacts() {
+        if d.ft[c] == 0.0 {
+            continue;
+        }
+        let e = match (m.state[c], d.kind) {
+            (ContactState::Slip(dir), _) => dir * d.relative_velocity(s, c),
+            (ContactState::Stick, ContactKind::Jenkins(kt)) => {
+                let u = d.relative_displacement(s, c);
+                d.ft[c] - (kt * (u - m.anchor[c])).abs()
+            }
+            (ContactState::Stick, _) => d.ft[c] - probe.g[c].abs(),
+        };
+        least = least.min(e);
+    }
+    least
 }
 
 fn sign(x: f64) -> f64 {
@@ -58,7 +147,11 @@ impl WideIntegrator {
                 _ => ContactState::Stick,
             })
             .collect();
-        let stages = std::array::from_fn(|_| WideEval::sized(n, c));
+        let scratch = Scratch {
+            stages: std::array::from_fn(|_| WideEval::sized(n, c)),
+            states: std::array::from_fn(|_| WideState::rest(n)),
+            probe: WideEval::sized(n, c),
+        };
         let mut it = WideIntegrator {
             dynamics,
             state: WideState::rest(n),
@@ -74,7 +167,9 @@ impl WideIntegrator {
             phasor: Phasor::new(chirp, chirp.t0_s, h),
             work: [0.0; 3],
             audit: true,
-            stages,
+            scratch,
+            forces: std::array::from_fn(|_| vec![0.0; n]),
+            next: WideState::rest(n),
         };
         if it.dynamics.kind == ContactKind::Rigid {
             let f = it.forces_exact(it.time_s());
@@ -142,7 +237,7 @@ impl WideIntegrator {
     pub fn eval_now(&self) -> WideEval {
         let (c, s) = self.phasor.current();
         let f = self.dynamics.forces(c, s);
-        let mut e = self.stages[0].clone();
+        let mut e = self.scratch.probe.clone();
         self.eval_with(&self.state, &f, &self.modes, &mut e);
         e
     }
@@ -194,64 +289,38 @@ impl WideIntegrator {
             .eval(s, f, &m.state, &m.anchor, &m.groups, out);
     }
 
-    /// One RK4 step of `h` from `s` in modes `m`, forces at start, middle and end; the new
-    /// state and the increments of input, viscous and friction work.
-    fn rk4(
-        &mut self,
-        s: &WideState,
-        h: f64,
-        f: &[Vec<f64>; 3],
-        m: &Modes,
-    ) -> (WideState, [f64; 3]) {
-        let n = s.y.len();
-        let mut stages = std::mem::take(&mut self.stages);
-        let axpy = |h: f64, e: &WideEval, v: &[f64]| WideState {
-            y: (0..n).map(|i| s.y[i] + h * v[i]).collect(),
-            v: (0..n).map(|i| s.v[i] + h * e.acc[i]).collect(),
-        };
-        self.eval_with(s, &f[0], m, &mut stages[0]);
-        let s2 = axpy(0.5 * h, &stages[0], &s.v);
-        self.eval_with(&s2, &f[1], m, &mut stages[1]);
-        let s3 = axpy(0.5 * h, &stages[1], &s2.v);
-        self.eval_with(&s3, &f[1], m, &mut stages[2]);
-        let s4 = axpy(h, &stages[2], &s3.v);
-        self.eval_with(&s4, &f[2], m, &mut stages[3]);
-        let w = h / 6.0;
-        let [e1, e2, e3, e4] = &stages;
-        let out = WideState {
-            y: (0..n)
-                .map(|i| s.y[i] + w * (s.v[i] + 2.0 * (s2.v[i] + s3.v[i]) + s4.v[i]))
-                .collect(),
-            v: (0..n)
-                .map(|i| s.v[i] + w * (e1.acc[i] + 2.0 * (e2.acc[i] + e3.acc[i]) + e4.acc[i]))
-                .collect(),
-        };
-        let work = if self.audit {
-            [
-                w * (e1.p_in + 2.0 * (e2.p_in + e3.p_in) + e4.p_in),
-                w * (e1.p_visc + 2.0 * (e2.p_visc + e3.p_visc) + e4.p_visc),
-                w * (e1.p_fric + 2.0 * (e2.p_fric + e3.p_fric) + e4.p_fric),
-            ]
-        } else {
-            [0.0; 3]
-        };
-        self.stages = stages;
-        (out, work)
-    }
-
-    /// Advances one step of `dt`.
+    /// Advances one step of `dt` (the common case, no event, reuses every buffer).
     pub fn step(&mut self) {
         let (c0, s0) = self.phasor.current();
         let (cm, sm) = self.phasor.advance();
         let (c1, s1) = self.phasor.advance();
         let d = &self.dynamics;
-        let f = [d.forces(c0, s0), d.forces(cm, sm), d.forces(c1, s1)];
-        let state = std::mem::take(&mut self.state);
-        let modes = self.modes.clone();
-        let (next, work) = self.rk4(&state, self.h, &f, &modes);
-        self.state = state;
-        if self.dynamics.kind == ContactKind::Smooth || self.min_event(&next, &f[2]) >= 0.0 {
-            self.accept(next, work);
+        d.forces_into(c0, s0, &mut self.forces[0]);
+        d.forces_into(cm, sm, &mut self.forces[1]);
+        d.forces_into(c1, s1, &mut self.forces[2]);
+        let work = rk4_into(
+            d,
+            &self.modes,
+            self.audit,
+            &mut self.scratch,
+            &self.state,
+            self.h,
+            &self.forces,
+            &mut self.next,
+        );
+        let ok = d.kind == ContactKind::Smooth
+            || min_event(
+                d,
+                &self.modes,
+                &mut self.scratch.probe,
+                &self.next,
+                &self.forces[2],
+            ) >= 0.0;
+        if ok {
+            std::mem::swap(&mut self.state, &mut self.next);
+            for i in 0..3 {
+                self.work[i] += work[i];
+            }
         } else {
             self.step_with_events();
         }
@@ -271,7 +340,7 @@ impl WideIntegrator {
         // Rigidly stuck contacts exist exactly when groups do; only then are constraint forces
         // needed. A stuck Jenkins contact's force is its spring's.
         let g = if self.modes.groups.any() {
-            let mut e = self.stages[0].clone();
+            let mut e = self.scratch.probe.clone();
             self.eval_with(s, f, &self.modes, &mut e);
             e.g
         } else {
@@ -294,10 +363,8 @@ impl WideIntegrator {
             .collect()
     }
 
-    fn min_event(&self, s: &WideState, f: &[f64]) -> f64 {
-        self.event_values(s, f)
-            .into_iter()
-            .fold(f64::INFINITY, f64::min)
+    fn min_event(&mut self, s: &WideState, f: &[f64]) -> f64 {
+        min_event(&self.dynamics, &self.modes, &mut self.scratch.probe, s, f)
     }
 
     fn forces3(&self, f_t: &[f64], t: f64, tau: f64) -> [Vec<f64>; 3] {
@@ -308,19 +375,28 @@ impl WideIntegrator {
         ]
     }
 
+    /// One RK4 sub-step of `h` from the current state in the current modes: the state it ends
+    /// in and the increments of work.
     fn rk4_now(&mut self, h: f64, f: &[Vec<f64>; 3]) -> (WideState, [f64; 3]) {
-        let state = std::mem::take(&mut self.state);
-        let modes = self.modes.clone();
-        let r = self.rk4(&state, h, f, &modes);
-        self.state = state;
-        r
+        let mut out = WideState::rest(self.state.y.len());
+        let work = rk4_into(
+            &self.dynamics,
+            &self.modes,
+            self.audit,
+            &mut self.scratch,
+            &self.state,
+            h,
+            f,
+            &mut out,
+        );
+        (out, work)
     }
 
     /// Redoes the current step locating stick/slip events.
     fn step_with_events(&mut self) {
         let t_end = self.t_base + (self.n + 1) as f64 * self.h;
         let mut t = self.time_s();
-        for _ in 0..MAX_EVENTS_PER_STEP {
+        for _ in 0..MAX_EVENTS_PER_STEP + 2 * self.dynamics.contacts() {
             let h_rem = t_end - t;
             if h_rem <= 0.0 {
                 return;
@@ -333,7 +409,14 @@ impl WideIntegrator {
                 self.accept(end, work);
                 return;
             }
-            let mut phi_lo = self.min_event(&self.state, &f_t).max(0.0);
+            let mut phi_lo = min_event(
+                &self.dynamics,
+                &self.modes,
+                &mut self.scratch.probe,
+                &self.state,
+                &f_t,
+            )
+            .max(0.0);
             let (mut lo, mut hi, mut phi_hi) = (0.0, h_rem, phi_hi_full);
             let mut hi_state = (end, work);
             let mut side = 0i8;
@@ -399,7 +482,7 @@ impl WideIntegrator {
         let ContactKind::Jenkins(kt) = self.dynamics.kind else {
             return;
         };
-        let mut e = self.stages[0].clone();
+        let mut e = self.scratch.probe.clone();
         self.eval_with(s, f, &self.modes, &mut e);
         for c in (0..ev.len()).filter(|&c| ev[c] < 0.0) {
             match self.modes.state[c] {
@@ -469,7 +552,7 @@ impl WideIntegrator {
             anchor: self.modes.anchor.clone(),
             groups: WideGroups::of(&self.dynamics, &stuck),
         };
-        let mut e = self.stages[0].clone();
+        let mut e = self.scratch.probe.clone();
         self.eval_with(s, f, &m, &mut e);
         e
     }
