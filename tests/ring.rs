@@ -585,3 +585,47 @@ fn explorer_runs_a_ring_and_says_what_it_shows() {
         "{screen}"
     );
 }
+
+/// Rigid Coulomb shrouds lock a ring at rest as a whole while some admissible set of contact
+/// forces holds every blade: blade j needs g_j − g_{j−1} = F_j, so g_j = q + S_j with the
+/// partial sums S_j of the forces and any circulation q; the best q leaves half the range of
+/// S_j. Above the largest such force over the period the ring never moves (it responds to no
+/// engine order ≠ 0); a little below it slips.
+#[test]
+fn rigid_shroud_ring_locks_exactly_while_its_forces_allow() {
+    let (n, eo) = (6usize, 1u64);
+    let sigma = TAU * eo as f64 / n as f64;
+    let threshold = (0..3600)
+        .map(|i| {
+            let theta = TAU * i as f64 / 3600.0;
+            let mut s = 0.0;
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for j in 0..n {
+                s += (theta - sigma * j as f64).cos();
+                lo = lo.min(s);
+                hi = hi.max(s);
+            }
+            0.5 * (hi - lo)
+        })
+        .fold(0.0, f64::max);
+    let max_y = |ft: f64| {
+        let p = params(&[
+            ("model", "ring"),
+            ("blades", &n.to_string()),
+            ("eo", &eo.to_string()),
+            ("law", "coulomb"),
+            ("ft", &ft.to_string()),
+            ("f_start", "112.5"),
+            ("duration", "0.2"),
+            ("decimate", "7"),
+        ]);
+        time_history(&p)
+            .iter()
+            .flat_map(|s| s.y_m.clone())
+            .fold(0.0f64, |a, y| a.max(y.abs()))
+    };
+    assert!(max_y(1.01 * threshold) < 1e-12, "locked ring moved");
+    // 3 % of excess force moves the blades by a few 1e-8 m (0.03 N over k = 1e5 N/m).
+    let slipping = max_y(0.97 * threshold);
+    assert!(slipping > 1e-8, "the ring should slip: {slipping:e}");
+}
