@@ -205,6 +205,7 @@ pub fn fixed_params_line(base: &Params, varied_keys: &[&str]) -> String {
         varied_keys.iter().any(|&v| {
             v == k
                 || (v == "ratio" && (k == "ls" || k == "lr"))
+                || ((v == "eo" || v == "blades") && k == "ratio")
                 || (v == "direction" && (k == "f_start" || k == "f_end"))
                 || (v == "ft" && (k == "ft1" || k == "ft2"))
                 || ((v == "ft1" || v == "ft2") && k == "ft")
@@ -225,7 +226,14 @@ pub fn fixed_params_line(base: &Params, varied_keys: &[&str]) -> String {
             ));
         }
     }
-    if !varied("ratio") {
+    if base.model == Model::Ring {
+        if !varied("blades") {
+            parts.push(format!("N = {}", base.ring_blades()));
+        }
+        if !varied("eo") {
+            parts.push(format!("eo = {}", base.engine_order()));
+        }
+    } else if !varied("ratio") {
         parts.push(format!("ls/lr = {}", trim_num(base.blade_ratio())));
     }
     if !varied("vr") && base.law.reads_velocity_scale() {
