@@ -629,3 +629,38 @@ fn rigid_shroud_ring_locks_exactly_while_its_forces_allow() {
     let slipping = max_y(0.97 * threshold);
     assert!(slipping > 1e-8, "the ring should slip: {slipping:e}");
 }
+
+/// Jenkins is available for the couple: with a slider that never slips the direct couple is two
+/// blades joined by a spring kt, whose in-phase part (y1 + y2)/2 answers F0(1 + e^{−iφ})/2 on
+/// k and anti-phase part (y1 − y2)/2 answers F0(1 − e^{−iφ})/2 on k + 2kt.
+#[test]
+fn stuck_jenkins_couple_is_two_blades_joined_by_kt() {
+    use nalgebra::Complex;
+    let (m, k, b, kt, ratio, f) = (0.2, 1e5, 20.0, 4000.0, 0.3, 113.0);
+    let p = params(&[
+        ("model", "direct"),
+        ("law", "jenkins"),
+        ("kt", &kt.to_string()),
+        ("ft", "10000"),
+        ("ratio", &ratio.to_string()),
+        ("b1", "20"),
+        ("b2", "20"),
+        ("f_start", &f.to_string()),
+        ("f_end", &f.to_string()),
+        ("tol", "1e-7"),
+    ]);
+    let pt = &steady(&p)[0];
+    let w = TAU * f;
+    let delay = Complex::from_polar(1.0, -TAU * ratio);
+    let one = Complex::new(1.0, 0.0);
+    let response = |stiff: f64| one / Complex::new(stiff - m * w * w, b * w);
+    let ys = (one + delay) * 0.5 * response(k);
+    let ya = (one - delay) * 0.5 * response(k + 2.0 * kt);
+    for (a, exact) in [
+        (pt.point.amp_m[0], (ys + ya).norm()),
+        (pt.point.amp_m[1], (ys - ya).norm()),
+    ] {
+        assert!((a / exact - 1.0).abs() < 2e-4, "{a:e} vs {exact:e}");
+    }
+    assert!((pt.point.arel_m[0] / (2.0 * ya.norm()) - 1.0).abs() < 2e-4);
+}
