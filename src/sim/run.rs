@@ -93,8 +93,9 @@ pub fn run(p: &Params, kind: StudyKind) -> Result<RunOutput, RunError> {
 }
 
 /// Refuses what harmonic balance does not solve yet: rings, and the Jenkins law (whose force
-/// has a memory that the balance's friction terms do not model).
-fn hb_supports(p: &Params) -> Result<(), ParamError> {
+/// has a memory that the balance's friction terms do not model). Headless runs check it; other
+/// callers of [`Hb::new`] should too.
+pub fn hb_supports(p: &Params) -> Result<(), ParamError> {
     let refuse = |key: &str, value: &str| ParamError::BadValue {
         key: key.into(),
         value: value.into(),
