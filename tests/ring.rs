@@ -664,3 +664,61 @@ fn stuck_jenkins_couple_is_two_blades_joined_by_kt() {
     }
     assert!((pt.point.arel_m[0] / (2.0 * ya.norm()) - 1.0).abs() < 2e-4);
 }
+
+/// A mistuned linear ring against the complex solve (K − ω²M + iωD) Y = F of its own matrices:
+/// blade by blade, amplitude |Y_j|.
+#[test]
+fn mistuned_linear_ring_matches_the_complex_linear_solve() {
+    use nalgebra::{Complex, DMatrix, DVector};
+    let p = params(&[
+        ("model", "ring"),
+        ("blades", "7"),
+        ("eo", "2"),
+        ("kc", "1500"),
+        ("ft", "0"),
+        ("b1", "20"),
+        ("mistuning", "0.03"),
+        ("seed", "11"),
+        ("f_start", "110"),
+        ("f_end", "116"),
+        ("f_step", "3"),
+        ("tol", "1e-7"),
+    ]);
+    let sys = topology::build(&p);
+    let (m, d, k) = sys.linear_matrices();
+    let n = sys.dof();
+    let spread = sys
+        .bodies
+        .iter()
+        .map(|b| b.stiffness_n_m)
+        .fold(0.0, f64::max)
+        - sys
+            .bodies
+            .iter()
+            .map(|b| b.stiffness_n_m)
+            .fold(f64::INFINITY, f64::min);
+    assert!(spread > 1e3, "the blades are mistuned: spread {spread} N/m");
+    for pt in steady(&p) {
+        let w = TAU * pt.point.f_hz;
+        let a = DMatrix::from_fn(n, n, |i, j| {
+            Complex::new(k[(i, j)] - w * w * m[(i, j)], w * d[(i, j)])
+        });
+        let f = DVector::from_fn(n, |i, _| {
+            let fc = sys.forcing.iter().find(|x| x.body == i).unwrap();
+            let (c, s) = fc.cos_sin_delay();
+            // F0 cos(θ − φ) is the real part of F0 e^{−iφ} e^{iθ}.
+            Complex::new(fc.amplitude_n * c, -fc.amplitude_n * s)
+        });
+        let y = a.lu().solve(&f).unwrap();
+        for j in 0..n {
+            let exact = y[j].norm();
+            let got = pt.point.amp_m[j];
+            assert!(
+                (got / exact - 1.0).abs() < 2e-4,
+                "blade {} at {} Hz: {got:e} vs {exact:e}",
+                j + 1,
+                pt.point.f_hz
+            );
+        }
+    }
+}
