@@ -429,9 +429,14 @@ impl Preset {
         lay(&mut effective, &set_layer);
         let build = |effective: &[Given], member: &str| -> Result<Params, PresetError> {
             let mut p = Params::default();
-            // Model first, so that the rest is read in its context; then in order.
+            // Model first, so that the rest is read in its context, and a ring's blade count
+            // next (a ratio on a ring is read against it); then in order.
             let mut ordered: Vec<&Given> = effective.iter().collect();
-            ordered.sort_by_key(|g| g.key != "model");
+            ordered.sort_by_key(|g| match g.key.as_str() {
+                "model" => 0,
+                "blades" => 1,
+                _ => 2,
+            });
             for g in ordered {
                 p.set(&g.key, &g.value).map_err(|source| {
                     let member = match (g.origin, member) {

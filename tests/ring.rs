@@ -722,3 +722,21 @@ fn mistuned_linear_ring_matches_the_complex_linear_solve() {
         }
     }
 }
+
+#[test]
+fn ring_ratio_is_read_against_the_blade_count_given_with_it() {
+    use blade_couple::preset::Preset;
+    let sets = |v: &[(&str, &str)]| -> Vec<(String, String)> {
+        v.iter()
+            .map(|(k, x)| (k.to_string(), x.to_string()))
+            .collect()
+    };
+    // ratio·blades is whole only for the blade count given after it: 0.3 x 10 = 3.
+    let p = Preset::from_sets(&sets(&[
+        ("ratio", "0.3"),
+        ("blades", "10"),
+        ("model", "ring"),
+    ]))
+    .unwrap();
+    assert_eq!((p.base.eo, p.base.blades), (3, 10));
+}
