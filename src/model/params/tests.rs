@@ -51,7 +51,12 @@ fn set_of_get_round_trips_on_the_default() {
 
 #[test]
 fn options_round_trip_once_set() {
-    for (key, value) in [("ls", "7"), ("lr", "10"), ("rpm", "958.5")] {
+    for (key, value) in [
+        ("ls", "7"),
+        ("lr", "10"),
+        ("rpm", "958.5"),
+        ("deltas", "0.01,-0.02"),
+    ] {
         let mut q = Params::default();
         q.set(key, value).unwrap();
         assert_eq!(q.get(key).as_deref(), Some(value));
