@@ -312,20 +312,16 @@ fn energy_per_period_balances_in_the_steady_state() {
         ("decimate", "1"),
     ]);
     let s = time_history(&p);
-    let period_steps = (1.0 / 112.5 / p.dt_s).round() as usize;
-    // 8000 steps; 0.8 s is 16 decay times 2m/b. One period at the end, a whole number of steps
-    // long only approximately: compare over 9 periods, 800 steps = 7.11 ms ≈ 0.8 periods... so
-    // take the exact period multiple closest to a whole number of steps instead.
-    let periods = 9usize;
-    let span = (periods as f64 / 112.5 / p.dt_s).round() as usize;
-    assert!(span > period_steps);
+    // 0.8 s is 40 decay times 2m/b of the linear blade (friction shortens them further). The
+    // last 9 periods of 112.5 Hz are 800 steps exactly (one sample per step).
+    let span = (9.0 / 112.5 / p.dt_s).round() as usize;
+    assert_eq!(span, 800);
     let (a, b) = (&s[s.len() - 1 - span].energy, &s[s.len() - 1].energy);
     let input = b.input_j - a.input_j;
     let lost = (b.viscous_j - a.viscous_j) + (b.friction_j - a.friction_j);
     let stored = b.stored_j - a.stored_j;
     assert!(input > 0.0);
-    // 9 periods of 112.5 Hz are 800 steps exactly; the stored energy returns to within the
-    // transient left (e^-16) and the audit's residual.
+    // The stored energy returns to within the transient left and the audit's residual.
     assert!(
         (input - lost).abs() < 1e-4 * input,
         "input {input:e} lost {lost:e}"
