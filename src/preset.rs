@@ -23,6 +23,18 @@ pub const EMBEDDED: &[(&str, &str)] = &[
     ("fig14", include_str!("../presets/fig14.toml")),
 ];
 
+/// The embedded ring presets, (name, TOML text): loaded by name and listed by `presets`, kept
+/// apart from [`EMBEDDED`] (which the explorer and the reproduction report play) until those
+/// can show a wheel.
+pub const EMBEDDED_RINGS: &[(&str, &str)] = &[
+    ("ring-eo", include_str!("../presets/ring-eo.toml")),
+    ("ring-damper", include_str!("../presets/ring-damper.toml")),
+    (
+        "ring-mistuned",
+        include_str!("../presets/ring-mistuned.toml"),
+    ),
+];
+
 /// A problem with a preset.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PresetError {
@@ -417,9 +429,14 @@ impl Preset {
         lay(&mut effective, &set_layer);
         let build = |effective: &[Given], member: &str| -> Result<Params, PresetError> {
             let mut p = Params::default();
-            // Model first, so that the rest is read in its context; then in order.
+            // Model first, so that the rest is read in its context, and a ring's blade count
+            // next (a ratio on a ring is read against it); then in order.
             let mut ordered: Vec<&Given> = effective.iter().collect();
-            ordered.sort_by_key(|g| g.key != "model");
+            ordered.sort_by_key(|g| match g.key.as_str() {
+                "model" => 0,
+                "blades" => 1,
+                _ => 2,
+            });
             for g in ordered {
                 p.set(&g.key, &g.value).map_err(|source| {
                     let member = match (g.origin, member) {
@@ -538,7 +555,11 @@ impl Preset {
 
     /// An embedded preset by name, or a preset file by path, with `overrides`.
     pub fn load(name_or_path: &str, overrides: &[(String, String)]) -> Result<Self, PresetError> {
-        if let Some((name, text)) = EMBEDDED.iter().find(|(n, _)| *n == name_or_path) {
+        if let Some((name, text)) = EMBEDDED
+            .iter()
+            .chain(EMBEDDED_RINGS)
+            .find(|(n, _)| *n == name_or_path)
+        {
             return Self::parse(name, text, overrides);
         }
         let path = Path::new(name_or_path);
@@ -557,6 +578,7 @@ impl Preset {
             name: name_or_path.to_string(),
             known: EMBEDDED
                 .iter()
+                .chain(EMBEDDED_RINGS)
                 .map(|(n, _)| *n)
                 .collect::<Vec<_>>()
                 .join(", "),

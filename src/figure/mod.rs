@@ -216,6 +216,11 @@ pub fn panel_captions(model: Model) -> Vec<String> {
             "b) a2 of blade 2 [mm]".into(),
             "c) a3 of friction element [mm]".into(),
         ],
+        Model::Ring => vec![
+            "a) largest amplitude of any body [mm]".into(),
+            "b) a1 of blade 1 [mm]".into(),
+            "c) largest relative displacement of a contact [mm]".into(),
+        ],
     }
 }
 
@@ -224,6 +229,11 @@ pub fn responses(model: Model, p: &PeriodPoint) -> [f64; 3] {
     match model {
         Model::Direct => [p.amp_m[0], p.amp_m[1], p.arel_m[0]],
         Model::Element => [p.amp_m[0], p.amp_m[1], p.amp_m[2]],
+        Model::Ring => [
+            p.amp_m.iter().copied().fold(0.0, f64::max),
+            p.amp_m[0],
+            p.arel_m.iter().copied().fold(0.0, f64::max),
+        ],
     }
 }
 
@@ -232,6 +242,7 @@ pub fn response_names(model: Model) -> [&'static str; 3] {
     match model {
         Model::Direct => ["a1", "a2", "arel"],
         Model::Element => ["a1", "a2", "a3"],
+        Model::Ring => ["amax", "a1", "arel_max"],
     }
 }
 
@@ -241,6 +252,7 @@ pub fn fixed_params_line(base: &Params, varied_keys: &[&str]) -> String {
         varied_keys.iter().any(|&v| {
             v == k
                 || (v == "ratio" && (k == "ls" || k == "lr"))
+                || ((v == "eo" || v == "blades") && k == "ratio")
                 || (v == "direction" && (k == "f_start" || k == "f_end"))
                 || (v == "ft" && (k == "ft1" || k == "ft2"))
                 || ((v == "ft1" || v == "ft2") && k == "ft")
@@ -261,7 +273,14 @@ pub fn fixed_params_line(base: &Params, varied_keys: &[&str]) -> String {
             ));
         }
     }
-    if !varied("ratio") {
+    if base.model == Model::Ring {
+        if !varied("blades") {
+            parts.push(format!("N = {}", base.ring_blades()));
+        }
+        if !varied("eo") {
+            parts.push(format!("eo = {}", base.engine_order()));
+        }
+    } else if !varied("ratio") {
         parts.push(format!("ls/lr = {}", trim_num(base.blade_ratio())));
     }
     if !varied("vr") && base.law.reads_velocity_scale() {

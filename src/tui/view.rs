@@ -23,7 +23,7 @@ impl Response {
             (Self::Body(0), _) => "a1",
             (Self::Body(1), _) => "a2",
             (Self::Body(_), _) => "a3",
-            (Self::Relative(_), Model::Direct) => "arel",
+            (Self::Relative(_), Model::Direct | Model::Ring) => "arel",
             (Self::Relative(0), Model::Element) => "arel1",
             (Self::Relative(_), Model::Element) => "arel2",
         }
@@ -56,8 +56,8 @@ impl ResponseSet {
         match (self, model) {
             (Self::Blades, _) => vec![Response::Body(0), Response::Body(1)],
             (Self::Element, Model::Element) => vec![Response::Body(2)],
-            (Self::Element, Model::Direct) => Vec::new(),
-            (Self::Relative, Model::Direct) => vec![Response::Relative(0)],
+            (Self::Element, Model::Direct | Model::Ring) => Vec::new(),
+            (Self::Relative, Model::Direct | Model::Ring) => vec![Response::Relative(0)],
             (Self::Relative, Model::Element) => vec![Response::Relative(0), Response::Relative(1)],
         }
     }
@@ -66,7 +66,7 @@ impl ResponseSet {
     pub fn next(self, model: Model) -> Self {
         match (self, model) {
             (Self::Blades, Model::Element) => Self::Element,
-            (Self::Blades, Model::Direct) | (Self::Element, _) => Self::Relative,
+            (Self::Blades, Model::Direct | Model::Ring) | (Self::Element, _) => Self::Relative,
             (Self::Relative, _) => Self::Blades,
         }
     }

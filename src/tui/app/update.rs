@@ -124,7 +124,7 @@ impl App {
             SwitchModel => {
                 let other = match self.params.model {
                     Model::Direct => "element",
-                    Model::Element => "direct",
+                    Model::Element | Model::Ring => "direct",
                 };
                 self.change("model", other);
             }
