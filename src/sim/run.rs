@@ -58,7 +58,7 @@ pub enum RunError {
 /// RK4 step), without running it.
 pub fn check(p: &Params, kind: StudyKind) -> Result<(), ParamError> {
     if kind == StudyKind::Hb {
-        hb_supports(p)?;
+        crate::sim::hb::supports(p)?;
     }
     match kind {
         StudyKind::Sweep => Sweep::new(p).map(|_| ()),
@@ -75,7 +75,7 @@ pub fn run(p: &Params, kind: StudyKind) -> Result<RunOutput, RunError> {
         StudyKind::Steady => RunOutput::Steady(Steady::new(p)?.run_to_end()?),
         StudyKind::Time => RunOutput::Time(TimeHistory::new(p)?.run_to_end()?),
         StudyKind::Hb => {
-            hb_supports(p)?;
+            crate::sim::hb::supports(p)?;
             let mut points = Vec::new();
             let mut stopped = None;
             for r in Hb::new(p, HbSettings::of(p))? {
@@ -90,26 +90,6 @@ pub fn run(p: &Params, kind: StudyKind) -> Result<RunOutput, RunError> {
             RunOutput::Hb { points, stopped }
         }
     })
-}
-
-/// Refuses what harmonic balance does not solve yet: rings, and the Jenkins law (whose force
-/// has a memory that the balance's friction terms do not model). Headless runs check it; other
-/// callers of [`Hb::new`] should too.
-pub fn hb_supports(p: &Params) -> Result<(), ParamError> {
-    let refuse = |key: &str, value: &str| ParamError::BadValue {
-        key: key.into(),
-        value: value.into(),
-        allowed: "harmonic balance does not solve rings or the jenkins law yet; use --mode \
-                  sweep, steady or time"
-            .into(),
-    };
-    if p.model == crate::model::Model::Ring {
-        return Err(refuse("model", "ring"));
-    }
-    if p.law == crate::model::Law::Jenkins {
-        return Err(refuse("law", "jenkins"));
-    }
-    Ok(())
 }
 
 /// Runs the study `start` makes of `p` to the end, with its own typed points.

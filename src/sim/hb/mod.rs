@@ -29,6 +29,25 @@ use crate::model::params::{ParamError, Params};
 use crate::model::system::System;
 use crate::model::topology;
 
+/// Refuses what harmonic balance does not solve yet: rings, and the Jenkins law (whose force
+/// has a memory that the balance's friction terms do not model). [`Hb::new`] checks it.
+pub fn supports(p: &Params) -> Result<(), ParamError> {
+    let refuse = |key: &str, value: &str| ParamError::BadValue {
+        key: key.into(),
+        value: value.into(),
+        allowed: "harmonic balance does not solve rings or the jenkins law yet; use --mode \
+                  sweep, steady or time"
+            .into(),
+    };
+    if p.model == crate::model::Model::Ring {
+        return Err(refuse("model", "ring"));
+    }
+    if p.law == crate::model::Law::Jenkins {
+        return Err(refuse("law", "jenkins"));
+    }
+    Ok(())
+}
+
 /// Numerical settings of the harmonic balance.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HbSettings {
@@ -134,6 +153,7 @@ impl Hb {
     /// A run over `p`'s frequency range (f_start = f_end solves one frequency). Validates `p`.
     pub fn new(p: &Params, settings: HbSettings) -> Result<Self, ParamError> {
         p.validate()?;
+        supports(p)?;
         // The plain sign law is solved as Coulomb with true stick: its chatter is an artifact of
         // the fixed-step RK4 that a periodic solution does not have. The stability is then that
         // of true stick too (the event-driven integrator would chatter under the sign law).
