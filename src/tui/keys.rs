@@ -81,6 +81,8 @@ pub enum Action {
     InputChar(char),
     /// Backspace (input mode).
     InputBackspace,
+    /// Ctrl-U (input mode): clears the text.
+    InputClear,
     /// An arrow, Home or End while typing: keeps the text, no longer selected.
     InputKeep,
     /// Enter in input mode or the preset list.

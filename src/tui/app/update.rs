@@ -31,6 +31,17 @@ impl App {
                 KeyCode::Enter => Some(Action::Accept),
                 KeyCode::Esc => Some(Action::Cancel),
                 KeyCode::Backspace => Some(Action::InputBackspace),
+                // Ctrl-U clears the line, as in a shell; other control chords are not text.
+                KeyCode::Char('u') if ev.modifiers.contains(KeyModifiers::CONTROL) => {
+                    Some(Action::InputClear)
+                }
+                KeyCode::Char(_)
+                    if ev
+                        .modifiers
+                        .intersects(KeyModifiers::CONTROL | KeyModifiers::ALT) =>
+                {
+                    None
+                }
                 KeyCode::Char(c) => Some(Action::InputChar(c)),
                 KeyCode::Left | KeyCode::Right | KeyCode::Home | KeyCode::End => {
                     Some(Action::InputKeep)
@@ -243,7 +254,7 @@ impl App {
             ToggleHelp => self.show_help = true,
             Quit if self.unsaved_kept && !self.kept.is_empty() => self.confirm_quit = true,
             Quit | ForceQuit => self.should_quit = true,
-            InputChar(_) | InputBackspace | InputKeep | Accept | Cancel => {}
+            InputChar(_) | InputBackspace | InputClear | InputKeep | Accept | Cancel => {}
         }
     }
 
@@ -256,6 +267,12 @@ impl App {
                 text.push(c);
                 self.mode = InputMode::Input {
                     text,
+                    selected: false,
+                };
+            }
+            Action::InputClear => {
+                self.mode = InputMode::Input {
+                    text: String::new(),
                     selected: false,
                 };
             }
@@ -542,9 +559,31 @@ mod tests {
             "{err}"
         );
         assert_eq!((a.params.ft_n[0], a.run_id), (0.3, id), "nothing changed");
-        // q while typing is text, not quit.
+        // q while typing is text, not quit; Ctrl-U clears the line, other chords type nothing.
         press(&mut a, KeyCode::Char('q'));
         assert!(!a.should_quit);
+        let chord = |a: &mut App, c: char, m: KeyModifiers| {
+            a.handle_key(&KeyEvent::new(KeyCode::Char(c), m));
+        };
+        chord(&mut a, 'w', KeyModifiers::ALT);
+        assert_eq!(
+            a.mode,
+            InputMode::Input {
+                text: "-1q".into(),
+                selected: false
+            }
+        );
+        chord(&mut a, 'u', KeyModifiers::CONTROL);
+        assert_eq!(
+            a.mode,
+            InputMode::Input {
+                text: String::new(),
+                selected: false
+            }
+        );
+        for c in "-1q".chars() {
+            press(&mut a, KeyCode::Char(c));
+        }
         for _ in 0..3 {
             press(&mut a, KeyCode::Backspace);
         }
