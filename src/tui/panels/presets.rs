@@ -58,10 +58,15 @@ impl Widget for PresetPicker<'_> {
                 } else {
                     Style::new()
                 };
-                let text: String = format!(" {:<6} {}", p.name, p.title)
-                    .chars()
-                    .take(inner_w)
-                    .collect();
+                // A title too long for the box ends in an ellipsis, never mid-word unmarked.
+                let full = format!(" {:<6} {}", p.name, p.title);
+                let text: String = if full.chars().count() > inner_w {
+                    let mut t: String = full.chars().take(inner_w.saturating_sub(1)).collect();
+                    t.push(if theme.unicode { '…' } else { '~' });
+                    t
+                } else {
+                    full
+                };
                 Line::styled(format!("{text:<inner_w$}"), style)
             })
             .collect();
