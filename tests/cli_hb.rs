@@ -165,3 +165,29 @@ fn harmonic_balance_refuses_what_it_does_not_solve_in_every_caller() {
         assert!(e.contains(v), "{e}");
     }
 }
+
+#[test]
+fn a_steady_start_where_harmonic_balance_cannot_solve_is_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s.csv");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_blade-couple"))
+        .args([
+            "run",
+            "--set",
+            "law=jenkins",
+            "--set",
+            "start=steady",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("`start`") && err.contains("jenkins") && err.contains("start = rest"),
+        "{err}"
+    );
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(!out.exists());
+}

@@ -510,3 +510,38 @@ fn falling_friction_points_called_unstable_grow_away_under_time_integration() {
         stable.point.f_hz
     );
 }
+
+#[test]
+fn a_sweep_started_on_the_steady_state_has_no_start_up_transient() {
+    // start = steady: the sweep begins on the periodic solution at f_start, so its first
+    // periods already have the steady amplitude (the linear closed form for Ft = 0, the
+    // harmonic balance with friction), where a sweep from rest starts near zero.
+    use blade_couple::sim::Sweep;
+    for ft in ["0", "0.3"] {
+        let sets = [("ft", ft), ("ratio", "0.7")];
+        let mut p = params(&sets);
+        p.set("start", "steady").unwrap();
+        let first: Vec<f64> = Sweep::new(&p)
+            .unwrap()
+            .take(20)
+            .map(|r| r.unwrap().amp_m[0])
+            .collect();
+        let f0 = p.f_start_hz;
+        let want = if ft == "0" {
+            linear_amplitude_m(
+                p.mass_kg[0],
+                p.stiffness_n_m[0],
+                p.damping_ns_m[0],
+                p.f0_n,
+                f0,
+            )
+        } else {
+            one_frequency(&sets, f0, HbSettings::default()).point.amp_m[0]
+        };
+        for a in &first {
+            assert!((a - want).abs() < 2e-3 * want, "Ft {ft}: {a} vs {want}");
+        }
+        let rest = Sweep::new(&params(&sets)).unwrap().next().unwrap().unwrap();
+        assert!(rest.amp_m[0] < 0.1 * want, "from rest: {}", rest.amp_m[0]);
+    }
+}

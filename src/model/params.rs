@@ -375,6 +375,9 @@ const PARAMS: &[Param] = &[
     Param { key: "direction", unit: "", default: Some("up"), help: "sweep direction",
         field: Field::Choice { words: &["up", "down"], get: |p| p.direction.name(),
             set: |p, w| p.direction = if w == "up" { Direction::Up } else { Direction::Down } } },
+    Param { key: "start", unit: "", default: Some("rest"), help: "how a sweep starts: from rest, or steady: on the periodic steady state at f_start (harmonic balance; not for rings or jenkins), without start-up ripple",
+        field: Field::Choice { words: &["rest", "steady"], get: |p| if p.start_steady { "steady" } else { "rest" },
+            set: |p, w| p.start_steady = w == "steady" } },
     Param { key: "duration", unit: "s", default: Some("1"), help: "length of a time-history run", field: real!(pos(1e5), duration_s) },
     Param { key: "tol", unit: "", default: Some("0.00001"), help: "steady state: relative change of the amplitudes that counts as settled", field: real!(pos(0.1), tol) },
     Param { key: "max_periods", unit: "", default: Some("20000"), help: "steady state: cap on excitation periods held at one frequency", field: int!(10, 10_000_000, max_periods) },
@@ -460,6 +463,9 @@ pub struct Params {
     pub dt_s: f64,
     /// Sweep direction.
     pub direction: Direction,
+    /// Whether a sweep starts on the steady state at f_start (harmonic balance) rather than
+    /// from rest.
+    pub start_steady: bool,
     /// Time-history length [s].
     pub duration_s: f64,
     /// Steady-state settling tolerance (relative change between windows).
@@ -607,6 +613,7 @@ impl Params {
             accel_rad_s2: nan,
             dt_s: nan,
             direction: Direction::Up,
+            start_steady: false,
             duration_s: nan,
             tol: nan,
             max_periods: u64::MAX,

@@ -1,8 +1,11 @@
-//! Slow linear frequency sweep from rest: ω(t) = ω_start ± accel·t, θ(t) = ω_start t ± accel t²/2.
+//! Slow linear frequency sweep: ω(t) = ω_start ± accel·t, θ(t) = ω_start t ± accel t²/2, from
+//! rest or (`start = steady`) from the periodic steady state at f_start by harmonic balance, so
+//! that the first tenth of a hertz is not start-up ripple.
 
 use std::f64::consts::TAU;
 
-use super::dynamics::{Layout, Pair, Star};
+use super::dynamics::{Layout, Pair, Star, State};
+use super::hb::{Hb, HbSettings};
 use super::integrator::Integrator;
 use super::period::{PeriodPoint, PeriodTracker, SimError, check_finite};
 use super::shape::Shaped;
@@ -30,6 +33,81 @@ fn core<const N: usize, const C: usize, L: Layout<C>>(
         integrator: Integrator::new(sys, h, chirp).without_audit(),
         tracker: PeriodTracker::new(),
     }
+}
+
+/// A sweep core started from displacements `y0` and velocities `v0` (empty: from rest).
+fn core_from<const N: usize, const C: usize, L: Layout<C>>(
+    sys: &System,
+    h: f64,
+    chirp: Chirp,
+    y0: &[f64],
+    v0: &[f64],
+) -> Core<N, C, L> {
+    if y0.is_empty() {
+        return core(sys, h, chirp);
+    }
+    let mut s = State::<N>::default();
+    s.y.copy_from_slice(&y0[..N]);
+    s.v.copy_from_slice(&v0[..N]);
+    // Contacts whose relative velocity vanishes at the start may stick; the others slip.
+    let vmax = v0.iter().fold(0.0, |a: f64, v| a.max(v.abs())).max(1e-12);
+    let may_stick: [bool; C] = std::array::from_fn(|c| {
+        let (a, b) = L::ENDS[c];
+        (v0[a] - v0[b]).abs() <= 1e-6 * vmax
+    });
+    Core {
+        integrator: Integrator::from_state(sys, h, chirp, s, may_stick).without_audit(),
+        tracker: PeriodTracker::new(),
+    }
+}
+
+/// The wide (ring, Jenkins) sweep core; these start from rest ([`steady_start`] refuses them).
+fn wide_from(sys: &System, h: f64, chirp: Chirp, _y0: &[f64], _v0: &[f64]) -> SweepCore {
+    SweepCore::new(sys, h, chirp)
+}
+
+/// The state (y, ẏ) at t = 0 of the periodic steady state at f_start, by harmonic balance.
+fn steady_start(p: &Params) -> Result<(Vec<f64>, Vec<f64>), ParamError> {
+    let refuse = |why: String| ParamError::BadValue {
+        key: "start".into(),
+        value: "steady".into(),
+        allowed: format!("{why}; use start = rest"),
+    };
+    if crate::sim::hb::supports(p).is_err() {
+        return Err(refuse(format!(
+            "a sweep from the steady state needs harmonic balance, which does not solve \
+             {} yet",
+            if p.model == crate::model::Model::Ring {
+                "rings"
+            } else {
+                "the jenkins law"
+            }
+        )));
+    }
+    let mut q = p.clone();
+    q.f_end_hz = q.f_start_hz;
+    let settings = HbSettings {
+        stability: false,
+        ..HbSettings::of(p)
+    };
+    let mut hb = Hb::new(&q, settings)?;
+    let balance = hb.balance().clone();
+    let x = match hb.next() {
+        Some(Ok(pt)) => pt.coefficients,
+        Some(Err(e)) => return Err(refuse(format!("no steady state at f_start: {e}"))),
+        None => return Err(refuse("no steady state at f_start".into())),
+    };
+    let w = TAU * p.f_start_hz;
+    let n = balance.dof();
+    let (mut y0, mut v0) = (vec![0.0; n], vec![0.0; n]);
+    for i in 0..n {
+        for k in 0..balance.harmonic_count() {
+            let h = (2 * k + 1) as f64;
+            y0[i] += x[balance.index(k, i, 0)];
+            v0[i] += w * h * x[balance.index(k, i, 1)];
+        }
+    }
+    Ok((y0, v0))
 }
 
 impl<const N: usize, const C: usize, L: Layout<C>> Core<N, C, L> {
@@ -91,8 +169,17 @@ impl Sweep {
             alpha_rad_s2: alpha,
             t0_s: 0.0,
         };
+        let (y0, v0) = if p.start_steady {
+            steady_start(p)?
+        } else {
+            (Vec::new(), Vec::new())
+        };
         Ok(Sweep {
-            core: build_by_shape!(system, core(&system, p.dt_s, chirp), SweepCore::new),
+            core: build_by_shape!(
+                system,
+                core_from(&system, p.dt_s, chirp, &y0, &v0),
+                wide_from
+            ),
             total_steps,
             steps_done: 0,
             failed: false,
