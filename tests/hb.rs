@@ -545,3 +545,45 @@ fn a_sweep_started_on_the_steady_state_has_no_start_up_transient() {
         assert!(rest.amp_m[0] < 0.1 * want, "from rest: {}", rest.amp_m[0]);
     }
 }
+
+#[test]
+fn agrees_with_the_stepped_sine_on_every_preset() {
+    // Every embedded couple preset, its first and last member, at the steady a1 peak and
+    // halfway to it from the band's start (as `reproduce` checks): where the stepped sine
+    // settled and the harmonic balance is converged in H (H and 2H + 1 agree to 0.2 %), the two
+    // steady states agree — blades to 0.5 %, the element's a3 and the relative displacement to
+    // 1 % (tolerances from the convergence study and the stepped sine's settling at 1e-5).
+    use blade_couple::preset::Preset;
+    use blade_couple::report::steady::{SteadyPlan, check_frequencies, cross_check, steady_curve};
+    let plan = SteadyPlan::FULL;
+    let mut compared = 0;
+    for preset in Preset::all_embedded().unwrap() {
+        let members: Vec<&Params> = preset.members.iter().map(|m| &m.params).collect();
+        let curves: Vec<_> = members
+            .iter()
+            .map(|p| steady_curve(p, plan.hb).unwrap())
+            .collect();
+        let pairs: Vec<(&Params, _)> = members.iter().copied().zip(curves.iter()).collect();
+        for (i, f) in check_frequencies(&pairs) {
+            let x = cross_check(members[i], i, f, &plan).unwrap();
+            let converged = (0..3).all(|k| {
+                let (a, b) = (x.hb_m[k], x.hb_fine_m[k]);
+                (a - b).abs() <= 2e-3 * b.max(1e-12)
+            });
+            if !x.settled || !converged {
+                continue;
+            }
+            compared += 1;
+            for k in 0..3 {
+                let (a, b) = (x.hb_m[k], x.stepped_m[k]);
+                let tol = if k < 2 { 5e-3 } else { 1e-2 };
+                assert!(
+                    (a - b).abs() <= tol * b.max(1e-9),
+                    "{} member {i} at {f:.4} Hz, response {k}: HB {a:e}, stepped {b:e}",
+                    preset.name
+                );
+            }
+        }
+    }
+    assert!(compared >= 30, "only {compared} frequencies compared");
+}
