@@ -413,3 +413,46 @@ fn the_header_keeps_its_height_when_parameters_change() {
     assert!(a.steady_note.is_some(), "sign is solved as coulomb: a note");
     assert_eq!([top(&a, 120, 40), top(&a, 80, 24)], before);
 }
+
+#[test]
+fn a_click_on_the_response_chart_reads_its_frequency() {
+    // The mouse maps a screen column of the response chart to its frequency, as the chart
+    // lays it out: increasing across the graph, spanning the band, nothing over the panel.
+    use blade_couple::tui::draw::frequency_at;
+    use ratatui::layout::Rect;
+    let a = demo_at_6s();
+    let screen = Rect::new(0, 0, 120, 40);
+    let (lo, hi) = a.full_band();
+    let row = (0..40)
+        .find(|&r| (0..120).any(|c| frequency_at(&a, screen, c, r).is_some()))
+        .expect("a row of the chart");
+    let cols: Vec<(u16, f64)> = (0..120)
+        .filter_map(|c| frequency_at(&a, screen, c, row).map(|f| (c, f)))
+        .collect();
+    assert!(cols.len() > 60, "{} columns", cols.len());
+    assert!(
+        cols.iter().all(|&(c, _)| c >= 34),
+        "no frequency over the parameter panel"
+    );
+    assert!(
+        cols.windows(2)
+            .all(|w| w[1].1 > w[0].1 && w[1].0 == w[0].0 + 1)
+    );
+    assert!((cols[0].1 - lo).abs() < 1e-9 && (cols[cols.len() - 1].1 - hi).abs() < 1e-9);
+    // Above the chart (the time history) there is no frequency.
+    assert!((0..120).all(|c| frequency_at(&a, screen, c, 5).is_none()));
+    // A click places the cursor there; the read-out follows.
+    let mut b = demo_at_6s();
+    let (c, f) = cols[cols.len() / 2];
+    b.view.place_cursor((lo, hi), f);
+    let s = screen_of(&b, 120, 40);
+    assert!(
+        s.contains(&format!("cursor {:.3} Hz", b.view.cursor_hz.unwrap())),
+        "{s}"
+    );
+    assert!((b.view.cursor_hz.unwrap() - f).abs() < 1e-3, "column {c}");
+}
+
+fn screen_of(a: &App, w: u16, h: u16) -> String {
+    screen(&render(a, w, h))
+}

@@ -315,3 +315,20 @@ fn a_dropped_terminal_ends_the_process_within_a_second() {
     }
     eprintln!("exited {:?} after the hang-up", closed.elapsed());
 }
+
+#[test]
+fn with_mouse_a_click_on_the_response_chart_places_the_cursor() {
+    // `--mouse` asks the terminal for mouse reports; an SGR click (as xterm sends it) in the
+    // middle of the response chart puts the cursor there, read out on the chart's border.
+    let mut s = Session::start(40, 120, &["tui", "--mouse"]);
+    s.wait_for("the explorer", |t| t.contains("f [Hz]"));
+    assert!(!s.parser.screen().contents().contains("cursor 1"));
+    // Column 80, row 30 (1-based in SGR): inside the response graph at 120x40.
+    s.send(b"\x1b[<0;80;30M\x1b[<0;80;30m");
+    let screen = s.wait_for("the cursor", |t| t.contains(" cursor 11"));
+    let at = screen.find(" cursor 11").unwrap();
+    let f: f64 = screen[at + 8..at + 15].trim().parse().unwrap();
+    assert!((111.75..=113.25).contains(&f), "{f}");
+    s.send(b"q");
+    assert!(s.wait_exit().success());
+}

@@ -17,6 +17,10 @@ pub struct ScreenArgs {
     /// Chart marker; halfblock, dot or block for fonts without braille.
     #[arg(long, value_enum, default_value = "braille")]
     marker: MarkerChoice,
+    /// Capture the mouse: a click or drag on the response chart places the cursor (the
+    /// terminal's text selection then needs Shift). Off by default; the keys do everything.
+    #[arg(long)]
+    mouse: bool,
 }
 
 impl Default for ScreenArgs {
@@ -25,6 +29,7 @@ impl Default for ScreenArgs {
         ScreenArgs {
             fps: blade_couple::tui::MAX_FPS,
             marker: MarkerChoice::Braille,
+            mouse: false,
         }
     }
 }
@@ -54,6 +59,7 @@ pub fn tui(preset: Option<&str>, screen: ScreenArgs) -> Result<(), CliError> {
         start,
         fps: screen.fps,
         marker: screen.marker,
+        mouse: screen.mouse,
     };
     tui::run(opts).map_err(|e| CliError::failed(format!("{e:#}")))
 }

@@ -3,7 +3,7 @@
 
 use ratatui::Frame;
 use ratatui::buffer::Buffer;
-use ratatui::layout::{Constraint, Layout};
+use ratatui::layout::{Constraint, Layout, Rect};
 
 use super::app::{App, InputMode};
 use super::panels::{
@@ -29,21 +29,14 @@ pub fn draw(frame: &mut Frame, app: &App) {
         frame.render_widget(too_small, area);
     } else {
         let status = StatusBar::new(app, &theme);
-        let [status_area, body, footer_area] = Layout::vertical([
-            Constraint::Length(StatusBar::height(area.width)),
-            Constraint::Fill(1),
-            Constraint::Length(1),
-        ])
-        .areas(area);
+        let Areas {
+            status: status_area,
+            panel,
+            history: history_area,
+            response: response_area,
+            footer: footer_area,
+        } = areas(area);
         frame.render_widget(status, status_area);
-        let panel_width = if area.width >= 110 { 34 } else { 28 };
-        let [panel, right] =
-            Layout::horizontal([Constraint::Length(panel_width), Constraint::Fill(1)]).areas(body);
-        let [history_area, response_area] = Layout::vertical([
-            Constraint::Percentage(if area.height < 30 { 36 } else { 42 }),
-            Constraint::Fill(1),
-        ])
-        .areas(right);
         frame.render_widget(ParamPanel::new(app, &theme), panel);
         frame.render_widget(HistoryChart::new(app, &theme), history_area);
         frame.render_widget(ResponseChart::new(app, &theme), response_area);
@@ -61,6 +54,57 @@ pub fn draw(frame: &mut Frame, app: &App) {
     if !theme.unicode {
         asciify(frame.buffer_mut());
     }
+}
+
+/// Where the panels go on a screen of at least the minimum size.
+struct Areas {
+    status: Rect,
+    panel: Rect,
+    history: Rect,
+    response: Rect,
+    footer: Rect,
+}
+
+fn areas(area: Rect) -> Areas {
+    let [status, body, footer] = Layout::vertical([
+        Constraint::Length(StatusBar::height(area.width)),
+        Constraint::Fill(1),
+        Constraint::Length(1),
+    ])
+    .areas(area);
+    let panel_width = if area.width >= 110 { 34 } else { 28 };
+    let [panel, right] =
+        Layout::horizontal([Constraint::Length(panel_width), Constraint::Fill(1)]).areas(body);
+    let [history, response] = Layout::vertical([
+        Constraint::Percentage(if area.height < 30 { 36 } else { 42 }),
+        Constraint::Fill(1),
+    ])
+    .areas(right);
+    Areas {
+        status,
+        panel,
+        history,
+        response,
+        footer,
+    }
+}
+
+/// The excitation frequency [Hz] under the screen cell (`column`, `row`) of the response
+/// chart, as [`draw`] lays it out on `screen`; `None` off the chart's curves or with an overlay
+/// open.
+pub fn frequency_at(app: &App, screen: Rect, column: u16, row: u16) -> Option<f64> {
+    if screen.width < MIN_WIDTH
+        || screen.height < MIN_HEIGHT
+        || app.show_help
+        || app.confirm_quit
+        || !matches!(app.mode, InputMode::Normal)
+    {
+        return None;
+    }
+    let theme = Theme::new(&app.display);
+    let graph = ResponseChart::new(app, &theme).graph(areas(screen).response)?;
+    let inside = row >= graph.area.y && row < graph.area.bottom();
+    inside.then(|| graph.x_at(column)).flatten()
 }
 
 /// Replaces what widgets draw on their own (chart axes) with ASCII, for non-UTF-8 locales.

@@ -35,7 +35,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use ratatui::DefaultTerminal;
-use ratatui::crossterm::event::{self, Event, KeyEventKind};
+use ratatui::crossterm::event::{self, Event, KeyEventKind, MouseButton, MouseEventKind};
 use ratatui::crossterm::execute;
 use ratatui::crossterm::terminal::{BeginSynchronizedUpdate, EndSynchronizedUpdate};
 
@@ -71,6 +71,9 @@ pub struct Options {
     pub fps: u32,
     /// Chart marker.
     pub marker: MarkerChoice,
+    /// Whether to capture the mouse (a click or drag on the response chart places the cursor;
+    /// the terminal's own text selection then needs Shift).
+    pub mouse: bool,
 }
 
 /// Runs the TUI until the user quits or SIGTERM/SIGHUP arrives; the terminal is restored on
@@ -90,7 +93,14 @@ pub fn run(opts: Options) -> anyhow::Result<()> {
     }
     let worker = worker::spawn();
     let mut terminal = ratatui::try_init().context("terminal set-up")?;
+    if opts.mouse {
+        ratatui::crossterm::execute!(std::io::stdout(), event::EnableMouseCapture)
+            .context("mouse capture")?;
+    }
     let result = event_loop(&mut terminal, &mut app, &worker, &hangup, opts.fps);
+    if opts.mouse {
+        let _ = ratatui::crossterm::execute!(std::io::stdout(), event::DisableMouseCapture);
+    }
     ratatui::restore();
     worker.stop();
     result
@@ -181,6 +191,22 @@ fn event_loop(
                     Event::Resize(..) => {
                         dirty = true;
                         draw_now = true;
+                    }
+                    Event::Mouse(m)
+                        if matches!(
+                            m.kind,
+                            MouseEventKind::Down(MouseButton::Left)
+                                | MouseEventKind::Drag(MouseButton::Left)
+                        ) =>
+                    {
+                        let size = terminal.size()?;
+                        let screen = ratatui::layout::Rect::new(0, 0, size.width, size.height);
+                        if let Some(f) = draw::frequency_at(app, screen, m.column, m.row) {
+                            let full = app.full_band();
+                            app.view.place_cursor(full, f);
+                            dirty = true;
+                            draw_now = true;
+                        }
                     }
                     _ => {}
                 }

@@ -158,6 +158,14 @@ impl ChartView {
         }
     }
 
+    /// Puts the response cursor at `f_hz` (a mouse click), kept inside the band shown.
+    pub fn place_cursor(&mut self, full: (f64, f64), f_hz: f64) {
+        let (lo, hi) = self.band(full);
+        let (lo, hi) = (lo.min(hi), lo.max(hi));
+        self.focus = Focus::Response;
+        self.cursor_hz = Some(round_to(f_hz.clamp(lo, hi), 1e-3));
+    }
+
     /// Narrows the band to [`ZOOM_FACTOR`] of itself around the cursor (which it places
     /// mid-band if not shown).
     pub fn zoom_in(&mut self, full: (f64, f64)) {

@@ -53,6 +53,16 @@ impl Graph {
         let w = f64::from(self.area.width.saturating_sub(1));
         self.area.x + (t.clamp(0.0, 1.0) * w).round() as u16
     }
+    /// The x at a screen column inside the graph (the inverse of [`Graph::column`]); `None`
+    /// outside it.
+    pub fn x_at(&self, column: u16) -> Option<f64> {
+        if column < self.area.x || column >= self.area.right() {
+            return None;
+        }
+        let (lo, hi) = self.x;
+        let w = f64::from(self.area.width.saturating_sub(1)).max(1.0);
+        Some(lo + (hi - lo) * f64::from(column - self.area.x) / w)
+    }
     /// Row of y (clamped into the graph).
     pub fn row(&self, y: f64) -> u16 {
         let (lo, hi) = self.y;

@@ -19,7 +19,7 @@ use crate::tui::theme::{KEPT, RESPONSE, STEADY, Theme, UNSTABLE};
 use crate::tui::view::{Response, peak, value_at};
 
 use super::legend::{dashed, style_key};
-use super::plot::{AxisSpec, Plot};
+use super::plot::{AxisSpec, Graph, Plot};
 use super::readout::{Readout, ReadoutRow};
 
 type Series = Vec<(f64, f64)>;
@@ -48,6 +48,20 @@ enum Role {
 
 impl Widget for ResponseChart<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
+        self.draw(area, buf);
+    }
+}
+
+impl ResponseChart<'_> {
+    /// Where the chart in `area` puts its curves (drawn into a scratch buffer): what a mouse
+    /// click on the chart points at.
+    pub fn graph(self, area: Rect) -> Option<Graph> {
+        let mut scratch = Buffer::empty(area);
+        self.draw(area, &mut scratch)
+    }
+
+    /// Draws the chart; returns where its curves are.
+    fn draw(self, area: Rect, buf: &mut Buffer) -> Option<Graph> {
         let (app, theme) = (self.app, self.theme);
         let view = &app.view;
         let model = app.params.model;
@@ -427,7 +441,7 @@ impl Widget for ResponseChart<'_> {
             cursor,
             theme,
         };
-        plot.render(plot_area, buf);
+        let graph = plot.render(plot_area, buf);
         if table_area.height > 0 {
             let heading = single_key.as_deref().unwrap_or("curve");
             Readout {
@@ -440,6 +454,7 @@ impl Widget for ResponseChart<'_> {
             }
             .render(table_area, buf);
         }
+        graph
     }
 }
 
