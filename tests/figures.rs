@@ -174,3 +174,30 @@ fn offset_shifts_the_blade_panels_only() {
     let text = String::from_utf8(figure::render(&plain, Format::Svg).unwrap()).unwrap();
     assert!(!text.contains("shifted"));
 }
+
+#[test]
+fn a_ring_figure_has_per_blade_bars_at_the_peak() {
+    // A tuned ring under an engine order moves as a travelling wave: at the peak every blade
+    // has the same amplitude, so its bars are level; a mistuned ring's are not.
+    let (p, fig) = quick_figure("ring-eo", 0.0);
+    let bars = fig.bars.as_ref().expect("a ring figure has bars");
+    assert_eq!(bars.members.len(), p.members.len());
+    for (m, b) in p.members.iter().zip(&bars.members) {
+        assert_eq!(b.len(), 24);
+        let (lo, hi) = b
+            .iter()
+            .fold((f64::MAX, 0.0_f64), |(l, h), &a| (l.min(a), h.max(a)));
+        assert!(lo > 0.0 && hi / lo - 1.0 < 1e-2, "{}: {lo} … {hi}", m.value);
+    }
+    let (_, fig) = quick_figure("ring-mistuned", 0.0);
+    let b = &fig.bars.as_ref().unwrap().members[2];
+    let (lo, hi) = b
+        .iter()
+        .fold((f64::MAX, 0.0_f64), |(l, h), &a| (l.min(a), h.max(a)));
+    assert!(hi > 2.0 * lo, "the mistuned ring localises: {lo} … {hi}");
+    let svg = String::from_utf8(figure::render(&fig, figure::Format::Svg).unwrap()).unwrap();
+    assert!(svg.contains("each blade at the peak"));
+    assert_eq!(fig.size().0, figure::MARGIN_W + 4 * figure::PANEL_W);
+    // The couples have none.
+    assert!(quick_figure("fig07", 0.0).1.bars.is_none());
+}

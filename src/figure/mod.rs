@@ -186,6 +186,40 @@ pub struct Figure {
     /// Vertical shift between consecutive curves of the blades' panels a1, a2 [mm] (the paper's
     /// Fig. 12 a, b).
     pub offset_mm: f64,
+    /// A ring's per-blade amplitudes at each member's peak, drawn as bars in a last panel.
+    pub bars: Option<BladeBars>,
+}
+
+/// Per-blade amplitudes [mm] of each member of a ring family at the period where its largest
+/// blade amplitude peaks, blade 1 first.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BladeBars {
+    /// Panel caption.
+    pub caption: String,
+    /// Per member, each blade's amplitude [mm].
+    pub members: Vec<Vec<f64>>,
+}
+
+impl BladeBars {
+    /// The bars of a ring family's sweeps: per member, the blades' amplitudes in the period of
+    /// the largest blade amplitude (the first `blades` bodies are the blades).
+    pub fn of(blades: usize, sweeps: &[&[PeriodPoint]]) -> Self {
+        let members = sweeps
+            .iter()
+            .map(|pts| {
+                let top =
+                    |p: &PeriodPoint| p.amp_m.iter().take(blades).copied().fold(0.0, f64::max);
+                pts.iter()
+                    .max_by(|a, b| top(a).total_cmp(&top(b)))
+                    .map(|p| p.amp_m.iter().take(blades).map(|a| a * 1e3).collect())
+                    .unwrap_or_default()
+            })
+            .collect();
+        BladeBars {
+            caption: "d) each blade at the peak of the largest [mm]".into(),
+            members,
+        }
+    }
 }
 
 /// Width of one panel [px].
@@ -198,7 +232,8 @@ pub const MARGIN_W: u32 = 40;
 impl Figure {
     /// The image size in pixels (width, height).
     pub fn size(&self) -> (u32, u32) {
-        (MARGIN_W + PANEL_W * self.panels.len() as u32, FIG_H)
+        let panels = self.panels.len() + usize::from(self.bars.is_some());
+        (MARGIN_W + PANEL_W * panels as u32, FIG_H)
     }
 }
 
@@ -330,6 +365,8 @@ pub fn from_sweeps(preset: &Preset, sweeps: &[&[PeriodPoint]], offset_mm: f64) -
         panels: panel_captions(model),
         series,
         offset_mm,
+        bars: (model == Model::Ring)
+            .then(|| BladeBars::of(preset.base.ring_blades() as usize, sweeps)),
     }
 }
 
@@ -424,9 +461,12 @@ fn draw_figure<DB: DrawingBackend>(
     }
     let top = 44 + 16 * sub.len() as u32;
     let body = root.margin(top, 0, MARGIN_W / 2, MARGIN_W / 2);
-    let areas = body.split_evenly((1, fig.panels.len()));
+    let areas = body.split_evenly((1, fig.panels.len() + usize::from(fig.bars.is_some())));
+    if let (Some(bars), Some(area)) = (&fig.bars, areas.get(fig.panels.len())) {
+        draw_bars(area, bars)?;
+    }
     let (f_lo, f_hi) = x_range(fig);
-    for (k, area) in areas.iter().enumerate() {
+    for (k, area) in areas.iter().take(fig.panels.len()).enumerate() {
         let n = fig.series.len();
         // As in the paper's Fig. 12 a, b: only the blades' panels are shifted.
         let offset_mm = if k < 2 { fig.offset_mm } else { 0.0 };
@@ -538,6 +578,53 @@ fn draw_figure<DB: DrawingBackend>(
                 .draw()
                 .map_err(err)?;
         }
+    }
+    Ok(())
+}
+
+/// The per-blade bars: blade number across, one thin bar per member in its colour.
+fn draw_bars<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    bars: &BladeBars,
+) -> Result<(), String> {
+    let blades = bars.members.iter().map(Vec::len).max().unwrap_or(0).max(1);
+    let y_max = bars
+        .members
+        .iter()
+        .flatten()
+        .copied()
+        .fold(0.0_f64, f64::max);
+    let y_hi = if y_max > 0.0 { y_max * 1.08 } else { 1.0 };
+    let mut chart = ChartBuilder::on(area)
+        .caption(&bars.caption, (FONT_FAMILY, 15))
+        .margin(8)
+        .x_label_area_size(40)
+        .y_label_area_size(56)
+        .build_cartesian_2d(0.5..blades as f64 + 0.5, 0.0..y_hi)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("blade")
+        .y_desc("amplitude [mm]")
+        .x_labels(blades.min(12))
+        .y_labels(6)
+        .label_style((FONT_FAMILY, 12))
+        .axis_desc_style((FONT_FAMILY, 13))
+        .x_label_formatter(&|x| format!("{x:.0}"))
+        .y_label_formatter(&|y| format!("{y:.2}"))
+        .draw()
+        .map_err(err)?;
+    let n = bars.members.len().max(1);
+    let width = 0.8 / n as f64;
+    for (i, member) in bars.members.iter().enumerate() {
+        let colour = series_colour(i);
+        let left = -0.4 + i as f64 * width;
+        chart
+            .draw_series(member.iter().enumerate().map(|(j, &a)| {
+                let x = (j + 1) as f64 + left;
+                Rectangle::new([(x, 0.0), (x + width, a)], colour.filled())
+            }))
+            .map_err(err)?;
     }
     Ok(())
 }
