@@ -736,3 +736,83 @@ fn ring_ratio_is_read_against_the_blade_count_given_with_it() {
     .unwrap();
     assert_eq!((p.base.eo, p.base.blades), (3, 10));
 }
+
+#[test]
+fn cyclic_reduction_is_the_closed_form_for_a_linear_ring_and_the_stepped_sine_with_friction() {
+    // One blade's harmonic balance with its neighbours' harmonics rotated by the inter-blade
+    // phase: for Ft = 0 exactly F0/|k + 4 kc sin²(σ/2) − mω² + iωb|; with a smooth friction law
+    // the travelling wave of the whole ring's stepped sine (the event-driven integrator on all
+    // 24 blades), blade amplitudes and gap displacement.
+    use blade_couple::sim::hb::cyclic::Sector;
+    for eo in ["1", "3", "12"] {
+        let p = params(&[
+            ("model", "ring"),
+            ("blades", "24"),
+            ("eo", eo),
+            ("kc", "500"),
+            ("ft", "0"),
+        ]);
+        let sector = Sector::new(&p, 7, 256).unwrap();
+        for f in [111.0, 112.6, 113.4, 115.0] {
+            let s = sector.solve(f).unwrap();
+            let c = &s.coefficients;
+            let first = c[0].hypot(c[1]);
+            assert!(
+                c[2..].iter().all(|v| v.abs() < 1e-12 * first),
+                "linear: one harmonic"
+            );
+            let want = ring_engine_order_amplitude_m(
+                (
+                    p.mass_kg[0],
+                    p.stiffness_n_m[0],
+                    p.damping_ns_m[0],
+                    p.kc_n_m,
+                ),
+                p.f0_n,
+                (p.engine_order(), 24),
+                f,
+            );
+            assert!(
+                (first - want).abs() < 1e-12 * want,
+                "eo {eo} at {f} Hz: |Y1| {first} vs {want}"
+            );
+            // max |y| from the samples, refined between them.
+            assert!((s.blade_amplitude_m - want).abs() < 1e-6 * want);
+        }
+    }
+    for (law, f) in [("tanh", "112.6"), ("atan", "113.0")] {
+        let sets = [
+            ("model", "ring"),
+            ("blades", "24"),
+            ("eo", "3"),
+            ("kc", "500"),
+            ("law", law),
+            ("vr", "0.05"),
+            ("ft", "0.3"),
+            ("f_start", f),
+            ("f_end", f),
+            ("tol", "1e-6"),
+        ];
+        let p = params(&sets);
+        let s = Sector::new(&p, 7, 1024)
+            .unwrap()
+            .solve(f.parse().unwrap())
+            .unwrap();
+        let st = &steady(&p)[0];
+        assert!(st.settled, "{law}: the stepped sine did not settle");
+        for (j, &a) in st.point.amp_m.iter().enumerate() {
+            assert!(
+                (a - s.blade_amplitude_m).abs() < 1e-3 * a,
+                "{law} blade {}: stepped {a:e}, cyclic HB {:e}",
+                j + 1,
+                s.blade_amplitude_m
+            );
+        }
+        let gap = st.point.arel_m.iter().copied().fold(0.0, f64::max);
+        assert!(
+            (gap - s.gap_amplitude_m).abs() < 1e-3 * gap,
+            "{law} gap: {gap:e} vs {:e}",
+            s.gap_amplitude_m
+        );
+    }
+}

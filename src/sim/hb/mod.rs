@@ -14,6 +14,7 @@
 //!   contacts stick.
 
 pub mod balance;
+pub mod cyclic;
 pub mod hill;
 pub mod stability;
 
