@@ -452,14 +452,10 @@ fn falling_friction_points_called_unstable_grow_away_under_time_integration() {
     let increments = |q: &HbPoint, periods: u64| -> Vec<f64> {
         let w = TAU * q.point.f_hz;
         let x = &q.coefficients;
+        let (y0, v0) = balance.state_at_zero(x, w);
         let mut s = State::<2>::default();
-        for i in 0..2 {
-            for k in 0..balance.harmonic_count() {
-                let h = (2 * k + 1) as f64;
-                s.y[i] += x[balance.index(k, i, 0)];
-                s.v[i] += w * h * x[balance.index(k, i, 1)];
-            }
-        }
+        s.y.copy_from_slice(&y0);
+        s.v.copy_from_slice(&v0);
         let steps = ((TAU / w) / p.dt_s).ceil() as u64;
         let chirp = Chirp {
             theta0_rad: 0.0,

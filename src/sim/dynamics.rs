@@ -17,6 +17,16 @@ pub trait Layout<const C: usize>: Clone + Copy + std::fmt::Debug + Send + Sync +
     /// (a, b) of each contact.
     const ENDS: [(usize, usize); C];
 
+    /// The contacts whose relative velocity in `v` [m/s] vanishes (within 1e-6 of the largest
+    /// body velocity): those a run started from `v` lets stick; the others start slipping.
+    fn at_rest(v: &[f64]) -> [bool; C] {
+        let vmax = v.iter().fold(0.0, |a: f64, x| a.max(x.abs())).max(1e-12);
+        std::array::from_fn(|c| {
+            let (a, b) = Self::ENDS[c];
+            (v[a] - v[b]).abs() <= 1e-6 * vmax
+        })
+    }
+
     /// Whether `system`'s contacts join exactly these bodies, in this order.
     fn fits(system: &System) -> bool {
         system.contacts.len() == C

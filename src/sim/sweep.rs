@@ -49,12 +49,7 @@ fn core_from<const N: usize, const C: usize, L: Layout<C>>(
     let mut s = State::<N>::default();
     s.y.copy_from_slice(&y0[..N]);
     s.v.copy_from_slice(&v0[..N]);
-    // Contacts whose relative velocity vanishes at the start may stick; the others slip.
-    let vmax = v0.iter().fold(0.0, |a: f64, v| a.max(v.abs())).max(1e-12);
-    let may_stick: [bool; C] = std::array::from_fn(|c| {
-        let (a, b) = L::ENDS[c];
-        (v0[a] - v0[b]).abs() <= 1e-6 * vmax
-    });
+    let may_stick = L::at_rest(v0);
     Core {
         integrator: Integrator::from_state(sys, h, chirp, s, may_stick).without_audit(),
         tracker: PeriodTracker::new(),
@@ -97,16 +92,7 @@ fn steady_start(p: &Params) -> Result<(Vec<f64>, Vec<f64>), ParamError> {
         Some(Err(e)) => return Err(refuse(format!("no steady state at f_start: {e}"))),
         None => return Err(refuse("no steady state at f_start".into())),
     };
-    let w = TAU * p.f_start_hz;
-    let n = balance.dof();
-    let (mut y0, mut v0) = (vec![0.0; n], vec![0.0; n]);
-    for i in 0..n {
-        for k in 0..balance.harmonic_count() {
-            let h = (2 * k + 1) as f64;
-            y0[i] += x[balance.index(k, i, 0)];
-            v0[i] += w * h * x[balance.index(k, i, 1)];
-        }
-    }
+    let (y0, v0) = balance.state_at_zero(&x, TAU * p.f_start_hz);
     Ok((y0, v0))
 }
 

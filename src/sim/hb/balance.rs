@@ -534,7 +534,11 @@ impl Balance {
         // Under Coulomb friction without rise the slope vanishes on every sample: its terms are
         // skipped.
         let sloped = slope[..hs].iter().any(|&w| w != 0.0);
-        let weighted_v: Vec<f64> = (0..hs).map(|j| slope[j] * v[j]).collect();
+        let weighted_v: Vec<f64> = if sloped {
+            (0..hs).map(|j| slope[j] * v[j]).collect()
+        } else {
+            Vec::new()
+        };
         let (cw, sw) = if sloped {
             self.spectrum(&slope)
         } else {
@@ -612,6 +616,19 @@ impl Balance {
             }
         }
         y
+    }
+
+    /// The state at τ = 0 of the solution X at Ω: each body's displacement [m] and velocity
+    /// [m/s], the start of a time integration on the periodic solution.
+    pub fn state_at_zero(&self, x: &[f64], omega: f64) -> (Vec<f64>, Vec<f64>) {
+        let (mut y0, mut v0) = (vec![0.0; self.n], vec![0.0; self.n]);
+        for i in 0..self.n {
+            for (k, &h) in self.harmonics.iter().enumerate() {
+                y0[i] += x[self.index(k, i, 0)];
+                v0[i] += omega * h * x[self.index(k, i, 1)];
+            }
+        }
+        (y0, v0)
     }
 
     /// Displacement of body `i` at phase τ [m].

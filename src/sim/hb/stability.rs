@@ -34,17 +34,7 @@ pub fn largest_multiplier(
     omega: f64,
     dt_s: f64,
 ) -> Option<f64> {
-    let n = balance.dof();
-    let nk = balance.harmonic_count();
-    let mut y0 = vec![0.0; n];
-    let mut v0 = vec![0.0; n];
-    for i in 0..n {
-        for k in 0..nk {
-            let h = (2 * k + 1) as f64;
-            y0[i] += x[balance.index(k, i, 0)];
-            v0[i] += omega * h * x[balance.index(k, i, 1)];
-        }
-    }
+    let (y0, v0) = balance.state_at_zero(x, omega);
     let period = TAU / omega;
     let steps = (period / dt_s).ceil().max(16.0) as u64;
     let h = period / steps as f64;
@@ -80,14 +70,10 @@ fn monodromy<const N: usize, const C: usize, L: Layout<C>>(
         .chain(v0.iter().map(|v| v.abs() / omega))
         .fold(0.0, f64::max)
         .max(1e-9);
-    let vmax = v0.iter().fold(0.0, |a: f64, v| a.max(v.abs())).max(1e-12);
     // Which contacts are stuck at τ = 0 is decided once, on the solution itself, so that every
     // perturbed run starts in the same contact states (a perturbation of the relative velocity
     // of a stuck contact is then projected away, as the stuck contact does).
-    let may_stick: [bool; C] = std::array::from_fn(|c| {
-        let (a, b) = L::ENDS[c];
-        (v0[a] - v0[b]).abs() <= 1e-6 * vmax
-    });
+    let may_stick = L::at_rest(v0);
     let run = |dy: Option<(usize, f64)>| -> [f64; 2 * MAX_BODIES] {
         let mut s = State::<N>::default();
         s.y.copy_from_slice(&y0[..N]);
