@@ -19,6 +19,7 @@ use std::f64::consts::TAU;
 
 use nalgebra::{DMatrix, DVector};
 
+use super::periodic_peak;
 use crate::model::friction::Friction;
 use crate::model::params::{Coupling, Model, ParamError, Params};
 
@@ -37,6 +38,8 @@ pub struct Sector {
     /// The odd harmonics 1, 3, …, H.
     harmonics: Vec<f64>,
     samples: usize,
+    /// (sin hτ_j, cos hτ_j) per sample j, harmonic-minor: [j·nk + k].
+    trig: Vec<(f64, f64)>,
 }
 
 /// The travelling-wave steady state at one frequency.
@@ -113,6 +116,15 @@ impl Sector {
             ));
         }
         let n = p.ring_blades() as f64;
+        let harmonics: Vec<f64> = (0..harmonics.div_ceil(2))
+            .map(|k| (2 * k + 1) as f64)
+            .collect();
+        let trig = (0..samples)
+            .flat_map(|j| {
+                let t = TAU * j as f64 / samples as f64;
+                harmonics.iter().map(move |&h| (h * t).sin_cos())
+            })
+            .collect();
         Ok(Sector {
             mass_kg: p.mass_kg[0],
             stiffness_n_m: p.stiffness_n_m[0],
@@ -122,10 +134,9 @@ impl Sector {
             ft_n: p.ft_n[0],
             friction,
             sigma_rad: TAU * p.engine_order() as f64 / n,
-            harmonics: (0..harmonics.div_ceil(2))
-                .map(|k| (2 * k + 1) as f64)
-                .collect(),
+            harmonics,
             samples,
+            trig,
         })
     }
 
@@ -155,15 +166,14 @@ impl Sector {
         let ns = self.samples;
         let u = self.gap(x);
         // The gap's velocity, force and slope on the samples.
-        let taus: Vec<f64> = (0..ns).map(|j| TAU * j as f64 / ns as f64).collect();
         let mut g = vec![0.0; ns];
         let mut slope = vec![0.0; ns];
-        for (j, &t) in taus.iter().enumerate() {
+        for j in 0..ns {
+            let basis = &self.trig[j * nk..(j + 1) * nk];
             let v: f64 = (0..nk)
                 .map(|k| {
-                    let h = self.harmonics[k];
-                    let (s, c) = (h * t).sin_cos();
-                    h * omega * (-u[2 * k] * s + u[2 * k + 1] * c)
+                    let (s, c) = basis[k];
+                    self.harmonics[k] * omega * (-u[2 * k] * s + u[2 * k + 1] * c)
                 })
                 .sum();
             g[j] = self.ft_n * self.friction.s(v);
@@ -173,9 +183,8 @@ impl Sector {
         let scale = 2.0 / ns as f64;
         let mut gh = vec![0.0; m];
         let mut dg = DMatrix::<f64>::zeros(m, m);
-        for (j, &t) in taus.iter().enumerate() {
-            let basis: Vec<(f64, f64)> =
-                self.harmonics.iter().map(|&h| (h * t).sin_cos()).collect();
+        for j in 0..ns {
+            let basis = &self.trig[j * nk..(j + 1) * nk];
             for k in 0..nk {
                 let (sk, ck) = basis[k];
                 gh[2 * k] += scale * g[j] * ck;
@@ -286,39 +295,22 @@ impl Sector {
 
     fn solution(&self, f_hz: f64, x: &[f64], iterations: usize) -> SectorSolution {
         let u = self.gap(x);
-        let ns = self.samples;
-        // max |y| over the samples, refined by the parabola through the largest and its two
-        // neighbours (periodic).
-        let peak = |c: &[f64]| -> f64 {
-            let y: Vec<f64> = (0..ns)
+        let nk = self.harmonics.len();
+        let synthesise = |c: &[f64]| -> Vec<f64> {
+            (0..self.samples)
                 .map(|j| {
-                    let t = TAU * j as f64 / ns as f64;
-                    self.harmonics
-                        .iter()
-                        .enumerate()
-                        .map(|(k, &h)| {
-                            let (s, co) = (h * t).sin_cos();
-                            c[2 * k] * co + c[2 * k + 1] * s
-                        })
-                        .sum::<f64>()
-                        .abs()
+                    let basis = &self.trig[j * nk..(j + 1) * nk];
+                    (0..nk)
+                        .map(|k| c[2 * k] * basis[k].1 + c[2 * k + 1] * basis[k].0)
+                        .sum()
                 })
-                .collect();
-            let i = (0..ns).max_by(|&a, &b| y[a].total_cmp(&y[b])).unwrap_or(0);
-            let (y0, y1, y2) = (y[(i + ns - 1) % ns], y[i], y[(i + 1) % ns]);
-            let denom = y0 - 2.0 * y1 + y2;
-            if denom < 0.0 {
-                let d = 0.5 * (y0 - y2) / denom;
-                (y1 - 0.25 * (y0 - y2) * d).max(y1)
-            } else {
-                y1
-            }
+                .collect()
         };
         SectorSolution {
             f_hz,
             coefficients: x.to_vec(),
-            blade_amplitude_m: peak(x),
-            gap_amplitude_m: peak(&u),
+            blade_amplitude_m: periodic_peak(&synthesise(x)),
+            gap_amplitude_m: periodic_peak(&synthesise(&u)),
             iterations,
         }
     }

@@ -49,6 +49,30 @@ pub fn supports(p: &Params) -> Result<(), ParamError> {
     Ok(())
 }
 
+/// max |y| of a periodic signal sampled evenly over one period, refined by the parabola
+/// through the largest sample and its two neighbours (wrapping round the period).
+pub fn periodic_peak(vals: &[f64]) -> f64 {
+    let ns = vals.len();
+    let Some((jmax, vmax)) = vals
+        .iter()
+        .map(|v| v.abs())
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+    else {
+        return 0.0;
+    };
+    let (a, c) = (
+        vals[(jmax + ns - 1) % ns].abs(),
+        vals[(jmax + 1) % ns].abs(),
+    );
+    let curvature = 2.0 * vmax - a - c;
+    if curvature > 0.0 {
+        vmax + (a - c) * (a - c) / (8.0 * curvature)
+    } else {
+        vmax
+    }
+}
+
 /// Numerical settings of the harmonic balance.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HbSettings {
@@ -379,32 +403,16 @@ impl Hb {
         let n = b.dof();
         // Max |·| over the period on the balance's samples, refined between them by the vertex
         // of the parabola through the largest sample and its neighbours.
-        let peak = |vals: Vec<f64>| -> f64 {
-            let ns = vals.len();
-            let (jmax, vmax) = vals
-                .iter()
-                .map(|v| v.abs())
-                .enumerate()
-                .max_by(|a, b| a.1.total_cmp(&b.1))
-                .unwrap_or((0, 0.0));
-            let (a, c) = (
-                vals[(jmax + ns - 1) % ns].abs(),
-                vals[(jmax + 1) % ns].abs(),
-            );
-            let curvature = 2.0 * vmax - a - c;
-            if curvature > 0.0 {
-                vmax + (a - c) * (a - c) / (8.0 * curvature)
-            } else {
-                vmax
-            }
-        };
         let y: Vec<Vec<f64>> = (0..n).map(|i| b.synthesise(x, i)).collect();
-        let amp_m: Vec<f64> = y.iter().map(|yi| peak(yi.clone())).collect();
+        let amp_m: Vec<f64> = y.iter().map(|yi| periodic_peak(yi)).collect();
         let arel_m: Vec<f64> = self
             .system
             .contacts
             .iter()
-            .map(|c| peak(y[c.a].iter().zip(&y[c.b]).map(|(p, q)| p - q).collect()))
+            .map(|c| {
+                let u: Vec<f64> = y[c.a].iter().zip(&y[c.b]).map(|(p, q)| p - q).collect();
+                periodic_peak(&u)
+            })
             .collect();
         let phase_deg: Vec<f64> = (0..n)
             .map(|i| {
