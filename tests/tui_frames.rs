@@ -365,6 +365,8 @@ fn footer_message_at_80x24_keeps_help_and_quit() {
     press(&mut a, 'j');
     let s = screen(&render(&a, 80, 24));
     assert!(!s.contains("curve hidden"), "the next key clears it");
+    // Hidden, the steady curve is named nowhere: not in the table, not in the line key.
+    assert!(!s.contains("steady (HB)") && !s.contains("HB "), "{s}");
     insta::assert_snapshot!(s);
 }
 

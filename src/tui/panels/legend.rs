@@ -26,9 +26,10 @@ pub fn dashed(series: &[(f64, f64)], f0: f64, period_hz: f64) -> Vec<Vec<(f64, f
 }
 
 /// The key of the line styles, " a1 ━━━  a2 ╍╍╍  grey: steady (HB) ", if it fits in `width`.
+/// `steady` is `None` when no steady curve is drawn, else whether any of it is unstable.
 pub fn style_key(
     names: &[&str],
-    unstable: bool,
+    steady: Option<bool>,
     theme: &Theme,
     width: usize,
 ) -> Option<Line<'static>> {
@@ -42,19 +43,34 @@ pub fn style_key(
         long.push(Span::raw(format!("{n} {}  ", styles[j.min(1)])));
     }
     let mut short = long.clone();
-    if theme.color {
-        long.push(Span::styled("grey: steady (HB) ", theme.fg(STEADY)));
-        short.push(Span::styled("grey: HB ", theme.fg(STEADY)));
-        if unstable {
-            long.push(Span::styled("red: unstable ", theme.fg(UNSTABLE)));
-            short.push(Span::styled("red: unst. ", theme.fg(UNSTABLE)));
-        }
+    // With a steady curve drawn, how it and its unstable stretches look.
+    let (steady_long, steady_short, unstable_long, unstable_short, style) = if theme.color {
+        (
+            "grey: steady (HB) ",
+            "grey: HB ",
+            "red: unstable ",
+            "red: unst. ",
+            Some((theme.fg(STEADY), theme.fg(UNSTABLE))),
+        )
     } else {
-        long.push(Span::raw("+: steady (HB) "));
-        short.push(Span::raw("+: HB "));
+        (
+            "+: steady (HB) ",
+            "+: HB ",
+            "x: unstable ",
+            "x: unst. ",
+            None,
+        )
+    };
+    let span = |text: &'static str, i: usize| match style {
+        Some((s, u)) => Span::styled(text, if i == 0 { s } else { u }),
+        None => Span::raw(text),
+    };
+    if let Some(unstable) = steady {
+        long.push(span(steady_long, 0));
+        short.push(span(steady_short, 0));
         if unstable {
-            long.push(Span::raw("x: unstable "));
-            short.push(Span::raw("x: unst. "));
+            long.push(span(unstable_long, 1));
+            short.push(span(unstable_short, 1));
         }
     }
     [Line::from(long), Line::from(short)]

@@ -419,7 +419,7 @@ impl ResponseChart<'_> {
         // The bottom border names the line styles (and the unstable stretches).
         if let Some(key) = style_key(
             &names,
-            any_unstable,
+            (!steady.is_empty()).then_some(any_unstable),
             theme,
             area.width.saturating_sub(4) as usize,
         ) {
