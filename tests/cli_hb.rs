@@ -153,20 +153,6 @@ fn map_hb_gives_the_steady_peak_and_shards_merge_to_it() {
 }
 
 #[test]
-fn harmonic_balance_refuses_what_it_does_not_solve_in_every_caller() {
-    // Not only the command line: the study itself refuses the Jenkins law (its force has a
-    // memory the balance does not model) and rings, so no front end draws a wrong curve.
-    use blade_couple::model::Params;
-    use blade_couple::sim::hb::{Hb, HbSettings};
-    for (k, v) in [("law", "jenkins"), ("model", "ring")] {
-        let mut p = Params::default();
-        p.set(k, v).unwrap();
-        let e = Hb::new(&p, HbSettings::default()).unwrap_err().to_string();
-        assert!(e.contains(v), "{e}");
-    }
-}
-
-#[test]
 fn a_steady_start_where_harmonic_balance_cannot_solve_is_bad_input() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("s.csv");

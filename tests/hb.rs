@@ -384,7 +384,7 @@ fn hill_agrees_with_the_monodromy_on_smooth_laws() {
             samples: 2048,
         };
         let hb = Hb::new(&p, settings).unwrap();
-        let balance = hb.balance().clone();
+        let balance = hb.balance().unwrap().clone();
         let system = topology::build(&p);
         let pts: Vec<HbPoint> = hb.map(|r| r.unwrap()).collect();
         for q in pts.iter().step_by(pts.len() / 4 + 1) {
@@ -445,6 +445,7 @@ fn falling_friction_points_called_unstable_grow_away_under_time_integration() {
     let balance = Hb::new(&p, HbSettings::default())
         .unwrap()
         .balance()
+        .unwrap()
         .clone();
     // The stroboscopic increment |x((n+1)T) − x(nT)| relative to the amplitude, period by
     // period: it shrinks like |μ|^n towards a stable orbit (whatever the harmonic balance's

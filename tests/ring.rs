@@ -491,12 +491,12 @@ fn cli_refuses_bad_ring_input_with_exit_2_naming_the_field() {
         ),
         (&["--set", "law=jenkins", "--set", "kt=0"], &["kt", "> 0"]),
         (
-            &["--set", "model=ring", "--mode", "hb"],
-            &["model", "ring", "harmonic balance"],
+            &["--set", "model=ring", "--set", "start=steady"],
+            &["start", "steady", "rings"],
         ),
         (
-            &["--set", "law=jenkins", "--mode", "hb"],
-            &["law", "jenkins", "harmonic balance"],
+            &["--set", "model=ring", "--set", "reduction=half"],
+            &["reduction", "cyclic", "full"],
         ),
     ];
     for (args, words) in cases {
@@ -743,7 +743,18 @@ fn cyclic_reduction_is_the_closed_form_for_a_linear_ring_and_the_stepped_sine_wi
     // phase: for Ft = 0 exactly F0/|k + 4 kc sin²(σ/2) − mω² + iωb|; with a smooth friction law
     // the travelling wave of the whole ring's stepped sine (the event-driven integrator on all
     // 24 blades), blade amplitudes and gap displacement.
-    use blade_couple::sim::hb::cyclic::Sector;
+    use blade_couple::sim::hb::{Hb, HbPoint, HbSettings};
+    let at = |p: &Params, f: f64, h: usize, n: usize| -> HbPoint {
+        let mut q = p.clone();
+        q.set("f_start", &f.to_string()).unwrap();
+        q.set("f_end", &f.to_string()).unwrap();
+        let settings = HbSettings {
+            harmonics: h,
+            samples: n,
+            stability: false,
+        };
+        Hb::new(&q, settings).unwrap().next().unwrap().unwrap()
+    };
     for eo in ["1", "3", "12"] {
         let p = params(&[
             ("model", "ring"),
@@ -752,9 +763,8 @@ fn cyclic_reduction_is_the_closed_form_for_a_linear_ring_and_the_stepped_sine_wi
             ("kc", "500"),
             ("ft", "0"),
         ]);
-        let sector = Sector::new(&p, 7, 256).unwrap();
         for f in [111.0, 112.6, 113.4, 115.0] {
-            let s = sector.solve(f).unwrap();
+            let s = at(&p, f, 7, 256);
             let c = &s.coefficients;
             let first = c[0].hypot(c[1]);
             assert!(
@@ -777,7 +787,7 @@ fn cyclic_reduction_is_the_closed_form_for_a_linear_ring_and_the_stepped_sine_wi
                 "eo {eo} at {f} Hz: |Y1| {first} vs {want}"
             );
             // max |y| from the samples, refined between them.
-            assert!((s.blade_amplitude_m - want).abs() < 1e-6 * want);
+            assert!((s.point.amp_m[0] - want).abs() < 1e-6 * want);
         }
     }
     for (law, f) in [("tanh", "112.6"), ("atan", "113.0")] {
@@ -794,25 +804,21 @@ fn cyclic_reduction_is_the_closed_form_for_a_linear_ring_and_the_stepped_sine_wi
             ("tol", "1e-6"),
         ];
         let p = params(&sets);
-        let s = Sector::new(&p, 7, 1024)
-            .unwrap()
-            .solve(f.parse().unwrap())
-            .unwrap();
+        let s = at(&p, f.parse().unwrap(), 7, 1024);
+        let (blade, gap_hb) = (s.point.amp_m[0], s.point.arel_m[0]);
         let st = &steady(&p)[0];
         assert!(st.settled, "{law}: the stepped sine did not settle");
         for (j, &a) in st.point.amp_m.iter().enumerate() {
             assert!(
-                (a - s.blade_amplitude_m).abs() < 1e-3 * a,
-                "{law} blade {}: stepped {a:e}, cyclic HB {:e}",
-                j + 1,
-                s.blade_amplitude_m
+                (a - blade).abs() < 1e-3 * a,
+                "{law} blade {}: stepped {a:e}, cyclic HB {blade:e}",
+                j + 1
             );
         }
         let gap = st.point.arel_m.iter().copied().fold(0.0, f64::max);
         assert!(
-            (gap - s.gap_amplitude_m).abs() < 1e-3 * gap,
-            "{law} gap: {gap:e} vs {:e}",
-            s.gap_amplitude_m
+            (gap - gap_hb).abs() < 1e-3 * gap,
+            "{law} gap: {gap:e} vs {gap_hb:e}"
         );
     }
 }

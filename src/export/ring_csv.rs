@@ -62,8 +62,8 @@ fn time_row(s: &TimeSample, blades: usize, width: usize) -> Vec<String> {
     r
 }
 
-/// Renders the table as CSV bytes (harmonic-balance outputs, which rings do not have, are
-/// skipped).
+/// Renders the table as CSV bytes (harmonic-balance points with their stability, the largest
+/// multiplier and the convergence indicator, as for the couples).
 pub fn ring_to_csv(table: &RingTable) -> Vec<u8> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let Some((_, _, first)) = table.runs.first() else {
@@ -74,6 +74,11 @@ pub fn ring_to_csv(table: &RingTable) -> Vec<u8> {
     header.extend(match first {
         RunOutput::Time(_) => time_header(width),
         RunOutput::Steady(_) => ring_amplitude_header(width, true),
+        RunOutput::Hb { .. } => {
+            let mut h = ring_amplitude_header(width, false);
+            h.extend(["stable", "multiplier", "top_harmonic_share"].map(String::from));
+            h
+        }
         _ => ring_amplitude_header(width, false),
     });
     w.write_record(&header).expect("writing to memory");
@@ -105,7 +110,15 @@ pub fn ring_to_csv(table: &RingTable) -> Vec<u8> {
                         .expect("memory");
                 }
             }
-            RunOutput::Hb { .. } => {}
+            RunOutput::Hb { points, .. } => {
+                for q in points {
+                    let mut r = ring_amplitude_row(&q.point, *blades, width);
+                    r.push(q.stable.map_or(String::new(), |s| u8::from(s).to_string()));
+                    r.push(format!("{:.6}", q.multiplier));
+                    r.push(format!("{:e}", q.top_harmonic_share));
+                    w.write_record(lead(r)).expect("memory");
+                }
+            }
         }
     }
     w.into_inner().expect("flushing to memory")

@@ -383,6 +383,9 @@ const PARAMS: &[Param] = &[
     Param { key: "max_periods", unit: "", default: Some("20000"), help: "steady state: cap on excitation periods held at one frequency", field: int!(10, 10_000_000, max_periods) },
     Param { key: "decimate", unit: "", default: Some("10"), help: "time history: RK4 steps between written samples", field: int!(1, 1_000_000, decimate) },
     Param { key: "harmonics", unit: "", default: Some("7"), help: "harmonic balance: highest odd harmonic H (harmonics 1, 3, ..., H)", field: int!(1, 99, harmonics) },
+    Param { key: "reduction", unit: "", default: Some("cyclic"), help: "ring harmonic balance: cyclic (one sector: the tuned travelling wave at the cost of one blade; a mistuned ring is solved full) or full (every blade)",
+        field: Field::Choice { words: &["cyclic", "full"], get: |p| if p.full_ring_hb { "full" } else { "cyclic" },
+            set: |p, w| p.full_ring_hb = w == "full" } },
     Param { key: "samples", unit: "", default: Some("1024"), help: "harmonic balance: time samples per period for the friction forces (>= 2 H + 2)", field: int!(8, 65_536, samples) },
 ];
 
@@ -466,6 +469,8 @@ pub struct Params {
     /// Whether a sweep starts on the steady state at f_start (harmonic balance) rather than
     /// from rest.
     pub start_steady: bool,
+    /// Ring harmonic balance over every blade even when the ring is tuned (key `reduction`).
+    pub full_ring_hb: bool,
     /// Time-history length [s].
     pub duration_s: f64,
     /// Steady-state settling tolerance (relative change between windows).
@@ -614,6 +619,7 @@ impl Params {
             dt_s: nan,
             direction: Direction::Up,
             start_steady: false,
+            full_ring_hb: false,
             duration_s: nan,
             tol: nan,
             max_periods: u64::MAX,

@@ -57,9 +57,6 @@ pub enum RunError {
 /// Checks that `p` can be run as `kind` (parameters, and the solver's own limits such as the
 /// RK4 step), without running it.
 pub fn check(p: &Params, kind: StudyKind) -> Result<(), ParamError> {
-    if kind == StudyKind::Hb {
-        crate::sim::hb::supports(p)?;
-    }
     match kind {
         StudyKind::Sweep => Sweep::new(p).map(|_| ()),
         StudyKind::Steady => Steady::new(p).map(|_| ()),
@@ -75,7 +72,6 @@ pub fn run(p: &Params, kind: StudyKind) -> Result<RunOutput, RunError> {
         StudyKind::Steady => RunOutput::Steady(Steady::new(p)?.run_to_end()?),
         StudyKind::Time => RunOutput::Time(TimeHistory::new(p)?.run_to_end()?),
         StudyKind::Hb => {
-            crate::sim::hb::supports(p)?;
             let mut points = Vec::new();
             let mut stopped = None;
             for r in Hb::new(p, HbSettings::of(p))? {

@@ -68,10 +68,9 @@ fn steady_start(p: &Params) -> Result<(Vec<f64>, Vec<f64>), ParamError> {
         value: "steady".into(),
         allowed: format!("{why}; use start = rest"),
     };
-    if crate::sim::hb::supports(p).is_err() {
+    if p.model == crate::model::Model::Ring || p.law == crate::model::Law::Jenkins {
         return Err(refuse(format!(
-            "a sweep from the steady state needs harmonic balance, which does not solve \
-             {} yet",
+            "the run-time sized integrator of {} starts from rest only",
             if p.model == crate::model::Model::Ring {
                 "rings"
             } else {
@@ -86,7 +85,7 @@ fn steady_start(p: &Params) -> Result<(Vec<f64>, Vec<f64>), ParamError> {
         ..HbSettings::of(p)
     };
     let mut hb = Hb::new(&q, settings)?;
-    let balance = hb.balance().clone();
+    let balance = hb.balance().expect("a couple").clone();
     let x = match hb.next() {
         Some(Ok(pt)) => pt.coefficients,
         Some(Err(e)) => return Err(refuse(format!("no steady state at f_start: {e}"))),

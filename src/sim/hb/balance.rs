@@ -24,6 +24,8 @@ use std::f64::consts::TAU;
 
 use nalgebra::{DMatrix, DVector};
 
+use super::aft::Aft;
+use super::jenkins;
 use crate::model::friction::Friction;
 use crate::model::params::ParamError;
 use crate::model::system::System;
@@ -43,8 +45,8 @@ struct ContactTerm {
 #[derive(Debug, Clone)]
 pub struct Balance {
     n: usize,
-    /// The harmonics h_k = 2k + 1.
-    harmonics: Vec<f64>,
+    /// The sample tables of the harmonics 1, 3, …, H.
+    aft: Aft,
     mass: DMatrix<f64>,
     damping: DMatrix<f64>,
     stiffness: DMatrix<f64>,
@@ -55,16 +57,10 @@ pub struct Balance {
     friction: Friction,
     /// Whether the contacts stick (dynamic Lagrangian) rather than follow a smooth law.
     stick: bool,
+    /// The Jenkins law's tangential stiffness kt [N/m] (its force is marched, not a law of v).
+    jenkins: Option<f64>,
     /// The Lagrangian's velocity weight ε [N s/m].
     epsilon: f64,
-    /// cos(h_k τ_j) and sin(h_k τ_j), k-major: [k·N + j].
-    cos_t: Vec<f64>,
-    sin_t: Vec<f64>,
-    /// cos(q τ_j) and sin(q τ_j) for every q = 0 … 2H (for the Jacobian's product-to-sum
-    /// identities), q-major.
-    cos_q: Vec<f64>,
-    sin_q: Vec<f64>,
-    samples: usize,
 }
 
 /// Harmonic balance residual, Jacobian and the time-domain contact forces of one evaluation.
@@ -81,25 +77,7 @@ pub struct Evaluation {
 impl Balance {
     /// The balance of `system` with odd harmonics up to `harmonics` and `samples` per period.
     pub fn new(system: &System, harmonics: usize, samples: usize) -> Result<Self, ParamError> {
-        if harmonics.is_multiple_of(2) {
-            return Err(ParamError::BadValue {
-                key: "harmonics".into(),
-                value: harmonics.to_string(),
-                allowed: "an odd number of harmonics H >= 1 (odd harmonics 1, 3, ..., H)".into(),
-            });
-        }
-        // Products of the highest harmonic with itself must stay below the Nyquist frequency,
-        // and an even count puts τ + π on the grid (half-wave symmetry).
-        if samples < 2 * harmonics + 2 || !samples.is_multiple_of(2) {
-            return Err(ParamError::BadValue {
-                key: "samples".into(),
-                value: samples.to_string(),
-                allowed: format!(
-                    "an even number of at least 2 H + 2 = {} samples per period for H = {harmonics}",
-                    2 * harmonics + 2
-                ),
-            });
-        }
+        let aft = Aft::new(harmonics, samples)?;
         let n = system.dof();
         let (mass, damping, stiffness) = system.linear_matrices();
         let mut force_cos = vec![0.0; n];
@@ -109,7 +87,8 @@ impl Balance {
             force_cos[f.body] += f.amplitude_n * c;
             force_sin[f.body] += f.amplitude_n * s;
         }
-        let stick = system.friction.jumps_at_zero();
+        let jenkins = system.friction.tangential_stiffness();
+        let stick = system.friction.jumps_at_zero() && jenkins.is_none();
         let mut degree = vec![0usize; n];
         for c in &system.contacts {
             degree[c.a] += 1;
@@ -145,29 +124,9 @@ impl Balance {
             .map(|i| (mass[(i, i)] * stiffness[(i, i)]).sqrt())
             .fold(0.0, f64::max)
             .max(1e-9);
-        let harmonics_h: Vec<f64> = (0..harmonics.div_ceil(2))
-            .map(|k| (2 * k + 1) as f64)
-            .collect();
-        let mut cos_t = Vec::with_capacity(harmonics_h.len() * samples);
-        let mut sin_t = Vec::with_capacity(harmonics_h.len() * samples);
-        for &h in &harmonics_h {
-            for j in 0..samples {
-                let (s, c) = (h * TAU * j as f64 / samples as f64).sin_cos();
-                cos_t.push(c);
-                sin_t.push(s);
-            }
-        }
-        let (mut cos_q, mut sin_q) = (Vec::new(), Vec::new());
-        for q in 0..=2 * harmonics {
-            for j in 0..samples {
-                let (s, c) = (q as f64 * TAU * j as f64 / samples as f64).sin_cos();
-                cos_q.push(c);
-                sin_q.push(s);
-            }
-        }
         Ok(Balance {
             n,
-            harmonics: harmonics_h,
+            aft,
             mass,
             damping,
             stiffness,
@@ -176,12 +135,8 @@ impl Balance {
             contacts,
             friction: system.friction,
             stick,
+            jenkins,
             epsilon,
-            cos_t,
-            sin_t,
-            cos_q,
-            sin_q,
-            samples,
         })
     }
 
@@ -192,17 +147,17 @@ impl Balance {
 
     /// Number of harmonics kept (1, 3, …, H).
     pub fn harmonic_count(&self) -> usize {
-        self.harmonics.len()
+        self.aft.count()
     }
 
     /// Length of X (without Ω).
     pub fn unknowns(&self) -> usize {
-        2 * self.n * self.harmonics.len()
+        2 * self.n * self.aft.count()
     }
 
     /// Samples per period.
     pub fn samples(&self) -> usize {
-        self.samples
+        self.aft.samples()
     }
 
     /// Whether contacts are solved with true stick.
@@ -230,7 +185,7 @@ impl Balance {
         d_out: Option<(&mut [f64], &mut [f64])>,
         d_omega: &mut [f64; 2],
     ) {
-        let h = self.harmonics[k];
+        let h = self.aft.harmonics()[k];
         let (mut rc, mut rs) = (0.0, 0.0);
         let (mut dc_w, mut ds_w) = (0.0, 0.0);
         let mut rows = d_out;
@@ -275,7 +230,7 @@ impl Balance {
         // Linear part.
         let mut row_c = vec![0.0; m];
         let mut row_s = vec![0.0; m];
-        for k in 0..self.harmonics.len() {
+        for k in 0..self.aft.count() {
             for i in 0..self.n {
                 row_c.iter_mut().for_each(|v| *v = 0.0);
                 row_s.iter_mut().for_each(|v| *v = 0.0);
@@ -306,7 +261,7 @@ impl Balance {
         let mut forces = Vec::with_capacity(self.contacts.len());
         for c in &self.contacts {
             let (g, gh, dgh) = self.contact_force(c, x, omega);
-            let nk = self.harmonics.len();
+            let nk = self.aft.count();
             for k in 0..nk {
                 for (body, sign) in [(c.a, 1.0), (c.b, -1.0)] {
                     for cs in 0..2 {
@@ -330,17 +285,14 @@ impl Balance {
 
     /// The relative velocity of contact `c` on every sample [m/s].
     fn relative_velocity(&self, c: &ContactTerm, x: &[f64], omega: f64) -> Vec<f64> {
-        let ns = self.samples;
+        let ns = self.aft.samples();
         let hs = ns / 2;
         let mut v = vec![0.0; ns];
-        for (k, &h) in self.harmonics.iter().enumerate() {
+        for (k, &h) in self.aft.harmonics().iter().enumerate() {
             let da = x[self.index(k, c.a, 0)] - x[self.index(k, c.b, 0)];
             let db = x[self.index(k, c.a, 1)] - x[self.index(k, c.b, 1)];
             let (wa, wb) = (-omega * h * da, omega * h * db);
-            let (co, si) = (
-                &self.cos_t[k * ns..(k + 1) * ns],
-                &self.sin_t[k * ns..(k + 1) * ns],
-            );
+            let (co, si) = (self.aft.cos(k), self.aft.sin(k));
             for j in 0..hs {
                 v[j] += wa * si[j] + wb * co[j];
             }
@@ -352,90 +304,6 @@ impl Balance {
         v
     }
 
-    /// Σ_j w_j cos(q τ_j) and Σ_j w_j sin(q τ_j) for q = 0 … 2H. Only even q enter the
-    /// products of two odd harmonics (their sums and differences are even), so the odd ones are
-    /// left at zero.
-    fn spectrum(&self, w: &[f64]) -> (Vec<f64>, Vec<f64>) {
-        let ns = self.samples;
-        let nq = self.cos_q.len() / ns;
-        let mut cw = vec![0.0; nq];
-        let mut sw = vec![0.0; nq];
-        for q in (0..nq).step_by(2) {
-            let (co, si) = (
-                &self.cos_q[q * ns..(q + 1) * ns],
-                &self.sin_q[q * ns..(q + 1) * ns],
-            );
-            // The weights repeat every half period, as do even orders: one half, twice.
-            let (mut a, mut b) = (0.0, 0.0);
-            for j in 0..ns / 2 {
-                a += w[j] * co[j];
-                b += w[j] * si[j];
-            }
-            cw[q] = 2.0 * a;
-            sw[q] = 2.0 * b;
-        }
-        (cw, sw)
-    }
-
-    /// [`Balance::spectrum`] of 0/1 weights (the stuck samples), run by run: over a run of
-    /// consecutive samples j0 … j0 + L − 1 the sum of e^{iqτ_j} is the geometric series
-    /// e^{iqτ_j0}·(1 − e^{iqθL})/(1 − e^{iqθ}), θ = 2π/N, so the cost goes with the number of
-    /// stick–slip switches instead of the samples.
-    fn indicator_spectrum(&self, w: &[f64]) -> (Vec<f64>, Vec<f64>) {
-        let ns = self.samples;
-        let hs = ns / 2;
-        let nq = self.cos_q.len() / ns;
-        let mut cw = vec![0.0; nq];
-        let mut sw = vec![0.0; nq];
-        let mut j = 0;
-        while j < hs {
-            if w[j] == 0.0 {
-                j += 1;
-                continue;
-            }
-            let j0 = j;
-            while j < hs && w[j] != 0.0 {
-                j += 1;
-            }
-            let len = j - j0;
-            cw[0] += 2.0 * len as f64;
-            for q in (2..nq).step_by(2) {
-                let row = q * ns;
-                // e^{iqθ j0}, e^{iqθ L} and e^{iqθ} from the tables (L < N).
-                let (c0, s0) = (self.cos_q[row + j0], self.sin_q[row + j0]);
-                let (cl, sl) = (self.cos_q[row + len], self.sin_q[row + len]);
-                let (c1, s1) = (self.cos_q[row + 1], self.sin_q[row + 1]);
-                // (1 − e^{iqθL}) / (1 − e^{iqθ})
-                let (nr, ni) = (1.0 - cl, -sl);
-                let (dr, di) = (1.0 - c1, -s1);
-                let d2 = dr * dr + di * di;
-                let (qr, qi) = ((nr * dr + ni * di) / d2, (ni * dr - nr * di) / d2);
-                cw[q] += 2.0 * (c0 * qr - s0 * qi);
-                sw[q] += 2.0 * (c0 * qi + s0 * qr);
-            }
-        }
-        (cw, sw)
-    }
-
-    /// The four weighted products Σ_j w_j f_k(τ_j) f_l(τ_j) of harmonics k and l (f = cos or
-    /// sin), from the weights' spectrum by the product-to-sum identities: (cc, cs, sc, ss).
-    fn products(&self, cw: &[f64], sw: &[f64], k: usize, l: usize) -> [f64; 4] {
-        let (hk, hl) = (2 * k + 1, 2 * l + 1);
-        let sum = hk + hl;
-        let (diff, sign) = if hk >= hl {
-            (hk - hl, 1.0)
-        } else {
-            (hl - hk, -1.0)
-        };
-        // sin((hk − hl)τ) = sign · sin(diff τ).
-        [
-            0.5 * (cw[diff] + cw[sum]),
-            0.5 * (sw[sum] - sign * sw[diff]),
-            0.5 * (sw[sum] + sign * sw[diff]),
-            0.5 * (cw[diff] - cw[sum]),
-        ]
-    }
-
     /// Contact `c`'s friction force on every sample, its harmonics (cos, sin per harmonic, as
     /// 2k + cs) and their derivatives by Y (rows of length m + 1).
     fn contact_force(
@@ -445,9 +313,12 @@ impl Balance {
         omega: f64,
     ) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         let m = self.unknowns();
-        let ns = self.samples;
-        let nk = self.harmonics.len();
+        let ns = self.aft.samples();
+        let nk = self.aft.count();
         let hs = ns / 2;
+        if let Some(kt) = self.jenkins {
+            return self.jenkins_force(c, x, kt);
+        }
         let v = self.relative_velocity(c, x, omega);
         let mut g = vec![0.0; ns];
         // Every per-sample quantity below is computed on the first half period: g is odd,
@@ -467,7 +338,7 @@ impl Balance {
             let mut pc = vec![0.0; nk];
             let mut ps = vec![0.0; nk];
             for k in 0..nk {
-                let h = self.harmonics[k];
+                let h = self.aft.harmonics()[k];
                 let mut out = [0.0; 2];
                 let mut d_omega = [0.0; 2];
                 {
@@ -504,10 +375,7 @@ impl Balance {
             // … synthesised on the samples and projected onto the friction cone.
             let mut arg = vec![0.0; ns];
             for k in 0..nk {
-                let (co, si) = (
-                    &self.cos_t[k * ns..(k + 1) * ns],
-                    &self.sin_t[k * ns..(k + 1) * ns],
-                );
+                let (co, si) = (self.aft.cos(k), self.aft.sin(k));
                 for j in 0..hs {
                     arg[j] += pc[k] * co[j] + ps[k] * si[j];
                 }
@@ -540,21 +408,17 @@ impl Balance {
             Vec::new()
         };
         let (cw, sw) = if sloped {
-            self.spectrum(&slope)
+            self.aft.spectrum(&slope)
         } else {
-            let nq = self.cos_q.len() / ns;
-            (vec![0.0; nq], vec![0.0; nq])
+            self.aft.zero_spectrum()
         };
         let (cm, sm) = if self.stick {
-            self.indicator_spectrum(&stuck)
+            self.aft.indicator_spectrum(&stuck)
         } else {
             (Vec::new(), Vec::new())
         };
         for k in 0..nk {
-            let (co, si) = (
-                &self.cos_t[k * ns..(k + 1) * ns],
-                &self.sin_t[k * ns..(k + 1) * ns],
-            );
+            let (co, si) = (self.aft.cos(k), self.aft.sin(k));
             let (mut gc, mut gs, mut uc, mut us) = (0.0, 0.0, 0.0, 0.0);
             if sloped {
                 for j in 0..hs {
@@ -577,8 +441,8 @@ impl Balance {
             // Along the relative velocity: dv_j = Σ_l Ω h_l (−sin_lj dΔa_l + cos_lj dΔb_l)
             // + (v_j/Ω) dΩ.
             for l in 0..nk {
-                let hl = self.harmonics[l];
-                let [cc, cs, sc, ss] = self.products(&cw, &sw, k, l);
+                let hl = self.aft.harmonics()[l];
+                let [cc, cs, sc, ss] = self.aft.products(&cw, &sw, k, l);
                 for (body, sign) in [(c.a, 1.0), (c.b, -1.0)] {
                     let (ia, ib) = (self.index(l, body, 0), self.index(l, body, 1));
                     row_c[ia] += sign * scale * omega * hl * -cs;
@@ -587,7 +451,7 @@ impl Balance {
                     row_s[ib] += sign * scale * omega * hl * sc;
                 }
                 if self.stick {
-                    let [mcc, mcs, msc, mss] = self.products(&cm, &sm, k, l);
+                    let [mcc, mcs, msc, mss] = self.aft.products(&cm, &sm, k, l);
                     for col in 0..=m {
                         let (p_c, p_s) = (dpc[l][col], dps[l][col]);
                         if p_c != 0.0 || p_s != 0.0 {
@@ -605,14 +469,40 @@ impl Balance {
         (g, gh, dgh)
     }
 
+    /// [`Balance::contact_force`] of a Jenkins contact: the hysteresis marched over the period
+    /// of the relative displacement u = y_a − y_b; no dependence on Ω.
+    fn jenkins_force(&self, c: &ContactTerm, x: &[f64], kt: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let m = self.unknowns();
+        let nk = self.aft.count();
+        let u: Vec<f64> = (0..2 * nk)
+            .map(|i| x[self.index(i / 2, c.a, i % 2)] - x[self.index(i / 2, c.b, i % 2)])
+            .collect();
+        let (g, gh, dg) = jenkins::force(&self.aft, &u, c.ft, kt);
+        let mut dgh = vec![0.0; 2 * nk * (m + 1)];
+        for r in 0..2 * nk {
+            let row = &mut dgh[r * (m + 1)..(r + 1) * (m + 1)];
+            for l in 0..2 * nk {
+                let d = dg[(r, l)];
+                row[self.index(l / 2, c.a, l % 2)] += d;
+                row[self.index(l / 2, c.b, l % 2)] -= d;
+            }
+        }
+        (g, gh, dgh)
+    }
+
+    /// Whether the contacts follow the Jenkins law.
+    pub fn is_jenkins(&self) -> bool {
+        self.jenkins.is_some()
+    }
+
     /// Displacement of body `i` on every sample [m].
     pub fn synthesise(&self, x: &[f64], i: usize) -> Vec<f64> {
-        let ns = self.samples;
+        let ns = self.aft.samples();
         let mut y = vec![0.0; ns];
-        for k in 0..self.harmonics.len() {
+        for k in 0..self.aft.count() {
             let (a, b) = (x[self.index(k, i, 0)], x[self.index(k, i, 1)]);
             for (j, yj) in y.iter_mut().enumerate() {
-                *yj += a * self.cos_t[k * ns + j] + b * self.sin_t[k * ns + j];
+                *yj += a * self.aft.cos(k)[j] + b * self.aft.sin(k)[j];
             }
         }
         y
@@ -623,7 +513,7 @@ impl Balance {
     pub fn state_at_zero(&self, x: &[f64], omega: f64) -> (Vec<f64>, Vec<f64>) {
         let (mut y0, mut v0) = (vec![0.0; self.n], vec![0.0; self.n]);
         for i in 0..self.n {
-            for (k, &h) in self.harmonics.iter().enumerate() {
+            for (k, &h) in self.aft.harmonics().iter().enumerate() {
                 y0[i] += x[self.index(k, i, 0)];
                 v0[i] += omega * h * x[self.index(k, i, 1)];
             }
@@ -633,7 +523,8 @@ impl Balance {
 
     /// Displacement of body `i` at phase τ [m].
     pub fn displacement(&self, x: &[f64], i: usize, tau: f64) -> f64 {
-        self.harmonics
+        self.aft
+            .harmonics()
             .iter()
             .enumerate()
             .map(|(k, &h)| {
@@ -693,7 +584,7 @@ impl Balance {
         }
         // ∫ ẏᵀ D ẏ dt = π Ω Σ_h h² (aᵀ D a + bᵀ D b).
         let mut viscous = 0.0;
-        for (k, &h) in self.harmonics.iter().enumerate() {
+        for (k, &h) in self.aft.harmonics().iter().enumerate() {
             for i in 0..self.n {
                 for j in 0..self.n {
                     let d = self.damping[(i, j)];
@@ -709,42 +600,9 @@ impl Balance {
         let mut friction = 0.0;
         for (c, g) in self.contacts.iter().zip(force_n) {
             let v = self.relative_velocity(c, x, omega);
-            let dt = TAU / (omega * self.samples as f64);
+            let dt = TAU / (omega * self.aft.samples() as f64);
             friction += g.iter().zip(&v).map(|(g, v)| g * v).sum::<f64>() * dt;
         }
         [input, viscous, friction]
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::model::params::Params;
-    use crate::model::topology;
-
-    #[test]
-    fn the_run_by_run_spectrum_of_stuck_samples_is_the_sample_sum() {
-        let b = Balance::new(&topology::build(&Params::default()), 7, 64).unwrap();
-        // Runs touching the first and the last sample of the half period, and single samples.
-        let pattern = |j: usize| [0..3, 7..8, 12..20, 29..32].iter().any(|r| r.contains(&j));
-        let w: Vec<f64> = (0..64)
-            .map(|j| f64::from(u8::from(pattern(j % 32))))
-            .collect();
-        let (c1, s1) = b.spectrum(&w);
-        let (c2, s2) = b.indicator_spectrum(&w);
-        for q in 0..c1.len() {
-            assert!(
-                (c1[q] - c2[q]).abs() < 1e-12,
-                "cos q = {q}: {} vs {}",
-                c1[q],
-                c2[q]
-            );
-            assert!(
-                (s1[q] - s2[q]).abs() < 1e-12,
-                "sin q = {q}: {} vs {}",
-                s1[q],
-                s2[q]
-            );
-        }
     }
 }

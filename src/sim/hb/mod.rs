@@ -13,41 +13,29 @@
 //!   laws, the monodromy of the event-driven integrator over one period ([`stability`]) where
 //!   contacts stick.
 
+pub mod aft;
 pub mod balance;
-pub mod cyclic;
+pub mod band;
+pub mod discrete;
 pub mod hill;
+pub mod jacobian;
+pub mod jenkins;
+pub mod ring;
 pub mod stability;
 
 use std::f64::consts::TAU;
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 
 use self::balance::Balance;
+use self::discrete::Discretised;
+use self::jacobian::Jacobian;
+use self::ring::RingBalance;
 use super::period::{PeriodPoint, SimError};
 use super::study::Study;
 use crate::model::friction::Law;
 use crate::model::params::{ParamError, Params};
-use crate::model::system::System;
 use crate::model::topology;
-
-/// Refuses what harmonic balance does not solve yet: rings, and the Jenkins law (whose force
-/// has a memory that the balance's friction terms do not model). [`Hb::new`] checks it.
-pub fn supports(p: &Params) -> Result<(), ParamError> {
-    let refuse = |key: &str, value: &str| ParamError::BadValue {
-        key: key.into(),
-        value: value.into(),
-        allowed: "harmonic balance does not solve rings or the jenkins law yet; use --mode \
-                  sweep, steady or time"
-            .into(),
-    };
-    if p.model == crate::model::Model::Ring {
-        return Err(refuse("model", "ring"));
-    }
-    if p.law == crate::model::Law::Jenkins {
-        return Err(refuse("law", "jenkins"));
-    }
-    Ok(())
-}
 
 /// max |y| of a periodic signal sampled evenly over one period, refined by the parabola
 /// through the largest sample and its two neighbours (wrapping round the period).
@@ -144,8 +132,7 @@ const GROW_TURN_COS: f64 = 0.996_194_698; // cos 5°
 /// step) and an iterator of points in continuation order.
 #[derive(Debug, Clone)]
 pub struct Hb {
-    system: System,
-    balance: Balance,
+    disc: Discretised,
     settings: HbSettings,
     dt_s: f64,
     /// Current solution (X, Ω).
@@ -178,7 +165,6 @@ impl Hb {
     /// A run over `p`'s frequency range (f_start = f_end solves one frequency). Validates `p`.
     pub fn new(p: &Params, settings: HbSettings) -> Result<Self, ParamError> {
         p.validate()?;
-        supports(p)?;
         // The plain sign law is solved as Coulomb with true stick: its chatter is an artifact of
         // the fixed-step RK4 that a periodic solution does not have. The stability is then that
         // of true stick too (the event-driven integrator would chatter under the sign law).
@@ -186,17 +172,37 @@ impl Hb {
         if q.law == Law::Sign {
             q.law = Law::Coulomb;
         }
+        let disc = if q.model == crate::model::Model::Ring {
+            let tuned = q.blade_deltas().iter().all(|&d| d == 0.0);
+            let cyclic = tuned && !q.full_ring_hb;
+            Discretised::Ring(Box::new(RingBalance::new(
+                &q,
+                settings.harmonics,
+                settings.samples,
+                cyclic,
+            )?))
+        } else {
+            let system = topology::build(&q);
+            let balance = Balance::new(&system, settings.harmonics, settings.samples)?;
+            Discretised::Couple {
+                balance: Box::new(balance),
+                system: Box::new(system),
+            }
+        };
         let system = topology::build(&q);
-        let balance = Balance::new(&system, settings.harmonics, settings.samples)?;
         let (fs, fe) = p.frequency_range_hz();
         let (omega_start, omega_end) = (TAU * fs, TAU * fe);
         // Reference amplitude: the free linear response at the band's ends and middle.
-        let m = balance.unknowns();
+        let m = disc.unknowns();
         let mut x_ref: f64 = 0.0;
         for w in [omega_start, 0.5 * (omega_start + omega_end), omega_end] {
-            for stuck in [false, true] {
-                let g = balance.linear_guess(w, stuck);
-                x_ref = x_ref.max(g.iter().fold(0.0, |a, v| a.max(v.abs())));
+            for g in disc.guesses(w) {
+                x_ref = x_ref.max(
+                    g.iter()
+                        .enumerate()
+                        .filter(|(i, _)| !disc.is_force(*i))
+                        .fold(0.0, |a, (_, v)| a.max(v.abs())),
+                );
             }
         }
         let x_ref = if x_ref > 0.0 { x_ref } else { 1e-6 };
@@ -210,8 +216,6 @@ impl Hb {
         } else {
             1e-3 * omega_start
         };
-        let mut scale = DVector::from_element(m + 1, x_ref);
-        scale[m] = omega_scale;
         let f_ref = system
             .forcing
             .iter()
@@ -219,9 +223,15 @@ impl Hb {
             .fold(0.0, f64::max)
             .max(system.max_ft_n())
             .max(1e-12);
+        let mut scale = DVector::from_element(m + 1, x_ref);
+        for i in 0..m {
+            if disc.is_force(i) {
+                scale[i] = f_ref;
+            }
+        }
+        scale[m] = omega_scale;
         Ok(Hb {
-            system,
-            balance,
+            disc,
             settings,
             dt_s: p.dt_s,
             y: DVector::zeros(m + 1),
@@ -238,9 +248,20 @@ impl Hb {
         })
     }
 
-    /// The discretised balance (for checks and the energy audit).
-    pub fn balance(&self) -> &Balance {
-        &self.balance
+    /// The couple's discretised balance (for checks and the energy audit); `None` on a ring.
+    pub fn balance(&self) -> Option<&Balance> {
+        match &self.disc {
+            Discretised::Couple { balance, .. } => Some(balance),
+            Discretised::Ring(_) => None,
+        }
+    }
+
+    /// The ring's discretised balance; `None` on a couple.
+    pub fn ring(&self) -> Option<&RingBalance> {
+        match &self.disc {
+            Discretised::Ring(r) => Some(r),
+            Discretised::Couple { .. } => None,
+        }
     }
 
     /// Direction of the run along Ω: +1 up, −1 down.
@@ -254,9 +275,9 @@ impl Hb {
 
     /// Newton at fixed Ω from `x0`, with backtracking on the residual norm.
     fn solve_at(&self, x0: &[f64], omega: f64) -> Option<Solved> {
-        let m = self.balance.unknowns();
+        let m = self.disc.unknowns();
         let mut x = DVector::from_column_slice(x0);
-        let mut ev = self.balance.evaluate(x.as_slice(), omega);
+        let mut ev = self.disc.evaluate(x.as_slice(), omega);
         let mut norm = ev.residual.norm();
         for it in 0..MAX_NEWTON {
             if norm <= self.residual_tol {
@@ -269,12 +290,11 @@ impl Hb {
                     force_n: ev.force_n,
                 });
             }
-            let jx = ev.jacobian.columns(0, m).into_owned();
-            let dx = jx.lu().solve(&(-&ev.residual))?;
+            let dx = ev.jacobian.solve_x(&(-&ev.residual))?;
             let mut lambda = 1.0;
             loop {
                 let trial = &x + &dx * lambda;
-                let tev = self.balance.evaluate(trial.as_slice(), omega);
+                let tev = self.disc.evaluate(trial.as_slice(), omega);
                 let tnorm = tev.residual.norm();
                 if tnorm < norm || lambda < 1e-4 {
                     x = trial;
@@ -291,31 +311,20 @@ impl Hb {
     /// The first point: the better start of the free and stuck linear solutions, then Newton.
     fn first_point(&mut self) -> Option<Solved> {
         let w = self.omega_start;
-        let mut starts: Vec<(f64, Vec<f64>)> = [false, true]
-            .iter()
-            .map(|&stuck| {
-                let g = self.balance.linear_guess(w, stuck);
-                (self.balance.evaluate(&g, w).residual.norm(), g)
-            })
+        let mut starts: Vec<(f64, Vec<f64>)> = self
+            .disc
+            .guesses(w)
+            .into_iter()
+            .map(|g| (self.disc.evaluate(&g, w).residual.norm(), g))
             .collect();
         starts.sort_by(|a, b| a.0.total_cmp(&b.0));
         starts.iter().find_map(|(_, g)| self.solve_at(g, w))
     }
 
     /// Unit tangent of the curve at `y` in scaled unknowns, oriented like `previous`.
-    fn tangent_at(&self, jacobian: &DMatrix<f64>, previous: &DVector<f64>) -> Option<DVector<f64>> {
-        let m = self.balance.unknowns();
-        // Scaled Jacobian: J·diag(scale).
-        let mut a = DMatrix::zeros(m + 1, m + 1);
-        for c in 0..=m {
-            for r in 0..m {
-                a[(r, c)] = jacobian[(r, c)] * self.scale[c];
-            }
-            a[(m, c)] = previous[c];
-        }
-        let mut rhs = DVector::zeros(m + 1);
-        rhs[m] = 1.0;
-        let t = a.lu().solve(&rhs)?;
+    fn tangent_at(&self, jacobian: &Jacobian, previous: &DVector<f64>) -> Option<DVector<f64>> {
+        let m = self.disc.unknowns();
+        let t = jacobian.solve_bordered(&self.scale, previous, &DVector::zeros(m), 1.0)?;
         let norm = t.norm();
         (norm > 0.0 && norm.is_finite()).then(|| t / norm)
     }
@@ -323,7 +332,7 @@ impl Hb {
     /// Corrector: Newton on R(Y) = 0 and tᵀ(Ỹ − Ỹ_pred) = 0, with backtracking (the stick
     /// laws make R piecewise linear, where full Newton steps can cycle between two sides).
     fn correct(&self, predicted: &DVector<f64>) -> Option<Solved> {
-        let m = self.balance.unknowns();
+        let m = self.disc.unknowns();
         let plane_of = |y: &DVector<f64>| -> f64 {
             (0..=m)
                 .map(|c| self.tangent[c] * (y[c] - predicted[c]) / self.scale[c])
@@ -334,7 +343,7 @@ impl Hb {
                 .sqrt()
         };
         let mut y = predicted.clone();
-        let mut ev = self.balance.evaluate(&y.as_slice()[..m], y[m]);
+        let mut ev = self.disc.evaluate(&y.as_slice()[..m], y[m]);
         let mut plane = plane_of(&y);
         for it in 0..MAX_CORRECTOR {
             if ev.residual.norm() <= self.residual_tol && plane.abs() < 1e-12 {
@@ -344,19 +353,9 @@ impl Hb {
                     force_n: ev.force_n,
                 });
             }
-            let mut a = DMatrix::zeros(m + 1, m + 1);
-            let mut rhs = DVector::zeros(m + 1);
-            for r in 0..m {
-                for c in 0..=m {
-                    a[(r, c)] = ev.jacobian[(r, c)] * self.scale[c];
-                }
-                rhs[r] = -ev.residual[r];
-            }
-            for c in 0..=m {
-                a[(m, c)] = self.tangent[c];
-            }
-            rhs[m] = -plane;
-            let dz = a.lu().solve(&rhs)?;
+            let dz =
+                ev.jacobian
+                    .solve_bordered(&self.scale, &self.tangent, &(-&ev.residual), -plane)?;
             let before = merit(&ev.residual, plane);
             let mut lambda = 1.0;
             loop {
@@ -367,7 +366,7 @@ impl Hb {
                 if !trial.iter().all(|v| v.is_finite()) {
                     return None;
                 }
-                let tev = self.balance.evaluate(&trial.as_slice()[..m], trial[m]);
+                let tev = self.disc.evaluate(&trial.as_slice()[..m], trial[m]);
                 let tplane = plane_of(&trial);
                 if merit(&tev.residual, tplane) < before || lambda < 1e-3 {
                     y = trial;
@@ -383,98 +382,23 @@ impl Hb {
 
     /// Largest blade amplitude of a solution [m].
     fn amplitude(&self, y: &DVector<f64>) -> f64 {
-        let m = self.balance.unknowns();
-        let x = &y.as_slice()[..m];
-        (0..self.balance.dof())
-            .map(|i| {
-                (0..self.balance.harmonic_count())
-                    .map(|k| x[self.balance.index(k, i, 0)].hypot(x[self.balance.index(k, i, 1)]))
-                    .sum::<f64>()
-            })
-            .fold(0.0, f64::max)
+        self.disc.amplitude(&y.as_slice()[..self.disc.unknowns()])
     }
 
     /// The reported point of a solution.
     fn point(&self, s: &Solved) -> HbPoint {
-        let b = &self.balance;
-        let m = b.unknowns();
+        let m = self.disc.unknowns();
         let x = &s.y.as_slice()[..m];
-        let omega = s.y[m];
-        let n = b.dof();
-        // Max |·| over the period on the balance's samples, refined between them by the vertex
-        // of the parabola through the largest sample and its neighbours.
-        let y: Vec<Vec<f64>> = (0..n).map(|i| b.synthesise(x, i)).collect();
-        let amp_m: Vec<f64> = y.iter().map(|yi| periodic_peak(yi)).collect();
-        let arel_m: Vec<f64> = self
-            .system
-            .contacts
-            .iter()
-            .map(|c| {
-                let u: Vec<f64> = y[c.a].iter().zip(&y[c.b]).map(|(p, q)| p - q).collect();
-                periodic_peak(&u)
-            })
-            .collect();
-        let phase_deg: Vec<f64> = (0..n)
-            .map(|i| {
-                let (a1, b1) = (x[b.index(0, i, 0)], x[b.index(0, i, 1)]);
-                if a1 == 0.0 && b1 == 0.0 {
-                    0.0
-                } else {
-                    (-b1).atan2(a1).to_degrees()
-                }
-            })
-            .collect();
-        // The convergence indicator: per body, the highest harmonic's share of Σ h²(a² + b²)
-        // (the kinetic energy of the harmonics); the largest over the bodies, so that a light
-        // friction element's sharp motion is not hidden behind the blades' near-sine one.
-        let energy = |k: usize, i: usize| -> f64 {
-            let h = (2 * k + 1) as f64;
-            h * h * (x[b.index(k, i, 0)].powi(2) + x[b.index(k, i, 1)].powi(2))
-        };
-        let top = (0..n)
-            .map(|i| {
-                let total: f64 = (0..b.harmonic_count()).map(|k| energy(k, i)).sum();
-                if total > 0.0 {
-                    energy(b.harmonic_count() - 1, i) / total
-                } else {
-                    0.0
-                }
-            })
-            .fold(0.0, f64::max);
-        let (stable, multiplier) = if self.settings.stability {
-            // Hill's method where the friction is smooth; the monodromy of the event-driven
-            // integrator where contacts stick.
-            let mu = if self.balance.has_stick() {
-                stability::largest_multiplier(&self.system, &self.balance, x, omega, self.dt_s)
-            } else {
-                hill::largest_multiplier(
-                    &self.system,
-                    &self.balance,
-                    x,
-                    omega,
-                    self.settings.harmonics,
-                )
-            };
-            match mu {
-                Some(mu) => (Some(mu <= 1.0 + stability::MULTIPLIER_TOLERANCE), mu),
-                None => (None, f64::NAN),
-            }
-        } else {
-            (None, f64::NAN)
-        };
+        let d = self
+            .disc
+            .describe(x, s.y[m], &s.force_n, &self.settings, self.dt_s);
         HbPoint {
-            point: PeriodPoint {
-                f_hz: omega / TAU,
-                t_s: 0.0,
-                amp_m,
-                arel_m,
-                phase_deg,
-            },
-            stable,
-            multiplier,
-            top_harmonic_share: top,
+            point: d.point,
+            stable: d.stable,
+            multiplier: d.multiplier,
+            top_harmonic_share: d.top_harmonic_share,
             iterations: s.iterations,
-            energy_j: b.energy_per_period(x, omega, &s.force_n),
+            energy_j: d.energy_j,
             coefficients: x.to_vec(),
         }
     }
@@ -482,14 +406,14 @@ impl Hb {
     fn stopped(&mut self, why: &str) -> SimError {
         self.failed = true;
         SimError::Stopped {
-            f_hz: self.y[self.balance.unknowns()] / TAU,
+            f_hz: self.y[self.disc.unknowns()] / TAU,
             why: why.into(),
         }
     }
 
     /// One continuation step: the next point, or `None` at the end of the band.
     fn next_point(&mut self) -> Result<Option<HbPoint>, SimError> {
-        let m = self.balance.unknowns();
+        let m = self.disc.unknowns();
         if !self.started {
             self.started = true;
             let Some(s) = self.first_point() else {
@@ -503,7 +427,7 @@ impl Hb {
                 self.finished = true;
                 return Ok(Some(self.point(&s)));
             }
-            let ev = self.balance.evaluate(&self.y.as_slice()[..m], self.y[m]);
+            let ev = self.disc.evaluate(&self.y.as_slice()[..m], self.y[m]);
             let mut seed = DVector::zeros(m + 1);
             seed[m] = self.direction();
             match self.tangent_at(&ev.jacobian, &seed) {
@@ -531,7 +455,7 @@ impl Hb {
                 self.step *= 0.5;
                 continue;
             };
-            let ev = self.balance.evaluate(&s.y.as_slice()[..m], s.y[m]);
+            let ev = self.disc.evaluate(&s.y.as_slice()[..m], s.y[m]);
             let Some(t_new) = self.tangent_at(&ev.jacobian, &self.tangent) else {
                 self.step *= 0.5;
                 continue;
@@ -612,7 +536,7 @@ impl Study for Hb {
         if self.finished || self.omega_end == self.omega_start {
             return if self.finished { 1.0 } else { 0.0 };
         }
-        let m = self.balance.unknowns();
+        let m = self.disc.unknowns();
         ((self.y[m] - self.omega_start) / (self.omega_end - self.omega_start)).clamp(0.0, 1.0)
     }
 
@@ -621,7 +545,7 @@ impl Study for Hb {
     }
 
     fn frequency_hz(&self) -> Option<f64> {
-        Some(self.y[self.balance.unknowns()] / TAU)
+        Some(self.y[self.disc.unknowns()] / TAU)
     }
 }
 

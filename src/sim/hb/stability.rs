@@ -16,6 +16,7 @@ use crate::model::system::System;
 use crate::sim::dynamics::{Layout, State};
 use crate::sim::integrator::Integrator;
 use crate::sim::shape::BySize;
+use crate::sim::wide::{WideIntegrator, WideState};
 
 /// The largest number of bodies of a compiled layout.
 const MAX_BODIES: usize = 3;
@@ -111,4 +112,131 @@ fn monodromy<const N: usize, const C: usize, L: Layout<C>>(
         }
     }
     m
+}
+
+/// The largest Floquet multiplier modulus of a periodic solution of any system (a ring, a
+/// Jenkins couple), from its state at
+/// τ = 0 (`y0` [m], `v0` [m/s] of every body, `jenkins_force_n` [N] of every contact) at Ω,
+/// by finite differences of the run-time sized integrator over one period: on a ring the
+/// whole ring's stability, localised losses of the travelling wave included.
+pub fn wide_largest_multiplier(
+    system: &System,
+    y0: &[f64],
+    v0: &[f64],
+    jenkins_force_n: &[f64],
+    omega: f64,
+    dt_s: f64,
+) -> Option<f64> {
+    let n = y0.len();
+    let period = TAU / omega;
+    let steps = (period / dt_s).ceil().max(16.0) as u64;
+    let h = period / steps as f64;
+    let chirp = Chirp {
+        theta0_rad: 0.0,
+        omega0_rad_s: omega,
+        alpha_rad_s2: 0.0,
+        t0_s: 0.0,
+    };
+    let scale = y0
+        .iter()
+        .map(|v| v.abs())
+        .chain(v0.iter().map(|v| v.abs() / omega))
+        .fold(0.0, f64::max)
+        .max(1e-9);
+    let vmax = v0.iter().fold(0.0, |a: f64, x| a.max(x.abs())).max(1e-12);
+    let may_stick: Vec<bool> = system
+        .contacts
+        .iter()
+        .map(|c| (v0[c.a] - v0[c.b]).abs() <= 1e-6 * vmax)
+        .collect();
+    let run = |k: usize, d: f64| -> Vec<f64> {
+        let mut s = WideState {
+            y: y0.to_vec(),
+            v: v0.to_vec(),
+        };
+        if k < n {
+            s.y[k] += d;
+        } else {
+            s.v[k - n] += d * omega;
+        }
+        let mut it = WideIntegrator::from_state(system, h, chirp, s, &may_stick, jenkins_force_n)
+            .without_audit();
+        for _ in 0..steps {
+            it.step();
+        }
+        let st = it.state();
+        st.y.iter()
+            .copied()
+            .chain(st.v.iter().map(|v| v / omega))
+            .collect()
+    };
+    // Central differences of 1e-3 of the motion, as for the couples.
+    let d = 1e-3 * scale;
+    let mut m = DMatrix::zeros(2 * n, 2 * n);
+    for k in 0..2 * n {
+        let (plus, minus) = (run(k, d), run(k, -d));
+        for r in 0..2 * n {
+            m[(r, k)] = (plus[r] - minus[r]) / (2.0 * d);
+        }
+    }
+    spectral_radius(m)
+}
+
+/// The spectral radius of `m` by Gelfand's formula ρ = lim ‖Mᵏ‖^{1/k}, with k = 2²⁴ reached by
+/// 24 normalised squarings. A ring's monodromy has many equal multipliers (each nodal
+/// diameter's pair), where the Schur iteration need not converge; the squarings do, for any
+/// spectrum, to a relative ~1e-6 per Jordan block size (far below the stability tolerance).
+pub fn spectral_radius(mut m: DMatrix<f64>) -> Option<f64> {
+    const SQUARINGS: i32 = 24;
+    let mut log_scale = 0.0;
+    let c = m.amax();
+    if c == 0.0 {
+        return Some(0.0);
+    }
+    m /= c;
+    log_scale += c.ln();
+    for _ in 0..SQUARINGS {
+        m = &m * &m;
+        let c = m.amax();
+        if c == 0.0 || !c.is_finite() {
+            return (c == 0.0).then_some(0.0);
+        }
+        m /= c;
+        log_scale = 2.0 * log_scale + c.ln();
+    }
+    let mu = (log_scale / 2f64.powi(SQUARINGS)).exp();
+    mu.is_finite().then_some(mu)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_spectral_radius_matches_the_eigenvalues_also_for_repeated_ones() {
+        // A rotation by 0.3 rad scaled by 0.998 (a complex pair), a Jordan block at 0.97 and a
+        // repeated real 0.5.
+        let (c, s) = (0.998 * 0.3f64.cos(), 0.998 * 0.3f64.sin());
+        let m = DMatrix::from_row_slice(
+            5,
+            5,
+            &[
+                c, -s, 0.0, 0.0, 0.0, s, c, 0.0, 0.0, 0.0, 0.0, 0.0, 0.97, 1.0, 0.0, 0.0, 0.0, 0.0,
+                0.97, 0.0, 0.0, 0.0, 0.0, 0.0, 0.5,
+            ],
+        );
+        // A similarity transform hides the structure.
+        let t = DMatrix::from_fn(5, 5, |i, j| {
+            if i == j {
+                2.0
+            } else {
+                0.1 * (i + 2 * j) as f64
+            }
+        });
+        let a = &t * m * t.clone().try_inverse().unwrap();
+        let rho = spectral_radius(a).unwrap();
+        assert!((rho - 0.998).abs() < 1e-6, "{rho}");
+        let grow = DMatrix::from_diagonal_element(3, 3, 1.002);
+        assert!((spectral_radius(grow).unwrap() - 1.002).abs() < 1e-12);
+    }
 }

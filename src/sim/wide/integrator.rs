@@ -181,6 +181,52 @@ impl WideIntegrator {
         it
     }
 
+    /// An integrator started at `state` at t = 0 (excitation phase `chirp`): rigid contacts
+    /// in `may_stick` stick where the forces allow (their bodies taking a common velocity),
+    /// the others slip in the sense of their relative velocity; a Jenkins contact whose force
+    /// `jenkins_force_n` [N] lies inside ±Ft is stuck with the anchor that gives that force.
+    pub fn from_state(
+        system: &System,
+        h: f64,
+        chirp: Chirp,
+        state: WideState,
+        may_stick: &[bool],
+        jenkins_force_n: &[f64],
+    ) -> Self {
+        let mut it = WideIntegrator::new(system, h, chirp);
+        let c = it.dynamics.contacts();
+        it.state = state;
+        match it.dynamics.kind {
+            ContactKind::Smooth => {}
+            ContactKind::Rigid => {
+                let slip: Vec<ContactState> = (0..c)
+                    .map(|k| ContactState::Slip(sign(it.dynamics.relative_velocity(&it.state, k))))
+                    .collect();
+                it.set_modes(slip);
+                let f = it.forces_exact(it.time_s());
+                let mut s = it.state.clone();
+                it.decide_modes(&mut s, &f, may_stick);
+                it.state = s;
+            }
+            ContactKind::Jenkins(kt) => {
+                let mut modes = Vec::with_capacity(c);
+                for k in 0..c {
+                    let g = jenkins_force_n.get(k).copied().unwrap_or(0.0);
+                    let u = it.dynamics.relative_displacement(&it.state, k);
+                    if g.abs() < it.dynamics.ft[k] {
+                        it.modes.anchor[k] = u - g / kt;
+                        modes.push(ContactState::Stick);
+                    } else {
+                        modes.push(ContactState::Slip(sign(g)));
+                    }
+                }
+                it.set_modes(modes);
+            }
+        }
+        it.work = [0.0; 3];
+        it
+    }
+
     /// The same integrator without the energy audit.
     pub fn without_audit(mut self) -> Self {
         self.audit = false;

@@ -1,0 +1,287 @@
+//! Alternating frequency–time (AFT) on one period: the odd harmonics h = 1, 3, …, H sampled at
+//! N evenly spaced instants τ_j = 2πj/N, and the weighted sums the friction terms' Jacobians
+//! need, from the spectrum of a weight by product-to-sum identities. Shared by the couple's
+//! [`super::balance`] and the ring's [`super::ring`].
+//!
+//! Signals with only odd harmonics are odd over half a period, x(τ + π) = −x(τ); weights (a
+//! friction slope, a stuck-sample indicator) are even there, w(τ + π) = w(τ). The sums use it.
+
+use std::f64::consts::TAU;
+
+use crate::model::params::ParamError;
+
+/// Sample tables of the odd harmonics 1 … H on N samples per period.
+#[derive(Debug, Clone)]
+pub struct Aft {
+    /// The harmonics h_k = 2k + 1.
+    harmonics: Vec<f64>,
+    samples: usize,
+    /// cos(h_k τ_j) and sin(h_k τ_j), k-major: [k·N + j].
+    cos_t: Vec<f64>,
+    sin_t: Vec<f64>,
+    /// cos(q τ_j) and sin(q τ_j) for every q = 0 … 2H (for the product-to-sum identities),
+    /// q-major.
+    cos_q: Vec<f64>,
+    sin_q: Vec<f64>,
+}
+
+impl Aft {
+    /// Tables for odd harmonics up to `harmonics` (odd) on `samples` per period (even, at
+    /// least 2H + 2, so that products of the highest harmonic stay below Nyquist).
+    pub fn new(harmonics: usize, samples: usize) -> Result<Self, ParamError> {
+        if harmonics.is_multiple_of(2) {
+            return Err(ParamError::BadValue {
+                key: "harmonics".into(),
+                value: harmonics.to_string(),
+                allowed: "an odd number of harmonics H >= 1 (odd harmonics 1, 3, ..., H)".into(),
+            });
+        }
+        // An even count puts τ + π on the grid (half-wave symmetry).
+        if samples < 2 * harmonics + 2 || !samples.is_multiple_of(2) {
+            return Err(ParamError::BadValue {
+                key: "samples".into(),
+                value: samples.to_string(),
+                allowed: format!(
+                    "an even number of at least 2 H + 2 = {} samples per period for H = {harmonics}",
+                    2 * harmonics + 2
+                ),
+            });
+        }
+        let harmonics_h: Vec<f64> = (0..harmonics.div_ceil(2))
+            .map(|k| (2 * k + 1) as f64)
+            .collect();
+        let mut cos_t = Vec::with_capacity(harmonics_h.len() * samples);
+        let mut sin_t = Vec::with_capacity(harmonics_h.len() * samples);
+        for &h in &harmonics_h {
+            for j in 0..samples {
+                let (s, c) = (h * TAU * j as f64 / samples as f64).sin_cos();
+                cos_t.push(c);
+                sin_t.push(s);
+            }
+        }
+        let (mut cos_q, mut sin_q) = (Vec::new(), Vec::new());
+        for q in 0..=2 * harmonics {
+            for j in 0..samples {
+                let (s, c) = (q as f64 * TAU * j as f64 / samples as f64).sin_cos();
+                cos_q.push(c);
+                sin_q.push(s);
+            }
+        }
+        Ok(Aft {
+            harmonics: harmonics_h,
+            samples,
+            cos_t,
+            sin_t,
+            cos_q,
+            sin_q,
+        })
+    }
+
+    /// The harmonics 1, 3, …, H.
+    pub fn harmonics(&self) -> &[f64] {
+        &self.harmonics
+    }
+
+    /// Number of harmonics kept.
+    pub fn count(&self) -> usize {
+        self.harmonics.len()
+    }
+
+    /// Samples per period.
+    pub fn samples(&self) -> usize {
+        self.samples
+    }
+
+    /// cos(h_k τ_j) for every sample j.
+    #[inline]
+    pub fn cos(&self, k: usize) -> &[f64] {
+        &self.cos_t[k * self.samples..(k + 1) * self.samples]
+    }
+
+    /// sin(h_k τ_j) for every sample j.
+    #[inline]
+    pub fn sin(&self, k: usize) -> &[f64] {
+        &self.sin_t[k * self.samples..(k + 1) * self.samples]
+    }
+
+    /// The signal Σ_k c[2k] cos h_k τ + c[2k+1] sin h_k τ on every sample.
+    pub fn synthesise(&self, c: &[f64]) -> Vec<f64> {
+        let mut y = vec![0.0; self.samples];
+        for k in 0..self.count() {
+            let (a, b) = (c[2 * k], c[2 * k + 1]);
+            for ((yj, co), si) in y.iter_mut().zip(self.cos(k)).zip(self.sin(k)) {
+                *yj += a * co + b * si;
+            }
+        }
+        y
+    }
+
+    /// The time derivative dy/dt at Ω of the signal of coefficients `c` (layout of
+    /// [`Aft::synthesise`]) on every sample, computed on the first half period and mirrored.
+    pub fn velocity(&self, c: &[f64], omega: f64) -> Vec<f64> {
+        let ns = self.samples;
+        let hs = ns / 2;
+        let mut v = vec![0.0; ns];
+        for (k, &h) in self.harmonics.iter().enumerate() {
+            let (wa, wb) = (-omega * h * c[2 * k], omega * h * c[2 * k + 1]);
+            let (co, si) = (self.cos(k), self.sin(k));
+            for j in 0..hs {
+                v[j] += wa * si[j] + wb * co[j];
+            }
+        }
+        for j in 0..hs {
+            v[hs + j] = -v[j];
+        }
+        v
+    }
+
+    /// The harmonics (cos, sin per harmonic, as 2k + cs) of an odd signal on the samples.
+    pub fn harmonics_of(&self, g: &[f64]) -> Vec<f64> {
+        let hs = self.samples / 2;
+        // Both halves of the period contribute alike.
+        let scale = 4.0 / self.samples as f64;
+        let mut out = vec![0.0; 2 * self.count()];
+        for k in 0..self.count() {
+            let (co, si) = (self.cos(k), self.sin(k));
+            let (mut a, mut b) = (0.0, 0.0);
+            for j in 0..hs {
+                a += co[j] * g[j];
+                b += si[j] * g[j];
+            }
+            out[2 * k] = scale * a;
+            out[2 * k + 1] = scale * b;
+        }
+        out
+    }
+
+    /// A spectrum of zeros (a weight that vanishes everywhere).
+    pub fn zero_spectrum(&self) -> (Vec<f64>, Vec<f64>) {
+        let nq = self.cos_q.len() / self.samples;
+        (vec![0.0; nq], vec![0.0; nq])
+    }
+
+    /// Σ_j w_j cos(q τ_j) and Σ_j w_j sin(q τ_j) for q = 0 … 2H of a weight even over half a
+    /// period. Only even q enter the products of two odd harmonics (their sums and differences
+    /// are even), so the odd ones are left at zero.
+    pub fn spectrum(&self, w: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let ns = self.samples;
+        let nq = self.cos_q.len() / ns;
+        let mut cw = vec![0.0; nq];
+        let mut sw = vec![0.0; nq];
+        for q in (0..nq).step_by(2) {
+            let (co, si) = (
+                &self.cos_q[q * ns..(q + 1) * ns],
+                &self.sin_q[q * ns..(q + 1) * ns],
+            );
+            // The weights repeat every half period, as do even orders: one half, twice.
+            let (mut a, mut b) = (0.0, 0.0);
+            for j in 0..ns / 2 {
+                a += w[j] * co[j];
+                b += w[j] * si[j];
+            }
+            cw[q] = 2.0 * a;
+            sw[q] = 2.0 * b;
+        }
+        (cw, sw)
+    }
+
+    /// [`Aft::spectrum`] of 0/1 weights (the stuck samples), run by run: over a run of
+    /// consecutive samples j0 … j0 + L − 1 the sum of e^{iqτ_j} is the geometric series
+    /// e^{iqτ_j0}·(1 − e^{iqθL})/(1 − e^{iqθ}), θ = 2π/N, so the cost goes with the number of
+    /// stick–slip switches instead of the samples.
+    pub fn indicator_spectrum(&self, w: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let ns = self.samples;
+        let hs = ns / 2;
+        let nq = self.cos_q.len() / ns;
+        let mut cw = vec![0.0; nq];
+        let mut sw = vec![0.0; nq];
+        let mut j = 0;
+        while j < hs {
+            if w[j] == 0.0 {
+                j += 1;
+                continue;
+            }
+            let j0 = j;
+            while j < hs && w[j] != 0.0 {
+                j += 1;
+            }
+            let len = j - j0;
+            cw[0] += 2.0 * len as f64;
+            for q in (2..nq).step_by(2) {
+                let row = q * ns;
+                // e^{iqθ j0}, e^{iqθ L} and e^{iqθ} from the tables (L < N).
+                let (c0, s0) = (self.cos_q[row + j0], self.sin_q[row + j0]);
+                let (cl, sl) = (self.cos_q[row + len], self.sin_q[row + len]);
+                let (c1, s1) = (self.cos_q[row + 1], self.sin_q[row + 1]);
+                // (1 − e^{iqθL}) / (1 − e^{iqθ})
+                let (nr, ni) = (1.0 - cl, -sl);
+                let (dr, di) = (1.0 - c1, -s1);
+                let d2 = dr * dr + di * di;
+                let (qr, qi) = ((nr * dr + ni * di) / d2, (ni * dr - nr * di) / d2);
+                cw[q] += 2.0 * (c0 * qr - s0 * qi);
+                sw[q] += 2.0 * (c0 * qi + s0 * qr);
+            }
+        }
+        (cw, sw)
+    }
+
+    /// The four weighted products Σ_j w_j f_k(τ_j) f_l(τ_j) of harmonics k and l (f = cos or
+    /// sin), from the weights' spectrum by the product-to-sum identities: (cc, cs, sc, ss).
+    pub fn products(&self, cw: &[f64], sw: &[f64], k: usize, l: usize) -> [f64; 4] {
+        let (hk, hl) = (2 * k + 1, 2 * l + 1);
+        let sum = hk + hl;
+        let (diff, sign) = if hk >= hl {
+            (hk - hl, 1.0)
+        } else {
+            (hl - hk, -1.0)
+        };
+        // sin((hk − hl)τ) = sign · sin(diff τ).
+        [
+            0.5 * (cw[diff] + cw[sum]),
+            0.5 * (sw[sum] - sign * sw[diff]),
+            0.5 * (sw[sum] + sign * sw[diff]),
+            0.5 * (cw[diff] - cw[sum]),
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_run_by_run_spectrum_of_stuck_samples_is_the_sample_sum() {
+        let a = Aft::new(7, 64).unwrap();
+        // Runs touching the first and the last sample of the half period, and single samples.
+        let pattern = |j: usize| [0..3, 7..8, 12..20, 29..32].iter().any(|r| r.contains(&j));
+        let w: Vec<f64> = (0..64)
+            .map(|j| f64::from(u8::from(pattern(j % 32))))
+            .collect();
+        let (c1, s1) = a.spectrum(&w);
+        let (c2, s2) = a.indicator_spectrum(&w);
+        for q in 0..c1.len() {
+            assert!(
+                (c1[q] - c2[q]).abs() < 1e-12,
+                "cos q = {q}: {} vs {}",
+                c1[q],
+                c2[q]
+            );
+            assert!(
+                (s1[q] - s2[q]).abs() < 1e-12,
+                "sin q = {q}: {} vs {}",
+                s1[q],
+                s2[q]
+            );
+        }
+    }
+
+    #[test]
+    fn harmonics_of_a_synthesised_signal_are_its_coefficients() {
+        let a = Aft::new(5, 32).unwrap();
+        let c = [0.3, -0.2, 0.05, 0.11, -0.07, 0.02];
+        let back = a.harmonics_of(&a.synthesise(&c));
+        for (x, y) in c.iter().zip(&back) {
+            assert!((x - y).abs() < 1e-14, "{x} vs {y}");
+        }
+    }
+}

@@ -1,0 +1,377 @@
+//! Harmonic balance on rings checked against independent truth: the tuned linear ring's
+//! closed form and a mistuned ring's complex linear solve, the cyclic reduction against the full
+//! ring (every law, both couplings), both against the time-domain steady state, the Jenkins
+//! describing function at H = 1 against its closed form, and the energy per period.
+
+use std::f64::consts::{PI, TAU};
+
+use blade_couple::model::samples::ring_engine_order_amplitude_m;
+use blade_couple::model::{Params, topology};
+use blade_couple::sim::hb::{Hb, HbPoint, HbSettings};
+use blade_couple::sim::{Steady, SteadyPoint};
+
+fn ring(pairs: &[(&str, &str)]) -> Params {
+    let mut p = Params::default();
+    p.set("model", "ring").unwrap();
+    for (k, v) in pairs {
+        p.set(k, v).unwrap_or_else(|e| panic!("{k} = {v}: {e}"));
+    }
+    p.validate().unwrap();
+    p
+}
+
+fn with(p: &Params, pairs: &[(&str, &str)]) -> Params {
+    let mut q = p.clone();
+    for (k, v) in pairs {
+        q.set(k, v).unwrap();
+    }
+    q
+}
+
+fn curve(p: &Params) -> Vec<HbPoint> {
+    Hb::new(p, HbSettings::of(p))
+        .unwrap()
+        .map(|r| r.unwrap())
+        .collect()
+}
+
+/// The HB point at one frequency.
+fn at(p: &Params, f_hz: f64) -> HbPoint {
+    let q = with(
+        p,
+        &[("f_start", &f_hz.to_string()), ("f_end", &f_hz.to_string())],
+    );
+    let mut pts = curve(&q);
+    assert_eq!(pts.len(), 1);
+    pts.remove(0)
+}
+
+#[test]
+fn tuned_linear_ring_matches_the_closed_form_cyclic_and_full() {
+    for (eo, kc) in [(0u64, 500.0), (5, 500.0), (12, 2000.0), (17, 300.0)] {
+        for reduction in ["cyclic", "full"] {
+            let p = ring(&[
+                ("blades", "24"),
+                ("eo", &eo.to_string()),
+                ("kc", &kc.to_string()),
+                ("ft", "0"),
+                ("reduction", reduction),
+                ("f_start", "110"),
+                ("f_end", "118"),
+            ]);
+            let pts = curve(&p);
+            assert!(pts.len() >= 5, "eo {eo} {reduction}: {} points", pts.len());
+            for q in &pts {
+                let exact =
+                    ring_engine_order_amplitude_m((0.2, 1e5, 0.1, kc), 1.0, (eo, 24), q.point.f_hz);
+                for (j, a) in q.point.amp_m.iter().enumerate() {
+                    assert!(
+                        (a / exact - 1.0).abs() < 1e-9,
+                        "eo {eo} {reduction} blade {} at {} Hz: {a:e} vs {exact:e}",
+                        j + 1,
+                        q.point.f_hz
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn mistuned_linear_ring_matches_the_complex_linear_solve() {
+    use nalgebra::{Complex, DMatrix, DVector};
+    let p = ring(&[
+        ("blades", "9"),
+        ("eo", "2"),
+        ("kc", "1500"),
+        ("ft", "0"),
+        ("b1", "2"),
+        ("mistuning", "0.03"),
+        ("seed", "5"),
+        ("f_start", "108"),
+        ("f_end", "118"),
+    ]);
+    let sys = topology::build(&p);
+    let (m, d, k) = sys.linear_matrices();
+    let n = sys.dof();
+    let pts = curve(&p);
+    assert!(pts.len() > 10);
+    for q in &pts {
+        let w = TAU * q.point.f_hz;
+        let a = DMatrix::from_fn(n, n, |i, j| {
+            Complex::new(k[(i, j)] - w * w * m[(i, j)], w * d[(i, j)])
+        });
+        let f = DVector::from_fn(n, |i, _| {
+            let (c, s) = sys.forcing[i].cos_sin_delay();
+            Complex::new(c, -s)
+        });
+        let y = a.lu().solve(&f).unwrap();
+        for j in 0..n {
+            let (got, exact) = (q.point.amp_m[j], y[j].norm());
+            assert!(
+                (got / exact - 1.0).abs() < 1e-9,
+                "blade {} at {} Hz: {got:e} vs {exact:e}",
+                j + 1,
+                q.point.f_hz
+            );
+        }
+    }
+}
+
+/// Tuned nonlinear rings of every kind of gap friction, on both couplings.
+fn nonlinear_rings() -> Vec<(&'static str, Params)> {
+    let base = [
+        ("blades", "8"),
+        ("eo", "3"),
+        ("kc", "400"),
+        ("f_start", "111"),
+        ("f_end", "118"),
+    ];
+    let mut out = Vec::new();
+    for coupling in ["shroud", "element"] {
+        for (name, law) in [
+            ("tanh", &[("law", "tanh"), ("vr", "0.02")][..]),
+            ("coulomb", &[("law", "coulomb")][..]),
+            (
+                "modified+rise",
+                &[("law", "modified"), ("vr", "0"), ("rise", "1")][..],
+            ),
+            ("jenkins", &[("law", "jenkins"), ("kt", "3000")][..]),
+        ] {
+            let mut pairs: Vec<(&str, &str)> = base.to_vec();
+            pairs.extend_from_slice(law);
+            pairs.push(("coupling", coupling));
+            let label: &'static str = Box::leak(format!("{coupling} {name}").into_boxed_str());
+            out.push((label, ring(&pairs)));
+        }
+    }
+    out
+}
+
+#[test]
+fn the_cyclic_reduction_is_the_full_ring_for_every_law() {
+    for (label, p) in nonlinear_rings() {
+        let full = with(&p, &[("reduction", "full")]);
+        for f in [112.0, 113.3, 115.0] {
+            let (c, r) = (at(&p, f), at(&full, f));
+            assert_eq!(c.point.amp_m.len(), r.point.amp_m.len());
+            for (j, (a, b)) in c.point.amp_m.iter().zip(&r.point.amp_m).enumerate() {
+                assert!(
+                    (a / b - 1.0).abs() < 1e-7,
+                    "{label} at {f} Hz, body {}: cyclic {a:e} vs full {b:e}",
+                    j + 1
+                );
+            }
+            for (a, b) in c.point.arel_m.iter().zip(&r.point.arel_m) {
+                assert!(
+                    (a / b - 1.0).abs() < 1e-6,
+                    "{label} at {f} Hz: gap {a:e} vs {b:e}"
+                );
+            }
+            // Every blade of the tuned travelling wave alike.
+            let blades = &c.point.amp_m[..8];
+            assert!(
+                blades.iter().all(|a| (a / blades[0] - 1.0).abs() < 1e-9),
+                "{label}"
+            );
+        }
+    }
+}
+
+#[test]
+fn ring_hb_matches_the_time_domain_steady_state() {
+    for (label, p) in nonlinear_rings() {
+        let q = with(
+            &p,
+            &[
+                ("f_start", "112.6"),
+                ("f_end", "114.2"),
+                ("f_step", "1.6"),
+                ("max_periods", "6000"),
+            ],
+        );
+        let steady: Vec<SteadyPoint> = Steady::new(&q).unwrap().map(|r| r.unwrap()).collect();
+        assert_eq!(steady.len(), 2);
+        // The lightly damped 8-blade ring often keeps a slow beat of relative size above the
+        // settling tolerance 1e-5 for all 6000 periods; its last period is compared. H = 7
+        // holds the shroud rings to 0.5 %; the friction element converges slowly in H (as in
+        // the element couple): 1.5 % at H = 7, moving onto the integration as H grows.
+        let bound = if label.starts_with("shroud") {
+            5e-3
+        } else {
+            1.5e-2
+        };
+        for s in &steady {
+            let h = at(&p, s.point.f_hz);
+            for j in 0..8 {
+                let (a, b) = (h.point.amp_m[j], s.point.amp_m[j]);
+                assert!(
+                    (a / b - 1.0).abs() < bound,
+                    "{label} at {} Hz, blade {}: HB {a:e} vs steady {b:e}",
+                    s.point.f_hz,
+                    j + 1
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_element_ring_converges_in_h_onto_the_integration() {
+    let (_, p) = nonlinear_rings()
+        .into_iter()
+        .find(|(l, _)| *l == "element coulomb")
+        .unwrap();
+    let q = with(
+        &p,
+        &[
+            ("f_start", "114.2"),
+            ("f_end", "114.2"),
+            ("max_periods", "6000"),
+        ],
+    );
+    let s = Steady::new(&q).unwrap().map(|r| r.unwrap()).next().unwrap();
+    let err = |h: &str| {
+        let a = at(&with(&p, &[("harmonics", h), ("samples", "4096")]), 114.2)
+            .point
+            .amp_m[0];
+        (a / s.point.amp_m[0] - 1.0).abs()
+    };
+    let (e7, e15, e31) = (err("7"), err("15"), err("31"));
+    assert!(
+        e15 < e7 && e31 < e15,
+        "H = 7, 15, 31: {e7:e}, {e15:e}, {e31:e}"
+    );
+}
+
+#[test]
+fn ring_hb_balances_the_energy_per_period() {
+    for (label, p) in nonlinear_rings() {
+        for reduction in ["cyclic", "full"] {
+            let q = at(&with(&p, &[("reduction", reduction)]), 113.5);
+            let [input, viscous, friction] = q.energy_j;
+            assert!(input > 0.0 && friction >= 0.0, "{label}");
+            assert!(
+                (input - viscous - friction).abs() < 1e-6 * input,
+                "{label} {reduction}: in {input:e}, viscous {viscous:e}, friction {friction:e}"
+            );
+        }
+    }
+}
+
+/// The Jenkins element's one-harmonic describing function under u = A cos τ (Griffin): below
+/// the slip amplitude a = Ft/kt a spring kt; above, with cos ψ = 1 − 2a/A, the in-phase
+/// stiffness (kt/π)(ψ − sin 2ψ / 2) and the energy 4·Ft·(A − a) dissipated per cycle.
+fn jenkins_describing_function(amp: f64, ft: f64, kt: f64) -> (f64, f64) {
+    let a = ft / kt;
+    if amp <= a {
+        return (kt, 0.0);
+    }
+    let psi = (1.0 - 2.0 * a / amp).acos();
+    (
+        kt / PI * (psi - 0.5 * (2.0 * psi).sin()),
+        4.0 * ft * (amp - a),
+    )
+}
+
+#[test]
+fn anti_phase_jenkins_ring_at_one_harmonic_is_the_describing_function_solution() {
+    // σ = π: neighbours in anti-phase, u = 2y per gap, each blade carries two gaps:
+    // (k − mω² + iωb)·Y + 2·N(2|Y|)·2Y = F0, N = k_eq + i·W/(π·(2|Y|)²).
+    let (ft, kt) = (0.3, 2000.0);
+    let p = ring(&[
+        ("blades", "8"),
+        ("eo", "4"),
+        ("law", "jenkins"),
+        ("kt", &kt.to_string()),
+        ("ft", &ft.to_string()),
+        ("harmonics", "1"),
+        ("samples", "4096"),
+        ("f_start", "112"),
+        ("f_end", "128"),
+    ]);
+    let pts = curve(&p);
+    assert!(pts.len() > 10);
+    let mut slipping = 0;
+    for q in &pts {
+        let w = TAU * q.point.f_hz;
+        let (zr, zi) = (1e5 - 0.2 * w * w, w * 0.1);
+        // Fixed point on |Y| by bisection of |Y|·|Z + 4N(2|Y|)| = F0.
+        let mismatch = |y: f64| {
+            let (ke, wd) = jenkins_describing_function(2.0 * y, ft, kt);
+            let ce = wd / (PI * (2.0 * y).powi(2));
+            y * (zr + 4.0 * ke).hypot(zi + 4.0 * ce) - 1.0
+        };
+        let (mut lo, mut hi) = (1e-12_f64, 1.0_f64);
+        for _ in 0..200 {
+            let mid = (lo * hi).sqrt();
+            if mismatch(mid) > 0.0 {
+                hi = mid
+            } else {
+                lo = mid
+            }
+        }
+        let y = (lo * hi).sqrt();
+        if 2.0 * y > ft / kt {
+            slipping += 1;
+        }
+        let got = q.point.amp_m[0];
+        // The sampled march resolves the slip instants to a sample (1/4096 of a period).
+        assert!(
+            (got / y - 1.0).abs() < 1e-3,
+            "at {} Hz: HB {got:e} vs describing function {y:e}",
+            q.point.f_hz
+        );
+    }
+    assert!(slipping > 3, "the band reaches slip: {slipping} points");
+}
+
+#[test]
+fn anti_phase_jenkins_couple_at_one_harmonic_is_the_describing_function_solution() {
+    // ls/lr = 1/2: y2 = −y1, u = 2·y1, one contact: (k − mω² + iωb)·Y + N(2|Y|)·2Y = F0.
+    let (ft, kt) = (0.3, 5000.0);
+    let mut p = Params::default();
+    for (k, v) in [
+        ("law", "jenkins"),
+        ("kt", "5000"),
+        ("ft", "0.3"),
+        ("ls", "1"),
+        ("lr", "2"),
+        ("harmonics", "1"),
+        ("samples", "4096"),
+        ("f_start", "112"),
+        ("f_end", "122"),
+    ] {
+        p.set(k, v).unwrap();
+    }
+    let pts = curve(&p);
+    assert!(pts.len() > 10);
+    let mut slipping = 0;
+    for q in &pts {
+        let w = TAU * q.point.f_hz;
+        let (zr, zi) = (1e5 - 0.2 * w * w, w * 0.1);
+        let mismatch = |y: f64| {
+            let (ke, wd) = jenkins_describing_function(2.0 * y, ft, kt);
+            let ce = wd / (PI * (2.0 * y).powi(2));
+            y * (zr + 2.0 * ke).hypot(zi + 2.0 * ce) - 1.0
+        };
+        let (mut lo, mut hi) = (1e-12_f64, 1.0_f64);
+        for _ in 0..200 {
+            let mid = (lo * hi).sqrt();
+            if mismatch(mid) > 0.0 {
+                hi = mid
+            } else {
+                lo = mid
+            }
+        }
+        let y = (lo * hi).sqrt();
+        slipping += usize::from(2.0 * y > ft / kt);
+        let got = q.point.amp_m[0];
+        assert!(
+            (got / y - 1.0).abs() < 1e-3 && (q.point.amp_m[1] / y - 1.0).abs() < 1e-3,
+            "at {} Hz: HB {got:e} vs describing function {y:e}",
+            q.point.f_hz
+        );
+    }
+    assert!(slipping > 3, "the band reaches slip: {slipping} points");
+}
