@@ -11,7 +11,7 @@ use crate::preset::Preset;
 
 use super::curves::{Curve, Family};
 use super::display::DisplayOptions;
-use super::protocol::{Command, Report, Sample, Tagged};
+use super::protocol::{Command, Report, RingFrame, Sample, Tagged};
 use super::stepping::visible_specs;
 use super::view::ChartView;
 
@@ -116,6 +116,9 @@ pub struct App {
     pub history: VecDeque<Sample>,
     /// Which signals the time history shows.
     pub signal: Signal,
+    /// A ring's wheel as the worker last sent it (per-blade amplitudes and displacements);
+    /// `None` for a couple and until the first frame of a run.
+    pub ring: Option<RingFrame>,
     /// Input mode.
     pub mode: InputMode,
     /// Help overlay open.
@@ -177,6 +180,7 @@ impl App {
             ghost: None,
             history: VecDeque::with_capacity(HISTORY_CAPACITY),
             signal: Signal::Displacement,
+            ring: None,
             mode: InputMode::Normal,
             show_help: false,
             presets,
@@ -305,6 +309,7 @@ impl App {
         self.current = Curve::new(self.params.clone());
         self.steady_note = None;
         self.history.clear();
+        self.ring = None;
         self.frequency_hz = self.params.f_start_hz;
         self.sim_time_s = 0.0;
         self.progress = 0.0;
@@ -355,6 +360,7 @@ impl App {
                 self.current.steady_finished = finished;
             }
             Report::SteadyNote(note) => self.steady_note = Some(note),
+            Report::Ring(frame) => self.ring = Some(frame),
             Report::Finished => {
                 self.run_state = RunState::Finished;
                 self.progress = 1.0;

@@ -96,6 +96,10 @@ pub fn curve_labels(params: &[&Params]) -> Vec<String> {
         if s.key == "ft" && params.iter().any(|p| p.model == Model::Element) {
             continue;
         }
+        // On a ring the ratio is eo/blades: name those.
+        if s.key == "ratio" && params.iter().all(|p| p.model == Model::Ring) {
+            continue;
+        }
         if matches!(s.key, "ft2" | "m3" | "k3") && params.iter().all(|p| p.model == Model::Direct) {
             continue;
         }

@@ -5,10 +5,12 @@ use ratatui::Frame;
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
 
+use crate::model::params::Model;
+
 use super::app::{App, InputMode};
 use super::panels::{
     Footer, HelpOverlay, HistoryChart, ParamPanel, PresetPicker, QuitQuestion, ResponseChart,
-    StatusBar, TooSmall,
+    StatusBar, TooSmall, WheelPanel,
 };
 use super::theme::Theme;
 
@@ -35,10 +37,14 @@ pub fn draw(frame: &mut Frame, app: &App) {
             history: history_area,
             response: response_area,
             footer: footer_area,
-        } = areas(area);
+        } = areas(area, app.params.model);
         frame.render_widget(status, status_area);
         frame.render_widget(ParamPanel::new(app, &theme), panel);
-        frame.render_widget(HistoryChart::new(app, &theme), history_area);
+        if app.params.model == Model::Ring {
+            frame.render_widget(WheelPanel::new(app, &theme), history_area);
+        } else {
+            frame.render_widget(HistoryChart::new(app, &theme), history_area);
+        }
         frame.render_widget(ResponseChart::new(app, &theme), response_area);
         frame.render_widget(Footer::new(app, &theme), footer_area);
         if app.show_help {
@@ -65,7 +71,9 @@ struct Areas {
     footer: Rect,
 }
 
-fn areas(area: Rect) -> Areas {
+/// The upper chart is the time history, or a ring's wheel (which needs more rows on a small
+/// screen: a wave and bars).
+fn areas(area: Rect, model: Model) -> Areas {
     let [status, body, footer] = Layout::vertical([
         Constraint::Length(StatusBar::height(area.width)),
         Constraint::Fill(1),
@@ -76,7 +84,11 @@ fn areas(area: Rect) -> Areas {
     let [panel, right] =
         Layout::horizontal([Constraint::Length(panel_width), Constraint::Fill(1)]).areas(body);
     let [history, response] = Layout::vertical([
-        Constraint::Percentage(if area.height < 30 { 36 } else { 42 }),
+        Constraint::Percentage(match (model, area.height) {
+            (Model::Ring, ..30) => 48,
+            (_, ..30) => 36,
+            _ => 42,
+        }),
         Constraint::Fill(1),
     ])
     .areas(right);
@@ -102,7 +114,7 @@ pub fn frequency_at(app: &App, screen: Rect, column: u16, row: u16) -> Option<f6
         return None;
     }
     let theme = Theme::new(&app.display);
-    let graph = ResponseChart::new(app, &theme).graph(areas(screen).response)?;
+    let graph = ResponseChart::new(app, &theme).graph(areas(screen, app.params.model).response)?;
     let inside = row >= graph.area.y && row < graph.area.bottom();
     inside.then(|| graph.x_at(column)).flatten()
 }

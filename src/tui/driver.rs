@@ -55,7 +55,10 @@ impl SyncDriver {
             }
             let chunk = r.drive(n);
             left -= n as f64 * r.dt_s();
-            for t in r.reports(chunk, None) {
+            let reports = r.reports(chunk, None);
+            // A ring's wheel after every chunk (the worker sends it at most once per frame).
+            let frame = r.ring_frame();
+            for t in reports.into_iter().chain(frame) {
                 app.apply_report(t);
             }
         }

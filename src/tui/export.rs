@@ -14,8 +14,11 @@ use super::curves::{Curve, curve_labels};
 /// continuation order (`study` = hb, with `stable` 1 or 0). The amplitude columns are `run`'s
 /// for the model; when direct-contact and element curves are exported together, the
 /// element's, with the fields direct contact has not (a3, the second contact, phase 3) left
-/// empty.
+/// empty. With a ring among them, the ring's columns instead ([`ring_csv`]).
 pub fn curves_csv(curves: &[&Curve]) -> Vec<u8> {
+    if curves.iter().any(|c| c.params.model == Model::Ring) {
+        return ring_csv(curves);
+    }
     let labels = curve_labels(&curves.iter().map(|c| &c.params).collect::<Vec<_>>());
     let element = curves.iter().any(|c| c.params.model == Model::Element);
     let mut w = csv::Writer::from_writer(Vec::new());
@@ -45,6 +48,49 @@ pub fn curves_csv(curves: &[&Curve]) -> Vec<u8> {
             }
             row.push(stable.map(|s| u8::from(s).to_string()).unwrap_or_default());
             w.write_record(&row).expect("memory");
+        }
+    }
+    w.into_inner().expect("memory")
+}
+
+/// The CSV of curves with a ring among them: what a ring's curve keeps, `f_hz, amax_m`
+/// (the largest blade amplitude) and `arel_max_m` (the largest relative displacement of any
+/// contact), after `curve, label, model, study`, and `stable` last; a couple's curve in the
+/// same file gives the larger of a1, a2 and of its contacts.
+fn ring_csv(curves: &[&Curve]) -> Vec<u8> {
+    let labels = curve_labels(&curves.iter().map(|c| &c.params).collect::<Vec<_>>());
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record([
+        "curve",
+        "label",
+        "model",
+        "study",
+        "f_hz",
+        "amax_m",
+        "arel_max_m",
+        "stable",
+    ])
+    .expect("memory");
+    let e = |x: f64| format!("{x:e}");
+    for (i, (c, label)) in curves.iter().zip(&labels).enumerate() {
+        // A couple's blades are its first two bodies (the element's third is not a blade).
+        let blades = if c.params.model == Model::Ring { 1 } else { 2 };
+        let sweep = c.points.iter().map(|p| (p, "sweep", None));
+        let steady = c.steady.iter().map(|q| (&q.point, "hb", q.stable));
+        for (p, study, stable) in sweep.chain(steady) {
+            let amax = p.amp_m.iter().take(blades).copied().fold(0.0, f64::max);
+            let arel = p.arel_m.iter().copied().fold(0.0, f64::max);
+            w.write_record([
+                (i + 1).to_string(),
+                label.clone(),
+                c.params.model.name().to_string(),
+                study.to_string(),
+                format!("{:.6}", p.f_hz),
+                e(amax),
+                e(arel),
+                stable.map(|s| u8::from(s).to_string()).unwrap_or_default(),
+            ])
+            .expect("memory");
         }
     }
     w.into_inner().expect("memory")
@@ -133,6 +179,42 @@ mod tests {
             lines[1]
         );
         assert!(lines[2].ends_with(",112.000000,1e-3,1e-3,2e-5,5e-4,3e-4,0.000,0.000,0.000,"));
+    }
+
+    #[test]
+    fn a_ring_exports_its_largest_blade() {
+        let mut p = Params::default();
+        p.set("model", "ring").unwrap();
+        let mut ring = Curve::new(p);
+        // A ring's curve keeps the summary of its points: [amax], [arel max].
+        ring.push(PeriodPoint {
+            f_hz: 112.0,
+            t_s: 1.0,
+            amp_m: vec![4e-3],
+            arel_m: vec![6e-4],
+            phase_deg: vec![0.0],
+        });
+        let mut direct = Curve::new(Params::default());
+        direct.push(PeriodPoint {
+            amp_m: vec![1e-3, 2e-3, 9e-3],
+            ..point()
+        });
+        let text = String::from_utf8(curves_csv(&[&direct, &ring])).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(
+            lines[0],
+            "curve,label,model,study,f_hz,amax_m,arel_max_m,stable"
+        );
+        assert!(
+            lines[1].ends_with(",direct,sweep,112.000000,2e-3,5e-4,"),
+            "{}",
+            lines[1]
+        );
+        assert!(
+            lines[2].ends_with(",ring,sweep,112.000000,4e-3,6e-4,"),
+            "{}",
+            lines[2]
+        );
     }
 
     #[test]

@@ -8,7 +8,8 @@
 //! `panels/` styled by `theme`.
 //! [`worker`] owns the engine on its own thread and talks to the UI only through the messages
 //! of [`protocol`]; [`driver`] plays an app synchronously (tests, frames); [`scope`] triggers
-//! the time-history window on the excitation phase. This module owns the terminal: set-up, the
+//! the time-history window on the excitation phase; [`ring`] what a bladed wheel's view shows
+//! (nodal diameter, the max-blade summary, per-blade state). This module owns the terminal: set-up, the
 //! event loop, signals.
 
 pub mod app;
@@ -21,6 +22,7 @@ pub mod export;
 pub mod keys;
 mod panels;
 pub mod protocol;
+pub mod ring;
 pub mod scope;
 pub mod stepping;
 mod theme;

@@ -35,6 +35,22 @@ pub struct SteadyPoint {
     pub stable: Option<bool>,
 }
 
+/// What a ring's wheel looks like now (sent at most about once per frame, since each vector
+/// has one entry per blade).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RingFrame {
+    /// Time of `y_m` [s].
+    pub t_s: f64,
+    /// Frequency of the latest finished period [Hz].
+    pub period_f_hz: f64,
+    /// Each blade's amplitude max |y_j| in the latest finished period [m].
+    pub period_m: Vec<f64>,
+    /// Each blade's largest period amplitude so far in the run [m] (never below `period_m`).
+    pub peak_m: Vec<f64>,
+    /// Each blade's displacement at `t_s` [m].
+    pub y_m: Vec<f64>,
+}
+
 /// UI → worker.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Command {
@@ -62,7 +78,7 @@ pub enum Report {
     Chunk {
         /// Decimated time samples (only the chunk's tail at high speed).
         samples: Vec<Sample>,
-        /// Completed excitation periods.
+        /// Completed excitation periods (of a ring, their [`summary`](super::ring::summary)).
         points: Vec<PeriodPoint>,
         /// Simulated time [s].
         t_s: f64,
@@ -83,6 +99,8 @@ pub enum Report {
     /// A note on the steady-state curve: it could not be computed or stopped early, or how a
     /// law was solved. The sweep is not affected.
     SteadyNote(String),
+    /// A ring's wheel now: per-blade amplitudes and displacements.
+    Ring(RingFrame),
     /// The sweep reached its end frequency.
     Finished,
     /// The parameters were refused or the run diverged.

@@ -44,6 +44,8 @@ fn ring_key(key: &str) -> bool {
 enum StepRule {
     Linear(f64, f64),
     Round,
+    /// Round values, from 0 up to the first one given (and down from it to 0).
+    RoundFromZero(f64),
 }
 
 fn step_rule(key: &str) -> StepRule {
@@ -52,6 +54,8 @@ fn step_rule(key: &str) -> StepRule {
         "f_start" | "f_end" => StepRule::Linear(0.05, 0.5),
         "ft" | "ft1" | "ft2" | "b1" | "b2" | "rise" => StepRule::Linear(0.01, 0.1),
         "vr" | "f0" => StepRule::Linear(0.1, 1.0),
+        "mistuning" => StepRule::Linear(0.005, 0.05),
+        "kc" => StepRule::RoundFromZero(100.0),
         _ => StepRule::Round,
     }
 }
@@ -136,6 +140,11 @@ pub(super) fn stepped(params: &Params, spec: &Spec, steps: i32, coarse: bool) ->
             for _ in 0..steps.unsigned_abs() {
                 new = match step_rule(spec.key) {
                     StepRule::Linear(f, c) => linear_step(new, if coarse { c } else { f }, up),
+                    StepRule::RoundFromZero(first) if new <= 0.0 && up => first,
+                    StepRule::RoundFromZero(first) if new <= first * (1.0 + 1e-9) && !up => 0.0,
+                    StepRule::RoundFromZero(_) if new <= 0.0 => return None,
+                    StepRule::RoundFromZero(_) if coarse => coarse_round_step(new, up),
+                    StepRule::RoundFromZero(_) => fine_round_step(new, up),
                     StepRule::Round if new <= 0.0 => return None,
                     StepRule::Round if coarse => coarse_round_step(new, up),
                     StepRule::Round => fine_round_step(new, up),
@@ -203,6 +212,34 @@ mod tests {
         assert_eq!(format_number(2.5e-4), "2.5e-4");
         assert_eq!(format_number(0.7), "0.7");
         assert_eq!(round_sig(0.1 + 0.2), 0.3);
+    }
+
+    #[test]
+    fn ring_keys_step_up_from_zero() {
+        let mut p = Params::default();
+        p.set("model", "ring").unwrap();
+        let spec = |k: &str| SPECS.iter().find(|s| s.key == k).unwrap();
+        assert_eq!(stepped(&p, spec("kc"), 1, false).as_deref(), Some("100"));
+        assert_eq!(stepped(&p, spec("kc"), -1, false), None, "0 is the bound");
+        p.set("kc", "100").unwrap();
+        assert_eq!(stepped(&p, spec("kc"), 1, false).as_deref(), Some("110"));
+        assert_eq!(stepped(&p, spec("kc"), -1, false).as_deref(), Some("0"));
+        assert_eq!(
+            stepped(&p, spec("mistuning"), 1, false).as_deref(),
+            Some("0.005")
+        );
+        assert_eq!(stepped(&p, spec("eo"), 1, false).as_deref(), Some("2"));
+        assert_eq!(stepped(&p, spec("blades"), 1, true).as_deref(), Some("34"));
+        assert_eq!(
+            stepped(&p, spec("coupling"), 1, false).as_deref(),
+            Some("element")
+        );
+        assert_eq!(stepped(&p, spec("seed"), 1, false).as_deref(), Some("2"));
+        // Every ring key has its row.
+        let rows: Vec<&str> = visible_specs(Model::Ring).iter().map(|s| s.key).collect();
+        for k in ["blades", "eo", "coupling", "kc", "kt", "mistuning", "seed"] {
+            assert!(rows.contains(&k), "{k}");
+        }
     }
 
     #[test]

@@ -7,7 +7,9 @@ use crate::sim::PeriodPoint;
 
 use super::protocol::SCOPE_PERIODS;
 
-/// One response of a curve: a body's amplitude or a contact's relative displacement.
+/// One response of a curve: a body's amplitude or a contact's relative displacement. A ring's
+/// curve keeps one of each ([`summary`](super::ring::summary)): `Body(0)` is its largest
+/// blade amplitude amax, `Relative(0)` the largest relative displacement of any contact.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Response {
     /// Amplitude a_i of body i (0: blade 1, 1: blade 2, 2: the friction element).
@@ -17,9 +19,11 @@ pub enum Response {
 }
 
 impl Response {
-    /// Its name on the charts and in the CSV (without unit): a1, a2, a3, arel, arel1, arel2.
+    /// Its name on the charts and in the CSV (without unit): a1, a2, a3, arel, arel1, arel2;
+    /// on a ring amax and arel (the largest over the blades and the contacts).
     pub fn name(self, model: Model) -> &'static str {
         match (self, model) {
+            (Self::Body(_), Model::Ring) => "amax",
             (Self::Body(0), _) => "a1",
             (Self::Body(1), _) => "a2",
             (Self::Body(_), _) => "a3",
@@ -54,6 +58,7 @@ impl ResponseSet {
     /// The responses of the set for `model` (the element set is empty for direct contact).
     pub fn responses(self, model: Model) -> Vec<Response> {
         match (self, model) {
+            (Self::Blades, Model::Ring) => vec![Response::Body(0)],
             (Self::Blades, _) => vec![Response::Body(0), Response::Body(1)],
             (Self::Element, Model::Element) => vec![Response::Body(2)],
             (Self::Element, Model::Direct | Model::Ring) => Vec::new(),
@@ -72,11 +77,13 @@ impl ResponseSet {
     }
 
     /// What the set is, for the footer.
-    pub fn describe(self) -> &'static str {
-        match self {
-            Self::Blades => "blades a1, a2",
-            Self::Element => "friction element a3",
-            Self::Relative => "relative displacement of the contacts",
+    pub fn describe(self, model: Model) -> &'static str {
+        match (self, model) {
+            (Self::Blades, Model::Ring) => "the largest blade amplitude amax",
+            (Self::Relative, Model::Ring) => "the largest relative displacement of any contact",
+            (Self::Blades, _) => "blades a1, a2",
+            (Self::Element, _) => "friction element a3",
+            (Self::Relative, _) => "relative displacement of the contacts",
         }
     }
 }
@@ -264,5 +271,12 @@ mod tests {
             ResponseSet::Element
         );
         assert_eq!(Response::Relative(0).name(Model::Direct), "arel");
+        // A ring draws its largest blade only, and skips the element set.
+        assert_eq!(
+            ResponseSet::Blades.responses(Model::Ring),
+            [Response::Body(0)]
+        );
+        assert_eq!(Response::Body(0).name(Model::Ring), "amax");
+        assert_eq!(ResponseSet::Blades.next(Model::Ring), ResponseSet::Relative);
     }
 }

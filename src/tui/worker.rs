@@ -12,11 +12,12 @@ use std::thread::{self, JoinHandle};
 use std::time::{Duration, Instant};
 
 use crate::model::friction::Law;
-use crate::model::params::Params;
+use crate::model::params::{Model, Params};
 use crate::sim::hb::{Hb, HbSettings};
 use crate::sim::{PeriodPoint, Snapshot, Study, Sweep};
 
 use super::protocol::{Command, Report, SCOPE_PERIODS, Sample, SteadyPoint, Tagged};
+use super::ring::{self, RingTracker};
 
 /// Decimated time-history samples per excitation period (about what a wide chart resolves).
 const SAMPLES_PER_PERIOD: f64 = 48.0;
@@ -34,6 +35,9 @@ pub const STEADY_SETTINGS: HbSettings = HbSettings {
 /// Wall time the worker spends on the steady-state curve per pass of its loop, so that the
 /// sweep's pacing hardly notices it.
 const STEADY_WALL: Duration = Duration::from_millis(20);
+/// Least wall time between two frames of a ring's wheel (each has vectors of N entries; the
+/// UI redraws at most 30 times a second).
+const RING_FRAME_INTERVAL: Duration = Duration::from_millis(33);
 
 /// The explorer's sample of a snapshot (the engine's one sample builder), with the
 /// displacements, relative velocities and contact forces of up to three bodies and two contacts.
@@ -64,8 +68,17 @@ pub struct Sampler {
 }
 
 impl Sampler {
-    /// About [`SAMPLES_PER_PERIOD`] samples per excitation period at the middle frequency.
+    /// About [`SAMPLES_PER_PERIOD`] samples per excitation period at the middle frequency;
+    /// none for a ring (the explorer draws its wheel from [`Run::ring_frame`] instead of a
+    /// time history).
     pub fn for_params(p: &Params) -> Self {
+        if p.model == Model::Ring {
+            return Sampler {
+                decimation: 1,
+                tail_steps: 0,
+                counter: 0,
+            };
+        }
         let (fa, fb) = p.frequency_range_hz();
         let f = (0.5 * (fa + fb)).max(1e-3);
         let steps_per_period = 1.0 / (f * p.dt_s);
@@ -167,6 +180,8 @@ pub struct Run {
     steady: Option<Hb>,
     /// Notes on it not yet reported.
     steady_notes: Vec<String>,
+    /// A ring's per-blade amplitudes (its points are sent as their summaries).
+    ring: Option<RingTracker>,
 }
 
 impl Run {
@@ -216,10 +231,14 @@ impl Run {
         let mut points = Vec::new();
         let mut error = None;
         for _ in 0..steps {
+            let blades = self.ring.as_ref().map(RingTracker::blades);
             let r = hb.advance(1, &mut |p| {
                 points.push(SteadyPoint {
                     stable: p.stable,
-                    point: p.point,
+                    point: match blades {
+                        Some(n) => ring::summary(&p.point, n),
+                        None => p.point,
+                    },
                 })
             });
             if let Err(e) = r {
@@ -254,7 +273,20 @@ impl Run {
             done: false,
             steady: None,
             steady_notes: Vec::new(),
+            ring: (params.model == Model::Ring)
+                .then(|| RingTracker::new(params.ring_blades() as usize)),
         }
+    }
+
+    /// A ring's wheel now (per-blade amplitudes, displacements of the first study), tagged;
+    /// `None` for a couple.
+    pub fn ring_frame(&self) -> Option<Tagged> {
+        let tracker = self.ring.as_ref()?;
+        let s = self.studies[0].snapshot().unwrap_or_default();
+        Some(Tagged {
+            run_id: self.id,
+            report: Report::Ring(tracker.frame(s.t_s, &s.y_m)),
+        })
     }
 
     /// RK4 step [s].
@@ -296,10 +328,21 @@ impl Run {
             run_id: self.id,
             report,
         };
+        let points = match self.ring.as_mut() {
+            Some(tracker) => chunk
+                .points
+                .iter()
+                .map(|p| {
+                    tracker.observe(p);
+                    ring::summary(p, tracker.blades())
+                })
+                .collect(),
+            None => chunk.points,
+        };
         let first = &self.studies[0];
         let mut out = vec![tag(Report::Chunk {
             samples: chunk.samples,
-            points: chunk.points,
+            points,
             t_s: first.snapshot().map_or(0.0, |s| s.t_s),
             f_hz: first.frequency_hz().unwrap_or(0.0),
             progress: first.progress(),
@@ -324,6 +367,7 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
     let mut budget_s = 0.0;
     let mut last = Instant::now();
     let (mut window_start, mut window_sim_s) = (Instant::now(), 0.0);
+    let mut last_ring_frame = Instant::now();
     loop {
         loop {
             match commands.try_recv() {
@@ -401,6 +445,13 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
             let mut ok = true;
             for t in r.reports(chunk, achieved_speed) {
                 ok &= reports.send(t).is_ok();
+            }
+            // A ring's wheel at most about once per frame, and once more at the end.
+            if r.done || last_ring_frame.elapsed() >= RING_FRAME_INTERVAL {
+                if let Some(t) = r.ring_frame() {
+                    ok &= reports.send(t).is_ok();
+                    last_ring_frame = Instant::now();
+                }
             }
             if !ok {
                 return; // The UI is gone.

@@ -200,7 +200,10 @@ impl App {
             }
             CycleResponses => {
                 self.view.responses = self.view.responses.next(self.params.model);
-                self.say(format!("showing {}", self.view.responses.describe()));
+                self.say(format!(
+                    "showing {}",
+                    self.view.responses.describe(self.params.model)
+                ));
             }
             Dismiss => self.message = None,
             ConfirmQuit => {}

@@ -16,6 +16,7 @@ mod response;
 mod status;
 mod text;
 mod too_small;
+mod wheel;
 
 pub use footer::Footer;
 pub use help::HelpOverlay;
@@ -26,3 +27,4 @@ pub use quit::QuitQuestion;
 pub use response::ResponseChart;
 pub use status::StatusBar;
 pub use too_small::TooSmall;
+pub use wheel::WheelPanel;

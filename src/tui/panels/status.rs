@@ -8,8 +8,10 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
 use crate::model::Direction;
-use crate::model::params::Model;
+use crate::model::Law;
+use crate::model::params::{Coupling, Model, Params};
 use crate::tui::app::{App, RunState};
+use crate::tui::ring::{Wave, nodal_diameter};
 use crate::tui::stepping::format_number;
 use crate::tui::theme::Theme;
 
@@ -82,31 +84,48 @@ impl<'a> StatusBar<'a> {
             if u { "Δt" } else { "delay" },
             app.delay_s() * 1e3
         );
-        let ft = match p.model {
-            Model::Direct | Model::Ring => format!("Ft {} N", format_number(p.ft_n[0])),
-            Model::Element => format!(
+        let two_contacts = p.model == Model::Element
+            || (p.model == Model::Ring && p.coupling == Coupling::Element);
+        let ft = if two_contacts {
+            format!(
                 "Ft {}/{} N",
                 format_number(p.ft_n[0]),
                 format_number(p.ft_n[1])
-            ),
+            )
+        } else {
+            format!("Ft {} N", format_number(p.ft_n[0]))
         };
-        let mut pieces: Vec<(String, Style)> = vec![
-            (
-                model_name(p.model).to_string(),
-                Style::new().add_modifier(Modifier::BOLD),
-            ),
-            (p.law.name().to_string(), Style::new()),
-            (delay, Style::new()),
-            (ft, Style::new()),
-            (format!("vr {} m/s", format_number(p.vr_m_s)), Style::new()),
-            (
-                format!("f {:.3} Hz {dir}", app.frequency_hz),
-                Style::new().add_modifier(Modifier::BOLD),
-            ),
+        let bold = Style::new().add_modifier(Modifier::BOLD);
+        let run = [
+            (format!("f {:.3} Hz {dir}", app.frequency_hz), bold),
             (format!("{:.0}%", 100.0 * app.progress), Style::new()),
             (state, state_style),
             (speed, Style::new()),
         ];
+        let mut pieces: Vec<(String, Style)> = if p.model == Model::Ring {
+            // The wheel's own pieces, the run, then the ring's other parameters: so that at
+            // 80 columns the frequency and the run state stay on the two lines.
+            let (wave, extras) = ring_pieces(app, u);
+            let mut v = vec![
+                (ring_name(p), bold),
+                (p.law.name().to_string(), Style::new()),
+            ];
+            v.extend(wave.into_iter().map(|t| (t, Style::new())));
+            v.push((ft, Style::new()));
+            v.extend(run);
+            v.extend(extras.into_iter().map(|t| (t, Style::new())));
+            v
+        } else {
+            let mut v = vec![
+                (model_name(p.model).to_string(), bold),
+                (p.law.name().to_string(), Style::new()),
+                (delay, Style::new()),
+                (ft, Style::new()),
+                (format!("vr {} m/s", format_number(p.vr_m_s)), Style::new()),
+            ];
+            v.extend(run);
+            v
+        };
         if let Some(f) = &app.family {
             pieces.push((
                 format!("{} run {}/{}", f.name, f.index + 1, f.count),
@@ -132,8 +151,18 @@ impl<'a> StatusBar<'a> {
         let mut lines = Vec::new();
         let mut spans: Vec<Span<'static>> = Vec::new();
         let mut used = 0usize;
-        for (text, style) in pieces {
-            let w = text.chars().count();
+        let last = pieces.len().saturating_sub(1);
+        let height = Self::height(width) as usize;
+        for (i, (mut text, style)) in pieces.into_iter().enumerate() {
+            let mut w = text.chars().count();
+            let room = (width as usize).saturating_sub(used + sep.chars().count());
+            // The last piece (a note on the steady state, say) is cut to what is left of the
+            // last line rather than left off.
+            if i == last && lines.len() + 1 == height && used > 0 && w > room && room >= 16 {
+                let ellipsis = if u { "…" } else { "~" };
+                text = text.chars().take(room - 1).collect::<String>() + ellipsis;
+                w = room;
+            }
             if used > 0 && used + sep.chars().count() + w > width as usize {
                 lines.push(Line::from(std::mem::take(&mut spans)));
                 used = 0;
@@ -175,8 +204,67 @@ fn model_name(m: Model) -> &'static str {
     match m {
         Model::Direct => "direct contact",
         Model::Element => "friction element",
-        Model::Ring => "ring (the explorer shows blades 1 and 2 only; use the CLI for the wheel)",
+        Model::Ring => "ring",
     }
+}
+
+/// "ring N 24 shroud": the wheel's size and coupling.
+fn ring_name(p: &Params) -> String {
+    format!("ring N {} {}", p.ring_blades(), p.coupling.name())
+}
+
+/// What a ring's status adds after its law: the engine order and the nodal diameter it
+/// excites (forward, backward or standing), the inter-blade phase σ and the delay Δt between
+/// neighbours; and, to go after the run, the contact stiffness (jenkins) or vr, the disk
+/// spring and the mistuning when there are any.
+fn ring_pieces(app: &App, u: bool) -> (Vec<String>, Vec<String>) {
+    let p = &app.params;
+    let (n, eo) = (p.ring_blades(), p.engine_order());
+    let (nd, wave) = nodal_diameter(eo, n);
+    let how = match wave {
+        Wave::Forward => "forward",
+        Wave::Backward => "backward",
+        Wave::Standing if nd == 0 => "standing (in phase)",
+        Wave::Standing => "standing (anti-phase)",
+    };
+    let deg = if u { "°" } else { " deg" };
+    let sigma = 360.0 * eo as f64 / n as f64;
+    let folded = sigma.rem_euclid(360.0);
+    let name = if u { "σ" } else { "sigma" };
+    let sigma_text = if (sigma - folded).abs() > 1e-9 {
+        format!(
+            "{name} {}{deg} = {}{deg}",
+            format_number(sigma),
+            format_number(folded)
+        )
+    } else {
+        format!("{name} {}{deg}", format_number(sigma))
+    };
+    let wave = vec![
+        format!("eo {eo}: {nd} ND {how}"),
+        format!(
+            "{sigma_text} {} {:.2} ms",
+            if u { "Δt" } else { "delay" },
+            app.delay_s() * 1e3
+        ),
+    ];
+    let mut out = vec![match p.law {
+        Law::Jenkins => format!("kt {} N/m", format_number(p.kt_n_m)),
+        _ => format!("vr {} m/s", format_number(p.vr_m_s)),
+    }];
+    if p.kc_n_m > 0.0 {
+        out.push(format!("kc {} N/m", format_number(p.kc_n_m)));
+    }
+    if p.deltas.is_some() {
+        out.push("mistuned (deltas)".into());
+    } else if p.mistuning > 0.0 {
+        out.push(format!(
+            "mistuned {}% seed {}",
+            format_number(100.0 * p.mistuning),
+            p.seed
+        ));
+    }
+    (wave, out)
 }
 
 fn speed_text(x: f64, u: bool) -> String {

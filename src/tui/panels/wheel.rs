@@ -1,0 +1,425 @@
+//! The wheel of a ring (`model = ring`), in place of the couple's time history: above, the
+//! travelling wave — every blade's displacement at the instant of the worker's latest frame,
+//! unrolled along the blade index, inside the ± envelope of each blade's amplitude in the
+//! latest period; below, one bar per blade (or per bin of neighbouring blades when N exceeds
+//! the columns: each bin shows its largest blade, and the caption says how many it holds):
+//! the amplitude in the latest period, and above it, lighter, the largest so far.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::style::{Color, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Dataset, GraphType, Paragraph, Widget};
+
+use crate::tui::app::App;
+use crate::tui::axis::{label, nice_step, rounded_top, ticks_within, value_text};
+use crate::tui::protocol::RingFrame;
+use crate::tui::ring::{Wave, bin_max, blades_per_column, nodal_diameter};
+use crate::tui::theme::{RESPONSE, STEADY, Theme};
+
+use super::plot::{AxisSpec, Graph, Plot};
+
+/// Colour of the bars' current period and of the wave now.
+const NOW: Color = RESPONSE[0];
+/// Colour of the peak so far and of the envelope.
+const PEAK: Color = Color::DarkGray;
+
+/// The wheel panel of `app`.
+pub struct WheelPanel<'a> {
+    app: &'a App,
+    theme: &'a Theme,
+}
+
+impl<'a> WheelPanel<'a> {
+    /// The wheel of `app`'s ring.
+    pub fn new(app: &'a App, theme: &'a Theme) -> Self {
+        Self { app, theme }
+    }
+}
+
+/// How a bar's column is filled, bottom up: `now` eighths of a cell in the current period's
+/// colour, then the peak so far up to `peak` eighths (never below `now`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BarLevels {
+    /// Eighths of a cell of the latest period's amplitude.
+    pub now: u16,
+    /// Eighths of a cell of the largest amplitude so far (≥ `now`).
+    pub peak: u16,
+}
+
+/// The levels of a bar of amplitudes `now` and `peak` on a scale of `top` over `rows` cells.
+pub fn bar_levels(now: f64, peak: f64, top: f64, rows: u16) -> BarLevels {
+    let full = f64::from(rows) * 8.0;
+    let level = |v: f64| {
+        if top > 0.0 {
+            ((v / top).clamp(0.0, 1.0) * full).round() as u16
+        } else {
+            0
+        }
+    };
+    let now = level(now);
+    BarLevels {
+        now,
+        peak: level(peak).max(now),
+    }
+}
+
+const EIGHTHS: [&str; 9] = [" ", "▁", "▂", "▃", "▄", "▅", "▆", "▇", "█"];
+
+/// The glyph and colour of the cell `row` (0 = bottom) of a bar, or `None` when empty. The
+/// peak above the current period is drawn in its own glyph without colour or UTF-8, so it
+/// shows then too.
+fn bar_cell(b: BarLevels, row: u16, theme: &Theme) -> Option<(&'static str, Style)> {
+    let base = row * 8;
+    let in_cell = |level: u16| level.saturating_sub(base).min(8) as usize;
+    let now = in_cell(b.now);
+    if now > 0 {
+        let glyph = match (theme.unicode, now) {
+            (true, k) => EIGHTHS[k],
+            (false, k) if k >= 4 => "#",
+            (false, _) if row == 0 => "_",
+            (false, _) => return None,
+        };
+        return Some((glyph, theme.fg(NOW)));
+    }
+    let peak = in_cell(b.peak);
+    if peak == 0 {
+        return None;
+    }
+    let glyph = match (theme.unicode, theme.color) {
+        (true, true) => EIGHTHS[peak],
+        (true, false) if peak >= 4 => "░",
+        (false, _) if peak >= 4 => ":",
+        _ => return None,
+    };
+    Some((glyph, theme.fg(PEAK)))
+}
+
+impl Widget for WheelPanel<'_> {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let (app, theme) = (self.app, self.theme);
+        let p = &app.params;
+        let n = p.ring_blades() as usize;
+        let (nd, wave) = nodal_diameter(p.engine_order(), p.ring_blades());
+        let how = match wave {
+            Wave::Forward => "forward",
+            Wave::Backward => "backward",
+            Wave::Standing => "standing",
+        };
+        let Some(frame) = app.ring.as_ref().filter(|f| f.peak_m.len() == n) else {
+            let block = theme.block(format!(" wheel of {n} blades "));
+            let inner = block.inner(area);
+            block.render(area, buf);
+            Paragraph::new(Line::styled(
+                "waiting for the first excitation period ...",
+                theme.dim(),
+            ))
+            .render(inner, buf);
+            return;
+        };
+        // One unit for both charts: µm when everything is below half a millimetre.
+        let largest = frame
+            .peak_m
+            .iter()
+            .chain(&frame.y_m)
+            .map(|v| v.abs())
+            .fold(0.0, f64::max);
+        let (unit, scale) = if largest > 0.0 && largest < 0.5e-3 {
+            (if theme.unicode { "µm" } else { "um" }, 1e6)
+        } else {
+            ("mm", 1e3)
+        };
+        let pm = if theme.unicode { "±a" } else { "+-a" };
+        let title = |head: &str, tail: &str| {
+            Line::from(vec![
+                Span::raw(format!(" {head}")),
+                Span::styled("y now", theme.fg(NOW)),
+                Span::raw(" in "),
+                Span::styled(pm, theme.fg(STEADY)),
+                Span::raw(format!("{tail} [{unit}] ")),
+            ])
+        };
+        let right = Line::styled(format!(" {nd} ND {how} "), theme.dim()).right_aligned();
+        let room = (area.width as usize).saturating_sub(right.width() + 3);
+        let title = [
+            title("wheel: ", " of the last period, blade by blade"),
+            title("wheel: ", " of the period"),
+            title("", ""),
+        ]
+        .into_iter()
+        .find(|l| l.width() <= room)
+        .unwrap_or_default();
+        let mut block = theme.block(title).title(right);
+        let inner = block.inner(area);
+        if inner.height < 6 || inner.width < 20 {
+            block.render(area, buf);
+            return;
+        }
+        // The wave gets at least three rows of curve (and its axis), the bars the rest.
+        let wave_h = if inner.height <= 10 {
+            (inner.height - 3).max(4)
+        } else {
+            inner.height.div_ceil(2)
+        };
+        let [wave_area, bars_area] =
+            Layout::vertical([Constraint::Length(wave_h), Constraint::Fill(1)]).areas(inner);
+        let graph = draw_wave(frame, n, scale, wave_area, app, theme, buf);
+        // The bars take the wave's columns, so blade j sits under the wave's blade j.
+        let (left, width) = graph
+            .map_or((bars_area.x + 5, bars_area.width.saturating_sub(5)), |g| {
+                (g.area.x, g.area.width)
+            });
+        let per = blades_per_column(n, width as usize);
+        if let Some(key) = bars_key(frame, per, unit, scale, theme, inner.width as usize) {
+            block = block.title_bottom(key);
+        }
+        block.render(area, buf);
+        draw_bars(frame, per, scale, bars_area, left, width, graph, theme, buf);
+    }
+}
+
+/// The wave: y_j now and ±a_j of the latest period against the blade index; returns where it
+/// put the blades.
+fn draw_wave(
+    frame: &RingFrame,
+    n: usize,
+    scale: f64,
+    area: Rect,
+    app: &App,
+    theme: &Theme,
+    buf: &mut Buffer,
+) -> Option<Graph> {
+    let blade = |j: usize| (j + 1) as f64;
+    let now: Vec<(f64, f64)> = frame
+        .y_m
+        .iter()
+        .enumerate()
+        .map(|(j, y)| (blade(j), y * scale))
+        .collect();
+    let upper: Vec<(f64, f64)> = frame
+        .period_m
+        .iter()
+        .enumerate()
+        .map(|(j, a)| (blade(j), a * scale))
+        .collect();
+    let lower: Vec<(f64, f64)> = upper.iter().map(|(x, a)| (*x, -a)).collect();
+    let m = now
+        .iter()
+        .chain(&upper)
+        .map(|p| p.1.abs())
+        .fold(0.0, f64::max);
+    let rows = area.height.saturating_sub(2).max(1) as usize;
+    let (top, step) = rounded_top(m * 1.05, (rows / 2).clamp(1, 2));
+    let y_ticks = ticks_within(-top, top, step)
+        .into_iter()
+        .map(|v| (v, label(v, step)))
+        .collect::<Vec<_>>();
+    let label_w = y_ticks
+        .iter()
+        .map(|t| t.1.chars().count())
+        .max()
+        .unwrap_or(1);
+    let graph_w = (area.width as usize).saturating_sub(label_w + 2).max(1);
+    let x_step = nice_step((n - 1).max(1) as f64, (graph_w / 6).clamp(1, 8)).max(1.0);
+    let mut x_ticks: Vec<(f64, String)> = vec![(1.0, "1".into())];
+    x_ticks.extend(
+        ticks_within(x_step, n as f64, x_step)
+            .into_iter()
+            .filter(|v| *v > 1.5)
+            .map(|v| (v, label(v, x_step.max(1.0)))),
+    );
+    let marker = theme.marker(app.display.marker, false);
+    let datasets = [(&upper, STEADY), (&lower, STEADY), (&now, NOW)]
+        .into_iter()
+        .map(|(data, colour)| {
+            Dataset::default()
+                .marker(marker)
+                .graph_type(GraphType::Line)
+                .style(theme.fg(colour))
+                .data(data)
+        })
+        .collect();
+    Plot {
+        datasets,
+        x: AxisSpec {
+            bounds: (1.0, n.max(2) as f64),
+            ticks: x_ticks,
+            title: "blade".into(),
+        },
+        y: AxisSpec {
+            bounds: (-top, top),
+            ticks: y_ticks,
+            title: String::new(),
+        },
+        cursor: None,
+        theme,
+    }
+    .render(area, buf)
+}
+
+/// The bars' key in the bottom border: the colours of the period and the peak, the binning,
+/// and the largest blade; the longest form that fits `width`.
+fn bars_key(
+    frame: &RingFrame,
+    per: usize,
+    unit: &str,
+    scale: f64,
+    theme: &Theme,
+    width: usize,
+) -> Option<Line<'static>> {
+    let (swatch_now, swatch_peak) = match (theme.unicode, theme.color) {
+        (true, true) => ("██", "██"),
+        (true, false) => ("██", "░░"),
+        (false, _) => ("##", "::"),
+    };
+    let top = |v: &[f64]| {
+        v.iter().enumerate().fold(
+            (0, 0.0),
+            |(j, a), (i, &x)| if x > a { (i, x) } else { (j, a) },
+        )
+    };
+    let (jn, an) = top(&frame.period_m);
+    let (jp, ap) = top(&frame.peak_m);
+    let bins = match per {
+        1 => String::new(),
+        k => format!(" · {k} blades a column, the largest shown"),
+    };
+    let bins_short = match per {
+        1 => String::new(),
+        k => format!(" · max of {k}/column"),
+    };
+    let max = format!(
+        " · max {} at blade {} (peak {} at {})",
+        value_text(an * scale),
+        jn + 1,
+        value_text(ap * scale),
+        jp + 1
+    );
+    let max_short = format!(" · max {} at {}", value_text(an * scale), jn + 1);
+    let make = |period: &str, peak: &str, bins: &str, max: &str| {
+        Line::from(vec![
+            Span::raw(format!(" bars a [{unit}]: ")),
+            Span::styled(swatch_now, theme.fg(NOW)),
+            Span::raw(format!(" {period} ")),
+            Span::styled(swatch_peak, theme.fg(PEAK)),
+            Span::raw(format!(" {peak}{bins}{max} ")),
+        ])
+    };
+    [
+        make("this period", "peak so far", &bins, &max),
+        make("this period", "peak so far", &bins, &max_short),
+        make("period", "peak", &bins_short, &max_short),
+        make("period", "peak", &bins_short, ""),
+    ]
+    .into_iter()
+    .find(|l| l.width() <= width)
+}
+
+/// The bars, one per blade (or per bin of `per` blades), in `width` columns from `left`.
+#[allow(clippy::too_many_arguments)]
+fn draw_bars(
+    frame: &RingFrame,
+    per: usize,
+    scale: f64,
+    area: Rect,
+    left: u16,
+    width: u16,
+    graph: Option<Graph>,
+    theme: &Theme,
+    buf: &mut Buffer,
+) {
+    if area.height == 0 || width == 0 {
+        return;
+    }
+    let now = bin_max(&frame.period_m, per);
+    let peak = bin_max(&frame.peak_m, per);
+    let n = frame.peak_m.len();
+    let bins = peak.len();
+    let largest = peak.iter().copied().fold(0.0, f64::max) * scale;
+    let (top, _) = rounded_top(largest * 1.05, 1);
+    // The scale: its top and 0 left of the axis line.
+    let axis_x = left.saturating_sub(1);
+    for y in area.top()..area.bottom() {
+        buf[(axis_x, y)]
+            .set_symbol(if theme.unicode { "│" } else { "|" })
+            .set_style(theme.dim());
+    }
+    let top_label = label(top, nice_step(top, 1));
+    let lx = axis_x.saturating_sub(top_label.chars().count() as u16 + 1);
+    buf.set_string(lx, area.top(), &top_label, theme.dim());
+    if area.height >= 2 {
+        buf.set_string(
+            axis_x.saturating_sub(2),
+            area.bottom() - 1,
+            "0",
+            theme.dim(),
+        );
+    }
+    // Each bin's column: under the wave's blade in the middle of the bin; as wide as the
+    // room between neighbours allows (leaving a gap) when blades are few.
+    let column = |b: usize| -> u16 {
+        let centre = (b * per) as f64 + (per.min(n - b * per) as f64 + 1.0) / 2.0;
+        match graph {
+            Some(g) => g.column(centre),
+            None => left + (b as u16).min(width - 1),
+        }
+    };
+    let bar_w = if bins > 1 {
+        let spacing = f64::from(width.saturating_sub(1)) / (bins - 1) as f64;
+        (spacing - 1.0).floor().clamp(1.0, 3.0) as u16
+    } else {
+        1
+    };
+    for b in 0..bins {
+        let levels = bar_levels(now[b] * scale, peak[b] * scale, top, area.height);
+        let c = column(b);
+        let x0 = c
+            .saturating_sub((bar_w - 1) / 2)
+            .min((left + width).saturating_sub(bar_w))
+            .max(left);
+        for x in x0..(x0 + bar_w).min(left + width) {
+            for row in 0..area.height {
+                if let Some((glyph, style)) = bar_cell(levels, row, theme) {
+                    buf[(x, area.bottom() - 1 - row)]
+                        .set_symbol(glyph)
+                        .set_style(style);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tui::display::DisplayOptions;
+
+    /// Bottom-up: how high the current period's colour reaches and how high anything reaches.
+    fn heights(b: BarLevels, rows: u16, theme: &Theme) -> (u16, u16) {
+        let (mut now, mut any) = (0, 0);
+        for row in 0..rows {
+            match bar_cell(b, row, theme) {
+                Some((_, s)) if s.fg == Some(NOW) => (now, any) = (row + 1, row + 1),
+                Some(_) => any = row + 1,
+                None => {}
+            }
+        }
+        (now, any)
+    }
+
+    #[test]
+    fn a_bar_shows_its_peak_above_the_period() {
+        let theme = Theme::new(&DisplayOptions::default());
+        let b = bar_levels(1.0, 3.0, 4.0, 4);
+        assert_eq!(b, BarLevels { now: 8, peak: 24 });
+        assert_eq!(heights(b, 4, &theme), (1, 3));
+        // A peak below the period (which the worker never sends) still shows the period.
+        let b = bar_levels(2.0, 1.0, 4.0, 4);
+        assert_eq!(b.peak, b.now);
+        assert_eq!(heights(b, 4, &theme), (2, 2));
+        // Eighths: 1.3 of 4 over 2 rows is 5 eighths, in the bottom cell.
+        let b = bar_levels(1.3, 1.3, 4.0, 2);
+        assert_eq!(bar_cell(b, 0, &theme).unwrap().0, "▅");
+        assert_eq!(bar_cell(b, 1, &theme), None);
+    }
+}
