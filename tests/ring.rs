@@ -561,7 +561,8 @@ fn cli_writes_the_ring_columns_with_the_largest_blade() {
     assert!(rows > 10, "{rows} periods");
 }
 
-/// The explorer runs a ring without panicking and says that it shows blades 1 and 2 only.
+/// The explorer runs a ring without panicking and shows its wheel (tests/tui_ring_frames.rs
+/// has the frames).
 #[test]
 fn explorer_runs_a_ring_and_says_what_it_shows() {
     use blade_couple::preset::Preset;
@@ -576,10 +577,14 @@ fn explorer_runs_a_ring_and_says_what_it_shows() {
     let mut t = ratatui::Terminal::new(ratatui::backend::TestBackend::new(160, 40)).unwrap();
     t.draw(|f| draw(f, &app)).unwrap();
     let screen = t.backend().to_string();
-    assert!(
-        screen.contains("ring (the explorer shows blades 1 and 2"),
-        "{screen}"
-    );
+    for k in [
+        "ring N 24 shroud",
+        "eo 0: 0 ND standing",
+        "wheel: y now",
+        "amax",
+    ] {
+        assert!(screen.contains(k), "{k} missing:\n{screen}");
+    }
 }
 
 /// Rigid Coulomb shrouds lock a ring at rest as a whole while some admissible set of contact

@@ -2,7 +2,7 @@
 //! nodal diameter an engine order excites, the one-number summary of a ring's response point
 //! that the response chart draws (the largest blade amplitude), the per-blade state the worker
 //! keeps between frames ([`RingTracker`]) and how many blades share a column on a narrow
-//! screen ([`bin_max`]).
+//! screen ([`blades_per_column`]).
 
 use crate::sim::PeriodPoint;
 
@@ -57,14 +57,6 @@ pub fn summary(p: &PeriodPoint, blades: usize) -> PeriodPoint {
         arel_m: vec![p.arel_m.iter().copied().fold(0.0, f64::max)],
         phase_deg: vec![p.phase_deg.get(j).copied().unwrap_or(0.0)],
     }
-}
-
-/// The largest of each run of `per` consecutive values (the last run may be shorter).
-pub fn bin_max(values: &[f64], per: usize) -> Vec<f64> {
-    values
-        .chunks(per.max(1))
-        .map(|c| c.iter().copied().fold(0.0, f64::max))
-        .collect()
 }
 
 /// Blades per screen column for `blades` bars in `columns` columns (1 when they all fit).
@@ -175,9 +167,8 @@ mod tests {
     }
 
     #[test]
-    fn bins_keep_the_largest_blade() {
+    fn blades_share_columns_only_past_the_width() {
         assert_eq!(blades_per_column(120, 48), 3);
         assert_eq!(blades_per_column(24, 80), 1);
-        assert_eq!(bin_max(&[1.0, 3.0, 2.0, 5.0, 4.0], 2), [3.0, 5.0, 4.0]);
     }
 }

@@ -1,9 +1,9 @@
 //! The wheel of a ring (`model = ring`), in place of the couple's time history: above, the
 //! travelling wave — every blade's displacement at the instant of the worker's latest frame,
 //! unrolled along the blade index, inside the ± envelope of each blade's amplitude in the
-//! latest period; below, one bar per blade (or per bin of neighbouring blades when N exceeds
-//! the columns: each bin shows its largest blade, and the caption says how many it holds):
-//! the amplitude in the latest period, and above it, lighter, the largest so far.
+//! latest period; below, one bar per blade (when N exceeds the columns, each column shows
+//! the largest of the neighbouring blades it holds, and the caption says how many): the
+//! amplitude in the latest period, and above it, lighter, the largest so far.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
@@ -14,7 +14,7 @@ use ratatui::widgets::{Dataset, GraphType, Paragraph, Widget};
 use crate::tui::app::App;
 use crate::tui::axis::{label, nice_step, rounded_top, ticks_within, value_text};
 use crate::tui::protocol::RingFrame;
-use crate::tui::ring::{Wave, bin_max, blades_per_column, nodal_diameter};
+use crate::tui::ring::{Wave, blades_per_column, nodal_diameter};
 use crate::tui::theme::{RESPONSE, STEADY, Theme};
 
 use super::plot::{AxisSpec, Graph, Plot};
@@ -174,7 +174,7 @@ impl Widget for WheelPanel<'_> {
             block = block.title_bottom(key);
         }
         block.render(area, buf);
-        draw_bars(frame, per, scale, bars_area, left, width, graph, theme, buf);
+        draw_bars(frame, scale, bars_area, left, width, theme, buf);
     }
 }
 
@@ -242,7 +242,8 @@ fn draw_wave(
     Plot {
         datasets,
         x: AxisSpec {
-            bounds: (1.0, n.max(2) as f64),
+            // Blade j in the middle of its slot [j − ½, j + ½], as the bars below place it.
+            bounds: (0.5, n as f64 + 0.5),
             ticks: x_ticks,
             title: "blade".into(),
         },
@@ -282,11 +283,14 @@ fn bars_key(
     let (jp, ap) = top(&frame.peak_m);
     let bins = match per {
         1 => String::new(),
-        k => format!(" · {k} blades a column, the largest shown"),
+        k => format!(" · up to {k} blades a column, max shown"),
     };
     let bins_short = match per {
         1 => String::new(),
-        k => format!(" · max of {k}/column"),
+        k => format!(
+            " · max of {}{k}/col",
+            if theme.unicode { "≤" } else { "<=" }
+        ),
     };
     let max = format!(
         " · max {} at blade {} (peak {} at {})",
@@ -308,6 +312,7 @@ fn bars_key(
     [
         make("this period", "peak so far", &bins, &max),
         make("this period", "peak so far", &bins, &max_short),
+        make("this period", "peak so far", &bins, ""),
         make("period", "peak", &bins_short, &max_short),
         make("period", "peak", &bins_short, ""),
     ]
@@ -315,27 +320,42 @@ fn bars_key(
     .find(|l| l.width() <= width)
 }
 
-/// The bars, one per blade (or per bin of `per` blades), in `width` columns from `left`.
+/// The blades a screen column of the bars shows, 0-based: of `blades` blades over `width`
+/// columns, blade j takes the columns whose middle falls in its slot [j, j + 1)·width/N (the
+/// wave puts blade j + 1 in the middle of that slot); with more blades than columns a column
+/// holds every blade whose slot starts in it (at least one). Also whether the column is the
+/// gap after a bar (the last of a slot of at least three columns).
+pub fn column_blades(c: usize, blades: usize, width: usize) -> (std::ops::Range<usize>, bool) {
+    let (n, w) = (blades.max(1), width.max(1));
+    if n <= w {
+        let j = ((2 * c + 1) * n / (2 * w)).min(n - 1);
+        let next = ((2 * c + 3) * n / (2 * w)).min(n);
+        let slot = w as f64 / n as f64;
+        (j..j + 1, next != j && slot >= 2.5 && c + 1 < w)
+    } else {
+        let a = (c * n).div_ceil(w);
+        let b = ((c + 1) * n).div_ceil(w).max(a + 1).min(n);
+        (a.min(n - 1)..b, false)
+    }
+}
+
+/// The bars in `width` columns from `left` (the wave's graph): per column its blade's (or
+/// its blades' largest) amplitude in the latest period and the peak so far above it.
 #[allow(clippy::too_many_arguments)]
 fn draw_bars(
     frame: &RingFrame,
-    per: usize,
     scale: f64,
     area: Rect,
     left: u16,
     width: u16,
-    graph: Option<Graph>,
     theme: &Theme,
     buf: &mut Buffer,
 ) {
     if area.height == 0 || width == 0 {
         return;
     }
-    let now = bin_max(&frame.period_m, per);
-    let peak = bin_max(&frame.peak_m, per);
     let n = frame.peak_m.len();
-    let bins = peak.len();
-    let largest = peak.iter().copied().fold(0.0, f64::max) * scale;
+    let largest = frame.peak_m.iter().copied().fold(0.0, f64::max) * scale;
     let (top, _) = rounded_top(largest * 1.05, 1);
     // The scale: its top and 0 left of the axis line.
     let axis_x = left.saturating_sub(1);
@@ -355,35 +375,24 @@ fn draw_bars(
             theme.dim(),
         );
     }
-    // Each bin's column: under the wave's blade in the middle of the bin; as wide as the
-    // room between neighbours allows (leaving a gap) when blades are few.
-    let column = |b: usize| -> u16 {
-        let centre = (b * per) as f64 + (per.min(n - b * per) as f64 + 1.0) / 2.0;
-        match graph {
-            Some(g) => g.column(centre),
-            None => left + (b as u16).min(width - 1),
+    let most = |v: &[f64]| v.iter().copied().fold(0.0, f64::max) * scale;
+    for c in 0..width as usize {
+        let (js, gap) = column_blades(c, n, width as usize);
+        if gap {
+            continue;
         }
-    };
-    let bar_w = if bins > 1 {
-        let spacing = f64::from(width.saturating_sub(1)) / (bins - 1) as f64;
-        (spacing - 1.0).floor().clamp(1.0, 3.0) as u16
-    } else {
-        1
-    };
-    for b in 0..bins {
-        let levels = bar_levels(now[b] * scale, peak[b] * scale, top, area.height);
-        let c = column(b);
-        let x0 = c
-            .saturating_sub((bar_w - 1) / 2)
-            .min((left + width).saturating_sub(bar_w))
-            .max(left);
-        for x in x0..(x0 + bar_w).min(left + width) {
-            for row in 0..area.height {
-                if let Some((glyph, style)) = bar_cell(levels, row, theme) {
-                    buf[(x, area.bottom() - 1 - row)]
-                        .set_symbol(glyph)
-                        .set_style(style);
-                }
+        let levels = bar_levels(
+            most(&frame.period_m[js.clone()]),
+            most(&frame.peak_m[js]),
+            top,
+            area.height,
+        );
+        let x = left + c as u16;
+        for row in 0..area.height {
+            if let Some((glyph, style)) = bar_cell(levels, row, theme) {
+                buf[(x, area.bottom() - 1 - row)]
+                    .set_symbol(glyph)
+                    .set_style(style);
             }
         }
     }
@@ -405,6 +414,30 @@ mod tests {
             }
         }
         (now, any)
+    }
+
+    #[test]
+    fn columns_show_every_blade_once_in_order() {
+        for (n, w) in [(24, 78), (24, 44), (120, 78), (120, 44), (7, 7), (1000, 50)] {
+            let mut seen = Vec::new();
+            for c in 0..w {
+                let (js, gap) = column_blades(c, n, w);
+                if !gap {
+                    seen.extend(js);
+                }
+            }
+            seen.dedup();
+            assert_eq!(
+                seen,
+                (0..n).collect::<Vec<_>>(),
+                "{n} blades in {w} columns"
+            );
+        }
+        // 24 blades in 78 columns: bars of two or three columns and a gap after each.
+        let gaps = (0..78).filter(|&c| column_blades(c, 24, 78).1).count();
+        assert_eq!(gaps, 23);
+        // 120 in 78: one or two blades a column, never more than blades_per_column says.
+        assert!((0..78).all(|c| column_blades(c, 120, 78).0.len() <= 2));
     }
 
     #[test]

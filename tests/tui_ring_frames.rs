@@ -1,0 +1,232 @@
+//! Rendered frames of the explorer's ring view (`model = ring`), driven synchronously on the
+//! real engine to a fixed simulated time, so every frame is deterministic: the wheel (the
+//! travelling wave and per-blade bars), the max-blade response curve and the ring's status.
+
+use blade_couple::preset::Preset;
+use blade_couple::sim::PeriodPoint;
+use blade_couple::tui::app::App;
+use blade_couple::tui::display::DisplayOptions;
+use blade_couple::tui::draw::draw;
+use blade_couple::tui::driver::SyncDriver;
+use blade_couple::tui::protocol::SteadyPoint;
+use blade_couple::tui::ring::summary;
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+
+fn app(preset: &str, overrides: &[(&str, &str)]) -> App {
+    let o: Vec<(String, String)> = overrides
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    let p = Preset::load(preset, &o).unwrap();
+    App::new(
+        DisplayOptions::default(),
+        p,
+        Preset::all_embedded().unwrap(),
+    )
+}
+
+fn screen(app: &App, w: u16, h: u16) -> String {
+    let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
+    t.draw(|f| draw(f, app)).unwrap();
+    t.backend().to_string()
+}
+
+/// One member of a ring family lasts 2π·6 Hz / 2 rad/s² = 18.85 s simulated.
+const MEMBER_S: f64 = 18.9;
+
+/// ring-eo's second member (eo = 3, a forward travelling wave) 8 s in, near its resonance.
+fn ring_eo() -> App {
+    let mut a = app("ring-eo", &[]);
+    SyncDriver::new().run_for(&mut a, MEMBER_S + 8.0);
+    assert_eq!(a.params.eo, 3);
+    assert_eq!(a.kept.len(), 1);
+    a
+}
+
+#[test]
+fn ring_eo_120x40() {
+    let a = ring_eo();
+    let s = screen(&a, 120, 40);
+    for k in [
+        "ring N 24 shroud",
+        "eo 3: 3 ND forward",
+        "σ 45° Δt",
+        "wheel: y now",
+        "3 ND forward",
+        "blade",
+        "bars a [",
+        "peak so far",
+        "amax [mm] vs f [Hz]",
+        "amax peak at",
+    ] {
+        assert!(s.contains(k), "{k} missing:\n{s}");
+    }
+    // No time history of blades 1 and 2 on a ring: the wheel takes its place.
+    assert!(!s.contains("y1 y2"), "{s}");
+    insta::assert_snapshot!(s);
+}
+
+#[test]
+fn ring_eo_80x24() {
+    let s = screen(&ring_eo(), 80, 24);
+    // At 80 columns the status keeps the wave and the run on its two lines.
+    for k in ["eo 3: 3 ND forward", "σ 45°", "f 11", "running", "bars a ["] {
+        assert!(s.contains(k), "{k} missing:\n{s}");
+    }
+    insta::assert_snapshot!(s);
+}
+
+#[test]
+fn ring_mistuned_120x40() {
+    let mut a = app("ring-mistuned", &[]);
+    SyncDriver::new().run_for(&mut a, MEMBER_S + 9.0);
+    assert_eq!(a.params.mistuning, 0.01);
+    let s = screen(&a, 120, 40);
+    assert!(
+        s.contains("mistuned 1% seed 1") && s.contains("kc 500 N/m"),
+        "{s}"
+    );
+    // Mistuning localises the response: the bars differ from blade to blade.
+    let f = a.ring.as_ref().unwrap();
+    let (lo, hi) = f
+        .period_m
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(l, h), &x| (l.min(x), h.max(x)));
+    assert!(hi > 1.3 * lo, "{lo} {hi}");
+    insta::assert_snapshot!(s);
+}
+
+/// 120 blades in 80 columns: bins of blades, each showing its largest, and the key says so.
+#[test]
+fn a_wheel_of_120_blades_bins_its_bars() {
+    let mut a = app("ring-eo", &[("blades", "120"), ("eo", "7")]);
+    SyncDriver::new().run_for(&mut a, 1.0);
+    let f = a.ring.as_ref().expect("a frame");
+    assert_eq!(
+        (f.period_m.len(), f.peak_m.len(), f.y_m.len()),
+        (120, 120, 120)
+    );
+    let s = screen(&a, 80, 24);
+    assert!(s.contains("max of ≤3/col"), "{s}");
+    assert!(s.contains("7 ND forward"), "{s}");
+    insta::assert_snapshot!(s);
+    let wide = screen(&a, 120, 40);
+    assert!(
+        wide.contains("up to 2 blades a column, max shown"),
+        "{wide}"
+    );
+}
+
+#[test]
+fn the_peak_so_far_is_never_below_the_period() {
+    // ring-eo's first member (eo = 0) swept past its resonance: each blade's peak so far is
+    // its resonant amplitude, well above the latest period's.
+    let mut a = app("ring-eo", &[]);
+    let mut d = SyncDriver::new();
+    let mut frames = 0;
+    let mut t = 0.0;
+    while t < MEMBER_S - 1.0 {
+        t += d.run_for(&mut a, 0.5);
+        let f = a.ring.as_ref().expect("a frame after every chunk");
+        for (p, q) in f.period_m.iter().zip(&f.peak_m) {
+            assert!(q >= p, "peak {q} below period {p} at {t} s");
+        }
+        frames += 1;
+    }
+    assert!(frames > 30);
+    let f = a.ring.as_ref().unwrap();
+    assert!(
+        f.peak_m.iter().zip(&f.period_m).all(|(q, p)| *q > 5.0 * p),
+        "past the resonance: {:?} {:?}",
+        f.peak_m,
+        f.period_m
+    );
+    // The bars draw it: a taller grey part over a short bar of the period.
+    let s = screen(&a, 120, 40);
+    assert!(s.contains("peak so far"), "{s}");
+}
+
+#[test]
+fn the_response_chart_and_table_read_the_largest_blade() {
+    let mut a = ring_eo();
+    // The cursor at the curve's peak reads the largest blade amplitude there.
+    let (f_pk, a_pk) = a
+        .current
+        .points
+        .iter()
+        .map(|p| (p.f_hz, p.amp_m[0]))
+        .max_by(|x, y| x.1.total_cmp(&y.1))
+        .unwrap();
+    assert!(a.current.points.iter().all(|p| p.amp_m.len() == 1));
+    let full = a.full_band();
+    a.view.place_cursor(full, f_pk);
+    let s = screen(&a, 120, 40);
+    let row = s
+        .lines()
+        .find(|l| l.contains("━━ 3 "))
+        .unwrap_or_else(|| panic!("no row for eo = 3:\n{s}"));
+    let text = blade_couple::tui::axis::value_text(a_pk * 1e3);
+    assert!(row.contains(&text), "{text} not in {row}");
+    // `.` from there moves the cursor, and `a` shows the largest contact displacement.
+    a.handle_key(&KeyEvent::new(KeyCode::Char('.'), KeyModifiers::NONE));
+    assert!(a.view.cursor_hz.unwrap() > f_pk);
+    a.handle_key(&KeyEvent::new(KeyCode::Char('a'), KeyModifiers::NONE));
+    let s = screen(&a, 120, 40);
+    assert!(
+        s.contains("arel [mm] vs f") || s.contains("arel [µm] vs f"),
+        "{s}"
+    );
+}
+
+/// Harmonic balance does not solve rings yet: the status says so. When it does, its points
+/// (every body's amplitude, blades first) are drawn as the max-blade steady curve.
+#[test]
+fn the_steady_curve_is_drawn_when_points_come_and_a_note_otherwise() {
+    let mut a = ring_eo();
+    if a.current.steady.is_empty() {
+        let note = a
+            .steady_note
+            .clone()
+            .expect("a note when HB refuses the ring");
+        assert!(note.contains("steady (HB)"), "{note}");
+    }
+    // Steady points as harmonic balance would give them: 24 blades, then larger entries
+    // (an element ring's elements) that the max-blade curve must leave out.
+    let blades = 24;
+    a.current.steady = (0..60)
+        .map(|k| {
+            let f = 112.0 + 0.05 * k as f64;
+            let a_m = 4e-3 / (1.0 + (f - 113.0).powi(2) * 20.0);
+            let mut amp_m: Vec<f64> = (0..blades).map(|j| a_m * (1.0 - 0.01 * j as f64)).collect();
+            amp_m.extend([1.0; 24]);
+            let point = PeriodPoint {
+                f_hz: f,
+                t_s: 0.0,
+                amp_m,
+                arel_m: vec![1e-5; 24],
+                phase_deg: vec![0.0; 48],
+            };
+            SteadyPoint {
+                point: summary(&point, blades),
+                stable: Some(k < 40),
+            }
+        })
+        .collect();
+    a.current.steady_finished = true;
+    a.steady_note = None;
+    let s = screen(&a, 120, 40);
+    assert!(
+        s.contains("grey: steady (HB)") && s.contains("red: unstable"),
+        "{s}"
+    );
+    let row = s
+        .lines()
+        .find(|l| l.contains("steady (HB)") && !l.contains("grey:"))
+        .unwrap_or_default();
+    assert!(
+        row.contains("4.00 113.0"),
+        "the HB peak is the blades' 4 mm: {row}\n{s}"
+    );
+}
