@@ -125,13 +125,11 @@ pub(super) fn stepped(params: &Params, spec: &Spec, steps: i32, coarse: bool) ->
         }
         Kind::List { .. } => None,
         Kind::Int { min, max } => {
-            let v: i64 = now.parse().ok()?;
+            // In i128: the seed's range reaches u64::MAX − 1.
+            let v: i128 = now.parse().ok()?;
             let d = if coarse { 10 } else { 1 };
-            Some(
-                (v + i64::from(steps) * d)
-                    .clamp(min as i64, max as i64)
-                    .to_string(),
-            )
+            let new = (v + i128::from(steps) * d).clamp(i128::from(min), i128::from(max));
+            (new != v).then(|| new.to_string())
         }
         Kind::Real { min, max, min_open } => {
             let v: f64 = now.parse().ok()?;

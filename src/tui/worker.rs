@@ -447,11 +447,11 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
                 ok &= reports.send(t).is_ok();
             }
             // A ring's wheel at most about once per frame, and once more at the end.
-            if r.done || last_ring_frame.elapsed() >= RING_FRAME_INTERVAL {
-                if let Some(t) = r.ring_frame() {
-                    ok &= reports.send(t).is_ok();
-                    last_ring_frame = Instant::now();
-                }
+            if (r.done || last_ring_frame.elapsed() >= RING_FRAME_INTERVAL)
+                && let Some(t) = r.ring_frame()
+            {
+                ok &= reports.send(t).is_ok();
+                last_ring_frame = Instant::now();
             }
             if !ok {
                 return; // The UI is gone.

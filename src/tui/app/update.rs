@@ -247,6 +247,9 @@ impl App {
                     "steady (HB) curve hidden"
                 });
             }
+            CycleSignals if self.params.model == Model::Ring => {
+                self.say("a ring shows its wheel, not a time history: the wave is the blades now");
+            }
             CycleSignals => {
                 self.signal = match self.signal {
                     Signal::Displacement => Signal::RelativeVelocity,
