@@ -8,6 +8,7 @@
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Color, Style};
+use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Dataset, GraphType, Paragraph, Widget};
 
@@ -229,11 +230,17 @@ fn draw_wave(
             .map(|v| (v, label(v, x_step.max(1.0)))),
     );
     let marker = theme.marker(app.display.marker, false);
+    // Without colour the envelope needs a marker of its own to stand apart from the wave.
+    let envelope = match (theme.color, theme.unicode) {
+        (true, _) => marker,
+        (false, true) => Marker::Custom('·'),
+        (false, false) => Marker::Custom('~'),
+    };
     let datasets = [(&upper, STEADY), (&lower, STEADY), (&now, NOW)]
         .into_iter()
         .map(|(data, colour)| {
             Dataset::default()
-                .marker(marker)
+                .marker(if colour == NOW { marker } else { envelope })
                 .graph_type(GraphType::Line)
                 .style(theme.fg(colour))
                 .data(data)
@@ -281,25 +288,26 @@ fn bars_key(
     };
     let (jn, an) = top(&frame.period_m);
     let (jp, ap) = top(&frame.peak_m);
+    let dot = if theme.unicode { " · " } else { "; " };
     let bins = match per {
         1 => String::new(),
-        k => format!(" · up to {k} blades a column, max shown"),
+        k => format!("{dot}up to {k} blades a column, max shown"),
     };
     let bins_short = match per {
         1 => String::new(),
         k => format!(
-            " · max of {}{k}/col",
+            "{dot}max of {}{k}/col",
             if theme.unicode { "≤" } else { "<=" }
         ),
     };
     let max = format!(
-        " · max {} at blade {} (peak {} at {})",
+        "{dot}max {} at blade {} (peak {} at {})",
         value_text(an * scale),
         jn + 1,
         value_text(ap * scale),
         jp + 1
     );
-    let max_short = format!(" · max {} at {}", value_text(an * scale), jn + 1);
+    let max_short = format!("{dot}max {} at {}", value_text(an * scale), jn + 1);
     let make = |period: &str, peak: &str, bins: &str, max: &str| {
         Line::from(vec![
             Span::raw(format!(" bars a [{unit}]: ")),
