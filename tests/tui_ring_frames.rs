@@ -230,3 +230,27 @@ fn the_steady_curve_is_drawn_when_points_come_and_a_note_otherwise() {
         "the HB peak is the blades' 4 mm: {row}\n{s}"
     );
 }
+
+/// Without colour or UTF-8 the wheel stays readable: the envelope has its own marker, the
+/// peak so far its own glyph, and nothing outside ASCII is left.
+#[test]
+fn the_wheel_in_ascii_without_colour() {
+    let mut a = app("ring-eo", &[]);
+    SyncDriver::new().run_for(&mut a, MEMBER_S - 1.0);
+    a.display.unicode = false;
+    a.display.color = false;
+    let s = screen(&a, 100, 30);
+    assert!(s.chars().all(|c| c.is_ascii()), "{s}");
+    for k in [
+        "+-a",
+        "sigma 0 deg",
+        "0 ND standing",
+        "## this period :: peak so far",
+    ] {
+        assert!(s.contains(k), "{k} missing:\n{s}");
+    }
+    let wheel: String = s.lines().skip(2).take(12).collect();
+    assert!(wheel.contains('~') && wheel.contains('*'), "{s}");
+    // Past the resonance every bar's peak stands above its period.
+    assert!(wheel.contains("::"), "{s}");
+}
