@@ -171,6 +171,10 @@ impl App {
             CursorRight => self.view.move_cursor(self.full_band(), 0.01),
             CursorLeftCoarse => self.view.move_cursor(self.full_band(), -0.1),
             CursorRightCoarse => self.view.move_cursor(self.full_band(), 0.1),
+            CursorFocus if self.params.model == Model::Ring => {
+                self.view.focus = Focus::Response;
+                self.say("a ring has no time history: , . < > move the response cursor");
+            }
             CursorFocus => {
                 self.view.focus = match self.view.focus {
                     Focus::Response => Focus::History,
@@ -411,6 +415,10 @@ impl App {
         // The selection follows the key across models (rows differ).
         let n = self.visible().len();
         self.selected = self.selected.min(n - 1);
+        // A ring's wheel has no time-history cursor for the keys to move.
+        if self.params.model == Model::Ring {
+            self.view.focus = Focus::Response;
+        }
         if self.view.responses.responses(self.params.model).is_empty() {
             self.view.responses = ResponseSet::Blades;
         }
@@ -705,6 +713,22 @@ mod tests {
         assert_eq!(a.speed(), Some(1.0));
         press(&mut a, KeyCode::Char('1'));
         assert_eq!(a.speed(), Some(10.0));
+    }
+
+    #[test]
+    fn on_a_ring_the_cursor_keys_stay_on_the_response_chart() {
+        let mut a = app();
+        press(&mut a, KeyCode::Tab);
+        assert_eq!(a.view.focus, Focus::History);
+        a.change("model", "ring");
+        assert_eq!(a.view.focus, Focus::Response, "no time history on a ring");
+        press(&mut a, KeyCode::Tab);
+        assert_eq!(a.view.focus, Focus::Response);
+        press(&mut a, KeyCode::Char('.'));
+        assert!(a.view.cursor_hz.is_some());
+        press(&mut a, KeyCode::Char('t'));
+        assert_eq!(a.signal, Signal::Displacement);
+        assert!(a.message.as_deref().unwrap().contains("wheel"));
     }
 
     #[test]
