@@ -590,6 +590,56 @@ mod tests {
     }
 
     #[test]
+    fn a_ring_sends_small_points_and_its_wheel_at_most_about_once_a_frame() {
+        let w = spawn();
+        w.commands.send(Command::SetSpeed(None)).unwrap();
+        let mut p = Params::default();
+        for (k, v) in [("model", "ring"), ("blades", "120"), ("eo", "7")] {
+            p.set(k, v).unwrap();
+        }
+        w.commands
+            .send(Command::Start {
+                run_id: 1,
+                params: Box::new(p),
+            })
+            .unwrap();
+        let window = Duration::from_secs(2);
+        let started = Instant::now();
+        let (mut frames, mut points, mut samples) = (0, 0, 0);
+        while started.elapsed() < window {
+            while let Ok(t) = w.reports.try_recv() {
+                match t.report {
+                    Report::Ring(f) => {
+                        assert_eq!((f.period_m.len(), f.y_m.len()), (120, 120));
+                        frames += 1;
+                    }
+                    Report::Chunk {
+                        points: ps,
+                        samples: ss,
+                        ..
+                    } => {
+                        assert!(ps.iter().all(|q| q.amp_m.len() == 1 && q.arel_m.len() == 1));
+                        points += ps.len();
+                        samples += ss.len();
+                    }
+                    _ => {}
+                }
+            }
+            thread::sleep(Duration::from_millis(2));
+        }
+        w.stop();
+        // At most one wheel per 33 ms (plus one at the end), however fast the sweep runs.
+        let most = (window.as_secs_f64() / RING_FRAME_INTERVAL.as_secs_f64()).ceil() as usize + 2;
+        eprintln!("{frames} wheel frames, {points} points in {window:?}");
+        assert!(
+            (5..=most).contains(&frames),
+            "{frames} frames, at most {most}"
+        );
+        assert!(points > frames, "{points} points");
+        assert_eq!(samples, 0, "no time history for a ring");
+    }
+
+    #[test]
     fn refused_parameters_are_reported_as_failure() {
         let w = spawn();
         let p = Params {
