@@ -240,7 +240,7 @@ fn the_wheel_in_ascii_without_colour() {
     a.display.unicode = false;
     a.display.color = false;
     let s = screen(&a, 100, 30);
-    assert!(s.chars().all(|c| c.is_ascii()), "{s}");
+    assert!(s.is_ascii(), "{s}");
     for k in [
         "+-a",
         "sigma 0 deg",
