@@ -254,3 +254,22 @@ fn the_wheel_in_ascii_without_colour() {
     // Past the resonance every bar's peak stands above its period.
     assert!(wheel.contains("::"), "{s}");
 }
+
+/// The status names the nodal diameter the engine order excites, folded into 0 … N/2, and σ.
+#[test]
+fn the_status_folds_the_engine_order() {
+    for (eo, text) in [
+        ("3", "eo 3: 3 ND forward │ σ 45° Δt"),
+        ("21", "eo 21: 3 ND backward │ σ 315° Δt"),
+        ("12", "eo 12: 12 ND standing (anti-phase) │ σ 180° Δt"),
+        ("24", "eo 24: 0 ND standing (in phase) │ σ 360° = 0° Δt"),
+        ("27", "eo 27: 3 ND forward │ σ 405° = 45° Δt"),
+    ] {
+        let a = app("ring-eo", &[("eo", eo)]);
+        let s = screen(&a, 120, 40);
+        assert!(s.contains(text), "{text} missing:\n{s}");
+    }
+    let a = app("ring-eo", &[("blades", "7"), ("eo", "1")]);
+    let s = screen(&a, 120, 40);
+    assert!(s.contains("eo 1: 1 ND forward │ σ 51.4° Δt"), "{s}");
+}

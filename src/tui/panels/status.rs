@@ -228,7 +228,8 @@ fn ring_pieces(app: &App, u: bool) -> (Vec<String>, Vec<String>) {
         Wave::Standing => "standing (anti-phase)",
     };
     let deg = if u { "°" } else { " deg" };
-    let sigma = 360.0 * eo as f64 / n as f64;
+    // To a tenth of a degree (360/7 = 51.4°).
+    let sigma = (3600.0 * eo as f64 / n as f64).round() / 10.0;
     let folded = sigma.rem_euclid(360.0);
     let name = if u { "σ" } else { "sigma" };
     let sigma_text = if (sigma - folded).abs() > 1e-9 {

@@ -331,15 +331,24 @@ fn bars_key(
 /// The blades a screen column of the bars shows, 0-based: of `blades` blades over `width`
 /// columns, blade j takes the columns whose middle falls in its slot [j, j + 1)·width/N (the
 /// wave puts blade j + 1 in the middle of that slot); with more blades than columns a column
-/// holds every blade whose slot starts in it (at least one). Also whether the column is the
-/// gap after a bar (the last of a slot of at least three columns).
+/// holds every blade whose slot starts in it (at least one). Also whether the column is a
+/// gap between bars: the last of a slot of at least 2.5 columns; with slots of 1.5 to 2.5
+/// columns every column but the one in the slot's middle.
 pub fn column_blades(c: usize, blades: usize, width: usize) -> (std::ops::Range<usize>, bool) {
     let (n, w) = (blades.max(1), width.max(1));
     if n <= w {
         let j = ((2 * c + 1) * n / (2 * w)).min(n - 1);
         let next = ((2 * c + 3) * n / (2 * w)).min(n);
         let slot = w as f64 / n as f64;
-        (j..j + 1, next != j && slot >= 2.5 && c + 1 < w)
+        let gap = if slot >= 2.5 {
+            next != j && c + 1 < w
+        } else if slot >= 1.5 {
+            // Bars one column wide, in the middle of their slots, so most have a gap.
+            c != (2 * j + 1) * w / (2 * n)
+        } else {
+            false
+        };
+        (j..j + 1, gap)
     } else {
         let a = (c * n).div_ceil(w);
         let b = ((c + 1) * n).div_ceil(w).max(a + 1).min(n);
