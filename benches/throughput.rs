@@ -151,11 +151,49 @@ fn hb_curves(c: &mut Criterion) {
     g.finish();
 }
 
+/// Whole harmonic-balance curves of a tuned Jenkins shroud ring (ring-eo's blades and contacts,
+/// 111.5 → 117.5 Hz, σ = 45°): the cyclic reduction at N = 24 (eo 3) and N = 120 (eo 15), and
+/// the full ring at N = 24 and N = 120.
+fn ring_hb_curves(c: &mut Criterion) {
+    use blade_couple::sim::hb::{Hb, HbSettings};
+    let ring = |n: &str, eo: &str, reduction: &str| {
+        workload(&[
+            ("model", "ring"),
+            ("blades", n),
+            ("eo", eo),
+            ("law", "jenkins"),
+            ("kt", "2000"),
+            ("ft", "0.3"),
+            ("f_start", "111.5"),
+            ("f_end", "117.5"),
+            ("reduction", reduction),
+        ])
+    };
+    let mut g = c.benchmark_group("ring_hb_curve");
+    g.sample_size(10);
+    for (name, p) in [
+        ("cyclic_n24", ring("24", "3", "cyclic")),
+        ("cyclic_n120", ring("120", "15", "cyclic")),
+        ("full_n24", ring("24", "3", "full")),
+        ("full_n120", ring("120", "15", "full")),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                Hb::new(&p, HbSettings::of(&p))
+                    .unwrap()
+                    .map(|r| r.unwrap().point.amp_m[0])
+                    .fold(0.0, f64::max)
+            })
+        });
+    }
+    g.finish();
+}
+
 // No plots: plotters is built with an embedded-font backend for our figures, and criterion's
 // plots would look for system fonts.
 criterion_group! {
     name = benches;
     config = Criterion::default().without_plots();
-    targets = sweeps, rings, hb_curves
+    targets = sweeps, rings, hb_curves, ring_hb_curves
 }
 criterion_main!(benches);

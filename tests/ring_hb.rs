@@ -5,9 +5,12 @@
 
 use std::f64::consts::{PI, TAU};
 
+use blade_couple::model::excitation::Chirp;
 use blade_couple::model::samples::ring_engine_order_amplitude_m;
 use blade_couple::model::{Params, topology};
+use blade_couple::sim::hb::ring::RingBalance;
 use blade_couple::sim::hb::{Hb, HbPoint, HbSettings};
+use blade_couple::sim::wide::{WideIntegrator, WideState};
 use blade_couple::sim::{Steady, SteadyPoint};
 
 fn ring(pairs: &[(&str, &str)]) -> Params {
@@ -374,4 +377,139 @@ fn anti_phase_jenkins_couple_at_one_harmonic_is_the_describing_function_solution
         );
     }
     assert!(slipping > 3, "the band reaches slip: {slipping} points");
+}
+
+/// Stroboscopic increments |y((n+1)T) − y(nT)| / amplitude, period by period, of the whole
+/// ring integrated from the harmonic-balance state of `q`; and the spread of the blades'
+/// amplitudes (max − min over the blades of max |y| in the last period) relative to the mean.
+fn integrate_from(p: &Params, rb: &RingBalance, q: &HbPoint, periods: usize) -> (Vec<f64>, f64) {
+    let sys = topology::build(p);
+    let w = TAU * q.point.f_hz;
+    let (y0, v0) = rb.state_at_zero(&q.coefficients, w);
+    let g0 = rb.contact_forces_at_zero(&q.coefficients);
+    let period = TAU / w;
+    let steps = (period / p.dt_s).ceil() as u64;
+    let chirp = Chirp {
+        theta0_rad: 0.0,
+        omega0_rad_s: w,
+        alpha_rad_s2: 0.0,
+        t0_s: 0.0,
+    };
+    let vmax = v0.iter().fold(0.0, |a: f64, x| a.max(x.abs()));
+    let may: Vec<bool> = sys
+        .contacts
+        .iter()
+        .map(|c| (v0[c.a] - v0[c.b]).abs() <= 1e-6 * vmax)
+        .collect();
+    let state = WideState {
+        y: y0.clone(),
+        v: v0,
+    };
+    let mut it = WideIntegrator::from_state(&sys, period / steps as f64, chirp, state, &may, &g0)
+        .without_audit();
+    let n = p.ring_blades() as usize;
+    let (mut prev, mut incs) = (y0, Vec::new());
+    let mut peak = vec![0.0_f64; n];
+    for k in 0..periods {
+        for _ in 0..steps {
+            it.step();
+            if k + 1 == periods {
+                for (pk, y) in peak.iter_mut().zip(&it.state().y) {
+                    *pk = pk.max(y.abs());
+                }
+            }
+        }
+        let y = it.state().y.clone();
+        let inc = y
+            .iter()
+            .zip(&prev)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        incs.push(inc / q.point.amp_m[0]);
+        prev = y;
+    }
+    let mean = peak.iter().sum::<f64>() / n as f64;
+    let spread = peak.iter().cloned().fold(f64::MIN, f64::max)
+        - peak.iter().cloned().fold(f64::MAX, f64::min);
+    (incs, spread / mean)
+}
+
+#[test]
+fn ring_points_called_unstable_grow_away_under_time_integration() {
+    // Falling friction (atan, rise −1 s/m) destabilises part of the travelling wave's curve;
+    // the whole ring's monodromy says where. Started on the worst point, the ring's own
+    // integration leaves it; started on a stable point, it stays.
+    let p = ring(&[
+        ("blades", "8"),
+        ("eo", "3"),
+        ("law", "atan"),
+        ("vr", "0.05"),
+        ("rise", "-1"),
+        ("f_start", "111"),
+        ("f_end", "118"),
+    ]);
+    let hb = Hb::new(&p, HbSettings::of(&p)).unwrap();
+    let rb = hb.ring().unwrap().clone();
+    let pts: Vec<HbPoint> = hb.map(|r| r.unwrap()).collect();
+    let unstable = pts.iter().filter(|q| q.stable == Some(false)).count();
+    assert!(unstable >= 5, "{unstable} unstable points");
+    let worst = pts
+        .iter()
+        .max_by(|a, b| a.multiplier.total_cmp(&b.multiplier))
+        .unwrap();
+    let calm = pts
+        .iter()
+        .filter(|q| q.stable == Some(true) && q.multiplier < 0.999)
+        .max_by(|a, b| a.point.amp_m[0].total_cmp(&b.point.amp_m[0]))
+        .unwrap();
+    let periods = 600;
+    let (grow, spread) = integrate_from(&p, &rb, worst, periods);
+    let predicted = worst.multiplier.powi(periods as i32 - 1);
+    let growth = grow[periods - 1] / grow[0];
+    eprintln!(
+        "worst {:.3} Hz mu {:.5}: increments x{growth:.1} over {periods} periods (|mu|^n {predicted:.1}), blade spread {spread:.2e}",
+        worst.point.f_hz, worst.multiplier
+    );
+    assert!(
+        growth > 0.2 * predicted,
+        "grew {growth}, |mu|^n {predicted}"
+    );
+    let (decay, _) = integrate_from(&p, &rb, calm, periods);
+    assert!(
+        decay[periods - 1] < 0.5 * decay[0],
+        "stable point: {:e} → {:e}",
+        decay[0],
+        decay[periods - 1]
+    );
+}
+
+#[test]
+fn a_jenkins_shroud_ring_judged_stable_returns_to_its_travelling_wave() {
+    let p = ring(&[
+        ("blades", "8"),
+        ("eo", "3"),
+        ("kc", "400"),
+        ("law", "jenkins"),
+        ("kt", "3000"),
+        ("f_start", "111"),
+        ("f_end", "118"),
+    ]);
+    let hb = Hb::new(&p, HbSettings::of(&p)).unwrap();
+    let rb = hb.ring().unwrap().clone();
+    let pts: Vec<HbPoint> = hb.map(|r| r.unwrap()).collect();
+    let judged = pts.iter().filter(|q| q.stable.is_some()).count();
+    assert!(
+        judged > pts.len() * 3 / 4,
+        "{judged} of {} judged",
+        pts.len()
+    );
+    assert!(pts.iter().all(|q| q.stable != Some(false)));
+    let peak = pts
+        .iter()
+        .filter(|q| q.stable == Some(true))
+        .max_by(|a, b| a.point.amp_m[0].total_cmp(&b.point.amp_m[0]))
+        .unwrap();
+    let (incs, spread) = integrate_from(&p, &rb, peak, 400);
+    assert!(incs[399] < 0.5 * incs[0], "{:e} → {:e}", incs[0], incs[399]);
+    assert!(spread < 1e-4, "the blades stay alike: spread {spread:e}");
 }

@@ -194,8 +194,22 @@ impl Run {
     /// The same run with the steady-state curve of `params` beside it (advanced by
     /// [`Run::drive_steady`]); when harmonic balance refuses `params`, a note instead.
     pub fn with_steady(mut self, params: &Params) -> Self {
-        match Hb::new(params, STEADY_SETTINGS) {
+        // A ring's stability is the whole ring's monodromy, 4N and more integrations of a
+        // period per point: too slow to redraw on every key press, so the explorer leaves it
+        // to `run --mode hb`.
+        let ring = params.model == crate::model::Model::Ring;
+        let settings = HbSettings {
+            stability: !ring,
+            ..STEADY_SETTINGS
+        };
+        match Hb::new(params, settings) {
             Ok(hb) => {
+                if ring {
+                    self.steady_notes.push(
+                        "steady (HB) of the ring without stability (run --mode hb judges it)"
+                            .into(),
+                    );
+                }
                 if params.law == Law::Sign {
                     self.steady_notes
                         .push("steady (HB) solves law sign as coulomb".into());

@@ -191,10 +191,11 @@ fn describe_couple(
         // Hill's method where the friction is smooth; the monodromy of the event-driven
         // integrator where contacts stick.
         if b.is_jenkins() {
-            // Not judged yet: the finite-difference monodromy of the run-time sized integrator
-            // (stability::wide_largest_multiplier) is not yet checked against time
-            // integration for the Jenkins law.
-            None
+            // The Jenkins springs' state at τ = 0 is each contact's force on sample 0; the
+            // run-time sized integrator carries it.
+            let (y0, v0) = b.state_at_zero(x, omega);
+            let g0: Vec<f64> = force_n.iter().map(|g| g[0]).collect();
+            stability::wide_largest_multiplier(system, &y0, &v0, &g0, omega, dt_s)
         } else if b.has_stick() {
             stability::largest_multiplier(system, b, x, omega, dt_s)
         } else {
@@ -226,12 +227,15 @@ fn describe_ring(
     dt_s: f64,
 ) -> Described {
     let (amp_m, arel_m) = r.amplitudes(x);
-    // The ring's stability is not judged yet: the full ring's finite-difference monodromy
-    // (stability::wide_largest_multiplier) gave multipliers of 1.04–1.08 at isolated points of
-    // a Jenkins shroud ring that are not yet checked against time integration, so no verdict
-    // is reported rather than an unverified one.
-    let _ = (settings, dt_s);
-    let (stable, multiplier) = (None, f64::NAN);
+    // The whole ring's monodromy, also under the cyclic reduction: the travelling wave may
+    // lose stability to motion that is not a travelling wave (localised, another nodal
+    // diameter), which one sector cannot show.
+    let mu = settings.stability.then(|| {
+        let (y0, v0) = r.state_at_zero(x, omega);
+        let g0 = r.contact_forces_at_zero(x);
+        stability::wide_largest_multiplier(r.system(), &y0, &v0, &g0, omega, dt_s)
+    });
+    let (stable, multiplier) = verdict(mu.flatten());
     Described {
         point: PeriodPoint {
             f_hz: omega / TAU,

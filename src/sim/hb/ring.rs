@@ -850,19 +850,56 @@ impl RingBalance {
             .collect()
     }
 
-    /// max |y| of every body and max |y_a − y_b| of every contact, in system order [m].
+    /// max |y| of every body and max |y_a − y_b| of every contact, in system order [m]. Under
+    /// the cyclic reduction every blade (element, gap) is the first one shifted in time, with
+    /// the same max over the period: the first sector's values, repeated.
     pub fn amplitudes(&self, x: &[f64]) -> (Vec<f64>, Vec<f64>) {
-        let y = self.synthesise_all(x);
-        let amp = y.iter().map(|v| periodic_peak(v)).collect();
-        let arel = self
+        let n = self.blades;
+        let per_gap = self.system.contacts.len() / n;
+        let shown = if self.sectors == n { n } else { 1 };
+        let coefficients = self.expand(x);
+        let y: Vec<Option<Vec<f64>>> = (0..coefficients.len())
+            .map(|b| (b % n < shown).then(|| self.aft.synthesise(&coefficients[b])))
+            .collect();
+        let mut amp: Vec<f64> = y
+            .iter()
+            .map(|v| v.as_deref().map_or(0.0, periodic_peak))
+            .collect();
+        let mut arel: Vec<f64> = self
             .system
             .contacts
             .iter()
-            .map(|c| {
-                let u: Vec<f64> = y[c.a].iter().zip(&y[c.b]).map(|(p, q)| p - q).collect();
-                periodic_peak(&u)
+            .enumerate()
+            .map(|(i, c)| {
+                if i / per_gap >= shown {
+                    return 0.0;
+                }
+                let (ya, yb) = (y[c.a].as_ref(), y[c.b].as_ref());
+                match (ya, yb) {
+                    (Some(ya), Some(yb)) => {
+                        let u: Vec<f64> = ya.iter().zip(yb).map(|(p, q)| p - q).collect();
+                        periodic_peak(&u)
+                    }
+                    // The gap reaches the next blade: its relative motion from the coefficients.
+                    _ => {
+                        let u: Vec<f64> = coefficients[c.a]
+                            .iter()
+                            .zip(&coefficients[c.b])
+                            .map(|(p, q)| p - q)
+                            .collect();
+                        periodic_peak(&self.aft.synthesise(&u))
+                    }
+                }
             })
             .collect();
+        if shown == 1 {
+            for b in 0..amp.len() {
+                amp[b] = amp[b - b % n];
+            }
+            for i in 0..arel.len() {
+                arel[i] = arel[i % per_gap];
+            }
+        }
         (amp, arel)
     }
 

@@ -115,10 +115,15 @@ fn monodromy<const N: usize, const C: usize, L: Layout<C>>(
 }
 
 /// The largest Floquet multiplier modulus of a periodic solution of any system (a ring, a
-/// Jenkins couple), from its state at
-/// τ = 0 (`y0` [m], `v0` [m/s] of every body, `jenkins_force_n` [N] of every contact) at Ω,
-/// by finite differences of the run-time sized integrator over one period: on a ring the
-/// whole ring's stability, localised losses of the travelling wave included.
+/// Jenkins couple), from its state at τ = 0 (`y0` [m], `v0` [m/s] of every body,
+/// `jenkins_force_n` [N] of every contact) at Ω, by finite differences of the run-time sized
+/// integrator over one period: on a ring the whole ring's stability, localised losses of the
+/// travelling wave included.
+///
+/// The state is (y, ẏ) and, for every Jenkins contact stuck at τ = 0, its slider position w
+/// (the spring's memory); a contact slipping at τ = 0 has w = u ∓ Ft/kt and keeps slipping in
+/// every perturbed run, as rigid contacts keep the modes decided on the solution, so each
+/// perturbed run starts in the solution's contact modes and the map is differentiable there.
 pub fn wide_largest_multiplier(
     system: &System,
     y0: &[f64],
@@ -149,6 +154,18 @@ pub fn wide_largest_multiplier(
         .iter()
         .map(|c| (v0[c.a] - v0[c.b]).abs() <= 1e-6 * vmax)
         .collect();
+    let kt = system.friction.tangential_stiffness();
+    // Jenkins contacts stuck at τ = 0: their slider positions are state too.
+    let stuck: Vec<usize> = match kt {
+        Some(_) => (0..system.contacts.len())
+            .filter(|&c| {
+                let g = jenkins_force_n.get(c).copied().unwrap_or(0.0);
+                g.abs() < system.contacts[c].ft_n * (1.0 - 1e-9)
+            })
+            .collect(),
+        None => Vec::new(),
+    };
+    let dim = 2 * n + stuck.len();
     let run = |k: usize, d: f64| -> Vec<f64> {
         let mut s = WideState {
             y: y0.to_vec(),
@@ -156,30 +173,67 @@ pub fn wide_largest_multiplier(
         };
         if k < n {
             s.y[k] += d;
-        } else {
+        } else if k < 2 * n {
             s.v[k - n] += d * omega;
         }
-        let mut it = WideIntegrator::from_state(system, h, chirp, s, &may_stick, jenkins_force_n)
-            .without_audit();
+        // Stuck: the solution's anchor (moved by d for the slider perturbed), so a perturbed
+        // relative displacement stretches the spring; slipping: the force stays ±Ft.
+        let forces: Vec<f64> = match kt {
+            Some(kt) => system
+                .contacts
+                .iter()
+                .enumerate()
+                .map(|(i, c)| {
+                    let g = jenkins_force_n[i];
+                    match stuck.iter().position(|&j| j == i) {
+                        Some(q) => {
+                            let du = (s.y[c.a] - y0[c.a]) - (s.y[c.b] - y0[c.b]);
+                            let dw = if k == 2 * n + q { d } else { 0.0 };
+                            g + kt * (du - dw)
+                        }
+                        None => c.ft_n * g.signum(),
+                    }
+                })
+                .collect(),
+            None => jenkins_force_n.to_vec(),
+        };
+        let mut it =
+            WideIntegrator::from_state(system, h, chirp, s, &may_stick, &forces).without_audit();
         for _ in 0..steps {
             it.step();
         }
         let st = it.state();
-        st.y.iter()
-            .copied()
-            .chain(st.v.iter().map(|v| v / omega))
-            .collect()
-    };
-    // Central differences of 1e-3 of the motion, as for the couples.
-    let d = 1e-3 * scale;
-    let mut m = DMatrix::zeros(2 * n, 2 * n);
-    for k in 0..2 * n {
-        let (plus, minus) = (run(k, d), run(k, -d));
-        for r in 0..2 * n {
-            m[(r, k)] = (plus[r] - minus[r]) / (2.0 * d);
+        let mut out: Vec<f64> =
+            st.y.iter()
+                .copied()
+                .chain(st.v.iter().map(|v| v / omega))
+                .collect();
+        if let Some(kt) = kt {
+            let g = it.eval_now().g;
+            for &c in &stuck {
+                let (a, b) = (system.contacts[c].a, system.contacts[c].b);
+                out.push(st.y[a] - st.y[b] - g[c] / kt);
+            }
         }
-    }
-    spectral_radius(m)
+        out
+    };
+    // Central differences at two sizes, 1e-5 and 1e-6 of the motion: where the map is
+    // differentiable at the solution they agree (smooth laws, and Jenkins shrouds, to 1e-6);
+    // where a perturbed run lands in other contact modes (rigid stick, some Jenkins elements)
+    // the difference quotient grows like 1/d and no verdict is given.
+    let monodromy = |d: f64| -> Option<f64> {
+        let mut m = DMatrix::zeros(dim, dim);
+        for k in 0..dim {
+            let (plus, minus) = (run(k, d), run(k, -d));
+            for r in 0..dim {
+                m[(r, k)] = (plus[r] - minus[r]) / (2.0 * d);
+            }
+        }
+        spectral_radius(m)
+    };
+    let coarse = monodromy(1e-5 * scale)?;
+    let fine = monodromy(1e-6 * scale)?;
+    ((coarse - fine).abs() <= 0.1 * MULTIPLIER_TOLERANCE).then_some(coarse.max(fine))
 }
 
 /// The spectral radius of `m` by Gelfand's formula ρ = lim ‖Mᵏ‖^{1/k}, with k = 2²⁴ reached by
@@ -238,5 +292,56 @@ mod tests {
         assert!((rho - 0.998).abs() < 1e-6, "{rho}");
         let grow = DMatrix::from_diagonal_element(3, 3, 1.002);
         assert!((spectral_radius(grow).unwrap() - 1.002).abs() < 1e-12);
+    }
+}
+
+#[cfg(test)]
+mod wide_tests {
+    use super::*;
+    use crate::model::params::Params;
+    use crate::model::topology;
+
+    #[test]
+    fn the_wide_monodromy_of_a_linear_ring_is_its_damping() {
+        let mut p = Params::default();
+        for (k, v) in [
+            ("model", "ring"),
+            ("blades", "4"),
+            ("eo", "1"),
+            ("kc", "500"),
+            ("ft", "0"),
+        ] {
+            p.set(k, v).unwrap();
+        }
+        let sys = topology::build(&p);
+        let omega = TAU * 112.0;
+        let y0 = vec![1e-3, 0.0, -1e-3, 0.0];
+        let v0 = vec![0.0, 0.7, 0.0, -0.7];
+        let mu = wide_largest_multiplier(&sys, &y0, &v0, &[0.0; 4], omega, 1e-5).unwrap();
+        let want = (-0.5 * 0.1 / 0.2 * TAU / omega).exp();
+        assert!((mu - want).abs() < 1e-6, "{mu} vs {want}");
+    }
+
+    #[test]
+    fn the_wide_monodromy_of_a_stuck_jenkins_ring_is_neutral_in_its_sliders() {
+        let mut p = Params::default();
+        for (k, v) in [
+            ("model", "ring"),
+            ("blades", "4"),
+            ("eo", "1"),
+            ("law", "jenkins"),
+            ("kt", "2000"),
+            ("ft", "0.3"),
+        ] {
+            p.set(k, v).unwrap();
+        }
+        let sys = topology::build(&p);
+        let omega = TAU * 112.0;
+        let y0 = vec![1e-5, 0.0, -1e-5, 0.0];
+        let v0 = vec![0.0, 7e-3, 0.0, -7e-3];
+        let mu = wide_largest_multiplier(&sys, &y0, &v0, &[0.0; 4], omega, 1e-5).unwrap();
+        // The sliders' positions are state: a contact that never slips keeps any of them, a
+        // neutral direction (multiplier 1); the blades' motion decays as the linear ring's.
+        assert!((mu - 1.0).abs() < 1e-6, "{mu}");
     }
 }

@@ -220,7 +220,8 @@ impl WideIntegrator {
                         modes.push(ContactState::Slip(sign(g)));
                     }
                 }
-                it.set_modes(modes);
+                // Stuck Jenkins contacts are springs, not rigid groups.
+                it.modes.state = modes;
             }
         }
         it.work = [0.0; 3];
