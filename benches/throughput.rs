@@ -152,8 +152,9 @@ fn hb_curves(c: &mut Criterion) {
 }
 
 /// Whole harmonic-balance curves of a tuned Jenkins shroud ring (ring-eo's blades and contacts,
-/// 111.5 → 117.5 Hz, σ = 45°): the cyclic reduction at N = 24 (eo 3) and N = 120 (eo 15), and
-/// the full ring at N = 24 and N = 120.
+/// 111.5 → 117.5 Hz, σ = 45°), without stability (the whole ring's monodromy is a cost per
+/// point of its own): the cyclic reduction at N = 24 (eo 3) and N = 120 (eo 15), and the full
+/// ring at N = 24 and N = 120.
 fn ring_hb_curves(c: &mut Criterion) {
     use blade_couple::sim::hb::{Hb, HbSettings};
     let ring = |n: &str, eo: &str, reduction: &str| {
@@ -177,9 +178,13 @@ fn ring_hb_curves(c: &mut Criterion) {
         ("full_n24", ring("24", "3", "full")),
         ("full_n120", ring("120", "15", "full")),
     ] {
+        let settings = HbSettings {
+            stability: false,
+            ..HbSettings::of(&p)
+        };
         g.bench_function(name, |b| {
             b.iter(|| {
-                Hb::new(&p, HbSettings::of(&p))
+                Hb::new(&p, settings)
                     .unwrap()
                     .map(|r| r.unwrap().point.amp_m[0])
                     .fold(0.0, f64::max)

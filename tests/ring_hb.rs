@@ -513,3 +513,37 @@ fn a_jenkins_shroud_ring_judged_stable_returns_to_its_travelling_wave() {
     assert!(incs[399] < 0.5 * incs[0], "{:e} → {:e}", incs[0], incs[399]);
     assert!(spread < 1e-4, "the blades stay alike: spread {spread:e}");
 }
+
+#[test]
+fn anti_phase_coulomb_ring_meets_the_energy_balance_by_hb() {
+    // σ = π: every gap slides at 2ẏ; each blade is an oscillator with friction 2Ft and springs
+    // 4kc: at ω0² = (k + 4kc)/m the peak (F0 − 8Ft/π)/(b ω0) (samples::ring_anti_phase_…).
+    use blade_couple::model::samples::ring_anti_phase_coulomb_peak_m;
+    let (m, k, b, kc, ft): (f64, f64, f64, f64, f64) = (0.2, 1e5, 2.0, 1000.0, 0.2);
+    let f_res = ((k + 4.0 * kc) / m).sqrt() / TAU;
+    let exact = ring_anti_phase_coulomb_peak_m(m, k, b, kc, 1.0, ft);
+    for reduction in ["cyclic", "full"] {
+        let p = ring(&[
+            ("blades", "6"),
+            ("eo", "3"),
+            ("kc", "1000"),
+            ("b1", "2"),
+            ("ft", "0.2"),
+            ("reduction", reduction),
+        ]);
+        let q = at(&p, f_res);
+        for (j, a) in q.point.amp_m.iter().enumerate() {
+            assert!(
+                (a / exact - 1.0).abs() < 1e-3,
+                "{reduction} blade {}: {a:e} vs {exact:e}",
+                j + 1
+            );
+        }
+        for u in &q.point.arel_m {
+            assert!(
+                (u / (2.0 * exact) - 1.0).abs() < 1e-3,
+                "{reduction} gap {u:e}"
+            );
+        }
+    }
+}
