@@ -327,6 +327,27 @@ fn anti_phase_jenkins_ring_at_one_harmonic_is_the_describing_function_solution()
         );
     }
     assert!(slipping > 3, "the band reaches slip: {slipping} points");
+    // Time integration (all harmonics) approaches the one-harmonic solution: within 1 % here.
+    let q = with(
+        &p,
+        &[
+            ("f_start", "113"),
+            ("f_end", "125"),
+            ("f_step", "6"),
+            ("harmonics", "7"),
+            ("samples", "1024"),
+        ],
+    );
+    for s in Steady::new(&q).unwrap().map(|r| r.unwrap()) {
+        assert!(s.settled);
+        let h1 = at(&p, s.point.f_hz).point.amp_m[0];
+        let a = s.point.amp_m[0];
+        assert!(
+            (h1 / a - 1.0).abs() < 1e-2,
+            "at {} Hz: H = 1 {h1:e}, integration {a:e}",
+            s.point.f_hz
+        );
+    }
 }
 
 #[test]
