@@ -134,6 +134,7 @@ fn nonlinear_rings() -> Vec<(&'static str, Params)> {
     for coupling in ["shroud", "element"] {
         for (name, law) in [
             ("tanh", &[("law", "tanh"), ("vr", "0.02")][..]),
+            ("atan", &[("law", "atan"), ("vr", "0.02")][..]),
             ("coulomb", &[("law", "coulomb")][..]),
             (
                 "modified+rise",
