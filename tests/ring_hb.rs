@@ -458,51 +458,92 @@ fn integrate_from(p: &Params, rb: &RingBalance, q: &HbPoint, periods: usize) -> 
 
 #[test]
 fn ring_points_called_unstable_grow_away_under_time_integration() {
-    // Falling friction (atan, rise −1 s/m) destabilises part of the travelling wave's curve;
-    // the whole ring's monodromy says where. Started on the worst point, the ring's own
-    // integration leaves it; started on a stable point, it stays.
+    // Falling friction destabilises part of the travelling wave's curve, smooth (atan, rise
+    // −1 s/m) or with true stick (modified at vr = 0, rise −1 s/m); the whole ring's monodromy
+    // says where. Started on the worst point, the ring's own integration leaves it; started on
+    // a stable point, it stays.
+    for law in [
+        &[("law", "atan"), ("vr", "0.05"), ("rise", "-1")][..],
+        &[("law", "modified"), ("vr", "0"), ("rise", "-1")][..],
+    ] {
+        let mut pairs = vec![
+            ("blades", "8"),
+            ("eo", "3"),
+            ("f_start", "111"),
+            ("f_end", "118"),
+        ];
+        pairs.extend_from_slice(law);
+        let p = ring(&pairs);
+        let hb = Hb::new(&p, HbSettings::of(&p)).unwrap();
+        let rb = hb.ring().unwrap().clone();
+        let pts: Vec<HbPoint> = hb.map(|r| r.unwrap()).collect();
+        let unstable = pts.iter().filter(|q| q.stable == Some(false)).count();
+        assert!(unstable >= 5, "{law:?}: {unstable} unstable points");
+        let worst = pts
+            .iter()
+            .filter(|q| q.stable.is_some())
+            .max_by(|a, b| a.multiplier.total_cmp(&b.multiplier))
+            .unwrap();
+        let calm = pts
+            .iter()
+            .filter(|q| q.stable == Some(true) && q.multiplier < 0.999)
+            .max_by(|a, b| a.point.amp_m[0].total_cmp(&b.point.amp_m[0]))
+            .unwrap();
+        let periods = 600;
+        let (grow, spread) = integrate_from(&p, &rb, worst, periods);
+        let predicted = worst.multiplier.powi(periods as i32 - 1);
+        let growth = grow[periods - 1] / grow[0];
+        eprintln!(
+            "{law:?}: worst {:.3} Hz mu {:.5}: increments x{growth:.1} over {periods} periods \
+             (|mu|^n {predicted:.1}), blade spread {spread:.2e}",
+            worst.point.f_hz, worst.multiplier
+        );
+        assert!(
+            growth > 0.2 * predicted,
+            "{law:?}: grew {growth}, |mu|^n {predicted}"
+        );
+        let (decay, _) = integrate_from(&p, &rb, calm, periods);
+        assert!(
+            decay[periods - 1] < 0.5 * decay[0],
+            "{law:?} stable point: {:e} → {:e}",
+            decay[0],
+            decay[periods - 1]
+        );
+    }
+}
+
+#[test]
+fn a_rigid_coulomb_ring_judged_stable_returns_to_its_travelling_wave() {
     let p = ring(&[
         ("blades", "8"),
         ("eo", "3"),
-        ("law", "atan"),
-        ("vr", "0.05"),
-        ("rise", "-1"),
+        ("kc", "400"),
+        ("law", "coulomb"),
         ("f_start", "111"),
         ("f_end", "118"),
     ]);
     let hb = Hb::new(&p, HbSettings::of(&p)).unwrap();
     let rb = hb.ring().unwrap().clone();
     let pts: Vec<HbPoint> = hb.map(|r| r.unwrap()).collect();
-    let unstable = pts.iter().filter(|q| q.stable == Some(false)).count();
-    assert!(unstable >= 5, "{unstable} unstable points");
-    let worst = pts
+    assert!(
+        pts.iter().all(|q| q.stable == Some(true)),
+        "every point judged stable"
+    );
+    let peak = pts
         .iter()
-        .max_by(|a, b| a.multiplier.total_cmp(&b.multiplier))
-        .unwrap();
-    let calm = pts
-        .iter()
-        .filter(|q| q.stable == Some(true) && q.multiplier < 0.999)
         .max_by(|a, b| a.point.amp_m[0].total_cmp(&b.point.amp_m[0]))
         .unwrap();
-    let periods = 600;
-    let (grow, spread) = integrate_from(&p, &rb, worst, periods);
-    let predicted = worst.multiplier.powi(periods as i32 - 1);
-    let growth = grow[periods - 1] / grow[0];
-    eprintln!(
-        "worst {:.3} Hz mu {:.5}: increments x{growth:.1} over {periods} periods (|mu|^n {predicted:.1}), blade spread {spread:.2e}",
-        worst.point.f_hz, worst.multiplier
-    );
+    let (incs, spread) = integrate_from(&p, &rb, peak, 1200);
     assert!(
-        growth > 0.2 * predicted,
-        "grew {growth}, |mu|^n {predicted}"
+        incs[1199] < 0.5 * incs[0],
+        "{:e} → {:e}",
+        incs[0],
+        incs[1199]
     );
-    let (decay, _) = integrate_from(&p, &rb, calm, periods);
-    assert!(
-        decay[periods - 1] < 0.5 * decay[0],
-        "stable point: {:e} → {:e}",
-        decay[0],
-        decay[periods - 1]
-    );
+    // Alike within 0.2 %: where every gap of the ring sticks at once, the force circulating
+    // round the loop is statically indeterminate and the integrator's choice (README, Why
+    // jenkins) need not keep the wave's symmetry exactly (0.09 % here).
+    assert!(spread < 2e-3, "the blades stay alike: spread {spread:e}");
 }
 
 #[test]

@@ -197,8 +197,14 @@ pub fn wide_largest_multiplier(
                 .collect(),
             None => jenkins_force_n.to_vec(),
         };
+        // Rigid contacts: events located to 1e-10 of a step, else each run's snap to a common
+        // velocity leaves a ~1e-4 relative scatter that the difference quotient divides by d.
+        // (Jenkins switches are continuous and keep the default location.)
         let mut it =
             WideIntegrator::from_state(system, h, chirp, s, &may_stick, &forces).without_audit();
+        if kt.is_none() {
+            it = it.with_precise_events();
+        }
         for _ in 0..steps {
             it.step();
         }

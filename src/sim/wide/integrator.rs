@@ -47,6 +47,8 @@ pub struct WideIntegrator {
     forces: [Vec<f64>; 3],
     /// The state a step ends in, before it is accepted.
     next: WideState,
+    /// Iterations allowed to locate an event ([`ROOT_ITERATIONS`] unless made precise).
+    root_iterations: usize,
 }
 
 /// The RK4 stages' evaluations and states, and an evaluation for event checks.
@@ -170,6 +172,7 @@ impl WideIntegrator {
             scratch,
             forces: std::array::from_fn(|_| vec![0.0; n]),
             next: WideState::rest(n),
+            root_iterations: ROOT_ITERATIONS,
         };
         if it.dynamics.kind == ContactKind::Rigid {
             let f = it.forces_exact(it.time_s());
@@ -226,6 +229,13 @@ impl WideIntegrator {
         }
         it.work = [0.0; 3];
         it
+    }
+
+    /// The same integrator locating every event to 1e-10 of a step (up to 200 iterations),
+    /// so that runs from nearby states differ smoothly (finite-difference monodromies).
+    pub fn with_precise_events(mut self) -> Self {
+        self.root_iterations = 200;
+        self
     }
 
     /// The same integrator without the energy audit.
@@ -467,7 +477,7 @@ impl WideIntegrator {
             let (mut lo, mut hi, mut phi_hi) = (0.0, h_rem, phi_hi_full);
             let mut hi_state = (end, work);
             let mut side = 0i8;
-            for _ in 0..ROOT_ITERATIONS {
+            for _ in 0..self.root_iterations {
                 let tau = if phi_lo > 0.0 {
                     let x = lo + (hi - lo) * phi_lo / (phi_lo - phi_hi);
                     x.clamp(lo + 1e-3 * (hi - lo), hi - 1e-3 * (hi - lo))
