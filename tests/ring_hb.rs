@@ -278,6 +278,29 @@ fn jenkins_describing_function(amp: f64, ft: f64, kt: f64) -> (f64, f64) {
     )
 }
 
+/// The blade amplitude |Y| of the one-harmonic balance of a paper blade (m 0.2 kg, k 1e5 N/m,
+/// b 0.1 N s/m, F0 1 N) at ω [rad/s] in anti-phase with its neighbours: each gap opens by 2Y
+/// and carries N(2|Y|)·2Y, so the blade feels `factor`·N·Y (4 on a ring, two gaps; 2 in the
+/// couple, one): the root of |Y|·|Z + factor·N(2|Y|)| = F0, by bisection.
+fn describing_function_amplitude(w: f64, factor: f64, ft: f64, kt: f64) -> f64 {
+    let (zr, zi) = (1e5 - 0.2 * w * w, w * 0.1);
+    let mismatch = |y: f64| {
+        let (ke, wd) = jenkins_describing_function(2.0 * y, ft, kt);
+        let ce = wd / (PI * (2.0 * y).powi(2));
+        y * (zr + factor * ke).hypot(zi + factor * ce) - 1.0
+    };
+    let (mut lo, mut hi) = (1e-12_f64, 1.0_f64);
+    for _ in 0..200 {
+        let mid = (lo * hi).sqrt();
+        if mismatch(mid) > 0.0 {
+            hi = mid
+        } else {
+            lo = mid
+        }
+    }
+    (lo * hi).sqrt()
+}
+
 #[test]
 fn anti_phase_jenkins_ring_at_one_harmonic_is_the_describing_function_solution() {
     // σ = π: neighbours in anti-phase, u = 2y per gap, each blade carries two gaps:
@@ -299,23 +322,7 @@ fn anti_phase_jenkins_ring_at_one_harmonic_is_the_describing_function_solution()
     let mut slipping = 0;
     for q in &pts {
         let w = TAU * q.point.f_hz;
-        let (zr, zi) = (1e5 - 0.2 * w * w, w * 0.1);
-        // Fixed point on |Y| by bisection of |Y|·|Z + 4N(2|Y|)| = F0.
-        let mismatch = |y: f64| {
-            let (ke, wd) = jenkins_describing_function(2.0 * y, ft, kt);
-            let ce = wd / (PI * (2.0 * y).powi(2));
-            y * (zr + 4.0 * ke).hypot(zi + 4.0 * ce) - 1.0
-        };
-        let (mut lo, mut hi) = (1e-12_f64, 1.0_f64);
-        for _ in 0..200 {
-            let mid = (lo * hi).sqrt();
-            if mismatch(mid) > 0.0 {
-                hi = mid
-            } else {
-                lo = mid
-            }
-        }
-        let y = (lo * hi).sqrt();
+        let y = describing_function_amplitude(w, 4.0, ft, kt);
         if 2.0 * y > ft / kt {
             slipping += 1;
         }
@@ -374,22 +381,7 @@ fn anti_phase_jenkins_couple_at_one_harmonic_is_the_describing_function_solution
     let mut slipping = 0;
     for q in &pts {
         let w = TAU * q.point.f_hz;
-        let (zr, zi) = (1e5 - 0.2 * w * w, w * 0.1);
-        let mismatch = |y: f64| {
-            let (ke, wd) = jenkins_describing_function(2.0 * y, ft, kt);
-            let ce = wd / (PI * (2.0 * y).powi(2));
-            y * (zr + 2.0 * ke).hypot(zi + 2.0 * ce) - 1.0
-        };
-        let (mut lo, mut hi) = (1e-12_f64, 1.0_f64);
-        for _ in 0..200 {
-            let mid = (lo * hi).sqrt();
-            if mismatch(mid) > 0.0 {
-                hi = mid
-            } else {
-                lo = mid
-            }
-        }
-        let y = (lo * hi).sqrt();
+        let y = describing_function_amplitude(w, 2.0, ft, kt);
         slipping += usize::from(2.0 * y > ft / kt);
         let got = q.point.amp_m[0];
         assert!(
