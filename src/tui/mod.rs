@@ -104,7 +104,13 @@ pub fn run(opts: Options) -> anyhow::Result<()> {
         let _ = ratatui::crossterm::execute!(std::io::stdout(), event::DisableMouseCapture);
     }
     ratatui::restore();
-    worker.stop();
+    // After a hang-up nobody waits for the worker to finish its current step (it only
+    // computes; it owns no file): the process ends at once.
+    if hangup.load(Ordering::Relaxed) || terminal_hung_up() {
+        worker.abandon();
+    } else {
+        worker.stop();
+    }
     result
 }
 

@@ -149,6 +149,12 @@ impl WorkerHandle {
             let _ = j.join();
         }
     }
+
+    /// Asks the worker to stop without waiting for it (the process is about to end).
+    pub fn abandon(mut self) {
+        let _ = self.commands.send(Command::Stop);
+        drop(self.join.take());
+    }
 }
 
 /// Spawns the worker thread.
