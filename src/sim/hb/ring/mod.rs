@@ -114,6 +114,9 @@ pub struct RingBalance {
     force: Vec<[f64; 2]>,
     /// The seam's delay S·σ in turns (0 for the full ring).
     seam_turns: f64,
+    /// Per harmonic: the identity, and the rotation e^{−ih·S·σ} of an end across the seam.
+    identity: Vec<Block>,
+    seam: Vec<Block>,
     /// Unknowns per sector and the position of each sector's block.
     block: usize,
     position: Vec<usize>,
@@ -244,6 +247,16 @@ impl RingBalance {
             .collect();
         let eo = p.engine_order() as usize % n.max(1);
         let seam_turns = if cyclic { eo as f64 / n as f64 } else { 0.0 };
+        let identity = vec![complex(1.0, 0.0); aft.count()];
+        let seam = aft
+            .harmonics()
+            .iter()
+            .map(|&h| {
+                // Delay by h·S·σ: multiplication by e^{−ihSσ} (the identity on the full ring).
+                let (c, si) = cos_sin_turns((h * seam_turns).fract());
+                complex(c, -si)
+            })
+            .collect();
         let block = 2 * aft.count() * (bodies + lambdas);
         let position = (0..sectors)
             .map(|s| {
@@ -270,6 +283,8 @@ impl RingBalance {
             damping,
             force,
             seam_turns,
+            identity,
+            seam,
             block,
             position,
             system,
@@ -317,24 +332,10 @@ impl RingBalance {
     }
 
     /// The sector an end lies in, and its rotation per harmonic (the seam's delay).
-    fn end_of(&self, s: usize, e: End) -> (usize, Vec<Block>) {
+    fn end_of(&self, s: usize, e: End) -> (usize, &[Block]) {
         let wraps = e.next && s + 1 == self.sectors;
         let sector = if e.next { (s + 1) % self.sectors } else { s };
-        let rot = self
-            .aft
-            .harmonics()
-            .iter()
-            .map(|&h| {
-                if wraps && self.seam_turns != 0.0 {
-                    // Delay by h·S·σ: multiplication by e^{−ihSσ}.
-                    let (c, si) = cos_sin_turns((h * self.seam_turns).fract());
-                    complex(c, -si)
-                } else {
-                    complex(1.0, 0.0)
-                }
-            })
-            .collect();
-        (sector, rot)
+        (sector, if wraps { &self.seam } else { &self.identity })
     }
 
     /// The band half-widths of the Jacobian.
@@ -484,7 +485,7 @@ impl RingBalance {
     ) {
         let nk = self.nk();
         let ends = [(g.a, 1.0), (g.b, -1.0)];
-        let rows: Vec<(usize, Vec<Block>, f64, usize)> = ends
+        let rows: Vec<(usize, &[Block], f64, usize)> = ends
             .iter()
             .map(|&(e, sign)| {
                 let (sec, rot) = self.end_of(s, e);
