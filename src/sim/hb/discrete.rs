@@ -62,6 +62,14 @@ impl Discretised {
         }
     }
 
+    /// The system solved.
+    pub fn system(&self) -> &System {
+        match self {
+            Discretised::Couple { system, .. } => system,
+            Discretised::Ring(r) => r.system(),
+        }
+    }
+
     /// Whether unknown `i` is a force [N] rather than a displacement [m].
     pub fn is_force(&self, i: usize) -> bool {
         match self {

@@ -189,7 +189,7 @@ impl Hb {
                 system: Box::new(system),
             }
         };
-        let system = topology::build(&q);
+        let system = disc.system();
         let (fs, fe) = p.frequency_range_hz();
         let (omega_start, omega_end) = (TAU * fs, TAU * fe);
         // Reference amplitude: the free linear response at the band's ends and middle.
