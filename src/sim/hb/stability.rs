@@ -166,6 +166,11 @@ pub fn wide_largest_multiplier(
         None => Vec::new(),
     };
     let dim = 2 * n + stuck.len();
+    // Each contact's slider among the state's last entries, if stuck.
+    let mut slot = vec![None; system.contacts.len()];
+    for (q, &c) in stuck.iter().enumerate() {
+        slot[c] = Some(q);
+    }
     let run = |k: usize, d: f64| -> Vec<f64> {
         let mut s = WideState {
             y: y0.to_vec(),
@@ -185,7 +190,7 @@ pub fn wide_largest_multiplier(
                 .enumerate()
                 .map(|(i, c)| {
                     let g = jenkins_force_n[i];
-                    match stuck.iter().position(|&j| j == i) {
+                    match slot[i] {
                         Some(q) => {
                             let du = (s.y[c.a] - y0[c.a]) - (s.y[c.b] - y0[c.b]);
                             let dw = if k == 2 * n + q { d } else { 0.0 };
@@ -307,45 +312,34 @@ mod wide_tests {
     use crate::model::params::Params;
     use crate::model::topology;
 
-    #[test]
-    fn the_wide_monodromy_of_a_linear_ring_is_its_damping() {
+    /// The largest multiplier of a 4-blade ring (`sets` on model = ring, eo = 1) at 112 Hz from
+    /// a standing state of displacement amplitude `y` [m].
+    fn four_blade_multiplier(sets: &[(&str, &str)], y: f64) -> f64 {
         let mut p = Params::default();
-        for (k, v) in [
-            ("model", "ring"),
-            ("blades", "4"),
-            ("eo", "1"),
-            ("kc", "500"),
-            ("ft", "0"),
-        ] {
+        for (k, v) in [("model", "ring"), ("blades", "4"), ("eo", "1")]
+            .iter()
+            .chain(sets)
+        {
             p.set(k, v).unwrap();
         }
         let sys = topology::build(&p);
         let omega = TAU * 112.0;
-        let y0 = vec![1e-3, 0.0, -1e-3, 0.0];
-        let v0 = vec![0.0, 0.7, 0.0, -0.7];
-        let mu = wide_largest_multiplier(&sys, &y0, &v0, &[0.0; 4], omega, 1e-5).unwrap();
-        let want = (-0.5 * 0.1 / 0.2 * TAU / omega).exp();
+        let y0 = vec![y, 0.0, -y, 0.0];
+        let v0 = vec![0.0, y * omega, 0.0, -y * omega];
+        wide_largest_multiplier(&sys, &y0, &v0, &[0.0; 4], omega, 1e-5).unwrap()
+    }
+
+    #[test]
+    fn the_wide_monodromy_of_a_linear_ring_is_its_damping() {
+        let mu = four_blade_multiplier(&[("kc", "500"), ("ft", "0")], 1e-3);
+        let want = (-0.5 * 0.1 / 0.2 * TAU / (TAU * 112.0)).exp();
         assert!((mu - want).abs() < 1e-6, "{mu} vs {want}");
     }
 
     #[test]
     fn the_wide_monodromy_of_a_stuck_jenkins_ring_is_neutral_in_its_sliders() {
-        let mut p = Params::default();
-        for (k, v) in [
-            ("model", "ring"),
-            ("blades", "4"),
-            ("eo", "1"),
-            ("law", "jenkins"),
-            ("kt", "2000"),
-            ("ft", "0.3"),
-        ] {
-            p.set(k, v).unwrap();
-        }
-        let sys = topology::build(&p);
-        let omega = TAU * 112.0;
-        let y0 = vec![1e-5, 0.0, -1e-5, 0.0];
-        let v0 = vec![0.0, 7e-3, 0.0, -7e-3];
-        let mu = wide_largest_multiplier(&sys, &y0, &v0, &[0.0; 4], omega, 1e-5).unwrap();
+        let sets = [("law", "jenkins"), ("kt", "2000"), ("ft", "0.3")];
+        let mu = four_blade_multiplier(&sets, 1e-5);
         // The sliders' positions are state: a contact that never slips keeps any of them, a
         // neutral direction (multiplier 1); the blades' motion decays as the linear ring's.
         assert!((mu - 1.0).abs() < 1e-6, "{mu}");
