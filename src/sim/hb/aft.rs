@@ -106,12 +106,17 @@ impl Aft {
 
     /// The signal Σ_k c[2k] cos h_k τ + c[2k+1] sin h_k τ on every sample.
     pub fn synthesise(&self, c: &[f64]) -> Vec<f64> {
+        let hs = self.samples / 2;
         let mut y = vec![0.0; self.samples];
         for k in 0..self.count() {
             let (a, b) = (c[2 * k], c[2 * k + 1]);
-            for ((yj, co), si) in y.iter_mut().zip(self.cos(k)).zip(self.sin(k)) {
+            for ((yj, co), si) in y[..hs].iter_mut().zip(self.cos(k)).zip(self.sin(k)) {
                 *yj += a * co + b * si;
             }
+        }
+        // Odd harmonics change sign over half a period.
+        for j in 0..hs {
+            y[hs + j] = -y[j];
         }
         y
     }

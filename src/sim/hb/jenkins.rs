@@ -24,19 +24,21 @@ pub struct Hysteresis {
 }
 
 /// The Jenkins element's periodic force under the periodic relative displacement `u` (samples
-/// of one period): a spring `kt` in series with a slider of force `ft`. Where kt·(max u −
-/// min u) exceeds 2·Ft the slider slips forward into the largest u, so the period is marched
-/// from there with g = Ft, exactly; otherwise it never slips and g = kt·u.
+/// of one period, odd under the half-period shift as odd harmonics are): a spring `kt` in
+/// series with a slider of force `ft`. Where kt·(max u − min u) exceeds 2·Ft the slider slips
+/// forward into the largest u, so the half period from there is marched with g = Ft, exactly,
+/// and the other half is its mirror; otherwise it never slips and g = kt·u.
 pub fn hysteresis(u: &[f64], ft: f64, kt: f64) -> Hysteresis {
     let ns = u.len();
-    let (jmax, umax) = u
-        .iter()
-        .copied()
-        .enumerate()
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-        .unwrap_or((0, 0.0));
-    let umin = u.iter().copied().fold(f64::INFINITY, f64::min);
-    if kt * (umax - umin) <= 2.0 * ft {
+    // The largest u (the first of equal ones) and the smallest, in one pass.
+    let (mut jmax, mut umax, mut umin) = (0, f64::NEG_INFINITY, f64::INFINITY);
+    for (j, &v) in u.iter().enumerate() {
+        if v > umax {
+            (jmax, umax) = (j, v);
+        }
+        umin = umin.min(v);
+    }
+    if ns == 0 || kt * (umax - umin) <= 2.0 * ft {
         return Hysteresis {
             g: u.iter().map(|v| kt * v).collect(),
             anchor: vec![Some(Anchor::Free); ns],
@@ -46,12 +48,19 @@ pub fn hysteresis(u: &[f64], ft: f64, kt: f64) -> Hysteresis {
     let mut anchor = vec![None; ns];
     g[jmax] = ft;
     let (mut prev, mut last) = (ft, jmax);
-    for i in 1..ns {
-        let j = (jmax + i) % ns;
-        let jp = (jmax + i - 1) % ns;
+    // Half a period from the largest u (an odd-harmonic u is odd under the half-period shift,
+    // and so is the force: the other half is its mirror, marched from −Ft at the smallest u).
+    let hs = ns / 2;
+    for i in 1..hs {
+        let j = if jmax + i < ns {
+            jmax + i
+        } else {
+            jmax + i - ns
+        };
+        let jp = if j == 0 { ns - 1 } else { j - 1 };
         let trial = prev + kt * (u[j] - u[jp]);
         if trial.abs() >= ft {
-            prev = ft * trial.signum();
+            prev = ft.copysign(trial);
             last = j;
         } else {
             prev = trial;
@@ -59,36 +68,75 @@ pub fn hysteresis(u: &[f64], ft: f64, kt: f64) -> Hysteresis {
         }
         g[j] = prev;
     }
+    for i in 0..hs {
+        let j = if jmax + i < ns {
+            jmax + i
+        } else {
+            jmax + i - ns
+        };
+        let m = if j < hs { j + hs } else { j - hs };
+        g[m] = -g[j];
+        anchor[m] = anchor[j].map(|a| match a {
+            Anchor::Sample(s) => Anchor::Sample(if s < hs { s + hs } else { s - hs }),
+            Anchor::Free => Anchor::Free,
+        });
+    }
     Hysteresis { g, anchor }
 }
 
 /// The periodic force of a Jenkins contact whose relative displacement has the harmonics `u`
 /// (cos, sin per odd harmonic): the force on every sample [N], its harmonics, and their
 /// derivatives by `u` (dg_j = kt·(du_j − du_anchor) where stuck, 0 where slipping).
+///
+/// The derivative is assembled run by run over half a period (the force is odd under the
+/// half-period shift, so the other half adds the same): kt·Σ_stuck f_k f_l from the stuck
+/// samples' spectrum, less kt·(Σ_run f_k)·f_l(anchor) for each run of samples stuck since the
+/// same anchor.
 pub fn force(aft: &Aft, u: &[f64], ft: f64, kt: f64) -> (Vec<f64>, Vec<f64>, DMatrix<f64>) {
     let nk = aft.count();
     let ns = aft.samples();
+    let hs = ns / 2;
     let march = hysteresis(&aft.synthesise(u), ft, kt);
     let scale = 2.0 / ns as f64;
     let mut dg = DMatrix::zeros(2 * nk, 2 * nk);
-    let basis = |l: usize, j: usize| (aft.cos(l)[j], aft.sin(l)[j]);
-    for j in 0..ns {
-        let Some(anchor) = march.anchor[j] else {
+    let stuck: Vec<f64> = march
+        .anchor
+        .iter()
+        .map(|a| f64::from(u8::from(a.is_some())))
+        .collect();
+    let (cw, sw) = aft.indicator_spectrum(&stuck);
+    for k in 0..nk {
+        for l in 0..nk {
+            let [cc, cs, sc, ss] = aft.products(&cw, &sw, k, l);
+            let f = scale * kt;
+            dg[(2 * k, 2 * l)] = f * cc;
+            dg[(2 * k, 2 * l + 1)] = f * cs;
+            dg[(2 * k + 1, 2 * l)] = f * sc;
+            dg[(2 * k + 1, 2 * l + 1)] = f * ss;
+        }
+    }
+    // The anchors' share, doubled for the half period left out.
+    let mut run_sum = vec![0.0; 2 * nk];
+    let mut j = 0;
+    while j < hs {
+        let Some(Anchor::Sample(a)) = march.anchor[j] else {
+            j += 1;
             continue;
         };
-        for l in 0..nk {
-            let (cl, sl) = basis(l, j);
-            let (ca, sa) = match anchor {
-                Anchor::Sample(a) => basis(l, a),
-                Anchor::Free => (0.0, 0.0),
-            };
-            let (dc, ds) = (kt * (cl - ca), kt * (sl - sa));
+        run_sum.iter_mut().for_each(|v| *v = 0.0);
+        while j < hs && march.anchor[j] == Some(Anchor::Sample(a)) {
             for k in 0..nk {
-                let (ck, sk) = basis(k, j);
-                dg[(2 * k, 2 * l)] += scale * ck * dc;
-                dg[(2 * k, 2 * l + 1)] += scale * ck * ds;
-                dg[(2 * k + 1, 2 * l)] += scale * sk * dc;
-                dg[(2 * k + 1, 2 * l + 1)] += scale * sk * ds;
+                run_sum[2 * k] += aft.cos(k)[j];
+                run_sum[2 * k + 1] += aft.sin(k)[j];
+            }
+            j += 1;
+        }
+        let f = 2.0 * scale * kt;
+        for l in 0..nk {
+            let (ca, sa) = (aft.cos(l)[a], aft.sin(l)[a]);
+            for (r, &sum) in run_sum.iter().enumerate() {
+                dg[(r, 2 * l)] -= f * sum * ca;
+                dg[(r, 2 * l + 1)] -= f * sum * sa;
             }
         }
     }
@@ -123,6 +171,52 @@ mod tests {
         // Odd under the half-period shift.
         for j in 0..ns / 2 {
             assert!((h.g[j] + h.g[j + ns / 2]).abs() < 1e-12);
+        }
+    }
+
+    /// The derivative by runs equals the sample-by-sample sum of kt·f_k(j)·(f_l(j) − f_l(a_j))
+    /// and the finite differences of the force's harmonics.
+    #[test]
+    fn the_jenkins_derivative_by_runs_is_the_sample_sum_and_the_difference_quotient() {
+        let aft = Aft::new(7, 256).unwrap();
+        let u = [
+            1e-4, 0.3e-4, -0.2e-4, 0.15e-4, 0.05e-4, -0.03e-4, 0.01e-4, 0.02e-4,
+        ];
+        let (ft, kt) = (0.3, 1e4);
+        let (_, gh, dg) = force(&aft, &u, ft, kt);
+        let march = hysteresis(&aft.synthesise(&u), ft, kt);
+        let nk = aft.count();
+        let ns = aft.samples();
+        let basis = |l: usize, j: usize| [aft.cos(l)[j], aft.sin(l)[j]];
+        for r in 0..2 * nk {
+            for c in 0..2 * nk {
+                let mut sum = 0.0;
+                for j in 0..ns {
+                    let Some(anchor) = march.anchor[j] else {
+                        continue;
+                    };
+                    let at_anchor = match anchor {
+                        Anchor::Sample(a) => basis(c / 2, a)[c % 2],
+                        Anchor::Free => 0.0,
+                    };
+                    sum += basis(r / 2, j)[r % 2] * kt * (basis(c / 2, j)[c % 2] - at_anchor);
+                }
+                let naive = 2.0 / ns as f64 * sum;
+                assert!(
+                    (dg[(r, c)] - naive).abs() < 1e-9 * kt,
+                    "({r}, {c}): {} vs {naive}",
+                    dg[(r, c)]
+                );
+                let h = 1e-10;
+                let mut up = u;
+                up[c] += h;
+                let fd = (force(&aft, &up, ft, kt).1[r] - gh[r]) / h;
+                assert!(
+                    (dg[(r, c)] - fd).abs() < 1e-4 * kt,
+                    "({r}, {c}): {} vs fd {fd}",
+                    dg[(r, c)]
+                );
+            }
         }
     }
 }

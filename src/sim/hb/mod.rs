@@ -123,10 +123,31 @@ pub const HARMONIC_SHARE_WARNING: f64 = 1e-4;
 const MAX_NEWTON: usize = 40;
 const MAX_CORRECTOR: usize = 12;
 const MIN_STEP: f64 = 1e-7;
-const MAX_TURN_COS: f64 = 0.984_807_753; // cos 10°
-const MAX_AMPLITUDE_CHANGE: f64 = 0.1;
 const TURN_FREE_STEP: f64 = 0.05;
-const GROW_TURN_COS: f64 = 0.996_194_698; // cos 5°
+
+/// How far one continuation step may go: the largest turn of the curve (as the cosine between
+/// successive secants), the largest relative change of the amplitude, and the turn below which
+/// the step may grow.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct StepLimits {
+    max_turn_cos: f64,
+    max_amplitude_change: f64,
+    grow_turn_cos: f64,
+}
+
+/// Steps for a drawn curve: 10° of turn, 10 % of amplitude.
+const FINE: StepLimits = StepLimits {
+    max_turn_cos: 0.984_807_753, // cos 10°
+    max_amplitude_change: 0.1,
+    grow_turn_cos: 0.996_194_698, // cos 5°
+};
+
+/// Steps for finding peaks, which are refined afterwards: 25° of turn, 30 % of amplitude.
+const COARSE: StepLimits = StepLimits {
+    max_turn_cos: 0.906_307_787, // cos 25°
+    max_amplitude_change: 0.3,
+    grow_turn_cos: 0.976_296_007, // cos 12.5°
+};
 
 /// A harmonic-balance run over `p`'s band; a [`Study`] (one unit of work = one continuation
 /// step) and an iterator of points in continuation order.
@@ -146,6 +167,7 @@ pub struct Hb {
     /// Scale of each unknown (displacements, then Ω).
     scale: DVector<f64>,
     step: f64,
+    limits: StepLimits,
     omega_start: f64,
     omega_end: f64,
     started: bool,
@@ -159,6 +181,8 @@ struct Solved {
     y: DVector<f64>,
     iterations: usize,
     force_n: Vec<Vec<f64>>,
+    /// ∂R/∂(X, Ω) at the solution (for its tangent).
+    jacobian: Jacobian,
 }
 
 impl Hb {
@@ -239,6 +263,7 @@ impl Hb {
             secant: DVector::zeros(m + 1),
             scale,
             step: 0.5,
+            limits: FINE,
             omega_start,
             omega_end,
             started: false,
@@ -246,6 +271,24 @@ impl Hb {
             failed: false,
             residual_tol: 1e-10 * f_ref,
         })
+    }
+
+    /// The same run with coarse steps (25° of turn, 30 % of amplitude per step instead of 10°
+    /// and 10 %): about a third of the points, for finding peaks that are then refined by
+    /// [`Hb::solve_point`].
+    pub fn coarse(mut self) -> Self {
+        self.limits = COARSE;
+        self
+    }
+
+    /// The periodic solution at `f_hz` by Newton from the coefficients `guess` (as in
+    /// [`HbPoint::coefficients`]), described like a curve's point; `None` where Newton fails.
+    pub fn solve_point(&self, guess: &[f64], f_hz: f64) -> Option<HbPoint> {
+        if guess.len() != self.disc.unknowns() {
+            return None;
+        }
+        let s = self.solve_at(guess, TAU * f_hz)?;
+        Some(self.point(&s))
     }
 
     /// The couple's discretised balance (for checks and the energy audit); `None` on a ring.
@@ -288,6 +331,7 @@ impl Hb {
                     y,
                     iterations: it,
                     force_n: ev.force_n,
+                    jacobian: ev.jacobian,
                 });
             }
             let dx = ev.jacobian.solve_x(&(-&ev.residual))?;
@@ -351,6 +395,7 @@ impl Hb {
                     y,
                     iterations: it,
                     force_n: ev.force_n,
+                    jacobian: ev.jacobian,
                 });
             }
             let dz =
@@ -427,10 +472,9 @@ impl Hb {
                 self.finished = true;
                 return Ok(Some(self.point(&s)));
             }
-            let ev = self.disc.evaluate(&self.y.as_slice()[..m], self.y[m]);
             let mut seed = DVector::zeros(m + 1);
             seed[m] = self.direction();
-            match self.tangent_at(&ev.jacobian, &seed) {
+            match self.tangent_at(&s.jacobian, &seed) {
                 Some(t) => self.tangent = t,
                 None => return Err(self.stopped("the Jacobian is singular at the first point")),
             }
@@ -455,8 +499,7 @@ impl Hb {
                 self.step *= 0.5;
                 continue;
             };
-            let ev = self.disc.evaluate(&s.y.as_slice()[..m], s.y[m]);
-            let Some(t_new) = self.tangent_at(&ev.jacobian, &self.tangent) else {
+            let Some(t_new) = self.tangent_at(&s.jacobian, &self.tangent) else {
                 self.step *= 0.5;
                 continue;
             };
@@ -479,8 +522,8 @@ impl Hb {
             let change = (new_amp - old_amp).abs() / old_amp.max(new_amp).max(1e-300);
             // (At steps below TURN_FREE_STEP the turn is not judged: the curve of a stick law
             // has corners where a sample changes between stick and slip.)
-            let too_sharp = turn < MAX_TURN_COS && self.step > TURN_FREE_STEP;
-            if (too_sharp || change > MAX_AMPLITUDE_CHANGE) && self.step > 1e-4 {
+            let too_sharp = turn < self.limits.max_turn_cos && self.step > TURN_FREE_STEP;
+            if (too_sharp || change > self.limits.max_amplitude_change) && self.step > 1e-4 {
                 self.step *= 0.5;
                 continue;
             }
@@ -504,8 +547,8 @@ impl Hb {
             self.secant = secant;
             self.y = s.y.clone();
             if s.iterations <= 4
-                && (turn > GROW_TURN_COS || self.step <= TURN_FREE_STEP)
-                && change < 0.5 * MAX_AMPLITUDE_CHANGE
+                && (turn > self.limits.grow_turn_cos || self.step <= TURN_FREE_STEP)
+                && change < 0.5 * self.limits.max_amplitude_change
             {
                 self.step = (self.step * 1.6).min(20.0);
             } else if s.iterations > 6 {
