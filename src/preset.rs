@@ -33,6 +33,10 @@ pub const EMBEDDED_RINGS: &[(&str, &str)] = &[
         "ring-mistuned",
         include_str!("../presets/ring-mistuned.toml"),
     ),
+    (
+        "ring-mistuning",
+        include_str!("../presets/ring-mistuning.toml"),
+    ),
 ];
 
 /// A problem with a preset.

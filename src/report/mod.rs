@@ -4,6 +4,7 @@
 
 pub mod doc;
 pub mod map;
+pub mod mistuning;
 pub mod steady;
 
 use crate::figure::responses;
