@@ -4,6 +4,7 @@ use std::fmt;
 
 use blade_couple::preset::PresetError;
 use blade_couple::report::map::MapError;
+use blade_couple::report::mistuning::MistuningError;
 use blade_couple::sim::run::RunError;
 
 /// Why a command did not succeed. The variant alone decides the exit code; `main` prints the
@@ -65,6 +66,12 @@ impl From<PresetError> for CliError {
 
 impl From<MapError> for CliError {
     fn from(e: MapError) -> Self {
+        CliError::bad(e)
+    }
+}
+
+impl From<MistuningError> for CliError {
+    fn from(e: MistuningError) -> Self {
         CliError::bad(e)
     }
 }

@@ -9,6 +9,7 @@
 
 mod args;
 mod error;
+mod mistuning;
 mod presets;
 mod report;
 mod run;
@@ -44,6 +45,9 @@ enum Command {
     Reproduce(report::ReproduceArgs),
     /// Peak amplitudes over a grid of two parameters: CSV and heat map; shards and merge.
     Map(report::MapArgs),
+    /// Monte-Carlo amplification factors of mistuned wheels: CSV, summary, figure; shards,
+    /// merge and resume; the sweep of the mistuning strength.
+    Mistuning(mistuning::MistuningArgs),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell) to standard output.
     Completions(shell::CompletionsArgs),
     /// Print the man page (roff) to standard output; of a subcommand if one is named.
@@ -60,6 +64,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Figure(args)) => report::figure(args),
         Some(Command::Reproduce(args)) => report::reproduce(args),
         Some(Command::Map(args)) => report::map(args),
+        Some(Command::Mistuning(args)) => mistuning::mistuning(args),
         Some(Command::Completions(args)) => shell::completions(args),
         Some(Command::Man(args)) => shell::man(args),
         None => screen::tui(Some("demo"), screen::ScreenArgs::default()),

@@ -6,6 +6,7 @@
 //! is not embedded in the file: it would add about 1 MB to every figure).
 
 pub mod heatmap;
+pub mod mistuning;
 pub mod text;
 
 use std::path::Path;

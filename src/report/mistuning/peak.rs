@@ -26,7 +26,7 @@ use crate::sim::run::RunError;
 pub const CANDIDATE_SHARE: f64 = 0.9;
 
 /// Relative tolerance on the peak's frequency in the refinement.
-const F_TOL: f64 = 1e-7;
+const F_TOL: f64 = 1e-8;
 
 /// The peak of a wheel.
 #[derive(Debug, Clone, PartialEq)]

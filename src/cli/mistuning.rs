@@ -1,0 +1,445 @@
+//! `mistuning`: Monte-Carlo amplification factors of a mistuned wheel (see
+//! `blade_couple::report::mistuning`): the samples' CSV, its summary and figure; shards and
+//! their merge; the journal that resumes an interrupted run; one sample alone; and the sweep
+//! of the mistuning strength over several disk couplings.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use blade_couple::figure::Format;
+use blade_couple::figure::mistuning::{
+    AfFigure, StrengthFigure, StrengthLine, render_af, render_strength,
+};
+use blade_couple::report::map::{parse_axis, parse_shard};
+use blade_couple::report::mistuning::files::{self, Journal, Row, StudyInfo};
+use blade_couple::report::mistuning::strength::{self, StrengthPoint, StrengthSpec};
+use blade_couple::report::mistuning::{
+    MistuningSpec, Sample, Summary, solve_sample, solve_samples, tuned_peak, whitehead_bound,
+};
+
+use super::args::{Out, check_out, check_writable, parse_sets, write, write_out};
+use super::error::CliError;
+use super::report::FormatArg;
+
+/// Arguments of `mistuning`.
+#[derive(Debug, clap::Args)]
+pub struct MistuningArgs {
+    /// The wheel: an embedded ring preset (its base) or a preset file.
+    #[arg(long, default_value = "ring-mistuning")]
+    pub preset: String,
+    /// Override a parameter, key=value (repeatable), e.g. mistuning=0.03 or ft=0 (linear).
+    #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
+    pub set: Vec<String>,
+    /// Number of random wheels K.
+    #[arg(long, default_value_t = 100, value_name = "K")]
+    pub samples: u64,
+    /// Output CSV (one row per sample); the summary (.summary.csv) and the figure go beside
+    /// it. With - (standard output) or a device or pipe, only the CSV is written.
+    #[arg(long, default_value = "mistuning.csv")]
+    pub out: PathBuf,
+    /// Compute only slice i of n (0 <= i < n): every n-th sample from i, to a shard CSV.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Join shard CSVs into the whole study (CSV, summary, figure) instead of computing.
+    #[arg(long, num_args = 1.., value_name = "FILE")]
+    pub merge: Vec<PathBuf>,
+    /// Solve sample S alone and write its row (the same as row S of the whole study).
+    #[arg(long, value_name = "S")]
+    pub sample: Option<u64>,
+    /// Start afresh: discard the journal of an interrupted run instead of resuming it.
+    #[arg(long)]
+    pub fresh: bool,
+    /// Sweep the mistuning strength instead: from:to:step (e.g. 0:0.05:0.005), for every
+    /// --kc, linear (Ft = 0) and with the preset's friction, --samples wheels per point.
+    #[arg(long, value_name = "FROM:TO:STEP")]
+    pub strengths: Option<String>,
+    /// Disk couplings kc [N/m] of the strength sweep, comma-separated.
+    #[arg(long, value_name = "KC,...", default_value = "250,500,1000")]
+    pub kc: String,
+    /// Figure format.
+    #[arg(long, value_enum, default_value = "svg")]
+    pub image: FormatArg,
+}
+
+/// `mistuning`.
+pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
+    let format: Format = args.image.into();
+    let out = check_out(&args.out)?;
+    let exclusive = [
+        ("--merge", !args.merge.is_empty()),
+        ("--shard", args.shard.is_some()),
+        ("--sample", args.sample.is_some()),
+        ("--strengths", args.strengths.is_some()),
+    ];
+    let given: Vec<&str> = exclusive.iter().filter(|e| e.1).map(|e| e.0).collect();
+    if given.len() > 1 {
+        return Err(CliError::bad(format!(
+            "{} exclude each other",
+            given.join(" and ")
+        )));
+    }
+    let beside = |ext: &str| -> Result<Option<PathBuf>, CliError> {
+        if !out.is_file() {
+            return Ok(None);
+        }
+        let p = sibling(&args.out, ext);
+        if p == args.out {
+            return Err(CliError::bad(format!(
+                "--out `{}` is where the {ext} file would go; give the CSV another name, such \
+                 as af.csv",
+                args.out.display()
+            )));
+        }
+        check_writable(&p)?;
+        Ok(Some(p))
+    };
+    if !args.merge.is_empty() {
+        let mut inputs = Vec::new();
+        for p in &args.merge {
+            let bytes = std::fs::read(p)
+                .map_err(|e| CliError::bad(format!("cannot read shard `{}`: {e}", p.display())))?;
+            inputs.push((p.display().to_string(), bytes));
+        }
+        let merged = files::merge(&inputs)?;
+        let rows: Vec<Vec<String>> = merged.rows.iter().map(|r| r.fields.clone()).collect();
+        let samples: Vec<Sample> = merged.rows.into_iter().map(|r| r.sample).collect();
+        let extras = (beside("summary.csv")?, beside(format.extension())?);
+        return finish(&out, extras, &merged.info, &rows, &samples, format);
+    }
+    let sets = parse_sets(&args.set)?;
+    let preset = blade_couple::preset::Preset::load(&args.preset, &sets)?;
+    let origin = origin_of(&args.preset, &sets);
+    let samples = usize::try_from(args.samples).unwrap_or(usize::MAX);
+    if let Some(text) = &args.strengths {
+        let axis = parse_axis("--strengths", &format!("mistuning={text}"))?;
+        let couplings = parse_list("--kc", &args.kc)?;
+        let spec = StrengthSpec {
+            base: preset.base.clone(),
+            strengths: axis.values,
+            couplings,
+            samples,
+        };
+        spec.check()?;
+        let figure = beside(format.extension())?;
+        return strength_sweep(&spec, &out, figure.as_deref(), format);
+    }
+    let spec = MistuningSpec::new(preset.base.clone(), origin, samples)?;
+    let started = Instant::now();
+    let tuned = tuned_peak(&spec)?;
+    let info = StudyInfo::new(&spec, &tuned);
+    if let Some(s) = args.sample {
+        let s = usize::try_from(s)
+            .ok()
+            .filter(|&s| s < spec.samples)
+            .ok_or_else(|| {
+                CliError::bad(format!(
+                    "--sample {s} is not allowed: 0 to {} (--samples {})",
+                    spec.samples - 1,
+                    spec.samples
+                ))
+            })?;
+        let r = solve_sample(&spec, tuned.peak_m, s);
+        let mut csv = files::to_csv(&info, None, &[files::row(&r)]);
+        if out.is_stdout() {
+            return write_out(&out, &csv);
+        }
+        write_out(&out, &std::mem::take(&mut csv))?;
+        eprintln!("wrote sample {s} to {}", out.shown());
+        return Ok(());
+    }
+    let shard = args.shard.as_deref().map(parse_shard).transpose()?;
+    let which = files::shard_samples(spec.samples, shard);
+    let extras = if shard.is_some() {
+        (None, None)
+    } else {
+        (beside("summary.csv")?, beside(format.extension())?)
+    };
+    // The journal beside a file output: finished rows survive an interruption.
+    let id = match shard {
+        Some(s) => format!("{}/{} {}", s.index, s.count, info.line()),
+        None => info.line(),
+    };
+    let (journal, done) = match &out {
+        Out::Path(p, t) if t.is_file() => {
+            if args.fresh {
+                let _ = std::fs::remove_file(files::journal_path(p));
+            }
+            let (j, rows) = Journal::open(p, &id, spec.blades()).map_err(|e| {
+                CliError::bad(format!(
+                    "cannot write the journal `{}`: {e}",
+                    files::journal_path(p).display()
+                ))
+            })?;
+            (Some(j), rows)
+        }
+        _ => (None, Vec::new()),
+    };
+    let mut finished: Vec<Option<Row>> = vec![None; spec.samples];
+    for r in done {
+        let s = r.sample.sample;
+        if s < spec.samples && which.binary_search(&s).is_ok() {
+            finished[s] = Some(r);
+        }
+    }
+    let todo: Vec<usize> = which
+        .iter()
+        .copied()
+        .filter(|&s| finished[s].is_none())
+        .collect();
+    let resumed = which.len() - todo.len();
+    eprintln!(
+        "mistuning: {} of {} samples ({} blades, mistuning {}){} on {} threads; tuned peak \
+         {:.4} mm at {:.3} Hz",
+        which.len(),
+        spec.samples,
+        spec.blades(),
+        spec.base.mistuning,
+        if resumed > 0 {
+            format!(", {resumed} resumed from the journal")
+        } else {
+            String::new()
+        },
+        rayon::current_num_threads(),
+        tuned.peak_m * 1e3,
+        tuned.f_hz
+    );
+    let count = AtomicUsize::new(resumed);
+    let total = which.len();
+    let journal_failed = AtomicUsize::new(0);
+    let on_done = |s: &Sample| {
+        if let Some(j) = &journal
+            && j.append(&files::row(s)).is_err()
+        {
+            journal_failed.fetch_add(1, Ordering::Relaxed);
+        }
+        let n = count.fetch_add(1, Ordering::Relaxed) + 1;
+        if n.is_multiple_of(50) || n == total {
+            eprintln!("[{n}/{total}] {:.1} s", started.elapsed().as_secs_f64());
+        }
+    };
+    let fresh = solve_samples(&spec, tuned.peak_m, &todo, &on_done);
+    for s in fresh {
+        let fields = files::row(&s);
+        let i = s.sample;
+        finished[i] = Some(Row { sample: s, fields });
+    }
+    if journal_failed.load(Ordering::Relaxed) > 0 {
+        eprintln!("warning: some rows could not be written to the journal");
+    }
+    let rows: Vec<Row> = which
+        .iter()
+        .map(|&s| finished[s].take().expect("every sample solved"))
+        .collect();
+    let fields: Vec<Vec<String>> = rows.iter().map(|r| r.fields.clone()).collect();
+    let samples: Vec<Sample> = rows.into_iter().map(|r| r.sample).collect();
+    eprintln!(
+        "mistuning: solved in {:.1} s",
+        started.elapsed().as_secs_f64()
+    );
+    if let Some(sh) = shard {
+        write_out(&out, &files::to_csv(&info, Some(sh), &fields))?;
+        if !out.is_stdout() {
+            eprintln!("wrote {}", out.shown());
+        }
+    } else {
+        finish(&out, extras, &info, &fields, &samples, format)?;
+    }
+    if let Some(j) = journal {
+        let _ = j.remove();
+    }
+    Ok(())
+}
+
+/// `path` with its extension replaced by `ext` (`af.csv` → `af.summary.csv`, `af.svg`).
+fn sibling(path: &Path, ext: &str) -> PathBuf {
+    path.with_extension(ext)
+}
+
+/// How a study's wheel was given, for shard and journal files: the preset and the `--set`
+/// pairs.
+fn origin_of(preset: &str, sets: &[(String, String)]) -> String {
+    let sets: Vec<String> = sets.iter().map(|(k, v)| format!("{k}={v}")).collect();
+    format!("preset={preset} set={}", sets.join(","))
+}
+
+/// Parses a comma-separated list of non-negative numbers for `flag`.
+fn parse_list(flag: &str, text: &str) -> Result<Vec<f64>, CliError> {
+    text.split(',')
+        .map(|w| {
+            w.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite() && *v >= 0.0)
+                .ok_or_else(|| {
+                    CliError::bad(format!(
+                        "{flag} `{text}`: `{}` is not a number >= 0 (N/m)",
+                        w.trim()
+                    ))
+                })
+        })
+        .collect()
+}
+
+/// Writes a whole study: the figure and summary beside the CSV first (so that a failure leaves
+/// the CSV unwritten rather than alone), then the CSV; prints the summary.
+fn finish(
+    out: &Out,
+    (summary_path, figure_path): (Option<PathBuf>, Option<PathBuf>),
+    info: &StudyInfo,
+    rows: &[Vec<String>],
+    samples: &[Sample],
+    format: Format,
+) -> Result<(), CliError> {
+    let summary = blade_couple::report::mistuning::summarise(samples);
+    let failed = samples.iter().filter(|s| s.outcome.is_err()).count();
+    let text = files::summary_text(info, summary.as_ref(), failed);
+    if let Some(p) = &figure_path {
+        let fig = af_figure(info, samples, summary.as_ref());
+        let bytes = render_af(&fig, format)
+            .map_err(|e| CliError::failed(format!("rendering the figure failed: {e}")))?;
+        write(p, &bytes)?;
+    }
+    if let Some(p) = &summary_path {
+        write(p, &files::summary_csv(info, summary.as_ref(), failed))?;
+    }
+    write_out(out, &files::to_csv(info, None, rows))?;
+    if out.is_stdout() {
+        eprint!("{text}");
+    } else {
+        print!("{text}");
+        let mut wrote = vec![out.shown()];
+        wrote.extend(summary_path.iter().map(|p| p.display().to_string()));
+        wrote.extend(figure_path.iter().map(|p| p.display().to_string()));
+        eprintln!("wrote {}", wrote.join(", "));
+    }
+    Ok(())
+}
+
+/// The AF figure of a study.
+fn af_figure(info: &StudyInfo, samples: &[Sample], summary: Option<&Summary>) -> AfFigure {
+    let af: Vec<f64> = samples
+        .iter()
+        .filter_map(|s| s.outcome.as_ref().ok().map(|r| r.af))
+        .collect();
+    let stats = summary.map_or(String::new(), |s| {
+        format!(
+            "; AF mean {:.3}, p95 {:.3}, max {:.3}; {:.0} % above 1",
+            s.mean,
+            s.p95,
+            s.max,
+            100.0 * s.above_1
+        )
+    });
+    AfFigure {
+        title: format!(
+            "Amplification factors of {} mistuned wheels of {} blades (mistuning {})",
+            info.samples, info.blades, info.mistuning
+        ),
+        subtitle: format!(
+            "{}; tuned peak {:.4} mm at {:.3} Hz{stats}",
+            info.origin,
+            info.tuned_peak_m * 1e3,
+            info.tuned_f_hz
+        ),
+        af,
+        whitehead: whitehead_bound(info.blades),
+    }
+}
+
+/// Runs a strength sweep and writes its CSV and figure.
+fn strength_sweep(
+    spec: &StrengthSpec,
+    out: &Out,
+    figure_path: Option<&Path>,
+    format: Format,
+) -> Result<(), CliError> {
+    let started = Instant::now();
+    let families = spec.families();
+    let total = families.len() * spec.strengths.len() * spec.samples;
+    eprintln!(
+        "mistuning: {} strengths x {} families x {} samples = {total} wheels on {} threads",
+        spec.strengths.len(),
+        families.len(),
+        spec.samples,
+        rayon::current_num_threads()
+    );
+    let done = AtomicUsize::new(0);
+    let tick = || {
+        let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+        if n.is_multiple_of(200) || n == total {
+            eprintln!("[{n}/{total}] {:.1} s", started.elapsed().as_secs_f64());
+        }
+    };
+    let points = spec.run(&tick)?;
+    if let Some(p) = figure_path {
+        let fig = strength_figure(spec, &points);
+        let bytes = render_strength(&fig, format)
+            .map_err(|e| CliError::failed(format!("rendering the figure failed: {e}")))?;
+        write(p, &bytes)?;
+    }
+    write_out(out, &strength::to_csv(&points))?;
+    if !out.is_stdout() {
+        let mut wrote = vec![out.shown()];
+        wrote.extend(figure_path.map(|p| p.display().to_string()));
+        eprintln!(
+            "wrote {} in {:.1} s",
+            wrote.join(", "),
+            started.elapsed().as_secs_f64()
+        );
+    }
+    Ok(())
+}
+
+/// The strength figure: a panel per family kind (linear, friction), mean and 95th percentile
+/// per kc.
+fn strength_figure(spec: &StrengthSpec, points: &[StrengthPoint]) -> StrengthFigure {
+    let mut panels = Vec::new();
+    let ft = spec.base.ft_n[0];
+    for linear in [true, false] {
+        let mut lines = Vec::new();
+        for (ci, &kc) in spec.couplings.iter().enumerate() {
+            let mine: Vec<&StrengthPoint> = points
+                .iter()
+                .filter(|p| p.kc_n_m == kc && (p.ft_n == 0.0) == linear)
+                .collect();
+            if mine.is_empty() {
+                continue;
+            }
+            let stat = |f: fn(&Summary) -> f64| -> Vec<(f64, f64)> {
+                mine.iter()
+                    .map(|p| (p.mistuning, p.summary.as_ref().map_or(f64::NAN, f)))
+                    .collect()
+            };
+            lines.push(StrengthLine {
+                label: format!("kc {kc} N/m: mean"),
+                colour: ci,
+                dashed: false,
+                points: stat(|s| s.mean),
+            });
+            lines.push(StrengthLine {
+                label: format!("kc {kc} N/m: 95th percentile"),
+                colour: ci,
+                dashed: true,
+                points: stat(|s| s.p95),
+            });
+        }
+        if !lines.is_empty() {
+            let caption = if linear {
+                "linear (Ft = 0)".to_string()
+            } else {
+                format!("with friction (Ft = {ft} N)")
+            };
+            panels.push((caption, lines));
+        }
+    }
+    StrengthFigure {
+        title: format!(
+            "Amplification factor against mistuning, {} blades, {} wheels per point",
+            spec.base.blades, spec.samples
+        ),
+        subtitle: blade_couple::figure::fixed_params_line(&spec.base, &["mistuning", "kc"]),
+        panels,
+        whitehead: whitehead_bound(spec.base.blades as usize),
+    }
+}

@@ -1,0 +1,248 @@
+//! `blade-couple mistuning` from the outside: determinism, shards and their merge, one sample
+//! alone, the resumed journal, the strength sweep, bad input and the user's files.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_blade-couple"))
+}
+
+fn run(args: &[&str], dir: &Path) -> Output {
+    bin().args(args).current_dir(dir).output().unwrap()
+}
+
+fn ok(args: &[&str], dir: &Path) -> Output {
+    let o = run(args, dir);
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
+fn args(v: &[String]) -> Vec<&str> {
+    v.iter().map(String::as_str).collect()
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("bc-mistuning-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+const LINEAR: [&str; 4] = ["--set", "ft=0", "--set", "mistuning=0.03"];
+
+#[test]
+fn the_same_seed_gives_the_same_bytes_and_shards_merge_into_them() {
+    let d = tmp("shards");
+    let with = |extra: &[&str]| {
+        let mut a = vec!["mistuning", "--samples", "11"];
+        a.extend(LINEAR);
+        a.extend(extra);
+        a.iter().map(|s| s.to_string()).collect::<Vec<_>>()
+    };
+    ok(&args(&with(&["--out", "a.csv"])), &d);
+    ok(&args(&with(&["--out", "b.csv"])), &d);
+    let a = std::fs::read(d.join("a.csv")).unwrap();
+    assert_eq!(a, std::fs::read(d.join("b.csv")).unwrap());
+    assert_eq!(String::from_utf8_lossy(&a).lines().count(), 12);
+    for ext in ["summary.csv", "svg"] {
+        assert!(d.join(format!("a.{ext}")).is_file(), "a.{ext}");
+    }
+    for i in 0..3 {
+        let shard = format!("{i}/3");
+        let out = format!("s{i}.csv");
+        ok(&args(&with(&["--shard", &shard, "--out", &out])), &d);
+        assert!(!d.join(format!("s{i}.svg")).exists());
+    }
+    ok(
+        &[
+            "mistuning",
+            "--merge",
+            "s2.csv",
+            "s0.csv",
+            "s1.csv",
+            "--out",
+            "m.csv",
+        ],
+        &d,
+    );
+    assert_eq!(std::fs::read(d.join("m.csv")).unwrap(), a);
+    assert_eq!(
+        std::fs::read(d.join("m.summary.csv")).unwrap(),
+        std::fs::read(d.join("a.summary.csv")).unwrap()
+    );
+    // Sample 7 alone is row 7.
+    let o = ok(&args(&with(&["--sample", "7", "--out", "-"])), &d);
+    let alone = String::from_utf8(o.stdout).unwrap();
+    let text = String::from_utf8(a).unwrap();
+    let row7 = text.lines().nth(8).unwrap();
+    assert_eq!(alone.lines().nth(1).unwrap(), row7);
+    assert!(row7.starts_with("7,"));
+    // Shards that do not belong together are refused.
+    ok(
+        &args(&{
+            let mut v = with(&["--shard", "1/3", "--out", "other.csv"]);
+            v.extend(["--set".into(), "seed=9".into()]);
+            v
+        }),
+        &d,
+    );
+    let o = run(
+        &[
+            "mistuning",
+            "--merge",
+            "s0.csv",
+            "other.csv",
+            "s2.csv",
+            "--out",
+            "x.csv",
+        ],
+        &d,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("another study"));
+    assert!(!d.join("x.csv").exists());
+    let o = run(
+        &["mistuning", "--merge", "s0.csv", "s1.csv", "--out", "x.csv"],
+        &d,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("shard 2/3 is missing"));
+    assert!(!d.join("x.csv").exists());
+}
+
+#[test]
+fn an_interrupted_run_resumes_from_its_journal_to_the_same_bytes() {
+    let d = tmp("resume");
+    let args = ["mistuning", "--samples", "16", "--set", "mistuning=0.02"];
+    // Run to the end once, for the reference.
+    let mut full = args.to_vec();
+    full.extend(["--out", "ref.csv"]);
+    ok(&full, &d);
+    // Start again, and kill it once a few rows are in its journal.
+    let mut part = args.to_vec();
+    part.extend(["--out", "r.csv"]);
+    let mut child = bin()
+        .args(&part)
+        .current_dir(&d)
+        .stderr(std::process::Stdio::null())
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let journal = d.join("r.csv.partial");
+    let t0 = std::time::Instant::now();
+    loop {
+        let rows = std::fs::read_to_string(&journal)
+            .map(|t| t.lines().count().saturating_sub(1))
+            .unwrap_or(0);
+        if rows >= 3 || t0.elapsed().as_secs() > 60 {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    if d.join("r.csv").exists() {
+        // It finished before the kill (a fast machine): nothing to resume, but the bytes hold.
+        assert_eq!(
+            std::fs::read(d.join("r.csv")).unwrap(),
+            std::fs::read(d.join("ref.csv")).unwrap()
+        );
+        return;
+    }
+    assert!(journal.is_file());
+    let o = ok(&part, &d);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("resumed from the journal"), "{err}");
+    assert_eq!(
+        std::fs::read(d.join("r.csv")).unwrap(),
+        std::fs::read(d.join("ref.csv")).unwrap()
+    );
+    assert!(
+        !journal.exists(),
+        "the journal is removed once the output is written"
+    );
+}
+
+#[test]
+fn bad_requests_exit_2_naming_the_value_and_write_nothing() {
+    let d = tmp("bad");
+    for (args, needle) in [
+        (vec!["--samples", "0"], "--samples 0"),
+        (vec!["--set", "mistuning=-0.1"], "mistuning"),
+        (vec!["--set", "model=direct"], "model = ring"),
+        (vec!["--samples", "5", "--sample", "5"], "--sample 5"),
+        (vec!["--set", "deltas=0.1,0.2"], "deltas"),
+        (vec!["--strengths", "0.05:0:0.01"], "--strengths"),
+        (vec!["--strengths", "0:0.05:0.01", "--kc", "a"], "--kc"),
+        (vec!["--shard", "3/3"], "--shard"),
+        (
+            vec!["--shard", "0/2", "--sample", "1"],
+            "exclude each other",
+        ),
+    ] {
+        let mut a = vec!["mistuning", "--out", "bad.csv"];
+        a.extend(&args);
+        let o = run(&a, &d);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(
+            std::fs::read_dir(&d).unwrap().next().is_none(),
+            "{args:?} wrote a file"
+        );
+    }
+}
+
+#[test]
+fn a_device_output_stays_a_device_and_gets_no_journal_or_siblings() {
+    let d = tmp("dev");
+    let mut a = vec!["mistuning", "--samples", "3", "--out", "/dev/null"];
+    a.extend(LINEAR);
+    ok(&a, &d);
+    let meta = std::fs::metadata("/dev/null").unwrap();
+    use std::os::unix::fs::FileTypeExt;
+    assert!(meta.file_type().is_char_device());
+    for p in [
+        "/dev/null.partial",
+        "/dev/null.summary.csv",
+        "/dev/null.svg",
+    ] {
+        assert!(!Path::new(p).exists(), "{p}");
+    }
+}
+
+#[test]
+fn the_strength_sweep_writes_a_row_per_family_and_strength() {
+    let d = tmp("strength");
+    ok(
+        &[
+            "mistuning",
+            "--strengths",
+            "0:0.02:0.01",
+            "--kc",
+            "250,1000",
+            "--samples",
+            "4",
+            "--set",
+            "ft=0",
+            "--out",
+            "s.csv",
+        ],
+        &d,
+    );
+    let text = std::fs::read_to_string(d.join("s.csv")).unwrap();
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    // ft = 0: the linear family only, 2 couplings × 3 strengths.
+    assert_eq!(rows.len(), 6, "{text}");
+    // At mistuning 0 every AF statistic is 1.
+    for r in rows.iter().filter(|r| r.split(',').nth(2) == Some("0")) {
+        let f: Vec<&str> = r.split(',').collect();
+        assert_eq!(&f[6..11], ["1", "1", "1", "1", "1"], "{r}");
+    }
+    assert!(d.join("s.svg").is_file());
+}

@@ -1,0 +1,257 @@
+//! The mistuning study against independent truth: the tuned wheel (AF = 1, IPR = 1/N), the
+//! complex linear solve of a mistuned wheel, Whitehead's bound, and the harmonic balance's own
+//! fine curve for a frictional wheel.
+
+use std::f64::consts::{PI, TAU};
+
+use blade_couple::model::params::Params;
+use blade_couple::model::samples::ring_engine_order_amplitude_m;
+use blade_couple::preset::Preset;
+use blade_couple::report::mistuning::{
+    MistuningSpec, solve_sample, tuned_peak, wheel_peak, whitehead_bound,
+};
+use blade_couple::sim::hb::{Hb, HbSettings};
+
+fn preset(sets: &[(&str, &str)]) -> Params {
+    let sets: Vec<(String, String)> = sets
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    Preset::load("ring-mistuning", &sets).unwrap().base
+}
+
+fn spec(sets: &[(&str, &str)], samples: usize) -> MistuningSpec {
+    MistuningSpec::new(preset(sets), String::new(), samples).unwrap()
+}
+
+/// |X_j| of the wheel (m, k_j = k(1 + δ_j), b, kc between neighbours) under F_j = F0·e^{−iσj}
+/// by Gaussian elimination of the complex N×N system, written out here from the physics.
+fn direct_amplitudes(p: &Params, deltas: &[f64], f_hz: f64) -> Vec<f64> {
+    let n = deltas.len();
+    let w = TAU * f_hz;
+    let sigma = TAU * p.eo as f64 / n as f64;
+    // a[i][j] as (re, im); the right-hand side in column n.
+    let mut a = vec![vec![(0.0, 0.0); n + 1]; n];
+    for j in 0..n {
+        let k = p.stiffness_n_m[0] * (1.0 + deltas[j]);
+        a[j][j].0 += k + 2.0 * p.kc_n_m - p.mass_kg[0] * w * w;
+        a[j][j].1 += w * p.damping_ns_m[0];
+        a[j][(j + 1) % n].0 -= p.kc_n_m;
+        a[j][(j + n - 1) % n].0 -= p.kc_n_m;
+        a[j][n] = (
+            p.f0_n * (sigma * j as f64).cos(),
+            -p.f0_n * (sigma * j as f64).sin(),
+        );
+    }
+    let mul = |x: (f64, f64), y: (f64, f64)| (x.0 * y.0 - x.1 * y.1, x.0 * y.1 + x.1 * y.0);
+    let div = |x: (f64, f64), y: (f64, f64)| {
+        let d = y.0 * y.0 + y.1 * y.1;
+        ((x.0 * y.0 + x.1 * y.1) / d, (x.1 * y.0 - x.0 * y.1) / d)
+    };
+    for c in 0..n {
+        let piv = (c..n)
+            .max_by(|&i, &j| {
+                a[i][c]
+                    .0
+                    .hypot(a[i][c].1)
+                    .total_cmp(&a[j][c].0.hypot(a[j][c].1))
+            })
+            .unwrap();
+        a.swap(c, piv);
+        let (top, rest) = a.split_at_mut(c + 1);
+        let pivot_row = &top[c];
+        for row in rest.iter_mut() {
+            let f = div(row[c], pivot_row[c]);
+            for (x, &p) in row[c..].iter_mut().zip(&pivot_row[c..]) {
+                let t = mul(f, p);
+                *x = (x.0 - t.0, x.1 - t.1);
+            }
+        }
+    }
+    let mut x = vec![(0.0, 0.0); n];
+    for r in (0..n).rev() {
+        let mut s = a[r][n];
+        for k in r + 1..n {
+            let t = mul(a[r][k], x[k]);
+            s = (s.0 - t.0, s.1 - t.1);
+        }
+        x[r] = div(s, a[r][r]);
+    }
+    x.iter().map(|v| v.0.hypot(v.1)).collect()
+}
+
+/// The direct solve's max-blade peak over the band: a scan at 1 mHz, then golden sections on
+/// the best bracket.
+fn direct_peak(p: &Params, deltas: &[f64]) -> (f64, f64) {
+    let env = |f: f64| {
+        direct_amplitudes(p, deltas, f)
+            .into_iter()
+            .fold(0.0, f64::max)
+    };
+    let (lo, hi) = (p.f_start_hz, p.f_end_hz);
+    let n = ((hi - lo) / 1e-3) as usize;
+    let (mut best, mut bf) = (0.0, lo);
+    for i in 0..=n {
+        let f = lo + (hi - lo) * i as f64 / n as f64;
+        let a = env(f);
+        if a > best {
+            (best, bf) = (a, f);
+        }
+    }
+    let (mut a, mut b) = (bf - 1e-3, bf + 1e-3);
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    for _ in 0..60 {
+        let (c, d) = (b - g * (b - a), a + g * (b - a));
+        if env(c) > env(d) {
+            b = d;
+        } else {
+            a = c;
+        }
+    }
+    let f = 0.5 * (a + b);
+    (env(f), f)
+}
+
+#[test]
+fn without_mistuning_every_sample_is_the_tuned_wheel_af_1_and_ipr_1_over_n() {
+    for sets in [
+        vec![("mistuning", "0")],
+        vec![("mistuning", "0"), ("ft", "0")],
+    ] {
+        let s = spec(&sets, 3);
+        let tuned = tuned_peak(&s).unwrap();
+        for i in 0..3 {
+            let r = solve_sample(&s, tuned.peak_m, i);
+            let x = r.outcome.unwrap();
+            assert_eq!(x.af, 1.0, "{sets:?} sample {i}");
+            assert!(r.deltas.iter().all(|&d| d == 0.0));
+            assert!((x.ipr - 1.0 / 24.0).abs() < 1e-9, "{sets:?}: IPR {}", x.ipr);
+        }
+    }
+}
+
+#[test]
+fn the_tuned_linear_peak_is_the_closed_form_of_the_engine_order() {
+    let p = preset(&[("mistuning", "0"), ("ft", "0")]);
+    let w = wheel_peak(&p).unwrap();
+    // The closed form's maximum over f: ω² = k_eff/m − b²/(2m²).
+    let sigma = TAU * 3.0 / 24.0;
+    let (m, k, b, kc) = (0.2, 1e5, 0.1, 500.0);
+    let k_eff = k + 4.0 * kc * (0.5 * sigma).sin().powi(2);
+    let f_peak = (k_eff / m - b * b / (2.0 * m * m)).sqrt() / TAU;
+    let a = ring_engine_order_amplitude_m((m, k, b, kc), 1.0, (3, 24), f_peak);
+    assert!((w.peak_m / a - 1.0).abs() < 1e-9, "{} vs {a}", w.peak_m);
+    assert!((w.f_hz - f_peak).abs() < 1e-4, "{} vs {f_peak}", w.f_hz);
+    let _ = PI;
+}
+
+#[test]
+fn a_mistuned_linear_peak_is_that_of_the_direct_complex_solve() {
+    let s = spec(&[("mistuning", "0.03"), ("ft", "0")], 4);
+    for i in 0..4 {
+        let p = s.sample_params(i);
+        let w = wheel_peak(&p).unwrap();
+        let (a, f) = direct_peak(&p, &p.blade_deltas());
+        assert!(
+            (w.peak_m / a - 1.0).abs() < 1e-9,
+            "sample {i}: {} vs {a}",
+            w.peak_m
+        );
+        assert!(
+            (w.f_hz - f).abs() < 1e-5,
+            "sample {i}: {} Hz vs {f} Hz",
+            w.f_hz
+        );
+        // And the blade amplitudes there are the direct solve's.
+        let d = direct_amplitudes(&p, &p.blade_deltas(), w.f_hz);
+        for (x, y) in w.amplitudes_m.iter().zip(&d) {
+            assert!((x - y).abs() <= 1e-10 * a, "sample {i}: {x} vs {y}");
+        }
+    }
+}
+
+#[test]
+fn the_linear_peak_is_the_full_rings_harmonic_balance_at_that_frequency() {
+    // The harmonic balance (time-domain forcing, its own phase convention) of the same
+    // mistuned wheel without friction, at the peak the modal solution found.
+    let s = spec(&[("mistuning", "0.03"), ("ft", "0")], 2);
+    let mut p = s.sample_params(1);
+    let w = wheel_peak(&p).unwrap();
+    p.full_ring_hb = true;
+    p.f_start_hz = w.f_hz;
+    p.f_end_hz = w.f_hz;
+    let settings = HbSettings {
+        stability: false,
+        ..HbSettings::of(&p)
+    };
+    let pt = Hb::new(&p, settings).unwrap().next().unwrap().unwrap();
+    for (j, (a, b)) in pt.point.amp_m.iter().zip(&w.amplitudes_m).enumerate() {
+        assert!(
+            (a - b).abs() <= 1e-7 * w.peak_m,
+            "blade {j}: HB {a} vs modal {b}"
+        );
+    }
+}
+
+#[test]
+fn linear_wheels_stay_below_whiteheads_bound_and_amplify_on_average() {
+    let n = 24;
+    for sigma in ["0.002", "0.01", "0.05"] {
+        let s = spec(&[("mistuning", sigma), ("ft", "0")], 300);
+        let tuned = tuned_peak(&s).unwrap();
+        let afs: Vec<f64> = (0..300)
+            .map(|i| solve_sample(&s, tuned.peak_m, i).outcome.unwrap().af)
+            .collect();
+        let max = afs.iter().copied().fold(0.0, f64::max);
+        let mean = afs.iter().sum::<f64>() / afs.len() as f64;
+        assert!(max <= whitehead_bound(n), "σ {sigma}: max AF {max}");
+        assert!(mean >= 1.0, "σ {sigma}: mean AF {mean}");
+    }
+}
+
+#[test]
+fn a_frictional_peak_tops_the_fine_harmonic_balance_curve_of_the_same_wheel() {
+    let s = spec(&[("mistuning", "0.02")], 2);
+    for i in 0..2 {
+        let mut p = s.sample_params(i);
+        let w = wheel_peak(&p).unwrap();
+        p.full_ring_hb = true;
+        let settings = HbSettings {
+            stability: false,
+            ..HbSettings::of(&p)
+        };
+        let fine_max = Hb::new(&p, settings)
+            .unwrap()
+            .map(|r| r.unwrap().point.amp_m.into_iter().fold(0.0, f64::max))
+            .fold(0.0, f64::max);
+        // The refined peak is a true maximum: at least every point of the fine curve (to the
+        // solver's tolerance), and close to its highest.
+        assert!(
+            w.peak_m >= fine_max * (1.0 - 1e-9),
+            "sample {i}: {} < {fine_max}",
+            w.peak_m
+        );
+        assert!(
+            w.peak_m <= fine_max * 1.01,
+            "sample {i}: {} vs {fine_max}",
+            w.peak_m
+        );
+    }
+}
+
+#[test]
+fn a_sample_is_its_own_wheel_whatever_else_is_solved() {
+    // Sample s depends on (seed, s) only: the same in a study of 3 or of 50, and `run --set
+    // seed=` of its seed draws the same blades.
+    let a = spec(&[("mistuning", "0.02"), ("ft", "0")], 3);
+    let b = spec(&[("mistuning", "0.02"), ("ft", "0")], 50);
+    let ta = tuned_peak(&a).unwrap().peak_m;
+    let ra = solve_sample(&a, ta, 2);
+    let rb = solve_sample(&b, ta, 2);
+    assert_eq!(ra, rb);
+    let mut p = preset(&[("mistuning", "0.02"), ("ft", "0")]);
+    p.seed = ra.seed;
+    assert_eq!(p.blade_deltas(), ra.deltas);
+    // Different samples draw different wheels.
+    assert_ne!(solve_sample(&a, ta, 1).deltas, ra.deltas);
+}
