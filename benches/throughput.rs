@@ -194,11 +194,58 @@ fn ring_hb_curves(c: &mut Criterion) {
     g.finish();
 }
 
+/// The mistuning study's samples in samples per second: one frictional wheel of the
+/// `ring-mistuning` preset (24 blades, Jenkins shrouds, mistuning 0.02), the same wheel without
+/// friction (linear, by its modes), and 8 frictional samples on a pool of 1 and of 2 threads
+/// (the speed-up from the second core).
+fn mistuning_samples(c: &mut Criterion) {
+    use blade_couple::preset::Preset;
+    use blade_couple::report::mistuning::{MistuningSpec, solve_sample, solve_samples, tuned_peak};
+    let spec = |sets: &[(&str, &str)]| {
+        let sets: Vec<(String, String)> = sets
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect();
+        let base = Preset::load("ring-mistuning", &sets).unwrap().base;
+        MistuningSpec::new(base, String::new(), 1000).unwrap()
+    };
+    let mut g = c.benchmark_group("mistuning_sample");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(1));
+    for (name, s) in [("frictional", spec(&[])), ("linear", spec(&[("ft", "0")]))] {
+        let tuned = tuned_peak(&s).unwrap().peak_m;
+        let mut i = 0;
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                i += 1;
+                solve_sample(&s, tuned, i % 1000).outcome.unwrap().af
+            })
+        });
+    }
+    g.finish();
+    let mut g = c.benchmark_group("mistuning_8_samples");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(8));
+    let s = spec(&[]);
+    let tuned = tuned_peak(&s).unwrap().peak_m;
+    let which: Vec<usize> = (0..8).collect();
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        g.bench_function(format!("threads_{threads}"), |b| {
+            b.iter(|| pool.install(|| solve_samples(&s, tuned, &which, &|_| {}).len()))
+        });
+    }
+    g.finish();
+}
+
 // No plots: plotters is built with an embedded-font backend for our figures, and criterion's
 // plots would look for system fonts.
 criterion_group! {
     name = benches;
     config = Criterion::default().without_plots();
-    targets = sweeps, rings, hb_curves, ring_hb_curves
+    targets = sweeps, rings, hb_curves, ring_hb_curves, mistuning_samples
 }
 criterion_main!(benches);

@@ -255,3 +255,21 @@ fn a_sample_is_its_own_wheel_whatever_else_is_solved() {
     // Different samples draw different wheels.
     assert_ne!(solve_sample(&a, ta, 1).deltas, ra.deltas);
 }
+
+#[test]
+fn the_presets_256_samples_per_period_hold_the_peak_of_2048() {
+    let s = spec(&[], 2);
+    for i in 0..2 {
+        let mut p = s.sample_params(i);
+        let coarse = wheel_peak(&p).unwrap();
+        p.samples = 2048;
+        let fine = wheel_peak(&p).unwrap();
+        assert!(
+            (coarse.peak_m / fine.peak_m - 1.0).abs() < 1e-4,
+            "sample {i}: {} vs {}",
+            coarse.peak_m,
+            fine.peak_m
+        );
+        assert_eq!(coarse.blade, fine.blade);
+    }
+}

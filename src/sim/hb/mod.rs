@@ -174,6 +174,9 @@ pub struct Hb {
     finished: bool,
     failed: bool,
     residual_tol: f64,
+    /// The corrector's tolerance on the residual along the curve (`residual_tol`, or looser
+    /// for coarse steps, whose points only bracket peaks).
+    corrector_tol: f64,
 }
 
 /// The result of a Newton solve.
@@ -270,14 +273,18 @@ impl Hb {
             finished: false,
             failed: false,
             residual_tol: 1e-10 * f_ref,
+            corrector_tol: 1e-10 * f_ref,
         })
     }
 
     /// The same run with coarse steps (25° of turn, 30 % of amplitude per step instead of 10°
-    /// and 10 %): about a third of the points, for finding peaks that are then refined by
-    /// [`Hb::solve_point`].
+    /// and 10 %) and points converged to 1e-7 of the force scale instead of 1e-10: about a
+    /// third of the points and fewer Newton iterations each, for finding peaks that are then
+    /// refined by [`Hb::solve_point`] (which converges fully). The first and the last point
+    /// are converged fully too.
     pub fn coarse(mut self) -> Self {
         self.limits = COARSE;
+        self.corrector_tol = 1e3 * self.residual_tol;
         self
     }
 
@@ -390,7 +397,7 @@ impl Hb {
         let mut ev = self.disc.evaluate(&y.as_slice()[..m], y[m]);
         let mut plane = plane_of(&y);
         for it in 0..MAX_CORRECTOR {
-            if ev.residual.norm() <= self.residual_tol && plane.abs() < 1e-12 {
+            if ev.residual.norm() <= self.corrector_tol && plane.abs() < 1e-12 {
                 return Some(Solved {
                     y,
                     iterations: it,
