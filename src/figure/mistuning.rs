@@ -3,6 +3,7 @@
 //! against the mistuning strength (a panel per family: linear and with friction).
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::{FONT_FAMILY, Format, err, series_colour};
@@ -112,6 +113,58 @@ pub fn histogram(values: &[f64], lo: f64, hi: f64) -> Vec<usize> {
     counts
 }
 
+/// A chart's coordinates: f64 on both axes.
+type Coords = Cartesian2d<RangedCoordf64, RangedCoordf64>;
+
+/// A captioned panel over x and y ranges.
+fn panel<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: &str,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+) -> Result<ChartContext<'a, DB, Coords>, String> {
+    ChartBuilder::on(area)
+        .caption(caption, (FONT_FAMILY, 14))
+        .margin(8)
+        .x_label_area_size(38)
+        .y_label_area_size(48)
+        .build_cartesian_2d(x, y)
+        .map_err(err)
+}
+
+/// A panel's axes: captions and labels with `xd` and `yd` decimals.
+fn axes<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Coords>,
+    (x_desc, xd): (&str, usize),
+    (y_desc, yd): (&str, usize),
+) -> Result<(), String> {
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .label_style((FONT_FAMILY, 11))
+        .axis_desc_style((FONT_FAMILY, 12))
+        .x_label_formatter(&|x| format!("{x:.xd$}"))
+        .y_label_formatter(&|y| format!("{y:.yd$}"))
+        .draw()
+        .map_err(err)
+}
+
+/// The legend of a panel's labelled series.
+fn legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Coords>,
+    at: SeriesLabelPosition,
+) -> Result<(), String> {
+    chart
+        .configure_series_labels()
+        .position(at)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.3))
+        .label_font((FONT_FAMILY, 11))
+        .draw()
+        .map_err(err)
+}
+
 const TUNED: RGBColor = RGBColor(90, 90, 90);
 const BOUND: RGBColor = RGBColor(200, 40, 40);
 
@@ -146,26 +199,13 @@ fn draw_af<DB: DrawingBackend>(
     let counts = histogram(&finite, blo, bhi);
     let top = counts.iter().copied().max().unwrap_or(1).max(1) as f64 * 1.1;
     let width = (bhi - blo) / counts.len() as f64;
-    let mut chart = ChartBuilder::on(&areas[0])
-        .caption(
-            format!("histogram of AF ({} samples)", finite.len()),
-            (FONT_FAMILY, 14),
-        )
-        .margin(8)
-        .x_label_area_size(38)
-        .y_label_area_size(48)
-        .build_cartesian_2d(lo..hi, 0.0..top)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("amplification factor AF = peak / tuned peak")
-        .y_desc("samples")
-        .label_style((FONT_FAMILY, 11))
-        .axis_desc_style((FONT_FAMILY, 12))
-        .x_label_formatter(&|x| format!("{x:.2}"))
-        .y_label_formatter(&|y| format!("{y:.0}"))
-        .draw()
-        .map_err(err)?;
+    let caption = format!("histogram of AF ({} samples)", finite.len());
+    let mut chart = panel(&areas[0], &caption, lo..hi, 0.0..top)?;
+    axes(
+        &mut chart,
+        ("amplification factor AF = peak / tuned peak", 2),
+        ("samples", 0),
+    )?;
     chart
         .draw_series(counts.iter().enumerate().map(|(i, &c)| {
             let x0 = blo + width * i as f64;
@@ -180,22 +220,12 @@ fn draw_af<DB: DrawingBackend>(
     let mut sorted = finite.clone();
     sorted.sort_by(f64::total_cmp);
     let n = sorted.len().max(1) as f64;
-    let mut cdf = ChartBuilder::on(&areas[1])
-        .caption("empirical CDF of AF", (FONT_FAMILY, 14))
-        .margin(8)
-        .x_label_area_size(38)
-        .y_label_area_size(48)
-        .build_cartesian_2d(lo..hi, 0.0..1.0)
-        .map_err(err)?;
-    cdf.configure_mesh()
-        .x_desc("amplification factor AF")
-        .y_desc("share of samples with AF <= x")
-        .label_style((FONT_FAMILY, 11))
-        .axis_desc_style((FONT_FAMILY, 12))
-        .x_label_formatter(&|x| format!("{x:.2}"))
-        .y_label_formatter(&|y| format!("{y:.1}"))
-        .draw()
-        .map_err(err)?;
+    let mut cdf = panel(&areas[1], "empirical CDF of AF", lo..hi, 0.0..1.0)?;
+    axes(
+        &mut cdf,
+        ("amplification factor AF", 2),
+        ("share of samples with AF <= x", 1),
+    )?;
     let mut steps = vec![(lo, 0.0)];
     for (i, &v) in sorted.iter().enumerate() {
         steps.push((v, i as f64 / n));
@@ -205,14 +235,7 @@ fn draw_af<DB: DrawingBackend>(
     cdf.draw_series(LineSeries::new(steps, series_colour(0).stroke_width(2)))
         .map_err(err)?;
     marks(&mut cdf, fig.whitehead, (0.0, 1.0))?;
-    cdf.configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.3))
-        .label_font((FONT_FAMILY, 11))
-        .draw()
-        .map_err(err)?;
-    Ok(())
+    legend(&mut cdf, SeriesLabelPosition::LowerRight)
 }
 
 /// The vertical marks AF = 1 (tuned) and Whitehead's bound, with legend entries.
@@ -265,23 +288,15 @@ fn draw_strength<DB: DrawingBackend>(
     let ymax = all.iter().map(|p| p.1).fold(fig.whitehead, f64::max) * 1.05;
     let ymin = all.iter().map(|p| p.1).fold(1.0, f64::min).min(1.0) * 0.95;
     for ((caption, lines), area) in fig.panels.iter().zip(areas.iter()) {
-        let mut chart = ChartBuilder::on(area)
-            .caption(caption, (FONT_FAMILY, 14))
-            .margin(8)
-            .x_label_area_size(38)
-            .y_label_area_size(48)
-            .build_cartesian_2d(0.0..xmax * 1.02, ymin..ymax)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc("mistuning (standard deviation of the stiffness deviations)")
-            .y_desc("amplification factor AF")
-            .label_style((FONT_FAMILY, 11))
-            .axis_desc_style((FONT_FAMILY, 12))
-            .x_label_formatter(&|x| format!("{x:.3}"))
-            .y_label_formatter(&|y| format!("{y:.2}"))
-            .draw()
-            .map_err(err)?;
+        let mut chart = panel(area, caption, 0.0..xmax * 1.02, ymin..ymax)?;
+        axes(
+            &mut chart,
+            (
+                "mistuning (standard deviation of the stiffness deviations)",
+                3,
+            ),
+            ("amplification factor AF", 2),
+        )?;
         chart
             .draw_series(DashedLineSeries::new(
                 [(0.0, fig.whitehead), (xmax * 1.02, fig.whitehead)],
@@ -317,14 +332,7 @@ fn draw_strength<DB: DrawingBackend>(
                 .draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled())))
                 .map_err(err)?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.3))
-            .label_font((FONT_FAMILY, 11))
-            .draw()
-            .map_err(err)?;
+        legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     }
     Ok(())
 }

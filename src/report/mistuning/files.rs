@@ -318,15 +318,7 @@ pub fn summary_csv(info: &StudyInfo, summary: Option<&Summary>, failed: usize) -
         "tuned_f_hz",
         "whitehead",
     ];
-    h.extend([
-        "af_mean",
-        "af_median",
-        "af_p95",
-        "af_p99",
-        "af_max",
-        "above_1",
-        "ipr_mean",
-    ]);
+    h.extend(super::stats::COLUMNS);
     let mut r = vec![
         info.samples.to_string(),
         summary.map_or(0, |s| s.samples).to_string(),
@@ -338,14 +330,7 @@ pub fn summary_csv(info: &StudyInfo, summary: Option<&Summary>, failed: usize) -
         info.tuned_f_hz.to_string(),
         super::whitehead_bound(info.blades).to_string(),
     ];
-    match summary {
-        Some(s) => r.extend(
-            [s.mean, s.median, s.p95, s.p99, s.max, s.above_1, s.ipr_mean]
-                .iter()
-                .map(|v| v.to_string()),
-        ),
-        None => r.extend(std::iter::repeat_n(String::new(), 7)),
-    }
+    r.extend(super::stats::fields(summary));
     let mut out = line_of(&h.iter().map(|s| s.to_string()).collect::<Vec<_>>());
     out.extend(line_of(&r));
     out

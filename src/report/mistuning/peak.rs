@@ -355,14 +355,18 @@ pub fn hb_settings(p: &Params) -> HbSettings {
 }
 
 /// The peak of a frictional wheel: the full ring's harmonic balance over the band with coarse
-/// steps, then each candidate maximum refined at fixed frequency (Newton from the coefficients
+/// steps (fine ones if the coarse continuation stops), then each candidate maximum refined at fixed frequency (Newton from the coefficients
 /// interpolated between its neighbours), where the curve runs forward in frequency there.
 fn frictional_peak(p: &Params) -> Result<WheelPeak, RunError> {
     let mut q = p.clone();
     q.full_ring_hb = true;
-    let hb = Hb::new(&q, hb_settings(&q))?.coarse();
+    let hb = Hb::new(&q, hb_settings(&q))?;
     let solver = hb.clone();
-    let curve: Vec<HbPoint> = hb.collect::<Result<_, _>>()?;
+    // Coarse steps first; where they fail (a step the corrector cannot take), the fine ones.
+    let curve: Vec<HbPoint> = match hb.clone().coarse().collect::<Result<_, _>>() {
+        Ok(c) => c,
+        Err(_) => hb.collect::<Result<_, _>>()?,
+    };
     let fs: Vec<f64> = curve.iter().map(|c| c.point.f_hz).collect();
     let env: Vec<f64> = curve.iter().map(|c| envelope(&c.point.amp_m).0).collect();
     let top = env.iter().copied().fold(0.0, f64::max);

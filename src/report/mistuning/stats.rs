@@ -44,7 +44,39 @@ pub fn inverse_participation_ratio(amplitudes: &[f64]) -> f64 {
     if s2 > 0.0 { s4 / (s2 * s2) } else { f64::NAN }
 }
 
+/// The CSV column names of a summary's statistics, in the order of [`Summary::columns`].
+pub const COLUMNS: [&str; 7] = [
+    "af_mean",
+    "af_median",
+    "af_p95",
+    "af_p99",
+    "af_max",
+    "above_1",
+    "ipr_mean",
+];
+
+/// The CSV fields of an optional summary's statistics (empty where none was solved).
+pub fn fields(summary: Option<&Summary>) -> Vec<String> {
+    match summary {
+        Some(s) => s.columns().iter().map(|v| v.to_string()).collect(),
+        None => vec![String::new(); COLUMNS.len()],
+    }
+}
+
 impl Summary {
+    /// The statistics named by [`COLUMNS`].
+    pub fn columns(&self) -> [f64; 7] {
+        [
+            self.mean,
+            self.median,
+            self.p95,
+            self.p99,
+            self.max,
+            self.above_1,
+            self.ipr_mean,
+        ]
+    }
+
     /// The summary of `(af, ipr)` pairs; `None` for none.
     pub fn of(values: &[(f64, f64)]) -> Option<Summary> {
         if values.is_empty() {

@@ -134,22 +134,16 @@ impl StrengthSpec {
 /// The sweep's CSV: one row per point.
 pub fn to_csv(points: &[StrengthPoint]) -> Vec<u8> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record([
+    let mut header = vec![
         "kc_n_m",
         "ft_n",
         "mistuning",
         "samples",
         "failed",
         "tuned_peak_m",
-        "af_mean",
-        "af_median",
-        "af_p95",
-        "af_p99",
-        "af_max",
-        "above_1",
-        "ipr_mean",
-    ])
-    .expect("memory");
+    ];
+    header.extend(super::stats::COLUMNS);
+    w.write_record(&header).expect("memory");
     for p in points {
         let mut r = vec![
             p.kc_n_m.to_string(),
@@ -159,14 +153,7 @@ pub fn to_csv(points: &[StrengthPoint]) -> Vec<u8> {
             p.failed.to_string(),
             p.tuned_peak_m.to_string(),
         ];
-        match &p.summary {
-            Some(s) => r.extend(
-                [s.mean, s.median, s.p95, s.p99, s.max, s.above_1, s.ipr_mean]
-                    .iter()
-                    .map(|v| v.to_string()),
-            ),
-            None => r.extend(std::iter::repeat_n(String::new(), 7)),
-        }
+        r.extend(super::stats::fields(p.summary.as_ref()));
         w.write_record(&r).expect("memory");
     }
     w.into_inner().expect("memory")
