@@ -175,17 +175,18 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
         }
         _ => (None, Vec::new()),
     };
-    let mut finished: Vec<Option<Row>> = vec![None; spec.samples];
+    // Finished rows by their place in `which` (the shard's samples, in order).
+    let mut finished: Vec<Option<Row>> = vec![None; which.len()];
     for r in done {
-        let s = r.sample.sample;
-        if s < spec.samples && which.binary_search(&s).is_ok() {
-            finished[s] = Some(r);
+        if let Ok(i) = which.binary_search(&r.sample.sample) {
+            finished[i] = Some(r);
         }
     }
     let todo: Vec<usize> = which
         .iter()
-        .copied()
-        .filter(|&s| finished[s].is_none())
+        .zip(&finished)
+        .filter(|(_, f)| f.is_none())
+        .map(|(&s, _)| s)
         .collect();
     let resumed = which.len() - todo.len();
     eprintln!(
@@ -221,15 +222,17 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
     let fresh = solve_samples(&spec, tuned.peak_m, &todo, &on_done);
     for s in fresh {
         let fields = files::row(&s);
-        let i = s.sample;
+        let i = which
+            .binary_search(&s.sample)
+            .expect("a sample of the shard");
         finished[i] = Some(Row { sample: s, fields });
     }
     if journal_failed.load(Ordering::Relaxed) > 0 {
         eprintln!("warning: some rows could not be written to the journal");
     }
-    let rows: Vec<Row> = which
-        .iter()
-        .map(|&s| finished[s].take().expect("every sample solved"))
+    let rows: Vec<Row> = finished
+        .into_iter()
+        .map(|r| r.expect("every sample solved"))
         .collect();
     let fields: Vec<Vec<String>> = rows.iter().map(|r| r.fields.clone()).collect();
     let samples: Vec<Sample> = rows.into_iter().map(|r| r.sample).collect();
