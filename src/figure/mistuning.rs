@@ -166,7 +166,7 @@ fn legend<'a, DB: DrawingBackend + 'a>(
 }
 
 const TUNED: RGBColor = RGBColor(90, 90, 90);
-const BOUND: RGBColor = RGBColor(200, 40, 40);
+const BOUND: RGBColor = RGBColor(0, 0, 0);
 
 fn draw_af<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
