@@ -2,6 +2,7 @@
 //! no threads: side effects leave through `commands` (to the worker) and `exports_requested`.
 //! What keys do to it is in `app/update.rs`; the key table itself in [`keys`](super::keys).
 
+mod study;
 mod update;
 
 use std::collections::VecDeque;
@@ -11,6 +12,7 @@ use crate::preset::Preset;
 
 use super::curves::{Curve, Family};
 use super::display::DisplayOptions;
+use super::mistuning::{MISTUNING_PRESET, MistuningState};
 use super::protocol::{Command, Report, RingFrame, Sample, Tagged};
 use super::stepping::visible_specs;
 use super::view::ChartView;
@@ -164,6 +166,8 @@ pub struct App {
     pub exports_requested: u32,
     /// Outbox for the worker, drained by the run loop.
     pub commands: Vec<Command>,
+    /// A ring's mistuning view and its study (`M` opens it).
+    pub mistuning: MistuningState,
 }
 
 impl App {
@@ -202,6 +206,7 @@ impl App {
             should_quit: false,
             exports_requested: 0,
             commands: Vec::new(),
+            mistuning: MistuningState::default(),
         };
         app.commands.push(Command::SetSpeed(app.speed()));
         app.play(preset);
@@ -212,6 +217,7 @@ impl App {
     pub fn new_demo(display: DisplayOptions, presets: Vec<Preset>) -> Self {
         let first = presets.first().cloned().expect("at least one preset");
         let mut app = Self::new(display, first, presets);
+        app.close_mistuning();
         app.demo = true;
         app.speed_index = DEMO_SPEED_INDEX;
         app.commands.push(Command::SetSpeed(app.speed()));
@@ -278,6 +284,9 @@ impl App {
     /// Plays a preset: its runs one after another, each finished one kept and overlaid.
     pub fn play(&mut self, preset: Preset) {
         let (family, first) = Family::start(&preset);
+        // The mistuning preset opens in its study (not in the demo, which moves on only when
+        // a sweep ends).
+        let study = preset.name == MISTUNING_PRESET && !self.demo;
         self.kept.clear();
         self.unsaved_kept = false;
         self.ghost = None;
@@ -285,6 +294,11 @@ impl App {
         self.selected = self.selected.min(self.visible().len() - 1);
         self.family = Some(family);
         self.restart();
+        if study {
+            self.open_mistuning();
+        } else {
+            self.close_mistuning();
+        }
     }
 
     /// Demo mode: after a family finished, the next preset (wrapping).
@@ -324,7 +338,14 @@ impl App {
     /// Applies one report from the worker; reports of an older run are ignored.
     /// Returns whether the state changed.
     pub fn apply_report(&mut self, tagged: Tagged) -> bool {
-        if tagged.run_id != self.run_id {
+        // The mistuning study has its own tags.
+        let current = match tagged.report {
+            Report::MistuningTuned(_) | Report::MistuningSample(_) | Report::MistuningFailed(_) => {
+                self.mistuning.id
+            }
+            _ => self.run_id,
+        };
+        if tagged.run_id != current {
             return false;
         }
         match tagged.report {
@@ -374,6 +395,11 @@ impl App {
                 }
             }
             Report::Failed(msg) => self.run_state = RunState::Error(msg),
+            r @ (Report::MistuningTuned(_)
+            | Report::MistuningSample(_)
+            | Report::MistuningFailed(_)) => {
+                let _ = self.mistuning.apply(r);
+            }
         }
         true
     }

@@ -9,8 +9,8 @@ use crate::model::params::Model;
 
 use super::app::{App, InputMode};
 use super::panels::{
-    Footer, HelpOverlay, HistoryChart, ParamPanel, PresetPicker, QuitQuestion, ResponseChart,
-    StatusBar, TooSmall, WheelPanel,
+    Footer, HelpOverlay, HistoryChart, MistuningPanel, ParamPanel, PresetPicker, QuitQuestion,
+    ResponseChart, StatusBar, TooSmall, WheelPanel,
 };
 use super::theme::Theme;
 
@@ -40,12 +40,17 @@ pub fn draw(frame: &mut Frame, app: &App) {
         } = areas(area, app.params.model);
         frame.render_widget(status, status_area);
         frame.render_widget(ParamPanel::new(app, &theme), panel);
-        if app.params.model == Model::Ring {
+        if app.mistuning.open {
+            // The study takes both charts' place.
+            let whole = history_area.union(response_area);
+            frame.render_widget(MistuningPanel::new(app, &theme), whole);
+        } else if app.params.model == Model::Ring {
             frame.render_widget(WheelPanel::new(app, &theme), history_area);
+            frame.render_widget(ResponseChart::new(app, &theme), response_area);
         } else {
             frame.render_widget(HistoryChart::new(app, &theme), history_area);
+            frame.render_widget(ResponseChart::new(app, &theme), response_area);
         }
-        frame.render_widget(ResponseChart::new(app, &theme), response_area);
         frame.render_widget(Footer::new(app, &theme), footer_area);
         if app.show_help {
             frame.render_widget(HelpOverlay::new(&theme), area);
@@ -109,6 +114,7 @@ pub fn frequency_at(app: &App, screen: Rect, column: u16, row: u16) -> Option<f6
         || screen.height < MIN_HEIGHT
         || app.show_help
         || app.confirm_quit
+        || app.mistuning.open
         || !matches!(app.mode, InputMode::Normal)
     {
         return None;

@@ -1,8 +1,11 @@
 //! Runs an [`App`]'s commands on the calling thread, for deterministic tests and frames: the
 //! worker's own [`Run`], with no clock and no thread. A run's steady-state curve is computed
-//! whole as the run starts (the worker spreads it over its first passes).
+//! whole as the run starts (the worker spreads it over its first passes). The mistuning
+//! view's study is stepped only by [`SyncDriver::run_study`] (the worker holds the sweep
+//! meanwhile; here [`SyncDriver::run_for`] steps the sweep whenever asked).
 
 use super::app::App;
+use super::mistuning::StudyRun;
 use super::protocol::{Command, Report, Tagged};
 use super::worker::Run;
 
@@ -10,6 +13,7 @@ use super::worker::Run;
 #[derive(Default)]
 pub struct SyncDriver {
     run: Option<Run>,
+    study: Option<StudyRun>,
 }
 
 impl SyncDriver {
@@ -20,19 +24,46 @@ impl SyncDriver {
 
     fn take_commands(&mut self, app: &mut App) {
         for cmd in app.take_commands() {
-            if let Command::Start { run_id, params } = cmd {
-                self.run = match Run::start(run_id, &params) {
-                    Ok(r) => Some(r),
-                    Err(msg) => {
-                        app.apply_report(Tagged {
-                            run_id,
-                            report: Report::Failed(msg),
-                        });
-                        None
-                    }
-                };
+            match cmd {
+                Command::Start { run_id, params } => {
+                    self.run = match Run::start(run_id, &params) {
+                        Ok(r) => Some(r),
+                        Err(msg) => {
+                            app.apply_report(Tagged {
+                                run_id,
+                                report: Report::Failed(msg),
+                            });
+                            None
+                        }
+                    };
+                }
+                Command::StartMistuning {
+                    study_id,
+                    params,
+                    samples,
+                    next,
+                    tuned_m,
+                } => self.study = Some(StudyRun::start(study_id, &params, samples, next, tuned_m)),
+                Command::StopMistuning => self.study = None,
+                _ => {}
             }
         }
+    }
+
+    /// Takes up to `steps` steps of the mistuning study (the tuned peak is one, each sample
+    /// one), feeding every report to `app`; returns the steps taken.
+    pub fn run_study(&mut self, app: &mut App, steps: usize) -> usize {
+        let mut taken = 0;
+        while taken < steps {
+            self.take_commands(app);
+            let Some(t) = self.study.as_mut().and_then(StudyRun::step) else {
+                break;
+            };
+            app.apply_report(t);
+            taken += 1;
+        }
+        self.take_commands(app);
+        taken
     }
 
     /// Simulates up to `sim_s` seconds (over as many runs as the app starts on its own, as a

@@ -49,6 +49,12 @@ pub enum Action {
     CycleSignals,
     /// Open or close the help overlay.
     ToggleHelp,
+    /// A ring's wheel view ↔ its mistuning study.
+    ToggleMistuning,
+    /// More samples K in the mistuning study.
+    MoreSamples,
+    /// Fewer samples K.
+    FewerSamples,
     /// Move the cursor of the focused chart right (fine).
     CursorRight,
     /// Move it left (fine).
@@ -174,6 +180,9 @@ pub static KEY_TABLE: &[KeyBinding] = &[
     kb(&[K::ch('e')], "e", Action::ExportCsv, "export curves to CSV", Some("export")),
     kb(&[K::ch('s')], "s", Action::ToggleSteady, "steady (HB) curve on / off", Some("steady")),
     kb(&[K::ch('t')], "t", Action::CycleSignals, "time history: y, v, g", Some("signals")),
+    kb(&[K::ch('M')], "M", Action::ToggleMistuning, "ring: wheel / mistuning study", Some("mistuning")),
+    kb(&[K::ch('N')], "N", Action::MoreSamples, "mistuning: more samples K", None),
+    kb(&[K::ch('n')], "n", Action::FewerSamples, "mistuning: fewer samples K", None),
     kb(&[K::ch(',')], ",", Action::CursorLeft, "cursor left (fine)", None),
     kb(&[K::ch('.')], ".", Action::CursorRight, "cursor right (fine)", None),
     kb(&[K::ch('<')], "<", Action::CursorLeftCoarse, "cursor left (coarse)", None),

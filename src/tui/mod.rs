@@ -9,8 +9,9 @@
 //! [`worker`] owns the engine on its own thread and talks to the UI only through the messages
 //! of [`protocol`]; [`driver`] plays an app synchronously (tests, frames); [`scope`] triggers
 //! the time-history window on the excitation phase; [`ring`] what a bladed wheel's view shows
-//! (nodal diameter, the max-blade summary, per-blade state). This module owns the terminal: set-up, the
-//! event loop, signals.
+//! (nodal diameter, the max-blade summary, per-blade state); [`mistuning`] the ring's
+//! Monte-Carlo mistuning view (its state and the worker's study). This module owns the
+//! terminal: set-up, the event loop, signals.
 
 pub mod app;
 pub mod axis;
@@ -20,6 +21,7 @@ pub mod draw;
 pub mod driver;
 pub mod export;
 pub mod keys;
+pub mod mistuning;
 mod panels;
 pub mod protocol;
 pub mod ring;

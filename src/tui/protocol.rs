@@ -5,6 +5,7 @@
 //! to read or build them.
 
 use crate::model::params::Params;
+use crate::report::mistuning::{Sample as WheelSample, WheelPeak};
 use crate::sim::PeriodPoint;
 
 /// Excitation periods shown in the triggered time-history window (the worker samples enough
@@ -67,6 +68,22 @@ pub enum Command {
     Resume,
     /// Simulated seconds per wall second; `None` = as fast as the machine goes.
     SetSpeed(Option<f64>),
+    /// (Re)start the mistuning study of a ring (the [mistuning view](super::mistuning)); the
+    /// sweep is held while a study is there, finished or not.
+    StartMistuning {
+        /// Tag of the study (its own counter, not the sweep's).
+        study_id: u64,
+        /// The wheel: `mistuning` and `seed` set the draws.
+        params: Box<Params>,
+        /// Number of samples K.
+        samples: usize,
+        /// The first sample to solve (the ones before are in the UI already).
+        next: usize,
+        /// The tuned peak [m] when the UI has it (then it is not solved again).
+        tuned_m: Option<f64>,
+    },
+    /// Drop the mistuning study; the sweep goes on.
+    StopMistuning,
     /// End the worker thread.
     Stop,
 }
@@ -105,6 +122,12 @@ pub enum Report {
     Finished,
     /// The parameters were refused or the run diverged.
     Failed(String),
+    /// The mistuning study's tuned peak, or why it has none.
+    MistuningTuned(Result<WheelPeak, String>),
+    /// One finished sample of the mistuning study.
+    MistuningSample(Box<WheelSample>),
+    /// The mistuning study was refused.
+    MistuningFailed(String),
 }
 
 /// A report with the run it belongs to.

@@ -16,6 +16,7 @@ use crate::model::params::{Model, Params};
 use crate::sim::hb::{Hb, HbSettings};
 use crate::sim::{PeriodPoint, Snapshot, Study, Sweep};
 
+use super::mistuning::StudyRun;
 use super::protocol::{Command, Report, SCOPE_PERIODS, Sample, SteadyPoint, Tagged};
 use super::ring::{self, RingTracker};
 
@@ -381,6 +382,9 @@ impl Run {
 
 fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
     let mut run: Option<Run> = None;
+    // The mistuning view's study: while there, it alone is stepped (a sample a pass) and the
+    // sweep waits.
+    let mut study: Option<StudyRun> = None;
     let mut paused = false;
     let mut speed: Option<f64> = Some(1.0);
     let mut max_chunk: u64 = 1000;
@@ -405,6 +409,18 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
                         }
                     };
                 }
+                Ok(Command::StartMistuning {
+                    study_id,
+                    params,
+                    samples,
+                    next,
+                    tuned_m,
+                }) => study = Some(StudyRun::start(study_id, &params, samples, next, tuned_m)),
+                Ok(Command::StopMistuning) => {
+                    study = None;
+                    budget_s = 0.0;
+                    last = Instant::now();
+                }
                 Ok(Command::Pause) => paused = true,
                 Ok(Command::Resume) => paused = false,
                 Ok(Command::SetSpeed(s)) => {
@@ -415,6 +431,20 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
                 Ok(Command::Stop) | Err(TryRecvError::Disconnected) => return,
                 Err(TryRecvError::Empty) => break,
             }
+        }
+        if let Some(s) = study.as_mut() {
+            // One sample (0.2 ms linear, a few tenths of a second with friction), then the
+            // commands again.
+            match if paused { None } else { s.step() } {
+                Some(t) => {
+                    if reports.send(t).is_err() {
+                        return; // The UI is gone.
+                    }
+                }
+                None => thread::sleep(Duration::from_millis(5)),
+            }
+            last = Instant::now();
+            continue;
         }
         if let Some(r) = run.as_mut().filter(|r| r.steady_pending()) {
             let until = Instant::now() + STEADY_WALL;

@@ -151,6 +151,7 @@ impl App {
                 }
                 RunState::Finished | RunState::Error(_) => self.restart(),
             },
+            Restart if self.mistuning.open => self.restart_mistuning(),
             Restart => self.restart(),
             FlipDirection => {
                 let other = match self.params.direction {
@@ -262,6 +263,9 @@ impl App {
                 }
             }
             ToggleHelp => self.show_help = true,
+            ToggleMistuning => self.toggle_mistuning(),
+            MoreSamples => self.step_mistuning_samples(true),
+            FewerSamples => self.step_mistuning_samples(false),
             Quit if self.unsaved_kept && !self.kept.is_empty() => self.confirm_quit = true,
             Quit | ForceQuit => self.should_quit = true,
             InputChar(_) | InputBackspace | InputClear | InputKeep | Accept | Cancel => {}
@@ -428,6 +432,7 @@ impl App {
             self.view.zoom_out();
         }
         self.restart();
+        self.mistuning_params_changed();
     }
 }
 

@@ -96,12 +96,16 @@ impl<'a> StatusBar<'a> {
             format!("Ft {} N", format_number(p.ft_n[0]))
         };
         let bold = Style::new().add_modifier(Modifier::BOLD);
-        let run = [
-            (format!("f {:.3} Hz {dir}", app.frequency_hz), bold),
-            (format!("{:.0}%", 100.0 * app.progress), Style::new()),
-            (state, state_style),
-            (speed, Style::new()),
-        ];
+        let run = if app.mistuning.open {
+            study_pieces(app, theme)
+        } else {
+            vec![
+                (format!("f {:.3} Hz {dir}", app.frequency_hz), bold),
+                (format!("{:.0}%", 100.0 * app.progress), Style::new()),
+                (state, state_style),
+                (speed, Style::new()),
+            ]
+        };
         let mut pieces: Vec<(String, Style)> = if p.model == Model::Ring {
             // The wheel's own pieces, the run, then the ring's other parameters: so that at
             // 80 columns the frequency and the run state stay on the two lines.
@@ -138,7 +142,7 @@ impl<'a> StatusBar<'a> {
                 theme.fg(Color::LightGreen).add_modifier(Modifier::BOLD),
             ));
         }
-        if app.show_steady {
+        if app.show_steady && !app.mistuning.open {
             pieces.extend(steady_pieces(app, theme));
         }
         let text_w: usize = pieces.iter().map(|p| p.0.chars().count()).sum();
@@ -184,6 +188,32 @@ impl Widget for StatusBar<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         Paragraph::new(self.lines(area.width)).render(area, buf);
     }
+}
+
+/// The mistuning study in place of the sweep (which waits while the view is open): how far
+/// it is and whether it runs.
+fn study_pieces(app: &App, theme: &Theme) -> Vec<(String, Style)> {
+    let st = &app.mistuning;
+    let (state, style) = if st.error.is_some() || matches!(st.tuned, Some(Err(_))) {
+        ("study failed", theme.error())
+    } else if st.is_complete() {
+        ("study done", theme.fg(Color::LightBlue))
+    } else if app.run_state == RunState::Paused {
+        (
+            "PAUSED",
+            theme.fg(Color::Yellow).add_modifier(Modifier::BOLD),
+        )
+    } else {
+        ("solving", theme.fg(Color::LightGreen))
+    };
+    vec![
+        (
+            format!("mistuning study {}/{}", st.delivered(), st.samples),
+            Style::new().add_modifier(Modifier::BOLD),
+        ),
+        (state.to_string(), style),
+        ("sweep waits (M)".to_string(), theme.dim()),
+    ]
 }
 
 /// Where the steady-state (HB) curve is (its peaks are in the read-out table under the

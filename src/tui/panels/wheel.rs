@@ -358,8 +358,9 @@ pub fn column_blades(c: usize, blades: usize, width: usize) -> (std::ops::Range<
 
 /// The bars in `width` columns from `left` (the wave's graph): per column its blade's (or
 /// its blades' largest) amplitude in the latest period and the peak so far above it.
+/// Also the mistuning view's worst wheel (its amplitudes as both the period and the peak).
 #[allow(clippy::too_many_arguments)]
-fn draw_bars(
+pub(super) fn draw_bars(
     frame: &RingFrame,
     scale: f64,
     area: Rect,
