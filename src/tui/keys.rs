@@ -180,7 +180,7 @@ pub static KEY_TABLE: &[KeyBinding] = &[
     kb(&[K::ch('e')], "e", Action::ExportCsv, "export curves to CSV", Some("export")),
     kb(&[K::ch('s')], "s", Action::ToggleSteady, "steady (HB) curve on / off", Some("steady")),
     kb(&[K::ch('t')], "t", Action::CycleSignals, "time history: y, v, g", Some("signals")),
-    kb(&[K::ch('M')], "M", Action::ToggleMistuning, "ring: wheel / mistuning study", Some("mistuning")),
+    kb(&[K::ch('M')], "M", Action::ToggleMistuning, "ring: mistuning view on/off", Some("mistuning")),
     kb(&[K::ch('N')], "N", Action::MoreSamples, "mistuning: more samples K", None),
     kb(&[K::ch('n')], "n", Action::FewerSamples, "mistuning: fewer samples K", None),
     kb(&[K::ch(',')], ",", Action::CursorLeft, "cursor left (fine)", None),

@@ -177,8 +177,8 @@ fn draw_histogram(st: &MistuningState, blades: usize, area: Rect, theme: &Theme,
     // Bins for the columns left of a count label of up to three digits.
     let bins = bins_for(inner.width.saturating_sub(5));
     let h = st.histogram(bins, blades);
-    let most = h.counts.iter().copied().max().unwrap_or(0);
-    let top_count = rounded_top(most as f64, 1).0 as usize;
+    // The tallest bar reaches the top: its count is the scale.
+    let top_count = h.counts.iter().copied().max().unwrap_or(0).max(1);
     let label_w = top_count.to_string().len() as u16;
     let graph = Rect {
         x: inner.x + label_w + 1,

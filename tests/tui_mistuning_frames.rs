@@ -1,0 +1,190 @@
+//! Rendered frames of the explorer's mistuning view (`M` on a ring; `--preset ring-mistuning`
+//! opens in it), its study stepped synchronously on the real engine a sample at a time, so
+//! every frame is deterministic: the AF histogram with AF = 1 and Whitehead's bound, the
+//! running summary, and the worst wheel's blade bars.
+
+use blade_couple::preset::Preset;
+use blade_couple::report::mistuning::{MistuningSpec, solve_sample, tuned_peak};
+use blade_couple::tui::app::App;
+use blade_couple::tui::display::DisplayOptions;
+use blade_couple::tui::draw::draw;
+use blade_couple::tui::driver::SyncDriver;
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+
+fn app(preset: &str, overrides: &[(&str, &str)]) -> App {
+    let o: Vec<(String, String)> = overrides
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    let p = Preset::load(preset, &o).unwrap();
+    App::new(
+        DisplayOptions::default(),
+        p,
+        Preset::all_embedded().unwrap(),
+    )
+}
+
+fn screen(app: &App, w: u16, h: u16) -> String {
+    let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
+    t.draw(|f| draw(f, app)).unwrap();
+    t.backend().to_string()
+}
+
+fn press(a: &mut App, c: char) {
+    a.handle_key(&KeyEvent::new(KeyCode::Char(c), KeyModifiers::NONE));
+}
+
+/// The study's wheel without friction: linear, so its 100 samples take milliseconds.
+fn linear_study() -> (App, SyncDriver) {
+    let mut a = app("ring-mistuning", &[("ft", "0")]);
+    assert!(a.mistuning.open, "the mistuning preset opens in its view");
+    let mut d = SyncDriver::new();
+    // The tuned peak, then every sample.
+    assert_eq!(d.run_study(&mut a, usize::MAX), 101);
+    (a, d)
+}
+
+#[test]
+fn a_finished_linear_study_120x40() {
+    let (a, _) = linear_study();
+    let st = &a.mistuning;
+    assert_eq!((st.delivered(), st.failed()), (100, 0));
+    let s = screen(&a, 120, 40);
+    for k in [
+        "amplification factor AF = peak / tuned peak · 100 of 100 wheels",
+        " done ",
+        "done 100/100",
+        "summary · K = 100 (n/N)",
+        "Whitehead ½(1+√24)",
+        "worst wheel: sample",
+        "mistuning study 100/100",
+        "study done",
+        "n/N samples K",
+        "M wheel view",
+    ] {
+        assert!(s.contains(k), "{k} missing:\n{s}");
+    }
+    // The summary shown is the engine's of the same samples.
+    let sum = st.summary.as_ref().unwrap();
+    assert!(s.contains(&format!("max {:.3}", sum.max)), "{s}");
+    assert!(s.contains(&format!("median {:.3}", sum.median)), "{s}");
+    // The worst wheel is the sample of the largest AF, with its seed.
+    let w = st.worst_sample().unwrap();
+    assert_eq!(w.outcome.as_ref().unwrap().af, sum.max);
+    assert!(s.contains(&format!("seed {}", w.seed)), "{s}");
+    insta::assert_snapshot!(s);
+}
+
+#[test]
+fn a_finished_linear_study_80x24() {
+    let (a, _) = linear_study();
+    let s = screen(&a, 80, 24);
+    for k in ["AF · 100/100", "done 100/100", "worst: #", "tuned", "blade"] {
+        assert!(s.contains(k), "{k} missing:\n{s}");
+    }
+    insta::assert_snapshot!(s);
+}
+
+/// The UI's samples are the engine's: the same sample solved alone gives the same AF.
+#[test]
+fn the_view_shows_the_engines_samples() {
+    let (a, _) = linear_study();
+    let spec = MistuningSpec::new(a.params.clone(), String::new(), 100).unwrap();
+    let tuned = tuned_peak(&spec).unwrap();
+    assert_eq!(a.mistuning.tuned_m(), Some(tuned.peak_m));
+    for s in [0, 41, 99] {
+        assert_eq!(
+            a.mistuning.results[s],
+            solve_sample(&spec, tuned.peak_m, s),
+            "sample {s}"
+        );
+    }
+}
+
+#[test]
+fn more_samples_go_on_fewer_keep_the_first_and_a_change_starts_afresh() {
+    let (mut a, mut d) = linear_study();
+    let first = a.mistuning.results.clone();
+    press(&mut a, 'N');
+    assert_eq!(a.mistuning.samples, 200);
+    // Samples 100 to 199 only: the tuned peak is known.
+    assert_eq!(d.run_study(&mut a, usize::MAX), 100);
+    assert_eq!(a.mistuning.delivered(), 200);
+    assert_eq!(a.mistuning.results[..100], first[..]);
+    press(&mut a, 'n');
+    press(&mut a, 'n');
+    assert_eq!(a.mistuning.samples, 50);
+    assert_eq!(d.run_study(&mut a, usize::MAX), 0, "nothing left to solve");
+    assert_eq!(a.mistuning.results[..], first[..50]);
+    let s = screen(&a, 120, 40);
+    assert!(s.contains("done 50/50"), "{s}");
+    // Another seed is another set of wheels: from the tuned peak again.
+    a.change("seed", "2");
+    assert_eq!(a.mistuning.delivered(), 0);
+    assert_eq!(d.run_study(&mut a, 3), 3);
+    assert_eq!(a.mistuning.delivered(), 2);
+    assert_ne!(a.mistuning.results[0].seed, first[0].seed);
+}
+
+#[test]
+fn m_goes_back_to_the_wheel_and_returns_to_the_study() {
+    let (mut a, mut d) = linear_study();
+    press(&mut a, 'M');
+    assert!(!a.mistuning.open);
+    d.run_for(&mut a, 1.0);
+    let s = screen(&a, 120, 40);
+    assert!(
+        s.contains("wheel: y now") && s.contains("M mistuning"),
+        "{s}"
+    );
+    press(&mut a, 'M');
+    assert_eq!(
+        d.run_study(&mut a, usize::MAX),
+        0,
+        "the same wheel: nothing to redo"
+    );
+    assert!(screen(&a, 120, 40).contains("done 100/100"));
+}
+
+/// The frictional wheel (harmonic balance, a few tenths of a second a sample): the view
+/// before anything is in, and after the tuned peak and two samples.
+#[test]
+fn a_frictional_study_fills_as_samples_come_80x24() {
+    let mut a = app("ring-mistuning", &[]);
+    let s = screen(&a, 80, 24);
+    assert!(s.contains("solving the tuned wheel"), "{s}");
+    assert!(s.contains("none yet") && s.contains("done 0/100"), "{s}");
+    let mut d = SyncDriver::new();
+    assert_eq!(d.run_study(&mut a, 3), 3);
+    let st = &a.mistuning;
+    assert_eq!((st.delivered(), st.values().len()), (2, 2));
+    let s = screen(&a, 80, 24);
+    for k in ["AF · 2/100", "solving", "done 2/100", "tuned", "worst: #"] {
+        assert!(s.contains(k), "{k} missing:\n{s}");
+    }
+    insta::assert_snapshot!(s);
+}
+
+#[test]
+fn a_couple_has_no_study_and_a_refused_wheel_says_why() {
+    let mut a = app("demo", &[]);
+    press(&mut a, 'M');
+    assert!(!a.mistuning.open);
+    let s = screen(&a, 120, 40);
+    assert!(s.contains("needs a wheel (model = ring"), "{s}");
+    // Explicit deviations leave nothing to draw.
+    let mut a = app("ring-mistuning", &[("ft", "0")]);
+    a.mistuning.open = false;
+    a.change(
+        "deltas",
+        "0.01,-0.01,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0",
+    );
+    press(&mut a, 'M');
+    let mut d = SyncDriver::new();
+    d.run_study(&mut a, usize::MAX);
+    let s = screen(&a, 120, 40);
+    assert!(s.contains("deltas: explicit blade deviations"), "{s}");
+    assert!(s.contains("study failed"), "{s}");
+}
