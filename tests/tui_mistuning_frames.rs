@@ -126,6 +126,14 @@ fn more_samples_go_on_fewer_keep_the_first_and_a_change_starts_afresh() {
     assert_eq!(d.run_study(&mut a, 3), 3);
     assert_eq!(a.mistuning.delivered(), 2);
     assert_ne!(a.mistuning.results[0].seed, first[0].seed);
+    // Another coupling is another tuned wheel: its peak is solved again.
+    let before = a.mistuning.tuned_m().unwrap();
+    a.change("kc", "1000");
+    d.run_study(&mut a, 1);
+    let spec = MistuningSpec::new(a.params.clone(), String::new(), 50).unwrap();
+    let tuned = tuned_peak(&spec).unwrap().peak_m;
+    assert_eq!(a.mistuning.tuned_m(), Some(tuned));
+    assert!((tuned / before - 1.0).abs() > 1e-3, "{tuned} {before}");
 }
 
 #[test]

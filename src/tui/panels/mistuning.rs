@@ -403,12 +403,19 @@ fn draw_worst(st: &MistuningState, area: Rect, theme: &Theme, buf: &mut Buffer) 
     // Blade numbers under the bars: the first, the peak's and the last.
     let y = inner.bottom() - 1;
     buf.set_string(left.saturating_sub(6), y, "blade", theme.dim());
-    let mut put = |j: usize, style| {
+    let place = |j: usize| {
         let text = (j + 1).to_string();
         let x = (left + first_col(j)).min(left + width - text.len() as u16);
-        buf.set_string(x, y, text, style);
+        (x, text)
     };
-    put(0, theme.dim());
-    put(n - 1, theme.dim());
-    put(p.blade, theme.fg(Color::Yellow));
+    let (px, peak) = place(p.blade);
+    let peak_end = px + peak.len() as u16;
+    for j in [0, n - 1] {
+        let (x, text) = place(j);
+        // Not where it would touch the peak's number.
+        if x + (text.len() as u16) < px || x > peak_end {
+            buf.set_string(x, y, text, theme.dim());
+        }
+    }
+    buf.set_string(px, y, peak, theme.fg(Color::Yellow));
 }
