@@ -196,3 +196,18 @@ fn a_couple_has_no_study_and_a_refused_wheel_says_why() {
     assert!(s.contains("deltas: explicit blade deviations"), "{s}");
     assert!(s.contains("study failed"), "{s}");
 }
+
+/// Every size from the smallest the explorer supports draws the view, in ASCII too.
+#[test]
+fn the_view_draws_at_any_size() {
+    let (mut a, _) = linear_study();
+    for (w, h) in [(60, 20), (61, 21), (72, 22), (100, 30), (200, 60)] {
+        let s = screen(&a, w, h);
+        assert!(s.contains("mistuning study 100/100"), "{w}x{h}:\n{s}");
+    }
+    a.display.unicode = false;
+    a.display.color = false;
+    let s = screen(&a, 80, 24);
+    assert!(s.is_ascii(), "{s}");
+    assert!(s.contains("(1+sqrt 24)/2") && s.contains("worst: #"), "{s}");
+}

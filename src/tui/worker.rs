@@ -417,9 +417,11 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
                     tuned_m,
                 }) => study = Some(StudyRun::start(study_id, &params, samples, next, tuned_m)),
                 Ok(Command::StopMistuning) => {
+                    // The sweep goes on from now: no budget or speed window over the wait.
                     study = None;
                     budget_s = 0.0;
                     last = Instant::now();
+                    (window_start, window_sim_s) = (Instant::now(), 0.0);
                 }
                 Ok(Command::Pause) => paused = true,
                 Ok(Command::Resume) => paused = false,
@@ -687,6 +689,38 @@ mod tests {
         );
         assert!(points > frames, "{points} points");
         assert_eq!(samples, 0, "no time history for a ring");
+    }
+
+    #[test]
+    fn the_worker_sends_the_tuned_peak_then_each_sample_of_a_study() {
+        let w = spawn();
+        let p = crate::preset::Preset::load("ring-mistuning", &[("ft".into(), "0".into())])
+            .unwrap()
+            .base;
+        w.commands
+            .send(Command::StartMistuning {
+                study_id: 4,
+                params: Box::new(p),
+                samples: 5,
+                next: 0,
+                tuned_m: None,
+            })
+            .unwrap();
+        let mut got = Vec::new();
+        while got.len() < 6 {
+            let t = w.reports.recv_timeout(Duration::from_secs(30)).unwrap();
+            assert_eq!(t.run_id, 4);
+            got.push(t.report);
+        }
+        assert!(matches!(got[0], Report::MistuningTuned(Ok(_))));
+        for (s, r) in got[1..].iter().enumerate() {
+            assert!(
+                matches!(r, Report::MistuningSample(x) if x.sample == s),
+                "{r:?}"
+            );
+        }
+        w.commands.send(Command::StopMistuning).unwrap();
+        w.stop();
     }
 
     #[test]
