@@ -169,7 +169,7 @@ pub static KEY_TABLE: &[KeyBinding] = &[
     kb(&[K::ch('m')], "m", Action::SwitchModel, "model: direct / element", Some("model")),
     kb(&[K::ch('f')], "f", Action::CycleLaw, "cycle friction law", Some("law")),
     kb(&[K::ch(' ')], "Space", Action::TogglePause, "pause / resume", Some("pause")),
-    kb(&[K::ch('r')], "r", Action::Restart, "restart the sweep", None),
+    kb(&[K::ch('r')], "r", Action::Restart, "restart the sweep / study", None),
     kb(&[K::ch('d')], "d", Action::FlipDirection, "flip sweep direction", None),
     kb(&[K::ch('1')], "1", Action::RealTime, "1x real time / default 10x", Some("1x")),
     kb(&[K::ch('[')], "[", Action::Slower, "slower (down to 0.01x)", Some("slower")),

@@ -46,7 +46,13 @@ impl Widget for MistuningPanel<'_> {
         let st = &app.mistuning;
         let blades = app.params.ring_blades() as usize;
         let summary = summary_lines(st, blades, area.width.saturating_sub(2) as usize, theme);
-        let worst_h = (area.height * 35 / 100).max(7);
+        // The histogram first: on a short screen the worst wheel shrinks, then goes.
+        let rest = area.height.saturating_sub(summary.len() as u16 + 2);
+        let worst_h = match rest {
+            13.. => (area.height * 35 / 100).max(7).min(rest - 6),
+            11..=12 => 5,
+            _ => 0,
+        };
         let [hist, sum, worst] = Layout::vertical([
             Constraint::Fill(1),
             Constraint::Length(summary.len() as u16 + 2),
