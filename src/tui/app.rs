@@ -340,9 +340,9 @@ impl App {
     pub fn apply_report(&mut self, tagged: Tagged) -> bool {
         // The mistuning study has its own tags.
         let current = match tagged.report {
-            Report::MistuningTuned(_) | Report::MistuningSample(_) | Report::MistuningFailed(_) => {
-                self.mistuning.id
-            }
+            Report::MistuningTuned(_)
+            | Report::MistuningSamples(_)
+            | Report::MistuningFailed(_) => self.mistuning.id,
             _ => self.run_id,
         };
         if tagged.run_id != current {
@@ -396,7 +396,7 @@ impl App {
             }
             Report::Failed(msg) => self.run_state = RunState::Error(msg),
             r @ (Report::MistuningTuned(_)
-            | Report::MistuningSample(_)
+            | Report::MistuningSamples(_)
             | Report::MistuningFailed(_)) => {
                 let _ = self.mistuning.apply(r);
             }

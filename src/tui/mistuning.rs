@@ -7,6 +7,8 @@
 //! (the tuned peak or one sample) per [`StudyRun::step`], so the worker looks at its commands
 //! between samples.
 
+use std::time::Instant;
+
 use crate::model::params::{Model, Params};
 use crate::report::mistuning::{
     MistuningSpec, Sample, Summary, WheelPeak, solve_sample, tuned_peak, whitehead_bound,
@@ -149,12 +151,15 @@ impl MistuningState {
     pub fn apply(&mut self, report: Report) -> Result<(), Report> {
         match report {
             Report::MistuningTuned(t) => self.tuned = Some(t),
-            Report::MistuningSample(s) => {
-                // In order only: a sample of a restarted study that is already in is dropped.
-                if s.sample == self.results.len() && self.results.len() < self.samples {
+            Report::MistuningSamples(batch) => {
+                for s in batch {
+                    // In order only: a sample of a restarted study that is already in is
+                    // dropped.
+                    if s.sample != self.results.len() || self.results.len() >= self.samples {
+                        continue;
+                    }
                     let af = s.outcome.as_ref().ok().map(|r| r.af);
-                    self.results.push(*s);
-                    self.summary = Summary::of(&self.values());
+                    self.results.push(s);
                     let worst_af = self
                         .worst_sample()
                         .and_then(|w| w.outcome.as_ref().ok())
@@ -163,6 +168,8 @@ impl MistuningState {
                         self.worst = Some(self.results.len() - 1);
                     }
                 }
+                // Once a batch: the summary sorts every AF.
+                self.summary = Summary::of(&self.values());
             }
             Report::MistuningFailed(e) => self.error = Some(e),
             other => return Err(other),
@@ -273,6 +280,13 @@ impl StudyRun {
     /// One unit of work: the refusal, the tuned peak or the next sample, as a report; `None`
     /// once done.
     pub fn step(&mut self) -> Option<Tagged> {
+        self.step_batch(1, None)
+    }
+
+    /// As [`StudyRun::step`], but up to `most` samples in one report, and no more once
+    /// `until` has passed (the worker sends what a frame's time solves: one sample with
+    /// friction, many without, so the UI sums them up once).
+    pub fn step_batch(&mut self, most: usize, until: Option<Instant>) -> Option<Tagged> {
         if self.done {
             return None;
         }
@@ -297,10 +311,16 @@ impl StudyRun {
                 }
             },
             (Ok(spec), Some(t)) if self.next < spec.samples => {
-                let s = solve_sample(spec, t, self.next);
-                self.next += 1;
+                let mut batch = Vec::new();
+                while self.next < spec.samples && batch.len() < most.max(1) {
+                    batch.push(solve_sample(spec, t, self.next));
+                    self.next += 1;
+                    if until.is_some_and(|u| Instant::now() >= u) {
+                        break;
+                    }
+                }
                 self.done = self.next >= spec.samples;
-                Report::MistuningSample(Box::new(s))
+                Report::MistuningSamples(batch)
             }
             (Ok(_), Some(_)) => {
                 self.done = true;
@@ -338,7 +358,7 @@ mod tests {
     }
 
     fn deliver(st: &mut MistuningState, s: Sample) {
-        st.apply(Report::MistuningSample(Box::new(s))).unwrap();
+        st.apply(Report::MistuningSamples(vec![s])).unwrap();
     }
 
     #[test]
@@ -420,13 +440,11 @@ mod tests {
         }
         assert!(st.tuned_m().is_some() && st.is_complete());
         assert_eq!(st.values().len(), 3);
-        // Resumed from sample 2 against the known tuned peak: the same sample 2.
-        let mut again = StudyRun::start(4, &p, 3, 2, st.tuned_m());
-        let t = again.step().unwrap();
-        assert_eq!(
-            t.report,
-            Report::MistuningSample(Box::new(st.results[2].clone()))
-        );
+        // Resumed from sample 1 against the known tuned peak: the same samples 1 and 2, in
+        // one batch.
+        let mut again = StudyRun::start(4, &p, 3, 1, st.tuned_m());
+        let t = again.step_batch(10, None).unwrap();
+        assert_eq!(t.report, Report::MistuningSamples(st.results[1..].to_vec()));
         assert!(again.is_done() && again.step().is_none());
         // A couple is refused on the first step.
         let mut bad = StudyRun::start(5, &Params::default(), 3, 0, None);

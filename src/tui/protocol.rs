@@ -124,8 +124,9 @@ pub enum Report {
     Failed(String),
     /// The mistuning study's tuned peak, or why it has none.
     MistuningTuned(Result<WheelPeak, String>),
-    /// One finished sample of the mistuning study.
-    MistuningSample(Box<WheelSample>),
+    /// Finished samples of the mistuning study, in order (those done within about a frame:
+    /// one with friction, many without).
+    MistuningSamples(Vec<WheelSample>),
     /// The mistuning study was refused.
     MistuningFailed(String),
 }

@@ -435,9 +435,14 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
             }
         }
         if let Some(s) = study.as_mut() {
-            // One sample (0.2 ms linear, a few tenths of a second with friction), then the
-            // commands again.
-            match if paused { None } else { s.step() } {
+            // Samples for about a frame (one with friction, a few tenths of a second; a
+            // hundred or so without), then the commands again.
+            let until = Instant::now() + RING_FRAME_INTERVAL;
+            match if paused {
+                None
+            } else {
+                s.step_batch(usize::MAX, Some(until))
+            } {
                 Some(t) => {
                     if reports.send(t).is_err() {
                         return; // The UI is gone.
@@ -706,19 +711,20 @@ mod tests {
                 tuned_m: None,
             })
             .unwrap();
+        let t = w.reports.recv_timeout(Duration::from_secs(30)).unwrap();
+        assert_eq!(t.run_id, 4);
+        assert!(matches!(t.report, Report::MistuningTuned(Ok(_))));
+        // The samples in order, in as many batches as the frames they took.
         let mut got = Vec::new();
-        while got.len() < 6 {
+        while got.len() < 5 {
             let t = w.reports.recv_timeout(Duration::from_secs(30)).unwrap();
             assert_eq!(t.run_id, 4);
-            got.push(t.report);
+            match t.report {
+                Report::MistuningSamples(b) => got.extend(b.into_iter().map(|s| s.sample)),
+                r => panic!("{r:?}"),
+            }
         }
-        assert!(matches!(got[0], Report::MistuningTuned(Ok(_))));
-        for (s, r) in got[1..].iter().enumerate() {
-            assert!(
-                matches!(r, Report::MistuningSample(x) if x.sample == s),
-                "{r:?}"
-            );
-        }
+        assert_eq!(got, [0, 1, 2, 3, 4]);
         w.commands.send(Command::StopMistuning).unwrap();
         w.stop();
     }
