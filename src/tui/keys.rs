@@ -49,6 +49,12 @@ pub enum Action {
     CycleSignals,
     /// Open or close the help overlay.
     ToggleHelp,
+    /// A ring's wheel view ↔ its mistuning study.
+    ToggleMistuning,
+    /// More samples K in the mistuning study.
+    MoreSamples,
+    /// Fewer samples K.
+    FewerSamples,
     /// Move the cursor of the focused chart right (fine).
     CursorRight,
     /// Move it left (fine).
@@ -163,7 +169,7 @@ pub static KEY_TABLE: &[KeyBinding] = &[
     kb(&[K::ch('m')], "m", Action::SwitchModel, "model: direct / element", Some("model")),
     kb(&[K::ch('f')], "f", Action::CycleLaw, "cycle friction law", Some("law")),
     kb(&[K::ch(' ')], "Space", Action::TogglePause, "pause / resume", Some("pause")),
-    kb(&[K::ch('r')], "r", Action::Restart, "restart the sweep", None),
+    kb(&[K::ch('r')], "r", Action::Restart, "restart the sweep / study", None),
     kb(&[K::ch('d')], "d", Action::FlipDirection, "flip sweep direction", None),
     kb(&[K::ch('1')], "1", Action::RealTime, "1x real time / default 10x", Some("1x")),
     kb(&[K::ch('[')], "[", Action::Slower, "slower (down to 0.01x)", Some("slower")),
@@ -174,6 +180,9 @@ pub static KEY_TABLE: &[KeyBinding] = &[
     kb(&[K::ch('e')], "e", Action::ExportCsv, "export curves to CSV", Some("export")),
     kb(&[K::ch('s')], "s", Action::ToggleSteady, "steady (HB) curve on / off", Some("steady")),
     kb(&[K::ch('t')], "t", Action::CycleSignals, "time history: y, v, g", Some("signals")),
+    kb(&[K::ch('M')], "M", Action::ToggleMistuning, "ring: mistuning view on/off", Some("mistuning")),
+    kb(&[K::ch('N')], "N", Action::MoreSamples, "mistuning: more samples K", None),
+    kb(&[K::ch('n')], "n", Action::FewerSamples, "mistuning: fewer samples K", None),
     kb(&[K::ch(',')], ",", Action::CursorLeft, "cursor left (fine)", None),
     kb(&[K::ch('.')], ".", Action::CursorRight, "cursor right (fine)", None),
     kb(&[K::ch('<')], "<", Action::CursorLeftCoarse, "cursor left (coarse)", None),

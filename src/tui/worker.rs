@@ -16,6 +16,7 @@ use crate::model::params::{Model, Params};
 use crate::sim::hb::{Hb, HbSettings};
 use crate::sim::{PeriodPoint, Snapshot, Study, Sweep};
 
+use super::mistuning::StudyRun;
 use super::protocol::{Command, Report, SCOPE_PERIODS, Sample, SteadyPoint, Tagged};
 use super::ring::{self, RingTracker};
 
@@ -381,6 +382,9 @@ impl Run {
 
 fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
     let mut run: Option<Run> = None;
+    // The mistuning view's study: while there, it alone is stepped (a sample a pass) and the
+    // sweep waits.
+    let mut study: Option<StudyRun> = None;
     let mut paused = false;
     let mut speed: Option<f64> = Some(1.0);
     let mut max_chunk: u64 = 1000;
@@ -405,6 +409,20 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
                         }
                     };
                 }
+                Ok(Command::StartMistuning {
+                    study_id,
+                    params,
+                    samples,
+                    next,
+                    tuned_m,
+                }) => study = Some(StudyRun::start(study_id, &params, samples, next, tuned_m)),
+                Ok(Command::StopMistuning) => {
+                    // The sweep goes on from now: no budget or speed window over the wait.
+                    study = None;
+                    budget_s = 0.0;
+                    last = Instant::now();
+                    (window_start, window_sim_s) = (Instant::now(), 0.0);
+                }
                 Ok(Command::Pause) => paused = true,
                 Ok(Command::Resume) => paused = false,
                 Ok(Command::SetSpeed(s)) => {
@@ -415,6 +433,25 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
                 Ok(Command::Stop) | Err(TryRecvError::Disconnected) => return,
                 Err(TryRecvError::Empty) => break,
             }
+        }
+        if let Some(s) = study.as_mut() {
+            // Samples for about a frame (one with friction, a few tenths of a second; a
+            // hundred or so without), then the commands again.
+            let until = Instant::now() + RING_FRAME_INTERVAL;
+            match if paused {
+                None
+            } else {
+                s.step_batch(usize::MAX, Some(until))
+            } {
+                Some(t) => {
+                    if reports.send(t).is_err() {
+                        return; // The UI is gone.
+                    }
+                }
+                None => thread::sleep(Duration::from_millis(5)),
+            }
+            last = Instant::now();
+            continue;
         }
         if let Some(r) = run.as_mut().filter(|r| r.steady_pending()) {
             let until = Instant::now() + STEADY_WALL;
@@ -657,6 +694,39 @@ mod tests {
         );
         assert!(points > frames, "{points} points");
         assert_eq!(samples, 0, "no time history for a ring");
+    }
+
+    #[test]
+    fn the_worker_sends_the_tuned_peak_then_each_sample_of_a_study() {
+        let w = spawn();
+        let p = crate::preset::Preset::load("ring-mistuning", &[("ft".into(), "0".into())])
+            .unwrap()
+            .base;
+        w.commands
+            .send(Command::StartMistuning {
+                study_id: 4,
+                params: Box::new(p),
+                samples: 5,
+                next: 0,
+                tuned_m: None,
+            })
+            .unwrap();
+        let t = w.reports.recv_timeout(Duration::from_secs(30)).unwrap();
+        assert_eq!(t.run_id, 4);
+        assert!(matches!(t.report, Report::MistuningTuned(Ok(_))));
+        // The samples in order, in as many batches as the frames they took.
+        let mut got = Vec::new();
+        while got.len() < 5 {
+            let t = w.reports.recv_timeout(Duration::from_secs(30)).unwrap();
+            assert_eq!(t.run_id, 4);
+            match t.report {
+                Report::MistuningSamples(b) => got.extend(b.into_iter().map(|s| s.sample)),
+                r => panic!("{r:?}"),
+            }
+        }
+        assert_eq!(got, [0, 1, 2, 3, 4]);
+        w.commands.send(Command::StopMistuning).unwrap();
+        w.stop();
     }
 
     #[test]
