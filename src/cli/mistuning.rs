@@ -263,7 +263,11 @@ fn sibling(path: &Path, ext: &str) -> PathBuf {
 /// pairs.
 fn origin_of(preset: &str, sets: &[(String, String)]) -> String {
     let sets: Vec<String> = sets.iter().map(|(k, v)| format!("{k}={v}")).collect();
-    format!("preset={preset} set={}", sets.join(","))
+    if sets.is_empty() {
+        format!("preset={preset}")
+    } else {
+        format!("preset={preset} set={}", sets.join(","))
+    }
 }
 
 /// Parses a comma-separated list of non-negative numbers for `flag`.
