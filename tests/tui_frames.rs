@@ -1,10 +1,10 @@
 //! Rendered frames of the explorer, driven synchronously on the real engine to a fixed
 //! simulated time (no clock, no threads), so every frame is deterministic.
 
-use blade_couple::preset::Preset;
+mod common;
+use common::{app, frame as screen_of, press, render};
+
 use blade_couple::tui::app::{App, InputMode, RunState};
-use blade_couple::tui::display::DisplayOptions;
-use blade_couple::tui::draw::draw;
 use blade_couple::tui::driver::SyncDriver;
 use blade_couple::tui::keys::Action;
 use ratatui::Terminal;
@@ -12,31 +12,8 @@ use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use ratatui::style::Color;
 
-fn app(preset: &str, overrides: &[(&str, &str)]) -> App {
-    let o: Vec<(String, String)> = overrides
-        .iter()
-        .map(|(k, v)| (k.to_string(), v.to_string()))
-        .collect();
-    let p = Preset::load(preset, &o).unwrap();
-    App::new(
-        DisplayOptions::default(),
-        p,
-        Preset::all_embedded().unwrap(),
-    )
-}
-
-fn render(app: &App, w: u16, h: u16) -> Terminal<TestBackend> {
-    let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
-    t.draw(|f| draw(f, app)).unwrap();
-    t
-}
-
 fn screen(t: &Terminal<TestBackend>) -> String {
     t.backend().to_string()
-}
-
-fn press(app: &mut App, c: char) {
-    app.handle_key(&KeyEvent::new(KeyCode::Char(c), KeyModifiers::NONE));
 }
 
 /// The demo preset 6 s into its first run (ls/lr = 1).
@@ -453,8 +430,4 @@ fn a_click_on_the_response_chart_reads_its_frequency() {
         "{s}"
     );
     assert!((b.view.cursor_hz.unwrap() - f).abs() < 1e-3, "column {c}");
-}
-
-fn screen_of(a: &App, w: u16, h: u16) -> String {
-    screen(&render(a, w, h))
 }

@@ -3,38 +3,12 @@
 //! every frame is deterministic: the AF histogram with AF = 1 and Whitehead's bound, the
 //! running summary, and the worst wheel's blade bars.
 
-use blade_couple::preset::Preset;
+mod common;
+use common::{app, frame as screen, press};
+
 use blade_couple::report::mistuning::{MistuningSpec, solve_sample, tuned_peak};
 use blade_couple::tui::app::App;
-use blade_couple::tui::display::DisplayOptions;
-use blade_couple::tui::draw::draw;
 use blade_couple::tui::driver::SyncDriver;
-use ratatui::Terminal;
-use ratatui::backend::TestBackend;
-use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
-
-fn app(preset: &str, overrides: &[(&str, &str)]) -> App {
-    let o: Vec<(String, String)> = overrides
-        .iter()
-        .map(|(k, v)| (k.to_string(), v.to_string()))
-        .collect();
-    let p = Preset::load(preset, &o).unwrap();
-    App::new(
-        DisplayOptions::default(),
-        p,
-        Preset::all_embedded().unwrap(),
-    )
-}
-
-fn screen(app: &App, w: u16, h: u16) -> String {
-    let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
-    t.draw(|f| draw(f, app)).unwrap();
-    t.backend().to_string()
-}
-
-fn press(a: &mut App, c: char) {
-    a.handle_key(&KeyEvent::new(KeyCode::Char(c), KeyModifiers::NONE));
-}
 
 /// The study's wheel without friction: linear, so its 100 samples take milliseconds.
 fn linear_study() -> (App, SyncDriver) {

@@ -2,36 +2,15 @@
 //! real engine to a fixed simulated time, so every frame is deterministic: the wheel (the
 //! travelling wave and per-blade bars), the max-blade response curve and the ring's status.
 
-use blade_couple::preset::Preset;
+mod common;
+use common::{app, frame as screen};
+
 use blade_couple::sim::PeriodPoint;
 use blade_couple::tui::app::App;
-use blade_couple::tui::display::DisplayOptions;
-use blade_couple::tui::draw::draw;
 use blade_couple::tui::driver::SyncDriver;
 use blade_couple::tui::protocol::SteadyPoint;
 use blade_couple::tui::ring::summary;
-use ratatui::Terminal;
-use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
-
-fn app(preset: &str, overrides: &[(&str, &str)]) -> App {
-    let o: Vec<(String, String)> = overrides
-        .iter()
-        .map(|(k, v)| (k.to_string(), v.to_string()))
-        .collect();
-    let p = Preset::load(preset, &o).unwrap();
-    App::new(
-        DisplayOptions::default(),
-        p,
-        Preset::all_embedded().unwrap(),
-    )
-}
-
-fn screen(app: &App, w: u16, h: u16) -> String {
-    let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
-    t.draw(|f| draw(f, app)).unwrap();
-    t.backend().to_string()
-}
 
 /// One member of a ring family lasts 2π·6 Hz / 2 rad/s² = 18.85 s simulated.
 const MEMBER_S: f64 = 18.9;
