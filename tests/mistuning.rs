@@ -273,3 +273,20 @@ fn the_presets_256_samples_per_period_hold_the_peak_of_2048() {
         assert_eq!(coarse.blade, fine.blade);
     }
 }
+
+#[test]
+fn a_stick_law_at_the_presets_256_samples_is_warned_about_and_jenkins_is_not() {
+    use blade_couple::report::mistuning::peak::resolution_warning;
+    assert_eq!(resolution_warning(&preset(&[])), None);
+    let w = resolution_warning(&preset(&[("law", "coulomb")])).unwrap();
+    assert!(w.contains("samples=1024"), "{w}");
+    assert_eq!(
+        resolution_warning(&preset(&[("law", "coulomb"), ("samples", "1024")])),
+        None
+    );
+    // Without friction nothing sticks.
+    assert_eq!(
+        resolution_warning(&preset(&[("law", "coulomb"), ("ft", "0")])),
+        None
+    );
+}

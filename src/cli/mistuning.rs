@@ -13,6 +13,7 @@ use blade_couple::figure::mistuning::{
 };
 use blade_couple::report::map::{parse_axis, parse_shard};
 use blade_couple::report::mistuning::files::{self, Journal, Row, StudyInfo};
+use blade_couple::report::mistuning::peak::resolution_warning;
 use blade_couple::report::mistuning::strength::{self, StrengthPoint, StrengthSpec};
 use blade_couple::report::mistuning::{
     MistuningSpec, Sample, Summary, solve_sample, solve_samples, tuned_peak, whitehead_bound,
@@ -111,6 +112,9 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
     let preset = blade_couple::preset::Preset::load(&args.preset, &sets)?;
     let origin = origin_of(&args.preset, &sets);
     let samples = usize::try_from(args.samples).unwrap_or(usize::MAX);
+    if let Some(w) = resolution_warning(&preset.base) {
+        eprintln!("warning: {w}");
+    }
     if let Some(text) = &args.strengths {
         let axis = parse_axis("--strengths", &format!("mistuning={text}"))?;
         let couplings = parse_list("--kc", &args.kc)?;
