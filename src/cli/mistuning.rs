@@ -96,6 +96,12 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
         Ok(Some(p))
     };
     if !args.merge.is_empty() {
+        if !args.set.is_empty() {
+            return Err(CliError::bad(
+                "--merge takes the wheel and the samples from the shards' first lines; drop \
+                 --set",
+            ));
+        }
         let mut inputs = Vec::new();
         for p in &args.merge {
             let bytes = std::fs::read(p)
