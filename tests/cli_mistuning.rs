@@ -184,6 +184,7 @@ fn bad_requests_exit_2_naming_the_value_and_write_nothing() {
             vec!["--shard", "0/2", "--sample", "1"],
             "exclude each other",
         ),
+        (vec!["--merge", "a.csv", "--set", "kc=1"], "drop --set"),
     ] {
         let mut a = vec!["mistuning", "--out", "bad.csv"];
         a.extend(&args);
