@@ -91,33 +91,32 @@ impl StrengthSpec {
                 tuned_peak(&s).map(|p| p.peak_m)
             })
             .collect::<Result<_, _>>()?;
-        let points: Vec<(usize, f64)> = (0..families.len())
+        // Each point's study once (checking it builds a harmonic balance), not once a sample.
+        let points: Vec<(usize, f64, MistuningSpec)> = (0..families.len())
             .flat_map(|f| self.strengths.iter().map(move |&m| (f, m)))
+            .map(|(f, m)| {
+                let (kc, ft) = families[f];
+                (f, m, self.study(kc, ft, m).expect("checked"))
+            })
             .collect();
         let jobs: Vec<(usize, usize)> = (0..points.len())
             .flat_map(|p| (0..self.samples).map(move |s| (p, s)))
             .collect();
-        let results: Vec<(usize, Option<(f64, f64)>)> = jobs
+        // In job order: each point's samples are one chunk.
+        let results: Vec<Option<(f64, f64)>> = jobs
             .par_iter()
             .map(|&(pi, s)| {
-                let (f, m) = points[pi];
-                let (kc, ft) = families[f];
-                let spec = self.study(kc, ft, m).expect("checked");
-                let r = solve_sample(&spec, tuned[f], s);
+                let (f, _, spec) = &points[pi];
+                let r = solve_sample(spec, tuned[*f], s);
                 done();
-                (pi, r.outcome.ok().map(|x| (x.af, x.ipr)))
+                r.outcome.ok().map(|x| (x.af, x.ipr))
             })
             .collect();
         Ok(points
             .iter()
-            .enumerate()
-            .map(|(pi, &(f, m))| {
-                let mine: Vec<&Option<(f64, f64)>> = results
-                    .iter()
-                    .filter(|(p, _)| *p == pi)
-                    .map(|(_, v)| v)
-                    .collect();
-                let ok: Vec<(f64, f64)> = mine.iter().filter_map(|v| **v).collect();
+            .zip(results.chunks(self.samples))
+            .map(|(&(f, m, _), mine)| {
+                let ok: Vec<(f64, f64)> = mine.iter().filter_map(|v| *v).collect();
                 StrengthPoint {
                     kc_n_m: families[f].0,
                     ft_n: families[f].1,
