@@ -255,14 +255,8 @@ pub fn complex_solve(
 /// order): each local maximum within [`CANDIDATE_SHARE`] of the highest is refined by
 /// [`maximise`] between its neighbours; the frequency of the best.
 fn refine_candidates(fs: &[f64], env: &[f64], mut at: impl FnMut(f64) -> f64) -> f64 {
-    let top = env.iter().copied().fold(0.0, f64::max);
     let mut best = (f64::NEG_INFINITY, fs[0]);
-    for i in 0..env.len() {
-        let left = i == 0 || env[i] >= env[i - 1];
-        let right = i + 1 == env.len() || env[i] > env[i + 1];
-        if !(left && right && env[i] >= CANDIDATE_SHARE * top) {
-            continue;
-        }
+    for i in candidates(env) {
         let (f, a) = if i == 0 || i + 1 == env.len() {
             (fs[i], env[i])
         } else {
@@ -273,6 +267,19 @@ fn refine_candidates(fs: &[f64], env: &[f64], mut at: impl FnMut(f64) -> f64) ->
         }
     }
     best.1
+}
+
+/// The local maxima of a scanned envelope within [`CANDIDATE_SHARE`] of its highest (the first
+/// of a flat top; the ends count when they are higher than their neighbour).
+fn candidates(env: &[f64]) -> Vec<usize> {
+    let top = env.iter().copied().fold(0.0, f64::max);
+    (0..env.len())
+        .filter(|&i| {
+            let left = i == 0 || env[i] >= env[i - 1];
+            let right = i + 1 == env.len() || env[i] > env[i + 1];
+            left && right && env[i] >= CANDIDATE_SHARE * top
+        })
+        .collect()
 }
 
 /// The maximum of `g` between `a` and `c`, given b in (a, c) with g(b) = `gb` at least g at
@@ -369,7 +376,6 @@ fn frictional_peak(p: &Params) -> Result<WheelPeak, RunError> {
     };
     let fs: Vec<f64> = curve.iter().map(|c| c.point.f_hz).collect();
     let env: Vec<f64> = curve.iter().map(|c| envelope(&c.point.amp_m).0).collect();
-    let top = env.iter().copied().fold(0.0, f64::max);
     let mut best: Option<WheelPeak> = None;
     let mut consider = |pt: &HbPoint| {
         let (a, blade) = envelope(&pt.point.amp_m);
@@ -382,12 +388,7 @@ fn frictional_peak(p: &Params) -> Result<WheelPeak, RunError> {
             });
         }
     };
-    for i in 0..curve.len() {
-        let left = i == 0 || env[i] >= env[i - 1];
-        let right = i + 1 == curve.len() || env[i] > env[i + 1];
-        if !(left && right && env[i] >= CANDIDATE_SHARE * top) {
-            continue;
-        }
+    for i in candidates(&env) {
         consider(&curve[i]);
         if i == 0 || i + 1 == curve.len() || !(fs[i - 1] < fs[i] && fs[i] < fs[i + 1]) {
             continue;
