@@ -125,6 +125,15 @@ pub struct Shard {
     pub count: usize,
 }
 
+impl Shard {
+    /// Its members among `total` items: every `count`-th from `index` (balanced,
+    /// deterministic); all of them without a shard.
+    pub fn members(shard: Option<Shard>, total: usize) -> Vec<usize> {
+        let s = shard.unwrap_or(Shard { index: 0, count: 1 });
+        (s.index..total).step_by(s.count).collect()
+    }
+}
+
 /// Parses `i/n`.
 pub fn parse_shard(text: &str) -> Result<Shard, MapError> {
     let bad = |why: &str| MapError(format!("--shard `{text}`: {why}"));
@@ -231,8 +240,7 @@ impl MapSpec {
 
     /// The cells of a shard: every `count`-th cell from `index` (balanced, deterministic).
     pub fn shard_cells(&self, shard: Option<Shard>) -> Vec<usize> {
-        let s = shard.unwrap_or(Shard { index: 0, count: 1 });
-        (s.index..self.cells()).step_by(s.count).collect()
+        Shard::members(shard, self.cells())
     }
 
     /// The line that identifies the grid in shard files.

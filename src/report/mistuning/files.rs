@@ -194,8 +194,7 @@ pub fn to_csv(info: &StudyInfo, shard: Option<Shard>, rows: &[Vec<String>]) -> V
 
 /// The samples of shard `shard` of a study of `samples` (every `count`-th from `index`).
 pub fn shard_samples(samples: usize, shard: Option<Shard>) -> Vec<usize> {
-    let s = shard.unwrap_or(Shard { index: 0, count: 1 });
-    (s.index..samples).step_by(s.count).collect()
+    Shard::members(shard, samples)
 }
 
 /// A merged study: its info and rows in sample order.
