@@ -84,7 +84,8 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
         if !out.is_file() {
             return Ok(None);
         }
-        let p = sibling(&args.out, ext);
+        // af.csv → af.summary.csv, af.svg
+        let p = args.out.with_extension(ext);
         if p == args.out {
             return Err(CliError::bad(format!(
                 "--out `{}` is where the {ext} file would go; give the CSV another name, such \
@@ -150,11 +151,10 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
                 ))
             })?;
         let r = solve_sample(&spec, tuned.peak_m, s);
-        let mut csv = files::to_csv(&info, None, &[files::row(&r)]);
+        write_out(&out, &files::to_csv(&info, None, &[files::row(&r)]))?;
         if out.is_stdout() {
-            return write_out(&out, &csv);
+            return Ok(());
         }
-        write_out(&out, &std::mem::take(&mut csv))?;
         eprintln!("wrote sample {s} to {}", out.shown());
         return Ok(());
     }
@@ -262,11 +262,6 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
         let _ = j.remove();
     }
     Ok(())
-}
-
-/// `path` with its extension replaced by `ext` (`af.csv` → `af.summary.csv`, `af.svg`).
-fn sibling(path: &Path, ext: &str) -> PathBuf {
-    path.with_extension(ext)
 }
 
 /// How a study's wheel was given, for shard and journal files: the preset and the `--set`
