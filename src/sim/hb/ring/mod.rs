@@ -63,6 +63,24 @@ struct Gap {
     lambda: Option<usize>,
 }
 
+impl Gap {
+    /// A shroud gap: this sector's blade against the next sector's, with slip force `ft`.
+    fn blade_to_blade(ft: f64) -> Self {
+        Gap {
+            a: End {
+                body: 0,
+                next: false,
+            },
+            b: End {
+                body: 0,
+                next: true,
+            },
+            ft,
+            lambda: None,
+        }
+    }
+}
+
 /// A 2×2 block acting on (a, b) with Y = a − i·b: multiplication by the complex re + i·im.
 type Block = [[f64; 2]; 2];
 
@@ -205,18 +223,7 @@ impl RingBalance {
                 },
             ]
         } else {
-            vec![Gap {
-                a: End {
-                    body: 0,
-                    next: false,
-                },
-                b: End {
-                    body: 0,
-                    next: true,
-                },
-                ft: p.ft_n[0],
-                lambda: None,
-            }]
+            vec![Gap::blade_to_blade(p.ft_n[0])]
         };
         gaps.retain(|g| g.ft > 0.0);
         let mut lambdas = 0;
@@ -412,26 +419,12 @@ impl RingBalance {
         }
         // The disk springs kc: a linear gap force kc·U between blade s and blade s + 1.
         if self.coupling_n_m > 0.0 {
-            let spring = Gap {
-                a: End {
-                    body: 0,
-                    next: false,
-                },
-                b: End {
-                    body: 0,
-                    next: true,
-                },
-                ft: 0.0,
-                lambda: None,
-            };
+            let spring = Gap::blade_to_blade(0.0);
+            let kc = self.coupling_n_m;
+            let dg = DMatrix::from_diagonal_element(2 * nk, 2 * nk, kc);
             for s in 0..self.sectors {
                 let u = self.gap_displacement(x, s, &spring);
-                let kc = self.coupling_n_m;
                 let gh: Vec<f64> = u.iter().map(|v| kc * v).collect();
-                let mut dg = DMatrix::zeros(2 * nk, 2 * nk);
-                for i in 0..2 * nk {
-                    dg[(i, i)] = kc;
-                }
                 self.scatter(&mut r, &mut jac, s, &spring, &gh, &dg);
             }
         }
