@@ -454,9 +454,7 @@ fn falling_friction_points_called_unstable_grow_away_under_time_integration() {
         let w = TAU * q.point.f_hz;
         let x = &q.coefficients;
         let (y0, v0) = balance.state_at_zero(x, w);
-        let mut s = State::<2>::default();
-        s.y.copy_from_slice(&y0);
-        s.v.copy_from_slice(&v0);
+        let s = State::from_slices(&Pair, &y0, &v0);
         let steps = ((TAU / w) / p.dt_s).ceil() as u64;
         let chirp = Chirp {
             theta0_rad: 0.0,
@@ -465,7 +463,7 @@ fn falling_friction_points_called_unstable_grow_away_under_time_integration() {
             t0_s: 0.0,
         };
         let h = TAU / w / steps as f64;
-        let mut it = Integrator::<2, 1, Pair>::from_state(&system, h, chirp, s, [false]);
+        let mut it = Integrator::<Pair>::from_state(&system, h, chirp, s, &[false], &[]);
         let a = q.point.amp_m[0];
         let mut last = s;
         (0..periods)

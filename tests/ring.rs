@@ -12,7 +12,7 @@ use blade_couple::model::samples::{
 };
 use blade_couple::model::stability::linear_eigenvalues;
 use blade_couple::model::{Params, topology};
-use blade_couple::sim::wide::WideIntegrator;
+use blade_couple::sim::dynamics::{Any, Pair, Star};
 use blade_couple::sim::{Integrator, Steady, SteadyPoint, TimeHistory, TimeSample};
 
 fn params(sets: &[(&str, &str)]) -> Params {
@@ -404,13 +404,15 @@ fn blade_counts_set_the_ring_and_ratio_reads_eo_over_blades() {
     assert_eq!((s.contacts[9].a, s.contacts[9].b), (0, 9));
 }
 
-/// The dynamically sized integrator integrates the couples as the fixed-size one does.
+/// The integrator on run-time vectors integrates the couples as on fixed-size arrays.
 #[test]
-fn wide_integrator_agrees_with_the_fixed_size_one_on_the_couples() {
+fn vector_storage_agrees_with_the_fixed_size_one_on_the_couples() {
     for sets in [
         &[("model", "direct"), ("law", "coulomb")][..],
         &[("model", "element"), ("law", "coulomb"), ("ft2", "0.2")][..],
         &[("model", "direct"), ("law", "tanh"), ("vr", "0.05")][..],
+        &[("model", "direct"), ("law", "jenkins"), ("kt", "2000")][..],
+        &[("model", "element"), ("law", "jenkins"), ("kt", "2000")][..],
     ] {
         let p = params(sets);
         let sys = topology::build(&p);
@@ -420,17 +422,15 @@ fn wide_integrator_agrees_with_the_fixed_size_one_on_the_couples() {
             alpha_rad_s2: 0.0,
             t0_s: 0.0,
         };
-        let mut wide = WideIntegrator::new(&sys, p.dt_s, chirp);
+        let mut wide = Integrator::<Any>::new(&sys, p.dt_s, chirp);
         let (y, e) = if sys.dof() == 2 {
-            let mut f =
-                Integrator::<2, 1, blade_couple::sim::dynamics::Pair>::new(&sys, p.dt_s, chirp);
+            let mut f = Integrator::<Pair>::new(&sys, p.dt_s, chirp);
             for _ in 0..20_000 {
                 f.step();
             }
             (f.state().y.to_vec(), f.energy().unwrap())
         } else {
-            let mut f =
-                Integrator::<3, 2, blade_couple::sim::dynamics::Star>::new(&sys, p.dt_s, chirp);
+            let mut f = Integrator::<Star>::new(&sys, p.dt_s, chirp);
             for _ in 0..20_000 {
                 f.step();
             }
@@ -439,15 +439,12 @@ fn wide_integrator_agrees_with_the_fixed_size_one_on_the_couples() {
         for _ in 0..20_000 {
             wide.step();
         }
-        let scale = y.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-        for (a, b) in y.iter().zip(&wide.state().y) {
-            assert!((a - b).abs() < 1e-9 * scale, "{sets:?}: {a:e} vs {b:e}");
-        }
+        // One implementation on two storages: the same arithmetic in the same order, so the
+        // same bits.
+        assert_eq!(y, wide.state().y, "{sets:?}");
         let we = wide.energy().unwrap();
-        assert!(
-            (we.friction_j / e.friction_j - 1.0).abs() < 1e-9,
-            "{sets:?}"
-        );
+        assert_eq!(we, e, "{sets:?}");
+        assert!(e.friction_j > 0.0, "{sets:?}: friction dissipates");
     }
 }
 

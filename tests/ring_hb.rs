@@ -8,9 +8,10 @@ use std::f64::consts::{PI, TAU};
 use blade_couple::model::excitation::Chirp;
 use blade_couple::model::samples::ring_engine_order_amplitude_m;
 use blade_couple::model::{Params, topology};
+use blade_couple::sim::dynamics::{Any, Layout, State};
 use blade_couple::sim::hb::ring::RingBalance;
 use blade_couple::sim::hb::{Hb, HbPoint, HbSettings};
-use blade_couple::sim::wide::{WideIntegrator, WideState};
+use blade_couple::sim::integrator::Integrator;
 use blade_couple::sim::{Steady, SteadyPoint};
 
 fn ring(pairs: &[(&str, &str)]) -> Params {
@@ -415,12 +416,10 @@ fn integrate_from(p: &Params, rb: &RingBalance, q: &HbPoint, periods: usize) -> 
         .iter()
         .map(|c| (v0[c.a] - v0[c.b]).abs() <= 1e-6 * vmax)
         .collect();
-    let state = WideState {
-        y: y0.clone(),
-        v: v0,
-    };
-    let mut it = WideIntegrator::from_state(&sys, period / steps as f64, chirp, state, &may, &g0)
-        .without_audit();
+    let state = State::from_slices(&Any::of(&sys).unwrap(), &y0, &v0);
+    let mut it =
+        Integrator::<Any>::from_state(&sys, period / steps as f64, chirp, state, &may, &g0)
+            .without_audit();
     let n = p.ring_blades() as usize;
     let (mut prev, mut incs) = (y0, Vec::new());
     let mut peak = vec![0.0_f64; n];

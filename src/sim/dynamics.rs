@@ -1,74 +1,254 @@
-//! The equations of motion of a [`System`], specialised to `N` bodies and `C` contacts so the
-//! hot loop works on fixed-size arrays (the couples are `Dynamics<2, 1, Pair>` and `Dynamics<3, 2, Star>`).
+//! The equations of motion of a [`System`], generic over how its arrays are stored: fixed-size
+//! arrays for the couples (`Dynamics<Pair>`, `Dynamics<Star>`: the hot loop indexes registers)
+//! and vectors sized at run time for everything else (`Dynamics<Any>`: rings of up to a
+//! thousand blades). One implementation; the [`Layout`] only says how big the arrays are and
+//! which bodies each contact joins.
 //!
 //! Body i: m_i ÿ_i + b_i ẏ_i + k_i y_i = F_i − Σ couplings − Σ contacts, where contact c between
 //! bodies a and b puts −g_c on a and +g_c on b (relative velocity v_c = ẏ_a − ẏ_b), and a linear
 //! coupling puts −(k (y_a − y_b) + d (ẏ_a − ẏ_b)) on a and the opposite on b.
 //!
-//! Under a stick law each contact is in a [`ContactState`]; bodies joined by stuck contacts form
-//! [`Groups`] that move as one (see there).
+//! Contacts are of one of three kinds, by the law ([`ContactKind`]): *smooth* (g = Ft·s(v),
+//! also `sign`), *rigid* stick (Coulomb, modified with vr = 0: a stuck contact joins its bodies
+//! into a group that moves as one, see [`Groups`]) or *Jenkins* (a spring kt in series with a
+//! slider: stuck, g = kt·(u − w) with the slider's anchor w; slipping, g = ±Ft; it never joins
+//! bodies).
+
+use std::fmt::Debug;
+use std::ops::{Index, IndexMut};
+
+use nalgebra::{Const, Dyn};
 
 use crate::model::friction::Friction;
 use crate::model::system::{Coupling, System};
 
-/// A contact graph the integrator is compiled for: the bodies at the two ends (a, b) of each of
-/// the `C` contacts, known at compile time so that the hot loop indexes registers, not memory.
-pub trait Layout<const C: usize>: Clone + Copy + std::fmt::Debug + Send + Sync + 'static {
+/// The element types a [`Slots`] buffer holds.
+pub trait Item: Copy + Debug + PartialEq + Send + Sync + 'static {}
+impl<T: Copy + Debug + PartialEq + Send + Sync + 'static> Item for T {}
+
+/// A number of slots (bodies or contacts), known at compile time ([`Const<N>`]: arrays) or at
+/// run time ([`Dyn`]: vectors), as nalgebra's dimensions are.
+pub trait Slots: Copy + Debug + Send + Sync + 'static {
+    /// A buffer of one `T` per slot.
+    type Buf<T: Item>: Index<usize, Output = T>
+        + IndexMut<usize>
+        + AsRef<[T]>
+        + AsMut<[T]>
+        + Clone
+        + Debug
+        + PartialEq
+        + Send
+        + Sync;
+    /// The number of slots.
+    fn count(self) -> usize;
+    /// A buffer with every slot `v`.
+    fn buf<T: Item>(self, v: T) -> Self::Buf<T>;
+}
+
+impl<const N: usize> Slots for Const<N> {
+    type Buf<T: Item> = [T; N];
+    #[inline(always)]
+    fn count(self) -> usize {
+        N
+    }
+    #[inline(always)]
+    fn buf<T: Item>(self, v: T) -> [T; N] {
+        [v; N]
+    }
+}
+
+impl Slots for Dyn {
+    type Buf<T: Item> = Vec<T>;
+    #[inline(always)]
+    fn count(self) -> usize {
+        self.0
+    }
+    fn buf<T: Item>(self, v: T) -> Vec<T> {
+        vec![v; self.0]
+    }
+}
+
+/// A contact graph the integrator is compiled for: how many bodies and contacts, and the bodies
+/// at the two ends (a, b) of each contact. The couples' layouts know all of it at compile time,
+/// so the hot loop indexes registers, not memory.
+pub trait Layout: Clone + Debug + Send + Sync + 'static {
+    /// The bodies' slots.
+    type Bodies: Slots;
+    /// The contacts' slots.
+    type Contacts: Slots;
+    /// The layout of `system`, if it fits this one.
+    fn of(system: &System) -> Option<Self>;
+    /// The bodies.
+    fn bodies(&self) -> Self::Bodies;
+    /// The contacts.
+    fn contacts(&self) -> Self::Contacts;
     /// (a, b) of each contact.
-    const ENDS: [(usize, usize); C];
+    fn ends(&self) -> &[(usize, usize)];
 
     /// The contacts whose relative velocity in `v` [m/s] vanishes (within 1e-6 of the largest
     /// body velocity): those a run started from `v` lets stick; the others start slipping.
-    fn at_rest(v: &[f64]) -> [bool; C] {
+    fn at_rest(&self, v: &[f64]) -> Buf<Self::Contacts, bool> {
         let vmax = v.iter().fold(0.0, |a: f64, x| a.max(x.abs())).max(1e-12);
-        std::array::from_fn(|c| {
-            let (a, b) = Self::ENDS[c];
-            (v[a] - v[b]).abs() <= 1e-6 * vmax
-        })
+        let mut out = self.contacts().buf(false);
+        for (c, &(a, b)) in self.ends().iter().enumerate() {
+            out[c] = (v[a] - v[b]).abs() <= 1e-6 * vmax;
+        }
+        out
     }
+}
 
-    /// Whether `system`'s contacts join exactly these bodies, in this order.
-    fn fits(system: &System) -> bool {
-        system.contacts.len() == C
-            && system
-                .contacts
-                .iter()
-                .zip(Self::ENDS)
-                .all(|(c, (a, b))| c.a == a && c.b == b)
-    }
+/// A buffer of one `T` per slot of `S`.
+pub type Buf<S, T> = <S as Slots>::Buf<T>;
+/// One f64 per body of layout `L`.
+pub type BodyBuf<L, T = f64> = Buf<<L as Layout>::Bodies, T>;
+/// One f64 per contact of layout `L`.
+pub type ContactBuf<L, T = f64> = Buf<<L as Layout>::Contacts, T>;
+
+/// Whether `system`'s contacts join exactly the bodies `ends`, in this order.
+fn fits(system: &System, bodies: usize, ends: &[(usize, usize)]) -> bool {
+    system.dof() == bodies
+        && system.contacts.len() == ends.len()
+        && system
+            .contacts
+            .iter()
+            .zip(ends)
+            .all(|(c, &(a, b))| c.a == a && c.b == b)
 }
 
 /// One contact between bodies 0 and 1 (the direct couple).
 #[derive(Debug, Clone, Copy)]
 pub struct Pair;
 
-impl Layout<1> for Pair {
-    const ENDS: [(usize, usize); 1] = [(0, 1)];
+impl Layout for Pair {
+    type Bodies = Const<2>;
+    type Contacts = Const<1>;
+    fn of(system: &System) -> Option<Self> {
+        fits(system, 2, &[(0, 1)]).then_some(Pair)
+    }
+    #[inline(always)]
+    fn bodies(&self) -> Const<2> {
+        Const
+    }
+    #[inline(always)]
+    fn contacts(&self) -> Const<1> {
+        Const
+    }
+    #[inline(always)]
+    fn ends(&self) -> &[(usize, usize)] {
+        &[(0, 1)]
+    }
 }
 
 /// Contacts from bodies 0 and 1 to body 2 (the couple with a friction element).
 #[derive(Debug, Clone, Copy)]
 pub struct Star;
 
-impl Layout<2> for Star {
-    const ENDS: [(usize, usize); 2] = [(0, 2), (1, 2)];
+impl Layout for Star {
+    type Bodies = Const<3>;
+    type Contacts = Const<2>;
+    fn of(system: &System) -> Option<Self> {
+        fits(system, 3, &[(0, 2), (1, 2)]).then_some(Star)
+    }
+    #[inline(always)]
+    fn bodies(&self) -> Const<3> {
+        Const
+    }
+    #[inline(always)]
+    fn contacts(&self) -> Const<2> {
+        Const
+    }
+    #[inline(always)]
+    fn ends(&self) -> &[(usize, usize)] {
+        &[(0, 2), (1, 2)]
+    }
 }
 
-/// Positions [m] and velocities [m/s] of the `N` bodies.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct State<const N: usize> {
+/// Any contact graph, sized at run time (rings, chains, anything no fixed layout fits).
+#[derive(Debug, Clone)]
+pub struct Any {
+    bodies: usize,
+    ends: Vec<(usize, usize)>,
+}
+
+impl Layout for Any {
+    type Bodies = Dyn;
+    type Contacts = Dyn;
+    fn of(system: &System) -> Option<Self> {
+        Some(Any {
+            bodies: system.dof(),
+            ends: system.contacts.iter().map(|c| (c.a, c.b)).collect(),
+        })
+    }
+    #[inline(always)]
+    fn bodies(&self) -> Dyn {
+        Dyn(self.bodies)
+    }
+    #[inline(always)]
+    fn contacts(&self) -> Dyn {
+        Dyn(self.ends.len())
+    }
+    #[inline(always)]
+    fn ends(&self) -> &[(usize, usize)] {
+        &self.ends
+    }
+}
+
+/// Positions [m] and velocities [m/s] of the bodies of layout `L`.
+pub struct State<L: Layout> {
     /// Displacements y_i [m].
-    pub y: [f64; N],
+    pub y: BodyBuf<L>,
     /// Velocities ẏ_i [m/s].
-    pub v: [f64; N],
+    pub v: BodyBuf<L>,
 }
 
-impl<const N: usize> Default for State<N> {
-    fn default() -> Self {
+impl<L: Layout> State<L> {
+    /// Every body at rest at 0.
+    pub fn rest(layout: &L) -> Self {
         State {
-            y: [0.0; N],
-            v: [0.0; N],
+            y: layout.bodies().buf(0.0),
+            v: layout.bodies().buf(0.0),
         }
+    }
+
+    /// The state with displacements `y` [m] and velocities `v` [m/s] (one per body).
+    pub fn from_slices(layout: &L, y: &[f64], v: &[f64]) -> Self {
+        let mut s = Self::rest(layout);
+        s.y.as_mut().copy_from_slice(y);
+        s.v.as_mut().copy_from_slice(v);
+        s
+    }
+
+    /// Copies `other` into `self` without allocating.
+    #[inline(always)]
+    pub fn assign(&mut self, other: &Self) {
+        self.y.as_mut().copy_from_slice(other.y.as_ref());
+        self.v.as_mut().copy_from_slice(other.v.as_ref());
+    }
+}
+
+impl<L: Layout> Clone for State<L> {
+    fn clone(&self) -> Self {
+        State {
+            y: self.y.clone(),
+            v: self.v.clone(),
+        }
+    }
+}
+
+impl<L: Layout> Copy for State<L> where BodyBuf<L>: Copy {}
+
+impl<L: Layout> Debug for State<L> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("State")
+            .field("y", &self.y)
+            .field("v", &self.v)
+            .finish()
+    }
+}
+
+impl<L: Layout> PartialEq for State<L> {
+    fn eq(&self, other: &Self) -> bool {
+        self.y == other.y && self.v == other.v
     }
 }
 
@@ -77,130 +257,194 @@ impl<const N: usize> Default for State<N> {
 pub enum ContactState {
     /// Slipping with relative velocity of sign `+1.0` or `-1.0`; force Ft in that sense.
     Slip(f64),
-    /// Stuck: zero relative velocity, force is the constraint force.
+    /// Stuck: zero relative velocity (rigid), or the Jenkins spring holding.
     Stick,
 }
 
-/// Accelerations, contact forces and powers at one state.
-#[derive(Debug, Clone, Copy)]
-pub struct Eval<const N: usize, const C: usize> {
+/// How the contacts of a system behave (one kind for all: the law is the system's).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ContactKind {
+    /// g = Ft·s(v) (smooth laws and plain sign).
+    Smooth,
+    /// True stick: stuck contacts join their bodies (Coulomb, modified with vr = 0).
+    Rigid,
+    /// A tangential spring of stiffness kt [N/m] in series with a Coulomb slider.
+    Jenkins(f64),
+}
+
+/// [`ContactKind`] as a compile-time constant of the hot loop: smooth.
+pub const SMOOTH: u8 = 0;
+/// … rigid stick.
+pub const RIGID: u8 = 1;
+/// … Jenkins.
+pub const JENKINS: u8 = 2;
+
+impl ContactKind {
+    /// The kind's compile-time code ([`SMOOTH`], [`RIGID`], [`JENKINS`]).
+    pub fn code(self) -> u8 {
+        match self {
+            ContactKind::Smooth => SMOOTH,
+            ContactKind::Rigid => RIGID,
+            ContactKind::Jenkins(_) => JENKINS,
+        }
+    }
+}
+
+/// Accelerations, contact forces and powers at one state (buffers reused between calls).
+pub struct Eval<L: Layout> {
     /// Accelerations [m/s²].
-    pub acc: [f64; N],
-    /// Friction force of each contact [N] (the constraint force when stuck).
-    pub g: [f64; C],
+    pub acc: BodyBuf<L>,
+    /// Friction force of each contact [N] (the constraint force when rigidly stuck).
+    pub g: ContactBuf<L>,
+    /// Each body's force without the rigidly stuck contacts [N] (scratch).
+    force: BodyBuf<L>,
     /// Power of the excitation forces [W].
     pub p_in: f64,
     /// Power dissipated by viscous damping [W].
     pub p_visc: f64,
-    /// Power dissipated by friction, Σ g_c v_c ≥ 0 [W].
+    /// Power dissipated by friction [W] (a Jenkins spring's stored power excluded).
     pub p_fric: f64,
 }
 
-/// Bodies joined by stuck contacts, precomputed whenever the contact states change.
+impl<L: Layout> Eval<L> {
+    /// Buffers for the bodies and contacts of `layout`.
+    pub fn sized(layout: &L) -> Self {
+        Eval {
+            acc: layout.bodies().buf(0.0),
+            g: layout.contacts().buf(0.0),
+            force: layout.bodies().buf(0.0),
+            p_in: 0.0,
+            p_visc: 0.0,
+            p_fric: 0.0,
+        }
+    }
+}
+
+impl<L: Layout> Clone for Eval<L> {
+    fn clone(&self) -> Self {
+        Eval {
+            acc: self.acc.clone(),
+            g: self.g.clone(),
+            force: self.force.clone(),
+            p_in: self.p_in,
+            p_visc: self.p_visc,
+            p_fric: self.p_fric,
+        }
+    }
+}
+
+impl<L: Layout> Debug for Eval<L> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Eval")
+            .field("acc", &self.acc)
+            .field("g", &self.g)
+            .field("p_in", &self.p_in)
+            .field("p_visc", &self.p_visc)
+            .field("p_fric", &self.p_fric)
+            .finish()
+    }
+}
+
+/// The mark of a body in no group.
+const FREE: usize = usize::MAX;
+
+/// Bodies joined by rigidly stuck contacts, found whenever the contact states change.
 ///
 /// A group moves as one rigid body: its acceleration is its total force over its total mass.
 /// The constraint forces of its stuck contacts are then found leaf by leaf: a body held by a
 /// single stuck contact needs exactly g = F_body − m·a from it; that force is passed on to the
-/// other side and the body removed, until the group's tree of stuck contacts is used up. (A
-/// closed loop of stuck contacts is statically indeterminate; the contacts left over carry no
-/// force.)
-#[derive(Debug, Clone, Copy)]
-pub struct Groups<const N: usize, const C: usize> {
+/// other side and the body removed, until the group's tree of stuck contacts is used up.
+///
+/// A closed loop of stuck contacts (a whole stuck ring) is statically indeterminate: any force
+/// circulating round the loop may be added. One contact of each loop is *cut*; the forces are
+/// the tree's plus a circulation q times the loop's response to a unit force in the cut, and q
+/// is chosen to minimise the largest |g_c|/Ft_c, so the loop stays stuck exactly while some
+/// admissible set of forces holds it and slips first where it must. (Two loops in one group,
+/// which no ring has, leave the second cut carrying no force.)
+pub struct Groups<L: Layout> {
     /// Number of groups of two or more bodies.
     count: usize,
-    /// The group of each body, or [`Groups::FREE`].
-    group_of: [usize; N],
+    /// The group of each body, or `FREE`.
+    group_of: BodyBuf<L, usize>,
     /// Each group's total mass [kg].
-    mass: [f64; N],
+    mass: BodyBuf<L>,
     /// Stuck contacts in elimination order, with whether the leaf is the contact's side a.
-    order: [(usize, bool); C],
+    order: ContactBuf<L, (usize, bool)>,
     /// Length of `order`.
     eliminated: usize,
+    /// The contacts cut to open loops.
+    cuts: Vec<usize>,
     /// The common case, done with fixed indices: one group, whose stuck contacts are eliminated
     /// in index order from their side a; `member` are its bodies and `stuck` its contacts.
     simple: bool,
-    member: [bool; N],
-    stuck: [bool; C],
+    member: BodyBuf<L, bool>,
+    stuck: ContactBuf<L, bool>,
 }
 
-impl<const N: usize, const C: usize> Groups<N, C> {
-    /// The mark of a body in no group.
-    const FREE: usize = usize::MAX;
-
-    /// No body joined to another.
-    pub fn none() -> Self {
+impl<L: Layout> Clone for Groups<L> {
+    fn clone(&self) -> Self {
         Groups {
-            count: 0,
-            group_of: [Self::FREE; N],
-            mass: [0.0; N],
-            order: [(0, true); C],
-            eliminated: 0,
-            simple: false,
-            member: [false; N],
-            stuck: [false; C],
+            count: self.count,
+            group_of: self.group_of.clone(),
+            mass: self.mass.clone(),
+            order: self.order.clone(),
+            eliminated: self.eliminated,
+            cuts: self.cuts.clone(),
+            simple: self.simple,
+            member: self.member.clone(),
+            stuck: self.stuck.clone(),
         }
     }
+}
 
-    /// The groups formed by the contacts in `stuck` (union–find over bodies).
-    pub fn of<L: Layout<C>>(d: &Dynamics<N, C, L>, stuck: &[bool; C]) -> Self {
-        let mut g = Self::none();
-        let root = components::<N, C, L>(stuck);
-        let mut size = [0usize; N];
-        for &r in &root {
-            size[r] += 1;
+impl<L: Layout> Debug for Groups<L> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Groups")
+            .field("count", &self.count)
+            .field("group_of", &self.group_of)
+            .field("order", &&self.order.as_ref()[..self.eliminated])
+            .field("cuts", &self.cuts)
+            .finish()
+    }
+}
+
+/// The root (smallest body) of each of `n` bodies' component when the contacts in `joined`
+/// join them.
+pub fn components(n: usize, ends: &[(usize, usize)], joined: &[bool]) -> Vec<usize> {
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn find(p: &mut [usize], mut i: usize) -> usize {
+        while p[i] != i {
+            p[i] = p[p[i]];
+            i = p[i];
         }
-        for r in 0..N {
-            if size[r] < 2 {
-                continue;
-            }
-            // Sums start at −0, the identity of IEEE addition, and run in body order.
-            let mut mass = -0.0;
-            for (i, &ri) in root.iter().enumerate() {
-                if ri == r {
-                    g.group_of[i] = g.count;
-                    mass += d.mass[i];
-                }
-            }
-            g.mass[g.count] = mass;
-            g.count += 1;
-        }
-        // Elimination order: repeatedly take a stuck contact with a leaf body, side a first.
-        let mut degree = [0usize; N];
-        for c in (0..C).filter(|&c| stuck[c]) {
-            degree[L::ENDS[c].0] += 1;
-            degree[L::ENDS[c].1] += 1;
-        }
-        let mut done = [false; C];
-        loop {
-            let mut progressed = false;
-            for c in 0..C {
-                if !stuck[c] || done[c] {
-                    continue;
-                }
-                let (a, b) = (L::ENDS[c].0, L::ENDS[c].1);
-                let leaf_a = degree[a] == 1;
-                if leaf_a || degree[b] == 1 {
-                    g.order[g.eliminated] = (c, leaf_a);
-                    g.eliminated += 1;
-                    degree[a] -= 1;
-                    degree[b] -= 1;
-                    done[c] = true;
-                    progressed = true;
-                }
-            }
-            if !progressed {
-                break;
+        i
+    }
+    for (c, &(a, b)) in ends.iter().enumerate() {
+        if joined[c] {
+            let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
+            if ra != rb {
+                // The smaller index is the root, so roots are the groups' first bodies.
+                parent[ra.max(rb)] = ra.min(rb);
             }
         }
-        let mut ascending = g.order[..g.eliminated].iter().map(|&(c, _)| c);
-        let in_order = ascending.clone().eq((0..C).filter(|&c| stuck[c]));
-        g.simple = g.count == 1
-            && in_order
-            && g.order[..g.eliminated].iter().all(|&(_, leaf_a)| leaf_a)
-            && ascending.next().is_some();
-        g.member = std::array::from_fn(|i| g.group_of[i] == 0);
-        g.stuck = *stuck;
-        g
+    }
+    (0..n).map(|i| find(&mut parent, i)).collect()
+}
+
+impl<L: Layout> Groups<L> {
+    /// No body joined to another.
+    pub fn none(layout: &L) -> Self {
+        Groups {
+            count: 0,
+            group_of: layout.bodies().buf(FREE),
+            mass: layout.bodies().buf(0.0),
+            order: layout.contacts().buf((0, true)),
+            eliminated: 0,
+            cuts: Vec::new(),
+            simple: false,
+            member: layout.bodies().buf(false),
+            stuck: layout.contacts().buf(false),
+        }
     }
 
     /// Whether any body is joined to another.
@@ -209,53 +453,233 @@ impl<const N: usize, const C: usize> Groups<N, C> {
         self.count > 0
     }
 
-    /// Replaces the accelerations of grouped bodies by their group's, and fills in the stuck
-    /// contacts' constraint forces. `force` is each body's force without the stuck contacts.
-    #[inline(always)]
-    fn constrain<L: Layout<C>>(
-        &self,
-        d: &Dynamics<N, C, L>,
-        force: &mut [f64; N],
-        acc: &mut [f64; N],
-        g: &mut [f64; C],
+    /// The groups formed by the contacts in `stuck` (union–find over bodies).
+    pub fn of(d: &Dynamics<L>, stuck: &[bool]) -> Self {
+        let layout = &d.layout;
+        let n = layout.bodies().count();
+        let ends = layout.ends();
+        let mut g = Self::none(layout);
+        if !stuck.iter().any(|&s| s) {
+            return g;
+        }
+        let root = components(n, ends, stuck);
+        let mut size = vec![0usize; n];
+        for &r in &root {
+            size[r] += 1;
+        }
+        let mut index = vec![FREE; n];
+        for i in 0..n {
+            let r = root[i];
+            if size[r] < 2 {
+                continue;
+            }
+            if index[r] == FREE {
+                index[r] = g.count;
+                // Sums start at −0, the identity of IEEE addition, and run in body order.
+                g.mass[g.count] = -0.0;
+                g.count += 1;
+            }
+            g.group_of[i] = index[r];
+            g.mass[index[r]] += d.mass[i];
+        }
+        // Elimination order: leaves first (a queue of bodies held by one stuck contact).
+        let mut degree = vec![0usize; n];
+        let mut incident: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for (c, &(a, b)) in ends.iter().enumerate() {
+            if stuck[c] {
+                degree[a] += 1;
+                degree[b] += 1;
+                incident[a].push(c);
+                incident[b].push(c);
+            }
+        }
+        let mut done = vec![false; ends.len()];
+        let mut queue: std::collections::VecDeque<usize> =
+            (0..n).filter(|&i| degree[i] == 1).collect();
+        let mut cut_group = vec![false; g.count];
+        loop {
+            g.eliminate_leaves(ends, &mut queue, &mut degree, &incident, &mut done);
+            // A stuck contact left over lies on a loop: cut it (one per group) and go on.
+            let Some(c) = (0..ends.len())
+                .find(|&c| stuck[c] && !done[c] && !cut_group[g.group_of[ends[c].0]])
+            else {
+                break;
+            };
+            cut_group[g.group_of[ends[c].0]] = true;
+            g.cuts.push(c);
+            done[c] = true;
+            let (a, b) = ends[c];
+            for i in [a, b] {
+                degree[i] -= 1;
+                if degree[i] == 1 {
+                    queue.push_back(i);
+                }
+            }
+        }
+        let order = &g.order.as_ref()[..g.eliminated];
+        let in_order = order
+            .iter()
+            .map(|&(c, _)| c)
+            .eq((0..ends.len()).filter(|&c| stuck[c]));
+        g.simple = g.count == 1
+            && g.cuts.is_empty()
+            && in_order
+            && order.iter().all(|&(_, leaf_a)| leaf_a)
+            && !order.is_empty();
+        for i in 0..n {
+            g.member[i] = g.group_of[i] == 0;
+        }
+        for (c, &s) in stuck.iter().enumerate() {
+            g.stuck[c] = s;
+        }
+        g
+    }
+
+    /// Takes the stuck contacts of leaf bodies into the elimination order until none is left.
+    fn eliminate_leaves(
+        &mut self,
+        ends: &[(usize, usize)],
+        queue: &mut std::collections::VecDeque<usize>,
+        degree: &mut [usize],
+        incident: &[Vec<usize>],
+        done: &mut [bool],
     ) {
+        while let Some(i) = queue.pop_front() {
+            if degree[i] != 1 {
+                continue;
+            }
+            let Some(&c) = incident[i].iter().find(|&&c| !done[c]) else {
+                continue;
+            };
+            done[c] = true;
+            let (a, b) = ends[c];
+            self.order[self.eliminated] = (c, i == a);
+            self.eliminated += 1;
+            degree[a] -= 1;
+            degree[b] -= 1;
+            let other = if i == a { b } else { a };
+            if degree[other] == 1 {
+                queue.push_back(other);
+            }
+        }
+    }
+
+    /// Replaces the accelerations of grouped bodies by their group's and fills in the stuck
+    /// contacts' constraint forces; `force` is each body's force without them.
+    #[inline(always)]
+    fn constrain(
+        &self,
+        d: &Dynamics<L>,
+        force: &mut BodyBuf<L>,
+        acc: &mut BodyBuf<L>,
+        g: &mut ContactBuf<L>,
+    ) {
+        let n = d.layout.bodies().count();
         if self.simple {
             let mut total = -0.0;
-            for i in 0..N {
+            for i in 0..n {
                 if self.member[i] {
                     total += force[i];
                 }
             }
             let a = total / self.mass[0];
-            for i in 0..N {
+            for i in 0..n {
                 if self.member[i] {
                     acc[i] = a;
                 }
             }
-            for c in 0..C {
+            let ends = d.layout.ends();
+            for c in 0..d.layout.contacts().count() {
                 if self.stuck[c] {
-                    let (ia, ib) = L::ENDS[c];
+                    let (ia, ib) = ends[c];
                     g[c] = force[ia] - d.mass[ia] * a;
                     force[ib] += g[c];
                 }
             }
             return;
         }
-        let mut total = [-0.0; N];
-        for i in 0..N {
-            let k = self.group_of[i];
-            if k != Self::FREE {
+        self.constrain_general(d, force.as_mut(), acc.as_mut(), g.as_mut());
+    }
+
+    /// [`Groups::constrain`] for several groups or loops.
+    #[inline(never)]
+    fn constrain_general(
+        &self,
+        d: &Dynamics<L>,
+        force: &mut [f64],
+        acc: &mut [f64],
+        g: &mut [f64],
+    ) {
+        let mut total = vec![-0.0; self.count];
+        for (i, &k) in self.group_of.as_ref().iter().enumerate() {
+            if k != FREE {
                 total[k] += force[i];
             }
         }
-        for i in 0..N {
-            let k = self.group_of[i];
-            if k != Self::FREE {
+        for (i, &k) in self.group_of.as_ref().iter().enumerate() {
+            if k != FREE {
                 acc[i] = total[k] / self.mass[k];
             }
         }
-        for &(c, leaf_a) in &self.order[..self.eliminated] {
-            let (a, b) = (L::ENDS[c].0, L::ENDS[c].1);
+        if self.cuts.is_empty() {
+            self.eliminate(d, force, acc, g);
+            return;
+        }
+        let ends = d.layout.ends();
+        let base = force.to_vec();
+        for &c in &self.cuts {
+            g[c] = 0.0;
+        }
+        self.eliminate(d, force, acc, g);
+        let g0 = g.to_vec();
+        for &cut in &self.cuts {
+            // The loop's response r to a unit force in the cut, then the circulation q.
+            let mut f1 = base.clone();
+            let (a, b) = ends[cut];
+            f1[a] -= 1.0;
+            f1[b] += 1.0;
+            let mut g1 = g0.clone();
+            self.eliminate(d, &mut f1, acc, &mut g1);
+            g1[cut] = 1.0;
+            let on_loop: Vec<(f64, f64, f64)> = (0..g.len())
+                .filter(|&k| d.ft[k] > 0.0 && (g1[k] - g0[k]).abs() > 0.5)
+                .map(|k| (g0[k], g1[k] - g0[k], d.ft[k]))
+                .collect();
+            let worst = |q: f64| {
+                on_loop
+                    .iter()
+                    .map(|(x, r, ft)| (x + q * r).abs() / ft)
+                    .fold(0.0, f64::max)
+            };
+            let (mut lo, mut hi) = on_loop
+                .iter()
+                .fold((0.0f64, 0.0f64), |(lo, hi), (x, r, _)| {
+                    (lo.min(-x / r), hi.max(-x / r))
+                });
+            for _ in 0..100 {
+                let (m1, m2) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
+                if worst(m1) <= worst(m2) {
+                    hi = m2;
+                } else {
+                    lo = m1;
+                }
+            }
+            let q = 0.5 * (lo + hi);
+            for k in 0..g.len() {
+                let r = if k == cut { 1.0 } else { g1[k] - g0[k] };
+                if r != 0.0 {
+                    g[k] += q * r;
+                }
+            }
+        }
+    }
+
+    /// The tree's constraint forces, leaf by leaf (cut contacts keep the force in `g`, which
+    /// `force` must already include).
+    fn eliminate(&self, d: &Dynamics<L>, force: &mut [f64], acc: &[f64], g: &mut [f64]) {
+        let ends = d.layout.ends();
+        for &(c, leaf_a) in &self.order.as_ref()[..self.eliminated] {
+            let (a, b) = ends[c];
             if leaf_a {
                 g[c] = force[a] - d.mass[a] * acc[a];
                 force[b] += g[c];
@@ -267,255 +691,257 @@ impl<const N: usize, const C: usize> Groups<N, C> {
     }
 }
 
-/// The root body of each body's component when the contacts in `joined` join bodies.
-pub fn components<const N: usize, const C: usize, L: Layout<C>>(joined: &[bool; C]) -> [usize; N] {
-    let mut parent: [usize; N] = std::array::from_fn(|i| i);
-    fn find<const N: usize>(p: &mut [usize; N], mut i: usize) -> usize {
-        while p[i] != i {
-            p[i] = p[p[i]];
-            i = p[i];
-        }
-        i
-    }
-    for c in (0..C).filter(|&c| joined[c]) {
-        let (ra, rb) = (
-            find(&mut parent, L::ENDS[c].0),
-            find(&mut parent, L::ENDS[c].1),
-        );
-        if ra != rb {
-            // The smaller index is the root, so roots are the groups' first bodies.
-            parent[ra.max(rb)] = ra.min(rb);
-        }
-    }
-    std::array::from_fn(|i| find(&mut parent, i))
-}
-
-/// The system's equations specialised to `N` bodies and `C` contacts.
-#[derive(Debug, Clone)]
-pub struct Dynamics<const N: usize, const C: usize, L: Layout<C>> {
-    /// The general description it was specialised from (read off the hot loop only).
-    system: System,
-    /// Masses [kg].
-    pub mass: [f64; N],
-    inv_mass: [f64; N],
-    stiffness: [f64; N],
-    damping: [f64; N],
-    couplings: Box<[Coupling]>,
-    /// Friction force Ft of each contact [N].
-    pub ft: [f64; C],
-    force_amp: [f64; N],
-    cos_delay: [f64; N],
-    sin_delay: [f64; N],
-    /// The friction law.
-    pub friction: Friction,
-    /// Whether contacts use true stick.
-    pub stick: bool,
-    /// The groups of every pattern of stuck contacts, indexed by the pattern's bits, for systems
-    /// of up to [`GROUP_TABLE_CONTACTS`] contacts (mode decisions look them up many times).
-    group_table: Box<[Groups<N, C>]>,
-    layout: std::marker::PhantomData<L>,
-}
-
 /// Systems with at most this many contacts keep a table of all their stuck groups.
 pub const GROUP_TABLE_CONTACTS: usize = 8;
 
-impl<const N: usize, const C: usize, L: Layout<C>> Dynamics<N, C, L> {
-    /// Specialises `system`, which must have `N` bodies and `C` contacts.
-    pub fn new(system: &System) -> Self {
-        assert_eq!(
-            system.dof(),
-            N,
-            "Dynamics<{N}, {C}> built from another shape"
+/// A system's equations on the storage of layout `L`.
+#[derive(Debug, Clone)]
+pub struct Dynamics<L: Layout> {
+    /// The general description it was specialised from (read off the hot loop only).
+    system: System,
+    /// The layout: sizes and contact ends.
+    pub layout: L,
+    /// Masses [kg].
+    pub mass: BodyBuf<L>,
+    inv_mass: BodyBuf<L>,
+    stiffness: BodyBuf<L>,
+    damping: BodyBuf<L>,
+    couplings: Box<[Coupling]>,
+    /// Friction force Ft of each contact [N].
+    pub ft: ContactBuf<L>,
+    force_amp: BodyBuf<L>,
+    cos_delay: BodyBuf<L>,
+    sin_delay: BodyBuf<L>,
+    /// The friction law.
+    pub friction: Friction,
+    /// How the contacts behave.
+    pub kind: ContactKind,
+    /// The groups of every pattern of stuck contacts, indexed by the pattern's bits, for systems
+    /// of up to [`GROUP_TABLE_CONTACTS`] contacts (mode decisions look them up many times).
+    group_table: Box<[Groups<L>]>,
+}
+
+impl<L: Layout> Dynamics<L> {
+    /// The equations of `system` on `layout`, which must fit it.
+    pub fn new(system: &System, layout: L) -> Self {
+        assert!(
+            L::of(system).is_some(),
+            "Dynamics built from a system whose contacts are not {:?}",
+            layout.ends()
         );
-        assert_eq!(
-            system.contacts.len(),
-            C,
-            "Dynamics<{N}, {C}> built from another shape"
-        );
-        let body = |f: fn(&crate::model::system::Body) -> f64| -> [f64; N] {
-            std::array::from_fn(|i| f(&system.bodies[i]))
+        let (nb, nc) = (layout.bodies(), layout.contacts());
+        let body = |f: fn(&crate::model::system::Body) -> f64| {
+            let mut out = nb.buf(0.0);
+            for (i, b) in system.bodies.iter().enumerate() {
+                out[i] = f(b);
+            }
+            out
         };
         let mass = body(|b| b.mass_kg);
-        let (mut force_amp, mut cos_delay, mut sin_delay) = ([0.0; N], [1.0; N], [0.0; N]);
+        let mut inv_mass = nb.buf(0.0);
+        for i in 0..nb.count() {
+            inv_mass[i] = 1.0 / mass[i];
+        }
+        let (mut force_amp, mut cos_delay, mut sin_delay) = (nb.buf(0.0), nb.buf(1.0), nb.buf(0.0));
         for f in &system.forcing {
             force_amp[f.body] = f.amplitude_n;
             (cos_delay[f.body], sin_delay[f.body]) = f.cos_sin_delay();
         }
-        assert!(
-            L::fits(system),
-            "Dynamics built from a system whose contacts are not {:?}",
-            L::ENDS
-        );
+        let mut ft = nc.buf(0.0);
+        for (c, k) in system.contacts.iter().enumerate() {
+            ft[c] = k.ft_n;
+        }
+        let kind = match system.friction.tangential_stiffness() {
+            Some(kt) => ContactKind::Jenkins(kt),
+            None if system.friction.has_stick() => ContactKind::Rigid,
+            None => ContactKind::Smooth,
+        };
         let mut d = Dynamics {
             system: system.clone(),
             mass,
-            inv_mass: mass.map(|m| 1.0 / m),
+            inv_mass,
             stiffness: body(|b| b.stiffness_n_m),
             damping: body(|b| b.damping_ns_m),
             couplings: system.couplings.clone().into_boxed_slice(),
-            group_table: Box::new([]),
-            layout: std::marker::PhantomData,
-            ft: std::array::from_fn(|c| system.contacts[c].ft_n),
+            ft,
             force_amp,
             cos_delay,
             sin_delay,
             friction: system.friction,
-            stick: system.friction.has_stick(),
+            kind,
+            group_table: Box::new([]),
+            layout,
         };
-        if C <= GROUP_TABLE_CONTACTS {
-            d.group_table = (0..1usize << C)
-                .map(|bits| Groups::of(&d, &std::array::from_fn(|c| bits >> c & 1 == 1)))
+        let c = nc.count();
+        if kind == ContactKind::Rigid && c <= GROUP_TABLE_CONTACTS {
+            d.group_table = (0..1usize << c)
+                .map(|bits| {
+                    let stuck: Vec<bool> = (0..c).map(|k| bits >> k & 1 == 1).collect();
+                    Groups::of(&d, &stuck)
+                })
                 .collect();
         }
         d
     }
 
     /// The groups formed by the contacts in `stuck`.
-    #[inline]
-    pub fn groups(&self, stuck: &[bool; C]) -> Groups<N, C> {
+    pub fn groups(&self, stuck: &[bool]) -> Groups<L> {
         if self.group_table.is_empty() {
             return Groups::of(self, stuck);
         }
-        let bits = (0..C).fold(0usize, |b, c| b | (stuck[c] as usize) << c);
-        self.group_table[bits]
+        let bits = stuck
+            .iter()
+            .enumerate()
+            .fold(0usize, |b, (c, &s)| b | (s as usize) << c);
+        self.group_table[bits].clone()
+    }
+
+    /// Number of bodies.
+    #[inline(always)]
+    pub fn bodies(&self) -> usize {
+        self.layout.bodies().count()
+    }
+
+    /// Number of contacts.
+    #[inline(always)]
+    pub fn contacts(&self) -> usize {
+        self.layout.contacts().count()
     }
 
     /// Relative velocity of contact `c` [m/s].
     #[inline(always)]
-    pub fn relative_velocity(&self, s: &State<N>, c: usize) -> f64 {
-        s.v[L::ENDS[c].0] - s.v[L::ENDS[c].1]
+    pub fn relative_velocity(&self, s: &State<L>, c: usize) -> f64 {
+        let (a, b) = self.layout.ends()[c];
+        s.v[a] - s.v[b]
     }
 
     /// Relative displacement of contact `c` [m].
     #[inline(always)]
-    pub fn relative_displacement(&self, s: &State<N>, c: usize) -> f64 {
-        s.y[L::ENDS[c].0] - s.y[L::ENDS[c].1]
+    pub fn relative_displacement(&self, s: &State<L>, c: usize) -> f64 {
+        let (a, b) = self.layout.ends()[c];
+        s.y[a] - s.y[b]
     }
 
-    /// Kinetic plus potential energy [J].
-    pub fn stored_energy(&self, s: &State<N>) -> f64 {
-        self.system.stored_energy(&s.y, &s.v)
+    /// Kinetic plus potential energy of the bodies and couplings [J] (without Jenkins springs).
+    pub fn stored_energy(&self, s: &State<L>) -> f64 {
+        self.system.stored_energy(s.y.as_ref(), s.v.as_ref())
     }
 
     /// Kinetic energy [J].
-    pub fn kinetic_energy(&self, s: &State<N>) -> f64 {
-        (0..N).map(|i| 0.5 * self.mass[i] * s.v[i] * s.v[i]).sum()
+    pub fn kinetic_energy(&self, s: &State<L>) -> f64 {
+        (0..self.bodies())
+            .map(|i| 0.5 * self.mass[i] * s.v[i] * s.v[i])
+            .sum()
     }
 
-    /// The excitation force on each body [N] given cos θ and sin θ: A_i cos(θ − φ_i).
+    /// The excitation force on each body [N] given cos θ and sin θ, A_i cos(θ − φ_i), written
+    /// into `f`.
     #[inline(always)]
-    pub fn forces(&self, cos_theta: f64, sin_theta: f64) -> [f64; N] {
-        let mut f = [0.0; N];
-        for i in 0..N {
+    pub fn forces_into(&self, cos_theta: f64, sin_theta: f64, f: &mut BodyBuf<L>) {
+        for i in 0..self.bodies() {
             f[i] =
                 self.force_amp[i] * (cos_theta * self.cos_delay[i] + sin_theta * self.sin_delay[i]);
         }
+    }
+
+    /// The excitation forces [N].
+    pub fn forces(&self, cos_theta: f64, sin_theta: f64) -> BodyBuf<L> {
+        let mut f = self.layout.bodies().buf(0.0);
+        self.forces_into(cos_theta, sin_theta, &mut f);
         f
     }
 
-    /// The forces of the linear couplings on each body [N], and their viscous power [W].
+    /// Evaluates accelerations, forces and powers at `s` under excitation `f`, contact states
+    /// `modes`, Jenkins anchors `anchor` [m] and rigid `groups`, into `out`.
+    #[inline(always)]
+    pub fn eval(
+        &self,
+        s: &State<L>,
+        f: &BodyBuf<L>,
+        modes: &ContactBuf<L, ContactState>,
+        anchor: &ContactBuf<L>,
+        groups: &Groups<L>,
+        out: &mut Eval<L>,
+    ) {
+        match self.kind {
+            ContactKind::Smooth => self.eval_for::<SMOOTH>(s, f, modes, anchor, groups, out),
+            ContactKind::Rigid => self.eval_for::<RIGID>(s, f, modes, anchor, groups, out),
+            ContactKind::Jenkins(_) => self.eval_for::<JENKINS>(s, f, modes, anchor, groups, out),
+        }
+    }
+
+    /// [`Dynamics::eval`] compiled for one contact kind (`KIND`, the code of
+    /// [`Dynamics::kind`]), so the hot loop carries no law it does not use.
+    #[inline(always)]
+    pub fn eval_for<const KIND: u8>(
+        &self,
+        s: &State<L>,
+        f: &BodyBuf<L>,
+        modes: &ContactBuf<L, ContactState>,
+        anchor: &ContactBuf<L>,
+        groups: &Groups<L>,
+        out: &mut Eval<L>,
+    ) {
+        let n = self.bodies();
+        let mut p_visc = 0.0;
+        for i in 0..n {
+            out.force[i] = f[i] - self.damping[i] * s.v[i] - self.stiffness[i] * s.y[i];
+            p_visc += self.damping[i] * s.v[i] * s.v[i];
+        }
+        if !self.couplings.is_empty() {
+            self.coupling_forces(s, &mut out.force, &mut p_visc);
+        }
+        let kt = match self.kind {
+            ContactKind::Jenkins(kt) => kt,
+            _ => 0.0,
+        };
+        let mut p_fric = 0.0;
+        let ends = self.layout.ends();
+        for c in 0..self.contacts() {
+            let (a, b) = ends[c];
+            let v = s.v[a] - s.v[b];
+            let (g, dissipates) = match (KIND, modes[c]) {
+                (SMOOTH, _) => (self.ft[c] * self.friction.s(v), true),
+                (RIGID, ContactState::Slip(d)) => {
+                    (self.ft[c] * d * self.friction.coulomb_slip(v.abs()), true)
+                }
+                (RIGID, ContactState::Stick) => (0.0, true),
+                (_, ContactState::Slip(d)) => (self.ft[c] * d, true),
+                (_, ContactState::Stick) => (kt * (s.y[a] - s.y[b] - anchor[c]), false),
+            };
+            out.g[c] = g;
+            out.force[a] -= g;
+            out.force[b] += g;
+            if dissipates {
+                p_fric += g * v;
+            }
+        }
+        for i in 0..n {
+            out.acc[i] = out.force[i] * self.inv_mass[i];
+        }
+        if KIND == RIGID && groups.any() {
+            // Stuck rigid contacts have v = 0 and so no power; their forces were 0 above.
+            groups.constrain(self, &mut out.force, &mut out.acc, &mut out.g);
+        }
+        let mut p_in = 0.0;
+        for i in 0..n {
+            p_in += f[i] * s.v[i];
+        }
+        out.p_in = p_in;
+        out.p_visc = p_visc;
+        out.p_fric = p_fric;
+    }
+
+    /// Adds the forces of the linear couplings to `force` [N] and their viscous power to
+    /// `power` [W].
     #[inline(never)]
-    fn coupling_forces(&self, s: &State<N>) -> ([f64; N], f64) {
-        let mut force = [0.0; N];
-        let mut power = 0.0;
+    fn coupling_forces(&self, s: &State<L>, force: &mut BodyBuf<L>, power: &mut f64) {
         for cp in &self.couplings {
             let dv = s.v[cp.a] - s.v[cp.b];
             let fc = cp.stiffness_n_m * (s.y[cp.a] - s.y[cp.b]) + cp.damping_ns_m * dv;
             force[cp.a] -= fc;
             force[cp.b] += fc;
-            power += cp.damping_ns_m * dv * dv;
-        }
-        (force, power)
-    }
-
-    /// Accelerations, forces and powers at state `s` under excitation forces `f` [N], with
-    /// contact states `modes` and their `groups` (used only by stick laws).
-    #[inline(always)]
-    pub fn eval(
-        &self,
-        s: &State<N>,
-        f: &[f64; N],
-        modes: &[ContactState; C],
-        groups: &Groups<N, C>,
-    ) -> Eval<N, C> {
-        if self.stick {
-            self.eval_for::<true>(s, f, modes, groups)
-        } else {
-            self.eval_for::<false>(s, f, modes, groups)
-        }
-    }
-
-    /// [`Dynamics::eval`] compiled for one friction kind (`STICK`), so the hot loop carries no
-    /// law it does not use.
-    #[inline(always)]
-    pub fn eval_for<const STICK: bool>(
-        &self,
-        s: &State<N>,
-        f: &[f64; N],
-        modes: &[ContactState; C],
-        groups: &Groups<N, C>,
-    ) -> Eval<N, C> {
-        // Applied forces without friction.
-        let mut force = [0.0; N];
-        let mut p_visc = 0.0;
-        for i in 0..N {
-            force[i] = f[i] - self.damping[i] * s.v[i] - self.stiffness[i] * s.y[i];
-            p_visc += self.damping[i] * s.v[i] * s.v[i];
-        }
-        if !self.couplings.is_empty() {
-            // Kept apart, so that the bodies' own forces stay in registers without couplings.
-            let (coupled, power) = self.coupling_forces(s);
-            for i in 0..N {
-                force[i] += coupled[i];
-            }
-            p_visc += power;
-        }
-        let mut g = [0.0; C];
-        let mut vrel = [0.0; C];
-        for c in 0..C {
-            let (a, b) = (L::ENDS[c].0, L::ENDS[c].1);
-            let v = s.v[a] - s.v[b];
-            vrel[c] = v;
-            g[c] = if !STICK {
-                self.ft[c] * self.friction.s(v)
-            } else {
-                match modes[c] {
-                    ContactState::Slip(d) => self.ft[c] * d * self.friction.coulomb_slip(v.abs()),
-                    ContactState::Stick => 0.0,
-                }
-            };
-            force[a] -= g[c];
-            force[b] += g[c];
-        }
-        let mut acc = [0.0; N];
-        for i in 0..N {
-            acc[i] = force[i] * self.inv_mass[i];
-        }
-        if STICK && groups.any() {
-            groups.constrain(self, &mut force, &mut acc, &mut g);
-        }
-        let mut p_fric = 0.0;
-        let mut p_in = 0.0;
-        for c in 0..C {
-            p_fric = if c == 0 {
-                g[c] * vrel[c]
-            } else {
-                p_fric + g[c] * vrel[c]
-            };
-        }
-        for i in 0..N {
-            p_in = if i == 0 {
-                f[i] * s.v[i]
-            } else {
-                p_in + f[i] * s.v[i]
-            };
-        }
-        Eval {
-            acc,
-            g,
-            p_in,
-            p_visc,
-            p_fric,
+            *power += cp.damping_ns_m * dv * dv;
         }
     }
 }

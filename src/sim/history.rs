@@ -3,13 +3,12 @@
 
 use std::f64::consts::TAU;
 
-use super::dynamics::{Layout, Pair, Star};
+use super::dynamics::{Any, Layout, Pair, Star};
 use super::integrator::{Energy, Integrator};
 use super::period::{SimError, check_finite};
 use super::shape::Shaped;
-use super::snapshot::{Observe, Snapshot};
+use super::snapshot::Snapshot;
 use super::study::{Study, fraction, rk4_system};
-use super::wide::WideIntegrator;
 use crate::model::excitation::Chirp;
 use crate::model::params::{ParamError, Params};
 use crate::model::system::System;
@@ -44,11 +43,7 @@ impl TimeSample {
     }
 }
 
-fn integrator<const N: usize, const C: usize, L: Layout<C>>(
-    sys: &System,
-    h: f64,
-    chirp: Chirp,
-) -> Integrator<N, C, L> {
+fn integrator<L: Layout>(sys: &System, h: f64, chirp: Chirp) -> Integrator<L> {
     Integrator::new(sys, h, chirp)
 }
 
@@ -56,7 +51,7 @@ fn integrator<const N: usize, const C: usize, L: Layout<C>>(
 /// iterator of samples.
 #[derive(Debug, Clone)]
 pub struct TimeHistory {
-    integrator: Shaped<Integrator<2, 1, Pair>, Integrator<3, 2, Star>, WideIntegrator>,
+    integrator: Shaped<Integrator<Pair>, Integrator<Star>, Integrator<Any>>,
     total_steps: u64,
     steps_done: u64,
     decimate: u64,
@@ -76,11 +71,7 @@ impl TimeHistory {
             t0_s: 0.0,
         };
         Ok(TimeHistory {
-            integrator: build_by_shape!(
-                system,
-                integrator(&system, p.dt_s, chirp),
-                WideIntegrator::new
-            ),
+            integrator: build_by_shape!(system, integrator(&system, p.dt_s, chirp)),
             total_steps: (p.duration_s / p.dt_s).round() as u64,
             steps_done: 0,
             decimate: p.decimate,
@@ -95,7 +86,7 @@ impl TimeHistory {
     }
 
     fn sample(&self) -> TimeSample {
-        by_shape!(&self.integrator, it => TimeSample::of(it.snapshot(), it.energy()))
+        by_shape!(&self.integrator, it => TimeSample::of(Snapshot::of(it), it.energy()))
     }
 
     /// The next sample: the start, then every `decimate` steps (fewer at the end).
@@ -151,7 +142,7 @@ impl Study for TimeHistory {
     }
 
     fn snapshot(&self) -> Option<Snapshot> {
-        Some(by_shape!(&self.integrator, it => it.snapshot()))
+        Some(by_shape!(&self.integrator, it => Snapshot::of(it)))
     }
 }
 

@@ -1,5 +1,6 @@
-//! Fixed-step classic RK4 over the couple, with true stick for the Coulomb laws and a running
-//! energy audit.
+//! Fixed-step classic RK4 over a [`Dynamics`], with true stick for the Coulomb laws, Jenkins
+//! contacts and a running energy audit: one implementation for every [`Layout`] (the couples'
+//! fixed-size arrays and the rings' vectors).
 //!
 //! **Stick/slip method (event detection with state switching).** Under a stick law every contact
 //! is in a mode, slipping in a known sense (force ±Ft, a smooth ODE) or stuck (the bodies it joins
@@ -18,18 +19,26 @@
 //! acceleration opposes its slip sticks) until none is. The cost grows with the number of such
 //! contacts, not with the 3^k combinations; the problem's matrix W M⁻¹ Wᵀ is positive definite,
 //! so the consistent set is unique and the pivoting finds it. Contacts stick and slip
-//! independently; bodies joined by stuck contacts move as groups (see [`Groups`]). The rest of the step is
-//! then integrated in the new modes. Sub-steps use exact trigonometry for the excitation; full
-//! steps use the [`Phasor`].
+//! independently; bodies joined by stuck contacts move as groups (see [`Groups`]). The rest of
+//! the step is then integrated in the new modes. Sub-steps use exact trigonometry for the
+//! excitation; full steps use the [`Phasor`].
+//!
+//! **Jenkins contacts** switch without a jump: stick → slip when |kt·(u − w)| reaches Ft,
+//! slip → stick, with the anchor w = u ∓ Ft/kt, when the relative velocity reaches zero. The
+//! springs' energy ½ g²/kt is part of the stored energy.
 //!
 //! **Energy audit.** The input work, viscous and friction dissipation are integrated with the same
 //! RK4 weights as the state (Simpson's rule on the stage powers), so
 //! input = viscous + friction + Δstored holds to the integrator's accuracy; the kinetic energy
 //! removed when a contact is snapped to a common velocity is booked as friction dissipation.
 
-use super::dynamics::{ContactState, Dynamics, Eval, Groups, Layout, State, components};
+use super::dynamics::{
+    BodyBuf, ContactBuf, ContactKind, ContactState, Dynamics, Eval, Groups, JENKINS, Layout, RIGID,
+    SMOOTH, Slots, State, components,
+};
 use crate::model::excitation::{Chirp, Phasor};
 use crate::model::system::System;
+
 /// Cumulative energies since the start [J].
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Energy {
@@ -50,16 +59,54 @@ impl Energy {
     }
 }
 
+/// Events located per step before the rest of a step is finished in the current modes, plus two
+/// per contact, since a ring of many contacts has many events per step (each contact switches
+/// about four times per period).
 const MAX_EVENTS_PER_STEP: usize = 8;
 const ROOT_ITERATIONS: usize = 10;
 
-/// Time integrator of a system of `N` bodies and `C` contacts from rest.
-#[derive(Debug, Clone)]
-pub struct Integrator<const N: usize, const C: usize, L: Layout<C>> {
-    dynamics: Dynamics<N, C, L>,
-    state: State<N>,
-    modes: [ContactState; C],
-    groups: Groups<N, C>,
+/// Contact modes with the Jenkins anchors, and the rigid groups they form.
+#[derive(Debug)]
+struct Modes<L: Layout> {
+    state: ContactBuf<L, ContactState>,
+    anchor: ContactBuf<L>,
+    groups: Groups<L>,
+}
+
+impl<L: Layout> Clone for Modes<L> {
+    fn clone(&self) -> Self {
+        Modes {
+            state: self.state.clone(),
+            anchor: self.anchor.clone(),
+            groups: self.groups.clone(),
+        }
+    }
+}
+
+/// The RK4 stages' evaluations and states, and an evaluation for event checks.
+#[derive(Debug)]
+struct Scratch<L: Layout> {
+    stages: [Eval<L>; 4],
+    states: [State<L>; 3],
+    probe: Eval<L>,
+}
+
+impl<L: Layout> Clone for Scratch<L> {
+    fn clone(&self) -> Self {
+        Scratch {
+            stages: self.stages.clone(),
+            states: self.states.clone(),
+            probe: self.probe.clone(),
+        }
+    }
+}
+
+/// Time integrator of a system on layout `L`.
+#[derive(Debug)]
+pub struct Integrator<L: Layout> {
+    dynamics: Dynamics<L>,
+    state: State<L>,
+    modes: Modes<L>,
     h: f64,
     t_base: f64,
     n: u64,
@@ -67,16 +114,150 @@ pub struct Integrator<const N: usize, const C: usize, L: Layout<C>> {
     phasor: Phasor,
     work: [f64; 3],
     audit: bool,
+    /// Buffers reused by every step.
+    scratch: Scratch<L>,
+    /// The excitation forces at a step's start, middle and end [N].
+    forces: [BodyBuf<L>; 3],
+    /// The state a step ends in, before it is accepted.
+    next: State<L>,
+    /// Iterations allowed to locate an event ([`ROOT_ITERATIONS`] unless made precise).
+    root_iterations: usize,
 }
 
-impl<const N: usize, const C: usize, L: Layout<C>> Integrator<N, C, L> {
-    /// An integrator at rest at t = 0 with steps of `h` [s] and excitation phase `chirp`.
+impl<L: Layout> Clone for Integrator<L> {
+    fn clone(&self) -> Self {
+        Integrator {
+            dynamics: self.dynamics.clone(),
+            state: self.state.clone(),
+            modes: self.modes.clone(),
+            h: self.h,
+            t_base: self.t_base,
+            n: self.n,
+            chirp: self.chirp,
+            phasor: self.phasor,
+            work: self.work,
+            audit: self.audit,
+            scratch: self.scratch.clone(),
+            forces: self.forces.clone(),
+            next: self.next.clone(),
+            root_iterations: self.root_iterations,
+        }
+    }
+}
+
+/// One RK4 step of `h` from `s` in modes `m` into `out`, compiled for one contact kind and with
+/// or without the audit; the increments of input, viscous and friction work (zero without it).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn rk4_into<L: Layout, const KIND: u8, const AUDIT: bool>(
+    d: &Dynamics<L>,
+    m: &Modes<L>,
+    sc: &mut Scratch<L>,
+    s: &State<L>,
+    h: f64,
+    f: &[BodyBuf<L>; 3],
+    out: &mut State<L>,
+) -> [f64; 3] {
+    let n = d.bodies();
+    let eval = |x: &State<L>, f: &BodyBuf<L>, e: &mut Eval<L>| {
+        d.eval_for::<KIND>(x, f, &m.state, &m.anchor, &m.groups, e)
+    };
+    let axpy = |h: f64, e: &Eval<L>, v: &BodyBuf<L>, x: &mut State<L>| {
+        for i in 0..n {
+            x.y[i] = s.y[i] + h * v[i];
+            x.v[i] = s.v[i] + h * e.acc[i];
+        }
+    };
+    let [e1, e2, e3, e4] = &mut sc.stages;
+    let [s2, s3, s4] = &mut sc.states;
+    eval(s, &f[0], e1);
+    axpy(0.5 * h, e1, &s.v, s2);
+    eval(s2, &f[1], e2);
+    axpy(0.5 * h, e2, &s2.v, s3);
+    eval(s3, &f[1], e3);
+    axpy(h, e3, &s3.v, s4);
+    eval(s4, &f[2], e4);
+    let w = h / 6.0;
+    for i in 0..n {
+        out.y[i] = s.y[i] + w * (s.v[i] + 2.0 * (s2.v[i] + s3.v[i]) + s4.v[i]);
+        out.v[i] = s.v[i] + w * (e1.acc[i] + 2.0 * (e2.acc[i] + e3.acc[i]) + e4.acc[i]);
+    }
+    if !AUDIT {
+        return [0.0; 3];
+    }
+    [
+        w * (e1.p_in + 2.0 * (e2.p_in + e3.p_in) + e4.p_in),
+        w * (e1.p_visc + 2.0 * (e2.p_visc + e3.p_visc) + e4.p_visc),
+        w * (e1.p_fric + 2.0 * (e2.p_fric + e3.p_fric) + e4.p_fric),
+    ]
+}
+
+/// The smallest event function value at `s` in modes `m` (≥ 0 while every mode holds), without
+/// allocating; `probe` takes the constraint forces when rigid groups exist.
+#[inline(always)]
+fn min_event<L: Layout>(
+    d: &Dynamics<L>,
+    m: &Modes<L>,
+    probe: &mut Eval<L>,
+    s: &State<L>,
+    f: &BodyBuf<L>,
+) -> f64 {
+    if d.kind == ContactKind::Smooth {
+        return f64::INFINITY;
+    }
+    // Rigidly stuck contacts exist exactly when groups do; only then are constraint forces
+    // needed. A stuck Jenkins contact's force is its spring's.
+    if m.groups.any() {
+        d.eval_for::<RIGID>(s, f, &m.state, &m.anchor, &m.groups, probe);
+    }
+    let mut least = f64::INFINITY;
+    for c in 0..d.contacts() {
+        if d.ft[c] == 0.0 {
+            continue;
+        }
+        let e = match (m.state[c], d.kind) {
+            (ContactState::Slip(dir), _) => dir * d.relative_velocity(s, c),
+            (ContactState::Stick, ContactKind::Jenkins(kt)) => {
+                let u = d.relative_displacement(s, c);
+                d.ft[c] - (kt * (u - m.anchor[c])).abs()
+            }
+            (ContactState::Stick, _) => d.ft[c] - probe.g[c].abs(),
+        };
+        least = least.min(e);
+    }
+    least
+}
+
+fn sign(x: f64) -> f64 {
+    if x >= 0.0 { 1.0 } else { -1.0 }
+}
+
+impl<L: Layout> Integrator<L> {
+    /// An integrator at rest at t = `chirp.t0_s` with steps of `h` [s] and excitation phase
+    /// `chirp`. Panics if `system` does not fit the layout `L`.
     pub fn new(system: &System, h: f64, chirp: Chirp) -> Self {
+        let layout = L::of(system).expect("a system that fits the integrator's layout");
+        let dynamics = Dynamics::new(system, layout.clone());
+        let (nb, nc) = (layout.bodies(), layout.contacts());
+        let mut state = nc.buf(ContactState::Stick);
+        for c in 0..nc.count() {
+            if dynamics.kind == ContactKind::Smooth || dynamics.ft[c] == 0.0 {
+                state[c] = ContactState::Slip(1.0);
+            }
+        }
+        let scratch = Scratch {
+            stages: std::array::from_fn(|_| Eval::sized(&layout)),
+            states: std::array::from_fn(|_| State::rest(&layout)),
+            probe: Eval::sized(&layout),
+        };
         let mut it = Integrator {
-            dynamics: Dynamics::new(system),
-            state: State::default(),
-            modes: [ContactState::Stick; C],
-            groups: Groups::none(),
+            modes: Modes {
+                state,
+                anchor: nc.buf(0.0),
+                groups: Groups::none(&layout),
+            },
+            dynamics,
+            state: State::rest(&layout),
             h,
             t_base: chirp.t0_s,
             n: 0,
@@ -84,47 +265,72 @@ impl<const N: usize, const C: usize, L: Layout<C>> Integrator<N, C, L> {
             phasor: Phasor::new(chirp, chirp.t0_s, h),
             work: [0.0; 3],
             audit: true,
+            scratch,
+            forces: std::array::from_fn(|_| nb.buf(0.0)),
+            next: State::rest(&layout),
+            root_iterations: ROOT_ITERATIONS,
         };
-        it.groups = it.dynamics.groups(&it.stuck());
-        if it.dynamics.stick {
+        if it.dynamics.kind == ContactKind::Rigid {
             let f = it.forces_exact(it.time_s());
-            let mut s = it.state;
-            let loss = it.decide_modes(&mut s, &f, [true; C]);
+            let mut s = it.state.clone();
+            let loss = it.decide_modes(&mut s, &f, &vec![true; nc.count()]);
             it.state = s;
             it.work[2] += loss;
         }
         it
     }
 
-    /// An integrator started from `state` at t = `chirp.t0_s`: the contacts marked in
-    /// `may_stick` get their bodies' common velocity and the complementarity decides whether
-    /// they stick; the others slip in the sense of their relative velocity.
+    /// An integrator started at `state` at t = `chirp.t0_s`: rigid contacts in `may_stick`
+    /// stick where the forces allow (their bodies taking a common velocity), the others slip
+    /// in the sense of their relative velocity; a Jenkins contact whose force
+    /// `jenkins_force_n` [N] lies inside ±Ft is stuck with the anchor that gives that force.
     pub fn from_state(
         system: &System,
         h: f64,
         chirp: Chirp,
-        state: State<N>,
-        may_stick: [bool; C],
+        state: State<L>,
+        may_stick: &[bool],
+        jenkins_force_n: &[f64],
     ) -> Self {
         let mut it = Self::new(system, h, chirp);
+        let c = it.dynamics.contacts();
         it.state = state;
-        it.work = [0.0; 3];
-        if it.dynamics.stick {
-            let dy = &it.dynamics;
-            let mut modes = it.modes;
-            for c in 0..C {
-                if !may_stick[c] {
-                    let v = dy.relative_velocity(&state, c);
-                    modes[c] = ContactState::Slip(if v >= 0.0 { 1.0 } else { -1.0 });
+        match it.dynamics.kind {
+            ContactKind::Smooth => {}
+            ContactKind::Rigid => {
+                let mut slip = it.modes.state.clone();
+                for k in 0..c {
+                    slip[k] = ContactState::Slip(sign(it.dynamics.relative_velocity(&it.state, k)));
                 }
+                it.set_modes(slip);
+                let f = it.forces_exact(it.time_s());
+                let mut s = it.state.clone();
+                it.decide_modes(&mut s, &f, may_stick);
+                it.state = s;
             }
-            it.set_modes(modes);
-            let f = it.forces_exact(it.time_s());
-            let mut s = it.state;
-            it.decide_modes(&mut s, &f, may_stick);
-            it.state = s;
+            ContactKind::Jenkins(kt) => {
+                for k in 0..c {
+                    let g = jenkins_force_n.get(k).copied().unwrap_or(0.0);
+                    let u = it.dynamics.relative_displacement(&it.state, k);
+                    if g.abs() < it.dynamics.ft[k] {
+                        it.modes.anchor[k] = u - g / kt;
+                        it.modes.state[k] = ContactState::Stick;
+                    } else {
+                        it.modes.state[k] = ContactState::Slip(sign(g));
+                    }
+                }
+                // Stuck Jenkins contacts are springs, not rigid groups.
+            }
         }
+        it.work = [0.0; 3];
         it
+    }
+
+    /// The same integrator locating every event to 1e-10 of a step (up to 200 iterations),
+    /// so that runs from nearby states differ smoothly (finite-difference monodromies).
+    pub fn with_precise_events(mut self) -> Self {
+        self.root_iterations = 200;
+        self
     }
 
     /// The same integrator without the energy audit: the sweeps and steady states, which do not
@@ -135,12 +341,12 @@ impl<const N: usize, const C: usize, L: Layout<C>> Integrator<N, C, L> {
     }
 
     /// The equations being integrated.
-    pub fn dynamics(&self) -> &Dynamics<N, C, L> {
+    pub fn dynamics(&self) -> &Dynamics<L> {
         &self.dynamics
     }
 
     /// Current state.
-    pub fn state(&self) -> &State<N> {
+    pub fn state(&self) -> &State<L> {
         &self.state
     }
 
@@ -176,17 +382,18 @@ impl<const N: usize, const C: usize, L: Layout<C>> Integrator<N, C, L> {
         self.phasor.current()
     }
 
-    /// Contact states now (meaningful for stick laws).
-    pub fn modes(&self) -> &[ContactState; C] {
-        &self.modes
+    /// Contact states now (meaningful for stick and Jenkins laws).
+    pub fn modes(&self) -> &[ContactState] {
+        self.modes.state.as_ref()
     }
 
     /// Accelerations, friction forces and powers at the current state.
-    pub fn eval_now(&self) -> Eval<N, C> {
+    pub fn eval_now(&self) -> Eval<L> {
         let (c, s) = self.phasor.current();
         let f = self.dynamics.forces(c, s);
-        self.dynamics
-            .eval(&self.state, &f, &self.modes, &self.groups)
+        let mut e = self.scratch.probe.clone();
+        self.eval_with(&self.state, &f, &self.modes, &mut e);
+        e
     }
 
     /// The energy audit now; `None` for an integrator made [`Integrator::without_audit`].
@@ -195,124 +402,90 @@ impl<const N: usize, const C: usize, L: Layout<C>> Integrator<N, C, L> {
             input_j: self.work[0],
             viscous_j: self.work[1],
             friction_j: self.work[2],
-            stored_j: self.dynamics.stored_energy(&self.state),
+            stored_j: self.stored_energy(),
         })
+    }
+
+    /// Bodies, couplings and Jenkins springs ½ g²/kt [J].
+    fn stored_energy(&self) -> f64 {
+        let base = self.dynamics.stored_energy(&self.state);
+        match self.dynamics.kind {
+            ContactKind::Jenkins(kt) => {
+                let e = self.eval_now();
+                base + e.g.as_ref().iter().map(|g| 0.5 * g * g / kt).sum::<f64>()
+            }
+            _ => base,
+        }
     }
 
     /// Holds the frequency at `omega_rad_s` from now on, with the phase continuous.
     pub fn hold_frequency(&mut self, omega_rad_s: f64) {
         let t = self.time_s();
-        self.set_chirp(Chirp {
+        let chirp = Chirp {
             theta0_rad: self.chirp.theta(t),
             omega0_rad_s: omega_rad_s,
             alpha_rad_s2: 0.0,
             t0_s: t,
-        });
-    }
-
-    fn set_chirp(&mut self, chirp: Chirp) {
-        self.t_base = self.time_s();
+        };
+        self.t_base = t;
         self.n = 0;
         self.chirp = chirp;
-        self.phasor = Phasor::new(chirp, self.t_base, self.h);
+        self.phasor = Phasor::new(chirp, t, self.h);
     }
 
-    fn forces_exact(&self, t: f64) -> [f64; N] {
+    fn forces_exact(&self, t: f64) -> BodyBuf<L> {
         let (s, c) = self.chirp.theta(t).sin_cos();
         self.dynamics.forces(c, s)
     }
 
-    fn stuck(&self) -> [bool; C] {
-        self.modes.map(|m| m == ContactState::Stick)
-    }
-
-    fn set_modes(&mut self, modes: [ContactState; C]) {
-        self.modes = modes;
-        self.groups = self.dynamics.groups(&self.stuck());
-    }
-
-    fn eval_in(&self, s: &State<N>, f: &[f64; N], modes: &[ContactState; C]) -> Eval<N, C> {
-        let stuck = modes.map(|m| m == ContactState::Stick);
-        let groups = self.dynamics.groups(&stuck);
-        self.dynamics.eval(s, f, modes, &groups)
-    }
-
-    /// One RK4 step of length `h` from `s` with forces at its start, middle and end, in the
-    /// current modes. Returns the new state and the increments of input, viscous and friction
-    /// work.
-    fn rk4(&self, s: &State<N>, h: f64, f: &[[f64; N]; 3]) -> (State<N>, [f64; 3]) {
-        match (self.dynamics.stick, self.audit) {
-            (false, false) => self.rk4_for::<false, false>(s, h, f),
-            (true, false) => self.rk4_for::<true, false>(s, h, f),
-            (false, true) => self.rk4_for::<false, true>(s, h, f),
-            (true, true) => self.rk4_for::<true, true>(s, h, f),
-        }
-    }
-
-    /// [`Integrator::rk4`] compiled for one friction kind, with or without the energy audit's
-    /// power integrals.
-    #[inline(always)]
-    fn rk4_for<const STICK: bool, const AUDIT: bool>(
-        &self,
-        s: &State<N>,
-        h: f64,
-        f: &[[f64; N]; 3],
-    ) -> (State<N>, [f64; 3]) {
-        let dy = &self.dynamics;
-        let (modes, groups) = (&self.modes, &self.groups);
-        let axpy = |s: &State<N>, h: f64, e: &Eval<N, C>, v: &[f64; N]| {
-            let mut out = State::default();
-            for i in 0..N {
-                out.y[i] = s.y[i] + h * v[i];
-                out.v[i] = s.v[i] + h * e.acc[i];
-            }
-            out
-        };
-        let e1 = dy.eval_for::<STICK>(s, &f[0], modes, groups);
-        let s2 = axpy(s, 0.5 * h, &e1, &s.v);
-        let e2 = dy.eval_for::<STICK>(&s2, &f[1], modes, groups);
-        let s3 = axpy(s, 0.5 * h, &e2, &s2.v);
-        let e3 = dy.eval_for::<STICK>(&s3, &f[1], modes, groups);
-        let s4 = axpy(s, h, &e3, &s3.v);
-        let e4 = dy.eval_for::<STICK>(&s4, &f[2], modes, groups);
-        let w = h / 6.0;
-        let mut out = State::default();
-        for i in 0..N {
-            out.y[i] = s.y[i] + w * (s.v[i] + 2.0 * (s2.v[i] + s3.v[i]) + s4.v[i]);
-            out.v[i] = s.v[i] + w * (e1.acc[i] + 2.0 * (e2.acc[i] + e3.acc[i]) + e4.acc[i]);
-        }
-        if !AUDIT {
-            return (out, [0.0; 3]);
-        }
-        let work = [
-            w * (e1.p_in + 2.0 * (e2.p_in + e3.p_in) + e4.p_in),
-            w * (e1.p_visc + 2.0 * (e2.p_visc + e3.p_visc) + e4.p_visc),
-            w * (e1.p_fric + 2.0 * (e2.p_fric + e3.p_fric) + e4.p_fric),
-        ];
-        (out, work)
+    fn eval_with(&self, s: &State<L>, f: &BodyBuf<L>, m: &Modes<L>, out: &mut Eval<L>) {
+        self.dynamics
+            .eval(s, f, &m.state, &m.anchor, &m.groups, out);
     }
 
     /// Advances one step of `dt`.
     #[inline]
     pub fn step(&mut self) {
-        match (self.dynamics.stick, self.audit) {
-            (false, false) => self.step_for::<false, false>(),
-            (true, false) => self.step_for::<true, false>(),
-            (false, true) => self.step_for::<false, true>(),
-            (true, true) => self.step_for::<true, true>(),
+        match (self.dynamics.kind, self.audit) {
+            (ContactKind::Smooth, false) => self.step_for::<SMOOTH, false>(),
+            (ContactKind::Rigid, false) => self.step_for::<RIGID, false>(),
+            (ContactKind::Jenkins(_), false) => self.step_for::<JENKINS, false>(),
+            (ContactKind::Smooth, true) => self.step_for::<SMOOTH, true>(),
+            (ContactKind::Rigid, true) => self.step_for::<RIGID, true>(),
+            (ContactKind::Jenkins(_), true) => self.step_for::<JENKINS, true>(),
         }
     }
 
+    /// [`Integrator::step`] compiled for one contact kind, with or without the audit (the
+    /// common case, no event, reuses every buffer).
     #[inline(never)]
-    fn step_for<const STICK: bool, const AUDIT: bool>(&mut self) {
-        let dy = &self.dynamics;
+    fn step_for<const KIND: u8, const AUDIT: bool>(&mut self) {
         let (c0, s0) = self.phasor.current();
         let (cm, sm) = self.phasor.advance();
         let (c1, s1) = self.phasor.advance();
-        let f = [dy.forces(c0, s0), dy.forces(cm, sm), dy.forces(c1, s1)];
-        let (next, work) = self.rk4_for::<STICK, AUDIT>(&self.state, self.h, &f);
-        if !STICK || self.events_ok(&next, &f[2]) {
-            self.state = next;
+        let d = &self.dynamics;
+        d.forces_into(c0, s0, &mut self.forces[0]);
+        d.forces_into(cm, sm, &mut self.forces[1]);
+        d.forces_into(c1, s1, &mut self.forces[2]);
+        let work = rk4_into::<L, KIND, AUDIT>(
+            d,
+            &self.modes,
+            &mut self.scratch,
+            &self.state,
+            self.h,
+            &self.forces,
+            &mut self.next,
+        );
+        let ok = KIND == SMOOTH
+            || min_event(
+                d,
+                &self.modes,
+                &mut self.scratch.probe,
+                &self.next,
+                &self.forces[2],
+            ) >= 0.0;
+        if ok {
+            std::mem::swap(&mut self.state, &mut self.next);
             for i in 0..3 {
                 self.work[i] += work[i];
             }
@@ -322,77 +495,116 @@ impl<const N: usize, const C: usize, L: Layout<C>> Integrator<N, C, L> {
         self.n += 1;
     }
 
+    fn accept(&mut self, s: State<L>, work: [f64; 3]) {
+        self.state = s;
+        for i in 0..3 {
+            self.work[i] += work[i];
+        }
+    }
+
     /// Event function values in the current modes: ≥ 0 while they hold.
-    #[inline]
-    fn event_values(&self, s: &State<N>, f: &[f64; N]) -> [f64; C] {
-        let dy = &self.dynamics;
-        // Stuck contacts exist exactly when groups do; only then are constraint forces needed.
-        let g = if self.groups.any() {
-            self.constraint_forces(s, f)
+    fn event_values(&self, s: &State<L>, f: &BodyBuf<L>) -> Vec<f64> {
+        let d = &self.dynamics;
+        let g = if self.modes.groups.any() {
+            let mut e = self.scratch.probe.clone();
+            self.eval_with(s, f, &self.modes, &mut e);
+            e.g.as_ref().to_vec()
         } else {
-            [0.0; C]
+            Vec::new()
         };
-        std::array::from_fn(|c| {
-            if dy.ft[c] == 0.0 {
-                return f64::INFINITY;
-            }
-            match self.modes[c] {
-                ContactState::Slip(d) => d * dy.relative_velocity(s, c),
-                ContactState::Stick => dy.ft[c] - g[c].abs(),
-            }
-        })
+        (0..d.contacts())
+            .map(|c| {
+                if d.ft[c] == 0.0 || d.kind == ContactKind::Smooth {
+                    return f64::INFINITY;
+                }
+                match (self.modes.state[c], d.kind) {
+                    (ContactState::Slip(dir), _) => dir * d.relative_velocity(s, c),
+                    (ContactState::Stick, ContactKind::Jenkins(kt)) => {
+                        let u = d.relative_displacement(s, c);
+                        d.ft[c] - (kt * (u - self.modes.anchor[c])).abs()
+                    }
+                    (ContactState::Stick, _) => d.ft[c] - g[c].abs(),
+                }
+            })
+            .collect()
     }
 
-    /// The contact forces at `s` in the current modes (constraint forces where stuck).
-    #[inline(never)]
-    fn constraint_forces(&self, s: &State<N>, f: &[f64; N]) -> [f64; C] {
-        self.dynamics
-            .eval_for::<true>(s, f, &self.modes, &self.groups)
-            .g
-    }
-
-    fn events_ok(&self, s: &State<N>, f: &[f64; N]) -> bool {
-        self.event_values(s, f).iter().all(|&e| e >= 0.0)
+    fn min_event(&mut self, s: &State<L>, f: &BodyBuf<L>) -> f64 {
+        min_event(&self.dynamics, &self.modes, &mut self.scratch.probe, s, f)
     }
 
     /// Forces at the start, middle and end of a sub-step of `tau` from `t`, given those at `t`.
-    fn forces3(&self, f_t: &[f64; N], t: f64, tau: f64) -> [[f64; N]; 3] {
+    fn forces3(&self, f_t: &BodyBuf<L>, t: f64, tau: f64) -> [BodyBuf<L>; 3] {
         [
-            *f_t,
+            f_t.clone(),
             self.forces_exact(t + 0.5 * tau),
             self.forces_exact(t + tau),
         ]
     }
 
-    fn min_event(&self, s: &State<N>, f: &[f64; N]) -> f64 {
-        self.event_values(s, f)
-            .iter()
-            .copied()
-            .fold(f64::INFINITY, f64::min)
+    /// One RK4 sub-step of `h` from the current state in the current modes: the state it ends
+    /// in and the increments of work.
+    fn rk4_now(&mut self, h: f64, f: &[BodyBuf<L>; 3]) -> (State<L>, [f64; 3]) {
+        let mut out = State::rest(&self.dynamics.layout);
+        let work = match (self.dynamics.kind, self.audit) {
+            (ContactKind::Smooth, false) => self.rk4_for::<SMOOTH, false>(h, f, &mut out),
+            (ContactKind::Rigid, false) => self.rk4_for::<RIGID, false>(h, f, &mut out),
+            (ContactKind::Jenkins(_), false) => self.rk4_for::<JENKINS, false>(h, f, &mut out),
+            (ContactKind::Smooth, true) => self.rk4_for::<SMOOTH, true>(h, f, &mut out),
+            (ContactKind::Rigid, true) => self.rk4_for::<RIGID, true>(h, f, &mut out),
+            (ContactKind::Jenkins(_), true) => self.rk4_for::<JENKINS, true>(h, f, &mut out),
+        };
+        (out, work)
+    }
+
+    fn rk4_for<const KIND: u8, const AUDIT: bool>(
+        &mut self,
+        h: f64,
+        f: &[BodyBuf<L>; 3],
+        out: &mut State<L>,
+    ) -> [f64; 3] {
+        rk4_into::<L, KIND, AUDIT>(
+            &self.dynamics,
+            &self.modes,
+            &mut self.scratch,
+            &self.state,
+            h,
+            f,
+            out,
+        )
     }
 
     /// Redoes the current step locating stick/slip events (see the module docs).
+    #[inline(never)]
     fn step_with_events(&mut self) {
         let t_end = self.t_base + (self.n + 1) as f64 * self.h;
         let mut t = self.time_s();
-        for _ in 0..MAX_EVENTS_PER_STEP {
+        for _ in 0..MAX_EVENTS_PER_STEP + 2 * self.dynamics.contacts() {
             let h_rem = t_end - t;
             if h_rem <= 0.0 {
                 return;
             }
             let f_t = self.forces_exact(t);
-            let (end, work) = self.rk4(&self.state, h_rem, &self.forces3(&f_t, t, h_rem));
+            let f3 = self.forces3(&f_t, t, h_rem);
+            let (end, work) = self.rk4_now(h_rem, &f3);
             let phi_hi_full = self.min_event(&end, &self.forces_exact(t_end));
             if phi_hi_full >= 0.0 {
                 self.accept(end, work);
                 return;
             }
             // Bracket [lo, hi] of the earliest event within the remaining step.
-            let mut phi_lo = self.min_event(&self.state, &f_t).max(0.0);
+            let mut phi_lo = min_event(
+                &self.dynamics,
+                &self.modes,
+                &mut self.scratch.probe,
+                &self.state,
+                &f_t,
+            )
+            .max(0.0);
             let (mut lo, mut hi, mut phi_hi) = (0.0, h_rem, phi_hi_full);
             let mut hi_state = (end, work);
             let mut side = 0i8;
-            for _ in 0..ROOT_ITERATIONS {
+            for _ in 0..self.root_iterations {
                 let tau = if phi_lo > 0.0 {
                     let x = lo + (hi - lo) * phi_lo / (phi_lo - phi_hi);
                     x.clamp(lo + 1e-3 * (hi - lo), hi - 1e-3 * (hi - lo))
@@ -400,7 +612,7 @@ impl<const N: usize, const C: usize, L: Layout<C>> Integrator<N, C, L> {
                     0.5 * (lo + hi)
                 };
                 let f3 = self.forces3(&f_t, t, tau);
-                let trial = self.rk4(&self.state, tau, &f3);
+                let trial = self.rk4_now(tau, &f3);
                 let phi = self.min_event(&trial.0, &f3[2]);
                 if phi >= 0.0 {
                     lo = tau;
@@ -426,13 +638,18 @@ impl<const N: usize, const C: usize, L: Layout<C>> Integrator<N, C, L> {
             let (mut s, work) = hi_state;
             let f_event = self.forces_exact(t + hi);
             let ev = self.event_values(&s, &f_event);
-            let candidates: [bool; C] =
-                std::array::from_fn(|c| ev[c] < 0.0 || self.modes[c] == ContactState::Stick);
             for i in 0..3 {
                 self.work[i] += work[i];
             }
-            let loss = self.decide_modes(&mut s, &f_event, candidates);
-            self.work[2] += loss;
+            if self.dynamics.kind == ContactKind::Rigid {
+                let candidates: Vec<bool> = (0..ev.len())
+                    .map(|c| ev[c] < 0.0 || self.modes.state[c] == ContactState::Stick)
+                    .collect();
+                let loss = self.decide_modes(&mut s, &f_event, &candidates);
+                self.work[2] += loss;
+            } else {
+                self.switch_jenkins(&s, &f_event, &ev);
+            }
             self.state = s;
             t += hi;
         }
@@ -440,66 +657,118 @@ impl<const N: usize, const C: usize, L: Layout<C>> Integrator<N, C, L> {
         let h_rem = t_end - t;
         if h_rem > 0.0 {
             let f3 = self.forces3(&self.forces_exact(t), t, h_rem);
-            let (end, work) = self.rk4(&self.state, h_rem, &f3);
+            let (end, work) = self.rk4_now(h_rem, &f3);
             self.accept(end, work);
         }
     }
 
-    fn accept(&mut self, s: State<N>, work: [f64; 3]) {
-        self.state = s;
-        for i in 0..3 {
-            self.work[i] += work[i];
+    /// Switches the Jenkins contacts whose event function went negative: a stuck one slips in
+    /// the sense of its force; a slipping one sticks with the anchor that keeps its force.
+    fn switch_jenkins(&mut self, s: &State<L>, f: &BodyBuf<L>, ev: &[f64]) {
+        let ContactKind::Jenkins(kt) = self.dynamics.kind else {
+            return;
+        };
+        let mut e = self.scratch.probe.clone();
+        self.eval_with(s, f, &self.modes, &mut e);
+        for c in (0..ev.len()).filter(|&c| ev[c] < 0.0) {
+            match self.modes.state[c] {
+                ContactState::Stick => {
+                    // Located just past the event, the spring holds a little more than Ft:
+                    // the slider gives way to Ft at once, dissipating the excess.
+                    let ft = self.dynamics.ft[c];
+                    self.work[2] += (0.5 * (e.g[c] * e.g[c] - ft * ft) / kt).max(0.0);
+                    self.modes.state[c] = ContactState::Slip(sign(e.g[c]));
+                }
+                ContactState::Slip(dir) => {
+                    let u = self.dynamics.relative_displacement(s, c);
+                    self.modes.anchor[c] = u - dir * self.dynamics.ft[c] / kt;
+                    self.modes.state[c] = ContactState::Stick;
+                }
+            }
         }
     }
 
-    /// Gives the bodies joined by candidate contacts their group's common (momentum-preserving)
-    /// velocity, then sets the contact modes that are consistent at `s` (see the module docs).
-    /// Returns the kinetic energy removed [J].
-    fn decide_modes(&mut self, s: &mut State<N>, f: &[f64; N], candidates: [bool; C]) -> f64 {
-        let dy = &self.dynamics;
-        let active: [bool; C] = std::array::from_fn(|c| candidates[c] && dy.ft[c] > 0.0);
-        let before = dy.kinetic_energy(s);
-        let root = components::<N, C, L>(&active);
-        let mut momentum = [0.0; N];
-        let mut mass = [0.0; N];
-        let mut size = [0usize; N];
-        for i in 0..N {
+    fn set_modes(&mut self, state: ContactBuf<L, ContactState>) {
+        let stuck: Vec<bool> = state
+            .as_ref()
+            .iter()
+            .map(|m| *m == ContactState::Stick)
+            .collect();
+        self.modes.groups = self.dynamics.groups(&stuck);
+        self.modes.state = state;
+    }
+
+    /// Rigid contacts: gives the bodies joined by candidate contacts their group's common
+    /// (momentum-preserving) velocity, then sets the contact modes that are consistent at `s`
+    /// (see the module docs). Returns the kinetic energy removed [J].
+    fn decide_modes(&mut self, s: &mut State<L>, f: &BodyBuf<L>, candidates: &[bool]) -> f64 {
+        let d = &self.dynamics;
+        let n = d.bodies();
+        let active: Vec<bool> = (0..candidates.len())
+            .map(|c| candidates[c] && d.ft[c] > 0.0)
+            .collect();
+        let before = d.kinetic_energy(s);
+        let root = components(n, d.layout.ends(), &active);
+        let (mut momentum, mut mass, mut size) = (vec![0.0; n], vec![0.0; n], vec![0usize; n]);
+        for i in 0..n {
             let r = root[i];
             momentum[r] = if size[r] == 0 {
-                dy.mass[i] * s.v[i]
+                d.mass[i] * s.v[i]
             } else {
-                momentum[r] + dy.mass[i] * s.v[i]
+                momentum[r] + d.mass[i] * s.v[i]
             };
             mass[r] = if size[r] == 0 {
-                dy.mass[i]
+                d.mass[i]
             } else {
-                mass[r] + dy.mass[i]
+                mass[r] + d.mass[i]
             };
             size[r] += 1;
         }
-        for i in 0..N {
+        for i in 0..n {
             let r = root[i];
             if size[r] > 1 {
                 s.v[i] = momentum[r] / mass[r];
             }
         }
-        let loss = (before - dy.kinetic_energy(s)).max(0.0);
+        let loss = (before - d.kinetic_energy(s)).max(0.0);
         let modes = self.consistent_modes(s, f, &active);
         self.set_modes(modes);
         loss
     }
 
-    /// The consistent states of the `active` contacts at `s` by principal pivoting; the others
-    /// keep theirs, and frictionless contacts always slip.
+    fn eval_in(
+        &self,
+        s: &State<L>,
+        f: &BodyBuf<L>,
+        state: &ContactBuf<L, ContactState>,
+    ) -> Eval<L> {
+        let stuck: Vec<bool> = state
+            .as_ref()
+            .iter()
+            .map(|m| *m == ContactState::Stick)
+            .collect();
+        let m = Modes {
+            state: state.clone(),
+            anchor: self.modes.anchor.clone(),
+            groups: self.dynamics.groups(&stuck),
+        };
+        let mut e = self.scratch.probe.clone();
+        self.eval_with(s, f, &m, &mut e);
+        e
+    }
+
+    /// The consistent states of the `active` rigid contacts at `s` by principal pivoting; the
+    /// others keep theirs, and frictionless contacts always slip.
     fn consistent_modes(
         &self,
-        s: &State<N>,
-        f: &[f64; N],
-        active: &[bool; C],
-    ) -> [ContactState; C] {
-        let dy = &self.dynamics;
-        let mut modes = self.modes;
-        for c in 0..C {
+        s: &State<L>,
+        f: &BodyBuf<L>,
+        active: &[bool],
+    ) -> ContactBuf<L, ContactState> {
+        let d = &self.dynamics;
+        let ends = d.layout.ends();
+        let mut modes = self.modes.state.clone();
+        for c in 0..active.len() {
             if active[c] {
                 modes[c] = ContactState::Stick;
             }
@@ -509,16 +778,18 @@ impl<const N: usize, const C: usize, L: Layout<C>> Integrator<N, C, L> {
         // A P-matrix problem ends in finitely many pivots; the cap only guards degenerate ties.
         for _ in 0..(4 * k + 4) {
             let e = self.eval_in(s, f, &modes);
-            let wrong = (0..C).filter(|&c| active[c]).find_map(|c| match modes[c] {
-                ContactState::Stick if e.g[c].abs() > dy.ft[c] * (1.0 + 1e-12) => Some((
-                    c,
-                    ContactState::Slip(if e.g[c] >= 0.0 { 1.0 } else { -1.0 }),
-                )),
-                ContactState::Slip(d) if d * (e.acc[L::ENDS[c].0] - e.acc[L::ENDS[c].1]) < 0.0 => {
-                    Some((c, ContactState::Stick))
-                }
-                _ => None,
-            });
+            let wrong = (0..active.len())
+                .filter(|&c| active[c])
+                .find_map(|c| match modes[c] {
+                    ContactState::Stick if e.g[c].abs() > d.ft[c] * (1.0 + 1e-12) => {
+                        Some((c, ContactState::Slip(sign(e.g[c]))))
+                    }
+                    ContactState::Slip(dir) => {
+                        let (a, b) = ends[c];
+                        (dir * (e.acc[a] - e.acc[b]) < 0.0).then_some((c, ContactState::Stick))
+                    }
+                    _ => None,
+                });
             match wrong {
                 None => {
                     solved = true;
@@ -529,20 +800,20 @@ impl<const N: usize, const C: usize, L: Layout<C>> Integrator<N, C, L> {
         }
         if !solved {
             // No consistent set found (a degenerate tie): slip in the sense the stick force pushes.
-            for c in 0..C {
+            for c in 0..active.len() {
                 if active[c] {
                     modes[c] = ContactState::Stick;
                 }
             }
             let e = self.eval_in(s, f, &modes);
-            for c in 0..C {
+            for c in 0..active.len() {
                 if active[c] {
-                    modes[c] = ContactState::Slip(if e.g[c] >= 0.0 { 1.0 } else { -1.0 });
+                    modes[c] = ContactState::Slip(sign(e.g[c]));
                 }
             }
         }
-        for c in 0..C {
-            if dy.ft[c] == 0.0 {
+        for c in 0..active.len() {
+            if d.ft[c] == 0.0 {
                 modes[c] = ContactState::Slip(1.0);
             }
         }

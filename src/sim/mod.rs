@@ -1,5 +1,6 @@
-//! How a system is solved: the RK4 integrator with stick/slip events and stuck groups,
-//! specialised to fixed sizes, and the studies (sweep, steady, time history) that pull response
+//! How a system is solved: the RK4 integrator with stick/slip events and stuck groups, one
+//! implementation generic over its storage (fixed-size arrays for the couples, vectors for
+//! rings), and the studies (sweep, steady, time history) that pull response
 //! points and time samples out of it behind one [`Study`] interface.
 
 pub mod dynamics;
@@ -14,7 +15,6 @@ pub mod snapshot;
 pub mod steady;
 pub mod study;
 pub mod sweep;
-pub mod wide;
 
 pub use dynamics::{ContactState, State};
 pub use history::{TimeHistory, TimeSample};

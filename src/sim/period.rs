@@ -6,7 +6,7 @@ use std::f64::consts::TAU;
 
 use crate::model::friction::Friction;
 
-use super::dynamics::{Dynamics, Layout, State};
+use super::dynamics::{BodyBuf, ContactBuf, Dynamics, Layout, Slots, State};
 
 /// Amplitudes and phases over one excitation period (or one held frequency).
 #[derive(Debug, Clone, PartialEq)]
@@ -30,28 +30,41 @@ pub struct PeriodPoint {
 /// is taken as the vertex of the parabola through its three samples, which removes the
 /// dependence of the raw sample maximum on where the samples fall in the period
 /// (up to 1 − cos(ωh/2) ≈ 6e-4 at 112 Hz and h = 1e-4 s; after refinement ≈ (ωh)⁴/64).
-#[derive(Debug, Clone)]
-pub struct PeriodTracker<const N: usize, const C: usize> {
+#[derive(Debug)]
+pub struct PeriodTracker<L: Layout> {
     /// The phase [rad] at which the current period ends.
     next_boundary: f64,
     started: bool,
     /// Max over the period of |y_i| and of |u_c| (u: relative displacement).
-    peak_y: [f64; N],
-    peak_u: [f64; C],
-    c: [f64; N],
-    s: [f64; N],
+    peak_y: BodyBuf<L>,
+    peak_u: ContactBuf<L>,
+    c: BodyBuf<L>,
+    s: BodyBuf<L>,
     t_first: f64,
     t_last: f64,
     refine: bool,
     /// The two previous samples of |y| and |u| (for refinement).
-    prev_y: [[f64; N]; 2],
-    prev_u: [[f64; C]; 2],
+    prev_y: [BodyBuf<L>; 2],
+    prev_u: [ContactBuf<L>; 2],
     samples: u64,
 }
 
-impl<const N: usize, const C: usize> Default for PeriodTracker<N, C> {
-    fn default() -> Self {
-        Self::new()
+impl<L: Layout> Clone for PeriodTracker<L> {
+    fn clone(&self) -> Self {
+        PeriodTracker {
+            next_boundary: self.next_boundary,
+            started: self.started,
+            peak_y: self.peak_y.clone(),
+            peak_u: self.peak_u.clone(),
+            c: self.c.clone(),
+            s: self.s.clone(),
+            t_first: self.t_first,
+            t_last: self.t_last,
+            refine: self.refine,
+            prev_y: self.prev_y.clone(),
+            prev_u: self.prev_u.clone(),
+            samples: self.samples,
+        }
     }
 }
 
@@ -65,30 +78,31 @@ fn refine_peak(peak: &mut f64, a: f64, b: f64, c: f64) {
     }
 }
 
-impl<const N: usize, const C: usize> PeriodTracker<N, C> {
-    /// An empty tracker taking the raw sample maxima.
-    pub fn new() -> Self {
+impl<L: Layout> PeriodTracker<L> {
+    /// An empty tracker of the bodies and contacts of `layout` taking the raw sample maxima.
+    pub fn new(layout: &L) -> Self {
+        let (nb, nc) = (layout.bodies(), layout.contacts());
         PeriodTracker {
             next_boundary: 0.0,
             started: false,
-            peak_y: [0.0; N],
-            peak_u: [0.0; C],
-            c: [0.0; N],
-            s: [0.0; N],
+            peak_y: nb.buf(0.0),
+            peak_u: nc.buf(0.0),
+            c: nb.buf(0.0),
+            s: nb.buf(0.0),
             t_first: 0.0,
             t_last: 0.0,
             refine: false,
-            prev_y: [[0.0; N]; 2],
-            prev_u: [[0.0; C]; 2],
+            prev_y: [nb.buf(0.0), nb.buf(0.0)],
+            prev_u: [nc.buf(0.0), nc.buf(0.0)],
             samples: 0,
         }
     }
 
     /// An empty tracker that refines peaks between samples.
-    pub fn refined() -> Self {
+    pub fn refined(layout: &L) -> Self {
         PeriodTracker {
             refine: true,
-            ..Self::new()
+            ..Self::new(layout)
         }
     }
 
@@ -96,19 +110,23 @@ impl<const N: usize, const C: usize> PeriodTracker<N, C> {
         self.started = true;
         self.next_boundary = ((theta / TAU).floor() + 1.0) * TAU;
         self.t_first = t;
-        self.peak_y = [0.0; N];
-        self.peak_u = [0.0; C];
-        self.c = [0.0; N];
-        self.s = [0.0; N];
+        for x in [
+            self.peak_y.as_mut(),
+            self.peak_u.as_mut(),
+            self.c.as_mut(),
+            self.s.as_mut(),
+        ] {
+            x.fill(0.0);
+        }
     }
 
     /// Adds the sample at time `t` with phase `theta` (and its cos, sin). Returns the finished
     /// period when `theta` has crossed into the next multiple of 2π. `omega_at` gives ω(t) [rad/s].
     #[inline(always)]
-    pub fn observe<L: Layout<C>>(
+    pub fn observe(
         &mut self,
-        dynamics: &Dynamics<N, C, L>,
-        state: &State<N>,
+        dynamics: &Dynamics<L>,
+        state: &State<L>,
         t: f64,
         theta: f64,
         cos_sin: (f64, f64),
@@ -124,40 +142,35 @@ impl<const N: usize, const C: usize> PeriodTracker<N, C> {
             self.start_period(theta, t);
         }
         self.t_last = t;
-        for i in 0..N {
+        let refine = self.refine && self.samples >= 2;
+        for i in 0..dynamics.bodies() {
             let y = state.y[i];
             self.c[i] += y * cos_sin.0;
             self.s[i] += y * cos_sin.1;
+            let q = y.abs();
+            self.peak_y[i] = self.peak_y[i].max(q);
+            if refine {
+                let (a, b) = (self.prev_y[1][i], self.prev_y[0][i]);
+                refine_peak(&mut self.peak_y[i], a, b, q);
+            }
+            if self.refine {
+                self.prev_y[1][i] = self.prev_y[0][i];
+                self.prev_y[0][i] = q;
+            }
         }
-        let mut qy = [0.0; N];
-        for i in 0..N {
-            qy[i] = state.y[i].abs();
-        }
-        let mut qu = [0.0; C];
-        for c in 0..C {
-            qu[c] = dynamics.relative_displacement(state, c).abs();
-        }
-        for i in 0..N {
-            self.peak_y[i] = self.peak_y[i].max(qy[i]);
-        }
-        for c in 0..C {
-            self.peak_u[c] = self.peak_u[c].max(qu[c]);
+        for c in 0..dynamics.contacts() {
+            let q = dynamics.relative_displacement(state, c).abs();
+            self.peak_u[c] = self.peak_u[c].max(q);
+            if refine {
+                let (a, b) = (self.prev_u[1][c], self.prev_u[0][c]);
+                refine_peak(&mut self.peak_u[c], a, b, q);
+            }
+            if self.refine {
+                self.prev_u[1][c] = self.prev_u[0][c];
+                self.prev_u[0][c] = q;
+            }
         }
         if self.refine {
-            if self.samples >= 2 {
-                for i in 0..N {
-                    let (a, b) = (self.prev_y[1][i], self.prev_y[0][i]);
-                    refine_peak(&mut self.peak_y[i], a, b, qy[i]);
-                }
-                for c in 0..C {
-                    let (a, b) = (self.prev_u[1][c], self.prev_u[0][c]);
-                    refine_peak(&mut self.peak_u[c], a, b, qu[c]);
-                }
-            }
-            self.prev_y[1] = self.prev_y[0];
-            self.prev_y[0] = qy;
-            self.prev_u[1] = self.prev_u[0];
-            self.prev_u[0] = qu;
             self.samples += 1;
         }
         done
@@ -165,14 +178,15 @@ impl<const N: usize, const C: usize> PeriodTracker<N, C> {
 
     fn finish(&self, omega_at: &impl Fn(f64) -> f64) -> PeriodPoint {
         let t_mid = 0.5 * (self.t_first + self.t_last);
+        let peak_y = self.peak_y.as_ref();
         PeriodPoint {
             f_hz: omega_at(t_mid) / TAU,
             t_s: self.t_last,
-            amp_m: self.peak_y.to_vec(),
-            arel_m: self.peak_u.to_vec(),
-            phase_deg: (0..N)
+            amp_m: peak_y.to_vec(),
+            arel_m: self.peak_u.as_ref().to_vec(),
+            phase_deg: (0..peak_y.len())
                 .map(|i| {
-                    if self.peak_y[i] == 0.0 {
+                    if peak_y[i] == 0.0 {
                         0.0
                     } else {
                         (-self.s[i]).atan2(self.c[i]).to_degrees()

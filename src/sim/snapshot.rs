@@ -23,28 +23,18 @@ pub struct Snapshot {
 
 impl Snapshot {
     /// The snapshot of `it` now.
-    pub fn of<const N: usize, const C: usize, L: Layout<C>>(it: &Integrator<N, C, L>) -> Self {
+    pub fn of<L: Layout>(it: &Integrator<L>) -> Self {
         let s = it.state();
         let d = it.dynamics();
         Snapshot {
             t_s: it.time_s(),
             theta_rad: it.theta_rad(),
-            y_m: s.y.to_vec(),
-            v_m_s: s.v.to_vec(),
-            vrel_m_s: (0..C).map(|c| d.relative_velocity(s, c)).collect(),
-            g_n: it.eval_now().g.to_vec(),
+            y_m: s.y.as_ref().to_vec(),
+            v_m_s: s.v.as_ref().to_vec(),
+            vrel_m_s: (0..d.contacts())
+                .map(|c| d.relative_velocity(s, c))
+                .collect(),
+            g_n: it.eval_now().g.as_ref().to_vec(),
         }
-    }
-}
-
-/// An integrator whose state can be sampled (the fixed-size and the dynamically sized ones).
-pub trait Observe {
-    /// The state now.
-    fn snapshot(&self) -> Snapshot;
-}
-
-impl<const N: usize, const C: usize, L: Layout<C>> Observe for Integrator<N, C, L> {
-    fn snapshot(&self) -> Snapshot {
-        Snapshot::of(self)
     }
 }

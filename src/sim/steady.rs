@@ -3,14 +3,13 @@
 
 use std::f64::consts::{FRAC_PI_2, TAU};
 
-use super::dynamics::{Layout, Pair, Star, State};
+use super::dynamics::{Any, BodyBuf, ContactBuf, Layout, Pair, Slots, Star, State};
 use super::integrator::Integrator;
 use super::period::{PeriodPoint, PeriodTracker, SimError, check_finite};
 pub use super::settle::{Rules, SETTLED_WINDOWS, SteadyPoint, WINDOW_PERIODS};
 use super::shape::Shaped;
-use super::snapshot::{Observe, Snapshot};
+use super::snapshot::Snapshot;
 use super::study::{Study, next_point, rk4_system};
-use super::wide::cores::SteadyCore;
 use crate::model::excitation::Chirp;
 use crate::model::grid;
 use crate::model::params::{ParamError, Params};
@@ -25,48 +24,45 @@ pub fn frequency_grid(p: &Params) -> Vec<f64> {
 
 /// One frequency being held, resumable between budgets.
 #[derive(Debug, Clone)]
-struct Hold<const N: usize, const C: usize> {
+struct Hold<L: Layout> {
     f_hz: f64,
-    tracker: PeriodTracker<N, C>,
-    window: Window<N, C>,
-    strobe: Strobe<N>,
-    previous: Option<[[f64; 2]; N]>,
+    tracker: PeriodTracker<L>,
+    window: Window<L>,
+    strobe: Strobe<L>,
+    previous: Option<BodyBuf<L, [f64; 2]>>,
     calm: u32,
     periods: u64,
     last_phase: Vec<f64>,
 }
 
-/// The stepped-sine run compiled for `N` bodies and `C` contacts.
+/// The stepped-sine run compiled for layout `L`.
 #[derive(Debug, Clone)]
-struct Core<const N: usize, const C: usize, L: Layout<C>> {
-    integrator: Integrator<N, C, L>,
-    hold: Option<Hold<N, C>>,
+struct Core<L: Layout> {
+    integrator: Integrator<L>,
+    hold: Option<Hold<L>>,
 }
 
-fn core<const N: usize, const C: usize, L: Layout<C>>(
-    sys: &System,
-    h: f64,
-    chirp: Chirp,
-) -> Core<N, C, L> {
+fn core<L: Layout>(sys: &System, h: f64, chirp: Chirp) -> Core<L> {
     Core {
         integrator: Integrator::new(sys, h, chirp).without_audit(),
         hold: None,
     }
 }
 
-impl<const N: usize, const C: usize, L: Layout<C>> Core<N, C, L> {
+impl<L: Layout> Core<L> {
     fn start(&mut self, f_hz: f64) {
         let it = &mut self.integrator;
         it.hold_frequency(TAU * f_hz);
+        let layout = &it.dynamics().layout;
         self.hold = Some(Hold {
             f_hz,
-            tracker: PeriodTracker::refined(),
-            window: Window::default(),
-            strobe: Strobe::new(it.state(), it.theta_rad()),
+            tracker: PeriodTracker::refined(layout),
+            window: Window::new(layout),
+            strobe: Strobe::new(layout, it.state(), it.theta_rad()),
             previous: None,
             calm: 0,
             periods: 0,
-            last_phase: vec![0.0; N],
+            last_phase: vec![0.0; layout.bodies().count()],
         });
     }
 
@@ -107,8 +103,8 @@ impl<const N: usize, const C: usize, L: Layout<C>> Core<N, C, L> {
                 }
                 continue;
             }
-            if let Some(prev) = h.previous {
-                if h.strobe.relative_change(&prev) < rules.tol {
+            if let Some(prev) = &h.previous {
+                if h.strobe.relative_change(prev.as_ref()) < rules.tol {
                     h.calm += 1;
                 } else {
                     h.calm = 0;
@@ -118,8 +114,8 @@ impl<const N: usize, const C: usize, L: Layout<C>> Core<N, C, L> {
             if settled || h.periods >= rules.max_periods {
                 return Ok(Some(self.finish(settled)));
             }
-            h.previous = Some(h.strobe.z);
-            h.window = Window::default();
+            h.previous = Some(h.strobe.z.clone());
+            h.window.clear();
         }
         Ok(None)
     }
@@ -140,7 +136,7 @@ impl<const N: usize, const C: usize, L: Layout<C>> Core<N, C, L> {
 /// frequency.
 #[derive(Debug, Clone)]
 pub struct Steady {
-    core: Shaped<Core<2, 1, Pair>, Core<3, 2, Star>, SteadyCore>,
+    core: Shaped<Core<Pair>, Core<Star>, Core<Any>>,
     frequencies_hz: Vec<f64>,
     next: usize,
     rules: Rules,
@@ -160,7 +156,7 @@ impl Steady {
             t0_s: 0.0,
         };
         Ok(Steady {
-            core: build_by_shape!(system, core(&system, p.dt_s, chirp), SteadyCore::new),
+            core: build_by_shape!(system, core(&system, p.dt_s, chirp)),
             frequencies_hz,
             next: 0,
             rules: Rules {
@@ -217,7 +213,7 @@ impl Study for Steady {
     }
 
     fn snapshot(&self) -> Option<Snapshot> {
-        Some(by_shape!(&self.core, c => c.integrator.snapshot()))
+        Some(by_shape!(&self.core, c => Snapshot::of(&c.integrator)))
     }
 
     fn frequency_hz(&self) -> Option<f64> {
@@ -245,24 +241,35 @@ impl Iterator for Steady {
 /// state they stand still. A decaying transient moves them by a complex factor that never
 /// vanishes, whereas the change of a peak amplitude can pause while the transient's phase
 /// rotates against the response, which would stop the settling too early.
-#[derive(Debug, Clone, Copy)]
-struct Strobe<const N: usize> {
-    prev: State<N>,
+#[derive(Debug)]
+struct Strobe<L: Layout> {
+    prev: State<L>,
     prev_theta: f64,
     /// (y at θ ≡ 0, y at θ ≡ π/2) of each body [m].
-    z: [[f64; 2]; N],
+    z: BodyBuf<L, [f64; 2]>,
 }
 
-impl<const N: usize> Strobe<N> {
-    fn new(s: &State<N>, theta: f64) -> Self {
+impl<L: Layout> Clone for Strobe<L> {
+    fn clone(&self) -> Self {
         Strobe {
-            prev: *s,
+            prev: self.prev.clone(),
+            prev_theta: self.prev_theta,
+            z: self.z.clone(),
+        }
+    }
+}
+
+impl<L: Layout> Strobe<L> {
+    fn new(layout: &L, s: &State<L>, theta: f64) -> Self {
+        Strobe {
+            prev: s.clone(),
             prev_theta: theta,
-            z: [[0.0; 2]; N],
+            z: layout.bodies().buf([0.0; 2]),
         }
     }
 
-    fn update(&mut self, s: &State<N>, theta: f64, h: f64) {
+    fn update(&mut self, s: &State<L>, theta: f64, h: f64) {
+        let n = s.y.as_ref().len();
         for (q, phase) in [0.0, FRAC_PI_2].into_iter().enumerate() {
             let before = ((self.prev_theta - phase) / TAU).floor();
             let after = ((theta - phase) / TAU).floor();
@@ -276,7 +283,7 @@ impl<const N: usize> Strobe<N> {
                     -2.0 * u3 + 3.0 * u2,
                     u3 - u2,
                 );
-                for j in 0..N {
+                for j in 0..n {
                     self.z[j][q] = h00 * self.prev.y[j]
                         + h10 * h * self.prev.v[j]
                         + h01 * s.y[j]
@@ -284,49 +291,64 @@ impl<const N: usize> Strobe<N> {
                 }
             }
         }
-        self.prev = *s;
+        self.prev.assign(s);
         self.prev_theta = theta;
     }
 
     /// Largest change of any body's strobe point against `prev`, relative to the largest one.
-    fn relative_change(&self, prev: &[[f64; 2]; N]) -> f64 {
+    fn relative_change(&self, prev: &[[f64; 2]]) -> f64 {
+        let z = self.z.as_ref();
         let norm = |z: [f64; 2]| z[0].hypot(z[1]);
-        let scale = self.z.iter().map(|&z| norm(z)).fold(0.0, f64::max);
+        let scale = z.iter().map(|&z| norm(z)).fold(0.0, f64::max);
         if scale == 0.0 {
             return 0.0;
         }
-        (0..N)
-            .map(|j| norm([self.z[j][0] - prev[j][0], self.z[j][1] - prev[j][1]]))
+        (0..z.len())
+            .map(|j| norm([z[j][0] - prev[j][0], z[j][1] - prev[j][1]]))
             .fold(0.0, f64::max)
             / scale
     }
 }
 
 /// Maxima over a settling window of periods.
-#[derive(Debug, Clone, Copy)]
-struct Window<const N: usize, const K: usize> {
-    amp: [f64; N],
-    arel: [f64; K],
+#[derive(Debug)]
+struct Window<L: Layout> {
+    amp: BodyBuf<L>,
+    arel: ContactBuf<L>,
     count: u64,
 }
 
-impl<const N: usize, const K: usize> Default for Window<N, K> {
-    fn default() -> Self {
+impl<L: Layout> Clone for Window<L> {
+    fn clone(&self) -> Self {
         Window {
-            amp: [0.0; N],
-            arel: [0.0; K],
-            count: 0,
+            amp: self.amp.clone(),
+            arel: self.arel.clone(),
+            count: self.count,
         }
     }
 }
 
-impl<const N: usize, const K: usize> Window<N, K> {
-    fn add(&mut self, p: &PeriodPoint) {
-        for i in 0..N {
-            self.amp[i] = self.amp[i].max(p.amp_m[i]);
+impl<L: Layout> Window<L> {
+    fn new(layout: &L) -> Self {
+        Window {
+            amp: layout.bodies().buf(0.0),
+            arel: layout.contacts().buf(0.0),
+            count: 0,
         }
-        for c in 0..K {
-            self.arel[c] = self.arel[c].max(p.arel_m[c]);
+    }
+
+    fn clear(&mut self) {
+        self.amp.as_mut().fill(0.0);
+        self.arel.as_mut().fill(0.0);
+        self.count = 0;
+    }
+
+    fn add(&mut self, p: &PeriodPoint) {
+        for (a, x) in self.amp.as_mut().iter_mut().zip(&p.amp_m) {
+            *a = a.max(*x);
+        }
+        for (a, x) in self.arel.as_mut().iter_mut().zip(&p.arel_m) {
+            *a = a.max(*x);
         }
         self.count += 1;
     }
@@ -335,8 +357,8 @@ impl<const N: usize, const K: usize> Window<N, K> {
         PeriodPoint {
             f_hz,
             t_s,
-            amp_m: self.amp.to_vec(),
-            arel_m: self.arel.to_vec(),
+            amp_m: self.amp.as_ref().to_vec(),
+            arel_m: self.arel.as_ref().to_vec(),
             phase_deg,
         }
     }

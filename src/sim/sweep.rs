@@ -4,61 +4,40 @@
 
 use std::f64::consts::TAU;
 
-use super::dynamics::{Layout, Pair, Star, State};
+use super::dynamics::{Layout, State};
 use super::hb::{Hb, HbSettings};
 use super::integrator::Integrator;
 use super::period::{PeriodPoint, PeriodTracker, SimError, check_finite};
 use super::shape::Shaped;
-use super::snapshot::{Observe, Snapshot};
+use super::snapshot::Snapshot;
 use super::study::{Study, fraction, next_point, rk4_system};
-use super::wide::cores::SweepCore;
 use crate::model::excitation::Chirp;
 use crate::model::params::{ParamError, Params};
 use crate::model::system::System;
+use crate::sim::dynamics::{Any, Pair, Star};
 use crate::{build_by_shape, by_shape};
 
-/// The sweep compiled for `N` bodies and `C` contacts.
+/// The sweep compiled for layout `L`.
 #[derive(Debug, Clone)]
-struct Core<const N: usize, const C: usize, L: Layout<C>> {
-    integrator: Integrator<N, C, L>,
-    tracker: PeriodTracker<N, C>,
-}
-
-fn core<const N: usize, const C: usize, L: Layout<C>>(
-    sys: &System,
-    h: f64,
-    chirp: Chirp,
-) -> Core<N, C, L> {
-    Core {
-        integrator: Integrator::new(sys, h, chirp).without_audit(),
-        tracker: PeriodTracker::new(),
-    }
+struct Core<L: Layout> {
+    integrator: Integrator<L>,
+    tracker: PeriodTracker<L>,
 }
 
 /// A sweep core started from displacements `y0` and velocities `v0` (empty: from rest).
-fn core_from<const N: usize, const C: usize, L: Layout<C>>(
-    sys: &System,
-    h: f64,
-    chirp: Chirp,
-    y0: &[f64],
-    v0: &[f64],
-) -> Core<N, C, L> {
-    if y0.is_empty() {
-        return core(sys, h, chirp);
-    }
-    let mut s = State::<N>::default();
-    s.y.copy_from_slice(&y0[..N]);
-    s.v.copy_from_slice(&v0[..N]);
-    let may_stick = L::at_rest(v0);
+fn core_from<L: Layout>(sys: &System, h: f64, chirp: Chirp, y0: &[f64], v0: &[f64]) -> Core<L> {
+    let integrator = if y0.is_empty() {
+        Integrator::new(sys, h, chirp)
+    } else {
+        let layout = L::of(sys).expect("a system of this layout");
+        let s = State::from_slices(&layout, y0, v0);
+        let may_stick = layout.at_rest(v0);
+        Integrator::from_state(sys, h, chirp, s, may_stick.as_ref(), &[])
+    };
     Core {
-        integrator: Integrator::from_state(sys, h, chirp, s, may_stick).without_audit(),
-        tracker: PeriodTracker::new(),
+        tracker: PeriodTracker::new(&integrator.dynamics().layout),
+        integrator: integrator.without_audit(),
     }
-}
-
-/// The wide (ring, Jenkins) sweep core; these start from rest ([`steady_start`] refuses them).
-fn wide_from(sys: &System, h: f64, chirp: Chirp, _y0: &[f64], _v0: &[f64]) -> SweepCore {
-    SweepCore::new(sys, h, chirp)
 }
 
 /// The state (y, ẏ) at t = 0 of the periodic steady state at f_start, by harmonic balance.
@@ -95,7 +74,7 @@ fn steady_start(p: &Params) -> Result<(Vec<f64>, Vec<f64>), ParamError> {
     Ok((y0, v0))
 }
 
-impl<const N: usize, const C: usize, L: Layout<C>> Core<N, C, L> {
+impl<L: Layout> Core<L> {
     /// Up to `n` steps, stopping after the first that completes a period.
     #[inline]
     fn run(&mut self, n: u64, done: &mut u64) -> Result<Option<PeriodPoint>, SimError> {
@@ -124,7 +103,7 @@ impl<const N: usize, const C: usize, L: Layout<C>> Core<N, C, L> {
 /// period at a time (as an iterator); it can be dropped at any moment.
 #[derive(Debug, Clone)]
 pub struct Sweep {
-    core: Shaped<Core<2, 1, Pair>, Core<3, 2, Star>, SweepCore>,
+    core: Shaped<Core<Pair>, Core<Star>, Core<Any>>,
     total_steps: u64,
     steps_done: u64,
     failed: bool,
@@ -160,11 +139,7 @@ impl Sweep {
             (Vec::new(), Vec::new())
         };
         Ok(Sweep {
-            core: build_by_shape!(
-                system,
-                core_from(&system, p.dt_s, chirp, &y0, &v0),
-                wide_from
-            ),
+            core: build_by_shape!(system, core_from(&system, p.dt_s, chirp, &y0, &v0)),
             total_steps,
             steps_done: 0,
             failed: false,
@@ -197,7 +172,7 @@ impl Sweep {
 
     /// The state now, as a [`Snapshot`].
     pub fn snapshot(&self) -> Snapshot {
-        by_shape!(&self.core, c => c.integrator.snapshot())
+        by_shape!(&self.core, c => Snapshot::of(&c.integrator))
     }
 
     /// One RK4 step; returns the period that it completed, if any.

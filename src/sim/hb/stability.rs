@@ -10,16 +10,10 @@ use std::f64::consts::TAU;
 use nalgebra::DMatrix;
 
 use super::balance::Balance;
-use crate::build_by_size;
 use crate::model::excitation::Chirp;
 use crate::model::system::System;
-use crate::sim::dynamics::{Layout, State};
+use crate::sim::dynamics::{Any, Layout, Pair, Star, State};
 use crate::sim::integrator::Integrator;
-use crate::sim::shape::BySize;
-use crate::sim::wide::{WideIntegrator, WideState};
-
-/// The largest number of bodies of a compiled layout.
-const MAX_BODIES: usize = 3;
 
 /// A multiplier modulus above 1 + this is called unstable. The tightest physical margin here is
 /// the lightly damped blade's e^{−πb/(mω)} ≈ 0.9978 (tests/hb.rs checks the linear couple's to
@@ -27,7 +21,7 @@ const MAX_BODIES: usize = 3;
 pub const MULTIPLIER_TOLERANCE: f64 = 1e-4;
 
 /// The largest Floquet multiplier modulus of the solution `x` at Ω, integrating with steps of
-/// about `dt_s` [s]; `None` for a system the integrator is not compiled for.
+/// about `dt_s` [s]; `None` for a system that is not a couple.
 pub fn largest_multiplier(
     system: &System,
     balance: &Balance,
@@ -39,10 +33,11 @@ pub fn largest_multiplier(
     let period = TAU / omega;
     let steps = (period / dt_s).ceil().max(16.0) as u64;
     let h = period / steps as f64;
-    let monodromy =
-        match build_by_size!(system, monodromy(system, &y0, &v0, omega, h, steps)).ok()? {
-            BySize::B2C1(m) | BySize::B3C2(m) => m,
-        };
+    let monodromy = if let Some(layout) = Pair::of(system) {
+        monodromy(layout, system, &y0, &v0, omega, h, steps)
+    } else {
+        monodromy(Star::of(system)?, system, &y0, &v0, omega, h, steps)
+    };
     let mu = monodromy
         .complex_eigenvalues()
         .iter()
@@ -51,7 +46,8 @@ pub fn largest_multiplier(
     mu.is_finite().then_some(mu)
 }
 
-fn monodromy<const N: usize, const C: usize, L: Layout<C>>(
+fn monodromy<L: Layout>(
+    layout: L,
     system: &System,
     y0: &[f64],
     v0: &[f64],
@@ -74,27 +70,26 @@ fn monodromy<const N: usize, const C: usize, L: Layout<C>>(
     // Which contacts are stuck at τ = 0 is decided once, on the solution itself, so that every
     // perturbed run starts in the same contact states (a perturbation of the relative velocity
     // of a stuck contact is then projected away, as the stuck contact does).
-    let may_stick = L::at_rest(v0);
-    let run = |dy: Option<(usize, f64)>| -> [f64; 2 * MAX_BODIES] {
-        let mut s = State::<N>::default();
-        s.y.copy_from_slice(&y0[..N]);
-        s.v.copy_from_slice(&v0[..N]);
+    let may_stick = layout.at_rest(v0);
+    let n = y0.len();
+    let run = |dy: Option<(usize, f64)>| -> Vec<f64> {
+        let mut s = State::from_slices(&layout, y0, v0);
         if let Some((k, d)) = dy {
-            if k < N {
+            if k < n {
                 s.y[k] += d;
             } else {
-                s.v[k - N] += d * omega;
+                s.v[k - n] += d * omega;
             }
         }
-        let mut it =
-            Integrator::<N, C, L>::from_state(system, h, chirp, s, may_stick).without_audit();
+        let mut it = Integrator::<L>::from_state(system, h, chirp, s, may_stick.as_ref(), &[])
+            .without_audit();
         for _ in 0..steps {
             it.step();
         }
-        let mut out = [0.0; 2 * MAX_BODIES];
-        for i in 0..N {
+        let mut out = vec![0.0; 2 * n];
+        for i in 0..n {
             out[i] = it.state().y[i];
-            out[N + i] = it.state().v[i] / omega;
+            out[n + i] = it.state().v[i] / omega;
         }
         out
     };
@@ -103,11 +98,11 @@ fn monodromy<const N: usize, const C: usize, L: Layout<C>>(
     // a stick/slip decision (event tolerances of 1e-10 of a step) do not dominate; 1e-6 of the
     // motion gave spurious multipliers of 17 to 360 on the element at ls/lr = 1 and 0.5.
     let d = 1e-3 * scale;
-    let mut m = DMatrix::zeros(2 * N, 2 * N);
-    for k in 0..2 * N {
+    let mut m = DMatrix::zeros(2 * n, 2 * n);
+    for k in 0..2 * n {
         let plus = run(Some((k, d)));
         let minus = run(Some((k, -d)));
-        for r in 0..2 * N {
+        for r in 0..2 * n {
             m[(r, k)] = (plus[r] - minus[r]) / (2.0 * d);
         }
     }
@@ -155,6 +150,7 @@ pub fn wide_largest_multiplier(
         .map(|c| (v0[c.a] - v0[c.b]).abs() <= 1e-6 * vmax)
         .collect();
     let kt = system.friction.tangential_stiffness();
+    let layout = Any::of(system)?;
     // Jenkins contacts stuck at τ = 0: their slider positions are state too.
     let stuck: Vec<usize> = match kt {
         Some(_) => (0..system.contacts.len())
@@ -172,10 +168,7 @@ pub fn wide_largest_multiplier(
         slot[c] = Some(q);
     }
     let run = |k: usize, d: f64| -> Vec<f64> {
-        let mut s = WideState {
-            y: y0.to_vec(),
-            v: v0.to_vec(),
-        };
+        let mut s = State::from_slices(&layout, y0, v0);
         if k < n {
             s.y[k] += d;
         } else if k < 2 * n {
@@ -206,7 +199,7 @@ pub fn wide_largest_multiplier(
         // velocity leaves a ~1e-4 relative scatter that the difference quotient divides by d.
         // (Jenkins switches are continuous and keep the default location.)
         let mut it =
-            WideIntegrator::from_state(system, h, chirp, s, &may_stick, &forces).without_audit();
+            Integrator::<Any>::from_state(system, h, chirp, s, &may_stick, &forces).without_audit();
         if kt.is_none() {
             it = it.with_precise_events();
         }
