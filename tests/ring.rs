@@ -448,6 +448,89 @@ fn vector_storage_agrees_with_the_fixed_size_one_on_the_couples() {
     }
 }
 
+/// start = steady on a ring and on a Jenkins couple: the sweep begins on the harmonic
+/// balance's periodic solution at f_start (the blades' amplitudes from its first periods on,
+/// the Jenkins springs holding their forces), where a sweep from rest starts near zero.
+#[test]
+fn a_ring_and_a_jenkins_couple_sweep_can_start_on_the_steady_state() {
+    use blade_couple::sim::Sweep;
+    use blade_couple::sim::hb::{Hb, HbSettings};
+    let ring = [
+        ("model", "ring"),
+        ("blades", "6"),
+        ("eo", "2"),
+        ("kc", "300"),
+        ("law", "jenkins"),
+        ("kt", "2000"),
+        ("ft", "0.3"),
+    ];
+    let shroud_coulomb = [
+        ("model", "ring"),
+        ("blades", "5"),
+        ("eo", "2"),
+        ("kc", "300"),
+        ("law", "coulomb"),
+        ("ft", "0.3"),
+    ];
+    let couple = [
+        ("law", "jenkins"),
+        ("kt", "2000"),
+        ("ft", "0.3"),
+        ("ratio", "0.7"),
+    ];
+    let element = [
+        ("model", "element"),
+        ("law", "jenkins"),
+        ("kt", "2000"),
+        ("ft", "0.3"),
+        ("ratio", "0.8"),
+    ];
+    for (sets, f0) in [
+        (&ring[..], 112.9),
+        (&shroud_coulomb[..], 113.3),
+        (&couple[..], 112.3),
+        (&element[..], 111.9),
+    ] {
+        let mut p = params(sets);
+        for (k, v) in [
+            ("f_start", f0.to_string()),
+            ("f_end", (f0 + 1.0).to_string()),
+        ] {
+            p.set(k, &v).unwrap();
+        }
+        let mut q = p.clone();
+        q.f_end_hz = q.f_start_hz;
+        let hb = Hb::new(&q, HbSettings::default())
+            .unwrap()
+            .next()
+            .unwrap()
+            .unwrap();
+        let blades = if p.model == blade_couple::model::Model::Ring {
+            p.ring_blades() as usize
+        } else {
+            2
+        };
+        let want = hb.point.amp_m[..blades]
+            .iter()
+            .fold(0.0f64, |a, &x| a.max(x));
+        let amax = |pt: &blade_couple::sim::PeriodPoint| {
+            pt.amp_m[..blades].iter().fold(0.0f64, |a, &x| a.max(x))
+        };
+        p.set("start", "steady").unwrap();
+        let first: Vec<f64> = Sweep::new(&p)
+            .unwrap()
+            .take(10)
+            .map(|r| amax(&r.unwrap()))
+            .collect();
+        for a in &first {
+            assert!((a - want).abs() < 1e-3 * want, "{sets:?}: {a} vs HB {want}");
+        }
+        p.set("start", "rest").unwrap();
+        let rest = amax(&Sweep::new(&p).unwrap().next().unwrap().unwrap());
+        assert!(rest < 0.2 * want, "{sets:?}: from rest {rest} vs {want}");
+    }
+}
+
 fn bin() -> std::process::Command {
     std::process::Command::new(env!("CARGO_BIN_EXE_blade-couple"))
 }
@@ -487,10 +570,6 @@ fn cli_refuses_bad_ring_input_with_exit_2_naming_the_field() {
             &["lr", "2 to 1000"],
         ),
         (&["--set", "law=jenkins", "--set", "kt=0"], &["kt", "> 0"]),
-        (
-            &["--set", "model=ring", "--set", "start=steady"],
-            &["start", "steady", "rings"],
-        ),
         (
             &["--set", "model=ring", "--set", "reduction=half"],
             &["reduction", "cyclic", "full"],

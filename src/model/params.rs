@@ -375,7 +375,7 @@ const PARAMS: &[Param] = &[
     Param { key: "direction", unit: "", default: Some("up"), help: "sweep direction",
         field: Field::Choice { words: &["up", "down"], get: |p| p.direction.name(),
             set: |p, w| p.direction = if w == "up" { Direction::Up } else { Direction::Down } } },
-    Param { key: "start", unit: "", default: Some("rest"), help: "how a sweep starts: from rest, or steady: on the periodic steady state at f_start (harmonic balance; not for rings or jenkins), without start-up ripple",
+    Param { key: "start", unit: "", default: Some("rest"), help: "how a sweep starts: from rest, or steady: on the periodic steady state at f_start (harmonic balance; every model and law), without start-up ripple",
         field: Field::Choice { words: &["rest", "steady"], get: |p| if p.start_steady { "steady" } else { "rest" },
             set: |p, w| p.start_steady = w == "steady" } },
     Param { key: "duration", unit: "s", default: Some("1"), help: "length of a time-history run", field: real!(pos(1e5), duration_s) },

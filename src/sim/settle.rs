@@ -1,5 +1,4 @@
-//! What a stepped-sine hold reports and when it counts as settled: shared by the fixed-size
-//! and the dynamically sized steady states.
+//! What a stepped-sine hold reports and when it counts as settled.
 
 use super::period::PeriodPoint;
 

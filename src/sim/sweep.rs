@@ -24,15 +24,17 @@ struct Core<L: Layout> {
     tracker: PeriodTracker<L>,
 }
 
-/// A sweep core started from displacements `y0` and velocities `v0` (empty: from rest).
-fn core_from<L: Layout>(sys: &System, h: f64, chirp: Chirp, y0: &[f64], v0: &[f64]) -> Core<L> {
+/// A sweep core started from displacements `y0` [m], velocities `v0` [m/s] and contact
+/// forces `g0` [N] (empty: from rest).
+fn core_from<L: Layout>(sys: &System, h: f64, chirp: Chirp, start: &Start) -> Core<L> {
+    let (y0, v0, g0) = start;
     let integrator = if y0.is_empty() {
         Integrator::new(sys, h, chirp)
     } else {
         let layout = L::of(sys).expect("a system of this layout");
         let s = State::from_slices(&layout, y0, v0);
         let may_stick = layout.at_rest(v0);
-        Integrator::from_state(sys, h, chirp, s, may_stick.as_ref(), &[])
+        Integrator::from_state(sys, h, chirp, s, may_stick.as_ref(), g0)
     };
     Core {
         tracker: PeriodTracker::new(&integrator.dynamics().layout),
@@ -40,23 +42,18 @@ fn core_from<L: Layout>(sys: &System, h: f64, chirp: Chirp, y0: &[f64], v0: &[f6
     }
 }
 
-/// The state (y, ẏ) at t = 0 of the periodic steady state at f_start, by harmonic balance.
-fn steady_start(p: &Params) -> Result<(Vec<f64>, Vec<f64>), ParamError> {
+/// Where a sweep starts: displacements [m], velocities [m/s] and contact forces [N] of every
+/// body and contact (all empty: from rest).
+type Start = (Vec<f64>, Vec<f64>, Vec<f64>);
+
+/// The state at t = 0 of the periodic steady state at f_start, by harmonic balance: every
+/// body's displacement and velocity, and each contact's force (a Jenkins spring's state).
+fn steady_start(p: &Params) -> Result<Start, ParamError> {
     let refuse = |why: String| ParamError::BadValue {
         key: "start".into(),
         value: "steady".into(),
         allowed: format!("{why}; use start = rest"),
     };
-    if p.model == crate::model::Model::Ring || p.law == crate::model::Law::Jenkins {
-        return Err(refuse(format!(
-            "the run-time sized integrator of {} starts from rest only",
-            if p.model == crate::model::Model::Ring {
-                "rings"
-            } else {
-                "the jenkins law"
-            }
-        )));
-    }
     let mut q = p.clone();
     q.f_end_hz = q.f_start_hz;
     let settings = HbSettings {
@@ -64,14 +61,12 @@ fn steady_start(p: &Params) -> Result<(Vec<f64>, Vec<f64>), ParamError> {
         ..HbSettings::of(p)
     };
     let mut hb = Hb::new(&q, settings)?;
-    let balance = hb.balance().expect("a couple").clone();
     let x = match hb.next() {
         Some(Ok(pt)) => pt.coefficients,
         Some(Err(e)) => return Err(refuse(format!("no steady state at f_start: {e}"))),
         None => return Err(refuse("no steady state at f_start".into())),
     };
-    let (y0, v0) = balance.state_at_zero(&x, TAU * p.f_start_hz);
-    Ok((y0, v0))
+    Ok(hb.state_at_zero(&x, p.f_start_hz))
 }
 
 impl<L: Layout> Core<L> {
@@ -133,13 +128,13 @@ impl Sweep {
             alpha_rad_s2: alpha,
             t0_s: 0.0,
         };
-        let (y0, v0) = if p.start_steady {
+        let start = if p.start_steady {
             steady_start(p)?
         } else {
-            (Vec::new(), Vec::new())
+            Start::default()
         };
         Ok(Sweep {
-            core: build_by_shape!(system, core_from(&system, p.dt_s, chirp, &y0, &v0)),
+            core: build_by_shape!(system, core_from(&system, p.dt_s, chirp, &start)),
             total_steps,
             steps_done: 0,
             failed: false,

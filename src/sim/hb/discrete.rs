@@ -70,6 +70,28 @@ impl Discretised {
         }
     }
 
+    /// The state at τ = 0 of the solution `x` at Ω, every body in system order: displacements
+    /// [m], velocities [m/s], and each contact's friction force [N] (the Jenkins springs'
+    /// state; zero under the other laws), to start a time integration on the solution.
+    pub fn state_at_zero(&self, x: &[f64], omega: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        match self {
+            Discretised::Couple { balance, system } => {
+                let (y0, v0) = balance.state_at_zero(x, omega);
+                let g0 = if balance.is_jenkins() {
+                    let e = balance.evaluate(x, omega);
+                    e.force_n.iter().map(|g| g[0]).collect()
+                } else {
+                    vec![0.0; system.contacts.len()]
+                };
+                (y0, v0, g0)
+            }
+            Discretised::Ring(r) => {
+                let (y0, v0) = r.state_at_zero(x, omega);
+                (y0, v0, r.contact_forces_at_zero(x))
+            }
+        }
+    }
+
     /// Whether unknown `i` is a force [N] rather than a displacement [m].
     pub fn is_force(&self, i: usize) -> bool {
         match self {
@@ -200,7 +222,7 @@ fn describe_couple(
         // integrator where contacts stick.
         if b.is_jenkins() {
             // The Jenkins springs' state at τ = 0 is each contact's force on sample 0; the
-            // run-time sized integrator carries it.
+            // integrator carries it.
             let (y0, v0) = b.state_at_zero(x, omega);
             let g0: Vec<f64> = force_n.iter().map(|g| g[0]).collect();
             stability::wide_largest_multiplier(system, &y0, &v0, &g0, omega, dt_s)

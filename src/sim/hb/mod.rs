@@ -298,6 +298,13 @@ impl Hb {
         Some(self.point(&s))
     }
 
+    /// The state at τ = 0 of the solution with coefficients `x` at `f_hz`, every body in
+    /// system order: displacements [m], velocities [m/s], and each contact's friction force [N]
+    /// (the Jenkins springs' state), to start a time integration on it.
+    pub fn state_at_zero(&self, x: &[f64], f_hz: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        self.disc.state_at_zero(x, TAU * f_hz)
+    }
+
     /// The couple's discretised balance (for checks and the energy audit); `None` on a ring.
     pub fn balance(&self) -> Option<&Balance> {
         match &self.disc {

@@ -111,8 +111,8 @@ fn monodromy<L: Layout>(
 
 /// The largest Floquet multiplier modulus of a periodic solution of any system (a ring, a
 /// Jenkins couple), from its state at τ = 0 (`y0` [m], `v0` [m/s] of every body,
-/// `jenkins_force_n` [N] of every contact) at Ω, by finite differences of the run-time sized
-/// integrator over one period: on a ring the whole ring's stability, localised losses of the
+/// `jenkins_force_n` [N] of every contact) at Ω, by finite differences of the
+/// integrator on vectors over one period: on a ring the whole ring's stability, localised losses of the
 /// travelling wave included.
 ///
 /// The state is (y, ẏ) and, for every Jenkins contact stuck at τ = 0, its slider position w
