@@ -1,9 +1,9 @@
 //! Engine throughput in RK4 steps per second on the reference workload of
 //! ../shared/bench/README.md (2-DOF, modified Coulomb vr = 2 m/s, 111.5 → 113.5 Hz at
 //! 0.25 rad/s², dt = 1e-4 s: 502 655 steps) and its friction-element variant, plus the same
-//! sweeps with true-stick Coulomb friction (event handling); and rings of 24 and 120 blades on
-//! the dynamically sized path in blade-steps per second (RK4 steps × blades), against the
-//! couple's on the same short sweep.
+//! sweeps with true-stick Coulomb friction (event handling) and a Jenkins couple; and rings of
+//! 24 and 120 blades (the same integrator on vectors) in blade-steps per second (RK4 steps ×
+//! blades), against the couple's on the same short sweep.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
@@ -44,6 +44,10 @@ fn sweeps(c: &mut Criterion) {
         (
             "element_coulomb_stick",
             workload(&[("model", "element"), ("law", "coulomb"), ("ratio", "0.8")]),
+        ),
+        (
+            "direct_jenkins_kt2000",
+            workload(&[("law", "jenkins"), ("kt", "2000"), ("ratio", "0.7")]),
         ),
     ];
     let mut g = c.benchmark_group("sweep_rk4_steps");

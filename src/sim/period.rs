@@ -78,6 +78,20 @@ fn refine_peak(peak: &mut f64, a: f64, b: f64, c: f64) {
     }
 }
 
+/// Takes the sample `q` into `peak`, refined by the parabola through the two samples before
+/// it (`before`, `last`) when `refine`; shifts `q` into them when `keep`.
+#[inline(always)]
+fn track_peak(peak: &mut f64, before: &mut f64, last: &mut f64, q: f64, keep: bool, refine: bool) {
+    *peak = peak.max(q);
+    if refine {
+        refine_peak(peak, *before, *last, q);
+    }
+    if keep {
+        *before = *last;
+        *last = q;
+    }
+}
+
 impl<L: Layout> PeriodTracker<L> {
     /// An empty tracker of the bodies and contacts of `layout` taking the raw sample maxima.
     pub fn new(layout: &L) -> Self {
@@ -142,33 +156,25 @@ impl<L: Layout> PeriodTracker<L> {
             self.start_period(theta, t);
         }
         self.t_last = t;
-        let refine = self.refine && self.samples >= 2;
+        let (keep, refine) = (self.refine, self.refine && self.samples >= 2);
+        let [y1, y0] = &mut self.prev_y;
         for i in 0..dynamics.bodies() {
             let y = state.y[i];
             self.c[i] += y * cos_sin.0;
             self.s[i] += y * cos_sin.1;
-            let q = y.abs();
-            self.peak_y[i] = self.peak_y[i].max(q);
-            if refine {
-                let (a, b) = (self.prev_y[1][i], self.prev_y[0][i]);
-                refine_peak(&mut self.peak_y[i], a, b, q);
-            }
-            if self.refine {
-                self.prev_y[1][i] = self.prev_y[0][i];
-                self.prev_y[0][i] = q;
-            }
+            track_peak(
+                &mut self.peak_y[i],
+                &mut y1[i],
+                &mut y0[i],
+                y.abs(),
+                keep,
+                refine,
+            );
         }
+        let [u1, u0] = &mut self.prev_u;
         for c in 0..dynamics.contacts() {
             let q = dynamics.relative_displacement(state, c).abs();
-            self.peak_u[c] = self.peak_u[c].max(q);
-            if refine {
-                let (a, b) = (self.prev_u[1][c], self.prev_u[0][c]);
-                refine_peak(&mut self.peak_u[c], a, b, q);
-            }
-            if self.refine {
-                self.prev_u[1][c] = self.prev_u[0][c];
-                self.prev_u[0][c] = q;
-            }
+            track_peak(&mut self.peak_u[c], &mut u1[c], &mut u0[c], q, keep, refine);
         }
         if self.refine {
             self.samples += 1;
