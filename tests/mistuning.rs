@@ -114,9 +114,16 @@ fn direct_peak(p: &Params, deltas: &[f64]) -> (f64, f64) {
 
 #[test]
 fn without_mistuning_every_sample_is_the_tuned_wheel_af_1_and_ipr_1_over_n() {
+    // The element ring too: its friction elements are bodies but not blades, so neither the
+    // peak nor the IPR may take them.
     for sets in [
         vec![("mistuning", "0")],
         vec![("mistuning", "0"), ("ft", "0")],
+        vec![
+            ("mistuning", "0"),
+            ("coupling", "element"),
+            ("samples", "128"),
+        ],
     ] {
         let s = spec(&sets, 3);
         let tuned = tuned_peak(&s).unwrap();

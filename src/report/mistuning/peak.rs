@@ -374,17 +374,22 @@ fn frictional_peak(p: &Params) -> Result<WheelPeak, RunError> {
         Ok(c) => c,
         Err(_) => hb.collect::<Result<_, _>>()?,
     };
+    // The blades are the ring's first bodies; an element ring's friction elements follow them
+    // and are no blade's amplitude.
+    let blades = p.ring_blades() as usize;
+    let amp = |pt: &HbPoint| -> Vec<f64> { pt.point.amp_m[..blades].to_vec() };
     let fs: Vec<f64> = curve.iter().map(|c| c.point.f_hz).collect();
-    let env: Vec<f64> = curve.iter().map(|c| envelope(&c.point.amp_m).0).collect();
+    let env: Vec<f64> = curve.iter().map(|c| envelope(&amp(c)).0).collect();
     let mut best: Option<WheelPeak> = None;
     let mut consider = |pt: &HbPoint| {
-        let (a, blade) = envelope(&pt.point.amp_m);
+        let amplitudes_m = amp(pt);
+        let (a, blade) = envelope(&amplitudes_m);
         if best.as_ref().is_none_or(|b| a > b.peak_m) {
             best = Some(WheelPeak {
                 peak_m: a,
                 f_hz: pt.point.f_hz,
                 blade,
-                amplitudes_m: pt.point.amp_m.clone(),
+                amplitudes_m,
             });
         }
     };
@@ -408,7 +413,7 @@ fn frictional_peak(p: &Params) -> Result<WheelPeak, RunError> {
             let Some(pt) = solver.solve_point(&guess, f) else {
                 return f64::NAN;
             };
-            let a = envelope(&pt.point.amp_m).0;
+            let a = envelope(&amp(&pt)).0;
             if found.as_ref().is_none_or(|(b, _)| a > *b) {
                 found = Some((a, pt));
             }
