@@ -152,28 +152,44 @@ fn map_hb_gives_the_steady_peak_and_shards_merge_to_it() {
     assert_eq!(o.status.code(), Some(2));
 }
 
+/// `start = steady` under the Jenkins law (refused until the one integrator could start a
+/// Jenkins contact on its spring force): the sweep's first period has the harmonic balance's
+/// amplitude at f_start, where a sweep from rest starts near zero.
 #[test]
-fn a_steady_start_where_harmonic_balance_cannot_solve_is_bad_input() {
+fn a_jenkins_sweep_starts_on_the_steady_state_from_the_command_line() {
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("s.csv");
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_blade-couple"))
-        .args([
-            "run",
-            "--set",
-            "law=jenkins",
-            "--set",
-            "start=steady",
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
+    let run = |extra: &[&str], name: &str| -> Vec<f64> {
+        let out = dir.path().join(name);
+        let mut args = vec!["run", "--set", "law=jenkins", "--set", "kt=2000"];
+        args.extend_from_slice(&["--set", "ratio=0.7", "--set", "f_start=112.2"]);
+        args.extend_from_slice(extra);
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_blade-couple"))
+            .args(&args)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let text = std::fs::read_to_string(&out).unwrap();
+        let mut lines = text.lines();
+        let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let col = head.iter().position(|h| *h == "a1_m").unwrap();
+        lines
+            .map(|l| l.split(',').nth(col).unwrap().parse().unwrap())
+            .collect()
+    };
+    let hb = run(&["--mode", "hb", "--set", "f_end=112.2"], "hb.csv")[0];
+    let steady = run(&["--set", "start=steady", "--set", "f_end=112.4"], "s.csv");
+    let rest = run(&["--set", "f_end=112.4"], "r.csv");
     assert!(
-        err.contains("`start`") && err.contains("jenkins") && err.contains("start = rest"),
-        "{err}"
+        (steady[0] - hb).abs() < 1e-3 * hb,
+        "{} vs HB {hb}",
+        steady[0]
     );
-    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-    assert!(!out.exists());
+    assert!(rest[0] < 0.2 * hb, "from rest {} vs {hb}", rest[0]);
 }

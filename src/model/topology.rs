@@ -12,6 +12,7 @@
 //! Blade 1 is forced by F0 cos θ and blade 2 by F0 cos(θ − 2π·ls/lr) (eq. 5); on a ring blade
 //! j + 1 by F0 cos(θ − 2π·eo·j/N).
 
+use super::friction::Law;
 use super::params::{Coupling as GapFriction, Model, Params};
 use super::system::{Body, Contact, Coupling, Forcing, System};
 
@@ -118,6 +119,36 @@ fn ring(p: &Params) -> System {
     }
 }
 
+/// Whether the parameter `key` means something for the model and law of `p`: the panel, the
+/// curve labels and the read-outs show exactly these. A blade's second mass is a couple's (a
+/// ring's blades are all m1, k1, b1); one friction force `ft` where each gap has one contact,
+/// `ft1` and `ft2` and the element's `m3`, `k3` where a friction element sits between the
+/// blades; the wheel's keys on a ring; `kt` under the Jenkins law; `vr` under the laws it
+/// shapes.
+pub fn applies(p: &Params, key: &str) -> bool {
+    let ring = p.model == Model::Ring;
+    let element = match p.model {
+        Model::Direct => false,
+        Model::Element => true,
+        Model::Ring => p.coupling == GapFriction::Element,
+    };
+    match key {
+        "m2" | "k2" | "b2" => !ring,
+        "ft" => !element,
+        "ft1" | "ft2" | "m3" | "k3" => element,
+        "blades" | "eo" | "coupling" | "kc" | "mistuning" | "seed" | "deltas" | "reduction" => ring,
+        "kt" => p.law == Law::Jenkins,
+        "vr" => matches!(p.law, Law::Modified | Law::Atan | Law::Tanh),
+        _ => true,
+    }
+}
+
+/// Whether `key` is derived from other keys for the model of `p` rather than set (a ring's
+/// delay ratio is eo/N): shown, but never the key that tells two runs apart.
+pub fn derived(p: &Params, key: &str) -> bool {
+    key == "ratio" && p.model == Model::Ring
+}
+
 fn contact(a: usize, b: usize, ft_n: f64) -> Contact {
     Contact { a, b, ft_n }
 }
@@ -125,6 +156,43 @@ fn contact(a: usize, b: usize, ft_n: f64) -> Contact {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn keys(sets: &[(&str, &str)]) -> Vec<&'static str> {
+        let mut p = Params::default();
+        for (k, v) in sets {
+            p.set(k, v).unwrap();
+        }
+        crate::model::params::SPECS
+            .iter()
+            .map(|s| s.key)
+            .filter(|k| applies(&p, k))
+            .collect()
+    }
+
+    #[test]
+    fn each_model_and_law_has_its_own_keys() {
+        let shroud_ring = keys(&[("model", "ring")]);
+        for k in ["ft", "blades", "eo", "kc", "reduction"] {
+            assert!(shroud_ring.contains(&k), "shroud ring lacks {k}");
+        }
+        for k in ["ft1", "ft2", "m3", "k3", "m2", "kt"] {
+            assert!(!shroud_ring.contains(&k), "shroud ring lists {k}");
+        }
+        let element_ring = keys(&[("model", "ring"), ("coupling", "element")]);
+        for k in ["ft1", "ft2", "m3", "k3"] {
+            assert!(element_ring.contains(&k), "element ring lacks {k}");
+        }
+        assert!(!element_ring.contains(&"ft"));
+        let jenkins_couple = keys(&[("law", "jenkins")]);
+        assert!(jenkins_couple.contains(&"kt"), "a Jenkins couple has kt");
+        for k in ["reduction", "blades", "m3", "ft1", "vr"] {
+            assert!(!jenkins_couple.contains(&k), "a couple lists {k}");
+        }
+        let element = keys(&[("model", "element"), ("law", "tanh")]);
+        for k in ["m2", "ft1", "ft2", "m3", "k3", "vr"] {
+            assert!(element.contains(&k), "element couple lacks {k}");
+        }
+    }
 
     #[test]
     fn element_gets_the_reactions_of_both_contacts() {

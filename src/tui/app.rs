@@ -231,7 +231,7 @@ impl App {
 
     /// The rows of the parameter panel.
     pub fn visible(&self) -> Vec<&'static Spec> {
-        visible_specs(self.params.model)
+        visible_specs(&self.params)
     }
 
     /// The selected row's spec.

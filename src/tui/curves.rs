@@ -3,7 +3,8 @@
 
 use std::collections::VecDeque;
 
-use crate::model::params::{Model, Params, SPECS};
+use crate::model::params::{Params, SPECS};
+use crate::model::topology;
 use crate::preset::Preset;
 use crate::sim::PeriodPoint;
 
@@ -89,18 +90,11 @@ impl Curve {
 pub fn curve_labels(params: &[&Params]) -> Vec<String> {
     let mut keys: Vec<&str> = Vec::new();
     for s in SPECS.iter().filter(|s| !HIDDEN_KEYS.contains(&s.key)) {
-        // ft is ft1 for direct contact; show it once.
-        if s.key == "ft1" && params.iter().all(|p| p.model == Model::Direct) {
-            continue;
-        }
-        if s.key == "ft" && params.iter().any(|p| p.model == Model::Element) {
-            continue;
-        }
-        // On a ring the ratio is eo/blades: name those.
-        if s.key == "ratio" && params.iter().all(|p| p.model == Model::Ring) {
-            continue;
-        }
-        if matches!(s.key, "ft2" | "m3" | "k3") && params.iter().all(|p| p.model == Model::Direct) {
+        // Only keys that mean something for some curve, and that are set rather than derived
+        // (a ring's ratio is eo/N: name those).
+        if !params.iter().any(|p| topology::applies(p, s.key))
+            || params.iter().all(|p| topology::derived(p, s.key))
+        {
             continue;
         }
         let first = params.first().and_then(|p| p.get(s.key));

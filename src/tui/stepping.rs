@@ -1,7 +1,8 @@
 //! The parameter panel's rows: which keys it lists, how a value steps (fine, coarse, through
 //! a choice), and how a number is printed.
 
-use crate::model::params::{Kind, Model, Params, SPECS, Spec};
+use crate::model::params::{Kind, Params, SPECS, Spec};
+use crate::model::topology;
 
 /// Keys never shown: run modes other than the sweep, and the blade counts / disk speed (the
 /// panel sets the delay through `ratio`).
@@ -16,26 +17,15 @@ pub(super) const HIDDEN_KEYS: &[&str] = &[
     "rpm",
 ];
 
-/// The parameter keys the panel lists for `model`, in [`SPECS`] order. Direct contact has one
-/// friction force `ft`; the element has one per contact and its own mass and spring.
-pub fn visible_specs(model: Model) -> Vec<&'static Spec> {
+/// The parameter keys the panel lists for the model and law of `params`, in [`SPECS`] order:
+/// those that apply to it ([`topology::applies`]), less the run-mode keys and the ring's list
+/// of blade deviations (set in a preset, not stepped).
+pub fn visible_specs(params: &Params) -> Vec<&'static Spec> {
     SPECS
         .iter()
-        .filter(|s| !HIDDEN_KEYS.contains(&s.key))
-        .filter(|s| match model {
-            Model::Direct => !matches!(s.key, "m3" | "k3" | "ft1" | "ft2") && !ring_key(s.key),
-            Model::Element => s.key != "ft" && !ring_key(s.key),
-            Model::Ring => !matches!(s.key, "m2" | "k2" | "b2" | "ft" | "deltas"),
-        })
+        .filter(|s| !HIDDEN_KEYS.contains(&s.key) && s.key != "deltas")
+        .filter(|s| topology::applies(params, s.key))
         .collect()
-}
-
-/// Keys only a ring (or the Jenkins law) reads, hidden from the couples' panel.
-fn ring_key(key: &str) -> bool {
-    matches!(
-        key,
-        "blades" | "eo" | "coupling" | "kc" | "kt" | "mistuning" | "seed" | "deltas"
-    )
 }
 
 /// How a number steps: by fixed amounts (fine, coarse) to their multiples, or on round values
@@ -190,9 +180,13 @@ mod tests {
 
     #[test]
     fn panel_shows_element_keys_only_for_the_element() {
-        let keys = |m| visible_specs(m).iter().map(|s| s.key).collect::<Vec<_>>();
-        let d = keys(Model::Direct);
-        let e = keys(Model::Element);
+        let keys = |m: &str| {
+            let mut p = Params::default();
+            p.set("model", m).unwrap();
+            visible_specs(&p).iter().map(|s| s.key).collect::<Vec<_>>()
+        };
+        let d = keys("direct");
+        let e = keys("element");
         for k in ["m3", "k3", "ft1", "ft2"] {
             assert!(!d.contains(&k) && e.contains(&k), "{k}");
         }
@@ -233,11 +227,22 @@ mod tests {
             Some("element")
         );
         assert_eq!(stepped(&p, spec("seed"), 1, false).as_deref(), Some("2"));
-        // Every ring key has its row.
-        let rows: Vec<&str> = visible_specs(Model::Ring).iter().map(|s| s.key).collect();
-        for k in ["blades", "eo", "coupling", "kc", "kt", "mistuning", "seed"] {
-            assert!(rows.contains(&k), "{k}");
+        // Every ring key has its row, and kt its row under the Jenkins law.
+        let rows = |p: &Params| visible_specs(p).iter().map(|s| s.key).collect::<Vec<_>>();
+        for k in [
+            "blades",
+            "eo",
+            "coupling",
+            "kc",
+            "mistuning",
+            "seed",
+            "reduction",
+        ] {
+            assert!(rows(&p).contains(&k), "{k}");
         }
+        assert!(!rows(&p).contains(&"kt"));
+        p.set("law", "jenkins").unwrap();
+        assert!(rows(&p).contains(&"kt"));
     }
 
     #[test]
