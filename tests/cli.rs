@@ -287,16 +287,16 @@ fn an_own_preset_needs_only_base_and_vary() {
     assert_eq!(p.members[0].params, blade_couple::model::Params::default());
 }
 
-/// The README's minimal preset file works, and its errors read as the README says.
+/// docs/CLI.md's minimal preset file works, and its errors read as docs/CLI.md says.
 #[test]
-fn the_readme_minimal_preset_runs_and_its_errors_name_line_and_field() {
-    let readme =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
-    let start = readme
+fn the_manuals_minimal_preset_runs_and_its_errors_name_line_and_field() {
+    let manual =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/CLI.md")).unwrap();
+    let start = manual
         .find("```toml\n# my_blades.toml")
-        .expect("README shows my_blades.toml")
+        .expect("docs/CLI.md shows my_blades.toml")
         + 8;
-    let text = &readme[start..start + readme[start..].find("```").unwrap()];
+    let text = &manual[start..start + manual[start..].find("```").unwrap()];
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("my_blades.toml");
     let load = |t: &str| {

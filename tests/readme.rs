@@ -1,15 +1,15 @@
-//! The README stays true: it lists every parameter key with its unit and default, and every
-//! embedded preset.
+//! The manuals stay true: docs/CLI.md lists every parameter key with its unit and default, and
+//! every embedded preset.
 
 use blade_couple::model::Params;
 use blade_couple::model::params::SPECS;
 use blade_couple::preset::EMBEDDED;
 
-fn readme() -> String {
-    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap()
+fn cli_manual() -> String {
+    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/CLI.md")).unwrap()
 }
 
-/// The README row of a key: `| `key` | unit | default | help |`.
+/// The docs/CLI.md row of a key: `| `key` | unit | default | help |`.
 fn row(key: &str) -> String {
     let s = SPECS.iter().find(|s| s.key == key).unwrap();
     let unit = if s.unit.is_empty() { "–" } else { s.unit };
@@ -18,8 +18,8 @@ fn row(key: &str) -> String {
 }
 
 #[test]
-fn readme_lists_every_parameter_key_with_unit_and_default() {
-    let text = readme();
+fn cli_manual_lists_every_parameter_key_with_unit_and_default() {
+    let text = cli_manual();
     let missing: Vec<String> = SPECS
         .iter()
         .map(|s| row(s.key))
@@ -27,18 +27,18 @@ fn readme_lists_every_parameter_key_with_unit_and_default() {
         .collect();
     assert!(
         missing.is_empty(),
-        "README lacks these rows:\n{}",
+        "docs/CLI.md lacks these rows:\n{}",
         missing.join("\n")
     );
 }
 
 #[test]
-fn readme_lists_every_preset() {
-    let text = readme();
+fn cli_manual_lists_every_preset() {
+    let text = cli_manual();
     for (name, _) in EMBEDDED {
         assert!(
             text.contains(&format!("`{name}`")),
-            "README does not name preset {name}"
+            "docs/CLI.md does not name preset {name}"
         );
     }
 }
