@@ -238,7 +238,7 @@ fn jenkins_with_a_slider_that_never_sticks_is_the_frictionless_ring() {
     }
 }
 
-/// RK4's numerical dissipation bound (README): N·(ωh)⁶/72 of the stored energy, twice.
+/// RK4's numerical dissipation bound (docs/PHYSICS.md, Energy audit): N·(ωh)⁶/72 of the stored energy, twice.
 fn audit_tolerance_j(p: &Params, omega_max: f64, max_stored_j: f64) -> f64 {
     let steps = p.duration_s / p.dt_s;
     2.0 * steps * (omega_max * p.dt_s).powi(6) / 72.0 * max_stored_j + 1e-12

@@ -532,8 +532,8 @@ fn a_rigid_coulomb_ring_judged_stable_returns_to_its_travelling_wave() {
         incs[1199]
     );
     // Alike within 0.2 %: where every gap of the ring sticks at once, the force circulating
-    // round the loop is statically indeterminate and the integrator's choice (README, Why
-    // jenkins) need not keep the wave's symmetry exactly (0.09 % here).
+    // round the loop is statically indeterminate and the integrator's choice (docs/PHYSICS.md,
+    // Why jenkins) need not keep the wave's symmetry exactly (0.09 % here).
     assert!(spread < 2e-3, "the blades stay alike: spread {spread:e}");
 }
 
