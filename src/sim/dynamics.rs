@@ -76,6 +76,8 @@ pub trait Layout: Clone + Debug + Send + Sync + 'static {
     type Bodies: Slots;
     /// The contacts' slots.
     type Contacts: Slots;
+    /// Whether the sizes are known at compile time (the arrays live in registers).
+    const FIXED: bool = false;
     /// The layout of `system`, if it fits this one.
     fn of(system: &System) -> Option<Self>;
     /// The bodies.
@@ -120,6 +122,7 @@ fn fits(system: &System, bodies: usize, ends: &[(usize, usize)]) -> bool {
 pub struct Pair;
 
 impl Layout for Pair {
+    const FIXED: bool = true;
     type Bodies = Const<2>;
     type Contacts = Const<1>;
     fn of(system: &System) -> Option<Self> {
@@ -144,6 +147,7 @@ impl Layout for Pair {
 pub struct Star;
 
 impl Layout for Star {
+    const FIXED: bool = true;
     type Bodies = Const<3>;
     type Contacts = Const<2>;
     fn of(system: &System) -> Option<Self> {
@@ -408,10 +412,12 @@ impl<L: Layout> Debug for Groups<L> {
     }
 }
 
-/// The root (smallest body) of each of `n` bodies' component when the contacts in `joined`
-/// join them.
-pub fn components(n: usize, ends: &[(usize, usize)], joined: &[bool]) -> Vec<usize> {
-    let mut parent: Vec<usize> = (0..n).collect();
+/// The root (smallest body) of each body's component when the contacts in `joined` join them.
+pub fn components<L: Layout>(layout: &L, joined: &[bool]) -> BodyBuf<L, usize> {
+    let mut parent = layout.bodies().buf(0usize);
+    for (i, p) in parent.as_mut().iter_mut().enumerate() {
+        *p = i;
+    }
     fn find(p: &mut [usize], mut i: usize) -> usize {
         while p[i] != i {
             p[i] = p[p[i]];
@@ -419,16 +425,21 @@ pub fn components(n: usize, ends: &[(usize, usize)], joined: &[bool]) -> Vec<usi
         }
         i
     }
-    for (c, &(a, b)) in ends.iter().enumerate() {
+    for (c, &(a, b)) in layout.ends().iter().enumerate() {
         if joined[c] {
-            let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
+            let p = parent.as_mut();
+            let (ra, rb) = (find(p, a), find(p, b));
             if ra != rb {
                 // The smaller index is the root, so roots are the groups' first bodies.
-                parent[ra.max(rb)] = ra.min(rb);
+                p[ra.max(rb)] = ra.min(rb);
             }
         }
     }
-    (0..n).map(|i| find(&mut parent, i)).collect()
+    for i in 0..layout.bodies().count() {
+        let r = find(parent.as_mut(), i);
+        parent[i] = r;
+    }
+    parent
 }
 
 impl<L: Layout> Groups<L> {
@@ -462,9 +473,9 @@ impl<L: Layout> Groups<L> {
         if !stuck.iter().any(|&s| s) {
             return g;
         }
-        let root = components(n, ends, stuck);
+        let root = components(layout, stuck);
         let mut size = vec![0usize; n];
-        for &r in &root {
+        for &r in root.as_ref() {
             size[r] += 1;
         }
         let mut index = vec![FREE; n];
@@ -883,19 +894,30 @@ impl<L: Layout> Dynamics<L> {
         out: &mut Eval<L>,
     ) {
         let n = self.bodies();
+        // The bodies' forces: in registers where the sizes are fixed, in the reused buffer
+        // where they are not.
+        let mut local;
+        let force: &mut BodyBuf<L> = if L::FIXED {
+            local = self.layout.bodies().buf(0.0);
+            &mut local
+        } else {
+            &mut out.force
+        };
         let mut p_visc = 0.0;
-        for i in 0..n {
-            out.force[i] = f[i] - self.damping[i] * s.v[i] - self.stiffness[i] * s.y[i];
-            p_visc += self.damping[i] * s.v[i] * s.v[i];
+        {
+            let (f, y, v) = (&f.as_ref()[..n], &s.y.as_ref()[..n], &s.v.as_ref()[..n]);
+            let (damping, stiffness) = (&self.damping.as_ref()[..n], &self.stiffness.as_ref()[..n]);
+            let force = &mut force.as_mut()[..n];
+            for i in 0..n {
+                force[i] = f[i] - damping[i] * v[i] - stiffness[i] * y[i];
+                p_visc += damping[i] * v[i] * v[i];
+            }
         }
         if !self.couplings.is_empty() {
-            self.coupling_forces(s, &mut out.force, &mut p_visc);
+            self.coupling_forces(s, force, &mut p_visc);
         }
-        let kt = match self.kind {
-            ContactKind::Jenkins(kt) => kt,
-            _ => 0.0,
-        };
-        let mut p_fric = 0.0;
+        // Sums start from their first term (as −0 + x would), not from +0.
+        let mut p_fric = -0.0;
         let ends = self.layout.ends();
         for c in 0..self.contacts() {
             let (a, b) = ends[c];
@@ -907,25 +929,34 @@ impl<L: Layout> Dynamics<L> {
                 }
                 (RIGID, ContactState::Stick) => (0.0, true),
                 (_, ContactState::Slip(d)) => (self.ft[c] * d, true),
-                (_, ContactState::Stick) => (kt * (s.y[a] - s.y[b] - anchor[c]), false),
+                (_, ContactState::Stick) => {
+                    let ContactKind::Jenkins(kt) = self.kind else {
+                        unreachable!("a stuck contact of a Jenkins law")
+                    };
+                    (kt * (s.y[a] - s.y[b] - anchor[c]), false)
+                }
             };
             out.g[c] = g;
-            out.force[a] -= g;
-            out.force[b] += g;
+            force[a] -= g;
+            force[b] += g;
             if dissipates {
                 p_fric += g * v;
             }
         }
-        for i in 0..n {
-            out.acc[i] = out.force[i] * self.inv_mass[i];
+        {
+            let (acc, inv_mass) = (&mut out.acc.as_mut()[..n], &self.inv_mass.as_ref()[..n]);
+            let force = &force.as_ref()[..n];
+            for i in 0..n {
+                acc[i] = force[i] * inv_mass[i];
+            }
         }
         if KIND == RIGID && groups.any() {
             // Stuck rigid contacts have v = 0 and so no power; their forces were 0 above.
-            groups.constrain(self, &mut out.force, &mut out.acc, &mut out.g);
+            groups.constrain(self, force, &mut out.acc, &mut out.g);
         }
-        let mut p_in = 0.0;
-        for i in 0..n {
-            p_in += f[i] * s.v[i];
+        let mut p_in = -0.0;
+        for (fi, vi) in f.as_ref()[..n].iter().zip(&s.v.as_ref()[..n]) {
+            p_in += fi * vi;
         }
         out.p_in = p_in;
         out.p_visc = p_visc;

@@ -91,6 +91,16 @@ struct Scratch<L: Layout> {
     probe: Eval<L>,
 }
 
+impl<L: Layout> Scratch<L> {
+    fn new(layout: &L) -> Self {
+        Scratch {
+            stages: std::array::from_fn(|_| Eval::sized(layout)),
+            states: std::array::from_fn(|_| State::rest(layout)),
+            probe: Eval::sized(layout),
+        }
+    }
+}
+
 impl<L: Layout> Clone for Scratch<L> {
     fn clone(&self) -> Self {
         Scratch {
@@ -163,9 +173,16 @@ fn rk4_into<L: Layout, const KIND: u8, const AUDIT: bool>(
         d.eval_for::<KIND>(x, f, &m.state, &m.anchor, &m.groups, e)
     };
     let axpy = |h: f64, e: &Eval<L>, v: &BodyBuf<L>, x: &mut State<L>| {
+        let (y0, v0, acc, v) = (
+            &s.y.as_ref()[..n],
+            &s.v.as_ref()[..n],
+            &e.acc.as_ref()[..n],
+            &v.as_ref()[..n],
+        );
+        let (y, w) = (&mut x.y.as_mut()[..n], &mut x.v.as_mut()[..n]);
         for i in 0..n {
-            x.y[i] = s.y[i] + h * v[i];
-            x.v[i] = s.v[i] + h * e.acc[i];
+            y[i] = y0[i] + h * v[i];
+            w[i] = v0[i] + h * acc[i];
         }
     };
     let [e1, e2, e3, e4] = &mut sc.stages;
@@ -245,11 +262,7 @@ impl<L: Layout> Integrator<L> {
                 state[c] = ContactState::Slip(1.0);
             }
         }
-        let scratch = Scratch {
-            stages: std::array::from_fn(|_| Eval::sized(&layout)),
-            states: std::array::from_fn(|_| State::rest(&layout)),
-            probe: Eval::sized(&layout),
-        };
+        let scratch = Scratch::new(&layout);
         let mut it = Integrator {
             modes: Modes {
                 state,
@@ -273,7 +286,7 @@ impl<L: Layout> Integrator<L> {
         if it.dynamics.kind == ContactKind::Rigid {
             let f = it.forces_exact(it.time_s());
             let mut s = it.state.clone();
-            let loss = it.decide_modes(&mut s, &f, &vec![true; nc.count()]);
+            let loss = it.decide_modes(&mut s, &f, nc.buf(true).as_ref());
             it.state = s;
             it.work[2] += loss;
         }
@@ -503,30 +516,30 @@ impl<L: Layout> Integrator<L> {
     }
 
     /// Event function values in the current modes: ≥ 0 while they hold.
-    fn event_values(&self, s: &State<L>, f: &BodyBuf<L>) -> Vec<f64> {
+    fn event_values(&self, s: &State<L>, f: &BodyBuf<L>) -> ContactBuf<L> {
         let d = &self.dynamics;
-        let g = if self.modes.groups.any() {
+        // Rigidly stuck contacts exist exactly when groups do; only then are constraint forces
+        // needed. A stuck Jenkins contact's force is its spring's.
+        let e = self.modes.groups.any().then(|| {
             let mut e = self.scratch.probe.clone();
             self.eval_with(s, f, &self.modes, &mut e);
-            e.g.as_ref().to_vec()
-        } else {
-            Vec::new()
-        };
-        (0..d.contacts())
-            .map(|c| {
-                if d.ft[c] == 0.0 || d.kind == ContactKind::Smooth {
-                    return f64::INFINITY;
+            e
+        });
+        let mut out = d.layout.contacts().buf(f64::INFINITY);
+        for c in 0..d.contacts() {
+            if d.ft[c] == 0.0 || d.kind == ContactKind::Smooth {
+                continue;
+            }
+            out[c] = match (self.modes.state[c], d.kind) {
+                (ContactState::Slip(dir), _) => dir * d.relative_velocity(s, c),
+                (ContactState::Stick, ContactKind::Jenkins(kt)) => {
+                    let u = d.relative_displacement(s, c);
+                    d.ft[c] - (kt * (u - self.modes.anchor[c])).abs()
                 }
-                match (self.modes.state[c], d.kind) {
-                    (ContactState::Slip(dir), _) => dir * d.relative_velocity(s, c),
-                    (ContactState::Stick, ContactKind::Jenkins(kt)) => {
-                        let u = d.relative_displacement(s, c);
-                        d.ft[c] - (kt * (u - self.modes.anchor[c])).abs()
-                    }
-                    (ContactState::Stick, _) => d.ft[c] - g[c].abs(),
-                }
-            })
-            .collect()
+                (ContactState::Stick, _) => d.ft[c] - e.as_ref().map_or(0.0, |e| e.g[c]).abs(),
+            };
+        }
+        out
     }
 
     fn min_event(&mut self, s: &State<L>, f: &BodyBuf<L>) -> f64 {
@@ -642,13 +655,14 @@ impl<L: Layout> Integrator<L> {
                 self.work[i] += work[i];
             }
             if self.dynamics.kind == ContactKind::Rigid {
-                let candidates: Vec<bool> = (0..ev.len())
-                    .map(|c| ev[c] < 0.0 || self.modes.state[c] == ContactState::Stick)
-                    .collect();
-                let loss = self.decide_modes(&mut s, &f_event, &candidates);
+                let mut candidates = self.dynamics.layout.contacts().buf(false);
+                for c in 0..self.dynamics.contacts() {
+                    candidates[c] = ev[c] < 0.0 || self.modes.state[c] == ContactState::Stick;
+                }
+                let loss = self.decide_modes(&mut s, &f_event, candidates.as_ref());
                 self.work[2] += loss;
             } else {
-                self.switch_jenkins(&s, &f_event, &ev);
+                self.switch_jenkins(&s, &f_event, ev.as_ref());
             }
             self.state = s;
             t += hi;
@@ -689,13 +703,17 @@ impl<L: Layout> Integrator<L> {
     }
 
     fn set_modes(&mut self, state: ContactBuf<L, ContactState>) {
-        let stuck: Vec<bool> = state
-            .as_ref()
-            .iter()
-            .map(|m| *m == ContactState::Stick)
-            .collect();
-        self.modes.groups = self.dynamics.groups(&stuck);
+        self.modes.groups = self.dynamics.groups(self.stuck(&state).as_ref());
         self.modes.state = state;
+    }
+
+    /// Which contacts `state` has stuck.
+    fn stuck(&self, state: &ContactBuf<L, ContactState>) -> ContactBuf<L, bool> {
+        let mut stuck = self.dynamics.layout.contacts().buf(false);
+        for c in 0..self.dynamics.contacts() {
+            stuck[c] = state[c] == ContactState::Stick;
+        }
+        stuck
     }
 
     /// Rigid contacts: gives the bodies joined by candidate contacts their group's common
@@ -703,13 +721,14 @@ impl<L: Layout> Integrator<L> {
     /// (see the module docs). Returns the kinetic energy removed [J].
     fn decide_modes(&mut self, s: &mut State<L>, f: &BodyBuf<L>, candidates: &[bool]) -> f64 {
         let d = &self.dynamics;
-        let n = d.bodies();
-        let active: Vec<bool> = (0..candidates.len())
-            .map(|c| candidates[c] && d.ft[c] > 0.0)
-            .collect();
+        let (n, nb) = (d.bodies(), d.layout.bodies());
+        let mut active = d.layout.contacts().buf(false);
+        for c in 0..d.contacts() {
+            active[c] = candidates[c] && d.ft[c] > 0.0;
+        }
         let before = d.kinetic_energy(s);
-        let root = components(n, d.layout.ends(), &active);
-        let (mut momentum, mut mass, mut size) = (vec![0.0; n], vec![0.0; n], vec![0usize; n]);
+        let root = components(&d.layout, active.as_ref());
+        let (mut momentum, mut mass, mut size) = (nb.buf(0.0), nb.buf(0.0), nb.buf(0usize));
         for i in 0..n {
             let r = root[i];
             momentum[r] = if size[r] == 0 {
@@ -731,7 +750,7 @@ impl<L: Layout> Integrator<L> {
             }
         }
         let loss = (before - d.kinetic_energy(s)).max(0.0);
-        let modes = self.consistent_modes(s, f, &active);
+        let modes = self.consistent_modes(s, f, active.as_ref());
         self.set_modes(modes);
         loss
     }
@@ -742,15 +761,10 @@ impl<L: Layout> Integrator<L> {
         f: &BodyBuf<L>,
         state: &ContactBuf<L, ContactState>,
     ) -> Eval<L> {
-        let stuck: Vec<bool> = state
-            .as_ref()
-            .iter()
-            .map(|m| *m == ContactState::Stick)
-            .collect();
         let m = Modes {
             state: state.clone(),
             anchor: self.modes.anchor.clone(),
-            groups: self.dynamics.groups(&stuck),
+            groups: self.dynamics.groups(self.stuck(state).as_ref()),
         };
         let mut e = self.scratch.probe.clone();
         self.eval_with(s, f, &m, &mut e);
