@@ -875,16 +875,19 @@ impl<L: Layout> Dynamics<L> {
         out: &mut Eval<L>,
     ) {
         match self.kind {
-            ContactKind::Smooth => self.eval_for::<SMOOTH>(s, f, modes, anchor, groups, out),
-            ContactKind::Rigid => self.eval_for::<RIGID>(s, f, modes, anchor, groups, out),
-            ContactKind::Jenkins(_) => self.eval_for::<JENKINS>(s, f, modes, anchor, groups, out),
+            ContactKind::Smooth => self.eval_for::<SMOOTH, true>(s, f, modes, anchor, groups, out),
+            ContactKind::Rigid => self.eval_for::<RIGID, true>(s, f, modes, anchor, groups, out),
+            ContactKind::Jenkins(_) => {
+                self.eval_for::<JENKINS, true>(s, f, modes, anchor, groups, out)
+            }
         }
     }
 
     /// [`Dynamics::eval`] compiled for one contact kind (`KIND`, the code of
-    /// [`Dynamics::kind`]), so the hot loop carries no law it does not use.
+    /// [`Dynamics::kind`]), so the hot loop carries no law it does not use, and with or without
+    /// the powers (`POWERS`; without them `out`'s powers are left as they were).
     #[inline(always)]
-    pub fn eval_for<const KIND: u8>(
+    pub fn eval_for<const KIND: u8, const POWERS: bool>(
         &self,
         s: &State<L>,
         f: &BodyBuf<L>,
@@ -910,7 +913,9 @@ impl<L: Layout> Dynamics<L> {
             let force = &mut force.as_mut()[..n];
             for i in 0..n {
                 force[i] = f[i] - damping[i] * v[i] - stiffness[i] * y[i];
-                p_visc += damping[i] * v[i] * v[i];
+                if POWERS {
+                    p_visc += damping[i] * v[i] * v[i];
+                }
             }
         }
         if !self.couplings.is_empty() {
@@ -939,7 +944,7 @@ impl<L: Layout> Dynamics<L> {
             out.g[c] = g;
             force[a] -= g;
             force[b] += g;
-            if dissipates {
+            if POWERS && dissipates {
                 p_fric += g * v;
             }
         }
@@ -954,13 +959,15 @@ impl<L: Layout> Dynamics<L> {
             // Stuck rigid contacts have v = 0 and so no power; their forces were 0 above.
             groups.constrain(self, force, &mut out.acc, &mut out.g);
         }
-        let mut p_in = -0.0;
-        for (fi, vi) in f.as_ref()[..n].iter().zip(&s.v.as_ref()[..n]) {
-            p_in += fi * vi;
+        if POWERS {
+            let mut p_in = -0.0;
+            for (fi, vi) in f.as_ref()[..n].iter().zip(&s.v.as_ref()[..n]) {
+                p_in += fi * vi;
+            }
+            out.p_in = p_in;
+            out.p_visc = p_visc;
+            out.p_fric = p_fric;
         }
-        out.p_in = p_in;
-        out.p_visc = p_visc;
-        out.p_fric = p_fric;
     }
 
     /// Adds the forces of the linear couplings to `force` [N] and their viscous power to

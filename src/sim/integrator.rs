@@ -170,7 +170,7 @@ fn rk4_into<L: Layout, const KIND: u8, const AUDIT: bool>(
 ) -> [f64; 3] {
     let n = d.bodies();
     let eval = |x: &State<L>, f: &BodyBuf<L>, e: &mut Eval<L>| {
-        d.eval_for::<KIND>(x, f, &m.state, &m.anchor, &m.groups, e)
+        d.eval_for::<KIND, AUDIT>(x, f, &m.state, &m.anchor, &m.groups, e)
     };
     let axpy = |h: f64, e: &Eval<L>, v: &BodyBuf<L>, x: &mut State<L>| {
         let (y0, v0, acc, v) = (
@@ -219,26 +219,45 @@ fn min_event<L: Layout>(
     s: &State<L>,
     f: &BodyBuf<L>,
 ) -> f64 {
-    if d.kind == ContactKind::Smooth {
+    match d.kind {
+        ContactKind::Smooth => f64::INFINITY,
+        ContactKind::Rigid => min_event_for::<L, RIGID>(d, m, probe, s, f),
+        ContactKind::Jenkins(_) => min_event_for::<L, JENKINS>(d, m, probe, s, f),
+    }
+}
+
+/// [`min_event`] compiled for one contact kind.
+#[inline(always)]
+fn min_event_for<L: Layout, const KIND: u8>(
+    d: &Dynamics<L>,
+    m: &Modes<L>,
+    probe: &mut Eval<L>,
+    s: &State<L>,
+    f: &BodyBuf<L>,
+) -> f64 {
+    if KIND == SMOOTH {
         return f64::INFINITY;
     }
     // Rigidly stuck contacts exist exactly when groups do; only then are constraint forces
     // needed. A stuck Jenkins contact's force is its spring's.
-    if m.groups.any() {
-        d.eval_for::<RIGID>(s, f, &m.state, &m.anchor, &m.groups, probe);
+    if KIND == RIGID && m.groups.any() {
+        d.eval_for::<RIGID, false>(s, f, &m.state, &m.anchor, &m.groups, probe);
     }
     let mut least = f64::INFINITY;
     for c in 0..d.contacts() {
         if d.ft[c] == 0.0 {
             continue;
         }
-        let e = match (m.state[c], d.kind) {
-            (ContactState::Slip(dir), _) => dir * d.relative_velocity(s, c),
-            (ContactState::Stick, ContactKind::Jenkins(kt)) => {
+        let e = match m.state[c] {
+            ContactState::Slip(dir) => dir * d.relative_velocity(s, c),
+            ContactState::Stick if KIND == JENKINS => {
+                let ContactKind::Jenkins(kt) = d.kind else {
+                    unreachable!("a Jenkins law")
+                };
                 let u = d.relative_displacement(s, c);
                 d.ft[c] - (kt * (u - m.anchor[c])).abs()
             }
-            (ContactState::Stick, _) => d.ft[c] - probe.g[c].abs(),
+            ContactState::Stick => d.ft[c] - probe.g[c].abs(),
         };
         least = least.min(e);
     }
@@ -490,7 +509,7 @@ impl<L: Layout> Integrator<L> {
             &mut self.next,
         );
         let ok = KIND == SMOOTH
-            || min_event(
+            || min_event_for::<L, KIND>(
                 d,
                 &self.modes,
                 &mut self.scratch.probe,

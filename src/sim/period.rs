@@ -156,30 +156,33 @@ impl<L: Layout> PeriodTracker<L> {
             self.start_period(theta, t);
         }
         self.t_last = t;
-        let (keep, refine) = (self.refine, self.refine && self.samples >= 2);
+        if self.refine {
+            self.take::<true>(dynamics, state, cos_sin);
+            self.samples += 1;
+        } else {
+            self.take::<false>(dynamics, state, cos_sin);
+        }
+        done
+    }
+
+    /// Takes the sample into the period's sums and peaks, refined between samples (`KEEP`: the
+    /// tracker keeps the two previous samples for it).
+    #[inline(always)]
+    fn take<const KEEP: bool>(&mut self, dynamics: &Dynamics<L>, state: &State<L>, cs: (f64, f64)) {
+        let refine = KEEP && self.samples >= 2;
         let [y1, y0] = &mut self.prev_y;
         for i in 0..dynamics.bodies() {
             let y = state.y[i];
-            self.c[i] += y * cos_sin.0;
-            self.s[i] += y * cos_sin.1;
-            track_peak(
-                &mut self.peak_y[i],
-                &mut y1[i],
-                &mut y0[i],
-                y.abs(),
-                keep,
-                refine,
-            );
+            self.c[i] += y * cs.0;
+            self.s[i] += y * cs.1;
+            let peak = &mut self.peak_y[i];
+            track_peak(peak, &mut y1[i], &mut y0[i], y.abs(), KEEP, refine);
         }
         let [u1, u0] = &mut self.prev_u;
         for c in 0..dynamics.contacts() {
             let q = dynamics.relative_displacement(state, c).abs();
-            track_peak(&mut self.peak_u[c], &mut u1[c], &mut u0[c], q, keep, refine);
+            track_peak(&mut self.peak_u[c], &mut u1[c], &mut u0[c], q, KEEP, refine);
         }
-        if self.refine {
-            self.samples += 1;
-        }
-        done
     }
 
     fn finish(&self, omega_at: &impl Fn(f64) -> f64) -> PeriodPoint {
