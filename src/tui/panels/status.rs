@@ -8,8 +8,8 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
 use crate::model::Direction;
-use crate::model::Law;
 use crate::model::params::{Coupling, Model, Params};
+use crate::model::topology;
 use crate::tui::app::{App, RunState};
 use crate::tui::ring::{Wave, nodal_diameter};
 use crate::tui::stepping::format_number;
@@ -125,8 +125,8 @@ impl<'a> StatusBar<'a> {
                 (p.law.name().to_string(), Style::new()),
                 (delay, Style::new()),
                 (ft, Style::new()),
-                (format!("vr {} m/s", format_number(p.vr_m_s)), Style::new()),
             ];
+            v.extend(law_piece(p).map(|t| (t, Style::new())));
             v.extend(run);
             v
         };
@@ -279,10 +279,7 @@ fn ring_pieces(app: &App, u: bool) -> (Vec<String>, Vec<String>) {
             app.delay_s() * 1e3
         ),
     ];
-    let mut out = vec![match p.law {
-        Law::Jenkins => format!("kt {} N/m", format_number(p.kt_n_m)),
-        _ => format!("vr {} m/s", format_number(p.vr_m_s)),
-    }];
+    let mut out: Vec<String> = law_piece(p).into_iter().collect();
     if p.kc_n_m > 0.0 {
         out.push(format!("kc {} N/m", format_number(p.kc_n_m)));
     }
@@ -308,4 +305,16 @@ fn speed_text(x: f64, u: bool) -> String {
         format!("{x:.2}")
     };
     format!("{v}{times}")
+}
+
+/// The law's own parameter, where it has one: the contact stiffness kt (jenkins) or the
+/// velocity scale vr (modified, atan, tanh).
+fn law_piece(p: &Params) -> Option<String> {
+    if topology::applies(p, "kt") {
+        Some(format!("kt {} N/m", format_number(p.kt_n_m)))
+    } else if topology::applies(p, "vr") {
+        Some(format!("vr {} m/s", format_number(p.vr_m_s)))
+    } else {
+        None
+    }
 }
