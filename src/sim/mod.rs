@@ -7,6 +7,7 @@ pub mod dynamics;
 pub mod hb;
 pub mod history;
 pub mod integrator;
+pub mod layout;
 pub mod period;
 pub mod run;
 pub mod settle;
