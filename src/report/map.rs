@@ -554,15 +554,55 @@ pub fn heatmap_from_csv(bytes: &[u8], title: &str, subtitle: &str) -> Result<Hea
     })
 }
 
-/// Title and subtitle of a map's heat map.
+/// Title and subtitle of a map's heat map: the study that made the numbers (a sweep's swept
+/// peaks, or harmonic balance's steady ones), and the fixed keys that mattered to it (a
+/// harmonic balance has no sweep rate).
 pub fn titles(spec: &MapSpec) -> (String, String) {
+    let (study, mut unused) = match spec.study {
+        StudyKind::Hb => ("Harmonic-balance steady", vec!["accel"]),
+        _ => ("Sweep", vec![]),
+    };
+    unused.extend([spec.x.key.as_str(), spec.y.key.as_str()]);
     (
         format!(
-            "Sweep peak amplitudes over {} x {} ({} model)",
+            "{study} peak amplitudes over {} x {} ({} model)",
             spec.x.key,
             spec.y.key,
             spec.base.model.name()
         ),
-        fixed_params_line(&spec.base, &[spec.x.key.as_str(), spec.y.key.as_str()]),
+        fixed_params_line(&spec.base, &unused),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn titles_name_the_study_and_only_the_keys_it_reads() {
+        let spec = |study| {
+            let x = parse_axis("--x", "ft=0.1:0.3:0.1").unwrap();
+            let y = parse_axis("--y", "ratio=0.5:1:0.5").unwrap();
+            MapSpec::new(Params::default(), Vec::new(), x, y, study).unwrap()
+        };
+        let (title, sub) = titles(&spec(StudyKind::Sweep));
+        assert!(
+            title.starts_with("Sweep peak amplitudes over ft x ratio"),
+            "{title}"
+        );
+        assert!(
+            sub.contains("accel = 0.25"),
+            "a sweep's rate matters: {sub}"
+        );
+        let (title, sub) = titles(&spec(StudyKind::Hb));
+        assert!(
+            title.starts_with("Harmonic-balance steady peak amplitudes over ft x ratio"),
+            "{title}"
+        );
+        assert!(
+            !sub.contains("accel"),
+            "a harmonic balance has no sweep rate: {sub}"
+        );
+        assert!(sub.contains("law coulomb"), "{sub}");
+    }
 }
