@@ -66,19 +66,23 @@ fn markdown_files() -> Vec<String> {
     files
 }
 
+/// The lines of a markdown text outside fenced code blocks.
+fn prose_lines(text: &str) -> impl Iterator<Item = &str> {
+    let mut fenced = false;
+    text.lines().filter(move |line| {
+        if line.trim_start().starts_with("```") {
+            fenced = !fenced;
+            return false;
+        }
+        !fenced
+    })
+}
+
 /// The targets of the markdown links `](target)` in `text`, outside fenced code blocks, with
 /// any title (`](path "title")`) dropped.
 fn link_targets(text: &str) -> Vec<String> {
     let mut out = Vec::new();
-    let mut fenced = false;
-    for line in text.lines() {
-        if line.trim_start().starts_with("```") {
-            fenced = !fenced;
-            continue;
-        }
-        if fenced {
-            continue;
-        }
+    for line in prose_lines(text) {
         let mut rest = line;
         while let Some(i) = rest.find("](") {
             rest = &rest[i + 2..];
@@ -115,13 +119,8 @@ fn slug(heading: &str) -> String {
 /// The anchors of the headings of a markdown text (outside fenced code blocks).
 fn anchors(text: &str) -> Vec<String> {
     let mut out = Vec::new();
-    let mut fenced = false;
-    for line in text.lines() {
-        if line.trim_start().starts_with("```") {
-            fenced = !fenced;
-            continue;
-        }
-        if !fenced && line.starts_with('#') {
+    for line in prose_lines(text) {
+        if line.starts_with('#') {
             let heading = line.trim_start_matches('#');
             if heading.starts_with(' ') {
                 out.push(slug(heading));

@@ -105,55 +105,44 @@ fn fits(system: &System, bodies: usize, ends: &[(usize, usize)]) -> bool {
             .all(|(c, &(a, b))| c.a == a && c.b == b)
 }
 
-/// One contact between bodies 0 and 1 (the direct couple).
-#[derive(Debug, Clone, Copy)]
-pub struct Pair;
+/// A layout known at compile time: `$name` has `$n` bodies and the contacts `$ends`.
+macro_rules! fixed_layout {
+    ($(#[$doc:meta])* $name:ident, $n:literal, $c:literal, $ends:expr) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy)]
+        pub struct $name;
 
-impl Layout for Pair {
-    const FIXED: bool = true;
-    type Bodies = Const<2>;
-    type Contacts = Const<1>;
-    fn of(system: &System) -> Option<Self> {
-        fits(system, 2, &[(0, 1)]).then_some(Pair)
-    }
-    #[inline(always)]
-    fn bodies(&self) -> Const<2> {
-        Const
-    }
-    #[inline(always)]
-    fn contacts(&self) -> Const<1> {
-        Const
-    }
-    #[inline(always)]
-    fn ends(&self) -> &[(usize, usize)] {
-        &[(0, 1)]
-    }
+        impl Layout for $name {
+            const FIXED: bool = true;
+            type Bodies = Const<$n>;
+            type Contacts = Const<$c>;
+            fn of(system: &System) -> Option<Self> {
+                fits(system, $n, &$ends).then_some($name)
+            }
+            #[inline(always)]
+            fn bodies(&self) -> Const<$n> {
+                Const
+            }
+            #[inline(always)]
+            fn contacts(&self) -> Const<$c> {
+                Const
+            }
+            #[inline(always)]
+            fn ends(&self) -> &[(usize, usize)] {
+                &$ends
+            }
+        }
+    };
 }
 
-/// Contacts from bodies 0 and 1 to body 2 (the couple with a friction element).
-#[derive(Debug, Clone, Copy)]
-pub struct Star;
-
-impl Layout for Star {
-    const FIXED: bool = true;
-    type Bodies = Const<3>;
-    type Contacts = Const<2>;
-    fn of(system: &System) -> Option<Self> {
-        fits(system, 3, &[(0, 2), (1, 2)]).then_some(Star)
-    }
-    #[inline(always)]
-    fn bodies(&self) -> Const<3> {
-        Const
-    }
-    #[inline(always)]
-    fn contacts(&self) -> Const<2> {
-        Const
-    }
-    #[inline(always)]
-    fn ends(&self) -> &[(usize, usize)] {
-        &[(0, 2), (1, 2)]
-    }
-}
+fixed_layout!(
+    /// One contact between bodies 0 and 1 (the direct couple).
+    Pair, 2, 1, [(0, 1)]
+);
+fixed_layout!(
+    /// Contacts from bodies 0 and 1 to body 2 (the couple with a friction element).
+    Star, 3, 2, [(0, 2), (1, 2)]
+);
 
 /// Any contact graph, sized at run time (rings, chains, anything no fixed layout fits).
 #[derive(Debug, Clone)]
