@@ -209,26 +209,11 @@ fn rk4_into<L: Layout, const KIND: u8, const AUDIT: bool>(
     ]
 }
 
-/// The smallest event function value at `s` in modes `m` (≥ 0 while every mode holds), without
-/// allocating; `probe` takes the constraint forces when rigid groups exist.
+/// The smallest event function value at `s` in modes `m` (≥ 0 while every mode holds) under
+/// contact kind `KIND`, without allocating; `probe` takes the constraint forces when rigid
+/// groups exist.
 #[inline(always)]
-fn min_event<L: Layout>(
-    d: &Dynamics<L>,
-    m: &Modes<L>,
-    probe: &mut Eval<L>,
-    s: &State<L>,
-    f: &BodyBuf<L>,
-) -> f64 {
-    match d.kind {
-        ContactKind::Smooth => f64::INFINITY,
-        ContactKind::Rigid => min_event_for::<L, RIGID>(d, m, probe, s, f),
-        ContactKind::Jenkins(_) => min_event_for::<L, JENKINS>(d, m, probe, s, f),
-    }
-}
-
-/// [`min_event`] compiled for one contact kind.
-#[inline(always)]
-fn min_event_for<L: Layout, const KIND: u8>(
+fn min_event<L: Layout, const KIND: u8>(
     d: &Dynamics<L>,
     m: &Modes<L>,
     probe: &mut Eval<L>,
@@ -509,7 +494,7 @@ impl<L: Layout> Integrator<L> {
             &mut self.next,
         );
         let ok = KIND == SMOOTH
-            || min_event_for::<L, KIND>(
+            || min_event::<L, KIND>(
                 d,
                 &self.modes,
                 &mut self.scratch.probe,
@@ -522,7 +507,7 @@ impl<L: Layout> Integrator<L> {
                 self.work[i] += work[i];
             }
         } else {
-            self.step_with_events();
+            self.step_with_events::<KIND, AUDIT>();
         }
         self.n += 1;
     }
@@ -561,8 +546,8 @@ impl<L: Layout> Integrator<L> {
         out
     }
 
-    fn min_event(&mut self, s: &State<L>, f: &BodyBuf<L>) -> f64 {
-        min_event(&self.dynamics, &self.modes, &mut self.scratch.probe, s, f)
+    fn min_event<const KIND: u8>(&mut self, s: &State<L>, f: &BodyBuf<L>) -> f64 {
+        min_event::<L, KIND>(&self.dynamics, &self.modes, &mut self.scratch.probe, s, f)
     }
 
     /// Forces at the start, middle and end of a sub-step of `tau` from `t`, given those at `t`.
@@ -576,39 +561,28 @@ impl<L: Layout> Integrator<L> {
 
     /// One RK4 sub-step of `h` from the current state in the current modes: the state it ends
     /// in and the increments of work.
-    fn rk4_now(&mut self, h: f64, f: &[BodyBuf<L>; 3]) -> (State<L>, [f64; 3]) {
-        let mut out = State::rest(&self.dynamics.layout);
-        let work = match (self.dynamics.kind, self.audit) {
-            (ContactKind::Smooth, false) => self.rk4_for::<SMOOTH, false>(h, f, &mut out),
-            (ContactKind::Rigid, false) => self.rk4_for::<RIGID, false>(h, f, &mut out),
-            (ContactKind::Jenkins(_), false) => self.rk4_for::<JENKINS, false>(h, f, &mut out),
-            (ContactKind::Smooth, true) => self.rk4_for::<SMOOTH, true>(h, f, &mut out),
-            (ContactKind::Rigid, true) => self.rk4_for::<RIGID, true>(h, f, &mut out),
-            (ContactKind::Jenkins(_), true) => self.rk4_for::<JENKINS, true>(h, f, &mut out),
-        };
-        (out, work)
-    }
-
-    fn rk4_for<const KIND: u8, const AUDIT: bool>(
+    fn rk4_now<const KIND: u8, const AUDIT: bool>(
         &mut self,
         h: f64,
         f: &[BodyBuf<L>; 3],
-        out: &mut State<L>,
-    ) -> [f64; 3] {
-        rk4_into::<L, KIND, AUDIT>(
+    ) -> (State<L>, [f64; 3]) {
+        let mut out = State::rest(&self.dynamics.layout);
+        let work = rk4_into::<L, KIND, AUDIT>(
             &self.dynamics,
             &self.modes,
             &mut self.scratch,
             &self.state,
             h,
             f,
-            out,
-        )
+            &mut out,
+        );
+        (out, work)
     }
 
-    /// Redoes the current step locating stick/slip events (see the module docs).
+    /// Redoes the current step locating stick/slip events (see the module docs), compiled for
+    /// the step's contact kind and audit.
     #[inline(never)]
-    fn step_with_events(&mut self) {
+    fn step_with_events<const KIND: u8, const AUDIT: bool>(&mut self) {
         let t_end = self.t_base + (self.n + 1) as f64 * self.h;
         let mut t = self.time_s();
         for _ in 0..MAX_EVENTS_PER_STEP + 2 * self.dynamics.contacts() {
@@ -618,14 +592,14 @@ impl<L: Layout> Integrator<L> {
             }
             let f_t = self.forces_exact(t);
             let f3 = self.forces3(&f_t, t, h_rem);
-            let (end, work) = self.rk4_now(h_rem, &f3);
-            let phi_hi_full = self.min_event(&end, &self.forces_exact(t_end));
+            let (end, work) = self.rk4_now::<KIND, AUDIT>(h_rem, &f3);
+            let phi_hi_full = self.min_event::<KIND>(&end, &self.forces_exact(t_end));
             if phi_hi_full >= 0.0 {
                 self.accept(end, work);
                 return;
             }
             // Bracket [lo, hi] of the earliest event within the remaining step.
-            let mut phi_lo = min_event(
+            let mut phi_lo = min_event::<L, KIND>(
                 &self.dynamics,
                 &self.modes,
                 &mut self.scratch.probe,
@@ -644,8 +618,8 @@ impl<L: Layout> Integrator<L> {
                     0.5 * (lo + hi)
                 };
                 let f3 = self.forces3(&f_t, t, tau);
-                let trial = self.rk4_now(tau, &f3);
-                let phi = self.min_event(&trial.0, &f3[2]);
+                let trial = self.rk4_now::<KIND, AUDIT>(tau, &f3);
+                let phi = self.min_event::<KIND>(&trial.0, &f3[2]);
                 if phi >= 0.0 {
                     lo = tau;
                     phi_lo = phi;
@@ -690,7 +664,7 @@ impl<L: Layout> Integrator<L> {
         let h_rem = t_end - t;
         if h_rem > 0.0 {
             let f3 = self.forces3(&self.forces_exact(t), t, h_rem);
-            let (end, work) = self.rk4_now(h_rem, &f3);
+            let (end, work) = self.rk4_now::<KIND, AUDIT>(h_rem, &f3);
             self.accept(end, work);
         }
     }
