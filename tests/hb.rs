@@ -40,11 +40,11 @@ fn jacobian_matches_finite_differences() {
             ("vr", "0.3"),
             ("rise", "0.2"),
         ]);
-        let b = Balance::new(&topology::build(&p), 5, 64).unwrap();
+        let b = Balance::new(&topology::build(&p), 5, 64, false).unwrap();
         let m = b.unknowns();
         // A state with some slip and some stick: the linear response plus a spread of harmonics.
         let omega = TAU * 112.4;
-        let mut x = b.linear_guess(omega, false);
+        let mut x = b.linear_guesses(omega)[0].clone();
         for (i, v) in x.iter_mut().enumerate() {
             *v += 1e-4 * ((i * 7 % 5) as f64 - 2.0) / (1 + i / 4) as f64;
         }
@@ -72,7 +72,11 @@ fn jacobian_matches_finite_differences() {
             };
             let (rp, r0, rm) = (at(h), at(0.0), at(-h));
             for r in 0..m {
-                let an = ev.jacobian[(r, col)];
+                let an = if col < m {
+                    ev.jacobian.x.get(r, col)
+                } else {
+                    ev.jacobian.omega[r]
+                };
                 let close = |fd: f64| (fd - an).abs() <= 1e-4 * (1.0 + an.abs().max(fd.abs()));
                 let central = (rp[r] - rm[r]) / (2.0 * h);
                 let ok = close(central)
@@ -384,22 +388,26 @@ fn hill_agrees_with_the_monodromy_on_smooth_laws() {
             samples: 2048,
         };
         let hb = Hb::new(&p, settings).unwrap();
-        let balance = hb.balance().unwrap().clone();
+        let balance = hb.balance().clone();
         let system = topology::build(&p);
         let pts: Vec<HbPoint> = hb.map(|r| r.unwrap()).collect();
         for q in pts.iter().step_by(pts.len() / 4 + 1) {
             let w = TAU * q.point.f_hz;
             let x = &q.coefficients;
-            let by_hill = hill::largest_multiplier(&system, &balance, x, w, 15).unwrap();
-            let finer = hill::largest_multiplier(&system, &balance, x, w, 31).unwrap();
+            let by_hill =
+                hill::largest_multiplier(&system, balance.aft(), &balance.expand(x), w, 15)
+                    .unwrap();
+            let finer = hill::largest_multiplier(&system, balance.aft(), &balance.expand(x), w, 31)
+                .unwrap();
             // K = H holds the multiplier within the stability call's tolerance.
             assert!(
                 (by_hill - finer).abs() < stability::MULTIPLIER_TOLERANCE,
                 "Hill not converged in K: {by_hill} vs {finer}"
             );
             let by_hill = finer;
+            let (y0, v0, g0) = balance.state_at_zero(x, w);
             let mono = |d: f64| {
-                stability::largest_multiplier(&system, &balance, x, w, p.dt_s * d).unwrap()
+                stability::largest_multiplier(&system, &y0, &v0, &g0, w, p.dt_s * d).unwrap()
             };
             let (coarse, fine) = (mono(1.0), mono(1.0 / 16.0));
             assert!(
@@ -445,7 +453,6 @@ fn falling_friction_points_called_unstable_grow_away_under_time_integration() {
     let balance = Hb::new(&p, HbSettings::default())
         .unwrap()
         .balance()
-        .unwrap()
         .clone();
     // The stroboscopic increment |x((n+1)T) − x(nT)| relative to the amplitude, period by
     // period: it shrinks like |μ|^n towards a stable orbit (whatever the harmonic balance's
@@ -453,7 +460,7 @@ fn falling_friction_points_called_unstable_grow_away_under_time_integration() {
     let increments = |q: &HbPoint, periods: u64| -> Vec<f64> {
         let w = TAU * q.point.f_hz;
         let x = &q.coefficients;
-        let (y0, v0) = balance.state_at_zero(x, w);
+        let (y0, v0, _) = balance.state_at_zero(x, w);
         let s = State::from_slices(&Pair, &y0, &v0);
         let steps = ((TAU / w) / p.dt_s).ceil() as u64;
         let chirp = Chirp {

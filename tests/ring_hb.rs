@@ -9,7 +9,7 @@ use blade_couple::model::excitation::Chirp;
 use blade_couple::model::samples::ring_engine_order_amplitude_m;
 use blade_couple::model::{Params, topology};
 use blade_couple::sim::dynamics::{Any, Layout, State};
-use blade_couple::sim::hb::ring::RingBalance;
+use blade_couple::sim::hb::balance::Balance;
 use blade_couple::sim::hb::{Hb, HbPoint, HbSettings};
 use blade_couple::sim::integrator::Integrator;
 use blade_couple::sim::{Steady, SteadyPoint};
@@ -397,11 +397,10 @@ fn anti_phase_jenkins_couple_at_one_harmonic_is_the_describing_function_solution
 /// Stroboscopic increments |y((n+1)T) − y(nT)| / amplitude, period by period, of the whole
 /// ring integrated from the harmonic-balance state of `q`; and the spread of the blades'
 /// amplitudes (max − min over the blades of max |y| in the last period) relative to the mean.
-fn integrate_from(p: &Params, rb: &RingBalance, q: &HbPoint, periods: usize) -> (Vec<f64>, f64) {
+fn integrate_from(p: &Params, rb: &Balance, q: &HbPoint, periods: usize) -> (Vec<f64>, f64) {
     let sys = topology::build(p);
     let w = TAU * q.point.f_hz;
-    let (y0, v0) = rb.state_at_zero(&q.coefficients, w);
-    let g0 = rb.contact_forces_at_zero(&q.coefficients);
+    let (y0, v0, g0) = rb.state_at_zero(&q.coefficients, w);
     let period = TAU / w;
     let steps = (period / p.dt_s).ceil() as u64;
     let chirp = Chirp {
@@ -420,7 +419,7 @@ fn integrate_from(p: &Params, rb: &RingBalance, q: &HbPoint, periods: usize) -> 
     let mut it =
         Integrator::<Any>::from_state(&sys, period / steps as f64, chirp, state, &may, &g0)
             .without_audit();
-    let n = p.ring_blades() as usize;
+    let n = sys.sectors.count;
     let (mut prev, mut incs) = (y0, Vec::new());
     let mut peak = vec![0.0_f64; n];
     for k in 0..periods {
@@ -466,7 +465,7 @@ fn ring_points_called_unstable_grow_away_under_time_integration() {
         pairs.extend_from_slice(law);
         let p = ring(&pairs);
         let hb = Hb::new(&p, HbSettings::of(&p)).unwrap();
-        let rb = hb.ring().unwrap().clone();
+        let rb = hb.balance().clone();
         let pts: Vec<HbPoint> = hb.map(|r| r.unwrap()).collect();
         let unstable = pts.iter().filter(|q| q.stable == Some(false)).count();
         assert!(unstable >= 5, "{law:?}: {unstable} unstable points");
@@ -514,7 +513,7 @@ fn a_rigid_coulomb_ring_judged_stable_returns_to_its_travelling_wave() {
         ("f_end", "118"),
     ]);
     let hb = Hb::new(&p, HbSettings::of(&p)).unwrap();
-    let rb = hb.ring().unwrap().clone();
+    let rb = hb.balance().clone();
     let pts: Vec<HbPoint> = hb.map(|r| r.unwrap()).collect();
     assert!(
         pts.iter().all(|q| q.stable == Some(true)),
@@ -538,6 +537,44 @@ fn a_rigid_coulomb_ring_judged_stable_returns_to_its_travelling_wave() {
 }
 
 #[test]
+fn the_element_couple_at_half_delay_is_judged_stable_and_returns_to_its_solution() {
+    // Fig. 12's ls/lr = 0.5 curve: the couples' earlier monodromy (one difference size, 1e-3
+    // of the motion, events not located precisely) called 43 of its points unstable, with
+    // multipliers up to 1.16. The one monodromy (two sizes that must agree, events located)
+    // calls every point stable, and the time integration started on the peak's solution
+    // returns to it.
+    let mut p = Params::default();
+    for (k, v) in [
+        ("model", "element"),
+        ("law", "coulomb"),
+        ("ratio", "0.5"),
+        ("f_start", "112.2"),
+        ("f_end", "112.9"),
+    ] {
+        p.set(k, v).unwrap();
+    }
+    let hb = Hb::new(&p, HbSettings::of(&p)).unwrap();
+    let rb = hb.balance().clone();
+    let pts: Vec<HbPoint> = hb.map(|r| r.unwrap()).collect();
+    assert!(
+        pts.iter().all(|q| q.stable != Some(false)),
+        "no point judged unstable"
+    );
+    let judged = pts.iter().filter(|q| q.stable == Some(true)).count();
+    assert!(
+        judged * 10 >= pts.len() * 9,
+        "{judged} of {} judged",
+        pts.len()
+    );
+    let peak = pts
+        .iter()
+        .max_by(|a, b| a.point.amp_m[0].total_cmp(&b.point.amp_m[0]))
+        .unwrap();
+    let (incs, _) = integrate_from(&p, &rb, peak, 1000);
+    assert!(incs[999] < 0.5 * incs[0], "{:e} → {:e}", incs[0], incs[999]);
+}
+
+#[test]
 fn a_jenkins_shroud_ring_judged_stable_returns_to_its_travelling_wave() {
     let p = ring(&[
         ("blades", "8"),
@@ -549,7 +586,7 @@ fn a_jenkins_shroud_ring_judged_stable_returns_to_its_travelling_wave() {
         ("f_end", "118"),
     ]);
     let hb = Hb::new(&p, HbSettings::of(&p)).unwrap();
-    let rb = hb.ring().unwrap().clone();
+    let rb = hb.balance().clone();
     let pts: Vec<HbPoint> = hb.map(|r| r.unwrap()).collect();
     let judged = pts.iter().filter(|q| q.stable.is_some()).count();
     assert!(

@@ -65,6 +65,52 @@ impl Forcing {
     }
 }
 
+/// Whether the last sector joins the first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Seam {
+    /// An open structure: a couple, a chain; no contact or coupling reaches past the last
+    /// sector.
+    Open,
+    /// A wheel of N sectors: sector N − 1's contacts and couplings reach sector 0, and where the
+    /// sectors are alike (a tuned wheel) sector s + 1 is forced as sector s delayed by eo/N of
+    /// a turn, so that one sector with a twisted seam stands for the whole wheel.
+    Cyclic {
+        /// The engine order eo of the forcing.
+        engine_order: u64,
+    },
+}
+
+/// How the bodies group into sectors: the harmonic balance orders its unknowns sector by
+/// sector (sectors touch only their neighbours, so its Jacobian is banded) and reduces a
+/// tuned wheel to one sector. Every contact and coupling belongs to one sector s and joins
+/// bodies of sector s or of the next one, s + 1.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sectors {
+    /// Number of sectors N.
+    pub count: usize,
+    /// The sector of each body.
+    pub of_body: Vec<usize>,
+    /// The sector of each contact.
+    pub of_contact: Vec<usize>,
+    /// The sector of each coupling.
+    pub of_coupling: Vec<usize>,
+    /// Whether sector N − 1 reaches sector 0.
+    pub seam: Seam,
+}
+
+impl Sectors {
+    /// One sector holding every body, contact and coupling of `system` (a couple).
+    pub fn single(system: &System) -> Self {
+        Sectors {
+            count: 1,
+            of_body: vec![0; system.bodies.len()],
+            of_contact: vec![0; system.contacts.len()],
+            of_coupling: vec![0; system.couplings.len()],
+            seam: Seam::Open,
+        }
+    }
+}
+
 /// The whole description: bodies, couplings, contacts, forcing and the friction law.
 #[derive(Debug, Clone, PartialEq)]
 pub struct System {
@@ -78,6 +124,8 @@ pub struct System {
     pub forcing: Vec<Forcing>,
     /// The friction law of every contact.
     pub friction: Friction,
+    /// The bodies' sectors.
+    pub sectors: Sectors,
 }
 
 impl System {
@@ -144,6 +192,56 @@ impl System {
         bodies + springs
     }
 
+    /// Whether this is a wheel whose sectors are alike (bodies, contacts, couplings, forcing
+    /// amplitudes) and forced as a travelling wave (sector s delayed by s·eo/N of a turn
+    /// behind sector 0): then one sector with a twisted seam stands for every sector.
+    pub fn is_cyclic_symmetric(&self) -> bool {
+        let sec = &self.sectors;
+        let Seam::Cyclic { engine_order } = sec.seam else {
+            return false;
+        };
+        let n = sec.count.max(1);
+        let of = |sectors: &[usize], s: usize| -> Vec<usize> {
+            (0..sectors.len()).filter(|&i| sectors[i] == s).collect()
+        };
+        let forcing = |b: usize| self.forcing.iter().find(|f| f.body == b);
+        let (b0, c0, k0) = (
+            of(&sec.of_body, 0),
+            of(&sec.of_contact, 0),
+            of(&sec.of_coupling, 0),
+        );
+        (1..n).all(|s| {
+            let (bs, cs, ks) = (
+                of(&sec.of_body, s),
+                of(&sec.of_contact, s),
+                of(&sec.of_coupling, s),
+            );
+            let delay = (engine_order % n as u64 * s as u64 % n as u64) as f64 / n as f64;
+            bs.len() == b0.len()
+                && cs.len() == c0.len()
+                && ks.len() == k0.len()
+                && bs.iter().zip(&b0).all(|(&i, &j)| {
+                    self.bodies[i] == self.bodies[j]
+                        && match (forcing(i), forcing(j)) {
+                            (None, None) => true,
+                            (Some(fi), Some(fj)) => {
+                                let d = (fi.delay_turns - fj.delay_turns - delay).rem_euclid(1.0);
+                                fi.amplitude_n == fj.amplitude_n && d.min(1.0 - d) < 1e-12
+                            }
+                            _ => false,
+                        }
+                })
+                && cs
+                    .iter()
+                    .zip(&c0)
+                    .all(|(&i, &j)| self.contacts[i].ft_n == self.contacts[j].ft_n)
+                && ks.iter().zip(&k0).all(|(&i, &j)| {
+                    let (a, b) = (&self.couplings[i], &self.couplings[j]);
+                    a.stiffness_n_m == b.stiffness_n_m && a.damping_ns_m == b.damping_ns_m
+                })
+        })
+    }
+
     /// The largest friction force of any contact [N].
     pub fn max_ft_n(&self) -> f64 {
         self.contacts.iter().map(|c| c.ft_n).fold(0.0, f64::max)
@@ -184,6 +282,13 @@ mod tests {
             }],
             forcing: vec![],
             friction: Friction::new(Law::Tanh, 0.5, 0.0),
+            sectors: Sectors {
+                count: 1,
+                of_body: vec![0, 0],
+                of_contact: vec![0],
+                of_coupling: vec![0],
+                seam: Seam::Open,
+            },
         }
     }
 

@@ -14,7 +14,7 @@
 
 use super::friction::Law;
 use super::params::{Coupling as GapFriction, Model, Params};
-use super::system::{Body, Contact, Coupling, Forcing, System};
+use super::system::{Body, Contact, Coupling, Forcing, Seam, Sectors, System};
 
 /// The system described by `p` (its values are not validated here).
 pub fn build(p: &Params) -> System {
@@ -34,6 +34,13 @@ pub fn build(p: &Params) -> System {
             vec![contact(0, 2, p.ft_n[0]), contact(1, 2, p.ft_n[1])]
         }
     };
+    let sectors = Sectors {
+        count: 1,
+        of_body: vec![0; bodies.len()],
+        of_contact: vec![0; contacts.len()],
+        of_coupling: Vec::new(),
+        seam: Seam::Open,
+    };
     System {
         bodies,
         couplings: Vec::new(),
@@ -51,6 +58,7 @@ pub fn build(p: &Params) -> System {
             },
         ],
         friction: p.friction(),
+        sectors,
     }
 }
 
@@ -88,7 +96,7 @@ fn ring(p: &Params) -> System {
     } else {
         Vec::new()
     };
-    let contacts = match p.coupling {
+    let contacts: Vec<Contact> = match p.coupling {
         GapFriction::Shroud => (0..n).map(|j| contact(j, next(j), p.ft_n[0])).collect(),
         GapFriction::Element => {
             bodies.extend((0..n).map(|_| element(p)));
@@ -110,12 +118,22 @@ fn ring(p: &Params) -> System {
             delay_turns: ((eo % n as u64) * j as u64 % n as u64) as f64 / n as f64,
         })
         .collect();
+    // Sector j: blade j, the element of gap j, and gap j's contacts and disk spring.
+    let per_gap = contacts.len() / n.max(1);
+    let sectors = Sectors {
+        count: n,
+        of_body: (0..bodies.len()).map(|b| b % n).collect(),
+        of_contact: (0..contacts.len()).map(|c| c / per_gap.max(1)).collect(),
+        of_coupling: (0..couplings.len()).collect(),
+        seam: Seam::Cyclic { engine_order: eo },
+    };
     System {
         bodies,
         couplings,
         contacts,
         forcing,
         friction: p.friction(),
+        sectors,
     }
 }
 

@@ -14,22 +14,24 @@ use std::f64::consts::TAU;
 
 use nalgebra::DMatrix;
 
-use super::balance::Balance;
+use super::aft::Aft;
 use crate::model::system::System;
 
-/// The largest Floquet multiplier modulus of the solution `x` at Ω by Hill's method with
-/// perturbation harmonics 0 … `k_max`; `None` if the law sticks (use the monodromy there).
+/// The largest Floquet multiplier modulus by Hill's method with perturbation harmonics
+/// 0 … `k_max` of the periodic solution whose bodies have the odd-harmonic `coefficients`
+/// ((a_h, b_h) per harmonic of `aft`, every body in system order) at Ω; `None` if the law
+/// sticks (use the monodromy there).
 pub fn largest_multiplier(
     system: &System,
-    balance: &Balance,
-    x: &[f64],
+    aft: &Aft,
+    coefficients: &[Vec<f64>],
     omega: f64,
     k_max: usize,
 ) -> Option<f64> {
-    if balance.has_stick() {
+    if system.friction.jumps_at_zero() || system.friction.tangential_stiffness().is_some() {
         return None;
     }
-    let exponents = exponents(system, balance, x, omega, k_max);
+    let exponents = exponents(system, aft, coefficients, omega, k_max);
     let period = TAU / omega;
     let re = exponents
         .iter()
@@ -42,24 +44,25 @@ pub fn largest_multiplier(
 /// The 2n physical Floquet exponents (Re λ, Im λ) [1/s], smallest |Im λ| first.
 pub fn exponents(
     system: &System,
-    balance: &Balance,
-    x: &[f64],
+    aft: &Aft,
+    coefficients: &[Vec<f64>],
     omega: f64,
     k_max: usize,
 ) -> Vec<(f64, f64)> {
-    let n = balance.dof();
+    let n = system.dof();
     let nb = 2 * k_max + 1;
     let size = n * nb;
     let (mass, damping, stiffness) = system.linear_matrices();
     // Friction slope matrix C on each sample, from the relative velocities of the solution.
-    let ns = balance.samples();
-    let nk = balance.harmonic_count();
+    let ns = aft.samples();
+    let nk = aft.count();
     let velocity = |i: usize, tau: f64| -> f64 {
+        let x = &coefficients[i];
         (0..nk)
             .map(|k| {
                 let h = (2 * k + 1) as f64;
                 let (s, c) = (h * tau).sin_cos();
-                h * omega * (-x[balance.index(k, i, 0)] * s + x[balance.index(k, i, 1)] * c)
+                h * omega * (-x[2 * k] * s + x[2 * k + 1] * c)
             })
             .sum()
     };

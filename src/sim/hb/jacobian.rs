@@ -1,39 +1,25 @@
-//! The Jacobian of a harmonic balance, dense (the couples) or banded (the ring, whose sectors
-//! touch only their neighbours), and the solves continuation needs: by X at fixed Ω, and the
-//! bordered system with one extra row (a tangent or a hyperplane) in scaled unknowns.
+//! The Jacobian of a harmonic balance and the solves continuation needs: by X at fixed Ω, and
+//! the bordered system with one extra row (a tangent or a hyperplane) in scaled unknowns.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 
 use super::band::BandMatrix;
 
-/// ∂R/∂(X, Ω).
+/// ∂R/∂(X, Ω): by X banded (sectors touch only their neighbours), and the column by Ω.
 #[derive(Debug, Clone)]
-pub enum Jacobian {
-    /// m × (m + 1), the column of Ω last.
-    Dense(DMatrix<f64>),
-    /// ∂R/∂X banded, and ∂R/∂Ω.
-    Banded {
-        /// ∂R/∂X.
-        x: BandMatrix,
-        /// ∂R/∂Ω.
-        omega: DVector<f64>,
-    },
+pub struct Jacobian {
+    /// ∂R/∂X.
+    pub x: BandMatrix,
+    /// ∂R/∂Ω.
+    pub omega: DVector<f64>,
 }
 
 impl Jacobian {
     /// dx with ∂R/∂X·dx = rhs; `None` if singular.
     pub fn solve_x(&self, rhs: &DVector<f64>) -> Option<DVector<f64>> {
-        match self {
-            Jacobian::Dense(j) => {
-                let m = j.nrows();
-                j.columns(0, m).into_owned().lu().solve(rhs)
-            }
-            Jacobian::Banded { x, .. } => {
-                let mut b = rhs.as_slice().to_vec();
-                x.clone().lu()?.solve(&mut b);
-                Some(DVector::from_vec(b))
-            }
-        }
+        let mut b = rhs.as_slice().to_vec();
+        self.x.clone().lu()?.solve(&mut b);
+        Some(DVector::from_vec(b))
     }
 
     /// The scaled increments z (length m + 1; the unknowns' increments are z ∘ scale) with
@@ -45,46 +31,28 @@ impl Jacobian {
         rhs_x: &DVector<f64>,
         rhs_border: f64,
     ) -> Option<DVector<f64>> {
-        match self {
-            Jacobian::Dense(j) => {
-                let m = j.nrows();
-                let mut a = DMatrix::zeros(m + 1, m + 1);
-                for c in 0..=m {
-                    for r in 0..m {
-                        a[(r, c)] = j[(r, c)] * scale[c];
-                    }
-                    a[(m, c)] = border[c];
-                }
-                let mut rhs = DVector::zeros(m + 1);
-                rhs.rows_mut(0, m).copy_from(rhs_x);
-                rhs[m] = rhs_border;
-                a.lu().solve(&rhs)
-            }
-            Jacobian::Banded { x, omega } => {
-                // Bordering: p = A⁻¹·rhs, q = A⁻¹·(∂R/∂Ω·scale_Ω), then z_Ω from the border row.
-                let m = x.size();
-                let lu = x.clone().lu()?;
-                let mut p = rhs_x.as_slice().to_vec();
-                lu.solve(&mut p);
-                let mut q: Vec<f64> = omega.iter().map(|v| v * scale[m]).collect();
-                lu.solve(&mut q);
-                let (mut bp, mut bq) = (0.0, 0.0);
-                for i in 0..m {
-                    bp += border[i] * p[i] / scale[i];
-                    bq += border[i] * q[i] / scale[i];
-                }
-                let denominator = border[m] - bq;
-                if denominator == 0.0 || !denominator.is_finite() {
-                    return None;
-                }
-                let zw = (rhs_border - bp) / denominator;
-                let mut z = DVector::zeros(m + 1);
-                for i in 0..m {
-                    z[i] = (p[i] - q[i] * zw) / scale[i];
-                }
-                z[m] = zw;
-                Some(z)
-            }
+        // Bordering: p = A⁻¹·rhs, q = A⁻¹·(∂R/∂Ω·scale_Ω), then z_Ω from the border row.
+        let m = self.x.size();
+        let lu = self.x.clone().lu()?;
+        let mut p = rhs_x.as_slice().to_vec();
+        lu.solve(&mut p);
+        let mut q: Vec<f64> = self.omega.iter().map(|v| v * scale[m]).collect();
+        lu.solve(&mut q);
+        let (mut bp, mut bq) = (0.0, 0.0);
+        for i in 0..m {
+            bp += border[i] * p[i] / scale[i];
+            bq += border[i] * q[i] / scale[i];
         }
+        let denominator = border[m] - bq;
+        if denominator == 0.0 || !denominator.is_finite() {
+            return None;
+        }
+        let zw = (rhs_border - bp) / denominator;
+        let mut z = DVector::zeros(m + 1);
+        for i in 0..m {
+            z[i] = (p[i] - q[i] * zw) / scale[i];
+        }
+        z[m] = zw;
+        Some(z)
     }
 }

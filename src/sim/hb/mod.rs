@@ -16,11 +16,10 @@
 pub mod aft;
 pub mod balance;
 pub mod band;
-pub mod discrete;
+pub mod describe;
 pub mod hill;
 pub mod jacobian;
 pub mod jenkins;
-pub mod ring;
 pub mod stability;
 
 use std::f64::consts::TAU;
@@ -28,9 +27,7 @@ use std::f64::consts::TAU;
 use nalgebra::DVector;
 
 use self::balance::Balance;
-use self::discrete::Discretised;
 use self::jacobian::Jacobian;
-use self::ring::RingBalance;
 use super::period::{PeriodPoint, SimError};
 use super::study::Study;
 use crate::model::friction::Law;
@@ -153,7 +150,7 @@ const COARSE: StepLimits = StepLimits {
 /// step) and an iterator of points in continuation order.
 #[derive(Debug, Clone)]
 pub struct Hb {
-    disc: Discretised,
+    balance: Balance,
     settings: HbSettings,
     dt_s: f64,
     /// Current solution (X, Ω).
@@ -199,35 +196,22 @@ impl Hb {
         if q.law == Law::Sign {
             q.law = Law::Coulomb;
         }
-        let disc = if q.model == crate::model::Model::Ring {
-            let tuned = q.blade_deltas().iter().all(|&d| d == 0.0);
-            let cyclic = tuned && !q.full_ring_hb;
-            Discretised::Ring(Box::new(RingBalance::new(
-                &q,
-                settings.harmonics,
-                settings.samples,
-                cyclic,
-            )?))
-        } else {
-            let system = topology::build(&q);
-            let balance = Balance::new(&system, settings.harmonics, settings.samples)?;
-            Discretised::Couple {
-                balance: Box::new(balance),
-                system: Box::new(system),
-            }
-        };
-        let system = disc.system();
+        let system = topology::build(&q);
+        // A tuned wheel by its cyclic reduction (one sector), unless the full ring is asked for.
+        let cyclic = system.is_cyclic_symmetric() && !q.full_ring_hb;
+        let balance = Balance::new(&system, settings.harmonics, settings.samples, cyclic)?;
+        let system = balance.system();
         let (fs, fe) = p.frequency_range_hz();
         let (omega_start, omega_end) = (TAU * fs, TAU * fe);
         // Reference amplitude: the free linear response at the band's ends and middle.
-        let m = disc.unknowns();
+        let m = balance.unknowns();
         let mut x_ref: f64 = 0.0;
         for w in [omega_start, 0.5 * (omega_start + omega_end), omega_end] {
-            for g in disc.guesses(w) {
+            for g in balance.linear_guesses(w) {
                 x_ref = x_ref.max(
                     g.iter()
                         .enumerate()
-                        .filter(|(i, _)| !disc.is_force(*i))
+                        .filter(|(i, _)| !balance.is_force(*i))
                         .fold(0.0, |a, (_, v)| a.max(v.abs())),
                 );
             }
@@ -252,13 +236,13 @@ impl Hb {
             .max(1e-12);
         let mut scale = DVector::from_element(m + 1, x_ref);
         for i in 0..m {
-            if disc.is_force(i) {
+            if balance.is_force(i) {
                 scale[i] = f_ref;
             }
         }
         scale[m] = omega_scale;
         Ok(Hb {
-            disc,
+            balance,
             settings,
             dt_s: p.dt_s,
             y: DVector::zeros(m + 1),
@@ -291,7 +275,7 @@ impl Hb {
     /// The periodic solution at `f_hz` by Newton from the coefficients `guess` (as in
     /// [`HbPoint::coefficients`]), described like a curve's point; `None` where Newton fails.
     pub fn solve_point(&self, guess: &[f64], f_hz: f64) -> Option<HbPoint> {
-        if guess.len() != self.disc.unknowns() {
+        if guess.len() != self.balance.unknowns() {
             return None;
         }
         let s = self.solve_at(guess, TAU * f_hz)?;
@@ -302,23 +286,12 @@ impl Hb {
     /// system order: displacements [m], velocities [m/s], and each contact's friction force [N]
     /// (the Jenkins springs' state), to start a time integration on it.
     pub fn state_at_zero(&self, x: &[f64], f_hz: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-        self.disc.state_at_zero(x, TAU * f_hz)
+        self.balance.state_at_zero(x, TAU * f_hz)
     }
 
-    /// The couple's discretised balance (for checks and the energy audit); `None` on a ring.
-    pub fn balance(&self) -> Option<&Balance> {
-        match &self.disc {
-            Discretised::Couple { balance, .. } => Some(balance),
-            Discretised::Ring(_) => None,
-        }
-    }
-
-    /// The ring's discretised balance; `None` on a couple.
-    pub fn ring(&self) -> Option<&RingBalance> {
-        match &self.disc {
-            Discretised::Ring(r) => Some(r),
-            Discretised::Couple { .. } => None,
-        }
+    /// The discretised balance (for checks and the energy audit).
+    pub fn balance(&self) -> &Balance {
+        &self.balance
     }
 
     /// Direction of the run along Ω: +1 up, −1 down.
@@ -332,9 +305,9 @@ impl Hb {
 
     /// Newton at fixed Ω from `x0`, with backtracking on the residual norm.
     fn solve_at(&self, x0: &[f64], omega: f64) -> Option<Solved> {
-        let m = self.disc.unknowns();
+        let m = self.balance.unknowns();
         let mut x = DVector::from_column_slice(x0);
-        let mut ev = self.disc.evaluate(x.as_slice(), omega);
+        let mut ev = self.balance.evaluate(x.as_slice(), omega);
         let mut norm = ev.residual.norm();
         for it in 0..MAX_NEWTON {
             if norm <= self.residual_tol {
@@ -352,7 +325,7 @@ impl Hb {
             let mut lambda = 1.0;
             loop {
                 let trial = &x + &dx * lambda;
-                let tev = self.disc.evaluate(trial.as_slice(), omega);
+                let tev = self.balance.evaluate(trial.as_slice(), omega);
                 let tnorm = tev.residual.norm();
                 if tnorm < norm || lambda < 1e-4 {
                     x = trial;
@@ -370,10 +343,10 @@ impl Hb {
     fn first_point(&mut self) -> Option<Solved> {
         let w = self.omega_start;
         let mut starts: Vec<(f64, Vec<f64>)> = self
-            .disc
-            .guesses(w)
+            .balance
+            .linear_guesses(w)
             .into_iter()
-            .map(|g| (self.disc.evaluate(&g, w).residual.norm(), g))
+            .map(|g| (self.balance.evaluate(&g, w).residual.norm(), g))
             .collect();
         starts.sort_by(|a, b| a.0.total_cmp(&b.0));
         starts.iter().find_map(|(_, g)| self.solve_at(g, w))
@@ -381,7 +354,7 @@ impl Hb {
 
     /// Unit tangent of the curve at `y` in scaled unknowns, oriented like `previous`.
     fn tangent_at(&self, jacobian: &Jacobian, previous: &DVector<f64>) -> Option<DVector<f64>> {
-        let m = self.disc.unknowns();
+        let m = self.balance.unknowns();
         let t = jacobian.solve_bordered(&self.scale, previous, &DVector::zeros(m), 1.0)?;
         let norm = t.norm();
         (norm > 0.0 && norm.is_finite()).then(|| t / norm)
@@ -390,7 +363,7 @@ impl Hb {
     /// Corrector: Newton on R(Y) = 0 and tᵀ(Ỹ − Ỹ_pred) = 0, with backtracking (the stick
     /// laws make R piecewise linear, where full Newton steps can cycle between two sides).
     fn correct(&self, predicted: &DVector<f64>) -> Option<Solved> {
-        let m = self.disc.unknowns();
+        let m = self.balance.unknowns();
         let plane_of = |y: &DVector<f64>| -> f64 {
             (0..=m)
                 .map(|c| self.tangent[c] * (y[c] - predicted[c]) / self.scale[c])
@@ -401,7 +374,7 @@ impl Hb {
                 .sqrt()
         };
         let mut y = predicted.clone();
-        let mut ev = self.disc.evaluate(&y.as_slice()[..m], y[m]);
+        let mut ev = self.balance.evaluate(&y.as_slice()[..m], y[m]);
         let mut plane = plane_of(&y);
         for it in 0..MAX_CORRECTOR {
             if ev.residual.norm() <= self.corrector_tol && plane.abs() < 1e-12 {
@@ -425,7 +398,7 @@ impl Hb {
                 if !trial.iter().all(|v| v.is_finite()) {
                     return None;
                 }
-                let tev = self.disc.evaluate(&trial.as_slice()[..m], trial[m]);
+                let tev = self.balance.evaluate(&trial.as_slice()[..m], trial[m]);
                 let tplane = plane_of(&trial);
                 if merit(&tev.residual, tplane) < before || lambda < 1e-3 {
                     y = trial;
@@ -441,15 +414,16 @@ impl Hb {
 
     /// Largest blade amplitude of a solution [m].
     fn amplitude(&self, y: &DVector<f64>) -> f64 {
-        self.disc.amplitude(&y.as_slice()[..self.disc.unknowns()])
+        self.balance
+            .amplitude(&y.as_slice()[..self.balance.unknowns()])
     }
 
     /// The reported point of a solution.
     fn point(&self, s: &Solved) -> HbPoint {
-        let m = self.disc.unknowns();
+        let m = self.balance.unknowns();
         let x = &s.y.as_slice()[..m];
         let d = self
-            .disc
+            .balance
             .describe(x, s.y[m], &s.force_n, &self.settings, self.dt_s);
         HbPoint {
             point: d.point,
@@ -465,14 +439,14 @@ impl Hb {
     fn stopped(&mut self, why: &str) -> SimError {
         self.failed = true;
         SimError::Stopped {
-            f_hz: self.y[self.disc.unknowns()] / TAU,
+            f_hz: self.y[self.balance.unknowns()] / TAU,
             why: why.into(),
         }
     }
 
     /// One continuation step: the next point, or `None` at the end of the band.
     fn next_point(&mut self) -> Result<Option<HbPoint>, SimError> {
-        let m = self.disc.unknowns();
+        let m = self.balance.unknowns();
         if !self.started {
             self.started = true;
             let Some(s) = self.first_point() else {
@@ -593,7 +567,7 @@ impl Study for Hb {
         if self.finished || self.omega_end == self.omega_start {
             return if self.finished { 1.0 } else { 0.0 };
         }
-        let m = self.disc.unknowns();
+        let m = self.balance.unknowns();
         ((self.y[m] - self.omega_start) / (self.omega_end - self.omega_start)).clamp(0.0, 1.0)
     }
 
@@ -602,7 +576,7 @@ impl Study for Hb {
     }
 
     fn frequency_hz(&self) -> Option<f64> {
-        Some(self.y[self.disc.unknowns()] / TAU)
+        Some(self.y[self.balance.unknowns()] / TAU)
     }
 }
 

@@ -9,7 +9,6 @@ use std::f64::consts::TAU;
 
 use nalgebra::DMatrix;
 
-use super::balance::Balance;
 use crate::model::excitation::Chirp;
 use crate::model::system::System;
 use crate::sim::dynamics::{Any, Layout, Pair, Star, State};
@@ -20,106 +19,44 @@ use crate::sim::integrator::Integrator;
 /// 1e-5).
 pub const MULTIPLIER_TOLERANCE: f64 = 1e-4;
 
-/// The largest Floquet multiplier modulus of the solution `x` at Ω, integrating with steps of
-/// about `dt_s` [s]; `None` for a system that is not a couple.
-pub fn largest_multiplier(
-    system: &System,
-    balance: &Balance,
-    x: &[f64],
-    omega: f64,
-    dt_s: f64,
-) -> Option<f64> {
-    let (y0, v0) = balance.state_at_zero(x, omega);
-    let period = TAU / omega;
-    let steps = (period / dt_s).ceil().max(16.0) as u64;
-    let h = period / steps as f64;
-    let monodromy = if let Some(layout) = Pair::of(system) {
-        monodromy(layout, system, &y0, &v0, omega, h, steps)
-    } else {
-        monodromy(Star::of(system)?, system, &y0, &v0, omega, h, steps)
-    };
-    let mu = monodromy
-        .complex_eigenvalues()
-        .iter()
-        .map(|l| l.norm())
-        .fold(0.0, f64::max);
-    mu.is_finite().then_some(mu)
-}
-
-fn monodromy<L: Layout>(
-    layout: L,
-    system: &System,
-    y0: &[f64],
-    v0: &[f64],
-    omega: f64,
-    h: f64,
-    steps: u64,
-) -> DMatrix<f64> {
-    let chirp = Chirp {
-        theta0_rad: 0.0,
-        omega0_rad_s: omega,
-        alpha_rad_s2: 0.0,
-        t0_s: 0.0,
-    };
-    let scale = y0
-        .iter()
-        .map(|v| v.abs())
-        .chain(v0.iter().map(|v| v.abs() / omega))
-        .fold(0.0, f64::max)
-        .max(1e-9);
-    // Which contacts are stuck at τ = 0 is decided once, on the solution itself, so that every
-    // perturbed run starts in the same contact states (a perturbation of the relative velocity
-    // of a stuck contact is then projected away, as the stuck contact does).
-    let may_stick = layout.at_rest(v0);
-    let n = y0.len();
-    let run = |dy: Option<(usize, f64)>| -> Vec<f64> {
-        let mut s = State::from_slices(&layout, y0, v0);
-        if let Some((k, d)) = dy {
-            if k < n {
-                s.y[k] += d;
-            } else {
-                s.v[k - n] += d * omega;
-            }
-        }
-        let mut it = Integrator::<L>::from_state(system, h, chirp, s, may_stick.as_ref(), &[])
-            .without_audit();
-        for _ in 0..steps {
-            it.step();
-        }
-        let mut out = vec![0.0; 2 * n];
-        for i in 0..n {
-            out[i] = it.state().y[i];
-            out[n + i] = it.state().v[i] / omega;
-        }
-        out
-    };
-    // Central differences of 1e-3 of the motion: small enough for the smooth stretches (error
-    // ~1e-6), large enough that the flow's tiny discontinuities where a perturbation changes
-    // a stick/slip decision (event tolerances of 1e-10 of a step) do not dominate; 1e-6 of the
-    // motion gave spurious multipliers of 17 to 360 on the element at ls/lr = 1 and 0.5.
-    let d = 1e-3 * scale;
-    let mut m = DMatrix::zeros(2 * n, 2 * n);
-    for k in 0..2 * n {
-        let plus = run(Some((k, d)));
-        let minus = run(Some((k, -d)));
-        for r in 0..2 * n {
-            m[(r, k)] = (plus[r] - minus[r]) / (2.0 * d);
-        }
-    }
-    m
-}
-
-/// The largest Floquet multiplier modulus of a periodic solution of any system (a ring, a
-/// Jenkins couple), from its state at τ = 0 (`y0` [m], `v0` [m/s] of every body,
-/// `jenkins_force_n` [N] of every contact) at Ω, by finite differences of the
-/// integrator on vectors over one period: on a ring the whole ring's stability, localised losses of the
-/// travelling wave included.
+/// The largest Floquet multiplier modulus of a periodic solution of any system, from its
+/// state at τ = 0 (`y0` [m], `v0` [m/s] of every body, `jenkins_force_n` [N] of every
+/// contact) at Ω, integrating with steps of about `dt_s` [s]: on a wheel the whole wheel's
+/// stability, localised losses of the travelling wave included. `None` where the two
+/// difference sizes disagree (a perturbed run lands in other contact modes).
 ///
 /// The state is (y, ẏ) and, for every Jenkins contact stuck at τ = 0, its slider position w
 /// (the spring's memory); a contact slipping at τ = 0 has w = u ∓ Ft/kt and keeps slipping in
 /// every perturbed run, as rigid contacts keep the modes decided on the solution, so each
 /// perturbed run starts in the solution's contact modes and the map is differentiable there.
-pub fn wide_largest_multiplier(
+pub fn largest_multiplier(
+    system: &System,
+    y0: &[f64],
+    v0: &[f64],
+    jenkins_force_n: &[f64],
+    omega: f64,
+    dt_s: f64,
+) -> Option<f64> {
+    if let Some(layout) = Pair::of(system) {
+        multiplier_on(layout, system, y0, v0, jenkins_force_n, omega, dt_s)
+    } else if let Some(layout) = Star::of(system) {
+        multiplier_on(layout, system, y0, v0, jenkins_force_n, omega, dt_s)
+    } else {
+        multiplier_on(
+            Any::of(system)?,
+            system,
+            y0,
+            v0,
+            jenkins_force_n,
+            omega,
+            dt_s,
+        )
+    }
+}
+
+/// [`largest_multiplier`] on the integrator of `layout`.
+fn multiplier_on<L: Layout>(
+    layout: L,
     system: &System,
     y0: &[f64],
     v0: &[f64],
@@ -150,7 +87,6 @@ pub fn wide_largest_multiplier(
         .map(|c| (v0[c.a] - v0[c.b]).abs() <= 1e-6 * vmax)
         .collect();
     let kt = system.friction.tangential_stiffness();
-    let layout = Any::of(system)?;
     // Jenkins contacts stuck at τ = 0: their slider positions are state too.
     let stuck: Vec<usize> = match kt {
         Some(_) => (0..system.contacts.len())
@@ -199,7 +135,7 @@ pub fn wide_largest_multiplier(
         // velocity leaves a ~1e-4 relative scatter that the difference quotient divides by d.
         // (Jenkins switches are continuous and keep the default location.)
         let mut it =
-            Integrator::<Any>::from_state(system, h, chirp, s, &may_stick, &forces).without_audit();
+            Integrator::<L>::from_state(system, h, chirp, s, &may_stick, &forces).without_audit();
         if kt.is_none() {
             it = it.with_precise_events();
         }
@@ -208,9 +144,10 @@ pub fn wide_largest_multiplier(
         }
         let st = it.state();
         let mut out: Vec<f64> =
-            st.y.iter()
+            st.y.as_ref()
+                .iter()
                 .copied()
-                .chain(st.v.iter().map(|v| v / omega))
+                .chain(st.v.as_ref().iter().map(|v| v / omega))
                 .collect();
         if let Some(kt) = kt {
             let g = it.eval_now().g;
@@ -319,7 +256,7 @@ mod wide_tests {
         let omega = TAU * 112.0;
         let y0 = vec![y, 0.0, -y, 0.0];
         let v0 = vec![0.0, y * omega, 0.0, -y * omega];
-        wide_largest_multiplier(&sys, &y0, &v0, &[0.0; 4], omega, 1e-5).unwrap()
+        largest_multiplier(&sys, &y0, &v0, &[0.0; 4], omega, 1e-5).unwrap()
     }
 
     #[test]

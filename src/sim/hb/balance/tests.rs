@@ -1,8 +1,10 @@
-//! The ring balance's Jacobian against finite differences.
+//! The balance's Jacobian against finite differences, on couples and rings.
 
 use std::f64::consts::TAU;
 
 use super::*;
+use crate::model::params::Params;
+use crate::model::topology;
 
 fn ring(pairs: &[(&str, &str)]) -> Params {
     let mut p = Params::default();
@@ -14,7 +16,7 @@ fn ring(pairs: &[(&str, &str)]) -> Params {
 }
 
 fn check_jacobian(p: &Params, cyclic: bool) {
-    let b = RingBalance::new(p, 5, 128, cyclic).unwrap();
+    let b = Balance::new(&topology::build(p), 5, 128, cyclic).unwrap();
     let m = b.unknowns();
     let x: Vec<f64> = (0..m)
         .map(|i| {
@@ -45,9 +47,9 @@ fn check_jacobian(p: &Params, cyclic: bool) {
         let col: Vec<f64> = (0..m)
             .map(|r| {
                 if c == m {
-                    ev.d_omega[r]
+                    ev.jacobian.omega[r]
                 } else {
-                    ev.jacobian.get(r, c)
+                    ev.jacobian.x.get(r, c)
                 }
             })
             .collect();
@@ -111,5 +113,29 @@ fn the_jacobian_matches_finite_differences_for_jenkins() {
         ]);
         check_jacobian(&p, true);
         check_jacobian(&p, false);
+    }
+}
+
+#[test]
+fn the_jacobian_matches_finite_differences_on_the_couples() {
+    for model in ["direct", "element"] {
+        for law in [
+            &[("law", "tanh"), ("vr", "0.05")][..],
+            &[("law", "modified"), ("vr", "0"), ("rise", "2")][..],
+            &[
+                ("law", "jenkins"),
+                ("kt", "20000"),
+                ("ft", "0.05"),
+                ("ft2", "0.05"),
+            ][..],
+        ] {
+            let mut p = Params::default();
+            p.set("model", model).unwrap();
+            p.set("ratio", "0.7").unwrap();
+            for (k, v) in law {
+                p.set(k, v).unwrap();
+            }
+            check_jacobian(&p, false);
+        }
     }
 }

@@ -1,0 +1,876 @@
+//! The harmonic balance of a [`System`] over its sectors: the couple (one sector), a chain and
+//! the wheel (N sectors; a tuned wheel also as one sector with a twisted seam, the cyclic
+//! reduction that gives the whole wheel at the cost of one sector).
+//!
+//! Unknowns: the cosine and sine coefficients of every solved body's displacement at the odd
+//! harmonics h = 1, 3, …, H, y(τ) = Σ_h a_h cos hτ + b_h sin hτ with τ = Ωt, and under the
+//! stick laws every contact's force harmonics Λ. Only odd harmonics: the forcing is at 1× and
+//! every friction law is odd, so a periodic response keeps the half-wave symmetry
+//! y(τ + π) = −y(τ) (the monodromy of [`super::stability`] integrates the full dynamics and
+//! sees a loss of it). R = S(Ω) X − F + Σ W_cᵀ G_c: S holds K − h²Ω²M and ±hΩD per harmonic,
+//! F the forcing at h = 1, and G_c the harmonics of the force g_c(τ) of contact or coupling c
+//! (+G on body a, −G on body b, as in the equations of motion).
+//!
+//! Sectors ([`crate::model::system::Sectors`]): each contact and coupling of sector s joins
+//! bodies of sector s or s + 1. Under the cyclic reduction of a tuned wheel of N sectors with
+//! engine order eo, sector s + 1 moves as sector s delayed by σ = 2π·eo/N,
+//! y_{s+1}(τ) = y_s(τ − σ), so harmonic h of the sector after the last solved one is that of
+//! sector 0 rotated by e^{−ih·S·σ} (the identity for S = N, a whole number of turns). Every
+//! relative displacement U = R_a·Y_a − R_b·Y_b (R a rotation where an end lies across that
+//! seam) carries a force G(U) that acts as R_aᴴ·G on one end and −R_bᴴ·G on the other.
+//!
+//! Friction per contact, by alternating frequency–time on the samples of one period
+//! ([`super::aft`]):
+//! - smooth laws: g = Ft·s(u̇);
+//! - true stick (coulomb, modified with vr = 0, sign solved as coulomb): the mixed dynamic
+//!   Lagrangian. Each contact's force harmonics Λ are unknowns, with the equations
+//!   Λ − AFT[P(λ(τ) + ε·u̇(τ))] = 0, P the projection onto the slip force. Where the
+//!   prediction fits, the sample is stuck and the converged u̇ is 0 there; elsewhere the contact
+//!   slips at the slip force. No regularisation, no penalty stiffness.
+//! - Jenkins (a spring kt in series with a slider Ft): the hysteresis marched over one period
+//!   from the largest relative displacement, where the slider is known to slip forward.
+//!
+//! Unknowns sector by sector (a wheel's in the order 0, S−1, 1, S−2, … so that its
+//! neighbours are at most two blocks apart, an open structure's in order): the Jacobian is
+//! banded and [`super::band`] factors it in O(S·block³) (N = 120 costs 120 sectors, not 120³).
+
+use nalgebra::{DMatrix, DVector};
+
+mod solution;
+
+use super::aft::Aft;
+use super::band::BandMatrix;
+use super::jacobian::Jacobian;
+use super::jenkins;
+use crate::model::excitation::cos_sin_turns;
+use crate::model::friction::{Friction, Law};
+use crate::model::params::ParamError;
+use crate::model::system::{Seam, System};
+
+/// How the contacts' friction is solved.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Kind {
+    Smooth,
+    Stick,
+    Jenkins(f64),
+}
+
+/// One end of a contact or coupling: a solved body, and whether it lies across the seam (its
+/// harmonics then rotated by the seam's delay).
+#[derive(Debug, Clone, Copy)]
+struct End {
+    body: usize,
+    seam: bool,
+}
+
+/// A solved contact, and the position of its force unknowns in X (stick laws only).
+#[derive(Debug, Clone, Copy)]
+struct Gap {
+    a: End,
+    b: End,
+    ft: f64,
+    lambda: Option<usize>,
+}
+
+/// A solved coupling: a linear spring between two ends.
+#[derive(Debug, Clone, Copy)]
+struct Spring {
+    a: End,
+    b: End,
+    stiffness_n_m: f64,
+}
+
+/// A solved body: where its coefficients start in X, and its linear data.
+#[derive(Debug, Clone, Copy)]
+struct Solved {
+    at: usize,
+    mass: f64,
+    stiffness: f64,
+    damping: f64,
+    /// Forcing at h = 1: (cosine, sine) amplitude [N].
+    force: [f64; 2],
+}
+
+/// A 2×2 block acting on (a, b) with Y = a − i·b: multiplication by the complex re + i·im.
+type Block = [[f64; 2]; 2];
+
+fn complex(re: f64, im: f64) -> Block {
+    [[re, im], [-im, re]]
+}
+
+fn apply(m: &Block, v: [f64; 2]) -> [f64; 2] {
+    [
+        m[0][0] * v[0] + m[0][1] * v[1],
+        m[1][0] * v[0] + m[1][1] * v[1],
+    ]
+}
+
+fn transpose(m: &Block) -> Block {
+    [[m[0][0], m[1][0]], [m[0][1], m[1][1]]]
+}
+
+fn mul(a: &Block, b: &Block) -> Block {
+    let mut c = [[0.0; 2]; 2];
+    for i in 0..2 {
+        for j in 0..2 {
+            c[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j];
+        }
+    }
+    c
+}
+
+/// The harmonic balance of a system over S of its N sectors.
+#[derive(Debug, Clone)]
+pub struct Balance {
+    aft: Aft,
+    /// The whole system (for the linear guesses and the synthesis of every body).
+    system: System,
+    /// Sectors of the system (N) and solved (S: N, or 1 under the cyclic reduction).
+    total_sectors: usize,
+    sectors: usize,
+    bodies: Vec<Solved>,
+    gaps: Vec<Gap>,
+    springs: Vec<Spring>,
+    kind: Kind,
+    friction: Friction,
+    epsilon: f64,
+    /// Per harmonic: the identity, and the rotation e^{−ih·S·σ} of an end across the seam.
+    identity: Vec<Block>,
+    seam: Vec<Block>,
+    /// Length of X and the Jacobian's band half-width.
+    unknowns: usize,
+    bandwidth: usize,
+    /// Per system body: the solved body it is, or is a delayed copy of, and that delay in
+    /// turns (0 where every sector is solved).
+    expansion: Vec<(usize, f64)>,
+    /// Per system body and contact: its counterpart in sector 0 (itself where every sector is
+    /// solved).
+    counterpart_body: Vec<usize>,
+    counterpart_contact: Vec<usize>,
+}
+
+/// Residual, Jacobian and the contact forces on the samples.
+#[derive(Debug, Clone)]
+pub struct Evaluation {
+    /// R(X, Ω).
+    pub residual: DVector<f64>,
+    /// ∂R/∂(X, Ω).
+    pub jacobian: Jacobian,
+    /// Each solved contact's friction force on every sample, sector by sector [N].
+    pub force_n: Vec<Vec<f64>>,
+}
+
+impl Balance {
+    /// The balance of `system` with odd harmonics up to `harmonics` and `samples` per period,
+    /// over all its sectors (`cyclic = false`) or, for a tuned wheel, over one sector with the
+    /// twisted seam (`cyclic = true`).
+    pub fn new(
+        system: &System,
+        harmonics: usize,
+        samples: usize,
+        cyclic: bool,
+    ) -> Result<Self, ParamError> {
+        let aft = Aft::new(harmonics, samples)?;
+        let sec = &system.sectors;
+        let n = sec.count.max(1);
+        let engine_order = match sec.seam {
+            Seam::Cyclic { engine_order } => Some(engine_order),
+            Seam::Open => None,
+        };
+        if cyclic && !system.is_cyclic_symmetric() {
+            return Err(ParamError::BadValue {
+                key: "mistuning".into(),
+                value: "a mistuned wheel".into(),
+                allowed: "0 (the cyclic reduction needs a tuned ring; the full ring solves any)"
+                    .into(),
+            });
+        }
+        if system.couplings.iter().any(|c| c.damping_ns_m != 0.0) {
+            return Err(ParamError::BadValue {
+                key: "coupling damping".into(),
+                value: "a damper between two bodies".into(),
+                allowed: "0 (the harmonic balance takes coupling springs only)".into(),
+            });
+        }
+        let mut system = system.clone();
+        if system.friction.law() == Law::Sign {
+            // The plain sign law is solved as Coulomb with true stick: its chatter is an
+            // artifact of fixed-step integration that a periodic solution does not have.
+            let f = system.friction;
+            system.friction = Friction::new(Law::Coulomb, f.vr_m_s(), f.rise_s_m());
+        }
+        let friction = system.friction;
+        let kind = match friction.tangential_stiffness() {
+            Some(kt) => Kind::Jenkins(kt),
+            None if friction.jumps_at_zero() => Kind::Stick,
+            None => Kind::Smooth,
+        };
+        let sectors = if cyclic { 1 } else { n };
+        // Where each sector's block goes: a wheel's interleaved, an open structure's in order.
+        let position: Vec<usize> = (0..sectors)
+            .map(|s| {
+                if engine_order.is_none() || 2 * s < sectors {
+                    if engine_order.is_none() { s } else { 2 * s }
+                } else {
+                    2 * (sectors - 1 - s) + 1
+                }
+            })
+            .collect();
+        let mut by_position = vec![0; sectors];
+        for (s, &q) in position.iter().enumerate() {
+            by_position[q] = s;
+        }
+        let nk = aft.count();
+        // The rank of each body among its sector's bodies, and each sector's bodies.
+        let mut local = vec![0; system.bodies.len()];
+        let mut members: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for (b, &s) in sec.of_body.iter().enumerate() {
+            local[b] = members[s].len();
+            members[s].push(b);
+        }
+        let active: Vec<Vec<usize>> = (0..sectors)
+            .map(|s| {
+                (0..system.contacts.len())
+                    .filter(|&c| sec.of_contact[c] == s && system.contacts[c].ft_n > 0.0)
+                    .collect()
+            })
+            .collect();
+        // Blocks in position order: the sector's bodies, then its contacts' forces.
+        let mut body_at = vec![vec![0; 0]; sectors];
+        let mut lambda_at = vec![vec![0; 0]; sectors];
+        let mut at = 0;
+        for &s in &by_position {
+            for _ in &members[s] {
+                body_at[s].push(at);
+                at += 2 * nk;
+            }
+            if kind == Kind::Stick {
+                for _ in &active[s] {
+                    lambda_at[s].push(at);
+                    at += 2 * nk;
+                }
+            }
+        }
+        let unknowns = at;
+        let mut bodies = Vec::new();
+        let mut solved_index = vec![vec![0; 0]; sectors];
+        for s in 0..sectors {
+            for (l, &b) in members[s].iter().enumerate() {
+                let body = &system.bodies[b];
+                let mut force = [0.0; 2];
+                for f in system.forcing.iter().filter(|f| f.body == b) {
+                    let (c, si) = f.cos_sin_delay();
+                    force[0] += f.amplitude_n * c;
+                    force[1] += f.amplitude_n * si;
+                }
+                solved_index[s].push(bodies.len());
+                bodies.push(Solved {
+                    at: body_at[s][l],
+                    mass: body.mass_kg,
+                    stiffness: body.stiffness_n_m,
+                    damping: body.damping_ns_m,
+                    force,
+                });
+            }
+        }
+        // An end of a term of sector s: body `b` of sector s or of the next sector.
+        let end = |s: usize, b: usize| -> End {
+            let sb = sec.of_body[b];
+            if sb == s {
+                End {
+                    body: solved_index[s][local[b]],
+                    seam: false,
+                }
+            } else {
+                debug_assert_eq!(sb, (s + 1) % n, "a term reaches past the next sector");
+                let next = s + 1;
+                if next < sectors {
+                    End {
+                        body: solved_index[next][local[b]],
+                        seam: false,
+                    }
+                } else {
+                    End {
+                        body: solved_index[0][local[b]],
+                        seam: true,
+                    }
+                }
+            }
+        };
+        let mut gaps = Vec::new();
+        for s in 0..sectors {
+            for (q, &c) in active[s].iter().enumerate() {
+                let contact = &system.contacts[c];
+                gaps.push(Gap {
+                    a: end(s, contact.a),
+                    b: end(s, contact.b),
+                    ft: contact.ft_n,
+                    lambda: lambda_at[s].get(q).copied(),
+                });
+            }
+        }
+        let mut springs = Vec::new();
+        for s in 0..sectors {
+            for (c, coupling) in system.couplings.iter().enumerate() {
+                if sec.of_coupling[c] == s && coupling.stiffness_n_m != 0.0 {
+                    springs.push(Spring {
+                        a: end(s, coupling.a),
+                        b: end(s, coupling.b),
+                        stiffness_n_m: coupling.stiffness_n_m,
+                    });
+                }
+            }
+        }
+        let eo = engine_order.unwrap_or(0) % n as u64;
+        // The delay of one sector behind the one before, eo/N in turns.
+        let sector_turns = eo as f64 / n as f64;
+        let expansion = (0..system.bodies.len())
+            .map(|b| {
+                let s = sec.of_body[b];
+                if cyclic {
+                    (solved_index[0][local[b]], (s as f64 * sector_turns).fract())
+                } else {
+                    (solved_index[s][local[b]], 0.0)
+                }
+            })
+            .collect();
+        let counterpart_body = (0..system.bodies.len())
+            .map(|b| members[0][local[b]])
+            .collect();
+        let mut contact_rank = vec![0; n];
+        let mut first_sector_contacts = Vec::new();
+        let counterpart_contact = sec
+            .of_contact
+            .iter()
+            .enumerate()
+            .map(|(c, &s)| {
+                if s == 0 {
+                    first_sector_contacts.push(c);
+                }
+                contact_rank[s] += 1;
+                contact_rank[s] - 1
+            })
+            .collect::<Vec<usize>>()
+            .into_iter()
+            .map(|rank| first_sector_contacts.get(rank).copied().unwrap_or(0))
+            .collect();
+        // The seam's delay S·σ in turns, reduced in whole numbers (0 for every sector solved).
+        let seam_turns = (eo * sectors as u64 % n as u64) as f64 / n as f64;
+        let identity = vec![complex(1.0, 0.0); nk];
+        let seam = aft
+            .harmonics()
+            .iter()
+            .map(|&h| {
+                let (c, si) = cos_sin_turns((h * seam_turns).fract());
+                complex(c, -si)
+            })
+            .collect();
+        // ε of the order of a body's m·ω0: the converged solution does not depend on it.
+        let epsilon = bodies
+            .iter()
+            .map(|b| (b.mass * b.stiffness).sqrt())
+            .fold(0.0, f64::max)
+            .max(1e-9);
+        let mut balance = Balance {
+            aft,
+            total_sectors: n,
+            sectors,
+            bodies,
+            gaps,
+            springs,
+            kind,
+            friction,
+            epsilon,
+            identity,
+            seam,
+            unknowns,
+            bandwidth: 0,
+            expansion,
+            counterpart_body,
+            counterpart_contact,
+            system,
+        };
+        balance.bandwidth = balance.reach();
+        Ok(balance)
+    }
+
+    /// The band half-width: the largest distance between two unknowns one term joins.
+    fn reach(&self) -> usize {
+        let span = 2 * self.nk();
+        let mut w = span - 1;
+        let mut widen = |starts: &[usize]| {
+            let lo = starts.iter().min().copied().unwrap_or(0);
+            let hi = starts.iter().max().copied().unwrap_or(0);
+            w = w.max(hi + span - 1 - lo);
+        };
+        for g in &self.gaps {
+            let mut starts = vec![self.bodies[g.a.body].at, self.bodies[g.b.body].at];
+            starts.extend(g.lambda);
+            widen(&starts);
+        }
+        for k in &self.springs {
+            widen(&[self.bodies[k.a.body].at, self.bodies[k.b.body].at]);
+        }
+        w.min(self.unknowns.max(1) - 1)
+    }
+
+    /// Length of X (without Ω).
+    pub fn unknowns(&self) -> usize {
+        self.unknowns
+    }
+
+    /// Number of sectors solved: 1 for the cyclic reduction, N otherwise.
+    pub fn sectors(&self) -> usize {
+        self.sectors
+    }
+
+    /// The whole system.
+    pub fn system(&self) -> &System {
+        &self.system
+    }
+
+    /// Whether contacts are solved with true stick.
+    pub fn has_stick(&self) -> bool {
+        self.kind == Kind::Stick
+    }
+
+    /// Whether the contacts follow the Jenkins law.
+    pub fn is_jenkins(&self) -> bool {
+        matches!(self.kind, Kind::Jenkins(_))
+    }
+
+    /// The sample tables.
+    pub fn aft(&self) -> &Aft {
+        &self.aft
+    }
+
+    fn nk(&self) -> usize {
+        self.aft.count()
+    }
+
+    /// Index of (a_h, b_h) of an end at harmonic k in X.
+    #[inline]
+    fn index(&self, e: End, k: usize, cs: usize) -> usize {
+        self.bodies[e.body].at + 2 * k + cs
+    }
+
+    /// Whether X index `i` is a force (Λ) rather than a displacement.
+    pub fn is_force(&self, i: usize) -> bool {
+        let span = 2 * self.nk();
+        !self.bodies.iter().any(|b| (b.at..b.at + span).contains(&i))
+    }
+
+    /// An end's rotation per harmonic (the seam's delay, or none).
+    fn rotation(&self, e: End) -> &[Block] {
+        if e.seam { &self.seam } else { &self.identity }
+    }
+
+    /// The relative displacement U = R_a·Y_a − R_b·Y_b across two ends, per harmonic.
+    fn gap_displacement(&self, x: &[f64], a: End, b: End) -> Vec<f64> {
+        let nk = self.nk();
+        let (ra, rb) = (self.rotation(a), self.rotation(b));
+        let mut u = vec![0.0; 2 * nk];
+        for k in 0..nk {
+            let ya = [x[self.index(a, k, 0)], x[self.index(a, k, 1)]];
+            let yb = [x[self.index(b, k, 0)], x[self.index(b, k, 1)]];
+            let (pa, pb) = (apply(&ra[k], ya), apply(&rb[k], yb));
+            u[2 * k] = pa[0] - pb[0];
+            u[2 * k + 1] = pa[1] - pb[1];
+        }
+        u
+    }
+
+    /// Residual and Jacobian at X, Ω.
+    pub fn evaluate(&self, x: &[f64], omega: f64) -> Evaluation {
+        self.evaluate_with(x, omega, None)
+    }
+
+    /// [`Balance::evaluate`], or with every contact's friction replaced by a linear spring
+    /// `spring` [N/m] (force unknowns then equal to the spring's force).
+    fn evaluate_with(&self, x: &[f64], omega: f64, spring: Option<f64>) -> Evaluation {
+        let m = self.unknowns();
+        let nk = self.nk();
+        let w = self.bandwidth;
+        let mut r = DVector::zeros(m);
+        let mut jac = BandMatrix::zeros(m, w, w);
+        let mut d_omega = DVector::zeros(m);
+        let h = self.aft.harmonics().to_vec();
+        // Linear part: each body to ground, and its forcing.
+        for body in &self.bodies {
+            let (mk, kk, dk) = (body.mass, body.stiffness, body.damping);
+            for k in 0..nk {
+                let (ia, ib) = (body.at + 2 * k, body.at + 2 * k + 1);
+                let (a, b) = (x[ia], x[ib]);
+                let dyn_ = kk - h[k] * h[k] * omega * omega * mk;
+                let hd = h[k] * omega * dk;
+                r[ia] += dyn_ * a + hd * b;
+                r[ib] += dyn_ * b - hd * a;
+                jac.add(ia, ia, dyn_);
+                jac.add(ia, ib, hd);
+                jac.add(ib, ib, dyn_);
+                jac.add(ib, ia, -hd);
+                d_omega[ia] += -2.0 * h[k] * h[k] * omega * mk * a + h[k] * dk * b;
+                d_omega[ib] += -2.0 * h[k] * h[k] * omega * mk * b - h[k] * dk * a;
+                if k == 0 && body.force != [0.0; 2] {
+                    r[ia] -= body.force[0];
+                    r[ib] -= body.force[1];
+                }
+            }
+        }
+        // The couplings (disk springs kc): a linear force k·U between their ends.
+        for c in &self.springs {
+            let kc = c.stiffness_n_m;
+            let dg = DMatrix::from_diagonal_element(2 * nk, 2 * nk, kc);
+            let u = self.gap_displacement(x, c.a, c.b);
+            let gh: Vec<f64> = u.iter().map(|v| kc * v).collect();
+            self.scatter(&mut r, &mut jac, c.a, c.b, &gh, &dg);
+        }
+        // Friction, contact by contact.
+        let mut forces = Vec::new();
+        for g in &self.gaps {
+            let u = self.gap_displacement(x, g.a, g.b);
+            if let Some(k) = spring {
+                self.spring_gap(g, k, &u, x, &mut r, &mut jac);
+                continue;
+            }
+            let f = match (self.kind, g.lambda) {
+                (Kind::Smooth, _) => {
+                    let c = self.smooth(&u, omega, g.ft);
+                    self.scatter(&mut r, &mut jac, g.a, g.b, &c.gh, &c.dg);
+                    self.scatter_omega(&mut d_omega, g, &c.dg_domega);
+                    c.g
+                }
+                (Kind::Jenkins(kt), _) => {
+                    let c = self.jenkins(&u, g.ft, kt);
+                    self.scatter(&mut r, &mut jac, g.a, g.b, &c.gh, &c.dg);
+                    c.g
+                }
+                (Kind::Stick, Some(slot)) => {
+                    self.lagrangian(x, omega, g, slot, &u, &mut r, &mut jac, &mut d_omega)
+                }
+                (Kind::Stick, None) => unreachable!("stick contacts carry force unknowns"),
+            };
+            forces.push(f);
+        }
+        Evaluation {
+            residual: r,
+            jacobian: Jacobian {
+                x: jac,
+                omega: d_omega,
+            },
+            force_n: forces,
+        }
+    }
+
+    /// Adds a gap force G(U) (harmonics `gh`, derivative `dg` by U) into the residual and the
+    /// Jacobian: R_aᴴ·G on end a, −R_bᴴ·G on end b, with dU = R_a·dY_a − R_b·dY_b.
+    fn scatter(
+        &self,
+        r: &mut DVector<f64>,
+        jac: &mut BandMatrix,
+        a: End,
+        b: End,
+        gh: &[f64],
+        dg: &DMatrix<f64>,
+    ) {
+        let nk = self.nk();
+        let rows = [(a, self.rotation(a), 1.0), (b, self.rotation(b), -1.0)];
+        for (e, rot, sign) in &rows {
+            for k in 0..nk {
+                let rt = transpose(&rot[k]);
+                let v = apply(&rt, [gh[2 * k], gh[2 * k + 1]]);
+                r[self.index(*e, k, 0)] += sign * v[0];
+                r[self.index(*e, k, 1)] += sign * v[1];
+            }
+        }
+        for (er, rot_r, sign_r) in &rows {
+            for (ec, rot_c, sign_c) in &rows {
+                for k in 0..nk {
+                    let rt = transpose(&rot_r[k]);
+                    for l in 0..nk {
+                        let d = [
+                            [dg[(2 * k, 2 * l)], dg[(2 * k, 2 * l + 1)]],
+                            [dg[(2 * k + 1, 2 * l)], dg[(2 * k + 1, 2 * l + 1)]],
+                        ];
+                        let b = mul(&mul(&rt, &d), &rot_c[l]);
+                        let f = sign_r * sign_c;
+                        for i in 0..2 {
+                            for j in 0..2 {
+                                if b[i][j] != 0.0 {
+                                    jac.add(
+                                        self.index(*er, k, i),
+                                        self.index(*ec, l, j),
+                                        f * b[i][j],
+                                    );
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// A contact as a linear spring k (see [`Balance::evaluate_with`]).
+    fn spring_gap(
+        &self,
+        g: &Gap,
+        k: f64,
+        u: &[f64],
+        x: &[f64],
+        r: &mut DVector<f64>,
+        jac: &mut BandMatrix,
+    ) {
+        let nk = self.nk();
+        let Some(slot) = g.lambda else {
+            let gh: Vec<f64> = u.iter().map(|v| k * v).collect();
+            let dg = DMatrix::from_diagonal_element(2 * nk, 2 * nk, k);
+            self.scatter(r, jac, g.a, g.b, &gh, &dg);
+            return;
+        };
+        // Force rows Λ − k·U; the force Λ on the ends.
+        for (e, sign) in [(g.a, 1.0), (g.b, -1.0)] {
+            let rot = self.rotation(e);
+            for kk in 0..nk {
+                let rt = transpose(&rot[kk]);
+                let lam = [x[slot + 2 * kk], x[slot + 2 * kk + 1]];
+                let v = apply(&rt, lam);
+                for i in 0..2 {
+                    let ri = self.index(e, kk, i);
+                    r[ri] += sign * v[i];
+                    for j in 0..2 {
+                        jac.add(ri, slot + 2 * kk + j, sign * rt[i][j]);
+                        jac.add(
+                            slot + 2 * kk + i,
+                            self.index(e, kk, j),
+                            -sign * k * rot[kk][i][j],
+                        );
+                    }
+                }
+            }
+        }
+        for kk in 0..nk {
+            for cs in 0..2 {
+                let i = slot + 2 * kk + cs;
+                r[i] += x[i] - k * u[2 * kk + cs];
+                jac.add(i, i, 1.0);
+            }
+        }
+    }
+
+    /// Adds a contact force's derivative by Ω into the Ω column (as [`Balance::scatter`]).
+    fn scatter_omega(&self, d_omega: &mut DVector<f64>, g: &Gap, dgw: &[f64]) {
+        for (e, sign) in [(g.a, 1.0), (g.b, -1.0)] {
+            let rot = self.rotation(e);
+            for k in 0..self.nk() {
+                let v = apply(&transpose(&rot[k]), [dgw[2 * k], dgw[2 * k + 1]]);
+                d_omega[self.index(e, k, 0)] += sign * v[0];
+                d_omega[self.index(e, k, 1)] += sign * v[1];
+            }
+        }
+    }
+
+    /// dG/dU (2nk × 2nk) of a force g(u̇) on the samples whose slope along u̇ is the weight
+    /// with spectrum (cw, sw), at Ω.
+    fn velocity_derivative(&self, cw: &[f64], sw: &[f64], omega: f64) -> DMatrix<f64> {
+        let nk = self.nk();
+        let scale = 2.0 / self.aft.samples() as f64;
+        let mut dg = DMatrix::zeros(2 * nk, 2 * nk);
+        for k in 0..nk {
+            for l in 0..nk {
+                let hl = self.aft.harmonics()[l];
+                let [cc, cs, sc, ss] = self.aft.products(cw, sw, k, l);
+                let f = scale * omega * hl;
+                dg[(2 * k, 2 * l)] = -f * cs;
+                dg[(2 * k, 2 * l + 1)] = f * cc;
+                dg[(2 * k + 1, 2 * l)] = -f * ss;
+                dg[(2 * k + 1, 2 * l + 1)] = f * sc;
+            }
+        }
+        dg
+    }
+
+    fn smooth(&self, u: &[f64], omega: f64, ft: f64) -> GapForce {
+        let ns = self.aft.samples();
+        let v = self.aft.velocity(u, omega);
+        let mut g = vec![0.0; ns];
+        let mut slope = vec![0.0; ns];
+        for j in 0..ns {
+            g[j] = ft * self.friction.s(v[j]);
+            slope[j] = ft * self.friction.ds_dv(v[j]);
+        }
+        let (cw, sw) = self.aft.spectrum(&slope);
+        let sv: Vec<f64> = slope.iter().zip(&v).map(|(a, b)| a * b / omega).collect();
+        GapForce {
+            gh: self.aft.harmonics_of(&g),
+            dg: self.velocity_derivative(&cw, &sw, omega),
+            dg_domega: self.aft.harmonics_of(&sv),
+            g,
+        }
+    }
+
+    fn jenkins(&self, u: &[f64], ft: f64, kt: f64) -> GapForce {
+        let (g, gh, dg) = jenkins::force(&self.aft, u, ft, kt);
+        GapForce {
+            gh,
+            dg,
+            dg_domega: vec![0.0; 2 * self.nk()],
+            g,
+        }
+    }
+
+    /// The mixed dynamic Lagrangian of a stick-law contact: the force rows Λ − AFT[P(λ + ε·u̇)]
+    /// and the force Λ on the gap's ends.
+    #[allow(clippy::too_many_arguments)]
+    fn lagrangian(
+        &self,
+        x: &[f64],
+        omega: f64,
+        g: &Gap,
+        slot: usize,
+        u: &[f64],
+        r: &mut DVector<f64>,
+        jac: &mut BandMatrix,
+        d_omega: &mut DVector<f64>,
+    ) -> Vec<f64> {
+        let nk = self.nk();
+        let ns = self.aft.samples();
+        let hs = ns / 2;
+        let row = |k: usize, cs: usize| slot + 2 * k + cs;
+        let lambda: Vec<f64> = (0..2 * nk).map(|i| x[row(i / 2, i % 2)]).collect();
+        let lt = self.aft.synthesise(&lambda);
+        let v = self.aft.velocity(u, omega);
+        let eps = self.epsilon;
+        let mut gs = vec![0.0; ns];
+        let mut stuck = vec![0.0; ns];
+        let mut slope = vec![0.0; ns];
+        for j in 0..hs {
+            let w = lt[j] + eps * v[j];
+            let limit = g.ft * self.friction.coulomb_slip(v[j].abs());
+            if w.abs() <= limit {
+                gs[j] = w;
+                stuck[j] = 1.0;
+            } else {
+                let sg = w.signum();
+                gs[j] = sg * limit;
+                slope[j] = g.ft * self.friction.ds_dv(v[j]) * v[j].signum() * sg;
+            }
+        }
+        for j in 0..hs {
+            gs[hs + j] = -gs[j];
+            stuck[hs + j] = stuck[j];
+            slope[hs + j] = slope[j];
+        }
+        let gh = self.aft.harmonics_of(&gs);
+        // dG by Λ: the stuck samples pass λ through.
+        let (cm, sm) = self.aft.indicator_spectrum(&stuck);
+        // dG by U̇: ε where stuck, the slip force's slope where slipping.
+        let (cs_, ss_) = self.aft.spectrum(&slope);
+        let cw: Vec<f64> = cm.iter().zip(&cs_).map(|(a, b)| eps * a + b).collect();
+        let sw: Vec<f64> = sm.iter().zip(&ss_).map(|(a, b)| eps * a + b).collect();
+        let dgu = self.velocity_derivative(&cw, &sw, omega);
+        let weighted: Vec<f64> = (0..ns)
+            .map(|j| (eps * stuck[j] + slope[j]) * v[j] / omega)
+            .collect();
+        let dgw = self.aft.harmonics_of(&weighted);
+        let scale = 2.0 / ns as f64;
+        // Force rows: Q = Λ − G.
+        for k in 0..nk {
+            for cs in 0..2 {
+                let i = row(k, cs);
+                r[i] += lambda[2 * k + cs] - gh[2 * k + cs];
+                jac.add(i, i, 1.0);
+                d_omega[i] -= dgw[2 * k + cs];
+            }
+            for l in 0..nk {
+                let [cc, cs, sc, ss] = self.aft.products(&cm, &sm, k, l);
+                let b = [[cc, cs], [sc, ss]];
+                for i in 0..2 {
+                    for j in 0..2 {
+                        if b[i][j] != 0.0 {
+                            jac.add(row(k, i), row(l, j), -scale * b[i][j]);
+                        }
+                    }
+                }
+            }
+        }
+        // −dG/dU·dU/dY into the force rows.
+        for (e, sign) in [(g.a, 1.0), (g.b, -1.0)] {
+            let rot = self.rotation(e);
+            for k in 0..nk {
+                for l in 0..nk {
+                    let d = [
+                        [dgu[(2 * k, 2 * l)], dgu[(2 * k, 2 * l + 1)]],
+                        [dgu[(2 * k + 1, 2 * l)], dgu[(2 * k + 1, 2 * l + 1)]],
+                    ];
+                    let b = mul(&d, &rot[l]);
+                    for i in 0..2 {
+                        for j in 0..2 {
+                            if b[i][j] != 0.0 {
+                                jac.add(row(k, i), self.index(e, l, j), -sign * b[i][j]);
+                            }
+                        }
+                    }
+                }
+            }
+            // The force Λ on the ends: R_eᴴ·Λ with the end's sign.
+            for k in 0..nk {
+                let rt = transpose(&rot[k]);
+                let v = apply(&rt, [lambda[2 * k], lambda[2 * k + 1]]);
+                for i in 0..2 {
+                    let ri = self.index(e, k, i);
+                    r[ri] += sign * v[i];
+                    for j in 0..2 {
+                        if rt[i][j] != 0.0 {
+                            jac.add(ri, row(k, j), sign * rt[i][j]);
+                        }
+                    }
+                }
+            }
+        }
+        gs
+    }
+
+    /// Linear first-harmonic starts at Ω: every contact free of friction, and every contact
+    /// stuck (Jenkins: its spring kt; true stick: a spring 10³ times the first body's k, with
+    /// the force unknowns set to the spring's force).
+    pub fn linear_guesses(&self, omega: f64) -> Vec<Vec<f64>> {
+        let k_stuck = match self.kind {
+            Kind::Jenkins(kt) => kt,
+            Kind::Stick => 1e3 * self.bodies[0].stiffness,
+            Kind::Smooth => 0.0,
+        };
+        let mut out = vec![self.linear_guess(omega, 0.0)];
+        if k_stuck > 0.0 && !self.gaps.is_empty() {
+            out.push(self.linear_guess(omega, k_stuck));
+        }
+        out
+    }
+
+    /// The linear response at Ω with every contact a spring `k_gap` (0: free), by one solve of
+    /// the balance with the contacts so replaced.
+    fn linear_guess(&self, omega: f64, k_gap: f64) -> Vec<f64> {
+        let m = self.unknowns();
+        let zero = vec![0.0; m];
+        let ev = self.evaluate_with(&zero, omega, Some(k_gap));
+        let mut dx: Vec<f64> = ev.residual.iter().map(|v| -v).collect();
+        match ev.jacobian.x.lu() {
+            Some(lu) => {
+                lu.solve(&mut dx);
+                dx
+            }
+            None => zero,
+        }
+    }
+}
+
+/// A contact force's harmonics, derivatives and samples.
+struct GapForce {
+    gh: Vec<f64>,
+    dg: DMatrix<f64>,
+    dg_domega: Vec<f64>,
+    g: Vec<f64>,
+}
+
+#[cfg(test)]
+mod tests;
