@@ -37,6 +37,7 @@ pub const EMBEDDED_RINGS: &[(&str, &str)] = &[
         "ring-mistuning",
         include_str!("../presets/ring-mistuning.toml"),
     ),
+    ("chain", include_str!("../presets/chain.toml")),
 ];
 
 /// A problem with a preset.

@@ -252,3 +252,23 @@ fn the_status_folds_the_engine_order() {
     let s = screen(&a, 120, 40);
     assert!(s.contains("eo 1: 1 ND forward │ σ 51.4° Δt"), "{s}");
 }
+
+#[test]
+fn a_chain_shows_its_blades_in_the_wheel_view() {
+    // The chain preset's second member (eo = 2) 8 s in; a chain member lasts as a ring's.
+    let mut a = app("chain", &[]);
+    SyncDriver::new().run_for(&mut a, MEMBER_S + 8.0);
+    assert_eq!(a.params.eo, 2);
+    let s = screen(&a, 120, 40);
+    for k in [
+        "chain N 8 shroud",
+        "wheel: y now",
+        "bars a [",
+        "amax [mm] vs f [Hz]",
+        "steady (HB) of the chain",
+    ] {
+        assert!(s.contains(k), "{k} missing:\n{s}");
+    }
+    assert!(!s.contains("y1 y2"), "{s}");
+    insta::assert_snapshot!(s);
+}

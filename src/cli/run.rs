@@ -9,7 +9,6 @@ use clap::ValueEnum;
 
 use blade_couple::export::csv::{Table, is_element, to_csv};
 use blade_couple::export::ring_csv::{RingTable, ring_to_csv};
-use blade_couple::model::params::Model;
 use blade_couple::model::params::Params;
 use blade_couple::sim::run::{RunOutput, StudyKind, check, run_family};
 
@@ -66,7 +65,7 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
     let mode = StudyKind::from(args.mode);
     let params: Vec<Params> = preset.members.iter().map(|m| m.params.clone()).collect();
     // The study's own checks before anything runs.
-    let rings = params.iter().filter(|p| p.model == Model::Ring).count();
+    let rings = params.iter().filter(|p| p.model.is_row()).count();
     if rings > 0 && rings < params.len() {
         return Err(CliError::bad(blade_couple::model::ParamError::BadValue {
             key: "model".into(),
@@ -91,7 +90,7 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
     for (i, r) in results.into_iter().enumerate() {
         outputs.push(r.map_err(|e| CliError::from(e).context(preset.member_label(i)))?);
     }
-    let bytes = if params.iter().any(|p| p.model == Model::Ring) {
+    let bytes = if params.iter().any(|p| p.model.is_row()) {
         ring_to_csv(&RingTable {
             vary_key: preset.vary_key.as_deref(),
             runs: preset

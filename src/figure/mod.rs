@@ -252,7 +252,7 @@ pub fn panel_captions(model: Model) -> Vec<String> {
             "b) a2 of blade 2 [mm]".into(),
             "c) a3 of friction element [mm]".into(),
         ],
-        Model::Ring => vec![
+        Model::Ring | Model::Chain => vec![
             "a) largest amplitude of any body [mm]".into(),
             "b) a1 of blade 1 [mm]".into(),
             "c) largest relative displacement of a contact [mm]".into(),
@@ -265,7 +265,7 @@ pub fn responses(model: Model, p: &PeriodPoint) -> [f64; 3] {
     match model {
         Model::Direct => [p.amp_m[0], p.amp_m[1], p.arel_m[0]],
         Model::Element => [p.amp_m[0], p.amp_m[1], p.amp_m[2]],
-        Model::Ring => [
+        Model::Ring | Model::Chain => [
             p.amp_m.iter().copied().fold(0.0, f64::max),
             p.amp_m[0],
             p.arel_m.iter().copied().fold(0.0, f64::max),
@@ -278,7 +278,7 @@ pub fn response_names(model: Model) -> [&'static str; 3] {
     match model {
         Model::Direct => ["a1", "a2", "arel"],
         Model::Element => ["a1", "a2", "a3"],
-        Model::Ring => ["amax", "a1", "arel_max"],
+        Model::Ring | Model::Chain => ["amax", "a1", "arel_max"],
     }
 }
 
@@ -309,7 +309,7 @@ pub fn fixed_params_line(base: &Params, varied_keys: &[&str]) -> String {
             ));
         }
     }
-    if base.model == Model::Ring {
+    if base.model.is_row() {
         if !varied("blades") {
             parts.push(format!("N = {}", base.ring_blades()));
         }

@@ -18,6 +18,9 @@ pub enum Model {
     Element,
     /// A bladed wheel: `blades` blades in a ring, neighbours coupled across every gap.
     Ring,
+    /// An open chain of `blades` blades: the ring without the gap from the last blade back to
+    /// the first (NLvib's chain of oscillators with friction between neighbours).
+    Chain,
 }
 
 impl Model {
@@ -27,7 +30,13 @@ impl Model {
             Model::Direct => "direct",
             Model::Element => "element",
             Model::Ring => "ring",
+            Model::Chain => "chain",
         }
+    }
+
+    /// Whether the model is a row of N blades (a wheel or a chain) rather than a couple.
+    pub fn is_row(self) -> bool {
+        matches!(self, Model::Ring | Model::Chain)
     }
 
     /// The model a parameter value names.
@@ -35,6 +44,7 @@ impl Model {
         match w {
             "element" => Model::Element,
             "ring" => Model::Ring,
+            "chain" => Model::Chain,
             _ => Model::Direct,
         }
     }
@@ -323,8 +333,8 @@ macro_rules! int {
 /// Every parameter, in the order people read them. The one place a key is declared.
 #[rustfmt::skip]
 const PARAMS: &[Param] = &[
-    Param { key: "model", unit: "", default: Some("direct"), help: "couple model: direct contact (2-DOF) or friction element (3-DOF); ring: a wheel of N blades",
-        field: Field::Choice { words: &["direct", "element", "ring"], get: |p| p.model.name(),
+    Param { key: "model", unit: "", default: Some("direct"), help: "couple model: direct contact (2-DOF) or friction element (3-DOF); ring: a wheel of N blades; chain: N blades in a row, the ring without its closing gap",
+        field: Field::Choice { words: &["direct", "element", "ring", "chain"], get: |p| p.model.name(),
             set: |p, w| p.model = Model::from_name(w) } },
     Param { key: "law", unit: "", default: Some("coulomb"), help: "friction law: coulomb (true stick), sign (the paper's plain sign), modified (eq. 10), atan, tanh, jenkins (spring kt in series with a slider)",
         field: Field::Choice { words: Law::WORDS, get: |p| p.law.name(),
@@ -560,7 +570,7 @@ fn parse_list(key: &str, value: &str, min: f64, max: f64) -> Result<Vec<f64>, Pa
 /// Stores `ratio`: on a ring it must be a whole number of engine orders per blade count
 /// (ratio·blades whole), and sets eo; elsewhere it is the ratio itself. Drops ls and lr.
 fn set_ratio(p: &mut Params, text: &str, x: f64) -> Result<(), ParamError> {
-    if p.model == Model::Ring {
+    if p.model.is_row() {
         let n = p.ring_blades();
         let eo = x * n as f64;
         if (eo - eo.round()).abs() > 1e-9 * eo.max(1.0) {
@@ -659,7 +669,7 @@ impl Params {
     pub fn blade_ratio(&self) -> f64 {
         match (self.ls, self.lr) {
             (Some(ls), Some(lr)) => ls as f64 / lr as f64,
-            _ if self.model == Model::Ring => self.eo as f64 / self.blades as f64,
+            _ if self.model.is_row() => self.eo as f64 / self.blades as f64,
             _ => self.ratio,
         }
     }
@@ -712,6 +722,8 @@ impl Params {
             (Model::Element, _) => 2,
             (Model::Ring, Coupling::Shroud) => self.ring_blades() as usize,
             (Model::Ring, Coupling::Element) => 2 * self.ring_blades() as usize,
+            (Model::Chain, Coupling::Shroud) => self.ring_blades() as usize - 1,
+            (Model::Chain, Coupling::Element) => 2 * (self.ring_blades() as usize - 1),
         }
     }
 
@@ -751,7 +763,7 @@ impl Params {
             ));
         }
         self.check_direction()?;
-        if self.model == Model::Ring {
+        if self.model.is_row() {
             self.check_ring()?;
         }
         Ok(())

@@ -7,7 +7,10 @@
 //! - `ring`: N blades (bodies 0 … N−1) in a wheel; gap j lies between blade j and blade
 //!   j + 1 (mod N). Across each gap a disk spring kc (when kc > 0) and either a shroud contact
 //!   (blade j – blade j+1, Ft1) or a friction element (body N + j, m3 on k3) with a contact to
-//!   each neighbour (blade j – element Ft1, blade j+1 – element Ft2).
+//!   each neighbour (blade j – element Ft1, blade j+1 – element Ft2). Sector j holds blade j
+//!   and gap j; the seam closes with the engine order's twist.
+//! - `chain`: the ring without gap N − 1 (blade N−1 touches nothing after it): an open row of
+//!   N blades, N − 1 gaps, the ring's forcing.
 //!
 //! Blade 1 is forced by F0 cos θ and blade 2 by F0 cos(θ − 2π·ls/lr) (eq. 5); on a ring blade
 //! j + 1 by F0 cos(θ − 2π·eo·j/N).
@@ -18,8 +21,10 @@ use super::system::{Body, Contact, Coupling, Forcing, Seam, Sectors, System};
 
 /// The system described by `p` (its values are not validated here).
 pub fn build(p: &Params) -> System {
-    if p.model == Model::Ring {
-        return ring(p);
+    match p.model {
+        Model::Ring => return row(p, true),
+        Model::Chain => return row(p, false),
+        Model::Direct | Model::Element => {}
     }
     let blade = |i: usize| Body {
         mass_kg: p.mass_kg[i],
@@ -29,7 +34,7 @@ pub fn build(p: &Params) -> System {
     let mut bodies = vec![blade(0), blade(1)];
     let contacts = match p.model {
         Model::Direct => vec![contact(0, 1, p.ft_n[0])],
-        Model::Element | Model::Ring => {
+        Model::Element | Model::Ring | Model::Chain => {
             bodies.push(element(p));
             vec![contact(0, 2, p.ft_n[0]), contact(1, 2, p.ft_n[1])]
         }
@@ -71,9 +76,12 @@ fn element(p: &Params) -> Body {
     }
 }
 
-/// The ring of `p` (see the module docs); blade j's stiffness is k1·(1 + δ_j).
-fn ring(p: &Params) -> System {
+/// The ring of `p` (`closed`), or the chain: the ring without gap N − 1, from the last blade
+/// back to the first (see the module docs); blade j's stiffness is k1·(1 + δ_j).
+fn row(p: &Params, closed: bool) -> System {
     let n = p.ring_blades() as usize;
+    // Gap j lies between blade j and blade j + 1 (mod N); a chain has gaps 0 … N − 2.
+    let gaps = if closed { n } else { n.saturating_sub(1) };
     let eo = p.engine_order();
     let deltas = p.blade_deltas();
     let mut bodies: Vec<Body> = (0..n)
@@ -85,7 +93,7 @@ fn ring(p: &Params) -> System {
         .collect();
     let next = |j: usize| (j + 1) % n;
     let couplings = if p.kc_n_m > 0.0 {
-        (0..n)
+        (0..gaps)
             .map(|j| Coupling {
                 a: j,
                 b: next(j),
@@ -97,10 +105,10 @@ fn ring(p: &Params) -> System {
         Vec::new()
     };
     let contacts: Vec<Contact> = match p.coupling {
-        GapFriction::Shroud => (0..n).map(|j| contact(j, next(j), p.ft_n[0])).collect(),
+        GapFriction::Shroud => (0..gaps).map(|j| contact(j, next(j), p.ft_n[0])).collect(),
         GapFriction::Element => {
-            bodies.extend((0..n).map(|_| element(p)));
-            (0..n)
+            bodies.extend((0..gaps).map(|_| element(p)));
+            (0..gaps)
                 .flat_map(|j| {
                     [
                         contact(j, n + j, p.ft_n[0]),
@@ -119,13 +127,19 @@ fn ring(p: &Params) -> System {
         })
         .collect();
     // Sector j: blade j, the element of gap j, and gap j's contacts and disk spring.
-    let per_gap = contacts.len() / n.max(1);
+    let per_gap = contacts.len() / gaps.max(1);
     let sectors = Sectors {
         count: n,
-        of_body: (0..bodies.len()).map(|b| b % n).collect(),
+        of_body: (0..bodies.len())
+            .map(|b| if b < n { b } else { b - n })
+            .collect(),
         of_contact: (0..contacts.len()).map(|c| c / per_gap.max(1)).collect(),
         of_coupling: (0..couplings.len()).collect(),
-        seam: Seam::Cyclic { engine_order: eo },
+        seam: if closed {
+            Seam::Cyclic { engine_order: eo }
+        } else {
+            Seam::Open
+        },
     };
     System {
         bodies,
@@ -144,17 +158,19 @@ fn ring(p: &Params) -> System {
 /// blades; the wheel's keys on a ring; `kt` under the Jenkins law; `vr` under the laws it
 /// shapes.
 pub fn applies(p: &Params, key: &str) -> bool {
-    let ring = p.model == Model::Ring;
+    let row = p.model.is_row();
     let element = match p.model {
         Model::Direct => false,
         Model::Element => true,
-        Model::Ring => p.coupling == GapFriction::Element,
+        Model::Ring | Model::Chain => p.coupling == GapFriction::Element,
     };
     match key {
-        "m2" | "k2" | "b2" => !ring,
+        "m2" | "k2" | "b2" => !row,
         "ft" => !element,
         "ft1" | "ft2" | "m3" | "k3" => element,
-        "blades" | "eo" | "coupling" | "kc" | "mistuning" | "seed" | "deltas" | "reduction" => ring,
+        "blades" | "eo" | "coupling" | "kc" | "mistuning" | "seed" | "deltas" => row,
+        // Only a closed, tuned wheel has the cyclic reduction.
+        "reduction" => p.model == Model::Ring,
         "kt" => p.law == Law::Jenkins,
         "vr" => matches!(p.law, Law::Modified | Law::Atan | Law::Tanh),
         _ => true,
@@ -164,7 +180,7 @@ pub fn applies(p: &Params, key: &str) -> bool {
 /// Whether `key` is derived from other keys for the model of `p` rather than set (a ring's
 /// delay ratio is eo/N): shown, but never the key that tells two runs apart.
 pub fn derived(p: &Params, key: &str) -> bool {
-    key == "ratio" && p.model == Model::Ring
+    key == "ratio" && p.model.is_row()
 }
 
 fn contact(a: usize, b: usize, ft_n: f64) -> Contact {

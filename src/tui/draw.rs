@@ -44,7 +44,7 @@ pub fn draw(frame: &mut Frame, app: &App) {
             // The study takes both charts' place.
             let whole = history_area.union(response_area);
             frame.render_widget(MistuningPanel::new(app, &theme), whole);
-        } else if app.params.model == Model::Ring {
+        } else if app.params.model.is_row() {
             frame.render_widget(WheelPanel::new(app, &theme), history_area);
             frame.render_widget(ResponseChart::new(app, &theme), response_area);
         } else {

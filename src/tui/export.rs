@@ -16,7 +16,7 @@ use super::curves::{Curve, curve_labels};
 /// element's, with the fields direct contact has not (a3, the second contact, phase 3) left
 /// empty. With a ring among them, the ring's columns instead ([`ring_csv`]).
 pub fn curves_csv(curves: &[&Curve]) -> Vec<u8> {
-    if curves.iter().any(|c| c.params.model == Model::Ring) {
+    if curves.iter().any(|c| c.params.model.is_row()) {
         return ring_csv(curves);
     }
     let labels = curve_labels(&curves.iter().map(|c| &c.params).collect::<Vec<_>>());
@@ -74,7 +74,7 @@ fn ring_csv(curves: &[&Curve]) -> Vec<u8> {
     let e = |x: f64| format!("{x:e}");
     for (i, (c, label)) in curves.iter().zip(&labels).enumerate() {
         // A couple's blades are its first two bodies (the element's third is not a blade).
-        let blades = if c.params.model == Model::Ring { 1 } else { 2 };
+        let blades = if c.params.model.is_row() { 1 } else { 2 };
         let sweep = c.points.iter().map(|p| (p, "sweep", None));
         let steady = c.steady.iter().map(|q| (&q.point, "hb", q.stable));
         for (p, study, stable) in sweep.chain(steady) {

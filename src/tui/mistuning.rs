@@ -9,7 +9,7 @@
 
 use std::time::Instant;
 
-use crate::model::params::{Model, Params};
+use crate::model::params::Params;
 use crate::report::mistuning::{
     MistuningSpec, Sample, Summary, WheelPeak, solve_sample, tuned_peak, whitehead_bound,
 };
@@ -233,7 +233,7 @@ pub fn step_samples(k: usize, up: bool) -> usize {
 
 /// Why `params` have no mistuning view, if they have none.
 pub fn refusal(params: &Params) -> Option<String> {
-    (params.model != Model::Ring).then(|| {
+    (!params.model.is_row()).then(|| {
         format!(
             "the mistuning view needs a wheel (model = ring; p: {MISTUNING_PRESET}), not `{}`",
             params.model.name()

@@ -23,11 +23,11 @@ impl Response {
     /// on a ring amax and arel (the largest over the blades and the contacts).
     pub fn name(self, model: Model) -> &'static str {
         match (self, model) {
-            (Self::Body(_), Model::Ring) => "amax",
+            (Self::Body(_), Model::Ring | Model::Chain) => "amax",
             (Self::Body(0), _) => "a1",
             (Self::Body(1), _) => "a2",
             (Self::Body(_), _) => "a3",
-            (Self::Relative(_), Model::Direct | Model::Ring) => "arel",
+            (Self::Relative(_), Model::Direct | Model::Ring | Model::Chain) => "arel",
             (Self::Relative(0), Model::Element) => "arel1",
             (Self::Relative(_), Model::Element) => "arel2",
         }
@@ -58,11 +58,13 @@ impl ResponseSet {
     /// The responses of the set for `model` (the element set is empty for direct contact).
     pub fn responses(self, model: Model) -> Vec<Response> {
         match (self, model) {
-            (Self::Blades, Model::Ring) => vec![Response::Body(0)],
+            (Self::Blades, Model::Ring | Model::Chain) => vec![Response::Body(0)],
             (Self::Blades, _) => vec![Response::Body(0), Response::Body(1)],
             (Self::Element, Model::Element) => vec![Response::Body(2)],
-            (Self::Element, Model::Direct | Model::Ring) => Vec::new(),
-            (Self::Relative, Model::Direct | Model::Ring) => vec![Response::Relative(0)],
+            (Self::Element, Model::Direct | Model::Ring | Model::Chain) => Vec::new(),
+            (Self::Relative, Model::Direct | Model::Ring | Model::Chain) => {
+                vec![Response::Relative(0)]
+            }
             (Self::Relative, Model::Element) => vec![Response::Relative(0), Response::Relative(1)],
         }
     }
@@ -71,7 +73,9 @@ impl ResponseSet {
     pub fn next(self, model: Model) -> Self {
         match (self, model) {
             (Self::Blades, Model::Element) => Self::Element,
-            (Self::Blades, Model::Direct | Model::Ring) | (Self::Element, _) => Self::Relative,
+            (Self::Blades, Model::Direct | Model::Ring | Model::Chain) | (Self::Element, _) => {
+                Self::Relative
+            }
             (Self::Relative, _) => Self::Blades,
         }
     }
@@ -79,8 +83,10 @@ impl ResponseSet {
     /// What the set is, for the footer.
     pub fn describe(self, model: Model) -> &'static str {
         match (self, model) {
-            (Self::Blades, Model::Ring) => "the largest blade amplitude amax",
-            (Self::Relative, Model::Ring) => "the largest relative displacement of any contact",
+            (Self::Blades, Model::Ring | Model::Chain) => "the largest blade amplitude amax",
+            (Self::Relative, Model::Ring | Model::Chain) => {
+                "the largest relative displacement of any contact"
+            }
             (Self::Blades, _) => "blades a1, a2",
             (Self::Element, _) => "friction element a3",
             (Self::Relative, _) => "relative displacement of the contacts",

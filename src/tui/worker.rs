@@ -12,7 +12,7 @@ use std::thread::{self, JoinHandle};
 use std::time::{Duration, Instant};
 
 use crate::model::friction::Law;
-use crate::model::params::{Model, Params};
+use crate::model::params::Params;
 use crate::sim::hb::{Hb, HbSettings};
 use crate::sim::{PeriodPoint, Snapshot, Study, Sweep};
 
@@ -73,7 +73,7 @@ impl Sampler {
     /// none for a ring (the explorer draws its wheel from [`Run::ring_frame`] instead of a
     /// time history).
     pub fn for_params(p: &Params) -> Self {
-        if p.model == Model::Ring {
+        if p.model.is_row() {
             return Sampler {
                 decimation: 1,
                 tail_steps: 0,
@@ -204,7 +204,7 @@ impl Run {
         // A ring's stability is the whole ring's monodromy, 4N and more integrations of a
         // period per point: too slow to redraw on every key press, so the explorer leaves it
         // to `run --mode hb`.
-        let ring = params.model == crate::model::Model::Ring;
+        let ring = params.model.is_row();
         let settings = HbSettings {
             stability: !ring,
             ..STEADY_SETTINGS
@@ -212,10 +212,10 @@ impl Run {
         match Hb::new(params, settings) {
             Ok(hb) => {
                 if ring {
-                    self.steady_notes.push(
-                        "steady (HB) of the ring without stability (run --mode hb judges it)"
-                            .into(),
-                    );
+                    self.steady_notes.push(format!(
+                        "steady (HB) of the {} without stability (run --mode hb judges it)",
+                        params.model.name()
+                    ));
                 }
                 if params.law == Law::Sign {
                     self.steady_notes
@@ -294,8 +294,7 @@ impl Run {
             done: false,
             steady: None,
             steady_notes: Vec::new(),
-            ring: (params.model == Model::Ring)
-                .then(|| RingTracker::new(params.ring_blades() as usize)),
+            ring: (params.model.is_row()).then(|| RingTracker::new(params.ring_blades() as usize)),
         }
     }
 

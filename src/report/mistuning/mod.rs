@@ -19,7 +19,7 @@ pub mod strength;
 
 use rayon::prelude::*;
 
-use crate::model::params::{Model, Params};
+use crate::model::params::Params;
 use crate::sim::run::RunError;
 
 pub use peak::{WheelPeak, wheel_peak};
@@ -68,7 +68,7 @@ impl MistuningSpec {
     /// Checks the request: a ring, 1 ≤ K ≤ [`MAX_SAMPLES`], no explicit `deltas` (the samples
     /// draw their own), and parameters that run.
     pub fn new(base: Params, origin: String, samples: usize) -> Result<Self, MistuningError> {
-        if base.model != Model::Ring {
+        if !base.model.is_row() {
             return Err(MistuningError(format!(
                 "model `{}`: the mistuning study needs a wheel (model = ring)",
                 base.model.name()

@@ -135,7 +135,7 @@ impl App {
             SwitchModel => {
                 let other = match self.params.model {
                     Model::Direct => "element",
-                    Model::Element | Model::Ring => "direct",
+                    Model::Element | Model::Ring | Model::Chain => "direct",
                 };
                 self.change("model", other);
             }
@@ -172,9 +172,9 @@ impl App {
             CursorRight => self.view.move_cursor(self.full_band(), 0.01),
             CursorLeftCoarse => self.view.move_cursor(self.full_band(), -0.1),
             CursorRightCoarse => self.view.move_cursor(self.full_band(), 0.1),
-            CursorFocus if self.params.model == Model::Ring => {
+            CursorFocus if self.params.model.is_row() => {
                 self.view.focus = Focus::Response;
-                self.say("a ring has no time history: , . < > move the response cursor");
+                self.say("a row of blades has no time history: , . < > move the response cursor");
             }
             CursorFocus => {
                 self.view.focus = match self.view.focus {
@@ -252,8 +252,8 @@ impl App {
                     "steady (HB) curve hidden"
                 });
             }
-            CycleSignals if self.params.model == Model::Ring => {
-                self.say("a ring shows its wheel, not a time history: the wave is the blades now");
+            CycleSignals if self.params.model.is_row() => {
+                self.say("a row of blades shows its wheel, not a time history: the wave is the blades now");
             }
             CycleSignals => {
                 self.signal = match self.signal {
@@ -420,7 +420,7 @@ impl App {
         let n = self.visible().len();
         self.selected = self.selected.min(n - 1);
         // A ring's wheel has no time-history cursor for the keys to move.
-        if self.params.model == Model::Ring {
+        if self.params.model.is_row() {
             self.view.focus = Focus::Response;
         }
         if self.view.responses.responses(self.params.model).is_empty() {

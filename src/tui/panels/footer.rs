@@ -7,7 +7,6 @@ use ratatui::style::Color;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
-use crate::model::params::Model;
 use crate::tui::app::{App, InputMode};
 use crate::tui::keys::{Action, KEY_TABLE};
 use crate::tui::theme::Theme;
@@ -93,7 +92,7 @@ impl<'a> Footer<'a> {
                     [("Up/Dn", "select"), ("Lt/Rt", "change"), (", .", "cursor")]
                 };
                 // A ring offers its mistuning study first.
-                let study = (app.params.model == Model::Ring).then_some(("M", "mistuning"));
+                let study = (app.params.model.is_row()).then_some(("M", "mistuning"));
                 let optional = arrows
                     .into_iter()
                     .chain(study)

@@ -84,8 +84,8 @@ impl<'a> StatusBar<'a> {
             if u { "Δt" } else { "delay" },
             app.delay_s() * 1e3
         );
-        let two_contacts = p.model == Model::Element
-            || (p.model == Model::Ring && p.coupling == Coupling::Element);
+        let two_contacts =
+            p.model == Model::Element || (p.model.is_row() && p.coupling == Coupling::Element);
         let ft = if two_contacts {
             format!(
                 "Ft {}/{} N",
@@ -106,7 +106,7 @@ impl<'a> StatusBar<'a> {
                 (speed, Style::new()),
             ]
         };
-        let mut pieces: Vec<(String, Style)> = if p.model == Model::Ring {
+        let mut pieces: Vec<(String, Style)> = if p.model.is_row() {
             // The wheel's own pieces, the run, then the ring's other parameters: so that at
             // 80 columns the frequency and the run state stay on the two lines.
             let (wave, extras) = ring_pieces(app, u);
@@ -235,12 +235,18 @@ fn model_name(m: Model) -> &'static str {
         Model::Direct => "direct contact",
         Model::Element => "friction element",
         Model::Ring => "ring",
+        Model::Chain => "chain",
     }
 }
 
 /// "ring N 24 shroud": the wheel's size and coupling.
 fn ring_name(p: &Params) -> String {
-    format!("ring N {} {}", p.ring_blades(), p.coupling.name())
+    format!(
+        "{} N {} {}",
+        p.model.name(),
+        p.ring_blades(),
+        p.coupling.name()
+    )
 }
 
 /// What a ring's status adds after its law: the engine order and the nodal diameter it
