@@ -589,3 +589,60 @@ fn agrees_with_the_stepped_sine_on_every_preset() {
     }
     assert!(compared >= 30, "only {compared} frequencies compared");
 }
+
+#[test]
+fn a_jenkins_couple_s_exact_monodromy_is_the_integrated_one() {
+    // The linearisation about a Jenkins solution is linear between the contacts' switches:
+    // its monodromy from matrix exponentials and the sliders' resets (sim::hb::switching)
+    // against the finite-difference monodromy of the event-driven integrator, which integrates
+    // the full nonsmooth dynamics, on both couples at frequencies off the curve's points, from
+    // mostly stuck to mostly slipping.
+    use blade_couple::sim::hb::{stability, switching};
+    for (model, kt, ratio) in [("direct", "2000", "0.7"), ("element", "3000", "0.35")] {
+        let p = params(&[
+            ("model", model),
+            ("law", "jenkins"),
+            ("kt", kt),
+            ("ft", "0.3"),
+            ("ratio", ratio),
+        ]);
+        let mut compared = 0;
+        for f in [111.93, 112.41, 112.58, 112.77, 113.14] {
+            let q = params(&[
+                ("model", model),
+                ("law", "jenkins"),
+                ("kt", kt),
+                ("ft", "0.3"),
+                ("ratio", ratio),
+                ("f_start", &f.to_string()),
+                ("f_end", &f.to_string()),
+            ]);
+            let hb = Hb::new(&q, HbSettings::of(&q)).unwrap();
+            let balance = hb.balance().clone();
+            let point = hb.map(|r| r.unwrap()).next().unwrap();
+            let w = TAU * f;
+            let x = &point.coefficients;
+            let system = topology::build(&p);
+            let exact =
+                switching::largest_multiplier(&system, balance.aft(), &balance.expand(x), w)
+                    .unwrap();
+            let (y0, v0, g0) = balance.state_at_zero(x, w);
+            let Some(integrated) =
+                stability::largest_multiplier(&system, &y0, &v0, &g0, w, p.dt_s / 4.0)
+            else {
+                continue;
+            };
+            compared += 1;
+            assert!(
+                (exact - integrated).abs() < 2e-5,
+                "{model} at {f} Hz: exact {exact:.6}, integrated {integrated:.6}"
+            );
+            // The point reports the exact one.
+            assert_eq!(point.multiplier, exact, "{model} at {f} Hz");
+        }
+        assert!(
+            compared >= 3,
+            "{model}: only {compared} integrated verdicts"
+        );
+    }
+}

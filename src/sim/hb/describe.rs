@@ -4,7 +4,7 @@
 use std::f64::consts::TAU;
 
 use super::balance::Balance;
-use super::{HbSettings, hill, stability};
+use super::{HbSettings, hill, stability, switching};
 use crate::sim::period::PeriodPoint;
 
 /// Hill's method up to this many bodies (its companion matrix has 2n(2K + 1) rows); the
@@ -70,8 +70,20 @@ impl Balance {
         dt_s: f64,
     ) -> Option<f64> {
         let system = self.system();
-        if !self.has_stick() && !self.is_jenkins() && system.dof() <= HILL_MAX_BODIES {
-            return hill::largest_multiplier(system, self.aft(), &self.expand(x), omega, harmonics);
+        if system.dof() <= HILL_MAX_BODIES {
+            if self.is_jenkins() {
+                return switching::largest_multiplier(system, self.aft(), &self.expand(x), omega);
+            }
+            if !self.has_stick() {
+                let coefficients = self.expand(x);
+                return hill::largest_multiplier(
+                    system,
+                    self.aft(),
+                    &coefficients,
+                    omega,
+                    harmonics,
+                );
+            }
         }
         let (y0, v0, g0) = self.state_at_zero(x, omega);
         stability::largest_multiplier(system, &y0, &v0, &g0, omega, dt_s)

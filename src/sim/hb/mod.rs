@@ -21,6 +21,7 @@ pub mod hill;
 pub mod jacobian;
 pub mod jenkins;
 pub mod stability;
+pub mod switching;
 
 use std::f64::consts::TAU;
 

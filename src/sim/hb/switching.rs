@@ -1,0 +1,195 @@
+//! Stability of a harmonic-balance solution with Jenkins contacts from the exact monodromy of
+//! its linearisation, without time integration.
+//!
+//! A Jenkins contact (a spring kt in series with a slider Ft) is stuck or slipping; between
+//! switches the linearised motion about the periodic solution is linear with constant
+//! coefficients, state z = (δy, δẏ, δw) with each contact's slider position w:
+//! - stuck: δg = kt·(δu − δw) acts on its bodies and δẇ = 0;
+//! - slipping: g = ±Ft exactly, so δg = 0, and the slider follows, δẇ = δu̇.
+//!
+//! The switches come from the solution: slip → stick where u̇ reverses (u̇ = 0 there, so a
+//! shift of the instant moves w only at second order: z is continuous), stick → slip where
+//! |g| reaches Ft (the force stays continuous and the shift of the instant resets the slider,
+//! δw := δu, the saltation of this switch). Each switch instant is located between the samples
+//! of the period on the solution's harmonics, by bisection. The monodromy is the product of
+//! the intervals' matrix exponentials and the resets, Φ = Π R_i·exp(A_i·Δt_i), and its
+//! spectral radius the largest Floquet multiplier. A contact that never slips keeps its
+//! slider anywhere (a neutral direction, multiplier 1), as the full dynamics does.
+
+use std::f64::consts::TAU;
+
+use nalgebra::DMatrix;
+
+use super::aft::Aft;
+use super::jenkins;
+use super::stability::spectral_radius;
+use crate::model::system::System;
+
+/// Bisection steps that locate a switch between two samples (2⁻⁴⁰ of a sample interval).
+const BISECTIONS: usize = 40;
+
+/// One contact's switch: its instant in the period τ ∈ [0, 2π), the contact, and whether the
+/// contact starts to slip (else it sticks).
+#[derive(Debug, Clone, Copy)]
+struct Switch {
+    tau: f64,
+    contact: usize,
+    slips: bool,
+}
+
+/// The largest Floquet multiplier modulus of the periodic solution with the odd-harmonic body
+/// `coefficients` ((a_h, b_h) per harmonic of `aft`, every body in system order) at Ω, for a
+/// system whose contacts follow the Jenkins law; `None` for any other law or a singular mass.
+pub fn largest_multiplier(
+    system: &System,
+    aft: &Aft,
+    coefficients: &[Vec<f64>],
+    omega: f64,
+) -> Option<f64> {
+    let kt = system.friction.tangential_stiffness()?;
+    let n = system.dof();
+    let contacts: Vec<usize> = (0..system.contacts.len())
+        .filter(|&c| system.contacts[c].ft_n > 0.0)
+        .collect();
+    let nc = contacts.len();
+    let harmonics = aft.harmonics();
+    // The relative displacement of contact c at phase τ, and its derivative by τ.
+    let relative = |c: usize, tau: f64| -> (f64, f64) {
+        let ct = &system.contacts[c];
+        let (xa, xb) = (&coefficients[ct.a], &coefficients[ct.b]);
+        let (mut u, mut du) = (0.0, 0.0);
+        for (k, &h) in harmonics.iter().enumerate() {
+            let (s, co) = (h * tau).sin_cos();
+            let (a, b) = (xa[2 * k] - xb[2 * k], xa[2 * k + 1] - xb[2 * k + 1]);
+            u += a * co + b * s;
+            du += h * (-a * s + b * co);
+        }
+        (u, du)
+    };
+    let ns = aft.samples();
+    let step = TAU / ns as f64;
+    let mut switches = Vec::new();
+    let mut stuck_at_zero = vec![false; nc];
+    for (q, &c) in contacts.iter().enumerate() {
+        let ft = system.contacts[c].ft_n;
+        let u: Vec<f64> = (0..ns).map(|j| relative(c, j as f64 * step).0).collect();
+        let march = jenkins::hysteresis(&u, ft, kt);
+        let stuck = |j: usize| march.anchor[j].is_some();
+        stuck_at_zero[q] = stuck(0);
+        for j in 0..ns {
+            let next = (j + 1) % ns;
+            if stuck(j) == stuck(next) {
+                continue;
+            }
+            let (lo, hi) = (j as f64 * step, (j + 1) as f64 * step);
+            let tau = if stuck(j) {
+                // Stick → slip: |g| reaches Ft; g = kt·(u − u_r) ± Ft from the last reversal,
+                // whose force is the sample's own.
+                let g_j = march.g[j];
+                let u_j = u[j];
+                let sign = march.g[next].signum();
+                bisect(lo, hi, |t| {
+                    sign * (g_j + kt * (relative(c, t).0 - u_j)) - ft
+                })
+            } else {
+                // Slip → stick: u̇ reverses, after the last slipping sample or just before it.
+                let speed = |t: f64| relative(c, t).1;
+                let (a, b) = if speed(lo).signum() != speed(hi).signum() || j == 0 {
+                    (lo, hi)
+                } else {
+                    (lo - step, lo)
+                };
+                bisect(a, b, speed)
+            };
+            switches.push(Switch {
+                tau,
+                contact: q,
+                slips: stuck(j),
+            });
+        }
+    }
+    switches.sort_by(|a, b| a.tau.total_cmp(&b.tau));
+    let (mass, damping, stiffness) = system.linear_matrices();
+    let inv_mass = mass.try_inverse()?;
+    let dim = 2 * n + nc;
+    // W's column q: u_q = y_a − y_b.
+    let w = |q: usize, i: usize| -> f64 {
+        let ct = &system.contacts[contacts[q]];
+        f64::from(u8::from(i == ct.a)) - f64::from(u8::from(i == ct.b))
+    };
+    let generator = |stuck: &[bool]| -> DMatrix<f64> {
+        let mut k = stiffness.clone();
+        let mut pull = DMatrix::zeros(n, nc);
+        for q in (0..nc).filter(|&q| stuck[q]) {
+            for i in 0..n {
+                for j in 0..n {
+                    k[(i, j)] += kt * w(q, i) * w(q, j);
+                }
+                pull[(i, q)] = kt * w(q, i);
+            }
+        }
+        let mut a = DMatrix::zeros(dim, dim);
+        for i in 0..n {
+            a[(i, n + i)] = 1.0;
+        }
+        a.view_mut((n, 0), (n, n)).copy_from(&(-&inv_mass * &k));
+        a.view_mut((n, n), (n, n))
+            .copy_from(&(-&inv_mass * &damping));
+        a.view_mut((n, 2 * n), (n, nc))
+            .copy_from(&(&inv_mass * &pull));
+        for q in (0..nc).filter(|&q| !stuck[q]) {
+            for i in 0..n {
+                a[(2 * n + q, n + i)] = w(q, i);
+            }
+        }
+        a
+    };
+    let mut stuck = stuck_at_zero;
+    let mut phi = DMatrix::<f64>::identity(dim, dim);
+    let mut tau = 0.0;
+    for s in switches.iter().chain(std::iter::once(&Switch {
+        tau: TAU,
+        contact: usize::MAX,
+        slips: false,
+    })) {
+        let dt = (s.tau - tau) / omega;
+        if dt > 0.0 {
+            phi = (generator(&stuck) * dt).exp() * phi;
+        }
+        tau = s.tau;
+        if s.contact == usize::MAX {
+            break;
+        }
+        stuck[s.contact] = !s.slips;
+        if s.slips {
+            // The reset δw := δu of a contact that starts to slip.
+            let mut reset = DMatrix::<f64>::identity(dim, dim);
+            reset[(2 * n + s.contact, 2 * n + s.contact)] = 0.0;
+            for i in 0..n {
+                reset[(2 * n + s.contact, i)] = w(s.contact, i);
+            }
+            phi = reset * phi;
+        }
+    }
+    spectral_radius(phi)
+}
+
+/// The root of `f` in [lo, hi] where f changes sign (or the end nearer to it).
+fn bisect(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
+    let f_lo = f(lo);
+    if f_lo == 0.0 {
+        return lo;
+    }
+    if f_lo.signum() == f(hi).signum() {
+        return if f_lo.abs() < f(hi).abs() { lo } else { hi };
+    }
+    for _ in 0..BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        if f(mid).signum() == f_lo.signum() {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
