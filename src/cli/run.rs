@@ -7,9 +7,10 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use clap::ValueEnum;
 
-use blade_couple::export::csv::{Table, is_element, to_csv};
+use blade_couple::export::csv::{Table, to_csv};
 use blade_couple::export::ring_csv::{RingTable, ring_to_csv};
 use blade_couple::model::params::Params;
+use blade_couple::model::topology;
 use blade_couple::sim::run::{RunOutput, StudyKind, check, run_family};
 
 use super::args::{check_out, load_preset, parse_sets, write_out};
@@ -105,7 +106,7 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
     } else {
         to_csv(&Table {
             vary_key: preset.vary_key.as_deref(),
-            element: params.iter().any(|p| is_element(p.model)),
+            element: params.iter().any(topology::has_element_body),
             runs: preset
                 .members
                 .iter()

@@ -2,7 +2,6 @@
 //! that reads back to the same f64 (round-trip exact); formatting is fixed, so the same run gives
 //! byte-identical files.
 
-use crate::model::params::Model;
 use crate::sim::run::RunOutput;
 use crate::sim::{PeriodPoint, TimeSample};
 
@@ -88,11 +87,6 @@ fn time_row(s: &TimeSample, element: bool) -> Vec<String> {
         e(en.stored_j),
     ]);
     r
-}
-
-/// Whether runs of `model` use the element columns.
-pub fn is_element(model: Model) -> bool {
-    model == Model::Element
 }
 
 /// Renders the table as CSV bytes.

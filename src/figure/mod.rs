@@ -16,6 +16,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::model::params::{Model, Params};
+use crate::model::topology;
 use crate::preset::{Preset, trim_num};
 use crate::sim::PeriodPoint;
 
@@ -238,48 +239,22 @@ impl Figure {
     }
 }
 
-/// Captions of the responses drawn for `model`: a1, a2 and the relative displacement for the
-/// direct contact; a1, a2, a3 for the friction element.
+/// Captions of the responses drawn for `model` ([`topology::panels`]).
 pub fn panel_captions(model: Model) -> Vec<String> {
-    match model {
-        Model::Direct => vec![
-            "a) a1 of blade 1 [mm]".into(),
-            "b) a2 of blade 2 [mm]".into(),
-            "c) relative |u1 - u2| [mm]".into(),
-        ],
-        Model::Element => vec![
-            "a) a1 of blade 1 [mm]".into(),
-            "b) a2 of blade 2 [mm]".into(),
-            "c) a3 of friction element [mm]".into(),
-        ],
-        Model::Ring | Model::Chain => vec![
-            "a) largest amplitude of any body [mm]".into(),
-            "b) a1 of blade 1 [mm]".into(),
-            "c) largest relative displacement of a contact [mm]".into(),
-        ],
-    }
+    topology::panels(model)
+        .iter()
+        .map(|c| c.caption.to_string())
+        .collect()
 }
 
 /// The three responses of a point that `model`'s panels show [m].
 pub fn responses(model: Model, p: &PeriodPoint) -> [f64; 3] {
-    match model {
-        Model::Direct => [p.amp_m[0], p.amp_m[1], p.arel_m[0]],
-        Model::Element => [p.amp_m[0], p.amp_m[1], p.amp_m[2]],
-        Model::Ring | Model::Chain => [
-            p.amp_m.iter().copied().fold(0.0, f64::max),
-            p.amp_m[0],
-            p.arel_m.iter().copied().fold(0.0, f64::max),
-        ],
-    }
+    topology::panels(model).map(|c| c.reduce.of(&p.amp_m, &p.arel_m))
 }
 
 /// Short response names, in panel order.
 pub fn response_names(model: Model) -> [&'static str; 3] {
-    match model {
-        Model::Direct => ["a1", "a2", "arel"],
-        Model::Element => ["a1", "a2", "a3"],
-        Model::Ring | Model::Chain => ["amax", "a1", "arel_max"],
-    }
+    topology::panels(model).map(|c| c.name)
 }
 
 /// The fixed parameters of a family or map as one line (the varied keys left out).
@@ -299,7 +274,7 @@ pub fn fixed_params_line(base: &Params, varied_keys: &[&str]) -> String {
         format!("law {}", base.law.name()),
     ];
     if !varied("ft") {
-        if base.ft_n[0] == base.ft_n[1] || base.model == Model::Direct {
+        if base.ft_n[0] == base.ft_n[1] || !topology::applies(base, "ft1") {
             parts.push(format!("Ft = {} N", trim_num(base.ft_n[0])));
         } else {
             parts.push(format!(
@@ -326,7 +301,7 @@ pub fn fixed_params_line(base: &Params, varied_keys: &[&str]) -> String {
     parts.push(format!("k = {} N/m", trim_num(base.stiffness_n_m[0])));
     parts.push(format!("b = {} Ns/m", trim_num(base.damping_ns_m[0])));
     parts.push(format!("F0 = {} N", trim_num(base.f0_n)));
-    if base.model == Model::Element {
+    if topology::applies(base, "m3") && !base.model.is_row() {
         parts.push(format!("m3 = {} kg", trim_num(base.m3_kg)));
         parts.push(format!("k3 = {} N/m", trim_num(base.k3_n_m)));
     }
@@ -366,7 +341,8 @@ pub fn from_sweeps(preset: &Preset, sweeps: &[&[PeriodPoint]], offset_mm: f64) -
         panels: panel_captions(model),
         series,
         offset_mm,
-        bars: (model == Model::Ring)
+        bars: model
+            .is_row()
             .then(|| BladeBars::of(preset.base.ring_blades() as usize, sweeps)),
     }
 }

@@ -183,6 +183,113 @@ pub fn derived(p: &Params, key: &str) -> bool {
     key == "ratio" && p.model.is_row()
 }
 
+/// How a channel reads a point's amplitudes: one body's, the largest body's, one contact's
+/// relative displacement, the largest of them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reduce {
+    /// max |y| of body i.
+    Body(usize),
+    /// The largest max |y| of any body.
+    LargestBody,
+    /// max |u| of contact i.
+    Relative(usize),
+    /// The largest max |u| of any contact.
+    LargestRelative,
+}
+
+impl Reduce {
+    /// The channel's value [m] from the bodies' amplitudes `amp_m` and the contacts' `arel_m`.
+    pub fn of(self, amp_m: &[f64], arel_m: &[f64]) -> f64 {
+        let largest = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+        match self {
+            Reduce::Body(i) => amp_m.get(i).copied().unwrap_or(0.0),
+            Reduce::LargestBody => largest(amp_m),
+            Reduce::Relative(i) => arel_m.get(i).copied().unwrap_or(0.0),
+            Reduce::LargestRelative => largest(arel_m),
+        }
+    }
+}
+
+/// A named observable of a model: its short name (the CSV's and the charts'), its panel
+/// caption with unit, and how it is read from a point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Channel {
+    /// Short name: a1, a3, arel, amax, …
+    pub name: &'static str,
+    /// Panel caption with its unit.
+    pub caption: &'static str,
+    /// How it is read.
+    pub reduce: Reduce,
+}
+
+/// The three channels a figure of `model` draws, one panel each: a1, a2 and the relative
+/// displacement of the direct contact; a1, a2 and the element's a3; on a row of blades the
+/// largest amplitude, blade 1's and the largest relative displacement.
+pub fn panels(model: Model) -> [Channel; 3] {
+    let channel = |name, caption, reduce| Channel {
+        name,
+        caption,
+        reduce,
+    };
+    let a1 = channel("a1", "a) a1 of blade 1 [mm]", Reduce::Body(0));
+    let a2 = channel("a2", "b) a2 of blade 2 [mm]", Reduce::Body(1));
+    match model {
+        Model::Direct => [
+            a1,
+            a2,
+            channel("arel", "c) relative |u1 - u2| [mm]", Reduce::Relative(0)),
+        ],
+        Model::Element => [
+            a1,
+            a2,
+            channel("a3", "c) a3 of friction element [mm]", Reduce::Body(2)),
+        ],
+        Model::Ring | Model::Chain => [
+            channel(
+                "amax",
+                "a) largest amplitude of any body [mm]",
+                Reduce::LargestBody,
+            ),
+            channel("a1", "b) a1 of blade 1 [mm]", Reduce::Body(0)),
+            channel(
+                "arel_max",
+                "c) largest relative displacement of a contact [mm]",
+                Reduce::LargestRelative,
+            ),
+        ],
+    }
+}
+
+/// Whether the couple of `p` has a friction element between its blades (body 2, the second
+/// contact): its a3, arel1 and arel2.
+pub fn has_element_body(p: &Params) -> bool {
+    element_couple(p.model)
+}
+
+/// Whether `model` is the couple with a friction element (see [`has_element_body`]).
+pub fn element_couple(model: Model) -> bool {
+    model == Model::Element
+}
+
+/// What the model is, in words: "direct contact", "friction element", "ring", "chain".
+pub fn caption(p: &Params) -> &'static str {
+    match p.model {
+        Model::Direct => "direct contact",
+        Model::Element => "friction element",
+        Model::Ring => "ring",
+        Model::Chain => "chain",
+    }
+}
+
+/// The other couple model, the explorer's model switch: the element from direct contact, and
+/// direct contact from everything else.
+pub fn other_couple(p: &Params) -> &'static str {
+    match p.model {
+        Model::Direct => Model::Element.name(),
+        Model::Element | Model::Ring | Model::Chain => Model::Direct.name(),
+    }
+}
+
 fn contact(a: usize, b: usize, ft_n: f64) -> Contact {
     Contact { a, b, ft_n }
 }

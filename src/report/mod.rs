@@ -10,6 +10,7 @@ pub mod steady;
 use crate::figure::responses;
 use crate::model::friction::Law;
 use crate::model::params::{Model, Params};
+use crate::model::topology;
 use crate::preset::Preset;
 use crate::sim::PeriodPoint;
 use crate::sim::Sweep;
@@ -208,7 +209,7 @@ impl FigureResult {
             .collect();
         let table = crate::export::csv::Table {
             vary_key: self.preset.vary_key.as_deref(),
-            element: self.preset.base.model == Model::Element,
+            element: topology::has_element_body(&self.preset.base),
             runs: self
                 .curves
                 .iter()
@@ -341,7 +342,7 @@ pub fn reproduce_all(
     let cost = |j: &Job| {
         let p = &presets[j.figure].members[j.member].params;
         let mut c = 1;
-        if p.model == Model::Element {
+        if topology::has_element_body(p) {
             c += 2;
         }
         if !p.friction().has_stick() {

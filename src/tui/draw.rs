@@ -90,7 +90,7 @@ fn areas(area: Rect, model: Model) -> Areas {
         Layout::horizontal([Constraint::Length(panel_width), Constraint::Fill(1)]).areas(body);
     let [history, response] = Layout::vertical([
         Constraint::Percentage(match (model, area.height) {
-            (Model::Ring, ..30) => 48,
+            (m, ..30) if m.is_row() => 48,
             (_, ..30) => 36,
             _ => 42,
         }),

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::export::csv::{amplitude_header, amplitude_row};
-use crate::model::params::Model;
+use crate::model::topology;
 
 use super::curves::{Curve, curve_labels};
 
@@ -20,14 +20,14 @@ pub fn curves_csv(curves: &[&Curve]) -> Vec<u8> {
         return ring_csv(curves);
     }
     let labels = curve_labels(&curves.iter().map(|c| &c.params).collect::<Vec<_>>());
-    let element = curves.iter().any(|c| c.params.model == Model::Element);
+    let element = curves.iter().any(|c| topology::has_element_body(&c.params));
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["curve", "label", "model", "study"];
     header.extend(amplitude_header(element, false));
     header.push("stable");
     w.write_record(&header).expect("memory");
     for (i, (c, label)) in curves.iter().zip(&labels).enumerate() {
-        let direct_among_element = element && c.params.model == Model::Direct;
+        let direct_among_element = element && !topology::has_element_body(&c.params);
         let sweep = c.points.iter().map(|p| (p, "sweep", None));
         let steady = c.steady.iter().map(|q| (&q.point, "hb", q.stable));
         for (p, study, stable) in sweep.chain(steady) {

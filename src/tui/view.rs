@@ -3,6 +3,7 @@
 //! keys change it in `app/update.rs`, the panels read it.
 
 use crate::model::params::Model;
+use crate::model::topology;
 use crate::sim::PeriodPoint;
 
 use super::protocol::SCOPE_PERIODS;
@@ -22,14 +23,15 @@ impl Response {
     /// Its name on the charts and in the CSV (without unit): a1, a2, a3, arel, arel1, arel2;
     /// on a ring amax and arel (the largest over the blades and the contacts).
     pub fn name(self, model: Model) -> &'static str {
-        match (self, model) {
-            (Self::Body(_), Model::Ring | Model::Chain) => "amax",
-            (Self::Body(0), _) => "a1",
-            (Self::Body(1), _) => "a2",
-            (Self::Body(_), _) => "a3",
-            (Self::Relative(_), Model::Direct | Model::Ring | Model::Chain) => "arel",
-            (Self::Relative(0), Model::Element) => "arel1",
-            (Self::Relative(_), Model::Element) => "arel2",
+        let element = topology::element_couple(model);
+        match self {
+            Self::Body(_) if model.is_row() => "amax",
+            Self::Body(0) => "a1",
+            Self::Body(1) => "a2",
+            Self::Body(_) => "a3",
+            Self::Relative(_) if !element => "arel",
+            Self::Relative(0) => "arel1",
+            Self::Relative(_) => "arel2",
         }
     }
 
@@ -57,39 +59,34 @@ pub enum ResponseSet {
 impl ResponseSet {
     /// The responses of the set for `model` (the element set is empty for direct contact).
     pub fn responses(self, model: Model) -> Vec<Response> {
-        match (self, model) {
-            (Self::Blades, Model::Ring | Model::Chain) => vec![Response::Body(0)],
-            (Self::Blades, _) => vec![Response::Body(0), Response::Body(1)],
-            (Self::Element, Model::Element) => vec![Response::Body(2)],
-            (Self::Element, Model::Direct | Model::Ring | Model::Chain) => Vec::new(),
-            (Self::Relative, Model::Direct | Model::Ring | Model::Chain) => {
-                vec![Response::Relative(0)]
-            }
-            (Self::Relative, Model::Element) => vec![Response::Relative(0), Response::Relative(1)],
+        let element = topology::element_couple(model);
+        match self {
+            Self::Blades if model.is_row() => vec![Response::Body(0)],
+            Self::Blades => vec![Response::Body(0), Response::Body(1)],
+            Self::Element if element => vec![Response::Body(2)],
+            Self::Element => Vec::new(),
+            Self::Relative if element => vec![Response::Relative(0), Response::Relative(1)],
+            Self::Relative => vec![Response::Relative(0)],
         }
     }
 
-    /// The next set for `model` (the element set is skipped for direct contact).
+    /// The next set for `model` (the element set is skipped without a friction element).
     pub fn next(self, model: Model) -> Self {
-        match (self, model) {
-            (Self::Blades, Model::Element) => Self::Element,
-            (Self::Blades, Model::Direct | Model::Ring | Model::Chain) | (Self::Element, _) => {
-                Self::Relative
-            }
-            (Self::Relative, _) => Self::Blades,
+        match self {
+            Self::Blades if topology::element_couple(model) => Self::Element,
+            Self::Blades | Self::Element => Self::Relative,
+            Self::Relative => Self::Blades,
         }
     }
 
     /// What the set is, for the footer.
     pub fn describe(self, model: Model) -> &'static str {
-        match (self, model) {
-            (Self::Blades, Model::Ring | Model::Chain) => "the largest blade amplitude amax",
-            (Self::Relative, Model::Ring | Model::Chain) => {
-                "the largest relative displacement of any contact"
-            }
-            (Self::Blades, _) => "blades a1, a2",
-            (Self::Element, _) => "friction element a3",
-            (Self::Relative, _) => "relative displacement of the contacts",
+        match self {
+            Self::Blades if model.is_row() => "the largest blade amplitude amax",
+            Self::Relative if model.is_row() => "the largest relative displacement of any contact",
+            Self::Blades => "blades a1, a2",
+            Self::Element => "friction element a3",
+            Self::Relative => "relative displacement of the contacts",
         }
     }
 }
@@ -268,21 +265,29 @@ mod tests {
 
     #[test]
     fn response_sets_cycle_per_model() {
+        let model = |name: &str| {
+            let mut p = crate::model::Params::default();
+            p.set("model", name).unwrap();
+            p.model
+        };
         let mut s = ResponseSet::Blades;
-        s = s.next(Model::Direct);
+        s = s.next(model("direct"));
         assert_eq!(s, ResponseSet::Relative);
-        assert_eq!(s.responses(Model::Direct), [Response::Relative(0)]);
+        assert_eq!(s.responses(model("direct")), [Response::Relative(0)]);
         assert_eq!(
-            ResponseSet::Blades.next(Model::Element),
+            ResponseSet::Blades.next(model("element")),
             ResponseSet::Element
         );
-        assert_eq!(Response::Relative(0).name(Model::Direct), "arel");
+        assert_eq!(Response::Relative(0).name(model("direct")), "arel");
         // A ring draws its largest blade only, and skips the element set.
         assert_eq!(
-            ResponseSet::Blades.responses(Model::Ring),
+            ResponseSet::Blades.responses(model("ring")),
             [Response::Body(0)]
         );
-        assert_eq!(Response::Body(0).name(Model::Ring), "amax");
-        assert_eq!(ResponseSet::Blades.next(Model::Ring), ResponseSet::Relative);
+        assert_eq!(Response::Body(0).name(model("ring")), "amax");
+        assert_eq!(
+            ResponseSet::Blades.next(model("ring")),
+            ResponseSet::Relative
+        );
     }
 }

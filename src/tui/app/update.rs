@@ -3,7 +3,8 @@
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
-use crate::model::params::{Model, ParamError, Params};
+use crate::model::params::{ParamError, Params};
+use crate::model::topology;
 use crate::sim::run::{self, StudyKind};
 use crate::tui::keys::{Action, KEY_TABLE};
 use crate::tui::protocol::Command;
@@ -133,11 +134,7 @@ impl App {
                 }
             }
             SwitchModel => {
-                let other = match self.params.model {
-                    Model::Direct => "element",
-                    Model::Element | Model::Ring | Model::Chain => "direct",
-                };
-                self.change("model", other);
+                self.change("model", topology::other_couple(&self.params));
             }
             CycleLaw => self.cycle_law(),
             TogglePause => match self.run_state {
@@ -510,10 +507,10 @@ mod tests {
     fn model_law_and_direction_switch() {
         let mut a = app();
         press(&mut a, KeyCode::Char('m'));
-        assert_eq!(a.params.model, Model::Element);
+        assert_eq!(a.params.model.name(), "element");
         assert!(a.visible().iter().any(|s| s.key == "m3"));
         press(&mut a, KeyCode::Char('m'));
-        assert_eq!(a.params.model, Model::Direct);
+        assert_eq!(a.params.model.name(), "direct");
         assert_eq!(a.params.vr_m_s, 0.0);
         press(&mut a, KeyCode::Char('f'));
         assert_eq!(a.params.law, Law::Sign);
@@ -640,7 +637,7 @@ mod tests {
         press(&mut a, KeyCode::Char('?'));
         assert!(a.show_help);
         press(&mut a, KeyCode::Char('m'));
-        assert_eq!(a.params.model, Model::Direct, "help swallows other keys");
+        assert_eq!(a.params.model.name(), "direct", "help swallows other keys");
         press(&mut a, KeyCode::Esc);
         assert!(!a.show_help && !a.should_quit);
         press(&mut a, KeyCode::Esc);

@@ -7,7 +7,7 @@ use ratatui::style::{Color, Modifier};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Dataset, GraphType, Widget};
 
-use crate::model::params::Model;
+use crate::model::topology;
 use crate::tui::app::{App, Signal};
 use crate::tui::axis::{label, rounded_top, ticks_within, value_text};
 use crate::tui::protocol::SCOPE_PERIODS;
@@ -36,7 +36,7 @@ impl Widget for HistoryChart<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let (app, theme) = (self.app, self.theme);
         let n = SCOPE_PERIODS;
-        let element = app.params.model == Model::Element;
+        let element = topology::has_element_body(&app.params);
         let bodies = if element { 3 } else { 2 };
         let h = &app.history;
         let (names, unit, series): (Vec<&str>, &str, Vec<Series>) = match app.signal {

@@ -11,7 +11,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Dataset, GraphType, Widget};
 
 use crate::model::Params;
-use crate::model::params::Model;
+use crate::model::topology;
 use crate::tui::app::App;
 use crate::tui::axis::{DB_SPAN, db_re_1mm, label, nice_step, rounded_top, ticks_within};
 use crate::tui::curves::{Curve, curve_labels};
@@ -83,7 +83,7 @@ impl ResponseChart<'_> {
             .collect();
         // Responses a curve has (a3 only for the element).
         let has = |c: &Curve, r: Response| match r {
-            Response::Body(2) | Response::Relative(1) => c.params.model == Model::Element,
+            Response::Body(2) | Response::Relative(1) => topology::has_element_body(&c.params),
             _ => true,
         };
         // The steady-state curves drawn: every curve's but the ghost's.

@@ -8,7 +8,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
 use crate::model::Direction;
-use crate::model::params::{Coupling, Model, Params};
+use crate::model::params::Params;
 use crate::model::topology;
 use crate::tui::app::{App, RunState};
 use crate::tui::ring::{Wave, nodal_diameter};
@@ -84,8 +84,8 @@ impl<'a> StatusBar<'a> {
             if u { "Δt" } else { "delay" },
             app.delay_s() * 1e3
         );
-        let two_contacts =
-            p.model == Model::Element || (p.model.is_row() && p.coupling == Coupling::Element);
+        // Two friction forces where a friction element sits between the blades.
+        let two_contacts = topology::applies(p, "ft1");
         let ft = if two_contacts {
             format!(
                 "Ft {}/{} N",
@@ -121,7 +121,7 @@ impl<'a> StatusBar<'a> {
             v
         } else {
             let mut v = vec![
-                (model_name(p.model).to_string(), bold),
+                (topology::caption(p).to_string(), bold),
                 (p.law.name().to_string(), Style::new()),
                 (delay, Style::new()),
                 (ft, Style::new()),
@@ -228,15 +228,6 @@ fn steady_pieces(app: &App, theme: &Theme) -> Vec<(String, Style)> {
         out.push((n.clone(), theme.fg(Color::Yellow)));
     }
     out
-}
-
-fn model_name(m: Model) -> &'static str {
-    match m {
-        Model::Direct => "direct contact",
-        Model::Element => "friction element",
-        Model::Ring => "ring",
-        Model::Chain => "chain",
-    }
 }
 
 /// "ring N 24 shroud": the wheel's size and coupling.
