@@ -95,6 +95,18 @@ pub const MAX_KEPT: usize = 16;
 /// Time-history samples held (several scope windows).
 const HISTORY_CAPACITY: usize = 2048;
 
+/// What the explorer's charts show: the one place that decides it (drawing, keys and the
+/// footer ask [`App::screen`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Screen {
+    /// A couple: the time history of its bodies beside the response curves.
+    Couple,
+    /// A row of blades (a wheel or a chain): the wheel view beside the response curves.
+    Wheel,
+    /// The mistuning study of a wheel, in place of both charts.
+    Mistuning,
+}
+
 /// The whole UI state.
 #[derive(Debug, Clone)]
 pub struct App {
@@ -171,6 +183,17 @@ pub struct App {
 }
 
 impl App {
+    /// What the charts show now.
+    pub fn screen(&self) -> Screen {
+        if self.mistuning.open {
+            Screen::Mistuning
+        } else if self.params.model.is_row() {
+            Screen::Wheel
+        } else {
+            Screen::Couple
+        }
+    }
+
     /// An app that starts playing `preset` (with the embedded presets in the list).
     pub fn new(display: DisplayOptions, preset: Preset, presets: Vec<Preset>) -> Self {
         let mut app = Self {

@@ -7,7 +7,7 @@ use ratatui::layout::{Constraint, Layout, Rect};
 
 use crate::model::params::Model;
 
-use super::app::{App, InputMode};
+use super::app::{App, InputMode, Screen};
 use super::panels::{
     Footer, HelpOverlay, HistoryChart, MistuningPanel, ParamPanel, PresetPicker, QuitQuestion,
     ResponseChart, StatusBar, TooSmall, WheelPanel,
@@ -40,16 +40,20 @@ pub fn draw(frame: &mut Frame, app: &App) {
         } = areas(area, app.params.model);
         frame.render_widget(status, status_area);
         frame.render_widget(ParamPanel::new(app, &theme), panel);
-        if app.mistuning.open {
-            // The study takes both charts' place.
-            let whole = history_area.union(response_area);
-            frame.render_widget(MistuningPanel::new(app, &theme), whole);
-        } else if app.params.model.is_row() {
-            frame.render_widget(WheelPanel::new(app, &theme), history_area);
-            frame.render_widget(ResponseChart::new(app, &theme), response_area);
-        } else {
-            frame.render_widget(HistoryChart::new(app, &theme), history_area);
-            frame.render_widget(ResponseChart::new(app, &theme), response_area);
+        match app.screen() {
+            Screen::Mistuning => {
+                // The study takes both charts' place.
+                let whole = history_area.union(response_area);
+                frame.render_widget(MistuningPanel::new(app, &theme), whole);
+            }
+            Screen::Wheel => {
+                frame.render_widget(WheelPanel::new(app, &theme), history_area);
+                frame.render_widget(ResponseChart::new(app, &theme), response_area);
+            }
+            Screen::Couple => {
+                frame.render_widget(HistoryChart::new(app, &theme), history_area);
+                frame.render_widget(ResponseChart::new(app, &theme), response_area);
+            }
         }
         frame.render_widget(Footer::new(app, &theme), footer_area);
         if app.show_help {

@@ -10,7 +10,9 @@ use crate::tui::keys::{Action, KEY_TABLE};
 use crate::tui::protocol::Command;
 use crate::tui::stepping::stepped;
 
-use super::{App, DEFAULT_SPEED_INDEX, InputMode, REAL_TIME_INDEX, RunState, SPEED_STEPS, Signal};
+use super::{
+    App, DEFAULT_SPEED_INDEX, InputMode, REAL_TIME_INDEX, RunState, SPEED_STEPS, Screen, Signal,
+};
 use crate::tui::view::{Focus, ResponseSet};
 
 impl App {
@@ -169,7 +171,7 @@ impl App {
             CursorRight => self.view.move_cursor(self.full_band(), 0.01),
             CursorLeftCoarse => self.view.move_cursor(self.full_band(), -0.1),
             CursorRightCoarse => self.view.move_cursor(self.full_band(), 0.1),
-            CursorFocus if self.params.model.is_row() => {
+            CursorFocus if self.screen() != Screen::Couple => {
                 self.view.focus = Focus::Response;
                 self.say("a row of blades has no time history: , . < > move the response cursor");
             }
@@ -249,7 +251,7 @@ impl App {
                     "steady (HB) curve hidden"
                 });
             }
-            CycleSignals if self.params.model.is_row() => {
+            CycleSignals if self.screen() != Screen::Couple => {
                 self.say("a row of blades shows its wheel, not a time history: the wave is the blades now");
             }
             CycleSignals => {
@@ -416,8 +418,8 @@ impl App {
         // The selection follows the key across models (rows differ).
         let n = self.visible().len();
         self.selected = self.selected.min(n - 1);
-        // A ring's wheel has no time-history cursor for the keys to move.
-        if self.params.model.is_row() {
+        // The wheel has no time-history cursor for the keys to move.
+        if self.screen() != Screen::Couple {
             self.view.focus = Focus::Response;
         }
         if self.view.responses.responses(self.params.model).is_empty() {
