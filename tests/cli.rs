@@ -612,3 +612,36 @@ fn sweep_matches_the_c_reference() {
         }
     }
 }
+
+#[test]
+fn a_set_key_the_model_or_law_does_not_read_is_noted_and_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("t.csv");
+    let run = |sets: &[&str]| {
+        let mut args = vec!["run", "--mode", "time", "--set", "duration=0.001"];
+        for s in sets {
+            args.extend(["--set", s]);
+        }
+        let o = run_with(&args, &out);
+        assert!(o.status.success(), "{}", stderr(&o));
+        stderr(&o)
+    };
+    // The friction element's mass on direct contact, the Jenkins stiffness under coulomb, the
+    // engine order on a couple: each noted, by name, and the run goes on.
+    let e = run(&["m3=0.02", "kt=100", "eo=3"]);
+    for key in ["m3", "kt", "eo"] {
+        assert!(
+            e.contains(&format!("--set {key} changes nothing")),
+            "{key}: {e}"
+        );
+    }
+    // Where they are read, nothing is said; ft sets an element's two contacts.
+    let quiet = run(&[
+        "model=element",
+        "m3=0.02",
+        "ft=0.4",
+        "law=jenkins",
+        "kt=100",
+    ]);
+    assert!(!quiet.contains("changes nothing"), "{quiet}");
+}

@@ -4,6 +4,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use blade_couple::export::output::{self, Target};
+use blade_couple::model::topology;
 use blade_couple::preset::{Preset, PresetError};
 
 use super::error::CliError;
@@ -31,6 +32,26 @@ pub fn load_preset(
     match name {
         Some(name) => Preset::load(name, overrides),
         None => Preset::from_sets(overrides),
+    }
+}
+
+/// Says on standard error which `--set` keys no member of `preset` reads (m3 on direct
+/// contact, kt under coulomb, eo on a couple): they are kept but change nothing.
+pub fn note_unread_sets(preset: &Preset, overrides: &[(String, String)]) {
+    for (key, _) in overrides {
+        let unread = preset
+            .members
+            .iter()
+            .all(|m| !topology::reads(&m.params, key));
+        if unread {
+            let p = &preset.base;
+            eprintln!(
+                "note: --set {key} changes nothing here (model {}, law {}): the key belongs to \
+                 another model or law",
+                p.model.name(),
+                p.law.name()
+            );
+        }
     }
 }
 

@@ -117,6 +117,7 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
     }
     let sets = parse_sets(&args.set)?;
     let preset = blade_couple::preset::Preset::load(&args.preset, &sets)?;
+    super::args::note_unread_sets(&preset, &sets);
     let origin = origin_of(&args.preset, &sets);
     let samples = usize::try_from(args.samples).unwrap_or(usize::MAX);
     if let Some(w) = resolution_warning(&preset.base) {

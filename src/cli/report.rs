@@ -127,6 +127,7 @@ pub fn figure(args: FigureArgs) -> Result<(), CliError> {
         )));
     }
     let preset = Preset::load(&args.preset, &overrides)?;
+    super::args::note_unread_sets(&preset, &overrides);
     let format = Format::for_output(args.format.map(Format::from), args.out.as_deref())
         .map_err(CliError::bad)?;
     let out_path = args

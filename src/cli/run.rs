@@ -13,7 +13,7 @@ use blade_couple::model::params::Params;
 use blade_couple::model::topology;
 use blade_couple::sim::run::{RunOutput, StudyKind, check, run_family};
 
-use super::args::{check_out, load_preset, parse_sets, write_out};
+use super::args::{check_out, load_preset, note_unread_sets, parse_sets, write_out};
 use super::error::CliError;
 
 /// The study `--mode` names.
@@ -62,6 +62,7 @@ pub struct RunArgs {
 pub fn run(args: RunArgs) -> Result<(), CliError> {
     let overrides = parse_sets(&args.set)?;
     let preset = load_preset(args.preset.as_deref(), &overrides)?;
+    note_unread_sets(&preset, &overrides);
     let out = check_out(&args.out)?;
     let mode = StudyKind::from(args.mode);
     let params: Vec<Params> = preset.members.iter().map(|m| m.params.clone()).collect();

@@ -177,6 +177,13 @@ pub fn applies(p: &Params, key: &str) -> bool {
     }
 }
 
+/// Whether setting `key` changes anything for the model and law of `p`: the keys that
+/// [`applies`] lists, and `ft`, which sets every contact's friction force (a friction
+/// element's ft1 and ft2 too).
+pub fn reads(p: &Params, key: &str) -> bool {
+    key == "ft" || applies(p, key)
+}
+
 /// Whether `key` is derived from other keys for the model of `p` rather than set (a ring's
 /// delay ratio is eo/N): shown, but never the key that tells two runs apart.
 pub fn derived(p: &Params, key: &str) -> bool {
