@@ -107,7 +107,7 @@ fn steady_peak_of_the_linear_oscillator_matches_theory() {
         let RunOutput::Sweep(sweep) = outs.into_iter().next().unwrap().unwrap() else {
             unreachable!()
         };
-        let sp = report::sweep_peaks(params.model, &sweep);
+        let sp = report::sweep_peaks(params, &sweep);
         let st = report::steady::steady_curve(params, SteadyPlan::FULL.hb).unwrap();
         let want = linear_peak_mm(params) * 1e-3;
         for k in 0..2 {
@@ -139,11 +139,11 @@ fn decimation_keeps_every_peak() {
     else {
         unreachable!()
     };
-    let d = report::decimate(params.model, &s, 10);
+    let d = report::decimate(&params, &s, 10);
     assert!(d.len() < s.len() / 2);
     assert_eq!(
-        report::sweep_peaks(params.model, &d),
-        report::sweep_peaks(params.model, &s)
+        report::sweep_peaks(&params, &d),
+        report::sweep_peaks(&params, &s)
     );
 }
 

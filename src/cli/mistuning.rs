@@ -117,7 +117,6 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
     }
     let sets = parse_sets(&args.set)?;
     let preset = blade_couple::preset::Preset::load(&args.preset, &sets)?;
-    super::args::note_unread_sets(&preset, &sets);
     let origin = origin_of(&args.preset, &sets);
     let samples = usize::try_from(args.samples).unwrap_or(usize::MAX);
     if let Some(w) = resolution_warning(&preset.base) {
@@ -134,9 +133,11 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
         };
         spec.check()?;
         let figure = beside(format.extension())?;
+        super::args::note_unread_sets(&preset, &sets);
         return strength_sweep(&spec, &out, figure.as_deref(), format);
     }
     let spec = MistuningSpec::new(preset.base.clone(), origin, samples)?;
+    super::args::note_unread_sets(&preset, &sets);
     let started = Instant::now();
     let tuned = tuned_peak(&spec)?;
     let info = StudyInfo::new(&spec, &tuned);

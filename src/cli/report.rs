@@ -127,7 +127,6 @@ pub fn figure(args: FigureArgs) -> Result<(), CliError> {
         )));
     }
     let preset = Preset::load(&args.preset, &overrides)?;
-    super::args::note_unread_sets(&preset, &overrides);
     let format = Format::for_output(args.format.map(Format::from), args.out.as_deref())
         .map_err(CliError::bad)?;
     let out_path = args
@@ -139,15 +138,16 @@ pub fn figure(args: FigureArgs) -> Result<(), CliError> {
         check(&m.params, StudyKind::Sweep)
             .map_err(|e| CliError::bad(format!("preset `{}`: {e}", preset.name)))?;
     }
+    super::args::note_unread_sets(&preset, &overrides);
     let params: Vec<Params> = preset.members.iter().map(|m| m.params.clone()).collect();
     let mut sweeps = Vec::new();
     for r in run_family_typed(&params, Sweep::new) {
         sweeps.push(r?);
     }
-    let model = preset.base.model;
     let dec: Vec<_> = sweeps
         .iter()
-        .map(|s| report::decimate(model, s, FIGURE_BUCKETS))
+        .zip(&params)
+        .map(|(s, p)| report::decimate(p, s, FIGURE_BUCKETS))
         .collect();
     let refs: Vec<&[_]> = dec.iter().map(|v| v.as_slice()).collect();
     let mut fig = figure::from_sweeps(&preset, &refs, args.offset);
@@ -157,13 +157,13 @@ pub fn figure(args: FigureArgs) -> Result<(), CliError> {
             .par_iter()
             .map(|p| report::steady::steady_curve(p, HbSettings::of(p)))
             .collect();
-        for (s, c) in fig.series.iter_mut().zip(curves) {
+        for ((s, c), p) in fig.series.iter_mut().zip(curves).zip(&params) {
             let c = c?;
             if let Some(why) = &c.stopped {
                 eprintln!("warning: {}: the steady curve stops early: {why}", s.label);
             }
             s.steady = Some(figure::SteadyLine::of(
-                model,
+                p,
                 &c.period_points(),
                 &c.stable_flags(),
             ));

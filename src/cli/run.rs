@@ -62,7 +62,6 @@ pub struct RunArgs {
 pub fn run(args: RunArgs) -> Result<(), CliError> {
     let overrides = parse_sets(&args.set)?;
     let preset = load_preset(args.preset.as_deref(), &overrides)?;
-    note_unread_sets(&preset, &overrides);
     let out = check_out(&args.out)?;
     let mode = StudyKind::from(args.mode);
     let params: Vec<Params> = preset.members.iter().map(|m| m.params.clone()).collect();
@@ -87,6 +86,8 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
             eprintln!("[{n}/{total}] {} done", preset.member_label(i));
         }
     };
+    // Every check passed: a bad input's one line is its error, and the notes come now.
+    note_unread_sets(&preset, &overrides);
     let results = run_family(&params, mode, &on_done);
     let mut outputs = Vec::new();
     for (i, r) in results.into_iter().enumerate() {

@@ -15,7 +15,7 @@ use std::sync::Once;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::model::params::{Model, Params};
+use crate::model::params::Params;
 use crate::model::topology;
 use crate::preset::{Preset, trim_num};
 use crate::sim::PeriodPoint;
@@ -142,10 +142,10 @@ pub struct SteadyLine {
 
 impl SteadyLine {
     /// The panels' responses of `points` (stable where `stable` says so).
-    pub fn of(model: Model, points: &[PeriodPoint], stable: &[bool]) -> Self {
+    pub fn of(base: &Params, points: &[PeriodPoint], stable: &[bool]) -> Self {
         let mut y_mm: Vec<Vec<f64>> = (0..3).map(|_| Vec::with_capacity(points.len())).collect();
         for p in points {
-            let r = responses(model, p);
+            let r = responses(base, p);
             for k in 0..3 {
                 y_mm[k].push(r[k] * 1e3);
             }
@@ -239,22 +239,22 @@ impl Figure {
     }
 }
 
-/// Captions of the responses drawn for `model` ([`topology::panels`]).
-pub fn panel_captions(model: Model) -> Vec<String> {
-    topology::panels(model)
+/// Captions of the responses drawn for the runs of `base` ([`topology::panels`]).
+pub fn panel_captions(base: &Params) -> Vec<String> {
+    topology::panels(base)
         .iter()
         .map(|c| c.caption.to_string())
         .collect()
 }
 
-/// The three responses of a point that `model`'s panels show [m].
-pub fn responses(model: Model, p: &PeriodPoint) -> [f64; 3] {
-    topology::panels(model).map(|c| c.reduce.of(&p.amp_m, &p.arel_m))
+/// The three responses of a point that the panels of `base`'s runs show [m].
+pub fn responses(base: &Params, p: &PeriodPoint) -> [f64; 3] {
+    topology::panels(base).map(|c| c.reduce.of(&p.amp_m, &p.arel_m))
 }
 
 /// Short response names, in panel order.
-pub fn response_names(model: Model) -> [&'static str; 3] {
-    topology::panels(model).map(|c| c.name)
+pub fn response_names(base: &Params) -> [&'static str; 3] {
+    topology::panels(base).map(|c| c.name)
 }
 
 /// The fixed parameters of a family or map as one line (the varied keys left out).
@@ -313,13 +313,15 @@ pub fn fixed_params_line(base: &Params, varied_keys: &[&str]) -> String {
 
 /// The figure of a preset's sweeps (`sweeps[i]` is member `i`'s output).
 pub fn from_sweeps(preset: &Preset, sweeps: &[&[PeriodPoint]], offset_mm: f64) -> Figure {
-    let model = preset.base.model;
+    let base = &preset.base;
     let series = (0..preset.members.len())
         .zip(sweeps)
         .map(|(i, pts)| {
+            // Each member's own channels: a family may vary the number of blades.
+            let member = &preset.members[i].params;
             let mut y_mm: Vec<Vec<f64>> = (0..3).map(|_| Vec::with_capacity(pts.len())).collect();
             for p in pts.iter() {
-                let r = responses(model, p);
+                let r = responses(member, p);
                 for k in 0..3 {
                     y_mm[k].push(r[k] * 1e3);
                 }
@@ -338,10 +340,11 @@ pub fn from_sweeps(preset: &Preset, sweeps: &[&[PeriodPoint]], offset_mm: f64) -
             &preset.base,
             &preset.vary_key.as_deref().into_iter().collect::<Vec<_>>(),
         ),
-        panels: panel_captions(model),
+        panels: panel_captions(base),
         series,
         offset_mm,
-        bars: model
+        bars: base
+            .model
             .is_row()
             .then(|| BladeBars::of(preset.base.ring_blades() as usize, sweeps)),
     }

@@ -196,8 +196,8 @@ pub fn derived(p: &Params, key: &str) -> bool {
 pub enum Reduce {
     /// max |y| of body i.
     Body(usize),
-    /// The largest max |y| of any body.
-    LargestBody,
+    /// The largest max |y| of the first n bodies, a row's blades.
+    LargestBlade(usize),
     /// max |u| of contact i.
     Relative(usize),
     /// The largest max |u| of any contact.
@@ -210,7 +210,7 @@ impl Reduce {
         let largest = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
         match self {
             Reduce::Body(i) => amp_m.get(i).copied().unwrap_or(0.0),
-            Reduce::LargestBody => largest(amp_m),
+            Reduce::LargestBlade(n) => largest(&amp_m[..n.min(amp_m.len())]),
             Reduce::Relative(i) => arel_m.get(i).copied().unwrap_or(0.0),
             Reduce::LargestRelative => largest(arel_m),
         }
@@ -229,10 +229,11 @@ pub struct Channel {
     pub reduce: Reduce,
 }
 
-/// The three channels a figure of `model` draws, one panel each: a1, a2 and the relative
+/// The three channels a figure of `p` draws, one panel each: a1, a2 and the relative
 /// displacement of the direct contact; a1, a2 and the element's a3; on a row of blades the
-/// largest amplitude, blade 1's and the largest relative displacement.
-pub fn panels(model: Model) -> [Channel; 3] {
+/// largest blade amplitude amax (the blades', not a friction element's, as everywhere),
+/// blade 1's and the largest relative displacement.
+pub fn panels(p: &Params) -> [Channel; 3] {
     let channel = |name, caption, reduce| Channel {
         name,
         caption,
@@ -240,7 +241,7 @@ pub fn panels(model: Model) -> [Channel; 3] {
     };
     let a1 = channel("a1", "a) a1 of blade 1 [mm]", Reduce::Body(0));
     let a2 = channel("a2", "b) a2 of blade 2 [mm]", Reduce::Body(1));
-    match model {
+    match p.model {
         Model::Direct => [
             a1,
             a2,
@@ -254,8 +255,8 @@ pub fn panels(model: Model) -> [Channel; 3] {
         Model::Ring | Model::Chain => [
             channel(
                 "amax",
-                "a) largest amplitude of any body [mm]",
-                Reduce::LargestBody,
+                "a) largest blade amplitude [mm]",
+                Reduce::LargestBlade(p.ring_blades() as usize),
             ),
             channel("a1", "b) a1 of blade 1 [mm]", Reduce::Body(0)),
             channel(
@@ -340,6 +341,31 @@ mod tests {
         for k in ["m2", "ft1", "ft2", "m3", "k3", "vr"] {
             assert!(element.contains(&k), "element couple lacks {k}");
         }
+    }
+
+    #[test]
+    fn amax_is_the_largest_blade_not_a_friction_element() {
+        // An element ring of 4: bodies 0 … 3 the blades, 4 … 7 the elements, which here move
+        // more; amax (the figure's first panel, as the CSV's and the explorer's) reads blades.
+        let mut p = Params::default();
+        for (k, v) in [("model", "ring"), ("blades", "4"), ("coupling", "element")] {
+            p.set(k, v).unwrap();
+        }
+        let amp = [1.0, 4.0, 2.0, 3.0, 9.0, 9.0, 9.0, 9.0];
+        let arel = [0.5; 8];
+        let [amax, a1, arel_max] = panels(&p);
+        assert_eq!(
+            (amax.name, a1.name, arel_max.name),
+            ("amax", "a1", "arel_max")
+        );
+        assert_eq!(amax.reduce.of(&amp, &arel), 4.0);
+        assert_eq!(a1.reduce.of(&amp, &arel), 1.0);
+        p.set("model", "element").unwrap();
+        assert_eq!(
+            panels(&p)[2].reduce.of(&amp, &arel),
+            2.0,
+            "the element couple's a3"
+        );
     }
 
     #[test]

@@ -275,7 +275,7 @@ pub struct Cell {
 
 /// The CSV header of a map.
 pub fn header(spec: &MapSpec) -> Vec<String> {
-    let names = response_names(spec.base.model);
+    let names = response_names(&spec.base);
     let mut h = vec![
         "ix".to_string(),
         "iy".into(),
@@ -305,9 +305,9 @@ pub fn compute(spec: &MapSpec, cells: &[usize]) -> Result<Vec<Cell>, RunError> {
                         .into_iter()
                         .map(PeriodPoint::from)
                         .collect();
-                    refined_peaks(p.model, &curve)
+                    refined_peaks(&p, &curve)
                 }
-                _ => sweep_peaks(p.model, &run_typed(&p, Sweep::new)?),
+                _ => sweep_peaks(&p, &run_typed(&p, Sweep::new)?),
             };
             let nx = spec.x.values.len();
             let mut row = vec![

@@ -9,7 +9,7 @@ pub mod steady;
 
 use crate::figure::responses;
 use crate::model::friction::Law;
-use crate::model::params::{Model, Params};
+use crate::model::params::Params;
 use crate::model::topology;
 use crate::preset::Preset;
 use crate::sim::PeriodPoint;
@@ -28,13 +28,13 @@ pub struct Peak {
 }
 
 /// The peaks of the three panel responses (a1, a2, arel or a3) of a sweep.
-pub fn sweep_peaks(model: Model, pts: &[PeriodPoint]) -> [Peak; 3] {
+pub fn sweep_peaks(base: &Params, pts: &[PeriodPoint]) -> [Peak; 3] {
     let mut best = [Peak {
         f_hz: 0.0,
         a_m: 0.0,
     }; 3];
     for p in pts {
-        let r = responses(model, p);
+        let r = responses(base, p);
         for k in 0..3 {
             if r[k] > best[k].a_m {
                 best[k] = Peak {
@@ -50,11 +50,11 @@ pub fn sweep_peaks(model: Model, pts: &[PeriodPoint]) -> [Peak; 3] {
 /// [`sweep_peaks`] of a smooth curve (a harmonic-balance continuation), each refined to the
 /// vertex of the parabola through the highest point and its two neighbours in (f, a), where
 /// that vertex lies between them.
-pub fn refined_peaks(model: Model, pts: &[PeriodPoint]) -> [Peak; 3] {
+pub fn refined_peaks(base: &Params, pts: &[PeriodPoint]) -> [Peak; 3] {
     std::array::from_fn(|k| {
         let series: Vec<(f64, f64)> = pts
             .iter()
-            .map(|p| (p.f_hz, responses(model, p)[k]))
+            .map(|p| (p.f_hz, responses(base, p)[k]))
             .collect();
         let (f_hz, a_m) = refined_peak(&series).unwrap_or((0.0, 0.0));
         if a_m > 0.0 {
@@ -225,14 +225,13 @@ impl FigureResult {
         let pts: Vec<Vec<PeriodPoint>> = self
             .curves
             .iter()
-            .map(|c| decimate(self.preset.base.model, &c.sweep, buckets))
+            .map(|c| decimate(&self.preset.base, &c.sweep, buckets))
             .collect();
         let refs: Vec<&[PeriodPoint]> = pts.iter().map(|v| v.as_slice()).collect();
         let mut fig = crate::figure::from_sweeps(&self.preset, &refs, offset_mm);
-        let model = self.preset.base.model;
         for (s, c) in fig.series.iter_mut().zip(&self.curves) {
             s.steady = Some(crate::figure::SteadyLine::of(
-                model,
+                &self.preset.base,
                 &c.steady.period_points(),
                 &c.steady.stable_flags(),
             ));
@@ -243,7 +242,7 @@ impl FigureResult {
 
 /// Keeps, in each of `buckets` runs of consecutive points, the points holding the minimum and
 /// the maximum of each response, so that peaks and the envelope of jumpy curves survive.
-pub fn decimate(model: Model, pts: &[PeriodPoint], buckets: usize) -> Vec<PeriodPoint> {
+pub fn decimate(base: &Params, pts: &[PeriodPoint], buckets: usize) -> Vec<PeriodPoint> {
     if buckets == 0 || pts.len() <= 2 * buckets {
         return pts.to_vec();
     }
@@ -252,7 +251,7 @@ pub fn decimate(model: Model, pts: &[PeriodPoint], buckets: usize) -> Vec<Period
     for chunk in pts.chunks(size) {
         let mut keep: Vec<usize> = Vec::new();
         for k in 0..3 {
-            let vals: Vec<f64> = chunk.iter().map(|p| responses(model, p)[k]).collect();
+            let vals: Vec<f64> = chunk.iter().map(|p| responses(base, p)[k]).collect();
             let imax = (0..vals.len()).max_by(|&a, &b| vals[a].total_cmp(&vals[b]));
             let imin = (0..vals.len()).min_by(|&a, &b| vals[a].total_cmp(&vals[b]));
             keep.extend(imax);
@@ -282,12 +281,12 @@ pub fn run_curve(
 ) -> Result<CurveResult, RunError> {
     let m = &preset.members[member];
     let sweep = run_typed(&m.params, Sweep::new)?;
-    let model = m.params.model;
-    let sp = sweep_peaks(model, &sweep);
+    let base = &m.params;
+    let sp = sweep_peaks(base, &sweep);
     let steady = steady::steady_curve(&m.params, plan.hb)?;
     let mut jag = [1.0; 3];
     for k in 0..3 {
-        let v: Vec<f64> = sweep.iter().map(|p| responses(model, p)[k]).collect();
+        let v: Vec<f64> = sweep.iter().map(|p| responses(base, p)[k]).collect();
         jag[k] = jaggedness(&v);
     }
     Ok(CurveResult {
@@ -418,7 +417,7 @@ pub fn peaks_csv(figs: &[FigureResult]) -> Vec<u8> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(PEAKS_HEADER).expect("memory");
     for fig in figs {
-        let names = crate::figure::response_names(fig.preset.base.model);
+        let names = crate::figure::response_names(&fig.preset.base);
         for c in &fig.curves {
             for k in 0..3 {
                 let (s, t) = (c.sweep_peaks[k], c.steady.peaks[k]);
@@ -468,7 +467,7 @@ pub fn checks_csv(figs: &[FigureResult]) -> Vec<u8> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(CHECKS_HEADER).expect("memory");
     for fig in figs {
-        let names = crate::figure::response_names(fig.preset.base.model);
+        let names = crate::figure::response_names(&fig.preset.base);
         for x in &fig.checks {
             let c = &fig.curves[x.curve];
             for k in 0..3 {
@@ -501,7 +500,7 @@ pub fn pct(a: f64, b: f64) -> f64 {
 
 /// The peak table of one figure as Markdown.
 pub fn peaks_table_md(fig: &FigureResult) -> String {
-    let names = crate::figure::response_names(fig.preset.base.model);
+    let names = crate::figure::response_names(&fig.preset.base);
     let mut s = String::from(
         "| curve | response | sweep peak [mm] at f [Hz] | steady peak (HB) [mm] at f [Hz] | sweep vs steady | jaggedness | HB points, unstable |\n|---|---|---|---|---|---|---|\n",
     );
@@ -538,7 +537,7 @@ pub fn checks_table_md(fig: &FigureResult) -> String {
     if fig.checks.is_empty() {
         return String::new();
     }
-    let names = crate::figure::response_names(fig.preset.base.model);
+    let names = crate::figure::response_names(&fig.preset.base);
     let mut s = format!(
         "| curve | f [Hz] | {n0} HB / stepped [mm] | {n1} HB / stepped [mm] | {n2} HB / stepped [mm] | blades: HB vs stepped | blades: H vs 2H+1 | stepped periods |\n|---|---|---|---|---|---|---|---|\n",
         n0 = names[0],

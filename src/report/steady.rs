@@ -2,7 +2,7 @@
 //! refined peaks, and the stepped-sine steady state (the time integrator held at one frequency
 //! until it settles) as an independent cross-check at a few frequencies per figure.
 
-use crate::model::params::{Direction, Model, Params};
+use crate::model::params::{Direction, Params};
 use crate::sim::hb::{HARMONIC_SHARE_WARNING, Hb, HbPoint, HbSettings};
 use crate::sim::run::{RunError, run_typed};
 use crate::sim::{PeriodPoint, Steady};
@@ -115,7 +115,7 @@ pub fn steady_curve(p: &Params, settings: HbSettings) -> Result<SteadyCurve, Run
     }
     let pts: Vec<PeriodPoint> = points.iter().map(|p| p.point.clone()).collect();
     Ok(SteadyCurve {
-        peaks: refined_peaks(p.model, &pts),
+        peaks: refined_peaks(p, &pts),
         unstable: points.iter().filter(|p| p.stable == Some(false)).count(),
         under_resolved: points
             .iter()
@@ -222,13 +222,13 @@ pub fn cross_check(
             why: "no point at the cross-check frequency".into(),
         }));
     };
-    let model: Model = p.model;
+    let base = p;
     Ok(CrossCheck {
         curve,
         f_hz,
-        hb_m: responses(model, &h.point),
-        hb_fine_m: responses(model, &hf.point),
-        stepped_m: responses(model, &s.point),
+        hb_m: responses(base, &h.point),
+        hb_fine_m: responses(base, &hf.point),
+        stepped_m: responses(base, &s.point),
         periods: s.periods,
         settled: s.settled,
     })
