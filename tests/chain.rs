@@ -1,7 +1,8 @@
 //! The open chain of blades (`model = chain`, the ring without its closing gap) checked against
 //! independent truth: a chain of two is the couple at half a turn of delay, the linear chain is
 //! its hand-built tridiagonal complex solve, the nonlinear chain's harmonic balance is the
-//! stepped-sine steady state, and its energy per period balances.
+//! stepped-sine steady state, and its energy per period balances; the mistuning and map studies
+//! run it from the command line.
 
 use std::f64::consts::TAU;
 
@@ -212,4 +213,59 @@ fn the_nonlinear_chain_is_its_stepped_sine_steady_state_and_balances_energy() {
             assert!(friction > 0.0, "{label}: the contacts dissipate");
         }
     }
+}
+
+#[test]
+fn the_chain_runs_in_the_mistuning_and_map_studies_from_the_command_line() {
+    use std::process::Command;
+    let dir = tempfile::tempdir().unwrap();
+    let bin = || Command::new(env!("CARGO_BIN_EXE_blade-couple"));
+    let chain = [
+        "model=chain",
+        "blades=4",
+        "eo=1",
+        "law=jenkins",
+        "kt=2000",
+        "f_start=112",
+        "f_end=113.5",
+        "samples=256",
+    ];
+    let with_sets = |cmd: &mut Command, extra: &[&str]| {
+        for s in chain.iter().chain(extra) {
+            cmd.args(["--set", s]);
+        }
+    };
+    // Two mistuned chains: one row each, an amplification factor and its blade.
+    let out = dir.path().join("af.csv");
+    let mut m = bin();
+    m.args(["mistuning", "--samples", "2", "--out"]).arg(&out);
+    with_sets(&mut m, &["mistuning=0.03"]);
+    let o = m.output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let rows: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(rows.len(), 3, "a header and two samples:\n{text}");
+    // A 2 × 2 map of the friction force and the disk spring: the chain's peak in each cell.
+    let out = dir.path().join("map.csv");
+    let mut m = bin();
+    m.args([
+        "map",
+        "--x",
+        "ft=0.1:0.5:0.4",
+        "--y",
+        "kc=0:200:200",
+        "--out",
+    ])
+    .arg(&out);
+    with_sets(&mut m, &[]);
+    let o = m.output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let peaks: Vec<f64> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(4).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(peaks.len(), 4, "{text}");
+    assert!(peaks.iter().all(|a| *a > 0.0 && a.is_finite()), "{text}");
 }
