@@ -270,5 +270,7 @@ fn a_chain_shows_its_blades_in_the_wheel_view() {
         assert!(s.contains(k), "{k} missing:\n{s}");
     }
     assert!(!s.contains("y1 y2"), "{s}");
+    // Nodal diameters are a wheel's, not an open chain's.
+    assert!(s.contains("eo 2 │") && !s.contains(" ND "), "{s}");
     insta::assert_snapshot!(s);
 }

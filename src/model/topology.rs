@@ -170,7 +170,7 @@ pub fn applies(p: &Params, key: &str) -> bool {
         "ft1" | "ft2" | "m3" | "k3" => element,
         "blades" | "eo" | "coupling" | "kc" | "mistuning" | "seed" | "deltas" => row,
         // Only a closed, tuned wheel has the cyclic reduction.
-        "reduction" => p.model == Model::Ring,
+        "reduction" => is_wheel(p),
         "kt" => p.law == Law::Jenkins,
         "vr" => matches!(p.law, Law::Modified | Law::Atan | Law::Tanh),
         _ => true,
@@ -277,6 +277,12 @@ pub fn has_element_body(p: &Params) -> bool {
 /// Whether `model` is the couple with a friction element (see [`has_element_body`]).
 pub fn element_couple(model: Model) -> bool {
     model == Model::Element
+}
+
+/// Whether `p` is a closed wheel: its forcing is a travelling wave of a nodal diameter, and a
+/// tuned one has the cyclic reduction (an open chain has neither).
+pub fn is_wheel(p: &Params) -> bool {
+    p.model == Model::Ring
 }
 
 /// What the model is, in words: "direct contact", "friction element", "ring", "chain".

@@ -268,8 +268,14 @@ fn ring_pieces(app: &App, u: bool) -> (Vec<String>, Vec<String>) {
     } else {
         format!("{name} {}{deg}", format_number(sigma))
     };
+    // Nodal diameters are a wheel's: an open chain's forcing has the phases, not the wave.
+    let order = if topology::is_wheel(p) {
+        format!("eo {eo}: {nd} ND {how}")
+    } else {
+        format!("eo {eo}")
+    };
     let wave = vec![
-        format!("eo {eo}: {nd} ND {how}"),
+        order,
         format!(
             "{sigma_text} {} {:.2} ms",
             if u { "Δt" } else { "delay" },

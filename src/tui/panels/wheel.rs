@@ -12,6 +12,7 @@ use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Dataset, GraphType, Paragraph, Widget};
 
+use crate::model::topology;
 use crate::tui::app::App;
 use crate::tui::axis::{label, nice_step, rounded_top, ticks_within, value_text};
 use crate::tui::protocol::RingFrame;
@@ -140,7 +141,11 @@ impl Widget for WheelPanel<'_> {
                 Span::raw(format!("{tail} [{unit}] ")),
             ])
         };
-        let right = Line::styled(format!(" {nd} ND {how} "), theme.dim()).right_aligned();
+        let right = if topology::is_wheel(p) {
+            Line::styled(format!(" {nd} ND {how} "), theme.dim()).right_aligned()
+        } else {
+            Line::default()
+        };
         let room = (area.width as usize).saturating_sub(right.width() + 3);
         let title = [
             title("wheel: ", " of the last period, blade by blade"),
