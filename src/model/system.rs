@@ -99,6 +99,16 @@ pub struct Sectors {
 }
 
 impl Sectors {
+    /// Each sector's members in order, from the sector of each (`of_body`, `of_contact` or
+    /// `of_coupling`).
+    pub fn members(&self, of: &[usize]) -> Vec<Vec<usize>> {
+        let mut members = vec![Vec::new(); self.count.max(1)];
+        for (i, &s) in of.iter().enumerate() {
+            members[s].push(i);
+        }
+        members
+    }
+
     /// One sector holding every body, contact and coupling of `system` (a couple).
     pub fn single(system: &System) -> Self {
         Sectors {
@@ -201,26 +211,20 @@ impl System {
             return false;
         };
         let n = sec.count.max(1);
-        let of = |sectors: &[usize], s: usize| -> Vec<usize> {
-            (0..sectors.len()).filter(|&i| sectors[i] == s).collect()
-        };
         let forcing = |b: usize| self.forcing.iter().find(|f| f.body == b);
-        let (b0, c0, k0) = (
-            of(&sec.of_body, 0),
-            of(&sec.of_contact, 0),
-            of(&sec.of_coupling, 0),
+        let (bodies, contacts, couplings) = (
+            sec.members(&sec.of_body),
+            sec.members(&sec.of_contact),
+            sec.members(&sec.of_coupling),
         );
+        let (b0, c0, k0) = (&bodies[0], &contacts[0], &couplings[0]);
         (1..n).all(|s| {
-            let (bs, cs, ks) = (
-                of(&sec.of_body, s),
-                of(&sec.of_contact, s),
-                of(&sec.of_coupling, s),
-            );
+            let (bs, cs, ks) = (&bodies[s], &contacts[s], &couplings[s]);
             let delay = (engine_order % n as u64 * s as u64 % n as u64) as f64 / n as f64;
             bs.len() == b0.len()
                 && cs.len() == c0.len()
                 && ks.len() == k0.len()
-                && bs.iter().zip(&b0).all(|(&i, &j)| {
+                && bs.iter().zip(b0).all(|(&i, &j)| {
                     self.bodies[i] == self.bodies[j]
                         && match (forcing(i), forcing(j)) {
                             (None, None) => true,
@@ -233,9 +237,9 @@ impl System {
                 })
                 && cs
                     .iter()
-                    .zip(&c0)
+                    .zip(c0)
                     .all(|(&i, &j)| self.contacts[i].ft_n == self.contacts[j].ft_n)
-                && ks.iter().zip(&k0).all(|(&i, &j)| {
+                && ks.iter().zip(k0).all(|(&i, &j)| {
                     let (a, b) = (&self.couplings[i], &self.couplings[j]);
                     a.stiffness_n_m == b.stiffness_n_m && a.damping_ns_m == b.damping_ns_m
                 })

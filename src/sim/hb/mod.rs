@@ -31,7 +31,6 @@ use self::balance::Balance;
 use self::jacobian::Jacobian;
 use super::period::{PeriodPoint, SimError};
 use super::study::Study;
-use crate::model::friction::Law;
 use crate::model::params::{ParamError, Params};
 use crate::model::topology;
 
@@ -190,16 +189,11 @@ impl Hb {
     /// A run over `p`'s frequency range (f_start = f_end solves one frequency). Validates `p`.
     pub fn new(p: &Params, settings: HbSettings) -> Result<Self, ParamError> {
         p.validate()?;
-        // The plain sign law is solved as Coulomb with true stick: its chatter is an artifact of
-        // the fixed-step RK4 that a periodic solution does not have. The stability is then that
-        // of true stick too (the event-driven integrator would chatter under the sign law).
-        let mut q = p.clone();
-        if q.law == Law::Sign {
-            q.law = Law::Coulomb;
-        }
-        let system = topology::build(&q);
+        // (The balance solves the plain sign law as Coulomb with true stick, and its stability
+        // is then that of true stick too.)
+        let system = topology::build(p);
         // A tuned wheel by its cyclic reduction (one sector), unless the full ring is asked for.
-        let cyclic = system.is_cyclic_symmetric() && !q.full_ring_hb;
+        let cyclic = system.is_cyclic_symmetric() && !p.full_ring_hb;
         let balance = Balance::new(&system, settings.harmonics, settings.samples, cyclic)?;
         let system = balance.system();
         let (fs, fe) = p.frequency_range_hz();

@@ -11,7 +11,7 @@ use nalgebra::DMatrix;
 
 use crate::model::excitation::Chirp;
 use crate::model::system::System;
-use crate::sim::dynamics::{Any, Layout, Pair, Star, State};
+use crate::sim::dynamics::{Layout, State};
 use crate::sim::integrator::Integrator;
 
 /// A multiplier modulus above 1 + this is called unstable. The tightest physical margin here is
@@ -37,26 +37,15 @@ pub fn largest_multiplier(
     omega: f64,
     dt_s: f64,
 ) -> Option<f64> {
-    if let Some(layout) = Pair::of(system) {
-        multiplier_on(layout, system, y0, v0, jenkins_force_n, omega, dt_s)
-    } else if let Some(layout) = Star::of(system) {
-        multiplier_on(layout, system, y0, v0, jenkins_force_n, omega, dt_s)
-    } else {
-        multiplier_on(
-            Any::of(system)?,
-            system,
-            y0,
-            v0,
-            jenkins_force_n,
-            omega,
-            dt_s,
-        )
-    }
+    let on = crate::build_by_shape!(
+        system,
+        multiplier_on(system, y0, v0, jenkins_force_n, omega, dt_s)
+    );
+    crate::by_shape!(on, mu => mu)
 }
 
-/// [`largest_multiplier`] on the integrator of `layout`.
+/// [`largest_multiplier`] on the integrator of layout `L`.
 fn multiplier_on<L: Layout>(
-    layout: L,
     system: &System,
     y0: &[f64],
     v0: &[f64],
@@ -64,6 +53,7 @@ fn multiplier_on<L: Layout>(
     omega: f64,
     dt_s: f64,
 ) -> Option<f64> {
+    let layout = L::of(system)?;
     let n = y0.len();
     let period = TAU / omega;
     let steps = (period / dt_s).ceil().max(16.0) as u64;

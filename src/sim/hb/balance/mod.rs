@@ -91,6 +91,17 @@ struct Solved {
     force: [f64; 2],
 }
 
+/// The rank of each of `count` items among its sector's `members`.
+fn rank_in_sector(members: &[Vec<usize>], count: usize) -> Vec<usize> {
+    let mut rank = vec![0; count];
+    for sector in members {
+        for (r, &i) in sector.iter().enumerate() {
+            rank[i] = r;
+        }
+    }
+    rank
+}
+
 /// A 2×2 block acting on (a, b) with Y = a − i·b: multiplication by the complex re + i·im.
 type Block = [[f64; 2]; 2];
 
@@ -195,7 +206,8 @@ impl Balance {
         let mut system = system.clone();
         if system.friction.law() == Law::Sign {
             // The plain sign law is solved as Coulomb with true stick: its chatter is an
-            // artifact of fixed-step integration that a periodic solution does not have.
+            // artifact of fixed-step integration that a periodic solution does not have. The
+            // monodromy then integrates true stick too (under the sign law it would chatter).
             let f = system.friction;
             system.friction = Friction::new(Law::Coulomb, f.vr_m_s(), f.rise_s_m());
         }
@@ -208,12 +220,10 @@ impl Balance {
         let sectors = if cyclic { 1 } else { n };
         // Where each sector's block goes: a wheel's interleaved, an open structure's in order.
         let position: Vec<usize> = (0..sectors)
-            .map(|s| {
-                if engine_order.is_none() || 2 * s < sectors {
-                    if engine_order.is_none() { s } else { 2 * s }
-                } else {
-                    2 * (sectors - 1 - s) + 1
-                }
+            .map(|s| match engine_order {
+                None => s,
+                Some(_) if 2 * s < sectors => 2 * s,
+                Some(_) => 2 * (sectors - 1 - s) + 1,
             })
             .collect();
         let mut by_position = vec![0; sectors];
@@ -222,12 +232,8 @@ impl Balance {
         }
         let nk = aft.count();
         // The rank of each body among its sector's bodies, and each sector's bodies.
-        let mut local = vec![0; system.bodies.len()];
-        let mut members: Vec<Vec<usize>> = vec![Vec::new(); n];
-        for (b, &s) in sec.of_body.iter().enumerate() {
-            local[b] = members[s].len();
-            members[s].push(b);
-        }
+        let members = sec.members(&sec.of_body);
+        let local = rank_in_sector(&members, system.bodies.len());
         let active: Vec<Vec<usize>> = (0..sectors)
             .map(|s| {
                 (0..system.contacts.len())
@@ -337,22 +343,12 @@ impl Balance {
         let counterpart_body = (0..system.bodies.len())
             .map(|b| members[0][local[b]])
             .collect();
-        let mut contact_rank = vec![0; n];
-        let mut first_sector_contacts = Vec::new();
-        let counterpart_contact = sec
-            .of_contact
+        // (Only read under the cyclic reduction, where every sector has sector 0's contacts.)
+        let contact_members = sec.members(&sec.of_contact);
+        let counterpart_contact = rank_in_sector(&contact_members, system.contacts.len())
             .iter()
             .enumerate()
-            .map(|(c, &s)| {
-                if s == 0 {
-                    first_sector_contacts.push(c);
-                }
-                contact_rank[s] += 1;
-                contact_rank[s] - 1
-            })
-            .collect::<Vec<usize>>()
-            .into_iter()
-            .map(|rank| first_sector_contacts.get(rank).copied().unwrap_or(0))
+            .map(|(c, &rank)| contact_members[0].get(rank).copied().unwrap_or(c))
             .collect();
         // The seam's delay S·σ in turns, reduced in whole numbers (0 for every sector solved).
         let seam_turns = (eo * sectors as u64 % n as u64) as f64 / n as f64;
