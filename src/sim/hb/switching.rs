@@ -71,8 +71,15 @@ pub fn largest_multiplier(
     let mut switches = Vec::new();
     let mut stuck_at_zero = vec![false; nc];
     for (q, &c) in contacts.iter().enumerate() {
-        let ft = system.contacts[c].ft_n;
-        let u: Vec<f64> = (0..ns).map(|j| relative(c, j as f64 * step).0).collect();
+        let ct = &system.contacts[c];
+        let ft = ct.ft_n;
+        // On the samples from the tables; `relative` evaluates between them.
+        let du: Vec<f64> = coefficients[ct.a]
+            .iter()
+            .zip(&coefficients[ct.b])
+            .map(|(a, b)| a - b)
+            .collect();
+        let u = aft.synthesise(&du);
         let march = jenkins::hysteresis(&u, ft, kt);
         let stuck = |j: usize| march.anchor[j].is_some();
         stuck_at_zero[q] = stuck(0);
