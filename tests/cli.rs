@@ -287,6 +287,67 @@ fn an_own_preset_needs_only_base_and_vary() {
     assert_eq!(p.members[0].params, blade_couple::model::Params::default());
 }
 
+/// A family that varies the model shares the element's columns; direct contact leaves what it
+/// has not empty (a3, its second contact, the element's phase), for points and time samples.
+#[test]
+fn a_family_of_direct_contact_and_the_element_shares_the_elements_columns() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("mix.toml");
+    std::fs::write(
+        &path,
+        "[base]\naccel = 40\nf_start = 112\nf_end = 113\nduration = 0.01\n\n\
+         [vary]\nkey = \"model\"\nvalues = [\"direct\", \"element\"]\n",
+    )
+    .unwrap();
+    for (mode, header) in [
+        (
+            "sweep",
+            "model,f_hz,a1_m,a2_m,a3_m,arel1_m,arel2_m,phase1_deg,phase2_deg,phase3_deg",
+        ),
+        (
+            "time",
+            "model,t_s,y1_m,y2_m,y3_m,v1_m_s,v2_m_s,v3_m_s,vrel1_m_s,vrel2_m_s,g1_n,g2_n,\
+             e_in_j,e_visc_j,e_fric_j,e_stored_j",
+        ),
+    ] {
+        let out = dir.path().join(format!("{mode}.csv"));
+        let o = run_with(
+            &["run", "--preset", path.to_str().unwrap(), "--mode", mode],
+            &out,
+        );
+        assert!(o.status.success(), "{mode}: {}", stderr(&o));
+        let text = std::fs::read_to_string(&out).unwrap();
+        let mut r = csv::Reader::from_reader(text.as_bytes());
+        assert_eq!(
+            r.headers().unwrap().iter().collect::<Vec<_>>().join(","),
+            header
+        );
+        let (mut direct, mut element) = (0, 0);
+        for rec in r.records() {
+            let rec = rec.unwrap();
+            let empty: Vec<usize> = (0..rec.len()).filter(|&i| rec[i].is_empty()).collect();
+            match &rec[0] {
+                // Direct contact: a3, arel2, phase3 (or y3, v3, vrel2, g2) empty, the rest set.
+                "direct" => {
+                    direct += 1;
+                    let want = if mode == "sweep" {
+                        vec![4, 6, 9]
+                    } else {
+                        vec![4, 7, 9, 11]
+                    };
+                    assert_eq!(empty, want, "{mode}: {rec:?}");
+                }
+                "element" => {
+                    element += 1;
+                    assert!(empty.is_empty(), "{mode}: {rec:?}");
+                }
+                other => panic!("{other}"),
+            }
+        }
+        assert!(direct > 0 && element > 0, "{mode}: {direct} {element}");
+    }
+}
+
 /// docs/CLI.md's minimal preset file works, and its errors read as docs/CLI.md says.
 #[test]
 fn the_manuals_minimal_preset_runs_and_its_errors_name_line_and_field() {

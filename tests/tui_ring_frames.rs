@@ -154,7 +154,7 @@ fn the_response_chart_and_table_read_the_largest_blade() {
     a.handle_key(&KeyEvent::new(KeyCode::Char('a'), KeyModifiers::NONE));
     let s = screen(&a, 120, 40);
     assert!(
-        s.contains("arel [mm] vs f") || s.contains("arel [µm] vs f"),
+        s.contains("arel_max [mm] vs f") || s.contains("arel_max [µm] vs f"),
         "{s}"
     );
 }

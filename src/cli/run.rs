@@ -8,9 +8,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use clap::ValueEnum;
 
 use blade_couple::export::csv::{Table, to_csv};
-use blade_couple::export::ring_csv::{RingTable, ring_to_csv};
 use blade_couple::model::params::Params;
-use blade_couple::model::topology;
 use blade_couple::sim::run::{RunOutput, StudyKind, check, run_family};
 
 use super::args::{check_out, load_preset, note_unread_sets, parse_sets, write_out};
@@ -93,30 +91,16 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
     for (i, r) in results.into_iter().enumerate() {
         outputs.push(r.map_err(|e| CliError::from(e).context(preset.member_label(i)))?);
     }
-    let bytes = if params.iter().any(|p| p.model.is_row()) {
-        ring_to_csv(&RingTable {
-            vary_key: preset.vary_key.as_deref(),
-            runs: preset
-                .members
-                .iter()
-                .zip(&params)
-                .map(|(m, p)| (m.value.as_str(), p.ring_blades() as usize))
-                .zip(outputs.iter())
-                .map(|((v, n), o)| (v, n, o))
-                .collect(),
-        })
-    } else {
-        to_csv(&Table {
-            vary_key: preset.vary_key.as_deref(),
-            element: params.iter().any(topology::has_element_body),
-            runs: preset
-                .members
-                .iter()
-                .map(|m| m.value.as_str())
-                .zip(outputs.iter())
-                .collect(),
-        })
-    };
+    let bytes = to_csv(&Table {
+        vary_key: preset.vary_key.as_deref(),
+        runs: preset
+            .members
+            .iter()
+            .zip(&params)
+            .zip(outputs.iter())
+            .map(|((m, p), o)| (m.value.as_str(), p, o))
+            .collect(),
+    });
     let stopped: Vec<String> = outputs
         .iter()
         .enumerate()

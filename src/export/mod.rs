@@ -4,4 +4,3 @@
 pub mod atomic;
 pub mod csv;
 pub mod output;
-pub mod ring_csv;

@@ -15,6 +15,7 @@ use std::sync::Once;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use crate::model::channel::Channels;
 use crate::model::params::Params;
 use crate::model::topology;
 use crate::preset::{Preset, trim_num};
@@ -143,9 +144,10 @@ pub struct SteadyLine {
 impl SteadyLine {
     /// The panels' responses of `points` (stable where `stable` says so).
     pub fn of(base: &Params, points: &[PeriodPoint], stable: &[bool]) -> Self {
+        let ch = topology::channels(base);
         let mut y_mm: Vec<Vec<f64>> = (0..3).map(|_| Vec::with_capacity(points.len())).collect();
         for p in points {
-            let r = responses(base, p);
+            let r = panel_values(&ch, p);
             for k in 0..3 {
                 y_mm[k].push(r[k] * 1e3);
             }
@@ -239,22 +241,33 @@ impl Figure {
     }
 }
 
-/// Captions of the responses drawn for the runs of `base` ([`topology::panels`]).
+/// Captions of the responses drawn for the runs of `base` (its channels' panels), lettered
+/// and in mm.
 pub fn panel_captions(base: &Params) -> Vec<String> {
-    topology::panels(base)
+    let letters = ["a", "b", "c"];
+    topology::channels(base)
+        .panels
         .iter()
-        .map(|c| c.caption.to_string())
+        .zip(letters)
+        .map(|(c, l)| format!("{l}) {} [mm]", c.caption))
         .collect()
 }
 
 /// The three responses of a point that the panels of `base`'s runs show [m].
 pub fn responses(base: &Params, p: &PeriodPoint) -> [f64; 3] {
-    topology::panels(base).map(|c| c.reduce.of(&p.amp_m, &p.arel_m))
+    panel_values(&topology::channels(base), p)
+}
+
+/// The three panel values of a point of a model with channels `ch` [m].
+pub fn panel_values(ch: &Channels, p: &PeriodPoint) -> [f64; 3] {
+    ch.panels
+        .each_ref()
+        .map(|c| p.read(c.read, ch.blades).unwrap_or(0.0))
 }
 
 /// Short response names, in panel order.
-pub fn response_names(base: &Params) -> [&'static str; 3] {
-    topology::panels(base).map(|c| c.name)
+pub fn response_names(base: &Params) -> [String; 3] {
+    topology::channels(base).panels.map(|c| c.name)
 }
 
 /// The fixed parameters of a family or map as one line (the varied keys left out).
@@ -318,10 +331,10 @@ pub fn from_sweeps(preset: &Preset, sweeps: &[&[PeriodPoint]], offset_mm: f64) -
         .zip(sweeps)
         .map(|(i, pts)| {
             // Each member's own channels: a family may vary the number of blades.
-            let member = &preset.members[i].params;
+            let member = topology::channels(&preset.members[i].params);
             let mut y_mm: Vec<Vec<f64>> = (0..3).map(|_| Vec::with_capacity(pts.len())).collect();
             for p in pts.iter() {
-                let r = responses(member, p);
+                let r = panel_values(&member, p);
                 for k in 0..3 {
                     y_mm[k].push(r[k] * 1e3);
                 }

@@ -15,6 +15,7 @@
 //! Blade 1 is forced by F0 cos θ and blade 2 by F0 cos(θ − 2π·ls/lr) (eq. 5); on a ring blade
 //! j + 1 by F0 cos(θ − 2π·eo·j/N).
 
+use super::channel::{Channel, Channels, EnergyTerm, Group, Read, Unit};
 use super::friction::Law;
 use super::params::{Coupling as GapFriction, Model, Params};
 use super::system::{Body, Contact, Coupling, Forcing, Seam, Sectors, System};
@@ -190,81 +191,170 @@ pub fn derived(p: &Params, key: &str) -> bool {
     key == "ratio" && p.model.is_row()
 }
 
-/// How a channel reads a point's amplitudes: one body's, the largest body's, one contact's
-/// relative displacement, the largest of them.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Reduce {
-    /// max |y| of body i.
-    Body(usize),
-    /// The largest max |y| of the first n bodies, a row's blades.
-    LargestBlade(usize),
-    /// max |u| of contact i.
-    Relative(usize),
-    /// The largest max |u| of any contact.
-    LargestRelative,
-}
-
-impl Reduce {
-    /// The channel's value [m] from the bodies' amplitudes `amp_m` and the contacts' `arel_m`.
-    pub fn of(self, amp_m: &[f64], arel_m: &[f64]) -> f64 {
-        let largest = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
-        match self {
-            Reduce::Body(i) => amp_m.get(i).copied().unwrap_or(0.0),
-            Reduce::LargestBlade(n) => largest(&amp_m[..n.min(amp_m.len())]),
-            Reduce::Relative(i) => arel_m.get(i).copied().unwrap_or(0.0),
-            Reduce::LargestRelative => largest(arel_m),
-        }
+/// How many blades the model of `p` has: its first bodies (a couple's two; a row's N, before
+/// its friction elements).
+pub fn blades(p: &Params) -> usize {
+    if p.model.is_row() {
+        p.ring_blades() as usize
+    } else {
+        2
     }
 }
 
-/// A named observable of a model: its short name (the CSV's and the charts'), its panel
-/// caption with unit, and how it is read from a point.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Channel {
-    /// Short name: a1, a3, arel, amax, …
-    pub name: &'static str,
-    /// Panel caption with its unit.
-    pub caption: &'static str,
-    /// How it is read.
-    pub reduce: Reduce,
-}
-
-/// The three channels a figure of `p` draws, one panel each: a1, a2 and the relative
-/// displacement of the direct contact; a1, a2 and the element's a3; on a row of blades the
-/// largest blade amplitude amax (the blades', not a friction element's, as everywhere),
-/// blade 1's and the largest relative displacement.
-pub fn panels(p: &Params) -> [Channel; 3] {
-    let channel = |name, caption, reduce| Channel {
-        name,
-        caption,
-        reduce,
+/// The channels of the model of `p`: what its CSV columns, figure panels and the
+/// explorer's curves show, and how each is read.
+///
+/// - direct contact: a1, a2, arel (|u1 − u2|), phase1, phase2; y, v of each blade, vrel, g;
+/// - the friction element: a1, a2, a3, arel1, arel2 (blade – element), phase1 … phase3;
+/// - a row of N blades: amax (the largest blade amplitude, never a friction element's) and
+///   blade_max (its blade), a1 … aN, arel_max (the largest relative displacement of any
+///   contact); y1 … yN. The explorer keeps amax and arel_max of a row's curve.
+///
+/// Every time table ends with the energy audit.
+pub fn channels(p: &Params) -> Channels {
+    use Read::*;
+    let metre =
+        |name: String, caption: String, read| Channel::new(name, Unit::Metre, caption, read);
+    let amplitude = |i: usize, of: &str| {
+        metre(
+            format!("a{}", i + 1),
+            format!("a{} of {of}", i + 1),
+            Amplitude(i),
+        )
     };
-    let a1 = channel("a1", "a) a1 of blade 1 [mm]", Reduce::Body(0));
-    let a2 = channel("a2", "b) a2 of blade 2 [mm]", Reduce::Body(1));
+    let blade = |i: usize| amplitude(i, &format!("blade {}", i + 1));
+    let phase = |i: usize| {
+        Channel::new(
+            format!("phase{}", i + 1),
+            Unit::Degree,
+            format!("phase of body {}", i + 1),
+            Phase(i),
+        )
+    };
+    let y = |i: usize| {
+        metre(
+            format!("y{}", i + 1),
+            format!("displacement of body {}", i + 1),
+            Displacement(i),
+        )
+    };
+    let v = |i: usize| {
+        Channel::new(
+            format!("v{}", i + 1),
+            Unit::MetrePerSecond,
+            format!("velocity of body {}", i + 1),
+            Velocity(i),
+        )
+    };
+    let vrel = |name: &str, i: usize| {
+        Channel::new(
+            name,
+            Unit::MetrePerSecond,
+            format!("relative velocity of contact {}", i + 1),
+            RelativeVelocity(i),
+        )
+    };
+    let g = |name: &str, i: usize| {
+        Channel::new(
+            name,
+            Unit::Newton,
+            format!("friction force of contact {}", i + 1),
+            FrictionForce(i),
+        )
+    };
+    let energy = [
+        ("e_in", "work of the excitation", EnergyTerm::Input),
+        (
+            "e_visc",
+            "dissipated by viscous damping",
+            EnergyTerm::Viscous,
+        ),
+        ("e_fric", "dissipated by friction", EnergyTerm::Friction),
+        (
+            "e_stored",
+            "kinetic and potential energy",
+            EnergyTerm::Stored,
+        ),
+    ]
+    .map(|(name, caption, term)| Channel::new(name, Unit::Joule, caption, Energy(term)));
+    let amax = metre(
+        "amax".into(),
+        "largest blade amplitude".into(),
+        LargestBlade,
+    );
+    let arel_max = metre(
+        "arel_max".into(),
+        "largest relative displacement of a contact".into(),
+        LargestRelative,
+    );
+    let group =
+        |g: Group, cs: &[&Channel]| cs.iter().map(|c| (g, (*c).clone())).collect::<Vec<_>>();
     match p.model {
-        Model::Direct => [
-            a1,
-            a2,
-            channel("arel", "c) relative |u1 - u2| [mm]", Reduce::Relative(0)),
-        ],
-        Model::Element => [
-            a1,
-            a2,
-            channel("a3", "c) a3 of friction element [mm]", Reduce::Body(2)),
-        ],
-        Model::Ring | Model::Chain => [
-            channel(
-                "amax",
-                "a) largest blade amplitude [mm]",
-                Reduce::LargestBlade(p.ring_blades() as usize),
-            ),
-            channel("a1", "b) a1 of blade 1 [mm]", Reduce::Body(0)),
-            channel(
-                "arel_max",
-                "c) largest relative displacement of a contact [mm]",
-                Reduce::LargestRelative,
-            ),
-        ],
+        Model::Direct => {
+            let arel = metre("arel".into(), "relative |u1 - u2|".into(), Relative(0));
+            let (a1, a2) = (blade(0), blade(1));
+            let mut chart = group(Group::Blades, &[&a1, &a2]);
+            chart.extend(group(Group::Relative, &[&arel]));
+            let mut time = vec![y(0), y(1), v(0), v(1), vrel("vrel", 0), g("g", 0)];
+            time.extend(energy);
+            let point = vec![a1.clone(), a2.clone(), arel.clone(), phase(0), phase(1)];
+            Channels {
+                blades: 2,
+                kept: point.clone(),
+                point,
+                time,
+                chart,
+                panels: [a1, a2, arel],
+            }
+        }
+        Model::Element => {
+            let (a1, a2) = (blade(0), blade(1));
+            let a3 = amplitude(2, "friction element");
+            let arel1 = metre("arel1".into(), "relative |u1 - u3|".into(), Relative(0));
+            let arel2 = metre("arel2".into(), "relative |u2 - u3|".into(), Relative(1));
+            let mut chart = group(Group::Blades, &[&a1, &a2]);
+            chart.extend(group(Group::Element, &[&a3]));
+            chart.extend(group(Group::Relative, &[&arel1, &arel2]));
+            let mut time = vec![y(0), y(1), y(2), v(0), v(1), v(2)];
+            time.extend([vrel("vrel1", 0), vrel("vrel2", 1), g("g1", 0), g("g2", 1)]);
+            time.extend(energy);
+            let mut point = vec![a1.clone(), a2.clone(), a3.clone(), arel1, arel2];
+            point.extend((0..3).map(phase));
+            Channels {
+                blades: 2,
+                kept: point.clone(),
+                point,
+                time,
+                chart,
+                panels: [a1, a2, a3],
+            }
+        }
+        Model::Ring | Model::Chain => {
+            let n = blades(p);
+            let mut point = vec![
+                amax.clone(),
+                Channel::new(
+                    "blade_max",
+                    Unit::Number,
+                    "blade of the largest amplitude",
+                    LargestBladeNumber,
+                ),
+            ];
+            point.extend((0..n).map(blade));
+            point.push(arel_max.clone());
+            let mut time: Vec<Channel> = (0..n).map(y).collect();
+            time.extend(energy);
+            let mut chart = group(Group::Blades, &[&amax]);
+            chart.extend(group(Group::Relative, &[&arel_max]));
+            Channels {
+                blades: n,
+                point,
+                kept: vec![amax.clone(), arel_max.clone()],
+                time,
+                chart,
+                panels: [amax, blade(0), arel_max],
+            }
+        }
     }
 }
 
@@ -359,17 +449,41 @@ mod tests {
         }
         let amp = [1.0, 4.0, 2.0, 3.0, 9.0, 9.0, 9.0, 9.0];
         let arel = [0.5; 8];
-        let [amax, a1, arel_max] = panels(&p);
+        let phase = [0.0; 8];
+        let ch = channels(&p);
+        let [amax, a1, arel_max] = &ch.panels;
         assert_eq!(
-            (amax.name, a1.name, arel_max.name),
+            (amax.name.as_str(), a1.name.as_str(), arel_max.name.as_str()),
             ("amax", "a1", "arel_max")
         );
-        assert_eq!(amax.reduce.of(&amp, &arel), 4.0);
-        assert_eq!(a1.reduce.of(&amp, &arel), 1.0);
-        p.set("model", "element").unwrap();
+        let at = |c: &Channel| ch.read_point(c.read, &amp, &arel, &phase);
+        assert_eq!(at(amax), Some(4.0));
+        assert_eq!(at(a1), Some(1.0));
+        // The CSV's amax column and the explorer's amax curve are the same channel.
+        assert_eq!(ch.point[0], *amax);
+        assert_eq!(ch.of_group(Group::Blades), [amax]);
+        let columns: Vec<String> = ch.point.iter().map(Channel::column).collect();
         assert_eq!(
-            panels(&p)[2].reduce.of(&amp, &arel),
-            2.0,
+            columns,
+            [
+                "amax_m",
+                "blade_max",
+                "a1_m",
+                "a2_m",
+                "a3_m",
+                "a4_m",
+                "arel_max_m"
+            ]
+        );
+        assert_eq!(
+            ch.read_point(ch.point[1].read, &amp, &arel, &phase),
+            Some(2.0)
+        );
+        p.set("model", "element").unwrap();
+        let ch = channels(&p);
+        assert_eq!(
+            ch.read_point(ch.panels[2].read, &amp, &arel, &phase),
+            Some(2.0),
             "the element couple's a3"
         );
     }

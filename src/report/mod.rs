@@ -209,12 +209,12 @@ impl FigureResult {
             .collect();
         let table = crate::export::csv::Table {
             vary_key: self.preset.vary_key.as_deref(),
-            element: topology::has_element_body(&self.preset.base),
             runs: self
                 .curves
                 .iter()
-                .map(|c| c.value.as_str())
+                .zip(&self.preset.members)
                 .zip(outs.iter())
+                .map(|((c, m), o)| (c.value.as_str(), &m.params, o))
                 .collect(),
         };
         crate::export::csv::to_csv(&table)

@@ -9,6 +9,7 @@ use super::period::{SimError, check_finite};
 use super::shape::Shaped;
 use super::snapshot::Snapshot;
 use super::study::{Study, fraction, rk4_system};
+use crate::model::channel::{EnergyTerm, Read};
 use crate::model::excitation::Chirp;
 use crate::model::params::{ParamError, Params};
 use crate::model::system::System;
@@ -33,6 +34,26 @@ impl std::ops::Deref for TimeSample {
 }
 
 impl TimeSample {
+    /// The value of a time channel's `read`; `None` where the sample has no such body or
+    /// contact (or for a point read).
+    pub fn read(&self, read: Read) -> Option<f64> {
+        let s = &self.state;
+        let e = &self.energy;
+        match read {
+            Read::Displacement(i) => s.y_m.get(i).copied(),
+            Read::Velocity(i) => s.v_m_s.get(i).copied(),
+            Read::RelativeVelocity(i) => s.vrel_m_s.get(i).copied(),
+            Read::FrictionForce(i) => s.g_n.get(i).copied(),
+            Read::Energy(term) => Some(match term {
+                EnergyTerm::Input => e.input_j,
+                EnergyTerm::Viscous => e.viscous_j,
+                EnergyTerm::Friction => e.friction_j,
+                EnergyTerm::Stored => e.stored_j,
+            }),
+            _ => None,
+        }
+    }
+
     /// The sample of a state and the energy audit of an integrator that keeps it (as a
     /// [`TimeHistory`]'s does).
     fn of(state: Snapshot, energy: Option<Energy>) -> Self {

@@ -4,6 +4,7 @@
 
 use std::f64::consts::TAU;
 
+use crate::model::channel::Read;
 use crate::model::friction::Friction;
 
 use super::dynamics::{BodyBuf, ContactBuf, Dynamics, Layout, Slots, State};
@@ -22,6 +23,14 @@ pub struct PeriodPoint {
     /// Phase of each body's first harmonic relative to F1, in (−180°, 180°]
     /// (negative: the response lags the force).
     pub phase_deg: Vec<f64>,
+}
+
+impl PeriodPoint {
+    /// The value of a point channel's `read` for a model of `blades` blades; `None` where
+    /// the point has no such body or contact.
+    pub fn read(&self, read: Read, blades: usize) -> Option<f64> {
+        read.of_point(&self.amp_m, &self.arel_m, &self.phase_deg, blades)
+    }
 }
 
 /// Accumulates one period at a time from the samples after each step.

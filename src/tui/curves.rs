@@ -10,7 +10,8 @@ use crate::sim::PeriodPoint;
 
 use super::protocol::SteadyPoint;
 use super::stepping::HIDDEN_KEYS;
-use super::view::Response;
+use super::view::value;
+use crate::model::channel::Read;
 
 /// One response curve: the parameters it ran with and its period points, and the steady-state
 /// (harmonic-balance) curve of the same parameters.
@@ -24,12 +25,19 @@ pub struct Curve {
     pub steady: Vec<SteadyPoint>,
     /// Whether the steady-state curve is complete.
     pub steady_finished: bool,
+    /// How many blades its model has (its points' first bodies).
+    pub blades: usize,
+    /// What its points keep ([`Channels::kept`](crate::model::channel::Channels::kept)).
+    pub kept: Vec<Read>,
 }
 
 impl Curve {
     /// An empty curve of a run with `params`.
     pub fn new(params: Params) -> Self {
+        let channels = topology::channels(&params);
         Self {
+            blades: channels.blades,
+            kept: channels.kept.iter().map(|c| c.read).collect(),
             params,
             points: Vec::new(),
             steady: Vec::new(),
@@ -45,19 +53,29 @@ impl Curve {
         self.points.push(p);
     }
 
+    /// Whether its points give `r`: a channel they keep, or a reduction over them (the
+    /// largest blade, the largest contact), which every curve gives.
+    pub fn has(&self, r: Read) -> bool {
+        r.is_reduction() || self.kept.contains(&r)
+    }
+
     /// The sweep's points of `r`: (f [Hz], value [m]).
-    pub fn series(&self, r: Response) -> Vec<(f64, f64)> {
-        self.points.iter().map(|p| (p.f_hz, r.of(p))).collect()
+    pub fn series(&self, r: Read) -> Vec<(f64, f64)> {
+        let b = self.blades;
+        self.points
+            .iter()
+            .map(|p| (p.f_hz, value(r, p, b)))
+            .collect()
     }
 
     /// The steady-state curve of `r` [m] cut into stretches of one stability, each as
     /// (stable, [(f [Hz], value [m])]); neighbouring stretches share their boundary point so
     /// the line stays whole. A point of unknown stability counts as stable.
-    pub fn steady_stretches(&self, r: Response) -> Vec<(bool, Vec<(f64, f64)>)> {
+    pub fn steady_stretches(&self, r: Read) -> Vec<(bool, Vec<(f64, f64)>)> {
         let mut out: Vec<(bool, Vec<(f64, f64)>)> = Vec::new();
         for p in &self.steady {
             let stable = p.stable != Some(false);
-            let xy = (p.point.f_hz, r.of(&p.point));
+            let xy = (p.point.f_hz, value(r, &p.point, self.blades));
             match out.last_mut() {
                 Some((s, v)) if *s == stable => v.push(xy),
                 Some((_, v)) => {
@@ -71,17 +89,16 @@ impl Curve {
     }
 
     /// The whole steady-state curve of `r`: (f [Hz], value [m]) in continuation order.
-    pub fn steady_series(&self, r: Response) -> Vec<(f64, f64)> {
+    pub fn steady_series(&self, r: Read) -> Vec<(f64, f64)> {
         self.steady
             .iter()
-            .map(|p| (p.point.f_hz, r.of(&p.point)))
+            .map(|p| (p.point.f_hz, value(r, &p.point, self.blades)))
             .collect()
     }
 
-    /// The peak of body `i` on the steady-state curve: (f [Hz], a [mm]).
-    pub fn steady_peak(&self, i: usize) -> Option<(f64, f64)> {
-        crate::report::refined_peak(&self.steady_series(Response::Body(i)))
-            .map(|(f, a)| (f, a * 1e3))
+    /// The peak of `r` on the steady-state curve: (f [Hz], a [mm]).
+    pub fn steady_peak(&self, r: Read) -> Option<(f64, f64)> {
+        crate::report::refined_peak(&self.steady_series(r)).map(|(f, a)| (f, a * 1e3))
     }
 }
 

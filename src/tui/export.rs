@@ -1,33 +1,35 @@
-//! The explorer's CSV export: every curve on the chart, in the command line's amplitude
-//! columns for the model (`arel_m` for direct contact; a3 and each contact for the element),
-//! and a file name that is never taken twice.
+//! The explorer's CSV export: every curve on the chart, in the command line's columns (the
+//! curves' channels, [`crate::export::csv`]), and a file name that is never taken twice.
 
 use std::path::{Path, PathBuf};
 
-use crate::export::csv::{amplitude_header, amplitude_row};
+use crate::export::csv::{point_row, union};
 use crate::model::topology;
 
 use super::curves::{Curve, curve_labels};
 
 /// CSV of `curves` (the kept ones, the ghost and the current one, as on the chart), units in
 /// the column names: each curve's sweep rows (`study` = sweep), then its steady-state rows in
-/// continuation order (`study` = hb, with `stable` 1 or 0). The amplitude columns are `run`'s
-/// for the model; when direct-contact and element curves are exported together, the
-/// element's, with the fields direct contact has not (a3, the second contact, phase 3) left
-/// empty. With a ring among them, the ring's columns instead ([`ring_csv`]).
+/// continuation order (`study` = hb, with `stable` 1 or 0). The amplitude columns are what the
+/// curves keep ([`Channels::kept`](crate::model::channel::Channels::kept)): `run`'s for a
+/// couple, a ring's amax and arel_max. Curves of several models share the widest one's
+/// columns and any others' after them; a curve leaves what it has not empty (direct
+/// contact's a3 among element curves, a ring's a1), and every curve gives amax and arel_max.
 pub fn curves_csv(curves: &[&Curve]) -> Vec<u8> {
-    if curves.iter().any(|c| c.params.model.is_row()) {
-        return ring_csv(curves);
-    }
     let labels = curve_labels(&curves.iter().map(|c| &c.params).collect::<Vec<_>>());
-    let element = curves.iter().any(|c| topology::has_element_body(&c.params));
+    let channels: Vec<_> = curves
+        .iter()
+        .map(|c| topology::channels(&c.params))
+        .collect();
+    let columns = union(&channels, |c| &c.kept);
     let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header = vec!["curve", "label", "model", "study"];
-    header.extend(amplitude_header(element, false));
-    header.push("stable");
+    let mut header: Vec<String> = ["curve", "label", "model", "study", "f_hz"]
+        .map(String::from)
+        .to_vec();
+    header.extend(columns.iter().map(|c| c.column()));
+    header.push("stable".into());
     w.write_record(&header).expect("memory");
-    for (i, (c, label)) in curves.iter().zip(&labels).enumerate() {
-        let direct_among_element = element && !topology::has_element_body(&c.params);
+    for (i, ((c, label), own)) in curves.iter().zip(&labels).zip(&channels).enumerate() {
         let sweep = c.points.iter().map(|p| (p, "sweep", None));
         let steady = c.steady.iter().map(|q| (&q.point, "hb", q.stable));
         for (p, study, stable) in sweep.chain(steady) {
@@ -37,60 +39,9 @@ pub fn curves_csv(curves: &[&Curve]) -> Vec<u8> {
                 c.params.model.name().to_string(),
                 study.to_string(),
             ];
-            if direct_among_element {
-                // f, a1, a2, a3, arel1, arel2, phase1..3 from the direct columns.
-                let d = amplitude_row(p, false);
-                row.extend([&d[0], &d[1], &d[2]].map(String::clone));
-                row.extend([String::new(), d[3].clone(), String::new()]);
-                row.extend([d[4].clone(), d[5].clone(), String::new()]);
-            } else {
-                row.extend(amplitude_row(p, element));
-            }
+            row.extend(point_row(p, &own.kept, own.blades, &columns));
             row.push(stable.map(|s| u8::from(s).to_string()).unwrap_or_default());
             w.write_record(&row).expect("memory");
-        }
-    }
-    w.into_inner().expect("memory")
-}
-
-/// The CSV of curves with a ring among them: what a ring's curve keeps, `f_hz, amax_m`
-/// (the largest blade amplitude) and `arel_max_m` (the largest relative displacement of any
-/// contact), after `curve, label, model, study`, and `stable` last; a couple's curve in the
-/// same file gives the larger of a1, a2 and of its contacts.
-fn ring_csv(curves: &[&Curve]) -> Vec<u8> {
-    let labels = curve_labels(&curves.iter().map(|c| &c.params).collect::<Vec<_>>());
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record([
-        "curve",
-        "label",
-        "model",
-        "study",
-        "f_hz",
-        "amax_m",
-        "arel_max_m",
-        "stable",
-    ])
-    .expect("memory");
-    let e = |x: f64| format!("{x:e}");
-    for (i, (c, label)) in curves.iter().zip(&labels).enumerate() {
-        // A couple's blades are its first two bodies (the element's third is not a blade).
-        let blades = if c.params.model.is_row() { 1 } else { 2 };
-        let sweep = c.points.iter().map(|p| (p, "sweep", None));
-        let steady = c.steady.iter().map(|q| (&q.point, "hb", q.stable));
-        for (p, study, stable) in sweep.chain(steady) {
-            let amax = p.amp_m.iter().take(blades).copied().fold(0.0, f64::max);
-            let arel = p.arel_m.iter().copied().fold(0.0, f64::max);
-            w.write_record([
-                (i + 1).to_string(),
-                label.clone(),
-                c.params.model.name().to_string(),
-                study.to_string(),
-                format!("{:.6}", p.f_hz),
-                e(amax),
-                e(arel),
-                stable.map(|s| u8::from(s).to_string()).unwrap_or_default(),
-            ])
-            .expect("memory");
         }
     }
     w.into_inner().expect("memory")
@@ -203,15 +154,17 @@ mod tests {
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(
             lines[0],
-            "curve,label,model,study,f_hz,amax_m,arel_max_m,stable"
+            "curve,label,model,study,f_hz,a1_m,a2_m,arel_m,phase1_deg,phase2_deg,\
+             amax_m,arel_max_m,stable"
         );
+        // The couple's amax is its larger blade (not the 9e-3 of a third body).
         assert!(
-            lines[1].ends_with(",direct,sweep,112.000000,2e-3,5e-4,"),
+            lines[1].ends_with(",direct,sweep,112.000000,1e-3,2e-3,5e-4,0.000,0.000,2e-3,5e-4,"),
             "{}",
             lines[1]
         );
         assert!(
-            lines[2].ends_with(",ring,sweep,112.000000,4e-3,6e-4,"),
+            lines[2].ends_with(",ring,sweep,112.000000,,,,,,4e-3,6e-4,"),
             "{}",
             lines[2]
         );

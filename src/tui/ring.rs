@@ -4,6 +4,7 @@
 //! keeps between frames ([`RingTracker`]) and how many blades share a column on a narrow
 //! screen ([`blades_per_column`]).
 
+use crate::model::channel::Read;
 use crate::sim::PeriodPoint;
 
 use super::protocol::RingFrame;
@@ -41,20 +42,13 @@ pub fn nodal_diameter(eo: u64, blades: u64) -> (u64, Wave) {
 /// the phase of the blade that moves most. Sweep and steady (HB) points alike, so the curves
 /// stay small whatever N is.
 pub fn summary(p: &PeriodPoint, blades: usize) -> PeriodPoint {
-    let n = blades.min(p.amp_m.len());
-    let (j, amax) = p.amp_m[..n]
-        .iter()
-        .copied()
-        .enumerate()
-        .fold(
-            (0, 0.0),
-            |(j, a), (i, x)| if x > a { (i, x) } else { (j, a) },
-        );
+    let read = |r: Read| p.read(r, blades).unwrap_or(0.0);
+    let j = read(Read::LargestBladeNumber) as usize - 1;
     PeriodPoint {
         f_hz: p.f_hz,
         t_s: p.t_s,
-        amp_m: vec![amax],
-        arel_m: vec![p.arel_m.iter().copied().fold(0.0, f64::max)],
+        amp_m: vec![read(Read::LargestBlade)],
+        arel_m: vec![read(Read::LargestRelative)],
         phase_deg: vec![p.phase_deg.get(j).copied().unwrap_or(0.0)],
     }
 }

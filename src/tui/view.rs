@@ -2,93 +2,58 @@
 //! band, the amplitude scale and which responses the response chart draws. Plain state; the
 //! keys change it in `app/update.rs`, the panels read it.
 
-use crate::model::params::Model;
+use crate::model::channel::{Channel, Group, Read};
+use crate::model::params::Params;
 use crate::model::topology;
 use crate::sim::PeriodPoint;
 
 use super::protocol::SCOPE_PERIODS;
 
-/// One response of a curve: a body's amplitude or a contact's relative displacement. A ring's
-/// curve keeps one of each ([`summary`](super::ring::summary)): `Body(0)` is its largest
-/// blade amplitude amax, `Relative(0)` the largest relative displacement of any contact.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Response {
-    /// Amplitude a_i of body i (0: blade 1, 1: blade 2, 2: the friction element).
-    Body(usize),
-    /// Amplitude of the relative displacement of contact i.
-    Relative(usize),
+/// Which responses the response chart draws: a group of the model's chart channels (each
+/// group on its own axis, so the element's and the contacts' small amplitudes are not flat
+/// lines on the blades' scale).
+pub type ResponseSet = Group;
+
+/// The channels of `set` the chart draws for `p` (the element set is empty for direct
+/// contact; a row of blades draws its largest blade amax and its largest contact arel_max).
+pub fn responses(set: ResponseSet, p: &Params) -> Vec<Channel> {
+    topology::channels(p)
+        .of_group(set)
+        .into_iter()
+        .cloned()
+        .collect()
 }
 
-impl Response {
-    /// Its name on the charts and in the CSV (without unit): a1, a2, a3, arel, arel1, arel2;
-    /// on a ring amax and arel (the largest over the blades and the contacts).
-    pub fn name(self, model: Model) -> &'static str {
-        let element = topology::element_couple(model);
-        match self {
-            Self::Body(_) if model.is_row() => "amax",
-            Self::Body(0) => "a1",
-            Self::Body(1) => "a2",
-            Self::Body(_) => "a3",
-            Self::Relative(_) if !element => "arel",
-            Self::Relative(0) => "arel1",
-            Self::Relative(_) => "arel2",
-        }
-    }
+/// The set after `set` for `p` (a set without channels is skipped).
+pub fn next_set(set: ResponseSet, p: &Params) -> ResponseSet {
+    let order = [Group::Blades, Group::Element, Group::Relative];
+    let at = order.iter().position(|g| *g == set).unwrap_or(0);
+    (1..=order.len())
+        .map(|k| order[(at + k) % order.len()])
+        .find(|g| !responses(*g, p).is_empty())
+        .unwrap_or(Group::Blades)
+}
 
-    /// Its value at a period point [m].
-    pub fn of(self, p: &PeriodPoint) -> f64 {
-        match self {
-            Self::Body(i) => p.amp_m.get(i).copied().unwrap_or(0.0),
-            Self::Relative(i) => p.arel_m.get(i).copied().unwrap_or(0.0),
+/// What the set is, for the footer: "blades a1, a2", "the largest blade amplitude amax", …
+pub fn describe(set: ResponseSet, p: &Params) -> String {
+    let channels = responses(set, p);
+    let names: Vec<&str> = channels.iter().map(|c| c.name.as_str()).collect();
+    match channels.as_slice() {
+        [c] if c.read.is_reduction() => format!("the {} {}", c.caption, c.name),
+        _ => {
+            let words = match set {
+                Group::Blades => "blades",
+                Group::Element => "friction element",
+                Group::Relative => "relative displacement of the contacts",
+            };
+            format!("{words} {}", names.join(", "))
         }
     }
 }
 
-/// Which responses the response chart draws (each set on its own axis, so the element's and
-/// the contacts' small amplitudes are not flat lines on the blades' scale).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ResponseSet {
-    /// a1, a2 of the blades.
-    Blades,
-    /// a3 of the friction element (element model only).
-    Element,
-    /// Relative displacement of each contact.
-    Relative,
-}
-
-impl ResponseSet {
-    /// The responses of the set for `model` (the element set is empty for direct contact).
-    pub fn responses(self, model: Model) -> Vec<Response> {
-        let element = topology::element_couple(model);
-        match self {
-            Self::Blades if model.is_row() => vec![Response::Body(0)],
-            Self::Blades => vec![Response::Body(0), Response::Body(1)],
-            Self::Element if element => vec![Response::Body(2)],
-            Self::Element => Vec::new(),
-            Self::Relative if element => vec![Response::Relative(0), Response::Relative(1)],
-            Self::Relative => vec![Response::Relative(0)],
-        }
-    }
-
-    /// The next set for `model` (the element set is skipped without a friction element).
-    pub fn next(self, model: Model) -> Self {
-        match self {
-            Self::Blades if topology::element_couple(model) => Self::Element,
-            Self::Blades | Self::Element => Self::Relative,
-            Self::Relative => Self::Blades,
-        }
-    }
-
-    /// What the set is, for the footer.
-    pub fn describe(self, model: Model) -> &'static str {
-        match self {
-            Self::Blades if model.is_row() => "the largest blade amplitude amax",
-            Self::Relative if model.is_row() => "the largest relative displacement of any contact",
-            Self::Blades => "blades a1, a2",
-            Self::Element => "friction element a3",
-            Self::Relative => "relative displacement of the contacts",
-        }
-    }
+/// The value of `read` at a point of a model of `blades` blades [m] (0 where it has none).
+pub fn value(read: Read, p: &PeriodPoint, blades: usize) -> f64 {
+    p.read(read, blades).unwrap_or(0.0)
 }
 
 /// Which chart the cursor keys move.
@@ -265,29 +230,39 @@ mod tests {
 
     #[test]
     fn response_sets_cycle_per_model() {
-        let model = |name: &str| {
+        let params = |name: &str| {
             let mut p = crate::model::Params::default();
             p.set("model", name).unwrap();
-            p.model
+            p
         };
-        let mut s = ResponseSet::Blades;
-        s = s.next(model("direct"));
-        assert_eq!(s, ResponseSet::Relative);
-        assert_eq!(s.responses(model("direct")), [Response::Relative(0)]);
+        let names = |set, p: &Params| -> Vec<String> {
+            responses(set, p).into_iter().map(|c| c.name).collect()
+        };
+        let (direct, element, ring) = (params("direct"), params("element"), params("ring"));
+        let s = next_set(ResponseSet::Blades, &direct);
         assert_eq!(
-            ResponseSet::Blades.next(model("element")),
+            s,
+            ResponseSet::Relative,
+            "direct contact has no element set"
+        );
+        assert_eq!(names(s, &direct), ["arel"]);
+        assert_eq!(next_set(s, &direct), ResponseSet::Blades);
+        assert_eq!(
+            next_set(ResponseSet::Blades, &element),
             ResponseSet::Element
         );
-        assert_eq!(Response::Relative(0).name(model("direct")), "arel");
-        // A ring draws its largest blade only, and skips the element set.
+        assert_eq!(names(ResponseSet::Relative, &element), ["arel1", "arel2"]);
+        // A ring draws its largest blade only (the CSV's amax), and skips the element set.
+        assert_eq!(names(ResponseSet::Blades, &ring), ["amax"]);
         assert_eq!(
-            ResponseSet::Blades.responses(model("ring")),
-            [Response::Body(0)]
+            responses(ResponseSet::Blades, &ring)[0].read,
+            Read::LargestBlade
         );
-        assert_eq!(Response::Body(0).name(model("ring")), "amax");
+        assert_eq!(next_set(ResponseSet::Blades, &ring), ResponseSet::Relative);
         assert_eq!(
-            ResponseSet::Blades.next(model("ring")),
-            ResponseSet::Relative
+            describe(ResponseSet::Blades, &ring),
+            "the largest blade amplitude amax"
         );
+        assert_eq!(describe(ResponseSet::Blades, &direct), "blades a1, a2");
     }
 }

@@ -20,6 +20,7 @@ pub mod strength;
 use rayon::prelude::*;
 
 use crate::model::params::Params;
+use crate::model::topology;
 use crate::sim::run::RunError;
 
 pub use peak::{WheelPeak, wheel_peak};
@@ -68,7 +69,7 @@ impl MistuningSpec {
     /// Checks the request: a ring, 1 ≤ K ≤ [`MAX_SAMPLES`], no explicit `deltas` (the samples
     /// draw their own), and parameters that run.
     pub fn new(base: Params, origin: String, samples: usize) -> Result<Self, MistuningError> {
-        if !base.model.is_row() {
+        if !topology::applies(&base, "mistuning") {
             return Err(MistuningError(format!(
                 "model `{}`: the mistuning study needs a wheel (model = ring)",
                 base.model.name()

@@ -102,7 +102,7 @@ impl LinearWheel {
     /// The wheel of `p` with its friction left out (exact when every Ft is 0).
     pub fn new(p: &Params) -> Self {
         let system = topology::build(p);
-        let blades = p.blades as usize;
+        let blades = topology::blades(p);
         let (m, c, k) = system.linear_matrices();
         let f = forcing_phasors(&system);
         let n = system.dof();
@@ -376,7 +376,7 @@ fn frictional_peak(p: &Params) -> Result<WheelPeak, RunError> {
     };
     // The blades are the ring's first bodies; an element ring's friction elements follow them
     // and are no blade's amplitude.
-    let blades = p.ring_blades() as usize;
+    let blades = topology::blades(p);
     let amp = |pt: &HbPoint| -> Vec<f64> { pt.point.amp_m[..blades].to_vec() };
     let fs: Vec<f64> = curve.iter().map(|c| c.point.f_hz).collect();
     let env: Vec<f64> = curve.iter().map(|c| envelope(&amp(c)).0).collect();

@@ -13,7 +13,7 @@ use crate::tui::stepping::stepped;
 use super::{
     App, DEFAULT_SPEED_INDEX, InputMode, REAL_TIME_INDEX, RunState, SPEED_STEPS, Screen, Signal,
 };
-use crate::tui::view::{Focus, ResponseSet};
+use crate::tui::view::{Focus, ResponseSet, describe, next_set, responses};
 
 impl App {
     /// Map a key to an action given the mode.
@@ -203,10 +203,10 @@ impl App {
                 });
             }
             CycleResponses => {
-                self.view.responses = self.view.responses.next(self.params.model);
+                self.view.responses = next_set(self.view.responses, &self.params);
                 self.say(format!(
                     "showing {}",
-                    self.view.responses.describe(self.params.model)
+                    describe(self.view.responses, &self.params)
                 ));
             }
             Dismiss => self.message = None,
@@ -422,7 +422,7 @@ impl App {
         if self.screen() != Screen::Couple {
             self.view.focus = Focus::Response;
         }
-        if self.view.responses.responses(self.params.model).is_empty() {
+        if responses(self.view.responses, &self.params).is_empty() {
             self.view.responses = ResponseSet::Blades;
         }
         // A zoom outside the new band goes.

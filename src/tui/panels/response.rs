@@ -11,12 +11,12 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Dataset, GraphType, Widget};
 
 use crate::model::Params;
-use crate::model::topology;
+use crate::model::channel::Read;
 use crate::tui::app::App;
 use crate::tui::axis::{DB_SPAN, db_re_1mm, label, nice_step, rounded_top, ticks_within};
 use crate::tui::curves::{Curve, curve_labels};
 use crate::tui::theme::{KEPT, RESPONSE, STEADY, Theme, UNSTABLE};
-use crate::tui::view::{Response, peak, value_at};
+use crate::tui::view::{peak, responses as set_channels, value, value_at};
 
 use super::legend::{dashed, style_key};
 use super::plot::{AxisSpec, Graph, Plot};
@@ -64,9 +64,9 @@ impl ResponseChart<'_> {
     fn draw(self, area: Rect, buf: &mut Buffer) -> Option<Graph> {
         let (app, theme) = (self.app, self.theme);
         let view = &app.view;
-        let model = app.params.model;
-        let responses = view.responses.responses(model);
-        let names: Vec<&str> = responses.iter().map(|r| r.name(model)).collect();
+        let channels = set_channels(view.responses, &app.params);
+        let responses: Vec<Read> = channels.iter().map(|c| c.read).collect();
+        let names: Vec<&str> = channels.iter().map(|c| c.name.as_str()).collect();
         let curves = app.curves();
         let params: Vec<&Params> = curves.iter().map(|c| &c.params).collect();
         let labels = curve_labels(&params);
@@ -81,11 +81,8 @@ impl ResponseChart<'_> {
                 k => Role::Kept(k),
             })
             .collect();
-        // Responses a curve has (a3 only for the element).
-        let has = |c: &Curve, r: Response| match r {
-            Response::Body(2) | Response::Relative(1) => topology::has_element_body(&c.params),
-            _ => true,
-        };
+        // Responses a curve has (a3 only for the element, a1 not on a ring's).
+        let has = |c: &Curve, r: Read| c.has(r);
         // The steady-state curves drawn: every curve's but the ghost's.
         let steady: Vec<(usize, &Curve)> = if app.show_steady {
             curves
@@ -298,7 +295,7 @@ impl ResponseChart<'_> {
                 .filter(|p| p.f_hz >= f_lo && p.f_hz <= f_hi)
             {
                 owned.push((
-                    vec![(p.f_hz, to_plot(r.of(p)))],
+                    vec![(p.f_hz, to_plot(value(*r, p, current.blades)))],
                     theme.point_marker(),
                     GraphType::Scatter,
                     theme.fg(colour_of(*r)).add_modifier(Modifier::BOLD),
@@ -462,7 +459,7 @@ impl ResponseChart<'_> {
 fn title(app: &App, theme: &Theme, names: &[&str], unit: &str, width: u16) -> Line<'static> {
     let mut title = vec![Span::raw(" ")];
     for (i, n) in names.iter().enumerate() {
-        let r = app.view.responses.responses(app.params.model)[i];
+        let r = set_channels(app.view.responses, &app.params)[i].read;
         title.push(Span::styled(format!("{n} "), theme.fg(colour_of(r))));
     }
     title.push(Span::raw(format!("[{unit}] vs f [Hz] ")));
@@ -489,9 +486,10 @@ fn single_key(labels: &[String]) -> Option<String> {
 }
 
 /// Colour of a response of the current curve.
-fn colour_of(r: Response) -> Color {
+fn colour_of(r: Read) -> Color {
     match r {
-        Response::Body(i) | Response::Relative(i) => RESPONSE[i.min(2)],
+        Read::Amplitude(i) | Read::Relative(i) => RESPONSE[i.min(2)],
+        _ => RESPONSE[0],
     }
 }
 
