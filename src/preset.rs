@@ -8,6 +8,7 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use crate::model::params::{Direction, ParamError, Params};
+use crate::report::claim::Claim;
 
 /// The embedded presets: (name, TOML text).
 pub const EMBEDDED: &[(&str, &str)] = &[
@@ -110,6 +111,8 @@ struct PresetFile {
     #[serde(default)]
     base: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
     vary: Option<VaryFile>,
+    #[serde(default)]
+    claim: Vec<Claim>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -158,6 +161,9 @@ pub struct Preset {
     pub vary_key: Option<String>,
     /// The runs, one per value of the varied key.
     pub members: Vec<Member>,
+    /// What the paper says these runs show, each with its check (`[[claim]]`; the report
+    /// judges them).
+    pub claims: Vec<Claim>,
 }
 
 /// ` (key = value)`: how messages name a member of a family, after its preset's name.
@@ -555,6 +561,7 @@ impl Preset {
             base,
             vary_key,
             members,
+            claims: file.claim,
         })
     }
 

@@ -2,6 +2,7 @@
 //! balance, cross-checked by the stepped sine), the `reproduce` run over every preset,
 //! parameter maps and the generated report.
 
+pub mod claim;
 pub mod doc;
 pub mod map;
 pub mod mistuning;
@@ -157,6 +158,9 @@ pub fn fig14_text_reading() -> Result<Preset, crate::preset::PresetError> {
         .title
         .replace("Ft = 0.3 N", "Ft = 0.8 N (the text's reading)");
     p.note = "The text's reading of Fig. 14: Ft = 0.8 N instead of the caption's 0.3 N.".into();
+    for c in &mut p.claims {
+        c.says = c.says.replace("caption's Ft = 0.3 N", "text's Ft = 0.8 N");
+    }
     Ok(p)
 }
 
