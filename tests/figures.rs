@@ -5,7 +5,7 @@
 
 use blade_couple::figure::{self, Format, PALETTE};
 use blade_couple::preset::Preset;
-use blade_couple::report::{self, SteadyPlan, doc::linear_peak_mm};
+use blade_couple::report::{self, SteadyPlan, verdict::linear_peak_mm};
 use blade_couple::sim::run::{RunOutput, StudyKind, run_family};
 
 /// A preset's figure from fast sweeps.

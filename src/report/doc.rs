@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::claim::Verdict;
+use super::verdict::{Verdict, judge};
 use super::{FigureResult, SteadyPlan, checks_table_md, peaks_table_md, plan_text};
 
 /// How the report's run was made.
@@ -42,16 +42,10 @@ pub fn verdicts(figs: &[FigureResult], suffix: &str) -> Vec<(String, Verdict)> {
             let fig = find(&format!("{}{suffix}", base.preset.name));
             base.preset.claims.iter().map(move |c| {
                 let heading = c.group.clone().unwrap_or_else(|| base.preset.name.clone());
-                (heading, c.judge(fig, figs, suffix))
+                (heading, judge(c, fig, figs, suffix))
             })
         })
         .collect()
-}
-
-/// Linear steady-state peak F0 / (b·sqrt(k/m − b²/4m²)) of blade 1 [mm].
-pub fn linear_peak_mm(p: &crate::model::params::Params) -> f64 {
-    let (m, k, b) = (p.mass_kg[0], p.stiffness_n_m[0], p.damping_ns_m[0]);
-    crate::model::samples::linear_peak_m(m, k, b, p.f0_n) * 1e3
 }
 
 fn mark(c: Option<bool>) -> &'static str {

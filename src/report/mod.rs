@@ -7,6 +7,7 @@ pub mod doc;
 pub mod map;
 pub mod mistuning;
 pub mod steady;
+pub mod verdict;
 
 use crate::figure::responses;
 use crate::model::friction::Law;
