@@ -204,7 +204,9 @@ fn ring_hb_curves(c: &mut Criterion) {
 /// (the speed-up from the second core).
 fn mistuning_samples(c: &mut Criterion) {
     use blade_couple::preset::Preset;
-    use blade_couple::report::mistuning::{MistuningSpec, solve_sample, solve_samples, tuned_peak};
+    use blade_couple::report::mistuning::study::MistuningStudy;
+    use blade_couple::report::mistuning::{MistuningSpec, solve_sample, tuned_peak};
+    use blade_couple::sim::study::Study;
     let spec = |sets: &[(&str, &str)]| {
         let sets: Vec<(String, String)> = sets
             .iter()
@@ -239,7 +241,12 @@ fn mistuning_samples(c: &mut Criterion) {
             .build()
             .unwrap();
         g.bench_function(format!("threads_{threads}"), |b| {
-            b.iter(|| pool.install(|| solve_samples(&s, tuned, &which, &|_| {}).len()))
+            b.iter(|| {
+                pool.install(|| {
+                    let study = MistuningStudy::new(s.clone(), which.clone(), Some(tuned));
+                    study.run_to_end().unwrap().len()
+                })
+            })
         });
     }
     g.finish();

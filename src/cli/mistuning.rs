@@ -15,9 +15,12 @@ use blade_couple::report::map::{parse_axis, parse_shard};
 use blade_couple::report::mistuning::files::{self, Journal, Row, StudyInfo};
 use blade_couple::report::mistuning::peak::resolution_warning;
 use blade_couple::report::mistuning::strength::{self, StrengthPoint, StrengthSpec};
+use blade_couple::report::mistuning::study::{MistuningPoint, MistuningStudy};
 use blade_couple::report::mistuning::{
-    MistuningSpec, Sample, Summary, solve_sample, solve_samples, tuned_peak, whitehead_bound,
+    MistuningSpec, Sample, Summary, solve_sample, tuned_peak, whitehead_bound,
 };
+use blade_couple::sim::run::RunError;
+use blade_couple::sim::study::Study;
 
 use super::args::{Out, check_out, check_writable, parse_sets, write, write_out};
 use super::error::CliError;
@@ -217,29 +220,34 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
         tuned.peak_m * 1e3,
         tuned.f_hz
     );
-    let count = AtomicUsize::new(resumed);
     let total = which.len();
-    let journal_failed = AtomicUsize::new(0);
-    let on_done = |s: &Sample| {
-        if let Some(j) = &journal
-            && j.append(&files::row(s)).is_err()
-        {
-            journal_failed.fetch_add(1, Ordering::Relaxed);
-        }
-        let n = count.fetch_add(1, Ordering::Relaxed) + 1;
-        if n.is_multiple_of(50) || n == total {
-            eprintln!("[{n}/{total}] {:.1} s", started.elapsed().as_secs_f64());
-        }
-    };
-    let fresh = solve_samples(&spec, tuned.peak_m, &todo, &on_done);
-    for s in fresh {
-        let fields = files::row(&s);
-        let i = which
-            .binary_search(&s.sample)
-            .expect("a sample of the shard");
-        finished[i] = Some(Row { sample: s, fields });
+    let mut count = resumed;
+    let mut journal_failed = false;
+    // Solved in parallel, each sample passed to the journal as it is finished: an
+    // interruption loses only the samples being solved.
+    let mut study = MistuningStudy::new(spec.clone(), todo, Some(tuned.peak_m));
+    while !study.is_finished() {
+        study
+            .advance(u64::MAX, &mut |p| {
+                let MistuningPoint::Sample(s) = p else {
+                    return;
+                };
+                let fields = files::row(&s);
+                if let Some(j) = &journal {
+                    journal_failed |= j.append(&fields).is_err();
+                }
+                count += 1;
+                if count.is_multiple_of(50) || count == total {
+                    eprintln!("[{count}/{total}] {:.1} s", started.elapsed().as_secs_f64());
+                }
+                let i = which
+                    .binary_search(&s.sample)
+                    .expect("a sample of the shard");
+                finished[i] = Some(Row { sample: s, fields });
+            })
+            .map_err(RunError::from)?;
     }
-    if journal_failed.load(Ordering::Relaxed) > 0 {
+    if journal_failed {
         eprintln!("warning: some rows could not be written to the journal");
     }
     let rows: Vec<Row> = finished

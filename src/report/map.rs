@@ -1,16 +1,17 @@
 //! Parameter maps: the sweep's peak amplitude of each response over a grid of two parameters,
 //! computed in parallel, optionally as a deterministic shard of the grid, and merged back.
 
-use rayon::prelude::*;
-
 use crate::figure::heatmap::HeatMap;
 use crate::figure::{fixed_params_line, response_names};
 use crate::model::grid;
 use crate::model::params::{Kind, Params, spec};
 use crate::sim::hb::{Hb, HbSettings};
+use crate::sim::period::SimError;
 use crate::sim::run::{RunError, StudyKind, check, run_typed};
+use crate::sim::study::Study;
 use crate::sim::{PeriodPoint, Sweep};
 
+use super::queue::Queue;
 use super::{refined_peaks, sweep_peaks};
 
 /// A bad map request; the message names the flag, the value and what is allowed.
@@ -289,45 +290,96 @@ pub fn header(spec: &MapSpec) -> Vec<String> {
     h
 }
 
-/// Computes the given cells in parallel; rows in cell order.
+/// The cells of a map (or of one shard) behind the [`Study`] interface, pulled in budgets of
+/// cells: a budget of more than one is computed in parallel ([`Queue::take_each`]); each point
+/// is the cell's row, or why its run failed.
+#[derive(Debug, Clone)]
+pub struct MapStudy {
+    spec: MapSpec,
+    cells: Queue,
+}
+
+impl MapStudy {
+    /// The study of `cells` of `spec`, in that order.
+    pub fn new(spec: MapSpec, cells: Vec<usize>) -> Self {
+        Self {
+            spec,
+            cells: Queue::new(cells),
+        }
+    }
+}
+
+impl Study for MapStudy {
+    type Point = Result<Cell, RunError>;
+
+    fn advance(
+        &mut self,
+        budget: u64,
+        emit: &mut dyn FnMut(Result<Cell, RunError>),
+    ) -> Result<(), SimError> {
+        let spec = &self.spec;
+        self.cells
+            .take_each(budget, |c| compute_cell(spec, c), emit);
+        Ok(())
+    }
+
+    fn progress(&self) -> f64 {
+        self.cells.progress()
+    }
+
+    fn is_finished(&self) -> bool {
+        self.cells.left() == 0
+    }
+
+    fn work_left(&self) -> Option<u64> {
+        Some(self.cells.left() as u64)
+    }
+}
+
+/// Computes the given cells in parallel; rows in cell order, or a cell's failure.
 pub fn compute(spec: &MapSpec, cells: &[usize]) -> Result<Vec<Cell>, RunError> {
-    cells
-        .par_iter()
-        .map(|&c| {
-            let p = spec.params(c).expect("cells were checked in MapSpec::new");
-            let pk = match spec.study {
-                StudyKind::Hb => {
-                    let settings = HbSettings {
-                        stability: false,
-                        ..HbSettings::of(&p)
-                    };
-                    let curve: Vec<PeriodPoint> = run_typed(&p, |p| Hb::new(p, settings))?
-                        .into_iter()
-                        .map(PeriodPoint::from)
-                        .collect();
-                    refined_peaks(&p, &curve)
-                }
-                _ => sweep_peaks(&p, &run_typed(&p, Sweep::new)?),
+    let mut rows: Vec<Cell> = MapStudy::new(spec.clone(), cells.to_vec())
+        .run_to_end()?
+        .into_iter()
+        .collect::<Result<_, _>>()?;
+    rows.sort_by_key(|c| c.cell);
+    Ok(rows)
+}
+
+/// The row of one cell: its indices and values, each response's peak and its frequency.
+fn compute_cell(spec: &MapSpec, c: usize) -> Result<Cell, RunError> {
+    let p = spec.params(c).expect("cells were checked in MapSpec::new");
+    let pk = match spec.study {
+        StudyKind::Hb => {
+            let settings = HbSettings {
+                stability: false,
+                ..HbSettings::of(&p)
             };
-            let nx = spec.x.values.len();
-            let mut row = vec![
-                (c % nx).to_string(),
-                (c / nx).to_string(),
-                spec.x_value(c).to_string(),
-                spec.y_value(c).to_string(),
-            ];
-            for k in pk {
-                row.push(format!("{:.6e}", k.a_m));
-                // A response that never moved has no peak, so no frequency of one.
-                row.push(if k.a_m > 0.0 {
-                    format!("{:.4}", k.f_hz)
-                } else {
-                    String::new()
-                });
-            }
-            Ok(Cell { cell: c, row })
-        })
-        .collect()
+            let curve: Vec<PeriodPoint> = run_typed(&p, |p| Hb::new(p, settings))?
+                .into_iter()
+                .map(PeriodPoint::from)
+                .collect();
+            refined_peaks(&p, &curve)
+        }
+        _ => sweep_peaks(&p, &run_typed(&p, Sweep::new)?),
+    };
+    let nx = spec.x.values.len();
+    let mut row = vec![
+        (c % nx).to_string(),
+        (c / nx).to_string(),
+        spec.x_value(c).to_string(),
+        spec.y_value(c).to_string(),
+    ];
+    for k in pk {
+        row.push(format!("{:.6e}", k.a_m));
+        // A response that never moved has no peak, so no frequency of one.
+        row.push(if k.a_m > 0.0 {
+            format!("{:.4}", k.f_hz)
+        } else {
+            String::new()
+        });
+    }
+    Ok(Cell { cell: c, row })
 }
 
 /// The comment line that starts a shard file.

@@ -6,6 +6,7 @@ pub mod claim;
 pub mod doc;
 pub mod map;
 pub mod mistuning;
+pub mod queue;
 pub mod steady;
 pub mod verdict;
 

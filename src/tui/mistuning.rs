@@ -3,16 +3,16 @@
 //! sample, each finished one sent to the UI.
 //!
 //! [`MistuningState`] is what the UI holds (pure data: the samples delivered, their summary,
-//! the worst wheel, the histogram's bins); [`StudyRun`] is the worker's side, one unit of work
-//! (the tuned peak or one sample) per [`StudyRun::step`], so the worker looks at its commands
-//! between samples.
+//! the worst wheel, the histogram's bins); [`StudyRun`] is the worker's side, the mistuning
+//! [`MistuningStudy`] pulled one unit of work (the tuned peak or one sample) at a time, so the
+//! worker looks at its commands between samples.
 
 use std::time::Instant;
 
 use crate::model::params::Params;
-use crate::report::mistuning::{
-    MistuningSpec, Sample, Summary, WheelPeak, solve_sample, tuned_peak, whitehead_bound,
-};
+use crate::report::mistuning::study::{MistuningPoint, MistuningStudy};
+use crate::report::mistuning::{MistuningSpec, Sample, Summary, WheelPeak, whitehead_bound};
+use crate::sim::study::Study;
 
 use super::protocol::{Report, Tagged};
 
@@ -241,12 +241,11 @@ pub fn refusal(params: &Params) -> Option<String> {
     })
 }
 
-/// The worker's side of a study: the tuned peak, then samples `next..samples` one a step.
+/// The worker's side of a study: the [`MistuningStudy`] of samples `next..samples`, pulled
+/// one unit (the tuned peak, a sample) at a time.
 pub struct StudyRun {
     id: u64,
-    spec: Result<MistuningSpec, String>,
-    tuned_m: Option<f64>,
-    next: usize,
+    study: Result<MistuningStudy, String>,
     done: bool,
 }
 
@@ -261,13 +260,12 @@ impl StudyRun {
         next: usize,
         tuned_m: Option<f64>,
     ) -> Self {
-        let spec = MistuningSpec::new(params.clone(), "explorer".into(), samples)
+        let study = MistuningSpec::new(params.clone(), "explorer".into(), samples)
+            .map(|spec| MistuningStudy::new(spec, (next..samples).collect(), tuned_m))
             .map_err(|e| e.to_string());
         StudyRun {
             id,
-            spec,
-            tuned_m,
-            next,
+            study,
             done: false,
         }
     }
@@ -290,47 +288,37 @@ impl StudyRun {
         if self.done {
             return None;
         }
-        let report = match (&self.spec, self.tuned_m) {
-            (Err(e), _) => {
+        let id = self.id;
+        let tag = |report| Tagged { run_id: id, report };
+        let study = match &mut self.study {
+            Err(e) => {
                 self.done = true;
-                Report::MistuningFailed(e.clone())
+                return Some(tag(Report::MistuningFailed(e.clone())));
             }
-            (Ok(spec), None) => match tuned_peak(spec) {
-                Ok(p) if p.peak_m > 0.0 => {
-                    self.tuned_m = Some(p.peak_m);
-                    self.done = self.next >= spec.samples;
-                    Report::MistuningTuned(Ok(p))
-                }
-                Ok(_) => {
-                    self.done = true;
-                    Report::MistuningTuned(Err("the tuned wheel does not move".into()))
-                }
-                Err(e) => {
-                    self.done = true;
-                    Report::MistuningTuned(Err(e.to_string()))
-                }
-            },
-            (Ok(spec), Some(t)) if self.next < spec.samples => {
-                let mut batch = Vec::new();
-                while self.next < spec.samples && batch.len() < most.max(1) {
-                    batch.push(solve_sample(spec, t, self.next));
-                    self.next += 1;
-                    if until.is_some_and(|u| Instant::now() >= u) {
-                        break;
-                    }
-                }
-                self.done = self.next >= spec.samples;
-                Report::MistuningSamples(batch)
-            }
-            (Ok(_), Some(_)) => {
+            Ok(s) if s.is_finished() => {
                 self.done = true;
                 return None;
             }
+            Ok(s) => s,
         };
-        Some(Tagged {
-            run_id: self.id,
-            report,
-        })
+        let mut tuned = None;
+        let mut batch = Vec::new();
+        while !study.is_finished() && tuned.is_none() && batch.len() < most.max(1) {
+            // A sample's solver does not fail the study: its failure is the sample's outcome.
+            let _ = study.advance(1, &mut |p| match p {
+                MistuningPoint::Tuned(t) => tuned = Some(t),
+                MistuningPoint::Sample(s) => batch.push(s),
+            });
+            if until.is_some_and(|u| Instant::now() >= u) {
+                break;
+            }
+        }
+        self.done = study.is_finished();
+        let report = match tuned {
+            Some(t) => Report::MistuningTuned(t),
+            None => Report::MistuningSamples(batch),
+        };
+        Some(tag(report))
     }
 }
 

@@ -16,8 +16,7 @@ pub mod files;
 pub mod peak;
 pub mod stats;
 pub mod strength;
-
-use rayon::prelude::*;
+pub mod study;
 
 use crate::model::params::Params;
 use crate::model::topology;
@@ -173,24 +172,6 @@ pub fn solve_sample(spec: &MistuningSpec, tuned_m: f64, s: usize) -> Sample {
 /// The tuned wheel's peak, the reference of every sample's AF.
 pub fn tuned_peak(spec: &MistuningSpec) -> Result<WheelPeak, RunError> {
     wheel_peak(&spec.tuned_params())
-}
-
-/// Solves the samples `which` in parallel, calling `done` (from any thread) as each finishes;
-/// results in the order of `which`.
-pub fn solve_samples(
-    spec: &MistuningSpec,
-    tuned_m: f64,
-    which: &[usize],
-    done: &(dyn Fn(&Sample) + Sync),
-) -> Vec<Sample> {
-    which
-        .par_iter()
-        .map(|&s| {
-            let r = solve_sample(spec, tuned_m, s);
-            done(&r);
-            r
-        })
-        .collect()
 }
 
 /// The summary of solved samples (failed ones left out).
