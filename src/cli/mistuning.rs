@@ -11,13 +11,14 @@ use blade_couple::figure::Format;
 use blade_couple::figure::mistuning::{
     AfFigure, StrengthFigure, StrengthLine, render_af, render_strength,
 };
+use blade_couple::report::map::Shard;
 use blade_couple::report::map::{parse_axis, parse_shard};
-use blade_couple::report::mistuning::files::{self, Journal, Row, StudyInfo};
+use blade_couple::report::mistuning::files::{self, Journal, Row, Rows, StudyInfo};
 use blade_couple::report::mistuning::peak::resolution_warning;
 use blade_couple::report::mistuning::strength::{self, StrengthPoint, StrengthSpec};
 use blade_couple::report::mistuning::study::{MistuningPoint, MistuningStudy};
 use blade_couple::report::mistuning::{
-    MistuningSpec, Sample, Summary, solve_sample, tuned_peak, whitehead_bound,
+    MistuningSpec, Sample, Summary, WheelPeak, solve_sample, tuned_peak, whitehead_bound,
 };
 use blade_couple::sim::run::RunError;
 use blade_couple::sim::study::Study;
@@ -66,7 +67,8 @@ pub struct MistuningArgs {
     pub image: FormatArg,
 }
 
-/// `mistuning`.
+/// `mistuning`: the flags checked, then one of merge, the strength sweep, one sample or the
+/// study (whole or a shard).
 pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
     let format: Format = args.image.into();
     let out = check_out(&args.out)?;
@@ -83,22 +85,7 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
             given.join(" and ")
         )));
     }
-    let beside = |ext: &str| -> Result<Option<PathBuf>, CliError> {
-        if !out.is_file() {
-            return Ok(None);
-        }
-        // af.csv → af.summary.csv, af.svg
-        let p = args.out.with_extension(ext);
-        if p == args.out {
-            return Err(CliError::bad(format!(
-                "--out `{}` is where the {ext} file would go; give the CSV another name, such \
-                 as af.csv",
-                args.out.display()
-            )));
-        }
-        check_writable(&p)?;
-        Ok(Some(p))
-    };
+    let beside = |ext: &str| beside(&out, &args.out, ext);
     if !args.merge.is_empty() {
         if !args.set.is_empty() {
             return Err(CliError::bad(
@@ -145,121 +132,20 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
     let tuned = tuned_peak(&spec)?;
     let info = StudyInfo::new(&spec, &tuned);
     if let Some(s) = args.sample {
-        let s = usize::try_from(s)
-            .ok()
-            .filter(|&s| s < spec.samples)
-            .ok_or_else(|| {
-                CliError::bad(format!(
-                    "--sample {s} is not allowed: 0 to {} (--samples {})",
-                    spec.samples - 1,
-                    spec.samples
-                ))
-            })?;
-        let r = solve_sample(&spec, tuned.peak_m, s);
-        write_out(&out, &files::to_csv(&info, None, &[files::row(&r)]))?;
-        if out.is_stdout() {
-            return Ok(());
-        }
-        eprintln!("wrote sample {s} to {}", out.shown());
-        return Ok(());
+        return one_sample(&spec, &tuned, &info, s, &out);
     }
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
-    let which = files::shard_samples(spec.samples, shard);
     let extras = if shard.is_some() {
         (None, None)
     } else {
         (beside("summary.csv")?, beside(format.extension())?)
     };
-    // The journal beside a file output: finished rows survive an interruption.
-    let id = match shard {
-        Some(s) => format!("{}/{} {}", s.index, s.count, info.line()),
-        None => info.line(),
+    let (journal, done) = match open_journal(&out, &info, shard, args.fresh, spec.blades())? {
+        Some((j, done)) => (Some(j), done),
+        None => (None, Vec::new()),
     };
-    let (journal, done) = match &out {
-        Out::Path(p, t) if t.is_file() => {
-            if args.fresh {
-                let _ = std::fs::remove_file(files::journal_path(p));
-            }
-            let (j, rows) = Journal::open(p, &id, spec.blades()).map_err(|e| {
-                CliError::bad(format!(
-                    "cannot write the journal `{}`: {e}",
-                    files::journal_path(p).display()
-                ))
-            })?;
-            (Some(j), rows)
-        }
-        _ => (None, Vec::new()),
-    };
-    // Finished rows by their place in `which` (the shard's samples, in order).
-    let mut finished: Vec<Option<Row>> = vec![None; which.len()];
-    for r in done {
-        if let Ok(i) = which.binary_search(&r.sample.sample) {
-            finished[i] = Some(r);
-        }
-    }
-    let todo: Vec<usize> = which
-        .iter()
-        .zip(&finished)
-        .filter(|(_, f)| f.is_none())
-        .map(|(&s, _)| s)
-        .collect();
-    let resumed = which.len() - todo.len();
-    eprintln!(
-        "mistuning: {} of {} samples ({} blades, mistuning {}){} on {} threads; tuned peak \
-         {:.4} mm at {:.3} Hz",
-        which.len(),
-        spec.samples,
-        spec.blades(),
-        spec.base.mistuning,
-        if resumed > 0 {
-            format!(", {resumed} resumed from the journal")
-        } else {
-            String::new()
-        },
-        rayon::current_num_threads(),
-        tuned.peak_m * 1e3,
-        tuned.f_hz
-    );
-    let total = which.len();
-    let mut count = resumed;
-    let mut journal_failed = false;
-    // Solved in parallel, each sample passed to the journal as it is finished: an
-    // interruption loses only the samples being solved.
-    let mut study = MistuningStudy::new(spec.clone(), todo, Some(tuned.peak_m));
-    while !study.is_finished() {
-        study
-            .advance(u64::MAX, &mut |p| {
-                let MistuningPoint::Sample(s) = p else {
-                    return;
-                };
-                let fields = files::row(&s);
-                if let Some(j) = &journal {
-                    journal_failed |= j.append(&fields).is_err();
-                }
-                count += 1;
-                if count.is_multiple_of(50) || count == total {
-                    eprintln!("[{count}/{total}] {:.1} s", started.elapsed().as_secs_f64());
-                }
-                let i = which
-                    .binary_search(&s.sample)
-                    .expect("a sample of the shard");
-                finished[i] = Some(Row { sample: s, fields });
-            })
-            .map_err(RunError::from)?;
-    }
-    if journal_failed {
-        eprintln!("warning: some rows could not be written to the journal");
-    }
-    let rows: Vec<Row> = finished
-        .into_iter()
-        .map(|r| r.expect("every sample solved"))
-        .collect();
-    let fields: Vec<Vec<String>> = rows.iter().map(|r| r.fields.clone()).collect();
-    let samples: Vec<Sample> = rows.into_iter().map(|r| r.sample).collect();
-    eprintln!(
-        "mistuning: solved in {:.1} s",
-        started.elapsed().as_secs_f64()
-    );
+    let rows = Rows::new(files::shard_samples(spec.samples, shard), done);
+    let (fields, samples) = solve(&spec, &tuned, rows, journal.as_ref(), started)?;
     if let Some(sh) = shard {
         write_out(&out, &files::to_csv(&info, Some(sh), &fields))?;
         if !out.is_stdout() {
@@ -272,6 +158,137 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
         let _ = j.remove();
     }
     Ok(())
+}
+
+/// Where the file `ext` goes beside a CSV file `out_path` (af.csv → af.summary.csv, af.svg);
+/// nothing beside standard output, a device or a pipe.
+fn beside(out: &Out, out_path: &Path, ext: &str) -> Result<Option<PathBuf>, CliError> {
+    if !out.is_file() {
+        return Ok(None);
+    }
+    let p = out_path.with_extension(ext);
+    if p == out_path {
+        return Err(CliError::bad(format!(
+            "--out `{}` is where the {ext} file would go; give the CSV another name, such as \
+             af.csv",
+            out_path.display()
+        )));
+    }
+    check_writable(&p)?;
+    Ok(Some(p))
+}
+
+/// `--sample S`: that sample's row alone.
+fn one_sample(
+    spec: &MistuningSpec,
+    tuned: &WheelPeak,
+    info: &StudyInfo,
+    s: u64,
+    out: &Out,
+) -> Result<(), CliError> {
+    let s = usize::try_from(s)
+        .ok()
+        .filter(|&s| s < spec.samples)
+        .ok_or_else(|| {
+            CliError::bad(format!(
+                "--sample {s} is not allowed: 0 to {} (--samples {})",
+                spec.samples - 1,
+                spec.samples
+            ))
+        })?;
+    let r = solve_sample(spec, tuned.peak_m, s);
+    write_out(out, &files::to_csv(info, None, &[files::row(&r)]))?;
+    if !out.is_stdout() {
+        eprintln!("wrote sample {s} to {}", out.shown());
+    }
+    Ok(())
+}
+
+/// The journal beside a file output (finished rows survive an interruption) and the rows it
+/// already has; none for standard output, a device or a pipe. `fresh` discards an old one.
+fn open_journal(
+    out: &Out,
+    info: &StudyInfo,
+    shard: Option<Shard>,
+    fresh: bool,
+    blades: usize,
+) -> Result<Option<(Journal, Vec<Row>)>, CliError> {
+    let Out::Path(p, t) = out else {
+        return Ok(None);
+    };
+    if !t.is_file() {
+        return Ok(None);
+    }
+    let id = match shard {
+        Some(s) => format!("{}/{} {}", s.index, s.count, info.line()),
+        None => info.line(),
+    };
+    if fresh {
+        let _ = std::fs::remove_file(files::journal_path(p));
+    }
+    Journal::open(p, &id, blades).map(Some).map_err(|e| {
+        CliError::bad(format!(
+            "cannot write the journal `{}`: {e}",
+            files::journal_path(p).display()
+        ))
+    })
+}
+
+/// Solves the rows still to do (the [`MistuningStudy`], in parallel), each passed to the
+/// journal as it is finished: an interruption loses only the samples being solved. Every
+/// row's fields and sample, in order.
+fn solve(
+    spec: &MistuningSpec,
+    tuned: &WheelPeak,
+    mut rows: Rows,
+    journal: Option<&Journal>,
+    started: Instant,
+) -> Result<(Vec<Vec<String>>, Vec<Sample>), CliError> {
+    let resumed = rows.filled();
+    eprintln!(
+        "mistuning: {} of {} samples ({} blades, mistuning {}){} on {} threads; tuned peak \
+         {:.4} mm at {:.3} Hz",
+        rows.len(),
+        spec.samples,
+        spec.blades(),
+        spec.base.mistuning,
+        if resumed > 0 {
+            format!(", {resumed} resumed from the journal")
+        } else {
+            String::new()
+        },
+        rayon::current_num_threads(),
+        tuned.peak_m * 1e3,
+        tuned.f_hz
+    );
+    let total = rows.len();
+    let mut journal_failed = false;
+    let mut study = MistuningStudy::new(spec.clone(), rows.todo(), Some(tuned.peak_m));
+    while !study.is_finished() {
+        study
+            .advance(u64::MAX, &mut |p| {
+                let MistuningPoint::Sample(s) = p else {
+                    return;
+                };
+                let fields = rows.put(s);
+                if let Some(j) = journal {
+                    journal_failed |= j.append(fields).is_err();
+                }
+                let n = rows.filled();
+                if n.is_multiple_of(50) || n == total {
+                    eprintln!("[{n}/{total}] {:.1} s", started.elapsed().as_secs_f64());
+                }
+            })
+            .map_err(RunError::from)?;
+    }
+    if journal_failed {
+        eprintln!("warning: some rows could not be written to the journal");
+    }
+    eprintln!(
+        "mistuning: solved in {:.1} s",
+        started.elapsed().as_secs_f64()
+    );
+    Ok(rows.into_parts())
 }
 
 /// How a study's wheel was given, for shard and journal files: the preset and the `--set`

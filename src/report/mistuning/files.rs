@@ -366,6 +366,82 @@ pub fn summary_text(info: &StudyInfo, summary: Option<&Summary>, failed: usize) 
     t
 }
 
+/// The rows of a study's samples `which` (in order): those its journal had, and those solved
+/// since, each put in its place as it is finished.
+#[derive(Debug, Clone)]
+pub struct Rows {
+    which: Vec<usize>,
+    rows: Vec<Option<Row>>,
+    filled: usize,
+}
+
+impl Rows {
+    /// The rows of `which`, the journal's `done` rows in place (rows of other samples dropped).
+    pub fn new(which: Vec<usize>, done: Vec<Row>) -> Self {
+        let mut rows = vec![None; which.len()];
+        for r in done {
+            if let Ok(i) = which.binary_search(&r.sample.sample) {
+                rows[i] = Some(r);
+            }
+        }
+        let filled = rows.iter().filter(|r| r.is_some()).count();
+        Self {
+            which,
+            rows,
+            filled,
+        }
+    }
+
+    /// The samples still to solve, in order.
+    pub fn todo(&self) -> Vec<usize> {
+        self.which
+            .iter()
+            .zip(&self.rows)
+            .filter(|(_, r)| r.is_none())
+            .map(|(&s, _)| s)
+            .collect()
+    }
+
+    /// How many rows are there.
+    pub fn filled(&self) -> usize {
+        self.filled
+    }
+
+    /// How many rows the study has.
+    pub fn len(&self) -> usize {
+        self.which.len()
+    }
+
+    /// Whether the study has no rows at all.
+    pub fn is_empty(&self) -> bool {
+        self.which.is_empty()
+    }
+
+    /// Puts the solved sample `s` in its place; its CSV fields.
+    pub fn put(&mut self, s: Sample) -> &[String] {
+        let i = self
+            .which
+            .binary_search(&s.sample)
+            .expect("a sample of the study");
+        let fields = row(&s);
+        if self.rows[i].is_none() {
+            self.filled += 1;
+        }
+        &self.rows[i].insert(Row { sample: s, fields }).fields
+    }
+
+    /// Every row's CSV fields and its sample, in order (each sample solved).
+    pub fn into_parts(self) -> (Vec<Vec<String>>, Vec<Sample>) {
+        self.rows
+            .into_iter()
+            .map(|r| {
+                let r = r.expect("every sample solved");
+                (r.fields, r.sample)
+            })
+            .unzip()
+    }
+}
+
 /// The journal of a study in progress: the finished rows, appended as they finish, so that an
 /// interrupted run resumes where it stopped. It lives beside the output, as `OUT.partial`.
 pub struct Journal {
@@ -431,5 +507,37 @@ impl Journal {
     pub fn remove(self) -> std::io::Result<()> {
         drop(self.file);
         std::fs::remove_file(&self.path)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn failed(s: usize) -> Sample {
+        Sample {
+            sample: s,
+            seed: 7 + s as u64,
+            deltas: vec![0.01, -0.02],
+            outcome: Err("no peak".into()),
+        }
+    }
+
+    #[test]
+    fn rows_keep_the_journals_rows_and_fill_the_rest_in_order() {
+        let journal = |s: usize| Row {
+            fields: row(&failed(s)),
+            sample: failed(s),
+        };
+        // A shard of samples 1, 4, 7; the journal has 4 and a row of another shard (5).
+        let mut rows = Rows::new(vec![1, 4, 7], vec![journal(4), journal(5)]);
+        assert_eq!((rows.len(), rows.filled(), rows.todo()), (3, 1, vec![1, 7]));
+        assert_eq!(rows.put(failed(7))[0], "7");
+        rows.put(failed(1));
+        assert_eq!(rows.filled(), 3);
+        let (fields, samples) = rows.into_parts();
+        let order: Vec<usize> = samples.iter().map(|s| s.sample).collect();
+        assert_eq!(order, [1, 4, 7]);
+        assert_eq!(fields[1], row(&failed(4)));
     }
 }
