@@ -374,3 +374,23 @@ fn map_leaves_the_frequency_empty_where_a_response_has_no_peak() {
         }
     }
 }
+
+/// A map says which of its keys the cells do not read (as run and mistuning do for --set), and
+/// still runs; keys they read get no note.
+#[test]
+fn map_notes_the_keys_its_cells_do_not_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("m.csv");
+    let o = bin()
+        .args(["map", "--set", "accel=40", "--set", "kt=3000"])
+        .args(["--x", "vr=0:1:1", "--y", "ft=0.2:0.3:0.1", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("note: --set kt changes nothing here"), "{err}");
+    assert!(err.contains("note: --x vr changes nothing here"), "{err}");
+    assert!(!err.contains("--y ft"), "{err}");
+    assert!(out.exists());
+}

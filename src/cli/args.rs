@@ -4,7 +4,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use blade_couple::export::output::{self, Target};
-use blade_couple::model::topology;
+use blade_couple::model::{Params, topology};
 use blade_couple::preset::{Preset, PresetError};
 
 use super::error::CliError;
@@ -38,15 +38,21 @@ pub fn load_preset(
 /// Says on standard error which `--set` keys no member of `preset` reads (m3 on direct
 /// contact, kt under coulomb, eo on a couple): they are kept but change nothing.
 pub fn note_unread_sets(preset: &Preset, overrides: &[(String, String)]) {
-    for (key, _) in overrides {
-        let unread = preset
-            .members
-            .iter()
-            .all(|m| !topology::reads(&m.params, key));
-        if unread {
-            let p = &preset.base;
+    let members: Vec<&Params> = preset.members.iter().map(|m| &m.params).collect();
+    let keys: Vec<&str> = overrides.iter().map(|(k, _)| k.as_str()).collect();
+    note_unread(&members, &keys, "--set");
+}
+
+/// The note of [`note_unread_sets`] for the runs `members` and the keys `keys` given by
+/// `flag` (`--set`, or a map's axes `--x`/`--y`).
+pub fn note_unread(members: &[&Params], keys: &[&str], flag: &str) {
+    let Some(p) = members.first() else {
+        return;
+    };
+    for key in keys {
+        if members.iter().all(|m| !topology::reads(m, key)) {
             eprintln!(
-                "note: --set {key} changes nothing here (model {}, law {}): the key belongs to \
+                "note: {flag} {key} changes nothing here (model {}, law {}): the key belongs to \
                  another model or law",
                 p.model.name(),
                 p.law.name()

@@ -323,6 +323,12 @@ pub fn map(args: MapArgs) -> Result<(), CliError> {
         MapStudyArg::Hb => StudyKind::Hb,
     };
     let spec = MapSpec::new(base, sets, x, y, study)?;
+    // Every check passed: the notes of keys the cells do not read.
+    let first = spec.params(0).map_err(|e| CliError::bad(e.to_string()))?;
+    let set_keys: Vec<&str> = spec.sets.iter().map(|(k, _)| k.as_str()).collect();
+    super::args::note_unread(&[&first], &set_keys, "--set");
+    super::args::note_unread(&[&first], &[spec.x.key.as_str()], "--x");
+    super::args::note_unread(&[&first], &[spec.y.key.as_str()], "--y");
     let cells = spec.shard_cells(shard);
     let started = Instant::now();
     eprintln!(
