@@ -447,6 +447,14 @@ fn run_and_its_alias_sweep_give_the_same_bytes() {
             .any(|l| l.trim_start().starts_with("run ") && l.contains("sweep")),
         "{help}"
     );
+    // The one-line help names every study run runs, hb included.
+    let run_line = help
+        .lines()
+        .find(|l| l.trim_start().starts_with("run "))
+        .unwrap();
+    for study in ["sweep", "steady", "time", "hb"] {
+        assert!(run_line.contains(study), "{run_line}");
+    }
 }
 
 #[test]

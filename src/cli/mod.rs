@@ -32,7 +32,7 @@ pub struct Cli {
 enum Command {
     /// List the embedded presets with their descriptions.
     Presets,
-    /// Run a study (sweep, steady or time) of a preset's family, or of one --set run, to CSV.
+    /// Run a study (sweep, steady, time or hb) of a preset's family, or of one --set run, to CSV.
     #[command(visible_alias = "sweep")]
     Run(run::RunArgs),
     /// Open the terminal explorer (the default with no subcommand).

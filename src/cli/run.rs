@@ -1,4 +1,4 @@
-//! `run` (alias `sweep`): one study — sweep, steady or time — of a preset's family (or of one
+//! `run` (alias `sweep`): one study — sweep, steady, time or hb — of a preset's family (or of one
 //! run from `--set` alone), headless, to CSV.
 
 use std::io::IsTerminal;

@@ -514,14 +514,16 @@ pub fn peaks_table_md(fig: &FigureResult) -> String {
         for k in 0..3 {
             let (a, b) = (c.sweep_peaks[k], c.steady.peaks[k]);
             s.push_str(&format!(
-                "| {} | {} | {:.4} at {:.3} | {:.4} at {:.3} | {:+.1} % | {:.1} | {}, {} |\n",
+                "| {} | {} | {} | {} | {} | {:.1} | {}, {} |\n",
                 c.label,
                 names[k],
-                a.a_m * 1e3,
-                a.f_hz,
-                b.a_m * 1e3,
-                b.f_hz,
-                pct(a.a_m, b.a_m),
+                peak_md(a),
+                peak_md(b),
+                if a.a_m > 0.0 && b.a_m > 0.0 {
+                    format!("{:+.1} %", pct(a.a_m, b.a_m))
+                } else {
+                    "–".into()
+                },
                 c.jaggedness[k],
                 c.steady.points.len(),
                 c.steady.unstable,
@@ -536,6 +538,16 @@ pub fn peaks_table_md(fig: &FigureResult) -> String {
         ));
     }
     s
+}
+
+/// A peak as the peak table writes it, "a at f" [mm, Hz]; "no peak" for a response that
+/// never moved (a contact that stays stuck).
+fn peak_md(p: Peak) -> String {
+    if p.a_m > 0.0 {
+        format!("{:.4} at {:.3}", p.a_m * 1e3, p.f_hz)
+    } else {
+        "no peak".into()
+    }
 }
 
 /// The cross-check table of one figure as Markdown (empty without checks).
@@ -599,6 +611,20 @@ pub fn plan_text(plan: &SteadyPlan) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_response_that_never_moved_has_no_peak_in_the_table() {
+        let none = Peak {
+            f_hz: 0.0,
+            a_m: 0.0,
+        };
+        assert_eq!(peak_md(none), "no peak");
+        let p = Peak {
+            f_hz: 112.5401,
+            a_m: 1.23456e-3,
+        };
+        assert_eq!(peak_md(p), "1.2346 at 112.540");
+    }
 
     #[test]
     fn refined_peak_finds_the_vertex_of_a_sampled_parabola() {
