@@ -31,10 +31,12 @@ fn run_hb_writes_stability_and_convergence_columns() {
         .collect();
     assert!(rows.len() > 50, "{} points", rows.len());
     let f: Vec<f64> = rows.iter().map(|r| r[0]).collect();
-    assert_eq!(
-        (f[0], *f.last().unwrap()),
-        (111.75, 113.25),
-        "from f_start to f_end"
+    // From f_start to f_end (the CSV writes f in full: f = Ω/2π may be an ulp off).
+    assert!(
+        (f[0] - 111.75).abs() < 1e-9 && (f.last().unwrap() - 113.25).abs() < 1e-9,
+        "from f_start to f_end: {} … {}",
+        f[0],
+        f.last().unwrap()
     );
     assert!(
         rows.iter().all(|r| r[6] == 1.0 && r[7] <= 1.0001),

@@ -1,7 +1,7 @@
 //! CSV tables of runs, one writer for every model: the columns are the model's channels
-//! ([`topology::channels`]), units in the column names. Amplitudes are written in the shortest
-//! form that reads back to the same f64 (round-trip exact); formatting is fixed, so the same
-//! run gives byte-identical files.
+//! ([`topology::channels`]), units in the column names. Frequencies and amplitudes are written
+//! in the shortest form that reads back to the same f64 (round-trip exact); formatting is
+//! fixed, so the same run gives byte-identical files.
 //!
 //! A table of several runs has the columns of its widest member (a ring of the most blades,
 //! the friction element among direct-contact couples); a run leaves the columns it has not
@@ -55,7 +55,7 @@ pub fn point_row(
     blades: usize,
     columns: &[&Channel],
 ) -> Vec<String> {
-    let mut r = vec![format!("{:.6}", p.f_hz)];
+    let mut r = vec![format!("{}", p.f_hz)];
     r.extend(columns.iter().map(|c| {
         (c.read.is_reduction() || has.iter().any(|k| k.read == c.read))
             .then(|| p.read(c.read, blades))
@@ -190,10 +190,17 @@ mod tests {
             ]
         );
         let r = point_row(&p, &members[0].point, members[0].blades, &columns);
+        // The frequency in full: it reads back to the same f64.
+        let off_grid = PeriodPoint {
+            f_hz: 112.00289712345678,
+            ..p.clone()
+        };
+        let f = &point_row(&off_grid, &members[0].point, members[0].blades, &columns)[0];
+        assert_eq!(f.parse::<f64>().unwrap(), off_grid.f_hz);
         assert_eq!(
             r,
             [
-                "112.000000",
+                "112",
                 "3e-3",
                 "2",
                 "1e-3",
@@ -236,7 +243,7 @@ mod tests {
         assert_eq!(
             point_row(&p, &members[0].point, members[0].blades, &columns),
             [
-                "112.500000",
+                "112.5",
                 "1e-3",
                 "2e-3",
                 "",

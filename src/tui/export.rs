@@ -89,7 +89,7 @@ mod tests {
         );
         assert_eq!(
             lines.next().unwrap(),
-            "1,,direct,sweep,112.000000,1e-3,1e-3,5e-4,0.000,0.000,"
+            "1,,direct,sweep,112,1e-3,1e-3,5e-4,0.000,0.000,"
         );
         assert_eq!(lines.count(), 1);
     }
@@ -125,11 +125,11 @@ mod tests {
         let lines: Vec<&str> = text.lines().collect();
         assert!(lines[0].ends_with("a3_m,arel1_m,arel2_m,phase1_deg,phase2_deg,phase3_deg,stable"));
         assert!(
-            lines[1].ends_with(",112.000000,1e-3,1e-3,,5e-4,,0.000,0.000,,"),
+            lines[1].ends_with(",112,1e-3,1e-3,,5e-4,,0.000,0.000,,"),
             "{}",
             lines[1]
         );
-        assert!(lines[2].ends_with(",112.000000,1e-3,1e-3,2e-5,5e-4,3e-4,0.000,0.000,0.000,"));
+        assert!(lines[2].ends_with(",112,1e-3,1e-3,2e-5,5e-4,3e-4,0.000,0.000,0.000,"));
     }
 
     #[test]
@@ -159,12 +159,12 @@ mod tests {
         );
         // The couple's amax is its larger blade (not the 9e-3 of a third body).
         assert!(
-            lines[1].ends_with(",direct,sweep,112.000000,1e-3,2e-3,5e-4,0.000,0.000,2e-3,5e-4,"),
+            lines[1].ends_with(",direct,sweep,112,1e-3,2e-3,5e-4,0.000,0.000,2e-3,5e-4,"),
             "{}",
             lines[1]
         );
         assert!(
-            lines[2].ends_with(",ring,sweep,112.000000,,,,,,4e-3,6e-4,"),
+            lines[2].ends_with(",ring,sweep,112,,,,,,4e-3,6e-4,"),
             "{}",
             lines[2]
         );
