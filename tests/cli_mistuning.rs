@@ -52,6 +52,33 @@ fn the_same_seed_gives_the_same_bytes_and_shards_merge_into_them() {
     for ext in ["summary.csv", "svg"] {
         assert!(d.join(format!("a.{ext}")).is_file(), "a.{ext}");
     }
+    // The summary's worst-case amplitude is the largest peak among the samples' rows, and AF
+    // max times the tuned peak.
+    let summary = std::fs::read_to_string(d.join("a.summary.csv")).unwrap();
+    let mut r = csv::Reader::from_reader(summary.as_bytes());
+    let h = r.headers().unwrap().clone();
+    let rec = r.records().next().unwrap().unwrap();
+    let col = |n: &str| {
+        rec[h.iter().position(|x| x == n).unwrap()]
+            .parse::<f64>()
+            .unwrap()
+    };
+    let worst = col("worst_peak_m");
+    assert!((worst - col("af_max") * col("tuned_peak_m")).abs() <= 1e-12 * worst);
+    let text = String::from_utf8_lossy(&a).to_string();
+    let mut rows = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_reader(text.as_bytes());
+    let ph = rows.headers().unwrap().clone();
+    let peak = ph.iter().position(|x| x == "peak_m").unwrap();
+    let largest = rows
+        .records()
+        .map(|r| r.unwrap()[peak].parse::<f64>().unwrap())
+        .fold(0.0, f64::max);
+    assert!(
+        (largest - worst).abs() <= 1e-12 * worst,
+        "{largest} {worst}"
+    );
     for i in 0..3 {
         let shard = format!("{i}/3");
         let out = format!("s{i}.csv");

@@ -197,19 +197,7 @@ mod tests {
         };
         let f = &point_row(&off_grid, &members[0].point, members[0].blades, &columns)[0];
         assert_eq!(f.parse::<f64>().unwrap(), off_grid.f_hz);
-        assert_eq!(
-            r,
-            [
-                "112",
-                "3e-3",
-                "2",
-                "1e-3",
-                "3e-3",
-                "2e-3",
-                "",
-                "5e-4"
-            ]
-        );
+        assert_eq!(r, ["112", "3e-3", "2", "1e-3", "3e-3", "2e-3", "", "5e-4"]);
     }
 
     #[test]
@@ -243,15 +231,7 @@ mod tests {
         assert_eq!(
             point_row(&p, &members[0].point, members[0].blades, &columns),
             [
-                "112.5",
-                "1e-3",
-                "2e-3",
-                "",
-                "5e-4",
-                "",
-                "-90.000",
-                "45.500",
-                ""
+                "112.5", "1e-3", "2e-3", "", "5e-4", "", "-90.000", "45.500", ""
             ]
         );
     }

@@ -318,6 +318,7 @@ pub fn summary_csv(info: &StudyInfo, summary: Option<&Summary>, failed: usize) -
         "whitehead",
     ];
     h.extend(super::stats::COLUMNS);
+    h.push("worst_peak_m");
     let mut r = vec![
         info.samples.to_string(),
         summary.map_or(0, |s| s.samples).to_string(),
@@ -330,6 +331,8 @@ pub fn summary_csv(info: &StudyInfo, summary: Option<&Summary>, failed: usize) -
         super::whitehead_bound(info.blades).to_string(),
     ];
     r.extend(super::stats::fields(summary));
+    // The worst wheel's peak amplitude: its AF times the tuned peak.
+    r.push(summary.map_or(String::new(), |s| (s.max * info.tuned_peak_m).to_string()));
     let mut out = line_of(&h.iter().map(|s| s.to_string()).collect::<Vec<_>>());
     out.extend(line_of(&r));
     out
@@ -348,6 +351,7 @@ pub fn summary_text(info: &StudyInfo, summary: Option<&Summary>, failed: usize) 
     if let Some(s) = summary {
         t += &format!(
             "AF  mean {:.4}  median {:.4}  p95 {:.4}  p99 {:.4}  max {:.4}  (Whitehead {:.4})\n\
+             worst wheel's peak {:.4} mm (AF max x tuned peak)\n\
              AF > 1 in {:.1} % of samples; mean IPR {:.4} (tuned 1/N = {:.4}, one blade 1)\n",
             s.mean,
             s.median,
@@ -355,6 +359,7 @@ pub fn summary_text(info: &StudyInfo, summary: Option<&Summary>, failed: usize) 
             s.p99,
             s.max,
             super::whitehead_bound(info.blades),
+            s.max * info.tuned_peak_m * 1e3,
             100.0 * s.above_1,
             s.ipr_mean,
             1.0 / info.blades as f64
