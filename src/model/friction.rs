@@ -23,10 +23,7 @@ pub enum Law {
 }
 
 impl Law {
-    /// Parameter values, in the order the TUI cycles them.
-    pub const NAMES: &'static [&'static str] = &["coulomb", "sign", "modified", "atan", "tanh"];
-
-    /// Every parameter value of `law`: [`Law::NAMES`] and `jenkins`.
+    /// Every parameter value of `law`, in the order the explorer's `f` cycles them.
     pub const WORDS: &'static [&'static str] =
         &["coulomb", "sign", "modified", "atan", "tanh", "jenkins"];
 
@@ -65,13 +62,13 @@ impl Law {
         matches!(self, Law::Atan | Law::Tanh)
     }
 
-    /// The next law in [`Law::NAMES`] order, wrapping (from `jenkins`, which is not in the
-    /// cycle, the first).
+    /// The next law in [`Law::WORDS`] order, wrapping: every law, Jenkins included.
     pub fn next(self) -> Law {
-        match Law::NAMES.iter().position(|n| *n == self.name()) {
-            Some(i) => Law::from_name(Law::NAMES[(i + 1) % Law::NAMES.len()]).unwrap(),
-            None => Law::Coulomb,
-        }
+        let i = Law::WORDS
+            .iter()
+            .position(|n| *n == self.name())
+            .expect("every law has its word");
+        Law::from_name(Law::WORDS[(i + 1) % Law::WORDS.len()]).expect("a law's word")
     }
 }
 

@@ -338,7 +338,7 @@ const PARAMS: &[Param] = &[
             set: |p, w| p.model = Model::from_name(w) } },
     Param { key: "law", unit: "", default: Some("coulomb"), help: "friction law: coulomb (true stick), sign (the paper's plain sign), modified (eq. 10), atan, tanh, jenkins (spring kt in series with a slider)",
         field: Field::Choice { words: Law::WORDS, get: |p| p.law.name(),
-            // `w` is one of `Law::NAMES`, each of which names a law (a unit test sets every one).
+            // `w` is one of `Law::WORDS`, each of which names a law (a unit test sets every one).
             set: |p, w| p.law = Law::from_name(w).unwrap_or(p.law) } },
     Param { key: "m1", unit: "kg", default: Some("0.2"), help: "modal mass of blade 1", field: real!(pos(1e3), mass_kg[0]) },
     Param { key: "m2", unit: "kg", default: Some("0.2"), help: "modal mass of blade 2", field: real!(pos(1e3), mass_kg[1]) },

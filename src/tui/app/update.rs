@@ -354,7 +354,7 @@ impl App {
         // Skip laws the current vr cannot serve (atan and tanh need vr > 0), saying so.
         let mut law = self.params.law;
         let mut skipped = Vec::new();
-        for _ in 0..crate::model::Law::NAMES.len() {
+        for _ in 0..crate::model::Law::WORDS.len() {
             law = law.next();
             let mut p = self.params.clone();
             p.law = law;
@@ -519,8 +519,14 @@ mod tests {
         press(&mut a, KeyCode::Char('f'));
         assert_eq!(a.params.law, Law::Modified);
         press(&mut a, KeyCode::Char('f'));
-        assert_eq!(a.params.law, Law::Coulomb, "atan, tanh skipped at vr = 0");
+        assert_eq!(a.params.law, Law::Jenkins, "atan, tanh skipped at vr = 0");
         assert!(a.message.as_deref().unwrap().contains("atan, tanh"));
+        assert!(
+            a.visible().iter().any(|s| s.key == "kt"),
+            "Jenkins shows kt"
+        );
+        press(&mut a, KeyCode::Char('f'));
+        assert_eq!(a.params.law, Law::Coulomb, "and round again");
         press(&mut a, KeyCode::Char('d'));
         assert_eq!(a.params.direction, Direction::Down);
         assert_eq!((a.params.f_start_hz, a.params.f_end_hz), (113.25, 111.75));
