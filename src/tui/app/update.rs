@@ -3,7 +3,7 @@
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
-use crate::model::params::{ParamError, Params};
+use crate::model::params::{Kind, ParamError, Params};
 use crate::model::topology;
 use crate::sim::run::{self, StudyKind};
 use crate::tui::keys::{Action, KEY_TABLE};
@@ -345,8 +345,41 @@ impl App {
 
     fn nudge(&mut self, steps: i32, coarse: bool) {
         let spec = self.selected_spec();
-        if let Some(v) = stepped(&self.params, spec, steps, coarse) {
-            self.change(spec.key, &v);
+        let Kind::Choice(options) = spec.kind else {
+            if let Some(v) = stepped(&self.params, spec, steps, coarse) {
+                self.change(spec.key, &v);
+            }
+            return;
+        };
+        // A choice steps past the words the other values refuse (atan and tanh at vr = 0),
+        // saying which and why; it stays where every other word is refused.
+        let mut p = self.params.clone();
+        let mut skipped: Vec<(String, String)> = Vec::new();
+        for _ in 1..options.len() {
+            let Some(v) = stepped(&p, spec, steps.signum(), false) else {
+                return;
+            };
+            match self.try_change(spec.key, &v) {
+                Ok(_) => {
+                    self.change(spec.key, &v);
+                    if let Some((_, why)) = skipped.first() {
+                        let words: Vec<&str> = skipped.iter().map(|(w, _)| w.as_str()).collect();
+                        self.say(format!("skipped {}: {why}", words.join(", ")));
+                    }
+                    return;
+                }
+                Err(e) => {
+                    let why = match e {
+                        ParamError::BadValue { allowed, .. } => allowed,
+                        other => other.to_string(),
+                    };
+                    skipped.push((v.clone(), why));
+                    p.set(spec.key, &v).ok();
+                }
+            }
+        }
+        if let Some((_, why)) = skipped.first() {
+            self.say(format!("no other {} here: {why}", spec.key));
         }
     }
 
@@ -531,6 +564,20 @@ mod tests {
         assert_eq!(a.params.direction, Direction::Down);
         assert_eq!((a.params.f_start_hz, a.params.f_end_hz), (113.25, 111.75));
         assert_eq!(a.frequency_hz, 113.25);
+    }
+
+    #[test]
+    fn the_law_row_steps_past_the_laws_vr_refuses_and_says_why() {
+        let mut a = app();
+        a.change("law", "modified");
+        select(&mut a, "law");
+        press(&mut a, KeyCode::Right);
+        assert_eq!(a.params.law, Law::Jenkins, "atan and tanh need vr > 0");
+        let said = a.message.clone().unwrap();
+        assert!(said.starts_with("skipped atan, tanh: "), "{said}");
+        assert!(said.contains("vr"), "{said}");
+        press(&mut a, KeyCode::Left);
+        assert_eq!(a.params.law, Law::Modified, "and back past them");
     }
 
     #[test]
