@@ -442,11 +442,15 @@ fn blade_counts_and_rpm_give_the_same_delay_as_the_ratio() {
 
 #[test]
 fn the_model_enum_and_law_cycle_round_trip() {
+    // The cycle visits every law once, Jenkins included, and comes back.
     let mut l = Law::Coulomb;
-    for _ in 0..Law::NAMES.len() {
+    let mut seen = Vec::new();
+    for _ in 0..Law::WORDS.len() {
+        seen.push(l.name());
         l = l.next();
     }
     assert_eq!(l, Law::Coulomb);
+    assert_eq!(seen, Law::WORDS);
     assert_eq!(params(&[("model", "element")]).model, Model::Element);
 }
 
