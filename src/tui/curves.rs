@@ -123,10 +123,25 @@ pub fn curve_labels(params: &[&Params]) -> Vec<String> {
     if keys.contains(&"direction") {
         keys.retain(|k| !matches!(*k, "f_start" | "f_end"));
     }
+    // Each curve names only the keys that mean something for it (direct contact's ft, the
+    // element's ft1 and ft2), and one friction force by one name: ft where ft1 = ft2.
     params
         .iter()
         .map(|p| {
-            keys.iter()
+            let same_ft = p.get("ft1") == p.get("ft2");
+            let mut shown: Vec<&str> = Vec::new();
+            for k in &keys {
+                let k = match *k {
+                    "ft1" | "ft2" if same_ft => "ft",
+                    k => k,
+                };
+                let applies = topology::applies(p, k) || (k == "ft" && same_ft);
+                if applies && !shown.contains(&k) {
+                    shown.push(k);
+                }
+            }
+            shown
+                .iter()
                 .map(|k| format!("{k} = {}", p.get(k).unwrap_or_default()))
                 .collect::<Vec<_>>()
                 .join(", ")
@@ -197,5 +212,20 @@ mod tests {
         let fig05 = Preset::load("fig05", &[]).unwrap();
         let ps: Vec<&Params> = fig05.members.iter().map(|m| &m.params).collect();
         assert_eq!(curve_labels(&ps), ["direction = up", "direction = down"]);
+        // One name per quantity: a direct-contact curve beside element curves says ft, not
+        // ft1 and ft2; an element curve says ft where its two contacts share the force.
+        let mut e = a.clone();
+        e.set("model", "element").unwrap();
+        e.set("ft", "1.7").unwrap();
+        let mut e2 = e.clone();
+        e2.set("ft2", "0.5").unwrap();
+        assert_eq!(
+            curve_labels(&[&a, &e, &e2]),
+            [
+                "model = direct, ft = 0.3",
+                "model = element, ft = 1.7",
+                "model = element, ft1 = 1.7, ft2 = 0.5"
+            ]
+        );
     }
 }
