@@ -185,3 +185,33 @@ fn the_view_draws_at_any_size() {
     assert!(s.is_ascii(), "{s}");
     assert!(s.contains("(1+sqrt 24)/2") && s.contains("worst: #"), "{s}");
 }
+
+/// `e` in the mistuning view exports the study, as `mistuning` writes it: the same sample rows
+/// and the same summary statistics as the command line's run of the same wheel.
+#[test]
+fn the_views_export_is_the_command_lines_study() {
+    let (a, _) = linear_study();
+    let (samples, summary) = blade_couple::tui::export::mistuning_csv(&a.mistuning).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("cli.csv");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_blade-couple"))
+        .args(["mistuning", "--preset", "ring-mistuning", "--set", "ft=0"])
+        .args(["--samples", "100", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // The rows (after the info line, which names where the wheel came from) are the same.
+    let rows = |bytes: &[u8]| -> Vec<String> {
+        String::from_utf8_lossy(bytes)
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(String::from)
+            .collect()
+    };
+    let cli = std::fs::read(&out).unwrap();
+    assert_eq!(rows(&samples), rows(&cli));
+    assert_eq!(rows(&samples).len(), 101, "header and 100 samples");
+    let cli_summary = std::fs::read(dir.path().join("cli.summary.csv")).unwrap();
+    assert_eq!(summary, cli_summary);
+}

@@ -1,5 +1,6 @@
 //! The explorer's CSV export: every curve on the chart, in the command line's columns (the
-//! curves' channels, [`crate::export::csv`]), and a file name that is never taken twice.
+//! curves' channels, [`crate::export::csv`]); in the mistuning view the study's samples and
+//! summary, as `mistuning` writes them; and file names that are never taken twice.
 
 use std::path::{Path, PathBuf};
 
@@ -7,6 +8,9 @@ use crate::export::csv::{point_row, union};
 use crate::model::topology;
 
 use super::curves::{Curve, curve_labels};
+use super::mistuning::MistuningState;
+use crate::report::mistuning::MistuningSpec;
+use crate::report::mistuning::files::{self, StudyInfo};
 
 /// CSV of `curves` (the kept ones, the ghost and the current one, as on the chart), units in
 /// the column names: each curve's sweep rows (`study` = sweep), then its steady-state rows in
@@ -47,9 +51,26 @@ pub fn curves_csv(curves: &[&Curve]) -> Vec<u8> {
     w.into_inner().expect("memory")
 }
 
-/// `dir/blade-couple-curves-<secs>.csv`, or with `-2`, `-3`, … the first name not taken.
-pub fn free_path(dir: &Path, secs: u64) -> PathBuf {
-    let base = format!("blade-couple-curves-{secs}");
+/// The mistuning view's study as the command line writes it: the samples' CSV (those solved
+/// so far, in order, after the study's info line) and the summary CSV of them; `None` before
+/// the tuned peak is known.
+pub fn mistuning_csv(state: &MistuningState) -> Option<(Vec<u8>, Vec<u8>)> {
+    let params = state.params.as_ref()?;
+    let Some(Ok(tuned)) = &state.tuned else {
+        return None;
+    };
+    let spec = MistuningSpec::new(params.clone(), "explorer".into(), state.samples).ok()?;
+    let info = StudyInfo::new(&spec, tuned);
+    let rows: Vec<Vec<String>> = state.results.iter().map(files::row).collect();
+    Some((
+        files::to_csv(&info, None, &rows),
+        files::summary_csv(&info, state.summary.as_ref(), state.failed()),
+    ))
+}
+
+/// `dir/blade-couple-<what>-<secs>.csv`, or with `-2`, `-3`, … the first name not taken.
+pub fn free_path(dir: &Path, what: &str, secs: u64) -> PathBuf {
+    let base = format!("blade-couple-{what}-{secs}");
     let mut p = dir.join(format!("{base}.csv"));
     let mut n = 2;
     while p.exists() {
@@ -173,10 +194,10 @@ mod tests {
     #[test]
     fn a_taken_name_gets_a_number() {
         let dir = tempfile::tempdir().unwrap();
-        let a = free_path(dir.path(), 7);
+        let a = free_path(dir.path(), "curves", 7);
         assert!(a.ends_with("blade-couple-curves-7.csv"));
         std::fs::write(&a, "x").unwrap();
-        let b = free_path(dir.path(), 7);
+        let b = free_path(dir.path(), "curves", 7);
         assert!(b.ends_with("blade-couple-curves-7-2.csv"));
     }
 }

@@ -297,15 +297,33 @@ fn draw_synchronized(terminal: &mut DefaultTerminal, app: &App) -> io::Result<()
     Ok(())
 }
 
-/// Writes the curves to `blade-couple-curves-<unix s>.csv` in `dir` (with `-2`, `-3`, …
-/// when that name is taken, so two exports in one second keep both); returns the message for
-/// the footer.
+/// Writes what the screen shows to `dir`: the curves to `blade-couple-curves-<unix s>.csv`,
+/// or in the mistuning view the study to `blade-couple-mistuning-<unix s>.csv` and its
+/// `.summary.csv` (with `-2`, `-3`, … when a name is taken, so two exports in one second keep
+/// both); returns the message for the footer.
 fn export_csv(app: &mut App, dir: &std::path::Path) -> String {
     let secs = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map(|d| d.as_secs())
         .unwrap_or(0);
-    let path = export::free_path(dir, secs);
+    if app.screen() == app::Screen::Mistuning {
+        let Some((samples, summary)) = export::mistuning_csv(&app.mistuning) else {
+            return "nothing to export yet: the tuned wheel's peak is still being solved".into();
+        };
+        let path = export::free_path(dir, "mistuning", secs);
+        let beside = path.with_extension("summary.csv");
+        let n = app.mistuning.results.len();
+        return match output::write(&path, &samples).and_then(|()| output::write(&beside, &summary))
+        {
+            Ok(()) => format!(
+                "exported {n} sample(s) to {} and {}",
+                shown(&path),
+                shown(&beside)
+            ),
+            Err(e) => format!("export to {} failed: {e}", shown(&path)),
+        };
+    }
+    let path = export::free_path(dir, "curves", secs);
     let curves = app.curves();
     let bytes = export::curves_csv(&curves);
     let curves = curves.iter().filter(|c| !c.is_empty()).count();
