@@ -195,3 +195,45 @@ fn a_jenkins_sweep_starts_on_the_steady_state_from_the_command_line() {
     );
     assert!(rest[0] < 0.2 * hb, "from rest {} vs {hb}", rest[0]);
 }
+
+/// `run --mode hb` prints each member's peak refined between the continuation's points: for the
+/// blades in phase (ls/lr = 1, the contact never slips) the linear oscillator's closed-form
+/// peak F0/(b·ω_d), at or above the highest point of the CSV.
+#[test]
+fn run_hb_prints_the_refined_peak_of_each_member() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("hb.csv");
+    let o = bin()
+        .args(["run", "--mode", "hb", "--set", "ratio=1", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    let line = err
+        .lines()
+        .find(|l| l.starts_with("peak (refined between points): a1 "))
+        .unwrap_or_else(|| panic!("{err}"));
+    let a1: f64 = line
+        .split("a1 ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let exact = blade_couple::model::samples::linear_peak_m(0.2, 1e5, 0.1, 1.0);
+    assert!((a1 / exact - 1.0).abs() < 1e-5, "{a1} vs {exact}");
+    assert!(line.contains("arel no peak"), "{line}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    let highest = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap().parse::<f64>().unwrap())
+        .fold(0.0, f64::max);
+    assert!(
+        a1 >= highest * (1.0 - 1e-6),
+        "{a1} below the highest point {highest}"
+    );
+}

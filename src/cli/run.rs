@@ -113,6 +113,7 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
         .collect();
     if mode == StudyKind::Hb {
         hb_notes(&params, &outputs);
+        hb_peaks(&preset, &outputs);
     }
     write_out(&out, &bytes)?;
     if show_progress && !out.is_stdout() {
@@ -125,6 +126,36 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
         )));
     }
     Ok(())
+}
+
+/// Each member's steady peaks, refined between the continuation's points (the highest point
+/// of a sharp resonance sits a little below the peak), one line per member on stderr.
+fn hb_peaks(preset: &blade_couple::preset::Preset, outputs: &[RunOutput]) {
+    for (i, (m, o)) in preset.members.iter().zip(outputs).enumerate() {
+        let RunOutput::Hb { points, .. } = o else {
+            continue;
+        };
+        let pts: Vec<_> = points.iter().map(|q| q.point.clone()).collect();
+        let peaks = blade_couple::report::refined_peaks(&m.params, &pts);
+        let names = blade_couple::figure::response_names(&m.params);
+        let text: Vec<String> = names
+            .iter()
+            .zip(peaks)
+            .map(|(n, p)| {
+                if p.a_m > 0.0 {
+                    format!("{n} {:.6e} m at {:.4} Hz", p.a_m, p.f_hz)
+                } else {
+                    format!("{n} no peak")
+                }
+            })
+            .collect();
+        let of = if preset.members.len() > 1 {
+            format!(" of {}", preset.member_label(i))
+        } else {
+            String::new()
+        };
+        eprintln!("peak{of} (refined between points): {}", text.join(", "));
+    }
 }
 
 /// What a user of harmonic balance should know about the run, on stderr.
