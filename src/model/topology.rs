@@ -223,29 +223,20 @@ pub fn channels(p: &Params) -> Channels {
         )
     };
     let blade = |i: usize| amplitude(i, &format!("blade {}", i + 1));
-    let phase = |i: usize| {
-        Channel::new(
-            format!("phase{}", i + 1),
-            Unit::Degree,
-            format!("phase of body {}", i + 1),
-            Phase(i),
-        )
+    // Body i's channel named prefix{i+1}: "phase1", "y2", "v3".
+    let numbered = |prefix: &'static str, unit, what: &'static str, read: fn(usize) -> Read| {
+        move |i: usize| {
+            Channel::new(
+                format!("{prefix}{}", i + 1),
+                unit,
+                format!("{what} of body {}", i + 1),
+                read(i),
+            )
+        }
     };
-    let y = |i: usize| {
-        metre(
-            format!("y{}", i + 1),
-            format!("displacement of body {}", i + 1),
-            Displacement(i),
-        )
-    };
-    let v = |i: usize| {
-        Channel::new(
-            format!("v{}", i + 1),
-            Unit::MetrePerSecond,
-            format!("velocity of body {}", i + 1),
-            Velocity(i),
-        )
-    };
+    let phase = numbered("phase", Unit::Degree, "phase", Phase);
+    let y = numbered("y", Unit::Metre, "displacement", Displacement);
+    let v = numbered("v", Unit::MetrePerSecond, "velocity", Velocity);
     let vrel = |name: &str, i: usize| {
         Channel::new(
             name,

@@ -10,7 +10,7 @@ pub mod queue;
 pub mod steady;
 pub mod verdict;
 
-use crate::figure::responses;
+use crate::figure::panel_values;
 use crate::model::friction::Law;
 use crate::model::params::Params;
 use crate::model::topology;
@@ -36,8 +36,9 @@ pub fn sweep_peaks(base: &Params, pts: &[PeriodPoint]) -> [Peak; 3] {
         f_hz: 0.0,
         a_m: 0.0,
     }; 3];
+    let ch = topology::channels(base);
     for p in pts {
-        let r = responses(base, p);
+        let r = panel_values(&ch, p);
         for k in 0..3 {
             if r[k] > best[k].a_m {
                 best[k] = Peak {
@@ -54,10 +55,13 @@ pub fn sweep_peaks(base: &Params, pts: &[PeriodPoint]) -> [Peak; 3] {
 /// vertex of the parabola through the highest point and its two neighbours in (f, a), where
 /// that vertex lies between them.
 pub fn refined_peaks(base: &Params, pts: &[PeriodPoint]) -> [Peak; 3] {
+    let ch = topology::channels(base);
+    let values: Vec<[f64; 3]> = pts.iter().map(|p| panel_values(&ch, p)).collect();
     std::array::from_fn(|k| {
         let series: Vec<(f64, f64)> = pts
             .iter()
-            .map(|p| (p.f_hz, responses(base, p)[k]))
+            .zip(&values)
+            .map(|(p, r)| (p.f_hz, r[k]))
             .collect();
         let (f_hz, a_m) = refined_peak(&series).unwrap_or((0.0, 0.0));
         if a_m > 0.0 {
@@ -253,11 +257,13 @@ pub fn decimate(base: &Params, pts: &[PeriodPoint], buckets: usize) -> Vec<Perio
         return pts.to_vec();
     }
     let size = pts.len().div_ceil(buckets);
+    let ch = topology::channels(base);
     let mut out = Vec::new();
     for chunk in pts.chunks(size) {
         let mut keep: Vec<usize> = Vec::new();
+        let values: Vec<[f64; 3]> = chunk.iter().map(|p| panel_values(&ch, p)).collect();
         for k in 0..3 {
-            let vals: Vec<f64> = chunk.iter().map(|p| responses(base, p)[k]).collect();
+            let vals: Vec<f64> = values.iter().map(|r| r[k]).collect();
             let imax = (0..vals.len()).max_by(|&a, &b| vals[a].total_cmp(&vals[b]));
             let imin = (0..vals.len()).min_by(|&a, &b| vals[a].total_cmp(&vals[b]));
             keep.extend(imax);
@@ -291,8 +297,10 @@ pub fn run_curve(
     let sp = sweep_peaks(base, &sweep);
     let steady = steady::steady_curve(&m.params, plan.hb)?;
     let mut jag = [1.0; 3];
+    let ch = topology::channels(base);
+    let values: Vec<[f64; 3]> = sweep.iter().map(|p| panel_values(&ch, p)).collect();
     for k in 0..3 {
-        let v: Vec<f64> = sweep.iter().map(|p| responses(base, p)[k]).collect();
+        let v: Vec<f64> = values.iter().map(|r| r[k]).collect();
         jag[k] = jaggedness(&v);
     }
     Ok(CurveResult {

@@ -3,7 +3,7 @@
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
-use crate::model::params::{Kind, ParamError, Params};
+use crate::model::params::{Kind, ParamError, Params, Spec};
 use crate::model::topology;
 use crate::sim::run::{self, StudyKind};
 use crate::tui::keys::{Action, KEY_TABLE};
@@ -345,18 +345,30 @@ impl App {
 
     fn nudge(&mut self, steps: i32, coarse: bool) {
         let spec = self.selected_spec();
+        if matches!(spec.kind, Kind::Choice(_)) {
+            self.step_choice(spec, steps.signum());
+        } else if let Some(v) = stepped(&self.params, spec, steps, coarse) {
+            self.change(spec.key, &v);
+        }
+    }
+
+    /// `f`: the law row's next choice, as → on it.
+    fn cycle_law(&mut self) {
+        let law = crate::model::params::spec("law").expect("law is a key");
+        self.step_choice(law, 1);
+    }
+
+    /// Steps the choice `spec` by one (`step` = ±1), past the words the other values refuse
+    /// (atan and tanh at vr = 0), saying which and why; it stays where every other word is
+    /// refused.
+    fn step_choice(&mut self, spec: &'static Spec, step: i32) {
         let Kind::Choice(options) = spec.kind else {
-            if let Some(v) = stepped(&self.params, spec, steps, coarse) {
-                self.change(spec.key, &v);
-            }
             return;
         };
-        // A choice steps past the words the other values refuse (atan and tanh at vr = 0),
-        // saying which and why; it stays where every other word is refused.
         let mut p = self.params.clone();
         let mut skipped: Vec<(String, String)> = Vec::new();
         for _ in 1..options.len() {
-            let Some(v) = stepped(&p, spec, steps.signum(), false) else {
+            let Some(v) = stepped(&p, spec, step, false) else {
                 return;
             };
             match self.try_change(spec.key, &v) {
@@ -380,25 +392,6 @@ impl App {
         }
         if let Some((_, why)) = skipped.first() {
             self.say(format!("no other {} here: {why}", spec.key));
-        }
-    }
-
-    fn cycle_law(&mut self) {
-        // Skip laws the current vr cannot serve (atan and tanh need vr > 0), saying so.
-        let mut law = self.params.law;
-        let mut skipped = Vec::new();
-        for _ in 0..crate::model::Law::WORDS.len() {
-            law = law.next();
-            let mut p = self.params.clone();
-            p.law = law;
-            if p.validate().is_ok() {
-                break;
-            }
-            skipped.push(law.name());
-        }
-        self.change("law", law.name());
-        if !skipped.is_empty() {
-            self.say(format!("skipped {} (they need vr > 0)", skipped.join(", ")));
         }
     }
 

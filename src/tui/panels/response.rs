@@ -149,6 +149,7 @@ impl ResponseChart<'_> {
             app,
             theme,
             &names,
+            &responses,
             &y_title_unit,
             area.width.saturating_sub(reserve),
         ));
@@ -456,10 +457,16 @@ impl ResponseChart<'_> {
 }
 
 /// The title: which responses, against what, and the family playing.
-fn title(app: &App, theme: &Theme, names: &[&str], unit: &str, width: u16) -> Line<'static> {
+fn title(
+    app: &App,
+    theme: &Theme,
+    names: &[&str],
+    reads: &[Read],
+    unit: &str,
+    width: u16,
+) -> Line<'static> {
     let mut title = vec![Span::raw(" ")];
-    for (i, n) in names.iter().enumerate() {
-        let r = set_channels(app.view.responses, &app.params)[i].read;
+    for (n, &r) in names.iter().zip(reads) {
         title.push(Span::styled(format!("{n} "), theme.fg(colour_of(r))));
     }
     title.push(Span::raw(format!("[{unit}] vs f [Hz] ")));
