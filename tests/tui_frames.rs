@@ -364,11 +364,12 @@ fn time_history_cursor_reads_every_trace() {
     let mut a = demo_at_6s();
     a.handle_key(&KeyEvent::new(KeyCode::Tab, KeyModifiers::NONE));
     press(&mut a, '.');
-    let c = a.view.history_cursor.unwrap();
+    let h = a.screen.history().expect("a couple's time history");
+    let c = h.cursor.unwrap();
     assert!((c - 2.04).abs() < 1e-9, "{c}");
     let s = screen(&render(&a, 120, 40));
     // y1 at the cursor's phase, from the same triggered window the chart draws.
-    let y1 = blade_couple::tui::scope::window_points(&a.history, 4, |s| s.y_m[0] * 1e3);
+    let y1 = blade_couple::tui::scope::window_points(&h.samples, 4, |s| s.y_m[0] * 1e3);
     let v = blade_couple::tui::view::value_at(&y1, c).unwrap();
     let text = format!("at 2.04 T: y1 {}", blade_couple::tui::axis::value_text(v));
     assert!(s.contains(&text), "{text}:\n{s}");

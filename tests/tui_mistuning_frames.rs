@@ -13,7 +13,10 @@ use blade_couple::tui::driver::SyncDriver;
 /// The study's wheel without friction: linear, so its 100 samples take milliseconds.
 fn linear_study() -> (App, SyncDriver) {
     let mut a = app("ring-mistuning", &[("ft", "0")]);
-    assert!(a.mistuning.open, "the mistuning preset opens in its view");
+    assert!(
+        a.screen.is_mistuning(),
+        "the mistuning preset opens in its view"
+    );
     let mut d = SyncDriver::new();
     // The tuned peak, then every sample.
     assert_eq!(d.run_study(&mut a, usize::MAX), 101);
@@ -114,7 +117,7 @@ fn more_samples_go_on_fewer_keep_the_first_and_a_change_starts_afresh() {
 fn m_goes_back_to_the_wheel_and_returns_to_the_study() {
     let (mut a, mut d) = linear_study();
     press(&mut a, 'M');
-    assert!(!a.mistuning.open);
+    assert!(!a.screen.is_mistuning());
     d.run_for(&mut a, 1.0);
     let s = screen(&a, 120, 40);
     assert!(
@@ -153,12 +156,12 @@ fn a_frictional_study_fills_as_samples_come_80x24() {
 fn a_couple_has_no_study_and_a_refused_wheel_says_why() {
     let mut a = app("demo", &[]);
     press(&mut a, 'M');
-    assert!(!a.mistuning.open);
+    assert!(!a.screen.is_mistuning());
     let s = screen(&a, 120, 40);
     assert!(s.contains("needs a wheel (model = ring"), "{s}");
     // Explicit deviations leave nothing to draw.
     let mut a = app("ring-mistuning", &[("ft", "0")]);
-    a.mistuning.open = false;
+    a.close_mistuning();
     a.change(
         "deltas",
         "0.01,-0.01,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0",

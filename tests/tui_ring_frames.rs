@@ -68,7 +68,7 @@ fn ring_mistuned_120x40() {
         "{s}"
     );
     // Mistuning localises the response: the bars differ from blade to blade.
-    let f = a.ring.as_ref().unwrap();
+    let f = a.screen.wheel().unwrap();
     let (lo, hi) = f
         .period_m
         .iter()
@@ -82,7 +82,7 @@ fn ring_mistuned_120x40() {
 fn a_wheel_of_120_blades_bins_its_bars() {
     let mut a = app("ring-eo", &[("blades", "120"), ("eo", "7")]);
     SyncDriver::new().run_for(&mut a, 1.0);
-    let f = a.ring.as_ref().expect("a frame");
+    let f = a.screen.wheel().expect("a frame");
     assert_eq!(
         (f.period_m.len(), f.peak_m.len(), f.y_m.len()),
         (120, 120, 120)
@@ -108,14 +108,14 @@ fn the_peak_so_far_is_never_below_the_period() {
     let mut t = 0.0;
     while t < MEMBER_S - 1.0 {
         t += d.run_for(&mut a, 0.5);
-        let f = a.ring.as_ref().expect("a frame after every chunk");
+        let f = a.screen.wheel().expect("a frame after every chunk");
         for (p, q) in f.period_m.iter().zip(&f.peak_m) {
             assert!(q >= p, "peak {q} below period {p} at {t} s");
         }
         frames += 1;
     }
     assert!(frames > 30);
-    let f = a.ring.as_ref().unwrap();
+    let f = a.screen.wheel().unwrap();
     assert!(
         f.peak_m.iter().zip(&f.period_m).all(|(q, p)| *q > 5.0 * p),
         "past the resonance: {:?} {:?}",

@@ -5,15 +5,14 @@
 mod study;
 mod update;
 
-use std::collections::VecDeque;
-
 use crate::model::params::{Params, Spec};
 use crate::preset::Preset;
 
 use super::curves::{Curve, Family};
 use super::display::DisplayOptions;
 use super::mistuning::{MISTUNING_PRESET, MistuningState};
-use super::protocol::{Command, Report, RingFrame, Sample, Tagged};
+use super::protocol::{Command, Report, Tagged};
+use super::screen::Screen;
 use super::stepping::visible_specs;
 use super::view::ChartView;
 
@@ -32,17 +31,6 @@ pub enum RunState {
     Finished,
     /// Refused or diverged, with the engine's message.
     Error(String),
-}
-
-/// Which time-history signals the upper chart shows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Signal {
-    /// Displacements y1, y2 (y3) [mm].
-    Displacement,
-    /// Relative velocities of the contacts [mm/s].
-    RelativeVelocity,
-    /// Friction forces of the contacts [N].
-    FrictionForce,
 }
 
 /// Input mode of the explorer: what keys do right now.
@@ -92,20 +80,6 @@ pub const REAL_TIME_INDEX: usize = 6;
 const DEMO_SPEED_INDEX: usize = 10;
 /// Kept curves beyond this drop the oldest.
 pub const MAX_KEPT: usize = 16;
-/// Time-history samples held (several scope windows).
-const HISTORY_CAPACITY: usize = 2048;
-
-/// What the explorer's charts show: the one place that decides it (drawing, keys and the
-/// footer ask [`App::screen`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Screen {
-    /// A couple: the time history of its bodies beside the response curves.
-    Couple,
-    /// A row of blades (a wheel or a chain): the wheel view beside the response curves.
-    Wheel,
-    /// The mistuning study of a wheel, in place of both charts.
-    Mistuning,
-}
 
 /// The whole UI state.
 #[derive(Debug, Clone)]
@@ -126,13 +100,9 @@ pub struct App {
     pub kept: Vec<Curve>,
     /// The curve before the latest parameter change.
     pub ghost: Option<Curve>,
-    /// Recent time samples (bounded).
-    pub history: VecDeque<Sample>,
-    /// Which signals the time history shows.
-    pub signal: Signal,
-    /// A ring's wheel as the worker last sent it (per-blade amplitudes and displacements);
-    /// `None` for a couple and until the first frame of a run.
-    pub ring: Option<RingFrame>,
+    /// What the charts show (the couple's time history, the wheel, the mistuning study),
+    /// with the state that view alone has.
+    pub screen: Screen,
     /// Input mode.
     pub mode: InputMode,
     /// Help overlay open.
@@ -178,22 +148,11 @@ pub struct App {
     pub exports_requested: u32,
     /// Outbox for the worker, drained by the run loop.
     pub commands: Vec<Command>,
-    /// A ring's mistuning view and its study (`M` opens it).
+    /// A ring's mistuning study (`M` opens its view); kept while the view is closed.
     pub mistuning: MistuningState,
 }
 
 impl App {
-    /// What the charts show now.
-    pub fn screen(&self) -> Screen {
-        if self.mistuning.open {
-            Screen::Mistuning
-        } else if self.params.model.is_row() {
-            Screen::Wheel
-        } else {
-            Screen::Couple
-        }
-    }
-
     /// An app that starts playing `preset` (with the embedded presets in the list).
     pub fn new(display: DisplayOptions, preset: Preset, presets: Vec<Preset>) -> Self {
         let mut app = Self {
@@ -205,9 +164,7 @@ impl App {
             current: Curve::new(preset.base.clone()),
             kept: Vec::new(),
             ghost: None,
-            history: VecDeque::with_capacity(HISTORY_CAPACITY),
-            signal: Signal::Displacement,
-            ring: None,
+            screen: Screen::of(&preset.base),
             mode: InputMode::Normal,
             show_help: false,
             presets,
@@ -345,8 +302,9 @@ impl App {
     fn restart(&mut self) {
         self.current = Curve::new(self.params.clone());
         self.steady_note = None;
-        self.history.clear();
-        self.ring = None;
+        if self.screen.restart(&self.params) {
+            self.commands.push(Command::StopMistuning);
+        }
         self.frequency_hz = self.params.f_start_hz;
         self.sim_time_s = 0.0;
         self.progress = 0.0;
@@ -380,15 +338,7 @@ impl App {
                 progress,
                 achieved_speed,
             } => {
-                if samples.len() >= HISTORY_CAPACITY {
-                    self.history.clear();
-                }
-                for s in samples.into_iter().rev().take(HISTORY_CAPACITY).rev() {
-                    if self.history.len() == HISTORY_CAPACITY {
-                        self.history.pop_front();
-                    }
-                    self.history.push_back(s);
-                }
+                self.screen.samples(samples);
                 for p in points {
                     self.current.push(p);
                 }
@@ -404,7 +354,7 @@ impl App {
                 self.current.steady_finished = finished;
             }
             Report::SteadyNote(note) => self.steady_note = Some(note),
-            Report::Ring(frame) => self.ring = Some(frame),
+            Report::Ring(frame) => self.screen.frame(frame),
             Report::Finished => {
                 self.run_state = RunState::Finished;
                 self.progress = 1.0;

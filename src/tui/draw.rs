@@ -5,13 +5,12 @@ use ratatui::Frame;
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
 
-use crate::model::params::Model;
-
-use super::app::{App, InputMode, Screen};
+use super::app::{App, InputMode};
 use super::panels::{
     Footer, HelpOverlay, HistoryChart, MistuningPanel, ParamPanel, PresetPicker, QuitQuestion,
     ResponseChart, StatusBar, TooSmall, WheelPanel,
 };
+use super::screen::Screen;
 use super::theme::Theme;
 
 /// Smallest terminal the layout supports.
@@ -37,21 +36,21 @@ pub fn draw(frame: &mut Frame, app: &App) {
             history: history_area,
             response: response_area,
             footer: footer_area,
-        } = areas(area, app.params.model);
+        } = areas(area, &app.screen);
         frame.render_widget(status, status_area);
         frame.render_widget(ParamPanel::new(app, &theme), panel);
-        match app.screen() {
-            Screen::Mistuning => {
+        match &app.screen {
+            Screen::Mistuning(_) => {
                 // The study takes both charts' place.
                 let whole = history_area.union(response_area);
                 frame.render_widget(MistuningPanel::new(app, &theme), whole);
             }
-            Screen::Wheel => {
+            Screen::Wheel(_) => {
                 frame.render_widget(WheelPanel::new(app, &theme), history_area);
                 frame.render_widget(ResponseChart::new(app, &theme), response_area);
             }
-            Screen::Couple => {
-                frame.render_widget(HistoryChart::new(app, &theme), history_area);
+            Screen::Couple(history) => {
+                frame.render_widget(HistoryChart::new(app, history, &theme), history_area);
                 frame.render_widget(ResponseChart::new(app, &theme), response_area);
             }
         }
@@ -82,7 +81,7 @@ struct Areas {
 
 /// The upper chart is the time history, or a ring's wheel (which needs more rows on a small
 /// screen: a wave and bars).
-fn areas(area: Rect, model: Model) -> Areas {
+fn areas(area: Rect, screen: &Screen) -> Areas {
     let [status, body, footer] = Layout::vertical([
         Constraint::Length(StatusBar::height(area.width)),
         Constraint::Fill(1),
@@ -93,9 +92,9 @@ fn areas(area: Rect, model: Model) -> Areas {
     let [panel, right] =
         Layout::horizontal([Constraint::Length(panel_width), Constraint::Fill(1)]).areas(body);
     let [history, response] = Layout::vertical([
-        Constraint::Percentage(match (model, area.height) {
-            (m, ..30) if m.is_row() => 48,
-            (_, ..30) => 36,
+        Constraint::Percentage(match (screen, area.height) {
+            (Screen::Couple(_), ..30) => 36,
+            (_, ..30) => 48,
             _ => 42,
         }),
         Constraint::Fill(1),
@@ -118,13 +117,13 @@ pub fn frequency_at(app: &App, screen: Rect, column: u16, row: u16) -> Option<f6
         || screen.height < MIN_HEIGHT
         || app.show_help
         || app.confirm_quit
-        || app.mistuning.open
+        || !app.screen.has_response_chart()
         || !matches!(app.mode, InputMode::Normal)
     {
         return None;
     }
     let theme = Theme::new(&app.display);
-    let graph = ResponseChart::new(app, &theme).graph(areas(screen, app.params.model).response)?;
+    let graph = ResponseChart::new(app, &theme).graph(areas(screen, &app.screen).response)?;
     let inside = row >= graph.area.y && row < graph.area.bottom();
     inside.then(|| graph.x_at(column)).flatten()
 }

@@ -26,6 +26,7 @@ mod panels;
 pub mod protocol;
 pub mod ring;
 pub mod scope;
+pub mod screen;
 pub mod stepping;
 mod theme;
 pub mod view;
@@ -214,6 +215,7 @@ fn event_loop(
                         if let Some(f) = draw::frequency_at(app, screen, m.column, m.row) {
                             let full = app.full_band();
                             app.view.place_cursor(full, f);
+                            app.screen.focus_response();
                             dirty = true;
                             draw_now = true;
                         }
@@ -306,7 +308,7 @@ fn export_csv(app: &mut App, dir: &std::path::Path) -> String {
         .duration_since(std::time::UNIX_EPOCH)
         .map(|d| d.as_secs())
         .unwrap_or(0);
-    if app.screen() == app::Screen::Mistuning {
+    if app.screen.is_mistuning() {
         let Some((samples, summary)) = export::mistuning_csv(&app.mistuning) else {
             return "nothing to export yet: the tuned wheel's peak is still being solved".into();
         };

@@ -1,4 +1,4 @@
-//! How the charts are looked at, apart from what they show: the cursors, the zoomed frequency
+//! How the response chart is looked at, apart from what it shows: its cursor, the zoomed frequency
 //! band, the amplitude scale and which responses the response chart draws. Plain state; the
 //! keys change it in `app/update.rs`, the panels read it.
 
@@ -6,8 +6,6 @@ use crate::model::channel::{Channel, Group, Read};
 use crate::model::params::Params;
 use crate::model::topology;
 use crate::sim::PeriodPoint;
-
-use super::protocol::SCOPE_PERIODS;
 
 /// Which responses the response chart draws: a group of the model's chart channels (each
 /// group on its own axis, so the element's and the contacts' small amplitudes are not flat
@@ -56,24 +54,11 @@ pub fn value(read: Read, p: &PeriodPoint, blades: usize) -> f64 {
     p.read(read, blades).unwrap_or(0.0)
 }
 
-/// Which chart the cursor keys move.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Focus {
-    /// The response chart (cursor in frequency).
-    Response,
-    /// The time history (cursor in excitation periods).
-    History,
-}
-
 /// How the charts are looked at.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChartView {
     /// Response cursor [Hz]; `None` until a cursor key is pressed.
     pub cursor_hz: Option<f64>,
-    /// Time-history cursor [excitation periods since the trigger, 0 … SCOPE_PERIODS].
-    pub history_cursor: Option<f64>,
-    /// Which cursor the keys move.
-    pub focus: Focus,
     /// Amplitudes in dB re 1 mm instead of linear.
     pub log_amplitude: bool,
     /// The frequency band shown [Hz], when zoomed in.
@@ -86,8 +71,6 @@ impl Default for ChartView {
     fn default() -> Self {
         Self {
             cursor_hz: None,
-            history_cursor: None,
-            focus: Focus::Response,
             log_amplitude: false,
             zoom_hz: None,
             responses: ResponseSet::Blades,
@@ -106,38 +89,23 @@ impl ChartView {
         self.zoom_hz.unwrap_or(full)
     }
 
-    /// Moves the focused cursor by `fraction` of the band it lives in (placing it mid-band
-    /// first if it is not shown yet).
+    /// Moves the response cursor by `fraction` of the band shown (placing it mid-band first
+    /// if it is not shown yet).
     pub fn move_cursor(&mut self, full: (f64, f64), fraction: f64) {
-        match self.focus {
-            Focus::Response => {
-                let (lo, hi) = self.band(full);
-                let c = self.cursor_hz.unwrap_or((lo + hi) / 2.0);
-                let moved = if self.cursor_hz.is_some() {
-                    c + fraction * (hi - lo)
-                } else {
-                    c
-                };
-                self.cursor_hz = Some(round_to(moved.clamp(lo, hi), 1e-3));
-            }
-            Focus::History => {
-                let n = SCOPE_PERIODS as f64;
-                let c = self.history_cursor.unwrap_or(n / 2.0);
-                let moved = if self.history_cursor.is_some() {
-                    c + fraction * n
-                } else {
-                    c
-                };
-                self.history_cursor = Some(round_to(moved.clamp(0.0, n), 1e-3));
-            }
-        }
+        let (lo, hi) = self.band(full);
+        let c = self.cursor_hz.unwrap_or((lo + hi) / 2.0);
+        let moved = if self.cursor_hz.is_some() {
+            c + fraction * (hi - lo)
+        } else {
+            c
+        };
+        self.cursor_hz = Some(round_to(moved.clamp(lo, hi), 1e-3));
     }
 
     /// Puts the response cursor at `f_hz` (a mouse click), kept inside the band shown.
     pub fn place_cursor(&mut self, full: (f64, f64), f_hz: f64) {
         let (lo, hi) = self.band(full);
         let (lo, hi) = (lo.min(hi), lo.max(hi));
-        self.focus = Focus::Response;
         self.cursor_hz = Some(round_to(f_hz.clamp(lo, hi), 1e-3));
     }
 
@@ -160,7 +128,8 @@ impl ChartView {
     }
 }
 
-fn round_to(x: f64, q: f64) -> f64 {
+/// `x` rounded to a multiple of `q`.
+pub(crate) fn round_to(x: f64, q: f64) -> f64 {
     (x / q).round() * q
 }
 

@@ -14,27 +14,27 @@ impl App {
             self.say(why);
             return;
         }
-        self.mistuning.open = true;
-        self.sync_mistuning();
+        if self.screen.open_study() {
+            self.sync_mistuning();
+        }
     }
 
     /// Closes the mistuning view: the worker drops the study and the sweep goes on. The
     /// results stay, so opening it again on the same wheel continues.
     pub fn close_mistuning(&mut self) {
-        if self.mistuning.open {
-            self.mistuning.open = false;
+        if self.screen.close_study() {
             self.commands.push(Command::StopMistuning);
         }
     }
 
     /// `M`: the wheel view ↔ the mistuning view.
     pub fn toggle_mistuning(&mut self) {
-        if self.mistuning.open {
+        if self.screen.is_mistuning() {
             self.close_mistuning();
             self.say("wheel view (M: mistuning study)");
         } else {
             self.open_mistuning();
-            if self.mistuning.open {
+            if self.screen.is_mistuning() {
                 self.say(format!(
                     "mistuning study of {} wheels (n/N: fewer/more, M: wheel view)",
                     self.mistuning.samples
@@ -58,7 +58,7 @@ impl App {
             return;
         }
         self.mistuning.samples = k;
-        if self.mistuning.open {
+        if self.screen.is_mistuning() {
             self.sync_mistuning();
             self.say(format!("samples K = {k}"));
         } else {
@@ -66,10 +66,11 @@ impl App {
         }
     }
 
-    /// The parameters changed: an open view's study restarts on the new wheel (or the view
-    /// closes, when it is no longer a ring).
-    pub(super) fn mistuning_params_changed(&mut self) {
-        if !self.mistuning.open {
+    /// The parameters changed while the view was open (`was_open`; the new run may have
+    /// closed it already, for a model without a wheel): its study restarts on the new wheel,
+    /// or the view closes and says why.
+    pub(super) fn mistuning_params_changed(&mut self, was_open: bool) {
+        if !was_open {
             return;
         }
         if let Some(why) = refusal(&self.params) {
@@ -129,15 +130,15 @@ mod tests {
     fn the_mistuning_preset_opens_in_the_view_and_m_toggles_it() {
         let p = Preset::load("ring-mistuning", &[]).unwrap();
         let mut a = App::new(DisplayOptions::default(), p, vec![]);
-        assert!(a.mistuning.open);
+        assert!(a.screen.is_mistuning());
         assert_eq!(study_starts(&a), [(1, 100, 0)]);
         a.commands.clear();
         press(&mut a, KeyCode::Char('M'));
-        assert!(!a.mistuning.open);
+        assert!(!a.screen.is_mistuning());
         assert_eq!(a.commands, [Command::StopMistuning]);
         // Back on the same wheel: it goes on from the samples it has.
         press(&mut a, KeyCode::Char('M'));
-        assert!(a.mistuning.open);
+        assert!(a.screen.is_mistuning());
         assert_eq!(study_starts(&a), [(2, 100, 0)]);
         // More samples continue under a new tag; a parameter change starts afresh.
         a.commands.clear();
@@ -155,7 +156,7 @@ mod tests {
         // Switching to a couple closes the view.
         a.commands.clear();
         press(&mut a, KeyCode::Char('m'));
-        assert!(!a.mistuning.open);
+        assert!(!a.screen.is_mistuning());
         assert!(a.commands.contains(&Command::StopMistuning));
     }
 
@@ -163,7 +164,7 @@ mod tests {
     fn a_couple_has_no_mistuning_view() {
         let mut a = app();
         press(&mut a, KeyCode::Char('M'));
-        assert!(!a.mistuning.open);
+        assert!(!a.screen.is_mistuning());
         assert!(a.message.as_deref().unwrap().contains("model = ring"));
         assert!(study_starts(&a).is_empty());
         press(&mut a, KeyCode::Char('n'));

@@ -10,10 +10,9 @@ use crate::tui::keys::{Action, KEY_TABLE};
 use crate::tui::protocol::Command;
 use crate::tui::stepping::stepped;
 
-use super::{
-    App, DEFAULT_SPEED_INDEX, InputMode, REAL_TIME_INDEX, RunState, SPEED_STEPS, Screen, Signal,
-};
-use crate::tui::view::{Focus, ResponseSet, describe, next_set, responses};
+use super::{App, DEFAULT_SPEED_INDEX, InputMode, REAL_TIME_INDEX, RunState, SPEED_STEPS};
+use crate::tui::screen::Reply;
+use crate::tui::view::{ResponseSet, describe, next_set, responses};
 
 impl App {
     /// Map a key to an action given the mode.
@@ -113,6 +112,13 @@ impl App {
             return;
         }
         self.param_error = None;
+        // The view's own keys first (the time history's cursor and signals, the study's r).
+        match self.screen.act(action) {
+            Some(Reply::Say(msg)) => return self.say(msg),
+            Some(Reply::Quiet) => return,
+            Some(Reply::RestartStudy) => return self.restart_mistuning(),
+            None => {}
+        }
         let n = self.visible().len();
         match action {
             SelectNext => self.selected = (self.selected + 1) % n,
@@ -150,7 +156,6 @@ impl App {
                 }
                 RunState::Finished | RunState::Error(_) => self.restart(),
             },
-            Restart if self.mistuning.open => self.restart_mistuning(),
             Restart => self.restart(),
             FlipDirection => {
                 let other = match self.params.direction {
@@ -171,21 +176,9 @@ impl App {
             CursorRight => self.view.move_cursor(self.full_band(), 0.01),
             CursorLeftCoarse => self.view.move_cursor(self.full_band(), -0.1),
             CursorRightCoarse => self.view.move_cursor(self.full_band(), 0.1),
-            CursorFocus if self.screen() != Screen::Couple => {
-                self.view.focus = Focus::Response;
-                self.say("a row of blades has no time history: , . < > move the response cursor");
-            }
             CursorFocus => {
-                self.view.focus = match self.view.focus {
-                    Focus::Response => Focus::History,
-                    Focus::History => Focus::Response,
-                };
-                let full = self.full_band();
-                self.view.move_cursor(full, 0.0);
-                self.say(match self.view.focus {
-                    Focus::Response => "cursor keys , . < > move the response cursor",
-                    Focus::History => "cursor keys , . < > move the time-history cursor",
-                });
+                self.view.move_cursor(self.full_band(), 0.0);
+                self.say("cursor keys , . < > move the response cursor");
             }
             ZoomIn => {
                 self.view.zoom_in(self.full_band());
@@ -251,16 +244,7 @@ impl App {
                     "steady (HB) curve hidden"
                 });
             }
-            CycleSignals if self.screen() != Screen::Couple => {
-                self.say("a row of blades shows its wheel, not a time history: the wave is the blades now");
-            }
-            CycleSignals => {
-                self.signal = match self.signal {
-                    Signal::Displacement => Signal::RelativeVelocity,
-                    Signal::RelativeVelocity => Signal::FrictionForce,
-                    Signal::FrictionForce => Signal::Displacement,
-                }
-            }
+            CycleSignals => {}
             ToggleHelp => self.show_help = true,
             ToggleMistuning => self.toggle_mistuning(),
             MoreSamples => self.step_mistuning_samples(true),
@@ -444,10 +428,6 @@ impl App {
         // The selection follows the key across models (rows differ).
         let n = self.visible().len();
         self.selected = self.selected.min(n - 1);
-        // The wheel has no time-history cursor for the keys to move.
-        if self.screen() != Screen::Couple {
-            self.view.focus = Focus::Response;
-        }
         if responses(self.view.responses, &self.params).is_empty() {
             self.view.responses = ResponseSet::Blades;
         }
@@ -456,8 +436,9 @@ impl App {
         if self.view.zoom_hz.is_some_and(|(a, b)| b < lo || a > hi) {
             self.view.zoom_out();
         }
+        let was_open = self.screen.is_mistuning();
         self.restart();
-        self.mistuning_params_changed();
+        self.mistuning_params_changed(was_open);
     }
 }
 
@@ -468,6 +449,7 @@ mod tests {
     use crate::model::{Direction, Law};
     use crate::preset::Preset;
     use crate::tui::display::DisplayOptions;
+    use crate::tui::screen::Signal;
 
     #[test]
     fn every_table_key_maps_to_its_action() {
@@ -754,10 +736,19 @@ mod tests {
         press(&mut a, KeyCode::Char('Z'));
         assert!(a.view.zoom_hz.is_none());
         press(&mut a, KeyCode::Tab);
-        assert_eq!(a.view.focus, Focus::History);
-        assert_eq!(a.view.history_cursor, Some(2.0));
+        let h = a.screen.history().unwrap();
+        assert!(h.focused);
+        assert_eq!(h.cursor, Some(2.0));
         press(&mut a, KeyCode::Char('.'));
-        assert!((a.view.history_cursor.unwrap() - 2.04).abs() < 1e-9);
+        assert!((a.screen.history().unwrap().cursor.unwrap() - 2.04).abs() < 1e-9);
+        assert!(
+            (a.view.cursor_hz.unwrap() - 112.65).abs() < 1e-9,
+            "the response cursor stays"
+        );
+        press(&mut a, KeyCode::Tab);
+        assert!(!a.screen.history().unwrap().focused);
+        press(&mut a, KeyCode::Char('.'));
+        assert!((a.view.cursor_hz.unwrap() - 112.665).abs() < 1e-9);
         assert_eq!(a.run_id, id);
         press(&mut a, KeyCode::Char('1'));
         assert_eq!(a.speed(), Some(1.0));
@@ -769,16 +760,19 @@ mod tests {
     fn on_a_ring_the_cursor_keys_stay_on_the_response_chart() {
         let mut a = app();
         press(&mut a, KeyCode::Tab);
-        assert_eq!(a.view.focus, Focus::History);
+        assert!(a.screen.history().unwrap().focused);
         a.change("model", "ring");
-        assert_eq!(a.view.focus, Focus::Response, "no time history on a ring");
+        assert!(a.screen.history().is_none(), "no time history on a ring");
         press(&mut a, KeyCode::Tab);
-        assert_eq!(a.view.focus, Focus::Response);
+        assert!(a.message.as_deref().unwrap().contains("no time history"));
         press(&mut a, KeyCode::Char('.'));
         assert!(a.view.cursor_hz.is_some());
         press(&mut a, KeyCode::Char('t'));
-        assert_eq!(a.signal, Signal::Displacement);
         assert!(a.message.as_deref().unwrap().contains("wheel"));
+        // Back on a couple: its own view again, from the displacements.
+        a.change("model", "direct");
+        let h = a.screen.history().unwrap();
+        assert_eq!((h.signal, h.focused), (Signal::Displacement, false));
     }
 
     #[test]
@@ -790,6 +784,6 @@ mod tests {
         assert_eq!(a.family.as_ref().unwrap().name, "fig05");
         press(&mut a, KeyCode::Char('t'));
         assert!(!a.demo);
-        assert_eq!(a.signal, Signal::RelativeVelocity);
+        assert_eq!(a.screen.history().unwrap().signal, Signal::RelativeVelocity);
     }
 }

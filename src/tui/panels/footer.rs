@@ -66,36 +66,15 @@ impl<'a> Footer<'a> {
                 vec![("Enter", "play"), ("Esc", "cancel")],
             ),
             InputMode::Normal if app.show_help => (vec![], vec![("?/Esc", "close help")]),
-            InputMode::Normal if app.mistuning.open => {
-                let arrows = if theme.unicode {
-                    [("↑↓", "select"), ("←→", "change")]
-                } else {
-                    [("Up/Dn", "select"), ("Lt/Rt", "change")]
-                };
-                let optional = arrows
-                    .into_iter()
-                    .chain([
-                        ("n/N", "samples K"),
-                        ("M", "wheel view"),
-                        ("r", "restart"),
-                        ("Space", "pause"),
-                        ("Enter", "type"),
-                        ("p", "presets"),
-                    ])
-                    .collect();
-                (optional, vec![("?", "help"), ("q", "quit")])
-            }
+            InputMode::Normal if app.screen.is_mistuning() => (
+                app.screen.hints(theme.unicode),
+                vec![("?", "help"), ("q", "quit")],
+            ),
             InputMode::Normal => {
-                let arrows = if theme.unicode {
-                    [("↑↓", "select"), ("←→", "change"), (", .", "cursor")]
-                } else {
-                    [("Up/Dn", "select"), ("Lt/Rt", "change"), (", .", "cursor")]
-                };
-                // A ring offers its mistuning study first.
-                let study = (app.params.model.is_row()).then_some(("M", "mistuning"));
-                let optional = arrows
+                let optional = app
+                    .screen
+                    .hints(theme.unicode)
                     .into_iter()
-                    .chain(study)
                     .chain(FOOTER_ORDER.iter().filter_map(|a| {
                         let b = KEY_TABLE.iter().find(|b| b.action == *a)?;
                         let short = b.footer?;

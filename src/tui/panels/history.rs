@@ -8,10 +8,11 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Dataset, GraphType, Widget};
 
 use crate::model::topology;
-use crate::tui::app::{App, Signal};
+use crate::tui::app::App;
 use crate::tui::axis::{label, rounded_top, ticks_within, value_text};
 use crate::tui::protocol::SCOPE_PERIODS;
 use crate::tui::scope;
+use crate::tui::screen::{Signal, TimeHistory};
 use crate::tui::theme::{RESPONSE, Theme, coloured_names};
 use crate::tui::view::value_at;
 
@@ -19,16 +20,21 @@ use super::plot::{AxisSpec, Plot};
 
 type Series = Vec<(f64, f64)>;
 
-/// The time history of `app` over [`SCOPE_PERIODS`] excitation periods.
+/// A couple's time history over [`SCOPE_PERIODS`] excitation periods.
 pub struct HistoryChart<'a> {
     app: &'a App,
+    history: &'a TimeHistory,
     theme: &'a Theme,
 }
 
 impl<'a> HistoryChart<'a> {
-    /// The chart of `app`'s history.
-    pub fn new(app: &'a App, theme: &'a Theme) -> Self {
-        Self { app, theme }
+    /// The chart of `history`, the time history of `app`'s couple.
+    pub fn new(app: &'a App, history: &'a TimeHistory, theme: &'a Theme) -> Self {
+        Self {
+            app,
+            history,
+            theme,
+        }
     }
 }
 
@@ -38,8 +44,8 @@ impl Widget for HistoryChart<'_> {
         let n = SCOPE_PERIODS;
         let element = topology::has_element_body(&app.params);
         let bodies = if element { 3 } else { 2 };
-        let h = &app.history;
-        let (names, unit, series): (Vec<&str>, &str, Vec<Series>) = match app.signal {
+        let h = &self.history.samples;
+        let (names, unit, series): (Vec<&str>, &str, Vec<Series>) = match self.history.signal {
             Signal::Displacement => (
                 ["y1", "y2", "y3"][..bodies].to_vec(),
                 "mm",
@@ -104,7 +110,7 @@ impl Widget for HistoryChart<'_> {
         )));
         let mut block = theme.block(Line::from(title));
         // The cursor's read-out: every trace at its phase.
-        let cursor = app.view.history_cursor;
+        let cursor = self.history.cursor;
         if let Some(c) = cursor {
             let values: Vec<String> = names
                 .iter()

@@ -96,7 +96,7 @@ impl<'a> StatusBar<'a> {
             format!("Ft {} N", format_number(p.ft_n[0]))
         };
         let bold = Style::new().add_modifier(Modifier::BOLD);
-        let run = if app.mistuning.open {
+        let run = if app.screen.is_mistuning() {
             study_pieces(app, theme)
         } else {
             vec![
@@ -106,7 +106,7 @@ impl<'a> StatusBar<'a> {
                 (speed, Style::new()),
             ]
         };
-        let mut pieces: Vec<(String, Style)> = if p.model.is_row() {
+        let mut pieces: Vec<(String, Style)> = if app.screen.history().is_none() {
             // The wheel's own pieces, the run, then the ring's other parameters: so that at
             // 80 columns the frequency and the run state stay on the two lines.
             let (wave, extras) = ring_pieces(app, u);
@@ -142,7 +142,7 @@ impl<'a> StatusBar<'a> {
                 theme.fg(Color::LightGreen).add_modifier(Modifier::BOLD),
             ));
         }
-        if app.show_steady && !app.mistuning.open {
+        if app.show_steady && app.screen.has_response_chart() {
             pieces.extend(steady_pieces(app, theme));
         }
         let text_w: usize = pieces.iter().map(|p| p.0.chars().count()).sum();

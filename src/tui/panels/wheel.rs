@@ -108,7 +108,7 @@ impl Widget for WheelPanel<'_> {
             Wave::Backward => "backward",
             Wave::Standing => "standing",
         };
-        let Some(frame) = app.ring.as_ref().filter(|f| f.peak_m.len() == n) else {
+        let Some(frame) = app.screen.wheel().filter(|f| f.peak_m.len() == n) else {
             let block = theme.block(format!(" wheel of {n} blades "));
             let inner = block.inner(area);
             block.render(area, buf);
