@@ -646,3 +646,106 @@ fn a_jenkins_couple_s_exact_monodromy_is_the_integrated_one() {
         );
     }
 }
+
+/// The largest multiplier of the coulomb solution of `sets` at `f` [Hz]: the exact
+/// monodromy of the switching linearisation, the integrated one (events located to 1e-10 of
+/// a step of dt/4), and the one the point reports.
+fn rigid_and_integrated(sets: &[(&str, &str)], f: f64) -> (f64, Option<f64>, f64) {
+    use blade_couple::sim::hb::{rigid, stability};
+    let f_text = f.to_string();
+    let mut all = vec![
+        ("law", "coulomb"),
+        ("f_start", f_text.as_str()),
+        ("f_end", f_text.as_str()),
+    ];
+    all.extend_from_slice(sets);
+    let q = params(&all);
+    let hb = Hb::new(&q, HbSettings::of(&q)).unwrap();
+    let balance = hb.balance().clone();
+    let point = hb.map(|r| r.unwrap()).next().unwrap();
+    let w = TAU * f;
+    let x = &point.coefficients;
+    let system = topology::build(&q);
+    let forces = balance
+        .contact_force_samples(&balance.evaluate(x, w).force_n)
+        .unwrap();
+    let exact = rigid::largest_multiplier(&system, balance.aft(), &balance.expand(x), &forces, w)
+        .unwrap_or_else(|| panic!("{sets:?} at {f} Hz: no exact monodromy"));
+    let (y0, v0, g0) = balance.state_at_zero(x, w);
+    let integrated = stability::largest_multiplier(&system, &y0, &v0, &g0, w, q.dt_s / 4.0);
+    (exact, integrated, point.multiplier)
+}
+
+#[test]
+fn a_coulomb_couple_s_exact_monodromy_is_the_integrated_one() {
+    // Rigid stick: between switches the linearisation is linear under the stuck contacts'
+    // constraint; into stick the saltation projects the perturbed velocities, at a reversal
+    // it is the jump of the acceleration (sim::hb::rigid). Against the finite-difference
+    // monodromy of the event-driven integrator, which integrates the full nonsmooth dynamics
+    // from the solution's state at τ = 0, on both couples at frequencies off the curve's
+    // points: gross slip, stick–slip (direct ft 0.7, element ft 0.9 and 0.6 at ratio 0.25)
+    // and stuck all period.
+    let mut compared = 0;
+    for (model, ft, ratio) in [
+        ("direct", "0.3", "0.75"),
+        ("direct", "0.7", "0.75"),
+        ("direct", "1", "0.6"),
+        ("element", "0.3", "0.35"),
+        ("element", "0.6", "0.6"),
+        ("element", "0.9", "0.5"),
+        ("element", "0.6", "0.25"),
+        ("element", "1.5", "0.8"),
+    ] {
+        for f in [111.93, 112.41, 112.58, 112.77, 113.14] {
+            let sets = [("model", model), ("ft", ft), ("ratio", ratio)];
+            let (exact, integrated, reported) = rigid_and_integrated(&sets, f);
+            assert_eq!(
+                reported, exact,
+                "{sets:?} at {f} Hz: the point reports the exact one"
+            );
+            let Some(integrated) = integrated else {
+                continue;
+            };
+            compared += 1;
+            // The two follow the same motion only as far as the balance's H = 7 harmonics
+            // hold it. The blades' agree to 4e-7 (the integrator's own error: the gap is the
+            // same at H = 31); the light element's velocity kinks at its switches, which H = 7
+            // rounds, so there they agree to the stability verdict's resolution (up to 9e-5
+            // here; the next test shows the gap closing as H grows).
+            let bound = match model {
+                "direct" => 1e-6,
+                _ => blade_couple::sim::hb::stability::MULTIPLIER_TOLERANCE,
+            };
+            assert!(
+                (exact - integrated).abs() < bound,
+                "{sets:?} at {f} Hz: exact {exact:.7}, integrated {integrated:.7}"
+            );
+        }
+    }
+    assert!(compared >= 30, "only {compared} integrated verdicts");
+}
+
+#[test]
+fn the_exact_and_the_integrated_coulomb_monodromy_meet_as_the_harmonics_grow() {
+    // Where the two differ most at H = 7, the element's gross slip and its stick–slip: more
+    // harmonics bring the solution, and so both monodromies, closer to the true motion.
+    for (ft, ratio, f, shrink) in [("0.6", "0.6", 111.93, 5.0), ("0.6", "0.25", 113.14, 3.0)] {
+        let gap = |h: &str| {
+            let sets = [
+                ("model", "element"),
+                ("ft", ft),
+                ("ratio", ratio),
+                ("harmonics", h),
+                ("samples", "4096"),
+            ];
+            let (exact, integrated, _) = rigid_and_integrated(&sets, f);
+            (exact - integrated.unwrap()).abs()
+        };
+        let (coarse, fine) = (gap("7"), gap("31"));
+        assert!(coarse > 1e-5, "ft {ft} ratio {ratio}, H = 7: {coarse:e}");
+        assert!(
+            fine < coarse / shrink,
+            "ft {ft} ratio {ratio}: H = 7: {coarse:e}, H = 31: {fine:e}"
+        );
+    }
+}

@@ -4,7 +4,7 @@
 use std::f64::consts::TAU;
 
 use super::balance::Balance;
-use super::{HbSettings, hill, stability, switching};
+use super::{HbSettings, hill, rigid, stability, switching};
 use crate::sim::period::PeriodPoint;
 
 /// Hill's method up to this many bodies (its companion matrix has 2n(2K + 1) rows); the
@@ -40,7 +40,7 @@ impl Balance {
         let (amp_m, arel_m) = self.amplitudes(x);
         let mu = settings
             .stability
-            .then(|| self.largest_multiplier(x, omega, settings.harmonics, dt_s));
+            .then(|| self.largest_multiplier(x, omega, force_n, settings.harmonics, dt_s));
         let (stable, multiplier) = verdict(mu.flatten());
         Described {
             point: PeriodPoint {
@@ -57,15 +57,18 @@ impl Balance {
         }
     }
 
-    /// The largest Floquet multiplier modulus of the solution X at Ω: Hill's method with
-    /// perturbation harmonics 0 … `harmonics` where the friction is smooth and the system
-    /// small, else the monodromy of the event-driven integrator over one period (stick, and
-    /// every wheel: the whole wheel's, also under the cyclic reduction, since the travelling
-    /// wave may lose stability to motion one sector cannot show).
+    /// The largest Floquet multiplier modulus of the solution X at Ω with friction forces
+    /// `force_n` on the samples, on a small system: Hill's method with perturbation harmonics
+    /// 0 … `harmonics` where the friction is smooth, the exact monodromy of the switching
+    /// linearisation for Jenkins and rigid-stick contacts. Else (every wheel: the whole
+    /// wheel's, also under the cyclic reduction, since the travelling wave may lose stability
+    /// to motion one sector cannot show; a slip force that changes with the speed) the
+    /// monodromy of the event-driven integrator over one period.
     pub fn largest_multiplier(
         &self,
         x: &[f64],
         omega: f64,
+        force_n: &[Vec<f64>],
         harmonics: usize,
         dt_s: f64,
     ) -> Option<f64> {
@@ -73,6 +76,13 @@ impl Balance {
         if system.dof() <= HILL_MAX_BODIES {
             if self.is_jenkins() {
                 return switching::largest_multiplier(system, self.aft(), &self.expand(x), omega);
+            }
+            let exact = self.has_stick().then(|| {
+                let forces = self.contact_force_samples(force_n)?;
+                rigid::largest_multiplier(system, self.aft(), &self.expand(x), &forces, omega)
+            });
+            if let Some(Some(mu)) = exact {
+                return Some(mu);
             }
             if !self.has_stick() {
                 let coefficients = self.expand(x);

@@ -182,7 +182,7 @@ pub fn largest_multiplier(
 }
 
 /// The root of `f` in [lo, hi] where f changes sign (or the end nearer to it).
-fn bisect(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
+pub(super) fn bisect(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
     let f_lo = f(lo);
     if f_lo == 0.0 {
         return lo;

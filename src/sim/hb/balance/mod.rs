@@ -66,6 +66,8 @@ struct End {
 /// A solved contact, and the position of its force unknowns in X (stick laws only).
 #[derive(Debug, Clone, Copy)]
 struct Gap {
+    /// The system's contact (its sector-0 counterpart under the cyclic reduction).
+    contact: usize,
     a: End,
     b: End,
     ft: f64,
@@ -308,6 +310,7 @@ impl Balance {
             for (q, &c) in active[s].iter().enumerate() {
                 let contact = &system.contacts[c];
                 gaps.push(Gap {
+                    contact: c,
                     a: end(s, contact.a),
                     b: end(s, contact.b),
                     ft: contact.ft_n,

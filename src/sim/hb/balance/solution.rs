@@ -187,6 +187,20 @@ impl Balance {
             .collect()
     }
 
+    /// Every contact's friction force on the samples in system order (zero where Ft = 0),
+    /// from an evaluation's `force_n`; `None` under the cyclic reduction, which solves one
+    /// sector's contacts only.
+    pub fn contact_force_samples(&self, force_n: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
+        if self.sectors != self.total_sectors || force_n.len() != self.gaps.len() {
+            return None;
+        }
+        let mut all = vec![vec![0.0; self.aft.samples()]; self.system.contacts.len()];
+        for (g, f) in self.gaps.iter().zip(force_n) {
+            all[g.contact].clone_from(f);
+        }
+        Some(all)
+    }
+
     /// The state at τ = 0 of the solution X at Ω, every body in system order: displacements
     /// [m], velocities [m/s], and each contact's friction force [N] (the Jenkins springs'
     /// state; zero under the other laws), to start a time integration on the solution.

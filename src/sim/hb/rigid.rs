@@ -1,0 +1,367 @@
+//! Stability of a harmonic-balance solution with rigid-stick contacts (coulomb, and the
+//! stick laws that solve as it) from the exact monodromy of its linearisation, without time
+//! integration.
+//!
+//! Each contact is stuck (its bodies move together: u̇ = 0, the force whatever keeps them so,
+//! |g| ≤ Ft) or slips at g = ±Ft. With a slip force that does not change with the speed
+//! (rise = 0), the linearised motion about the periodic solution has constant coefficients
+//! between switches, state z = (δy, δẏ):
+//! - the stuck set S constrains C·δẏ = 0 (C the stuck contacts' rows w_cᵀ = e_a − e_b), and
+//!   δÿ = −P·M⁻¹(K·δy + D·δẏ), P = I − M⁻¹Cᵀ(C·M⁻¹·Cᵀ)⁻¹C, the mass-weighted projection that
+//!   keeps the constraint;
+//! - a slipping contact's force stays ±Ft, so it adds nothing.
+//!
+//! The switches are found by marching the solution's own motion (its harmonics, between the
+//! samples, by bisection): a slipping contact's u̇ reaching 0, where it sticks if the force
+//! that keeps it stuck is within Ft and else reverses; a stuck contact's force reaching Ft,
+//! where it slips. At a switch the perturbed motion switches a little earlier or later; the
+//! saltation S = I + (f⁺ − f⁻)·nᵀ/(nᵀf⁻), n = (0, w_c) the switch's normal, takes that into
+//! account. Into stick it projects δẏ onto the new constraint (a plastic impact in the
+//! perturbation); at a reversal the slip force changes sign and S is the jump of the
+//! acceleration; out of stick the force is continuous, f⁺ = f⁻ and S = I. The monodromy is
+//! Φ = Π S_i·exp(A_i·Δt_i) and its spectral radius the largest Floquet multiplier; a contact
+//! stuck all period keeps any offset (multiplier 1), as the full dynamics does.
+
+use std::f64::consts::TAU;
+
+use nalgebra::{DMatrix, DVector};
+
+use super::aft::Aft;
+use super::stability::spectral_radius;
+use super::switching::bisect;
+use crate::model::system::System;
+
+/// More switches than this per contact and period: not a motion this method follows (the
+/// caller integrates instead).
+const MAX_SWITCHES_PER_CONTACT: usize = 16;
+
+/// One contact's state along the solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Mode {
+    /// No friction force (Ft = 0): never sticks.
+    Free,
+    /// Stuck.
+    Stuck,
+    /// Slipping with the force's sign (that of u̇).
+    Slipping(f64),
+}
+
+/// The solution's motion and the system's matrices: what the march evaluates.
+struct March<'a> {
+    system: &'a System,
+    harmonics: &'a [f64],
+    coefficients: &'a [Vec<f64>],
+    omega: f64,
+    inv_mass: DMatrix<f64>,
+    damping: DMatrix<f64>,
+    stiffness: DMatrix<f64>,
+    /// On every sample j, body by body (j·n + i): the velocities [m/s] and the linear forces
+    /// F − K·y − D·ẏ [N] (the forcing, restoring and damping forces).
+    velocity: Vec<f64>,
+    linear: Vec<f64>,
+}
+
+/// The motion under one set of contact modes: the stuck contacts, the projection P of the
+/// accelerations, the map G = (C·M⁻¹·Cᵀ)⁻¹·C·M⁻¹ from the other forces to the stuck
+/// contacts' forces, and the slipping contacts' forces on the bodies.
+struct Constraint {
+    stuck: Vec<usize>,
+    projection: DMatrix<f64>,
+    force: DMatrix<f64>,
+    slip: DVector<f64>,
+}
+
+impl March<'_> {
+    fn n(&self) -> usize {
+        self.system.dof()
+    }
+
+    /// w_c: contact c's relative displacement u_c = w_cᵀ·y.
+    fn w(&self, c: usize) -> DVector<f64> {
+        let ct = &self.system.contacts[c];
+        let mut w = DVector::zeros(self.n());
+        w[ct.a] += 1.0;
+        w[ct.b] -= 1.0;
+        w
+    }
+
+    /// The velocities [m/s] and the linear forces [N] at phase τ (between the samples).
+    fn at(&self, tau: f64) -> (DVector<f64>, DVector<f64>) {
+        let n = self.n();
+        let (mut y, mut v) = (DVector::zeros(n), DVector::zeros(n));
+        for (k, &h) in self.harmonics.iter().enumerate() {
+            let (s, c) = (h * tau).sin_cos();
+            for i in 0..n {
+                let (a, b) = (self.coefficients[i][2 * k], self.coefficients[i][2 * k + 1]);
+                y[i] += a * c + b * s;
+                v[i] += self.omega * h * (b * c - a * s);
+            }
+        }
+        let mut f = -(&self.stiffness * y) - &self.damping * &v;
+        for fo in &self.system.forcing {
+            f[fo.body] += fo.amplitude_n * (tau - TAU * fo.delay_turns).cos();
+        }
+        (v, f)
+    }
+
+    fn constraint(&self, modes: &[Mode]) -> Option<Constraint> {
+        let n = self.n();
+        let stuck: Vec<usize> = (0..modes.len())
+            .filter(|&c| modes[c] == Mode::Stuck)
+            .collect();
+        let mut slip = DVector::zeros(n);
+        for (c, m) in modes.iter().enumerate() {
+            if let Mode::Slipping(sign) = *m {
+                let ct = &self.system.contacts[c];
+                slip[ct.a] -= sign * ct.ft_n;
+                slip[ct.b] += sign * ct.ft_n;
+            }
+        }
+        if stuck.is_empty() {
+            return Some(Constraint {
+                stuck,
+                projection: DMatrix::identity(n, n),
+                force: DMatrix::zeros(0, n),
+                slip,
+            });
+        }
+        let mut c = DMatrix::zeros(stuck.len(), n);
+        for (r, &q) in stuck.iter().enumerate() {
+            c.set_row(r, &self.w(q).transpose());
+        }
+        let cm = &c * &self.inv_mass;
+        let inverse = (&cm * c.transpose()).try_inverse()?;
+        let force = &inverse * &cm;
+        let projection = DMatrix::identity(n, n) - cm.transpose() * inverse * c;
+        Some(Constraint {
+            stuck,
+            projection,
+            force,
+            slip,
+        })
+    }
+
+    /// Stuck contact c's force under `k`, from the linear forces `linear` [N].
+    fn stuck_force(&self, c: usize, k: &Constraint, linear: &[f64]) -> f64 {
+        let r = k.stuck.iter().position(|&q| q == c).expect("stuck contact");
+        (0..self.n())
+            .map(|i| k.force[(r, i)] * (linear[i] + k.slip[i]))
+            .sum()
+    }
+
+    /// How far contact c is from its next switch (positive until it switches), from the
+    /// velocities and linear forces of one instant: a slipping contact's speed in its
+    /// direction, a stuck one's margin Ft − |g|.
+    fn margin(&self, c: usize, modes: &[Mode], k: &Constraint, v: &[f64], linear: &[f64]) -> f64 {
+        let ct = &self.system.contacts[c];
+        match modes[c] {
+            Mode::Free => 1.0,
+            Mode::Slipping(sign) => sign * (v[ct.a] - v[ct.b]),
+            Mode::Stuck => ct.ft_n - self.stuck_force(c, k, linear).abs(),
+        }
+    }
+
+    /// [`March::margin`] on sample j.
+    fn margin_on_sample(&self, j: usize, c: usize, modes: &[Mode], k: &Constraint) -> f64 {
+        let n = self.n();
+        let (v, f) = (&self.velocity[j * n..][..n], &self.linear[j * n..][..n]);
+        self.margin(c, modes, k, v, f)
+    }
+
+    /// [`March::margin`] at phase τ.
+    fn margin_at(&self, tau: f64, c: usize, modes: &[Mode], k: &Constraint) -> f64 {
+        let (v, f) = self.at(tau);
+        self.margin(c, modes, k, v.as_slice(), f.as_slice())
+    }
+
+    /// Accelerations at τ under `k`.
+    fn acceleration(&self, tau: f64, k: &Constraint) -> DVector<f64> {
+        let (_, f) = self.at(tau);
+        &k.projection * (&self.inv_mass * (f + &k.slip))
+    }
+
+    /// The generator A of the linearised motion under the stuck set of `k`.
+    fn generator(&self, k: &Constraint) -> DMatrix<f64> {
+        let n = self.n();
+        let pm = &k.projection * &self.inv_mass;
+        let mut a = DMatrix::zeros(2 * n, 2 * n);
+        a.view_mut((0, n), (n, n)).fill_with_identity();
+        a.view_mut((n, 0), (n, n))
+            .copy_from(&(-(&pm * &self.stiffness)));
+        a.view_mut((n, n), (n, n))
+            .copy_from(&(-(&pm * &self.damping)));
+        a
+    }
+}
+
+/// The solution's velocities and linear forces on every sample (j·n + i), from the sample
+/// tables.
+fn on_samples(
+    system: &System,
+    aft: &Aft,
+    coefficients: &[Vec<f64>],
+    omega: f64,
+    damping: &DMatrix<f64>,
+    stiffness: &DMatrix<f64>,
+) -> (Vec<f64>, Vec<f64>) {
+    let (n, ns) = (system.dof(), aft.samples());
+    let y: Vec<Vec<f64>> = coefficients.iter().map(|c| aft.synthesise(c)).collect();
+    let v: Vec<Vec<f64>> = coefficients
+        .iter()
+        .map(|c| aft.velocity(c, omega))
+        .collect();
+    // The forcing at h = 1: cos(τ − φ) = cos τ·cos φ + sin τ·sin φ.
+    let (cos1, sin1) = (aft.cos(0), aft.sin(0));
+    let (mut velocity, mut linear) = (vec![0.0; n * ns], vec![0.0; n * ns]);
+    for j in 0..ns {
+        for i in 0..n {
+            velocity[j * n + i] = v[i][j];
+            linear[j * n + i] = -(0..n)
+                .map(|l| stiffness[(i, l)] * y[l][j] + damping[(i, l)] * v[l][j])
+                .sum::<f64>();
+        }
+        for fo in &system.forcing {
+            let (c, s) = fo.cos_sin_delay();
+            linear[j * n + fo.body] += fo.amplitude_n * (cos1[j] * c + sin1[j] * s);
+        }
+    }
+    (velocity, linear)
+}
+
+/// The largest Floquet multiplier modulus of the periodic solution with the odd-harmonic body
+/// `coefficients` ((a_h, b_h) per harmonic of `aft`, every body in system order) at Ω, whose
+/// contacts' friction forces on the samples are `force_n` (every contact in system order, as
+/// the balance solved them: |g| < Ft stuck), for a rigid-stick law with a constant slip force.
+/// `None` where this method does not apply (a slip force that changes with the speed, a
+/// singular mass or constraint, a grazing switch, switches without end): the caller then
+/// integrates.
+pub fn largest_multiplier(
+    system: &System,
+    aft: &Aft,
+    coefficients: &[Vec<f64>],
+    force_n: &[Vec<f64>],
+    omega: f64,
+) -> Option<f64> {
+    if system.friction.rise_s_m() != 0.0 || force_n.len() != system.contacts.len() {
+        return None;
+    }
+    if aft.harmonics().first() != Some(&1.0) {
+        return None;
+    }
+    let (mass, damping, stiffness) = system.linear_matrices();
+    let (velocity, linear) = on_samples(system, aft, coefficients, omega, &damping, &stiffness);
+    let march = March {
+        system,
+        harmonics: aft.harmonics(),
+        coefficients,
+        omega,
+        inv_mass: mass.try_inverse()?,
+        damping,
+        stiffness,
+        velocity,
+        linear,
+    };
+    let n = system.dof();
+    // The modes at τ = 0 as the balance solved them.
+    let mut modes: Vec<Mode> = system
+        .contacts
+        .iter()
+        .zip(force_n)
+        .map(|(ct, g)| match g.first().copied() {
+            _ if ct.ft_n <= 0.0 => Mode::Free,
+            Some(g0) if g0.abs() < ct.ft_n * (1.0 - 1e-9) => Mode::Stuck,
+            Some(g0) => Mode::Slipping(g0.signum()),
+            None => Mode::Free,
+        })
+        .collect();
+    let samples = aft.samples();
+    let step = TAU / samples as f64;
+    let mut k = march.constraint(&modes)?;
+    // A perturbation that moves a stuck contact's bodies apart is stopped at once: it slips
+    // for a time and a distance that vanish with it, its bodies' momentum shared (the
+    // velocities projected onto the constraint).
+    let mut phi = DMatrix::<f64>::identity(2 * n, 2 * n);
+    phi.view_mut((n, n), (n, n)).copy_from(&k.projection);
+    // The march is at τ; the stuck set last changed at `since`.
+    let (mut tau, mut since) = (0.0, 0.0);
+    let mut switches = 0;
+    let max_switches = MAX_SWITCHES_PER_CONTACT * system.contacts.len().max(1);
+    // A contact switches only after its margin was positive on a sample since its last
+    // switch: the solution's own u̇ is zero in stick only on the samples, so a contact just
+    // out of stick may start with the wrong sign for a moment.
+    let mut armed = vec![true; modes.len()];
+    let mut j = 1;
+    while j <= samples {
+        let end = (j as f64 * step).min(TAU);
+        let margins: Vec<f64> = (0..modes.len())
+            .map(|c| march.margin_on_sample(j % samples, c, &modes, &k))
+            .collect();
+        // The first contact to switch before `end`, and where.
+        let first = (0..modes.len())
+            .filter(|&c| armed[c] && margins[c] <= 0.0)
+            .map(|c| {
+                let at = bisect(tau, end, |t| march.margin_at(t, c, &modes, &k));
+                (at, c)
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        let Some((at, c)) = first else {
+            tau = end;
+            for (a, m) in armed.iter_mut().zip(&margins) {
+                *a |= *m > 0.0;
+            }
+            j += 1;
+            continue;
+        };
+        switches += 1;
+        if switches > max_switches {
+            return None;
+        }
+        // The motion since the last switch, under one stuck set.
+        phi = (march.generator(&k) * ((at - since) / omega)).exp() * phi;
+        (tau, since) = (at, at);
+        let before = modes[c];
+        let after_mode = match modes[c] {
+            Mode::Stuck => {
+                Mode::Slipping(march.stuck_force(c, &k, march.at(at).1.as_slice()).signum())
+            }
+            Mode::Slipping(sign) => {
+                // Stuck, if the force that keeps it stuck is within Ft; else it reverses.
+                let mut trial = modes.clone();
+                trial[c] = Mode::Stuck;
+                let k_trial = march.constraint(&trial)?;
+                let g = march.stuck_force(c, &k_trial, march.at(at).1.as_slice());
+                if g.abs() <= system.contacts[c].ft_n {
+                    Mode::Stuck
+                } else {
+                    Mode::Slipping(-sign)
+                }
+            }
+            Mode::Free => unreachable!("a free contact never switches"),
+        };
+        modes[c] = after_mode;
+        armed[c] = false;
+        let k_after = march.constraint(&modes)?;
+        if before != Mode::Stuck {
+            // Into stick or a reversal: the acceleration jumps, S = I + (a⁺ − a⁻)·w_cᵀ/(w_c·a⁻)
+            // on the velocities.
+            let w = march.w(c);
+            let a_before = march.acceleration(at, &k);
+            let a_after = march.acceleration(at, &k_after);
+            let normal = w.dot(&a_before);
+            if normal.abs() <= 1e-9 * a_before.amax().max(a_after.amax()) {
+                return None;
+            }
+            let jump = (a_after - a_before) / normal;
+            let mut s = DMatrix::<f64>::identity(2 * n, 2 * n);
+            for r in 0..n {
+                for q in 0..n {
+                    s[(n + r, n + q)] += jump[r] * w[q];
+                }
+            }
+            phi = s * phi;
+        }
+        k = k_after;
+    }
+    phi = (march.generator(&k) * ((TAU - since) / omega)).exp() * phi;
+    spectral_radius(phi)
+}
