@@ -59,6 +59,8 @@ struct March<'a> {
     /// F − K·y − D·ẏ [N] (the forcing, restoring and damping forces).
     velocity: Vec<f64>,
     linear: Vec<f64>,
+    /// Each forcing's (cos φ, sin φ) of its delay φ.
+    delays: Vec<(f64, f64)>,
 }
 
 /// The motion under one set of contact modes: the stuck contacts, the projection P of the
@@ -89,8 +91,14 @@ impl March<'_> {
     fn at(&self, tau: f64) -> (DVector<f64>, DVector<f64>) {
         let n = self.n();
         let (mut y, mut v) = (DVector::zeros(n), DVector::zeros(n));
+        // e^{ihτ} for h = 1, 3, 5, …, each from the one before times e^{2iτ}.
+        let (s1, c1) = tau.sin_cos();
+        let (s2, c2) = (2.0 * s1 * c1, c1 * c1 - s1 * s1);
+        let (mut s, mut c) = (s1, c1);
         for (k, &h) in self.harmonics.iter().enumerate() {
-            let (s, c) = (h * tau).sin_cos();
+            if k > 0 {
+                (s, c) = (s * c2 + c * s2, c * c2 - s * s2);
+            }
             for i in 0..n {
                 let (a, b) = (self.coefficients[i][2 * k], self.coefficients[i][2 * k + 1]);
                 y[i] += a * c + b * s;
@@ -98,8 +106,9 @@ impl March<'_> {
             }
         }
         let mut f = -(&self.stiffness * y) - &self.damping * &v;
-        for fo in &self.system.forcing {
-            f[fo.body] += fo.amplitude_n * (tau - TAU * fo.delay_turns).cos();
+        // The forcing at h = 1: cos(τ − φ) = cos τ·cos φ + sin τ·sin φ.
+        for (fo, &(cd, sd)) in self.system.forcing.iter().zip(&self.delays) {
+            f[fo.body] += fo.amplitude_n * (c1 * cd + s1 * sd);
         }
         (v, f)
     }
@@ -198,6 +207,7 @@ impl March<'_> {
 /// tables.
 fn on_samples(
     system: &System,
+    delays: &[(f64, f64)],
     aft: &Aft,
     coefficients: &[Vec<f64>],
     omega: f64,
@@ -220,8 +230,7 @@ fn on_samples(
                 .map(|l| stiffness[(i, l)] * y[l][j] + damping[(i, l)] * v[l][j])
                 .sum::<f64>();
         }
-        for fo in &system.forcing {
-            let (c, s) = fo.cos_sin_delay();
+        for (fo, &(c, s)) in system.forcing.iter().zip(delays) {
             linear[j * n + fo.body] += fo.amplitude_n * (cos1[j] * c + sin1[j] * s);
         }
     }
@@ -245,11 +254,21 @@ pub fn largest_multiplier(
     if system.friction.rise_s_m() != 0.0 || force_n.len() != system.contacts.len() {
         return None;
     }
-    if aft.harmonics().first() != Some(&1.0) {
+    // The odd harmonics 1, 3, 5, … in order (what the march's recurrence takes).
+    if (0..aft.count()).any(|k| aft.harmonics()[k] != (2 * k + 1) as f64) {
         return None;
     }
     let (mass, damping, stiffness) = system.linear_matrices();
-    let (velocity, linear) = on_samples(system, aft, coefficients, omega, &damping, &stiffness);
+    let delays: Vec<(f64, f64)> = system.forcing.iter().map(|f| f.cos_sin_delay()).collect();
+    let (velocity, linear) = on_samples(
+        system,
+        &delays,
+        aft,
+        coefficients,
+        omega,
+        &damping,
+        &stiffness,
+    );
     let march = March {
         system,
         harmonics: aft.harmonics(),
@@ -260,6 +279,7 @@ pub fn largest_multiplier(
         stiffness,
         velocity,
         linear,
+        delays,
     };
     let n = system.dof();
     // The modes at τ = 0 as the balance solved them.
@@ -290,12 +310,13 @@ pub fn largest_multiplier(
     // switch: the solution's own u̇ is zero in stick only on the samples, so a contact just
     // out of stick may start with the wrong sign for a moment.
     let mut armed = vec![true; modes.len()];
+    let mut margins = vec![0.0; modes.len()];
     let mut j = 1;
     while j <= samples {
         let end = (j as f64 * step).min(TAU);
-        let margins: Vec<f64> = (0..modes.len())
-            .map(|c| march.margin_on_sample(j % samples, c, &modes, &k))
-            .collect();
+        for (c, m) in margins.iter_mut().enumerate() {
+            *m = march.margin_on_sample(j % samples, c, &modes, &k);
+        }
         // The first contact to switch before `end`, and where.
         let first = (0..modes.len())
             .filter(|&c| armed[c] && margins[c] <= 0.0)

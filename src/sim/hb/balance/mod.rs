@@ -740,6 +740,8 @@ impl Balance {
         let lt = self.aft.synthesise(&lambda);
         let v = self.aft.velocity(u, omega);
         let eps = self.epsilon;
+        // A slip force that does not change with the speed has no slope to sample.
+        let sloped = self.friction.rise_s_m() != 0.0;
         let mut gs = vec![0.0; ns];
         let mut stuck = vec![0.0; ns];
         let mut slope = vec![0.0; ns];
@@ -752,7 +754,9 @@ impl Balance {
             } else {
                 let sg = w.signum();
                 gs[j] = sg * limit;
-                slope[j] = g.ft * self.friction.ds_dv(v[j]) * v[j].signum() * sg;
+                if sloped {
+                    slope[j] = g.ft * self.friction.ds_dv(v[j]) * v[j].signum() * sg;
+                }
             }
         }
         for j in 0..hs {
@@ -764,7 +768,11 @@ impl Balance {
         // dG by Λ: the stuck samples pass λ through.
         let (cm, sm) = self.aft.indicator_spectrum(&stuck);
         // dG by U̇: ε where stuck, the slip force's slope where slipping.
-        let (cs_, ss_) = self.aft.spectrum(&slope);
+        let (cs_, ss_) = if sloped {
+            self.aft.spectrum(&slope)
+        } else {
+            (vec![0.0; cm.len()], vec![0.0; sm.len()])
+        };
         let cw: Vec<f64> = cm.iter().zip(&cs_).map(|(a, b)| eps * a + b).collect();
         let sw: Vec<f64> = sm.iter().zip(&ss_).map(|(a, b)| eps * a + b).collect();
         let dgu = self.velocity_derivative(&cw, &sw, omega);
