@@ -527,7 +527,7 @@ pub fn peaks_table_md(fig: &FigureResult) -> String {
                 names[k],
                 peak_md(a),
                 peak_md(b),
-                if a.a_m > 0.0 && b.a_m > 0.0 {
+                if moved(a) && moved(b) {
                     format!("{:+.1} %", pct(a.a_m, b.a_m))
                 } else {
                     "–".into()
@@ -548,13 +548,27 @@ pub fn peaks_table_md(fig: &FigureResult) -> String {
     s
 }
 
-/// A peak as the peak table writes it, "a at f" [mm, Hz]; "no peak" for a response that
-/// never moved (a contact that stays stuck).
+/// Below this a response never moved [m]: a picometre, far under any motion here (the blades'
+/// are millimetres) and far over the solvers' rounding (a stuck contact's HB relative
+/// displacement comes out at 1e-18 m).
+const STILL_M: f64 = 1e-12;
+
+/// Whether the response of peak `p` moved at all.
+fn moved(p: Peak) -> bool {
+    p.a_m > STILL_M
+}
+
+/// A peak as the peak table writes it, "a at f" [mm, Hz], a below 0.01 mm in three
+/// significant digits (a contact that barely slips: 4.27e-6, not 0.0000); "no peak" for a
+/// response that never moved (a contact that stays stuck).
 fn peak_md(p: Peak) -> String {
-    if p.a_m > 0.0 {
-        format!("{:.4} at {:.3}", p.a_m * 1e3, p.f_hz)
-    } else {
+    let mm = p.a_m * 1e3;
+    if !moved(p) {
         "no peak".into()
+    } else if mm >= 0.01 {
+        format!("{mm:.4} at {:.3}", p.f_hz)
+    } else {
+        format!("{mm:.2e} at {:.3}", p.f_hz)
     }
 }
 
@@ -632,6 +646,16 @@ mod tests {
             a_m: 1.23456e-3,
         };
         assert_eq!(peak_md(p), "1.2346 at 112.540");
+        let tiny = Peak {
+            f_hz: 111.75,
+            a_m: 4.2731e-9,
+        };
+        assert_eq!(peak_md(tiny), "4.27e-6 at 111.750", "not 0.0000");
+        let noise = Peak {
+            f_hz: 112.441,
+            a_m: 1.77e-18,
+        };
+        assert_eq!(peak_md(noise), "no peak", "a stuck contact's rounding");
     }
 
     #[test]

@@ -177,7 +177,7 @@ pub static KEY_TABLE: &[KeyBinding] = &[
     kb(&[K::ch('c')], "c", Action::KeepCurve, "keep current curve", Some("keep")),
     kb(&[K::ch('x')], "x", Action::ClearKept, "clear kept curves", None),
     kb(&[K::ch('p')], "p", Action::OpenPresets, "presets (paper figures)", Some("presets")),
-    kb(&[K::ch('e')], "e", Action::ExportCsv, "export curves to CSV", Some("export")),
+    kb(&[K::ch('e')], "e", Action::ExportCsv, "export what is shown (CSV)", Some("export")),
     kb(&[K::ch('s')], "s", Action::ToggleSteady, "steady (HB) curve on / off", Some("steady")),
     kb(&[K::ch('t')], "t", Action::CycleSignals, "time history: y, v, g", Some("signals")),
     kb(&[K::ch('M')], "M", Action::ToggleMistuning, "ring: mistuning view on/off", Some("mistuning")),
