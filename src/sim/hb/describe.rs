@@ -74,25 +74,18 @@ impl Balance {
     ) -> Option<f64> {
         let system = self.system();
         if system.dof() <= HILL_MAX_BODIES {
+            let (aft, coefficients) = (self.aft(), self.expand(x));
             if self.is_jenkins() {
-                return switching::largest_multiplier(system, self.aft(), &self.expand(x), omega);
-            }
-            let exact = self.has_stick().then(|| {
-                let forces = self.contact_force_samples(force_n)?;
-                rigid::largest_multiplier(system, self.aft(), &self.expand(x), &forces, omega)
-            });
-            if let Some(Some(mu)) = exact {
-                return Some(mu);
+                return switching::largest_multiplier(system, aft, &coefficients, omega);
             }
             if !self.has_stick() {
-                let coefficients = self.expand(x);
-                return hill::largest_multiplier(
-                    system,
-                    self.aft(),
-                    &coefficients,
-                    omega,
-                    harmonics,
-                );
+                return hill::largest_multiplier(system, aft, &coefficients, omega, harmonics);
+            }
+            let exact = self.contact_force_samples(force_n).and_then(|forces| {
+                rigid::largest_multiplier(system, aft, &coefficients, &forces, omega)
+            });
+            if exact.is_some() {
+                return exact;
             }
         }
         let (y0, v0, g0) = self.state_at_zero(x, omega);

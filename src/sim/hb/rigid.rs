@@ -73,6 +73,53 @@ struct Constraint {
     slip: DVector<f64>,
 }
 
+impl<'a> March<'a> {
+    /// The march along the solution of odd-harmonic body `coefficients` at Ω: the system's
+    /// matrices, and the solution's velocities and linear forces on every sample from the
+    /// sample tables; `None` for a singular mass.
+    fn new(
+        system: &'a System,
+        aft: &'a Aft,
+        coefficients: &'a [Vec<f64>],
+        omega: f64,
+    ) -> Option<Self> {
+        let (mass, damping, stiffness) = system.linear_matrices();
+        let delays: Vec<(f64, f64)> = system.forcing.iter().map(|f| f.cos_sin_delay()).collect();
+        let (n, ns) = (system.dof(), aft.samples());
+        let y: Vec<Vec<f64>> = coefficients.iter().map(|c| aft.synthesise(c)).collect();
+        let v: Vec<Vec<f64>> = coefficients
+            .iter()
+            .map(|c| aft.velocity(c, omega))
+            .collect();
+        // The forcing at h = 1: cos(τ − φ) = cos τ·cos φ + sin τ·sin φ.
+        let (cos1, sin1) = (aft.cos(0), aft.sin(0));
+        let (mut velocity, mut linear) = (vec![0.0; n * ns], vec![0.0; n * ns]);
+        for j in 0..ns {
+            for i in 0..n {
+                velocity[j * n + i] = v[i][j];
+                linear[j * n + i] = -(0..n)
+                    .map(|l| stiffness[(i, l)] * y[l][j] + damping[(i, l)] * v[l][j])
+                    .sum::<f64>();
+            }
+            for (fo, &(c, s)) in system.forcing.iter().zip(&delays) {
+                linear[j * n + fo.body] += fo.amplitude_n * (cos1[j] * c + sin1[j] * s);
+            }
+        }
+        Some(March {
+            system,
+            harmonics: aft.harmonics(),
+            coefficients,
+            omega,
+            inv_mass: mass.try_inverse()?,
+            damping,
+            stiffness,
+            velocity,
+            linear,
+            delays,
+        })
+    }
+}
+
 impl March<'_> {
     fn n(&self) -> usize {
         self.system.dof()
@@ -183,10 +230,9 @@ impl March<'_> {
         self.margin(c, modes, k, v.as_slice(), f.as_slice())
     }
 
-    /// Accelerations at τ under `k`.
-    fn acceleration(&self, tau: f64, k: &Constraint) -> DVector<f64> {
-        let (_, f) = self.at(tau);
-        &k.projection * (&self.inv_mass * (f + &k.slip))
+    /// Accelerations under `k`, from the linear forces `linear` [N] of one instant.
+    fn acceleration(&self, k: &Constraint, linear: &DVector<f64>) -> DVector<f64> {
+        &k.projection * (&self.inv_mass * (linear + &k.slip))
     }
 
     /// The generator A of the linearised motion under the stuck set of `k`.
@@ -201,40 +247,6 @@ impl March<'_> {
             .copy_from(&(-(&pm * &self.damping)));
         a
     }
-}
-
-/// The solution's velocities and linear forces on every sample (j·n + i), from the sample
-/// tables.
-fn on_samples(
-    system: &System,
-    delays: &[(f64, f64)],
-    aft: &Aft,
-    coefficients: &[Vec<f64>],
-    omega: f64,
-    damping: &DMatrix<f64>,
-    stiffness: &DMatrix<f64>,
-) -> (Vec<f64>, Vec<f64>) {
-    let (n, ns) = (system.dof(), aft.samples());
-    let y: Vec<Vec<f64>> = coefficients.iter().map(|c| aft.synthesise(c)).collect();
-    let v: Vec<Vec<f64>> = coefficients
-        .iter()
-        .map(|c| aft.velocity(c, omega))
-        .collect();
-    // The forcing at h = 1: cos(τ − φ) = cos τ·cos φ + sin τ·sin φ.
-    let (cos1, sin1) = (aft.cos(0), aft.sin(0));
-    let (mut velocity, mut linear) = (vec![0.0; n * ns], vec![0.0; n * ns]);
-    for j in 0..ns {
-        for i in 0..n {
-            velocity[j * n + i] = v[i][j];
-            linear[j * n + i] = -(0..n)
-                .map(|l| stiffness[(i, l)] * y[l][j] + damping[(i, l)] * v[l][j])
-                .sum::<f64>();
-        }
-        for (fo, &(c, s)) in system.forcing.iter().zip(delays) {
-            linear[j * n + fo.body] += fo.amplitude_n * (cos1[j] * c + sin1[j] * s);
-        }
-    }
-    (velocity, linear)
 }
 
 /// The largest Floquet multiplier modulus of the periodic solution with the odd-harmonic body
@@ -258,29 +270,7 @@ pub fn largest_multiplier(
     if (0..aft.count()).any(|k| aft.harmonics()[k] != (2 * k + 1) as f64) {
         return None;
     }
-    let (mass, damping, stiffness) = system.linear_matrices();
-    let delays: Vec<(f64, f64)> = system.forcing.iter().map(|f| f.cos_sin_delay()).collect();
-    let (velocity, linear) = on_samples(
-        system,
-        &delays,
-        aft,
-        coefficients,
-        omega,
-        &damping,
-        &stiffness,
-    );
-    let march = March {
-        system,
-        harmonics: aft.harmonics(),
-        coefficients,
-        omega,
-        inv_mass: mass.try_inverse()?,
-        damping,
-        stiffness,
-        velocity,
-        linear,
-        delays,
-    };
+    let march = March::new(system, aft, coefficients, omega)?;
     let n = system.dof();
     // The modes at τ = 0 as the balance solved them.
     let mut modes: Vec<Mode> = system
@@ -341,16 +331,15 @@ pub fn largest_multiplier(
         phi = (march.generator(&k) * ((at - since) / omega)).exp() * phi;
         (tau, since) = (at, at);
         let before = modes[c];
-        let after_mode = match modes[c] {
-            Mode::Stuck => {
-                Mode::Slipping(march.stuck_force(c, &k, march.at(at).1.as_slice()).signum())
-            }
+        let (_, linear) = march.at(at);
+        let after_mode = match before {
+            Mode::Stuck => Mode::Slipping(march.stuck_force(c, &k, linear.as_slice()).signum()),
             Mode::Slipping(sign) => {
                 // Stuck, if the force that keeps it stuck is within Ft; else it reverses.
                 let mut trial = modes.clone();
                 trial[c] = Mode::Stuck;
                 let k_trial = march.constraint(&trial)?;
-                let g = march.stuck_force(c, &k_trial, march.at(at).1.as_slice());
+                let g = march.stuck_force(c, &k_trial, linear.as_slice());
                 if g.abs() <= system.contacts[c].ft_n {
                     Mode::Stuck
                 } else {
@@ -366,8 +355,8 @@ pub fn largest_multiplier(
             // Into stick or a reversal: the acceleration jumps, S = I + (a⁺ − a⁻)·w_cᵀ/(w_c·a⁻)
             // on the velocities.
             let w = march.w(c);
-            let a_before = march.acceleration(at, &k);
-            let a_after = march.acceleration(at, &k_after);
+            let a_before = march.acceleration(&k, &linear);
+            let a_after = march.acceleration(&k_after, &linear);
             let normal = w.dot(&a_before);
             if normal.abs() <= 1e-9 * a_before.amax().max(a_after.amax()) {
                 return None;
