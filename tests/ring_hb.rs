@@ -481,11 +481,16 @@ fn ring_points_called_unstable_grow_away_under_time_integration() {
             .unwrap();
         let periods = 600;
         let (grow, spread) = integrate_from(&p, &rb, worst, periods);
-        let predicted = worst.multiplier.powi(periods as i32 - 1);
-        let growth = grow[periods - 1] / grow[0];
+        // The growth of the increments' envelope (their largest in a window of 100 periods)
+        // from periods 100–200 to the last 100: past the start, where the balance's own
+        // error in the decaying modes still dominates, and over the beats of a complex pair.
+        let envelope = |w: &[f64]| w.iter().cloned().fold(0.0, f64::max);
+        let span = periods - 200;
+        let predicted = worst.multiplier.powi(span as i32);
+        let growth = envelope(&grow[periods - 100..]) / envelope(&grow[100..200]);
         eprintln!(
-            "{law:?}: worst {:.3} Hz mu {:.5}: increments x{growth:.1} over {periods} periods \
-             (|mu|^n {predicted:.1}), blade spread {spread:.2e}",
+            "{law:?}: worst {:.3} Hz mu {:.5}: increments' envelope x{growth:.1} over {span} \
+             periods (|mu|^n {predicted:.1}), blade spread {spread:.2e}",
             worst.point.f_hz, worst.multiplier
         );
         assert!(

@@ -106,57 +106,102 @@ impl Aft {
 
     /// The signal Σ_k c[2k] cos h_k τ + c[2k+1] sin h_k τ on every sample.
     pub fn synthesise(&self, c: &[f64]) -> Vec<f64> {
-        let hs = self.samples / 2;
-        let mut y = vec![0.0; self.samples];
-        for k in 0..self.count() {
-            let (a, b) = (c[2 * k], c[2 * k + 1]);
-            for ((yj, co), si) in y[..hs].iter_mut().zip(self.cos(k)).zip(self.sin(k)) {
-                *yj += a * co + b * si;
-            }
-        }
-        // Odd harmonics change sign over half a period.
-        for j in 0..hs {
-            y[hs + j] = -y[j];
-        }
-        y
+        self.odd_signal(|k| [c[2 * k], c[2 * k + 1]])
     }
 
     /// The time derivative dy/dt at Ω of the signal of coefficients `c` (layout of
     /// [`Aft::synthesise`]) on every sample, computed on the first half period and mirrored.
     pub fn velocity(&self, c: &[f64], omega: f64) -> Vec<f64> {
-        let ns = self.samples;
-        let hs = ns / 2;
-        let mut v = vec![0.0; ns];
-        for (k, &h) in self.harmonics.iter().enumerate() {
-            let (wa, wb) = (-omega * h * c[2 * k], omega * h * c[2 * k + 1]);
-            let (co, si) = (self.cos(k), self.sin(k));
-            for j in 0..hs {
-                v[j] += wa * si[j] + wb * co[j];
-            }
-        }
-        for j in 0..hs {
-            v[hs + j] = -v[j];
-        }
-        v
+        self.odd_signal(|k| {
+            let h = self.harmonics[k];
+            [omega * h * c[2 * k + 1], -omega * h * c[2 * k]]
+        })
     }
 
-    /// The harmonics (cos, sin per harmonic, as 2k + cs) of an odd signal on the samples.
-    pub fn harmonics_of(&self, g: &[f64]) -> Vec<f64> {
+    /// Σ_k a_k cos h_k τ + b_k sin h_k τ with (a_k, b_k) = `ab(k)`, on the first half period
+    /// (four harmonics per pass, each sample's terms added in harmonic order) and mirrored:
+    /// odd harmonics change sign over half a period.
+    fn odd_signal(&self, ab: impl Fn(usize) -> [f64; 2]) -> Vec<f64> {
         let hs = self.samples / 2;
+        let mut y = vec![0.0; self.samples];
+        let mut k = 0;
+        while k < self.count() {
+            k += match self.count() - k {
+                1 => self.add_terms::<1>(k, &ab, &mut y[..hs]),
+                2 => self.add_terms::<2>(k, &ab, &mut y[..hs]),
+                3 => self.add_terms::<3>(k, &ab, &mut y[..hs]),
+                _ => self.add_terms::<4>(k, &ab, &mut y[..hs]),
+            };
+        }
+        let (first, second) = y.split_at_mut(hs);
+        for (b, a) in second.iter_mut().zip(first.iter()) {
+            *b = -*a;
+        }
+        y
+    }
+
+    /// Adds the terms of the `K` harmonics from index `k0` to the half-period signal `y`;
+    /// returns `K`.
+    fn add_terms<const K: usize>(
+        &self,
+        k0: usize,
+        ab: &impl Fn(usize) -> [f64; 2],
+        y: &mut [f64],
+    ) -> usize {
+        let hs = y.len();
+        let coefficients: [[f64; 2]; K] = std::array::from_fn(|q| ab(k0 + q));
+        let co: [&[f64]; K] = std::array::from_fn(|q| &self.cos(k0 + q)[..hs]);
+        let si: [&[f64]; K] = std::array::from_fn(|q| &self.sin(k0 + q)[..hs]);
+        for (j, yj) in y.iter_mut().enumerate() {
+            let mut acc = *yj;
+            for q in 0..K {
+                acc += coefficients[q][0] * co[q][j] + coefficients[q][1] * si[q][j];
+            }
+            *yj = acc;
+        }
+        K
+    }
+
+    /// The harmonics (cos, sin per harmonic, as 2k + cs) of an odd signal on the samples
+    /// (only its first half period is read).
+    pub fn harmonics_of(&self, g: &[f64]) -> Vec<f64> {
         // Both halves of the period contribute alike.
         let scale = 4.0 / self.samples as f64;
         let mut out = vec![0.0; 2 * self.count()];
-        for k in 0..self.count() {
-            let (co, si) = (self.cos(k), self.sin(k));
-            let (mut a, mut b) = (0.0, 0.0);
-            for j in 0..hs {
-                a += co[j] * g[j];
-                b += si[j] * g[j];
+        // Four harmonics per pass over the samples: eight independent sums side by side, each
+        // still added in sample order.
+        let mut k = 0;
+        while k < self.count() {
+            let sums = match self.count() - k {
+                1 => self.half_sums::<1>(k, g).to_vec(),
+                2 => self.half_sums::<2>(k, g).to_vec(),
+                3 => self.half_sums::<3>(k, g).to_vec(),
+                _ => self.half_sums::<4>(k, g).to_vec(),
+            };
+            for (q, [a, b]) in sums.iter().enumerate() {
+                out[2 * (k + q)] = scale * a;
+                out[2 * (k + q) + 1] = scale * b;
             }
-            out[2 * k] = scale * a;
-            out[2 * k + 1] = scale * b;
+            k += sums.len();
         }
         out
+    }
+
+    /// Σ_j g_j cos(h τ_j) and Σ_j g_j sin(h τ_j) over the first half period, for the `K`
+    /// harmonics from index `k0`.
+    fn half_sums<const K: usize>(&self, k0: usize, g: &[f64]) -> [[f64; 2]; K] {
+        let hs = self.samples / 2;
+        let g = &g[..hs];
+        let co: [&[f64]; K] = std::array::from_fn(|q| &self.cos(k0 + q)[..hs]);
+        let si: [&[f64]; K] = std::array::from_fn(|q| &self.sin(k0 + q)[..hs]);
+        let mut sums = [[0.0; 2]; K];
+        for (j, gj) in g.iter().enumerate() {
+            for q in 0..K {
+                sums[q][0] += co[q][j] * gj;
+                sums[q][1] += si[q][j] * gj;
+            }
+        }
+        sums
     }
 
     /// A spectrum of zeros (a weight that vanishes everywhere).
@@ -166,8 +211,8 @@ impl Aft {
     }
 
     /// Σ_j w_j cos(q τ_j) and Σ_j w_j sin(q τ_j) for q = 0 … 2H of a weight even over half a
-    /// period. Only even q enter the products of two odd harmonics (their sums and differences
-    /// are even), so the odd ones are left at zero.
+    /// period (only its first half is read). Only even q enter the products of two odd
+    /// harmonics (their sums and differences are even), so the odd ones are left at zero.
     pub fn spectrum(&self, w: &[f64]) -> (Vec<f64>, Vec<f64>) {
         let ns = self.samples;
         let nq = self.cos_q.len() / ns;
@@ -192,8 +237,8 @@ impl Aft {
 
     /// [`Aft::spectrum`] of 0/1 weights (the stuck samples), run by run: over a run of
     /// consecutive samples j0 … j0 + L − 1 the sum of e^{iqτ_j} is the geometric series
-    /// e^{iqτ_j0}·(1 − e^{iqθL})/(1 − e^{iqθ}), θ = 2π/N, so the cost goes with the number of
-    /// stick–slip switches instead of the samples.
+    /// e^{iqτ_j0}·(1 − e^{iqθL})/(1 − e^{iqθ}), θ = 2π/N, so the cost goes with the number
+    /// of stick–slip switches instead of the samples (only the first half period is read).
     pub fn indicator_spectrum(&self, w: &[f64]) -> (Vec<f64>, Vec<f64>) {
         let ns = self.samples;
         let hs = ns / 2;

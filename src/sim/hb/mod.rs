@@ -164,6 +164,10 @@ pub struct Hb {
     secant: DVector<f64>,
     /// Scale of each unknown (displacements, then Ω).
     scale: DVector<f64>,
+    /// 1 on the unknowns that measure the curve (displacements and Ω), 0 on the contact
+    /// forces (Λ): steps, turns and the corrector's plane are measured on the motion, so a
+    /// stick law's force unknowns, which follow the motion, do not change where points fall.
+    metric: DVector<f64>,
     step: f64,
     limits: StepLimits,
     omega_start: f64,
@@ -231,9 +235,11 @@ impl Hb {
             .max(system.max_ft_n())
             .max(1e-12);
         let mut scale = DVector::from_element(m + 1, x_ref);
+        let mut metric = DVector::from_element(m + 1, 1.0);
         for i in 0..m {
             if balance.is_force(i) {
                 scale[i] = f_ref;
+                metric[i] = 0.0;
             }
         }
         scale[m] = omega_scale;
@@ -245,6 +251,7 @@ impl Hb {
             tangent: DVector::zeros(m + 1),
             secant: DVector::zeros(m + 1),
             scale,
+            metric,
             step: 0.5,
             limits: FINE,
             omega_start,
@@ -351,8 +358,9 @@ impl Hb {
     /// Unit tangent of the curve at `y` in scaled unknowns, oriented like `previous`.
     fn tangent_at(&self, jacobian: &Jacobian, previous: &DVector<f64>) -> Option<DVector<f64>> {
         let m = self.balance.unknowns();
-        let t = jacobian.solve_bordered(&self.scale, previous, &DVector::zeros(m), 1.0)?;
-        let norm = t.norm();
+        let border = previous.component_mul(&self.metric);
+        let t = jacobian.solve_bordered(&self.scale, &border, &DVector::zeros(m), 1.0)?;
+        let norm = t.component_mul(&self.metric).norm();
         (norm > 0.0 && norm.is_finite()).then(|| t / norm)
     }
 
@@ -362,13 +370,14 @@ impl Hb {
         let m = self.balance.unknowns();
         let plane_of = |y: &DVector<f64>| -> f64 {
             (0..=m)
-                .map(|c| self.tangent[c] * (y[c] - predicted[c]) / self.scale[c])
+                .map(|c| self.metric[c] * self.tangent[c] * (y[c] - predicted[c]) / self.scale[c])
                 .sum()
         };
         let merit = |r: &DVector<f64>, plane: f64| -> f64 {
             (r.norm_squared() / (self.residual_tol * self.residual_tol) + plane * plane / 1e-24)
                 .sqrt()
         };
+        let border = self.tangent.component_mul(&self.metric);
         let mut y = predicted.clone();
         let mut ev = self.balance.evaluate(&y.as_slice()[..m], y[m]);
         let mut plane = plane_of(&y);
@@ -381,9 +390,9 @@ impl Hb {
                     jacobian: ev.jacobian,
                 });
             }
-            let dz =
-                ev.jacobian
-                    .solve_bordered(&self.scale, &self.tangent, &(-&ev.residual), -plane)?;
+            let dz = ev
+                .jacobian
+                .solve_bordered(&self.scale, &border, &(-&ev.residual), -plane)?;
             let before = merit(&ev.residual, plane);
             let mut lambda = 1.0;
             loop {
@@ -493,7 +502,7 @@ impl Hb {
             // secants do not.
             let mut secant = DVector::zeros(m + 1);
             for c in 0..=m {
-                secant[c] = (s.y[c] - self.y[c]) / self.scale[c];
+                secant[c] = self.metric[c] * (s.y[c] - self.y[c]) / self.scale[c];
             }
             let secant = &secant / secant.norm().max(1e-300);
             let reference = if self.secant.norm() > 0.0 {

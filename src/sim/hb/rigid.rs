@@ -12,7 +12,7 @@
 //! - a slipping contact's force stays ±Ft, so it adds nothing.
 //!
 //! The switches are found by marching the solution's own motion (its harmonics, between the
-//! samples, by bisection): a slipping contact's u̇ reaching 0, where it sticks if the force
+//! samples, by false position): a slipping contact's u̇ reaching 0, where it sticks if the force
 //! that keeps it stuck is within Ft and else reverses; a stuck contact's force reaching Ft,
 //! where it slips. At a switch the perturbed motion switches a little earlier or later; the
 //! saltation S = I + (f⁺ − f⁻)·nᵀ/(nᵀf⁻), n = (0, w_c) the switch's normal, takes that into
@@ -28,7 +28,7 @@ use nalgebra::{DMatrix, DVector};
 
 use super::aft::Aft;
 use super::stability::spectral_radius;
-use super::switching::bisect;
+use super::switching::locate_root;
 use crate::model::system::System;
 
 /// More switches than this per contact and period: not a motion this method follows (the
@@ -55,12 +55,13 @@ struct March<'a> {
     inv_mass: DMatrix<f64>,
     damping: DMatrix<f64>,
     stiffness: DMatrix<f64>,
+    /// Per body, the harmonics of the linear forces F − K·y − D·ẏ [N] (the layout of the
+    /// coefficients).
+    linear_h: Vec<Vec<f64>>,
     /// On every sample j, body by body (j·n + i): the velocities [m/s] and the linear forces
     /// F − K·y − D·ẏ [N] (the forcing, restoring and damping forces).
     velocity: Vec<f64>,
     linear: Vec<f64>,
-    /// Each forcing's (cos φ, sin φ) of its delay φ.
-    delays: Vec<(f64, f64)>,
 }
 
 /// The motion under one set of contact modes: the stuck contacts, the projection P of the
@@ -85,24 +86,33 @@ impl<'a> March<'a> {
     ) -> Option<Self> {
         let (mass, damping, stiffness) = system.linear_matrices();
         let delays: Vec<(f64, f64)> = system.forcing.iter().map(|f| f.cos_sin_delay()).collect();
-        let (n, ns) = (system.dof(), aft.samples());
-        let y: Vec<Vec<f64>> = coefficients.iter().map(|c| aft.synthesise(c)).collect();
-        let v: Vec<Vec<f64>> = coefficients
-            .iter()
-            .map(|c| aft.velocity(c, omega))
-            .collect();
-        // The forcing at h = 1: cos(τ − φ) = cos τ·cos φ + sin τ·sin φ.
-        let (cos1, sin1) = (aft.cos(0), aft.sin(0));
-        let (mut velocity, mut linear) = (vec![0.0; n * ns], vec![0.0; n * ns]);
-        for j in 0..ns {
-            for i in 0..n {
-                velocity[j * n + i] = v[i][j];
-                linear[j * n + i] = -(0..n)
-                    .map(|l| stiffness[(i, l)] * y[l][j] + damping[(i, l)] * v[l][j])
-                    .sum::<f64>();
+        let (n, ns, nk) = (system.dof(), aft.samples(), aft.count());
+        // The linear forces' harmonics: −K·Y − D·Ẏ, Ẏ at h having (hΩ·b, −hΩ·a), and the
+        // forcing at h = 1: cos(τ − φ) = cos τ·cos φ + sin τ·sin φ.
+        let mut linear_h = vec![vec![0.0; 2 * nk]; n];
+        for (i, fi) in linear_h.iter_mut().enumerate() {
+            for (k, &h) in aft.harmonics().iter().enumerate() {
+                for (l, cl) in coefficients.iter().enumerate() {
+                    let (a, b) = (cl[2 * k], cl[2 * k + 1]);
+                    let (kil, dil) = (stiffness[(i, l)], damping[(i, l)] * h * omega);
+                    fi[2 * k] -= kil * a + dil * b;
+                    fi[2 * k + 1] -= kil * b - dil * a;
+                }
             }
-            for (fo, &(c, s)) in system.forcing.iter().zip(&delays) {
-                linear[j * n + fo.body] += fo.amplitude_n * (cos1[j] * c + sin1[j] * s);
+        }
+        for (fo, &(c, s)) in system.forcing.iter().zip(&delays) {
+            linear_h[fo.body][0] += fo.amplitude_n * c;
+            linear_h[fo.body][1] += fo.amplitude_n * s;
+        }
+        let (mut velocity, mut linear) = (vec![0.0; n * ns], vec![0.0; n * ns]);
+        for i in 0..n {
+            let (v, f) = (
+                aft.velocity(&coefficients[i], omega),
+                aft.synthesise(&linear_h[i]),
+            );
+            for j in 0..ns {
+                velocity[j * n + i] = v[j];
+                linear[j * n + i] = f[j];
             }
         }
         Some(March {
@@ -113,9 +123,9 @@ impl<'a> March<'a> {
             inv_mass: mass.try_inverse()?,
             damping,
             stiffness,
+            linear_h,
             velocity,
             linear,
-            delays,
         })
     }
 }
@@ -137,7 +147,7 @@ impl March<'_> {
     /// The velocities [m/s] and the linear forces [N] at phase τ (between the samples).
     fn at(&self, tau: f64) -> (DVector<f64>, DVector<f64>) {
         let n = self.n();
-        let (mut y, mut v) = (DVector::zeros(n), DVector::zeros(n));
+        let (mut v, mut f) = (DVector::zeros(n), DVector::zeros(n));
         // e^{ihτ} for h = 1, 3, 5, …, each from the one before times e^{2iτ}.
         let (s1, c1) = tau.sin_cos();
         let (s2, c2) = (2.0 * s1 * c1, c1 * c1 - s1 * s1);
@@ -148,14 +158,10 @@ impl March<'_> {
             }
             for i in 0..n {
                 let (a, b) = (self.coefficients[i][2 * k], self.coefficients[i][2 * k + 1]);
-                y[i] += a * c + b * s;
                 v[i] += self.omega * h * (b * c - a * s);
+                let (fa, fb) = (self.linear_h[i][2 * k], self.linear_h[i][2 * k + 1]);
+                f[i] += fa * c + fb * s;
             }
-        }
-        let mut f = -(&self.stiffness * y) - &self.damping * &v;
-        // The forcing at h = 1: cos(τ − φ) = cos τ·cos φ + sin τ·sin φ.
-        for (fo, &(cd, sd)) in self.system.forcing.iter().zip(&self.delays) {
-            f[fo.body] += fo.amplitude_n * (c1 * cd + s1 * sd);
         }
         (v, f)
     }
@@ -311,7 +317,7 @@ pub fn largest_multiplier(
         let first = (0..modes.len())
             .filter(|&c| armed[c] && margins[c] <= 0.0)
             .map(|c| {
-                let at = bisect(tau, end, |t| march.margin_at(t, c, &modes, &k));
+                let at = locate_root(tau, end, |t| march.margin_at(t, c, &modes, &k));
                 (at, c)
             })
             .min_by(|a, b| a.0.total_cmp(&b.0));

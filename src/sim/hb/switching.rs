@@ -11,7 +11,7 @@
 //! shift of the instant moves w only at second order: z is continuous), stick → slip where
 //! |g| reaches Ft (the force stays continuous and the shift of the instant resets the slider,
 //! δw := δu, the saltation of this switch). Each switch instant is located between the samples
-//! of the period on the solution's harmonics, by bisection. The monodromy is the product of
+//! of the period on the solution's harmonics ([`locate_root`]). The monodromy is the product of
 //! the intervals' matrix exponentials and the resets, Φ = Π R_i·exp(A_i·Δt_i), and its
 //! spectral radius the largest Floquet multiplier. A contact that never slips keeps its
 //! slider anywhere (a neutral direction, multiplier 1), as the full dynamics does.
@@ -25,8 +25,11 @@ use super::jenkins;
 use super::stability::spectral_radius;
 use crate::model::system::System;
 
-/// Bisection steps that locate a switch between two samples (2⁻⁴⁰ of a sample interval).
-const BISECTIONS: usize = 40;
+/// How closely a switch between two samples is located (a fraction of their interval).
+const ROOT_TOLERANCE: f64 = 1.0 / (1u64 << 40) as f64;
+
+/// At most this many evaluations locate one switch (the Illinois rule needs about a dozen).
+const MAX_ROOT_STEPS: usize = 100;
 
 /// One contact's switch: its instant in the period τ ∈ [0, 2π), the contact, and whether the
 /// contact starts to slip (else it sticks).
@@ -95,7 +98,7 @@ pub fn largest_multiplier(
                 let g_j = march.g[j];
                 let u_j = u[j];
                 let sign = march.g[next].signum();
-                bisect(lo, hi, |t| {
+                locate_root(lo, hi, |t| {
                     sign * (g_j + kt * (relative(c, t).0 - u_j)) - ft
                 })
             } else {
@@ -106,7 +109,7 @@ pub fn largest_multiplier(
                 } else {
                     (lo - step, lo)
                 };
-                bisect(a, b, speed)
+                locate_root(a, b, speed)
             };
             switches.push(Switch {
                 tau,
@@ -181,22 +184,47 @@ pub fn largest_multiplier(
     spectral_radius(phi)
 }
 
-/// The root of `f` in [lo, hi] where f changes sign (or the end nearer to it).
-pub(super) fn bisect(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
-    let f_lo = f(lo);
-    if f_lo == 0.0 {
-        return lo;
+/// The root of `f` in [lo, hi] where f changes sign (or the end nearer to it), to 2⁻⁴⁰ of
+/// the interval: false position with the Illinois rule (the end kept twice in a row has its
+/// value halved, so both ends close in), a dozen evaluations for a smooth f where bisection
+/// takes forty.
+pub(super) fn locate_root(lo: f64, hi: f64, f: impl Fn(f64) -> f64) -> f64 {
+    let (mut a, mut b) = (lo, hi);
+    let (mut fa, mut fb) = (f(a), f(b));
+    if fa == 0.0 {
+        return a;
     }
-    if f_lo.signum() == f(hi).signum() {
-        return if f_lo.abs() < f(hi).abs() { lo } else { hi };
+    if fa.signum() == fb.signum() {
+        return if fa.abs() < fb.abs() { a } else { b };
     }
-    for _ in 0..BISECTIONS {
-        let mid = 0.5 * (lo + hi);
-        if f(mid).signum() == f_lo.signum() {
-            lo = mid;
+    let tolerance = (hi - lo).abs() * ROOT_TOLERANCE;
+    // Which end the last step moved: −1 the low, +1 the high.
+    let mut moved = 0;
+    for _ in 0..MAX_ROOT_STEPS {
+        if (b - a).abs() <= tolerance {
+            break;
+        }
+        let mut x = (a * fb - b * fa) / (fb - fa);
+        if !(x > a.min(b) && x < a.max(b)) {
+            x = 0.5 * (a + b);
+        }
+        let fx = f(x);
+        if fx == 0.0 {
+            return x;
+        }
+        if fx.signum() == fa.signum() {
+            (a, fa) = (x, fx);
+            if moved == -1 {
+                fb *= 0.5;
+            }
+            moved = -1;
         } else {
-            hi = mid;
+            (b, fb) = (x, fx);
+            if moved == 1 {
+                fa *= 0.5;
+            }
+            moved = 1;
         }
     }
-    0.5 * (lo + hi)
+    0.5 * (a + b)
 }

@@ -742,12 +742,14 @@ impl Balance {
         let eps = self.epsilon;
         // A slip force that does not change with the speed has no slope to sample.
         let sloped = self.friction.rise_s_m() != 0.0;
+        // The force on every sample; whether stuck and the slip force's slope on the first
+        // half period (the weights repeat over the second).
         let mut gs = vec![0.0; ns];
-        let mut stuck = vec![0.0; ns];
-        let mut slope = vec![0.0; ns];
-        for j in 0..hs {
-            let w = lt[j] + eps * v[j];
-            let limit = g.ft * self.friction.coulomb_slip(v[j].abs());
+        let mut stuck = vec![0.0; hs];
+        let mut slope = vec![0.0; hs];
+        for (j, (&lj, &vj)) in lt[..hs].iter().zip(&v[..hs]).enumerate() {
+            let w = lj + eps * vj;
+            let limit = g.ft * self.friction.coulomb_slip(vj.abs());
             if w.abs() <= limit {
                 gs[j] = w;
                 stuck[j] = 1.0;
@@ -755,29 +757,37 @@ impl Balance {
                 let sg = w.signum();
                 gs[j] = sg * limit;
                 if sloped {
-                    slope[j] = g.ft * self.friction.ds_dv(v[j]) * v[j].signum() * sg;
+                    slope[j] = g.ft * self.friction.ds_dv(vj) * vj.signum() * sg;
                 }
             }
         }
-        for j in 0..hs {
-            gs[hs + j] = -gs[j];
-            stuck[hs + j] = stuck[j];
-            slope[hs + j] = slope[j];
+        let (first, second) = gs.split_at_mut(hs);
+        for (b, a) in second.iter_mut().zip(first.iter()) {
+            *b = -*a;
         }
         let gh = self.aft.harmonics_of(&gs);
         // dG by Λ: the stuck samples pass λ through.
         let (cm, sm) = self.aft.indicator_spectrum(&stuck);
         // dG by U̇: ε where stuck, the slip force's slope where slipping.
-        let (cs_, ss_) = if sloped {
-            self.aft.spectrum(&slope)
-        } else {
-            (vec![0.0; cm.len()], vec![0.0; sm.len()])
-        };
-        let cw: Vec<f64> = cm.iter().zip(&cs_).map(|(a, b)| eps * a + b).collect();
-        let sw: Vec<f64> = sm.iter().zip(&ss_).map(|(a, b)| eps * a + b).collect();
+        let (mut cw, mut sw): (Vec<f64>, Vec<f64>) = (
+            cm.iter().map(|a| eps * a).collect(),
+            sm.iter().map(|a| eps * a).collect(),
+        );
+        if sloped {
+            let (cs_, ss_) = self.aft.spectrum(&slope);
+            for (c, (a, b)) in cw.iter_mut().zip(cm.iter().zip(&cs_)) {
+                *c = eps * a + b;
+            }
+            for (c, (a, b)) in sw.iter_mut().zip(sm.iter().zip(&ss_)) {
+                *c = eps * a + b;
+            }
+        }
         let dgu = self.velocity_derivative(&cw, &sw, omega);
-        let weighted: Vec<f64> = (0..ns)
-            .map(|j| (eps * stuck[j] + slope[j]) * v[j] / omega)
+        let weighted: Vec<f64> = stuck
+            .iter()
+            .zip(&slope)
+            .zip(&v[..hs])
+            .map(|((st, sl), vj)| (eps * st + sl) * vj / omega)
             .collect();
         let dgw = self.aft.harmonics_of(&weighted);
         let scale = 2.0 / ns as f64;
