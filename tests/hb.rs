@@ -749,3 +749,86 @@ fn the_exact_and_the_integrated_coulomb_monodromy_meet_as_the_harmonics_grow() {
         );
     }
 }
+
+#[test]
+fn a_curve_s_peak_is_the_balance_s_maximum_between_its_points() {
+    // Low peaks in a wide band get long steps (the friction element at Ft = 0.8 N, its blades'
+    // peak a twentieth of the linear resonance's): the highest point, or the parabola through
+    // it and its neighbours, misses the peak. The refined peak is the maximum of a scan of
+    // fixed-frequency solutions (Newton from the curve's interpolated coefficients) at 200
+    // frequencies between the neighbours, none on the curve's points.
+    for law in [
+        &[("law", "modified"), ("vr", "0.4")][..],
+        &[("law", "tanh"), ("vr", "0.05")][..],
+    ] {
+        let mut sets = vec![
+            ("model", "element"),
+            ("ratio", "0.8"),
+            ("ft", "0.8"),
+            ("f_start", "111.5"),
+            ("f_end", "113.5"),
+        ];
+        sets.extend_from_slice(law);
+        let p = params(&sets);
+        let pts = curve(&p, HbSettings::of(&p));
+        let peak = blade_couple::report::hb_peaks(&p, &pts)[0];
+        let i = (0..pts.len())
+            .max_by(|&a, &b| pts[a].point.amp_m[0].total_cmp(&pts[b].point.amp_m[0]))
+            .unwrap();
+        assert!(
+            i > 0 && i + 1 < pts.len(),
+            "{law:?}: peak at the band's end"
+        );
+        let solver = Hb::new(
+            &p,
+            HbSettings {
+                stability: false,
+                ..HbSettings::of(&p)
+            },
+        )
+        .unwrap();
+        let (lo, hi) = (pts[i - 1].point.f_hz, pts[i + 1].point.f_hz);
+        let mut scan_max: f64 = 0.0;
+        let mut scan_f = 0.0;
+        for s in 0..200 {
+            let f = lo + (hi - lo) * (s as f64 + 0.5) / 200.0;
+            let (a, b) = if f <= pts[i].point.f_hz {
+                (i - 1, i)
+            } else {
+                (i, i + 1)
+            };
+            let u = (f - pts[a].point.f_hz) / (pts[b].point.f_hz - pts[a].point.f_hz);
+            let guess: Vec<f64> = pts[a]
+                .coefficients
+                .iter()
+                .zip(&pts[b].coefficients)
+                .map(|(x, y)| x + u * (y - x))
+                .collect();
+            let q = solver
+                .solve_point(&guess, f)
+                .expect("a fixed-frequency solution");
+            if q.point.amp_m[0] > scan_max {
+                scan_max = q.point.amp_m[0];
+                scan_f = f;
+            }
+        }
+        let highest = pts[i].point.amp_m[0];
+        let step_hz = (hi - lo) / 200.0;
+        eprintln!(
+            "{law:?}: highest point {highest:.6e} at {:.4} Hz, scan {scan_max:.6e} at {scan_f:.4} \
+             Hz, refined {:.6e} at {:.4} Hz (neighbours {lo:.4}-{hi:.4} Hz)",
+            pts[i].point.f_hz, peak.a_m, peak.f_hz
+        );
+        // The scan's best is within its spacing of the peak, a second-order amount below it.
+        assert!(
+            peak.a_m >= scan_max * (1.0 - 1e-9) && peak.a_m <= scan_max * (1.0 + 1e-5),
+            "{law:?}: refined {} against the scan's {scan_max}",
+            peak.a_m
+        );
+        assert!(
+            (peak.f_hz - scan_f).abs() <= step_hz,
+            "{law:?}: at {} Hz, the scan's best at {scan_f} Hz",
+            peak.f_hz
+        );
+    }
+}

@@ -128,15 +128,15 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Each member's steady peaks, refined between the continuation's points (the highest point
-/// of a sharp resonance sits a little below the peak), one line per member on stderr.
+/// Each member's steady peaks, refined at fixed frequency between the continuation's points
+/// (the highest point of a resonance sits a little below its peak), one line per member on
+/// stderr.
 fn hb_peaks(preset: &blade_couple::preset::Preset, outputs: &[RunOutput]) {
     for (i, (m, o)) in preset.members.iter().zip(outputs).enumerate() {
         let RunOutput::Hb { points, .. } = o else {
             continue;
         };
-        let pts: Vec<_> = points.iter().map(|q| q.point.clone()).collect();
-        let peaks = blade_couple::report::refined_peaks(&m.params, &pts);
+        let peaks = blade_couple::report::hb_peaks(&m.params, points);
         let names = blade_couple::figure::response_names(&m.params);
         let text: Vec<String> = names
             .iter()

@@ -7,7 +7,7 @@ use crate::sim::hb::{HARMONIC_SHARE_WARNING, Hb, HbPoint, HbSettings};
 use crate::sim::run::{RunError, run_typed};
 use crate::sim::{PeriodPoint, Steady};
 
-use super::{Peak, refined_peaks};
+use super::{Peak, hb_peaks};
 use crate::figure::responses;
 
 /// How `reproduce` finds the steady state: harmonic-balance settings for the curves, and the
@@ -68,7 +68,7 @@ impl SteadyPlan {
 pub struct SteadyCurve {
     /// The points in continuation order (up to where it stopped, if it did).
     pub points: Vec<HbPoint>,
-    /// Peak of each response, refined between points.
+    /// Peak of each response, refined at fixed frequency between points.
     pub peaks: [Peak; 3],
     /// Points found unstable.
     pub unstable: usize,
@@ -113,9 +113,8 @@ pub fn steady_curve(p: &Params, settings: HbSettings) -> Result<SteadyCurve, Run
             }
         }
     }
-    let pts: Vec<PeriodPoint> = points.iter().map(|p| p.point.clone()).collect();
     Ok(SteadyCurve {
-        peaks: refined_peaks(p, &pts),
+        peaks: hb_peaks(&q, &points),
         unstable: points.iter().filter(|p| p.stable == Some(false)).count(),
         under_resolved: points
             .iter()

@@ -19,14 +19,9 @@ use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use crate::model::params::Params;
 use crate::model::system::System;
 use crate::model::topology;
+use crate::sim::hb::peak::{CANDIDATE_SHARE, candidates, maximise, refine_at};
 use crate::sim::hb::{Hb, HbPoint, HbSettings};
 use crate::sim::run::RunError;
-
-/// Local maxima of the scanned envelope within this share of the highest are refined.
-pub const CANDIDATE_SHARE: f64 = 0.9;
-
-/// Relative tolerance on the peak's frequency in the refinement.
-const F_TOL: f64 = 1e-8;
 
 /// The peak of a wheel.
 #[derive(Debug, Clone, PartialEq)]
@@ -256,7 +251,7 @@ pub fn complex_solve(
 /// [`maximise`] between its neighbours; the frequency of the best.
 fn refine_candidates(fs: &[f64], env: &[f64], mut at: impl FnMut(f64) -> f64) -> f64 {
     let mut best = (f64::NEG_INFINITY, fs[0]);
-    for i in candidates(env) {
+    for i in candidates(env, CANDIDATE_SHARE) {
         let (f, a) = if i == 0 || i + 1 == env.len() {
             (fs[i], env[i])
         } else {
@@ -267,90 +262,6 @@ fn refine_candidates(fs: &[f64], env: &[f64], mut at: impl FnMut(f64) -> f64) ->
         }
     }
     best.1
-}
-
-/// The local maxima of a scanned envelope within [`CANDIDATE_SHARE`] of its highest (the first
-/// of a flat top; the ends count when they are higher than their neighbour).
-fn candidates(env: &[f64]) -> Vec<usize> {
-    let top = env.iter().copied().fold(0.0, f64::max);
-    (0..env.len())
-        .filter(|&i| {
-            let left = i == 0 || env[i] >= env[i - 1];
-            let right = i + 1 == env.len() || env[i] > env[i + 1];
-            left && right && env[i] >= CANDIDATE_SHARE * top
-        })
-        .collect()
-}
-
-/// The maximum of `g` between `a` and `c`, given b in (a, c) with g(b) = `gb` at least g at
-/// either end: Brent's method (parabolic steps, golden sections where they fail) to a relative
-/// tolerance [`F_TOL`] in x. Returns (x, g(x)).
-pub fn maximise(g: &mut impl FnMut(f64) -> f64, a: f64, b: f64, c: f64, gb: f64) -> (f64, f64) {
-    const GOLD: f64 = 0.381_966_011_250_105_1;
-    let (mut a, mut c) = (a, c);
-    // Minimise −g.
-    let (mut x, mut w, mut v) = (b, b, b);
-    let (mut fx, mut fw, mut fv) = (-gb, -gb, -gb);
-    let (mut d, mut e): (f64, f64) = (0.0, 0.0);
-    for _ in 0..60 {
-        let xm = 0.5 * (a + c);
-        let tol1 = F_TOL * x.abs() + 1e-12;
-        let tol2 = 2.0 * tol1;
-        if (x - xm).abs() <= tol2 - 0.5 * (c - a) {
-            break;
-        }
-        let mut golden = true;
-        if e.abs() > tol1 {
-            let r = (x - w) * (fx - fv);
-            let mut q = (x - v) * (fx - fw);
-            let mut p = (x - v) * q - (x - w) * r;
-            q = 2.0 * (q - r);
-            if q > 0.0 {
-                p = -p;
-            }
-            q = q.abs();
-            let etemp = e;
-            e = d;
-            if p.abs() < (0.5 * q * etemp).abs() && p > q * (a - x) && p < q * (c - x) {
-                d = p / q;
-                let u = x + d;
-                if u - a < tol2 || c - u < tol2 {
-                    d = tol1.copysign(xm - x);
-                }
-                golden = false;
-            }
-        }
-        if golden {
-            e = if x >= xm { a - x } else { c - x };
-            d = GOLD * e;
-        }
-        let u = if d.abs() >= tol1 {
-            x + d
-        } else {
-            x + tol1.copysign(d)
-        };
-        let fu = -g(u);
-        if fu <= fx {
-            if u >= x {
-                a = x;
-            } else {
-                c = x;
-            }
-            (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
-        } else {
-            if u < x {
-                a = u;
-            } else {
-                c = u;
-            }
-            if fu <= fw || w == x {
-                (v, fv, w, fw) = (w, fw, u, fu);
-            } else if fu <= fv || v == x || v == w {
-                (v, fv) = (u, fu);
-            }
-        }
-    }
-    (x, -fx)
 }
 
 /// Harmonic-balance settings of the study: the key's H and samples, no stability.
@@ -378,7 +289,6 @@ fn frictional_peak(p: &Params) -> Result<WheelPeak, RunError> {
     // and are no blade's amplitude.
     let blades = topology::blades(p);
     let amp = |pt: &HbPoint| -> Vec<f64> { pt.point.amp_m[..blades].to_vec() };
-    let fs: Vec<f64> = curve.iter().map(|c| c.point.f_hz).collect();
     let env: Vec<f64> = curve.iter().map(|c| envelope(&amp(c)).0).collect();
     let mut best: Option<WheelPeak> = None;
     let mut consider = |pt: &HbPoint| {
@@ -393,34 +303,9 @@ fn frictional_peak(p: &Params) -> Result<WheelPeak, RunError> {
             });
         }
     };
-    for i in candidates(&env) {
+    for i in candidates(&env, CANDIDATE_SHARE) {
         consider(&curve[i]);
-        if i == 0 || i + 1 == curve.len() || !(fs[i - 1] < fs[i] && fs[i] < fs[i + 1]) {
-            continue;
-        }
-        // Newton at f from the coefficients interpolated between the scanned points about it;
-        // the best point solved is kept.
-        let mut found: Option<(f64, HbPoint)> = None;
-        let mut at = |f: f64| {
-            let (lo, hi) = if f <= fs[i] { (i - 1, i) } else { (i, i + 1) };
-            let u = (f - fs[lo]) / (fs[hi] - fs[lo]);
-            let guess: Vec<f64> = curve[lo]
-                .coefficients
-                .iter()
-                .zip(&curve[hi].coefficients)
-                .map(|(a, b)| a + u * (b - a))
-                .collect();
-            let Some(pt) = solver.solve_point(&guess, f) else {
-                return f64::NAN;
-            };
-            let a = envelope(&amp(&pt)).0;
-            if found.as_ref().is_none_or(|(b, _)| a > *b) {
-                found = Some((a, pt));
-            }
-            a
-        };
-        maximise(&mut at, fs[i - 1], fs[i], fs[i + 1], env[i]);
-        if let Some((_, pt)) = found {
+        if let Some(pt) = refine_at(&solver, &curve, i, &|pt: &HbPoint| envelope(&amp(pt)).0) {
             consider(&pt);
         }
     }

@@ -20,6 +20,7 @@ pub mod describe;
 pub mod hill;
 pub mod jacobian;
 pub mod jenkins;
+pub mod peak;
 pub mod rigid;
 pub mod stability;
 pub mod switching;
