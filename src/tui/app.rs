@@ -353,6 +353,7 @@ impl App {
                 self.current.steady.extend(points);
                 self.current.steady_finished = finished;
             }
+            Report::SteadyPeaks(peaks) => self.current.steady_peaks = peaks,
             Report::SteadyNote(note) => self.steady_note = Some(note),
             Report::Ring(frame) => self.screen.frame(frame),
             Report::Finished => {

@@ -25,6 +25,9 @@ pub struct Curve {
     pub steady: Vec<SteadyPoint>,
     /// Whether the steady-state curve is complete.
     pub steady_finished: bool,
+    /// The finished steady-state curve's peaks solved between its points: (read, f [Hz],
+    /// value [m]); empty until then (and for a ring's summaries).
+    pub steady_peaks: Vec<(Read, f64, f64)>,
     /// How many blades its model has (its points' first bodies).
     pub blades: usize,
     /// What its points keep ([`Channels::kept`](crate::model::channel::Channels::kept)).
@@ -42,6 +45,7 @@ impl Curve {
             points: Vec::new(),
             steady: Vec::new(),
             steady_finished: false,
+            steady_peaks: Vec::new(),
         }
     }
     /// Whether it has no points yet.
@@ -96,9 +100,19 @@ impl Curve {
             .collect()
     }
 
+    /// The peak of `r` on the steady-state curve: (f [Hz], a [m]), solved between the points
+    /// once the curve is finished, else the points' own (refined to their parabola).
+    pub fn steady_peak_m(&self, r: Read) -> Option<(f64, f64)> {
+        self.steady_peaks
+            .iter()
+            .find(|(q, _, _)| *q == r)
+            .map(|&(_, f, a)| (f, a))
+            .or_else(|| crate::report::refined_peak(&self.steady_series(r)))
+    }
+
     /// The peak of `r` on the steady-state curve: (f [Hz], a [mm]).
     pub fn steady_peak(&self, r: Read) -> Option<(f64, f64)> {
-        crate::report::refined_peak(&self.steady_series(r)).map(|(f, a)| (f, a * 1e3))
+        self.steady_peak_m(r).map(|(f, a)| (f, a * 1e3))
     }
 }
 

@@ -4,6 +4,7 @@
 //! belongs to so the UI can drop those of older runs. Plain data: neither side's code is needed
 //! to read or build them.
 
+use crate::model::channel::Read;
 use crate::model::params::Params;
 use crate::report::mistuning::{Sample as WheelSample, WheelPeak};
 use crate::sim::PeriodPoint;
@@ -113,6 +114,10 @@ pub enum Report {
         /// Whether the curve is complete.
         finished: bool,
     },
+    /// The finished steady-state curve's peaks, solved again at fixed frequency between its
+    /// points ([`crate::sim::hb::peak::curve_peak`]): (read, f [Hz], value [m]) per point read
+    /// the curve keeps.
+    SteadyPeaks(Vec<(Read, f64, f64)>),
     /// A note on the steady-state curve: it could not be computed or stopped early, or how a
     /// law was solved. The sweep is not affected.
     SteadyNote(String),

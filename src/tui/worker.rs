@@ -11,9 +11,12 @@ use std::sync::mpsc::{self, Receiver, Sender, TryRecvError};
 use std::thread::{self, JoinHandle};
 use std::time::{Duration, Instant};
 
+use crate::model::channel::Read;
 use crate::model::friction::Law;
 use crate::model::params::Params;
-use crate::sim::hb::{Hb, HbSettings};
+use crate::model::topology;
+use crate::sim::hb::peak::curve_peak;
+use crate::sim::hb::{Hb, HbPoint, HbSettings};
 use crate::sim::{PeriodPoint, Snapshot, Study, Sweep};
 
 use super::mistuning::StudyRun;
@@ -185,6 +188,10 @@ pub struct Run {
     done: bool,
     /// The steady-state (harmonic-balance) curve of the same parameters, while unfinished.
     steady: Option<Hb>,
+    /// Its points so far with their coefficients, the balance without stability that solves
+    /// its peaks again between them, and the point reads whose peaks are solved (a couple's
+    /// or a chain's; a ring's points are sent as summaries and keep the points' peaks).
+    steady_peaks: Option<(Hb, Vec<HbPoint>, Vec<Read>, usize)>,
     /// Notes on it not yet reported.
     steady_notes: Vec<String>,
     /// A ring's per-blade amplitudes (its points are sent as their summaries).
@@ -221,6 +228,22 @@ impl Run {
                     self.steady_notes
                         .push("steady (HB) solves law sign as coulomb".into());
                 }
+                if !ring {
+                    let quiet = HbSettings {
+                        stability: false,
+                        ..settings
+                    };
+                    if let Ok(solver) = Hb::new(params, quiet) {
+                        let channels = topology::channels(params);
+                        let reads: Vec<Read> = channels
+                            .kept
+                            .iter()
+                            .map(|c| c.read)
+                            .filter(|r| r.is_point())
+                            .collect();
+                        self.steady_peaks = Some((solver, Vec::new(), reads, channels.blades));
+                    }
+                }
                 self.steady = Some(hb);
             }
             Err(e) => self.steady_notes.push(format!("no steady (HB): {e}")),
@@ -253,7 +276,11 @@ impl Run {
         let mut error = None;
         for _ in 0..steps {
             let blades = self.ring.as_ref().map(RingTracker::blades);
+            let kept = &mut self.steady_peaks;
             let r = hb.advance(1, &mut |p| {
+                if let Some((_, curve, _, _)) = kept.as_mut() {
+                    curve.push(p.clone());
+                }
                 points.push(SteadyPoint {
                     stable: p.stable,
                     point: match blades {
@@ -277,6 +304,16 @@ impl Run {
         if !points.is_empty() || finished {
             out.push(tag(Report::Steady { points, finished }));
         }
+        if finished && let Some((solver, curve, reads, blades)) = self.steady_peaks.take() {
+            let peaks = reads
+                .iter()
+                .filter_map(|&r| {
+                    curve_peak(&solver, &curve, |q| q.point.read(r, blades).unwrap_or(0.0))
+                        .map(|(f, a)| (r, f, a))
+                })
+                .collect();
+            out.push(tag(Report::SteadyPeaks(peaks)));
+        }
         if let Some(e) = error {
             out.push(tag(Report::SteadyNote(format!("steady (HB) {e}"))));
         }
@@ -293,6 +330,7 @@ impl Run {
             dt_s: params.dt_s,
             done: false,
             steady: None,
+            steady_peaks: None,
             steady_notes: Vec::new(),
             ring: (params.model.is_row()).then(|| RingTracker::new(params.ring_blades() as usize)),
         }
@@ -578,6 +616,74 @@ mod tests {
             assert!((pt.f_hz - (p.f_start_hz + 0.25 * k as f64)).abs() < 1e-9);
             assert!(pt.amp_m[0] > 0.0);
         }
+    }
+
+    #[test]
+    fn a_finished_steady_curve_reports_its_peaks_solved_between_its_points() {
+        // The friction element at Ft = 0.8 N: a low peak in a wide band, whose highest point
+        // sits well below it. The reported peak is a solution at its frequency, above every
+        // point.
+        let mut p = Params::default();
+        for (k, v) in [
+            ("model", "element"),
+            ("ft", "0.8"),
+            ("law", "tanh"),
+            ("vr", "0.05"),
+        ] {
+            p.set(k, v).unwrap();
+        }
+        let mut run = Run::start(1, &p).unwrap();
+        let (mut curve, mut peaks) = (Vec::new(), None);
+        for _ in 0..10_000 {
+            for t in run.drive_steady(50, None) {
+                match t.report {
+                    Report::Steady { points, .. } => curve.extend(points),
+                    Report::SteadyPeaks(v) => peaks = Some(v),
+                    _ => {}
+                }
+            }
+            if peaks.is_some() {
+                break;
+            }
+        }
+        let peaks = peaks.expect("the finished curve's peaks");
+        let &(_, f_hz, a_m) = peaks
+            .iter()
+            .find(|(r, _, _)| *r == Read::Amplitude(0))
+            .expect("a1's peak");
+        let highest = curve
+            .iter()
+            .map(|q: &SteadyPoint| q.point.amp_m[0])
+            .fold(0.0, f64::max);
+        assert!(
+            a_m > highest * 1.001,
+            "{a_m} against the highest point {highest}"
+        );
+        let quiet = HbSettings {
+            stability: false,
+            ..STEADY_SETTINGS
+        };
+        let at = curve
+            .iter()
+            .min_by(|a, b| {
+                (a.point.f_hz - f_hz)
+                    .abs()
+                    .total_cmp(&(b.point.f_hz - f_hz).abs())
+            })
+            .unwrap();
+        assert!(
+            (at.point.f_hz - f_hz).abs() > 1e-3,
+            "the peak is not on a point"
+        );
+        let mut q = p.clone();
+        q.set("f_start", &f_hz.to_string()).unwrap();
+        q.set("f_end", &f_hz.to_string()).unwrap();
+        let solved = Hb::new(&q, quiet).unwrap().next().unwrap().unwrap();
+        assert!(
+            ((solved.point.amp_m[0] - a_m) / a_m).abs() < 1e-6,
+            "{} at {f_hz} Hz against {a_m}",
+            solved.point.amp_m[0]
+        );
     }
 
     #[test]

@@ -344,9 +344,9 @@ impl ResponseChart<'_> {
                     };
                     let s: Series = s.into_iter().map(|(f, v)| (f, v * scale)).collect();
                     // A response that never moved has no peak.
-                    // The steady curve is smooth: its peak is refined between points.
+                    // The steady curve's peak is solved between its points.
                     let top = if steady {
-                        crate::report::refined_peak(&s)
+                        c.steady_peak_m(*r).map(|(f, a)| (f, a * scale))
                     } else {
                         peak(&s)
                     };
