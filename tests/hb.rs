@@ -771,7 +771,6 @@ fn a_curve_s_peak_is_the_balance_s_maximum_between_its_points() {
         sets.extend_from_slice(law);
         let p = params(&sets);
         let pts = curve(&p, HbSettings::of(&p));
-        let peak = blade_couple::report::hb_peaks(&p, &pts)[0];
         let i = (0..pts.len())
             .max_by(|&a, &b| pts[a].point.amp_m[0].total_cmp(&pts[b].point.amp_m[0]))
             .unwrap();
@@ -787,6 +786,7 @@ fn a_curve_s_peak_is_the_balance_s_maximum_between_its_points() {
             },
         )
         .unwrap();
+        let peak = blade_couple::report::hb_peaks(&p, &solver, &pts)[0];
         let (lo, hi) = (pts[i - 1].point.f_hz, pts[i + 1].point.f_hz);
         let mut scan_max: f64 = 0.0;
         let mut scan_f = 0.0;

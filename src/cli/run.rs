@@ -9,6 +9,7 @@ use clap::ValueEnum;
 
 use blade_couple::export::csv::{Table, to_csv};
 use blade_couple::model::params::Params;
+use blade_couple::sim::hb::{Hb, HbSettings};
 use blade_couple::sim::run::{RunOutput, StudyKind, check, run_family};
 
 use super::args::{check_out, load_preset, note_unread_sets, parse_sets, write_out};
@@ -136,7 +137,11 @@ fn hb_peaks(preset: &blade_couple::preset::Preset, outputs: &[RunOutput]) {
         let RunOutput::Hb { points, .. } = o else {
             continue;
         };
-        let peaks = blade_couple::report::hb_peaks(&m.params, points);
+        // The run's own balance (its settings), without stability, solves the peaks again.
+        let Ok(solver) = Hb::new(&m.params, HbSettings::of(&m.params)) else {
+            continue;
+        };
+        let peaks = blade_couple::report::hb_peaks(&m.params, &solver.without_stability(), points);
         let names = blade_couple::figure::response_names(&m.params);
         let text: Vec<String> = names
             .iter()

@@ -18,7 +18,7 @@ use crate::preset::Preset;
 use crate::sim::PeriodPoint;
 use crate::sim::Sweep;
 use crate::sim::hb::peak::curve_peak;
-use crate::sim::hb::{Hb, HbPoint, HbSettings};
+use crate::sim::hb::{Hb, HbPoint};
 use crate::sim::run::{RunError, RunOutput, run_typed};
 
 pub use steady::{CrossCheck, SteadyCurve, SteadyPlan};
@@ -53,22 +53,14 @@ pub fn sweep_peaks(base: &Params, pts: &[PeriodPoint]) -> [Peak; 3] {
     best
 }
 
-/// The peaks of a harmonic-balance curve of `base`: each panel response's highest value along
-/// the curve, refined at fixed frequency by Newton between the points about every candidate
-/// maximum ([`crate::sim::hb::peak::curve_peak`]); the points' own peaks ([`refined_peaks`])
-/// where the balance cannot be set up again.
-pub fn hb_peaks(base: &Params, curve: &[HbPoint]) -> [Peak; 3] {
-    let pts: Vec<PeriodPoint> = curve.iter().map(|q| q.point.clone()).collect();
-    let settings = HbSettings {
-        stability: false,
-        ..HbSettings::of(base)
-    };
-    let Ok(solver) = Hb::new(base, settings) else {
-        return refined_peaks(base, &pts);
-    };
+/// The peaks of a harmonic-balance curve of `base` solved by `solver` (the curve's own
+/// balance, best [`Hb::without_stability`]): each panel response's highest value along the
+/// curve, refined at fixed frequency by Newton between the points about every candidate
+/// maximum ([`crate::sim::hb::peak::curve_peak`]).
+pub fn hb_peaks(base: &Params, solver: &Hb, curve: &[HbPoint]) -> [Peak; 3] {
     let ch = topology::channels(base);
     std::array::from_fn(
-        |k| match curve_peak(&solver, curve, |q| panel_values(&ch, &q.point)[k]) {
+        |k| match curve_peak(solver, curve, |q| panel_values(&ch, &q.point)[k]) {
             Some((f_hz, a_m)) if a_m > 0.0 => Peak { f_hz, a_m },
             _ => Peak {
                 f_hz: 0.0,

@@ -104,7 +104,9 @@ pub fn steady_curve(p: &Params, settings: HbSettings) -> Result<SteadyCurve, Run
     q.f_end_hz = hi;
     let mut points = Vec::new();
     let mut stopped = None;
-    for r in Hb::new(&q, settings)? {
+    let hb = Hb::new(&q, settings)?;
+    let solver = hb.clone().without_stability();
+    for r in hb {
         match r {
             Ok(pt) => points.push(pt),
             Err(e) => {
@@ -114,7 +116,7 @@ pub fn steady_curve(p: &Params, settings: HbSettings) -> Result<SteadyCurve, Run
         }
     }
     Ok(SteadyCurve {
-        peaks: hb_peaks(&q, &points),
+        peaks: hb_peaks(&q, &solver, &points),
         unstable: points.iter().filter(|p| p.stable == Some(false)).count(),
         under_resolved: points
             .iter()

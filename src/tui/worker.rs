@@ -188,14 +188,37 @@ pub struct Run {
     done: bool,
     /// The steady-state (harmonic-balance) curve of the same parameters, while unfinished.
     steady: Option<Hb>,
-    /// Its points so far with their coefficients, the balance without stability that solves
-    /// its peaks again between them, and the point reads whose peaks are solved (a couple's
-    /// or a chain's; a ring's points are sent as summaries and keep the points' peaks).
-    steady_peaks: Option<(Hb, Vec<HbPoint>, Vec<Read>, usize)>,
+    /// What solves the curve's peaks again once it is finished (a couple's or a chain's; a
+    /// ring's points are sent as summaries and keep the points' peaks).
+    steady_peaks: Option<PeakSolve>,
     /// Notes on it not yet reported.
     steady_notes: Vec<String>,
     /// A ring's per-blade amplitudes (its points are sent as their summaries).
     ring: Option<RingTracker>,
+}
+
+/// The steady curve's points with their coefficients, the balance without stability that
+/// solves its peaks again between them, and the point reads whose peaks are solved.
+struct PeakSolve {
+    solver: Hb,
+    curve: Vec<HbPoint>,
+    reads: Vec<Read>,
+    blades: usize,
+}
+
+impl PeakSolve {
+    /// Each read's peak: (read, f [Hz], value [m]).
+    fn peaks(&self) -> Vec<(Read, f64, f64)> {
+        self.reads
+            .iter()
+            .filter_map(|&r| {
+                curve_peak(&self.solver, &self.curve, |q| {
+                    q.point.read(r, self.blades).unwrap_or(0.0)
+                })
+                .map(|(f, a)| (r, f, a))
+            })
+            .collect()
+    }
 }
 
 impl Run {
@@ -229,20 +252,19 @@ impl Run {
                         .push("steady (HB) solves law sign as coulomb".into());
                 }
                 if !ring {
-                    let quiet = HbSettings {
-                        stability: false,
-                        ..settings
-                    };
-                    if let Ok(solver) = Hb::new(params, quiet) {
-                        let channels = topology::channels(params);
-                        let reads: Vec<Read> = channels
-                            .kept
-                            .iter()
-                            .map(|c| c.read)
-                            .filter(|r| r.is_point())
-                            .collect();
-                        self.steady_peaks = Some((solver, Vec::new(), reads, channels.blades));
-                    }
+                    let channels = topology::channels(params);
+                    let reads: Vec<Read> = channels
+                        .kept
+                        .iter()
+                        .map(|c| c.read)
+                        .filter(|r| r.is_point())
+                        .collect();
+                    self.steady_peaks = Some(PeakSolve {
+                        solver: hb.clone().without_stability(),
+                        curve: Vec::new(),
+                        reads,
+                        blades: channels.blades,
+                    });
                 }
                 self.steady = Some(hb);
             }
@@ -278,8 +300,8 @@ impl Run {
             let blades = self.ring.as_ref().map(RingTracker::blades);
             let kept = &mut self.steady_peaks;
             let r = hb.advance(1, &mut |p| {
-                if let Some((_, curve, _, _)) = kept.as_mut() {
-                    curve.push(p.clone());
+                if let Some(k) = kept.as_mut() {
+                    k.curve.push(p.clone());
                 }
                 points.push(SteadyPoint {
                     stable: p.stable,
@@ -304,15 +326,8 @@ impl Run {
         if !points.is_empty() || finished {
             out.push(tag(Report::Steady { points, finished }));
         }
-        if finished && let Some((solver, curve, reads, blades)) = self.steady_peaks.take() {
-            let peaks = reads
-                .iter()
-                .filter_map(|&r| {
-                    curve_peak(&solver, &curve, |q| q.point.read(r, blades).unwrap_or(0.0))
-                        .map(|(f, a)| (r, f, a))
-                })
-                .collect();
-            out.push(tag(Report::SteadyPeaks(peaks)));
+        if finished && let Some(k) = self.steady_peaks.take() {
+            out.push(tag(Report::SteadyPeaks(k.peaks())));
         }
         if let Some(e) = error {
             out.push(tag(Report::SteadyNote(format!("steady (HB) {e}"))));

@@ -276,6 +276,13 @@ impl Hb {
         self
     }
 
+    /// The same balance without each point's stability (for solving points whose amplitudes
+    /// alone are wanted, as [`peak::curve_peak`] does).
+    pub fn without_stability(mut self) -> Self {
+        self.settings.stability = false;
+        self
+    }
+
     /// The periodic solution at `f_hz` by Newton from the coefficients `guess` (as in
     /// [`HbPoint::coefficients`]), described like a curve's point; `None` where Newton fails.
     pub fn solve_point(&self, guess: &[f64], f_hz: f64) -> Option<HbPoint> {
