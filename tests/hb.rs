@@ -5,7 +5,7 @@ use std::f64::consts::TAU;
 
 use blade_couple::model::Params;
 use blade_couple::model::samples::{
-    anti_phase_coulomb_peak_m, linear_amplitude_m, locked_pair_amplitude_m,
+    anti_phase_coulomb_peak_m, den_hartog_amplitude_m, linear_amplitude_m, locked_pair_amplitude_m,
 };
 use blade_couple::model::topology;
 use blade_couple::sim::Steady;
@@ -27,18 +27,20 @@ fn curve(p: &Params, settings: HbSettings) -> Vec<HbPoint> {
 
 #[test]
 fn jacobian_matches_finite_differences() {
-    for (model, law) in [
-        ("direct", "tanh"),
-        ("element", "atan"),
-        ("direct", "coulomb"),
-        ("element", "coulomb"),
-        ("element", "modified"),
+    for (model, law, rise) in [
+        ("direct", "tanh", "0.2"),
+        ("element", "atan", "0.2"),
+        ("direct", "coulomb", "0.2"),
+        ("element", "coulomb", "0.2"),
+        ("direct", "coulomb", "0"),
+        ("element", "coulomb", "-1"),
+        ("element", "modified", "0.2"),
     ] {
         let p = params(&[
             ("model", model),
             ("law", law),
             ("vr", "0.3"),
-            ("rise", "0.2"),
+            ("rise", rise),
         ]);
         let b = Balance::new(&topology::build(&p), 5, 64, false).unwrap();
         let m = b.unknowns();
@@ -49,17 +51,10 @@ fn jacobian_matches_finite_differences() {
             *v += 1e-4 * ((i * 7 % 5) as f64 - 2.0) / (1 + i / 4) as f64;
         }
         let ev = b.evaluate(&x, omega);
-        // Smooth laws: central differences. The stick laws are piecewise linear in Y (a sample
-        // is stuck or slipping), so a one-sided difference that stays on one side is exact;
-        // at a sample that changes side, one of the two one-sided differences still is.
-        let stick = law == "coulomb";
+        // Central differences: the stick laws too, whose force harmonics are integrated
+        // between switches located off the samples, so that the residual is smooth in X.
         for col in 0..=m {
-            let h = match (stick, col < m) {
-                (false, true) => 1e-8,
-                (false, false) => 1e-6,
-                (true, true) => 1e-10,
-                (true, false) => 1e-8,
-            };
+            let h = if col < m { 1e-8 } else { 1e-6 };
             let at = |d: f64| {
                 let mut xs = x.clone();
                 let mut w = omega;
@@ -70,7 +65,7 @@ fn jacobian_matches_finite_differences() {
                 }
                 b.evaluate(&xs, w).residual
             };
-            let (rp, r0, rm) = (at(h), at(0.0), at(-h));
+            let (rp, rm) = (at(h), at(-h));
             for r in 0..m {
                 let an = if col < m {
                     ev.jacobian.x.get(r, col)
@@ -79,10 +74,8 @@ fn jacobian_matches_finite_differences() {
                 };
                 let close = |fd: f64| (fd - an).abs() <= 1e-4 * (1.0 + an.abs().max(fd.abs()));
                 let central = (rp[r] - rm[r]) / (2.0 * h);
-                let ok = close(central)
-                    || (stick && (close((rp[r] - r0[r]) / h) || close((r0[r] - rm[r]) / h)));
                 assert!(
-                    ok,
+                    close(central),
                     "{model} {law}: dR{r}/dY{col}: analytic {an:e}, finite differences {central:e}"
                 );
             }
@@ -147,7 +140,7 @@ fn anti_phase_direct_contact_matches_the_coulomb_energy_balance() {
             f_res,
             settings,
         );
-        // Switch instants fall between samples: an error of order 1/N² (2e-6 at N = 1024).
+        // The energy balance is the first harmonic's; the higher ones move the peak by ~1e-5.
         for a in &q.point.amp_m {
             assert!((a / exact - 1.0).abs() < 2e-5, "{law}: {a:e} vs {exact:e}");
         }
@@ -312,10 +305,20 @@ fn results_settle_as_harmonics_and_samples_grow() {
                 .map(|i| (q.point.amp_m[i] / reference.point.amp_m[i] - 1.0).abs())
                 .fold(0.0, f64::max)
         };
-        let (e256, e1024) = (err(&at(7, 256)), err(&at(7, 1024)));
-        eprintln!("{model} at {f} Hz: blade error N=256 {e256:.2e}, N=1024 {e1024:.2e}");
-        assert!(e1024 < e256, "{model}: {e1024:e} !< {e256:e}");
-        assert!(e1024 < 1.5e-3, "{model}: {e1024:e}");
+        // The switches are located between the samples: the error is the harmonics', the
+        // same at 256 samples as at 1024, and it falls as H grows.
+        let (e256, e1024, e3) = (err(&at(7, 256)), err(&at(7, 1024)), err(&at(3, 1024)));
+        eprintln!(
+            "{model} at {f} Hz: blade error H=7 N=256 {e256:.2e}, N=1024 {e1024:.2e}; H=3 {e3:.2e}"
+        );
+        assert!(
+            (e256 - e1024).abs() < 1e-6,
+            "{model}: N = 256 {e256:e}, 1024 {e1024:e}"
+        );
+        assert!(
+            e1024 < 2e-4 && e3 > 2.0 * e1024,
+            "{model}: H = 3 {e3:e}, 7 {e1024:e}"
+        );
         let shares: Vec<f64> = [3, 7, 15]
             .iter()
             .map(|&h| at(h, 1024).top_harmonic_share)
@@ -831,4 +834,88 @@ fn a_curve_s_peak_is_the_balance_s_maximum_between_its_points() {
             peak.f_hz
         );
     }
+}
+
+/// The anti-phase coulomb couple (ls/lr = 1/2, Ft = 0.3 N) at `f` [Hz] under `harmonics` and
+/// `samples`: each blade's amplitude against Den Hartog's exact one, as the largest relative
+/// error.
+fn den_hartog_error(f: f64, harmonics: usize, samples: usize) -> f64 {
+    den_hartog_error_law(f, harmonics, samples, "coulomb")
+}
+fn den_hartog_error_law(f: f64, harmonics: usize, samples: usize, law: &str) -> f64 {
+    let (m, k, b, f0, ft) = (0.2, 1e5, 0.1, 1.0, 0.3);
+    let exact = den_hartog_amplitude_m(m, k, b, f0, ft, f).expect("a motion without stops");
+    let settings = HbSettings {
+        harmonics,
+        samples,
+        stability: false,
+    };
+    let q = one_frequency(
+        &[("ratio", "0.5"), ("ft", "0.3"), ("law", law)],
+        f,
+        settings,
+    );
+    q.point
+        .amp_m
+        .iter()
+        .map(|a| (a / exact - 1.0).abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn rigid_coulomb_off_resonance_is_den_hartog_s_exact_motion() {
+    // Away from the resonance point the velocity reverses at instants anywhere between the
+    // samples; the switches are located there, so the error is the harmonics' alone.
+    for f in [110.1, 111.3, 112.0, 113.2, 114.6] {
+        let fine = den_hartog_error(f, 41, 1024);
+        let default = den_hartog_error(f, 7, 1024);
+        assert!(fine < 1e-4, "{f} Hz at H = 41, N = 1024: {fine:e}");
+        assert!(default < 5e-4, "{f} Hz at the defaults: {default:e}");
+        // The same at 256 samples (a sample sum errs like 1/N: 5e-4 at 1024 at 112.3 Hz).
+        let coarse = den_hartog_error(f, 41, 256);
+        assert!(
+            (coarse - fine).abs() < 1e-6,
+            "{f} Hz: N = 256 {coarse:e}, 1024 {fine:e}"
+        );
+    }
+    // Further off, the blade's curvature jump at the reversal (2Ft/m) needs many harmonics:
+    // the error falls as H grows, not with the samples.
+    for f in [101.3, 121.7] {
+        let errors: Vec<f64> = [7, 15, 41]
+            .iter()
+            .map(|&h| den_hartog_error(f, h, 256))
+            .collect();
+        assert!(
+            errors[0] > 1.8 * errors[1] && errors[1] > 2.0 * errors[2] && errors[2] < 6e-4,
+            "{f} Hz at H = 7, 15, 41: {errors:?}"
+        );
+    }
+}
+
+#[test]
+fn a_rigid_stick_peak_is_one_smooth_maximum() {
+    // The direct couple at ls/lr = 0.7, Ft = 0.3 N: 41 fixed-frequency solutions 0.25 mHz apart
+    // over its peak. With the switches put on the samples, the amplitude wavered by 3e-3 of
+    // itself from one to the next, with 18 local maxima here.
+    let settings = HbSettings {
+        stability: false,
+        ..HbSettings::default()
+    };
+    let sets = [("model", "direct"), ("ratio", "0.7"), ("ft", "0.3")];
+    let a: Vec<f64> = (0..41)
+        .map(|i| {
+            one_frequency(&sets, 112.545 + 0.00025 * i as f64, settings)
+                .point
+                .amp_m[0]
+        })
+        .collect();
+    let maxima = (1..40)
+        .filter(|&i| a[i] > a[i - 1] && a[i] > a[i + 1])
+        .count();
+    assert_eq!(maxima, 1, "{a:?}");
+    // Concave throughout: every second difference negative.
+    assert!(
+        (1..40).all(|i| a[i + 1] - 2.0 * a[i] + a[i - 1] < 0.0),
+        "{a:?}"
+    );
 }

@@ -398,6 +398,17 @@ fn anti_phase_jenkins_couple_at_one_harmonic_is_the_describing_function_solution
 /// ring integrated from the harmonic-balance state of `q`; and the spread of the blades'
 /// amplitudes (max − min over the blades of max |y| in the last period) relative to the mean.
 fn integrate_from(p: &Params, rb: &Balance, q: &HbPoint, periods: usize) -> (Vec<f64>, f64) {
+    integrate(p, rb, q, periods, false)
+}
+
+/// [`integrate_from`], with every event located to 1e-10 of a step where `precise`.
+fn integrate(
+    p: &Params,
+    rb: &Balance,
+    q: &HbPoint,
+    periods: usize,
+    precise: bool,
+) -> (Vec<f64>, f64) {
     let sys = topology::build(p);
     let w = TAU * q.point.f_hz;
     let (y0, v0, g0) = rb.state_at_zero(&q.coefficients, w);
@@ -419,6 +430,9 @@ fn integrate_from(p: &Params, rb: &Balance, q: &HbPoint, periods: usize) -> (Vec
     let mut it =
         Integrator::<Any>::from_state(&sys, period / steps as f64, chirp, state, &may, &g0)
             .without_audit();
+    if precise {
+        it = it.with_precise_events();
+    }
     let n = sys.sectors.count;
     let (mut prev, mut incs) = (y0, Vec::new());
     let mut peak = vec![0.0_f64; n];
@@ -575,7 +589,10 @@ fn the_element_couple_at_half_delay_is_judged_stable_and_returns_to_its_solution
         .iter()
         .max_by(|a, b| a.point.amp_m[0].total_cmp(&b.point.amp_m[0]))
         .unwrap();
-    let (incs, _) = integrate_from(&p, &rb, peak, 1000);
+    // Events located precisely: at ls/lr = 0.5 the element rests between two contacts that
+    // reverse at the same instant, and located to the default precision the two reversals
+    // kick it at some starts (112.5388197 Hz, not 112.538819699 Hz, the same solution).
+    let (incs, _) = integrate(&p, &rb, peak, 1000, true);
     assert!(incs[999] < 0.5 * incs[0], "{:e} → {:e}", incs[0], incs[999]);
 }
 

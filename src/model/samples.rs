@@ -35,6 +35,59 @@ pub fn anti_phase_coulomb_peak_m(m: f64, k: f64, b: f64, f0: f64, ft: f64) -> f6
     ((f0 - 4.0 * ft / PI) / (b * w0)).max(0.0)
 }
 
+/// Den Hartog's exact steady motion (1931) of m ÿ + b ẏ + k y + Ft·sgn(ẏ) = F0 cos ωt
+/// without stops: the velocity changes sign twice a period and never rests, so over each half
+/// period the friction is a constant ±Ft and the motion the closed form of a linear
+/// oscillator. Its amplitude [m] (the displacement at the reversals, where ẏ = 0), or `None`
+/// where the motion sticks (no continuous solution at these values). Each blade of the
+/// anti-phase direct couple moves so (ls/lr = 1/2, identical blades).
+///
+/// The half period from the reversal at y = −Y to the one at +Y: z = (y, ẏ) follows
+/// z(t) = z_p(t) + c + e^{At}(z(0) − z_p(0) − c), z_p the forced response of the linear
+/// oscillator, c = (−Ft/k, 0); z(T/2) = −z(0) gives z(0) = z_p(0) − (I + E)⁻¹(I − E)·c with
+/// E = e^{A·T/2}, and ẏ(0) = 0 fixes the phase of the forcing.
+pub fn den_hartog_amplitude_m(m: f64, k: f64, b: f64, f0: f64, ft: f64, f_hz: f64) -> Option<f64> {
+    use nalgebra::{Matrix2, Vector2};
+    let w = TAU * f_hz;
+    let half = PI / w;
+    let a = Matrix2::new(0.0, 1.0, -k / m, -b / m);
+    let e = (a * half).exp();
+    let c = Vector2::new(-ft / k, 0.0);
+    let d = (Matrix2::identity() + e).try_inverse()? * (Matrix2::identity() - e) * c;
+    // The forced response Re(Ŷ e^{i(ωt + φ)}), Ŷ = F0 / (k − mω² + ibω) = |Ŷ| e^{−iθ}.
+    let (re, im) = (k - m * w * w, b * w);
+    let mag = f0 / re.hypot(im);
+    let theta = im.atan2(re);
+    // ẏ_p(0) = −ω|Ŷ| sin(φ − θ) = d₂.
+    let s = -d[1] / (w * mag);
+    if s.abs() > 1.0 {
+        return None;
+    }
+    let z_at = |phi: f64, z0: Vector2<f64>, t: f64| {
+        let zp = |t: f64| {
+            Vector2::new(
+                mag * (w * t + phi - theta).cos(),
+                -w * mag * (w * t + phi - theta).sin(),
+            )
+        };
+        zp(t) + c + (a * t).exp() * (z0 - zp(0.0) - c)
+    };
+    for psi in [s.asin(), PI - s.asin()] {
+        let phi = psi + theta;
+        let z0 = Vector2::new(mag * psi.cos(), 0.0) - Vector2::new(d[0], 0.0);
+        let y = -z0[0];
+        if y <= 0.0 {
+            continue;
+        }
+        // The closed form holds if the blade moves forward over the whole half period.
+        let moving = (1..400).all(|j| z_at(phi, z0, half * j as f64 / 400.0)[1] > 0.0);
+        if moving {
+            return Some(y);
+        }
+    }
+    None
+}
+
 /// The friction force [N] below which a direct contact between identical blades must slip:
 /// held together they move as one under (F1 + F2)/2, and the contact must carry
 /// (F1 − F2)/2 of amplitude F0·|sin(π ls/lr)|. With Ft at or above it the contact never slips.
@@ -111,6 +164,23 @@ mod tests {
         // The value the harmonic-balance memo quotes for Ft = 0.3 N.
         let with = anti_phase_coulomb_peak_m(m, k, b, 1.0, 0.3);
         assert!((with - 8.740238e-3).abs() < 1e-9, "{with}");
+    }
+
+    #[test]
+    fn den_hartog_is_the_linear_response_without_friction_and_the_energy_balance_at_resonance() {
+        let (m, k, b, f0) = (0.2, 1e5, 0.1, 1.0);
+        for f in [90.0, 105.0, 112.5, 130.0] {
+            let y = den_hartog_amplitude_m(m, k, b, f0, 0.0, f).unwrap();
+            let lin = linear_amplitude_m(m, k, b, f0, f);
+            assert!((y / lin - 1.0).abs() < 1e-9, "{f} Hz: {y:e} vs {lin:e}");
+        }
+        // At resonance the first harmonic carries nearly all: the energy balance within 1 %.
+        let f_res = (k / m).sqrt() / TAU;
+        let y = den_hartog_amplitude_m(m, k, b, f0, 0.3, f_res).unwrap();
+        let energy = anti_phase_coulomb_peak_m(m, k, b, f0, 0.3);
+        assert!((y / energy - 1.0).abs() < 1e-2, "{y:e} vs {energy:e}");
+        // A slip force near the forcing holds the blade still for part of the period.
+        assert_eq!(den_hartog_amplitude_m(m, k, b, f0, 0.9, 40.0), None);
     }
 
     #[test]

@@ -109,6 +109,22 @@ impl Aft {
         self.odd_signal(|k| [c[2 * k], c[2 * k + 1]])
     }
 
+    /// The signal of coefficients `c` (layout of [`Aft::synthesise`]) at phase τ, between the
+    /// samples: e^{ihτ} for h = 1, 3, 5, … each from the one before times e^{2iτ}.
+    pub fn value_at(&self, c: &[f64], tau: f64) -> f64 {
+        let (s1, c1) = tau.sin_cos();
+        let (s2, c2) = (2.0 * s1 * c1, c1 * c1 - s1 * s1);
+        let (mut s, mut co) = (s1, c1);
+        let mut y = 0.0;
+        for k in 0..self.count() {
+            if k > 0 {
+                (s, co) = (s * c2 + co * s2, co * c2 - s * s2);
+            }
+            y += c[2 * k] * co + c[2 * k + 1] * s;
+        }
+        y
+    }
+
     /// The time derivative dy/dt at Ω of the signal of coefficients `c` (layout of
     /// [`Aft::synthesise`]) on every sample, computed on the first half period and mirrored.
     pub fn velocity(&self, c: &[f64], omega: f64) -> Vec<f64> {
@@ -273,6 +289,38 @@ impl Aft {
             }
         }
         (cw, sw)
+    }
+
+    /// Adds to the spectrum `spectrum` (layout of [`Aft::spectrum`]) a weight `weight` on the
+    /// stretch [a, b] of the first half period (and its repeat a half period on), integrated
+    /// exactly: N/π·∫ weight·(cos qτ, sin qτ) dτ, the limit of the sample sums.
+    pub fn add_interval(&self, spectrum: &mut (Vec<f64>, Vec<f64>), a: f64, b: f64, weight: f64) {
+        let scale = weight * self.samples as f64 / std::f64::consts::PI;
+        let (cw, sw) = spectrum;
+        cw[0] += scale * (b - a);
+        for q in (2..cw.len()).step_by(2) {
+            let qf = q as f64;
+            let ((sa, ca), (sb, cb)) = ((qf * a).sin_cos(), (qf * b).sin_cos());
+            cw[q] += scale * (sb - sa) / qf;
+            sw[q] += scale * (ca - cb) / qf;
+        }
+    }
+
+    /// The harmonics of the weight of spectrum `spectrum` times the odd signal of coefficients
+    /// `c` (layout of [`Aft::synthesise`]), by the products: (2/N)·Σ_l products(k, l)·c_l.
+    pub fn weighted(&self, spectrum: &(Vec<f64>, Vec<f64>), c: &[f64]) -> Vec<f64> {
+        let nk = self.count();
+        let scale = 2.0 / self.samples as f64;
+        let mut out = vec![0.0; 2 * nk];
+        for k in 0..nk {
+            for l in 0..nk {
+                let [cc, cs, sc, ss] = self.products(&spectrum.0, &spectrum.1, k, l);
+                let (a, b) = (c[2 * l], c[2 * l + 1]);
+                out[2 * k] += scale * (cc * a + cs * b);
+                out[2 * k + 1] += scale * (sc * a + ss * b);
+            }
+        }
+        out
     }
 
     /// The four weighted products Σ_j w_j f_k(τ_j) f_l(τ_j) of harmonics k and l (f = cos or

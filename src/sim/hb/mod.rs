@@ -21,6 +21,7 @@ pub mod hill;
 pub mod jacobian;
 pub mod jenkins;
 pub mod peak;
+pub mod projection;
 pub mod rigid;
 pub mod stability;
 pub mod switching;
@@ -84,9 +85,10 @@ impl HbSettings {
 
 impl Default for HbSettings {
     fn default() -> Self {
-        // H = 7 holds the element's a3 to ~0.1 %; the blades' stick–slip amplitudes need
-        // N = 1024 samples for ~3e-4 (N = 256 gives ~2e-3; the switch instants fall between
-        // samples), measured against the stepped-sine steady state (tests/hb.rs).
+        // H = 7 holds the element's a3 to ~0.1 %. Rigid stick integrates its force between
+        // switches located off the samples, so N only sets where they are looked for (its
+        // amplitudes are the same at N = 256); the smooth laws and Jenkins are sample sums,
+        // N = 1024 for ~1e-4 on the steep ones (tests/hb.rs).
         HbSettings {
             harmonics: 7,
             samples: 1024,

@@ -25,8 +25,9 @@
 //! - true stick (coulomb, modified with vr = 0, sign solved as coulomb): the mixed dynamic
 //!   Lagrangian. Each contact's force harmonics Λ are unknowns, with the equations
 //!   Λ − AFT[P(λ(τ) + ε·u̇(τ))] = 0, P the projection onto the slip force. Where the
-//!   prediction fits, the sample is stuck and the converged u̇ is 0 there; elsewhere the contact
-//!   slips at the slip force. No regularisation, no penalty stiffness.
+//!   prediction fits, the contact is stuck and the converged u̇ is 0 there; elsewhere it slips
+//!   at the slip force. No regularisation, no penalty stiffness. The AFT here integrates
+//!   between the switches, located off the samples ([`super::projection`]).
 //! - Jenkins (a spring kt in series with a slider Ft): the hysteresis marched over one period
 //!   from the largest relative displacement, where the slider is known to slip forward.
 //!
@@ -42,6 +43,7 @@ use super::aft::Aft;
 use super::band::BandMatrix;
 use super::jacobian::Jacobian;
 use super::jenkins;
+use super::projection;
 use crate::model::excitation::cos_sin_turns;
 use crate::model::friction::{Friction, Law};
 use crate::model::params::ParamError;
@@ -734,63 +736,34 @@ impl Balance {
     ) -> Vec<f64> {
         let nk = self.nk();
         let ns = self.aft.samples();
-        let hs = ns / 2;
         let row = |k: usize, cs: usize| slot + 2 * k + cs;
         let lambda: Vec<f64> = (0..2 * nk).map(|i| x[row(i / 2, i % 2)]).collect();
-        let lt = self.aft.synthesise(&lambda);
-        let v = self.aft.velocity(u, omega);
         let eps = self.epsilon;
-        // A slip force that does not change with the speed has no slope to sample.
-        let sloped = self.friction.rise_s_m() != 0.0;
-        // The force on every sample; whether stuck and the slip force's slope on the first
-        // half period (the weights repeat over the second).
-        let mut gs = vec![0.0; ns];
-        let mut stuck = vec![0.0; hs];
-        let mut slope = vec![0.0; hs];
-        for (j, (&lj, &vj)) in lt[..hs].iter().zip(&v[..hs]).enumerate() {
-            let w = lj + eps * vj;
-            let limit = g.ft * self.friction.coulomb_slip(vj.abs());
-            if w.abs() <= limit {
-                gs[j] = w;
-                stuck[j] = 1.0;
-            } else {
-                let sg = w.signum();
-                gs[j] = sg * limit;
-                if sloped {
-                    slope[j] = g.ft * self.friction.ds_dv(vj) * vj.signum() * sg;
-                }
-            }
-        }
-        let (first, second) = gs.split_at_mut(hs);
-        for (b, a) in second.iter_mut().zip(first.iter()) {
-            *b = -*a;
-        }
-        let gh = self.aft.harmonics_of(&gs);
-        // dG by Λ: the stuck samples pass λ through.
-        let (cm, sm) = self.aft.indicator_spectrum(&stuck);
-        // dG by U̇: ε where stuck, the slip force's slope where slipping.
-        let (mut cw, mut sw): (Vec<f64>, Vec<f64>) = (
-            cm.iter().map(|a| eps * a).collect(),
-            sm.iter().map(|a| eps * a).collect(),
-        );
-        if sloped {
-            let (cs_, ss_) = self.aft.spectrum(&slope);
-            for (c, (a, b)) in cw.iter_mut().zip(cm.iter().zip(&cs_)) {
-                *c = eps * a + b;
-            }
-            for (c, (a, b)) in sw.iter_mut().zip(sm.iter().zip(&ss_)) {
-                *c = eps * a + b;
-            }
-        }
-        let dgu = self.velocity_derivative(&cw, &sw, omega);
-        let weighted: Vec<f64> = stuck
-            .iter()
-            .zip(&slope)
-            .zip(&v[..hs])
-            .map(|((st, sl), vj)| (eps * st + sl) * vj / omega)
-            .collect();
-        let dgw = self.aft.harmonics_of(&weighted);
+        let projected =
+            projection::project(&self.aft, &self.friction, g.ft, eps, &lambda, u, omega);
+        let gh = &projected.harmonics;
+        // dG by Λ: the stuck stretches pass λ through.
+        let (cm, sm) = &projected.stuck;
         let scale = 2.0 / ns as f64;
+        // dG by U̇: ε where stuck, the slip force's slope where slipping.
+        let (sc, ss) = &projected.slope;
+        let (cw, sw): (Vec<f64>, Vec<f64>) = (
+            cm.iter().zip(sc).map(|(a, b)| eps * a + b).collect(),
+            sm.iter().zip(ss).map(|(a, b)| eps * a + b).collect(),
+        );
+        // dG by Ω through U̇ = Ω·dU/dτ: the same weight on U̇/Ω.
+        let du_per_omega: Vec<f64> = (0..2 * nk)
+            .map(|i| {
+                let h = self.aft.harmonics()[i / 2];
+                if i % 2 == 0 {
+                    h * u[i + 1]
+                } else {
+                    -h * u[i - 1]
+                }
+            })
+            .collect();
+        let dgw = self.aft.weighted(&(cw.clone(), sw.clone()), &du_per_omega);
+        let dgu = self.velocity_derivative(&cw, &sw, omega);
         // Force rows: Q = Λ − G.
         for k in 0..nk {
             for cs in 0..2 {
@@ -800,7 +773,7 @@ impl Balance {
                 d_omega[i] -= dgw[2 * k + cs];
             }
             for l in 0..nk {
-                let [cc, cs, sc, ss] = self.aft.products(&cm, &sm, k, l);
+                let [cc, cs, sc, ss] = self.aft.products(cm, sm, k, l);
                 let b = [[cc, cs], [sc, ss]];
                 for i in 0..2 {
                     for j in 0..2 {
@@ -845,7 +818,7 @@ impl Balance {
                 }
             }
         }
-        gs
+        projected.force
     }
 
     /// Linear first-harmonic starts at Ω: every contact free of friction, and every contact

@@ -157,6 +157,15 @@ impl Balance {
         let dt = TAU / (omega * self.aft.samples() as f64);
         for (g, gs) in self.gaps.iter().zip(force_n) {
             let u = self.gap_displacement(x, g.a, g.b);
+            if let Some(slot) = g.lambda {
+                // The force the bodies feel is Λ (the balance's force harmonics, integrated
+                // between the switches): ∫ λ·u̇ dt = π·Σ h·(Λ_c·b_h − Λ_s·a_h).
+                for (k, &h) in self.aft.harmonics().iter().enumerate() {
+                    let (lc, ls) = (x[slot + 2 * k], x[slot + 2 * k + 1]);
+                    friction += PI * h * (lc * u[2 * k + 1] - ls * u[2 * k]);
+                }
+                continue;
+            }
             let v = self.aft.velocity(&u, omega);
             friction += gs.iter().zip(&v).map(|(a, b)| a * b).sum::<f64>() * dt;
         }
