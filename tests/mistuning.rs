@@ -282,18 +282,21 @@ fn the_presets_256_samples_per_period_hold_the_peak_of_2048() {
 }
 
 #[test]
-fn a_stick_law_at_the_presets_256_samples_is_warned_about_and_jenkins_is_not() {
-    use blade_couple::report::mistuning::peak::resolution_warning;
-    assert_eq!(resolution_warning(&preset(&[])), None);
-    let w = resolution_warning(&preset(&[("law", "coulomb")])).unwrap();
-    assert!(w.contains("samples=1024"), "{w}");
-    assert_eq!(
-        resolution_warning(&preset(&[("law", "coulomb"), ("samples", "1024")])),
-        None
-    );
-    // Without friction nothing sticks.
-    assert_eq!(
-        resolution_warning(&preset(&[("law", "coulomb"), ("ft", "0")])),
-        None
-    );
+fn a_rigid_stick_wheel_at_the_presets_256_samples_holds_the_peak_of_1024() {
+    // Rigid stick integrates its force between switches located off the samples: the samples
+    // only say where to look for them (40 wheels: AF within 9e-9 of 1024 samples').
+    let s = spec(&[("law", "coulomb")], 2);
+    for i in 0..2 {
+        let mut p = s.sample_params(i);
+        let coarse = wheel_peak(&p).unwrap();
+        p.samples = 1024;
+        let fine = wheel_peak(&p).unwrap();
+        assert!(
+            (coarse.peak_m / fine.peak_m - 1.0).abs() < 1e-6,
+            "sample {i}: {} vs {}",
+            coarse.peak_m,
+            fine.peak_m
+        );
+        assert_eq!(coarse.blade, fine.blade);
+    }
 }

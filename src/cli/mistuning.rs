@@ -14,7 +14,6 @@ use blade_couple::figure::mistuning::{
 use blade_couple::report::map::Shard;
 use blade_couple::report::map::{parse_axis, parse_shard};
 use blade_couple::report::mistuning::files::{self, Journal, Row, Rows, StudyInfo};
-use blade_couple::report::mistuning::peak::resolution_warning;
 use blade_couple::report::mistuning::strength::{self, StrengthPoint, StrengthSpec};
 use blade_couple::report::mistuning::study::{MistuningPoint, MistuningStudy};
 use blade_couple::report::mistuning::{
@@ -109,9 +108,6 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
     let preset = blade_couple::preset::Preset::load(&args.preset, &sets)?;
     let origin = origin_of(&args.preset, &sets);
     let samples = usize::try_from(args.samples).unwrap_or(usize::MAX);
-    if let Some(w) = resolution_warning(&preset.base) {
-        eprintln!("warning: {w}");
-    }
     if let Some(text) = &args.strengths {
         let axis = parse_axis("--strengths", &format!("mistuning={text}"))?;
         let couplings = parse_list("--kc", &args.kc)?;

@@ -328,23 +328,3 @@ pub fn check(p: &Params) -> Result<(), crate::model::params::ParamError> {
     }
     Ok(())
 }
-
-/// The samples per period below which a stick law's peaks lose accuracy: 1024 hold them to
-/// ~3e-4 where 256 give ~2e-3 (see `HbSettings`'s default).
-pub const STICK_SAMPLES: u64 = 1024;
-
-/// A warning when `p`'s harmonic balance is too coarse in time for its law: a law with rigid
-/// stick (Coulomb, plain sign, modified with vr = 0) at fewer than [`STICK_SAMPLES`] samples
-/// per period, as the `ring-mistuning` preset's 256 (chosen for its Jenkins contacts) would be.
-pub fn resolution_warning(p: &Params) -> Option<String> {
-    let stick = p.friction().has_stick() || p.law == crate::model::friction::Law::Sign;
-    (stick && !is_linear(p) && p.samples < STICK_SAMPLES).then(|| {
-        format!(
-            "law = {} has rigid stick, and samples = {} per period resolve its stick-slip \
-             switches coarsely (~2e-3), where the continuation can stop; --set \
-             samples={STICK_SAMPLES} holds the peaks to ~3e-4",
-            p.law.name(),
-            p.samples
-        )
-    })
-}
