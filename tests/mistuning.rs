@@ -300,3 +300,30 @@ fn a_rigid_stick_wheel_at_the_presets_256_samples_holds_the_peak_of_1024() {
         assert_eq!(coarse.blade, fine.blade);
     }
 }
+
+#[test]
+fn a_linear_wheel_s_peak_is_the_global_maximum_at_small_mistuning() {
+    use blade_couple::report::mistuning::peak::LinearWheel;
+    // Close modes (split by the small mistuning) give blade curves whose maxima lie between
+    // the scan's points on other blades than the envelope's there: each reported peak must
+    // top a scan ten times finer over the whole band (1/40 of the half-power bandwidth).
+    let mut misses = Vec::new();
+    for sigma in ["0.001", "0.002", "0.005"] {
+        let s = spec(&[("mistuning", sigma), ("ft", "0")], 300);
+        for i in 0..300 {
+            let p = s.sample_params(i);
+            let reported = wheel_peak(&p).unwrap();
+            let wheel = LinearWheel::new(&p);
+            let (lo, hi) = (p.f_start_hz, p.f_end_hz);
+            let n = 3_000;
+            let scan = (0..=n)
+                .map(|k| lo + (hi - lo) * k as f64 / n as f64)
+                .map(|f| wheel.amplitudes_m(f).into_iter().fold(0.0, f64::max))
+                .fold(0.0, f64::max);
+            if reported.peak_m < scan * (1.0 - 1e-9) {
+                misses.push((sigma, i, reported.peak_m / scan - 1.0));
+            }
+        }
+    }
+    assert!(misses.is_empty(), "{} misses: {misses:?}", misses.len());
+}

@@ -8,9 +8,11 @@
 //! - A frictional wheel is traced by harmonic balance (the full ring), with coarser steps than
 //!   a drawn curve needs.
 //!
-//! Either way the band is scanned and every local maximum of the max-blade envelope within
-//! [`CANDIDATE_SHARE`] of the highest is refined by Brent's parabolic search at fixed
-//! frequency, so a peak is found to the solver's tolerance rather than the scan's step.
+//! Either way the band is scanned and every local maximum within [`CANDIDATE_SHARE`] of the
+//! highest is refined by Brent's parabolic search at fixed frequency, so a peak is found to the
+//! solver's tolerance rather than the scan's step: on a linear wheel each blade's own maxima
+//! (its curve is smooth where the max over the blades is not), on a frictional one the
+//! max-blade envelope's.
 
 use std::f64::consts::TAU;
 
@@ -179,13 +181,37 @@ impl LinearWheel {
         }
     }
 
-    /// The largest blade amplitude at `f_hz` and its blade.
-    fn envelope(&self, f_hz: f64) -> (f64, usize) {
-        envelope(&self.amplitudes_m(f_hz))
+    /// The frequency of the highest blade maximum of a scan (every blade's amplitudes at each
+    /// of `fs`, in increasing order): each blade's own local maxima within [`CANDIDATE_SHARE`]
+    /// of the scan's highest amplitude, refined by [`maximise`] on that blade's curve. Each
+    /// blade's curve is smooth where the envelope (their max) is not: at small mistuning close
+    /// modes put a blade's maximum between two points where another blade leads, and the
+    /// envelope's own search would climb the other blade's.
+    fn refine_blades(&self, fs: &[f64], scan: &[Vec<f64>]) -> f64 {
+        let top = scan.iter().flatten().copied().fold(0.0, f64::max);
+        let mut best = (f64::NEG_INFINITY, fs[0]);
+        for j in 0..self.blades {
+            let curve: Vec<f64> = scan.iter().map(|a| a[j]).collect();
+            for i in candidates(&curve, 0.0) {
+                if curve[i] < CANDIDATE_SHARE * top {
+                    continue;
+                }
+                let (f, a) = if i == 0 || i + 1 == curve.len() {
+                    (fs[i], curve[i])
+                } else {
+                    let mut at = |f: f64| self.amplitudes_m(f)[j];
+                    maximise(&mut at, fs[i - 1], fs[i], fs[i + 1], curve[i])
+                };
+                if a > best.0 {
+                    best = (a, f);
+                }
+            }
+        }
+        best.1
     }
 
     /// The peak over `p`'s band: a scan at a quarter of the narrowest half-power bandwidth,
-    /// then every candidate maximum refined.
+    /// then every blade's candidate maxima refined on its own curve.
     pub fn peak(&self, p: &Params) -> WheelPeak {
         let (fa, fb) = p.frequency_range_hz();
         let (lo, hi) = (fa.min(fb), fa.max(fb));
@@ -208,8 +234,8 @@ impl LinearWheel {
         let fs: Vec<f64> = (0..=n)
             .map(|i| lo + (hi - lo) * i as f64 / n as f64)
             .collect();
-        let env: Vec<f64> = fs.iter().map(|&f| self.envelope(f).0).collect();
-        let best = refine_candidates(&fs, &env, |f| self.envelope(f).0);
+        let scan: Vec<Vec<f64>> = fs.iter().map(|&f| self.amplitudes_m(f)).collect();
+        let best = self.refine_blades(&fs, &scan);
         let amplitudes_m = self.amplitudes_m(best);
         let (peak_m, blade) = envelope(&amplitudes_m);
         WheelPeak {
@@ -244,24 +270,6 @@ pub fn complex_solve(
         .solve(&rhs)
         .unwrap_or_else(|| DVector::zeros(2 * n));
     (0..n).map(|i| (x[i], x[i + n])).collect()
-}
-
-/// The highest of the refined candidate maxima of an envelope scanned at `fs` (in increasing
-/// order): each local maximum within [`CANDIDATE_SHARE`] of the highest is refined by
-/// [`maximise`] between its neighbours; the frequency of the best.
-fn refine_candidates(fs: &[f64], env: &[f64], mut at: impl FnMut(f64) -> f64) -> f64 {
-    let mut best = (f64::NEG_INFINITY, fs[0]);
-    for i in candidates(env, CANDIDATE_SHARE) {
-        let (f, a) = if i == 0 || i + 1 == env.len() {
-            (fs[i], env[i])
-        } else {
-            maximise(&mut at, fs[i - 1], fs[i], fs[i + 1], env[i])
-        };
-        if a > best.0 {
-            best = (a, f);
-        }
-    }
-    best.1
 }
 
 /// Harmonic-balance settings of the study: the key's H and samples, no stability.
