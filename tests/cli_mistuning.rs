@@ -150,37 +150,29 @@ fn an_interrupted_run_resumes_from_its_journal_to_the_same_bytes() {
     let mut full = args.to_vec();
     full.extend(["--out", "ref.csv"]);
     ok(&full, &d);
-    // Start again, and kill it once a few rows are in its journal.
+    // Start again, and end it as a kill would once three rows are in its journal (the test
+    // hook: deterministic where a kill on a timer may come after the run has finished).
     let mut part = args.to_vec();
     part.extend(["--out", "r.csv"]);
-    let mut child = bin()
+    let o = bin()
         .args(&part)
         .current_dir(&d)
-        .stderr(std::process::Stdio::null())
-        .stdout(std::process::Stdio::null())
-        .spawn()
+        .env("BLADE_COUPLE_TEST_STOP_AFTER", "3")
+        .output()
         .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(137),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        !d.join("r.csv").exists(),
+        "an interrupted run writes no output"
+    );
     let journal = d.join("r.csv.partial");
-    let t0 = std::time::Instant::now();
-    loop {
-        let rows = std::fs::read_to_string(&journal)
-            .map(|t| t.lines().count().saturating_sub(1))
-            .unwrap_or(0);
-        if rows >= 3 || t0.elapsed().as_secs() > 60 {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    child.kill().unwrap();
-    child.wait().unwrap();
-    if d.join("r.csv").exists() {
-        // It finished before the kill (a fast machine): nothing to resume, but the bytes hold.
-        assert_eq!(
-            std::fs::read(d.join("r.csv")).unwrap(),
-            std::fs::read(d.join("ref.csv")).unwrap()
-        );
-        return;
-    }
+    let rows = std::fs::read_to_string(&journal).unwrap().lines().count() - 1;
+    assert_eq!(rows, 3, "the journal holds the finished rows");
     assert!(journal.is_file());
     let o = ok(&part, &d);
     let err = String::from_utf8_lossy(&o.stderr);

@@ -259,6 +259,12 @@ fn solve(
     );
     let total = rows.len();
     let mut journal_failed = false;
+    // A test hook: an interruption at a known point (the process ends as if killed once this
+    // many rows are in the journal: no output written, the journal kept).
+    let stop_after: Option<usize> = std::env::var("BLADE_COUPLE_TEST_STOP_AFTER")
+        .ok()
+        .and_then(|v| v.parse().ok());
+    let mut journaled = 0;
     let mut study = MistuningStudy::new(spec.clone(), rows.todo(), Some(tuned.peak_m));
     while !study.is_finished() {
         study
@@ -269,6 +275,10 @@ fn solve(
                 let fields = rows.put(s);
                 if let Some(j) = journal {
                     journal_failed |= j.append(fields).is_err();
+                    journaled += 1;
+                    if stop_after.is_some_and(|k| journaled >= k) {
+                        std::process::exit(STOPPED_BY_TEST_HOOK);
+                    }
                 }
                 let n = rows.filled();
                 if n.is_multiple_of(50) || n == total {
@@ -286,6 +296,9 @@ fn solve(
     );
     Ok(rows.into_parts())
 }
+
+/// The exit code of a run ended by the `BLADE_COUPLE_TEST_STOP_AFTER` hook (that of SIGKILL).
+const STOPPED_BY_TEST_HOOK: i32 = 137;
 
 /// How a study's wheel was given, for shard and journal files: the preset and the `--set`
 /// pairs.
