@@ -610,12 +610,9 @@ fn a_jenkins_shroud_ring_judged_stable_returns_to_its_travelling_wave() {
     let hb = Hb::new(&p, HbSettings::of(&p)).unwrap();
     let rb = hb.balance().clone();
     let pts: Vec<HbPoint> = hb.map(|r| r.unwrap()).collect();
+    // The exact switching monodromy judges every point.
     let judged = pts.iter().filter(|q| q.stable.is_some()).count();
-    assert!(
-        judged > pts.len() * 3 / 4,
-        "{judged} of {} judged",
-        pts.len()
-    );
+    assert_eq!(judged, pts.len(), "{judged} of {} judged", pts.len());
     assert!(pts.iter().all(|q| q.stable != Some(false)));
     let peak = pts
         .iter()
@@ -659,4 +656,90 @@ fn anti_phase_coulomb_ring_meets_the_energy_balance_by_hb() {
             );
         }
     }
+}
+#[test]
+fn a_jenkins_ring_s_exact_monodromy_is_the_whole_ring_s_integrated_one() {
+    // The switching linearisation's monodromy (sim::hb::switching) on the whole wheel, from the
+    // cyclic reduction's expanded coefficients, against the event-driven integrator's
+    // finite-difference monodromy of the full nonsmooth dynamics (at a quarter of the default
+    // step), on 8- and 24-blade Jenkins shroud rings, off the curve's points.
+    use blade_couple::sim::hb::{stability, switching};
+    for (blades, eo) in [("8", "3"), ("24", "6")] {
+        let mut compared = 0;
+        for f in ["112.6", "113.4", "114.2", "116.0"] {
+            let p = ring(&[
+                ("blades", blades),
+                ("eo", eo),
+                ("kc", "400"),
+                ("law", "jenkins"),
+                ("kt", "3000"),
+                ("f_start", f),
+                ("f_end", f),
+            ]);
+            let hb = Hb::new(&p, HbSettings::of(&p)).unwrap();
+            let balance = hb.balance().clone();
+            let point = hb.map(|r| r.unwrap()).next().unwrap();
+            let w = TAU * point.point.f_hz;
+            let x = &point.coefficients;
+            let system = topology::build(&p);
+            let exact =
+                switching::largest_multiplier(&system, balance.aft(), &balance.expand(x), w)
+                    .unwrap();
+            // The point reports it.
+            assert_eq!(point.multiplier, exact, "{blades} blades at {f} Hz");
+            let (y0, v0, g0) = balance.state_at_zero(x, w);
+            let Some(integrated) =
+                stability::largest_multiplier(&system, &y0, &v0, &g0, w, p.dt_s / 4.0)
+            else {
+                continue;
+            };
+            compared += 1;
+            assert!(
+                (exact - integrated).abs() < 1e-6,
+                "{blades} blades at {f} Hz: exact {exact:.8}, integrated {integrated:.8}"
+            );
+        }
+        assert!(compared >= 3, "{blades} blades: {compared} compared");
+    }
+}
+
+#[test]
+fn every_point_of_a_jenkins_element_ring_is_judged_as_the_integration_judges_it() {
+    // The friction-element ring (a light element between each pair of blades, two Jenkins
+    // contacts each): the integrated whole-ring monodromy decided 26 of its 65 points, its two
+    // difference sizes disagreeing at the others; the exact switching monodromy decides all,
+    // and agrees with the integration at 1/16 of the step where that decides (at 112.78 Hz:
+    // exact 0.9911539 at H = 7, 0.9911608 at 15; integrated 0.9912273 at dt/4, 0.9911607 at
+    // dt/16: the integration's own error at dt/4 is the larger).
+    use blade_couple::sim::hb::stability;
+    let p = ring(&[
+        ("blades", "8"),
+        ("eo", "3"),
+        ("coupling", "element"),
+        ("law", "jenkins"),
+        ("kt", "3000"),
+    ]);
+    let hb = Hb::new(&p, HbSettings::of(&p)).unwrap();
+    let balance = hb.balance().clone();
+    let pts: Vec<HbPoint> = hb.map(|r| r.unwrap()).collect();
+    assert!(pts.len() > 40);
+    assert!(pts.iter().all(|q| q.stable.is_some()), "every point judged");
+    let system = topology::build(&p);
+    let mut compared = 0;
+    for q in pts.iter().step_by(pts.len() / 4) {
+        let w = TAU * q.point.f_hz;
+        let (y0, v0, g0) = balance.state_at_zero(&q.coefficients, w);
+        if let Some(integrated) =
+            stability::largest_multiplier(&system, &y0, &v0, &g0, w, p.dt_s / 16.0)
+        {
+            compared += 1;
+            assert!(
+                (q.multiplier - integrated).abs() < 1e-5,
+                "at {} Hz: exact {}, integrated {integrated}",
+                q.point.f_hz,
+                q.multiplier
+            );
+        }
+    }
+    assert!(compared >= 2, "{compared} compared");
 }

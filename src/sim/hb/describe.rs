@@ -58,12 +58,12 @@ impl Balance {
     }
 
     /// The largest Floquet multiplier modulus of the solution X at Ω with friction forces
-    /// `force_n` on the samples, on a small system: Hill's method with perturbation harmonics
-    /// 0 … `harmonics` where the friction is smooth, the exact monodromy of the switching
-    /// linearisation for Jenkins and rigid-stick contacts. Else (every wheel: the whole
-    /// wheel's, also under the cyclic reduction, since the travelling wave may lose stability
-    /// to motion one sector cannot show; a slip force that changes with the speed) the
-    /// monodromy of the event-driven integrator over one period.
+    /// `force_n` on the samples: for Jenkins contacts on any system the exact monodromy of the
+    /// switching linearisation (a wheel's whole, also under the cyclic reduction, since the
+    /// travelling wave may lose stability to motion one sector cannot show); on a small system
+    /// Hill's method with perturbation harmonics 0 … `harmonics` where the friction is smooth,
+    /// the exact switching monodromy for rigid stick. Else (the other wheels; a slip force that
+    /// changes with the speed) the monodromy of the event-driven integrator over one period.
     pub fn largest_multiplier(
         &self,
         x: &[f64],
@@ -73,11 +73,16 @@ impl Balance {
         dt_s: f64,
     ) -> Option<f64> {
         let system = self.system();
+        if self.is_jenkins() {
+            // Exact on any system: a wheel's from every sector's coefficients (the cyclic
+            // reduction's expanded), so motion one sector cannot show is in it.
+            let mu = switching::largest_multiplier(system, self.aft(), &self.expand(x), omega);
+            if mu.is_some() {
+                return mu;
+            }
+        }
         if system.dof() <= HILL_MAX_BODIES {
             let (aft, coefficients) = (self.aft(), self.expand(x));
-            if self.is_jenkins() {
-                return switching::largest_multiplier(system, aft, &coefficients, omega);
-            }
             if !self.has_stick() {
                 return hill::largest_multiplier(system, aft, &coefficients, omega, harmonics);
             }
