@@ -49,6 +49,10 @@ use crate::model::friction::{Friction, Law};
 use crate::model::params::ParamError;
 use crate::model::system::{Seam, System};
 
+/// Added to the diagonal of the stick laws' force rows in the Jacobian (not the residual):
+/// small beside their unit scale, large beside round-off (see [`Balance::lagrangian`]).
+const FORCE_PIVOT: f64 = 1e-9;
+
 /// How the contacts' friction is solved.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Kind {
@@ -764,12 +768,15 @@ impl Balance {
             .collect();
         let dgw = self.aft.weighted(&(cw.clone(), sw.clone()), &du_per_omega);
         let dgu = self.velocity_derivative(&cw, &sw, omega);
-        // Force rows: Q = Λ − G.
+        // Force rows: Q = Λ − G. A contact stuck all period leaves dQ/dΛ = I − B = 0, and the
+        // forces that move nothing (a ring's hoop force, a contact whose ends move alike) are
+        // then undetermined: the Jacobian alone gets FORCE_PIVOT on the diagonal, so that
+        // Newton leaves them where they are; the residual, and so the solution, is exact.
         for k in 0..nk {
             for cs in 0..2 {
                 let i = row(k, cs);
                 r[i] += lambda[2 * k + cs] - gh[2 * k + cs];
-                jac.add(i, i, 1.0);
+                jac.add(i, i, 1.0 + FORCE_PIVOT);
                 d_omega[i] -= dgw[2 * k + cs];
             }
             for l in 0..nk {
