@@ -12,6 +12,11 @@ use crate::sim::period::PeriodPoint;
 /// localised losses of the travelling wave included).
 pub const HILL_MAX_BODIES: usize = 3;
 
+/// The exact switching monodromy of Jenkins contacts up to this many bodies: its matrix
+/// exponentials cost (3n)³ at each of its ~4n switches, against the integrator's ~n² per
+/// point (24 blades: 6 ms against 75–92 ms; they would meet near 90).
+pub const SWITCHING_MAX_BODIES: usize = 48;
+
 /// A solution's reported quantities.
 pub struct Described {
     /// Amplitudes, relative displacements and phases.
@@ -58,8 +63,8 @@ impl Balance {
     }
 
     /// The largest Floquet multiplier modulus of the solution X at Ω with friction forces
-    /// `force_n` on the samples: for Jenkins contacts on any system the exact monodromy of the
-    /// switching linearisation (a wheel's whole, also under the cyclic reduction, since the
+    /// `force_n` on the samples: for Jenkins contacts on up to [`SWITCHING_MAX_BODIES`] bodies
+    /// the exact monodromy of the switching linearisation (a wheel's whole, also under the cyclic reduction, since the
     /// travelling wave may lose stability to motion one sector cannot show); on a small system
     /// Hill's method with perturbation harmonics 0 … `harmonics` where the friction is smooth,
     /// the exact switching monodromy for rigid stick. Else (the other wheels; a slip force that
@@ -73,7 +78,7 @@ impl Balance {
         dt_s: f64,
     ) -> Option<f64> {
         let system = self.system();
-        if self.is_jenkins() {
+        if self.is_jenkins() && system.dof() <= SWITCHING_MAX_BODIES {
             // Exact on any system: a wheel's from every sector's coefficients (the cyclic
             // reduction's expanded), so motion one sector cannot show is in it.
             let mu = switching::largest_multiplier(system, self.aft(), &self.expand(x), omega);
