@@ -306,15 +306,15 @@ impl Aft {
         }
     }
 
-    /// The harmonics of the weight of spectrum `spectrum` times the odd signal of coefficients
+    /// The harmonics of the weight of spectrum (`cw`, `sw`) times the odd signal of coefficients
     /// `c` (layout of [`Aft::synthesise`]), by the products: (2/N)·Σ_l products(k, l)·c_l.
-    pub fn weighted(&self, spectrum: &(Vec<f64>, Vec<f64>), c: &[f64]) -> Vec<f64> {
+    pub fn weighted(&self, cw: &[f64], sw: &[f64], c: &[f64]) -> Vec<f64> {
         let nk = self.count();
         let scale = 2.0 / self.samples as f64;
         let mut out = vec![0.0; 2 * nk];
         for k in 0..nk {
             for l in 0..nk {
-                let [cc, cs, sc, ss] = self.products(&spectrum.0, &spectrum.1, k, l);
+                let [cc, cs, sc, ss] = self.products(cw, sw, k, l);
                 let (a, b) = (c[2 * l], c[2 * l + 1]);
                 out[2 * k] += scale * (cc * a + cs * b);
                 out[2 * k + 1] += scale * (sc * a + ss * b);

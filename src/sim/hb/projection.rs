@@ -190,11 +190,11 @@ pub fn project(
     }
     // g = w on the stuck stretches and ±Ft·rise·|u̇| on the slipping ones: products by the
     // spectra.
-    for (x, y) in gh.iter_mut().zip(aft.weighted(&stuck, &wh)) {
+    for (x, y) in gh.iter_mut().zip(aft.weighted(&stuck.0, &stuck.1, &wh)) {
         *x += y;
     }
     if rise != 0.0 {
-        for (x, y) in gh.iter_mut().zip(aft.weighted(&slope, &du)) {
+        for (x, y) in gh.iter_mut().zip(aft.weighted(&slope.0, &slope.1, &du)) {
             *x += y;
         }
     }

@@ -766,7 +766,7 @@ impl Balance {
                 }
             })
             .collect();
-        let dgw = self.aft.weighted(&(cw.clone(), sw.clone()), &du_per_omega);
+        let dgw = self.aft.weighted(&cw, &sw, &du_per_omega);
         let dgu = self.velocity_derivative(&cw, &sw, omega);
         // Force rows: Q = Λ − G. A contact stuck all period leaves dQ/dΛ = I − B = 0, and the
         // forces that move nothing (a ring's hoop force, a contact whose ends move alike) are
