@@ -198,6 +198,42 @@ fn ring_hb_curves(c: &mut Criterion) {
     g.finish();
 }
 
+/// What `run --mode hb` does on a tuned smooth-law shroud ring (tanh, vr 0.02 m/s, kc 200 N/m,
+/// Ft 0.3 N, the default band 111.75 → 113.25 Hz, eo = N/4): the curve with every point's
+/// stability (per wave number), at N = 24 and N = 120.
+fn ring_hb_with_stability(c: &mut Criterion) {
+    use blade_couple::sim::hb::{Hb, HbSettings};
+    let ring = |n: &str, eo: &str| {
+        workload(&[
+            ("model", "ring"),
+            ("blades", n),
+            ("eo", eo),
+            ("law", "tanh"),
+            ("vr", "0.02"),
+            ("kc", "200"),
+            ("ft", "0.3"),
+        ])
+    };
+    let mut g = c.benchmark_group("ring_hb_stability");
+    g.sample_size(10);
+    for (name, p) in [
+        ("tanh_n24", ring("24", "6")),
+        ("tanh_n120", ring("120", "30")),
+    ] {
+        let settings = HbSettings::of(&p);
+        assert!(settings.stability);
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                Hb::new(&p, settings)
+                    .unwrap()
+                    .map(|r| r.unwrap().multiplier)
+                    .fold(0.0, f64::max)
+            })
+        });
+    }
+    g.finish();
+}
+
 /// The mistuning study's samples in samples per second: one frictional wheel of the
 /// `ring-mistuning` preset (24 blades, Jenkins shrouds, mistuning 0.02), the same wheel without
 /// friction (linear, by its modes), and 8 frictional samples on a pool of 1 and of 2 threads
@@ -257,6 +293,6 @@ fn mistuning_samples(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().without_plots();
-    targets = sweeps, rings, hb_curves, ring_hb_curves, mistuning_samples
+    targets = sweeps, rings, hb_curves, ring_hb_curves, ring_hb_with_stability, mistuning_samples
 }
 criterion_main!(benches);

@@ -237,3 +237,39 @@ fn run_hb_prints_the_refined_peak_of_each_member() {
         "{a1} below the highest point {highest}"
     );
 }
+
+#[test]
+fn a_tuned_wheel_s_hb_csv_names_its_least_stable_wave_number() {
+    // Judged per wave number (a smooth law under the cyclic reduction): every row has a
+    // verdict and the offset p of its least stable wave (0 … N/2). In phase (wave number
+    // eo − p = 0) the shrouds never slide, so far from resonance the least stable motion is
+    // the bare blades' (|μ| = e^{−bT/2m}) at p = eo.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("ring.csv");
+    let st = bin()
+        .args(["run", "--mode", "hb", "--out"])
+        .arg(&out)
+        .args(["--set", "model=ring", "--set", "blades=12", "--set", "eo=4"])
+        .args(["--set", "law=tanh", "--set", "vr=0.02", "--set", "kc=200"])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let text = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (stable, mu, wave) = (col("stable"), col("multiplier"), col("wave_offset"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert!(rows.len() > 20);
+    for r in &rows {
+        assert!(r[stable] == "1" || r[stable] == "0", "{r:?}");
+        let p: usize = r[wave].parse().unwrap();
+        assert!(p <= 6, "{r:?}");
+    }
+    let first = &rows[0];
+    let f: f64 = first[0].parse().unwrap();
+    let bare = (-0.5 * 0.1 / 0.2 / f).exp();
+    let m: f64 = first[mu].parse().unwrap();
+    assert!((m - bare).abs() < 1e-6, "{m} vs {bare}");
+    assert_eq!(first[wave], "4");
+}

@@ -210,6 +210,33 @@ fn the_steady_curve_is_drawn_when_points_come_and_a_note_otherwise() {
     );
 }
 
+#[test]
+fn a_live_wheel_draws_its_unstable_stretches() {
+    // Falling friction (atan, rise −1 s/m) makes the 8-blade wheel's travelling wave unstable on
+    // its resonance's flanks; judged per wave number as the curve grows, the wheel view draws
+    // those stretches and names them, with no "without stability" note.
+    let mut a = app(
+        "ring-eo",
+        &[
+            ("blades", "8"),
+            ("eo", "3"),
+            ("law", "atan"),
+            ("vr", "0.05"),
+            ("rise", "-1"),
+            ("f_start", "111"),
+            ("f_end", "118"),
+        ],
+    );
+    SyncDriver::new().run_for(&mut a, 4.0);
+    assert!(a.current.steady_finished, "the steady curve is done");
+    let unstable = a.current.steady.iter().filter(|p| p.stable == Some(false));
+    assert!(unstable.count() >= 5);
+    assert!(a.current.steady.iter().all(|p| p.stable.is_some()));
+    let s = screen(&a, 120, 40);
+    assert!(s.contains("red: unstable"), "{s}");
+    assert!(!s.contains("without stability"), "{s}");
+}
+
 /// Without colour or UTF-8 the wheel stays readable: the envelope has its own marker, the
 /// peak so far its own glyph, and nothing outside ASCII is left.
 #[test]
@@ -265,10 +292,11 @@ fn a_chain_shows_its_blades_in_the_wheel_view() {
         "wheel: y now",
         "bars a [",
         "amax [mm] vs f [Hz]",
-        "steady (HB) of the chain",
     ] {
         assert!(s.contains(k), "{k} missing:\n{s}");
     }
+    // Its Jenkins shrouds' exact monodromy judges the steady curve.
+    assert!(!s.contains("without stability"), "{s}");
     assert!(!s.contains("y1 y2"), "{s}");
     // Nodal diameters are a wheel's, not an open chain's.
     assert!(s.contains("eo 2 │") && !s.contains(" ND "), "{s}");

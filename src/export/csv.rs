@@ -77,6 +77,8 @@ pub fn to_csv(table: &Table) -> Vec<u8> {
         .map(|(_, p, _)| topology::channels(p))
         .collect();
     let time = matches!(first, RunOutput::Time(_));
+    // A wheel's harmonic balance says which wave number is least stable.
+    let wheels = table.runs.iter().any(|(_, p, _)| topology::is_wheel(p));
     let columns = if time {
         union(&channels, |c| &c.time)
     } else {
@@ -88,6 +90,9 @@ pub fn to_csv(table: &Table) -> Vec<u8> {
     header.extend(
         match first {
             RunOutput::Steady(_) => &["periods", "settled"][..],
+            RunOutput::Hb { .. } if wheels => {
+                &["stable", "multiplier", "wave_offset", "top_harmonic_share"][..]
+            }
             RunOutput::Hb { .. } => &["stable", "multiplier", "top_harmonic_share"][..],
             _ => &[][..],
         }
@@ -136,6 +141,9 @@ pub fn to_csv(table: &Table) -> Vec<u8> {
                     let mut r = point_row(&q.point, &own.point, own.blades, &columns);
                     r.push(q.stable.map_or(String::new(), |s| u8::from(s).to_string()));
                     r.push(format!("{:.6}", q.multiplier));
+                    if wheels {
+                        r.push(q.wave_offset.map_or(String::new(), |p| p.to_string()));
+                    }
                     r.push(format!("{:e}", q.top_harmonic_share));
                     w.write_record(lead(r)).expect("memory");
                 }

@@ -231,17 +231,16 @@ impl Run {
     /// The same run with the steady-state curve of `params` beside it (advanced by
     /// [`Run::drive_steady`]); when harmonic balance refuses `params`, a note instead.
     pub fn with_steady(mut self, params: &Params) -> Self {
-        // A ring's stability is the whole ring's monodromy, 4N and more integrations of a
-        // period per point: too slow to redraw on every key press, so the explorer leaves it
-        // to `run --mode hb`.
+        // A couple's stability costs little. A ring's without time integration (a tuned smooth-law wheel per wave
+        // number, a Jenkins wheel's exact monodromy) costs what its points cost; the whole
+        // ring's integrated monodromy, 4N and more integrations of a period per point, is too
+        // slow to redraw on every key press, so the explorer leaves that to `run --mode hb`.
         let ring = params.model.is_row();
-        let settings = HbSettings {
-            stability: !ring,
-            ..STEADY_SETTINGS
-        };
-        match Hb::new(params, settings) {
+        match Hb::new(params, STEADY_SETTINGS) {
             Ok(hb) => {
-                if ring {
+                let judged = !ring || hb.balance().judges_without_integration();
+                let hb = if judged { hb } else { hb.without_stability() };
+                if !judged {
                     self.steady_notes.push(format!(
                         "steady (HB) of the {} without stability (run --mode hb judges it)",
                         params.model.name()

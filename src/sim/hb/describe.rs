@@ -7,10 +7,10 @@ use super::balance::Balance;
 use super::{HbSettings, hill, rigid, stability, switching};
 use crate::sim::period::PeriodPoint;
 
-/// Hill's method up to this many bodies (its companion matrix has 2n(2K + 1) rows); the
-/// monodromy of the integrator beyond (2n runs of one period, the whole wheel's stability,
-/// localised losses of the travelling wave included).
-pub const HILL_MAX_BODIES: usize = 3;
+/// The exact switching monodromy of rigid stick up to this many bodies; the monodromy of the
+/// integrator beyond (2n runs of one period, the whole wheel's stability, localised losses of
+/// the travelling wave included).
+pub const RIGID_MAX_BODIES: usize = 3;
 
 /// The exact switching monodromy of Jenkins contacts up to this many bodies: its matrix
 /// exponentials cost (3n)³ at each of its ~4n switches, against the integrator's ~n² per
@@ -25,6 +25,9 @@ pub struct Described {
     pub stable: Option<bool>,
     /// Largest Floquet multiplier modulus.
     pub multiplier: f64,
+    /// The least stable perturbation's wave-number offset from the engine order, where a tuned
+    /// wheel was judged per wave number ([`hill`]).
+    pub wave_offset: Option<usize>,
     /// The convergence indicator.
     pub top_harmonic_share: f64,
     /// Work per period [J].
@@ -45,8 +48,9 @@ impl Balance {
         let (amp_m, arel_m) = self.amplitudes(x);
         let mu = settings
             .stability
-            .then(|| self.largest_multiplier(x, omega, force_n, settings.harmonics, dt_s));
-        let (stable, multiplier) = verdict(mu.flatten());
+            .then(|| self.least_stable(x, omega, force_n, settings.harmonics, dt_s));
+        let (stable, multiplier) = verdict(mu.flatten().map(|l| l.multiplier));
+        let wave_offset = mu.flatten().and_then(|l| l.wave_offset);
         Described {
             point: PeriodPoint {
                 f_hz: omega / TAU,
@@ -57,50 +61,101 @@ impl Balance {
             },
             stable,
             multiplier,
+            wave_offset,
             top_harmonic_share: self.top_harmonic_share(x),
             energy_j: self.energy_per_period(x, omega, force_n),
         }
     }
 
-    /// The largest Floquet multiplier modulus of the solution X at Ω with friction forces
-    /// `force_n` on the samples: for Jenkins contacts on up to [`SWITCHING_MAX_BODIES`] bodies
-    /// the exact monodromy of the switching linearisation (a wheel's whole, also under the cyclic reduction, since the
-    /// travelling wave may lose stability to motion one sector cannot show); on a small system
-    /// Hill's method with perturbation harmonics 0 … `harmonics` where the friction is smooth,
-    /// the exact switching monodromy for rigid stick. Else (the other wheels; a slip force that
-    /// changes with the speed) the monodromy of the event-driven integrator over one period.
-    pub fn largest_multiplier(
+    /// The least stable Floquet multiplier of the solution X at Ω with friction forces
+    /// `force_n` on the samples:
+    /// - Jenkins contacts on up to [`SWITCHING_MAX_BODIES`] bodies: the exact monodromy of
+    ///   the switching linearisation (a wheel's whole, also under the cyclic reduction, since
+    ///   the travelling wave may lose stability to motion one sector cannot show);
+    /// - a smooth law: Hill's method with the odd perturbation harmonics up to `harmonics`,
+    ///   per wave number on one sector of a wheel under the cyclic reduction (exactly the whole
+    ///   wheel's), else on a system of at most [`hill::MAX_CELL_BODIES`] bodies;
+    /// - rigid stick on up to [`RIGID_MAX_BODIES`] bodies: the exact switching monodromy;
+    /// - else (the other wheels; a slip force that changes with the speed) the monodromy of the
+    ///   event-driven integrator over one period, with steps of about `dt_s`.
+    pub fn least_stable(
         &self,
         x: &[f64],
         omega: f64,
         force_n: &[Vec<f64>],
         harmonics: usize,
         dt_s: f64,
-    ) -> Option<f64> {
+    ) -> Option<Multiplier> {
         let system = self.system();
+        let whole = |mu: Option<f64>| {
+            mu.map(|multiplier| Multiplier {
+                multiplier,
+                wave_offset: None,
+            })
+        };
+        let coefficients = self.expand(x);
+        let per_sector = self.sectors() == 1 && system.sectors.count > 1;
         if self.is_jenkins() && system.dof() <= SWITCHING_MAX_BODIES {
-            // Exact on any system: a wheel's from every sector's coefficients (the cyclic
-            // reduction's expanded), so motion one sector cannot show is in it.
-            let mu = switching::largest_multiplier(system, self.aft(), &self.expand(x), omega);
+            let mu = switching::largest_multiplier(system, self.aft(), &coefficients, omega);
             if mu.is_some() {
-                return mu;
+                return whole(mu);
             }
         }
-        if system.dof() <= HILL_MAX_BODIES {
-            let (aft, coefficients) = (self.aft(), self.expand(x));
-            if !self.has_stick() {
-                return hill::largest_multiplier(system, aft, &coefficients, omega, harmonics);
+        if !self.has_stick() && !self.is_jenkins() {
+            let hill = hill::least_stable(
+                system,
+                self.aft(),
+                &coefficients,
+                omega,
+                harmonics,
+                per_sector,
+            );
+            if let Some(l) = hill {
+                return Some(Multiplier {
+                    multiplier: l.multiplier,
+                    wave_offset: per_sector.then_some(l.wave_offset),
+                });
             }
+        }
+        if self.has_stick() && system.dof() <= RIGID_MAX_BODIES {
             let exact = self.contact_force_samples(force_n).and_then(|forces| {
-                rigid::largest_multiplier(system, aft, &coefficients, &forces, omega)
+                rigid::largest_multiplier(system, self.aft(), &coefficients, &forces, omega)
             });
             if exact.is_some() {
-                return exact;
+                return whole(exact);
             }
         }
         let (y0, v0, g0) = self.state_at_zero(x, omega);
-        stability::largest_multiplier(system, &y0, &v0, &g0, omega, dt_s)
+        whole(stability::largest_multiplier(
+            system, &y0, &v0, &g0, omega, dt_s,
+        ))
     }
+}
+
+impl Balance {
+    /// Whether [`Balance::least_stable`] judges this system without integrating it (Hill's
+    /// method, one of the exact switching monodromies): a cost of the order of the point's own.
+    pub fn judges_without_integration(&self) -> bool {
+        let system = self.system();
+        let per_sector = self.sectors() == 1 && system.sectors.count > 1;
+        if self.is_jenkins() {
+            system.dof() <= SWITCHING_MAX_BODIES
+        } else if self.has_stick() {
+            system.dof() <= RIGID_MAX_BODIES
+        } else {
+            hill::cell_bodies(system, per_sector).is_some_and(|n| n <= hill::MAX_CELL_BODIES)
+        }
+    }
+}
+
+/// A solution's least stable Floquet multiplier.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Multiplier {
+    /// Its modulus.
+    pub multiplier: f64,
+    /// Its perturbation's wave-number offset from the engine order, where a tuned wheel was
+    /// judged per wave number.
+    pub wave_offset: Option<usize>,
 }
 
 /// Stable when the largest multiplier modulus is within the tolerance of 1.

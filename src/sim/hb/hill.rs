@@ -3,24 +3,179 @@
 //! C(t) = Σ_contacts Ft·s'(v_rel(t))·(e_a − e_b)(e_a − e_b)ᵀ is the friction slope along the
 //! solution, from a perturbation y = e^{λt}·p(t) with p periodic.
 //!
-//! p is expanded in all harmonics 0 … K (the perturbation need not share the solution's
-//! half-wave symmetry), C(t) is projected onto them by quadrature on the balance's samples, and
-//! the quadratic eigenvalue problem λ²A₂ + λA₁ + A₀ = 0 is solved in companion form. Of the
-//! eigenvalues (each physical exponent appears shifted by i·kω), the 2n with the smallest
+//! p is expanded in the odd harmonics −K … K, C(t) is projected onto them by quadrature on the
+//! balance's samples, and the quadratic eigenvalue problem λ²A₂ + λA₁ + A₀ = 0 is solved in
+//! companion form. The odd harmonics suffice, exactly: the slope of an odd-harmonic motion
+//! repeats every half period (s′ is even), so it couples harmonic k only to k ± 2j, and the
+//! even harmonics' problem is the odd one's shifted by iω (of the wave number p + eo on a
+//! wheel, below) — the same exponents, at half the size (an eighth of the cost). Of the
+//! eigenvalues (each physical exponent appears shifted by 2i·kω), the 2n with the smallest
 //! |Im λ| are the physical ones; the multipliers are e^{λT}. It needs no time integration and
 //! holds only where the friction force is a smooth function of the velocity (no stick).
+//!
+//! **A tuned wheel splits by wave number.** Its travelling wave is invariant under "one sector
+//! on, σ = eo/N of a period later", so the perturbations split into Bloch waves: sector s moves
+//! as δy_s(t) = e^{λt}·e^{2πi·p·s/N}·q(t − sσ) with one sector's periodic q, p = 0 … N − 1. Its
+//! harmonic k is then a wave of wave number eo·k − p: the neighbour's perturbation is the
+//! sector's turned by e^{2πi(p − k·eo)/N}, as in the cyclic balance. Each p is one sector's
+//! problem of n_s(K + 1) unknowns, and together they are the whole wheel's exactly (N
+//! problems of one sector instead of one of N sectors: N² times cheaper). The wave numbers
+//! p and N − p are complex conjugates (the same real motion), so p = 0 … N/2 are solved. A
+//! block's motion holds the wave numbers eo − p and eo + p (in the forcing's sense of travel,
+//! beside the forcing's eo): p = 0 is the travelling wave's own pattern, and a wheel that
+//! loses stability at p ≠ 0 does so towards other nodal diameters (localisation).
 
 use std::f64::consts::TAU;
 
-use nalgebra::DMatrix;
+use nalgebra::{Complex, DMatrix};
+use rayon::prelude::*;
 
 use super::aft::Aft;
-use crate::model::system::System;
+use crate::model::system::{Seam, System};
 
-/// The largest Floquet multiplier modulus by Hill's method with perturbation harmonics
-/// 0 … `k_max` of the periodic solution whose bodies have the odd-harmonic `coefficients`
-/// ((a_h, b_h) per harmonic of `aft`, every body in system order) at Ω; `None` if the law
-/// sticks (use the monodromy there).
+/// The least stable Floquet multiplier found by Hill's method.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LeastStable {
+    /// Its modulus |μ| = e^{Re λ·T}.
+    pub multiplier: f64,
+    /// The wave-number offset p from the engine order of the perturbation (0 … N/2; 0 on a
+    /// system solved whole).
+    pub wave_offset: usize,
+}
+
+/// Where one end of a contact or coupling is: a body of the cell and whether it sits in the
+/// next sector (across the seam, turned by the Bloch phase).
+#[derive(Debug, Clone, Copy)]
+struct End {
+    local: usize,
+    next: bool,
+}
+
+/// The bodies Hill's method solves together: one sector of a tuned wheel (its contacts and
+/// couplings reaching into the next sector), or the whole system.
+#[derive(Debug, Clone)]
+struct Cell {
+    /// System index of each of the cell's bodies.
+    bodies: Vec<usize>,
+    /// Each contact's system index and ends.
+    contacts: Vec<(usize, End, End)>,
+    /// Each coupling's system index and ends.
+    couplings: Vec<(usize, End, End)>,
+    /// Sectors N (1 for the whole system) and engine order (0 for the whole system).
+    count: usize,
+    engine_order: u64,
+}
+
+impl Cell {
+    /// The whole system as one cell.
+    fn whole(system: &System) -> Self {
+        let end = |b: usize| End {
+            local: b,
+            next: false,
+        };
+        Cell {
+            bodies: (0..system.dof()).collect(),
+            contacts: (system.contacts.iter().enumerate())
+                .map(|(i, c)| (i, end(c.a), end(c.b)))
+                .collect(),
+            couplings: (system.couplings.iter().enumerate())
+                .map(|(i, c)| (i, end(c.a), end(c.b)))
+                .collect(),
+            count: 1,
+            engine_order: 0,
+        }
+    }
+
+    /// Sector 0 of a tuned wheel (`None` if `system` is not one, or a contact of sector 0
+    /// reaches further than the next sector).
+    fn sector(system: &System) -> Option<Self> {
+        let sec = &system.sectors;
+        let Seam::Cyclic { engine_order } = sec.seam else {
+            return None;
+        };
+        if !system.is_cyclic_symmetric() || sec.count < 2 {
+            return None;
+        }
+        let members = sec.members(&sec.of_body);
+        let end = |b: usize| -> Option<End> {
+            let s = sec.of_body[b];
+            let local = members[s].iter().position(|&m| m == b)?;
+            (s <= 1).then_some(End {
+                local,
+                next: s == 1,
+            })
+        };
+        let ends = |i: usize, a: usize, b: usize| Some((i, end(a)?, end(b)?));
+        let contacts = (sec.members(&sec.of_contact)[0].iter())
+            .map(|&i| ends(i, system.contacts[i].a, system.contacts[i].b))
+            .collect::<Option<Vec<_>>>()?;
+        let couplings = (sec.members(&sec.of_coupling)[0].iter())
+            .map(|&i| ends(i, system.couplings[i].a, system.couplings[i].b))
+            .collect::<Option<Vec<_>>>()?;
+        Some(Cell {
+            bodies: members[0].clone(),
+            contacts,
+            couplings,
+            count: sec.count,
+            engine_order,
+        })
+    }
+
+    /// The Bloch phase factor of harmonic k at wave number p: e^{2πi(p − k·eo)/N}.
+    fn phase(&self, p: usize, k: i64) -> Complex<f64> {
+        let n = self.count as i64;
+        let turns = (p as i64 - k * (self.engine_order % self.count as u64) as i64).rem_euclid(n);
+        let (s, c) = (TAU * turns as f64 / n as f64).sin_cos();
+        Complex::new(c, s)
+    }
+}
+
+/// Hill's method on a cell of at most this many bodies (its companion matrix has
+/// 2n(K + 1) rows).
+pub const MAX_CELL_BODIES: usize = 3;
+
+/// The number of bodies of the cell Hill's method solves (one sector of a tuned wheel where
+/// `per_sector`, else the whole system); `None` for a law that sticks.
+pub fn cell_bodies(system: &System, per_sector: bool) -> Option<usize> {
+    cell_of(system, per_sector).map(|c| c.bodies.len())
+}
+
+/// The least stable Floquet multiplier by Hill's method with the odd perturbation harmonics
+/// −`k_max` … `k_max` of the periodic solution whose bodies have the odd-harmonic
+/// `coefficients` ((a_h, b_h) per harmonic of `aft`, every body in system order) at Ω: per wave
+/// number on one sector where `per_sector` and the system is a tuned wheel, else of the whole
+/// system. `None` if the law sticks (use the monodromy there), the cell has more than
+/// [`MAX_CELL_BODIES`] bodies, or an eigenvalue problem fails.
+pub fn least_stable(
+    system: &System,
+    aft: &Aft,
+    coefficients: &[Vec<f64>],
+    omega: f64,
+    k_max: usize,
+    per_sector: bool,
+) -> Option<LeastStable> {
+    if cell_of(system, per_sector)?.bodies.len() > MAX_CELL_BODIES {
+        return None;
+    }
+    let blocks = exponents(system, aft, coefficients, omega, k_max, per_sector)?;
+    let period = TAU / omega;
+    let (wave_offset, re) = blocks
+        .iter()
+        .map(|(p, ls)| {
+            (
+                *p,
+                ls.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max),
+            )
+        })
+        .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
+    let multiplier = (re * period).exp();
+    multiplier.is_finite().then_some(LeastStable {
+        multiplier,
+        wave_offset,
+    })
+}
+
+/// The largest Floquet multiplier modulus of [`least_stable`] on the whole system.
 pub fn largest_multiplier(
     system: &System,
     aft: &Aft,
@@ -28,123 +183,270 @@ pub fn largest_multiplier(
     omega: f64,
     k_max: usize,
 ) -> Option<f64> {
+    least_stable(system, aft, coefficients, omega, k_max, false).map(|l| l.multiplier)
+}
+
+/// The cell Hill's method solves: one sector of a tuned wheel where `per_sector`, else the
+/// whole system; `None` for a law that sticks.
+fn cell_of(system: &System, per_sector: bool) -> Option<Cell> {
     if system.friction.jumps_at_zero() || system.friction.tangential_stiffness().is_some() {
         return None;
     }
-    let exponents = exponents(system, aft, coefficients, omega, k_max);
-    let period = TAU / omega;
-    let re = exponents
-        .iter()
-        .map(|l| l.0)
-        .fold(f64::NEG_INFINITY, f64::max);
-    let mu = (re * period).exp();
-    mu.is_finite().then_some(mu)
+    Some(match per_sector {
+        true => Cell::sector(system).unwrap_or_else(|| Cell::whole(system)),
+        false => Cell::whole(system),
+    })
 }
 
-/// The 2n physical Floquet exponents (Re λ, Im λ) [1/s], smallest |Im λ| first.
+/// The physical Floquet exponents λ [1/s] per wave number p (0 … N/2; only p = 0 for the
+/// whole system), 2n_s of them each, smallest |Im λ| first; `None` if the law sticks or an
+/// eigenvalue problem fails. (The whole wheel's exponents are these and, for 0 < p < N/2,
+/// their complex conjugates, the wave numbers N − p.)
 pub fn exponents(
     system: &System,
     aft: &Aft,
     coefficients: &[Vec<f64>],
     omega: f64,
     k_max: usize,
-) -> Vec<(f64, f64)> {
-    let n = system.dof();
-    let nb = 2 * k_max + 1;
-    let size = n * nb;
-    let (mass, damping, stiffness) = system.linear_matrices();
-    // Friction slope matrix C on each sample, from the relative velocities of the solution.
+    per_sector: bool,
+) -> Option<Vec<(usize, Vec<Complex<f64>>)>> {
+    let odd: Vec<i64> = (-(k_max as i64)..=k_max as i64)
+        .filter(|k| k % 2 != 0)
+        .collect();
+    exponents_over(system, aft, coefficients, omega, &odd, per_sector)
+}
+
+/// [`exponents`] with the perturbation harmonics `ks`.
+fn exponents_over(
+    system: &System,
+    aft: &Aft,
+    coefficients: &[Vec<f64>],
+    omega: f64,
+    ks: &[i64],
+    per_sector: bool,
+) -> Option<Vec<(usize, Vec<Complex<f64>>)>> {
+    let cell = cell_of(system, per_sector)?;
+    let m_max = ks.iter().map(|k| k.abs()).max().unwrap_or(0) * 2;
+    let slopes = slope_spectra(system, &cell, aft, coefficients, omega, m_max);
+    // The wave numbers are independent problems: in parallel on a wheel.
+    (0..=cell.count / 2)
+        .into_par_iter()
+        .map(|p| Some((p, block_exponents(system, &cell, &slopes, omega, ks, p)?)))
+        .collect()
+}
+
+/// Each contact's friction slope C(τ) = Ft·s′(v_rel) along the solution as its complex
+/// Fourier coefficients c_m, m = −`m_max` … `m_max` (index m + m_max), by quadrature on the
+/// samples.
+fn slope_spectra(
+    system: &System,
+    cell: &Cell,
+    aft: &Aft,
+    coefficients: &[Vec<f64>],
+    omega: f64,
+    m_max: i64,
+) -> Vec<Vec<Complex<f64>>> {
     let ns = aft.samples();
-    let nk = aft.count();
+    let harmonics = aft.harmonics();
     let velocity = |i: usize, tau: f64| -> f64 {
         let x = &coefficients[i];
-        (0..nk)
-            .map(|k| {
-                let h = (2 * k + 1) as f64;
+        (harmonics.iter().enumerate())
+            .map(|(k, &h)| {
                 let (s, c) = (h * tau).sin_cos();
                 h * omega * (-x[2 * k] * s + x[2 * k + 1] * c)
             })
             .sum()
     };
-    // Basis φ_0 = 1, φ_{2k−1} = cos kτ, φ_{2k} = sin kτ on the samples.
-    let taus: Vec<f64> = (0..ns).map(|j| TAU * j as f64 / ns as f64).collect();
-    let basis = |b: usize, tau: f64| -> f64 {
-        if b == 0 {
-            1.0
-        } else {
-            let k = b.div_ceil(2) as f64;
-            if b % 2 == 1 {
-                (k * tau).cos()
-            } else {
-                (k * tau).sin()
+    cell.contacts
+        .iter()
+        .map(|&(i, _, _)| {
+            let c = &system.contacts[i];
+            let mut spectrum = vec![Complex::new(0.0, 0.0); 2 * m_max as usize + 1];
+            if c.ft_n <= 0.0 {
+                return spectrum;
             }
+            for j in 0..ns {
+                let tau = TAU * j as f64 / ns as f64;
+                let slope = c.ft_n
+                    * system
+                        .friction
+                        .ds_dv(velocity(c.a, tau) - velocity(c.b, tau));
+                for m in -m_max..=m_max {
+                    let (s, co) = (m as f64 * tau).sin_cos();
+                    spectrum[(m + m_max) as usize] += Complex::new(co, -s) * (slope / ns as f64);
+                }
+            }
+            spectrum
+        })
+        .collect()
+}
+
+/// The 2n_s physical exponents of wave number p: the companion form of
+/// λ²A₂ + λA₁ + A₀ on the unknowns Q_{k,i} (harmonic k of `ks`, cell body i).
+fn block_exponents(
+    system: &System,
+    cell: &Cell,
+    slopes: &[Vec<Complex<f64>>],
+    omega: f64,
+    ks: &[i64],
+    p: usize,
+) -> Option<Vec<Complex<f64>>> {
+    let ns = cell.bodies.len();
+    let size = ns * ks.len();
+    let m_max = (slopes.first().map_or(1, |s| s.len()) as i64 - 1) / 2;
+    let at = |ki: usize, i: usize| ki * ns + i;
+    let zero = Complex::new(0.0, 0.0);
+    let mut a1 = DMatrix::from_element(size, size, zero);
+    let mut a0 = DMatrix::from_element(size, size, zero);
+    // An end's factor in harmonic k: 1 in the cell, the Bloch phase in the next sector.
+    let factor = |e: End, k: i64| {
+        if e.next {
+            cell.phase(p, k)
+        } else {
+            Complex::new(1.0, 0.0)
         }
     };
-    let phi: Vec<Vec<f64>> = (0..nb)
-        .map(|b| taus.iter().map(|&t| basis(b, t)).collect())
-        .collect();
-    // Γ: the Galerkin projection of multiplication by C(t).
-    let mut gamma = DMatrix::<f64>::zeros(size, size);
-    for c in system.contacts.iter().filter(|c| c.ft_n > 0.0) {
-        let slope: Vec<f64> = taus
-            .iter()
-            .map(|&t| c.ft_n * system.friction.ds_dv(velocity(c.a, t) - velocity(c.b, t)))
-            .collect();
-        for p in 0..nb {
-            let w = if p == 0 { 1.0 } else { 2.0 } / ns as f64;
-            for q in 0..nb {
-                let g: f64 = (0..ns)
-                    .map(|s| phi[p][s] * slope[s] * phi[q][s])
-                    .sum::<f64>()
-                    * w;
-                if g == 0.0 {
+    for (ki, &k) in ks.iter().enumerate() {
+        let iw = Complex::new(0.0, k as f64 * omega);
+        for (i, &b) in cell.bodies.iter().enumerate() {
+            let body = &system.bodies[b];
+            let r = at(ki, i);
+            a1[(r, r)] += iw * (2.0 * body.mass_kg) + body.damping_ns_m;
+            a0[(r, r)] += iw * iw * body.mass_kg + iw * body.damping_ns_m + body.stiffness_n_m;
+        }
+        // A coupling adds conj(r)·(k + iω·d)·rᵀ, r = e_a·f_a − e_b·f_b its relative motion.
+        for &(c, ea, eb) in &cell.couplings {
+            let cp = &system.couplings[c];
+            let ends = [(ea, 1.0), (eb, -1.0)];
+            for (e1, s1) in ends {
+                for (e2, s2) in ends {
+                    let f = (factor(e1, k)).conj() * factor(e2, k) * (s1 * s2);
+                    let (r, q) = (at(ki, e1.local), at(ki, e2.local));
+                    a1[(r, q)] += f * cp.damping_ns_m;
+                    a0[(r, q)] += f * (iw * cp.damping_ns_m + cp.stiffness_n_m);
+                }
+            }
+        }
+    }
+    // Friction: block (k, l) += c_{k−l}·conj(r_k)·r_lᵀ·(λ + ilω).
+    for (spectrum, &(_, ea, eb)) in slopes.iter().zip(&cell.contacts) {
+        let ends = [(ea, 1.0), (eb, -1.0)];
+        for (ki, &k) in ks.iter().enumerate() {
+            for (li, &l) in ks.iter().enumerate() {
+                let c = spectrum[(k - l + m_max) as usize];
+                if c == zero {
                     continue;
                 }
-                for (i, si) in [(c.a, 1.0), (c.b, -1.0)] {
-                    for (j, sj) in [(c.a, 1.0), (c.b, -1.0)] {
-                        gamma[(p * n + i, q * n + j)] += si * sj * g;
+                let il = Complex::new(0.0, l as f64 * omega);
+                for (e1, s1) in ends {
+                    for (e2, s2) in ends {
+                        let g = c * factor(e1, k).conj() * factor(e2, l) * (s1 * s2);
+                        let (r, q) = (at(ki, e1.local), at(li, e2.local));
+                        a1[(r, q)] += g;
+                        a0[(r, q)] += g * il;
                     }
                 }
             }
         }
     }
-    // ∇ = d/dt on the coefficients of one body, and the Kronecker products with n×n matrices.
-    let mut nabla = DMatrix::<f64>::zeros(nb, nb);
-    for k in 1..=k_max {
-        let w = k as f64 * omega;
-        nabla[(2 * k - 1, 2 * k)] = w;
-        nabla[(2 * k, 2 * k - 1)] = -w;
+    // Companion [[0, I], [−A₂⁻¹A₀, −A₂⁻¹A₁]], A₂ the diagonal masses.
+    let mut companion = DMatrix::from_element(2 * size, 2 * size, zero);
+    for r in 0..size {
+        companion[(r, size + r)] = Complex::new(1.0, 0.0);
+        let mass = system.bodies[cell.bodies[r % ns]].mass_kg;
+        if mass <= 0.0 {
+            return None;
+        }
+        for q in 0..size {
+            companion[(size + r, q)] = -a0[(r, q)] / mass;
+            companion[(size + r, size + q)] = -a1[(r, q)] / mass;
+        }
     }
-    let kron = |a: &DMatrix<f64>, m: &DMatrix<f64>| -> DMatrix<f64> { a.kronecker(m) };
-    let eye_b = DMatrix::<f64>::identity(nb, nb);
-    let eye_n = DMatrix::<f64>::identity(n, n);
-    let nabla2 = &nabla * &nabla;
-    let a1 = kron(&nabla, &mass) * 2.0 + kron(&eye_b, &damping) + &gamma;
-    let a0 = kron(&nabla2, &mass)
-        + kron(&nabla, &damping)
-        + kron(&eye_b, &stiffness)
-        + &gamma * kron(&nabla, &eye_n);
-    let inv_mass = mass
-        .clone()
-        .try_inverse()
-        .expect("the bodies' mass matrix is invertible");
-    let a2_inv = kron(&eye_b, &inv_mass);
-    let mut companion = DMatrix::<f64>::zeros(2 * size, 2 * size);
-    companion
-        .view_mut((0, size), (size, size))
-        .copy_from(&DMatrix::identity(size, size));
-    companion
-        .view_mut((size, 0), (size, size))
-        .copy_from(&(-&a2_inv * a0));
-    companion
-        .view_mut((size, size), (size, size))
-        .copy_from(&(-&a2_inv * a1));
-    let mut all: Vec<(f64, f64)> = companion
-        .complex_eigenvalues()
-        .iter()
-        .map(|l| (l.re, l.im))
-        .collect();
-    all.sort_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
-    all.truncate(2 * n);
-    all
+    // The eigenvalues alone (no Schur vectors).
+    let mut all: Vec<Complex<f64>> = companion.eigenvalues()?.iter().copied().collect();
+    all.sort_by(|a, b| a.im.abs().total_cmp(&b.im.abs()));
+    all.truncate(2 * ns);
+    all.iter().all(|l| l.re.is_finite()).then_some(all)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::params::Params;
+    use crate::model::topology;
+    use crate::sim::hb::{Hb, HbSettings};
+
+    /// Every block's exponents over the odd perturbation harmonics and over all of them, at
+    /// the solution of `sets` at `f_hz`, the real parts sorted.
+    fn both(sets: &[(&str, &str)], f_hz: f64, per_sector: bool) -> (Vec<f64>, Vec<f64>) {
+        let mut p = Params::default();
+        for (k, v) in sets {
+            p.set(k, v).unwrap();
+        }
+        p.set("f_start", &f_hz.to_string()).unwrap();
+        p.set("f_end", &f_hz.to_string()).unwrap();
+        let hb = Hb::new(&p, HbSettings::of(&p)).unwrap();
+        let balance = hb.balance().clone();
+        let q = hb.map(|r| r.unwrap()).next().unwrap();
+        let (system, w) = (topology::build(&p), TAU * q.point.f_hz);
+        let x = balance.expand(&q.coefficients);
+        let all: Vec<i64> = (-7..=7).collect();
+        let odd: Vec<i64> = (-7..=7).filter(|k: &i64| k % 2 != 0).collect();
+        let re = |ks: &[i64]| {
+            let blocks = exponents_over(&system, balance.aft(), &x, w, ks, per_sector).unwrap();
+            let mut r: Vec<f64> = blocks
+                .iter()
+                .flat_map(|b| b.1.iter().map(|l| l.re))
+                .collect();
+            r.sort_by(f64::total_cmp);
+            r
+        };
+        (re(&odd), re(&all))
+    }
+
+    #[test]
+    fn the_odd_perturbation_harmonics_hold_every_exponent() {
+        // The slope Ft·s′(v) of an odd-harmonic motion repeats every half period (s′ is even),
+        // so it couples harmonic k only to k ± 2j: the Hill problem splits exactly into the odd
+        // and the even harmonics, and the even ones are the odd ones of the wave number p + eo
+        // shifted by iω (the same exponents). The odd harmonics alone give what all give, on a
+        // couple, a falling law and a wheel's wave numbers.
+        for (sets, f, per_sector) in [
+            (
+                &[("law", "tanh"), ("vr", "0.02"), ("ratio", "0.7")][..],
+                112.43,
+                false,
+            ),
+            (
+                &[
+                    ("model", "element"),
+                    ("law", "atan"),
+                    ("vr", "0.05"),
+                    ("rise", "-1"),
+                ][..],
+                112.61,
+                false,
+            ),
+            (
+                &[
+                    ("model", "ring"),
+                    ("blades", "6"),
+                    ("eo", "2"),
+                    ("law", "tanh"),
+                    ("vr", "0.02"),
+                ][..],
+                113.3,
+                true,
+            ),
+        ] {
+            let (odd, all) = both(sets, f, per_sector);
+            assert_eq!(odd.len(), all.len());
+            for (a, b) in odd.iter().zip(&all) {
+                assert!(
+                    (a - b).abs() < 1e-6 * b.abs().max(1.0),
+                    "{sets:?}: {a} vs {b}"
+                );
+            }
+        }
+    }
 }

@@ -9,9 +9,10 @@
 //!   resonance's half-power bandwidth b/m): predictor along the tangent, corrector on the
 //!   hyperplane normal to it, step control by Newton iterations, by the turn of the tangent and
 //!   by the change of amplitude, so a sharp (Q ≈ 1400) peak gets enough points.
-//! - Stability of every point from its Floquet multipliers: [`hill`]'s method for the smooth
-//!   laws, the monodromy of the event-driven integrator over one period ([`stability`]) where
-//!   contacts stick.
+//! - Stability of every point from its Floquet multipliers ([`describe`] chooses): [`hill`]'s
+//!   method for the smooth laws (per wave number on a tuned wheel), the exact switching
+//!   monodromy for Jenkins ([`switching`]) and rigid stick ([`rigid`]), the monodromy of the
+//!   event-driven integrator over one period ([`stability`]) elsewhere.
 
 pub mod aft;
 pub mod balance;
@@ -107,6 +108,10 @@ pub struct HbPoint {
     pub stable: Option<bool>,
     /// Largest Floquet multiplier modulus (`NaN` when not computed).
     pub multiplier: f64,
+    /// On a tuned wheel judged per wave number: the least stable perturbation's wave-number
+    /// offset p from the engine order (its motion holds wave numbers eo ± p; 0 is the
+    /// travelling wave's own pattern). `None` elsewhere.
+    pub wave_offset: Option<usize>,
     /// Share of the highest harmonic in Σ h²(a² + b²), the largest over the bodies: the
     /// convergence indicator (small when the harmonics suffice).
     pub top_harmonic_share: f64,
@@ -444,6 +449,7 @@ impl Hb {
             point: d.point,
             stable: d.stable,
             multiplier: d.multiplier,
+            wave_offset: d.wave_offset,
             top_harmonic_share: d.top_harmonic_share,
             iterations: s.iterations,
             energy_j: d.energy_j,

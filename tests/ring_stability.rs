@@ -1,0 +1,212 @@
+//! A tuned wheel's stability per wave number (Hill's method on one sector, sim::hb::hill)
+//! against independent truth: the whole wheel's Hill problem (the same linearisation, not
+//! split), the whole wheel's monodromy of the event-driven integrator (the nonlinear dynamics,
+//! no harmonics), and the closed form of a linear wheel.
+
+use std::f64::consts::TAU;
+
+use blade_couple::model::{Params, topology};
+use blade_couple::sim::hb::aft::Aft;
+use blade_couple::sim::hb::{Hb, HbPoint, HbSettings, hill, stability};
+use nalgebra::Complex;
+
+fn ring(pairs: &[(&str, &str)]) -> Params {
+    let mut p = Params::default();
+    p.set("model", "ring").unwrap();
+    for (k, v) in pairs {
+        p.set(k, v).unwrap_or_else(|e| panic!("{k} = {v}: {e}"));
+    }
+    p.validate().unwrap();
+    p
+}
+
+/// The HB points of `p`'s curve at `fs` [Hz] (each solved alone), with the balance.
+fn points(p: &Params, fs: &[f64]) -> Vec<(HbPoint, blade_couple::sim::hb::balance::Balance)> {
+    fs.iter()
+        .map(|f| {
+            let mut q = p.clone();
+            q.set("f_start", &f.to_string()).unwrap();
+            q.set("f_end", &f.to_string()).unwrap();
+            let hb = Hb::new(&q, HbSettings::of(&q)).unwrap();
+            let balance = hb.balance().clone();
+            (hb.map(|r| r.unwrap()).next().unwrap(), balance)
+        })
+        .collect()
+}
+
+/// Every multiplier modulus of the wheel from its wave numbers: p = 0 … N/2, and for
+/// 0 < p < N/2 the conjugates (wave number N − p) once more. Sorted.
+fn wheel_moduli(blocks: &[(usize, Vec<Complex<f64>>)], n: usize, period: f64) -> Vec<f64> {
+    let mut out = Vec::new();
+    for (p, ls) in blocks {
+        let copies = if *p == 0 || 2 * p == n { 1 } else { 2 };
+        for l in ls {
+            out.extend(std::iter::repeat_n((l.re * period).exp(), copies));
+        }
+    }
+    out.sort_by(f64::total_cmp);
+    out
+}
+
+#[test]
+fn per_wave_number_hill_is_the_whole_wheel_s_hill() {
+    // The split is exact: the 8-blade wheel's 16 multipliers from 5 one-sector problems equal
+    // those of the whole wheel's Hill problem (8 bodies, not split), sorted, for a smooth law
+    // and a falling one, on shroud and element wheels, at frequencies off any grid.
+    for (coupling, law) in [
+        ("shroud", &[("law", "tanh"), ("vr", "0.02")][..]),
+        (
+            "shroud",
+            &[("law", "atan"), ("vr", "0.05"), ("rise", "-1")][..],
+        ),
+        ("element", &[("law", "tanh"), ("vr", "0.02")][..]),
+    ] {
+        let mut pairs = vec![
+            ("blades", "8"),
+            ("eo", "3"),
+            ("kc", "400"),
+            ("coupling", coupling),
+        ];
+        pairs.extend_from_slice(law);
+        let p = ring(&pairs);
+        let system = topology::build(&p);
+        for (q, balance) in points(&p, &[112.37, 113.91, 115.23]) {
+            let w = TAU * q.point.f_hz;
+            let x = balance.expand(&q.coefficients);
+            let k = 7;
+            let split = hill::exponents(&system, balance.aft(), &x, w, k, true).unwrap();
+            assert_eq!(split.len(), 5);
+            let whole = hill::exponents(&system, balance.aft(), &x, w, k, false).unwrap();
+            let period = TAU / w;
+            let n_dof = system.dof();
+            let a = wheel_moduli(&split, 8, period);
+            let b = wheel_moduli(&whole, 1, period);
+            assert_eq!(a.len(), 2 * n_dof);
+            assert_eq!(b.len(), 2 * n_dof);
+            for (i, (x, y)) in a.iter().zip(&b).enumerate() {
+                assert!(
+                    (x - y).abs() < 1e-6,
+                    "{coupling} {law:?} at {:.2} Hz, multiplier {i}: split {x:.9}, whole {y:.9}",
+                    q.point.f_hz
+                );
+            }
+            // The point reports the largest of them, with its wave number.
+            let top = a.last().unwrap();
+            assert!(
+                (q.multiplier - top).abs() < 1e-12,
+                "{} vs {top}",
+                q.multiplier
+            );
+            assert!(q.wave_offset.is_some_and(|p| p <= 4));
+        }
+    }
+}
+
+#[test]
+fn a_linear_wheel_s_exponents_are_its_travelling_waves() {
+    // Without friction every wave number w is a damped oscillator of ω_w² = (k + 2kc(1 −
+    // cos 2πw/N))/m: exponents −b/2m ± i·ω_d(w). Block p holds the waves eo − p (seen at
+    // harmonic +1) and eo + p (at −1): its two physical exponents are −b/2m + i(ω_d(eo − p) − ω)
+    // and −b/2m − i(ω_d(eo + p) − ω). Closed form, on a 24-blade wheel at eo = 5.
+    let p = ring(&[
+        ("blades", "24"),
+        ("eo", "5"),
+        ("kc", "300"),
+        ("law", "tanh"),
+        ("vr", "0.02"),
+        ("ft", "0"),
+    ]);
+    let system = topology::build(&p);
+    let (m, k, b, kc) = (0.2, 1e5, 0.1, 300.0);
+    let n = 24usize;
+    let omega_d = |w: i64| {
+        let phi = TAU * w as f64 / n as f64;
+        let w2 = (k + 2.0 * kc * (1.0 - phi.cos())) / m;
+        (w2 - (b / (2.0 * m)).powi(2)).sqrt()
+    };
+    let aft = Aft::new(7, 256).unwrap();
+    let zero = vec![vec![0.0; 8]; system.dof()];
+    for f in [111.3, 112.9, 114.4] {
+        let w = TAU * f;
+        let blocks = hill::exponents(&system, &aft, &zero, w, 7, true).unwrap();
+        assert_eq!(blocks.len(), 13);
+        for (pw, ls) in &blocks {
+            let pw = *pw as i64;
+            let mut want = [omega_d(5 - pw) - w, -(omega_d(5 + pw) - w)];
+            want.sort_by(f64::total_cmp);
+            let mut got: Vec<f64> = ls.iter().map(|l| l.im).collect();
+            got.sort_by(f64::total_cmp);
+            for l in ls {
+                assert!((l.re + b / (2.0 * m)).abs() < 1e-9, "p {pw}: Re {}", l.re);
+            }
+            for (g, e) in got.iter().zip(&want) {
+                assert!((g - e).abs() < 1e-7 * w, "p {pw} at {f} Hz: Im {g} vs {e}");
+            }
+        }
+    }
+}
+
+#[test]
+fn per_wave_number_hill_is_the_whole_wheel_s_integrated_monodromy() {
+    // The nonlinear dynamics, integrated over one period with every body perturbed (no
+    // harmonics, no Bloch split), on 8- and 24-blade wheels with smooth and falling friction
+    // and on the friction-element wheel: the largest multiplier agrees to the integration's
+    // error (taken at dt/16) and Hill's truncation at K = H = 7. The light element (10 g) on
+    // the steep slope is the least smooth case: at 114.63 Hz (0.24 mm, mostly sticking) its
+    // multiplier moves by 2.8e-4 from K = 7 to K = 31 and by 6e-5 from H = 7 to H = 15 (0.9533
+    // to 0.9536, the integration 0.95345), far below any verdict's margin.
+    for (blades, eo, coupling, law, tol) in [
+        (
+            "8",
+            "3",
+            "shroud",
+            &[("law", "tanh"), ("vr", "0.05")][..],
+            2e-5,
+        ),
+        (
+            "8",
+            "3",
+            "shroud",
+            &[("law", "atan"), ("vr", "0.05"), ("rise", "-1")][..],
+            2e-5,
+        ),
+        (
+            "24",
+            "6",
+            "shroud",
+            &[("law", "atan"), ("vr", "0.05"), ("rise", "-1")][..],
+            2e-5,
+        ),
+        (
+            "8",
+            "3",
+            "element",
+            &[("law", "tanh"), ("vr", "0.02")][..],
+            3e-4,
+        ),
+    ] {
+        let mut pairs = vec![
+            ("blades", blades),
+            ("eo", eo),
+            ("kc", "400"),
+            ("coupling", coupling),
+        ];
+        pairs.extend_from_slice(law);
+        let p = ring(&pairs);
+        let system = topology::build(&p);
+        for (q, balance) in points(&p, &[113.17, 114.63]) {
+            let w = TAU * q.point.f_hz;
+            let (y0, v0, g0) = balance.state_at_zero(&q.coefficients, w);
+            let integrated =
+                stability::largest_multiplier(&system, &y0, &v0, &g0, w, p.dt_s / 16.0).unwrap();
+            assert!(
+                (q.multiplier - integrated).abs() < tol,
+                "{blades} blades {coupling} {law:?} at {:.2} Hz: per wave number {:.7} (p = \
+                 {:?}), integrated {integrated:.7}",
+                q.point.f_hz,
+                q.multiplier,
+                q.wave_offset
+            );
+        }
+    }
+}
