@@ -110,6 +110,25 @@ fn map_hb_gives_the_steady_peak_and_shards_merge_to_it() {
     );
     let all = std::fs::read_to_string(path("all.csv")).unwrap();
     assert_eq!(all, std::fs::read_to_string(path("merged.csv")).unwrap());
+    assert!(
+        all.lines()
+            .next()
+            .unwrap()
+            .ends_with(",stable,max_multiplier"),
+        "{all}"
+    );
+    // Ft = 0: a linear couple, stable everywhere; its largest multiplier e^{−bT/2m} at the
+    // band's top, f_end = 113.25 Hz.
+    let bare = (-0.25f64 / 113.25).exp();
+    for line in all.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let n = f.len();
+        assert_eq!(f[n - 2], "1", "{line}");
+        if f[3] == "0" {
+            let mu: f64 = f[n - 1].parse().unwrap();
+            assert!((mu - bare).abs() < 1e-6, "{line}: {mu} vs {bare}");
+        }
+    }
     // Ft = 0 cells: the linear steady peak (the continuation's highest point refined by the
     // parabola through its neighbours).
     let exact = linear_peak_m(0.2, 1e5, 0.1, 1.0);
@@ -152,6 +171,50 @@ fn map_hb_gives_the_steady_peak_and_shards_merge_to_it() {
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn a_map_by_harmonic_balance_says_where_the_steady_state_is_unstable() {
+    // Friction that falls with the sliding speed (atan, rise −1 s/m) makes part of the couple's
+    // curve unstable at ls/lr = 0.5; with rise 0 it is stable throughout.
+    let o = bin()
+        .args([
+            "map",
+            "--x",
+            "rise=-1:0:1",
+            "--y",
+            "ratio=0.5:1:0.5",
+            "--mode",
+            "hb",
+        ])
+        .args(["--set", "law=atan", "--set", "vr=0.05", "--out", "-"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let text = String::from_utf8(o.stdout).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let (rise, ratio, stable, mu) = (
+        col("rise"),
+        col("ratio"),
+        col("stable"),
+        col("max_multiplier"),
+    );
+    let mut seen = 0;
+    for l in lines {
+        let f: Vec<&str> = l.split(',').collect();
+        let m: f64 = f[mu].parse().unwrap();
+        if f[rise] == "-1" && f[ratio] == "0.5" {
+            assert_eq!(f[stable], "0", "{l}");
+            assert!(m > 1.0001, "{l}");
+        } else if f[rise] == "0" {
+            assert_eq!(f[stable], "1", "{l}");
+            assert!(m <= 1.0, "{l}");
+        }
+        seen += 1;
+    }
+    assert_eq!(seen, 4);
 }
 
 /// `start = steady` under the Jenkins law (refused until the one integrator could start a

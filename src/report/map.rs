@@ -5,7 +5,7 @@ use crate::figure::heatmap::HeatMap;
 use crate::figure::{fixed_params_line, response_names};
 use crate::model::grid;
 use crate::model::params::{Kind, Params, spec};
-use crate::sim::hb::{Hb, HbSettings};
+use crate::sim::hb::{Hb, HbPoint, HbSettings};
 use crate::sim::period::SimError;
 use crate::sim::run::{RunError, StudyKind, check, run_typed};
 use crate::sim::study::Study;
@@ -287,6 +287,12 @@ pub fn header(spec: &MapSpec) -> Vec<String> {
         h.push(format!("{n}_peak_m"));
         h.push(format!("{n}_f_hz"));
     }
+    if spec.study == StudyKind::Hb {
+        // The curve's stability: 1 if every point is stable, 0 if any is not; its largest
+        // Floquet multiplier modulus.
+        h.push("stable".into());
+        h.push("max_multiplier".into());
+    }
     h
 }
 
@@ -349,16 +355,23 @@ pub fn compute(spec: &MapSpec, cells: &[usize]) -> Result<Vec<Cell>, RunError> {
 /// The row of one cell: its indices and values, each response's peak and its frequency.
 fn compute_cell(spec: &MapSpec, c: usize) -> Result<Cell, RunError> {
     let p = spec.params(c).expect("cells were checked in MapSpec::new");
+    let mut verdict = None;
     let pk = match spec.study {
         StudyKind::Hb => {
-            let settings = HbSettings {
-                stability: false,
-                ..HbSettings::of(&p)
+            // Every point's stability where it costs what the point costs (see
+            // `Balance::judges_without_integration`), else none.
+            let start = |p: &Params| {
+                Hb::new(p, HbSettings::of(p)).map(|hb| {
+                    if hb.balance().judges_without_integration() {
+                        hb
+                    } else {
+                        hb.without_stability()
+                    }
+                })
             };
-            let curve: Vec<PeriodPoint> = run_typed(&p, |p| Hb::new(p, settings))?
-                .into_iter()
-                .map(PeriodPoint::from)
-                .collect();
+            let points = run_typed(&p, start)?;
+            verdict = Some(curve_verdict(&points));
+            let curve: Vec<PeriodPoint> = points.into_iter().map(PeriodPoint::from).collect();
             refined_peaks(&p, &curve)
         }
         _ => sweep_peaks(&p, &run_typed(&p, Sweep::new)?),
@@ -379,7 +392,24 @@ fn compute_cell(spec: &MapSpec, c: usize) -> Result<Cell, RunError> {
             String::new()
         });
     }
+    if let Some((stable, mu)) = verdict {
+        row.push(stable.map_or(String::new(), |s| u8::from(s).to_string()));
+        row.push(mu.map_or(String::new(), |m| format!("{m:.6}")));
+    }
     Ok(Cell { cell: c, row })
+}
+
+/// A harmonic-balance curve's verdict: unstable if any point is, stable if every point is
+/// judged stable, else none; and the largest multiplier modulus of its judged points.
+fn curve_verdict(points: &[HbPoint]) -> (Option<bool>, Option<f64>) {
+    let judged: Vec<&HbPoint> = points.iter().filter(|q| q.stable.is_some()).collect();
+    let mu = judged.iter().map(|q| q.multiplier).reduce(f64::max);
+    let stable = if judged.iter().any(|q| q.stable == Some(false)) {
+        Some(false)
+    } else {
+        (!points.is_empty() && judged.len() == points.len()).then_some(true)
+    };
+    (stable, mu)
 }
 
 /// The comment line that starts a shard file.
@@ -580,7 +610,7 @@ pub fn heatmap_from_csv(bytes: &[u8], title: &str, subtitle: &str) -> Result<Hea
         xs[ix] = x;
         ys[iy] = y;
     }
-    let responses = (h.len() - 4) / 2;
+    let responses = h.iter().filter(|c| c.ends_with("_peak_m")).count();
     let mut panels: Vec<(String, Vec<f64>)> = Vec::new();
     for k in 0..responses {
         let name = h[4 + 2 * k].trim_end_matches("_peak_m").to_string();
