@@ -358,11 +358,11 @@ fn compute_cell(spec: &MapSpec, c: usize) -> Result<Cell, RunError> {
     let mut verdict = None;
     let pk = match spec.study {
         StudyKind::Hb => {
-            // Every point's stability where it costs what the point costs (see
-            // `Balance::judges_without_integration`), else none.
+            // Every point's stability where it costs about what the point costs (see
+            // `Balance::judges_cheaply`), else none.
             let start = |p: &Params| {
                 Hb::new(p, HbSettings::of(p)).map(|hb| {
-                    if hb.balance().judges_without_integration() {
+                    if hb.balance().judges_cheaply() {
                         hb
                     } else {
                         hb.without_stability()

@@ -231,14 +231,16 @@ impl Run {
     /// The same run with the steady-state curve of `params` beside it (advanced by
     /// [`Run::drive_steady`]); when harmonic balance refuses `params`, a note instead.
     pub fn with_steady(mut self, params: &Params) -> Self {
-        // A couple's stability costs little. A ring's without time integration (a tuned smooth-law wheel per wave
-        // number, a Jenkins wheel's exact monodromy) costs what its points cost; the whole
-        // ring's integrated monodromy, 4N and more integrations of a period per point, is too
-        // slow to redraw on every key press, so the explorer leaves that to `run --mode hb`.
+        // A couple's stability costs little, and so does a ring's where it costs about what
+        // its points cost (a tuned smooth-law wheel per wave number, a small Jenkins wheel's
+        // exact monodromy). Elsewhere (the integrated monodromy, 4N and more integrations of
+        // a period per point; a 24-blade Jenkins wheel's exact one, thirty times its
+        // point) it would hold up the sweep beside it, so the explorer leaves it to `run
+        // --mode hb`.
         let ring = params.model.is_row();
         match Hb::new(params, STEADY_SETTINGS) {
             Ok(hb) => {
-                let judged = !ring || hb.balance().judges_without_integration();
+                let judged = !ring || hb.balance().judges_cheaply();
                 let hb = if judged { hb } else { hb.without_stability() };
                 if !judged {
                     self.steady_notes.push(format!(

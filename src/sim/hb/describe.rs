@@ -17,6 +17,11 @@ pub const RIGID_MAX_BODIES: usize = 3;
 /// point (24 blades: 6 ms against 75–92 ms; they would meet near 90).
 pub const SWITCHING_MAX_BODIES: usize = 48;
 
+/// The exact switching monodromy costs about what a point does up to this many bodies: on
+/// shroud rings at 256 samples 1.3 ms a point at 8 blades, 1.6 ms at 12 and 12 ms at 24, the
+/// point itself 0.4 ms from scratch (measured 2026-12-24; it grows as n⁴ beyond).
+pub const CHEAP_SWITCHING_BODIES: usize = 12;
+
 /// A solution's reported quantities.
 pub struct Described {
     /// Amplitudes, relative displacements and phases.
@@ -133,13 +138,16 @@ impl Balance {
 }
 
 impl Balance {
-    /// Whether [`Balance::least_stable`] judges this system without integrating it (Hill's
-    /// method, one of the exact switching monodromies): a cost of the order of the point's own.
-    pub fn judges_without_integration(&self) -> bool {
+    /// Whether [`Balance::least_stable`] judges a point for about what solving it costs:
+    /// Hill's method on a cell of at most [`hill::MAX_CELL_BODIES`] bodies (the couples, a
+    /// tuned smooth-law wheel per wave number), an exact switching monodromy on at most
+    /// [`CHEAP_SWITCHING_BODIES`] bodies. (A 24-blade Jenkins wheel's exact monodromy is
+    /// thirty times its cyclic point.)
+    pub fn judges_cheaply(&self) -> bool {
         let system = self.system();
         let per_sector = self.sectors() == 1 && system.sectors.count > 1;
         if self.is_jenkins() {
-            system.dof() <= SWITCHING_MAX_BODIES
+            system.dof() <= CHEAP_SWITCHING_BODIES
         } else if self.has_stick() {
             system.dof() <= RIGID_MAX_BODIES
         } else {
