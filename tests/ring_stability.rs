@@ -210,3 +210,51 @@ fn per_wave_number_hill_is_the_whole_wheel_s_integrated_monodromy() {
         }
     }
 }
+
+#[test]
+fn a_jenkins_wheel_whose_shrouds_never_slip_is_neutral_with_the_bare_blades_decay() {
+    // In phase (eo = 0) the shrouds never move relative to each other: every contact stays
+    // stuck, and its slider may sit anywhere (a multiplier 1 by structure, not a sign of
+    // stability or its loss). Set aside, the motion's multiplier is the bare blades' e^{−bT/2m}
+    // (the stuck springs add no damping), and the verdict is neutral. Where the shrouds slip
+    // (eo = 3 at resonance) nothing is set aside.
+    for f in [112.31, 112.77, 113.9] {
+        let p = ring(&[
+            ("blades", "8"),
+            ("eo", "0"),
+            ("law", "jenkins"),
+            ("kt", "2000"),
+            ("f_start", &f.to_string()),
+            ("f_end", &f.to_string()),
+        ]);
+        let q = Hb::new(&p, HbSettings::of(&p))
+            .unwrap()
+            .map(|r| r.unwrap())
+            .next()
+            .unwrap();
+        let bare = (-0.25 / q.point.f_hz).exp();
+        assert!(q.neutral && q.stable == Some(true), "{f} Hz");
+        // (To the spectral radius's 1e-6: Gelfand's squarings over sixteen multipliers of one
+        // modulus.)
+        assert!(
+            (q.multiplier - bare).abs() < 1e-6,
+            "{f} Hz: {} vs {bare}",
+            q.multiplier
+        );
+    }
+    let p = ring(&[
+        ("blades", "8"),
+        ("eo", "3"),
+        ("law", "jenkins"),
+        ("kt", "2000"),
+        ("f_start", "112.9"),
+        ("f_end", "112.9"),
+    ]);
+    let q = Hb::new(&p, HbSettings::of(&p))
+        .unwrap()
+        .map(|r| r.unwrap())
+        .next()
+        .unwrap();
+    assert!(!q.neutral && q.stable == Some(true));
+    assert!(q.multiplier < 1.0);
+}

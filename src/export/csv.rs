@@ -139,7 +139,11 @@ pub fn to_csv(table: &Table) -> Vec<u8> {
             RunOutput::Hb { points, .. } => {
                 for q in points {
                     let mut r = point_row(&q.point, &own.point, own.blades, &columns);
-                    r.push(q.stable.map_or(String::new(), |s| u8::from(s).to_string()));
+                    r.push(match q.stable {
+                        Some(true) if q.neutral => "neutral".to_string(),
+                        Some(s) => u8::from(s).to_string(),
+                        None => String::new(),
+                    });
                     r.push(format!("{:.6}", q.multiplier));
                     if wheels {
                         r.push(q.wave_offset.map_or(String::new(), |p| p.to_string()));

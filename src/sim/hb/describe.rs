@@ -33,6 +33,9 @@ pub struct Described {
     /// The least stable perturbation's wave-number offset from the engine order, where a tuned
     /// wheel was judged per wave number ([`hill`]).
     pub wave_offset: Option<usize>,
+    /// Whether multipliers 1 by structure (the sliders of Jenkins contacts that never slip)
+    /// were set aside from `multiplier`: a stable point is then neutrally stable.
+    pub neutral: bool,
     /// The convergence indicator.
     pub top_harmonic_share: f64,
     /// Work per period [J].
@@ -56,6 +59,7 @@ impl Balance {
             .then(|| self.least_stable(x, omega, force_n, settings.harmonics, dt_s));
         let (stable, multiplier) = verdict(mu.flatten().map(|l| l.multiplier));
         let wave_offset = mu.flatten().and_then(|l| l.wave_offset);
+        let neutral = mu.flatten().is_some_and(|l| l.neutral);
         Described {
             point: PeriodPoint {
                 f_hz: omega / TAU,
@@ -67,6 +71,7 @@ impl Balance {
             stable,
             multiplier,
             wave_offset,
+            neutral,
             top_harmonic_share: self.top_harmonic_share(x),
             energy_j: self.energy_per_period(x, omega, force_n),
         }
@@ -76,7 +81,8 @@ impl Balance {
     /// `force_n` on the samples:
     /// - Jenkins contacts on up to [`SWITCHING_MAX_BODIES`] bodies: the exact monodromy of
     ///   the switching linearisation (a wheel's whole, also under the cyclic reduction, since
-    ///   the travelling wave may lose stability to motion one sector cannot show);
+    ///   the travelling wave may lose stability to motion one sector cannot show), beside the
+    ///   sliders of contacts that never slip (neutral);
     /// - a smooth law: Hill's method with the odd perturbation harmonics up to `harmonics`,
     ///   per wave number on one sector of a wheel under the cyclic reduction (exactly the whole
     ///   wheel's), else on a system of at most [`hill::MAX_CELL_BODIES`] bodies;
@@ -96,14 +102,19 @@ impl Balance {
             mu.map(|multiplier| Multiplier {
                 multiplier,
                 wave_offset: None,
+                neutral: false,
             })
         };
         let coefficients = self.expand(x);
         let per_sector = self.sectors() == 1 && system.sectors.count > 1;
         if self.is_jenkins() && system.dof() <= SWITCHING_MAX_BODIES {
-            let mu = switching::largest_multiplier(system, self.aft(), &coefficients, omega);
-            if mu.is_some() {
-                return whole(mu);
+            let mu = switching::motion_multiplier(system, self.aft(), &coefficients, omega);
+            if let Some((multiplier, never_slip)) = mu {
+                return Some(Multiplier {
+                    multiplier,
+                    wave_offset: None,
+                    neutral: never_slip > 0,
+                });
             }
         }
         if !self.has_stick() && !self.is_jenkins() {
@@ -119,6 +130,7 @@ impl Balance {
                 return Some(Multiplier {
                     multiplier: l.multiplier,
                     wave_offset: per_sector.then_some(l.wave_offset),
+                    neutral: false,
                 });
             }
         }
@@ -164,6 +176,8 @@ pub struct Multiplier {
     /// Its perturbation's wave-number offset from the engine order, where a tuned wheel was
     /// judged per wave number.
     pub wave_offset: Option<usize>,
+    /// Whether multipliers 1 by structure were set aside from it (see [`Described::neutral`]).
+    pub neutral: bool,
 }
 
 /// Stable when the largest multiplier modulus is within the tolerance of 1.

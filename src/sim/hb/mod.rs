@@ -112,6 +112,9 @@ pub struct HbPoint {
     /// offset p from the engine order (its motion holds wave numbers eo ± p; 0 is the
     /// travelling wave's own pattern). `None` elsewhere.
     pub wave_offset: Option<usize>,
+    /// Whether multipliers 1 by structure (the sliders of Jenkins contacts that never slip)
+    /// were set aside from `multiplier`: stable is then neutrally stable.
+    pub neutral: bool,
     /// Share of the highest harmonic in Σ h²(a² + b²), the largest over the bodies: the
     /// convergence indicator (small when the harmonics suffice).
     pub top_harmonic_share: f64,
@@ -450,6 +453,7 @@ impl Hb {
             stable: d.stable,
             multiplier: d.multiplier,
             wave_offset: d.wave_offset,
+            neutral: d.neutral,
             top_harmonic_share: d.top_harmonic_share,
             iterations: s.iterations,
             energy_j: d.energy_j,

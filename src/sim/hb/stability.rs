@@ -167,6 +167,22 @@ fn multiplier_on<L: Layout>(
     ((coarse - fine).abs() <= 0.1 * MULTIPLIER_TOLERANCE).then_some(coarse.max(fine))
 }
 
+/// The spectral radius of the monodromy `phi` beside the directions that it keeps by
+/// structure: each row ℓ of `conserved` is a quantity the linearised motion conserves
+/// (ℓ·Φ = ℓ, so Φ has the multiplier 1 for it), and its kernel is invariant. Φ·P, with P the
+/// projection onto the common kernel, has the spectrum of Φ there and 0 elsewhere, so its
+/// spectral radius is that of the motion the conserved quantities leave.
+pub fn spectral_radius_beside(phi: DMatrix<f64>, conserved: &DMatrix<f64>) -> Option<f64> {
+    if conserved.nrows() == 0 {
+        return spectral_radius(phi);
+    }
+    let gram = conserved * conserved.transpose();
+    let inverse = gram.try_inverse()?;
+    let n = phi.ncols();
+    let projection = DMatrix::<f64>::identity(n, n) - conserved.transpose() * inverse * conserved;
+    spectral_radius(phi * projection)
+}
+
 /// The spectral radius of `m` by Gelfand's formula ρ = lim ‖Mᵏ‖^{1/k}, with k = 2²⁴ reached by
 /// 24 normalised squarings. A ring's monodromy has many equal multipliers (each nodal
 /// diameter's pair), where the Schur iteration need not converge; the squarings do, for any

@@ -22,7 +22,7 @@ use nalgebra::DMatrix;
 
 use super::aft::Aft;
 use super::jenkins;
-use super::stability::spectral_radius;
+use super::stability::{spectral_radius, spectral_radius_beside};
 use crate::model::system::System;
 
 /// How closely a switch between two samples is located (a fraction of their interval).
@@ -43,12 +43,42 @@ struct Switch {
 /// The largest Floquet multiplier modulus of the periodic solution with the odd-harmonic body
 /// `coefficients` ((a_h, b_h) per harmonic of `aft`, every body in system order) at Ω, for a
 /// system whose contacts follow the Jenkins law; `None` for any other law or a singular mass.
+/// A contact that never slips keeps its slider anywhere: the multiplier 1, by structure.
 pub fn largest_multiplier(
     system: &System,
     aft: &Aft,
     coefficients: &[Vec<f64>],
     omega: f64,
 ) -> Option<f64> {
+    let (phi, _) = monodromy(system, aft, coefficients, omega)?;
+    spectral_radius(phi)
+}
+
+/// The largest multiplier modulus of the motion beside the sliders of the contacts that
+/// never slip (each a multiplier 1 by structure: a neutral direction, not a sign of
+/// stability or its loss), and how many such contacts there are.
+pub fn motion_multiplier(
+    system: &System,
+    aft: &Aft,
+    coefficients: &[Vec<f64>],
+    omega: f64,
+) -> Option<(f64, usize)> {
+    let (phi, never_slip) = monodromy(system, aft, coefficients, omega)?;
+    let mut conserved = DMatrix::zeros(never_slip.len(), phi.ncols());
+    for (r, &slot) in never_slip.iter().enumerate() {
+        conserved[(r, slot)] = 1.0;
+    }
+    Some((spectral_radius_beside(phi, &conserved)?, never_slip.len()))
+}
+
+/// The monodromy Φ over the state (δy, δẏ, δw) and the slider slots of the contacts that
+/// never slip.
+fn monodromy(
+    system: &System,
+    aft: &Aft,
+    coefficients: &[Vec<f64>],
+    omega: f64,
+) -> Option<(DMatrix<f64>, Vec<usize>)> {
     let kt = system.friction.tangential_stiffness()?;
     let n = system.dof();
     let contacts: Vec<usize> = (0..system.contacts.len())
@@ -119,6 +149,10 @@ pub fn largest_multiplier(
         }
     }
     switches.sort_by(|a, b| a.tau.total_cmp(&b.tau));
+    let never_slip: Vec<usize> = (0..nc)
+        .filter(|&q| stuck_at_zero[q] && !switches.iter().any(|s| s.contact == q))
+        .map(|q| 2 * n + q)
+        .collect();
     let (mass, damping, stiffness) = system.linear_matrices();
     let inv_mass = mass.try_inverse()?;
     let dim = 2 * n + nc;
@@ -181,7 +215,7 @@ pub fn largest_multiplier(
             phi = reset * phi;
         }
     }
-    spectral_radius(phi)
+    Some((phi, never_slip))
 }
 
 /// The root of `f` in [lo, hi] where f changes sign (or the end nearer to it), to 2⁻⁴⁰ of
