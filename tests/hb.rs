@@ -652,8 +652,9 @@ fn a_jenkins_couple_s_exact_monodromy_is_the_integrated_one() {
 
 /// The largest multiplier of the coulomb solution of `sets` at `f` [Hz]: the exact
 /// monodromy of the switching linearisation, the integrated one (events located to 1e-10 of
-/// a step of dt/4), and the one the point reports.
-fn rigid_and_integrated(sets: &[(&str, &str)], f: f64) -> (f64, Option<f64>, f64) {
+/// a step of dt/4), and whether the point reports the exact one beside the contacts stuck all
+/// period (the same where none is).
+fn rigid_and_integrated(sets: &[(&str, &str)], f: f64) -> (f64, Option<f64>, bool) {
     use blade_couple::sim::hb::{rigid, stability};
     let f_text = f.to_string();
     let mut all = vec![
@@ -674,9 +675,21 @@ fn rigid_and_integrated(sets: &[(&str, &str)], f: f64) -> (f64, Option<f64>, f64
         .unwrap();
     let exact = rigid::largest_multiplier(&system, balance.aft(), &balance.expand(x), &forces, w)
         .unwrap_or_else(|| panic!("{sets:?} at {f} Hz: no exact monodromy"));
+    let (motion, stuck) =
+        rigid::motion_multiplier(&system, balance.aft(), &balance.expand(x), &forces, w).unwrap();
+    if stuck == 0 {
+        assert_eq!(motion, exact, "{sets:?} at {f} Hz");
+    } else {
+        // Stuck all period: the offset's multiplier 1 set aside, the rest decays.
+        assert!(
+            (exact - 1.0).abs() < 1e-6 && motion < 1.0,
+            "{sets:?} at {f} Hz"
+        );
+    }
+    assert_eq!(point.neutral, stuck > 0, "{sets:?} at {f} Hz");
     let (y0, v0, g0) = balance.state_at_zero(x, w);
     let integrated = stability::largest_multiplier(&system, &y0, &v0, &g0, w, q.dt_s / 4.0);
-    (exact, integrated, point.multiplier)
+    (exact, integrated, point.multiplier == motion)
 }
 
 #[test]
@@ -702,8 +715,8 @@ fn a_coulomb_couple_s_exact_monodromy_is_the_integrated_one() {
         for f in [111.93, 112.41, 112.58, 112.77, 113.14] {
             let sets = [("model", model), ("ft", ft), ("ratio", ratio)];
             let (exact, integrated, reported) = rigid_and_integrated(&sets, f);
-            assert_eq!(
-                reported, exact,
+            assert!(
+                reported,
                 "{sets:?} at {f} Hz: the point reports the exact one"
             );
             let Some(integrated) = integrated else {
@@ -726,6 +739,31 @@ fn a_coulomb_couple_s_exact_monodromy_is_the_integrated_one() {
         }
     }
     assert!(compared >= 30, "only {compared} integrated verdicts");
+}
+
+#[test]
+fn a_couple_stuck_all_period_is_neutral_with_the_glued_blades_decay() {
+    // Ft = 1.5 N holds the direct couple stuck over the whole period at ls/lr = 0.75: the
+    // stuck contact keeps any offset of its relative displacement (a multiplier 1 by
+    // structure), and the glued blades (2m, 2k, 2b) decay at e^{−bT/2m}. Closed form, at
+    // frequencies off the curve's points.
+    for f in [111.87f64, 112.46, 113.02] {
+        let f_text = f.to_string();
+        let p = params(&[
+            ("ft", "1.5"),
+            ("ratio", "0.75"),
+            ("f_start", f_text.as_str()),
+            ("f_end", f_text.as_str()),
+        ]);
+        let q = curve(&p, HbSettings::of(&p)).remove(0);
+        let glued = (-0.25 / f).exp();
+        assert!(q.neutral && q.stable == Some(true), "{f} Hz");
+        assert!(
+            (q.multiplier - glued).abs() < 1e-6,
+            "{f} Hz: {} vs {glued}",
+            q.multiplier
+        );
+    }
 }
 
 #[test]

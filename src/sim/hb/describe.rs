@@ -33,8 +33,9 @@ pub struct Described {
     /// The least stable perturbation's wave-number offset from the engine order, where a tuned
     /// wheel was judged per wave number ([`hill`]).
     pub wave_offset: Option<usize>,
-    /// Whether multipliers 1 by structure (the sliders of Jenkins contacts that never slip)
-    /// were set aside from `multiplier`: a stable point is then neutrally stable.
+    /// Whether multipliers 1 by structure (the sliders of Jenkins contacts that never slip,
+    /// the offsets of rigid contacts stuck all period) were set aside from `multiplier`: a
+    /// stable point is then neutrally stable.
     pub neutral: bool,
     /// The convergence indicator.
     pub top_harmonic_share: f64,
@@ -86,7 +87,8 @@ impl Balance {
     /// - a smooth law: Hill's method with the odd perturbation harmonics up to `harmonics`,
     ///   per wave number on one sector of a wheel under the cyclic reduction (exactly the whole
     ///   wheel's), else on a system of at most [`hill::MAX_CELL_BODIES`] bodies;
-    /// - rigid stick on up to [`RIGID_MAX_BODIES`] bodies: the exact switching monodromy;
+    /// - rigid stick on up to [`RIGID_MAX_BODIES`] bodies: the exact switching monodromy,
+    ///   beside the relative displacements of contacts stuck all period (neutral);
     /// - else (the other wheels; a slip force that changes with the speed) the monodromy of the
     ///   event-driven integrator over one period, with steps of about `dt_s`.
     pub fn least_stable(
@@ -136,10 +138,14 @@ impl Balance {
         }
         if self.has_stick() && system.dof() <= RIGID_MAX_BODIES {
             let exact = self.contact_force_samples(force_n).and_then(|forces| {
-                rigid::largest_multiplier(system, self.aft(), &coefficients, &forces, omega)
+                rigid::motion_multiplier(system, self.aft(), &coefficients, &forces, omega)
             });
-            if exact.is_some() {
-                return whole(exact);
+            if let Some((multiplier, stuck)) = exact {
+                return Some(Multiplier {
+                    multiplier,
+                    wave_offset: None,
+                    neutral: stuck > 0,
+                });
             }
         }
         let (y0, v0, g0) = self.state_at_zero(x, omega);

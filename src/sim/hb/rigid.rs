@@ -27,7 +27,7 @@ use std::f64::consts::TAU;
 use nalgebra::{DMatrix, DVector};
 
 use super::aft::Aft;
-use super::stability::spectral_radius;
+use super::stability::{spectral_radius, spectral_radius_beside};
 use super::switching::locate_root;
 use crate::model::system::System;
 
@@ -269,6 +269,39 @@ pub fn largest_multiplier(
     force_n: &[Vec<f64>],
     omega: f64,
 ) -> Option<f64> {
+    let (phi, _) = monodromy(system, aft, coefficients, force_n, omega)?;
+    spectral_radius(phi)
+}
+
+/// The largest multiplier modulus of the motion beside the contacts stuck all period (each
+/// keeps its relative displacement: ℓ·Φ = ℓ for ℓ = (w_c, 0), a multiplier 1 by structure),
+/// and how many such contacts there are; `None` as for [`largest_multiplier`].
+pub fn motion_multiplier(
+    system: &System,
+    aft: &Aft,
+    coefficients: &[Vec<f64>],
+    force_n: &[Vec<f64>],
+    omega: f64,
+) -> Option<(f64, usize)> {
+    let (phi, stuck) = monodromy(system, aft, coefficients, force_n, omega)?;
+    let n = system.dof();
+    let mut conserved = DMatrix::zeros(stuck.len(), 2 * n);
+    for (r, &c) in stuck.iter().enumerate() {
+        let ct = &system.contacts[c];
+        conserved[(r, ct.a)] += 1.0;
+        conserved[(r, ct.b)] -= 1.0;
+    }
+    Some((spectral_radius_beside(phi, &conserved)?, stuck.len()))
+}
+
+/// The monodromy Φ over (δy, δẏ) and the contacts stuck all period.
+fn monodromy(
+    system: &System,
+    aft: &Aft,
+    coefficients: &[Vec<f64>],
+    force_n: &[Vec<f64>],
+    omega: f64,
+) -> Option<(DMatrix<f64>, Vec<usize>)> {
     if system.friction.rise_s_m() != 0.0 || force_n.len() != system.contacts.len() {
         return None;
     }
@@ -306,6 +339,7 @@ pub fn largest_multiplier(
     // switch: the solution's own u̇ is zero in stick only on the samples, so a contact just
     // out of stick may start with the wrong sign for a moment.
     let mut armed = vec![true; modes.len()];
+    let mut switched = vec![false; modes.len()];
     let mut margins = vec![0.0; modes.len()];
     let mut j = 1;
     while j <= samples {
@@ -356,6 +390,7 @@ pub fn largest_multiplier(
         };
         modes[c] = after_mode;
         armed[c] = false;
+        switched[c] = true;
         let k_after = march.constraint(&modes)?;
         if before != Mode::Stuck {
             // Into stick or a reversal: the acceleration jumps, S = I + (a⁺ − a⁻)·w_cᵀ/(w_c·a⁻)
@@ -379,5 +414,8 @@ pub fn largest_multiplier(
         k = k_after;
     }
     phi = (march.generator(&k) * ((TAU - since) / omega)).exp() * phi;
-    spectral_radius(phi)
+    let stuck = (0..modes.len())
+        .filter(|&c| modes[c] == Mode::Stuck && !switched[c])
+        .collect();
+    Some((phi, stuck))
 }
