@@ -276,6 +276,33 @@ fn bad_preset_is_a_clear_error_with_exit_code_2() {
 }
 
 #[test]
+fn tui_takes_set_values_as_run_does() {
+    // `--set` overrides the preset's base values: the ring's law shows on the status line.
+    let mut s = Session::start(
+        40,
+        120,
+        &[
+            "tui", "--preset", "ring-eo", "--set", "law=tanh", "--set", "vr=0.02",
+        ],
+    );
+    s.wait_for("the ring with tanh", |t| {
+        t.contains("ring N 24 shroud") && t.contains("│ tanh │")
+    });
+    s.send(b"q");
+    assert!(s.wait_exit().success());
+    // A bad value is refused before the screen opens, naming the key, exit 2.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_blade-couple"))
+        .args([
+            "tui", "--preset", "ring-eo", "--set", "law=tanh", "--set", "vr=0",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("vr") && err.contains("tanh"), "{err}");
+}
+
+#[test]
 fn a_dropped_terminal_ends_the_process_within_a_second() {
     let pair = native_pty_system()
         .openpty(PtySize {

@@ -59,14 +59,14 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Some(Command::Presets) => presets::presets(),
         Some(Command::Run(args)) => run::run(args),
-        Some(Command::Tui(args)) => screen::tui(Some(&args.preset), args.screen),
-        Some(Command::Demo(screen)) => screen::tui(None, screen),
+        Some(Command::Tui(args)) => screen::tui(Some(&args.preset), &args.set, args.screen),
+        Some(Command::Demo(screen)) => screen::tui(None, &[], screen),
         Some(Command::Figure(args)) => report::figure(args),
         Some(Command::Reproduce(args)) => report::reproduce(args),
         Some(Command::Map(args)) => report::map(args),
         Some(Command::Mistuning(args)) => mistuning::mistuning(args),
         Some(Command::Completions(args)) => shell::completions(args),
         Some(Command::Man(args)) => shell::man(args),
-        None => screen::tui(Some("demo"), screen::ScreenArgs::default()),
+        None => screen::tui(Some("demo"), &[], screen::ScreenArgs::default()),
     }
 }

@@ -5,6 +5,7 @@ use std::io::IsTerminal;
 use blade_couple::preset::Preset;
 use blade_couple::tui::{self, app::MarkerChoice};
 
+use super::args::{note_unread_sets, parse_sets};
 use super::error::CliError;
 
 /// Options of the explorer's screen.
@@ -40,14 +41,27 @@ pub struct TuiArgs {
     /// Embedded preset name (see `presets`) or path to a preset TOML file; default `demo`.
     #[arg(long, default_value = "demo")]
     pub preset: String,
+    /// Set a parameter, key=value (repeatable); overrides the preset's base values, as for
+    /// `run` (`tui --preset ring-eo --set law=tanh --set vr=0.02`).
+    #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
+    pub set: Vec<String>,
     #[command(flatten)]
     pub screen: ScreenArgs,
 }
 
-/// The terminal explorer on `preset`, or the demo of all presets when `None`.
-pub fn tui(preset: Option<&str>, screen: ScreenArgs) -> Result<(), CliError> {
+/// The terminal explorer on `preset` with the `--set` values `sets`, or the demo of all
+/// presets when `None`.
+pub fn tui(preset: Option<&str>, sets: &[String], screen: ScreenArgs) -> Result<(), CliError> {
     let start = match preset {
-        Some(name) => tui::Start::Preset(Box::new(Preset::load(name, &[])?)),
+        Some(name) => {
+            let overrides = parse_sets(sets)?;
+            let preset = Preset::load(name, &overrides)?;
+            for (i, m) in preset.members.iter().enumerate() {
+                m.params.validate().map_err(|e| preset.member_error(i, e))?;
+            }
+            note_unread_sets(&preset, &overrides);
+            tui::Start::Preset(Box::new(preset))
+        }
         None => tui::Start::Demo,
     };
     if !std::io::stdout().is_terminal() {
