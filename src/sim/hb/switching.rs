@@ -31,6 +31,9 @@ const ROOT_TOLERANCE: f64 = 1.0 / (1u64 << 40) as f64;
 /// At most this many evaluations locate one switch (the Illinois rule needs about a dozen).
 const MAX_ROOT_STEPS: usize = 100;
 
+/// A contact stuck all period whose force comes within this fraction of Ft grazes its limit.
+const GRAZE: f64 = 1e-6;
+
 /// One contact's switch: its instant in the period τ ∈ [0, 2π), the contact, and whether the
 /// contact starts to slip (else it sticks).
 #[derive(Debug, Clone, Copy)]
@@ -147,6 +150,30 @@ fn monodromy(
                 slips: stuck(j),
             });
         }
+        // A contact that only grazes its limit (stuck throughout, its force reaching ±Ft at
+        // the turning points of u) is the limit of a vanishing slip: a reset δw := δu at each
+        // turning point, as a perturbation that pushes it over slips.
+        let (umax, umin) = u
+            .iter()
+            .fold((f64::NEG_INFINITY, f64::INFINITY), |(a, b), &v| {
+                (a.max(v), b.min(v))
+            });
+        let grazes = kt * (umax - umin) >= 2.0 * ft * (1.0 - GRAZE);
+        if grazes && (0..ns).all(stuck) {
+            for extreme in [umax, umin] {
+                let j = u.iter().position(|&v| v == extreme).unwrap_or(0);
+                let speed = |t: f64| relative(c, t).1;
+                let (lo, hi) = ((j as f64 - 1.0) * step, (j as f64 + 1.0) * step);
+                let tau = locate_root(lo, hi, speed).rem_euclid(TAU);
+                for slips in [true, false] {
+                    switches.push(Switch {
+                        tau,
+                        contact: q,
+                        slips,
+                    });
+                }
+            }
+        }
     }
     switches.sort_by(|a, b| a.tau.total_cmp(&b.tau));
     let never_slip: Vec<usize> = (0..nc)
@@ -261,4 +288,45 @@ pub(super) fn locate_root(lo: f64, hi: f64, f: impl Fn(f64) -> f64) -> f64 {
         }
     }
     0.5 * (a + b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::params::Params;
+    use crate::model::topology;
+
+    /// The direct Jenkins couple (kt 2000 N/m, Ft 0.3 N) moving as u = y1 − y2 = A·cos τ at
+    /// 112 Hz: its motion's multiplier and how many contacts never slip.
+    fn couple_at(amplitude_m: f64) -> (f64, usize) {
+        let mut p = Params::default();
+        for (k, v) in [("law", "jenkins"), ("kt", "2000"), ("ft", "0.3")] {
+            p.set(k, v).unwrap();
+        }
+        let system = topology::build(&p);
+        let aft = Aft::new(7, 256).unwrap();
+        let mut x = vec![vec![0.0; 8]; 2];
+        x[0][0] = 0.5 * amplitude_m;
+        x[1][0] = -0.5 * amplitude_m;
+        motion_multiplier(&system, &aft, &x, TAU * 112.0).unwrap()
+    }
+
+    #[test]
+    fn a_grazing_contact_is_the_limit_of_a_vanishing_slip() {
+        // kt·2A = 2Ft at A = Ft/kt = 0.15 mm. Below it the contact never slips (its slider a
+        // neutral direction, set aside); just above it slips for a vanishing time. At the
+        // limit itself it is judged from the slipping side: not neutral, and its multiplier
+        // meets that of the smallest slips.
+        let limit = 0.3 / 2000.0;
+        let (_, never) = couple_at(0.9 * limit);
+        assert_eq!(never, 1);
+        let (graze, never) = couple_at((1.0 - 1e-8) * limit);
+        assert_eq!(
+            never, 0,
+            "a grazing contact slips in the variational problem"
+        );
+        let (slip, never) = couple_at((1.0 + 1e-7) * limit);
+        assert_eq!(never, 0);
+        assert!((graze - slip).abs() < 1e-6, "graze {graze}, slip {slip}");
+    }
 }
