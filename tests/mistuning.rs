@@ -327,3 +327,114 @@ fn a_linear_wheel_s_peak_is_the_global_maximum_at_small_mistuning() {
     }
     assert!(misses.is_empty(), "{} misses: {misses:?}", misses.len());
 }
+
+/// The scouted peak (first-harmonic scout, then the maxima that can be the highest solved with
+/// H = 7) is the peak of the whole curve traced with H = 7, on 200 frictional wheels: 8-blade
+/// rings at mistuning 0.02 and 0.04, at 2048 samples per period (at the preset's 256 the
+/// Jenkins march's samples put a ripple of about 1e-5 on the amplitude near a peak, at 1024
+/// about 2e-6, and two searches may stop on different crests of it). Among them, wheels whose
+/// two highest maxima lie within 1 % of each other, at least 0.04 Hz apart: each search must
+/// pick the same.
+#[test]
+fn the_scouted_peak_is_the_traced_peak_on_200_frictional_wheels() {
+    use blade_couple::report::mistuning::peak::traced_maxima;
+    use rayon::prelude::*;
+    let wheel = |m: f64, i: usize| {
+        let mistuning = m.to_string();
+        let sets = [
+            ("blades", "8"),
+            ("mistuning", mistuning.as_str()),
+            ("samples", "2048"),
+        ];
+        let mut p = spec(&sets, 100).sample_params(i);
+        p.full_ring_hb = true;
+        p
+    };
+    // The whole curve with the drawn curve's (fine) steps, and its balance.
+    let fine_curve = |m: f64, i: usize| {
+        let p = wheel(m, i);
+        let settings = HbSettings {
+            stability: false,
+            ..HbSettings::of(&p)
+        };
+        let hb = Hb::new(&p, settings).unwrap();
+        let curve: Vec<_> = hb.clone().map(|r| r.unwrap()).collect();
+        (hb, curve)
+    };
+    let blade_max = |pt: &blade_couple::sim::hb::HbPoint| {
+        pt.point.amp_m[..8].iter().copied().fold(0.0, f64::max)
+    };
+    let cases: Vec<(f64, usize)> = [0.02, 0.04]
+        .iter()
+        .flat_map(|&m| (0..100).map(move |i| (m, i)))
+        .collect();
+    let results: Vec<_> = cases
+        .par_iter()
+        .map(|&(m, i)| {
+            let p = wheel(m, i);
+            let scouted = wheel_peak(&p).unwrap();
+            let mut maxima = traced_maxima(&p).unwrap();
+            maxima.sort_by(|a, b| b.peak_m.total_cmp(&a.peak_m));
+            let traced = maxima[0].clone();
+            let twin = maxima
+                .iter()
+                .skip(1)
+                .any(|w| w.peak_m >= 0.99 * traced.peak_m && (w.f_hz - traced.f_hz).abs() > 0.04);
+            (m, i, scouted, traced, twin)
+        })
+        .collect();
+    let mut twins = 0;
+    let mut flat = 0;
+    let mut higher = Vec::new();
+    for (m, i, s, t, twin) in &results {
+        let (a, b, fa, fb) = (s.peak_m, t.peak_m, s.f_hz, t.f_hz);
+        let at =
+            format!("mistuning {m}, sample {i}: scouted {a} m at {fa} Hz, traced {b} m at {fb} Hz");
+        assert!(a >= b * (1.0 - 1e-6), "{at}");
+        if a > b * (1.0 + 1e-6) {
+            // The scout found a maximum the trace's coarse steps passed: confirmed below.
+            higher.push((*m, *i, a, fa));
+            continue;
+        }
+        twins += usize::from(*twin);
+        if (fa - fb).abs() <= 1e-4 {
+            continue;
+        }
+        // Further apart: one flat top, the amplitude half-way within 1e-5 of both (the
+        // march's samples leave a ripple of about 2e-6 on it at 2048 samples, and each search
+        // may stop on another crest).
+        flat += 1;
+        let (hb, curve) = fine_curve(*m, *i);
+        let fm = 0.5 * (fa + fb);
+        let near = curve
+            .iter()
+            .min_by(|x, y| {
+                (x.point.f_hz - fm)
+                    .abs()
+                    .total_cmp(&(y.point.f_hz - fm).abs())
+            })
+            .unwrap();
+        let mid = hb.solve_point(&near.coefficients, fm).unwrap();
+        assert!(
+            (fa - fb).abs() < 0.01 && blade_max(&mid) >= a.min(b) * (1.0 - 1e-5),
+            "{at}: {} m half-way",
+            blade_max(&mid)
+        );
+    }
+    assert!(twins >= 3, "only {twins} wheels with two near-equal maxima");
+    assert!(
+        flat <= 6,
+        "{flat} of 200 peaks on flat tops more than 1e-4 Hz apart"
+    );
+    // Where the scout is higher, the fine curve (the drawn one's steps) and its refined peak
+    // agree with the scout.
+    assert!(higher.len() <= 10, "the scout beat the trace on {higher:?}");
+    for (m, i, a, fa) in higher {
+        let (hb, curve) = fine_curve(m, i);
+        let (f, fine) = blade_couple::sim::hb::peak::curve_peak(&hb, &curve, blade_max).unwrap();
+        assert!(
+            (a - fine).abs() <= 1e-6 * fine && (fa - f).abs() <= 1e-4,
+            "mistuning {m}, sample {i}: scouted {a} m at {fa} Hz, fine curve {fine} m at {f} Hz"
+        );
+    }
+}

@@ -210,7 +210,9 @@ pub fn histogram(af: &[f64], bins: usize, blades: usize) -> Histogram {
     let w = (hi - lo) / bins as f64;
     let mut counts = vec![0; bins];
     for &a in af {
-        let b = (((a - lo) / w).floor().max(0.0) as usize).min(bins - 1);
+        // A value on an edge (to rounding) goes to the bin above it: with 22 bins the largest
+        // sits on one by construction, (1 + pad)/(1 + 2·pad)·22 = 21.
+        let b = (((a - lo) / w + 1e-9).floor().max(0.0) as usize).min(bins - 1);
         counts[b] += 1;
     }
     Histogram {
@@ -400,6 +402,20 @@ mod tests {
         assert_eq!(h.whitehead, None);
         assert!((h.hi - h.lo - 0.11).abs() < 1e-12, "{h:?}");
         assert_eq!(h.counts[9] + h.counts[10], 5, "in the middle bins: {h:?}");
+    }
+
+    /// With 22 bins the smallest and largest values sit on bin edges by construction: they go
+    /// to the bins above the edges whatever the last bits of the values (the 24-blade study's
+    /// first two AFs, 0.9063798636 and 1.0382784939, as the old and the scouted peaks gave them).
+    #[test]
+    fn values_on_bin_edges_go_to_the_bin_above() {
+        for af in [
+            [0.906_379_863_600_818_6, 1.038_278_493_889_191],
+            [0.906_379_864_157_086_8, 1.038_278_493_889_191_4],
+        ] {
+            let h = histogram(&af, 22, 24);
+            assert_eq!((h.counts[1], h.counts[21]), (1, 1), "{af:?}: {h:?}");
+        }
     }
 
     #[test]

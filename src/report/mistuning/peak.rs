@@ -5,8 +5,10 @@
 //!   from the modes of the undamped wheel (the blades' damping is proportional to their mass),
 //!   X(ω) = Φ·diag(1/(λ_r − ω² + iωβ))·Φᵀ·F, or from the complex N×N solve where the damping
 //!   is not proportional.
-//! - A frictional wheel is traced by harmonic balance (the full ring), with coarser steps than
-//!   a drawn curve needs.
+//! - A frictional wheel is solved by harmonic balance (the full ring): its band scouted with
+//!   the first harmonic alone, and only the maxima that can be the highest solved with the
+//!   study's harmonics (see [`frictional_peak`]; [`traced_peak`] traces the whole curve with
+//!   them, the reference and the fallback).
 //!
 //! Either way the band is scanned and every local maximum within [`CANDIDATE_SHARE`] of the
 //! highest is refined by Brent's parabolic search at fixed frequency, so a peak is found to the
@@ -21,7 +23,7 @@ use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use crate::model::params::Params;
 use crate::model::system::System;
 use crate::model::topology;
-use crate::sim::hb::peak::{CANDIDATE_SHARE, candidates, maximise, refine_at};
+use crate::sim::hb::peak::{CANDIDATE_SHARE, candidates, interpolated, maximise, refine_at};
 use crate::sim::hb::{Hb, HbPoint, HbSettings};
 use crate::sim::run::RunError;
 
@@ -280,49 +282,213 @@ pub fn hb_settings(p: &Params) -> HbSettings {
     }
 }
 
-/// The peak of a frictional wheel: the full ring's harmonic balance over the band with coarse
-/// steps (fine ones if the coarse continuation stops), then each candidate maximum refined at fixed frequency (Newton from the coefficients
-/// interpolated between its neighbours), where the curve runs forward in frequency there.
+/// Samples per period of the first-harmonic scout (see [`frictional_peak`]).
+pub const SCOUT_SAMPLES: usize = 64;
+
+/// Local maxima of the scout's coarse curve within this share of its highest are scanned
+/// again and refined: lower than [`CANDIDATE_SHARE`], since a coarse step may pass a sharp
+/// maximum well below its top, and a scout's refinement costs little.
+pub const SCOUT_SHARE: f64 = 0.7;
+
+/// The bound assumed, and checked, on the relative difference between the scout's amplitude
+/// and the study's own near a maximum (measured on 300 `ring-mistuning` wheels: at most 1.1e-3,
+/// median 3e-4; at 32 samples per period it reached 9.4e-3).
+pub const SCOUT_MARGIN: f64 = 0.005;
+
+/// The peak of a frictional wheel (the full ring's harmonic balance), found in three passes:
+///
+/// 1. the scout: the wheel's curve over the band with the first harmonic alone at
+///    [`SCOUT_SAMPLES`] per period, with coarse steps (an evaluation costs a fraction of one
+///    with H harmonics: the Jacobian's band is H + 1 times narrower);
+/// 2. every local maximum of the scout's envelope within [`CANDIDATE_SHARE`] of its highest
+///    scanned again between its neighbours ([`rescan`]: two maxima one coarse step apart are
+///    told apart there), and each maximum of that scan refined on the scout (Brent's method at
+///    fixed frequency);
+/// 3. each refined maximum that can still be the highest when every amplitude may be
+///    [`SCOUT_MARGIN`] off (within (1 − M)/(1 + M) of the scout's highest) solved with the
+///    study's harmonics and samples (Newton from the scout's coefficients) and refined again
+///    about the scout's frequency.
+///
+/// Where the study's amplitude at a maximum differs from the scout's by more than
+/// [`SCOUT_MARGIN`] (the scout then cannot be trusted to rank the maxima), or the scout stops,
+/// the curve is traced with the study's own harmonics instead ([`traced_peak`]).
 fn frictional_peak(p: &Params) -> Result<WheelPeak, RunError> {
     let mut q = p.clone();
     q.full_ring_hb = true;
+    let solver = Hb::new(&q, hb_settings(&q))?;
+    match scouted_peak(&q, &solver) {
+        Some(peak) => Ok(peak),
+        None => traced(&q, solver),
+    }
+}
+
+/// The blades' amplitudes of a point: the ring's first bodies (an element ring's friction
+/// elements follow them and are no blade's amplitude).
+fn blade_amplitudes(p: &Params, pt: &HbPoint) -> Vec<f64> {
+    pt.point.amp_m[..topology::blades(p)].to_vec()
+}
+
+/// Keeps the higher of `best` and the peak at `pt`.
+fn keep_higher(p: &Params, best: &mut Option<WheelPeak>, pt: &HbPoint) {
+    let amplitudes_m = blade_amplitudes(p, pt);
+    let (a, blade) = envelope(&amplitudes_m);
+    if best.as_ref().is_none_or(|b| a > b.peak_m) {
+        *best = Some(WheelPeak {
+            peak_m: a,
+            f_hz: pt.point.f_hz,
+            blade,
+            amplitudes_m,
+        });
+    }
+}
+
+/// The passes of [`frictional_peak`]; `None` where the curve must be traced instead.
+fn scouted_peak(q: &Params, solver: &Hb) -> Option<WheelPeak> {
+    let own = hb_settings(q);
+    if own.harmonics <= 1 {
+        return None;
+    }
+    let settings = HbSettings {
+        harmonics: 1,
+        samples: SCOUT_SAMPLES.min(own.samples),
+        stability: false,
+    };
+    let scout = Hb::new(q, settings).ok()?;
+    let curve: Vec<HbPoint> = scout.clone().coarse().collect::<Result<_, _>>().ok()?;
+    let response = |pt: &HbPoint| envelope(&blade_amplitudes(q, pt)).0;
+    let env: Vec<f64> = curve.iter().map(response).collect();
+    // Pass 2: the scout's own maxima, each coarse one's stretch scanned again finely (two
+    // maxima one coarse step apart are told apart there) and every maximum refined.
+    let mut maxima: Vec<HbPoint> = Vec::new();
+    for i in candidates(&env, SCOUT_SHARE) {
+        let stretch = rescan(&scout, &curve, i);
+        let env_s: Vec<f64> = stretch.iter().map(response).collect();
+        for j in candidates(&env_s, CANDIDATE_SHARE) {
+            let pt = refine_at(&scout, &stretch, j, &response);
+            maxima.push(pt.unwrap_or_else(|| stretch[j].clone()));
+        }
+    }
+    let top = maxima.iter().map(response).fold(0.0, f64::max);
+    let share = (1.0 - SCOUT_MARGIN) / (1.0 + SCOUT_MARGIN);
+    // Pass 3: those that can still be the highest, with the study's harmonics.
+    let mut best = None;
+    for m in maxima.iter().filter(|m| response(m) >= share * top) {
+        let pt = refine_about(q, solver, &scout, m)?;
+        keep_higher(q, &mut best, &pt);
+    }
+    best
+}
+
+/// Points between which a coarse curve brackets its maximum `i`: its neighbours and
+/// [`RESCAN_POINTS`] more evenly between them (Newton from the coefficients interpolated
+/// between the coarse points), in frequency order; the coarse points alone where the curve does
+/// not run forward in frequency about i.
+fn rescan(hb: &Hb, curve: &[HbPoint], i: usize) -> Vec<HbPoint> {
+    let (lo, hi) = (i.saturating_sub(1), (i + 1).min(curve.len() - 1));
+    let f = |j: usize| curve[j].point.f_hz;
+    if !(f(lo) < f(i) && f(i) < f(hi)) {
+        return curve[lo..=hi].to_vec();
+    }
+    let mut out = vec![curve[lo].clone()];
+    for r in 1..=RESCAN_POINTS {
+        let x = f(lo) + (f(hi) - f(lo)) * r as f64 / (RESCAN_POINTS + 1) as f64;
+        if let Some(pt) = hb.solve_point(&interpolated(curve, i, x), x) {
+            out.push(pt);
+        }
+    }
+    out.push(curve[hi].clone());
+    out
+}
+
+/// Points added between a coarse maximum's neighbours by [`rescan`].
+const RESCAN_POINTS: usize = 7;
+
+/// The study's maximum near the scout's maximum `m`: Newton from its coefficients at its
+/// frequency and at δ either side, then Brent's method between them; δ starts at a tenth of
+/// the resonance's half-power bandwidth and grows until the middle point is the highest.
+/// `None` where Newton fails or the study's amplitude differs from the scout's by more than
+/// [`SCOUT_MARGIN`].
+fn refine_about(q: &Params, solver: &Hb, scout: &Hb, m: &HbPoint) -> Option<HbPoint> {
+    let response = |pt: &HbPoint| envelope(&blade_amplitudes(q, pt)).0;
+    let guess = solver.lift(scout, &m.coefficients);
+    let f = m.point.f_hz;
+    let middle = solver.solve_point(&guess, f)?;
+    let a = response(m);
+    if (response(&middle) - a).abs() > SCOUT_MARGIN * a {
+        return None;
+    }
+    let mut delta = 0.1 * solver.bandwidth_hz();
+    for _ in 0..4 {
+        let below = solver.solve_point(&middle.coefficients, f - delta)?;
+        let above = solver.solve_point(&middle.coefficients, f + delta)?;
+        if response(&middle) >= response(&below).max(response(&above)) {
+            let local = [below, middle, above];
+            return Some(refine_at(solver, &local, 1, &response).unwrap_or_else(|| {
+                let [_, middle, _] = local;
+                middle
+            }));
+        }
+        delta *= 4.0;
+    }
+    None
+}
+
+/// The peak of a frictional wheel from its whole curve traced with the study's harmonics: the
+/// highest of [`traced_maxima`]. The reference of [`wheel_peak`]'s scout, and its fallback.
+pub fn traced_peak(p: &Params) -> Result<WheelPeak, RunError> {
+    p.validate()?;
+    let mut q = p.clone();
+    q.full_ring_hb = true;
+    let solver = Hb::new(&q, hb_settings(&q))?;
+    traced(&q, solver)
+}
+
+/// Every maximum of a frictional wheel's envelope within [`CANDIDATE_SHARE`] of the highest:
+/// its whole curve traced with the study's harmonics (coarse steps; fine ones if the coarse
+/// continuation stops), each local maximum refined at fixed frequency (Newton from the
+/// coefficients interpolated between its neighbours) where the curve runs forward in frequency
+/// there. In curve order.
+pub fn traced_maxima(p: &Params) -> Result<Vec<WheelPeak>, RunError> {
+    p.validate()?;
+    let mut q = p.clone();
+    q.full_ring_hb = true;
     let hb = Hb::new(&q, hb_settings(&q))?;
+    maxima_of(&q, hb)
+}
+
+/// [`traced_maxima`] of the wheel `q` (its full ring asked for) with its balance `hb`.
+fn maxima_of(q: &Params, hb: Hb) -> Result<Vec<WheelPeak>, RunError> {
     let solver = hb.clone();
-    // Coarse steps first; where they fail (a step the corrector cannot take), the fine ones.
     let curve: Vec<HbPoint> = match hb.clone().coarse().collect::<Result<_, _>>() {
         Ok(c) => c,
         Err(_) => hb.collect::<Result<_, _>>()?,
     };
-    // The blades are the ring's first bodies; an element ring's friction elements follow them
-    // and are no blade's amplitude.
-    let blades = topology::blades(p);
-    let amp = |pt: &HbPoint| -> Vec<f64> { pt.point.amp_m[..blades].to_vec() };
-    let env: Vec<f64> = curve.iter().map(|c| envelope(&amp(c)).0).collect();
-    let mut best: Option<WheelPeak> = None;
-    let mut consider = |pt: &HbPoint| {
-        let amplitudes_m = amp(pt);
-        let (a, blade) = envelope(&amplitudes_m);
-        if best.as_ref().is_none_or(|b| a > b.peak_m) {
-            best = Some(WheelPeak {
-                peak_m: a,
-                f_hz: pt.point.f_hz,
-                blade,
-                amplitudes_m,
-            });
-        }
-    };
-    for i in candidates(&env, CANDIDATE_SHARE) {
-        consider(&curve[i]);
-        if let Some(pt) = refine_at(&solver, &curve, i, &|pt: &HbPoint| envelope(&amp(pt)).0) {
-            consider(&pt);
-        }
-    }
-    best.ok_or_else(|| {
-        RunError::Sim(crate::sim::SimError::Stopped {
-            f_hz: p.f_start_hz,
-            why: "the harmonic balance gave no point".into(),
+    let response = |pt: &HbPoint| envelope(&blade_amplitudes(q, pt)).0;
+    let env: Vec<f64> = curve.iter().map(response).collect();
+    Ok(candidates(&env, CANDIDATE_SHARE)
+        .into_iter()
+        .map(|i| {
+            let mut best = None;
+            keep_higher(q, &mut best, &curve[i]);
+            if let Some(pt) = refine_at(&solver, &curve, i, &response) {
+                keep_higher(q, &mut best, &pt);
+            }
+            best.expect("a point was kept")
         })
-    })
+        .collect())
+}
+
+/// [`traced_peak`] of the wheel `q` (its full ring asked for) with its balance `hb`.
+fn traced(q: &Params, hb: Hb) -> Result<WheelPeak, RunError> {
+    maxima_of(q, hb)?
+        .into_iter()
+        .reduce(|a, b| if b.peak_m > a.peak_m { b } else { a })
+        .ok_or_else(|| {
+            RunError::Sim(crate::sim::SimError::Stopped {
+                f_hz: q.f_start_hz,
+                why: "the harmonic balance gave no point".into(),
+            })
+        })
 }
 
 /// Checks that `p`'s wheel can be solved: its parameters, and for a frictional wheel the

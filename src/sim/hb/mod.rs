@@ -303,6 +303,18 @@ impl Hb {
         Some(self.point(&s))
     }
 
+    /// The frequency scale of the continuation [Hz]: the narrowest half-power bandwidth b/m
+    /// of the bodies (the resonance's width without friction).
+    pub fn bandwidth_hz(&self) -> f64 {
+        self.scale[self.balance.unknowns()] / TAU
+    }
+
+    /// A point's coefficients `x` of `from` (the same wheel with other harmonics or samples)
+    /// as coefficients of this balance (see [`Balance::lift`]).
+    pub fn lift(&self, from: &Hb, x: &[f64]) -> Vec<f64> {
+        self.balance.lift(&from.balance, x)
+    }
+
     /// The state at τ = 0 of the solution with coefficients `x` at `f_hz`, every body in
     /// system order: displacements [m], velocities [m/s], and each contact's friction force [N]
     /// (the Jenkins springs' state), to start a time integration on it.

@@ -44,15 +44,7 @@ pub fn refine_at(
     }
     let mut found: Option<(f64, HbPoint)> = None;
     let mut at = |x: f64| {
-        let (lo, hi) = if x <= f(i) { (i - 1, i) } else { (i, i + 1) };
-        let u = (x - f(lo)) / (f(hi) - f(lo));
-        let guess: Vec<f64> = curve[lo]
-            .coefficients
-            .iter()
-            .zip(&curve[hi].coefficients)
-            .map(|(a, b)| a + u * (b - a))
-            .collect();
-        let Some(pt) = solver.solve_point(&guess, x) else {
+        let Some(pt) = solver.solve_point(&interpolated(curve, i, x), x) else {
             return f64::NAN;
         };
         let a = response(&pt);
@@ -65,6 +57,20 @@ pub fn refine_at(
     found
         .filter(|(a, _)| *a >= response(&curve[i]))
         .map(|(_, pt)| pt)
+}
+
+/// The coefficients at `x` [Hz] interpolated linearly between the points of `curve` about
+/// point `i` (i − 1 and i below f_i, i and i + 1 above): a start for Newton between them.
+pub fn interpolated(curve: &[HbPoint], i: usize, x: f64) -> Vec<f64> {
+    let f = |j: usize| curve[j].point.f_hz;
+    let (lo, hi) = if x <= f(i) { (i - 1, i) } else { (i, i + 1) };
+    let u = (x - f(lo)) / (f(hi) - f(lo));
+    curve[lo]
+        .coefficients
+        .iter()
+        .zip(&curve[hi].coefficients)
+        .map(|(a, b)| a + u * (b - a))
+        .collect()
 }
 
 /// The highest `response` along `curve` (in continuation order): every candidate maximum

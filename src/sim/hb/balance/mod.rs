@@ -828,6 +828,49 @@ impl Balance {
         projected.force
     }
 
+    /// Where each block of 2·nk coefficients starts in X: the bodies', then the contacts'
+    /// force unknowns (stick laws).
+    fn block_starts(&self) -> Vec<usize> {
+        let bodies = self.bodies.iter().map(|b| b.at);
+        bodies
+            .chain(self.gaps.iter().filter_map(|g| g.lambda))
+            .collect()
+    }
+
+    /// The coefficients `x` of `from`, a balance of the same system with other harmonics, in
+    /// this balance's layout: each body's and contact force's harmonics copied where both keep
+    /// them, zero where only this one does (a first-harmonic solution as the start of one with
+    /// more harmonics).
+    ///
+    /// # Panics
+    /// If the two balances do not solve the same bodies and contacts.
+    pub fn lift(&self, from: &Balance, x: &[f64]) -> Vec<f64> {
+        let (to_starts, from_starts) = (self.block_starts(), from.block_starts());
+        assert_eq!(
+            to_starts.len(),
+            from_starts.len(),
+            "balances of other systems"
+        );
+        let pairs: Vec<(usize, usize)> = from
+            .aft
+            .harmonics()
+            .iter()
+            .enumerate()
+            .filter_map(|(k, h)| {
+                let to = self.aft.harmonics().iter().position(|g| g == h)?;
+                Some((k, to))
+            })
+            .collect();
+        let mut out = vec![0.0; self.unknowns];
+        for (&t, &f) in to_starts.iter().zip(&from_starts) {
+            for &(k, l) in &pairs {
+                out[t + 2 * l] = x[f + 2 * k];
+                out[t + 2 * l + 1] = x[f + 2 * k + 1];
+            }
+        }
+        out
+    }
+
     /// Linear first-harmonic starts at Ω: every contact free of friction, and every contact
     /// stuck (Jenkins: its spring kt; true stick: a spring 10³ times the first body's k, with
     /// the force unknowns set to the spring's force).
