@@ -7,6 +7,10 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
+/// The binary's allocator (src/main.rs), so that the benches time what the command line runs.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use blade_couple::model::Params;
 use blade_couple::sim::Sweep;
 
