@@ -328,6 +328,11 @@ fn blade_amplitudes(p: &Params, pt: &HbPoint) -> Vec<f64> {
     pt.point.amp_m[..topology::blades(p)].to_vec()
 }
 
+/// The largest blade amplitude of a point [m]: the wheel's response whose peak is sought.
+fn largest_blade(p: &Params, pt: &HbPoint) -> f64 {
+    envelope(&blade_amplitudes(p, pt)).0
+}
+
 /// Keeps the higher of `best` and the peak at `pt`.
 fn keep_higher(p: &Params, best: &mut Option<WheelPeak>, pt: &HbPoint) {
     let amplitudes_m = blade_amplitudes(p, pt);
@@ -355,7 +360,7 @@ fn scouted_peak(q: &Params, solver: &Hb) -> Option<WheelPeak> {
     };
     let scout = Hb::new(q, settings).ok()?;
     let curve: Vec<HbPoint> = scout.clone().coarse().collect::<Result<_, _>>().ok()?;
-    let response = |pt: &HbPoint| envelope(&blade_amplitudes(q, pt)).0;
+    let response = |pt: &HbPoint| largest_blade(q, pt);
     let env: Vec<f64> = curve.iter().map(response).collect();
     // Pass 2: the scout's own maxima, each coarse one's stretch scanned again finely (two
     // maxima one coarse step apart are told apart there) and every maximum refined.
@@ -409,7 +414,7 @@ const RESCAN_POINTS: usize = 7;
 /// `None` where Newton fails or the study's amplitude differs from the scout's by more than
 /// [`SCOUT_MARGIN`].
 fn refine_about(q: &Params, solver: &Hb, scout: &Hb, m: &HbPoint) -> Option<HbPoint> {
-    let response = |pt: &HbPoint| envelope(&blade_amplitudes(q, pt)).0;
+    let response = |pt: &HbPoint| largest_blade(q, pt);
     let guess = solver.lift(scout, &m.coefficients);
     let f = m.point.f_hz;
     let middle = solver.solve_point(&guess, f)?;
@@ -463,7 +468,7 @@ fn maxima_of(q: &Params, hb: Hb) -> Result<Vec<WheelPeak>, RunError> {
         Ok(c) => c,
         Err(_) => hb.collect::<Result<_, _>>()?,
     };
-    let response = |pt: &HbPoint| envelope(&blade_amplitudes(q, pt)).0;
+    let response = |pt: &HbPoint| largest_blade(q, pt);
     let env: Vec<f64> = curve.iter().map(response).collect();
     Ok(candidates(&env, CANDIDATE_SHARE)
         .into_iter()

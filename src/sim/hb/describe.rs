@@ -108,7 +108,7 @@ impl Balance {
             })
         };
         let coefficients = self.expand(x);
-        let per_sector = self.sectors() == 1 && system.sectors.count > 1;
+        let per_sector = self.per_wave_number();
         if self.is_jenkins() && system.dof() <= SWITCHING_MAX_BODIES {
             let mu = switching::motion_multiplier(system, self.aft(), &coefficients, omega);
             if let Some((multiplier, never_slip)) = mu {
@@ -163,7 +163,7 @@ impl Balance {
     /// thirty times its cyclic point.)
     pub fn judges_cheaply(&self) -> bool {
         let system = self.system();
-        let per_sector = self.sectors() == 1 && system.sectors.count > 1;
+        let per_sector = self.per_wave_number();
         if self.is_jenkins() {
             system.dof() <= CHEAP_SWITCHING_BODIES
         } else if self.has_stick() {
@@ -171,6 +171,12 @@ impl Balance {
         } else {
             hill::cell_bodies(system, per_sector).is_some_and(|n| n <= hill::MAX_CELL_BODIES)
         }
+    }
+
+    /// Whether the balance solves one sector of a wheel (the cyclic reduction), whose
+    /// stability Hill's method takes per wave number.
+    fn per_wave_number(&self) -> bool {
+        self.sectors() == 1 && self.system().sectors.count > 1
     }
 }
 
