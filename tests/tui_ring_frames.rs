@@ -237,6 +237,30 @@ fn a_live_wheel_draws_its_unstable_stretches() {
     assert!(!s.contains("without stability"), "{s}");
 }
 
+/// A ring preset's sweep (2 rad/s²) passes its resonance far faster than the lightly damped
+/// wheel builds up: past the steady curve's peak, the chart's key says that the sweep lags it,
+/// beside the two peaks the table shows (issue 23: 3.97 mm swept against 10.1 mm steady).
+#[test]
+fn a_ring_sweep_past_its_steady_peak_says_it_lags() {
+    let mut a = app("ring-eo", &[]);
+    let mut d = SyncDriver::new();
+    d.run_for(&mut a, MEMBER_S + 1.0);
+    let s = screen(&a, 120, 40);
+    assert!(
+        s.contains("steady (HB)") && !s.contains("lags"),
+        "not yet past the peak:\n{s}"
+    );
+    d.run_for(&mut a, 7.0);
+    assert_eq!(a.params.eo, 3);
+    let s = screen(&a, 120, 40);
+    assert!(
+        s.contains("grey: steady (HB) · the sweep at 2 rad/s² lags the steady state"),
+        "{s}"
+    );
+    let s = screen(&a, 80, 24);
+    assert!(s.contains("grey: HB · sweep lags"), "{s}");
+}
+
 /// Without colour or UTF-8 the wheel stays readable: the envelope has its own marker, the
 /// peak so far its own glyph, and nothing outside ASCII is left.
 #[test]

@@ -27,9 +27,13 @@ pub fn dashed(series: &[(f64, f64)], f0: f64, period_hz: f64) -> Vec<Vec<(f64, f
 
 /// The key of the line styles, " a1 ━━━  a2 ╍╍╍  grey: steady (HB) ", if it fits in `width`.
 /// `steady` is `None` when no steady curve is drawn, else whether any of it is unstable.
+/// `lag` is the sweep rate [rad/s²] where the current sweep stayed well below the steady
+/// curve it passed (see [`sweep_lags`]): the key then says so, in the long or the short form,
+/// before it drops the words.
 pub fn style_key(
     names: &[&str],
     steady: Option<bool>,
+    lag: Option<f64>,
     theme: &Theme,
     width: usize,
 ) -> Option<Line<'static>> {
@@ -73,14 +77,88 @@ pub fn style_key(
             short.push(span(unstable_short, 1));
         }
     }
-    [Line::from(long), Line::from(short)]
-        .into_iter()
-        .find(|l| l.width() <= width)
+    let mut lines = Vec::new();
+    if let Some(accel) = lag.filter(|_| steady.is_some()) {
+        let with = |mut spans: Vec<Span<'static>>, text: String| {
+            spans.push(span_owned(text, style.map(|s| s.0)));
+            Line::from(spans)
+        };
+        let dot = if theme.unicode { "·" } else { "-" };
+        lines.push(with(
+            long.clone(),
+            format!("{dot} the sweep at {accel} rad/s² lags the steady state "),
+        ));
+        lines.push(with(long.clone(), format!("{dot} the sweep lags it ")));
+        lines.push(with(short.clone(), format!("{dot} sweep lags ")));
+    }
+    lines.extend([Line::from(long), Line::from(short)]);
+    lines.into_iter().find(|l| l.width() <= width)
+}
+
+/// A span of `text`, styled where colour is used.
+fn span_owned(text: String, style: Option<ratatui::style::Style>) -> Span<'static> {
+    match style {
+        Some(s) => Span::styled(text, s),
+        None => Span::raw(text),
+    }
+}
+
+/// Whether a sweep whose peak is `sweep_peak` lags the steady curve whose peak is
+/// `steady_peak` at `steady_f_hz`: it has points on both sides of that frequency (it passed
+/// the resonance) and stayed below 80 % of the steady peak (swept through faster than the
+/// response builds up).
+pub fn sweep_lags(
+    sweep: &[(f64, f64)],
+    sweep_peak: f64,
+    steady_f_hz: f64,
+    steady_peak: f64,
+) -> bool {
+    let passed = sweep.iter().any(|p| p.0 < steady_f_hz) && sweep.iter().any(|p| p.0 > steady_f_hz);
+    passed && sweep_peak < 0.8 * steady_peak
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_key_says_when_the_sweep_lags_and_drops_it_before_the_styles() {
+        let theme = Theme::new(&crate::tui::display::DisplayOptions::default());
+        let key =
+            |lag, width| style_key(&["a1"], Some(false), lag, &theme, width).map(|l| l.to_string());
+        let long = key(Some(2.0), 200).unwrap();
+        let middle = key(Some(2.0), 50).unwrap();
+        assert!(
+            middle.contains("steady (HB) · the sweep lags it"),
+            "{middle}"
+        );
+        assert!(
+            long.contains("the sweep at 2 rad/s² lags the steady state"),
+            "{long}"
+        );
+        let narrow = key(Some(2.0), 34).unwrap();
+        assert!(
+            narrow.contains("sweep lags") && narrow.contains("HB"),
+            "{narrow}"
+        );
+        assert!(!key(None, 200).unwrap().contains("lags"));
+        // No steady curve drawn: nothing to lag.
+        let bare = style_key(&["a1"], None, Some(2.0), &theme, 200)
+            .unwrap()
+            .to_string();
+        assert!(!bare.contains("lags"), "{bare}");
+    }
+
+    #[test]
+    fn a_sweep_lags_only_once_past_the_steady_peak_and_well_below_it() {
+        let sweep: Vec<(f64, f64)> = (0..11).map(|i| (110.0 + 0.5 * i as f64, 1.0)).collect();
+        assert!(sweep_lags(&sweep, 3.0, 112.5, 4.0));
+        assert!(!sweep_lags(&sweep, 3.5, 112.5, 4.0), "above 80 %");
+        assert!(
+            !sweep_lags(&sweep[..4], 3.0, 112.5, 4.0),
+            "not yet past the peak"
+        );
+    }
 
     #[test]
     fn dashes_leave_gaps() {

@@ -18,7 +18,7 @@ use crate::tui::curves::{Curve, curve_labels};
 use crate::tui::theme::{KEPT, RESPONSE, STEADY, Theme, UNSTABLE};
 use crate::tui::view::{peak, responses as set_channels, value, value_at};
 
-use super::legend::{dashed, style_key};
+use super::legend::{dashed, style_key, sweep_lags};
 use super::plot::{AxisSpec, Graph, Plot};
 use super::readout::{Readout, ReadoutRow};
 
@@ -402,8 +402,16 @@ impl ResponseChart<'_> {
                 current: matches!(roles[k], Role::Current),
             });
         }
+        // Whether the current sweep lags its own steady curve (its first response's peaks).
+        let mut lag = None;
         if let Some((_, c)) = steady.iter().find(|(k, _)| *k == n_old) {
             let (at_cursor, peaks) = row_of(c, true);
+            if let (Some(Some((_, a))), Some(Some((f, s)))) =
+                (rows[n_old].peaks.first(), peaks.first())
+                && sweep_lags(&c.series(responses[0]), *a, *f, *s)
+            {
+                lag = Some(c.params.accel_rad_s2);
+            }
             let mark = steady_mark(true);
             rows.push(ReadoutRow {
                 swatch: swatch(&[STEADY], mark),
@@ -418,6 +426,7 @@ impl ResponseChart<'_> {
         if let Some(key) = style_key(
             &names,
             (!steady.is_empty()).then_some(any_unstable),
+            lag,
             theme,
             area.width.saturating_sub(4) as usize,
         ) {
