@@ -218,3 +218,40 @@ fn the_views_export_is_the_command_lines_study() {
     let cli_summary = std::fs::read(dir.path().join("cli.summary.csv")).unwrap();
     assert_eq!(summary, cli_summary);
 }
+
+/// At 80×24 the mistuning view's panel starts with what the study is about (the scatter, the
+/// seed, the disk coupling), the blade's mass and stiffness after them; `M` to the wheel view
+/// and back keeps the selected parameter selected, whatever its row.
+#[test]
+fn the_study_s_parameters_lead_its_panel_and_the_selection_follows_the_view() {
+    let (mut a, _) = linear_study();
+    let s = screen(&a, 80, 24);
+    let panel: Vec<&str> = s.lines().skip(3).take(5).collect();
+    for (row, key) in panel
+        .iter()
+        .zip(["mistuning", "seed", "kc", "blades", "eo"])
+    {
+        assert!(
+            row.contains(&format!("│{key} ")),
+            "{key} not in {row}:\n{s}"
+        );
+    }
+    let line_of = |k: &str| s.lines().position(|l| l.contains(&format!("│{k} ")));
+    assert!(
+        line_of("kt") < line_of("m1"),
+        "the blade's own keys after:\n{s}"
+    );
+    assert_eq!(a.selected_spec().key, "mistuning");
+    press(&mut a, 'M');
+    assert!(!a.screen.is_mistuning());
+    assert_eq!(a.selected_spec().key, "mistuning");
+    let keys: Vec<&str> = a.visible().iter().map(|s| s.key).collect();
+    assert_eq!(
+        &keys[..3],
+        ["model", "law", "m1"],
+        "the wheel view's usual order"
+    );
+    press(&mut a, 'M');
+    assert!(a.screen.is_mistuning());
+    assert_eq!(a.selected_spec().key, "mistuning");
+}

@@ -81,6 +81,10 @@ const DEMO_SPEED_INDEX: usize = 10;
 /// Kept curves beyond this drop the oldest.
 pub const MAX_KEPT: usize = 16;
 
+/// The mistuning view's parameters, first in its panel in this order: the scatter and the
+/// seed the wheels are drawn from, then the wheel and the couplings that localise it.
+pub const STUDY_KEYS: &[&str] = &["mistuning", "seed", "kc", "blades", "eo", "ft", "kt"];
+
 /// The whole UI state.
 #[derive(Debug, Clone)]
 pub struct App {
@@ -209,9 +213,23 @@ impl App {
         SPEED_STEPS[self.speed_index]
     }
 
-    /// The rows of the parameter panel.
+    /// The rows of the parameter panel: in the mistuning view its study's own parameters
+    /// first ([`STUDY_KEYS`]: what the study scatters, draws its wheels from and couples them
+    /// by), the others after them in their usual order.
     pub fn visible(&self) -> Vec<&'static Spec> {
-        visible_specs(&self.params)
+        let mut v = visible_specs(&self.params);
+        if self.screen.is_mistuning() {
+            let rank = |key: &str| STUDY_KEYS.iter().position(|k| *k == key);
+            v.sort_by_key(|s| rank(s.key).unwrap_or(STUDY_KEYS.len()));
+        }
+        v
+    }
+
+    /// Selects the row of `key` where the panel shows it (else keeps the row's index).
+    pub(crate) fn select_key(&mut self, key: &str) {
+        if let Some(i) = self.visible().iter().position(|s| s.key == key) {
+            self.selected = i;
+        }
     }
 
     /// The selected row's spec.

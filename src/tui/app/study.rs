@@ -29,6 +29,14 @@ impl App {
 
     /// `M`: the wheel view ↔ the mistuning view.
     pub fn toggle_mistuning(&mut self) {
+        // The panel's order changes with the view; the selected parameter stays selected.
+        let key = self.selected_spec().key;
+        self.toggle_view();
+        self.select_key(key);
+    }
+
+    /// [`App::toggle_mistuning`] without the selection.
+    fn toggle_view(&mut self) {
         if self.screen.is_mistuning() {
             self.close_mistuning();
             self.say("wheel view (M: mistuning study)");
