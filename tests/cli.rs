@@ -1,6 +1,8 @@
 //! The headless CLI: bad input gets exit code 2 and a message naming field, value and range,
 //! and never creates or truncates the output file; good input gives deterministic CSV.
 
+mod skip;
+
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -570,9 +572,10 @@ fn every_preset_parses_and_validates() {
 }
 
 /// Cross-check against the independent C reference in ../shared/bench: the same fixed-step
-/// scheme must give the same peaks. Where that file or gcc is missing the test says SKIPPED on
-/// stderr (shown even when the harness captures output), and fails instead with
-/// BLADE_COUPLE_REQUIRE_C_REFERENCE set.
+/// scheme must give the same peaks. Where gcc is missing or fails, the test fails in CI
+/// (`CI=true`; `.ci/run` installs gcc and sets it) and elsewhere says SKIPPED on stderr (shown
+/// even when the harness captures output); where the file is not beside the checkout it says
+/// SKIPPED.
 #[test]
 fn sweep_matches_the_c_reference() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/bench/sweep.c");
@@ -586,21 +589,21 @@ fn sweep_matches_the_c_reference() {
             .arg("-lm")
             .status()
             .is_ok_and(|s| s.success());
-    if !built {
-        let why = if src.exists() {
-            "gcc is missing or failed to build it"
-        } else {
-            "../shared/bench/sweep.c is not there"
-        };
-        if std::env::var_os("BLADE_COUPLE_REQUIRE_C_REFERENCE").is_some() {
-            panic!("the C reference is required (BLADE_COUPLE_REQUIRE_C_REFERENCE) but {why}");
-        }
-        // Straight to stderr, past the test harness's capture: a skip is never silent.
+    if !src.exists() {
         use std::io::Write;
+        // The reference lives beside the checkout, outside the project (../shared/bench's
+        // README: "not part of the project"); a clone without it has nothing to compare with.
         let _ = writeln!(
             std::io::stderr(),
-            "SKIPPED sweep_matches_the_c_reference: {why}; nothing was compared \
-             (set BLADE_COUPLE_REQUIRE_C_REFERENCE=1 to make this a failure)"
+            "SKIPPED sweep_matches_the_c_reference: ../shared/bench/sweep.c is not beside \
+             this checkout; nothing was compared"
+        );
+        return;
+    }
+    if !built {
+        skip::cannot_run(
+            "sweep_matches_the_c_reference",
+            "gcc is missing or failed to build ../shared/bench/sweep.c",
         );
         return;
     }

@@ -6,8 +6,10 @@
 //! No test here writes outside its temporary directory: the device test makes its own node
 //! (`mknod c 1 3`, the null device) inside one, so the machine's /dev/null is never the target.
 
+mod skip;
+
 use std::fs;
-use std::io::{Read, Write};
+use std::io::Read;
 use std::os::unix::fs::{FileTypeExt, MetadataExt, PermissionsExt};
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
@@ -126,11 +128,9 @@ fn a_character_device_is_written_not_replaced() {
         .stderr(Stdio::null())
         .status();
     if !made.is_ok_and(|s| s.success()) {
-        // Straight to stderr, past the test harness's capture, so the skip is seen.
-        let _ = writeln!(
-            std::io::stderr(),
-            "SKIPPED a_character_device_is_written_not_replaced: mknod is not allowed here \
-             (not root, or the filesystem has no device nodes)"
+        skip::cannot_run(
+            "a_character_device_is_written_not_replaced",
+            "mknod is not allowed here (not root, or the filesystem has no device nodes)",
         );
         return;
     }

@@ -35,7 +35,7 @@ pub mod worker;
 use std::io;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::TryRecvError;
+use std::sync::mpsc::{Receiver, TryRecvError};
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
@@ -49,6 +49,7 @@ use crate::preset::Preset;
 
 use app::{App, RunState};
 use display::{DisplayOptions, MarkerChoice};
+use protocol::Tagged;
 use worker::WorkerHandle;
 
 /// Largest redraw rate.
@@ -57,6 +58,10 @@ pub const MAX_FPS: u32 = 30;
 const DEMO_HOLD: Duration = Duration::from_secs(4);
 /// How long a footer message stays (the next key clears it sooner).
 const MESSAGE_HOLD: Duration = Duration::from_secs(4);
+/// Longest the loop takes the worker's reports before it looks for a hang-up and input again.
+const DRAIN_BUDGET: Duration = Duration::from_millis(25);
+/// Most reports the loop takes before it looks for a hang-up and input again.
+const DRAIN_REPORTS: usize = 256;
 
 /// What to show.
 #[derive(Debug, Clone)]
@@ -138,19 +143,7 @@ fn event_loop(
         for cmd in app.take_commands() {
             let _ = worker.commands.send(cmd);
         }
-        loop {
-            match worker.reports.try_recv() {
-                Ok(tagged) => dirty |= app.apply_report(tagged),
-                Err(TryRecvError::Empty) => break,
-                Err(TryRecvError::Disconnected) => {
-                    if !matches!(app.run_state, RunState::Error(_)) {
-                        app.run_state = RunState::Error("simulation worker stopped".into());
-                        dirty = true;
-                    }
-                    break;
-                }
-            }
-        }
+        dirty |= take_reports(app, &worker.reports, DRAIN_BUDGET);
         if app.demo && app.all_finished() {
             let t = *finished_at.get_or_insert_with(Instant::now);
             if t.elapsed() >= DEMO_HOLD {
@@ -228,6 +221,31 @@ fn event_loop(
             }
         }
     }
+}
+
+/// Applies the worker's pending reports to `app`, for at most `budget` and at most
+/// [`DRAIN_REPORTS`] of them: a worker that produces faster than a starved UI thread consumes
+/// must not keep the loop from its hang-up check and its input. Returns whether `app` changed.
+fn take_reports(app: &mut App, reports: &Receiver<Tagged>, budget: Duration) -> bool {
+    let started = Instant::now();
+    let mut dirty = false;
+    for _ in 0..DRAIN_REPORTS {
+        match reports.try_recv() {
+            Ok(tagged) => dirty |= app.apply_report(tagged),
+            Err(TryRecvError::Empty) => break,
+            Err(TryRecvError::Disconnected) => {
+                if !matches!(app.run_state, RunState::Error(_)) {
+                    app.run_state = RunState::Error("simulation worker stopped".into());
+                    dirty = true;
+                }
+                break;
+            }
+        }
+        if started.elapsed() >= budget {
+            break;
+        }
+    }
+    dirty
 }
 
 /// Waits up to `timeout` for terminal input. Checks for a hang-up first: on a terminal that
@@ -341,4 +359,48 @@ fn export_csv(app: &mut App, dir: &std::path::Path) -> String {
 /// A path in the working directory without its "./".
 fn shown(p: &std::path::Path) -> String {
     p.strip_prefix(".").unwrap_or(p).display().to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tui::protocol::Report;
+
+    fn demo_app() -> App {
+        App::new_demo(DisplayOptions::default(), Preset::all_embedded().unwrap())
+    }
+
+    #[test]
+    fn a_flood_of_reports_is_taken_a_share_at_a_time() {
+        let mut app = demo_app();
+        let (tx, rx) = std::sync::mpsc::channel();
+        for _ in 0..3 * DRAIN_REPORTS {
+            tx.send(Tagged {
+                run_id: u64::MAX,
+                report: Report::SteadyNote("from an old run".into()),
+            })
+            .unwrap();
+        }
+        take_reports(&mut app, &rx, Duration::from_secs(3600));
+        assert_eq!(rx.try_iter().count(), 2 * DRAIN_REPORTS, "one share taken");
+        // Past its time budget the loop stops after the report it is on.
+        for _ in 0..10 {
+            tx.send(Tagged {
+                run_id: u64::MAX,
+                report: Report::Finished,
+            })
+            .unwrap();
+        }
+        take_reports(&mut app, &rx, Duration::ZERO);
+        assert_eq!(rx.try_iter().count(), 9);
+    }
+
+    #[test]
+    fn a_stopped_worker_is_said_once_the_reports_are_taken() {
+        let mut app = demo_app();
+        let (tx, rx) = std::sync::mpsc::channel::<Tagged>();
+        drop(tx);
+        assert!(take_reports(&mut app, &rx, DRAIN_BUDGET));
+        assert!(matches!(app.run_state, RunState::Error(ref e) if e.contains("worker stopped")));
+    }
 }

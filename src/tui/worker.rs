@@ -39,6 +39,8 @@ pub const STEADY_SETTINGS: HbSettings = HbSettings {
 /// Wall time the worker spends on the steady-state curve per pass of its loop, so that the
 /// sweep's pacing hardly notices it.
 const STEADY_WALL: Duration = Duration::from_millis(20);
+/// Longest [`WorkerHandle::stop`] waits for the worker to finish its step.
+pub const STOP_WAIT: Duration = Duration::from_millis(500);
 /// Least wall time between two frames of a ring's wheel (each has vectors of N entries; the
 /// UI redraws at most 30 times a second).
 const RING_FRAME_INTERVAL: Duration = Duration::from_millis(33);
@@ -146,11 +148,19 @@ pub struct WorkerHandle {
 }
 
 impl WorkerHandle {
-    /// Asks the worker to stop and waits for it.
+    /// Asks the worker to stop and waits for it, at most [`STOP_WAIT`].
     pub fn stop(mut self) {
         let _ = self.commands.send(Command::Stop);
         if let Some(j) = self.join.take() {
-            let _ = j.join();
+            // The worker looks at its commands between steps; a step (a ring's stability, say)
+            // may take seconds, and it owns no file, so the wait is bounded.
+            let asked = Instant::now();
+            while !j.is_finished() && asked.elapsed() < STOP_WAIT {
+                thread::sleep(Duration::from_millis(2));
+            }
+            if j.is_finished() {
+                let _ = j.join();
+            }
         }
     }
 
