@@ -12,7 +12,7 @@ use blade_couple::sim::run::{RunOutput, StudyKind, run_family};
 fn quick_figure(name: &str, offset: f64) -> (Preset, figure::Figure) {
     let p = Preset::load(name, &[("accel".into(), "8".into())]).unwrap();
     let params: Vec<_> = p.members.iter().map(|m| m.params.clone()).collect();
-    let outs: Vec<_> = run_family(&params, StudyKind::Sweep, &|_| {})
+    let outs: Vec<_> = run_family(&params, StudyKind::Sweep, &|_, _| {})
         .into_iter()
         .map(|r| match r.unwrap() {
             RunOutput::Sweep(v) => v,
@@ -103,7 +103,7 @@ fn steady_peak_of_the_linear_oscillator_matches_theory() {
         let mut p = Preset::load("demo", &sets).unwrap();
         p.members.truncate(2);
         let params = &p.members[1].params; // ratio 0.75: the blades move differently
-        let outs = run_family(std::slice::from_ref(params), StudyKind::Sweep, &|_| {});
+        let outs = run_family(std::slice::from_ref(params), StudyKind::Sweep, &|_, _| {});
         let RunOutput::Sweep(sweep) = outs.into_iter().next().unwrap().unwrap() else {
             unreachable!()
         };

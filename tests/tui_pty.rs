@@ -21,11 +21,17 @@ struct Session {
 
 impl Session {
     fn start(rows: u16, cols: u16, args: &[&str]) -> Self {
-        Self::start_in(rows, cols, args, None)
+        Self::start_in(rows, cols, args, None, &[])
     }
 
-    /// Starts the binary with its working directory `cwd` (where exports go).
-    fn start_in(rows: u16, cols: u16, args: &[&str], cwd: Option<&std::path::Path>) -> Self {
+    /// Starts the binary with its working directory `cwd` (where exports go) and `env` set.
+    fn start_in(
+        rows: u16,
+        cols: u16,
+        args: &[&str],
+        cwd: Option<&std::path::Path>,
+        env: &[(&str, &str)],
+    ) -> Self {
         let pair = native_pty_system()
             .openpty(PtySize {
                 rows,
@@ -42,6 +48,9 @@ impl Session {
         cmd.env_remove("NO_COLOR");
         if let Some(dir) = cwd {
             cmd.cwd(dir);
+        }
+        for (k, v) in env {
+            cmd.env(k, v);
         }
         let child = pair.slave.spawn_command(cmd).expect("spawn");
         drop(pair.slave); // so reads end once the child exits
@@ -161,7 +170,7 @@ fn exports(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
 #[test]
 fn cursor_zoom_two_exports_and_esc_with_kept_curves() {
     let dir = tempfile::tempdir().unwrap();
-    let mut s = Session::start_in(40, 120, &[], Some(dir.path()));
+    let mut s = Session::start_in(40, 120, &[], Some(dir.path()), &[]);
     s.wait_for("start-up", |t| t.contains("demo run 1/3"));
     // The cursor: shown mid-band, then moved 1 % of the band.
     s.send(b".");
@@ -358,4 +367,55 @@ fn with_mouse_a_click_on_the_response_chart_places_the_cursor() {
     assert!((111.75..=113.25).contains(&f), "{f}");
     s.send(b"q");
     assert!(s.wait_exit().success());
+}
+
+/// A long run shows its progress on a terminal's stderr, one line redrawn in place, cleared
+/// before the run's last words; the same run into a pipe says nothing of it.
+#[test]
+fn a_long_run_shows_its_progress_on_a_terminal_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("steady.csv");
+    let out = out.to_str().unwrap();
+    let args = ["run", "--mode", "steady", "--out", out];
+    // Shown from the start (the test's setting of the one-second wait) on the terminal.
+    let mut s = Session::start_in(24, 80, &args, None, &[("BLADE_COUPLE_PROGRESS_AFTER", "0")]);
+    let mut raw = Vec::new();
+    let deadline = Instant::now() + Duration::from_secs(60);
+    loop {
+        if let Ok(b) = s.output.recv_timeout(Duration::from_millis(20)) {
+            raw.extend_from_slice(&b);
+        }
+        if s.child.try_wait().expect("try_wait").is_some() {
+            while let Ok(b) = s.output.recv_timeout(Duration::from_millis(200)) {
+                raw.extend_from_slice(&b);
+            }
+            break;
+        }
+        assert!(Instant::now() < deadline, "the run did not end");
+    }
+    let text = String::from_utf8_lossy(&raw);
+    assert!(text.contains("run --mode steady: "), "{text}");
+    let lines: Vec<&str> = text.split("\r\x1b[K").filter(|l| l.contains('%')).collect();
+    assert!(lines.len() >= 2, "redrawn as it goes: {text}");
+    let percent = |l: &str| -> f64 {
+        let at = l.find(" %").unwrap();
+        l[..at].rsplit(' ').next().unwrap().parse().unwrap()
+    };
+    assert!(
+        percent(lines[0]) <= percent(lines[lines.len() - 1]),
+        "{text}"
+    );
+    assert!(lines.iter().any(|l| l.contains("left")), "{text}");
+    // Cleared: the screen's text ends without it.
+    s.parser.process(&raw);
+    assert!(!s.parser.screen().contents().contains('%'), "{text}");
+    // Into a pipe: nothing but what was there before.
+    let piped = std::process::Command::new(env!("CARGO_BIN_EXE_blade-couple"))
+        .args(args)
+        .env("BLADE_COUPLE_PROGRESS_AFTER", "0")
+        .output()
+        .unwrap();
+    assert!(piped.status.success());
+    let err = String::from_utf8_lossy(&piped.stderr);
+    assert!(!err.contains('%') && !err.contains('\r'), "{err}");
 }

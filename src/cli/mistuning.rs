@@ -24,6 +24,7 @@ use blade_couple::sim::study::Study;
 
 use super::args::{Out, check_out, check_writable, parse_sets, write, write_out};
 use super::error::CliError;
+use super::progress::Progress;
 use super::report::FormatArg;
 
 /// Arguments of `mistuning`.
@@ -265,6 +266,7 @@ fn solve(
         .ok()
         .and_then(|v| v.parse().ok());
     let mut journaled = 0;
+    let progress = Progress::new("mistuning");
     let mut study = MistuningStudy::new(spec.clone(), rows.todo(), Some(tuned.peak_m));
     while !study.is_finished() {
         study
@@ -280,13 +282,12 @@ fn solve(
                         std::process::exit(STOPPED_BY_TEST_HOOK);
                     }
                 }
-                let n = rows.filled();
-                if n.is_multiple_of(50) || n == total {
-                    eprintln!("[{n}/{total}] {:.1} s", started.elapsed().as_secs_f64());
-                }
+                let n = rows.filled() - resumed;
+                progress.update(n as f64 / total as f64, || format!("{n}/{total} wheels"));
             })
             .map_err(RunError::from)?;
     }
+    progress.clear();
     if journal_failed {
         eprintln!("warning: some rows could not be written to the journal");
     }
@@ -413,13 +414,14 @@ fn strength_sweep(
         rayon::current_num_threads()
     );
     let done = AtomicUsize::new(0);
+    let progress = Progress::new("mistuning --strengths");
     let tick = || {
         let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-        if n.is_multiple_of(200) || n == total {
-            eprintln!("[{n}/{total}] {:.1} s", started.elapsed().as_secs_f64());
-        }
+        progress.update(n as f64 / total as f64, || format!("{n}/{total} wheels"));
     };
-    let points = spec.run(&tick)?;
+    let points = spec.run(&tick);
+    progress.clear();
+    let points = points?;
     if let Some(p) = figure_path {
         let fig = strength_figure(spec, &points);
         let bytes = render_strength(&fig, format)

@@ -11,6 +11,7 @@ mod args;
 mod error;
 mod mistuning;
 mod presets;
+mod progress;
 mod report;
 mod run;
 mod screen;

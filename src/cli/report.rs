@@ -3,6 +3,7 @@
 //! atomically: nothing is left half-written.
 
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
@@ -13,12 +14,12 @@ use blade_couple::model::params::Params;
 use blade_couple::preset::Preset;
 use blade_couple::report::map::{self, MapSpec};
 use blade_couple::report::{self, FigureResult, SteadyCurve, SteadyPlan, doc};
-use blade_couple::sim::Sweep;
 use blade_couple::sim::hb::HbSettings;
-use blade_couple::sim::run::{RunError, StudyKind, check, run_family_typed};
+use blade_couple::sim::run::{RunError, RunOutput, StudyKind, check, run_family};
 
 use super::args::{Out, check_out, check_writable, parse_sets, write, write_out};
 use super::error::CliError;
+use super::progress::Progress;
 
 /// The study `map --mode` names.
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -140,9 +141,36 @@ pub fn figure(args: FigureArgs) -> Result<(), CliError> {
     }
     super::args::note_unread_sets(&preset, &overrides);
     let params: Vec<Params> = preset.members.iter().map(|m| m.params.clone()).collect();
+    // One share of the progress per curve: its sweep, and its steady curve when asked for.
+    let n = params.len();
+    let progress = Progress::new(format!("figure {}", preset.name));
+    let shares = Mutex::new(vec![0.0; n * if args.steady { 2 } else { 1 }]);
+    let on_progress = |share: usize, f: f64| {
+        let Ok(mut done) = shares.lock() else {
+            return;
+        };
+        done[share] = f;
+        let mean = done.iter().sum::<f64>() / done.len() as f64;
+        let (sweeps, steady) = done.split_at(n);
+        let count = |d: &[f64]| d.iter().filter(|&&f| f >= 1.0).count();
+        let detail = if steady.is_empty() {
+            format!("{}/{n} sweeps", count(sweeps))
+        } else {
+            format!(
+                "{}/{n} sweeps, {}/{n} steady curves",
+                count(sweeps),
+                count(steady)
+            )
+        };
+        drop(done);
+        progress.update(mean, || detail);
+    };
     let mut sweeps = Vec::new();
-    for r in run_family_typed(&params, Sweep::new) {
-        sweeps.push(r?);
+    for r in run_family(&params, StudyKind::Sweep, &on_progress) {
+        let RunOutput::Sweep(points) = r? else {
+            unreachable!("a sweep's run gives sweep points")
+        };
+        sweeps.push(points);
     }
     let dec: Vec<_> = sweeps
         .iter()
@@ -155,8 +183,16 @@ pub fn figure(args: FigureArgs) -> Result<(), CliError> {
         use rayon::prelude::*;
         let curves: Vec<Result<SteadyCurve, RunError>> = params
             .par_iter()
-            .map(|p| report::steady::steady_curve(p, HbSettings::of(p)))
+            .enumerate()
+            .map(|(i, p)| {
+                let c = report::steady::steady_curve_observed(p, HbSettings::of(p), &mut |f| {
+                    on_progress(n + i, f)
+                });
+                on_progress(n + i, 1.0);
+                c
+            })
             .collect();
+        progress.clear();
         for ((s, c), p) in fig.series.iter_mut().zip(curves).zip(&params) {
             let c = c?;
             if let Some(why) = &c.stopped {
@@ -169,6 +205,7 @@ pub fn figure(args: FigureArgs) -> Result<(), CliError> {
             ));
         }
     }
+    progress.clear();
     let bytes = figure::render(&fig, format)
         .map_err(|e| CliError::failed(format!("rendering failed: {e}")))?;
     write_out(&out, &bytes)?;
@@ -339,7 +376,15 @@ pub fn map(args: MapArgs) -> Result<(), CliError> {
         spec.y.values.len(),
         rayon::current_num_threads()
     );
-    let rows = map::compute(&spec, &cells)?;
+    let progress = Progress::new("map");
+    let total = cells.len();
+    let rows = map::compute(&spec, &cells, &mut |done| {
+        progress.update(done as f64 / total as f64, || {
+            format!("{done}/{total} cells")
+        })
+    });
+    progress.clear();
+    let rows = rows?;
     eprintln!("map: computed in {:.1} s", started.elapsed().as_secs_f64());
     let csv = map::to_csv(&spec, shard, &rows);
     if shard.is_some() {

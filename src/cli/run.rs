@@ -3,7 +3,7 @@
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 use clap::ValueEnum;
 
@@ -14,6 +14,7 @@ use blade_couple::sim::run::{RunOutput, StudyKind, check, run_family};
 
 use super::args::{check_out, load_preset, note_unread_sets, parse_sets, write_out};
 use super::error::CliError;
+use super::progress::Progress;
 
 /// The study `--mode` names.
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -77,17 +78,33 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
         check(p, mode).map_err(|e| preset.member_error(i, e))?;
     }
     let show_progress = std::io::stderr().is_terminal();
-    let finished = AtomicUsize::new(0);
     let total = params.len();
-    let on_done = |i: usize| {
-        let n = finished.fetch_add(1, Ordering::SeqCst) + 1;
-        if show_progress {
-            eprintln!("[{n}/{total}] {} done", preset.member_label(i));
-        }
+    let mode_name = args
+        .mode
+        .to_possible_value()
+        .map_or_else(String::new, |v| v.get_name().to_string());
+    let progress = Progress::new(format!("run --mode {mode_name}"));
+    let fractions = Mutex::new(vec![0.0; total]);
+    let on_progress = |i: usize, f: f64| {
+        let Ok(mut done) = fractions.lock() else {
+            return;
+        };
+        done[i] = f;
+        let mean = done.iter().sum::<f64>() / total as f64;
+        let finished = done.iter().filter(|&&f| f >= 1.0).count();
+        drop(done);
+        progress.update(mean, || {
+            if total == 1 {
+                String::new()
+            } else {
+                format!("{finished}/{total} curves")
+            }
+        });
     };
     // Every check passed: a bad input's one line is its error, and the notes come now.
     note_unread_sets(&preset, &overrides);
-    let results = run_family(&params, mode, &on_done);
+    let results = run_family(&params, mode, &on_progress);
+    progress.clear();
     let mut outputs = Vec::new();
     for (i, r) in results.into_iter().enumerate() {
         outputs.push(r.map_err(|e| CliError::from(e).context(preset.member_label(i)))?);

@@ -343,11 +343,21 @@ impl Study for MapStudy {
 }
 
 /// Computes the given cells in parallel; rows in cell order, or a cell's failure.
-pub fn compute(spec: &MapSpec, cells: &[usize]) -> Result<Vec<Cell>, RunError> {
-    let mut rows: Vec<Cell> = MapStudy::new(spec.clone(), cells.to_vec())
-        .run_to_end()?
-        .into_iter()
-        .collect::<Result<_, _>>()?;
+/// `on_cell(done)` is told how many cells are done as each one finishes.
+pub fn compute(
+    spec: &MapSpec,
+    cells: &[usize],
+    on_cell: &mut dyn FnMut(usize),
+) -> Result<Vec<Cell>, RunError> {
+    let mut study = MapStudy::new(spec.clone(), cells.to_vec());
+    let mut rows = Vec::with_capacity(cells.len());
+    while !study.is_finished() {
+        study.advance(u64::MAX, &mut |c| {
+            rows.push(c);
+            on_cell(rows.len());
+        })?;
+    }
+    let mut rows: Vec<Cell> = rows.into_iter().collect::<Result<_, _>>()?;
     rows.sort_by_key(|c| c.cell);
     Ok(rows)
 }

@@ -5,7 +5,7 @@
 use crate::model::params::{Direction, Params};
 use crate::sim::hb::{HARMONIC_SHARE_WARNING, Hb, HbPoint, HbSettings};
 use crate::sim::run::{RunError, run_typed};
-use crate::sim::{PeriodPoint, Steady};
+use crate::sim::{PeriodPoint, Steady, Study};
 
 use super::{Peak, hb_peaks};
 use crate::figure::responses;
@@ -96,6 +96,15 @@ impl SteadyCurve {
 /// Solves the steady-state curve of `p` over its band (upwards, whatever `p`'s direction).
 /// A continuation that stops early keeps its points and says why in [`SteadyCurve::stopped`].
 pub fn steady_curve(p: &Params, settings: HbSettings) -> Result<SteadyCurve, RunError> {
+    steady_curve_observed(p, settings, &mut |_| {})
+}
+
+/// [`steady_curve`], telling `on_progress` the fraction of the band done after every point.
+pub fn steady_curve_observed(
+    p: &Params,
+    settings: HbSettings,
+    on_progress: &mut dyn FnMut(f64),
+) -> Result<SteadyCurve, RunError> {
     let mut q = p.clone();
     let (lo, hi) = p.frequency_range_hz();
     let (lo, hi) = (lo.min(hi), lo.max(hi));
@@ -104,16 +113,14 @@ pub fn steady_curve(p: &Params, settings: HbSettings) -> Result<SteadyCurve, Run
     q.f_end_hz = hi;
     let mut points = Vec::new();
     let mut stopped = None;
-    let hb = Hb::new(&q, settings)?;
+    let mut hb = Hb::new(&q, settings)?;
     let solver = hb.clone().without_stability();
-    for r in hb {
-        match r {
-            Ok(pt) => points.push(pt),
-            Err(e) => {
-                stopped = Some(e.to_string());
-                break;
-            }
+    while !hb.is_finished() {
+        if let Err(e) = hb.advance(1, &mut |pt| points.push(pt)) {
+            stopped = Some(e.to_string());
+            break;
         }
+        on_progress(hb.progress());
     }
     Ok(SteadyCurve {
         peaks: hb_peaks(&q, &solver, &points),

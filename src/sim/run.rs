@@ -67,25 +67,51 @@ pub fn check(p: &Params, kind: StudyKind) -> Result<(), ParamError> {
 
 /// Runs `p` as `kind` to the end.
 pub fn run(p: &Params, kind: StudyKind) -> Result<RunOutput, RunError> {
+    run_observed(p, kind, &mut |_| {})
+}
+
+/// RK4 steps between two progress reports of a time-stepping study (a few milliseconds of a
+/// couple, a fraction of a second of a large ring).
+const STEPS_PER_REPORT: u64 = 50_000;
+
+/// [`run`], telling `on_progress` the fraction done (0 to 1) as it goes: after every
+/// continuation point of a harmonic balance, every [`STEPS_PER_REPORT`] RK4 steps otherwise.
+pub fn run_observed(
+    p: &Params,
+    kind: StudyKind,
+    on_progress: &mut dyn FnMut(f64),
+) -> Result<RunOutput, RunError> {
     Ok(match kind {
-        StudyKind::Sweep => RunOutput::Sweep(Sweep::new(p)?.run_to_end()?),
-        StudyKind::Steady => RunOutput::Steady(Steady::new(p)?.run_to_end()?),
-        StudyKind::Time => RunOutput::Time(TimeHistory::new(p)?.run_to_end()?),
+        StudyKind::Sweep => RunOutput::Sweep(observed(Sweep::new(p)?, on_progress)?),
+        StudyKind::Steady => RunOutput::Steady(observed(Steady::new(p)?, on_progress)?),
+        StudyKind::Time => RunOutput::Time(observed(TimeHistory::new(p)?, on_progress)?),
         StudyKind::Hb => {
+            let mut hb = Hb::new(p, HbSettings::of(p))?;
             let mut points = Vec::new();
             let mut stopped = None;
-            for r in Hb::new(p, HbSettings::of(p))? {
-                match r {
-                    Ok(q) => points.push(q),
-                    Err(e) => {
-                        stopped = Some(e);
-                        break;
-                    }
+            while !hb.is_finished() {
+                if let Err(e) = hb.advance(1, &mut |q| points.push(q)) {
+                    stopped = Some(e);
+                    break;
                 }
+                on_progress(hb.progress());
             }
             RunOutput::Hb { points, stopped }
         }
     })
+}
+
+/// A time-stepping study run to the end, its progress told as it goes.
+fn observed<S: Study>(
+    mut study: S,
+    on_progress: &mut dyn FnMut(f64),
+) -> Result<Vec<S::Point>, SimError> {
+    let mut out = Vec::new();
+    while !study.is_finished() {
+        study.advance(STEPS_PER_REPORT, &mut |q| out.push(q))?;
+        on_progress(study.progress());
+    }
+    Ok(out)
 }
 
 /// Runs the study `start` makes of `p` to the end, with its own typed points.
@@ -107,19 +133,19 @@ where
     members.par_iter().map(|p| run_typed(p, start)).collect()
 }
 
-/// Runs every member in parallel; results in member order. `on_done(i)` is called as member
-/// `i` finishes (from a worker thread).
+/// Runs every member in parallel; results in member order. `on_progress(i, fraction)` is
+/// called as member `i` advances, with 1 once it has finished (from a worker thread).
 pub fn run_family(
     members: &[Params],
     kind: StudyKind,
-    on_done: &(dyn Fn(usize) + Sync),
+    on_progress: &(dyn Fn(usize, f64) + Sync),
 ) -> Vec<Result<RunOutput, RunError>> {
     members
         .par_iter()
         .enumerate()
         .map(|(i, p)| {
-            let r = run(p, kind);
-            on_done(i);
+            let r = run_observed(p, kind, &mut |f| on_progress(i, f));
+            on_progress(i, 1.0);
             r
         })
         .collect()
