@@ -105,6 +105,19 @@ fn finished_preset_family_80x24() {
     let s = screen(&render(&fig06_finished(), 80, 24));
     // At 80x24 the table keeps the newest rows and counts the rest.
     assert!(s.contains("━━ 0.5 ") && s.contains("ratio (+"), "{s}");
+    // The amplitude axis fits the data (a 10.5 mm peak on five rows: no axis to 20 mm, and the
+    // curves reach the chart's top row).
+    let rows: Vec<&str> = s.lines().collect();
+    let chart = rows
+        .iter()
+        .position(|r| r.contains("┌ a1 a2 [mm]"))
+        .unwrap();
+    let top = rows[chart + 1];
+    assert!(
+        top.chars().any(|c| ('\u{2801}'..='\u{28ff}').contains(&c)),
+        "the top row is empty:\n{s}"
+    );
+    assert!(!s.contains("││20 │"), "{s}");
     insta::assert_snapshot!(s);
 }
 

@@ -175,7 +175,10 @@ impl ResponseChart<'_> {
 
         // y axis: round ticks, linear or dB.
         let plot_rows = plot_area.height.saturating_sub(2).max(1) as usize;
-        let max_ticks = (plot_rows / 3).clamp(2, 6);
+        // A tick every three rows, or every two on a short chart (so a 13 mm peak gets an
+        // axis to 15 mm, not to 20 mm).
+        let rows_per_tick = if plot_rows < 12 { 2 } else { 3 };
+        let max_ticks = (plot_rows / rows_per_tick).clamp(2, 6);
         let (y_bounds, y_ticks, to_plot): (_, _, Box<dyn Fn(f64) -> f64>) = if view.log_amplitude {
             // 10, 20 or 30 dB ticks (60 dB is a whole number of each), the top on one.
             let step = match plot_rows {
@@ -196,7 +199,15 @@ impl ResponseChart<'_> {
                 Box::new(move |v_m: f64| db_re_1mm(v_m * 1e3, lo)),
             )
         } else {
-            let (top, step) = rounded_top(max_m * scale * 1.05, max_ticks);
+            // The axis ends at the next tick above the data, unless that leaves more than a
+            // fifth of the chart empty: then just above the data.
+            let want = max_m * scale * 1.05;
+            let (top, step) = rounded_top(want, max_ticks);
+            let top = if want > 0.0 && want < 0.8 * top {
+                want
+            } else {
+                top
+            };
             let ticks = ticks_within(0.0, top, step)
                 .into_iter()
                 .map(|v| (v, label(v, step)))
