@@ -201,3 +201,84 @@ fn a_ring_figure_has_per_blade_bars_at_the_peak() {
     // The couples have none.
     assert!(quick_figure("fig07", 0.0).1.bars.is_none());
 }
+
+/// A heat map's labels are readable: whole-number ticks without decimals, no label past the
+/// image's edge (the colour bar's included), the colour bar's unit said, and the y axis's
+/// caption clear of its tick values (kt's four-digit ticks beside "kt [N/m]").
+#[test]
+fn heat_map_labels_fit_and_say_their_units() {
+    let xs: Vec<f64> = (0..11).map(|i| 0.1 + 0.05 * f64::from(i)).collect();
+    let ys: Vec<f64> = (0..9).map(|i| 1000.0 + 250.0 * f64::from(i)).collect();
+    let values: Vec<f64> = (0..xs.len() * ys.len())
+        .map(|i| 4.0 + 8.0 * (i % xs.len()) as f64 / 10.0)
+        .collect();
+    let map = figure::heatmap::HeatMap {
+        title: "t".into(),
+        subtitle: "s".into(),
+        x_desc: "ft [N]".into(),
+        y_desc: "kt [N/m]".into(),
+        xs,
+        ys,
+        panels: vec![
+            ("peak a1 [mm]".into(), values.clone()),
+            ("peak a2 [mm]".into(), values),
+        ],
+    };
+    let svg = String::from_utf8(figure::heatmap::render(&map, Format::Svg).unwrap()).unwrap();
+    let xml = roxmltree::Document::parse(&svg).unwrap();
+    let width: f64 = map.size().0.into();
+    let texts: Vec<(f64, f64, &str, bool, String)> = xml
+        .descendants()
+        .filter(|d| d.has_tag_name("text"))
+        .map(|d| {
+            let num = |a: &str| d.attribute(a).unwrap().parse::<f64>().unwrap();
+            (
+                num("x"),
+                num("font-size"),
+                d.attribute("text-anchor").unwrap(),
+                d.attribute("transform").is_some(),
+                d.text().unwrap_or("").trim().to_string(),
+            )
+        })
+        .collect();
+    // A generous text width: 0.65 em per character.
+    let w = |font: f64, t: &str| 0.65 * font * t.chars().count() as f64;
+    for (x, font, anchor, rotated, t) in &texts {
+        if t.parse::<f64>().is_ok() {
+            assert!(
+                !(t.contains('.') && t.ends_with('0')),
+                "a tick with needless decimals: {t}"
+            );
+        }
+        let (left, right) = match *anchor {
+            "start" => (*x, x + w(*font, t)),
+            "end" => (x - w(*font, t), *x),
+            _ if *rotated => (x - font, x + font),
+            _ => (x - w(*font, t) / 2.0, x + w(*font, t) / 2.0),
+        };
+        assert!(
+            left >= 0.0 && right <= width,
+            "`{t}` at {left}..{right} past 0..{width}"
+        );
+    }
+    assert!(texts.iter().any(|t| t.4 == "1000"), "{svg}");
+    assert_eq!(
+        texts.iter().filter(|t| t.4 == "mm").count(),
+        2,
+        "the colour bars' unit"
+    );
+    // Each rotated y caption lies left of the y tick labels of its panel.
+    for (x, font, _, _, t) in texts.iter().filter(|t| t.3) {
+        assert_eq!(t, "kt [N/m]");
+        let ticks = texts
+            .iter()
+            .filter(|u| u.2 == "end" && u.0 > *x && u.0 < x + 120.0)
+            .map(|u| u.0 - w(u.1, &u.4));
+        let nearest = ticks.fold(f64::INFINITY, f64::min);
+        assert!(nearest.is_finite(), "no y ticks beside the caption at {x}");
+        assert!(
+            x + font / 2.0 < nearest,
+            "caption at {x} overprints ticks from {nearest}"
+        );
+    }
+}

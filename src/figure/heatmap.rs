@@ -71,6 +71,13 @@ pub fn render(map: &HeatMap, format: Format) -> Result<Vec<u8>, String> {
     super::render_drawing(map, format)
 }
 
+/// A tick's shortest text: at most six decimals, no trailing zeros ("1000", "0.15", "2.5").
+pub fn tick_text(v: f64) -> String {
+    let s = format!("{v:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" { "0".into() } else { s.into() }
+}
+
 fn edges(v: &[f64]) -> Vec<f64> {
     // Cell edges half-way between grid values; a single value gets a unit-wide cell.
     match v.len() {
@@ -116,11 +123,19 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, map: &HeatMap) -> Res
             });
         let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (0.0, 1.0) };
         let span = if hi > lo { hi - lo } else { 1.0 };
+        // About as many ticks as grid values (at most 6 along x, 10 along y), at round values,
+        // each in its shortest text; the label area as wide as the longest grid value's.
+        let y_label_w = map
+            .ys
+            .iter()
+            .map(|&v| tick_text(v).len())
+            .max()
+            .unwrap_or(1);
         let mut chart = ChartBuilder::on(&plot)
             .caption(caption, (FONT_FAMILY, 14))
             .margin(6)
-            .x_label_area_size(38)
-            .y_label_area_size(48)
+            .x_label_area_size(40)
+            .y_label_area_size(30 + 7 * y_label_w as u32)
             .build_cartesian_2d(xe[0]..xe[nx], ye[0]..ye[map.ys.len()])
             .map_err(err)?;
         chart
@@ -130,8 +145,10 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, map: &HeatMap) -> Res
             .y_desc(map.y_desc.clone())
             .label_style((FONT_FAMILY, 11))
             .axis_desc_style((FONT_FAMILY, 12))
-            .x_label_formatter(&|x| format!("{x:.2}"))
-            .y_label_formatter(&|y| format!("{y:.2}"))
+            .x_labels(nx.clamp(2, 6))
+            .y_labels(map.ys.len().clamp(2, 10))
+            .x_label_formatter(&|x| tick_text(*x))
+            .y_label_formatter(&|y| tick_text(*y))
             .draw()
             .map_err(err)?;
         chart
@@ -143,12 +160,13 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, map: &HeatMap) -> Res
                 )
             }))
             .map_err(err)?;
-        // Colour bar with its range in mm.
+        // Colour bar with its range, labelled on its right, its unit on top.
         let mut cb = ChartBuilder::on(&bar)
-            .margin_top(30)
+            .caption("mm", (FONT_FAMILY, 11))
+            .margin_top(12)
             .margin_bottom(44)
-            .margin_right(6)
-            .y_label_area_size(40)
+            .margin_right(2)
+            .right_y_label_area_size(38)
             .build_cartesian_2d(0.0..1.0, lo..lo + span)
             .map_err(err)?;
         cb.configure_mesh()
@@ -156,7 +174,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, map: &HeatMap) -> Res
             .disable_x_axis()
             .y_labels(5)
             .label_style((FONT_FAMILY, 10))
-            .y_label_formatter(&|y| format!("{y:.2}"))
+            .y_label_formatter(&|y| tick_text(*y))
             .draw()
             .map_err(err)?;
         let steps = 64;
@@ -171,4 +189,18 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, map: &HeatMap) -> Res
         .map_err(err)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_print_as_short_as_their_value() {
+        assert_eq!(tick_text(1000.0), "1000");
+        assert_eq!(tick_text(0.15000000000000002), "0.15");
+        assert_eq!(tick_text(2.5), "2.5");
+        assert_eq!(tick_text(-0.0000001), "0");
+        assert_eq!(tick_text(112.125), "112.125");
+    }
 }

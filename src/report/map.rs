@@ -638,12 +638,20 @@ pub fn heatmap_from_csv(bytes: &[u8], title: &str, subtitle: &str) -> Result<Hea
     Ok(HeatMap {
         title: title.to_string(),
         subtitle: subtitle.to_string(),
-        x_desc: h[2].to_string(),
-        y_desc: h[3].to_string(),
+        x_desc: axis_caption(&h[2]),
+        y_desc: axis_caption(&h[3]),
         xs,
         ys,
         panels,
     })
+}
+
+/// An axis caption: the key and its unit ("kt [N/m]"; a key without a unit alone).
+fn axis_caption(key: &str) -> String {
+    match crate::model::params::spec(key) {
+        Some(s) if !s.unit.is_empty() => format!("{key} [{}]", s.unit),
+        _ => key.to_string(),
+    }
 }
 
 /// Title and subtitle of a map's heat map: the study that made the numbers (a sweep's swept
