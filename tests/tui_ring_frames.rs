@@ -326,3 +326,44 @@ fn a_chain_shows_its_blades_in_the_wheel_view() {
     assert!(s.contains("eo 2 │") && !s.contains(" ND "), "{s}");
     insta::assert_snapshot!(s);
 }
+
+/// The bars' scale label stays inside the wheel's panel: a wave drawn to ±2 mm leaves two
+/// columns left of the axis, and a 2.3 mm peak so far would be labelled "2.5", one column too
+/// many (it overwrote the panel's border); the scale goes to 3 mm instead.
+#[test]
+fn the_bars_scale_keeps_off_the_panel_border() {
+    use blade_couple::tui::protocol::{Report, RingFrame, Tagged};
+    let mut a = app("ring-mistuned", &[("blades", "8"), ("mistuning", "0.02")]);
+    let run_id = a.run_id;
+    let blades = 8;
+    let frame = RingFrame {
+        t_s: 1.0,
+        period_f_hz: 113.0,
+        period_m: vec![1.6e-3; blades],
+        peak_m: (0..blades)
+            .map(|j| if j == 4 { 2.3e-3 } else { 1.7e-3 })
+            .collect(),
+        y_m: (0..blades).map(|j| 1.5e-3 * (j as f64).cos()).collect(),
+    };
+    a.apply_report(Tagged {
+        run_id,
+        report: Report::Ring(frame),
+    });
+    for (w, h) in [(80, 24), (120, 40)] {
+        let s = screen(&a, w, h);
+        let rows: Vec<&str> = s.lines().collect();
+        let top = rows
+            .iter()
+            .position(|r| r.contains("┌ parameters"))
+            .unwrap();
+        let bottom = rows.iter().position(|r| r.contains("└ bars a [")).unwrap();
+        // Every row of the wheel's panel keeps its left border right after the parameters'.
+        for r in &rows[top + 1..bottom] {
+            assert!(
+                r.contains("││"),
+                "the border is overwritten at {w}x{h}:\n{s}"
+            );
+        }
+        assert!(!s.contains("2.5 │"), "{s}");
+    }
+}

@@ -361,6 +361,19 @@ pub fn column_blades(c: usize, blades: usize, width: usize) -> (std::ops::Range<
     }
 }
 
+/// The bars' scale for amplitudes up to `want`, with its label in at most `room` - 1 columns
+/// (one is left before the axis): the round top (2.5), or where its label is too long for
+/// the room the wave's labels left, the whole number above (3).
+fn bar_top(want: f64, room: usize) -> (f64, String) {
+    let (top, _) = rounded_top(want, 1);
+    let text = label(top, nice_step(top, 1));
+    if text.chars().count() < room {
+        return (top, text);
+    }
+    let whole = want.ceil().max(1.0);
+    (whole, format!("{whole:.0}"))
+}
+
 /// The bars in `width` columns from `left` (the wave's graph): per column its blade's (or
 /// its blades' largest) amplitude in the latest period and the peak so far above it.
 /// Also the mistuning view's worst wheel (its amplitudes as both the period and the peak).
@@ -379,16 +392,17 @@ pub(super) fn draw_bars(
     }
     let n = frame.peak_m.len();
     let largest = frame.peak_m.iter().copied().fold(0.0, f64::max) * scale;
-    let (top, _) = rounded_top(largest * 1.05, 1);
-    // The scale: its top and 0 left of the axis line.
-    let axis_x = left.saturating_sub(1);
+    // The scale: its top and 0 left of the axis line, inside the columns there are.
+    let axis_x = left.saturating_sub(1).max(area.x);
+    let room = usize::from(axis_x - area.x);
+    let (top, top_label) = bar_top(largest * 1.05, room);
     for y in area.top()..area.bottom() {
         buf[(axis_x, y)]
             .set_symbol(if theme.unicode { "│" } else { "|" })
             .set_style(theme.dim());
     }
-    let top_label = label(top, nice_step(top, 1));
-    let lx = axis_x.saturating_sub(top_label.chars().count() as u16 + 1);
+    let len = top_label.chars().count();
+    let lx = axis_x - (len + 1).min(room) as u16;
     buf.set_string(lx, area.top(), &top_label, theme.dim());
     if area.height >= 2 {
         buf.set_string(
@@ -425,6 +439,17 @@ pub(super) fn draw_bars(
 mod tests {
     use super::*;
     use crate::tui::display::DisplayOptions;
+
+    #[test]
+    fn the_bars_top_label_keeps_inside_the_room_the_wave_left() {
+        // Room for "2.5" and a space: the round top.
+        assert_eq!(bar_top(2.3, 4), (2.5, "2.5".into()));
+        // Two columns (the wave's "-2"): the whole number above, in one.
+        assert_eq!(bar_top(2.3, 2), (3.0, "3".into()));
+        assert_eq!(bar_top(0.31, 2), (1.0, "1".into()));
+        // Whole tops stay as they are.
+        assert_eq!(bar_top(4.6, 2), (5.0, "5".into()));
+    }
 
     /// Bottom-up: how high the current period's colour reaches and how high anything reaches.
     fn heights(b: BarLevels, rows: u16, theme: &Theme) -> (u16, u16) {
