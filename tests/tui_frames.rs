@@ -445,3 +445,43 @@ fn a_click_on_the_response_chart_reads_its_frequency() {
     );
     assert!((b.view.cursor_hz.unwrap() - f).abs() < 1e-3, "column {c}");
 }
+
+/// After `m`, `f` and `m` on fig06 the read-out's rows differ in model, law and ratio; at
+/// 80x24 their labels do not fit, so they drop their keys, which the heading names once, and
+/// no two rows read the same.
+#[test]
+fn cut_labels_keep_what_tells_the_curves_apart() {
+    let mut a = app("fig06", &[]);
+    let mut d = SyncDriver::new();
+    // Into the second member (ratio 0.9): a member sweeps 1.5 Hz at 0.25 rad/s² in 37.7 s.
+    d.run_for(&mut a, 40.0);
+    assert_eq!(a.params.ratio, 0.9);
+    for k in ['m', 'f', 'm'] {
+        press(&mut a, k);
+        d.run_for(&mut a, 2.0);
+    }
+    for (w, h) in [(80, 24), (120, 40)] {
+        let s = screen_of(&a, w, h);
+        let labels: Vec<String> = s
+            .lines()
+            .filter_map(|l| l.split_once("│━━ "))
+            .map(|(_, rest)| rest.split('│').next().unwrap().trim().to_string())
+            .filter(|l| !l.starts_with("steady"))
+            .collect();
+        assert!(labels.len() >= 2, "{s}");
+        for (i, x) in labels.iter().enumerate() {
+            for y in &labels[i + 1..] {
+                assert_ne!(x, y, "two rows read the same at {w}x{h}:\n{s}");
+            }
+        }
+        if w == 80 {
+            assert!(
+                s.contains("model, law, ratio"),
+                "the heading names the keys:\n{s}"
+            );
+            assert!(labels.iter().all(|l| !l.contains(" = ")), "{s}");
+        } else {
+            assert!(labels.iter().all(|l| l.contains("ratio = ")), "{s}");
+        }
+    }
+}

@@ -137,6 +137,7 @@ pub fn curve_labels(params: &[&Params]) -> Vec<String> {
     if keys.contains(&"direction") {
         keys.retain(|k| !matches!(*k, "f_start" | "f_end"));
     }
+    let keys = telling_order(params, keys);
     // Each curve names only the keys that mean something for it (direct contact's ft, the
     // element's ft1 and ft2), and one friction force by one name: ft where ft1 = ft2.
     params
@@ -161,6 +162,47 @@ pub fn curve_labels(params: &[&Params]) -> Vec<String> {
                 .join(", ")
         })
         .collect()
+}
+
+/// `keys` ordered so that the first tell the most curves apart: a label cut short to fit
+/// keeps what distinguishes its curve. Greedy: each next key is the one (the earliest of
+/// equals) that separates the most pairs of curves the keys before it leave alike; keys that
+/// separate none keep their order at the end. The friction forces (ft, ft1, ft2) go as one.
+fn telling_order<'k>(params: &[&Params], keys: Vec<&'k str>) -> Vec<&'k str> {
+    fn group_of(k: &str) -> &str {
+        if k.starts_with("ft") { "ft" } else { k }
+    }
+    let mut groups: Vec<Vec<&'k str>> = Vec::new();
+    for k in keys {
+        match groups.iter_mut().find(|g| group_of(g[0]) == group_of(k)) {
+            Some(g) => g.push(k),
+            None => groups.push(vec![k]),
+        }
+    }
+    let n = params.len();
+    let mut alike: Vec<(usize, usize)> = (0..n)
+        .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+        .collect();
+    let separates =
+        |g: &[&str], (i, j): (usize, usize)| g.iter().any(|k| params[i].get(k) != params[j].get(k));
+    let mut order = Vec::new();
+    while !groups.is_empty() {
+        let mut best = (0, 0);
+        for (idx, g) in groups.iter().enumerate() {
+            let count = alike.iter().filter(|&&pair| separates(g, pair)).count();
+            if count > best.1 {
+                best = (idx, count);
+            }
+        }
+        if best.1 == 0 {
+            break;
+        }
+        let g = groups.remove(best.0);
+        alike.retain(|&pair| !separates(&g, pair));
+        order.extend(g);
+    }
+    order.extend(groups.into_iter().flatten());
+    order
 }
 
 /// The preset being played: its runs one after another.
@@ -223,11 +265,25 @@ mod tests {
             ["ratio = 0.7, ft = 0.3", "ratio = 0.5, ft = 0.4"]
         );
         assert_eq!(curve_labels(&[&a, &a]), ["", ""]);
+        // The key that tells most curves apart comes first, so a label cut short keeps it:
+        // three direct Coulomb curves at three ratios beside one element curve.
+        let mut d = a.clone();
+        d.set("ratio", "0.9").unwrap();
+        let mut d2 = a.clone();
+        d2.set("ratio", "0.8").unwrap();
+        let mut el = d.clone();
+        el.set("model", "element").unwrap();
+        el.set("law", "sign").unwrap();
+        let labels = curve_labels(&[&a, &d, &el, &d2]);
+        assert_eq!(labels[0], "ratio = 0.7, model = direct, law = coulomb");
+        assert_eq!(labels[2], "ratio = 0.9, model = element, law = sign");
+        assert_eq!(labels[3], "ratio = 0.8, model = direct, law = coulomb");
         let fig05 = Preset::load("fig05", &[]).unwrap();
         let ps: Vec<&Params> = fig05.members.iter().map(|m| &m.params).collect();
         assert_eq!(curve_labels(&ps), ["direction = up", "direction = down"]);
         // One name per quantity: a direct-contact curve beside element curves says ft, not
-        // ft1 and ft2; an element curve says ft where its two contacts share the force.
+        // ft1 and ft2; an element curve says ft where its two contacts share the force. The
+        // forces tell all three apart, the model two: the forces first.
         let mut e = a.clone();
         e.set("model", "element").unwrap();
         e.set("ft", "1.7").unwrap();
@@ -236,9 +292,9 @@ mod tests {
         assert_eq!(
             curve_labels(&[&a, &e, &e2]),
             [
-                "model = direct, ft = 0.3",
-                "model = element, ft = 1.7",
-                "model = element, ft1 = 1.7, ft2 = 0.5"
+                "ft = 0.3, model = direct",
+                "ft = 1.7, model = element",
+                "ft1 = 1.7, ft2 = 0.5, model = element"
             ]
         );
     }

@@ -73,16 +73,49 @@ impl Readout<'_> {
                 .unwrap_or(4)
         };
         let room_w = width.saturating_sub(fixed + sw + 1);
-        let label_w = longest(false).min(room_w.max(longest(true).min(8)).max(3));
+        let longest_short = longest(true);
+        let mut label_w = longest(false).min(room_w.max(longest_short.min(8)).max(3));
+        // Labels that do not fit drop their keys ("before element, sign, 0.9"), which the
+        // heading names once ("model, law, ratio").
+        let full = self.rows.iter().any(|r| r.label.chars().count() > label_w);
+        let compact = full
+            .then(|| {
+                let keys = self
+                    .rows
+                    .iter()
+                    .map(|r| keys_of(&r.label))
+                    .max_by_key(Vec::len)
+                    .unwrap_or_default();
+                (!keys.is_empty()).then(|| keys.join(", "))
+            })
+            .flatten();
+        let label_of = |r: &ReadoutRow| -> String {
+            match &compact {
+                Some(_) => values_only(&r.label),
+                None => r.label.clone(),
+            }
+        };
+        let label_heading = compact.clone().unwrap_or(self.label_heading.to_string());
+        if compact.is_some() {
+            let longest = self
+                .rows
+                .iter()
+                .map(|r| label_of(r).chars().count())
+                .max()
+                .unwrap_or(4);
+            label_w = longest.min(room_w.max(longest_short.min(8)).max(3));
+        }
         // The newest rows when they do not all fit; the heading counts the rest.
         let room = height.saturating_sub(1).max(1);
         let skip = self.rows.len().saturating_sub(room);
         let col = label_w + sw + 1;
         let heading = match skip {
-            0 => self.label_heading.to_string(),
-            n if self.label_heading.chars().count() + 5 <= col => {
-                format!("{} (+{n})", self.label_heading)
+            0 => fit(&label_heading, col),
+            n if label_heading.chars().count() + 5 <= col => {
+                format!("{label_heading} (+{n})")
             }
+            // The keys matter more than the count of rows above.
+            _ if compact.is_some() => fit(&label_heading, col),
             n => format!("+{n} more"),
         };
         let mut head = format!("{heading:<col$} ");
@@ -111,7 +144,7 @@ impl Readout<'_> {
             let pad = sw - spans.iter().map(Span::width).sum::<usize>();
             let label = match &r.short {
                 Some(short) if r.label.chars().count() > label_w => short.clone(),
-                _ => fit(&r.label, label_w),
+                _ => fit(&label_of(r), label_w),
             };
             let style = if r.current {
                 Style::new().add_modifier(Modifier::BOLD)
@@ -172,6 +205,31 @@ pub fn fit(s: &str, w: usize) -> String {
     format!("{out}…")
 }
 
+/// The keys a label names, in order ("before model = element, law = sign" → model, law).
+fn keys_of(label: &str) -> Vec<String> {
+    label
+        .split(", ")
+        .filter_map(|item| item.split_once(" = "))
+        .map(|(k, _)| k.rsplit(' ').next().unwrap_or(k).to_string())
+        .collect()
+}
+
+/// A label without its keys, any word before the first kept ("before model = element, law =
+/// sign" → "before element, sign").
+fn values_only(label: &str) -> String {
+    label
+        .split(", ")
+        .map(|item| match item.split_once(" = ") {
+            Some((k, v)) => match k.rsplit_once(' ') {
+                Some((prefix, _)) => format!("{prefix} {v}"),
+                None => v.to_string(),
+            },
+            None => item.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 impl Widget for Readout<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let lines = self.lines(area.width as usize, area.height as usize);
@@ -188,5 +246,14 @@ mod tests {
         assert_eq!(fit("ratio = 0.5", 20), "ratio = 0.5");
         assert_eq!(fit("ratio = 0.5, ft = 0.4", 14), "ratio = 0.5…");
         assert_eq!(fit("ratio = 0.75", 6), "0.75…");
+    }
+
+    #[test]
+    fn a_label_too_long_drops_its_keys_for_the_heading() {
+        let l = "before model = element, law = sign, ratio = 0.9";
+        assert_eq!(keys_of(l), ["model", "law", "ratio"]);
+        assert_eq!(values_only(l), "before element, sign, 0.9");
+        assert_eq!(values_only("steady (HB)"), "steady (HB)");
+        assert!(keys_of("kept 1").is_empty());
     }
 }
