@@ -367,3 +367,36 @@ fn the_bars_scale_keeps_off_the_panel_border() {
         assert!(!s.contains("2.5 │"), "{s}");
     }
 }
+
+/// Every steady curve on the chart has its read-out row, or goes: after ring-eo's eo = 0
+/// member (its steady peak 14.1 mm) and a switch to 8 blades, the kept curves' steady curves
+/// are drawn only with an "HB" row each (120x40), and where the table has no room for them
+/// they go, and the amplitude axis no longer reaches 14 mm (80x24).
+#[test]
+fn every_steady_curve_drawn_has_its_row() {
+    use blade_couple::tui::app::InputMode;
+    use blade_couple::tui::keys::Action;
+    let mut a = ring_eo();
+    a.selected = a.visible().iter().position(|s| s.key == "blades").unwrap();
+    a.update(Action::StartInput);
+    assert!(matches!(a.mode, InputMode::Input { .. }));
+    for _ in 0..4 {
+        a.update(Action::InputBackspace);
+    }
+    a.update(Action::InputChar('8'));
+    a.update(Action::Accept);
+    assert_eq!(a.params.blades, 8);
+    SyncDriver::new().run_for(&mut a, 4.0);
+    let wide = screen(&a, 120, 40);
+    assert!(wide.contains("━━ HB blades = 24, eo = 0 "), "{wide}");
+    assert!(wide.contains("14.1 112.54"), "{wide}");
+    let small = screen(&a, 80, 24);
+    if !small.contains("━━ HB ") {
+        for tick in ["││15 │", "││20 │"] {
+            assert!(
+                !small.contains(tick),
+                "a 14 mm steady curve without its row:\n{small}"
+            );
+        }
+    }
+}

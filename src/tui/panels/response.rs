@@ -83,17 +83,27 @@ impl ResponseChart<'_> {
             .collect();
         // Responses a curve has (a3 only for the element, a1 not on a ring's).
         let has = |c: &Curve, r: Read| c.has(r);
-        // The steady-state curves drawn: every curve's but the ghost's.
-        let steady: Vec<(usize, &Curve)> = if app.show_steady {
-            curves
-                .iter()
-                .enumerate()
-                .filter(|(k, c)| !matches!(roles[*k], Role::Ghost) && !c.steady.is_empty())
-                .map(|(k, c)| (k, *c))
-                .collect()
-        } else {
-            Vec::new()
-        };
+        // The steady-state curves drawn: the current curve's, and those of the kept curves
+        // (the newest first) while the read-out table has a row for each; the rest go, so
+        // every curve on the chart has its row.
+        let table_cap = table_cap(area.height.saturating_sub(2));
+        let mut steady: Vec<(usize, &Curve)> = Vec::new();
+        if app.show_steady {
+            let mut room = usize::from(table_cap.saturating_sub(1)).saturating_sub(curves.len());
+            for (k, c) in curves.iter().enumerate().rev() {
+                if matches!(roles[k], Role::Ghost) || c.steady.is_empty() {
+                    continue;
+                }
+                if k == n_old {
+                    room = room.saturating_sub(1);
+                } else if room == 0 {
+                    continue;
+                } else {
+                    room -= 1;
+                }
+                steady.insert(0, (k, *c));
+            }
+        }
         // Display unit: mm, or µm when everything shown is below half a millimetre.
         let in_band = |s: &Series| -> Series {
             s.iter()
@@ -159,14 +169,9 @@ impl ResponseChart<'_> {
                     .right_aligned(),
             );
         }
-        let table_rows = curves.len() + steady.len().min(1);
+        let table_rows = curves.len() + steady.len();
         let inner = block.inner(area);
-        let cap = if inner.height >= 16 {
-            inner.height / 2
-        } else {
-            (inner.height * 2 / 5).max(2)
-        };
-        let table_h = Readout::height(table_rows).min(cap);
+        let table_h = Readout::height(table_rows).min(table_cap);
         let [plot_area, table_area] = if inner.height >= 9 {
             Layout::vertical([Constraint::Fill(1), Constraint::Length(table_h)]).areas(inner)
         } else {
@@ -325,7 +330,8 @@ impl ResponseChart<'_> {
             })
             .collect();
 
-        // The read-out rows: every curve, then the current curve's steady state.
+        // The read-out rows: every curve, the other steady curves drawn, then the current
+        // curve's steady state.
         let single_key = single_key(&labels);
         let swatch = |colours: &[Color], mark: Option<char>| -> Vec<Span<'static>> {
             match mark {
@@ -369,6 +375,7 @@ impl ResponseChart<'_> {
                 .unzip()
         };
         let mut rows: Vec<ReadoutRow> = Vec::new();
+        let mut current_row = 0;
         for (k, c) in curves.iter().enumerate() {
             let base = match &single_key {
                 Some(_) => labels[k]
@@ -404,6 +411,10 @@ impl ResponseChart<'_> {
                 ),
             };
             let (at_cursor, peaks) = row_of(c, false);
+            if matches!(roles[k], Role::Current) {
+                current_row = rows.len();
+            }
+            let hb_label = format!("HB {label}");
             rows.push(ReadoutRow {
                 swatch: sw,
                 label,
@@ -412,13 +423,25 @@ impl ResponseChart<'_> {
                 peaks,
                 current: matches!(roles[k], Role::Current),
             });
+            // Every other steady curve drawn has its row too, under its curve's.
+            if k != n_old && steady.iter().any(|(j, _)| *j == k) {
+                let (at_cursor, peaks) = row_of(c, true);
+                rows.push(ReadoutRow {
+                    swatch: swatch(&[STEADY], steady_mark(true)),
+                    label: hb_label,
+                    short: Some("HB".into()),
+                    at_cursor,
+                    peaks,
+                    current: false,
+                });
+            }
         }
         // Whether the current sweep lags its own steady curve (its first response's peaks).
         let mut lag = None;
         if let Some((_, c)) = steady.iter().find(|(k, _)| *k == n_old) {
             let (at_cursor, peaks) = row_of(c, true);
             if let (Some(Some((_, a))), Some(Some((f, s)))) =
-                (rows[n_old].peaks.first(), peaks.first())
+                (rows[current_row].peaks.first(), peaks.first())
                 && sweep_lags(&c.series(responses[0]), *a, *f, *s)
             {
                 lag = Some(c.params.accel_rad_s2);
@@ -498,6 +521,16 @@ fn title(
         }
     }
     Line::from(title)
+}
+
+/// The most rows the read-out table takes of a chart `inner_height` rows high (its heading
+/// included): half of a tall chart, two fifths of a short one.
+fn table_cap(inner_height: u16) -> u16 {
+    if inner_height >= 16 {
+        inner_height / 2
+    } else {
+        (inner_height * 2 / 5).max(2)
+    }
 }
 
 /// The key all labels name when they name exactly one ("ratio" of "ratio = 1", …).
