@@ -448,7 +448,7 @@ fn a_click_on_the_response_chart_reads_its_frequency() {
 
 /// After `m`, `f` and `m` on fig06 the read-out's rows differ in model, law and ratio; at
 /// 80x24 their labels do not fit, so they drop their keys, which the heading names once, and
-/// no two rows read the same.
+/// no two rows read the same (the interrupted member kept among them).
 #[test]
 fn cut_labels_keep_what_tells_the_curves_apart() {
     let mut a = app("fig06", &[]);
@@ -475,10 +475,10 @@ fn cut_labels_keep_what_tells_the_curves_apart() {
             }
         }
         if w == 80 {
-            assert!(
-                s.contains("model, law, ratio"),
-                "the heading names the keys:\n{s}"
-            );
+            let heading = s.lines().find(|l| l.contains("a1 peak at")).unwrap();
+            for k in ["model", "law", "ratio"] {
+                assert!(heading.contains(k), "the heading names {k}:\n{s}");
+            }
             assert!(labels.iter().all(|l| !l.contains(" = ")), "{s}");
         } else {
             assert!(labels.iter().all(|l| l.contains("ratio = ")), "{s}");

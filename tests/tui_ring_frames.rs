@@ -400,3 +400,50 @@ fn every_steady_curve_drawn_has_its_row() {
         }
     }
 }
+
+/// Types `value` into the parameter `key`.
+fn set_by_typing(a: &mut App, key: &str, value: &str) {
+    use blade_couple::tui::keys::Action;
+    a.selected = a.visible().iter().position(|s| s.key == key).unwrap();
+    a.update(Action::StartInput);
+    for _ in 0..12 {
+        a.update(Action::InputBackspace);
+    }
+    for c in value.chars() {
+        a.update(Action::InputChar(c));
+    }
+    a.update(Action::Accept);
+}
+
+/// A preset's members never vanish: editing eo and then accel while ring-eo's last member
+/// (eo = 12) plays makes that member's curve the "before" one, which the second change keeps
+/// beside the other three members (it used to drop it), and says the family stopped.
+#[test]
+fn a_family_stopped_by_edits_keeps_every_member() {
+    let mut a = app("ring-eo", &[]);
+    let mut d = SyncDriver::new();
+    d.run_for(&mut a, 3.0 * MEMBER_S + 5.0);
+    assert_eq!(a.params.eo, 12);
+    set_by_typing(&mut a, "eo", "6");
+    assert!(
+        a.message
+            .as_deref()
+            .is_some_and(|m| m.contains("ring-eo stopped"))
+    );
+    assert!(a.ghost.as_ref().is_some_and(|g| g.params.eo == 12));
+    d.run_for(&mut a, 2.0);
+    set_by_typing(&mut a, "accel", "4");
+    d.run_for(&mut a, 2.0);
+    let eos: Vec<u64> = a.kept.iter().map(|c| c.params.eo).collect();
+    assert_eq!(eos, [0, 3, 6, 12], "the members kept");
+    // The ghost is now the user's eo = 6 curve at the first accel.
+    assert!(
+        a.ghost
+            .as_ref()
+            .is_some_and(|g| g.params.eo == 6 && g.params.accel_rad_s2 == 2.0)
+    );
+    let s = screen(&a, 120, 40);
+    for label in ["eo = 12", "eo = 0", "before"] {
+        assert!(s.contains(label), "{label} missing:\n{s}");
+    }
+}

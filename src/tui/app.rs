@@ -104,6 +104,9 @@ pub struct App {
     pub kept: Vec<Curve>,
     /// The curve before the latest parameter change.
     pub ghost: Option<Curve>,
+    /// Whether the ghost is a preset family's member (interrupted by the change), which the
+    /// next change keeps rather than drops.
+    pub ghost_is_member: bool,
     /// What the charts show (the couple's time history, the wheel, the mistuning study),
     /// with the state that view alone has.
     pub screen: Screen,
@@ -168,6 +171,7 @@ impl App {
             current: Curve::new(preset.base.clone()),
             kept: Vec::new(),
             ghost: None,
+            ghost_is_member: false,
             screen: Screen::of(&preset.base),
             mode: InputMode::Normal,
             show_help: false,
@@ -288,6 +292,7 @@ impl App {
         self.kept.clear();
         self.unsaved_kept = false;
         self.ghost = None;
+        self.ghost_is_member = false;
         self.params = first;
         self.selected = self.selected.min(self.visible().len() - 1);
         self.family = Some(family);

@@ -225,6 +225,7 @@ impl App {
                 self.kept.clear();
                 self.unsaved_kept = false;
                 self.ghost = None;
+                self.ghost_is_member = false;
                 self.say("cleared kept curves");
             }
             OpenPresets => {
@@ -417,14 +418,27 @@ impl App {
         Ok(p)
     }
 
-    /// A parameter changed: the current curve becomes the ghost and the sweep restarts.
+    /// A parameter changed: the current curve becomes the ghost and the sweep restarts. A
+    /// preset family stops there; its member playing becomes the ghost, and the next change
+    /// keeps it beside the other members instead of dropping it.
     fn parameters_changed(&mut self) {
         if !self.current.is_empty() {
-            self.ghost = Some(self.current.clone());
+            let before = self.ghost.replace(self.current.clone());
+            if self.ghost_is_member
+                && let Some(member) = before
+            {
+                self.keep(member);
+            }
+            self.ghost_is_member = self.family.is_some();
         }
         // A family's kept curves become the user's comparison once its parameters change.
         self.unsaved_kept |= self.family.is_some() && !self.kept.is_empty();
-        self.family = None;
+        if let Some(f) = self.family.take() {
+            self.say(format!(
+                "{} stopped at your change: its curves stay (p plays it again)",
+                f.name
+            ));
+        }
         // The selection follows the key across models (rows differ).
         let n = self.visible().len();
         self.selected = self.selected.min(n - 1);
