@@ -56,6 +56,13 @@ fn element_model() {
     for k in ["friction element", "m3", "k3", "ft1", "ft2", "y3", "before"] {
         assert!(s.contains(k), "{k} missing:\n{s}");
     }
+    // After the edit the status keeps its separators and wraps onto its second line.
+    let status: Vec<&str> = s.lines().take(2).collect();
+    assert!(status[0].contains("element │ coulomb │"), "{s}");
+    assert!(
+        !status[1].trim_matches(['"', ' ']).is_empty(),
+        "a blank second line:\n{s}"
+    );
     insta::assert_snapshot!(s);
 }
 

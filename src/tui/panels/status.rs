@@ -145,13 +145,8 @@ impl<'a> StatusBar<'a> {
         if app.show_steady && app.screen.has_response_chart() {
             pieces.extend(steady_pieces(app, theme));
         }
-        let text_w: usize = pieces.iter().map(|p| p.0.chars().count()).sum();
-        let one_line = |sep_w: usize| text_w + sep_w * (pieces.len() - 1) <= width as usize;
-        let sep = if !one_line(3) && one_line(2) {
-            "  "
-        } else {
-            theme.sep()
-        };
+        // The separators stay what they are; what does not fit wraps onto the next line.
+        let sep = theme.sep();
         let mut lines = Vec::new();
         let mut spans: Vec<Span<'static>> = Vec::new();
         let mut used = 0usize;
@@ -163,9 +158,8 @@ impl<'a> StatusBar<'a> {
             // The last piece (a note on the steady state, say) is cut to what is left of the
             // last line rather than left off.
             if i == last && lines.len() + 1 == height && used > 0 && w > room && room >= 16 {
-                let ellipsis = if u { "…" } else { "~" };
-                text = text.chars().take(room - 1).collect::<String>() + ellipsis;
-                w = room;
+                text = cut_at_word(&text, room, if u { "…" } else { "~" });
+                w = text.chars().count();
             }
             if used > 0 && used + sep.chars().count() + w > width as usize {
                 lines.push(Line::from(std::mem::take(&mut spans)));
@@ -182,6 +176,28 @@ impl<'a> StatusBar<'a> {
         lines.truncate(Self::height(width) as usize);
         lines
     }
+}
+
+/// `text` in at most `room` characters, cut after a whole word and marked with `ellipsis`
+/// (never inside a word: "(run --mode hb judges it…", not "(run --mode hb jud…").
+fn cut_at_word(text: &str, room: usize, ellipsis: &str) -> String {
+    if text.chars().count() <= room {
+        return text.to_string();
+    }
+    let mut out = String::new();
+    for word in text.split(' ') {
+        let next = if out.is_empty() {
+            word.to_string()
+        } else {
+            format!("{out} {word}")
+        };
+        if next.chars().count() + ellipsis.chars().count() > room {
+            break;
+        }
+        out = next;
+    }
+    let out = out.trim_end_matches([',', ';', ':', '(']);
+    format!("{out}{ellipsis}")
 }
 
 impl Widget for StatusBar<'_> {
@@ -319,5 +335,21 @@ fn law_piece(p: &Params) -> Option<String> {
         Some(format!("vr {} m/s", format_number(p.vr_m_s)))
     } else {
         None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_note_is_cut_after_a_whole_word() {
+        let note = "steady (HB): no verdict on this wheel (run --mode hb judges it)";
+        let cut = cut_at_word(note, 50, "…");
+        assert_eq!(cut, "steady (HB): no verdict on this wheel (run --mode…");
+        assert!(cut.chars().count() <= 50);
+        assert_eq!(cut_at_word("short", 50, "…"), "short");
+        assert_eq!(cut_at_word("one, two three", 9, "~"), "one, two~");
+        assert_eq!(cut_at_word("one, two three", 8, "~"), "one~");
     }
 }
