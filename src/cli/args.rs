@@ -111,14 +111,44 @@ pub fn check_writable(path: &Path) -> Result<(), CliError> {
 /// by `blade_couple::export::output::write`'s rules. A file that cannot be written is bad input
 /// (exit code 2): the path was the user's choice.
 pub fn write_out(out: &Out, bytes: &[u8]) -> Result<(), CliError> {
+    let mut sink = open_out(out)?;
+    sink.put(bytes)?;
+    sink.commit()
+}
+
+/// An output written piece by piece (see [`write_out`]): standard output as the pieces come,
+/// a path by `blade_couple::export::output::open`'s rules (a regular file is replaced only by
+/// [`OutSink::commit`]; dropped before it, the file is as it was).
+pub enum OutSink {
+    /// Standard output.
+    Stdout(std::io::Stdout),
+    /// A path.
+    Path(output::Sink),
+}
+
+/// Opens `out` for writing piece by piece.
+pub fn open_out(out: &Out) -> Result<OutSink, CliError> {
     match out {
-        Out::Stdout => {
-            let mut o = std::io::stdout().lock();
-            o.write_all(bytes)
-                .and_then(|_| o.flush())
-                .map_err(|_| CliError::Stdout)
+        Out::Stdout => Ok(OutSink::Stdout(std::io::stdout())),
+        Out::Path(p, _) => output::open(p).map(OutSink::Path).map_err(CliError::bad),
+    }
+}
+
+impl OutSink {
+    /// Writes the next piece.
+    pub fn put(&mut self, bytes: &[u8]) -> Result<(), CliError> {
+        match self {
+            OutSink::Stdout(o) => o.lock().write_all(bytes).map_err(|_| CliError::Stdout),
+            OutSink::Path(s) => s.put(bytes).map_err(CliError::bad),
         }
-        Out::Path(p, _) => write(p, bytes),
+    }
+
+    /// Finishes the output (see [`output::Sink::commit`]).
+    pub fn commit(self) -> Result<(), CliError> {
+        match self {
+            OutSink::Stdout(o) => o.lock().flush().map_err(|_| CliError::Stdout),
+            OutSink::Path(s) => s.commit().map_err(CliError::bad),
+        }
     }
 }
 

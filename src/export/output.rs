@@ -205,35 +205,95 @@ fn own_descriptor(p: &Path) -> Option<i32> {
 
 /// Writes `bytes` to `path` by the rules of this module (see the module docs).
 pub fn write(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let mut sink = open(path)?;
+    sink.put(bytes)?;
+    sink.commit()
+}
+
+/// An output being written by the rules of this module, piece by piece: a regular file's
+/// replacement is staged beside it and put in place by [`Sink::commit`] (dropped without it,
+/// the file is as it was); a device, pipe, socket or descriptor is written as the pieces come.
+pub struct Sink {
+    given: PathBuf,
+    at: PathBuf,
+    to: Writer,
+}
+
+/// Where a [`Sink`]'s bytes go.
+enum Writer {
+    Staged(super::atomic::Staged),
+    Stream(Box<dyn Write>),
+}
+
+/// Opens `path` for writing by the rules of this module (nothing is replaced until
+/// [`Sink::commit`]).
+pub fn open(path: &Path) -> Result<Sink, OutputError> {
     let target = plan(path)?;
-    let io_err = |at: &Path| {
-        let via = if at == path {
-            String::new()
-        } else {
-            format!(" (through the link to `{}`)", at.display())
-        };
-        move |source| OutputError::Io {
-            path: shown(path),
-            via,
-            source,
-        }
+    let (at, to) = match &target {
+        Target::File(at) => (
+            at.clone(),
+            super::atomic::Staged::create(at).map(Writer::Staged),
+        ),
+        Target::Direct(at) => (
+            at.clone(),
+            fs::OpenOptions::new()
+                .write(true)
+                .open(at)
+                .map(|f| Writer::Stream(Box::new(f))),
+        ),
+        Target::Socket(at) => (
+            at.clone(),
+            std::os::unix::net::UnixStream::connect(at).map(|s| Writer::Stream(Box::new(s))),
+        ),
+        Target::Descriptor(fd) => (
+            path.to_path_buf(),
+            duplicate(*fd).map(|f| Writer::Stream(Box::new(f))),
+        ),
     };
-    match &target {
-        Target::File(at) => super::atomic::replace(at, bytes).map_err(io_err(at)),
-        Target::Direct(at) => fs::OpenOptions::new()
-            .write(true)
-            .open(at)
-            .and_then(|mut f| f.write_all(bytes).and_then(|_| f.flush()))
-            .map_err(io_err(at)),
-        Target::Socket(at) => std::os::unix::net::UnixStream::connect(at)
-            .and_then(|mut s| s.write_all(bytes).and_then(|_| s.flush()))
-            .map_err(io_err(at)),
-        Target::Descriptor(fd) => write_descriptor(*fd, bytes).map_err(io_err(path)),
+    let to = to.map_err(|e| io_error(path, &at, e))?;
+    Ok(Sink {
+        given: path.to_path_buf(),
+        at,
+        to,
+    })
+}
+
+impl Sink {
+    /// Writes the next piece.
+    pub fn put(&mut self, bytes: &[u8]) -> Result<(), OutputError> {
+        let r = match &mut self.to {
+            Writer::Staged(s) => s.write_all(bytes),
+            Writer::Stream(w) => w.write_all(bytes),
+        };
+        r.map_err(|e| io_error(&self.given, &self.at, e))
+    }
+
+    /// Finishes the output: a staged file fsynced and renamed into place, a stream flushed.
+    pub fn commit(self) -> Result<(), OutputError> {
+        let r = match self.to {
+            Writer::Staged(s) => s.commit(),
+            Writer::Stream(mut w) => w.flush(),
+        };
+        r.map_err(|e| io_error(&self.given, &self.at, e))
     }
 }
 
-/// Writes to this process's descriptor `fd` (through a duplicate, so it stays open).
-fn write_descriptor(fd: i32, bytes: &[u8]) -> io::Result<()> {
+/// The error `source` on the output `given`, naming the link's target `at` where they differ.
+fn io_error(given: &Path, at: &Path, source: io::Error) -> OutputError {
+    let via = if at == given {
+        String::new()
+    } else {
+        format!(" (through the link to `{}`)", at.display())
+    };
+    OutputError::Io {
+        path: shown(given),
+        via,
+        source,
+    }
+}
+
+/// A duplicate of this process's descriptor `fd` (so the original stays open).
+fn duplicate(fd: i32) -> io::Result<fs::File> {
     use std::os::fd::{FromRawFd, OwnedFd};
     // SAFETY: dup either fails (checked) or returns a new descriptor that nothing else owns.
     let dup = unsafe { libc::dup(fd) };
@@ -241,9 +301,7 @@ fn write_descriptor(fd: i32, bytes: &[u8]) -> io::Result<()> {
         return Err(io::Error::last_os_error());
     }
     // SAFETY: `dup` is a fresh, open descriptor owned by nothing else.
-    let mut f = fs::File::from(unsafe { OwnedFd::from_raw_fd(dup) });
-    f.write_all(bytes)?;
-    f.flush()
+    Ok(fs::File::from(unsafe { OwnedFd::from_raw_fd(dup) }))
 }
 
 #[cfg(test)]
