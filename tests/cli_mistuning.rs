@@ -150,6 +150,13 @@ fn an_interrupted_run_resumes_from_its_journal_to_the_same_bytes() {
     let mut full = args.to_vec();
     full.extend(["--out", "ref.csv"]);
     ok(&full, &d);
+    // Streamed to standard output (no journal: each row as it is in order), the same bytes.
+    let mut piped = args.to_vec();
+    piped.extend(["--out", "-"]);
+    assert_eq!(
+        ok(&piped, &d).stdout,
+        std::fs::read(d.join("ref.csv")).unwrap()
+    );
     // Start again, and end it as a kill would once three rows are in its journal (the test
     // hook: deterministic where a kill on a timer may come after the run has finished).
     let mut part = args.to_vec();
@@ -171,9 +178,25 @@ fn an_interrupted_run_resumes_from_its_journal_to_the_same_bytes() {
         "an interrupted run writes no output"
     );
     let journal = d.join("r.csv.partial");
-    let rows = std::fs::read_to_string(&journal).unwrap().lines().count() - 1;
-    assert_eq!(rows, 3, "the journal holds the finished rows");
-    assert!(journal.is_file());
+    let text = std::fs::read_to_string(&journal).unwrap();
+    let samples: Vec<&str> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(
+        samples,
+        ["0", "1", "2"],
+        "the journal holds the first rows, in order"
+    );
+    // Nothing else is left: the output is written from the journal only at the end.
+    let mut names: Vec<String> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with("r.") || n.starts_with(".r."))
+        .collect();
+    names.sort();
+    assert_eq!(names, ["r.csv.partial"], "no temporary file");
     let o = ok(&part, &d);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("resumed from the journal"), "{err}");

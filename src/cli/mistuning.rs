@@ -3,6 +3,7 @@
 //! their merge; the journal that resumes an interrupted run; one sample alone; and the sweep
 //! of the mistuning strength over several disk couplings.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
@@ -13,16 +14,18 @@ use blade_couple::figure::mistuning::{
 };
 use blade_couple::report::map::Shard;
 use blade_couple::report::map::{parse_axis, parse_shard};
-use blade_couple::report::mistuning::files::{self, Journal, Row, Rows, StudyInfo};
+use blade_couple::report::mistuning::files::{self, Journal, StudyInfo};
 use blade_couple::report::mistuning::strength::{self, StrengthPoint, StrengthSpec};
 use blade_couple::report::mistuning::study::{MistuningPoint, MistuningStudy};
 use blade_couple::report::mistuning::{
-    MistuningSpec, Sample, Summary, WheelPeak, solve_sample, tuned_peak, whitehead_bound,
+    MistuningSpec, Sample, Summary, Tally, WheelPeak, solve_sample, tuned_peak, whitehead_bound,
 };
 use blade_couple::sim::run::RunError;
 use blade_couple::sim::study::Study;
 
-use super::args::{Out, check_out, check_writable, parse_sets, write, write_out};
+use super::args::{
+    Out, OutSink, check_out, check_writable, open_out, parse_sets, write, write_out,
+};
 use super::error::CliError;
 use super::progress::Progress;
 use super::report::FormatArg;
@@ -101,9 +104,12 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
         }
         let merged = files::merge(&inputs)?;
         let rows: Vec<Vec<String>> = merged.rows.iter().map(|r| r.fields.clone()).collect();
-        let samples: Vec<Sample> = merged.rows.into_iter().map(|r| r.sample).collect();
+        let mut tally = Tally::default();
+        merged.rows.iter().for_each(|r| tally.add(&r.sample));
         let extras = (beside("summary.csv")?, beside(format.extension())?);
-        return finish(&out, extras, &merged.info, &rows, &samples, format);
+        let mut sink = open_out(&out)?;
+        sink.put(&files::to_csv(&merged.info, None, &rows))?;
+        return finish(&out, sink, extras, &merged.info, tally, format);
     }
     let sets = parse_sets(&args.set)?;
     let preset = blade_couple::preset::Preset::load(&args.preset, &sets)?;
@@ -137,19 +143,66 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
     } else {
         (beside("summary.csv")?, beside(format.extension())?)
     };
-    let (journal, done) = match open_journal(&out, &info, shard, args.fresh, spec.blades())? {
-        Some((j, done)) => (Some(j), done),
-        None => (None, Vec::new()),
+    // The rows go in sample order to the journal beside a file output (copied into the file
+    // at the end), else straight to the output: nothing holds them.
+    let which = files::shard_samples(spec.samples, shard);
+    let rows = which.len();
+    let blades = spec.blades();
+    let head = files::csv_head(&info, shard);
+    let mut tally = Tally::default();
+    let (journal, resumed) = match open_journal(&out, &info, shard, args.fresh, blades, &which)? {
+        Some((j, k)) => {
+            for r in j.rows(k, blades).map_err(journal_error(&out))? {
+                tally.add(&r.sample);
+            }
+            (Some(j), k)
+        }
+        None => (None, 0),
     };
-    let rows = Rows::new(files::shard_samples(spec.samples, shard), done);
-    let (fields, samples) = solve(&spec, &tuned, rows, journal.as_ref(), started)?;
-    if let Some(sh) = shard {
-        write_out(&out, &files::to_csv(&info, Some(sh), &fields))?;
+    let mut live = match journal {
+        Some(_) => None,
+        None => {
+            let mut sink = open_out(&out)?;
+            sink.put(&head)?;
+            Some(sink)
+        }
+    };
+    let mut todo = which;
+    todo.drain(..resumed);
+    solve(
+        &spec,
+        &tuned,
+        (todo, resumed),
+        (journal.as_ref(), live.as_mut()),
+        &mut tally,
+        started,
+    )?;
+    let sink = match (live, &journal) {
+        (Some(sink), _) => sink,
+        (None, Some(j)) => {
+            let mut sink = open_out(&out)?;
+            sink.put(&head)?;
+            let mut copied = 0;
+            for r in j.rows(rows, blades).map_err(journal_error(&out))? {
+                sink.put(&files::line_of(&r.fields))?;
+                copied += 1;
+            }
+            if copied != rows {
+                return Err(CliError::failed(format!(
+                    "the journal holds {copied} of the {rows} rows; run again to resume"
+                )));
+            }
+            sink
+        }
+        (None, None) => unreachable!("a journal or a live output"),
+    };
+    if shard.is_some() {
+        sink.commit()?;
         if !out.is_stdout() {
             eprintln!("wrote {}", out.shown());
         }
     } else {
-        finish(&out, extras, &info, &fields, &samples, format)?;
+        finish(&out, sink, extras, &info, tally, format)?;
     }
     if let Some(j) = journal {
         let _ = j.remove();
@@ -209,7 +262,8 @@ fn open_journal(
     shard: Option<Shard>,
     fresh: bool,
     blades: usize,
-) -> Result<Option<(Journal, Vec<Row>)>, CliError> {
+    which: &[usize],
+) -> Result<Option<(Journal, usize)>, CliError> {
     let Out::Path(p, t) = out else {
         return Ok(None);
     };
@@ -223,7 +277,7 @@ fn open_journal(
     if fresh {
         let _ = std::fs::remove_file(files::journal_path(p));
     }
-    Journal::open(p, &id, blades).map(Some).map_err(|e| {
+    Journal::open(p, &id, blades, which).map(Some).map_err(|e| {
         CliError::bad(format!(
             "cannot write the journal `{}`: {e}",
             files::journal_path(p).display()
@@ -231,21 +285,36 @@ fn open_journal(
     })
 }
 
-/// Solves the rows still to do (the [`MistuningStudy`], in parallel), each passed to the
-/// journal as it is finished: an interruption loses only the samples being solved. Every
-/// row's fields and sample, in order.
+/// The error of reading the journal beside `out`.
+fn journal_error(out: &Out) -> impl Fn(std::io::Error) -> CliError + '_ {
+    move |e| {
+        let path = match out {
+            Out::Path(p, _) => files::journal_path(p).display().to_string(),
+            Out::Stdout => "the journal".into(),
+        };
+        CliError::failed(format!("cannot read the journal `{path}`: {e}"))
+    }
+}
+
+/// Samples solved per batch: the rows waiting for an earlier one to finish are at most these.
+const BATCH: usize = 1024;
+
+/// Solves the samples `todo` (after `resumed` rows a journal had; the [`MistuningStudy`], a
+/// batch at a time in parallel) and passes each row, in sample order, to the journal or, where
+/// there is none, to the `live` output; the tally counts each. An interruption loses only the
+/// rows of the batch being solved.
 fn solve(
     spec: &MistuningSpec,
     tuned: &WheelPeak,
-    mut rows: Rows,
-    journal: Option<&Journal>,
+    (todo, resumed): (Vec<usize>, usize),
+    (journal, mut live): (Option<&Journal>, Option<&mut OutSink>),
+    tally: &mut Tally,
     started: Instant,
-) -> Result<(Vec<Vec<String>>, Vec<Sample>), CliError> {
-    let resumed = rows.filled();
+) -> Result<(), CliError> {
     eprintln!(
         "mistuning: {} of {} samples ({} blades, mistuning {}){} on {} threads; tuned peak \
          {:.4} mm at {:.3} Hz",
-        rows.len(),
+        resumed + todo.len(),
         spec.samples,
         spec.blades(),
         spec.base.mistuning,
@@ -258,36 +327,58 @@ fn solve(
         tuned.peak_m * 1e3,
         tuned.f_hz
     );
-    let total = rows.len();
+    let total = todo.len();
     let mut journal_failed = false;
+    let mut failure: Option<CliError> = None;
     // A test hook: an interruption at a known point (the process ends as if killed once this
     // many rows are in the journal: no output written, the journal kept).
     let stop_after: Option<usize> = std::env::var("BLADE_COUPLE_TEST_STOP_AFTER")
         .ok()
         .and_then(|v| v.parse().ok());
-    let mut journaled = 0;
+    let mut written = 0;
     let progress = Progress::new("mistuning");
-    let mut study = MistuningStudy::new(spec.clone(), rows.todo(), Some(tuned.peak_m));
-    while !study.is_finished() {
+    let mut study = MistuningStudy::new(spec.clone(), todo, Some(tuned.peak_m));
+    while !study.is_finished() && failure.is_none() {
+        let batch = study.upcoming(BATCH).to_vec();
+        let mut waiting: HashMap<usize, Sample> = HashMap::new();
+        let mut next = 0;
         study
-            .advance(u64::MAX, &mut |p| {
+            .advance(BATCH as u64, &mut |p| {
                 let MistuningPoint::Sample(s) = p else {
                     return;
                 };
-                let fields = rows.put(s);
-                if let Some(j) = journal {
-                    journal_failed |= j.append(fields).is_err();
-                    journaled += 1;
-                    if stop_after.is_some_and(|k| journaled >= k) {
+                waiting.insert(s.sample, s);
+                // The rows in order: each once every row before it is there.
+                while let Some(s) = batch.get(next).and_then(|id| waiting.remove(id)) {
+                    next += 1;
+                    if failure.is_some() {
+                        continue;
+                    }
+                    let fields = files::row(&s);
+                    if let Some(j) = journal {
+                        journal_failed |= j.append(&fields).is_err();
+                    } else if let Some(out) = live.as_deref_mut()
+                        && let Err(e) = out.put(&files::line_of(&fields))
+                    {
+                        failure = Some(e);
+                        continue;
+                    }
+                    tally.add(&s);
+                    written += 1;
+                    if journal.is_some() && stop_after.is_some_and(|k| written >= k) {
                         std::process::exit(STOPPED_BY_TEST_HOOK);
                     }
+                    progress.update(written as f64 / total as f64, || {
+                        format!("{written}/{total} wheels")
+                    });
                 }
-                let n = rows.filled() - resumed;
-                progress.update(n as f64 / total as f64, || format!("{n}/{total} wheels"));
             })
             .map_err(RunError::from)?;
     }
     progress.clear();
+    if let Some(e) = failure {
+        return Err(e);
+    }
     if journal_failed {
         eprintln!("warning: some rows could not be written to the journal");
     }
@@ -295,7 +386,7 @@ fn solve(
         "mistuning: solved in {:.1} s",
         started.elapsed().as_secs_f64()
     );
-    Ok(rows.into_parts())
+    Ok(())
 }
 
 /// The exit code of a run ended by the `BLADE_COUPLE_TEST_STOP_AFTER` hook (that of SIGKILL).
@@ -330,21 +421,22 @@ fn parse_list(flag: &str, text: &str) -> Result<Vec<f64>, CliError> {
         .collect()
 }
 
-/// Writes a whole study: the figure and summary beside the CSV first (so that a failure leaves
-/// the CSV unwritten rather than alone), then the CSV; prints the summary.
+/// Finishes a whole study whose CSV is in `sink`: the figure and summary beside the CSV
+/// first (so that a failure leaves the CSV unwritten rather than alone), then the CSV; prints
+/// the summary.
 fn finish(
     out: &Out,
+    sink: OutSink,
     (summary_path, figure_path): (Option<PathBuf>, Option<PathBuf>),
     info: &StudyInfo,
-    rows: &[Vec<String>],
-    samples: &[Sample],
+    mut tally: Tally,
     format: Format,
 ) -> Result<(), CliError> {
-    let summary = blade_couple::report::mistuning::summarise(samples);
-    let failed = samples.iter().filter(|s| s.outcome.is_err()).count();
+    let summary = tally.summary();
+    let failed = tally.failed;
     let text = files::summary_text(info, summary.as_ref(), failed);
     if let Some(p) = &figure_path {
-        let fig = af_figure(info, samples, summary.as_ref());
+        let fig = af_figure(info, tally.af, summary.as_ref());
         let bytes = render_af(&fig, format)
             .map_err(|e| CliError::failed(format!("rendering the figure failed: {e}")))?;
         write(p, &bytes)?;
@@ -352,7 +444,7 @@ fn finish(
     if let Some(p) = &summary_path {
         write(p, &files::summary_csv(info, summary.as_ref(), failed))?;
     }
-    write_out(out, &files::to_csv(info, None, rows))?;
+    sink.commit()?;
     if out.is_stdout() {
         eprint!("{text}");
     } else {
@@ -366,11 +458,7 @@ fn finish(
 }
 
 /// The AF figure of a study.
-fn af_figure(info: &StudyInfo, samples: &[Sample], summary: Option<&Summary>) -> AfFigure {
-    let af: Vec<f64> = samples
-        .iter()
-        .filter_map(|s| s.outcome.as_ref().ok().map(|r| r.af))
-        .collect();
+fn af_figure(info: &StudyInfo, af: Vec<f64>, summary: Option<&Summary>) -> AfFigure {
     let stats = summary.map_or(String::new(), |s| {
         format!(
             "; AF mean {:.3}, p95 {:.3}, max {:.3}; {:.0} % above 1",

@@ -2,6 +2,8 @@
 //! empirical CDF, with the tuned level 1 and Whitehead's bound marked), and AF statistics
 //! against the mistuning strength (a panel per family: linear and with friction).
 
+use std::borrow::Cow;
+
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -168,6 +170,9 @@ fn legend<'a, DB: DrawingBackend + 'a>(
 const TUNED: RGBColor = RGBColor(90, 90, 90);
 const BOUND: RGBColor = RGBColor(0, 0, 0);
 
+/// Most steps the AF figure's empirical CDF draws.
+const CDF_STEPS: usize = 2000;
+
 fn draw_af<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     fig: &AfFigure,
@@ -175,7 +180,12 @@ fn draw_af<DB: DrawingBackend>(
     header(root, &fig.title, &fig.subtitle)?;
     let body = root.margin(52, 0, 10, 10);
     let areas = body.split_evenly((1, 2));
-    let finite: Vec<f64> = fig.af.iter().copied().filter(|v| v.is_finite()).collect();
+    // The samples as given where they are all finite (a study's millions, not copied).
+    let finite: Cow<[f64]> = if fig.af.iter().all(|v| v.is_finite()) {
+        Cow::Borrowed(&fig.af)
+    } else {
+        Cow::Owned(fig.af.iter().copied().filter(|v| v.is_finite()).collect())
+    };
     let (amin, amax) = finite
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
@@ -216,10 +226,17 @@ fn draw_af<DB: DrawingBackend>(
         }))
         .map_err(err)?;
     marks(&mut chart, fig.whitehead, (0.0, top))?;
-    // Empirical CDF.
-    let mut sorted = finite.clone();
-    sorted.sort_by(f64::total_cmp);
+    // Empirical CDF: a step at every sample, or at every k-th of many (CDF_STEPS at most:
+    // exact at those ranks, finer than the figure's pixels).
+    let sorted: Cow<[f64]> = if finite.is_sorted_by(|a, b| a <= b) {
+        Cow::Borrowed(&finite)
+    } else {
+        let mut v = finite.to_vec();
+        v.sort_by(f64::total_cmp);
+        Cow::Owned(v)
+    };
     let n = sorted.len().max(1) as f64;
+    let stride = sorted.len().div_ceil(CDF_STEPS).max(1);
     let mut cdf = panel(&areas[1], "empirical CDF of AF", lo..hi, 0.0..1.0)?;
     axes(
         &mut cdf,
@@ -227,9 +244,10 @@ fn draw_af<DB: DrawingBackend>(
         ("share of samples with AF <= x", 1),
     )?;
     let mut steps = vec![(lo, 0.0)];
-    for (i, &v) in sorted.iter().enumerate() {
+    for i in (0..sorted.len()).step_by(stride) {
+        let v = sorted[i];
         steps.push((v, i as f64 / n));
-        steps.push((v, (i + 1) as f64 / n));
+        steps.push((v, (i + stride).min(sorted.len()) as f64 / n));
     }
     steps.push((hi, if sorted.is_empty() { 0.0 } else { 1.0 }));
     cdf.draw_series(LineSeries::new(steps, series_colour(0).stroke_width(2)))
@@ -361,5 +379,30 @@ mod tests {
         assert!(svg.contains("Whitehead (1 + sqrt N)/2 = 2.949"), "{svg}");
         assert!(svg.contains("tuned, AF = 1"));
         assert!(svg.contains("histogram of AF (5 samples)"));
+    }
+
+    #[test]
+    fn the_cdf_of_many_samples_draws_at_most_its_steps_and_all_of_few() {
+        let points = |n: usize| {
+            let fig = AfFigure {
+                title: "t".into(),
+                subtitle: "s".into(),
+                af: (0..n).map(|i| 1.0 + (i % 997) as f64 / 2000.0).collect(),
+                whitehead: 2.949,
+            };
+            let svg = String::from_utf8(render_af(&fig, Format::Svg).unwrap()).unwrap();
+            // The longest polyline is the CDF's.
+            svg.split("points=\"")
+                .skip(1)
+                .map(|p| p.split('"').next().unwrap().split_whitespace().count())
+                .max()
+                .unwrap()
+        };
+        // Few samples: a step at each (two points a sample, and the two ends).
+        assert_eq!(points(300), 2 * 300 + 2);
+        // A hundred thousand: CDF_STEPS steps, not a point per sample.
+        let many = points(100_000);
+        assert!(many <= 2 * CDF_STEPS + 2, "{many}");
+        assert!(many >= CDF_STEPS, "{many}");
     }
 }

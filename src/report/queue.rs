@@ -56,6 +56,11 @@ impl Queue {
         }
     }
 
+    /// The next `n` items (at most those left): what `take_each(n, …)` takes next.
+    pub fn upcoming(&self, n: usize) -> &[usize] {
+        &self.items[self.next..self.next + n.min(self.left())]
+    }
+
     /// How many items are left.
     pub fn left(&self) -> usize {
         self.items.len() - self.next

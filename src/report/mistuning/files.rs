@@ -119,7 +119,7 @@ pub fn row(s: &Sample) -> Vec<String> {
 }
 
 /// One CSV line (with its newline) of `fields`.
-fn line_of(fields: &[String]) -> Vec<u8> {
+pub fn line_of(fields: &[String]) -> Vec<u8> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(fields).expect("memory");
     w.into_inner().expect("memory")
@@ -178,17 +178,24 @@ pub fn shard_line(info: &StudyInfo, shard: Shard) -> String {
     )
 }
 
-/// A study's CSV: the shard line (for a shard), the header, the rows in sample order.
+/// A study's CSV: [`csv_head`], then the rows in sample order.
 pub fn to_csv(info: &StudyInfo, shard: Option<Shard>, rows: &[Vec<String>]) -> Vec<u8> {
+    let mut out = csv_head(info, shard);
+    for r in rows {
+        out.extend(line_of(r));
+    }
+    out
+}
+
+/// What a study's CSV starts with: the shard line (for a shard) and the header. The rows
+/// follow, each [`line_of`] its fields.
+pub fn csv_head(info: &StudyInfo, shard: Option<Shard>) -> Vec<u8> {
     let mut out = Vec::new();
     if let Some(s) = shard {
         out.extend(shard_line(info, s).into_bytes());
         out.push(b'\n');
     }
     out.extend(line_of(&header(info.blades)));
-    for r in rows {
-        out.extend(line_of(r));
-    }
     out
 }
 
@@ -371,86 +378,13 @@ pub fn summary_text(info: &StudyInfo, summary: Option<&Summary>, failed: usize) 
     t
 }
 
-/// The rows of a study's samples `which` (in order): those its journal had, and those solved
-/// since, each put in its place as it is finished.
-#[derive(Debug, Clone)]
-pub struct Rows {
-    which: Vec<usize>,
-    rows: Vec<Option<Row>>,
-    filled: usize,
-}
-
-impl Rows {
-    /// The rows of `which`, the journal's `done` rows in place (rows of other samples dropped).
-    pub fn new(which: Vec<usize>, done: Vec<Row>) -> Self {
-        let mut rows = vec![None; which.len()];
-        for r in done {
-            if let Ok(i) = which.binary_search(&r.sample.sample) {
-                rows[i] = Some(r);
-            }
-        }
-        let filled = rows.iter().filter(|r| r.is_some()).count();
-        Self {
-            which,
-            rows,
-            filled,
-        }
-    }
-
-    /// The samples still to solve, in order.
-    pub fn todo(&self) -> Vec<usize> {
-        self.which
-            .iter()
-            .zip(&self.rows)
-            .filter(|(_, r)| r.is_none())
-            .map(|(&s, _)| s)
-            .collect()
-    }
-
-    /// How many rows are there.
-    pub fn filled(&self) -> usize {
-        self.filled
-    }
-
-    /// How many rows the study has.
-    pub fn len(&self) -> usize {
-        self.which.len()
-    }
-
-    /// Whether the study has no rows at all.
-    pub fn is_empty(&self) -> bool {
-        self.which.is_empty()
-    }
-
-    /// Puts the solved sample `s` in its place; its CSV fields.
-    pub fn put(&mut self, s: Sample) -> &[String] {
-        let i = self
-            .which
-            .binary_search(&s.sample)
-            .expect("a sample of the study");
-        let fields = row(&s);
-        if self.rows[i].is_none() {
-            self.filled += 1;
-        }
-        &self.rows[i].insert(Row { sample: s, fields }).fields
-    }
-
-    /// Every row's CSV fields and its sample, in order (each sample solved).
-    pub fn into_parts(self) -> (Vec<Vec<String>>, Vec<Sample>) {
-        self.rows
-            .into_iter()
-            .map(|r| {
-                let r = r.expect("every sample solved");
-                (r.fields, r.sample)
-            })
-            .unzip()
-    }
-}
-
-/// The journal of a study in progress: the finished rows, appended as they finish, so that an
-/// interrupted run resumes where it stopped. It lives beside the output, as `OUT.partial`.
+/// The journal of a study in progress: its finished rows in sample order (each appended once
+/// every row before it is), so that an interrupted run resumes after the last of them. It
+/// lives beside the output, as `OUT.partial`, and is read and rewritten a row at a time (a
+/// study of millions of samples never holds it).
 pub struct Journal {
     path: PathBuf,
+    first: String,
     file: Mutex<File>,
 }
 
@@ -462,42 +396,108 @@ pub fn journal_path(out: &Path) -> PathBuf {
 }
 
 impl Journal {
-    /// Opens the journal of `out` for a study identified by `id` (the info line and shard):
-    /// the rows already finished in it, if it belongs to the same study, then the file ready
-    /// to append. A journal of another study, or its unfinished last line, is dropped.
-    pub fn open(out: &Path, id: &str, blades: usize) -> std::io::Result<(Journal, Vec<Row>)> {
+    /// Opens the journal of `out` for a study identified by `id` (the info line and shard)
+    /// whose samples are `which`, in order; returns it ready to append and how many of
+    /// `which` it already holds: the longest run of complete rows that are `which`'s first
+    /// ones. Anything after them (a journal of another study, a line cut by the
+    /// interruption, rows out of order) is dropped.
+    pub fn open(
+        out: &Path,
+        id: &str,
+        blades: usize,
+        which: &[usize],
+    ) -> std::io::Result<(Journal, usize)> {
         let path = journal_path(out);
         let first = format!("# blade-couple mistuning journal {id}\n");
-        let mut rows = Vec::new();
-        if let Ok(text) = std::fs::read_to_string(&path)
-            && let Some(body) = text.strip_prefix(&first)
-        {
-            // Complete lines only: a line cut by the interruption is solved again.
-            let complete = &body[..body.rfind('\n').map_or(0, |i| i + 1)];
-            let mut rdr = csv::ReaderBuilder::new()
-                .has_headers(false)
-                .from_reader(complete.as_bytes());
-            for r in rdr.records().map_while(Result::ok) {
-                match parse_record(&r, blades) {
-                    Some(row) => rows.push(row),
-                    None => break,
+        let (kept, keep_bytes) = match Self::reader(&path, &first)? {
+            Some((mut rdr, complete)) => {
+                let mut kept = 0;
+                let mut end = 0;
+                let mut r = csv::StringRecord::new();
+                while rdr.read_record(&mut r).unwrap_or(false) {
+                    let at = rdr.position().byte();
+                    let row = parse_record(&r, blades);
+                    if at > complete
+                        || row.is_none_or(|row| which.get(kept) != Some(&row.sample.sample))
+                    {
+                        break;
+                    }
+                    kept += 1;
+                    end = at;
                 }
+                (kept, first.len() as u64 + end)
             }
-        }
-        // Rewrite it with what was kept, then append.
-        let mut text = first.into_bytes();
-        for r in &rows {
-            text.extend(line_of(&r.fields));
-        }
-        std::fs::write(&path, &text)?;
+            None => {
+                std::fs::write(&path, first.as_bytes())?;
+                (0, first.len() as u64)
+            }
+        };
+        let file = OpenOptions::new().write(true).open(&path)?;
+        file.set_len(keep_bytes)?;
+        drop(file);
         let file = OpenOptions::new().append(true).open(&path)?;
         Ok((
             Journal {
                 path,
+                first,
                 file: Mutex::new(file),
             },
-            rows,
+            kept,
         ))
+    }
+
+    /// A CSV reader over the rows of the journal at `path` if it starts with `first`, and
+    /// the length of its complete lines after `first` [bytes].
+    #[allow(clippy::type_complexity)]
+    fn reader(
+        path: &Path,
+        first: &str,
+    ) -> std::io::Result<Option<(csv::Reader<std::io::Take<std::io::BufReader<File>>>, u64)>> {
+        use std::io::{BufRead, BufReader, Read, Seek, SeekFrom};
+        let Ok(mut f) = File::open(path) else {
+            return Ok(None);
+        };
+        let len = f.metadata()?.len();
+        // Complete lines only: up to the last newline (found from the end).
+        let mut end = len;
+        let mut chunk = vec![0u8; 64 * 1024];
+        let complete = loop {
+            if end == 0 {
+                break 0;
+            }
+            let from = end.saturating_sub(chunk.len() as u64);
+            f.seek(SeekFrom::Start(from))?;
+            let n = (end - from) as usize;
+            f.read_exact(&mut chunk[..n])?;
+            if let Some(i) = chunk[..n].iter().rposition(|&b| b == b'\n') {
+                break from + i as u64 + 1;
+            }
+            end = from;
+        };
+        f.seek(SeekFrom::Start(0))?;
+        let mut rd = BufReader::new(f);
+        let mut line = String::new();
+        if rd.read_line(&mut line).is_err() || line != first {
+            return Ok(None);
+        }
+        let body = complete.saturating_sub(first.len() as u64);
+        let rdr = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .from_reader(rd.take(body));
+        Ok(Some((rdr, body)))
+    }
+
+    /// The journal's first `k` rows, read again one at a time (those [`Journal::open`]
+    /// counted).
+    pub fn rows(&self, k: usize, blades: usize) -> std::io::Result<impl Iterator<Item = Row>> {
+        let rdr = Self::reader(&self.path, &self.first)?.map(|(r, _)| r);
+        Ok(rdr
+            .into_iter()
+            .flat_map(|r| r.into_records())
+            .map_while(Result::ok)
+            .map_while(move |r| parse_record(&r, blades))
+            .take(k))
     }
 
     /// Appends a finished row (one write of the whole line, flushed).
@@ -529,20 +529,37 @@ mod tests {
     }
 
     #[test]
-    fn rows_keep_the_journals_rows_and_fill_the_rest_in_order() {
-        let journal = |s: usize| Row {
-            fields: row(&failed(s)),
-            sample: failed(s),
-        };
-        // A shard of samples 1, 4, 7; the journal has 4 and a row of another shard (5).
-        let mut rows = Rows::new(vec![1, 4, 7], vec![journal(4), journal(5)]);
-        assert_eq!((rows.len(), rows.filled(), rows.todo()), (3, 1, vec![1, 7]));
-        assert_eq!(rows.put(failed(7))[0], "7");
-        rows.put(failed(1));
-        assert_eq!(rows.filled(), 3);
-        let (fields, samples) = rows.into_parts();
-        let order: Vec<usize> = samples.iter().map(|s| s.sample).collect();
-        assert_eq!(order, [1, 4, 7]);
-        assert_eq!(fields[1], row(&failed(4)));
+    fn a_journal_resumes_after_its_rows_in_order_and_drops_the_rest() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("af.csv");
+        // A shard of samples 1, 4, 7, 10.
+        let which = [1, 4, 7, 10];
+        let (j, k) = Journal::open(&out, "study", 2, &which).unwrap();
+        assert_eq!(k, 0);
+        for s in [1, 4] {
+            j.append(&row(&failed(s))).unwrap();
+        }
+        drop(j);
+        // Rows 1 and 4 are there, in order; then one out of order (10) and a cut line.
+        let mut text = std::fs::read_to_string(journal_path(&out)).unwrap();
+        text.push_str(&String::from_utf8(line_of(&row(&failed(10)))).unwrap());
+        text.push_str("7,14,,,,,,no pe");
+        std::fs::write(journal_path(&out), &text).unwrap();
+        let (j, k) = Journal::open(&out, "study", 2, &which).unwrap();
+        assert_eq!(k, 2);
+        let resumed: Vec<usize> = j.rows(k, 2).unwrap().map(|r| r.sample.sample).collect();
+        assert_eq!(resumed, [1, 4]);
+        j.append(&row(&failed(7))).unwrap();
+        drop(j);
+        let (j, k) = Journal::open(&out, "study", 2, &which).unwrap();
+        assert_eq!(k, 3, "the dropped rows are gone, the new one follows");
+        assert_eq!(
+            j.rows(k, 2).unwrap().last().unwrap().fields,
+            row(&failed(7))
+        );
+        // A journal of another study starts over.
+        drop(j);
+        let (_, k) = Journal::open(&out, "another", 2, &which).unwrap();
+        assert_eq!(k, 0);
     }
 }

@@ -176,9 +176,38 @@ pub fn tuned_peak(spec: &MistuningSpec) -> Result<WheelPeak, RunError> {
 
 /// The summary of solved samples (failed ones left out).
 pub fn summarise(samples: &[Sample]) -> Option<Summary> {
-    let v: Vec<(f64, f64)> = samples
-        .iter()
-        .filter_map(|s| s.outcome.as_ref().ok().map(|r| (r.af, r.ipr)))
-        .collect();
-    Summary::of(&v)
+    let mut tally = Tally::default();
+    samples.iter().for_each(|s| tally.add(s));
+    tally.summary()
+}
+
+/// What a study's summary and figure need of its samples, gathered as they are solved: the
+/// AF of each solved one (8 bytes a sample), the sum of their IPRs and the count of failed
+/// ones. A study of millions of samples keeps this, not its rows.
+#[derive(Debug, Clone, Default)]
+pub struct Tally {
+    /// The solved samples' AF (in the order added; sorted by [`Tally::summary`]).
+    pub af: Vec<f64>,
+    ipr_sum: f64,
+    /// Samples that could not be solved.
+    pub failed: usize,
+}
+
+impl Tally {
+    /// Counts sample `s`.
+    pub fn add(&mut self, s: &Sample) {
+        match &s.outcome {
+            Ok(r) => {
+                self.af.push(r.af);
+                self.ipr_sum += r.ipr;
+            }
+            Err(_) => self.failed += 1,
+        }
+    }
+
+    /// The summary of the solved samples (`None` without any); sorts [`Tally::af`].
+    pub fn summary(&mut self) -> Option<Summary> {
+        self.af.sort_by(f64::total_cmp);
+        Summary::of_sorted(&self.af, self.ipr_sum)
+    }
 }

@@ -79,21 +79,26 @@ impl Summary {
 
     /// The summary of `(af, ipr)` pairs; `None` for none.
     pub fn of(values: &[(f64, f64)]) -> Option<Summary> {
-        if values.is_empty() {
-            return None;
-        }
         let mut af: Vec<f64> = values.iter().map(|v| v.0).collect();
         af.sort_by(f64::total_cmp);
+        Self::of_sorted(&af, values.iter().map(|v| v.1).sum())
+    }
+
+    /// The summary of AF values `af`, sorted ascending, whose IPRs sum to `ipr_sum`.
+    pub fn of_sorted(af: &[f64], ipr_sum: f64) -> Option<Summary> {
+        if af.is_empty() {
+            return None;
+        }
         let n = af.len() as f64;
         Some(Summary {
             samples: af.len(),
             mean: af.iter().sum::<f64>() / n,
-            median: quantile(&af, 0.5),
-            p95: quantile(&af, 0.95),
-            p99: quantile(&af, 0.99),
+            median: quantile(af, 0.5),
+            p95: quantile(af, 0.95),
+            p99: quantile(af, 0.99),
             max: af[af.len() - 1],
             above_1: af.iter().filter(|&&a| a > 1.0).count() as f64 / n,
-            ipr_mean: values.iter().map(|v| v.1).sum::<f64>() / n,
+            ipr_mean: ipr_sum / n,
         })
     }
 }

@@ -43,6 +43,11 @@ impl MistuningStudy {
     pub fn spec(&self) -> &MistuningSpec {
         &self.spec
     }
+
+    /// The samples the next `advance(n, …)` solves, once the tuned peak is known, in order.
+    pub fn upcoming(&self, n: usize) -> &[usize] {
+        self.todo.upcoming(n)
+    }
 }
 
 impl Study for MistuningStudy {
