@@ -149,7 +149,7 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
     let rows = which.len();
     let blades = spec.blades();
     let head = files::csv_head(&info, shard);
-    let mut tally = Tally::default();
+    let mut tally = Tally::with_capacity(rows);
     let (journal, resumed) = match open_journal(&out, &info, shard, args.fresh, blades, &which)? {
         Some((j, k)) => {
             for r in j.rows(k, blades).map_err(journal_error(&out))? {

@@ -194,6 +194,15 @@ pub struct Tally {
 }
 
 impl Tally {
+    /// A tally with room for `samples` AF values, allocated once (a vector that doubles as it
+    /// grows would hold up to twice the room at the end of a study of millions).
+    pub fn with_capacity(samples: usize) -> Self {
+        Self {
+            af: Vec::with_capacity(samples),
+            ..Self::default()
+        }
+    }
+
     /// Counts sample `s`.
     pub fn add(&mut self, s: &Sample) {
         match &s.outcome {
