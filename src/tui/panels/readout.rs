@@ -9,6 +9,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
 use crate::tui::axis::value_text;
+use crate::tui::panels::text::whole_items;
 use crate::tui::theme::Theme;
 
 /// One curve's row.
@@ -181,28 +182,16 @@ pub fn fit(s: &str, w: usize) -> String {
     if s.chars().count() <= w {
         return s.to_string();
     }
-    let mut out = String::new();
-    for item in s.split(", ") {
-        let next = if out.is_empty() {
-            item.to_string()
-        } else {
-            format!("{out}, {item}")
-        };
-        if next.chars().count() + 1 > w {
-            break;
-        }
-        out = next;
-    }
-    if out.is_empty() {
+    whole_items(s, ", ", w, "…").unwrap_or_else(|| {
         // One item that does not fit: keep its value, drop the key.
         let v = s.split(", ").next().unwrap_or(s);
         let v = v.split_once(" = ").map_or(v, |x| x.1);
         if v.chars().count() < w {
-            return format!("{v}…");
+            format!("{v}…")
+        } else {
+            "…".into()
         }
-        return "…".into();
-    }
-    format!("{out}…")
+    })
 }
 
 /// The keys a label names, in order ("before model = element, law = sign" → model, law).

@@ -11,6 +11,7 @@ use crate::model::Direction;
 use crate::model::params::Params;
 use crate::model::topology;
 use crate::tui::app::{App, RunState};
+use crate::tui::panels::text::whole_items;
 use crate::tui::ring::{Wave, nodal_diameter};
 use crate::tui::stepping::format_number;
 use crate::tui::theme::Theme;
@@ -184,20 +185,9 @@ fn cut_at_word(text: &str, room: usize, ellipsis: &str) -> String {
     if text.chars().count() <= room {
         return text.to_string();
     }
-    let mut out = String::new();
-    for word in text.split(' ') {
-        let next = if out.is_empty() {
-            word.to_string()
-        } else {
-            format!("{out} {word}")
-        };
-        if next.chars().count() + ellipsis.chars().count() > room {
-            break;
-        }
-        out = next;
-    }
-    let out = out.trim_end_matches([',', ';', ':', '(']);
-    format!("{out}{ellipsis}")
+    let room = room.saturating_sub(ellipsis.chars().count());
+    let kept = whole_items(text, " ", room, "").unwrap_or_default();
+    format!("{}{ellipsis}", kept.trim_end_matches([',', ';', ':', '(']))
 }
 
 impl Widget for StatusBar<'_> {
