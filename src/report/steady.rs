@@ -5,7 +5,7 @@
 use crate::model::params::{Direction, Params};
 use crate::sim::hb::{HARMONIC_SHARE_WARNING, Hb, HbPoint, HbSettings};
 use crate::sim::run::{RunError, run_typed};
-use crate::sim::{PeriodPoint, Steady, Study};
+use crate::sim::{PeriodPoint, Steady};
 
 use super::{Peak, hb_peaks};
 use crate::figure::responses;
@@ -111,17 +111,10 @@ pub fn steady_curve_observed(
     q.direction = Direction::Up;
     q.f_start_hz = lo;
     q.f_end_hz = hi;
-    let mut points = Vec::new();
-    let mut stopped = None;
-    let mut hb = Hb::new(&q, settings)?;
+    let hb = Hb::new(&q, settings)?;
     let solver = hb.clone().without_stability();
-    while !hb.is_finished() {
-        if let Err(e) = hb.advance(1, &mut |pt| points.push(pt)) {
-            stopped = Some(e.to_string());
-            break;
-        }
-        on_progress(hb.progress());
-    }
+    let (points, stopped) = hb.trace(on_progress);
+    let stopped = stopped.map(|e| e.to_string());
     Ok(SteadyCurve {
         peaks: hb_peaks(&q, &solver, &points),
         unstable: points.iter().filter(|p| p.stable == Some(false)).count(),

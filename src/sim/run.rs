@@ -82,36 +82,20 @@ pub fn run_observed(
     on_progress: &mut dyn FnMut(f64),
 ) -> Result<RunOutput, RunError> {
     Ok(match kind {
-        StudyKind::Sweep => RunOutput::Sweep(observed(Sweep::new(p)?, on_progress)?),
-        StudyKind::Steady => RunOutput::Steady(observed(Steady::new(p)?, on_progress)?),
-        StudyKind::Time => RunOutput::Time(observed(TimeHistory::new(p)?, on_progress)?),
+        StudyKind::Sweep => {
+            RunOutput::Sweep(Sweep::new(p)?.run_observed(STEPS_PER_REPORT, on_progress)?)
+        }
+        StudyKind::Steady => {
+            RunOutput::Steady(Steady::new(p)?.run_observed(STEPS_PER_REPORT, on_progress)?)
+        }
+        StudyKind::Time => {
+            RunOutput::Time(TimeHistory::new(p)?.run_observed(STEPS_PER_REPORT, on_progress)?)
+        }
         StudyKind::Hb => {
-            let mut hb = Hb::new(p, HbSettings::of(p))?;
-            let mut points = Vec::new();
-            let mut stopped = None;
-            while !hb.is_finished() {
-                if let Err(e) = hb.advance(1, &mut |q| points.push(q)) {
-                    stopped = Some(e);
-                    break;
-                }
-                on_progress(hb.progress());
-            }
+            let (points, stopped) = Hb::new(p, HbSettings::of(p))?.trace(on_progress);
             RunOutput::Hb { points, stopped }
         }
     })
-}
-
-/// A time-stepping study run to the end, its progress told as it goes.
-fn observed<S: Study>(
-    mut study: S,
-    on_progress: &mut dyn FnMut(f64),
-) -> Result<Vec<S::Point>, SimError> {
-    let mut out = Vec::new();
-    while !study.is_finished() {
-        study.advance(STEPS_PER_REPORT, &mut |q| out.push(q))?;
-        on_progress(study.progress());
-    }
-    Ok(out)
 }
 
 /// Runs the study `start` makes of `p` to the end, with its own typed points.

@@ -47,13 +47,27 @@ pub trait Study {
     }
 
     /// Runs to the end and collects every point.
-    fn run_to_end(mut self) -> Result<Vec<Self::Point>, SimError>
+    fn run_to_end(self) -> Result<Vec<Self::Point>, SimError>
+    where
+        Self: Sized,
+    {
+        self.run_observed(u64::MAX, &mut |_| {})
+    }
+
+    /// [`Study::run_to_end`] in budgets of `budget`, telling `on_progress` the fraction done
+    /// after each.
+    fn run_observed(
+        mut self,
+        budget: u64,
+        on_progress: &mut dyn FnMut(f64),
+    ) -> Result<Vec<Self::Point>, SimError>
     where
         Self: Sized,
     {
         let mut out = Vec::new();
         while !self.is_finished() {
-            self.advance(u64::MAX, &mut |p| out.push(p))?;
+            self.advance(budget, &mut |p| out.push(p))?;
+            on_progress(self.progress());
         }
         Ok(out)
     }

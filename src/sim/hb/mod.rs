@@ -286,6 +286,20 @@ impl Hb {
         self
     }
 
+    /// Continues over the whole band: every point, and the error where the continuation
+    /// stopped early (the points are those it had); `on_progress` is told the share of the
+    /// band done after each point.
+    pub fn trace(mut self, on_progress: &mut dyn FnMut(f64)) -> (Vec<HbPoint>, Option<SimError>) {
+        let mut points = Vec::new();
+        while !self.is_finished() {
+            if let Err(e) = self.advance(1, &mut |q| points.push(q)) {
+                return (points, Some(e));
+            }
+            on_progress(self.progress());
+        }
+        (points, None)
+    }
+
     /// The same balance without each point's stability (for solving points whose amplitudes
     /// alone are wanted, as [`peak::curve_peak`] does).
     pub fn without_stability(mut self) -> Self {
