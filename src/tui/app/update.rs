@@ -435,7 +435,7 @@ impl App {
         self.unsaved_kept |= self.family.is_some() && !self.kept.is_empty();
         if let Some(f) = self.family.take() {
             self.say(format!(
-                "{} stopped at your change: its curves stay (p plays it again)",
+                "{} stopped: its curves stay (p replays it)",
                 f.name
             ));
         }
