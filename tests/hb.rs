@@ -670,13 +670,28 @@ fn rigid_and_integrated(sets: &[(&str, &str)], f: f64) -> (f64, Option<f64>, boo
     let w = TAU * f;
     let x = &point.coefficients;
     let system = topology::build(&q);
-    let forces = balance
+    let (forces, on_samples) = balance
         .contact_force_samples(&balance.evaluate(x, w).force_n)
         .unwrap();
-    let exact = rigid::largest_multiplier(&system, balance.aft(), &balance.expand(x), &forces, w)
-        .unwrap_or_else(|| panic!("{sets:?} at {f} Hz: no exact monodromy"));
-    let (motion, stuck) =
-        rigid::motion_multiplier(&system, balance.aft(), &balance.expand(x), &forces, w).unwrap();
+    assert!(on_samples);
+    let exact = rigid::largest_multiplier(
+        &system,
+        balance.aft(),
+        &balance.expand(x),
+        &forces,
+        w,
+        false,
+    )
+    .unwrap_or_else(|| panic!("{sets:?} at {f} Hz: no exact monodromy"));
+    let (motion, stuck) = rigid::motion_multiplier(
+        &system,
+        balance.aft(),
+        &balance.expand(x),
+        &forces,
+        w,
+        false,
+    )
+    .unwrap();
     if stuck == 0 {
         assert_eq!(motion, exact, "{sets:?} at {f} Hz");
     } else {

@@ -7,7 +7,7 @@ use std::f64::consts::TAU;
 
 use blade_couple::model::{Params, topology};
 use blade_couple::sim::hb::aft::Aft;
-use blade_couple::sim::hb::{Hb, HbPoint, HbSettings, hill, stability};
+use blade_couple::sim::hb::{Hb, HbPoint, HbSettings, hill, rigid, stability};
 use nalgebra::Complex;
 
 fn ring(pairs: &[(&str, &str)]) -> Params {
@@ -257,4 +257,95 @@ fn a_jenkins_wheel_whose_shrouds_never_slip_is_neutral_with_the_bare_blades_deca
         .unwrap();
     assert!(!q.neutral && q.stable == Some(true));
     assert!(q.multiplier < 1.0);
+}
+
+#[test]
+fn a_rigid_stick_wheel_s_exact_monodromy_is_its_integrated_monodromy() {
+    // Coulomb shrouds with true stick, the wheel solved on one sector (the cyclic reduction):
+    // the exact switching monodromy of the whole wheel, its contacts' forces turned from the
+    // sector's, against the event-driven integrator's monodromy at dt/16 (no harmonics, no
+    // switches found between samples by the method under test). eo = 3 on 8 blades turns by
+    // whole samples; eo = 5 on 24 blades does not (5·256/24 samples a sector), where the march
+    // settles the contacts' modes over a period first. Through gross slip, stick–slip and
+    // the peak, at frequencies off any grid. (They differ by 3–4e-7: the balance at H = 7.)
+    for (blades, eo, fs) in [
+        ("8", "3", &[111.93, 112.41, 112.77, 113.38][..]),
+        ("24", "5", &[112.07, 112.63, 113.21][..]),
+    ] {
+        let p = ring(&[
+            ("blades", blades),
+            ("eo", eo),
+            ("coupling", "shroud"),
+            ("law", "coulomb"),
+            ("ft", "0.3"),
+            ("kc", "200"),
+        ]);
+        let system = topology::build(&p);
+        for (q, balance) in points(&p, fs) {
+            let w = TAU * q.point.f_hz;
+            let x = &q.coefficients;
+            let (forces, on_samples) = balance
+                .contact_force_samples(&balance.evaluate(x, w).force_n)
+                .unwrap();
+            assert_eq!(on_samples, eo == "3", "{blades} blades eo {eo}");
+            let (exact, stuck) = rigid::motion_multiplier(
+                &system,
+                balance.aft(),
+                &balance.expand(x),
+                &forces,
+                w,
+                !on_samples,
+            )
+            .unwrap_or_else(|| {
+                panic!("{blades} blades at {} Hz: no exact monodromy", q.point.f_hz)
+            });
+            assert_eq!(stuck, 0, "{blades} blades at {} Hz", q.point.f_hz);
+            // The point's verdict is this monodromy's.
+            assert_eq!(
+                q.multiplier, exact,
+                "{blades} blades at {} Hz",
+                q.point.f_hz
+            );
+            let (y0, v0, g0) = balance.state_at_zero(x, w);
+            let integrated =
+                stability::largest_multiplier(&system, &y0, &v0, &g0, w, p.dt_s / 16.0).unwrap();
+            assert!(
+                (exact - integrated).abs() < 1e-6,
+                "{blades} blades eo {eo} at {:.3} Hz ({:.2} mm): exact {exact:.7}, integrated \
+                 {integrated:.7}",
+                q.point.f_hz,
+                q.point.amp_m.iter().fold(0.0f64, |a, &b| a.max(b)) * 1e3,
+            );
+        }
+    }
+}
+
+#[test]
+fn a_rigid_stick_wheel_in_phase_is_neutral_with_the_bare_blades_decay() {
+    // eo = 0: the shrouds never move relative to each other, a closed ring of stuck contacts
+    // (one constraint more than independent ones: their forces are not determined, the
+    // least-norm ones are taken). Each keeps its offset (a multiplier 1 by structure, set
+    // aside), and the glued blades decay as e^{−bT/2m}.
+    for f in [112.23, 112.68, 113.5] {
+        let p = ring(&[
+            ("blades", "24"),
+            ("eo", "0"),
+            ("law", "coulomb"),
+            ("ft", "0.3"),
+            ("f_start", &f.to_string()),
+            ("f_end", &f.to_string()),
+        ]);
+        let q = Hb::new(&p, HbSettings::of(&p))
+            .unwrap()
+            .map(|r| r.unwrap())
+            .next()
+            .unwrap();
+        let bare = (-0.25 / q.point.f_hz).exp();
+        assert!(q.neutral && q.stable == Some(true), "{f} Hz");
+        assert!(
+            (q.multiplier - bare).abs() < 1e-6,
+            "{f} Hz: {} vs {bare}",
+            q.multiplier
+        );
+    }
 }

@@ -7,10 +7,12 @@ use super::balance::Balance;
 use super::{HbSettings, hill, rigid, stability, switching};
 use crate::sim::period::PeriodPoint;
 
-/// The exact switching monodromy of rigid stick up to this many bodies; the monodromy of the
-/// integrator beyond (2n runs of one period, the whole wheel's stability, localised losses of
-/// the travelling wave included).
-pub const RIGID_MAX_BODIES: usize = 3;
+/// The exact switching monodromy of rigid stick up to this many bodies (a wheel's whole, also
+/// under the cyclic reduction, its contacts' forces turned from the sector's); the monodromy
+/// of the integrator beyond (2n runs of one period). Shroud rings, Coulomb, a whole curve of
+/// 83 points (`run --mode hb`, 2026-12-24): 24 blades 0.56 s (integrated: 5.5 s), 48 blades
+/// 4.6 s; it grows as n⁴.
+pub const RIGID_MAX_BODIES: usize = 48;
 
 /// The exact switching monodromy of Jenkins contacts up to this many bodies: its matrix
 /// exponentials cost (3n)³ at each of its ~4n switches, against the integrator's ~n² per
@@ -21,6 +23,10 @@ pub const SWITCHING_MAX_BODIES: usize = 48;
 /// shroud rings at 256 samples 1.3 ms a point at 8 blades, 1.6 ms at 12 and 12 ms at 24, the
 /// point itself 0.4 ms from scratch (measured 2026-12-24; it grows as n⁴ beyond).
 pub const CHEAP_SWITCHING_BODIES: usize = 12;
+
+/// The exact rigid-stick monodromy is cheap enough to draw live up to this many bodies: a
+/// 24-blade Coulomb ring's whole curve with it takes 0.56 s (6.7 ms a point), 12 blades 0.09 s.
+pub const CHEAP_RIGID_BODIES: usize = 24;
 
 /// A solution's reported quantities.
 pub struct Described {
@@ -137,9 +143,11 @@ impl Balance {
             }
         }
         if self.has_stick() && system.dof() <= RIGID_MAX_BODIES {
-            let exact = self.contact_force_samples(force_n).and_then(|forces| {
-                rigid::motion_multiplier(system, self.aft(), &coefficients, &forces, omega)
-            });
+            let exact = self
+                .contact_force_samples(force_n)
+                .and_then(|(forces, on)| {
+                    rigid::motion_multiplier(system, self.aft(), &coefficients, &forces, omega, !on)
+                });
             if let Some((multiplier, stuck)) = exact {
                 return Some(Multiplier {
                     multiplier,
@@ -167,7 +175,7 @@ impl Balance {
         if self.is_jenkins() {
             system.dof() <= CHEAP_SWITCHING_BODIES
         } else if self.has_stick() {
-            system.dof() <= RIGID_MAX_BODIES
+            system.dof() <= CHEAP_RIGID_BODIES
         } else {
             hill::cell_bodies(system, per_sector).is_some_and(|n| n <= hill::MAX_CELL_BODIES)
         }

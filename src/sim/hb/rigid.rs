@@ -27,7 +27,7 @@ use std::f64::consts::TAU;
 use nalgebra::{DMatrix, DVector};
 
 use super::aft::Aft;
-use super::stability::{spectral_radius, spectral_radius_beside};
+use super::stability::{spectral_radius, spectral_radius_beside, symmetric_pseudo_inverse};
 use super::switching::locate_root;
 use crate::model::system::System;
 
@@ -192,7 +192,9 @@ impl March<'_> {
             c.set_row(r, &self.w(q).transpose());
         }
         let cm = &c * &self.inv_mass;
-        let inverse = (&cm * c.transpose()).try_inverse()?;
+        // A closed ring of stuck contacts has one constraint too many: its forces are those of
+        // least norm (a stuck loop's circulating force is not determined by the motion).
+        let inverse = symmetric_pseudo_inverse(&cm * c.transpose())?;
         let force = &inverse * &cm;
         let projection = DMatrix::identity(n, n) - cm.transpose() * inverse * c;
         Some(Constraint {
@@ -258,8 +260,9 @@ impl March<'_> {
 /// The largest Floquet multiplier modulus of the periodic solution with the odd-harmonic body
 /// `coefficients` ((a_h, b_h) per harmonic of `aft`, every body in system order) at Ω, whose
 /// contacts' friction forces on the samples are `force_n` (every contact in system order, as
-/// the balance solved them: |g| < Ft stuck), for a rigid-stick law with a constant slip force.
-/// `None` where this method does not apply (a slip force that changes with the speed, a
+/// the balance solved them: |g| < Ft stuck), for a rigid-stick law with a constant slip force;
+/// `settle` where those forces' τ = 0 is near, not on, a sample of the balance (a wheel's
+/// sectors under the cyclic reduction), see [`monodromy`]. `None` where this method does not apply (a slip force that changes with the speed, a
 /// singular mass or constraint, a grazing switch, switches without end): the caller then
 /// integrates.
 pub fn largest_multiplier(
@@ -268,8 +271,9 @@ pub fn largest_multiplier(
     coefficients: &[Vec<f64>],
     force_n: &[Vec<f64>],
     omega: f64,
+    settle: bool,
 ) -> Option<f64> {
-    let (phi, _) = monodromy(system, aft, coefficients, force_n, omega)?;
+    let (phi, _) = monodromy(system, aft, coefficients, force_n, omega, settle)?;
     spectral_radius(phi)
 }
 
@@ -282,8 +286,9 @@ pub fn motion_multiplier(
     coefficients: &[Vec<f64>],
     force_n: &[Vec<f64>],
     omega: f64,
+    settle: bool,
 ) -> Option<(f64, usize)> {
-    let (phi, stuck) = monodromy(system, aft, coefficients, force_n, omega)?;
+    let (phi, stuck) = monodromy(system, aft, coefficients, force_n, omega, settle)?;
     let n = system.dof();
     let mut conserved = DMatrix::zeros(stuck.len(), 2 * n);
     for (r, &c) in stuck.iter().enumerate() {
@@ -294,13 +299,16 @@ pub fn motion_multiplier(
     Some((spectral_radius_beside(phi, &conserved)?, stuck.len()))
 }
 
-/// The monodromy Φ over (δy, δẏ) and the contacts stuck all period.
+/// The monodromy Φ over (δy, δẏ) and the contacts stuck all period. With `settle`, the modes
+/// at τ = 0 read from `force_n` are only a first guess (forces near, not on, their own
+/// samples): one period is marched first and the modes it ends with start the monodromy's.
 fn monodromy(
     system: &System,
     aft: &Aft,
     coefficients: &[Vec<f64>],
     force_n: &[Vec<f64>],
     omega: f64,
+    settle: bool,
 ) -> Option<(DMatrix<f64>, Vec<usize>)> {
     if system.friction.rise_s_m() != 0.0 || force_n.len() != system.contacts.len() {
         return None;
@@ -310,9 +318,8 @@ fn monodromy(
         return None;
     }
     let march = March::new(system, aft, coefficients, omega)?;
-    let n = system.dof();
     // The modes at τ = 0 as the balance solved them.
-    let mut modes: Vec<Mode> = system
+    let modes: Vec<Mode> = system
         .contacts
         .iter()
         .zip(force_n)
@@ -323,99 +330,130 @@ fn monodromy(
             None => Mode::Free,
         })
         .collect();
-    let samples = aft.samples();
-    let step = TAU / samples as f64;
-    let mut k = march.constraint(&modes)?;
-    // A perturbation that moves a stuck contact's bodies apart is stopped at once: it slips
-    // for a time and a distance that vanish with it, its bodies' momentum shared (the
-    // velocities projected onto the constraint).
-    let mut phi = DMatrix::<f64>::identity(2 * n, 2 * n);
-    phi.view_mut((n, n), (n, n)).copy_from(&k.projection);
-    // The march is at τ; the stuck set last changed at `since`.
-    let (mut tau, mut since) = (0.0, 0.0);
-    let mut switches = 0;
-    let max_switches = MAX_SWITCHES_PER_CONTACT * system.contacts.len().max(1);
-    // A contact switches only after its margin was positive on a sample since its last
-    // switch: the solution's own u̇ is zero in stick only on the samples, so a contact just
-    // out of stick may start with the wrong sign for a moment.
-    let mut armed = vec![true; modes.len()];
-    let mut switched = vec![false; modes.len()];
-    let mut margins = vec![0.0; modes.len()];
-    let mut j = 1;
-    while j <= samples {
-        let end = (j as f64 * step).min(TAU);
-        for (c, m) in margins.iter_mut().enumerate() {
-            *m = march.margin_on_sample(j % samples, c, &modes, &k);
-        }
-        // The first contact to switch before `end`, and where.
-        let first = (0..modes.len())
-            .filter(|&c| armed[c] && margins[c] <= 0.0)
-            .map(|c| {
-                let at = locate_root(tau, end, |t| march.margin_at(t, c, &modes, &k));
-                (at, c)
-            })
-            .min_by(|a, b| a.0.total_cmp(&b.0));
-        let Some((at, c)) = first else {
-            tau = end;
-            for (a, m) in armed.iter_mut().zip(&margins) {
-                *a |= *m > 0.0;
-            }
-            j += 1;
-            continue;
-        };
-        switches += 1;
-        if switches > max_switches {
-            return None;
-        }
-        // The motion since the last switch, under one stuck set.
-        phi = (march.generator(&k) * ((at - since) / omega)).exp() * phi;
-        (tau, since) = (at, at);
-        let before = modes[c];
-        let (_, linear) = march.at(at);
-        let after_mode = match before {
-            Mode::Stuck => Mode::Slipping(march.stuck_force(c, &k, linear.as_slice()).signum()),
-            Mode::Slipping(sign) => {
-                // Stuck, if the force that keeps it stuck is within Ft; else it reverses.
-                let mut trial = modes.clone();
-                trial[c] = Mode::Stuck;
-                let k_trial = march.constraint(&trial)?;
-                let g = march.stuck_force(c, &k_trial, linear.as_slice());
-                if g.abs() <= system.contacts[c].ft_n {
-                    Mode::Stuck
-                } else {
-                    Mode::Slipping(-sign)
-                }
-            }
-            Mode::Free => unreachable!("a free contact never switches"),
-        };
-        modes[c] = after_mode;
-        armed[c] = false;
-        switched[c] = true;
-        let k_after = march.constraint(&modes)?;
-        if before != Mode::Stuck {
-            // Into stick or a reversal: the acceleration jumps, S = I + (a⁺ − a⁻)·w_cᵀ/(w_c·a⁻)
-            // on the velocities.
-            let w = march.w(c);
-            let a_before = march.acceleration(&k, &linear);
-            let a_after = march.acceleration(&k_after, &linear);
-            let normal = w.dot(&a_before);
-            if normal.abs() <= 1e-9 * a_before.amax().max(a_after.amax()) {
-                return None;
-            }
-            let jump = (a_after - a_before) / normal;
-            let mut s = DMatrix::<f64>::identity(2 * n, 2 * n);
-            for r in 0..n {
-                for q in 0..n {
-                    s[(n + r, n + q)] += jump[r] * w[q];
-                }
-            }
-            phi = s * phi;
-        }
-        k = k_after;
+    let mut state = Contacts {
+        armed: vec![true; modes.len()],
+        modes,
+    };
+    if settle {
+        march.period(&mut state, false)?;
     }
-    phi = (march.generator(&k) * ((TAU - since) / omega)).exp() * phi;
-    let stuck = (0..modes.len())
-        .filter(|&c| modes[c] == Mode::Stuck && !switched[c])
+    let (phi, switched) = march.period(&mut state, true)?;
+    let stuck = (0..state.modes.len())
+        .filter(|&c| state.modes[c] == Mode::Stuck && !switched[c])
         .collect();
     Some((phi, stuck))
+}
+
+/// The contacts' modes along the march, and which may switch (see [`March::period`]).
+struct Contacts {
+    modes: Vec<Mode>,
+    armed: Vec<bool>,
+}
+
+impl March<'_> {
+    /// One period's march from τ = 0 with the contacts' modes in `state` (left as they are
+    /// at τ = 2π): the monodromy (the identity unless `accumulate`) and which contacts
+    /// switched.
+    fn period(&self, state: &mut Contacts, accumulate: bool) -> Option<(DMatrix<f64>, Vec<bool>)> {
+        let (system, n) = (self.system, self.n());
+        let omega = self.omega;
+        let Contacts { modes, armed } = state;
+        let samples = self.velocity.len() / n.max(1);
+        let step = TAU / samples as f64;
+        let mut k = self.constraint(modes)?;
+        // A perturbation that moves a stuck contact's bodies apart is stopped at once: it
+        // slips for a time and a distance that vanish with it, its bodies' momentum shared
+        // (the velocities projected onto the constraint).
+        let mut phi = DMatrix::<f64>::identity(2 * n, 2 * n);
+        if accumulate {
+            phi.view_mut((n, n), (n, n)).copy_from(&k.projection);
+        }
+        // The march is at τ; the stuck set last changed at `since`.
+        let (mut tau, mut since) = (0.0, 0.0);
+        let mut switches = 0;
+        let max_switches = MAX_SWITCHES_PER_CONTACT * system.contacts.len().max(1);
+        // A contact switches only after its margin was positive on a sample since its last
+        // switch: the solution's own u̇ is zero in stick only on the samples, so a contact
+        // just out of stick may start with the wrong sign for a moment.
+        let mut switched = vec![false; modes.len()];
+        let mut margins = vec![0.0; modes.len()];
+        let mut j = 1;
+        while j <= samples {
+            let end = (j as f64 * step).min(TAU);
+            for (c, m) in margins.iter_mut().enumerate() {
+                *m = self.margin_on_sample(j % samples, c, modes, &k);
+            }
+            // The first contact to switch before `end`, and where.
+            let first = (0..modes.len())
+                .filter(|&c| armed[c] && margins[c] <= 0.0)
+                .map(|c| {
+                    let at = locate_root(tau, end, |t| self.margin_at(t, c, modes, &k));
+                    (at, c)
+                })
+                .min_by(|a, b| a.0.total_cmp(&b.0));
+            let Some((at, c)) = first else {
+                tau = end;
+                for (a, m) in armed.iter_mut().zip(&margins) {
+                    *a |= *m > 0.0;
+                }
+                j += 1;
+                continue;
+            };
+            switches += 1;
+            if switches > max_switches {
+                return None;
+            }
+            // The motion since the last switch, under one stuck set.
+            if accumulate {
+                phi = (self.generator(&k) * ((at - since) / omega)).exp() * phi;
+            }
+            (tau, since) = (at, at);
+            let before = modes[c];
+            let (_, linear) = self.at(at);
+            let after_mode = match before {
+                Mode::Stuck => Mode::Slipping(self.stuck_force(c, &k, linear.as_slice()).signum()),
+                Mode::Slipping(sign) => {
+                    // Stuck, if the force that keeps it stuck is within Ft; else it reverses.
+                    let mut trial = modes.clone();
+                    trial[c] = Mode::Stuck;
+                    let k_trial = self.constraint(&trial)?;
+                    let g = self.stuck_force(c, &k_trial, linear.as_slice());
+                    if g.abs() <= system.contacts[c].ft_n {
+                        Mode::Stuck
+                    } else {
+                        Mode::Slipping(-sign)
+                    }
+                }
+                Mode::Free => unreachable!("a free contact never switches"),
+            };
+            modes[c] = after_mode;
+            armed[c] = false;
+            switched[c] = true;
+            let k_after = self.constraint(modes)?;
+            if before != Mode::Stuck && accumulate {
+                // Into stick or a reversal: the acceleration jumps,
+                // S = I + (a⁺ − a⁻)·w_cᵀ/(w_c·a⁻) on the velocities.
+                let w = self.w(c);
+                let a_before = self.acceleration(&k, &linear);
+                let a_after = self.acceleration(&k_after, &linear);
+                let normal = w.dot(&a_before);
+                if normal.abs() <= 1e-9 * a_before.amax().max(a_after.amax()) {
+                    return None;
+                }
+                let jump = (a_after - a_before) / normal;
+                let mut s = DMatrix::<f64>::identity(2 * n, 2 * n);
+                for r in 0..n {
+                    for q in 0..n {
+                        s[(n + r, n + q)] += jump[r] * w[q];
+                    }
+                }
+                phi = s * phi;
+            }
+            k = k_after;
+        }
+        if accumulate {
+            phi = (self.generator(&k) * ((TAU - since) / omega)).exp() * phi;
+        }
+        Some((phi, switched))
+    }
 }

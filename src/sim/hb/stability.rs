@@ -176,11 +176,27 @@ pub fn spectral_radius_beside(phi: DMatrix<f64>, conserved: &DMatrix<f64>) -> Op
     if conserved.nrows() == 0 {
         return spectral_radius(phi);
     }
-    let gram = conserved * conserved.transpose();
-    let inverse = gram.try_inverse()?;
+    let inverse = symmetric_pseudo_inverse(conserved * conserved.transpose())?;
     let n = phi.ncols();
     let projection = DMatrix::<f64>::identity(n, n) - conserved.transpose() * inverse * conserved;
     spectral_radius(phi * projection)
+}
+
+/// The pseudo-inverse of a symmetric positive semi-definite matrix (a Gram matrix): the
+/// inverse on its range, eigenvalues below 1e-10 of the largest taken as 0. A closed ring of
+/// stuck contacts, or of conserved offsets, is one more constraint than it has independent
+/// ones; `None` for a matrix that is not finite.
+pub fn symmetric_pseudo_inverse(g: DMatrix<f64>) -> Option<DMatrix<f64>> {
+    if g.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let eigen = g.symmetric_eigen();
+    let cut = 1e-10 * eigen.eigenvalues.amax();
+    let inverted = eigen
+        .eigenvalues
+        .map(|l| if l > cut && l > 0.0 { 1.0 / l } else { 0.0 });
+    let v = &eigen.eigenvectors;
+    Some(v * DMatrix::from_diagonal(&inverted) * v.transpose())
 }
 
 /// The spectral radius of `m` by Gelfand's formula ρ = lim ‖Mᵏ‖^{1/k}, with k = 2²⁴ reached by

@@ -167,6 +167,9 @@ pub struct Balance {
     /// solved).
     counterpart_body: Vec<usize>,
     counterpart_contact: Vec<usize>,
+    /// Per system contact: the delay of its sector behind sector 0 in turns under the cyclic
+    /// reduction (0 where every sector is solved).
+    contact_delay_turns: Vec<f64>,
 }
 
 /// Residual, Jacobian and the contact forces on the samples.
@@ -360,6 +363,15 @@ impl Balance {
             .enumerate()
             .map(|(c, &rank)| contact_members[0].get(rank).copied().unwrap_or(c))
             .collect();
+        let contact_delay_turns = (0..system.contacts.len())
+            .map(|c| {
+                if cyclic {
+                    (sec.of_contact[c] as f64 * sector_turns).fract()
+                } else {
+                    0.0
+                }
+            })
+            .collect();
         // The seam's delay S·σ in turns, reduced in whole numbers (0 for every sector solved).
         let seam_turns = (eo * sectors as u64 % n as u64) as f64 / n as f64;
         let identity = vec![complex(1.0, 0.0); nk];
@@ -394,6 +406,7 @@ impl Balance {
             expansion,
             counterpart_body,
             counterpart_contact,
+            contact_delay_turns,
             system,
         };
         balance.bandwidth = balance.reach();

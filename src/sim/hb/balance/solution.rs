@@ -197,17 +197,34 @@ impl Balance {
     }
 
     /// Every contact's friction force on the samples in system order (zero where Ft = 0),
-    /// from an evaluation's `force_n`; `None` under the cyclic reduction, which solves one
-    /// sector's contacts only.
-    pub fn contact_force_samples(&self, force_n: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
-        if self.sectors != self.total_sectors || force_n.len() != self.gaps.len() {
+    /// from an evaluation's `force_n`, and whether each is exact. Under the cyclic reduction a
+    /// contact of sector s is sector 0's delayed by s·σ: its samples are sector 0's turned by
+    /// the nearest whole number of samples, exact where s·σ falls on a sample.
+    pub fn contact_force_samples(&self, force_n: &[Vec<f64>]) -> Option<(Vec<Vec<f64>>, bool)> {
+        if force_n.len() != self.gaps.len() {
             return None;
         }
-        let mut all = vec![vec![0.0; self.aft.samples()]; self.system.contacts.len()];
-        for (g, f) in self.gaps.iter().zip(force_n) {
-            all[g.contact].clone_from(f);
+        let samples = self.aft.samples();
+        let mut all = vec![vec![0.0; samples]; self.system.contacts.len()];
+        let mut exact = true;
+        for (c, series) in all.iter_mut().enumerate() {
+            let solved = if self.sectors == self.total_sectors {
+                c
+            } else {
+                self.counterpart_contact[c]
+            };
+            let Some(g) = self.gaps.iter().position(|g| g.contact == solved) else {
+                continue;
+            };
+            let shift = self.contact_delay_turns[c] * samples as f64;
+            exact &= (shift - shift.round()).abs() < 1e-9;
+            // f_c(τ_j) = f_0(τ_j − 2π·delay): sample j − shift of sector 0's.
+            let shift = shift.round() as usize % samples;
+            for (j, v) in series.iter_mut().enumerate() {
+                *v = force_n[g][(j + samples - shift) % samples];
+            }
         }
-        Some(all)
+        Some((all, exact))
     }
 
     /// The state at τ = 0 of the solution X at Ω, every body in system order: displacements
