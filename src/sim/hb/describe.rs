@@ -9,23 +9,25 @@ use crate::sim::period::PeriodPoint;
 
 /// The exact switching monodromy of rigid stick up to this many bodies (a wheel's whole, also
 /// under the cyclic reduction, its contacts' forces turned from the sector's); the monodromy
-/// of the integrator beyond (2n runs of one period). Shroud rings, Coulomb, a whole curve of
-/// 83 points (`run --mode hb`, 2026-12-24): 24 blades 0.56 s (integrated: 5.5 s), 48 blades
-/// 4.6 s; it grows as n⁴.
+/// of the integrator beyond (2n runs of one period). Shroud rings, Coulomb, eo = N/4, a whole
+/// `run --mode hb` curve of 83 points (2026-12-24): 12 blades 0.05 s, 24 blades 0.19 s
+/// (integrated: 5.5 s), 48 blades 1.3 s; it grows as n⁴.
 pub const RIGID_MAX_BODIES: usize = 48;
 
 /// The exact switching monodromy of Jenkins contacts up to this many bodies: its matrix
-/// exponentials cost (3n)³ at each of its ~4n switches, against the integrator's ~n² per
-/// point (24 blades: 6 ms against 75–92 ms; they would meet near 90).
+/// exponentials cost (2n + stuck contacts)³ at each of its ~4n switches, against the
+/// integrator's ~n² per point. Shroud rings, eo = 3, a whole `run --mode hb` curve
+/// (2026-12-24): 24 blades 0.25 s for 96 points (integrated: 75–92 ms a point), 48 blades
+/// 2.6 s for 98.
 pub const SWITCHING_MAX_BODIES: usize = 48;
 
-/// The exact switching monodromy costs about what a point does up to this many bodies: on
-/// shroud rings at 256 samples 1.3 ms a point at 8 blades, 1.6 ms at 12 and 12 ms at 24, the
-/// point itself 0.4 ms from scratch (measured 2026-12-24; it grows as n⁴ beyond).
-pub const CHEAP_SWITCHING_BODIES: usize = 12;
+/// The exact switching monodromy costs about what a point does up to this many bodies: the
+/// 24-blade Jenkins ring's curve above is 2.6 ms a point, monodromy and all (0.76 s, 7.9 ms,
+/// with nalgebra's Padé exponential of every slider's state before 2026-12-24).
+pub const CHEAP_SWITCHING_BODIES: usize = 24;
 
-/// The exact rigid-stick monodromy is cheap enough to draw live up to this many bodies: a
-/// 24-blade Coulomb ring's whole curve with it takes 0.56 s (6.7 ms a point), 12 blades 0.09 s.
+/// The exact rigid-stick monodromy is cheap enough to draw live up to this many bodies: the
+/// 24-blade Coulomb ring's curve above is 2.3 ms a point.
 pub const CHEAP_RIGID_BODIES: usize = 24;
 
 /// A solution's reported quantities.

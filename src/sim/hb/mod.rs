@@ -18,6 +18,7 @@ pub mod aft;
 pub mod balance;
 pub mod band;
 pub mod describe;
+pub mod expm;
 pub mod hill;
 pub mod jacobian;
 pub mod jenkins;

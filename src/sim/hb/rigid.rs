@@ -27,6 +27,7 @@ use std::f64::consts::TAU;
 use nalgebra::{DMatrix, DVector};
 
 use super::aft::Aft;
+use super::expm;
 use super::stability::{spectral_radius, spectral_radius_beside, symmetric_pseudo_inverse};
 use super::switching::locate_root;
 use crate::model::system::System;
@@ -405,7 +406,7 @@ impl March<'_> {
             }
             // The motion since the last switch, under one stuck set.
             if accumulate {
-                phi = (self.generator(&k) * ((at - since) / omega)).exp() * phi;
+                phi = expm::exp(&(self.generator(&k) * ((at - since) / omega))) * phi;
             }
             (tau, since) = (at, at);
             let before = modes[c];
@@ -452,7 +453,7 @@ impl March<'_> {
             k = k_after;
         }
         if accumulate {
-            phi = (self.generator(&k) * ((TAU - since) / omega)).exp() * phi;
+            phi = expm::exp(&(self.generator(&k) * ((TAU - since) / omega))) * phi;
         }
         Some((phi, switched))
     }

@@ -21,6 +21,7 @@ use std::f64::consts::TAU;
 use nalgebra::DMatrix;
 
 use super::aft::Aft;
+use super::expm;
 use super::jenkins;
 use super::stability::{spectral_radius, spectral_radius_beside};
 use crate::model::system::System;
@@ -183,40 +184,46 @@ fn monodromy(
     let (mass, damping, stiffness) = system.linear_matrices();
     let inv_mass = mass.try_inverse()?;
     let dim = 2 * n + nc;
-    // W's column q: u_q = y_a − y_b.
-    let w = |q: usize, i: usize| -> f64 {
-        let ct = &system.contacts[contacts[q]];
-        f64::from(u8::from(i == ct.a)) - f64::from(u8::from(i == ct.b))
-    };
-    let generator = |stuck: &[bool]| -> DMatrix<f64> {
+    // The state of an interval: the bodies' (δy, δẏ) and the stuck contacts' sliders, which
+    // stay where they are. A slipping contact's slider is no state of its own: its force stays
+    // ±Ft and it follows, δw = δu. Its row of Φ is set to δu's as it sticks (where it is
+    // frozen) and at the end of the period; between, it is stale. (The reset δw := δu at
+    // stick → slip is this.) A contact slipping at τ = 0 starts so: Φ(0) = I with its row
+    // δu's, which leaves the directions δw ≠ δu of slipping sliders out (multipliers 0).
+    let generator = |active: &[usize]| -> DMatrix<f64> {
+        let d = 2 * n + active.len();
         let mut k = stiffness.clone();
-        let mut pull = DMatrix::zeros(n, nc);
-        for q in (0..nc).filter(|&q| stuck[q]) {
-            for i in 0..n {
-                for j in 0..n {
-                    k[(i, j)] += kt * w(q, i) * w(q, j);
+        let mut pull = DMatrix::zeros(n, active.len());
+        for (r, &q) in active.iter().enumerate() {
+            let ct = &system.contacts[contacts[q]];
+            for (i, wi) in [(ct.a, 1.0), (ct.b, -1.0)] {
+                for (j, wj) in [(ct.a, 1.0), (ct.b, -1.0)] {
+                    k[(i, j)] += kt * wi * wj;
                 }
-                pull[(i, q)] = kt * w(q, i);
+                pull[(i, r)] = kt * wi;
             }
         }
-        let mut a = DMatrix::zeros(dim, dim);
+        let mut a = DMatrix::zeros(d, d);
         for i in 0..n {
             a[(i, n + i)] = 1.0;
         }
         a.view_mut((n, 0), (n, n)).copy_from(&(-&inv_mass * &k));
         a.view_mut((n, n), (n, n))
             .copy_from(&(-&inv_mass * &damping));
-        a.view_mut((n, 2 * n), (n, nc))
+        a.view_mut((n, 2 * n), (n, active.len()))
             .copy_from(&(&inv_mass * &pull));
-        for q in (0..nc).filter(|&q| !stuck[q]) {
-            for i in 0..n {
-                a[(2 * n + q, n + i)] = w(q, i);
-            }
-        }
         a
+    };
+    let follow = |phi: &mut DMatrix<f64>, q: usize| {
+        let ct = &system.contacts[contacts[q]];
+        let row = phi.row(ct.a) - phi.row(ct.b);
+        phi.set_row(2 * n + q, &row);
     };
     let mut stuck = stuck_at_zero;
     let mut phi = DMatrix::<f64>::identity(dim, dim);
+    for q in (0..nc).filter(|&q| !stuck[q]) {
+        follow(&mut phi, q);
+    }
     let mut tau = 0.0;
     for s in switches.iter().chain(std::iter::once(&Switch {
         tau: TAU,
@@ -225,22 +232,24 @@ fn monodromy(
     })) {
         let dt = (s.tau - tau) / omega;
         if dt > 0.0 {
-            phi = (generator(&stuck) * dt).exp() * phi;
+            let active: Vec<usize> = (0..nc).filter(|&q| stuck[q]).collect();
+            let rows: Vec<usize> = (0..2 * n).chain(active.iter().map(|q| 2 * n + q)).collect();
+            let e = expm::exp(&(generator(&active) * dt));
+            // The sliders' rows of e are the identity's: only (δy, δẏ) move.
+            let moved = e.rows(0, 2 * n) * phi.select_rows(&rows);
+            phi.rows_mut(0, 2 * n).copy_from(&moved);
         }
         tau = s.tau;
         if s.contact == usize::MAX {
             break;
         }
         stuck[s.contact] = !s.slips;
-        if s.slips {
-            // The reset δw := δu of a contact that starts to slip.
-            let mut reset = DMatrix::<f64>::identity(dim, dim);
-            reset[(2 * n + s.contact, 2 * n + s.contact)] = 0.0;
-            for i in 0..n {
-                reset[(2 * n + s.contact, i)] = w(s.contact, i);
-            }
-            phi = reset * phi;
+        if !s.slips {
+            follow(&mut phi, s.contact);
         }
+    }
+    for q in (0..nc).filter(|&q| !stuck[q]) {
+        follow(&mut phi, q);
     }
     Some((phi, never_slip))
 }
