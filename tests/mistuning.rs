@@ -6,11 +6,12 @@ use std::f64::consts::{PI, TAU};
 
 use blade_couple::model::params::Params;
 use blade_couple::model::samples::ring_engine_order_amplitude_m;
+use blade_couple::model::topology;
 use blade_couple::preset::Preset;
 use blade_couple::report::mistuning::{
     MistuningSpec, solve_sample, tuned_peak, wheel_peak, whitehead_bound,
 };
-use blade_couple::sim::hb::{Hb, HbSettings};
+use blade_couple::sim::hb::{Hb, HbSettings, stability};
 
 fn preset(sets: &[(&str, &str)]) -> Params {
     let sets: Vec<(String, String)> = sets
@@ -435,6 +436,84 @@ fn the_scouted_peak_is_the_traced_peak_on_200_frictional_wheels() {
         assert!(
             (a - fine).abs() <= 1e-6 * fine && (fa - f).abs() <= 1e-4,
             "mistuning {m}, sample {i}: scouted {a} m at {fa} Hz, fine curve {fine} m at {f} Hz"
+        );
+    }
+}
+
+#[test]
+fn a_mistuned_peak_s_verdict_is_the_integrated_monodromy_of_its_solution() {
+    // Each wheel's peak is judged by the exact switching monodromy of the whole mistuned wheel
+    // (Jenkins sliders, or rigid stick's constraints). Against the event-driven integrator's
+    // monodromy over one period started on the peak's solution (no harmonics, no switch
+    // located by the method under test), at dt/16: 8-blade wheels, mistuning 0.03 (2–8e-7 apart).
+    for (law, wheels) in [("jenkins", 0..3), ("coulomb", 0..2)] {
+        let s = spec(
+            &[
+                ("blades", "8"),
+                ("law", law),
+                ("mistuning", "0.03"),
+                ("samples", "1024"),
+            ],
+            3,
+        );
+        for i in wheels {
+            let mut p = s.sample_params(i);
+            let peak = wheel_peak(&p).unwrap();
+            let v = peak.verdict;
+            assert!(v.stable.is_some() && !v.neutral, "{law} wheel {i}: {v:?}");
+            p.full_ring_hb = true;
+            p.set("f_start", &peak.f_hz.to_string()).unwrap();
+            p.set("f_end", &peak.f_hz.to_string()).unwrap();
+            let settings = HbSettings {
+                stability: false,
+                ..HbSettings::of(&p)
+            };
+            let hb = Hb::new(&p, settings).unwrap();
+            let point = hb.clone().map(|r| r.unwrap()).next().unwrap();
+            // The same solution: the peak's amplitude.
+            let top = point.point.amp_m.iter().fold(0.0f64, |a, &b| a.max(b));
+            assert!((top / peak.peak_m - 1.0).abs() < 1e-9, "{law} wheel {i}");
+            let (y0, v0, g0) = hb.state_at_zero(&point.coefficients, peak.f_hz);
+            let system = topology::build(&p);
+            let integrated = stability::largest_multiplier(
+                &system,
+                &y0,
+                &v0,
+                &g0,
+                TAU * peak.f_hz,
+                p.dt_s / 16.0,
+            )
+            .unwrap();
+            assert!(
+                (v.multiplier - integrated).abs() < 2e-6,
+                "{law} wheel {i} at {:.3} Hz: exact {}, integrated {integrated}",
+                peak.f_hz,
+                v.multiplier
+            );
+            assert_eq!(
+                v.stable,
+                Some(integrated <= 1.0 + stability::MULTIPLIER_TOLERANCE),
+                "{law} wheel {i}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_linear_wheel_s_peak_is_stable_with_the_blades_decay() {
+    // Without friction the wheel is linear with proportional damping: every free motion
+    // decays as e^{−bt/2m}, a multiplier e^{−bT/2m} over the peak's period (closed form).
+    let s = spec(&[("ft", "0"), ("mistuning", "0.03")], 4);
+    for i in 0..4 {
+        let p = s.sample_params(i);
+        let peak = wheel_peak(&p).unwrap();
+        let (m, b) = (p.mass_kg[0], p.damping_ns_m[0]);
+        let want = (-b / (2.0 * m * peak.f_hz)).exp();
+        assert_eq!(peak.verdict.stable, Some(true), "wheel {i}");
+        assert!(
+            (peak.verdict.multiplier - want).abs() < 1e-12,
+            "wheel {i}: {} vs {want}",
+            peak.verdict.multiplier
         );
     }
 }

@@ -11,6 +11,7 @@ use crate::model::Params;
 use crate::model::channel::{Channel, Channels, Unit};
 use crate::model::topology;
 use crate::sim::PeriodPoint;
+use crate::sim::hb::verdict_word;
 use crate::sim::run::RunOutput;
 
 /// One table's worth of runs: the varied key (if any) and (value, parameters, output) per run.
@@ -139,11 +140,7 @@ pub fn to_csv(table: &Table) -> Vec<u8> {
             RunOutput::Hb { points, .. } => {
                 for q in points {
                     let mut r = point_row(&q.point, &own.point, own.blades, &columns);
-                    r.push(match q.stable {
-                        Some(true) if q.neutral => "neutral".to_string(),
-                        Some(s) => u8::from(s).to_string(),
-                        None => String::new(),
-                    });
+                    r.push(verdict_word(q.stable, q.neutral));
                     r.push(format!("{:.6}", q.multiplier));
                     if wheels {
                         r.push(q.wave_offset.map_or(String::new(), |p| p.to_string()));

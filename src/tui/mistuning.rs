@@ -117,10 +117,15 @@ impl MistuningState {
     }
 
     /// The (AF, IPR) of every solved sample, in order.
-    pub fn values(&self) -> Vec<(f64, f64)> {
+    pub fn values(&self) -> Vec<(f64, f64, Option<bool>)> {
         self.results
             .iter()
-            .filter_map(|s| s.outcome.as_ref().ok().map(|r| (r.af, r.ipr)))
+            .filter_map(|s| {
+                s.outcome
+                    .as_ref()
+                    .ok()
+                    .map(|r| (r.af, r.ipr, r.peak.verdict.stable))
+            })
             .collect()
     }
 
@@ -341,6 +346,7 @@ mod tests {
                     f_hz: 113.0,
                     blade: s % 4,
                     amplitudes_m: vec![af * 1e-3; 4],
+                    verdict: crate::report::mistuning::Verdict::linear(1.0, 113.0),
                 },
                 ipr: 0.25,
             }),

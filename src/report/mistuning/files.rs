@@ -10,8 +10,10 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
+use super::peak::Verdict;
 use super::{MistuningError, MistuningSpec, Sample, SampleResult, Summary, WheelPeak};
 use crate::report::map::{Shard, parse_shard};
+use crate::sim::hb::{parse_verdict, verdict_word};
 
 /// What identifies a study's results: its request and its tuned reference.
 #[derive(Debug, Clone, PartialEq)]
@@ -86,7 +88,16 @@ impl StudyInfo {
 /// The CSV header for `blades` blades.
 pub fn header(blades: usize) -> Vec<String> {
     let mut h: Vec<String> = [
-        "sample", "seed", "af", "peak_m", "blade", "f_hz", "ipr", "error",
+        "sample",
+        "seed",
+        "af",
+        "peak_m",
+        "blade",
+        "f_hz",
+        "ipr",
+        "stable",
+        "multiplier",
+        "error",
     ]
     .iter()
     .map(|s| s.to_string())
@@ -106,11 +117,17 @@ pub fn row(s: &Sample) -> Vec<String> {
                 (x.peak.blade + 1).to_string(),
                 x.peak.f_hz.to_string(),
                 x.ipr.to_string(),
+                verdict_word(x.peak.verdict.stable, x.peak.verdict.neutral),
+                if x.peak.verdict.multiplier.is_finite() {
+                    format!("{:.6}", x.peak.verdict.multiplier)
+                } else {
+                    String::new()
+                },
                 String::new(),
             ]);
         }
         Err(why) => {
-            r.extend(std::iter::repeat_n(String::new(), 5));
+            r.extend(std::iter::repeat_n(String::new(), RESULT_COLUMNS));
             r.push(why.clone());
         }
     }
@@ -135,15 +152,20 @@ pub struct Row {
     pub fields: Vec<String>,
 }
 
+/// The result columns of a row between `seed` and `error` (af … multiplier).
+const RESULT_COLUMNS: usize = 7;
+
 /// Parses one record of a samples CSV with `blades` delta columns.
 fn parse_record(r: &csv::StringRecord, blades: usize) -> Option<Row> {
-    if r.len() != 8 + blades {
+    let error = 2 + RESULT_COLUMNS;
+    if r.len() != error + 1 + blades {
         return None;
     }
     let num = |i: usize| r.get(i)?.parse::<f64>().ok();
-    let deltas: Option<Vec<f64>> = (0..blades).map(|j| num(8 + j)).collect();
-    let outcome = if r[7].is_empty() {
+    let deltas: Option<Vec<f64>> = (0..blades).map(|j| num(error + 1 + j)).collect();
+    let outcome = if r[error].is_empty() {
         let blade: usize = r[4].parse().ok()?;
+        let (stable, neutral) = parse_verdict(&r[7])?;
         Ok(SampleResult {
             af: num(2)?,
             peak: WheelPeak {
@@ -151,11 +173,16 @@ fn parse_record(r: &csv::StringRecord, blades: usize) -> Option<Row> {
                 f_hz: num(5)?,
                 blade: blade.checked_sub(1)?,
                 amplitudes_m: Vec::new(),
+                verdict: Verdict {
+                    stable,
+                    neutral,
+                    multiplier: if r[8].is_empty() { f64::NAN } else { num(8)? },
+                },
             },
             ipr: num(6)?,
         })
     } else {
-        Err(r[7].to_string())
+        Err(r[error].to_string())
     };
     Some(Row {
         sample: Sample {
@@ -325,7 +352,7 @@ pub fn summary_csv(info: &StudyInfo, summary: Option<&Summary>, failed: usize) -
         "whitehead",
     ];
     h.extend(super::stats::COLUMNS);
-    h.push("worst_peak_m");
+    h.extend(["worst_peak_m", "unstable_peaks", "undecided_peaks"]);
     let mut r = vec![
         info.samples.to_string(),
         summary.map_or(0, |s| s.samples).to_string(),
@@ -340,9 +367,27 @@ pub fn summary_csv(info: &StudyInfo, summary: Option<&Summary>, failed: usize) -
     r.extend(super::stats::fields(summary));
     // The worst wheel's peak amplitude: its AF times the tuned peak.
     r.push(summary.map_or(String::new(), |s| (s.max * info.tuned_peak_m).to_string()));
+    r.push(summary.map_or(String::new(), |s| s.unstable.to_string()));
+    r.push(summary.map_or(String::new(), |s| s.undecided.to_string()));
     let mut out = line_of(&h.iter().map(|s| s.to_string()).collect::<Vec<_>>());
     out.extend(line_of(&r));
     out
+}
+
+/// How many of a study's peak solutions are stable, as a line.
+fn verdict_line(s: &Summary) -> String {
+    let stable = s.samples - s.unstable - s.undecided;
+    if stable == s.samples {
+        return format!("the periodic solution at every peak is stable ({stable} of {stable})\n");
+    }
+    let mut parts = vec![format!("{stable} stable")];
+    if s.unstable > 0 {
+        parts.push(format!("{} unstable", s.unstable));
+    }
+    if s.undecided > 0 {
+        parts.push(format!("{} not judged", s.undecided));
+    }
+    format!("periodic solutions at the peaks: {}\n", parts.join(", "))
 }
 
 /// The summary as people read it.
@@ -371,6 +416,7 @@ pub fn summary_text(info: &StudyInfo, summary: Option<&Summary>, failed: usize) 
             s.ipr_mean,
             1.0 / info.blades as f64
         );
+        t += &verdict_line(s);
     }
     if failed > 0 {
         t += &format!("{failed} samples could not be solved (see the error column)\n");

@@ -22,7 +22,7 @@ use crate::model::params::Params;
 use crate::model::topology;
 use crate::sim::run::RunError;
 
-pub use peak::{WheelPeak, wheel_peak};
+pub use peak::{Verdict, WheelPeak, wheel_peak};
 pub use stats::Summary;
 
 /// A bad mistuning request; the message names the flag or key, the value and what is allowed.
@@ -191,6 +191,9 @@ pub struct Tally {
     ipr_sum: f64,
     /// Samples that could not be solved.
     pub failed: usize,
+    /// Solved samples whose peak is unstable, and whose peak could not be judged.
+    unstable: usize,
+    undecided: usize,
 }
 
 impl Tally {
@@ -209,6 +212,11 @@ impl Tally {
             Ok(r) => {
                 self.af.push(r.af);
                 self.ipr_sum += r.ipr;
+                match r.peak.verdict.stable {
+                    Some(false) => self.unstable += 1,
+                    None => self.undecided += 1,
+                    Some(true) => {}
+                }
             }
             Err(_) => self.failed += 1,
         }
@@ -218,5 +226,6 @@ impl Tally {
     pub fn summary(&mut self) -> Option<Summary> {
         self.af.sort_by(f64::total_cmp);
         Summary::of_sorted(&self.af, self.ipr_sum)
+            .map(|s| s.with_verdicts(self.unstable, self.undecided))
     }
 }

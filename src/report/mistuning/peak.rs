@@ -38,6 +38,48 @@ pub struct WheelPeak {
     pub blade: usize,
     /// Every blade's amplitude at that frequency [m].
     pub amplitudes_m: Vec<f64>,
+    /// The stability of the periodic solution at the peak (see [`Verdict`]).
+    pub verdict: Verdict,
+}
+
+/// The stability of a wheel's periodic solution at its peak.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Verdict {
+    /// Stable, unstable, or `None` where it could not be judged.
+    pub stable: Option<bool>,
+    /// Whether multipliers 1 by structure (contacts that never slip) were set aside.
+    pub neutral: bool,
+    /// The largest Floquet multiplier modulus (`NaN` where not judged).
+    pub multiplier: f64,
+}
+
+impl Verdict {
+    /// Not judged.
+    pub const NONE: Verdict = Verdict {
+        stable: None,
+        neutral: false,
+        multiplier: f64::NAN,
+    };
+
+    /// The verdict of a linear wheel whose slowest free motion decays at `rate_per_s` [1/s],
+    /// over the period of `f_hz`: the multiplier e^{−rate·T}.
+    pub fn linear(rate_per_s: f64, f_hz: f64) -> Verdict {
+        let multiplier = (-rate_per_s / f_hz).exp();
+        Verdict {
+            stable: Some(multiplier <= 1.0 + crate::sim::hb::stability::MULTIPLIER_TOLERANCE),
+            neutral: false,
+            multiplier,
+        }
+    }
+
+    /// The verdict of a harmonic-balance point.
+    pub fn of(pt: &HbPoint) -> Verdict {
+        Verdict {
+            stable: pt.stable,
+            neutral: pt.neutral,
+            multiplier: pt.multiplier,
+        }
+    }
 }
 
 /// Whether `p`'s wheel has no friction (every contact's Ft is 0), so that it is linear.
@@ -245,6 +287,39 @@ impl LinearWheel {
             f_hz: best,
             blade,
             amplitudes_m,
+            verdict: Verdict::linear(self.slowest_decay_per_s(), best),
+        }
+    }
+
+    /// The decay rate of the wheel's slowest free motion, −max Re λ over the eigenvalues of
+    /// the damped wheel [1/s]: modally (λ² + βλ + ω_r² = 0) or from the state matrix.
+    pub fn slowest_decay_per_s(&self) -> f64 {
+        match &self.kind {
+            LinearKind::Modal { lambda, beta, .. } => lambda
+                .iter()
+                .map(|&w2| {
+                    let disc = beta * beta - 4.0 * w2;
+                    if disc < 0.0 {
+                        0.5 * beta
+                    } else {
+                        0.5 * (beta - disc.sqrt())
+                    }
+                })
+                .fold(f64::INFINITY, f64::min),
+            LinearKind::Direct { m, c, k, .. } => {
+                let n = m.nrows();
+                let Some(inv) = m.clone().try_inverse() else {
+                    return f64::NAN;
+                };
+                let mut a = DMatrix::zeros(2 * n, 2 * n);
+                a.view_mut((0, n), (n, n)).fill_with_identity();
+                a.view_mut((n, 0), (n, n)).copy_from(&(-(&inv * k)));
+                a.view_mut((n, n), (n, n)).copy_from(&(-(&inv * c)));
+                a.complex_eigenvalues()
+                    .iter()
+                    .map(|l| -l.re)
+                    .fold(f64::INFINITY, f64::min)
+            }
         }
     }
 }
@@ -316,9 +391,23 @@ fn frictional_peak(p: &Params) -> Result<WheelPeak, RunError> {
     let mut q = p.clone();
     q.full_ring_hb = true;
     let solver = Hb::new(&q, hb_settings(&q))?;
-    match scouted_peak(&q, &solver) {
-        Some(peak) => Ok(peak),
-        None => traced(&q, solver),
+    let best = match scouted_peak(&q, &solver) {
+        Some(best) => best,
+        None => traced(&q, &solver)?,
+    };
+    Ok(judged(&q, &solver, &best))
+}
+
+/// The peak at `pt` with its stability: the point solved once more with it (Newton from its
+/// own coefficients, which it meets at once), the amplitudes those of `pt`.
+fn judged(q: &Params, solver: &Hb, pt: &HbPoint) -> WheelPeak {
+    let judge = solver.clone().with_stability();
+    let verdict = judge
+        .solve_point(&pt.coefficients, pt.point.f_hz)
+        .map_or(Verdict::NONE, |j| Verdict::of(&j));
+    WheelPeak {
+        verdict,
+        ..peak_of(q, pt)
     }
 }
 
@@ -333,22 +422,32 @@ fn largest_blade(p: &Params, pt: &HbPoint) -> f64 {
     envelope(&blade_amplitudes(p, pt)).0
 }
 
-/// Keeps the higher of `best` and the peak at `pt`.
-fn keep_higher(p: &Params, best: &mut Option<WheelPeak>, pt: &HbPoint) {
+/// The peak at `pt`, not judged.
+fn peak_of(p: &Params, pt: &HbPoint) -> WheelPeak {
     let amplitudes_m = blade_amplitudes(p, pt);
-    let (a, blade) = envelope(&amplitudes_m);
-    if best.as_ref().is_none_or(|b| a > b.peak_m) {
-        *best = Some(WheelPeak {
-            peak_m: a,
-            f_hz: pt.point.f_hz,
-            blade,
-            amplitudes_m,
-        });
+    let (peak_m, blade) = envelope(&amplitudes_m);
+    WheelPeak {
+        peak_m,
+        f_hz: pt.point.f_hz,
+        blade,
+        amplitudes_m,
+        verdict: Verdict::NONE,
     }
 }
 
-/// The passes of [`frictional_peak`]; `None` where the curve must be traced instead.
-fn scouted_peak(q: &Params, solver: &Hb) -> Option<WheelPeak> {
+/// Keeps the higher of `best` and `pt` (by their largest blade amplitude).
+fn keep_higher(p: &Params, best: &mut Option<HbPoint>, pt: &HbPoint) {
+    if best
+        .as_ref()
+        .is_none_or(|b| largest_blade(p, pt) > largest_blade(p, b))
+    {
+        *best = Some(pt.clone());
+    }
+}
+
+/// The passes of [`frictional_peak`]: the peak's point; `None` where the curve must be traced
+/// instead.
+fn scouted_peak(q: &Params, solver: &Hb) -> Option<HbPoint> {
     let own = hb_settings(q);
     if own.harmonics <= 1 {
         return None;
@@ -445,7 +544,8 @@ pub fn traced_peak(p: &Params) -> Result<WheelPeak, RunError> {
     let mut q = p.clone();
     q.full_ring_hb = true;
     let solver = Hb::new(&q, hb_settings(&q))?;
-    traced(&q, solver)
+    let best = traced(&q, &solver)?;
+    Ok(judged(&q, &solver, &best))
 }
 
 /// Every maximum of a frictional wheel's envelope within [`CANDIDATE_SHARE`] of the highest:
@@ -458,12 +558,16 @@ pub fn traced_maxima(p: &Params) -> Result<Vec<WheelPeak>, RunError> {
     let mut q = p.clone();
     q.full_ring_hb = true;
     let hb = Hb::new(&q, hb_settings(&q))?;
-    maxima_of(&q, hb)
+    Ok(maxima_of(&q, &hb)?
+        .iter()
+        .map(|pt| peak_of(&q, pt))
+        .collect())
 }
 
-/// [`traced_maxima`] of the wheel `q` (its full ring asked for) with its balance `hb`.
-fn maxima_of(q: &Params, hb: Hb) -> Result<Vec<WheelPeak>, RunError> {
-    let solver = hb.clone();
+/// The points of [`traced_maxima`] of the wheel `q` (its full ring asked for) with its
+/// balance `hb`.
+fn maxima_of(q: &Params, hb: &Hb) -> Result<Vec<HbPoint>, RunError> {
+    let (solver, hb) = (hb, hb.clone());
     let curve: Vec<HbPoint> = match hb.clone().coarse().collect::<Result<_, _>>() {
         Ok(c) => c,
         Err(_) => hb.collect::<Result<_, _>>()?,
@@ -475,7 +579,7 @@ fn maxima_of(q: &Params, hb: Hb) -> Result<Vec<WheelPeak>, RunError> {
         .map(|i| {
             let mut best = None;
             keep_higher(q, &mut best, &curve[i]);
-            if let Some(pt) = refine_at(&solver, &curve, i, &response) {
+            if let Some(pt) = refine_at(solver, &curve, i, &response) {
                 keep_higher(q, &mut best, &pt);
             }
             best.expect("a point was kept")
@@ -483,11 +587,18 @@ fn maxima_of(q: &Params, hb: Hb) -> Result<Vec<WheelPeak>, RunError> {
         .collect())
 }
 
-/// [`traced_peak`] of the wheel `q` (its full ring asked for) with its balance `hb`.
-fn traced(q: &Params, hb: Hb) -> Result<WheelPeak, RunError> {
+/// The point of [`traced_peak`] of the wheel `q` (its full ring asked for) with its balance
+/// `hb`.
+fn traced(q: &Params, hb: &Hb) -> Result<HbPoint, RunError> {
     maxima_of(q, hb)?
         .into_iter()
-        .reduce(|a, b| if b.peak_m > a.peak_m { b } else { a })
+        .reduce(|a, b| {
+            if largest_blade(q, &b) > largest_blade(q, &a) {
+                b
+            } else {
+                a
+            }
+        })
         .ok_or_else(|| {
             RunError::Sim(crate::sim::SimError::Stopped {
                 f_hz: q.f_start_hz,

@@ -20,6 +20,10 @@ pub struct Summary {
     pub above_1: f64,
     /// Mean inverse participation ratio of the blade amplitudes at the peak.
     pub ipr_mean: f64,
+    /// Samples whose periodic solution at the peak is unstable.
+    pub unstable: usize,
+    /// Samples whose peak's stability could not be judged.
+    pub undecided: usize,
 }
 
 /// The `q`-quantile (0 ≤ q ≤ 1) of sorted values by linear interpolation between order
@@ -77,14 +81,27 @@ impl Summary {
         ]
     }
 
-    /// The summary of `(af, ipr)` pairs; `None` for none.
-    pub fn of(values: &[(f64, f64)]) -> Option<Summary> {
+    /// The summary of `(af, ipr, stable)` triples (stable as judged at the peak, `None` where
+    /// not); `None` for none.
+    pub fn of(values: &[(f64, f64, Option<bool>)]) -> Option<Summary> {
         let mut af: Vec<f64> = values.iter().map(|v| v.0).collect();
         af.sort_by(f64::total_cmp);
+        let count = |s: Option<bool>| values.iter().filter(|v| v.2 == s).count();
         Self::of_sorted(&af, values.iter().map(|v| v.1).sum())
+            .map(|s| s.with_verdicts(count(Some(false)), count(None)))
     }
 
-    /// The summary of AF values `af`, sorted ascending, whose IPRs sum to `ipr_sum`.
+    /// This summary with `unstable` and `undecided` peaks counted.
+    pub fn with_verdicts(self, unstable: usize, undecided: usize) -> Summary {
+        Summary {
+            unstable,
+            undecided,
+            ..self
+        }
+    }
+
+    /// The summary of AF values `af`, sorted ascending, whose IPRs sum to `ipr_sum` (no peak
+    /// counted unstable or undecided: see [`Summary::with_verdicts`]).
     pub fn of_sorted(af: &[f64], ipr_sum: f64) -> Option<Summary> {
         if af.is_empty() {
             return None;
@@ -99,6 +116,8 @@ impl Summary {
             max: af[af.len() - 1],
             above_1: af.iter().filter(|&&a| a > 1.0).count() as f64 / n,
             ipr_mean: ipr_sum / n,
+            unstable: 0,
+            undecided: 0,
         })
     }
 }
@@ -126,7 +145,13 @@ mod tests {
 
     #[test]
     fn a_summary_counts_the_share_above_the_tuned_level() {
-        let s = Summary::of(&[(0.9, 0.1), (1.0, 0.1), (1.2, 0.2), (1.5, 0.2)]).unwrap();
+        let s = Summary::of(&[
+            (0.9, 0.1, Some(true)),
+            (1.0, 0.1, Some(false)),
+            (1.2, 0.2, None),
+            (1.5, 0.2, Some(true)),
+        ])
+        .unwrap();
         assert_eq!(s.samples, 4);
         assert!((s.mean - 1.15).abs() < 1e-12);
         assert_eq!(s.above_1, 0.5);

@@ -103,20 +103,20 @@ impl StrengthSpec {
             .flat_map(|p| (0..self.samples).map(move |s| (p, s)))
             .collect();
         // In job order: each point's samples are one chunk.
-        let results: Vec<Option<(f64, f64)>> = jobs
+        let results: Vec<Option<(f64, f64, Option<bool>)>> = jobs
             .par_iter()
             .map(|&(pi, s)| {
                 let (f, _, spec) = &points[pi];
                 let r = solve_sample(spec, tuned[*f], s);
                 done();
-                r.outcome.ok().map(|x| (x.af, x.ipr))
+                r.outcome.ok().map(|x| (x.af, x.ipr, x.peak.verdict.stable))
             })
             .collect();
         Ok(points
             .iter()
             .zip(results.chunks(self.samples))
             .map(|(&(f, m, _), mine)| {
-                let ok: Vec<(f64, f64)> = mine.iter().filter_map(|v| *v).collect();
+                let ok: Vec<(f64, f64, Option<bool>)> = mine.iter().filter_map(|v| *v).collect();
                 StrengthPoint {
                     kc_n_m: families[f].0,
                     ft_n: families[f].1,

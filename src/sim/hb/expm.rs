@@ -16,6 +16,18 @@ const THETA: f64 = 0.5;
 /// The remainder bound at which the series stops.
 const REMAINDER: f64 = 1.0 / (1u64 << 54) as f64;
 
+/// e^X of a square matrix whose coordinates are of unlike scales, as D·e^{D⁻¹XD}·D⁻¹ with
+/// D = diag(`scale`): a linearised mechanical motion's (δy, δẏ) with velocities scaled by Ω
+/// (D = (1 … 1, Ω … Ω, 1 …)) has ‖D⁻¹XD‖ of order ω₀Δt where ‖X‖ is of order ω₀²Δt, so the
+/// series needs no halving and fewer terms.
+pub fn exp_scaled(x: &DMatrix<f64>, scale: &[f64]) -> DMatrix<f64> {
+    let n = x.nrows();
+    assert_eq!(scale.len(), n, "one scale per coordinate");
+    let balanced = DMatrix::from_fn(n, n, |i, j| x[(i, j)] * scale[j] / scale[i]);
+    let e = exp(&balanced);
+    DMatrix::from_fn(n, n, |i, j| e[(i, j)] * scale[i] / scale[j])
+}
+
 /// e^X of a square matrix.
 pub fn exp(x: &DMatrix<f64>) -> DMatrix<f64> {
     let n = x.nrows();
@@ -126,6 +138,16 @@ mod tests {
                 assert!(err < 1e-13, "n {n} norm {norm} seed {seed}: {err:e}");
             }
         }
+    }
+
+    #[test]
+    fn the_scaled_exponential_is_the_exponential() {
+        // An oscillator ÿ = −ω²y − 2ζωẏ over a step: e^{AΔt} with and without the scaling.
+        let (w, zeta, dt) = (700.0, 0.01, 1e-4);
+        let a = DMatrix::from_row_slice(2, 2, &[0.0, dt, -w * w * dt, -2.0 * zeta * w * dt]);
+        let want = a.clone().exp();
+        let got = exp_scaled(&a, &[1.0, w]);
+        assert!(((&got - &want).amax() / want.amax()) < 1e-13);
     }
 
     #[test]

@@ -127,6 +127,27 @@ pub struct HbPoint {
     pub coefficients: Vec<f64>,
 }
 
+/// A stability verdict as the CSV columns `stable` write it: `1` stable, `0` unstable,
+/// `neutral` (stable, with multipliers 1 by structure set aside), empty where not judged.
+pub fn verdict_word(stable: Option<bool>, neutral: bool) -> String {
+    match stable {
+        Some(true) if neutral => "neutral".to_string(),
+        Some(s) => u8::from(s).to_string(),
+        None => String::new(),
+    }
+}
+
+/// Reads [`verdict_word`] back: (stable, neutral); `None` for another word.
+pub fn parse_verdict(word: &str) -> Option<(Option<bool>, bool)> {
+    match word {
+        "1" => Some((Some(true), false)),
+        "0" => Some((Some(false), false)),
+        "neutral" => Some((Some(true), true)),
+        "" => Some((None, false)),
+        _ => None,
+    }
+}
+
 /// Largest share of the highest harmonic before a point is flagged as under-resolved.
 pub const HARMONIC_SHARE_WARNING: f64 = 1e-4;
 
@@ -305,6 +326,12 @@ impl Hb {
     /// alone are wanted, as [`peak::curve_peak`] does).
     pub fn without_stability(mut self) -> Self {
         self.settings.stability = false;
+        self
+    }
+
+    /// The same balance with each point's stability (to judge a point found without it).
+    pub fn with_stability(mut self) -> Self {
+        self.settings.stability = true;
         self
     }
 

@@ -244,6 +244,16 @@ impl March<'_> {
         &k.projection * (&self.inv_mass * (linear + &k.slip))
     }
 
+    /// e^{A·dt} of the linearised motion under the stuck set of `k` over `dt` [s], the
+    /// velocities scaled by Ω (see [`expm::exp_scaled`]).
+    fn propagator(&self, k: &Constraint, dt: f64) -> DMatrix<f64> {
+        let n = self.n();
+        let scale: Vec<f64> = (0..2 * n)
+            .map(|i| if i < n { 1.0 } else { self.omega })
+            .collect();
+        expm::exp_scaled(&(self.generator(k) * dt), &scale)
+    }
+
     /// The generator A of the linearised motion under the stuck set of `k`.
     fn generator(&self, k: &Constraint) -> DMatrix<f64> {
         let n = self.n();
@@ -406,7 +416,7 @@ impl March<'_> {
             }
             // The motion since the last switch, under one stuck set.
             if accumulate {
-                phi = expm::exp(&(self.generator(&k) * ((at - since) / omega))) * phi;
+                phi = self.propagator(&k, (at - since) / omega) * phi;
             }
             (tau, since) = (at, at);
             let before = modes[c];
@@ -453,7 +463,7 @@ impl March<'_> {
             k = k_after;
         }
         if accumulate {
-            phi = expm::exp(&(self.generator(&k) * ((TAU - since) / omega))) * phi;
+            phi = self.propagator(&k, (TAU - since) / omega) * phi;
         }
         Some((phi, switched))
     }

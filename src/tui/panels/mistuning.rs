@@ -102,6 +102,20 @@ fn summary_lines(
                 "IPR".into(),
                 format!("{:.3} (1/N {:.3})", s.ipr_mean, 1.0 / blades.max(1) as f64),
             ));
+            // The periodic solutions at the peaks.
+            let mut verdicts = Vec::new();
+            if s.unstable > 0 {
+                verdicts.push(format!("{} unstable", s.unstable));
+            }
+            if s.undecided > 0 {
+                verdicts.push(format!("{} unjudged", s.undecided));
+            }
+            let stable = if verdicts.is_empty() {
+                "all stable".to_string()
+            } else {
+                verdicts.join(", ")
+            };
+            items.push(("peaks".into(), stable));
         }
         None => items.push(("AF".into(), "-".into())),
     }
