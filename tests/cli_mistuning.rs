@@ -289,3 +289,70 @@ fn the_strength_sweep_writes_a_row_per_family_and_strength() {
     }
     assert!(d.join("s.svg").is_file());
 }
+
+#[test]
+fn a_merge_is_checked_whole_before_a_row_is_written() {
+    // The merge reads its shards a row at a time (none held): every shard is checked to the
+    // last row first, so a shard cut short, or one whose rows are out of order, leaves nothing
+    // written, not even on standard output.
+    let d = tmp("merge-check");
+    let mut base = vec!["mistuning", "--samples", "9"];
+    base.extend(LINEAR);
+    for i in 0..3 {
+        let (shard, out) = (format!("{i}/3"), format!("s{i}.csv"));
+        let mut a = base.clone();
+        a.extend(["--shard", &shard, "--out", &out]);
+        ok(&a, &d);
+    }
+    let s1 = std::fs::read_to_string(d.join("s1.csv")).unwrap();
+    let lines: Vec<&str> = s1.lines().collect();
+    // Cut short: the last row gone.
+    std::fs::write(
+        d.join("cut.csv"),
+        lines[..lines.len() - 1].join("\n") + "\n",
+    )
+    .unwrap();
+    // Out of order: the last two rows swapped.
+    let mut swapped = lines.clone();
+    let n = swapped.len();
+    swapped.swap(n - 1, n - 2);
+    std::fs::write(d.join("swapped.csv"), swapped.join("\n") + "\n").unwrap();
+    for (bad, why) in [("cut.csv", "holds 2 rows"), ("swapped.csv", "holds 3 rows")] {
+        for out in ["x.csv", "-"] {
+            let o = run(
+                &[
+                    "mistuning",
+                    "--merge",
+                    "s0.csv",
+                    bad,
+                    "s2.csv",
+                    "--out",
+                    out,
+                ],
+                &d,
+            );
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(2), "{bad} to {out}: {err}");
+            assert!(err.contains(why) && err.contains(bad), "{bad}: {err}");
+            assert!(o.stdout.is_empty(), "{bad} to {out}");
+            assert!(!d.join("x.csv").exists(), "{bad}");
+        }
+    }
+    // Whole, the shards merge to standard output as to a file.
+    let o = ok(
+        &[
+            "mistuning",
+            "--merge",
+            "s0.csv",
+            "s1.csv",
+            "s2.csv",
+            "--out",
+            "-",
+        ],
+        &d,
+    );
+    let mut whole = base.clone();
+    whole.extend(["--out", "w.csv"]);
+    ok(&whole, &d);
+    assert_eq!(o.stdout, std::fs::read(d.join("w.csv")).unwrap());
+}

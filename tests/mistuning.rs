@@ -500,6 +500,45 @@ fn a_mistuned_peak_s_verdict_is_the_integrated_monodromy_of_its_solution() {
 }
 
 #[test]
+fn rigid_stick_peaks_with_a_short_slip_or_a_grazing_reversal_are_judged_as_integrated() {
+    // Two of the preset's 1000 Coulomb wheels the exact monodromy once called unstable: wheel
+    // 181 slips and sticks again within 1/1024 of a period (missed on the balance's samples:
+    // |μ| 11.8), wheel 101 reverses with a relative acceleration 7e-5 of the largest (a wiggle
+    // of H = 7: |μ| 1.42; at H = 15 it is gone). The march now looks on 4096 samples and
+    // leaves a grazing switch to the integrator. Against the integrated monodromy at dt/4.
+    let s = spec(&[("law", "coulomb")], 1000);
+    for i in [101, 181] {
+        let mut p = s.sample_params(i);
+        let peak = wheel_peak(&p).unwrap();
+        p.full_ring_hb = true;
+        p.set("f_start", &peak.f_hz.to_string()).unwrap();
+        p.set("f_end", &peak.f_hz.to_string()).unwrap();
+        let settings = HbSettings {
+            stability: false,
+            ..HbSettings::of(&p)
+        };
+        let hb = Hb::new(&p, settings).unwrap();
+        let point = hb.clone().map(|r| r.unwrap()).next().unwrap();
+        let (y0, v0, g0) = hb.state_at_zero(&point.coefficients, peak.f_hz);
+        let system = topology::build(&p);
+        let integrated =
+            stability::largest_multiplier(&system, &y0, &v0, &g0, TAU * peak.f_hz, p.dt_s / 4.0)
+                .unwrap();
+        assert_eq!(
+            peak.verdict.stable,
+            Some(true),
+            "wheel {i}: {:?}",
+            peak.verdict
+        );
+        assert!(
+            (peak.verdict.multiplier - integrated).abs() < 2e-6,
+            "wheel {i}: {} vs {integrated}",
+            peak.verdict.multiplier
+        );
+    }
+}
+
+#[test]
 fn a_linear_wheel_s_peak_is_stable_with_the_blades_decay() {
     // Without friction the wheel is linear with proportional damping: every free motion
     // decays as e^{−bt/2m}, a multiplier e^{−bT/2m} over the peak's period (closed form).

@@ -96,20 +96,16 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
                  --set",
             ));
         }
-        let mut inputs = Vec::new();
-        for p in &args.merge {
-            let bytes = std::fs::read(p)
-                .map_err(|e| CliError::bad(format!("cannot read shard `{}`: {e}", p.display())))?;
-            inputs.push((p.display().to_string(), bytes));
-        }
-        let merged = files::merge(&inputs)?;
-        let rows: Vec<Vec<String>> = merged.rows.iter().map(|r| r.fields.clone()).collect();
-        let mut tally = Tally::default();
-        merged.rows.iter().for_each(|r| tally.add(&r.sample));
+        let shards = files::check_shards(&args.merge)?;
         let extras = (beside("summary.csv")?, beside(format.extension())?);
         let mut sink = open_out(&out)?;
-        sink.put(&files::to_csv(&merged.info, None, &rows))?;
-        return finish(&out, sink, extras, &merged.info, tally, format);
+        sink.put(&files::csv_head(&shards.info, None))?;
+        let mut tally = Tally::with_capacity(shards.info.samples);
+        shards.rows(|row| {
+            tally.add(&row.sample);
+            sink.put(&files::line_of(&row.fields))
+        })?;
+        return finish(&out, sink, extras, &shards.info, tally, format);
     }
     let sets = parse_sets(&args.set)?;
     let preset = blade_couple::preset::Preset::load(&args.preset, &sets)?;

@@ -6,7 +6,7 @@
 //! journal), so a merged or resumed study is byte-identical to one run straight through.
 
 use std::fs::{File, OpenOptions};
-use std::io::Write;
+use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -231,52 +231,111 @@ pub fn shard_samples(samples: usize, shard: Option<Shard>) -> Vec<usize> {
     Shard::members(shard, samples)
 }
 
-/// A merged study: its info and rows in sample order.
-#[derive(Debug, Clone)]
-pub struct Merged {
-    /// The study.
-    pub info: StudyInfo,
-    /// Its rows.
-    pub rows: Vec<Row>,
+/// One shard file opened for reading: its name, its shard, and its rows still to read.
+struct ShardFile {
+    name: String,
+    shard: Shard,
+    records: csv::StringRecordsIntoIter<BufReader<File>>,
 }
 
-/// Joins shard files (name, contents) into the whole study, checking that they are shards of
-/// one study, each present once, with every sample exactly once.
-pub fn merge(files: &[(String, Vec<u8>)]) -> Result<Merged, MistuningError> {
+/// Opens shard file `path`: its first line read (the shard and its study's line) and its
+/// header checked against the study's blades.
+fn open_shard(path: &Path) -> Result<(ShardFile, String, StudyInfo), MistuningError> {
     let bad = |s: String| MistuningError(s);
-    if files.is_empty() {
+    let name = path.display().to_string();
+    let file = File::open(path).map_err(|e| bad(format!("cannot read shard `{name}`: {e}")))?;
+    let mut reader = BufReader::new(file);
+    let mut first = Vec::new();
+    reader
+        .read_until(b'\n', &mut first)
+        .map_err(|e| bad(format!("cannot read shard `{name}`: {e}")))?;
+    let head = std::str::from_utf8(&first)
+        .map_err(|_| bad(format!("shard `{name}` is not UTF-8 text")))?
+        .trim_end_matches(['\n', '\r']);
+    let rest = head
+        .strip_prefix("# blade-couple mistuning shard ")
+        .ok_or_else(|| {
+            bad(format!(
+                "`{name}` is not a mistuning shard (no `# blade-couple mistuning shard i/n` \
+                 first line)"
+            ))
+        })?;
+    let (sh, line) = rest
+        .split_once(' ')
+        .ok_or_else(|| bad(format!("`{name}`: malformed shard line")))?;
+    let shard = parse_shard(sh).map_err(|e| bad(format!("`{name}`: {e}")))?;
+    let info = StudyInfo::parse(line)
+        .ok_or_else(|| bad(format!("`{name}`: malformed shard line `{head}`")))?;
+    let mut rdr = csv::ReaderBuilder::new().from_reader(reader);
+    let h: Vec<String> = rdr
+        .headers()
+        .map_err(|e| bad(format!("`{name}`: {e}")))?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    if h != header(info.blades) {
+        return Err(bad(format!(
+            "`{name}`: the header is not that of a {}-blade mistuning study",
+            info.blades
+        )));
+    }
+    let records = rdr.into_records();
+    Ok((
+        ShardFile {
+            name,
+            shard,
+            records,
+        },
+        line.to_string(),
+        info,
+    ))
+}
+
+impl ShardFile {
+    /// The next row (the file's `row`-th, 0-based, for its message); `None` at the end.
+    fn next_row(&mut self, blades: usize, row: usize) -> Option<Result<Row, MistuningError>> {
+        let bad = |s: String| MistuningError(s);
+        let name = &self.name;
+        let r = match self.records.next()? {
+            Ok(r) => r,
+            Err(e) => return Some(Err(bad(format!("`{name}`: {e}")))),
+        };
+        Some(
+            parse_record(&r, blades)
+                .ok_or_else(|| bad(format!("`{name}` row {}: not a sample row", row + 3))),
+        )
+    }
+}
+
+/// Shard files checked to be the whole of one study: each a shard of the same study, present
+/// once, holding its samples in order. [`Shards::rows`] reads them again, row by row in sample
+/// order, so a merge holds no row in memory.
+pub struct Shards {
+    /// The study.
+    pub info: StudyInfo,
+    /// The files in shard order.
+    paths: Vec<PathBuf>,
+}
+
+/// Checks that `paths` are the shards of one study, each present once, with every sample
+/// exactly once (every row read and parsed once, none kept).
+pub fn check_shards(paths: &[PathBuf]) -> Result<Shards, MistuningError> {
+    let bad = |s: String| MistuningError(s);
+    if paths.is_empty() {
         return Err(bad("--merge needs at least one shard file".into()));
     }
-    let mut first: Option<(String, usize)> = None;
-    let mut seen: Vec<bool> = Vec::new();
-    let mut rows: Vec<Row> = Vec::new();
-    let mut info: Option<StudyInfo> = None;
-    for (name, bytes) in files {
-        let text = std::str::from_utf8(bytes)
-            .map_err(|_| bad(format!("shard `{name}` is not UTF-8 text")))?;
-        let (head, body) = text.split_once('\n').unwrap_or((text, ""));
-        let rest = head
-            .strip_prefix("# blade-couple mistuning shard ")
-            .ok_or_else(|| {
-                bad(format!(
-                    "`{name}` is not a mistuning shard (no `# blade-couple mistuning shard i/n` \
-                     first line)"
-                ))
-            })?;
-        let (sh, line) = rest
-            .split_once(' ')
-            .ok_or_else(|| bad(format!("`{name}`: malformed shard line")))?;
-        let shard = parse_shard(sh).map_err(|e| bad(format!("`{name}`: {e}")))?;
-        let this = StudyInfo::parse(line)
-            .ok_or_else(|| bad(format!("`{name}`: malformed shard line `{head}`")))?;
+    let mut first: Option<(String, usize, StudyInfo)> = None;
+    let mut by_shard: Vec<Option<PathBuf>> = Vec::new();
+    for path in paths {
+        let (mut file, line, this) = open_shard(path)?;
+        let (name, shard) = (file.name.clone(), file.shard);
         match &first {
             None => {
-                first = Some((line.to_string(), shard.count));
-                seen = vec![false; shard.count];
-                info = Some(this);
+                by_shard = vec![None; shard.count];
+                first = Some((line, shard.count, this));
             }
-            Some((l, n)) => {
-                if l != line || *n != shard.count {
+            Some((l, n, _)) => {
+                if *l != line || *n != shard.count {
                     return Err(bad(format!(
                         "`{name}` is shard {}/{} of another study than the first file's ({n} \
                          shards of `{l}`; this one: `{line}`)",
@@ -285,40 +344,23 @@ pub fn merge(files: &[(String, Vec<u8>)]) -> Result<Merged, MistuningError> {
                 }
             }
         }
-        if std::mem::replace(&mut seen[shard.index], true) {
+        if by_shard[shard.index].replace(path.clone()).is_some() {
             return Err(bad(format!(
                 "shard {}/{} given twice (`{name}`)",
                 shard.index, shard.count
             )));
         }
-        let info = info.as_ref().expect("set with the first file");
-        let mut rdr = csv::ReaderBuilder::new().from_reader(body.as_bytes());
-        let h: Vec<String> = rdr
-            .headers()
-            .map_err(|e| bad(format!("`{name}`: {e}")))?
-            .iter()
-            .map(str::to_string)
-            .collect();
-        if h != header(info.blades) {
-            return Err(bad(format!(
-                "`{name}`: the header is not that of a {}-blade mistuning study",
-                info.blades
-            )));
-        }
+        let info = &first.as_ref().expect("set with the first file").2;
         let want = shard_samples(info.samples, Some(shard));
-        let mut got = Vec::new();
-        for (i, r) in rdr.records().enumerate() {
-            let r = r.map_err(|e| bad(format!("`{name}`: {e}")))?;
-            let row = parse_record(&r, info.blades)
-                .ok_or_else(|| bad(format!("`{name}` row {}: not a sample row", i + 3)))?;
-            got.push(row.sample.sample);
-            rows.push(row);
+        let (mut got, mut in_order) = (0, true);
+        while let Some(row) = file.next_row(info.blades, got) {
+            in_order &= want.get(got) == Some(&row?.sample.sample);
+            got += 1;
         }
-        if got != want {
+        if !in_order || got != want.len() {
             return Err(bad(format!(
-                "`{name}` holds {} rows, shard {}/{} of {} samples has {} (samples {}, {}, …); \
+                "`{name}` holds {got} rows, shard {}/{} of {} samples has {} (samples {}, {}, …); \
                  an unfinished shard resumes when rerun with the same --out",
-                got.len(),
                 shard.index,
                 shard.count,
                 info.samples,
@@ -328,14 +370,43 @@ pub fn merge(files: &[(String, Vec<u8>)]) -> Result<Merged, MistuningError> {
             )));
         }
     }
-    if let Some(missing) = seen.iter().position(|s| !s) {
-        return Err(bad(format!("shard {missing}/{} is missing", seen.len())));
+    if let Some(missing) = by_shard.iter().position(Option::is_none) {
+        return Err(bad(format!(
+            "shard {missing}/{} is missing",
+            by_shard.len()
+        )));
     }
-    rows.sort_by_key(|r| r.sample.sample);
-    Ok(Merged {
-        info: info.expect("at least one file"),
-        rows,
+    let (_, _, info) = first.expect("at least one file");
+    Ok(Shards {
+        info,
+        paths: by_shard.into_iter().map(|p| p.expect("checked")).collect(),
     })
+}
+
+impl Shards {
+    /// Every row of the study in sample order, each passed to `on_row` as it is read.
+    pub fn rows<E: From<MistuningError>>(
+        &self,
+        mut on_row: impl FnMut(Row) -> Result<(), E>,
+    ) -> Result<(), E> {
+        let mut files = Vec::new();
+        for p in &self.paths {
+            files.push(open_shard(p)?.0);
+        }
+        let count = files.len();
+        for s in 0..self.info.samples {
+            let file = &mut files[s % count];
+            let row = match file.next_row(self.info.blades, s / count) {
+                Some(Ok(row)) if row.sample.sample == s => row,
+                _ => {
+                    let why = format!("`{}` changed while it was merged", file.name);
+                    return Err(MistuningError(why).into());
+                }
+            };
+            on_row(row)?;
+        }
+        Ok(())
+    }
 }
 
 /// The summary file: one header line and one row.

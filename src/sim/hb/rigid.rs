@@ -32,6 +32,19 @@ use super::stability::{spectral_radius, spectral_radius_beside, symmetric_pseudo
 use super::switching::locate_root;
 use crate::model::system::System;
 
+/// A reversal whose relative acceleration across it is below this share of the bodies'
+/// largest grazes (u̇ touches 0): its saltation, the slip force's jump 2Ft/m over w·a⁻, says
+/// more about the harmonics' wiggle than the motion (a 24-blade wheel at H = 7 had one at 7e-5,
+/// a multiplier 1.42 where the integrated monodromy, and H = 15, give 0.9972), so the caller
+/// integrates instead.
+const GRAZING: f64 = 1e-3;
+
+/// The march looks for switches on at least this many samples per period (more than the
+/// balance's own: a contact that slips and sticks again within 1/1024 of a period was missed
+/// at the balance's 256 and 1024, a multiplier 11.8 and 2.1 where the integration gives
+/// 0.99774); the switches themselves are then located between them.
+const MARCH_SAMPLES: usize = 4096;
+
 /// More switches than this per contact and period: not a motion this method follows (the
 /// caller integrates instead).
 const MAX_SWITCHES_PER_CONTACT: usize = 16;
@@ -328,7 +341,8 @@ fn monodromy(
     if (0..aft.count()).any(|k| aft.harmonics()[k] != (2 * k + 1) as f64) {
         return None;
     }
-    let march = March::new(system, aft, coefficients, omega)?;
+    let fine = Aft::new(2 * aft.count() - 1, MARCH_SAMPLES.max(aft.samples())).ok()?;
+    let march = March::new(system, &fine, coefficients, omega)?;
     // The modes at τ = 0 as the balance solved them.
     let modes: Vec<Mode> = system
         .contacts
@@ -448,7 +462,11 @@ impl March<'_> {
                 let a_before = self.acceleration(&k, &linear);
                 let a_after = self.acceleration(&k_after, &linear);
                 let normal = w.dot(&a_before);
-                if normal.abs() <= 1e-9 * a_before.amax().max(a_after.amax()) {
+                // Into stick the jump a⁺ − a⁻ is the constraint's, of the order of w·a⁻ itself;
+                // at a reversal it is the slip force's 2Ft/m whatever w·a⁻.
+                let reverses = after_mode != Mode::Stuck;
+                let least = if reverses { GRAZING } else { 1e-9 };
+                if normal.abs() <= least * a_before.amax().max(a_after.amax()) {
                     return None;
                 }
                 let jump = (a_after - a_before) / normal;
