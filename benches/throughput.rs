@@ -246,6 +246,7 @@ fn mistuning_samples(c: &mut Criterion) {
     use blade_couple::preset::Preset;
     use blade_couple::report::mistuning::study::MistuningStudy;
     use blade_couple::report::mistuning::{MistuningSpec, solve_sample, tuned_peak};
+    use blade_couple::report::queue::Queue;
     use blade_couple::sim::study::Study;
     let spec = |sets: &[(&str, &str)]| {
         let sets: Vec<(String, String)> = sets
@@ -283,7 +284,8 @@ fn mistuning_samples(c: &mut Criterion) {
         g.bench_function(format!("threads_{threads}"), |b| {
             b.iter(|| {
                 pool.install(|| {
-                    let study = MistuningStudy::new(s.clone(), which.clone(), Some(tuned));
+                    let study =
+                        MistuningStudy::new(s.clone(), Queue::new(which.clone()), Some(tuned));
                     study.run_to_end().unwrap().len()
                 })
             })

@@ -20,6 +20,7 @@ use blade_couple::report::mistuning::study::{MistuningPoint, MistuningStudy};
 use blade_couple::report::mistuning::{
     MistuningSpec, Sample, Summary, Tally, WheelPeak, solve_sample, tuned_peak, whitehead_bound,
 };
+use blade_couple::report::queue::{Queue, Steps};
 use blade_couple::sim::run::RunError;
 use blade_couple::sim::study::Study;
 
@@ -163,8 +164,7 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
             Some(sink)
         }
     };
-    let mut todo = which;
-    todo.drain(..resumed);
+    let todo = Queue::steps(which.after(resumed));
     solve(
         &spec,
         &tuned,
@@ -258,7 +258,7 @@ fn open_journal(
     shard: Option<Shard>,
     fresh: bool,
     blades: usize,
-    which: &[usize],
+    which: &Steps,
 ) -> Result<Option<(Journal, usize)>, CliError> {
     let Out::Path(p, t) = out else {
         return Ok(None);
@@ -302,7 +302,7 @@ const BATCH: usize = 1024;
 fn solve(
     spec: &MistuningSpec,
     tuned: &WheelPeak,
-    (todo, resumed): (Vec<usize>, usize),
+    (todo, resumed): (Queue, usize),
     (journal, mut live): (Option<&Journal>, Option<&mut OutSink>),
     tally: &mut Tally,
     started: Instant,
@@ -310,7 +310,7 @@ fn solve(
     eprintln!(
         "mistuning: {} of {} samples ({} blades, mistuning {}){} on {} threads; tuned peak \
          {:.4} mm at {:.3} Hz",
-        resumed + todo.len(),
+        resumed + todo.left(),
         spec.samples,
         spec.blades(),
         spec.base.mistuning,
@@ -323,7 +323,7 @@ fn solve(
         tuned.peak_m * 1e3,
         tuned.f_hz
     );
-    let total = todo.len();
+    let total = todo.left();
     let mut journal_failed = false;
     let mut failure: Option<CliError> = None;
     // A test hook: an interruption at a known point (the process ends as if killed once this
@@ -335,7 +335,7 @@ fn solve(
     let progress = Progress::new("mistuning");
     let mut study = MistuningStudy::new(spec.clone(), todo, Some(tuned.peak_m));
     while !study.is_finished() && failure.is_none() {
-        let batch = study.upcoming(BATCH).to_vec();
+        let batch = study.upcoming(BATCH);
         let mut waiting: HashMap<usize, Sample> = HashMap::new();
         let mut next = 0;
         study

@@ -12,6 +12,7 @@ use std::time::Instant;
 use crate::model::params::Params;
 use crate::report::mistuning::study::{MistuningPoint, MistuningStudy};
 use crate::report::mistuning::{MistuningSpec, Sample, Summary, WheelPeak, whitehead_bound};
+use crate::report::queue::Queue;
 use crate::sim::study::Study;
 
 use super::protocol::{Report, Tagged};
@@ -268,7 +269,7 @@ impl StudyRun {
         tuned_m: Option<f64>,
     ) -> Self {
         let study = MistuningSpec::new(params.clone(), "explorer".into(), samples)
-            .map(|spec| MistuningStudy::new(spec, (next..samples).collect(), tuned_m))
+            .map(|spec| MistuningStudy::new(spec, Queue::new((next..samples).collect()), tuned_m))
             .map_err(|e| e.to_string());
         StudyRun {
             id,

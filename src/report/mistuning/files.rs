@@ -13,6 +13,7 @@ use std::sync::Mutex;
 use super::peak::Verdict;
 use super::{MistuningError, MistuningSpec, Sample, SampleResult, Summary, WheelPeak};
 use crate::report::map::{Shard, parse_shard};
+use crate::report::queue::Steps;
 use crate::sim::hb::{parse_verdict, verdict_word};
 
 /// What identifies a study's results: its request and its tuned reference.
@@ -226,9 +227,15 @@ pub fn csv_head(info: &StudyInfo, shard: Option<Shard>) -> Vec<u8> {
     out
 }
 
-/// The samples of shard `shard` of a study of `samples` (every `count`-th from `index`).
-pub fn shard_samples(samples: usize, shard: Option<Shard>) -> Vec<usize> {
-    Shard::members(shard, samples)
+/// The samples of shard `shard` of a study of `samples` (every `count`-th from `index`; all
+/// without a shard), as a progression.
+pub fn shard_samples(samples: usize, shard: Option<Shard>) -> Steps {
+    let s = shard.unwrap_or(Shard { index: 0, count: 1 });
+    Steps {
+        start: s.index,
+        step: s.count,
+        count: samples.saturating_sub(s.index).div_ceil(s.count),
+    }
 }
 
 /// One shard file opened for reading: its name, its shard, and its rows still to read.
@@ -354,7 +361,7 @@ pub fn check_shards(paths: &[PathBuf]) -> Result<Shards, MistuningError> {
         let want = shard_samples(info.samples, Some(shard));
         let (mut got, mut in_order) = (0, true);
         while let Some(row) = file.next_row(info.blades, got) {
-            in_order &= want.get(got) == Some(&row?.sample.sample);
+            in_order &= want.get(got) == Some(row?.sample.sample);
             got += 1;
         }
         if !in_order || got != want.len() {
@@ -522,7 +529,7 @@ impl Journal {
         out: &Path,
         id: &str,
         blades: usize,
-        which: &[usize],
+        which: &Steps,
     ) -> std::io::Result<(Journal, usize)> {
         let path = journal_path(out);
         let first = format!("# blade-couple mistuning journal {id}\n");
@@ -535,7 +542,7 @@ impl Journal {
                     let at = rdr.position().byte();
                     let row = parse_record(&r, blades);
                     if at > complete
-                        || row.is_none_or(|row| which.get(kept) != Some(&row.sample.sample))
+                        || row.is_none_or(|row| which.get(kept) != Some(row.sample.sample))
                     {
                         break;
                     }
@@ -649,8 +656,12 @@ mod tests {
     fn a_journal_resumes_after_its_rows_in_order_and_drops_the_rest() {
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("af.csv");
-        // A shard of samples 1, 4, 7, 10.
-        let which = [1, 4, 7, 10];
+        // A shard of samples 1, 4, 7, 10 (shard 1/3 of 11).
+        let which = shard_samples(11, Some(Shard { index: 1, count: 3 }));
+        assert_eq!(
+            (0..5).map(|i| which.get(i)).collect::<Vec<_>>(),
+            [Some(1), Some(4), Some(7), Some(10), None]
+        );
         let (j, k) = Journal::open(&out, "study", 2, &which).unwrap();
         assert_eq!(k, 0);
         for s in [1, 4] {

@@ -30,11 +30,11 @@ pub struct MistuningStudy {
 impl MistuningStudy {
     /// The study of the samples `todo` of `spec`, against the tuned peak `tuned_m` when it is
     /// known (else its first unit of work finds it).
-    pub fn new(spec: MistuningSpec, todo: Vec<usize>, tuned_m: Option<f64>) -> Self {
+    pub fn new(spec: MistuningSpec, todo: Queue, tuned_m: Option<f64>) -> Self {
         Self {
             spec,
             tuned_m,
-            todo: Queue::new(todo),
+            todo,
             failed: false,
         }
     }
@@ -45,7 +45,7 @@ impl MistuningStudy {
     }
 
     /// The samples the next `advance(n, …)` solves, once the tuned peak is known, in order.
-    pub fn upcoming(&self, n: usize) -> &[usize] {
+    pub fn upcoming(&self, n: usize) -> Vec<usize> {
         self.todo.upcoming(n)
     }
 }
@@ -128,7 +128,7 @@ mod tests {
     #[test]
     fn the_tuned_peak_comes_first_then_the_samples_in_order_whatever_the_budget() {
         let spec = linear_wheel();
-        let mut one = MistuningStudy::new(spec.clone(), (0..8).collect(), None);
+        let mut one = MistuningStudy::new(spec.clone(), Queue::new((0..8).collect()), None);
         assert_eq!(one.work_left(), Some(9));
         let mut points = Vec::new();
         one.advance(1, &mut |p| points.push(p)).unwrap();
@@ -142,7 +142,7 @@ mod tests {
         };
         // The same samples solved at once, in parallel, against the given tuned peak: the
         // same results, each sample once (in the order they finished).
-        let mut all = MistuningStudy::new(spec, (0..8).collect(), Some(tuned.peak_m))
+        let mut all = MistuningStudy::new(spec, Queue::new((0..8).collect()), Some(tuned.peak_m))
             .run_to_end()
             .unwrap();
         let number = |p: &MistuningPoint| match p {
