@@ -676,7 +676,7 @@ fn rigid_and_integrated(sets: &[(&str, &str)], f: f64) -> (f64, Option<f64>, boo
     assert!(on_samples);
     let exact = rigid::largest_multiplier(
         &system,
-        balance.aft(),
+        balance.march_aft(),
         &balance.expand(x),
         &forces,
         w,
@@ -685,7 +685,7 @@ fn rigid_and_integrated(sets: &[(&str, &str)], f: f64) -> (f64, Option<f64>, boo
     .unwrap_or_else(|| panic!("{sets:?} at {f} Hz: no exact monodromy"));
     let (motion, stuck) = rigid::motion_multiplier(
         &system,
-        balance.aft(),
+        balance.march_aft(),
         &balance.expand(x),
         &forces,
         w,

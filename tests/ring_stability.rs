@@ -290,7 +290,7 @@ fn a_rigid_stick_wheel_s_exact_monodromy_is_its_integrated_monodromy() {
             assert_eq!(on_samples, eo == "3", "{blades} blades eo {eo}");
             let (exact, stuck) = rigid::motion_multiplier(
                 &system,
-                balance.aft(),
+                balance.march_aft(),
                 &balance.expand(x),
                 &forces,
                 w,

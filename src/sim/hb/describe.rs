@@ -148,7 +148,14 @@ impl Balance {
             let exact = self
                 .contact_force_samples(force_n)
                 .and_then(|(forces, on)| {
-                    rigid::motion_multiplier(system, self.aft(), &coefficients, &forces, omega, !on)
+                    rigid::motion_multiplier(
+                        system,
+                        self.march_aft(),
+                        &coefficients,
+                        &forces,
+                        omega,
+                        !on,
+                    )
                 });
             if let Some((multiplier, stuck)) = exact {
                 return Some(Multiplier {

@@ -43,7 +43,7 @@ const GRAZING: f64 = 1e-3;
 /// balance's own: a contact that slips and sticks again within 1/1024 of a period was missed
 /// at the balance's 256 and 1024, a multiplier 11.8 and 2.1 where the integration gives
 /// 0.99774); the switches themselves are then located between them.
-const MARCH_SAMPLES: usize = 4096;
+pub const MARCH_SAMPLES: usize = 4096;
 
 /// More switches than this per contact and period: not a motion this method follows (the
 /// caller integrates instead).
@@ -282,7 +282,8 @@ impl March<'_> {
 }
 
 /// The largest Floquet multiplier modulus of the periodic solution with the odd-harmonic body
-/// `coefficients` ((a_h, b_h) per harmonic of `aft`, every body in system order) at Ω, whose
+/// `coefficients` ((a_h, b_h) per harmonic of `aft`, every body in system order; the march
+/// looks for switches on `aft`'s samples: the balance's `Balance::march_aft`) at Ω, whose
 /// contacts' friction forces on the samples are `force_n` (every contact in system order, as
 /// the balance solved them: |g| < Ft stuck), for a rigid-stick law with a constant slip force;
 /// `settle` where those forces' τ = 0 is near, not on, a sample of the balance (a wheel's
@@ -341,8 +342,7 @@ fn monodromy(
     if (0..aft.count()).any(|k| aft.harmonics()[k] != (2 * k + 1) as f64) {
         return None;
     }
-    let fine = Aft::new(2 * aft.count() - 1, MARCH_SAMPLES.max(aft.samples())).ok()?;
-    let march = March::new(system, &fine, coefficients, omega)?;
+    let march = March::new(system, aft, coefficients, omega)?;
     // The modes at τ = 0 as the balance solved them.
     let modes: Vec<Mode> = system
         .contacts

@@ -170,6 +170,8 @@ pub struct Balance {
     /// Per system contact: the delay of its sector behind sector 0 in turns under the cyclic
     /// reduction (0 where every sector is solved).
     contact_delay_turns: Vec<f64>,
+    /// [`Balance::march_aft`], made when first asked for.
+    march_aft: std::sync::OnceLock<Aft>,
 }
 
 /// Residual, Jacobian and the contact forces on the samples.
@@ -407,6 +409,7 @@ impl Balance {
             counterpart_body,
             counterpart_contact,
             contact_delay_turns,
+            march_aft: std::sync::OnceLock::new(),
             system,
         };
         balance.bandwidth = balance.reach();
@@ -461,6 +464,18 @@ impl Balance {
     /// The sample tables.
     pub fn aft(&self) -> &Aft {
         &self.aft
+    }
+
+    /// The balance's harmonics on the finer grid the rigid-stick march looks for switches on
+    /// ([`super::rigid::MARCH_SAMPLES`] per period, or the balance's own if more), made once.
+    pub fn march_aft(&self) -> &Aft {
+        self.march_aft.get_or_init(|| {
+            Aft::new(
+                2 * self.aft.count() - 1,
+                super::rigid::MARCH_SAMPLES.max(self.aft.samples()),
+            )
+            .expect("the balance's harmonics on more samples")
+        })
     }
 
     fn nk(&self) -> usize {
