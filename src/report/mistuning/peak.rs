@@ -398,13 +398,9 @@ fn frictional_peak(p: &Params) -> Result<WheelPeak, RunError> {
     Ok(judged(&q, &solver, &best))
 }
 
-/// The peak at `pt` with its stability: the point solved once more with it (Newton from its
-/// own coefficients, which it meets at once), the amplitudes those of `pt`.
+/// The peak at `pt` with its stability ([`Hb::judge`]), the amplitudes those of `pt`.
 fn judged(q: &Params, solver: &Hb, pt: &HbPoint) -> WheelPeak {
-    let judge = solver.clone().with_stability();
-    let verdict = judge
-        .solve_point(&pt.coefficients, pt.point.f_hz)
-        .map_or(Verdict::NONE, |j| Verdict::of(&j));
+    let verdict = solver.judge(pt).map_or(Verdict::NONE, |j| Verdict::of(&j));
     WheelPeak {
         verdict,
         ..peak_of(q, pt)

@@ -28,6 +28,22 @@ pub fn exp_scaled(x: &DMatrix<f64>, scale: &[f64]) -> DMatrix<f64> {
     DMatrix::from_fn(n, n, |i, j| e[(i, j)] * scale[i] / scale[j])
 }
 
+/// e^X of a linearised mechanical motion's generator X over the state (δy, δẏ, …) of
+/// `bodies` bodies: [`exp_scaled`] with the velocities δẏ (coordinates `bodies` … 2·`bodies`)
+/// scaled by `omega` [rad/s] and the rest (displacements, sliders) by 1.
+pub fn exp_mechanical(x: &DMatrix<f64>, bodies: usize, omega: f64) -> DMatrix<f64> {
+    let scale: Vec<f64> = (0..x.nrows())
+        .map(|i| {
+            if (bodies..2 * bodies).contains(&i) {
+                omega
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    exp_scaled(x, &scale)
+}
+
 /// e^X of a square matrix.
 pub fn exp(x: &DMatrix<f64>) -> DMatrix<f64> {
     let n = x.nrows();

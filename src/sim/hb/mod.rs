@@ -329,10 +329,19 @@ impl Hb {
         self
     }
 
-    /// The same balance with each point's stability (to judge a point found without it).
-    pub fn with_stability(mut self) -> Self {
-        self.settings.stability = true;
-        self
+    /// The point `pt` of this balance (found with or without stability) with its stability:
+    /// its coefficients evaluated once more (Newton from them, which they meet at once) and
+    /// the point described as with stability on; `None` where Newton fails.
+    pub fn judge(&self, pt: &HbPoint) -> Option<HbPoint> {
+        if pt.coefficients.len() != self.balance.unknowns() {
+            return None;
+        }
+        let s = self.solve_at(&pt.coefficients, TAU * pt.point.f_hz)?;
+        let settings = HbSettings {
+            stability: true,
+            ..self.settings
+        };
+        Some(self.point_with(&s, &settings))
     }
 
     /// The periodic solution at `f_hz` by Newton from the coefficients `guess` (as in
@@ -497,11 +506,16 @@ impl Hb {
 
     /// The reported point of a solution.
     fn point(&self, s: &Solved) -> HbPoint {
+        self.point_with(s, &self.settings)
+    }
+
+    /// The reported point of a solution under `settings` (whether it gets its stability).
+    fn point_with(&self, s: &Solved, settings: &HbSettings) -> HbPoint {
         let m = self.balance.unknowns();
         let x = &s.y.as_slice()[..m];
         let d = self
             .balance
-            .describe(x, s.y[m], &s.force_n, &self.settings, self.dt_s);
+            .describe(x, s.y[m], &s.force_n, settings, self.dt_s);
         HbPoint {
             point: d.point,
             stable: d.stable,

@@ -257,14 +257,9 @@ impl March<'_> {
         &k.projection * (&self.inv_mass * (linear + &k.slip))
     }
 
-    /// e^{A·dt} of the linearised motion under the stuck set of `k` over `dt` [s], the
-    /// velocities scaled by Ω (see [`expm::exp_scaled`]).
+    /// e^{A·dt} of the linearised motion under the stuck set of `k` over `dt` [s].
     fn propagator(&self, k: &Constraint, dt: f64) -> DMatrix<f64> {
-        let n = self.n();
-        let scale: Vec<f64> = (0..2 * n)
-            .map(|i| if i < n { 1.0 } else { self.omega })
-            .collect();
-        expm::exp_scaled(&(self.generator(k) * dt), &scale)
+        expm::exp_mechanical(&(self.generator(k) * dt), self.n(), self.omega)
     }
 
     /// The generator A of the linearised motion under the stuck set of `k`.

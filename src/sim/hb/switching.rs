@@ -234,11 +234,7 @@ fn monodromy(
         if dt > 0.0 {
             let active: Vec<usize> = (0..nc).filter(|&q| stuck[q]).collect();
             let rows: Vec<usize> = (0..2 * n).chain(active.iter().map(|q| 2 * n + q)).collect();
-            // Velocities scaled by Ω (see expm::exp_scaled).
-            let scale: Vec<f64> = (0..rows.len())
-                .map(|i| if (n..2 * n).contains(&i) { omega } else { 1.0 })
-                .collect();
-            let e = expm::exp_scaled(&(generator(&active) * dt), &scale);
+            let e = expm::exp_mechanical(&(generator(&active) * dt), n, omega);
             // The sliders' rows of e are the identity's: only (δy, δẏ) move.
             let moved = e.rows(0, 2 * n) * phi.select_rows(&rows);
             phi.rows_mut(0, 2 * n).copy_from(&moved);
