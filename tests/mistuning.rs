@@ -9,7 +9,7 @@ use blade_couple::model::samples::ring_engine_order_amplitude_m;
 use blade_couple::model::topology;
 use blade_couple::preset::Preset;
 use blade_couple::report::mistuning::{
-    MistuningSpec, solve_sample, tuned_peak, wheel_peak, whitehead_bound,
+    MistuningSpec, WheelPeak, solve_sample, tuned_peak, wheel_peak, whitehead_bound,
 };
 use blade_couple::sim::hb::{Hb, HbSettings, stability};
 
@@ -440,6 +440,29 @@ fn the_scouted_peak_is_the_traced_peak_on_200_frictional_wheels() {
     }
 }
 
+/// The mistuned wheel `p`'s harmonic-balance solution at its `peak` (the full ring, solved
+/// alone at the peak's frequency) — its largest amplitude — and the largest multiplier of the
+/// event-driven integrator's monodromy over one period started on it, at dt/`refine`.
+fn integrated_at_peak(p: &Params, peak: &WheelPeak, refine: f64) -> (f64, f64) {
+    let mut p = p.clone();
+    p.full_ring_hb = true;
+    p.set("f_start", &peak.f_hz.to_string()).unwrap();
+    p.set("f_end", &peak.f_hz.to_string()).unwrap();
+    let settings = HbSettings {
+        stability: false,
+        ..HbSettings::of(&p)
+    };
+    let hb = Hb::new(&p, settings).unwrap();
+    let point = hb.clone().map(|r| r.unwrap()).next().unwrap();
+    let top = point.point.amp_m.iter().fold(0.0f64, |a, &b| a.max(b));
+    let (y0, v0, g0) = hb.state_at_zero(&point.coefficients, peak.f_hz);
+    let system = topology::build(&p);
+    let w = TAU * peak.f_hz;
+    let integrated = stability::largest_multiplier(&system, &y0, &v0, &g0, w, p.dt_s / refine)
+        .expect("the integrated monodromy");
+    (top, integrated)
+}
+
 #[test]
 fn a_mistuned_peak_s_verdict_is_the_integrated_monodromy_of_its_solution() {
     // Each wheel's peak is judged by the exact switching monodromy of the whole mistuned wheel
@@ -457,33 +480,13 @@ fn a_mistuned_peak_s_verdict_is_the_integrated_monodromy_of_its_solution() {
             3,
         );
         for i in wheels {
-            let mut p = s.sample_params(i);
+            let p = s.sample_params(i);
             let peak = wheel_peak(&p).unwrap();
             let v = peak.verdict;
             assert!(v.stable.is_some() && !v.neutral, "{law} wheel {i}: {v:?}");
-            p.full_ring_hb = true;
-            p.set("f_start", &peak.f_hz.to_string()).unwrap();
-            p.set("f_end", &peak.f_hz.to_string()).unwrap();
-            let settings = HbSettings {
-                stability: false,
-                ..HbSettings::of(&p)
-            };
-            let hb = Hb::new(&p, settings).unwrap();
-            let point = hb.clone().map(|r| r.unwrap()).next().unwrap();
+            let (top, integrated) = integrated_at_peak(&p, &peak, 16.0);
             // The same solution: the peak's amplitude.
-            let top = point.point.amp_m.iter().fold(0.0f64, |a, &b| a.max(b));
             assert!((top / peak.peak_m - 1.0).abs() < 1e-9, "{law} wheel {i}");
-            let (y0, v0, g0) = hb.state_at_zero(&point.coefficients, peak.f_hz);
-            let system = topology::build(&p);
-            let integrated = stability::largest_multiplier(
-                &system,
-                &y0,
-                &v0,
-                &g0,
-                TAU * peak.f_hz,
-                p.dt_s / 16.0,
-            )
-            .unwrap();
             assert!(
                 (v.multiplier - integrated).abs() < 2e-6,
                 "{law} wheel {i} at {:.3} Hz: exact {}, integrated {integrated}",
@@ -508,22 +511,9 @@ fn rigid_stick_peaks_with_a_short_slip_or_a_grazing_reversal_are_judged_as_integ
     // leaves a grazing switch to the integrator. Against the integrated monodromy at dt/4.
     let s = spec(&[("law", "coulomb")], 1000);
     for i in [101, 181] {
-        let mut p = s.sample_params(i);
+        let p = s.sample_params(i);
         let peak = wheel_peak(&p).unwrap();
-        p.full_ring_hb = true;
-        p.set("f_start", &peak.f_hz.to_string()).unwrap();
-        p.set("f_end", &peak.f_hz.to_string()).unwrap();
-        let settings = HbSettings {
-            stability: false,
-            ..HbSettings::of(&p)
-        };
-        let hb = Hb::new(&p, settings).unwrap();
-        let point = hb.clone().map(|r| r.unwrap()).next().unwrap();
-        let (y0, v0, g0) = hb.state_at_zero(&point.coefficients, peak.f_hz);
-        let system = topology::build(&p);
-        let integrated =
-            stability::largest_multiplier(&system, &y0, &v0, &g0, TAU * peak.f_hz, p.dt_s / 4.0)
-                .unwrap();
+        let (_, integrated) = integrated_at_peak(&p, &peak, 4.0);
         assert_eq!(
             peak.verdict.stable,
             Some(true),

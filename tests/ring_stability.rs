@@ -211,6 +211,24 @@ fn per_wave_number_hill_is_the_whole_wheel_s_integrated_monodromy() {
     }
 }
 
+/// The wheel `pairs` in phase (eo = 0) at each of `fs` [Hz]: neutral and stable, its motion's
+/// multiplier the bare blades' e^{−bT/2m} (b/2m = 0.25/s) to the spectral radius's 1e-6
+/// (Gelfand's squarings over many multipliers of one modulus).
+fn in_phase_is_neutral_with_the_bare_decay(pairs: &[(&str, &str)], fs: &[f64]) {
+    let mut all = vec![("eo", "0")];
+    all.extend_from_slice(pairs);
+    for (q, _) in points(&ring(&all), fs) {
+        let f = q.point.f_hz;
+        let bare = (-0.25 / f).exp();
+        assert!(q.neutral && q.stable == Some(true), "{pairs:?} at {f} Hz");
+        assert!(
+            (q.multiplier - bare).abs() < 1e-6,
+            "{pairs:?} at {f} Hz: {} vs {bare}",
+            q.multiplier
+        );
+    }
+}
+
 #[test]
 fn a_jenkins_wheel_whose_shrouds_never_slip_is_neutral_with_the_bare_blades_decay() {
     // In phase (eo = 0) the shrouds never move relative to each other: every contact stays
@@ -218,30 +236,10 @@ fn a_jenkins_wheel_whose_shrouds_never_slip_is_neutral_with_the_bare_blades_deca
     // stability or its loss). Set aside, the motion's multiplier is the bare blades' e^{−bT/2m}
     // (the stuck springs add no damping), and the verdict is neutral. Where the shrouds slip
     // (eo = 3 at resonance) nothing is set aside.
-    for f in [112.31, 112.77, 113.9] {
-        let p = ring(&[
-            ("blades", "8"),
-            ("eo", "0"),
-            ("law", "jenkins"),
-            ("kt", "2000"),
-            ("f_start", &f.to_string()),
-            ("f_end", &f.to_string()),
-        ]);
-        let q = Hb::new(&p, HbSettings::of(&p))
-            .unwrap()
-            .map(|r| r.unwrap())
-            .next()
-            .unwrap();
-        let bare = (-0.25 / q.point.f_hz).exp();
-        assert!(q.neutral && q.stable == Some(true), "{f} Hz");
-        // (To the spectral radius's 1e-6: Gelfand's squarings over sixteen multipliers of one
-        // modulus.)
-        assert!(
-            (q.multiplier - bare).abs() < 1e-6,
-            "{f} Hz: {} vs {bare}",
-            q.multiplier
-        );
-    }
+    in_phase_is_neutral_with_the_bare_decay(
+        &[("blades", "8"), ("law", "jenkins"), ("kt", "2000")],
+        &[112.31, 112.77, 113.9],
+    );
     let p = ring(&[
         ("blades", "8"),
         ("eo", "3"),
@@ -326,26 +324,8 @@ fn a_rigid_stick_wheel_in_phase_is_neutral_with_the_bare_blades_decay() {
     // (one constraint more than independent ones: their forces are not determined, the
     // least-norm ones are taken). Each keeps its offset (a multiplier 1 by structure, set
     // aside), and the glued blades decay as e^{−bT/2m}.
-    for f in [112.23, 112.68, 113.5] {
-        let p = ring(&[
-            ("blades", "24"),
-            ("eo", "0"),
-            ("law", "coulomb"),
-            ("ft", "0.3"),
-            ("f_start", &f.to_string()),
-            ("f_end", &f.to_string()),
-        ]);
-        let q = Hb::new(&p, HbSettings::of(&p))
-            .unwrap()
-            .map(|r| r.unwrap())
-            .next()
-            .unwrap();
-        let bare = (-0.25 / q.point.f_hz).exp();
-        assert!(q.neutral && q.stable == Some(true), "{f} Hz");
-        assert!(
-            (q.multiplier - bare).abs() < 1e-6,
-            "{f} Hz: {} vs {bare}",
-            q.multiplier
-        );
-    }
+    in_phase_is_neutral_with_the_bare_decay(
+        &[("blades", "24"), ("law", "coulomb"), ("ft", "0.3")],
+        &[112.23, 112.68, 113.5],
+    );
 }
