@@ -11,7 +11,7 @@ use crate::sim::run::{RunError, StudyKind, check, run_typed};
 use crate::sim::study::Study;
 use crate::sim::{PeriodPoint, Sweep};
 
-use super::queue::Queue;
+use super::queue::{Queue, Steps};
 use super::{refined_peaks, sweep_peaks};
 
 /// A bad map request; the message names the flag, the value and what is allowed.
@@ -130,8 +130,18 @@ impl Shard {
     /// Its members among `total` items: every `count`-th from `index` (balanced,
     /// deterministic); all of them without a shard.
     pub fn members(shard: Option<Shard>, total: usize) -> Vec<usize> {
+        let steps = Shard::steps(shard, total);
+        (0..steps.len()).filter_map(|i| steps.get(i)).collect()
+    }
+
+    /// [`Shard::members`] as a progression (no list of them).
+    pub fn steps(shard: Option<Shard>, total: usize) -> Steps {
         let s = shard.unwrap_or(Shard { index: 0, count: 1 });
-        (s.index..total).step_by(s.count).collect()
+        Steps {
+            start: s.index,
+            step: s.count,
+            count: total.saturating_sub(s.index).div_ceil(s.count),
+        }
     }
 }
 

@@ -230,12 +230,7 @@ pub fn csv_head(info: &StudyInfo, shard: Option<Shard>) -> Vec<u8> {
 /// The samples of shard `shard` of a study of `samples` (every `count`-th from `index`; all
 /// without a shard), as a progression.
 pub fn shard_samples(samples: usize, shard: Option<Shard>) -> Steps {
-    let s = shard.unwrap_or(Shard { index: 0, count: 1 });
-    Steps {
-        start: s.index,
-        step: s.count,
-        count: samples.saturating_sub(s.index).div_ceil(s.count),
-    }
+    Shard::steps(shard, samples)
 }
 
 /// One shard file opened for reading: its name, its shard, and its rows still to read.
