@@ -202,27 +202,36 @@ fn ring_hb_curves(c: &mut Criterion) {
     g.finish();
 }
 
-/// What `run --mode hb` does on a tuned smooth-law shroud ring (tanh, vr 0.02 m/s, kc 200 N/m,
-/// Ft 0.3 N, the default band 111.75 → 113.25 Hz, eo = N/4): the curve with every point's
-/// stability (per wave number), at N = 24 and N = 120.
+/// What `run --mode hb` does on a tuned shroud ring (kc 200 N/m, Ft 0.3 N, the band
+/// 111.5 → 113.5 Hz, eo = N/4): the curve with every point's stability, at N = 24 and
+/// N = 120, for a smooth law (tanh, vr 0.02 m/s: Hill per wave number), rigid stick (coulomb)
+/// and Jenkins (kt 2000 N/m; both the exact switching monodromy on the Bloch waves of a
+/// 4-blade cell).
 fn ring_hb_with_stability(c: &mut Criterion) {
     use blade_couple::sim::hb::{Hb, HbSettings};
-    let ring = |n: &str, eo: &str| {
-        workload(&[
+    let ring = |n: &str, eo: &str, law: &[(&str, &str)]| {
+        let mut sets = vec![
             ("model", "ring"),
             ("blades", n),
             ("eo", eo),
-            ("law", "tanh"),
-            ("vr", "0.02"),
             ("kc", "200"),
             ("ft", "0.3"),
-        ])
+        ];
+        sets.extend_from_slice(law);
+        workload(&sets)
     };
+    let tanh = [("law", "tanh"), ("vr", "0.02")];
+    let coulomb = [("law", "coulomb")];
+    let jenkins = [("law", "jenkins"), ("kt", "2000")];
     let mut g = c.benchmark_group("ring_hb_stability");
     g.sample_size(10);
     for (name, p) in [
-        ("tanh_n24", ring("24", "6")),
-        ("tanh_n120", ring("120", "30")),
+        ("tanh_n24", ring("24", "6", &tanh)),
+        ("tanh_n120", ring("120", "30", &tanh)),
+        ("coulomb_n24", ring("24", "6", &coulomb)),
+        ("coulomb_n120", ring("120", "30", &coulomb)),
+        ("jenkins_n24", ring("24", "6", &jenkins)),
+        ("jenkins_n120", ring("120", "30", &jenkins)),
     ] {
         let settings = HbSettings::of(&p);
         assert!(settings.stability);

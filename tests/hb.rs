@@ -10,6 +10,7 @@ use blade_couple::model::samples::{
 use blade_couple::model::topology;
 use blade_couple::sim::Steady;
 use blade_couple::sim::hb::balance::Balance;
+use blade_couple::sim::hb::bloch::Split;
 use blade_couple::sim::hb::{Hb, HbPoint, HbSettings};
 
 fn params(sets: &[(&str, &str)]) -> Params {
@@ -626,9 +627,12 @@ fn a_jenkins_couple_s_exact_monodromy_is_the_integrated_one() {
             let w = TAU * f;
             let x = &point.coefficients;
             let system = topology::build(&p);
-            let exact =
-                switching::largest_multiplier(&system, balance.aft(), &balance.expand(x), w)
-                    .unwrap();
+            let exact = switching::largest_multiplier(
+                &Split::new(&system, &balance.expand(x)),
+                balance.aft(),
+                w,
+            )
+            .unwrap();
             let (y0, v0, g0) = balance.state_at_zero(x, w);
             let Some(integrated) =
                 stability::largest_multiplier(&system, &y0, &v0, &g0, w, p.dt_s / 4.0)
@@ -671,22 +675,20 @@ fn rigid_and_integrated(sets: &[(&str, &str)], f: f64) -> (f64, Option<f64>, boo
     let x = &point.coefficients;
     let system = topology::build(&q);
     let (forces, on_samples) = balance
-        .contact_force_samples(&balance.evaluate(x, w).force_n)
+        .contact_forces_at_start(&balance.evaluate(x, w).force_n)
         .unwrap();
     assert!(on_samples);
     let exact = rigid::largest_multiplier(
-        &system,
+        &Split::new(&system, &balance.expand(x)),
         balance.march_aft(),
-        &balance.expand(x),
         &forces,
         w,
         false,
     )
     .unwrap_or_else(|| panic!("{sets:?} at {f} Hz: no exact monodromy"));
     let (motion, stuck) = rigid::motion_multiplier(
-        &system,
+        &Split::new(&system, &balance.expand(x)),
         balance.march_aft(),
-        &balance.expand(x),
         &forces,
         w,
         false,

@@ -10,6 +10,7 @@ use blade_couple::model::samples::ring_engine_order_amplitude_m;
 use blade_couple::model::{Params, topology};
 use blade_couple::sim::dynamics::{Any, Layout, State};
 use blade_couple::sim::hb::balance::Balance;
+use blade_couple::sim::hb::bloch::Split;
 use blade_couple::sim::hb::{Hb, HbPoint, HbSettings};
 use blade_couple::sim::integrator::Integrator;
 use blade_couple::sim::{Steady, SteadyPoint};
@@ -682,9 +683,12 @@ fn a_jenkins_ring_s_exact_monodromy_is_the_whole_ring_s_integrated_one() {
             let w = TAU * point.point.f_hz;
             let x = &point.coefficients;
             let system = topology::build(&p);
-            let exact =
-                switching::largest_multiplier(&system, balance.aft(), &balance.expand(x), w)
-                    .unwrap();
+            let exact = switching::largest_multiplier(
+                &Split::new(&system, &balance.expand(x)),
+                balance.aft(),
+                w,
+            )
+            .unwrap();
             // The point reports it.
             assert_eq!(point.multiplier, exact, "{blades} blades at {f} Hz");
             let (y0, v0, g0) = balance.state_at_zero(x, w);

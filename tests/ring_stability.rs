@@ -5,8 +5,10 @@
 
 use std::f64::consts::TAU;
 
+use blade_couple::model::system::System;
 use blade_couple::model::{Params, topology};
 use blade_couple::sim::hb::aft::Aft;
+use blade_couple::sim::hb::bloch::Split;
 use blade_couple::sim::hb::{Hb, HbPoint, HbSettings, hill, rigid, stability};
 use nalgebra::Complex;
 
@@ -266,9 +268,13 @@ fn a_rigid_stick_wheel_s_exact_monodromy_is_its_integrated_monodromy() {
     // whole samples; eo = 5 on 24 blades does not (5·256/24 samples a sector), where the march
     // settles the contacts' modes over a period first. Through gross slip, stick–slip and
     // the peak, at frequencies off any grid. (They differ by 3–4e-7: the balance at H = 7.)
-    for (blades, eo, fs) in [
-        ("8", "3", &[111.93, 112.41, 112.77, 113.38][..]),
-        ("24", "5", &[112.07, 112.63, 113.21][..]),
+    // eo = 2 on 8 blades and eo = 6 on 24 are split into 2 and 6 Bloch waves of a 4-blade
+    // cell (sim::hb::bloch), on whole samples.
+    for (blades, eo, fs, on_whole_samples) in [
+        ("8", "3", &[111.93, 112.41, 112.77, 113.38][..], true),
+        ("24", "5", &[112.07, 112.63, 113.21][..], false),
+        ("8", "2", &[111.87, 112.52, 113.06][..], true),
+        ("24", "6", &[112.18, 112.71, 113.29][..], true),
     ] {
         let p = ring(&[
             ("blades", blades),
@@ -283,13 +289,12 @@ fn a_rigid_stick_wheel_s_exact_monodromy_is_its_integrated_monodromy() {
             let w = TAU * q.point.f_hz;
             let x = &q.coefficients;
             let (forces, on_samples) = balance
-                .contact_force_samples(&balance.evaluate(x, w).force_n)
+                .contact_forces_at_start(&balance.evaluate(x, w).force_n)
                 .unwrap();
-            assert_eq!(on_samples, eo == "3", "{blades} blades eo {eo}");
+            assert_eq!(on_samples, on_whole_samples, "{blades} blades eo {eo}");
             let (exact, stuck) = rigid::motion_multiplier(
-                &system,
+                &Split::new(&system, &balance.expand(x)),
                 balance.march_aft(),
-                &balance.expand(x),
                 &forces,
                 w,
                 !on_samples,
@@ -328,4 +333,82 @@ fn a_rigid_stick_wheel_in_phase_is_neutral_with_the_bare_blades_decay() {
         &[("blades", "24"), ("law", "coulomb"), ("ft", "0.3")],
         &[112.23, 112.68, 113.5],
     );
+}
+
+/// `system` with one body's mass nudged to the next float: no tuned wheel any more, so its
+/// monodromy is the whole wheel's, about the same motion.
+fn nudged(system: &System) -> System {
+    let mut out = system.clone();
+    let m = &mut out.bodies[1].mass_kg;
+    *m = f64::from_bits(m.to_bits() + 1);
+    out
+}
+
+#[test]
+fn a_split_wheel_s_exact_monodromy_is_the_whole_wheel_s() {
+    // The Bloch waves of a cell of sectors (sim::hb::bloch: the motion repeats every
+    // N/gcd(eo, N) sectors) against the same exact switching monodromy of the whole wheel,
+    // which a wheel nudged out of tuning by one float of one mass gets: rigid stick and
+    // Jenkins, shroud and friction-element wheels, 2 to 4 waves of 3- and 4-sector cells,
+    // through slip, stick–slip and the peak, off any grid. Both sides' multipliers are
+    // computed to rounding; they agree to 1e-9.
+    use blade_couple::sim::hb::switching;
+    for (blades, eo, coupling, law, waves) in [
+        ("8", "2", "shroud", "coulomb", 2),
+        ("12", "3", "shroud", "coulomb", 3),
+        ("12", "4", "element", "coulomb", 4),
+        ("8", "2", "shroud", "jenkins", 2),
+        ("12", "4", "element", "jenkins", 4),
+    ] {
+        let p = ring(&[
+            ("blades", blades),
+            ("eo", eo),
+            ("coupling", coupling),
+            ("law", law),
+            ("kt", "2000"),
+            ("ft", "0.3"),
+            ("kc", "200"),
+        ]);
+        let system = topology::build(&p);
+        let whole_system = nudged(&system);
+        let mut judged = 0;
+        for (q, balance) in points(&p, &[111.93, 112.52, 112.77, 113.38]) {
+            let w = TAU * q.point.f_hz;
+            let x = balance.expand(&q.coefficients);
+            let split = Split::new(&system, &x);
+            let whole = Split::new(&whole_system, &x);
+            assert_eq!((split.count(), whole.count()), (waves, 1));
+            let (a, b) = if law == "jenkins" {
+                (
+                    switching::motion_multiplier(&split, balance.aft(), w),
+                    switching::motion_multiplier(&whole, balance.aft(), w),
+                )
+            } else {
+                let (forces, on) = balance
+                    .contact_forces_at_start(&balance.evaluate(&q.coefficients, w).force_n)
+                    .unwrap();
+                (
+                    rigid::motion_multiplier(&split, balance.march_aft(), &forces, w, !on),
+                    rigid::motion_multiplier(&whole, balance.march_aft(), &forces, w, !on),
+                )
+            };
+            let ((a, stuck_a), (b, stuck_b)) = (
+                a.unwrap_or_else(|| {
+                    panic!("{blades} {coupling} {law} at {:.2} Hz: split", q.point.f_hz)
+                }),
+                b.unwrap_or_else(|| {
+                    panic!("{blades} {coupling} {law} at {:.2} Hz: whole", q.point.f_hz)
+                }),
+            );
+            assert_eq!(stuck_a > 0, stuck_b > 0);
+            assert!(
+                (a - b).abs() < 1e-9,
+                "{blades} blades {coupling} {law} eo {eo} at {:.3} Hz: split {a:.12}, whole \
+                 {b:.12}",
+                q.point.f_hz
+            );
+            judged += 1;
+        }
+        assert_eq!(judged, 4);
+    }
 }

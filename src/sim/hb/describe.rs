@@ -4,6 +4,7 @@
 use std::f64::consts::TAU;
 
 use super::balance::Balance;
+use super::bloch::Split;
 use super::{HbSettings, hill, rigid, stability, switching};
 use crate::sim::period::PeriodPoint;
 
@@ -117,8 +118,13 @@ impl Balance {
         };
         let coefficients = self.expand(x);
         let per_sector = self.per_wave_number();
-        if self.is_jenkins() && system.dof() <= SWITCHING_MAX_BODIES {
-            let mu = switching::motion_multiplier(system, self.aft(), &coefficients, omega);
+        let exact = |max_bodies: usize| {
+            (self.is_jenkins() || self.has_stick())
+                .then(|| Split::new(system, &coefficients))
+                .filter(|split| split.cell.dof() <= max_bodies)
+        };
+        if let Some(split) = exact(SWITCHING_MAX_BODIES).filter(|_| self.is_jenkins()) {
+            let mu = switching::motion_multiplier(&split, self.aft(), omega);
             if let Some((multiplier, never_slip)) = mu {
                 return Some(Multiplier {
                     multiplier,
@@ -144,20 +150,13 @@ impl Balance {
                 });
             }
         }
-        if self.has_stick() && system.dof() <= RIGID_MAX_BODIES {
-            let exact = self
-                .contact_force_samples(force_n)
+        if let Some(split) = exact(RIGID_MAX_BODIES).filter(|_| self.has_stick()) {
+            let mu = self
+                .contact_forces_at_start(force_n)
                 .and_then(|(forces, on)| {
-                    rigid::motion_multiplier(
-                        system,
-                        self.march_aft(),
-                        &coefficients,
-                        &forces,
-                        omega,
-                        !on,
-                    )
+                    rigid::motion_multiplier(&split, self.march_aft(), &forces, omega, !on)
                 });
-            if let Some((multiplier, stuck)) = exact {
+            if let Some((multiplier, stuck)) = mu {
                 return Some(Multiplier {
                     multiplier,
                     wave_offset: None,
@@ -182,9 +181,9 @@ impl Balance {
         let system = self.system();
         let per_sector = self.per_wave_number();
         if self.is_jenkins() {
-            system.dof() <= CHEAP_SWITCHING_BODIES
+            Split::cell_bodies(system) <= CHEAP_SWITCHING_BODIES
         } else if self.has_stick() {
-            system.dof() <= CHEAP_RIGID_BODIES
+            Split::cell_bodies(system) <= CHEAP_RIGID_BODIES
         } else {
             hill::cell_bodies(system, per_sector).is_some_and(|n| n <= hill::MAX_CELL_BODIES)
         }

@@ -17,6 +17,7 @@
 pub mod aft;
 pub mod balance;
 pub mod band;
+pub mod bloch;
 pub mod describe;
 pub mod expm;
 pub mod hill;

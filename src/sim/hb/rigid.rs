@@ -27,6 +27,7 @@ use std::f64::consts::TAU;
 use nalgebra::{DMatrix, DVector};
 
 use super::aft::Aft;
+use super::bloch::{Split, Wave};
 use super::expm;
 use super::stability::{spectral_radius, spectral_radius_beside, symmetric_pseudo_inverse};
 use super::switching::locate_root;
@@ -67,8 +68,6 @@ struct March<'a> {
     coefficients: &'a [Vec<f64>],
     omega: f64,
     inv_mass: DMatrix<f64>,
-    damping: DMatrix<f64>,
-    stiffness: DMatrix<f64>,
     /// Per body, the harmonics of the linear forces F − K·y − D·ẏ [N] (the layout of the
     /// coefficients).
     linear_h: Vec<Vec<f64>>,
@@ -135,8 +134,6 @@ impl<'a> March<'a> {
             coefficients,
             omega,
             inv_mass: mass.try_inverse()?,
-            damping,
-            stiffness,
             linear_h,
             velocity,
             linear,
@@ -256,98 +253,82 @@ impl March<'_> {
     fn acceleration(&self, k: &Constraint, linear: &DVector<f64>) -> DVector<f64> {
         &k.projection * (&self.inv_mass * (linear + &k.slip))
     }
-
-    /// e^{A·dt} of the linearised motion under the stuck set of `k` over `dt` [s].
-    fn propagator(&self, k: &Constraint, dt: f64) -> DMatrix<f64> {
-        expm::exp_mechanical(&(self.generator(k) * dt), self.n(), self.omega)
-    }
-
-    /// The generator A of the linearised motion under the stuck set of `k`.
-    fn generator(&self, k: &Constraint) -> DMatrix<f64> {
-        let n = self.n();
-        let pm = &k.projection * &self.inv_mass;
-        let mut a = DMatrix::zeros(2 * n, 2 * n);
-        a.view_mut((0, n), (n, n)).fill_with_identity();
-        a.view_mut((n, 0), (n, n))
-            .copy_from(&(-(&pm * &self.stiffness)));
-        a.view_mut((n, n), (n, n))
-            .copy_from(&(-(&pm * &self.damping)));
-        a
-    }
 }
 
 /// The largest Floquet multiplier modulus of the periodic solution with the odd-harmonic body
-/// `coefficients` ((a_h, b_h) per harmonic of `aft`, every body in system order; the march
+/// coefficients of `split` ((a_h, b_h) per harmonic of `aft`; the march
 /// looks for switches on `aft`'s samples: the balance's `Balance::march_aft`) at Ω, whose
-/// contacts' friction forces on the samples are `force_n` (every contact in system order, as
+/// contacts' friction forces at τ = 0 are `force_at_zero` (every contact in system order, as
 /// the balance solved them: |g| < Ft stuck), for a rigid-stick law with a constant slip force;
-/// `settle` where those forces' τ = 0 is near, not on, a sample of the balance (a wheel's
-/// sectors under the cyclic reduction), see [`monodromy`]. `None` where this method does not apply (a slip force that changes with the speed, a
-/// singular mass or constraint, a grazing switch, switches without end): the caller then
-/// integrates.
+/// `settle` where those forces are the balance's near, not at, τ = 0 (a wheel's sectors under
+/// the cyclic reduction: `Balance::contact_forces_at_start`), see [`march`]. `split` is the system split into the
+/// Bloch waves of a cell where it is a tuned wheel ([`Split::new`]), moving with the solution. `None` where this method does not apply (a slip force
+/// that changes with the speed, a singular mass or constraint, a grazing switch, switches
+/// without end, every contact of a split wheel stuck at once): the caller then integrates.
 pub fn largest_multiplier(
-    system: &System,
+    split: &Split,
     aft: &Aft,
-    coefficients: &[Vec<f64>],
-    force_n: &[Vec<f64>],
+    force_at_zero: &[f64],
     omega: f64,
     settle: bool,
 ) -> Option<f64> {
-    let (phi, _) = monodromy(system, aft, coefficients, force_n, omega, settle)?;
-    spectral_radius(phi)
+    let timeline = march(split, aft, force_at_zero, omega, settle)?;
+    let judge = |wave: &Wave| {
+        let phi = monodromy(wave, &split.cell, &timeline, omega)?;
+        Some((spectral_radius(phi)?, 0))
+    };
+    split.largest(judge).map(|(mu, _)| mu)
 }
 
 /// The largest multiplier modulus of the motion beside the contacts stuck all period (each
-/// keeps its relative displacement: ℓ·Φ = ℓ for ℓ = (w_c, 0), a multiplier 1 by structure),
-/// and how many such contacts there are; `None` as for [`largest_multiplier`].
+/// keeps its relative displacement: ℓ·Φ = ℓ for ℓ = (R_c, 0), a multiplier 1 by structure),
+/// and how many such contacts there are (their copies round a split wheel counted once per
+/// wave solved); `None` as for [`largest_multiplier`].
 pub fn motion_multiplier(
-    system: &System,
+    split: &Split,
     aft: &Aft,
-    coefficients: &[Vec<f64>],
-    force_n: &[Vec<f64>],
+    force_at_zero: &[f64],
     omega: f64,
     settle: bool,
 ) -> Option<(f64, usize)> {
-    let (phi, stuck) = monodromy(system, aft, coefficients, force_n, omega, settle)?;
-    let n = system.dof();
-    let mut conserved = DMatrix::zeros(stuck.len(), 2 * n);
-    for (r, &c) in stuck.iter().enumerate() {
-        let ct = &system.contacts[c];
-        conserved[(r, ct.a)] += 1.0;
-        conserved[(r, ct.b)] -= 1.0;
-    }
-    Some((spectral_radius_beside(phi, &conserved)?, stuck.len()))
+    let timeline = march(split, aft, force_at_zero, omega, settle)?;
+    let stuck = timeline.stuck_all_period();
+    split.largest(|wave| {
+        let phi = monodromy(wave, &split.cell, &timeline, omega)?;
+        let rows = wave.stacked(&stuck);
+        let mut conserved = DMatrix::zeros(rows.nrows(), 2 * wave.dof);
+        conserved.view_mut((0, 0), rows.shape()).copy_from(&rows);
+        Some((spectral_radius_beside(phi, &conserved)?, stuck.len()))
+    })
 }
 
-/// The monodromy Φ over (δy, δẏ) and the contacts stuck all period. With `settle`, the modes
-/// at τ = 0 read from `force_n` are only a first guess (forces near, not on, their own
-/// samples): one period is marched first and the modes it ends with start the monodromy's.
-fn monodromy(
-    system: &System,
+/// The contacts' switches along one period of the motion, marched on the split's cell (the
+/// whole system where it does not split). With `settle`, the modes at τ = 0 read
+/// from `force_at_zero` are only a first guess (forces near, not on, their own samples): one period
+/// is marched first and the modes it ends with start the timeline.
+fn march(
+    split: &Split,
     aft: &Aft,
-    coefficients: &[Vec<f64>],
-    force_n: &[Vec<f64>],
+    force_at_zero: &[f64],
     omega: f64,
     settle: bool,
-) -> Option<(DMatrix<f64>, Vec<usize>)> {
-    if system.friction.rise_s_m() != 0.0 || force_n.len() != system.contacts.len() {
+) -> Option<Timeline> {
+    let cell = &split.cell;
+    if cell.friction.rise_s_m() != 0.0 {
         return None;
     }
     // The odd harmonics 1, 3, 5, … in order (what the march's recurrence takes).
     if (0..aft.count()).any(|k| aft.harmonics()[k] != (2 * k + 1) as f64) {
         return None;
     }
-    let march = March::new(system, aft, coefficients, omega)?;
+    let march = March::new(cell, aft, &split.coefficients, omega)?;
     // The modes at τ = 0 as the balance solved them.
-    let modes: Vec<Mode> = system
-        .contacts
-        .iter()
-        .zip(force_n)
-        .map(|(ct, g)| match g.first().copied() {
+    let modes: Vec<Mode> = (cell.contacts.iter())
+        .zip(split.of_contacts(force_at_zero)?)
+        .map(|(ct, g0)| match g0 {
             _ if ct.ft_n <= 0.0 => Mode::Free,
-            Some(g0) if g0.abs() < ct.ft_n * (1.0 - 1e-9) => Mode::Stuck,
-            Some(g0) => Mode::Slipping(g0.signum()),
-            None => Mode::Free,
+            g0 if g0.abs() < ct.ft_n * (1.0 - 1e-9) => Mode::Stuck,
+            g0 => Mode::Slipping(g0.signum()),
         })
         .collect();
     let mut state = Contacts {
@@ -355,13 +336,15 @@ fn monodromy(
         modes,
     };
     if settle {
-        march.period(&mut state, false)?;
+        march.period(&mut state)?;
     }
-    let (phi, switched) = march.period(&mut state, true)?;
-    let stuck = (0..state.modes.len())
-        .filter(|&c| state.modes[c] == Mode::Stuck && !switched[c])
-        .collect();
-    Some((phi, stuck))
+    let timeline = march.period(&mut state)?;
+    // Into stick with every contact of the wheel stuck at once, the g copies' saltations no
+    // longer add up (each joins the clusters the others close): no one linear map.
+    if split.count() > 1 && timeline.closes_the_wheel() {
+        return None;
+    }
+    Some(timeline)
 }
 
 /// The contacts' modes along the march, and which may switch (see [`March::period`]).
@@ -370,32 +353,61 @@ struct Contacts {
     armed: Vec<bool>,
 }
 
+/// One period's switches: the modes at τ = 0 and each switch in order.
+struct Timeline {
+    start: Vec<Mode>,
+    switches: Vec<Switch>,
+}
+
+/// A contact's switch at phase τ from one mode to another; `normal` = w_c·a⁻, the relative
+/// acceleration [m/s²] just before it (where u̇ reaches 0: into stick or a reversal).
+struct Switch {
+    tau: f64,
+    contact: usize,
+    before: Mode,
+    after: Mode,
+    normal: f64,
+}
+
+impl Timeline {
+    /// The contacts stuck at τ = 0 that never switch.
+    fn stuck_all_period(&self) -> Vec<usize> {
+        (0..self.start.len())
+            .filter(|&c| {
+                self.start[c] == Mode::Stuck && !self.switches.iter().any(|s| s.contact == c)
+            })
+            .collect()
+    }
+
+    /// Whether a switch into stick leaves every contact that has friction stuck.
+    fn closes_the_wheel(&self) -> bool {
+        let mut modes = self.start.clone();
+        self.switches.iter().any(|s| {
+            modes[s.contact] = s.after;
+            s.after == Mode::Stuck
+                && s.before != Mode::Stuck
+                && modes.iter().all(|m| matches!(m, Mode::Stuck | Mode::Free))
+                && modes.contains(&Mode::Stuck)
+        })
+    }
+}
+
 impl March<'_> {
     /// One period's march from τ = 0 with the contacts' modes in `state` (left as they are
-    /// at τ = 2π): the monodromy (the identity unless `accumulate`) and which contacts
-    /// switched.
-    fn period(&self, state: &mut Contacts, accumulate: bool) -> Option<(DMatrix<f64>, Vec<bool>)> {
+    /// at τ = 2π): its switches.
+    fn period(&self, state: &mut Contacts) -> Option<Timeline> {
         let (system, n) = (self.system, self.n());
-        let omega = self.omega;
         let Contacts { modes, armed } = state;
+        let start = modes.clone();
         let samples = self.velocity.len() / n.max(1);
         let step = TAU / samples as f64;
         let mut k = self.constraint(modes)?;
-        // A perturbation that moves a stuck contact's bodies apart is stopped at once: it
-        // slips for a time and a distance that vanish with it, its bodies' momentum shared
-        // (the velocities projected onto the constraint).
-        let mut phi = DMatrix::<f64>::identity(2 * n, 2 * n);
-        if accumulate {
-            phi.view_mut((n, n), (n, n)).copy_from(&k.projection);
-        }
-        // The march is at τ; the stuck set last changed at `since`.
-        let (mut tau, mut since) = (0.0, 0.0);
-        let mut switches = 0;
+        let mut tau = 0.0;
+        let mut found = Vec::new();
         let max_switches = MAX_SWITCHES_PER_CONTACT * system.contacts.len().max(1);
         // A contact switches only after its margin was positive on a sample since its last
         // switch: the solution's own u̇ is zero in stick only on the samples, so a contact
         // just out of stick may start with the wrong sign for a moment.
-        let mut switched = vec![false; modes.len()];
         let mut margins = vec![0.0; modes.len()];
         let mut j = 1;
         while j <= samples {
@@ -419,18 +431,13 @@ impl March<'_> {
                 j += 1;
                 continue;
             };
-            switches += 1;
-            if switches > max_switches {
+            if found.len() >= max_switches {
                 return None;
             }
-            // The motion since the last switch, under one stuck set.
-            if accumulate {
-                phi = self.propagator(&k, (at - since) / omega) * phi;
-            }
-            (tau, since) = (at, at);
+            tau = at;
             let before = modes[c];
             let (_, linear) = self.at(at);
-            let after_mode = match before {
+            let after = match before {
                 Mode::Stuck => Mode::Slipping(self.stuck_force(c, &k, linear.as_slice()).signum()),
                 Mode::Slipping(sign) => {
                     // Stuck, if the force that keeps it stuck is within Ft; else it reverses.
@@ -446,38 +453,123 @@ impl March<'_> {
                 }
                 Mode::Free => unreachable!("a free contact never switches"),
             };
-            modes[c] = after_mode;
+            modes[c] = after;
             armed[c] = false;
-            switched[c] = true;
             let k_after = self.constraint(modes)?;
-            if before != Mode::Stuck && accumulate {
-                // Into stick or a reversal: the acceleration jumps,
-                // S = I + (a⁺ − a⁻)·w_cᵀ/(w_c·a⁻) on the velocities.
-                let w = self.w(c);
+            let mut normal = 0.0;
+            if before != Mode::Stuck {
+                // Into stick or a reversal: the acceleration jumps. Into stick the jump is the
+                // constraint's, of the order of w_c·a⁻ itself; at a reversal it is the slip
+                // force's 2Ft/m whatever w_c·a⁻, so a grazing one is refused sooner.
                 let a_before = self.acceleration(&k, &linear);
                 let a_after = self.acceleration(&k_after, &linear);
-                let normal = w.dot(&a_before);
-                // Into stick the jump a⁺ − a⁻ is the constraint's, of the order of w·a⁻ itself;
-                // at a reversal it is the slip force's 2Ft/m whatever w·a⁻.
-                let reverses = after_mode != Mode::Stuck;
-                let least = if reverses { GRAZING } else { 1e-9 };
+                normal = self.w(c).dot(&a_before);
+                let least = if after != Mode::Stuck { GRAZING } else { 1e-9 };
                 if normal.abs() <= least * a_before.amax().max(a_after.amax()) {
                     return None;
                 }
-                let jump = (a_after - a_before) / normal;
-                let mut s = DMatrix::<f64>::identity(2 * n, 2 * n);
-                for r in 0..n {
-                    for q in 0..n {
-                        s[(n + r, n + q)] += jump[r] * w[q];
-                    }
-                }
-                phi = s * phi;
             }
+            found.push(Switch {
+                tau: at,
+                contact: c,
+                before,
+                after,
+                normal,
+            });
             k = k_after;
         }
-        if accumulate {
-            phi = self.propagator(&k, (TAU - since) / omega) * phi;
-        }
-        Some((phi, switched))
+        Some(Timeline {
+            start,
+            switches: found,
+        })
     }
+}
+
+/// The linearised motion of one wave under one set of stuck contacts: the projection P of
+/// the velocities onto the constraint R_S·δẏ = 0 and P·M⁻¹.
+struct Stuck {
+    projection: DMatrix<f64>,
+    compliance: DMatrix<f64>,
+}
+
+impl Stuck {
+    /// The stuck set of `modes` on `wave`; `None` for a constraint that is not finite.
+    fn of(wave: &Wave, modes: &[Mode]) -> Option<Self> {
+        let n = wave.dof;
+        let stuck: Vec<usize> = (0..modes.len())
+            .filter(|&c| modes[c] == Mode::Stuck)
+            .collect();
+        if stuck.is_empty() {
+            return Some(Stuck {
+                projection: DMatrix::identity(n, n),
+                compliance: wave.inv_mass.clone(),
+            });
+        }
+        let c = wave.stacked(&stuck);
+        let cm = &c * &wave.inv_mass;
+        // A closed ring of stuck contacts has one constraint too many (in the wave q = 0):
+        // inverted on its range.
+        let inverse = symmetric_pseudo_inverse(&cm * c.transpose())?;
+        let projection = DMatrix::identity(n, n) - cm.transpose() * inverse * c;
+        let compliance = &projection * &wave.inv_mass;
+        Some(Stuck {
+            projection,
+            compliance,
+        })
+    }
+
+    /// e^{A·dt} of the linearised motion over `dt` [s].
+    fn propagator(&self, wave: &Wave, dt: f64, omega: f64) -> DMatrix<f64> {
+        let n = wave.dof;
+        let mut a = DMatrix::zeros(2 * n, 2 * n);
+        a.view_mut((0, n), (n, n)).fill_with_identity();
+        a.view_mut((n, 0), (n, n))
+            .copy_from(&(-(&self.compliance * &wave.stiffness)));
+        a.view_mut((n, n), (n, n))
+            .copy_from(&(-(&self.compliance * &wave.damping)));
+        expm::exp_mechanical(&(a * dt), n, omega)
+    }
+}
+
+/// The monodromy Φ over (δy, δẏ) of `wave` along `timeline` (marched on `cell`) at Ω:
+/// Φ = Π S_i·exp(A_i·Δt_i). A perturbation that moves a stuck contact's bodies apart is
+/// stopped at once: it slips for a time and a distance that vanish with it, its bodies'
+/// momentum shared (the velocities projected onto the constraint). The saltations act on the
+/// velocities: into stick of contact c the plastic projection δẏ ↦ (I − U·(R_c·U)⁺·R_c)·δẏ
+/// with U = P·M⁻¹·R_cᵀ (the acceleration's jump a⁺ − a⁻ = −u·(w·a⁻)/(w·u) over w·a⁻); at a
+/// reversal the slip force's jump 2·s·Ft·P·M⁻¹·R_cᵀ over w·a⁻; out of stick none (the force
+/// is continuous).
+fn monodromy(wave: &Wave, cell: &System, timeline: &Timeline, omega: f64) -> Option<DMatrix<f64>> {
+    let n = wave.dof;
+    let mut modes = timeline.start.clone();
+    let mut k = Stuck::of(wave, &modes)?;
+    let mut phi = DMatrix::<f64>::identity(2 * n, 2 * n);
+    phi.view_mut((n, n), (n, n)).copy_from(&k.projection);
+    let mut since = 0.0;
+    for s in &timeline.switches {
+        phi = k.propagator(wave, (s.tau - since) / omega, omega) * phi;
+        since = s.tau;
+        let r = &wave.rows[s.contact];
+        let jump = match (s.before, s.after) {
+            (Mode::Slipping(_), Mode::Stuck) => {
+                let u = &k.compliance * r.transpose();
+                let g = symmetric_pseudo_inverse(r * &u)?;
+                Some(-(u * g))
+            }
+            (Mode::Slipping(sign), Mode::Slipping(_)) => {
+                let ft = cell.contacts[s.contact].ft_n;
+                Some(&k.compliance * r.transpose() * (2.0 * sign * ft / s.normal))
+            }
+            _ => None,
+        };
+        if let Some(jump) = jump {
+            // δẏ ↦ δẏ + jump·R_c·δẏ.
+            let velocities = phi.rows(n, n).into_owned();
+            let kick = jump * (r * &velocities);
+            phi.rows_mut(n, n).copy_from(&(velocities + kick));
+        }
+        modes[s.contact] = s.after;
+        k = Stuck::of(wave, &modes)?;
+    }
+    Some(k.propagator(wave, (TAU - since) / omega, omega) * phi)
 }

@@ -199,30 +199,62 @@ pub fn symmetric_pseudo_inverse(g: DMatrix<f64>) -> Option<DMatrix<f64>> {
     Some(v * DMatrix::from_diagonal(&inverted) * v.transpose())
 }
 
-/// The spectral radius of `m` by Gelfand's formula ρ = lim ‖Mᵏ‖^{1/k}, with k = 2²⁴ reached by
-/// 24 normalised squarings. A ring's monodromy has many equal multipliers (each nodal
-/// diameter's pair), where the Schur iteration need not converge; the squarings do, for any
-/// spectrum, to a relative ~1e-6 per Jordan block size (far below the stability tolerance).
-pub fn spectral_radius(mut m: DMatrix<f64>) -> Option<f64> {
-    const SQUARINGS: i32 = 24;
-    let mut log_scale = 0.0;
-    let c = m.amax();
-    if c == 0.0 {
+/// The spectral radius of `m`. Gelfand's formula ρ = lim ‖Mᵏ‖^{1/k}, with k = 2²⁴ reached by
+/// 24 normalised squarings, converges for any spectrum (a ring's monodromy has many equal
+/// multipliers, each nodal diameter's pair, where the Schur iteration need not), but only to
+/// ln C/k ≈ 1e-7 (C the scale of Mᵏ's transient). Mᵏ's range is then the invariant subspace
+/// of the largest multipliers, to (|μ₂|/|μ₁|)ᵏ: the eigenvalues of M on it (Qᵀ·M·Q, Q its
+/// orthonormal basis from a pivoted QR, at most 8 wide) give ρ to rounding. Where that
+/// subspace is wider or its Schur form fails, Gelfand's value stands.
+pub fn spectral_radius(m: DMatrix<f64>) -> Option<f64> {
+    let (gelfand, power) = gelfand(&m)?;
+    if gelfand == 0.0 {
         return Some(0.0);
     }
-    m /= c;
-    log_scale += c.ln();
+    let refined = dominant_modulus(&m, power).filter(|r| (r - gelfand).abs() <= 1e-5 * gelfand);
+    Some(refined.unwrap_or(gelfand))
+}
+
+/// Gelfand's estimate of ρ(`m`) and the normalised M^(2²⁴) it ends with.
+fn gelfand(m: &DMatrix<f64>) -> Option<(f64, DMatrix<f64>)> {
+    const SQUARINGS: i32 = 24;
+    let c = m.amax();
+    if c == 0.0 {
+        return Some((0.0, m.clone()));
+    }
+    let mut power = m / c;
+    let mut log_scale = c.ln();
     for _ in 0..SQUARINGS {
-        m = &m * &m;
-        let c = m.amax();
+        power = &power * &power;
+        let c = power.amax();
         if c == 0.0 || !c.is_finite() {
-            return (c == 0.0).then_some(0.0);
+            return (c == 0.0).then(|| (0.0, power.clone()));
         }
-        m /= c;
+        power /= c;
         log_scale = 2.0 * log_scale + c.ln();
     }
     let mu = (log_scale / 2f64.powi(SQUARINGS)).exp();
-    mu.is_finite().then_some(mu)
+    mu.is_finite().then_some((mu, power))
+}
+
+/// The largest eigenvalue modulus of `m` on the range of `power` (a high power of it: its
+/// dominant invariant subspace), where that range is at most 8 wide.
+fn dominant_modulus(m: &DMatrix<f64>, power: DMatrix<f64>) -> Option<f64> {
+    const WIDEST: usize = 8;
+    let qr = power.col_piv_qr();
+    let r = qr.r();
+    let top = r[(0, 0)].abs();
+    let rank = (0..r.nrows().min(r.ncols()))
+        .take_while(|&i| r[(i, i)].abs() > 1e-9 * top)
+        .count();
+    if rank == 0 || rank > WIDEST {
+        return None;
+    }
+    let q = qr.q().columns(0, rank).into_owned();
+    let h = q.transpose() * m * &q;
+    let schur = nalgebra::Schur::try_new(h, 1e-15, 1000)?;
+    let rho = (schur.complex_eigenvalues().iter()).fold(0.0f64, |a, l| a.max(l.norm()));
+    rho.is_finite().then_some(rho)
 }
 
 #[cfg(test)]
@@ -252,7 +284,19 @@ mod tests {
         });
         let a = &t * m * t.clone().try_inverse().unwrap();
         let rho = spectral_radius(a).unwrap();
-        assert!((rho - 0.998).abs() < 1e-6, "{rho}");
+        assert!((rho - 0.998).abs() < 1e-13, "{rho}");
+        // Two equal complex pairs on top (a ring's nodal diameter), hidden as above.
+        let mut pairs = DMatrix::zeros(5, 5);
+        for b in [0, 2] {
+            pairs[(b, b)] = c;
+            pairs[(b, b + 1)] = -s;
+            pairs[(b + 1, b)] = s;
+            pairs[(b + 1, b + 1)] = c;
+        }
+        pairs[(4, 4)] = 0.9;
+        let a = &t * pairs * t.clone().try_inverse().unwrap();
+        let rho = spectral_radius(a).unwrap();
+        assert!((rho - 0.998).abs() < 1e-13, "{rho}");
         let grow = DMatrix::from_diagonal_element(3, 3, 1.002);
         assert!((spectral_radius(grow).unwrap() - 1.002).abs() < 1e-12);
     }

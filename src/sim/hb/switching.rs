@@ -21,10 +21,10 @@ use std::f64::consts::TAU;
 use nalgebra::DMatrix;
 
 use super::aft::Aft;
+use super::bloch::{Split, Wave};
 use super::expm;
 use super::jenkins;
 use super::stability::{spectral_radius, spectral_radius_beside};
-use crate::model::system::System;
 
 /// How closely a switch between two samples is located (a fraction of their interval).
 const ROOT_TOLERANCE: f64 = 1.0 / (1u64 << 40) as f64;
@@ -45,46 +45,62 @@ struct Switch {
 }
 
 /// The largest Floquet multiplier modulus of the periodic solution with the odd-harmonic body
-/// `coefficients` ((a_h, b_h) per harmonic of `aft`, every body in system order) at Ω, for a
-/// system whose contacts follow the Jenkins law; `None` for any other law or a singular mass.
-/// A contact that never slips keeps its slider anywhere: the multiplier 1, by structure.
-pub fn largest_multiplier(
-    system: &System,
-    aft: &Aft,
-    coefficients: &[Vec<f64>],
-    omega: f64,
-) -> Option<f64> {
-    let (phi, _) = monodromy(system, aft, coefficients, omega)?;
-    spectral_radius(phi)
+/// coefficients of `split` ((a_h, b_h) per harmonic of `aft`) at Ω, for a system whose
+/// contacts follow the Jenkins law; `None` for any other law or a singular mass. `split` is
+/// the system split into the Bloch waves of a cell where it is a tuned wheel
+/// ([`Split::new`]), moving with the solution. A contact that never slips keeps its slider
+/// anywhere: the multiplier 1, by structure.
+pub fn largest_multiplier(split: &Split, aft: &Aft, omega: f64) -> Option<f64> {
+    let switches = switches(split, aft)?;
+    let judge = |wave: &Wave| {
+        let (phi, _) = monodromy(wave, &switches, omega)?;
+        Some((spectral_radius(phi)?, 0))
+    };
+    split.largest(judge).map(|(mu, _)| mu)
 }
 
 /// The largest multiplier modulus of the motion beside the sliders of the contacts that
 /// never slip (each a multiplier 1 by structure: a neutral direction, not a sign of
-/// stability or its loss), and how many such contacts there are.
-pub fn motion_multiplier(
-    system: &System,
-    aft: &Aft,
-    coefficients: &[Vec<f64>],
-    omega: f64,
-) -> Option<(f64, usize)> {
-    let (phi, never_slip) = monodromy(system, aft, coefficients, omega)?;
-    let mut conserved = DMatrix::zeros(never_slip.len(), phi.ncols());
-    for (r, &slot) in never_slip.iter().enumerate() {
-        conserved[(r, slot)] = 1.0;
-    }
-    Some((spectral_radius_beside(phi, &conserved)?, never_slip.len()))
+/// stability or its loss), and how many such contacts there are (counted once per wave
+/// solved on a split wheel).
+pub fn motion_multiplier(split: &Split, aft: &Aft, omega: f64) -> Option<(f64, usize)> {
+    let switches = switches(split, aft)?;
+    split.largest(|wave| {
+        let (phi, never_slip) = monodromy(wave, &switches, omega)?;
+        let mut conserved = DMatrix::zeros(never_slip.len(), phi.ncols());
+        for (r, &slot) in never_slip.iter().enumerate() {
+            conserved[(r, slot)] = 1.0;
+        }
+        let contacts = switches.never_slip().count();
+        Some((spectral_radius_beside(phi, &conserved)?, contacts))
+    })
 }
 
-/// The monodromy Φ over the state (δy, δẏ, δw) and the slider slots of the contacts that
-/// never slip.
-fn monodromy(
-    system: &System,
-    aft: &Aft,
-    coefficients: &[Vec<f64>],
-    omega: f64,
-) -> Option<(DMatrix<f64>, Vec<usize>)> {
+/// The switches of one period, found on the split's cell.
+struct Switches {
+    /// The contacts' tangential stiffness kt [N/m].
+    kt: f64,
+    /// The cell's contacts with friction.
+    contacts: Vec<usize>,
+    /// The switches in order.
+    list: Vec<Switch>,
+    /// Per contact of `contacts`, whether it is stuck at τ = 0.
+    stuck_at_zero: Vec<bool>,
+}
+
+impl Switches {
+    /// The contacts (indices into `contacts`) stuck at τ = 0 that never switch.
+    fn never_slip(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.contacts.len())
+            .filter(|&q| self.stuck_at_zero[q] && !self.list.iter().any(|s| s.contact == q))
+    }
+}
+
+/// The Jenkins contacts' switches along the solution of `split`'s cell.
+fn switches(split: &Split, aft: &Aft) -> Option<Switches> {
+    let system = &split.cell;
+    let coefficients = &split.coefficients;
     let kt = system.friction.tangential_stiffness()?;
-    let n = system.dof();
     let contacts: Vec<usize> = (0..system.contacts.len())
         .filter(|&c| system.contacts[c].ft_n > 0.0)
         .collect();
@@ -177,55 +193,73 @@ fn monodromy(
         }
     }
     switches.sort_by(|a, b| a.tau.total_cmp(&b.tau));
-    let never_slip: Vec<usize> = (0..nc)
-        .filter(|&q| stuck_at_zero[q] && !switches.iter().any(|s| s.contact == q))
-        .map(|q| 2 * n + q)
+    Some(Switches {
+        kt,
+        contacts,
+        list: switches,
+        stuck_at_zero,
+    })
+}
+
+/// The monodromy Φ of `wave` over the state (δy, δẏ, δw) (each contact's slider with as many
+/// coordinates as its rows) along `switches`, and the slider slots of the contacts that never
+/// slip.
+fn monodromy(wave: &Wave, switches: &Switches, omega: f64) -> Option<(DMatrix<f64>, Vec<usize>)> {
+    let (n, kt) = (wave.dof, switches.kt);
+    let rows: Vec<&DMatrix<f64>> = switches.contacts.iter().map(|&c| &wave.rows[c]).collect();
+    // Contact q's slider slots.
+    let mut slots = Vec::with_capacity(rows.len());
+    let mut dim = 2 * n;
+    for r in &rows {
+        slots.push(dim..dim + r.nrows());
+        dim += r.nrows();
+    }
+    let never_slip: Vec<usize> = switches
+        .never_slip()
+        .flat_map(|q| slots[q].clone())
         .collect();
-    let (mass, damping, stiffness) = system.linear_matrices();
-    let inv_mass = mass.try_inverse()?;
-    let dim = 2 * n + nc;
     // The state of an interval: the bodies' (δy, δẏ) and the stuck contacts' sliders, which
     // stay where they are. A slipping contact's slider is no state of its own: its force stays
-    // ±Ft and it follows, δw = δu. Its row of Φ is set to δu's as it sticks (where it is
-    // frozen) and at the end of the period; between, it is stale. (The reset δw := δu at
-    // stick → slip is this.) A contact slipping at τ = 0 starts so: Φ(0) = I with its row
+    // ±Ft and it follows, δw = δu. Its rows of Φ are set to δu's as it sticks (where it is
+    // frozen) and at the end of the period; between, they are stale. (The reset δw := δu at
+    // stick → slip is this.) A contact slipping at τ = 0 starts so: Φ(0) = I with its rows
     // δu's, which leaves the directions δw ≠ δu of slipping sliders out (multipliers 0).
     let generator = |active: &[usize]| -> DMatrix<f64> {
-        let d = 2 * n + active.len();
-        let mut k = stiffness.clone();
-        let mut pull = DMatrix::zeros(n, active.len());
-        for (r, &q) in active.iter().enumerate() {
-            let ct = &system.contacts[contacts[q]];
-            for (i, wi) in [(ct.a, 1.0), (ct.b, -1.0)] {
-                for (j, wj) in [(ct.a, 1.0), (ct.b, -1.0)] {
-                    k[(i, j)] += kt * wi * wj;
-                }
-                pull[(i, r)] = kt * wi;
-            }
+        let width: usize = active.iter().map(|&q| rows[q].nrows()).sum();
+        let d = 2 * n + width;
+        let mut k = wave.stiffness.clone();
+        let mut pull = DMatrix::zeros(n, width);
+        let mut at = 0;
+        for &q in active {
+            let r = rows[q];
+            k += r.transpose() * r * kt;
+            pull.columns_mut(at, r.nrows())
+                .copy_from(&(r.transpose() * kt));
+            at += r.nrows();
         }
         let mut a = DMatrix::zeros(d, d);
-        for i in 0..n {
-            a[(i, n + i)] = 1.0;
-        }
-        a.view_mut((n, 0), (n, n)).copy_from(&(-&inv_mass * &k));
+        a.view_mut((0, n), (n, n)).fill_with_identity();
+        a.view_mut((n, 0), (n, n))
+            .copy_from(&(-&wave.inv_mass * &k));
         a.view_mut((n, n), (n, n))
-            .copy_from(&(-&inv_mass * &damping));
-        a.view_mut((n, 2 * n), (n, active.len()))
-            .copy_from(&(&inv_mass * &pull));
+            .copy_from(&(-&wave.inv_mass * &wave.damping));
+        a.view_mut((n, 2 * n), (n, width))
+            .copy_from(&(&wave.inv_mass * &pull));
         a
     };
     let follow = |phi: &mut DMatrix<f64>, q: usize| {
-        let ct = &system.contacts[contacts[q]];
-        let row = phi.row(ct.a) - phi.row(ct.b);
-        phi.set_row(2 * n + q, &row);
+        let moved = rows[q] * phi.rows(0, n);
+        phi.rows_mut(slots[q].start, rows[q].nrows())
+            .copy_from(&moved);
     };
-    let mut stuck = stuck_at_zero;
+    let nc = rows.len();
+    let mut stuck = switches.stuck_at_zero.clone();
     let mut phi = DMatrix::<f64>::identity(dim, dim);
     for q in (0..nc).filter(|&q| !stuck[q]) {
         follow(&mut phi, q);
     }
     let mut tau = 0.0;
-    for s in switches.iter().chain(std::iter::once(&Switch {
+    for s in switches.list.iter().chain(std::iter::once(&Switch {
         tau: TAU,
         contact: usize::MAX,
         slips: false,
@@ -233,10 +267,12 @@ fn monodromy(
         let dt = (s.tau - tau) / omega;
         if dt > 0.0 {
             let active: Vec<usize> = (0..nc).filter(|&q| stuck[q]).collect();
-            let rows: Vec<usize> = (0..2 * n).chain(active.iter().map(|q| 2 * n + q)).collect();
+            let kept: Vec<usize> = (0..2 * n)
+                .chain(active.iter().flat_map(|&q| slots[q].clone()))
+                .collect();
             let e = expm::exp_mechanical(&(generator(&active) * dt), n, omega);
             // The sliders' rows of e are the identity's: only (δy, δẏ) move.
-            let moved = e.rows(0, 2 * n) * phi.select_rows(&rows);
+            let moved = e.rows(0, 2 * n) * phi.select_rows(&kept);
             phi.rows_mut(0, 2 * n).copy_from(&moved);
         }
         tau = s.tau;
@@ -317,7 +353,7 @@ mod tests {
         let mut x = vec![vec![0.0; 8]; 2];
         x[0][0] = 0.5 * amplitude_m;
         x[1][0] = -0.5 * amplitude_m;
-        motion_multiplier(&system, &aft, &x, TAU * 112.0).unwrap()
+        motion_multiplier(&Split::new(&system, &x), &aft, TAU * 112.0).unwrap()
     }
 
     #[test]

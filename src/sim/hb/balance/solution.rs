@@ -196,18 +196,18 @@ impl Balance {
             .collect()
     }
 
-    /// Every contact's friction force on the samples in system order (zero where Ft = 0),
-    /// from an evaluation's `force_n`, and whether each is exact. Under the cyclic reduction a
-    /// contact of sector s is sector 0's delayed by s·σ: its samples are sector 0's turned by
-    /// the nearest whole number of samples, exact where s·σ falls on a sample.
-    pub fn contact_force_samples(&self, force_n: &[Vec<f64>]) -> Option<(Vec<Vec<f64>>, bool)> {
+    /// Every contact's friction force at τ = 0 in system order (zero where Ft = 0), from an
+    /// evaluation's `force_n` on the samples, and whether each is exact. Under the cyclic
+    /// reduction a contact of sector s is sector 0's delayed by s·σ: its force at τ = 0 is
+    /// sector 0's at the nearest sample to −s·σ, exact where s·σ falls on a sample.
+    pub fn contact_forces_at_start(&self, force_n: &[Vec<f64>]) -> Option<(Vec<f64>, bool)> {
         if force_n.len() != self.gaps.len() {
             return None;
         }
         let samples = self.aft.samples();
-        let mut all = vec![vec![0.0; samples]; self.system.contacts.len()];
+        let mut all = vec![0.0; self.system.contacts.len()];
         let mut exact = true;
-        for (c, series) in all.iter_mut().enumerate() {
+        for (c, g0) in all.iter_mut().enumerate() {
             let solved = if self.sectors == self.total_sectors {
                 c
             } else {
@@ -218,11 +218,9 @@ impl Balance {
             };
             let shift = self.contact_delay_turns[c] * samples as f64;
             exact &= (shift - shift.round()).abs() < 1e-9;
-            // f_c(τ_j) = f_0(τ_j − 2π·delay): sample j − shift of sector 0's.
+            // f_c(0) = f_0(−2π·delay): sample −shift of sector 0's.
             let shift = shift.round() as usize % samples;
-            for (j, v) in series.iter_mut().enumerate() {
-                *v = force_n[g][(j + samples - shift) % samples];
-            }
+            *g0 = force_n[g][(samples - shift) % samples];
         }
         Some((all, exact))
     }
