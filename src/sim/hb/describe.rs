@@ -8,26 +8,31 @@ use super::bloch::Split;
 use super::{HbSettings, hill, rigid, stability, switching};
 use crate::sim::period::PeriodPoint;
 
-/// The exact switching monodromy of rigid stick up to this many bodies (a wheel's whole, also
-/// under the cyclic reduction, its contacts' forces turned from the sector's); the monodromy
-/// of the integrator beyond (2n runs of one period). Shroud rings, Coulomb, eo = N/4, a whole
-/// `run --mode hb` curve of 83 points (2026-12-24): 12 blades 0.05 s, 24 blades 0.19 s
-/// (integrated: 5.5 s), 48 blades 1.3 s; it grows as n⁴.
+/// The exact switching monodromy of rigid stick up to this many bodies of the cell it is
+/// taken on (a wheel's whole, also under the cyclic reduction, its contacts' forces turned
+/// from the sector's; a tuned wheel's cell of N/gcd(eo, N) sectors, [`Split`]); the monodromy
+/// of the integrator beyond (2n runs of one period). Shroud rings, Coulomb, a whole
+/// `run --mode hb` curve of 83 points (2026-12-24), cells whole (eo = N/4 before the split):
+/// 12 blades 0.05 s, 24 blades 0.19 s (integrated: 5.5 s), 48 blades 1.3 s; it grows as n⁴.
+/// Split into 4-blade cells: 24 blades 0.03 s, 120 blades 0.08 s.
 pub const RIGID_MAX_BODIES: usize = 48;
 
-/// The exact switching monodromy of Jenkins contacts up to this many bodies: its matrix
+/// The exact switching monodromy of Jenkins contacts up to this many bodies of the cell (as
+/// for [`RIGID_MAX_BODIES`]): its matrix
 /// exponentials cost (2n + stuck contacts)³ at each of its ~4n switches, against the
 /// integrator's ~n² per point. Shroud rings, eo = 3, a whole `run --mode hb` curve
 /// (2026-12-24): 24 blades 0.25 s for 96 points (integrated: 75–92 ms a point), 48 blades
 /// 2.6 s for 98.
 pub const SWITCHING_MAX_BODIES: usize = 48;
 
-/// The exact switching monodromy costs about what a point does up to this many bodies: the
+/// The exact switching monodromy costs about what a point does up to this many bodies of the
+/// cell: the
 /// 24-blade Jenkins ring's curve above is 2.6 ms a point, monodromy and all (0.76 s, 7.9 ms,
 /// with nalgebra's Padé exponential of every slider's state before 2026-12-24).
 pub const CHEAP_SWITCHING_BODIES: usize = 24;
 
-/// The exact rigid-stick monodromy is cheap enough to draw live up to this many bodies: the
+/// The exact rigid-stick monodromy is cheap enough to draw live up to this many bodies of the
+/// cell: the
 /// 24-blade Coulomb ring's curve above is 2.3 ms a point.
 pub const CHEAP_RIGID_BODIES: usize = 24;
 
@@ -89,15 +94,17 @@ impl Balance {
 
     /// The least stable Floquet multiplier of the solution X at Ω with friction forces
     /// `force_n` on the samples:
-    /// - Jenkins contacts on up to [`SWITCHING_MAX_BODIES`] bodies: the exact monodromy of
-    ///   the switching linearisation (a wheel's whole, also under the cyclic reduction, since
-    ///   the travelling wave may lose stability to motion one sector cannot show), beside the
-    ///   sliders of contacts that never slip (neutral);
+    /// - Jenkins contacts on a cell of up to [`SWITCHING_MAX_BODIES`] bodies: the exact
+    ///   monodromy of the switching linearisation (a wheel's whole, also under the cyclic
+    ///   reduction, since the travelling wave may lose stability to motion one sector cannot
+    ///   show; a tuned wheel's per Bloch wave of its cell, [`Split`]), beside the sliders of
+    ///   contacts that never slip (neutral);
     /// - a smooth law: Hill's method with the odd perturbation harmonics up to `harmonics`,
     ///   per wave number on one sector of a wheel under the cyclic reduction (exactly the whole
     ///   wheel's), else on a system of at most [`hill::MAX_CELL_BODIES`] bodies;
-    /// - rigid stick on up to [`RIGID_MAX_BODIES`] bodies: the exact switching monodromy,
-    ///   beside the relative displacements of contacts stuck all period (neutral);
+    /// - rigid stick on a cell of up to [`RIGID_MAX_BODIES`] bodies: the exact switching
+    ///   monodromy (per Bloch wave, as for Jenkins), beside the relative displacements of
+    ///   contacts stuck all period (neutral);
     /// - else (the other wheels; a slip force that changes with the speed) the monodromy of the
     ///   event-driven integrator over one period, with steps of about `dt_s`.
     pub fn least_stable(
