@@ -305,9 +305,50 @@ fn mistuning_samples(c: &mut Criterion) {
 
 // No plots: plotters is built with an embedded-font backend for our figures, and criterion's
 // plots would look for system fonts.
+/// The explorer's steady (HB) curve of a 24-blade ring, in curves per second: what its worker
+/// computes after a parameter changes (`Run::start` and `drive_steady` to the end, at the
+/// explorer's 256 samples, with stability where `judges_cheaply`), for the ring-eo preset's
+/// Jenkins wheel at eo = 3 and 6, the same with coulomb, and a mistuned (0.02) Jenkins wheel.
+fn explorer_steady_curves(c: &mut Criterion) {
+    use blade_couple::preset::Preset;
+    use blade_couple::tui::worker::Run;
+    let params = |sets: &[(&str, &str)]| {
+        let sets: Vec<(String, String)> = sets
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect();
+        Preset::load("ring-eo", &sets).unwrap().base
+    };
+    let mut g = c.benchmark_group("explorer_steady_curve");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(1));
+    for (name, p) in [
+        ("jenkins_eo3", params(&[("eo", "3")])),
+        ("jenkins_eo6", params(&[("eo", "6")])),
+        ("coulomb_eo6", params(&[("eo", "6"), ("law", "coulomb")])),
+        (
+            "jenkins_mistuned",
+            params(&[("eo", "3"), ("mistuning", "0.02")]),
+        ),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let mut run = Run::start(0, &p).unwrap();
+                let mut reports = 0;
+                while run.steady_pending() {
+                    reports += run.drive_steady(u64::MAX, None).len();
+                }
+                reports
+            })
+        });
+    }
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().without_plots();
-    targets = sweeps, rings, hb_curves, ring_hb_curves, ring_hb_with_stability, mistuning_samples
+    targets = sweeps, rings, hb_curves, ring_hb_curves, ring_hb_with_stability,
+        explorer_steady_curves, mistuning_samples
 }
 criterion_main!(benches);

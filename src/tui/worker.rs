@@ -242,11 +242,11 @@ impl Run {
     /// [`Run::drive_steady`]); when harmonic balance refuses `params`, a note instead.
     pub fn with_steady(mut self, params: &Params) -> Self {
         // A couple's stability costs little, and so does a ring's where it costs about what
-        // its points cost (a tuned smooth-law wheel per wave number, a small Jenkins wheel's
-        // exact monodromy). Elsewhere (the integrated monodromy, 4N and more integrations of
-        // a period per point; a 24-blade Jenkins wheel's exact one, thirty times its
-        // point) it would hold up the sweep beside it, so the explorer leaves it to `run
-        // --mode hb`.
+        // its points cost (a tuned smooth-law wheel per wave number, the exact monodromy of
+        // a Jenkins or rigid-stick wheel's cell of at most 24 bodies). Elsewhere (the
+        // integrated monodromy, 4N and more integrations of a period per point; a larger
+        // cell's exact one) it would hold up the sweep beside it, so the explorer leaves it
+        // to `run --mode hb`.
         let ring = params.model.is_row();
         match Hb::new(params, STEADY_SETTINGS) {
             Ok(hb) => {

@@ -218,6 +218,19 @@ fn monodromy(wave: &Wave, switches: &Switches, omega: f64) -> Option<(DMatrix<f6
         .never_slip()
         .flat_map(|q| slots[q].clone())
         .collect();
+    // Each row's nonzero entries (two for a real wave's contact, at most four else).
+    let sparse: Vec<Vec<Vec<(usize, f64)>>> = (rows.iter())
+        .map(|r| {
+            (0..r.nrows())
+                .map(|i| {
+                    (0..n)
+                        .filter(|&j| r[(i, j)] != 0.0)
+                        .map(|j| (j, r[(i, j)]))
+                        .collect()
+                })
+                .collect()
+        })
+        .collect();
     // The state of an interval: the bodies' (δy, δẏ) and the stuck contacts' sliders, which
     // stay where they are. A slipping contact's slider is no state of its own: its force stays
     // ±Ft and it follows, δw = δu. Its rows of Φ are set to δu's as it sticks (where it is
@@ -231,11 +244,16 @@ fn monodromy(wave: &Wave, switches: &Switches, omega: f64) -> Option<(DMatrix<f6
         let mut pull = DMatrix::zeros(n, width);
         let mut at = 0;
         for &q in active {
-            let r = rows[q];
-            k += r.transpose() * r * kt;
-            pull.columns_mut(at, r.nrows())
-                .copy_from(&(r.transpose() * kt));
-            at += r.nrows();
+            // kt·RᵀR on the stiffness, kt·Rᵀ pulling from the sliders.
+            for row in &sparse[q] {
+                for &(i, a) in row {
+                    for &(j, b) in row {
+                        k[(i, j)] += kt * a * b;
+                    }
+                    pull[(i, at)] = kt * a;
+                }
+                at += 1;
+            }
         }
         let mut a = DMatrix::zeros(d, d);
         a.view_mut((0, n), (n, n)).fill_with_identity();
@@ -248,9 +266,15 @@ fn monodromy(wave: &Wave, switches: &Switches, omega: f64) -> Option<(DMatrix<f6
         a
     };
     let follow = |phi: &mut DMatrix<f64>, q: usize| {
-        let moved = rows[q] * phi.rows(0, n);
-        phi.rows_mut(slots[q].start, rows[q].nrows())
-            .copy_from(&moved);
+        for (l, row) in sparse[q].iter().enumerate() {
+            let slot = slots[q].start + l;
+            phi.row_mut(slot).fill(0.0);
+            for &(i, a) in row {
+                let moved = phi.row(i) * a;
+                let mut target = phi.row_mut(slot);
+                target += moved;
+            }
+        }
     };
     let nc = rows.len();
     let mut stuck = switches.stuck_at_zero.clone();
