@@ -347,18 +347,23 @@ fn nudged(system: &System) -> System {
 #[test]
 fn a_split_wheel_s_exact_monodromy_is_the_whole_wheel_s() {
     // The Bloch waves of a cell of sectors (sim::hb::bloch: the motion repeats every
-    // N/gcd(eo, N) sectors) against the same exact switching monodromy of the whole wheel,
-    // which a wheel nudged out of tuning by one float of one mass gets: rigid stick and
-    // Jenkins, shroud and friction-element wheels, 2 to 4 waves of 3- and 4-sector cells,
-    // through slip, stick–slip and the peak, off any grid. Both sides' multipliers are
-    // computed to rounding; they agree to 1e-9.
+    // N/gcd(eo, N) sectors), each followed over T/c and turned back onto itself (sector s + a
+    // moves as sector s a c-th of a period later), against the same exact switching
+    // monodromy of the whole wheel over the whole period, which a wheel nudged out of tuning
+    // by one float of one mass gets: rigid stick and Jenkins, shroud and friction-element
+    // wheels, 2 to 4 waves of 3- and 4-sector cells, through slip, stick–slip and the peak, off
+    // any grid. They agree to 2e-9. The Jenkins element wheel is taken at 4096 samples: its
+    // stick → slip instants are located from the sampled reversal (the force's anchor), so
+    // the whole wheel's sectors, sampled at other phases of their motion, switch a little
+    // unlike their turned images: 3.3e-8 apart at 1024 samples, 1.1e-9 at 4096 (it falls as
+    // the samples squared, the turn's own error does not).
     use blade_couple::sim::hb::switching;
-    for (blades, eo, coupling, law, waves) in [
-        ("8", "2", "shroud", "coulomb", 2),
-        ("12", "3", "shroud", "coulomb", 3),
-        ("12", "4", "element", "coulomb", 4),
-        ("8", "2", "shroud", "jenkins", 2),
-        ("12", "4", "element", "jenkins", 4),
+    for (blades, eo, coupling, law, waves, samples) in [
+        ("8", "2", "shroud", "coulomb", 2, "1024"),
+        ("12", "3", "shroud", "coulomb", 3, "1024"),
+        ("12", "4", "element", "coulomb", 4, "1024"),
+        ("8", "2", "shroud", "jenkins", 2, "1024"),
+        ("12", "4", "element", "jenkins", 4, "4096"),
     ] {
         let p = ring(&[
             ("blades", blades),
@@ -368,6 +373,7 @@ fn a_split_wheel_s_exact_monodromy_is_the_whole_wheel_s() {
             ("kt", "2000"),
             ("ft", "0.3"),
             ("kc", "200"),
+            ("samples", samples),
         ]);
         let system = topology::build(&p);
         let whole_system = nudged(&system);
@@ -402,7 +408,7 @@ fn a_split_wheel_s_exact_monodromy_is_the_whole_wheel_s() {
             );
             assert_eq!(stuck_a > 0, stuck_b > 0);
             assert!(
-                (a - b).abs() < 1e-9,
+                (a - b).abs() < 2e-9,
                 "{blades} blades {coupling} {law} eo {eo} at {:.3} Hz: split {a:.12}, whole \
                  {b:.12}",
                 q.point.f_hz

@@ -49,6 +49,22 @@ pub struct Split {
     count: usize,
     /// The system's number of contacts.
     system_contacts: usize,
+    /// The cell's turn onto itself a fraction of a period later, where its motion has one.
+    turn: Option<Turn>,
+}
+
+/// Within the cell, sector s + a moves as sector s delayed by T/c (a·eo′ ≡ 1 mod c, eo′ the
+/// cell's engine order): the linearisation at t + T/c is that at t turned by a sectors, so the
+/// monodromy is Π^c·Gᶜ with G = Π⁻¹·Φ(T/c), Π the turn, whose c-th power is a scalar of modulus 1
+/// in every wave. |μ| = ρ(G)^c: one c-th of the period to follow.
+#[derive(Debug, Clone)]
+struct Turn {
+    /// c: the steps of T/c in a period.
+    steps: usize,
+    /// Per cell body, the cell body a sectors on, and whether that lies in the next cell.
+    bodies: Vec<(usize, bool)>,
+    /// The same per cell contact.
+    contacts: Vec<(usize, bool)>,
 }
 
 impl Split {
@@ -63,10 +79,12 @@ impl Split {
             coupling_crosses: vec![[false; 2]; system.couplings.len()],
             count: 1,
             system_contacts: system.contacts.len(),
+            turn: None,
         })
     }
 
-    /// The cell of a tuned wheel with g > 1 whose motion repeats every c sectors.
+    /// The cell of a tuned wheel whose motion repeats every c sectors (with g = 1 the whole
+    /// wheel, which still turns onto itself within the period).
     fn waves_of(system: &System, coefficients: &[Vec<f64>]) -> Option<Self> {
         let sec = &system.sectors;
         let Seam::Cyclic { engine_order } = sec.seam else {
@@ -77,9 +95,6 @@ impl Split {
             return None;
         }
         let g = gcd(engine_order % n as u64, n as u64) as usize;
-        if g < 2 {
-            return None;
-        }
         let c = n / g;
         let bodies_of = sec.members(&sec.of_body);
         let bodies: Vec<usize> = bodies_of[..c].concat();
@@ -151,6 +166,30 @@ impl Split {
                 },
             },
         };
+        // The turn by a sectors, a·eo′ ≡ 1 (mod c).
+        let eo_cell = (engine_order % n as u64 / g as u64) as usize;
+        let turn = (1..c).find(|a| a * eo_cell % c == 1).map(|a| {
+            let image = |of: &[usize], s: usize, at: usize| {
+                let (t, wraps) = ((s + a) % c, s + a >= c);
+                let first = (0..t)
+                    .map(|u| of.iter().filter(|&&x| x == u).count())
+                    .sum::<usize>();
+                (first + at, wraps)
+            };
+            let positions = |of: &[usize]| -> Vec<(usize, bool)> {
+                (0..of.len())
+                    .map(|i| {
+                        let at = of[..i].iter().filter(|&&x| x == of[i]).count();
+                        image(of, of[i], at)
+                    })
+                    .collect()
+            };
+            Turn {
+                steps: c,
+                bodies: positions(&cell.sectors.of_body),
+                contacts: positions(&cell.sectors.of_contact),
+            }
+        });
         Some(Split {
             cell,
             coefficients: bodies.iter().map(|&b| coefficients[b].clone()).collect(),
@@ -159,12 +198,91 @@ impl Split {
             coupling_crosses,
             count: g,
             system_contacts: system.contacts.len(),
+            turn,
         })
     }
 
     /// The number g of waves (1: the system is solved whole).
     pub fn count(&self) -> usize {
         self.count
+    }
+
+    /// The steps c of T/c a period is followed in, for a motion whose switches `events` (each
+    /// an instant τ ∈ [0, 2π), a contact of the cell and what the switch is) are those of the
+    /// contacts a sectors back, T/c earlier, to 1e-9 of a period: the monodromy of one step,
+    /// turned back ([`Split::unturn`]), has the multipliers' c-th roots. 1 where the cell has
+    /// no turn or the switches do not repeat so (a switch the march found on one sector and
+    /// not, or elsewhere, on its image), and the whole period is followed.
+    pub fn steps<K: PartialEq>(&self, events: &[(f64, usize, K)]) -> usize {
+        let Some(turn) = &self.turn else {
+            return 1;
+        };
+        let step = TAU / turn.steps as f64;
+        let near = |a: f64, b: f64| {
+            let d = (a - b).rem_euclid(TAU);
+            d.min(TAU - d) < 1e-9 * TAU
+        };
+        let repeats = events.iter().all(|(tau, k, kind)| {
+            let image = turn.contacts[*k].0;
+            events
+                .iter()
+                .any(|(t, j, what)| *j == image && what == kind && near(*t, tau + step))
+        });
+        if repeats { turn.steps } else { 1 }
+    }
+
+    /// G = Π⁻¹·Φ of the one-step monodromy `phi` of wave q over the state (δy, δẏ, and
+    /// `sliders` rows per contact of the cell after them, in cell order, each contact's
+    /// `wave.rows` wide): each coordinate of a sector takes the row of the same coordinate a
+    /// sectors on, turned by z where that is in the next cell. `phi` itself where the cell has
+    /// no turn or `steps` is 1.
+    pub fn unturn(
+        &self,
+        q: usize,
+        wave: &Wave,
+        phi: DMatrix<f64>,
+        sliders: &[usize],
+        steps: usize,
+    ) -> DMatrix<f64> {
+        let Some(turn) = self.turn.as_ref().filter(|_| steps > 1) else {
+            return phi;
+        };
+        let cell_n = self.cell.dof();
+        let (c, s) = z_of(q, self.count);
+        let complex = wave.dof > cell_n;
+        let mut out = DMatrix::zeros(phi.nrows(), phi.ncols());
+        // Row `to` (the real part's, and for a complex wave the imaginary part's `width` on)
+        // from row `from`, turned by z if `wraps`.
+        let mut take = |to: usize, from: usize, width: usize, wraps: bool| {
+            if !complex {
+                let sign = if wraps { c } else { 1.0 };
+                out.row_mut(to).copy_from(&(phi.row(from) * sign));
+                return;
+            }
+            let (zc, zs) = if wraps { (c, s) } else { (1.0, 0.0) };
+            let (re, im) = (phi.row(from), phi.row(from + width));
+            out.row_mut(to).copy_from(&(re * zc - im * zs));
+            out.row_mut(to + width).copy_from(&(re * zs + im * zc));
+        };
+        for block in [0, wave.dof] {
+            for (i, &(j, wraps)) in turn.bodies.iter().enumerate() {
+                take(block + i, block + j, cell_n, wraps);
+            }
+        }
+        let mut at = 2 * wave.dof;
+        let mut starts = Vec::with_capacity(sliders.len());
+        for &k in sliders {
+            starts.push(at);
+            at += wave.rows[k].nrows();
+        }
+        for (slot, &k) in sliders.iter().enumerate() {
+            let (j, wraps) = turn.contacts[k];
+            let Some(from) = sliders.iter().position(|&x| x == j) else {
+                continue;
+            };
+            take(starts[slot], starts[from], 1, wraps);
+        }
+        out
     }
 
     /// A per-contact series of the system (every contact in system order) restricted to the
@@ -195,13 +313,9 @@ impl Split {
     pub fn wave(&self, q: usize) -> Option<Wave> {
         let system = &self.cell;
         let n = system.dof();
-        // z = ±1 exactly where it is real.
-        let z = match (2 * q) % self.count {
-            0 if q == 0 => Complex::new(1.0, 0.0),
-            0 => Complex::new(-1.0, 0.0),
-            _ => Complex::from_polar(1.0, TAU * q as f64 / self.count as f64),
-        };
-        let real = z.im == 0.0;
+        let (zc, zs) = z_of(q, self.count);
+        let z = Complex::new(zc, zs);
+        let real = zs == 0.0;
         // The row r with δu = r·δy of a link between ends a and b (each turned by z across).
         let row = |a: usize, b: usize, crosses: [bool; 2]| {
             let mut r = DMatrix::from_element(1, n, Complex::new(0.0, 0.0));
@@ -241,13 +355,14 @@ impl Split {
         })
     }
 
-    /// The largest of `judge` over the waves q = 0 … g/2 (in parallel on a split wheel) and
+    /// The largest of `judge` (of q and its wave) over the waves q = 0 … g/2 (in parallel on a
+    /// split wheel) and
     /// the sum of its counts; `None` if any wave is `None`.
     pub fn largest(
         &self,
-        judge: impl Fn(&Wave) -> Option<(f64, usize)> + Sync,
+        judge: impl Fn(usize, &Wave) -> Option<(f64, usize)> + Sync,
     ) -> Option<(f64, usize)> {
-        let one = |q: usize| judge(&self.wave(q)?);
+        let one = |q: usize| judge(q, &self.wave(q)?);
         let all: Option<Vec<(f64, usize)>> = if self.count == 1 {
             vec![one(0)].into_iter().collect()
         } else {
@@ -307,6 +422,18 @@ fn realify(m: &DMatrix<Complex<f64>>, real: bool) -> DMatrix<f64> {
         }
     }
     out
+}
+
+/// z = e^{2πiq/g} as (cos, sin), ±1 exactly where it is real.
+fn z_of(q: usize, g: usize) -> (f64, f64) {
+    match (2 * q) % g {
+        0 if q.is_multiple_of(g) => (1.0, 0.0),
+        0 => (-1.0, 0.0),
+        _ => {
+            let (s, c) = (TAU * q as f64 / g as f64).sin_cos();
+            (c, s)
+        }
+    }
 }
 
 /// The greatest common divisor (gcd(0, n) = n).

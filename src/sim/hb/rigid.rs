@@ -273,9 +273,11 @@ pub fn largest_multiplier(
     settle: bool,
 ) -> Option<f64> {
     let timeline = march(split, aft, force_at_zero, omega, settle)?;
-    let judge = |wave: &Wave| {
-        let phi = monodromy(wave, &split.cell, &timeline, omega)?;
-        Some((spectral_radius(phi)?, 0))
+    let steps = split.steps(&timeline.events());
+    let judge = |q: usize, wave: &Wave| {
+        let phi = monodromy(wave, &split.cell, &timeline, omega, TAU / steps as f64)?;
+        let g = split.unturn(q, wave, phi, &[], steps);
+        Some((spectral_radius(g)?.powi(steps as i32), 0))
     };
     split.largest(judge).map(|(mu, _)| mu)
 }
@@ -293,12 +295,15 @@ pub fn motion_multiplier(
 ) -> Option<(f64, usize)> {
     let timeline = march(split, aft, force_at_zero, omega, settle)?;
     let stuck = timeline.stuck_all_period();
-    split.largest(|wave| {
-        let phi = monodromy(wave, &split.cell, &timeline, omega)?;
+    let steps = split.steps(&timeline.events());
+    split.largest(|q, wave| {
+        let phi = monodromy(wave, &split.cell, &timeline, omega, TAU / steps as f64)?;
+        let g = split.unturn(q, wave, phi, &[], steps);
         let rows = wave.stacked(&stuck);
         let mut conserved = DMatrix::zeros(rows.nrows(), 2 * wave.dof);
         conserved.view_mut((0, 0), rows.shape()).copy_from(&rows);
-        Some((spectral_radius_beside(phi, &conserved)?, stuck.len()))
+        let mu = spectral_radius_beside(g, &conserved)?.powi(steps as i32);
+        Some((mu, stuck.len()))
     })
 }
 
@@ -370,6 +375,13 @@ struct Switch {
 }
 
 impl Timeline {
+    /// Each switch's instant, contact and modes, for [`Split::steps`].
+    fn events(&self) -> Vec<(f64, usize, (Mode, Mode))> {
+        (self.switches.iter())
+            .map(|s| (s.tau, s.contact, (s.before, s.after)))
+            .collect()
+    }
+
     /// The contacts stuck at τ = 0 that never switch.
     fn stuck_all_period(&self) -> Vec<usize> {
         (0..self.start.len())
@@ -531,7 +543,8 @@ impl Stuck {
     }
 }
 
-/// The monodromy Φ over (δy, δẏ) of `wave` along `timeline` (marched on `cell`) at Ω:
+/// The monodromy Φ over (δy, δẏ) of `wave` along `timeline` (marched on `cell`) at Ω, from
+/// τ = 0 to `horizon` (the period, or the step of the cell's turn [`Split::steps`]):
 /// Φ = Π S_i·exp(A_i·Δt_i). A perturbation that moves a stuck contact's bodies apart is
 /// stopped at once: it slips for a time and a distance that vanish with it, its bodies'
 /// momentum shared (the velocities projected onto the constraint). The saltations act on the
@@ -539,14 +552,20 @@ impl Stuck {
 /// with U = P·M⁻¹·R_cᵀ (the acceleration's jump a⁺ − a⁻ = −u·(w·a⁻)/(w·u) over w·a⁻); at a
 /// reversal the slip force's jump 2·s·Ft·P·M⁻¹·R_cᵀ over w·a⁻; out of stick none (the force
 /// is continuous).
-fn monodromy(wave: &Wave, cell: &System, timeline: &Timeline, omega: f64) -> Option<DMatrix<f64>> {
+fn monodromy(
+    wave: &Wave,
+    cell: &System,
+    timeline: &Timeline,
+    omega: f64,
+    horizon: f64,
+) -> Option<DMatrix<f64>> {
     let n = wave.dof;
     let mut modes = timeline.start.clone();
     let mut k = Stuck::of(wave, &modes)?;
     let mut phi = DMatrix::<f64>::identity(2 * n, 2 * n);
     phi.view_mut((n, n), (n, n)).copy_from(&k.projection);
     let mut since = 0.0;
-    for s in &timeline.switches {
+    for s in timeline.switches.iter().take_while(|s| s.tau < horizon) {
         phi = k.propagator(wave, (s.tau - since) / omega, omega) * phi;
         since = s.tau;
         let r = &wave.rows[s.contact];
@@ -571,5 +590,5 @@ fn monodromy(wave: &Wave, cell: &System, timeline: &Timeline, omega: f64) -> Opt
         modes[s.contact] = s.after;
         k = Stuck::of(wave, &modes)?;
     }
-    Some(k.propagator(wave, (TAU - since) / omega, omega) * phi)
+    Some(k.propagator(wave, (horizon - since) / omega, omega) * phi)
 }

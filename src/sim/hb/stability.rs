@@ -202,16 +202,21 @@ pub fn symmetric_pseudo_inverse(g: DMatrix<f64>) -> Option<DMatrix<f64>> {
 /// The spectral radius of `m`. Gelfand's formula ρ = lim ‖Mᵏ‖^{1/k}, with k = 2²⁴ reached by
 /// 24 normalised squarings, converges for any spectrum (a ring's monodromy has many equal
 /// multipliers, each nodal diameter's pair, where the Schur iteration need not), but only to
-/// ln C/k ≈ 1e-7 (C the scale of Mᵏ's transient). Mᵏ's range is then the invariant subspace
-/// of the largest multipliers, to (|μ₂|/|μ₁|)ᵏ: the eigenvalues of M on it (Qᵀ·M·Q, Q its
-/// orthonormal basis from a pivoted QR, at most 8 wide) give ρ to rounding. Where that
-/// subspace is wider or its Schur form fails, Gelfand's value stands.
+/// ln C/k (C the scale of Mᵏ's transient: 1e-7, and 3.5e-6 on a monodromy with dozens of
+/// multipliers within 1e-11 of each other). So ρ is taken from M's Schur form (up to 64
+/// rows, or where the next fails), else from M on the range of Mᵏ, the invariant subspace of
+/// the largest multipliers to (|μ₂|/|μ₁|)ᵏ: the eigenvalues of Qᵀ·M·Q, Q its orthonormal
+/// basis from a pivoted QR, up to 8 wide, checked invariant ([`dominant_modulus`]); either
+/// gives ρ to rounding. Gelfand's value is an upper bound of ρ to ln n/k (its max-norm); where
+/// the refined one is not just below it (1e-6 above to 1e-4 below), or a Schur form fails,
+/// Gelfand's value stands.
 pub fn spectral_radius(m: DMatrix<f64>) -> Option<f64> {
     let (gelfand, power) = gelfand(&m)?;
     if gelfand == 0.0 {
         return Some(0.0);
     }
-    let refined = dominant_modulus(&m, power).filter(|r| (r - gelfand).abs() <= 1e-5 * gelfand);
+    let refined = dominant_modulus(&m, power)
+        .filter(|&r| r <= gelfand * (1.0 + 1e-6) && r >= gelfand * (1.0 - 1e-4));
     Some(refined.unwrap_or(gelfand))
 }
 
@@ -237,24 +242,39 @@ fn gelfand(m: &DMatrix<f64>) -> Option<(f64, DMatrix<f64>)> {
     mu.is_finite().then_some((mu, power))
 }
 
-/// The largest eigenvalue modulus of `m` on the range of `power` (a high power of it: its
-/// dominant invariant subspace), where that range is at most 8 wide.
+/// The largest eigenvalue modulus of `m`: from its Schur form up to 64 rows; beyond, of `m`
+/// on the range of `power` (a high power of it: its dominant invariant subspace), where that
+/// range is at most 8 wide and invariant to 1e-10 of ‖m‖ (else a vector there that is only
+/// partly converged gives Ritz values off the spectrum), or from `m`'s Schur form.
 fn dominant_modulus(m: &DMatrix<f64>, power: DMatrix<f64>) -> Option<f64> {
+    const WHOLE: usize = 64;
     const WIDEST: usize = 8;
+    let schur = |h: DMatrix<f64>| {
+        let schur = nalgebra::Schur::try_new(h, f64::EPSILON, 10_000)?;
+        let rho = (schur.complex_eigenvalues().iter()).fold(0.0f64, |a, l| a.max(l.norm()));
+        rho.is_finite().then_some(rho)
+    };
+    if m.nrows() <= WHOLE {
+        return schur(m.clone());
+    }
     let qr = power.col_piv_qr();
     let r = qr.r();
     let top = r[(0, 0)].abs();
     let rank = (0..r.nrows().min(r.ncols()))
         .take_while(|&i| r[(i, i)].abs() > 1e-9 * top)
         .count();
-    if rank == 0 || rank > WIDEST {
+    if rank == 0 {
         return None;
     }
-    let q = qr.q().columns(0, rank).into_owned();
-    let h = q.transpose() * m * &q;
-    let schur = nalgebra::Schur::try_new(h, 1e-15, 1000)?;
-    let rho = (schur.complex_eigenvalues().iter()).fold(0.0f64, |a, l| a.max(l.norm()));
-    rho.is_finite().then_some(rho)
+    if rank <= WIDEST {
+        let q = qr.q().columns(0, rank).into_owned();
+        let mq = m * &q;
+        let h = q.transpose() * &mq;
+        if (mq - &q * &h).norm() <= 1e-10 * m.norm() {
+            return schur(h);
+        }
+    }
+    schur(m.clone())
 }
 
 #[cfg(test)]

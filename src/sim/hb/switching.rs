@@ -52,9 +52,11 @@ struct Switch {
 /// anywhere: the multiplier 1, by structure.
 pub fn largest_multiplier(split: &Split, aft: &Aft, omega: f64) -> Option<f64> {
     let switches = switches(split, aft)?;
-    let judge = |wave: &Wave| {
-        let (phi, _) = monodromy(wave, &switches, omega)?;
-        Some((spectral_radius(phi)?, 0))
+    let steps = split.steps(&switches.events());
+    let judge = |q: usize, wave: &Wave| {
+        let (phi, _) = monodromy(wave, &switches, omega, TAU / steps as f64)?;
+        let g = split.unturn(q, wave, phi, &switches.contacts, steps);
+        Some((spectral_radius(g)?.powi(steps as i32), 0))
     };
     split.largest(judge).map(|(mu, _)| mu)
 }
@@ -65,14 +67,17 @@ pub fn largest_multiplier(split: &Split, aft: &Aft, omega: f64) -> Option<f64> {
 /// solved on a split wheel).
 pub fn motion_multiplier(split: &Split, aft: &Aft, omega: f64) -> Option<(f64, usize)> {
     let switches = switches(split, aft)?;
-    split.largest(|wave| {
-        let (phi, never_slip) = monodromy(wave, &switches, omega)?;
-        let mut conserved = DMatrix::zeros(never_slip.len(), phi.ncols());
+    let steps = split.steps(&switches.events());
+    split.largest(|q, wave| {
+        let (phi, never_slip) = monodromy(wave, &switches, omega, TAU / steps as f64)?;
+        let g = split.unturn(q, wave, phi, &switches.contacts, steps);
+        let mut conserved = DMatrix::zeros(never_slip.len(), g.ncols());
         for (r, &slot) in never_slip.iter().enumerate() {
             conserved[(r, slot)] = 1.0;
         }
         let contacts = switches.never_slip().count();
-        Some((spectral_radius_beside(phi, &conserved)?, contacts))
+        let mu = spectral_radius_beside(g, &conserved)?.powi(steps as i32);
+        Some((mu, contacts))
     })
 }
 
@@ -89,6 +94,13 @@ struct Switches {
 }
 
 impl Switches {
+    /// Each switch's instant, contact of the cell and whether it slips, for [`Split::steps`].
+    fn events(&self) -> Vec<(f64, usize, bool)> {
+        (self.list.iter())
+            .map(|s| (s.tau, self.contacts[s.contact], s.slips))
+            .collect()
+    }
+
     /// The contacts (indices into `contacts`) stuck at τ = 0 that never switch.
     fn never_slip(&self) -> impl Iterator<Item = usize> + '_ {
         (0..self.contacts.len())
@@ -202,9 +214,14 @@ fn switches(split: &Split, aft: &Aft) -> Option<Switches> {
 }
 
 /// The monodromy Φ of `wave` over the state (δy, δẏ, δw) (each contact's slider with as many
-/// coordinates as its rows) along `switches`, and the slider slots of the contacts that never
-/// slip.
-fn monodromy(wave: &Wave, switches: &Switches, omega: f64) -> Option<(DMatrix<f64>, Vec<usize>)> {
+/// coordinates as its rows) along `switches` from τ = 0 to `horizon` (the period, or the step
+/// of the cell's turn [`Split::steps`]), and the slider slots of the contacts that never slip.
+fn monodromy(
+    wave: &Wave,
+    switches: &Switches,
+    omega: f64,
+    horizon: f64,
+) -> Option<(DMatrix<f64>, Vec<usize>)> {
     let (n, kt) = (wave.dof, switches.kt);
     let rows: Vec<&DMatrix<f64>> = switches.contacts.iter().map(|&c| &wave.rows[c]).collect();
     // Contact q's slider slots.
@@ -283,8 +300,9 @@ fn monodromy(wave: &Wave, switches: &Switches, omega: f64) -> Option<(DMatrix<f6
         follow(&mut phi, q);
     }
     let mut tau = 0.0;
-    for s in switches.list.iter().chain(std::iter::once(&Switch {
-        tau: TAU,
+    let before = switches.list.iter().take_while(|s| s.tau < horizon);
+    for s in before.chain(std::iter::once(&Switch {
+        tau: horizon,
         contact: usize::MAX,
         slips: false,
     })) {
