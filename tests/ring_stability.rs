@@ -418,3 +418,35 @@ fn a_split_wheel_s_exact_monodromy_is_the_whole_wheel_s() {
         assert_eq!(judged, 4);
     }
 }
+
+#[test]
+fn a_120_blade_wheel_s_waves_are_its_whole_monodromy_at_the_peak() {
+    // 30 waves of a 4-blade cell, each followed over a quarter period, against the whole
+    // wheel's exact monodromy (240 states) at the rigid-stick peak, where dozens of
+    // multipliers lie within 1e-11 of each other: a spectral radius from Gelfand's formula
+    // alone was 3.5e-6 off there (and 1.3e-5 in |μ| = ρ(G)⁴).
+    let p = ring(&[
+        ("blades", "120"),
+        ("eo", "30"),
+        ("coupling", "shroud"),
+        ("law", "coulomb"),
+        ("ft", "0.3"),
+        ("kc", "200"),
+    ]);
+    let system = topology::build(&p);
+    for (q, balance) in points(&p, &[112.762]) {
+        let w = TAU * q.point.f_hz;
+        let x = balance.expand(&q.coefficients);
+        let (forces, on) = balance
+            .contact_forces_at_start(&balance.evaluate(&q.coefficients, w).force_n)
+            .unwrap();
+        let split = Split::new(&system, &x);
+        assert_eq!(split.count(), 30);
+        let waves = rigid::motion_multiplier(&split, balance.march_aft(), &forces, w, !on);
+        let whole = Split::new(&nudged(&system), &x);
+        let whole = rigid::motion_multiplier(&whole, balance.march_aft(), &forces, w, !on);
+        let ((a, _), (b, _)) = (waves.unwrap(), whole.unwrap());
+        assert!((a - b).abs() < 1e-9, "waves {a:.12}, whole {b:.12}");
+        assert_eq!(q.multiplier, a);
+    }
+}
