@@ -269,6 +269,13 @@ fn same_group(a: &str, b: &str) -> bool {
     a == b || GROUPS.iter().any(|g| g.contains(&a) && g.contains(&b))
 }
 
+/// [`same_group`], and on a ring the engine order with the blade ratio (there ratio = eo/N:
+/// the demo's `ratio` family sets `eo` on a ring).
+fn same_thing(a: &str, b: &str, ring: bool) -> bool {
+    let ratio = |k: &str| GROUPS[0].contains(&k);
+    same_group(a, b) || (ring && ((a == "eo" && ratio(b)) || (b == "eo" && ratio(a))))
+}
+
 /// Why `a = va` and `b = vb`, given together, contradict each other (`None` if they do not):
 /// `ratio` with `ls` or `lr`; `ft` with `ft1` or `ft2` at another value; a key given twice with
 /// two values.
@@ -517,11 +524,19 @@ impl Preset {
                     });
                     let label = member_suffix(&vary.key, &value);
                     check_layer(&layer).map_err(conflict_err(label.clone()))?;
+                    let ring = base.model.is_row();
                     for g in &layer {
-                        if let Some(s) = set_layer.iter().find(|s| same_group(&s.key, &g.key)) {
+                        let found = set_layer.iter().find(|s| same_thing(&s.key, &g.key, ring));
+                        if let Some(s) = found {
+                            let how = if s.key == g.key || same_group(&s.key, &g.key) {
+                                ""
+                            } else {
+                                " (on a ring ratio = eo/blades sets the engine order)"
+                            };
                             return Err(conflict_err(label)(format!(
-                                "{} would be overridden by the varied value {}; set the varied \
-                                 key `{}` itself for one run, or write a preset of your own",
+                                "{} would be overridden by the varied value {}{how}; set the \
+                                 varied key `{}` itself for one run, or write a preset of your \
+                                 own",
                                 s.describe(),
                                 g.describe(),
                                 vary.key

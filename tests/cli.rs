@@ -132,6 +132,19 @@ const BAD: &[(&[&str], &[&str])] = &[
         ],
         &["ls=3", "ratio"],
     ),
+    // On a ring the demo's `ratio` family sets the engine order: a --set eo would be lost.
+    (
+        &[
+            "sweep",
+            "--preset",
+            "demo",
+            "--set",
+            "model=ring",
+            "--set",
+            "eo=30",
+        ],
+        &["eo=30", "demo", "ratio", "engine order"],
+    ),
     (
         &["sweep", "--preset", "fig05", "--set", "f_end=113"],
         &["f_end=113", "direction = down", "overridden"],
