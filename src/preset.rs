@@ -317,6 +317,20 @@ fn check_layer(layer: &[Given]) -> Result<(), String> {
     Ok(())
 }
 
+/// Refuses a ring's layer that gives the engine order and the blade ratio both.
+fn check_ring_layer(layer: &[Given]) -> Result<(), String> {
+    let eo = layer.iter().find(|g| g.key == "eo");
+    let ratio = layer.iter().find(|g| GROUPS[0].contains(&g.key.as_str()));
+    match (eo, ratio) {
+        (Some(a), Some(b)) => Err(format!(
+            "{} and {} conflict: on a ring ratio = eo/blades; give eo, or ratio (or ls and lr)",
+            a.describe(),
+            b.describe()
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// Lays `layer` over `effective`: a key replaces its own earlier value, `ratio` replaces the
 /// blade counts and either count the ratio, and `ft` replaces `ft1` and `ft2` (which refine an
 /// earlier `ft`).
@@ -470,6 +484,12 @@ impl Preset {
             Ok(p)
         };
         let base = build(&effective, "")?;
+        // On a ring `eo` and the blade ratio are one thing (ratio = eo/blades): both in one
+        // layer would be settled by their order.
+        if base.model.is_row() {
+            check_ring_layer(&base_layer).map_err(conflict_err(String::new()))?;
+            check_ring_layer(&set_layer).map_err(conflict_err(String::new()))?;
+        }
         let validate = |effective: &[Given], p: &Params, member: &str| {
             check_counts(effective).map_err(conflict_err(member.to_string()))?;
             check_ends(p).map_err(conflict_err(member.to_string()))?;

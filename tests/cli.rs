@@ -132,6 +132,19 @@ const BAD: &[(&[&str], &[&str])] = &[
         ],
         &["ls=3", "ratio"],
     ),
+    // On a ring ratio = eo/blades: both at once would be settled by their order.
+    (
+        &[
+            "sweep",
+            "--set",
+            "model=ring",
+            "--set",
+            "ratio=0.25",
+            "--set",
+            "eo=3",
+        ],
+        &["eo=3", "ratio=0.25", "conflict", "eo/blades"],
+    ),
     // On a ring the demo's `ratio` family sets the engine order: a --set eo would be lost.
     (
         &[
