@@ -18,9 +18,13 @@
 //! Each copy of a contact switches with its own small delay in the perturbed motion, and the
 //! saltations of the g copies add up (a Bloch wave of them) as long as no copy's stuck cluster
 //! reaches the next copy: every contact of the whole wheel stuck at once. The callers refuse
-//! that case. With g = 1 (eo and N coprime) the cell is the whole wheel and nothing is gained;
-//! a system that is no tuned wheel, or whose motion does not repeat (a mistuned wheel, a
-//! localised solution of a tuned one), is its own single wave.
+//! that case. With g = 1 (eo and N coprime) the cell is the whole wheel, one wave.
+//!
+//! Within the cell the wave turns onto itself: sector s + a moves as sector s delayed by T/c
+//! (a·eo′ ≡ 1 mod c, eo′ = eo/g), so each wave is followed over T/c only and turned back
+//! ([`Split::steps`], [`Split::unturn`]): |μ| = ρ(Π⁻¹·Φ(T/c))^c. A system that is no tuned
+//! wheel, or whose motion does not repeat (a mistuned wheel, a localised solution of a tuned
+//! one), is its own single wave over the whole period.
 
 use std::f64::consts::TAU;
 

@@ -11,8 +11,9 @@
 //!   by the change of amplitude, so a sharp (Q ≈ 1400) peak gets enough points.
 //! - Stability of every point from its Floquet multipliers ([`describe`] chooses): [`hill`]'s
 //!   method for the smooth laws (per wave number on a tuned wheel), the exact switching
-//!   monodromy for Jenkins ([`switching`]) and rigid stick ([`rigid`]), the monodromy of the
-//!   event-driven integrator over one period ([`stability`]) elsewhere.
+//!   monodromy for Jenkins ([`switching`]) and rigid stick ([`rigid`]) (per Bloch wave of a
+//!   cell on a tuned wheel, [`bloch`]), the monodromy of the event-driven integrator over one
+//!   period ([`stability`]) elsewhere.
 
 pub mod aft;
 pub mod balance;
