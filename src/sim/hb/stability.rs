@@ -204,13 +204,26 @@ pub fn symmetric_pseudo_inverse(g: DMatrix<f64>) -> Option<DMatrix<f64>> {
 /// multipliers, each nodal diameter's pair, where the Schur iteration need not), but only to
 /// ln C/k (C the scale of Mᵏ's transient: 1e-7, and 3.5e-6 on a monodromy with dozens of
 /// multipliers within 1e-11 of each other). So ρ is taken from M's Schur form (up to 64
-/// rows, or where the next fails), else from M on the range of Mᵏ, the invariant subspace of
+/// rows, checked against the bound ‖M⁸‖_F^{1/8}; or where the next fails), else from M on
+/// the range of Mᵏ, the invariant subspace of
 /// the largest multipliers to (|μ₂|/|μ₁|)ᵏ: the eigenvalues of Qᵀ·M·Q, Q its orthonormal
 /// basis from a pivoted QR, up to 8 wide, checked invariant ([`dominant_modulus`]); either
 /// gives ρ to rounding. Gelfand's value is an upper bound of ρ to ln n/k (its max-norm); where
 /// the refined one is not just below it (1e-6 above to 1e-4 below), or a Schur form fails,
 /// Gelfand's value stands.
 pub fn spectral_radius(m: DMatrix<f64>) -> Option<f64> {
+    // Up to 64 rows the Schur form alone, where it converges and keeps below the bound
+    // ‖M⁸‖_F^{1/8} ≥ ρ (three squarings; Gelfand's 24 cost as much as the Schur form).
+    if m.nrows() <= SCHUR_ROWS
+        && let Some(rho) = schur_radius(m.clone())
+    {
+        let m2 = &m * &m;
+        let m4 = &m2 * &m2;
+        let bound = (&m4 * &m4).norm().powf(0.125);
+        if rho <= bound * (1.0 + 1e-9) {
+            return Some(rho);
+        }
+    }
     let (gelfand, power) = gelfand(&m)?;
     if gelfand == 0.0 {
         return Some(0.0);
@@ -218,6 +231,17 @@ pub fn spectral_radius(m: DMatrix<f64>) -> Option<f64> {
     let refined = dominant_modulus(&m, power)
         .filter(|&r| r <= gelfand * (1.0 + 1e-6) && r >= gelfand * (1.0 - 1e-4));
     Some(refined.unwrap_or(gelfand))
+}
+
+/// The spectral radius from the Schur form up to this many rows.
+const SCHUR_ROWS: usize = 64;
+
+/// The largest eigenvalue modulus of `h` from its Schur form; `None` where it does not
+/// converge.
+fn schur_radius(h: DMatrix<f64>) -> Option<f64> {
+    let schur = nalgebra::Schur::try_new(h, f64::EPSILON, 10_000)?;
+    let rho = (schur.complex_eigenvalues().iter()).fold(0.0f64, |a, l| a.max(l.norm()));
+    rho.is_finite().then_some(rho)
 }
 
 /// Gelfand's estimate of ρ(`m`) and the normalised M^(2²⁴) it ends with.
@@ -247,14 +271,9 @@ fn gelfand(m: &DMatrix<f64>) -> Option<(f64, DMatrix<f64>)> {
 /// range is at most 8 wide and invariant to 1e-10 of ‖m‖ (else a vector there that is only
 /// partly converged gives Ritz values off the spectrum), or from `m`'s Schur form.
 fn dominant_modulus(m: &DMatrix<f64>, power: DMatrix<f64>) -> Option<f64> {
-    const WHOLE: usize = 64;
     const WIDEST: usize = 8;
-    let schur = |h: DMatrix<f64>| {
-        let schur = nalgebra::Schur::try_new(h, f64::EPSILON, 10_000)?;
-        let rho = (schur.complex_eigenvalues().iter()).fold(0.0f64, |a, l| a.max(l.norm()));
-        rho.is_finite().then_some(rho)
-    };
-    if m.nrows() <= WHOLE {
+    let schur = schur_radius;
+    if m.nrows() <= SCHUR_ROWS {
         return schur(m.clone());
     }
     let qr = power.col_piv_qr();
