@@ -26,6 +26,17 @@ fn workload(sets: &[(&str, &str)]) -> Params {
     p
 }
 
+/// The base parameters of the embedded preset `name` with `sets` over them.
+fn preset_base(name: &str, sets: &[(&str, &str)]) -> Params {
+    let sets: Vec<(String, String)> = sets
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    blade_couple::preset::Preset::load(name, &sets)
+        .unwrap()
+        .base
+}
+
 fn sweeps(c: &mut Criterion) {
     let cases = [
         (
@@ -252,17 +263,12 @@ fn ring_hb_with_stability(c: &mut Criterion) {
 /// friction (linear, by its modes), and 8 frictional samples on a pool of 1 and of 2 threads
 /// (the speed-up from the second core).
 fn mistuning_samples(c: &mut Criterion) {
-    use blade_couple::preset::Preset;
     use blade_couple::report::mistuning::study::MistuningStudy;
     use blade_couple::report::mistuning::{MistuningSpec, solve_sample, tuned_peak};
     use blade_couple::report::queue::Queue;
     use blade_couple::sim::study::Study;
     let spec = |sets: &[(&str, &str)]| {
-        let sets: Vec<(String, String)> = sets
-            .iter()
-            .map(|(k, v)| (k.to_string(), v.to_string()))
-            .collect();
-        let base = Preset::load("ring-mistuning", &sets).unwrap().base;
+        let base = preset_base("ring-mistuning", sets);
         MistuningSpec::new(base, String::new(), 1000).unwrap()
     };
     let mut g = c.benchmark_group("mistuning_sample");
@@ -310,15 +316,8 @@ fn mistuning_samples(c: &mut Criterion) {
 /// explorer's 256 samples, with stability where `judges_cheaply`), for the ring-eo preset's
 /// Jenkins wheel at eo = 3 and 6, the same with coulomb, and a mistuned (0.02) Jenkins wheel.
 fn explorer_steady_curves(c: &mut Criterion) {
-    use blade_couple::preset::Preset;
     use blade_couple::tui::worker::Run;
-    let params = |sets: &[(&str, &str)]| {
-        let sets: Vec<(String, String)> = sets
-            .iter()
-            .map(|(k, v)| (k.to_string(), v.to_string()))
-            .collect();
-        Preset::load("ring-eo", &sets).unwrap().base
-    };
+    let params = |sets: &[(&str, &str)]| preset_base("ring-eo", sets);
     let mut g = c.benchmark_group("explorer_steady_curve");
     g.sample_size(10);
     g.throughput(Throughput::Elements(1));

@@ -100,6 +100,8 @@ impl Split {
         }
         let g = gcd(engine_order % n as u64, n as u64) as usize;
         let c = n / g;
+        // The cell's engine order eo′ = eo/g, coprime with c.
+        let eo_cell = engine_order % n as u64 / g as u64;
         let bodies_of = sec.members(&sec.of_body);
         let bodies: Vec<usize> = bodies_of[..c].concat();
         // Each wheel body the cell reaches: its cell index, and whether it is in the next
@@ -132,22 +134,30 @@ impl Split {
         }
         let contacts: Vec<usize> = sec.members(&sec.of_contact)[..c].concat();
         let couplings: Vec<usize> = sec.members(&sec.of_coupling)[..c].concat();
-        let mut contact_crosses = Vec::with_capacity(contacts.len());
-        let mut cell_contacts = Vec::with_capacity(contacts.len());
-        for &i in &contacts {
-            let ct = &system.contacts[i];
-            let ((a, ca), (b, cb)) = (local(ct.a)?, local(ct.b)?);
-            contact_crosses.push([ca, cb]);
-            cell_contacts.push(Contact { a, b, ..*ct });
-        }
-        let mut coupling_crosses = Vec::with_capacity(couplings.len());
-        let mut cell_couplings = Vec::with_capacity(couplings.len());
-        for &i in &couplings {
-            let k = &system.couplings[i];
-            let ((a, ca), (b, cb)) = (local(k.a)?, local(k.b)?);
-            coupling_crosses.push([ca, cb]);
-            cell_couplings.push(Coupling { a, b, ..*k });
-        }
+        // A link's ends in the cell, and whether each lies in the next cell.
+        let link = |a: usize, b: usize| {
+            let ((a, ca), (b, cb)) = (local(a)?, local(b)?);
+            Some(((a, b), [ca, cb]))
+        };
+        let (cell_contacts, contact_crosses): (Vec<Contact>, Vec<[bool; 2]>) = (contacts.iter())
+            .map(|&i| {
+                let ct = system.contacts[i];
+                let ((a, b), crosses) = link(ct.a, ct.b)?;
+                Some((Contact { a, b, ..ct }, crosses))
+            })
+            .collect::<Option<Vec<_>>>()?
+            .into_iter()
+            .unzip();
+        let (cell_couplings, coupling_crosses): (Vec<Coupling>, Vec<[bool; 2]>) = (couplings
+            .iter())
+        .map(|&i| {
+            let k = system.couplings[i];
+            let ((a, b), crosses) = link(k.a, k.b)?;
+            Some((Coupling { a, b, ..k }, crosses))
+        })
+        .collect::<Option<Vec<_>>>()?
+        .into_iter()
+        .unzip();
         let forcing = (system.forcing.iter())
             .filter_map(|f| {
                 let (body, crosses) = local(f.body)?;
@@ -166,13 +176,12 @@ impl Split {
                 of_contact: contacts.iter().map(|&i| sec.of_contact[i]).collect(),
                 of_coupling: couplings.iter().map(|&i| sec.of_coupling[i]).collect(),
                 seam: Seam::Cyclic {
-                    engine_order: engine_order % n as u64 / g as u64,
+                    engine_order: eo_cell,
                 },
             },
         };
         // The turn by a sectors, a·eo′ ≡ 1 (mod c).
-        let eo_cell = (engine_order % n as u64 / g as u64) as usize;
-        let turn = (1..c).find(|a| a * eo_cell % c == 1).map(|a| {
+        let turn = (1..c).find(|&a| a * eo_cell as usize % c == 1).map(|a| {
             let image = |of: &[usize], s: usize, at: usize| {
                 let (t, wraps) = ((s + a) % c, s + a >= c);
                 let first = (0..t)
@@ -360,8 +369,7 @@ impl Split {
     }
 
     /// The largest of `judge` (of q and its wave) over the waves q = 0 … g/2 (in parallel on a
-    /// split wheel) and
-    /// the sum of its counts; `None` if any wave is `None`.
+    /// split wheel) and the sum of its counts; `None` if any wave is `None`.
     pub fn largest(
         &self,
         judge: impl Fn(usize, &Wave) -> Option<(f64, usize)> + Sync,

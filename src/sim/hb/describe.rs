@@ -125,13 +125,14 @@ impl Balance {
         };
         let coefficients = self.expand(x);
         let per_sector = self.per_wave_number();
-        let exact = |max_bodies: usize| {
-            (self.is_jenkins() || self.has_stick())
-                .then(|| Split::new(system, &coefficients))
-                .filter(|split| split.cell.dof() <= max_bodies)
-        };
-        if let Some(split) = exact(SWITCHING_MAX_BODIES).filter(|_| self.is_jenkins()) {
-            let mu = switching::motion_multiplier(&split, self.aft(), omega);
+        // The cell the switching monodromies are taken on, made once.
+        let split =
+            (self.is_jenkins() || self.has_stick()).then(|| Split::new(system, &coefficients));
+        let cell_within = |max_bodies: usize| split.as_ref().filter(|s| s.cell.dof() <= max_bodies);
+        if self.is_jenkins()
+            && let Some(split) = cell_within(SWITCHING_MAX_BODIES)
+        {
+            let mu = switching::motion_multiplier(split, self.aft(), omega);
             if let Some((multiplier, never_slip)) = mu {
                 return Some(Multiplier {
                     multiplier,
@@ -157,11 +158,13 @@ impl Balance {
                 });
             }
         }
-        if let Some(split) = exact(RIGID_MAX_BODIES).filter(|_| self.has_stick()) {
+        if self.has_stick()
+            && let Some(split) = cell_within(RIGID_MAX_BODIES)
+        {
             let mu = self
                 .contact_forces_at_start(force_n)
                 .and_then(|(forces, on)| {
-                    rigid::motion_multiplier(&split, self.march_aft(), &forces, omega, !on)
+                    rigid::motion_multiplier(split, self.march_aft(), &forces, omega, !on)
                 });
             if let Some((multiplier, stuck)) = mu {
                 return Some(Multiplier {

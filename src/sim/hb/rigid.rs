@@ -29,7 +29,7 @@ use nalgebra::{DMatrix, DVector};
 use super::aft::Aft;
 use super::bloch::{Split, Wave};
 use super::expm;
-use super::stability::{spectral_radius, spectral_radius_beside, symmetric_pseudo_inverse};
+use super::stability::{spectral_radius_beside, symmetric_pseudo_inverse};
 use super::switching::locate_root;
 use crate::model::system::System;
 
@@ -256,15 +256,16 @@ impl March<'_> {
 }
 
 /// The largest Floquet multiplier modulus of the periodic solution with the odd-harmonic body
-/// coefficients of `split` ((a_h, b_h) per harmonic of `aft`; the march
-/// looks for switches on `aft`'s samples: the balance's `Balance::march_aft`) at Ω, whose
-/// contacts' friction forces at τ = 0 are `force_at_zero` (every contact in system order, as
-/// the balance solved them: |g| < Ft stuck), for a rigid-stick law with a constant slip force;
-/// `settle` where those forces are the balance's near, not at, τ = 0 (a wheel's sectors under
-/// the cyclic reduction: `Balance::contact_forces_at_start`), see [`march`]. `split` is the system split into the
-/// Bloch waves of a cell where it is a tuned wheel ([`Split::new`]), moving with the solution. `None` where this method does not apply (a slip force
-/// that changes with the speed, a singular mass or constraint, a grazing switch, switches
-/// without end, every contact of a split wheel stuck at once): the caller then integrates.
+/// coefficients of `split` ((a_h, b_h) per harmonic of `aft`; the march looks for switches on
+/// `aft`'s samples: the balance's `Balance::march_aft`) at Ω, whose contacts' friction forces
+/// at τ = 0 are `force_at_zero` (every contact in system order, as the balance solved them:
+/// |g| < Ft stuck), for a rigid-stick law with a constant slip force; `settle` where those
+/// forces are the balance's near, not at, τ = 0 (a wheel's sectors under the cyclic
+/// reduction: `Balance::contact_forces_at_start`), see [`march`]. `split` is the system split
+/// into the Bloch waves of a cell where it is a tuned wheel ([`Split::new`]), moving with the
+/// solution. `None` where this method does not apply (a slip force that changes with the
+/// speed, a singular mass or constraint, a grazing switch, switches without end, every contact
+/// of a split wheel stuck at once): the caller then integrates.
 pub fn largest_multiplier(
     split: &Split,
     aft: &Aft,
@@ -272,14 +273,7 @@ pub fn largest_multiplier(
     omega: f64,
     settle: bool,
 ) -> Option<f64> {
-    let timeline = march(split, aft, force_at_zero, omega, settle)?;
-    let steps = split.steps(&timeline.events());
-    let judge = |q: usize, wave: &Wave| {
-        let phi = monodromy(wave, &split.cell, &timeline, omega, TAU / steps as f64)?;
-        let g = split.unturn(q, wave, phi, &[], steps);
-        Some((spectral_radius(g)?.powi(steps as i32), 0))
-    };
-    split.largest(judge).map(|(mu, _)| mu)
+    multiplier(split, aft, force_at_zero, omega, settle, false).map(|(mu, _)| mu)
 }
 
 /// The largest multiplier modulus of the motion beside the contacts stuck all period (each
@@ -293,8 +287,26 @@ pub fn motion_multiplier(
     omega: f64,
     settle: bool,
 ) -> Option<(f64, usize)> {
+    multiplier(split, aft, force_at_zero, omega, settle, true)
+}
+
+/// [`largest_multiplier`], or where `beside` [`motion_multiplier`]: each wave's monodromy
+/// over one step of the cell's turn, turned back, its spectral radius (beside the contacts
+/// stuck all period) to the power of the steps.
+fn multiplier(
+    split: &Split,
+    aft: &Aft,
+    force_at_zero: &[f64],
+    omega: f64,
+    settle: bool,
+    beside: bool,
+) -> Option<(f64, usize)> {
     let timeline = march(split, aft, force_at_zero, omega, settle)?;
-    let stuck = timeline.stuck_all_period();
+    let stuck = if beside {
+        timeline.stuck_all_period()
+    } else {
+        Vec::new()
+    };
     let steps = split.steps(&timeline.events());
     split.largest(|q, wave| {
         let phi = monodromy(wave, &split.cell, &timeline, omega, TAU / steps as f64)?;
@@ -308,9 +320,9 @@ pub fn motion_multiplier(
 }
 
 /// The contacts' switches along one period of the motion, marched on the split's cell (the
-/// whole system where it does not split). With `settle`, the modes at τ = 0 read
-/// from `force_at_zero` are only a first guess (forces near, not on, their own samples): one period
-/// is marched first and the modes it ends with start the timeline.
+/// whole system where it does not split). With `settle`, the modes at τ = 0 read from
+/// `force_at_zero` are only a first guess (forces near, not on, their own samples): one
+/// period is marched first and the modes it ends with start the timeline.
 fn march(
     split: &Split,
     aft: &Aft,

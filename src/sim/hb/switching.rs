@@ -24,7 +24,7 @@ use super::aft::Aft;
 use super::bloch::{Split, Wave};
 use super::expm;
 use super::jenkins;
-use super::stability::{spectral_radius, spectral_radius_beside};
+use super::stability::spectral_radius_beside;
 
 /// How closely a switch between two samples is located (a fraction of their interval).
 const ROOT_TOLERANCE: f64 = 1.0 / (1u64 << 40) as f64;
@@ -51,14 +51,7 @@ struct Switch {
 /// ([`Split::new`]), moving with the solution. A contact that never slips keeps its slider
 /// anywhere: the multiplier 1, by structure.
 pub fn largest_multiplier(split: &Split, aft: &Aft, omega: f64) -> Option<f64> {
-    let switches = switches(split, aft)?;
-    let steps = split.steps(&switches.events());
-    let judge = |q: usize, wave: &Wave| {
-        let (phi, _) = monodromy(wave, &switches, omega, TAU / steps as f64)?;
-        let g = split.unturn(q, wave, phi, &switches.contacts, steps);
-        Some((spectral_radius(g)?.powi(steps as i32), 0))
-    };
-    split.largest(judge).map(|(mu, _)| mu)
+    multiplier(split, aft, omega, false).map(|(mu, _)| mu)
 }
 
 /// The largest multiplier modulus of the motion beside the sliders of the contacts that
@@ -66,16 +59,30 @@ pub fn largest_multiplier(split: &Split, aft: &Aft, omega: f64) -> Option<f64> {
 /// stability or its loss), and how many such contacts there are (counted once per wave
 /// solved on a split wheel).
 pub fn motion_multiplier(split: &Split, aft: &Aft, omega: f64) -> Option<(f64, usize)> {
+    multiplier(split, aft, omega, true)
+}
+
+/// [`largest_multiplier`], or where `beside` [`motion_multiplier`]: each wave's monodromy
+/// over one step of the cell's turn, turned back, its spectral radius (beside the sliders of
+/// the contacts that never slip) to the power of the steps.
+fn multiplier(split: &Split, aft: &Aft, omega: f64, beside: bool) -> Option<(f64, usize)> {
     let switches = switches(split, aft)?;
     let steps = split.steps(&switches.events());
+    let contacts = if beside {
+        switches.never_slip().count()
+    } else {
+        0
+    };
     split.largest(|q, wave| {
-        let (phi, never_slip) = monodromy(wave, &switches, omega, TAU / steps as f64)?;
+        let (phi, mut never_slip) = monodromy(wave, &switches, omega, TAU / steps as f64)?;
         let g = split.unturn(q, wave, phi, &switches.contacts, steps);
+        if !beside {
+            never_slip.clear();
+        }
         let mut conserved = DMatrix::zeros(never_slip.len(), g.ncols());
         for (r, &slot) in never_slip.iter().enumerate() {
             conserved[(r, slot)] = 1.0;
         }
-        let contacts = switches.never_slip().count();
         let mu = spectral_radius_beside(g, &conserved)?.powi(steps as i32);
         Some((mu, contacts))
     })
