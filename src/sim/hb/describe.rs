@@ -184,9 +184,9 @@ impl Balance {
 impl Balance {
     /// Whether [`Balance::least_stable`] judges a point for about what solving it costs:
     /// Hill's method on a cell of at most [`hill::MAX_CELL_BODIES`] bodies (the couples, a
-    /// tuned smooth-law wheel per wave number), an exact switching monodromy on at most
-    /// [`CHEAP_SWITCHING_BODIES`] bodies. (A 24-blade Jenkins wheel's exact monodromy is
-    /// thirty times its cyclic point.)
+    /// tuned smooth-law wheel per wave number), an exact switching monodromy on a cell of at
+    /// most [`CHEAP_SWITCHING_BODIES`] (Jenkins) or [`CHEAP_RIGID_BODIES`] (rigid stick)
+    /// bodies: a tuned wheel's cell of N/gcd(eo, N) sectors, else the whole system.
     pub fn judges_cheaply(&self) -> bool {
         let system = self.system();
         let per_sector = self.per_wave_number();
