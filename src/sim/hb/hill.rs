@@ -298,10 +298,12 @@ fn block_exponents(
     let zero = Complex::new(0.0, 0.0);
     let mut a1 = DMatrix::from_element(size, size, zero);
     let mut a0 = DMatrix::from_element(size, size, zero);
-    // An end's factor in harmonic k: 1 in the cell, the Bloch phase in the next sector.
-    let factor = |e: End, k: i64| {
+    // An end's factor in harmonic ks[ki]: 1 in the cell, the Bloch phase in the next sector
+    // (each harmonic's phase found once).
+    let phases: Vec<Complex<f64>> = ks.iter().map(|&k| cell.phase(p, k)).collect();
+    let factor = |e: End, ki: usize| {
         if e.next {
-            cell.phase(p, k)
+            phases[ki]
         } else {
             Complex::new(1.0, 0.0)
         }
@@ -320,7 +322,7 @@ fn block_exponents(
             let ends = [(ea, 1.0), (eb, -1.0)];
             for (e1, s1) in ends {
                 for (e2, s2) in ends {
-                    let f = (factor(e1, k)).conj() * factor(e2, k) * (s1 * s2);
+                    let f = (factor(e1, ki)).conj() * factor(e2, ki) * (s1 * s2);
                     let (r, q) = (at(ki, e1.local), at(ki, e2.local));
                     a1[(r, q)] += f * cp.damping_ns_m;
                     a0[(r, q)] += f * (iw * cp.damping_ns_m + cp.stiffness_n_m);
@@ -340,7 +342,7 @@ fn block_exponents(
                 let il = Complex::new(0.0, l as f64 * omega);
                 for (e1, s1) in ends {
                     for (e2, s2) in ends {
-                        let g = c * factor(e1, k).conj() * factor(e2, l) * (s1 * s2);
+                        let g = c * factor(e1, ki).conj() * factor(e2, li) * (s1 * s2);
                         let (r, q) = (at(ki, e1.local), at(li, e2.local));
                         a1[(r, q)] += g;
                         a0[(r, q)] += g * il;
