@@ -523,6 +523,38 @@ fn ring_points_called_unstable_grow_away_under_time_integration() {
 }
 
 #[test]
+fn the_falling_rigid_ring_is_judged_at_every_point() {
+    // The ring with falling rigid friction (a slip force that changes with the speed,
+    // so the whole ring's monodromy is integrated): its curve goes through, and every point
+    // carries a verdict — the event instants located to 1e-14 of a step, so the difference
+    // quotients at 1e-5 and 1e-6 of the motion agree wherever the map is differentiable. On
+    // the stretch where falling friction destabilises the wave (tests above) some points are
+    // unstable and the rest of the curve stable.
+    let p = ring(&[
+        ("blades", "8"),
+        ("eo", "3"),
+        ("law", "modified"),
+        ("vr", "0"),
+        ("rise", "-1"),
+        ("ft", "0.3"),
+    ]);
+    let pts = curve(&p);
+    let last = pts.last().unwrap().point.f_hz;
+    assert!(last > 113.2, "the curve stopped at {last} Hz");
+    let undecided: Vec<f64> = (pts.iter())
+        .filter(|q| q.stable.is_none())
+        .map(|q| q.point.f_hz)
+        .collect();
+    assert!(undecided.is_empty(), "no verdict at {undecided:?} Hz");
+    let unstable = pts.iter().filter(|q| q.stable == Some(false)).count();
+    assert!(
+        unstable >= 3 && unstable < pts.len() / 2,
+        "{unstable} of {} unstable",
+        pts.len()
+    );
+}
+
+#[test]
 fn a_rigid_coulomb_ring_judged_stable_returns_to_its_travelling_wave() {
     let p = ring(&[
         ("blades", "8"),

@@ -64,6 +64,8 @@ impl Energy {
 /// about four times per period).
 const MAX_EVENTS_PER_STEP: usize = 8;
 const ROOT_ITERATIONS: usize = 10;
+/// An event's bracket, as a fraction of a step, once located.
+const EVENT_WIDTH: f64 = 1e-10;
 
 /// Contact modes with the Jenkins anchors, and the rigid groups they form.
 #[derive(Debug)]
@@ -132,6 +134,9 @@ pub struct Integrator<L: Layout> {
     next: State<L>,
     /// Iterations allowed to locate an event ([`ROOT_ITERATIONS`] unless made precise).
     root_iterations: usize,
+    /// The bracket an event is located to, as a fraction of a step ([`EVENT_WIDTH`] unless
+    /// made precise).
+    event_width: f64,
 }
 
 impl<L: Layout> Clone for Integrator<L> {
@@ -151,6 +156,7 @@ impl<L: Layout> Clone for Integrator<L> {
             forces: self.forces.clone(),
             next: self.next.clone(),
             root_iterations: self.root_iterations,
+            event_width: self.event_width,
         }
     }
 }
@@ -286,6 +292,7 @@ impl<L: Layout> Integrator<L> {
             forces: std::array::from_fn(|_| nb.buf(0.0)),
             next: State::rest(&layout),
             root_iterations: ROOT_ITERATIONS,
+            event_width: EVENT_WIDTH,
         };
         if it.dynamics.kind == ContactKind::Rigid {
             let f = it.forces_exact(it.time_s());
@@ -343,10 +350,13 @@ impl<L: Layout> Integrator<L> {
         it
     }
 
-    /// The same integrator locating every event to 1e-10 of a step (up to 200 iterations),
-    /// so that runs from nearby states differ smoothly (finite-difference monodromies).
+    /// The same integrator locating every event to 1e-14 of a step (up to 200 iterations),
+    /// so that runs from nearby states differ smoothly (finite-difference monodromies: an
+    /// event instant off by 1e-10 of a step is a scatter of about 1e-5 in a difference
+    /// quotient at 1e-6 of the motion, enough to leave a multiplier undecided).
     pub fn with_precise_events(mut self) -> Self {
         self.root_iterations = 200;
+        self.event_width = 1e-14;
         self
     }
 
@@ -636,7 +646,7 @@ impl<L: Layout> Integrator<L> {
                     }
                     side = -1;
                 }
-                if hi - lo <= 1e-10 * self.h {
+                if hi - lo <= self.event_width * self.h {
                     break;
                 }
             }

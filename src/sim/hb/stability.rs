@@ -121,7 +121,7 @@ fn multiplier_on<L: Layout>(
                 .collect(),
             None => jenkins_force_n.to_vec(),
         };
-        // Rigid contacts: events located to 1e-10 of a step, else each run's snap to a common
+        // Rigid contacts: events located to 1e-14 of a step, else each run's snap to a common
         // velocity leaves a ~1e-4 relative scatter that the difference quotient divides by d.
         // (Jenkins switches are continuous and keep the default location.)
         let mut it =
