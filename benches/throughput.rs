@@ -344,10 +344,31 @@ fn explorer_steady_curves(c: &mut Criterion) {
     g.finish();
 }
 
+/// The damper curve of the ring-damper preset (24 blades, eo 6, Jenkins shrouds, cyclic HB) over
+/// Ft = 0 … 20 N by 0.5 N (41 values, the optimum refined, the free and stuck limits), in curves
+/// per second: what `blade-couple damper --vary ft=0:20:0.5` computes.
+fn damper_curves(c: &mut Criterion) {
+    use blade_couple::report::damper::DamperSpec;
+    use blade_couple::report::map::parse_axis;
+    let spec = DamperSpec {
+        base: preset_base("ring-damper", &[]),
+        axis: parse_axis("--vary", "ft=0:20:0.5").unwrap(),
+        samples: 0,
+    };
+    spec.check().unwrap();
+    let mut g = c.benchmark_group("damper_curve");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(1));
+    g.bench_function("ring_damper_ft_0_20", |b| {
+        b.iter(|| spec.run(&|| {}).unwrap().optimum.value)
+    });
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().without_plots();
     targets = sweeps, rings, hb_curves, ring_hb_curves, ring_hb_with_stability,
-        explorer_steady_curves, mistuning_samples
+        explorer_steady_curves, mistuning_samples, damper_curves
 }
 criterion_main!(benches);

@@ -21,6 +21,36 @@ fn stderr(o: &Output) -> String {
 /// Each case: arguments, and words the message must contain.
 const BAD: &[(&[&str], &[&str])] = &[
     (
+        &["damper", "--vary", "colour=0:1:0.5"],
+        &["--vary", "colour", "unknown parameter", "ft"],
+    ),
+    (
+        &["damper", "--vary", "ft=-1:1:0.5"],
+        &["--vary", "ft", "-1"],
+    ),
+    (
+        &["damper", "--vary", "ft=1:1:1"],
+        &["--vary", "empty range"],
+    ),
+    (
+        &["damper", "--samples", "10"],
+        &["--samples", "mistuning is 0"],
+    ),
+    (
+        &[
+            "damper",
+            "--preset",
+            "fig07",
+            "--vary",
+            "ft=0:1:0.5",
+            "--samples",
+            "4",
+            "--set",
+            "mistuning=0.02",
+        ],
+        &["mistuning", "model = ring"],
+    ),
+    (
         &["sweep", "--set", "colour=red"],
         &["colour", "unknown parameter", "ratio"],
     ),

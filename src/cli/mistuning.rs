@@ -208,7 +208,7 @@ pub fn mistuning(args: MistuningArgs) -> Result<(), CliError> {
 
 /// Where the file `ext` goes beside a CSV file `out_path` (af.csv → af.summary.csv, af.svg);
 /// nothing beside standard output, a device or a pipe.
-fn beside(out: &Out, out_path: &Path, ext: &str) -> Result<Option<PathBuf>, CliError> {
+pub(super) fn beside(out: &Out, out_path: &Path, ext: &str) -> Result<Option<PathBuf>, CliError> {
     if !out.is_file() {
         return Ok(None);
     }

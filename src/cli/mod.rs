@@ -8,6 +8,7 @@
 //! written atomically, so a failure leaves no half-written file.
 
 mod args;
+mod damper;
 mod error;
 mod mistuning;
 mod presets;
@@ -46,6 +47,9 @@ enum Command {
     Reproduce(report::ReproduceArgs),
     /// Peak amplitudes over a grid of two parameters: CSV and heat map; shards and merge.
     Map(report::MapArgs),
+    /// The resonance peak against one parameter (the damper curve): CSV, figure, the optimum
+    /// and the free and stuck limits printed; mistuned samples per value.
+    Damper(damper::DamperArgs),
     /// Monte-Carlo amplification factors of mistuned wheels: CSV, summary, figure; shards,
     /// merge and resume; the sweep of the mistuning strength.
     Mistuning(mistuning::MistuningArgs),
@@ -66,6 +70,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Reproduce(args)) => report::reproduce(args),
         Some(Command::Map(args)) => report::map(args),
         Some(Command::Mistuning(args)) => mistuning::mistuning(args),
+        Some(Command::Damper(args)) => damper::damper(args),
         Some(Command::Completions(args)) => shell::completions(args),
         Some(Command::Man(args)) => shell::man(args),
         None => screen::tui(Some("demo"), &[], screen::ScreenArgs::default()),

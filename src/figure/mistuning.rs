@@ -80,7 +80,7 @@ pub fn render_strength(fig: &StrengthFigure, format: Format) -> Result<Vec<u8>, 
     super::render_drawing(fig, format)
 }
 
-fn header<DB: DrawingBackend>(
+pub(super) fn header<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
     subtitle: &str,
@@ -116,10 +116,10 @@ pub fn histogram(values: &[f64], lo: f64, hi: f64) -> Vec<usize> {
 }
 
 /// A chart's coordinates: f64 on both axes.
-type Coords = Cartesian2d<RangedCoordf64, RangedCoordf64>;
+pub(super) type Coords = Cartesian2d<RangedCoordf64, RangedCoordf64>;
 
 /// A captioned panel over x and y ranges.
-fn panel<'a, DB: DrawingBackend>(
+pub(super) fn panel<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     caption: &str,
     x: std::ops::Range<f64>,
@@ -135,7 +135,7 @@ fn panel<'a, DB: DrawingBackend>(
 }
 
 /// A panel's axes: captions and labels with `xd` and `yd` decimals.
-fn axes<DB: DrawingBackend>(
+pub(super) fn axes<DB: DrawingBackend>(
     chart: &mut ChartContext<'_, DB, Coords>,
     (x_desc, xd): (&str, usize),
     (y_desc, yd): (&str, usize),
@@ -153,7 +153,7 @@ fn axes<DB: DrawingBackend>(
 }
 
 /// The legend of a panel's labelled series.
-fn legend<'a, DB: DrawingBackend + 'a>(
+pub(super) fn legend<'a, DB: DrawingBackend + 'a>(
     chart: &mut ChartContext<'a, DB, Coords>,
     at: SeriesLabelPosition,
 ) -> Result<(), String> {

@@ -5,6 +5,7 @@
 //! machine; an SVG keeps its text as `<text>` elements in the viewer's sans-serif (the font
 //! is not embedded in the file: it would add about 1 MB to every figure).
 
+pub mod damper;
 pub mod heatmap;
 pub mod mistuning;
 pub mod text;

@@ -3,6 +3,7 @@
 //! parameter maps and the generated report.
 
 pub mod claim;
+pub mod damper;
 pub mod doc;
 pub mod map;
 pub mod mistuning;

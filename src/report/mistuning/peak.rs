@@ -87,13 +87,26 @@ pub fn is_linear(p: &Params) -> bool {
     topology::build(p).max_ft_n() == 0.0
 }
 
-/// The peak of `p`'s wheel over its band: linear or by harmonic balance (see the module).
+/// The peak of `p`'s wheel over its band: linear or by harmonic balance (see the module), a
+/// ring's balance always the full ring's (so that the mistuning study's wheel of mistuning 0
+/// is its tuned wheel to the last digit).
 pub fn wheel_peak(p: &Params) -> Result<WheelPeak, RunError> {
+    peak_with(p, true)
+}
+
+/// [`wheel_peak`] with the balance `p` asks for: a tuned ring by its cyclic reduction
+/// (one sector) unless `reduction = full`, a couple as it is (the damper curve's wheels).
+pub fn peak_as_set(p: &Params) -> Result<WheelPeak, RunError> {
+    peak_with(p, false)
+}
+
+/// [`wheel_peak`], the full ring's balance forced where `full_ring`.
+fn peak_with(p: &Params, full_ring: bool) -> Result<WheelPeak, RunError> {
     p.validate()?;
     if is_linear(p) {
         Ok(LinearWheel::new(p).peak(p))
     } else {
-        frictional_peak(p)
+        frictional_peak(p, full_ring)
     }
 }
 
@@ -387,9 +400,9 @@ pub const SCOUT_MARGIN: f64 = 0.005;
 /// Where the study's amplitude at a maximum differs from the scout's by more than
 /// [`SCOUT_MARGIN`] (the scout then cannot be trusted to rank the maxima), or the scout stops,
 /// the curve is traced with the study's own harmonics instead ([`traced_peak`]).
-fn frictional_peak(p: &Params) -> Result<WheelPeak, RunError> {
+fn frictional_peak(p: &Params, full_ring: bool) -> Result<WheelPeak, RunError> {
     let mut q = p.clone();
-    q.full_ring_hb = true;
+    q.full_ring_hb |= full_ring;
     let solver = Hb::new(&q, hb_settings(&q))?;
     let best = match scouted_peak(&q, &solver) {
         Some(best) => best,
