@@ -30,7 +30,7 @@ const BAD: &[(&[&str], &[&str])] = &[
     ),
     (
         &["damper", "--vary", "ft=1:1:1"],
-        &["--vary", "empty range"],
+        &["--vary", "at least two values"],
     ),
     (
         &["damper", "--samples", "10"],

@@ -261,3 +261,31 @@ fn the_command_prints_the_answer_and_writes_the_csv_and_the_figure() {
     assert!(String::from_utf8_lossy(&o.stderr).starts_with("optimum: ft = "));
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 2);
 }
+
+#[test]
+fn a_whole_number_key_is_taken_on_its_grid() {
+    // The engine order of a linear ring with disk springs (kc = 400 N/m): each eo its closed
+    // form; the lowest peak is the stiffest mode's, eo = N/2, and is not refined between
+    // whole numbers.
+    let base = jenkins_ring(&[
+        ("ft", "0"),
+        ("kc", "400"),
+        ("blades", "12"),
+        ("f_end", "120"),
+    ]);
+    let curve = spec(base.clone(), "eo=1:8:1", 0).run(&|| {}).unwrap();
+    for pt in &curve.points {
+        let mut p = base.clone();
+        p.set("eo", &pt.value.to_string()).unwrap();
+        let (f, peak) = ring_peak(&p, 400.0);
+        assert!(
+            (pt.peak.peak_m / peak - 1.0).abs() < 1e-9,
+            "eo {}",
+            pt.value
+        );
+        assert!((pt.peak.f_hz - f).abs() < 1e-6, "eo {}", pt.value);
+    }
+    let o = &curve.optimum;
+    assert_eq!(o.value, 6.0);
+    assert!(!o.refined && !o.at_end);
+}

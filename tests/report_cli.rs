@@ -200,15 +200,15 @@ fn bad_input_exits_2_with_a_clear_message_and_writes_nothing() {
         ),
         (
             map_args(&["--x", "law=0:1:0.1", "--out", o]),
-            "not a real number",
+            "is not a number",
         ),
         (
             map_args(&["--x", "ratio=1:0.5:0.1", "--out", o]),
             "reversed range",
         ),
         (
-            map_args(&["--x", "ratio=1:1:0.1", "--out", o]),
-            "empty range",
+            map_args(&["--x", "eo=1:6:0.5", "--out", o]),
+            "step 0.5 is not a whole number",
         ),
         (map_args(&["--x", "ratio=0:1:0", "--out", o]), "step"),
         (
@@ -393,4 +393,39 @@ fn map_notes_the_keys_its_cells_do_not_read() {
     assert!(err.contains("note: --x vr changes nothing here"), "{err}");
     assert!(!err.contains("--y ft"), "{err}");
     assert!(out.exists());
+}
+
+#[test]
+fn map_takes_a_whole_number_axis_and_a_single_value() {
+    // eo = 0 … 4 along x, f0 = 1 N alone along y: a one-parameter family of a linear 8-blade
+    // ring (Ft = 0, kc = 300 N/m), whose engine-order peak is the closed form
+    // F0/(b·√(k_eff/m − b²/4m²)), k_eff = k + 4kc·sin²(π·eo/N), to the CSV's 7 digits.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("eo.csv");
+    let r = bin()
+        .args(["map", "--mode", "hb", "--x", "eo=0:4:1", "--y", "f0=1:1:1"])
+        .args(["--set", "model=ring", "--set", "blades=8", "--set", "ft=0"])
+        .args(["--set", "kc=300", "--set", "f_end=116", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(dir.path().join("eo.svg").exists());
+    let text = std::fs::read_to_string(&out).unwrap();
+    let rows: Vec<Vec<String>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    assert_eq!(rows.len(), 5);
+    let (m, k, b) = (0.2, 1e5, 0.1);
+    for (eo, row) in rows.iter().enumerate() {
+        assert_eq!(row[2], eo.to_string());
+        assert_eq!(row[3], "1");
+        let s = (std::f64::consts::PI * eo as f64 / 8.0).sin().powi(2);
+        let k_eff = k + 4.0 * 300.0 * s;
+        let want = 1.0 / (b * (k_eff / m - b * b / (4.0 * m * m)).sqrt());
+        let got: f64 = row[4].parse().unwrap();
+        assert!((got / want - 1.0).abs() < 1e-6, "eo {eo}: {got} vs {want}");
+    }
 }

@@ -91,10 +91,11 @@ pub struct ReproduceArgs {
 /// Arguments of `map`.
 #[derive(Debug, clap::Args)]
 pub struct MapArgs {
-    /// x axis: KEY=from:to:step (a real-valued parameter).
+    /// x axis: KEY=from:to:step (a numeric parameter: a real one, or a whole-number one such
+    /// as eo or blades; from = to gives that one value).
     #[arg(long, default_value = "ratio=0.5:1:0.05")]
     pub x: String,
-    /// y axis: KEY=from:to:step.
+    /// y axis: KEY=from:to:step (as --x; from = to: a one-parameter family along x).
     #[arg(long, default_value = "ft=0:0.6:0.05")]
     pub y: String,
     /// Fix a parameter, key=value (repeatable), e.g. model=element.

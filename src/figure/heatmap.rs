@@ -78,6 +78,21 @@ pub fn tick_text(v: f64) -> String {
     if s == "-0" { "0".into() } else { s.into() }
 }
 
+/// Whether an axis's grid values are whole numbers at least 1 apart (eo, blades, a kc of
+/// hundreds): its ticks are then whole numbers too.
+fn whole_numbers(v: &[f64]) -> bool {
+    v.iter().all(|x| x.fract() == 0.0) && v.windows(2).all(|w| (w[1] - w[0]).abs() >= 1.0)
+}
+
+/// A tick's text on an axis: blank between the whole numbers of a whole-number axis.
+fn axis_tick(v: f64, whole: bool) -> String {
+    if whole && (v - v.round()).abs() > 1e-9 {
+        String::new()
+    } else {
+        tick_text(v)
+    }
+}
+
 fn edges(v: &[f64]) -> Vec<f64> {
     // Cell edges half-way between grid values; a single value gets a unit-wide cell.
     match v.len() {
@@ -112,6 +127,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, map: &HeatMap) -> Res
     let body = root.margin(52, 0, 10, 10);
     let areas = body.split_evenly((1, map.panels.len().max(1)));
     let (xe, ye) = (edges(&map.xs), edges(&map.ys));
+    let (x_whole, y_whole) = (whole_numbers(&map.xs), whole_numbers(&map.ys));
     let nx = map.xs.len();
     for ((caption, values), area) in map.panels.iter().zip(areas.iter()) {
         let (plot, bar) = area.split_horizontally(PANEL_W - 70);
@@ -147,8 +163,8 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, map: &HeatMap) -> Res
             .axis_desc_style((FONT_FAMILY, 12))
             .x_labels(nx.clamp(2, 6))
             .y_labels(map.ys.len().clamp(2, 10))
-            .x_label_formatter(&|x| tick_text(*x))
-            .y_label_formatter(&|y| tick_text(*y))
+            .x_label_formatter(&|x| axis_tick(*x, x_whole))
+            .y_label_formatter(&|y| axis_tick(*y, y_whole))
             .draw()
             .map_err(err)?;
         chart

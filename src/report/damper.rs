@@ -1,7 +1,7 @@
 //! The damper curve: the resonance peak of a couple or a wheel (its largest blade amplitude
 //! over the band, and the frequency) against one parameter — the slip force Ft above all, or
-//! kt, kc, the delay ratio, any real-valued key — with the optimum (the value that gives the
-//! lowest peak) refined between the grid's values, the free (Ft = 0) and fully stuck limits
+//! kt, kc, the delay ratio, any numeric key — with the optimum (the value that gives the
+//! lowest peak) refined between the grid's values (a real-valued key's), the free (Ft = 0) and fully stuck limits
 //! when Ft is varied, each peak's stability, and optionally the distribution of the mistuned
 //! wheels' peaks at each value.
 //!
@@ -66,9 +66,11 @@ pub struct Optimum {
     pub value: f64,
     /// The peak there.
     pub peak: WheelPeak,
-    /// Whether it was refined between grid values (an optimum at an end of the axis is the
-    /// end's value).
+    /// Whether it was refined between grid values (not at an end of the axis, nor on a
+    /// whole-number key such as `eo`).
     pub refined: bool,
+    /// Whether it is at an end of the axis (the lowest peak may lie beyond).
+    pub at_end: bool,
 }
 
 /// The free (Ft = 0) and fully stuck (Ft = [`STUCK_FT_N`]) limits of a curve against Ft.
@@ -229,12 +231,16 @@ impl DamperSpec {
         let i = (0..points.len())
             .min_by(|&a, &b| points[a].peak.peak_m.total_cmp(&points[b].peak.peak_m))
             .expect("at least two values");
+        let at_end = i == 0 || i + 1 == points.len();
         let grid = Optimum {
             value: points[i].value,
             peak: points[i].peak.clone(),
             refined: false,
+            at_end,
         };
-        if i == 0 || i + 1 == points.len() {
+        let whole = crate::model::params::spec(&self.axis.key)
+            .is_some_and(|s| matches!(s.kind, crate::model::params::Kind::Int { .. }));
+        if at_end || whole {
             return Ok(grid);
         }
         let mut best = grid;
@@ -247,6 +253,7 @@ impl DamperSpec {
                             value: v,
                             peak: pk,
                             refined: true,
+                            at_end: false,
                         };
                     }
                     -a
@@ -333,10 +340,10 @@ pub fn summary_text(curve: &DamperCurve) -> String {
     let o = &curve.optimum;
     let mut s = format!(
         "optimum{}: {} = {} -> peak {:.4} mm at {:.4} Hz (blade {}, {})\n",
-        if o.refined {
-            ""
-        } else {
-            " (an end of the axis)"
+        match (o.at_end, o.refined) {
+            (true, _) => " (an end of the axis)",
+            (false, false) => " (on the grid of whole numbers)",
+            (false, true) => "",
         },
         curve.key,
         value_text(o.value),

@@ -36,8 +36,10 @@ fn clean(x: f64) -> f64 {
     if r == 0.0 { 0.0 } else { r }
 }
 
-/// Parses `KEY=a:b:step` for flag `flag`: the key must be a real-valued parameter, the range
-/// non-empty and increasing, the step positive, and every value within the key's range.
+/// Parses `KEY=a:b:step` for flag `flag`: the key must be a numeric parameter (a real number,
+/// or a whole number such as `eo` or `blades`, whose from, to and step must then be whole), the
+/// range increasing (from = to: that one value), the step positive, and every value within the
+/// key's range.
 pub fn parse_axis(flag: &str, text: &str) -> Result<Axis, MapError> {
     let bad = |why: String| MapError(format!("{flag} `{text}`: {why}"));
     let (key, range) = text
@@ -46,16 +48,20 @@ pub fn parse_axis(flag: &str, text: &str) -> Result<Axis, MapError> {
     let key = key.trim();
     let s = spec(key).ok_or_else(|| {
         bad(format!(
-            "unknown parameter `{key}`; real-valued parameters: {}",
-            real_keys().join(", ")
+            "unknown parameter `{key}`; numeric parameters: {}",
+            numeric_keys().join(", ")
         ))
     })?;
-    if !matches!(s.kind, Kind::Real { .. }) {
-        return Err(bad(format!(
-            "parameter `{key}` is not a real number; real-valued parameters: {}",
-            real_keys().join(", ")
-        )));
-    }
+    let whole = match s.kind {
+        Kind::Real { .. } => false,
+        Kind::Int { .. } => true,
+        _ => {
+            return Err(bad(format!(
+                "parameter `{key}` is not a number; numeric parameters: {}",
+                numeric_keys().join(", ")
+            )));
+        }
+    };
     let parts: Vec<&str> = range.split(':').collect();
     if parts.len() != 3 {
         return Err(bad("the range must be from:to:step".into()));
@@ -75,8 +81,14 @@ pub fn parse_axis(flag: &str, text: &str) -> Result<Axis, MapError> {
     if b < a {
         return Err(bad(format!("reversed range: to {b} < from {a}")));
     }
-    if b == a {
-        return Err(bad(format!("empty range: from = to = {a}")));
+    if whole
+        && let Some((what, x)) = [("from", a), ("to", b), ("step", step)]
+            .into_iter()
+            .find(|(_, x)| x.fract() != 0.0)
+    {
+        return Err(bad(format!(
+            "{what} {x} is not a whole number (`{key}` takes whole numbers)"
+        )));
     }
     // In f64 first: a span of ±1e308 overflows to infinity, and its count to usize::MAX.
     let steps = (b - a) / step;
@@ -109,10 +121,11 @@ pub fn parse_axis(flag: &str, text: &str) -> Result<Axis, MapError> {
     })
 }
 
-fn real_keys() -> Vec<&'static str> {
+/// The keys an axis may vary: the real- and whole-number-valued parameters.
+fn numeric_keys() -> Vec<&'static str> {
     crate::model::params::SPECS
         .iter()
-        .filter(|s| matches!(s.kind, Kind::Real { .. }))
+        .filter(|s| matches!(s.kind, Kind::Real { .. } | Kind::Int { .. }))
         .map(|s| s.key)
         .collect()
 }
