@@ -20,6 +20,21 @@ fn stderr(o: &Output) -> String {
 
 /// Each case: arguments, and words the message must contain.
 const BAD: &[(&[&str], &[&str])] = &[
+    (&["zzenf", "--preset", "fig07"], &["model", "model = ring"]),
+    (
+        &["zzenf", "--set", "mistuning=0.02"],
+        &["mistuning", "tuned wheel"],
+    ),
+    (&["zzenf", "--rpm", "-5"], &["--rpm", "-5", ">= 0"]),
+    (
+        &["campbell", "--speed", "100:50:10"],
+        &["--speed", "100:50:10", "TO must be above FROM"],
+    ),
+    (
+        &["campbell", "--k-omega", "-1"],
+        &["--k-omega", "-1", ">= 0"],
+    ),
+    (&["campbell", "--eo-max", "0"], &["--eo-max", "1 to 1000"]),
     (
         &["damper", "--vary", "colour=0:1:0.5"],
         &["--vary", "colour", "unknown parameter", "ft"],

@@ -10,6 +10,7 @@
 mod args;
 mod damper;
 mod error;
+mod interference;
 mod mistuning;
 mod presets;
 mod progress;
@@ -50,6 +51,12 @@ enum Command {
     /// The resonance peak against one parameter (the damper curve): CSV, figure, the optimum
     /// and the free and stuck limits printed; mistuned samples per value.
     Damper(damper::DamperArgs),
+    /// The tuned wheel's natural frequencies per nodal diameter (ZZENF), free and stuck, and
+    /// which nodal diameter each engine order excites: CSV, figure, the table printed.
+    Zzenf(interference::ZzenfArgs),
+    /// The tuned wheel's natural frequencies against rotor speed with the engine-order rays
+    /// (Campbell diagram): CSV of the curves and of every resonance crossing, figure.
+    Campbell(interference::CampbellArgs),
     /// Monte-Carlo amplification factors of mistuned wheels: CSV, summary, figure; shards,
     /// merge and resume; the sweep of the mistuning strength.
     Mistuning(mistuning::MistuningArgs),
@@ -71,6 +78,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Map(args)) => report::map(args),
         Some(Command::Mistuning(args)) => mistuning::mistuning(args),
         Some(Command::Damper(args)) => damper::damper(args),
+        Some(Command::Zzenf(args)) => interference::zzenf(args),
+        Some(Command::Campbell(args)) => interference::campbell_diagram(args),
         Some(Command::Completions(args)) => shell::completions(args),
         Some(Command::Man(args)) => shell::man(args),
         None => screen::tui(Some("demo"), &[], screen::ScreenArgs::default()),

@@ -7,6 +7,7 @@
 
 pub mod damper;
 pub mod heatmap;
+pub mod interference;
 pub mod mistuning;
 pub mod text;
 

@@ -5,6 +5,7 @@
 pub mod claim;
 pub mod damper;
 pub mod doc;
+pub mod interference;
 pub mod map;
 pub mod mistuning;
 pub mod queue;
