@@ -20,6 +20,7 @@ pub mod balance;
 pub mod band;
 pub mod bloch;
 pub mod describe;
+pub mod epmc;
 pub mod expm;
 pub mod hill;
 pub mod jacobian;

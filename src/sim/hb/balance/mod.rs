@@ -488,6 +488,18 @@ impl Balance {
         self.bodies[e.body].at + 2 * k + cs
     }
 
+    /// Each solved body's first unknown in X (its a_1; b_1 follows, then the higher
+    /// harmonics) and its mass [kg], in solved order.
+    pub fn solved_bodies(&self) -> Vec<(usize, f64)> {
+        self.bodies.iter().map(|b| (b.at, b.mass)).collect()
+    }
+
+    /// The solved body that system body `body` is (or, under the cyclic reduction, is a delayed
+    /// copy of).
+    pub fn solved_of(&self, body: usize) -> usize {
+        self.expansion[body].0
+    }
+
     /// Whether X index `i` is a force (Λ) rather than a displacement.
     pub fn is_force(&self, i: usize) -> bool {
         let span = 2 * self.nk();

@@ -1,0 +1,159 @@
+//! Nonlinear modes by EPMC (`blade-couple modes`): against the linear modes' closed form, the
+//! Jenkins contact's describing function at one harmonic, and the Coulomb energy balance.
+
+use std::f64::consts::{PI, TAU};
+
+use blade_couple::model::Params;
+use blade_couple::sim::hb::HbSettings;
+use blade_couple::sim::hb::epmc::{Epmc, Shape};
+
+fn params(pairs: &[(&str, &str)]) -> Params {
+    let mut p = Params::default();
+    for (k, v) in pairs {
+        p.set(k, v).unwrap_or_else(|e| panic!("{k} = {v}: {e}"));
+    }
+    p.validate().unwrap();
+    p
+}
+
+fn settings(harmonics: usize, samples: usize) -> HbSettings {
+    HbSettings {
+        harmonics,
+        samples,
+        stability: false,
+    }
+}
+
+#[test]
+fn without_friction_the_mode_is_the_linear_one() {
+    // Ft = 0: each mode is linear at any amplitude, ω = √(k_eff/m) and ζ = b/(2mω) (the
+    // blades' damping is mass-proportional, which the artificial −2ζΩM exactly cancels): a
+    // couple's two blade modes (k_eff = k), a ring's travelling wave of nodal diameter 3 with
+    // disk springs (k_eff = k + 4kc·sin²(π·3/12)).
+    let (m, k, b) = (0.2f64, 1e5f64, 0.1f64);
+    let wave = k + 4.0 * 300.0 * (PI * 3.0 / 12.0).sin().powi(2);
+    for (sets, shape, k_eff) in [
+        (vec![("ft", "0")], Shape::AntiPhase, k),
+        (vec![("ft", "0")], Shape::InPhase, k),
+        (
+            vec![
+                ("ft", "0"),
+                ("model", "ring"),
+                ("blades", "12"),
+                ("eo", "3"),
+                ("kc", "300"),
+            ],
+            Shape::AntiPhase,
+            wave,
+        ),
+    ] {
+        let p = params(&sets);
+        let e = Epmc::new(&p, settings(7, 256), shape).unwrap();
+        let pts = e.backbone(&[1e-4, 1e-3, 1e-2]);
+        assert_eq!(pts.len(), 3, "{sets:?}");
+        let w = (k_eff / m).sqrt();
+        for pt in &pts {
+            assert!(
+                (pt.f_hz * TAU / w - 1.0).abs() < 1e-9,
+                "{sets:?}: {} Hz",
+                pt.f_hz
+            );
+            let zeta = b / (2.0 * m * w);
+            assert!(
+                (pt.zeta / zeta - 1.0).abs() < 1e-9,
+                "{sets:?}: zeta {}",
+                pt.zeta
+            );
+        }
+    }
+}
+
+/// The Jenkins contact's describing function at relative amplitude `u` [m]: the equivalent
+/// stiffness (kt/π)(β − sin 2β/2), cos β = 1 − 2Ft/(kt·u), and the energy dissipated per
+/// cycle 4Ft(u − Ft/kt); stuck (kt, 0) below u = Ft/kt.
+fn jenkins_describing(kt: f64, ft: f64, u: f64) -> (f64, f64) {
+    if u <= ft / kt {
+        return (kt, 0.0);
+    }
+    let beta = (1.0 - 2.0 * ft / (kt * u)).acos();
+    (
+        kt / PI * (beta - (2.0 * beta).sin() / 2.0),
+        4.0 * ft * (u - ft / kt),
+    )
+}
+
+#[test]
+fn a_jenkins_couple_s_mode_at_one_harmonic_is_its_describing_function() {
+    // The direct couple's anti-phase mode: the blades swing ±Y, the contact slides u = 2Y. At
+    // H = 1 each blade feels the Jenkins force's first harmonic: ω² = (k + 2·k_eq(2Y))/m, and
+    // the artificial damping supplies what the blades' b and the contact's W dissipate,
+    // ζ = b/(2mω) + W/(4π·m·ω²·Y²); Y = q/√(2m). From stuck through micro- to gross slip.
+    let (m, k, b, kt, ft) = (0.2f64, 1e5f64, 0.1f64, 2000.0f64, 0.3f64);
+    let p = params(&[("law", "jenkins"), ("kt", "2000"), ("ft", "0.3")]);
+    let e = Epmc::new(&p, settings(1, 8192), Shape::AntiPhase).unwrap();
+    let qs: Vec<f64> = (0..=24)
+        .map(|i| 1e-5 * 10f64.powf(i as f64 / 8.0))
+        .collect();
+    let pts = e.backbone(&qs);
+    assert_eq!(pts.len(), qs.len(), "every amplitude converged");
+    for pt in &pts {
+        let y = pt.q / (2.0 * m).sqrt();
+        let (k_eq, w_fric) = jenkins_describing(kt, ft, 2.0 * y);
+        let w = ((k + 2.0 * k_eq) / m).sqrt();
+        let zeta = b / (2.0 * m * w) + w_fric / (4.0 * PI * m * w * w * y * y);
+        // (The AFT's 8192 samples: 2.4e-10 in f, 7e-8 in ζ at most.)
+        assert!(
+            (pt.f_hz * TAU / w - 1.0).abs() < 1e-9,
+            "q {}: {} vs {} Hz",
+            pt.q,
+            pt.f_hz,
+            w / TAU
+        );
+        assert!(
+            (pt.zeta / zeta - 1.0).abs() < 1e-6,
+            "q {}: zeta {} vs {zeta}",
+            pt.q,
+            pt.zeta
+        );
+        assert!((pt.amp_m[0] / y - 1.0).abs() < 1e-9, "q {}", pt.q);
+    }
+}
+
+#[test]
+fn the_anti_phase_coulomb_ring_s_damping_is_its_energy_balance() {
+    // A shroud ring at σ = π (eo = N/2): neighbours swing ±Y, each blade is an oscillator with
+    // two contacts sliding at 2ẏ, which dissipate 8·Ft·Y per blade and cycle in gross slip;
+    // at H = 1 the friction force's first harmonic is in phase with the velocity, so
+    // ω = √(k/m) and ζ = b/(2mω) + 4Ft/(π·m·ω²·Y), Y = q/√m (one blade a sector).
+    let (m, k, b, ft) = (0.2f64, 1e5f64, 0.1f64, 0.3f64);
+    let p = params(&[
+        ("model", "ring"),
+        ("blades", "8"),
+        ("eo", "4"),
+        ("law", "coulomb"),
+    ]);
+    let e = Epmc::new(&p, settings(1, 1024), Shape::AntiPhase).unwrap();
+    let qs: Vec<f64> = [4e-2, 2e-2, 1e-2, 5e-3, 2e-3].to_vec();
+    let pts = e.backbone(&qs);
+    assert_eq!(pts.len(), qs.len(), "every amplitude converged");
+    let w = (k / m).sqrt();
+    for pt in &pts {
+        let y = pt.q / m.sqrt();
+        let zeta = b / (2.0 * m * w) + 4.0 * ft / (PI * m * w * w * y);
+        assert!(
+            (pt.f_hz * TAU / w - 1.0).abs() < 1e-9,
+            "q {}: {} Hz",
+            pt.q,
+            pt.f_hz
+        );
+        // The mixed Lagrangian's one harmonic of the force clips λ + ε·u̇ (its window about
+        // each reversal narrows as the speed grows): 1.1e-10 at q = 0.04, 1.4e-8 at 0.002,
+        // falling like 1/q².
+        assert!(
+            (pt.zeta / zeta - 1.0).abs() < 1e-7,
+            "q {}: zeta {} vs {zeta}",
+            pt.q,
+            pt.zeta
+        );
+    }
+}
