@@ -20,6 +20,14 @@ fn stderr(o: &Output) -> String {
 
 /// Each case: arguments, and words the message must contain.
 const BAD: &[(&[&str], &[&str])] = &[
+    (
+        &["modes", "--amplitudes", "1e-3:1e-4:10"],
+        &["--amplitudes", "1e-3:1e-4:10", "0 < FROM < TO"],
+    ),
+    (
+        &["modes", "--amplitudes", "1e-6:1e-2:1"],
+        &["--amplitudes", "COUNT"],
+    ),
     (&["zzenf", "--preset", "fig07"], &["model", "model = ring"]),
     (
         &["zzenf", "--set", "mistuning=0.02"],

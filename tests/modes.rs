@@ -157,3 +157,87 @@ fn the_anti_phase_coulomb_ring_s_damping_is_its_energy_balance() {
         );
     }
 }
+
+#[test]
+fn the_mode_s_synthesised_peak_is_the_forced_balance_s() {
+    // Single-nonlinear-mode synthesis: at resonance the modal force balances the modal
+    // damping, 2ζω²q = |φᴴF|. Against the full harmonic balance's forced peak (an independent
+    // solve over the band, with all its harmonics and both families of motion): the ring-damper
+    // wheel where friction barely damps (Ft 0.3 N) and at its optimum (1.05 N), and a Jenkins
+    // couple forced anti-phase (ratio 0.5).
+    use blade_couple::report::modes::{modes, parse_amplitudes};
+    let ring = |ft: &'static str| {
+        vec![
+            ("model", "ring"),
+            ("blades", "24"),
+            ("eo", "6"),
+            ("law", "jenkins"),
+            ("kt", "2000"),
+            ("ft", ft),
+            ("f_start", "111.5"),
+            ("f_end", "116"),
+        ]
+    };
+    for (sets, within) in [
+        (ring("0.3"), 1e-3),
+        (ring("1.05"), 5e-3),
+        (
+            vec![
+                ("law", "jenkins"),
+                ("kt", "2000"),
+                ("ft", "0.3"),
+                ("ratio", "0.5"),
+            ],
+            1e-4,
+        ),
+    ] {
+        let p = params(&sets);
+        let amplitudes = parse_amplitudes("1e-6:3e-2:60").unwrap();
+        let m = modes(&p, Shape::AntiPhase, &amplitudes).unwrap();
+        assert_eq!(m.backbone.len(), 60, "{sets:?}");
+        let s = m.synthesis.expect("the balance is crossed");
+        let gap = s.peak_m / m.forced.peak_m - 1.0;
+        assert!(
+            gap.abs() < within,
+            "{sets:?}: {} vs {} m",
+            s.peak_m,
+            m.forced.peak_m
+        );
+        assert!(
+            (s.f_hz - m.forced.f_hz).abs() < 0.01,
+            "{sets:?}: {} vs {} Hz",
+            s.f_hz,
+            m.forced.f_hz
+        );
+    }
+}
+
+#[test]
+fn the_command_prints_both_peaks_and_writes_the_backbone_and_its_figure() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_blade-couple"))
+        .args([
+            "modes",
+            "--set",
+            "ft=1.05",
+            "--amplitudes",
+            "1e-5:1e-2:30",
+            "--out",
+            "m.csv",
+        ])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(text.starts_with("backbone: 30 points"), "{text}");
+    assert!(
+        text.contains("forced peak from the mode (synthesis): 0.74"),
+        "{text}"
+    );
+    assert!(text.contains("full harmonic balance: 0.7437 mm"), "{text}");
+    let csv = std::fs::read_to_string(dir.path().join("m.csv")).unwrap();
+    assert!(csv.starts_with("amax_m,q,f_hz,zeta\n"));
+    assert_eq!(csv.lines().count(), 31);
+    assert!(dir.path().join("m.svg").exists());
+}

@@ -158,3 +158,21 @@ impl OutSink {
 pub fn write(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     output::write(path, bytes).map_err(CliError::bad)
 }
+
+/// The end of a command that answers in words: `text` on standard output and, on standard
+/// error, the files written (`out` and `beside`) and the time since `started`; where the CSV
+/// went to standard output, `text` on standard error alone.
+pub fn answer(out: &Out, text: &str, beside: &[&Path], started: std::time::Instant) {
+    if out.is_stdout() {
+        eprint!("{text}");
+    } else {
+        print!("{text}");
+        let mut wrote = vec![out.shown()];
+        wrote.extend(beside.iter().map(|p| p.display().to_string()));
+        eprintln!(
+            "wrote {} in {:.1} s",
+            wrote.join(", "),
+            started.elapsed().as_secs_f64()
+        );
+    }
+}

@@ -94,18 +94,8 @@ pub fn damper(args: DamperArgs) -> Result<(), CliError> {
     }
     write_out(&out, &damper::to_csv(&curve, samples))?;
     let text = damper::summary_text(&curve);
-    if out.is_stdout() {
-        eprint!("{text}");
-    } else {
-        print!("{text}");
-        let mut wrote = vec![out.shown()];
-        wrote.extend(figure_path.iter().map(|p| p.display().to_string()));
-        eprintln!(
-            "wrote {} in {:.1} s",
-            wrote.join(", "),
-            started.elapsed().as_secs_f64()
-        );
-    }
+    let beside: Vec<&std::path::Path> = figure_path.iter().map(|p| p.as_path()).collect();
+    super::args::answer(&out, &text, &beside, started);
     Ok(())
 }
 

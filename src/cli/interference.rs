@@ -96,27 +96,23 @@ fn finish(
     out_path: &std::path::Path,
     csv: Vec<u8>,
     figure: Option<(PathBuf, Vec<u8>)>,
-    text: &str,
-    extra: Option<(PathBuf, Vec<u8>)>,
+    (text, extra): (&str, Option<(PathBuf, Vec<u8>)>),
+    started: std::time::Instant,
 ) -> Result<(), CliError> {
     let out = check_out(out_path)?;
-    let mut wrote = vec![out.shown()];
+    let mut beside = Vec::new();
     for (p, bytes) in figure.iter().chain(extra.iter()) {
         write(p, bytes)?;
-        wrote.push(p.display().to_string());
+        beside.push(p.as_path());
     }
     write_out(&out, &csv)?;
-    if out.is_stdout() {
-        eprint!("{text}");
-    } else {
-        print!("{text}");
-        eprintln!("wrote {}", wrote.join(", "));
-    }
+    super::args::answer(&out, text, &beside, started);
     Ok(())
 }
 
 /// `zzenf`: the modes per nodal diameter, and each engine order's diameter and margin.
 pub fn zzenf(args: ZzenfArgs) -> Result<(), CliError> {
+    let started = std::time::Instant::now();
     let format: Format = args.wheel.image.into();
     let out = check_out(&args.out)?;
     let figure_path = super::mistuning::beside(&out, &args.out, format.extension())?;
@@ -155,7 +151,7 @@ pub fn zzenf(args: ZzenfArgs) -> Result<(), CliError> {
         }
         None => None,
     };
-    finish(&args.out, csv, figure, &text, None)
+    finish(&args.out, csv, figure, (&text, None), started)
 }
 
 /// A mode's CSV fields: nd, family, mode (1: the lowest), f_hz.
@@ -259,6 +255,7 @@ fn parse_speeds(text: &str) -> Result<Vec<f64>, CliError> {
 
 /// `campbell`: the modes against the speed, and every resonance in the range.
 pub fn campbell_diagram(args: CampbellArgs) -> Result<(), CliError> {
+    let started = std::time::Instant::now();
     let format: Format = args.wheel.image.into();
     let out = check_out(&args.out)?;
     let figure_path = super::mistuning::beside(&out, &args.out, format.extension())?;
@@ -305,7 +302,7 @@ pub fn campbell_diagram(args: CampbellArgs) -> Result<(), CliError> {
         }
         None => None,
     };
-    finish(&args.out, csv, figure, &text, extra)
+    finish(&args.out, csv, figure, (&text, extra), started)
 }
 
 /// The crossings' CSV.

@@ -12,6 +12,7 @@ mod damper;
 mod error;
 mod interference;
 mod mistuning;
+mod modes;
 mod presets;
 mod progress;
 mod report;
@@ -51,6 +52,9 @@ enum Command {
     /// The resonance peak against one parameter (the damper curve): CSV, figure, the optimum
     /// and the free and stuck limits printed; mistuned samples per value.
     Damper(damper::DamperArgs),
+    /// A friction-damped nonlinear mode by EPMC: frequency and modal damping against the
+    /// amplitude (the backbone), the forced peak it predicts against the full balance's.
+    Modes(modes::ModesArgs),
     /// The tuned wheel's natural frequencies per nodal diameter (ZZENF), free and stuck, and
     /// which nodal diameter each engine order excites: CSV, figure, the table printed.
     Zzenf(interference::ZzenfArgs),
@@ -78,6 +82,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Map(args)) => report::map(args),
         Some(Command::Mistuning(args)) => mistuning::mistuning(args),
         Some(Command::Damper(args)) => damper::damper(args),
+        Some(Command::Modes(args)) => modes::modes(args),
         Some(Command::Zzenf(args)) => interference::zzenf(args),
         Some(Command::Campbell(args)) => interference::campbell_diagram(args),
         Some(Command::Completions(args)) => shell::completions(args),

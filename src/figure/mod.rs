@@ -9,6 +9,7 @@ pub mod damper;
 pub mod heatmap;
 pub mod interference;
 pub mod mistuning;
+pub mod modes;
 pub mod text;
 
 use std::path::Path;

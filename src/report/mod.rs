@@ -8,6 +8,7 @@ pub mod doc;
 pub mod interference;
 pub mod map;
 pub mod mistuning;
+pub mod modes;
 pub mod queue;
 pub mod steady;
 pub mod verdict;

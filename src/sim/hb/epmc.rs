@@ -119,6 +119,28 @@ impl Epmc {
         &self.balance
     }
 
+    /// The modal amplitude q at which the start's first blade swings `y` [m] (its first
+    /// harmonic), for amplitudes given as the blade's.
+    pub fn q_of_blade_amplitude(&self, y: f64) -> f64 {
+        let (at, _) = self.balance.solved_bodies()[self.balance.solved_of(0)];
+        y / self.start[at].abs()
+    }
+
+    /// The modal force |φᴴ·F| [N/√kg] of the point `pt` under the first-harmonic forcing `force`
+    /// ((cosine, sine) amplitude [N] per solved body): φ = Y₁/q, the mode's first harmonic per
+    /// solved body (Y = a − i·b), and F likewise.
+    pub fn modal_force(&self, pt: &ModalPoint, force: &[[f64; 2]]) -> f64 {
+        let x = &pt.coefficients;
+        let (mut re, mut im) = (0.0, 0.0);
+        for (&(at, _), f) in self.balance.solved_bodies().iter().zip(force) {
+            // conj(a − ib)·(fc − i·fs) = (a + ib)(fc − i·fs)
+            let (a, b) = (x[at] / pt.q, x[at + 1] / pt.q);
+            re += a * f[0] + b * f[1];
+            im += b * f[0] - a * f[1];
+        }
+        re.hypot(im)
+    }
+
     /// The start at modal amplitude `q`: the linear guess's shape scaled, Ω guessed, ζ from
     /// the blades' viscous damping.
     pub fn start(&self, q: f64) -> (Vec<f64>, f64, f64) {

@@ -494,6 +494,11 @@ impl Balance {
         self.bodies.iter().map(|b| (b.at, b.mass)).collect()
     }
 
+    /// Each solved body's first-harmonic forcing (cosine, sine amplitude) [N], in solved order.
+    pub fn solved_forces(&self) -> Vec<[f64; 2]> {
+        self.bodies.iter().map(|b| b.force).collect()
+    }
+
     /// The solved body that system body `body` is (or, under the cyclic reduction, is a delayed
     /// copy of).
     pub fn solved_of(&self, body: usize) -> usize {
