@@ -365,10 +365,32 @@ fn damper_curves(c: &mut Criterion) {
     g.finish();
 }
 
+/// One nonlinear mode's backbone by EPMC (ring-damper at its optimum Ft = 1.05 N, 60
+/// amplitudes from 1 µm to 30 mm) with its synthesised forced peak and the full balance's, in
+/// backbones per second: what `blade-couple modes --set ft=1.05` computes.
+fn backbones(c: &mut Criterion) {
+    use blade_couple::report::modes::{modes, parse_amplitudes};
+    use blade_couple::sim::hb::epmc::Shape;
+    let p = preset_base("ring-damper", &[("ft", "1.05")]);
+    let amplitudes = parse_amplitudes("1e-6:3e-2:60").unwrap();
+    let mut g = c.benchmark_group("modes_backbone");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(1));
+    g.bench_function("ring_damper_optimum", |b| {
+        b.iter(|| {
+            modes(&p, Shape::AntiPhase, &amplitudes)
+                .unwrap()
+                .backbone
+                .len()
+        })
+    });
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().without_plots();
     targets = sweeps, rings, hb_curves, ring_hb_curves, ring_hb_with_stability,
-        explorer_steady_curves, mistuning_samples, damper_curves
+        explorer_steady_curves, mistuning_samples, damper_curves, backbones
 }
 criterion_main!(benches);
