@@ -173,7 +173,7 @@ fn member_suffix(key: &str, value: &str) -> String {
 
 /// `x` with at most four decimals and no trailing zeros (`0.7`, `112.5`, `0.3333`): numbers in
 /// legends and figure subtitles.
-pub(crate) fn trim_num(x: f64) -> String {
+pub fn trim_num(x: f64) -> String {
     let s = format!("{x:.4}");
     s.trim_end_matches('0').trim_end_matches('.').to_string()
 }

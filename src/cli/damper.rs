@@ -127,7 +127,7 @@ fn figure(preset: &Preset, spec: &DamperSpec, curve: &DamperCurve) -> DamperFigu
         "{}: optimum {} = {} -> {:.3} mm at {:.3} Hz",
         preset.name,
         curve.key,
-        damper::value_text(o.value),
+        blade_couple::preset::trim_num(o.value),
         o.peak.peak_m * 1e3,
         o.peak.f_hz
     );
@@ -135,7 +135,7 @@ fn figure(preset: &Preset, spec: &DamperSpec, curve: &DamperCurve) -> DamperFigu
         subtitle += &format!(
             "; mistuned p95 lowest at {} = {} ({:.3} mm, {} wheels, mistuning {})",
             curve.key,
-            damper::value_text(v),
+            blade_couple::preset::trim_num(v),
             p95 * 1e3,
             spec.samples,
             spec.base.mistuning

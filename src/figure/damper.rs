@@ -161,7 +161,7 @@ fn draw<DB: DrawingBackend>(
         .label(format!(
             "optimum {} = {}: {:.3} mm",
             fig.key,
-            crate::report::damper::value_text(o.value),
+            crate::preset::trim_num(o.value),
             mm(o.peak.peak_m)
         ))
         .legend(|(x, y)| Circle::new((x + 9, y), 5, BLACK.stroke_width(2)));

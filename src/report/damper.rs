@@ -22,6 +22,7 @@ use super::map::Axis;
 use super::mistuning::peak::peak_as_set;
 use super::mistuning::{MistuningSpec, Summary, WheelPeak, solve_sample};
 use crate::model::params::{ParamError, Params};
+use crate::preset::trim_num;
 use crate::sim::hb::peak::maximise;
 use crate::sim::run::RunError;
 
@@ -148,7 +149,7 @@ impl DamperSpec {
         }
         for &v in &self.axis.values {
             let p = self.at(v).map_err(|e| {
-                DamperError(format!("--vary {} = {}: {e}", self.axis.key, value_text(v)))
+                DamperError(format!("--vary {} = {}: {e}", self.axis.key, trim_num(v)))
             })?;
             super::mistuning::peak::check(&p).map_err(|e| DamperError(e.to_string()))?;
             self.study(v)?;
@@ -301,7 +302,7 @@ pub fn to_csv(curve: &DamperCurve, samples: usize) -> Vec<u8> {
             p.peak.f_hz.to_string(),
             (p.peak.blade + 1).to_string(),
             crate::sim::hb::verdict_word(v.stable, v.neutral),
-            multiplier_text(v.multiplier),
+            crate::sim::hb::multiplier_text(v.multiplier),
         ];
         if samples > 0 {
             let s = p.mistuned.as_ref();
@@ -325,15 +326,6 @@ pub fn to_csv(curve: &DamperCurve, samples: usize) -> Vec<u8> {
     w.into_inner().expect("memory")
 }
 
-/// A multiplier as the CSVs write it (6 decimals; empty where not judged).
-fn multiplier_text(mu: f64) -> String {
-    if mu.is_finite() {
-        format!("{mu:.6}")
-    } else {
-        String::new()
-    }
-}
-
 /// The answer in words: the optimum, the limits and the mistuned optimum, one line each.
 pub fn summary_text(curve: &DamperCurve) -> String {
     let mm = |m: f64| m * 1e3;
@@ -346,7 +338,7 @@ pub fn summary_text(curve: &DamperCurve) -> String {
             (false, true) => "",
         },
         curve.key,
-        value_text(o.value),
+        trim_num(o.value),
         mm(o.peak.peak_m),
         o.peak.f_hz,
         o.peak.blade + 1,
@@ -366,22 +358,11 @@ pub fn summary_text(curve: &DamperCurve) -> String {
         s += &format!(
             "mistuned optimum (lowest 95th-percentile peak on the grid): {} = {} -> {:.4} mm\n",
             curve.key,
-            value_text(v),
+            trim_num(v),
             mm(p95)
         );
     }
     s
-}
-
-/// A value printed short (at most 4 decimals, trailing zeros dropped).
-pub fn value_text(x: f64) -> String {
-    let t = format!("{x:.4}");
-    let t = t.trim_end_matches('0').trim_end_matches('.');
-    if t.is_empty() || t == "-" {
-        "0".into()
-    } else {
-        t.into()
-    }
 }
 
 /// A peak's verdict in words.

@@ -119,11 +119,7 @@ pub fn row(s: &Sample) -> Vec<String> {
                 x.peak.f_hz.to_string(),
                 x.ipr.to_string(),
                 verdict_word(x.peak.verdict.stable, x.peak.verdict.neutral),
-                if x.peak.verdict.multiplier.is_finite() {
-                    format!("{:.6}", x.peak.verdict.multiplier)
-                } else {
-                    String::new()
-                },
+                crate::sim::hb::multiplier_text(x.peak.verdict.multiplier),
                 String::new(),
             ]);
         }

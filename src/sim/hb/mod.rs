@@ -140,6 +140,16 @@ pub fn verdict_word(stable: Option<bool>, neutral: bool) -> String {
     }
 }
 
+/// A multiplier modulus as the CSV columns `multiplier` write it: 6 decimals, empty where not
+/// judged (not finite).
+pub fn multiplier_text(mu: f64) -> String {
+    if mu.is_finite() {
+        format!("{mu:.6}")
+    } else {
+        String::new()
+    }
+}
+
 /// Reads [`verdict_word`] back: (stable, neutral); `None` for another word.
 pub fn parse_verdict(word: &str) -> Option<(Option<bool>, bool)> {
     match word {
