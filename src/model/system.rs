@@ -121,6 +121,58 @@ impl Sectors {
     }
 }
 
+/// Where one end of a contact or coupling of sector 0 sits: a body of sector 0 (its index
+/// among the sector's bodies) or of sector 1 (`next`: across the seam on a wheel, turned by a
+/// Bloch phase where a sector's problem is solved alone).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SectorEnd {
+    /// Index among sector 0's bodies.
+    pub local: usize,
+    /// Whether the body is sector 1's.
+    pub next: bool,
+}
+
+/// Sector 0 of a system as one sector's problem sees it: its bodies, and its contacts and
+/// couplings (system index, both ends).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectorZero {
+    /// System index of each of sector 0's bodies.
+    pub bodies: Vec<usize>,
+    /// Each contact of sector 0: its system index and ends.
+    pub contacts: Vec<(usize, SectorEnd, SectorEnd)>,
+    /// Each coupling of sector 0: its system index and ends.
+    pub couplings: Vec<(usize, SectorEnd, SectorEnd)>,
+}
+
+impl SectorZero {
+    /// Sector 0 of `system`; `None` where a contact or coupling of sector 0 reaches further
+    /// than the next sector.
+    pub fn of(system: &System) -> Option<Self> {
+        let sec = &system.sectors;
+        let members = sec.members(&sec.of_body);
+        let end = |b: usize| -> Option<SectorEnd> {
+            let s = sec.of_body[b];
+            let local = members[s].iter().position(|&m| m == b)?;
+            (s <= 1).then_some(SectorEnd {
+                local,
+                next: s == 1,
+            })
+        };
+        let ends = |i: usize, a: usize, b: usize| Some((i, end(a)?, end(b)?));
+        let contacts = (sec.members(&sec.of_contact)[0].iter())
+            .map(|&i| ends(i, system.contacts[i].a, system.contacts[i].b))
+            .collect::<Option<Vec<_>>>()?;
+        let couplings = (sec.members(&sec.of_coupling)[0].iter())
+            .map(|&i| ends(i, system.couplings[i].a, system.couplings[i].b))
+            .collect::<Option<Vec<_>>>()?;
+        Some(SectorZero {
+            bodies: members[0].clone(),
+            contacts,
+            couplings,
+        })
+    }
+}
+
 /// The whole description: bodies, couplings, contacts, forcing and the friction law.
 #[derive(Debug, Clone, PartialEq)]
 pub struct System {

@@ -17,7 +17,7 @@ use std::f64::consts::TAU;
 use nalgebra::{Complex, DMatrix};
 
 use crate::model::params::Params;
-use crate::model::system::{Seam, System};
+use crate::model::system::{Seam, SectorEnd, SectorZero, System};
 use crate::model::topology;
 
 /// A bad request; the message names the flag or key, the value and what is allowed.
@@ -95,13 +95,9 @@ fn wheel(p: &Params, omega_rad_s: f64, k_omega: f64) -> Result<System, Interfere
     Ok(system)
 }
 
-/// Where a spring's end sits: a body of sector 0 (its local index) or of sector 1 (turned by
-/// the nodal diameter's phase).
-#[derive(Debug, Clone, Copy)]
-struct End {
-    local: usize,
-    next: bool,
-}
+/// Where a spring's end sits: a body of sector 0 or of sector 1 (turned by the nodal
+/// diameter's phase).
+type End = SectorEnd;
 
 /// Sector 0 of a tuned wheel: its bodies, and the springs (couplings; stuck Jenkins contacts)
 /// and constraints (stuck rigid contacts) of sector 0, each between two ends.
@@ -121,44 +117,28 @@ impl Sector {
                 "the wheel is not cyclic symmetric".into(),
             ));
         }
-        let members = sec.members(&sec.of_body);
-        let end = |b: usize| -> Result<End, InterferenceError> {
-            let s = sec.of_body[b];
-            let local = members[s].iter().position(|&m| m == b).expect("a member");
-            match s {
-                0 | 1 => Ok(End {
-                    local,
-                    next: s == 1,
-                }),
-                _ => Err(InterferenceError(
-                    "a spring of sector 0 reaches beyond the next sector".into(),
-                )),
-            }
-        };
-        let mut springs = Vec::new();
-        for &i in &sec.members(&sec.of_coupling)[0] {
-            let c = &system.couplings[i];
-            springs.push((end(c.a)?, end(c.b)?, c.stiffness_n_m));
-        }
+        let zero = SectorZero::of(system).ok_or_else(|| {
+            InterferenceError("a spring of sector 0 reaches beyond the next sector".into())
+        })?;
+        let mut springs: Vec<(End, End, f64)> = (zero.couplings.iter())
+            .map(|&(i, a, b)| (a, b, system.couplings[i].stiffness_n_m))
+            .collect();
         let mut constraints = Vec::new();
         if family == Family::Stuck {
             let kt = system.friction.tangential_stiffness();
-            for &i in &sec.members(&sec.of_contact)[0] {
-                let c = &system.contacts[i];
+            for &(_, a, b) in &zero.contacts {
                 match kt {
-                    Some(kt) => springs.push((end(c.a)?, end(c.b)?, kt)),
-                    None => constraints.push((end(c.a)?, end(c.b)?)),
+                    Some(kt) => springs.push((a, b, kt)),
+                    None => constraints.push((a, b)),
                 }
             }
         }
+        let body = |f: fn(&crate::model::system::Body) -> f64| {
+            zero.bodies.iter().map(|&b| f(&system.bodies[b])).collect()
+        };
         Ok(Sector {
-            masses: members[0]
-                .iter()
-                .map(|&b| system.bodies[b].mass_kg)
-                .collect(),
-            stiffnesses: (members[0].iter())
-                .map(|&b| system.bodies[b].stiffness_n_m)
-                .collect(),
+            masses: body(|b| b.mass_kg),
+            stiffnesses: body(|b| b.stiffness_n_m),
             springs,
             constraints,
             count: sec.count,

@@ -31,7 +31,7 @@ use nalgebra::{Complex, DMatrix};
 use rayon::prelude::*;
 
 use super::aft::Aft;
-use crate::model::system::{Seam, System};
+use crate::model::system::{Seam, SectorEnd, SectorZero, System};
 
 /// The least stable Floquet multiplier found by Hill's method.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,11 +45,7 @@ pub struct LeastStable {
 
 /// Where one end of a contact or coupling is: a body of the cell and whether it sits in the
 /// next sector (across the seam, turned by the Bloch phase).
-#[derive(Debug, Clone, Copy)]
-struct End {
-    local: usize,
-    next: bool,
-}
+type End = SectorEnd;
 
 /// The bodies Hill's method solves together: one sector of a tuned wheel (its contacts and
 /// couplings reaching into the next sector), or the whole system.
@@ -96,26 +92,11 @@ impl Cell {
         if !system.is_cyclic_symmetric() || sec.count < 2 {
             return None;
         }
-        let members = sec.members(&sec.of_body);
-        let end = |b: usize| -> Option<End> {
-            let s = sec.of_body[b];
-            let local = members[s].iter().position(|&m| m == b)?;
-            (s <= 1).then_some(End {
-                local,
-                next: s == 1,
-            })
-        };
-        let ends = |i: usize, a: usize, b: usize| Some((i, end(a)?, end(b)?));
-        let contacts = (sec.members(&sec.of_contact)[0].iter())
-            .map(|&i| ends(i, system.contacts[i].a, system.contacts[i].b))
-            .collect::<Option<Vec<_>>>()?;
-        let couplings = (sec.members(&sec.of_coupling)[0].iter())
-            .map(|&i| ends(i, system.couplings[i].a, system.couplings[i].b))
-            .collect::<Option<Vec<_>>>()?;
+        let zero = SectorZero::of(system)?;
         Some(Cell {
-            bodies: members[0].clone(),
-            contacts,
-            couplings,
+            bodies: zero.bodies,
+            contacts: zero.contacts,
+            couplings: zero.couplings,
             count: sec.count,
             engine_order,
         })
