@@ -11,8 +11,8 @@ use super::mistuning::WheelPeak;
 use super::mistuning::peak::peak_as_set;
 use crate::model::params::{ParamError, Params};
 use crate::model::topology;
+use crate::sim::hb::HbSettings;
 use crate::sim::hb::epmc::{Epmc, ModalPoint, Shape};
-use crate::sim::hb::{Hb, HbSettings};
 use crate::sim::run::RunError;
 
 /// The forced peak a backbone predicts.
@@ -66,8 +66,7 @@ pub fn modes(p: &Params, shape: Shape, amplitudes_m: &[f64]) -> Result<Modes, Ru
         epmc.backbone(&qs)
     };
     let blades = topology::blades(p);
-    let forcing = Hb::new(p, settings)?.balance().solved_forces();
-    let synthesis = synthesise(&epmc, &backbone, &forcing, blades);
+    let synthesis = synthesise(&epmc, &backbone, blades);
     let mut tuned = p.clone();
     tuned.mistuning = 0.0;
     tuned.deltas = None;
@@ -80,16 +79,11 @@ pub fn modes(p: &Params, shape: Shape, amplitudes_m: &[f64]) -> Result<Modes, Ru
     })
 }
 
-/// The synthesised peak of a backbone under the solved bodies' `forcing`.
-fn synthesise(
-    epmc: &Epmc,
-    backbone: &[ModalPoint],
-    forcing: &[[f64; 2]],
-    blades: usize,
-) -> Option<Synthesis> {
+/// The synthesised peak of a backbone under the model's forcing.
+fn synthesise(epmc: &Epmc, backbone: &[ModalPoint], blades: usize) -> Option<Synthesis> {
     let gap = |pt: &ModalPoint| {
         let w = std::f64::consts::TAU * pt.f_hz;
-        2.0 * pt.zeta * w * w * pt.q - epmc.modal_force(pt, forcing)
+        2.0 * pt.zeta * w * w * pt.q - epmc.modal_force(pt)
     };
     let mut best: Option<Synthesis> = None;
     for pair in backbone.windows(2) {

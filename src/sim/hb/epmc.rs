@@ -56,17 +56,20 @@ pub struct Epmc {
     start: Vec<f64>,
     /// The start's Ω [rad/s].
     omega_guess: f64,
+    /// The forcing the model has (the balance solves without it), per solved body at h = 1
+    /// (cosine, sine) [N]: the modal force of [`Epmc::modal_force`].
+    forcing: Vec<[f64; 2]>,
 }
 
 impl Epmc {
     /// The mode `shape` of `p` (its forcing set aside) with `settings`' harmonics and samples.
     pub fn new(p: &Params, settings: HbSettings, shape: Shape) -> Result<Self, ParamError> {
         p.validate()?;
-        let mut free = p.clone();
-        free.f0_n = 0.0;
-        let system = topology::build(&free);
-        let cyclic = system.is_cyclic_symmetric() && !p.full_ring_hb;
-        let balance = Balance::new(&system, settings.harmonics, settings.samples, cyclic)?;
+        let system = topology::build(p);
+        let forced = Balance::of(p, &system, settings)?;
+        let forcing = forced.solved_forces();
+        let balance = forced.without_forcing();
+        let cyclic = balance.sectors() < system.sectors.count;
         let solved = balance.solved_bodies();
         let blades = topology::blades(p);
         // The start: the blades' first harmonic, ±1 on a couple, alike on a wheel (its seam
@@ -111,6 +114,7 @@ impl Epmc {
             balance,
             start,
             omega_guess,
+            forcing,
         })
     }
 
@@ -126,13 +130,13 @@ impl Epmc {
         y / self.start[at].abs()
     }
 
-    /// The modal force |φᴴ·F| [N/√kg] of the point `pt` under the first-harmonic forcing `force`
-    /// ((cosine, sine) amplitude [N] per solved body): φ = Y₁/q, the mode's first harmonic per
-    /// solved body (Y = a − i·b), and F likewise.
-    pub fn modal_force(&self, pt: &ModalPoint, force: &[[f64; 2]]) -> f64 {
+    /// The modal force |φᴴ·F| [N/√kg] of the point `pt` under the model's first-harmonic
+    /// forcing F ((cosine, sine) amplitude [N] per solved body): φ = Y₁/q, the mode's first
+    /// harmonic per solved body (Y = a − i·b), and F likewise.
+    pub fn modal_force(&self, pt: &ModalPoint) -> f64 {
         let x = &pt.coefficients;
         let (mut re, mut im) = (0.0, 0.0);
-        for (&(at, _), f) in self.balance.solved_bodies().iter().zip(force) {
+        for (&(at, _), f) in self.balance.solved_bodies().iter().zip(&self.forcing) {
             // conj(a − ib)·(fc − i·fs) = (a + ib)(fc − i·fs)
             let (a, b) = (x[at] / pt.q, x[at + 1] / pt.q);
             re += a * f[0] + b * f[1];

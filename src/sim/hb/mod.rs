@@ -243,9 +243,7 @@ impl Hb {
         // (The balance solves the plain sign law as Coulomb with true stick, and its stability
         // is then that of true stick too.)
         let system = topology::build(p);
-        // A tuned wheel by its cyclic reduction (one sector), unless the full ring is asked for.
-        let cyclic = system.is_cyclic_symmetric() && !p.full_ring_hb;
-        let balance = Balance::new(&system, settings.harmonics, settings.samples, cyclic)?;
+        let balance = Balance::of(p, &system, settings)?;
         let system = balance.system();
         let (fs, fe) = p.frequency_range_hz();
         let (omega_start, omega_end) = (TAU * fs, TAU * fe);

@@ -436,6 +436,23 @@ impl Balance {
         w.min(self.unknowns.max(1) - 1)
     }
 
+    /// The balance of `system` (built from `p`) with `settings`' harmonics and samples: a
+    /// tuned wheel by its cyclic reduction (one sector), unless `p` asks for the full ring.
+    pub fn of(
+        p: &crate::model::params::Params,
+        system: &System,
+        settings: super::HbSettings,
+    ) -> Result<Self, ParamError> {
+        let cyclic = system.is_cyclic_symmetric() && !p.full_ring_hb;
+        Self::new(system, settings.harmonics, settings.samples, cyclic)
+    }
+
+    /// The same balance without its forcing (the free motion of a nonlinear mode).
+    pub fn without_forcing(mut self) -> Self {
+        self.bodies.iter_mut().for_each(|b| b.force = [0.0; 2]);
+        self
+    }
+
     /// Length of X (without Ω).
     pub fn unknowns(&self) -> usize {
         self.unknowns
