@@ -22,12 +22,21 @@ fn run_hb_writes_stability_and_convergence_columns() {
     let header = text.lines().next().unwrap();
     assert_eq!(
         header,
-        "f_hz,a1_m,a2_m,arel_m,phase1_deg,phase2_deg,stable,multiplier,top_harmonic_share"
+        "f_hz,a1_m,a2_m,arel_m,phase1_deg,phase2_deg,stable,multiplier,top_harmonic_share,\
+         bifurcation"
+    );
+    // A stable curve without folds: no bifurcation anywhere.
+    assert!(
+        text.lines().skip(1).all(|l| l.ends_with(',')),
+        "no bifurcation"
     );
     let rows: Vec<Vec<f64>> = text
         .lines()
         .skip(1)
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .map(|l| {
+            let l = l.strip_suffix(',').unwrap();
+            l.split(',').map(|x| x.parse().unwrap()).collect()
+        })
         .collect();
     assert!(rows.len() > 50, "{} points", rows.len());
     let f: Vec<f64> = rows.iter().map(|r| r[0]).collect();
@@ -42,6 +51,44 @@ fn run_hb_writes_stability_and_convergence_columns() {
         rows.iter().all(|r| r[6] == 1.0 && r[7] <= 1.0001),
         "stable everywhere"
     );
+}
+
+#[test]
+fn run_hb_names_the_folds_and_neimark_sacker_points_of_its_curve() {
+    // Friction that falls steeply with the speed: the curve folds twice on each side of the
+    // resonance, and the resonance loses stability between them (tests/bifurcation.rs checks
+    // where). The located points sit in continuation order, each a solution of the curve.
+    let o = bin()
+        .args(["run", "--mode", "hb", "--out", "-"])
+        .args(["--set", "law=atan", "--set", "vr=0.02", "--set", "rise=-2"])
+        .args(["--set", "ratio=0.5", "--set", "ft=1"])
+        .args(["--set", "f_start=110", "--set", "f_end=116"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let text = String::from_utf8(o.stdout).unwrap();
+    let words: Vec<&str> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.rsplit(',').next().unwrap())
+        .filter(|w| !w.is_empty())
+        .collect();
+    assert_eq!(
+        words,
+        ["fold", "fold", "ns", "ns", "ns", "ns", "fold", "fold"],
+        "{text}"
+    );
+    // Each fold is a turn of the curve: its neighbours both lie on one side of it.
+    let f: Vec<f64> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    for (i, l) in text.lines().skip(1).enumerate() {
+        if l.ends_with(",fold") {
+            assert!((f[i - 1] - f[i]) * (f[i + 1] - f[i]) > 0.0, "{l}");
+        }
+    }
 }
 
 #[test]

@@ -694,6 +694,7 @@ fn rigid_and_integrated(sets: &[(&str, &str)], f: f64) -> (f64, Option<f64>, boo
         false,
     )
     .unwrap();
+    let motion = motion.modulus;
     if stuck == 0 {
         assert_eq!(motion, exact, "{sets:?} at {f} Hz");
     } else {

@@ -302,6 +302,7 @@ fn a_rigid_stick_wheel_s_exact_monodromy_is_its_integrated_monodromy() {
             .unwrap_or_else(|| {
                 panic!("{blades} blades at {} Hz: no exact monodromy", q.point.f_hz)
             });
+            let exact = exact.modulus;
             assert_eq!(stuck, 0, "{blades} blades at {} Hz", q.point.f_hz);
             // The point's verdict is this monodromy's.
             assert_eq!(
@@ -407,6 +408,7 @@ fn a_split_wheel_s_exact_monodromy_is_the_whole_wheel_s() {
                 }),
             );
             assert_eq!(stuck_a > 0, stuck_b > 0);
+            let (a, b) = (a.modulus, b.modulus);
             assert!(
                 (a - b).abs() < 2e-9,
                 "{blades} blades {coupling} {law} eo {eo} at {:.3} Hz: split {a:.12}, whole \
@@ -446,6 +448,7 @@ fn a_120_blade_wheel_s_waves_are_its_whole_monodromy_at_the_peak() {
         let whole = Split::new(&nudged(&system), &x);
         let whole = rigid::motion_multiplier(&whole, balance.march_aft(), &forces, w, !on);
         let ((a, _), (b, _)) = (waves.unwrap(), whole.unwrap());
+        let (a, b) = (a.modulus, b.modulus);
         assert!((a - b).abs() < 1e-9, "waves {a:.12}, whole {b:.12}");
         assert_eq!(q.multiplier, a);
     }

@@ -91,10 +91,16 @@ pub fn to_csv(table: &Table) -> Vec<u8> {
     header.extend(
         match first {
             RunOutput::Steady(_) => &["periods", "settled"][..],
-            RunOutput::Hb { .. } if wheels => {
-                &["stable", "multiplier", "wave_offset", "top_harmonic_share"][..]
+            RunOutput::Hb { .. } if wheels => &[
+                "stable",
+                "multiplier",
+                "wave_offset",
+                "top_harmonic_share",
+                "bifurcation",
+            ][..],
+            RunOutput::Hb { .. } => {
+                &["stable", "multiplier", "top_harmonic_share", "bifurcation"][..]
             }
-            RunOutput::Hb { .. } => &["stable", "multiplier", "top_harmonic_share"][..],
             _ => &[][..],
         }
         .iter()
@@ -146,6 +152,7 @@ pub fn to_csv(table: &Table) -> Vec<u8> {
                         r.push(q.wave_offset.map_or(String::new(), |p| p.to_string()));
                     }
                     r.push(format!("{:e}", q.top_harmonic_share));
+                    r.push(q.bifurcation.map_or("", |b| b.word()).to_string());
                     w.write_record(lead(r)).expect("memory");
                 }
             }

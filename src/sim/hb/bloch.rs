@@ -31,6 +31,8 @@ use std::f64::consts::TAU;
 use nalgebra::{Complex, DMatrix};
 use rayon::prelude::*;
 
+use super::stability::Leading;
+
 use crate::model::system::{Contact, Coupling, Forcing, Seam, Sectors, System};
 
 /// Coefficients of sectors c apart that differ by more than this share of the largest are
@@ -368,21 +370,38 @@ impl Split {
         })
     }
 
-    /// The largest of `judge` (of q and its wave) over the waves q = 0 … g/2 (in parallel on a
-    /// split wheel) and the sum of its counts; `None` if any wave is `None`.
+    /// The least stable of `judge` (of q and its wave: its leading multiplier and a count) over
+    /// the waves q = 0 … g/2 (in parallel on a split wheel), and the sum of the counts; `None`
+    /// if any wave is `None`.
     pub fn largest(
         &self,
-        judge: impl Fn(usize, &Wave) -> Option<(f64, usize)> + Sync,
-    ) -> Option<(f64, usize)> {
+        judge: impl Fn(usize, &Wave) -> Option<(Leading, usize)> + Sync,
+    ) -> Option<(Leading, usize)> {
         let one = |q: usize| judge(q, &self.wave(q)?);
-        let all: Option<Vec<(f64, usize)>> = if self.count == 1 {
+        let all: Option<Vec<(Leading, usize)>> = if self.count == 1 {
             vec![one(0)].into_iter().collect()
         } else {
             (0..=self.count / 2).into_par_iter().map(one).collect()
         };
-        all?.into_iter().try_fold((0.0f64, 0), |(m, n), (mu, k)| {
-            mu.is_finite().then_some((m.max(mu), n + k))
-        })
+        all?.into_iter()
+            .try_fold((Leading::real(0.0), 0), |(m, n), (mu, k)| {
+                mu.modulus
+                    .is_finite()
+                    .then_some((if mu.modulus > m.modulus { mu } else { m }, n + k))
+            })
+    }
+
+    /// The multiplier μ = λ^`steps` of the whole period from the leading eigenvalue `lambda`
+    /// of wave q's map [`Split::unturn`] made over one step of the turn: its modulus always,
+    /// its angle where the turn is not used or the wave is q = 0 (elsewhere the turn by a whole
+    /// cell adds the wave's phase z^a to the angle, which is not tracked).
+    pub fn over_period(&self, q: usize, lambda: Leading, steps: usize) -> Leading {
+        let mu = lambda.powi(steps as i32);
+        if steps > 1 && q != 0 {
+            mu.without_angle()
+        } else {
+            mu
+        }
     }
 }
 

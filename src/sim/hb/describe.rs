@@ -5,6 +5,7 @@ use std::f64::consts::TAU;
 
 use super::balance::Balance;
 use super::bloch::Split;
+use super::stability::Leading;
 use super::{HbSettings, hill, rigid, stability, switching};
 use crate::sim::period::PeriodPoint;
 
@@ -44,6 +45,8 @@ pub struct Described {
     pub stable: Option<bool>,
     /// Largest Floquet multiplier modulus.
     pub multiplier: f64,
+    /// That multiplier's angle |arg μ| in [0, π] [rad] (`NaN` where not known).
+    pub multiplier_angle_rad: f64,
     /// The least stable perturbation's wave-number offset from the engine order, where a tuned
     /// wheel was judged per wave number ([`hill`]).
     pub wave_offset: Option<usize>,
@@ -73,6 +76,7 @@ impl Balance {
             .stability
             .then(|| self.least_stable(x, omega, force_n, settings.harmonics, dt_s));
         let (stable, multiplier) = verdict(mu.flatten().map(|l| l.multiplier));
+        let multiplier_angle_rad = mu.flatten().map_or(f64::NAN, |l| l.angle_rad);
         let wave_offset = mu.flatten().and_then(|l| l.wave_offset);
         let neutral = mu.flatten().is_some_and(|l| l.neutral);
         Described {
@@ -85,6 +89,7 @@ impl Balance {
             },
             stable,
             multiplier,
+            multiplier_angle_rad,
             wave_offset,
             neutral,
             top_harmonic_share: self.top_harmonic_share(x),
@@ -116,9 +121,10 @@ impl Balance {
         dt_s: f64,
     ) -> Option<Multiplier> {
         let system = self.system();
-        let whole = |mu: Option<f64>| {
-            mu.map(|multiplier| Multiplier {
-                multiplier,
+        let whole = |mu: Option<Leading>| {
+            mu.map(|l| Multiplier {
+                multiplier: l.modulus,
+                angle_rad: l.angle_rad,
                 wave_offset: None,
                 neutral: false,
             })
@@ -133,9 +139,10 @@ impl Balance {
             && let Some(split) = cell_within(SWITCHING_MAX_BODIES)
         {
             let mu = switching::motion_multiplier(split, self.aft(), omega);
-            if let Some((multiplier, never_slip)) = mu {
+            if let Some((l, never_slip)) = mu {
                 return Some(Multiplier {
-                    multiplier,
+                    multiplier: l.modulus,
+                    angle_rad: l.angle_rad,
                     wave_offset: None,
                     neutral: never_slip > 0,
                 });
@@ -153,6 +160,7 @@ impl Balance {
             if let Some(l) = hill {
                 return Some(Multiplier {
                     multiplier: l.multiplier,
+                    angle_rad: l.angle_rad,
                     wave_offset: per_sector.then_some(l.wave_offset),
                     neutral: false,
                 });
@@ -166,16 +174,17 @@ impl Balance {
                 .and_then(|(forces, on)| {
                     rigid::motion_multiplier(split, self.march_aft(), &forces, omega, !on)
                 });
-            if let Some((multiplier, stuck)) = mu {
+            if let Some((l, stuck)) = mu {
                 return Some(Multiplier {
-                    multiplier,
+                    multiplier: l.modulus,
+                    angle_rad: l.angle_rad,
                     wave_offset: None,
                     neutral: stuck > 0,
                 });
             }
         }
         let (y0, v0, g0) = self.state_at_zero(x, omega);
-        whole(stability::largest_multiplier(
+        whole(stability::leading_multiplier(
             system, &y0, &v0, &g0, omega, dt_s,
         ))
     }
@@ -211,6 +220,8 @@ impl Balance {
 pub struct Multiplier {
     /// Its modulus.
     pub multiplier: f64,
+    /// Its angle |arg μ| in [0, π] [rad] (`NaN` where not known).
+    pub angle_rad: f64,
     /// Its perturbation's wave-number offset from the engine order, where a tuned wheel was
     /// judged per wave number.
     pub wave_offset: Option<usize>,

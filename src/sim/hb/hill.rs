@@ -31,6 +31,7 @@ use nalgebra::{Complex, DMatrix};
 use rayon::prelude::*;
 
 use super::aft::Aft;
+use super::stability::Leading;
 use crate::model::system::{Seam, SectorEnd, SectorZero, System};
 
 /// The least stable Floquet multiplier found by Hill's method.
@@ -38,6 +39,8 @@ use crate::model::system::{Seam, SectorEnd, SectorZero, System};
 pub struct LeastStable {
     /// Its modulus |μ| = e^{Re λ·T}.
     pub multiplier: f64,
+    /// Its angle |arg μ| = |Im λ·T| folded into [0, π] [rad].
+    pub angle_rad: f64,
     /// The wave-number offset p from the engine order of the perturbation (0 … N/2; 0 on a
     /// system solved whole).
     pub wave_offset: usize,
@@ -140,18 +143,21 @@ pub fn least_stable(
     }
     let blocks = exponents(system, aft, coefficients, omega, k_max, per_sector)?;
     let period = TAU / omega;
-    let (wave_offset, re) = blocks
+    let (wave_offset, lead) = blocks
         .iter()
-        .map(|(p, ls)| {
-            (
-                *p,
-                ls.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max),
-            )
+        .filter_map(|(p, ls)| {
+            let top = ls.iter().copied().max_by(|a, b| a.re.total_cmp(&b.re))?;
+            Some((*p, top))
         })
-        .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
-    let multiplier = (re * period).exp();
-    multiplier.is_finite().then_some(LeastStable {
-        multiplier,
+        .fold(None, |a: Option<(usize, Complex<f64>)>, b| match a {
+            Some(a) if a.1.re >= b.1.re => Some(a),
+            _ => Some(b),
+        })
+        .unwrap_or((0, Complex::new(f64::NEG_INFINITY, 0.0)));
+    let mu = Leading::of_exponent(lead, period);
+    mu.modulus.is_finite().then_some(LeastStable {
+        multiplier: mu.modulus,
+        angle_rad: mu.angle_rad,
         wave_offset,
     })
 }

@@ -18,6 +18,7 @@
 pub mod aft;
 pub mod balance;
 pub mod band;
+pub mod bifurcation;
 pub mod bloch;
 pub mod describe;
 pub mod epmc;
@@ -31,11 +32,13 @@ pub mod rigid;
 pub mod stability;
 pub mod switching;
 
+use std::collections::VecDeque;
 use std::f64::consts::TAU;
 
 use nalgebra::DVector;
 
 use self::balance::Balance;
+pub use self::bifurcation::Bifurcation;
 use self::jacobian::Jacobian;
 use super::period::{PeriodPoint, SimError};
 use super::study::Study;
@@ -112,6 +115,11 @@ pub struct HbPoint {
     pub stable: Option<bool>,
     /// Largest Floquet multiplier modulus (`NaN` when not computed).
     pub multiplier: f64,
+    /// That multiplier's angle |arg μ| in [0, π] [rad]: 0 real positive, π real negative, a
+    /// complex pair between (`NaN` when not computed or not known).
+    pub multiplier_angle_rad: f64,
+    /// Where this point is a located bifurcation of the curve (see [`bifurcation`]).
+    pub bifurcation: Option<Bifurcation>,
     /// On a tuned wheel judged per wave number: the least stable perturbation's wave-number
     /// offset p from the engine order (its motion holds wave numbers eo ± p; 0 is the
     /// travelling wave's own pattern). `None` elsewhere.
@@ -225,6 +233,13 @@ pub struct Hb {
     /// The corrector's tolerance on the residual along the curve (`residual_tol`, or looser
     /// for coarse steps, whose points only bracket peaks).
     corrector_tol: f64,
+    /// Whether bifurcations between points are located (not on coarse runs, which only
+    /// bracket peaks).
+    locate: bool,
+    /// The verdict and multiplier modulus of the last point reported.
+    judged: (Option<bool>, f64),
+    /// Points found and not yet reported (a located bifurcation, then the step's point).
+    pending: VecDeque<HbPoint>,
 }
 
 /// The result of a Newton solve.
@@ -305,6 +320,9 @@ impl Hb {
             failed: false,
             residual_tol: 1e-10 * f_ref,
             corrector_tol: 1e-10 * f_ref,
+            locate: true,
+            judged: (None, f64::NAN),
+            pending: VecDeque::new(),
         })
     }
 
@@ -316,6 +334,7 @@ impl Hb {
     pub fn coarse(mut self) -> Self {
         self.limits = COARSE;
         self.corrector_tol = 1e3 * self.residual_tol;
+        self.locate = false;
         self
     }
 
@@ -459,17 +478,23 @@ impl Hb {
     /// Corrector: Newton on R(Y) = 0 and tᵀ(Ỹ − Ỹ_pred) = 0, with backtracking (the stick
     /// laws make R piecewise linear, where full Newton steps can cycle between two sides).
     fn correct(&self, predicted: &DVector<f64>) -> Option<Solved> {
+        self.correct_on(predicted, &self.tangent)
+    }
+
+    /// The corrector on the plane through `predicted` normal to the unit vector `normal` (in
+    /// scaled unknowns).
+    fn correct_on(&self, predicted: &DVector<f64>, normal: &DVector<f64>) -> Option<Solved> {
         let m = self.balance.unknowns();
         let plane_of = |y: &DVector<f64>| -> f64 {
             (0..=m)
-                .map(|c| self.metric[c] * self.tangent[c] * (y[c] - predicted[c]) / self.scale[c])
+                .map(|c| self.metric[c] * normal[c] * (y[c] - predicted[c]) / self.scale[c])
                 .sum()
         };
         let merit = |r: &DVector<f64>, plane: f64| -> f64 {
             (r.norm_squared() / (self.residual_tol * self.residual_tol) + plane * plane / 1e-24)
                 .sqrt()
         };
-        let border = self.tangent.component_mul(&self.metric);
+        let border = normal.component_mul(&self.metric);
         let mut y = predicted.clone();
         let mut ev = self.balance.evaluate(&y.as_slice()[..m], y[m]);
         let mut plane = plane_of(&y);
@@ -531,6 +556,8 @@ impl Hb {
             point: d.point,
             stable: d.stable,
             multiplier: d.multiplier,
+            multiplier_angle_rad: d.multiplier_angle_rad,
+            bifurcation: None,
             wave_offset: d.wave_offset,
             neutral: d.neutral,
             top_harmonic_share: d.top_harmonic_share,
@@ -550,6 +577,9 @@ impl Hb {
 
     /// One continuation step: the next point, or `None` at the end of the band.
     fn next_point(&mut self) -> Result<Option<HbPoint>, SimError> {
+        if let Some(pt) = self.pending.pop_front() {
+            return Ok(Some(pt));
+        }
         let m = self.balance.unknowns();
         if !self.started {
             self.started = true;
@@ -570,7 +600,9 @@ impl Hb {
                 Some(t) => self.tangent = t,
                 None => return Err(self.stopped("the Jacobian is singular at the first point")),
             }
-            return Ok(Some(self.point(&s)));
+            let pt = self.point(&s);
+            self.judged = (pt.stable, pt.multiplier);
+            return Ok(Some(pt));
         }
         if self.finished {
             return Ok(None);
@@ -635,6 +667,13 @@ impl Hb {
                     None => Err(self.stopped("Newton found no solution at the band's end")),
                 };
             }
+            let pt = self.point(&s);
+            let located = if self.locate {
+                self.bifurcation_between(&self.y, &self.tangent, self.judged, &s.y, &t_new, &pt)
+            } else {
+                None
+            };
+            self.judged = (pt.stable, pt.multiplier);
             self.tangent = t_new;
             self.secant = secant;
             self.y = s.y.clone();
@@ -646,7 +685,13 @@ impl Hb {
             } else if s.iterations > 6 {
                 self.step *= 0.6;
             }
-            return Ok(Some(self.point(&s)));
+            return Ok(Some(match located {
+                Some(b) => {
+                    self.pending.push_back(pt);
+                    b
+                }
+                None => pt,
+            }));
         }
     }
 }

@@ -29,7 +29,7 @@ use nalgebra::{DMatrix, DVector};
 use super::aft::Aft;
 use super::bloch::{Split, Wave};
 use super::expm;
-use super::stability::{spectral_radius_beside, symmetric_pseudo_inverse};
+use super::stability::{Leading, leading_beside, symmetric_pseudo_inverse};
 use super::switching::locate_root;
 use crate::model::system::System;
 
@@ -273,7 +273,7 @@ pub fn largest_multiplier(
     omega: f64,
     settle: bool,
 ) -> Option<f64> {
-    multiplier(split, aft, force_at_zero, omega, settle, false).map(|(mu, _)| mu)
+    multiplier(split, aft, force_at_zero, omega, settle, false).map(|(mu, _)| mu.modulus)
 }
 
 /// The largest multiplier modulus of the motion beside the contacts stuck all period (each
@@ -286,7 +286,7 @@ pub fn motion_multiplier(
     force_at_zero: &[f64],
     omega: f64,
     settle: bool,
-) -> Option<(f64, usize)> {
+) -> Option<(Leading, usize)> {
     multiplier(split, aft, force_at_zero, omega, settle, true)
 }
 
@@ -300,7 +300,7 @@ fn multiplier(
     omega: f64,
     settle: bool,
     beside: bool,
-) -> Option<(f64, usize)> {
+) -> Option<(Leading, usize)> {
     let timeline = march(split, aft, force_at_zero, omega, settle)?;
     let stuck = if beside {
         timeline.stuck_all_period()
@@ -314,7 +314,7 @@ fn multiplier(
         let rows = wave.stacked(&stuck);
         let mut conserved = DMatrix::zeros(rows.nrows(), 2 * wave.dof);
         conserved.view_mut((0, 0), rows.shape()).copy_from(&rows);
-        let mu = spectral_radius_beside(g, &conserved)?.powi(steps as i32);
+        let mu = split.over_period(q, leading_beside(g, &conserved)?, steps);
         Some((mu, stuck.len()))
     })
 }

@@ -5,9 +5,9 @@
 //! directions come out with multiplier 0); it also sees instabilities that break the
 //! half-wave symmetry the odd-harmonic balance assumes.
 
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
 
-use nalgebra::DMatrix;
+use nalgebra::{Complex, DMatrix};
 
 use crate::model::excitation::Chirp;
 use crate::model::system::System;
@@ -37,6 +37,18 @@ pub fn largest_multiplier(
     omega: f64,
     dt_s: f64,
 ) -> Option<f64> {
+    leading_multiplier(system, y0, v0, jenkins_force_n, omega, dt_s).map(|l| l.modulus)
+}
+
+/// [`largest_multiplier`] with the multiplier's angle (see [`Leading`]).
+pub fn leading_multiplier(
+    system: &System,
+    y0: &[f64],
+    v0: &[f64],
+    jenkins_force_n: &[f64],
+    omega: f64,
+    dt_s: f64,
+) -> Option<Leading> {
     let on = crate::build_by_shape!(
         system,
         multiplier_on(system, y0, v0, jenkins_force_n, omega, dt_s)
@@ -52,7 +64,7 @@ fn multiplier_on<L: Layout>(
     jenkins_force_n: &[f64],
     omega: f64,
     dt_s: f64,
-) -> Option<f64> {
+) -> Option<Leading> {
     let layout = L::of(system)?;
     let n = y0.len();
     let period = TAU / omega;
@@ -152,7 +164,7 @@ fn multiplier_on<L: Layout>(
     // differentiable at the solution they agree (smooth laws, and Jenkins shrouds, to 1e-6);
     // where a perturbed run lands in other contact modes (rigid stick, some Jenkins elements)
     // the difference quotient grows like 1/d and no verdict is given.
-    let monodromy = |d: f64| -> Option<f64> {
+    let monodromy = |d: f64| -> Option<Leading> {
         let mut m = DMatrix::zeros(dim, dim);
         for k in 0..dim {
             let (plus, minus) = (run(k, d), run(k, -d));
@@ -160,26 +172,31 @@ fn multiplier_on<L: Layout>(
                 m[(r, k)] = (plus[r] - minus[r]) / (2.0 * d);
             }
         }
-        spectral_radius(m)
+        leading(m)
     };
     let coarse = monodromy(1e-5 * scale)?;
     let fine = monodromy(1e-6 * scale)?;
-    ((coarse - fine).abs() <= 0.1 * MULTIPLIER_TOLERANCE).then_some(coarse.max(fine))
+    let larger = if coarse.modulus >= fine.modulus {
+        coarse
+    } else {
+        fine
+    };
+    ((coarse.modulus - fine.modulus).abs() <= 0.1 * MULTIPLIER_TOLERANCE).then_some(larger)
 }
 
-/// The spectral radius of the monodromy `phi` beside the directions that it keeps by
+/// The least stable eigenvalue of the monodromy `phi` beside the directions that it keeps by
 /// structure: each row ℓ of `conserved` is a quantity the linearised motion conserves
 /// (ℓ·Φ = ℓ, so Φ has the multiplier 1 for it), and its kernel is invariant. Φ·P, with P the
 /// projection onto the common kernel, has the spectrum of Φ there and 0 elsewhere, so its
-/// spectral radius is that of the motion the conserved quantities leave.
-pub fn spectral_radius_beside(phi: DMatrix<f64>, conserved: &DMatrix<f64>) -> Option<f64> {
+/// leading eigenvalue is that of the motion the conserved quantities leave.
+pub fn leading_beside(phi: DMatrix<f64>, conserved: &DMatrix<f64>) -> Option<Leading> {
     if conserved.nrows() == 0 {
-        return spectral_radius(phi);
+        return leading(phi);
     }
     let inverse = symmetric_pseudo_inverse(conserved * conserved.transpose())?;
     let n = phi.ncols();
     let projection = DMatrix::<f64>::identity(n, n) - conserved.transpose() * inverse * conserved;
-    spectral_radius(phi * projection)
+    leading(phi * projection)
 }
 
 /// The pseudo-inverse of a symmetric positive semi-definite matrix (a Gram matrix): the
@@ -207,41 +224,112 @@ pub fn symmetric_pseudo_inverse(g: DMatrix<f64>) -> Option<DMatrix<f64>> {
 /// rows, checked against the bound ‖M⁸‖_F^{1/8}; or where the next fails), else from M on
 /// the range of Mᵏ, the invariant subspace of
 /// the largest multipliers to (|μ₂|/|μ₁|)ᵏ: the eigenvalues of Qᵀ·M·Q, Q its orthonormal
-/// basis from a pivoted QR, up to 8 wide, checked invariant ([`dominant_modulus`]); either
+/// basis from a pivoted QR, up to 8 wide, checked invariant ([`dominant`]); either
 /// gives ρ to rounding. Gelfand's value is an upper bound of ρ to ln n/k (its max-norm); where
 /// the refined one is not just below it (1e-6 above to 1e-4 below), or a Schur form fails,
 /// Gelfand's value stands.
 pub fn spectral_radius(m: DMatrix<f64>) -> Option<f64> {
+    leading(m).map(|l| l.modulus)
+}
+
+/// The eigenvalue of largest modulus of `m` as [`spectral_radius`] finds it: its modulus, and
+/// its angle where a Schur form gave it (not from Gelfand's value alone).
+pub fn leading(m: DMatrix<f64>) -> Option<Leading> {
     // Up to 64 rows the Schur form alone, where it converges and keeps below the bound
     // ‖M⁸‖_F^{1/8} ≥ ρ (three squarings; Gelfand's 24 cost as much as the Schur form).
     if m.nrows() <= SCHUR_ROWS
-        && let Some(rho) = schur_radius(m.clone())
+        && let Some(top) = schur_leading(m.clone())
     {
         let m2 = &m * &m;
         let m4 = &m2 * &m2;
         let bound = (&m4 * &m4).norm().powf(0.125);
-        if rho <= bound * (1.0 + 1e-9) {
-            return Some(rho);
+        if top.modulus <= bound * (1.0 + 1e-9) {
+            return Some(top);
         }
     }
     let (gelfand, power) = gelfand(&m)?;
     if gelfand == 0.0 {
-        return Some(0.0);
+        return Some(Leading::real(0.0));
     }
-    let refined = dominant_modulus(&m, power)
-        .filter(|&r| r <= gelfand * (1.0 + 1e-6) && r >= gelfand * (1.0 - 1e-4));
-    Some(refined.unwrap_or(gelfand))
+    let refined = dominant(&m, power)
+        .filter(|r| r.modulus <= gelfand * (1.0 + 1e-6) && r.modulus >= gelfand * (1.0 - 1e-4));
+    Some(refined.unwrap_or(Leading {
+        modulus: gelfand,
+        angle_rad: f64::NAN,
+    }))
+}
+
+/// A Floquet multiplier μ as the verdicts use it: |μ| and arg μ folded into [0, π] (a
+/// conjugate pair e^{±iθ} has the one angle θ; 0 is real positive, π real negative).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Leading {
+    /// |μ|.
+    pub modulus: f64,
+    /// |arg μ| in [0, π] [rad]; `NaN` where only the modulus is known.
+    pub angle_rad: f64,
+}
+
+impl Leading {
+    /// A real positive multiplier.
+    pub fn real(modulus: f64) -> Self {
+        Leading {
+            modulus,
+            angle_rad: 0.0,
+        }
+    }
+
+    /// The multiplier e^{λ·t} of an exponent λ over the time t.
+    pub fn of_exponent(lambda: Complex<f64>, t: f64) -> Self {
+        Leading {
+            modulus: (lambda.re * t).exp(),
+            angle_rad: fold_angle(lambda.im * t),
+        }
+    }
+
+    /// μᵏ: the multiplier of k periods of the map μ is one of.
+    pub fn powi(self, k: i32) -> Self {
+        Leading {
+            modulus: self.modulus.powi(k),
+            angle_rad: fold_angle(self.angle_rad * f64::from(k)),
+        }
+    }
+
+    /// The same modulus with the angle unknown.
+    pub fn without_angle(self) -> Self {
+        Leading {
+            angle_rad: f64::NAN,
+            ..self
+        }
+    }
+}
+
+/// An angle folded into [0, π]: |θ| taken modulo 2π, reflected about π (NaN stays NaN).
+fn fold_angle(theta: f64) -> f64 {
+    let t = theta.rem_euclid(TAU);
+    if t > PI { TAU - t } else { t }
 }
 
 /// The spectral radius from the Schur form up to this many rows.
 const SCHUR_ROWS: usize = 64;
 
-/// The largest eigenvalue modulus of `h` from its Schur form; `None` where it does not
-/// converge.
-fn schur_radius(h: DMatrix<f64>) -> Option<f64> {
+/// The eigenvalue of largest modulus of `h` from its Schur form; `None` where it does not
+/// converge. (Of several with the same modulus, to 1e-12, the one nearest the real axis:
+/// a real multiplier beside a pair of equal modulus is reported as real.)
+fn schur_leading(h: DMatrix<f64>) -> Option<Leading> {
     let schur = nalgebra::Schur::try_new(h, f64::EPSILON, 10_000)?;
-    let rho = (schur.complex_eigenvalues().iter()).fold(0.0f64, |a, l| a.max(l.norm()));
-    rho.is_finite().then_some(rho)
+    let eigen = schur.complex_eigenvalues();
+    let rho = eigen.iter().fold(0.0f64, |a, l| a.max(l.norm()));
+    if !rho.is_finite() {
+        return None;
+    }
+    let angle = (eigen.iter())
+        .filter(|l| l.norm() >= rho * (1.0 - 1e-12))
+        .map(|l| fold_angle(l.im.atan2(l.re)))
+        .fold(f64::INFINITY, f64::min);
+    Some(Leading {
+        modulus: rho,
+        angle_rad: if angle.is_finite() { angle } else { 0.0 },
+    })
 }
 
 /// Gelfand's estimate of ρ(`m`) and the normalised M^(2²⁴) it ends with.
@@ -266,13 +354,13 @@ fn gelfand(m: &DMatrix<f64>) -> Option<(f64, DMatrix<f64>)> {
     mu.is_finite().then_some((mu, power))
 }
 
-/// The largest eigenvalue modulus of `m`: from its Schur form up to 64 rows; beyond, of `m`
+/// The eigenvalue of largest modulus of `m`: from its Schur form up to 64 rows; beyond, of `m`
 /// on the range of `power` (a high power of it: its dominant invariant subspace), where that
 /// range is at most 8 wide and invariant to 1e-10 of ‖m‖ (else a vector there that is only
 /// partly converged gives Ritz values off the spectrum), or from `m`'s Schur form.
-fn dominant_modulus(m: &DMatrix<f64>, power: DMatrix<f64>) -> Option<f64> {
+fn dominant(m: &DMatrix<f64>, power: DMatrix<f64>) -> Option<Leading> {
     const WIDEST: usize = 8;
-    let schur = schur_radius;
+    let schur = schur_leading;
     if m.nrows() <= SCHUR_ROWS {
         return schur(m.clone());
     }
@@ -333,9 +421,25 @@ mod tests {
             pairs[(b + 1, b + 1)] = c;
         }
         pairs[(4, 4)] = 0.9;
-        let a = &t * pairs * t.clone().try_inverse().unwrap();
-        let rho = spectral_radius(a).unwrap();
+        let a = &t * &pairs * t.clone().try_inverse().unwrap();
+        let rho = spectral_radius(a.clone()).unwrap();
         assert!((rho - 0.998).abs() < 1e-13, "{rho}");
+        // The pairs' angle, also through a matrix too wide for the Schur form alone (the
+        // dominant subspace's), and of a real negative leader.
+        assert!((leading(a).unwrap().angle_rad - 0.3).abs() < 1e-12);
+        let mut wide = DMatrix::from_diagonal_element(80, 80, 0.5);
+        wide.view_mut((10, 10), (2, 2))
+            .copy_from(&pairs.view((0, 0), (2, 2)));
+        let t = DMatrix::from_fn(80, 80, |i, j| {
+            f64::from(u8::from(i == j)) * 2.0 + 0.001 * (i + 2 * j) as f64 / 80.0
+        });
+        let top = leading(&t * wide * t.clone().try_inverse().unwrap()).unwrap();
+        assert!(
+            (top.modulus - 0.998).abs() < 1e-10 && (top.angle_rad - 0.3).abs() < 1e-9,
+            "{top:?}"
+        );
+        let flip = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![-1.001, 0.5, 0.2]));
+        assert!((leading(flip).unwrap().angle_rad - PI).abs() < 1e-15);
         let grow = DMatrix::from_diagonal_element(3, 3, 1.002);
         assert!((spectral_radius(grow).unwrap() - 1.002).abs() < 1e-12);
     }

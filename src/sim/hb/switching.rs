@@ -24,7 +24,7 @@ use super::aft::Aft;
 use super::bloch::{Split, Wave};
 use super::expm;
 use super::jenkins;
-use super::stability::spectral_radius_beside;
+use super::stability::{Leading, leading_beside};
 
 /// How closely a switch between two samples is located (a fraction of their interval).
 const ROOT_TOLERANCE: f64 = 1.0 / (1u64 << 40) as f64;
@@ -51,21 +51,21 @@ struct Switch {
 /// ([`Split::new`]), moving with the solution. A contact that never slips keeps its slider
 /// anywhere: the multiplier 1, by structure.
 pub fn largest_multiplier(split: &Split, aft: &Aft, omega: f64) -> Option<f64> {
-    multiplier(split, aft, omega, false).map(|(mu, _)| mu)
+    multiplier(split, aft, omega, false).map(|(mu, _)| mu.modulus)
 }
 
 /// The largest multiplier modulus of the motion beside the sliders of the contacts that
 /// never slip (each a multiplier 1 by structure: a neutral direction, not a sign of
 /// stability or its loss), and how many such contacts there are (counted once per wave
 /// solved on a split wheel).
-pub fn motion_multiplier(split: &Split, aft: &Aft, omega: f64) -> Option<(f64, usize)> {
+pub fn motion_multiplier(split: &Split, aft: &Aft, omega: f64) -> Option<(Leading, usize)> {
     multiplier(split, aft, omega, true)
 }
 
 /// [`largest_multiplier`], or where `beside` [`motion_multiplier`]: each wave's monodromy
 /// over one step of the cell's turn, turned back, its spectral radius (beside the sliders of
 /// the contacts that never slip) to the power of the steps.
-fn multiplier(split: &Split, aft: &Aft, omega: f64, beside: bool) -> Option<(f64, usize)> {
+fn multiplier(split: &Split, aft: &Aft, omega: f64, beside: bool) -> Option<(Leading, usize)> {
     let switches = switches(split, aft)?;
     let steps = split.steps(&switches.events());
     let contacts = if beside {
@@ -83,7 +83,7 @@ fn multiplier(split: &Split, aft: &Aft, omega: f64, beside: bool) -> Option<(f64
         for (r, &slot) in never_slip.iter().enumerate() {
             conserved[(r, slot)] = 1.0;
         }
-        let mu = spectral_radius_beside(g, &conserved)?.powi(steps as i32);
+        let mu = split.over_period(q, leading_beside(g, &conserved)?, steps);
         Some((mu, contacts))
     })
 }
@@ -402,7 +402,9 @@ mod tests {
         let mut x = vec![vec![0.0; 8]; 2];
         x[0][0] = 0.5 * amplitude_m;
         x[1][0] = -0.5 * amplitude_m;
-        motion_multiplier(&Split::new(&system, &x), &aft, TAU * 112.0).unwrap()
+        let (mu, never_slip) =
+            motion_multiplier(&Split::new(&system, &x), &aft, TAU * 112.0).unwrap();
+        (mu.modulus, never_slip)
     }
 
     #[test]
