@@ -190,6 +190,7 @@ fn the_steady_curve_is_drawn_when_points_come_and_a_note_otherwise() {
             SteadyPoint {
                 point: summary(&point, blades),
                 stable: Some(k < 40),
+                bifurcation: None,
             }
         })
         .collect();

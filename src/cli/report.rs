@@ -199,11 +199,7 @@ pub fn figure(args: FigureArgs) -> Result<(), CliError> {
             if let Some(why) = &c.stopped {
                 eprintln!("warning: {}: the steady curve stops early: {why}", s.label);
             }
-            s.steady = Some(figure::SteadyLine::of(
-                p,
-                &c.period_points(),
-                &c.stable_flags(),
-            ));
+            s.steady = Some(figure::SteadyLine::of(p, &c.points));
         }
     }
     progress.clear();

@@ -177,8 +177,29 @@ fn hb_peaks(preset: &blade_couple::preset::Preset, outputs: &[RunOutput]) {
             String::new()
         };
         eprintln!("peak{of} (refined between points): {}", text.join(", "));
+        let located: Vec<String> = points
+            .iter()
+            .filter_map(|q| {
+                let b = q.bifurcation?;
+                Some(format!("{} {:.4} Hz", b.word(), q.point.f_hz))
+            })
+            .collect();
+        if !located.is_empty() {
+            eprintln!("bifurcations{of}: {}", located.join(", "));
+        }
+        if located.len() > NOISY_BIFURCATIONS {
+            eprintln!(
+                "warning: {} bifurcations on one curve: where the multipliers are noisy (too few \
+                 `samples` for a steep law) the stability flickers from point to point; compare \
+                 with more samples",
+                located.len()
+            );
+        }
     }
 }
+
+/// More bifurcations than this on one curve get a warning.
+const NOISY_BIFURCATIONS: usize = 12;
 
 /// What a user of harmonic balance should know about the run, on stderr.
 fn hb_notes(params: &[Params], outputs: &[RunOutput]) {

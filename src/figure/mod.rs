@@ -23,6 +23,7 @@ use crate::model::params::Params;
 use crate::model::topology;
 use crate::preset::{Preset, trim_num};
 use crate::sim::PeriodPoint;
+use crate::sim::hb::{Bifurcation, HbPoint};
 
 /// DejaVu Sans (Bitstream Vera licence, see assets/fonts/DejaVuSans-LICENSE.txt), built into the
 /// binary and registered as plotters' "sans-serif".
@@ -142,23 +143,29 @@ pub struct SteadyLine {
     pub y_mm: Vec<Vec<f64>>,
     /// Whether each point is stable.
     pub stable: Vec<bool>,
+    /// The located bifurcations: the point's index and what happens there.
+    pub bifurcations: Vec<(usize, Bifurcation)>,
 }
 
 impl SteadyLine {
-    /// The panels' responses of `points` (stable where `stable` says so).
-    pub fn of(base: &Params, points: &[PeriodPoint], stable: &[bool]) -> Self {
+    /// The panels' responses of the harmonic-balance `points` (stable where not found
+    /// unstable), with their bifurcations.
+    pub fn of(base: &Params, points: &[HbPoint]) -> Self {
         let ch = topology::channels(base);
         let mut y_mm: Vec<Vec<f64>> = (0..3).map(|_| Vec::with_capacity(points.len())).collect();
         for p in points {
-            let r = panel_values(&ch, p);
+            let r = panel_values(&ch, &p.point);
             for k in 0..3 {
                 y_mm[k].push(r[k] * 1e3);
             }
         }
         SteadyLine {
-            f_hz: points.iter().map(|p| p.f_hz).collect(),
+            f_hz: points.iter().map(|p| p.point.f_hz).collect(),
             y_mm,
-            stable: stable.to_vec(),
+            stable: points.iter().map(|p| p.stable != Some(false)).collect(),
+            bifurcations: (points.iter().enumerate())
+                .filter_map(|(i, p)| Some((i, p.bifurcation?)))
+                .collect(),
         }
     }
 
@@ -177,6 +184,64 @@ impl SteadyLine {
         }
         out
     }
+}
+
+/// The colour of bifurcation markers (black: they sit on every series' colour).
+const BIFURCATION: RGBColor = RGBColor(0, 0, 0);
+
+/// The kinds of bifurcation in the order the key lists them.
+const BIFURCATION_KINDS: [Bifurcation; 5] = [
+    Bifurcation::Fold,
+    Bifurcation::NeimarkSacker,
+    Bifurcation::PeriodDoubling,
+    Bifurcation::BranchPoint,
+    Bifurcation::StabilityChange,
+];
+
+/// The key's text for a kind of bifurcation.
+fn bifurcation_name(kind: Bifurcation) -> &'static str {
+    match kind {
+        Bifurcation::Fold => "fold",
+        Bifurcation::NeimarkSacker => "Neimark-Sacker",
+        Bifurcation::PeriodDoubling => "period doubling",
+        Bifurcation::BranchPoint => "branch point",
+        Bifurcation::StabilityChange => "stability changes",
+    }
+}
+
+/// Draws bifurcations of one kind at `points` of `chart`, and where `key` their entry in the
+/// key: a triangle for a fold, a ring for a Neimark–Sacker point, a cross for a period
+/// doubling, a square for a branch point, a dot where the kind is unknown.
+fn draw_bifurcations<'a, DB: DrawingBackend + 'a, CT: CoordTranslate<From = (f64, f64)>>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    kind: Bifurcation,
+    points: &[(f64, f64)],
+    key: bool,
+) -> Result<(), String> {
+    let line = BIFURCATION.stroke_width(2);
+    let fill = BIFURCATION.filled();
+    let name = bifurcation_name(kind);
+    let at = points.iter().copied();
+    macro_rules! marks {
+        ($shape:expr) => {{
+            let drawn = chart
+                .draw_series(at.map(|p| EmptyElement::at(p) + $shape))
+                .map_err(err)?;
+            if key {
+                drawn
+                    .label(name)
+                    .legend(move |(x, y)| EmptyElement::at((x + 8, y)) + $shape);
+            }
+        }};
+    }
+    match kind {
+        Bifurcation::Fold => marks!(Polygon::new(vec![(0, -6), (5, 3), (-5, 3)], fill)),
+        Bifurcation::NeimarkSacker => marks!(Circle::new((0, 0), 5, line)),
+        Bifurcation::PeriodDoubling => marks!(Cross::new((0, 0), 5, line)),
+        Bifurcation::BranchPoint => marks!(Rectangle::new([(-4, -4), (4, 4)], line)),
+        Bifurcation::StabilityChange => marks!(Circle::new((0, 0), 3, fill)),
+    }
+    Ok(())
 }
 
 /// A figure: a title, panels side by side, and the series drawn on every panel.
@@ -547,6 +612,21 @@ fn draw_figure<DB: DrawingBackend>(
                         .draw_series(DashedLineSeries::new(pts, dash, gap, style))
                         .map_err(err)?;
                 }
+            }
+        }
+        // The bifurcations over every series, each kind once in the key.
+        for kind in BIFURCATION_KINDS {
+            let points: Vec<(f64, f64)> = (fig.series.iter().enumerate())
+                .filter_map(|(i, s)| Some((i, s.steady.as_ref()?)))
+                .flat_map(|(i, line)| {
+                    let shift = i as f64 * offset_mm;
+                    (line.bifurcations.iter())
+                        .filter(move |(_, b)| *b == kind)
+                        .map(move |&(j, _)| (line.f_hz[j], line.y_mm[k][j] + shift))
+                })
+                .collect();
+            if !points.is_empty() {
+                draw_bifurcations(&mut chart, kind, &points, k == 0)?;
             }
         }
         if k == 0 && fig.series.iter().any(|s| s.steady.is_some()) {

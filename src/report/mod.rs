@@ -264,8 +264,7 @@ impl FigureResult {
         for (s, c) in fig.series.iter_mut().zip(&self.curves) {
             s.steady = Some(crate::figure::SteadyLine::of(
                 &self.preset.base,
-                &c.steady.period_points(),
-                &c.steady.stable_flags(),
+                &c.steady.points,
             ));
         }
         fig

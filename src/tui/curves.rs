@@ -7,6 +7,7 @@ use crate::model::params::{Params, SPECS};
 use crate::model::topology;
 use crate::preset::Preset;
 use crate::sim::PeriodPoint;
+use crate::sim::hb::Bifurcation;
 
 use super::protocol::SteadyPoint;
 use super::stepping::HIDDEN_KEYS;
@@ -90,6 +91,17 @@ impl Curve {
             }
         }
         out
+    }
+
+    /// The located bifurcations of the steady-state curve, with their points of `r`:
+    /// (what happens, (f [Hz], value [m])).
+    pub fn steady_bifurcations(&self, r: Read) -> Vec<(Bifurcation, (f64, f64))> {
+        (self.steady.iter())
+            .filter_map(|p| {
+                let kind = p.bifurcation?;
+                Some((kind, (p.point.f_hz, value(r, &p.point, self.blades))))
+            })
+            .collect()
     }
 
     /// The whole steady-state curve of `r`: (f [Hz], value [m]) in continuation order.

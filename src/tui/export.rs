@@ -124,6 +124,7 @@ mod tests {
             c.steady.push(SteadyPoint {
                 point: point(),
                 stable,
+                bifurcation: None,
             });
         }
         let text = String::from_utf8(curves_csv(&[&c])).unwrap();

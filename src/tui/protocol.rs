@@ -8,6 +8,7 @@ use crate::model::channel::Read;
 use crate::model::params::Params;
 use crate::report::mistuning::{Sample as WheelSample, WheelPeak};
 use crate::sim::PeriodPoint;
+use crate::sim::hb::Bifurcation;
 
 /// Excitation periods shown in the triggered time-history window (the worker samples enough
 /// of each chunk's tail to fill it).
@@ -35,6 +36,8 @@ pub struct SteadyPoint {
     pub point: PeriodPoint,
     /// Whether the periodic solution is stable (`None` when not computed).
     pub stable: Option<bool>,
+    /// Where the point is a located bifurcation of the curve.
+    pub bifurcation: Option<Bifurcation>,
 }
 
 /// What a ring's wheel looks like now (sent at most about once per frame, since each vector

@@ -29,8 +29,12 @@ const SAMPLES_PER_PERIOD: f64 = 48.0;
 const CHUNK_WALL: Duration = Duration::from_millis(15);
 /// Window over which the achieved speed is measured.
 const SPEED_WINDOW: Duration = Duration::from_millis(500);
-/// Settings of the steady-state curve under the sweep: fewer samples than the CLI's default
-/// (amplitudes within ~0.2 %, a whole curve in tens of milliseconds), with stability.
+/// Settings of a wheel's steady-state curve under the sweep: fewer samples than the CLI's
+/// default (amplitudes within ~0.2 %, a whole curve in tens of milliseconds), with stability.
+/// A couple's curve takes the run's own `harmonics` and `samples`, as `run --mode hb` does:
+/// Hill's verdict on a steep law needs them (the falling-friction couple of
+/// tests/bifurcation.rs flickers between stable and unstable at 256 samples, and with it its
+/// located bifurcations).
 pub const STEADY_SETTINGS: HbSettings = HbSettings {
     harmonics: 7,
     samples: 256,
@@ -248,7 +252,12 @@ impl Run {
         // cell's exact one) it would hold up the sweep beside it, so the explorer leaves it
         // to `run --mode hb`.
         let ring = params.model.is_row();
-        match Hb::new(params, STEADY_SETTINGS) {
+        let settings = if ring {
+            STEADY_SETTINGS
+        } else {
+            HbSettings::of(params)
+        };
+        match Hb::new(params, settings) {
             Ok(hb) => {
                 let judged = !ring || hb.balance().judges_cheaply();
                 let hb = if judged { hb } else { hb.without_stability() };
@@ -316,6 +325,7 @@ impl Run {
                 }
                 points.push(SteadyPoint {
                     stable: p.stable,
+                    bifurcation: p.bifurcation,
                     point: match blades {
                         Some(n) => ring::summary(&p.point, n),
                         None => p.point,

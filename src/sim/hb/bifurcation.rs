@@ -4,9 +4,12 @@
 //!   located as the extremum of Ω along the curve (Brent's method on the chord parameter,
 //!   each trial point corrected onto the curve on the plane normal to the chord). A saddle-node's
 //!   multiplier passes +1 there, so a change of verdict in the same step is the fold's.
-//! - the least stable Floquet multiplier μ through the unit circle (ln|μ| changes sign; the
-//!   verdict, which allows |μ| up to 1 + [`MULTIPLIER_TOLERANCE`], changes there or soon
-//!   after): located by regula falsi (Illinois) on ln|μ| along the chord, and named by the crossing multiplier's angle: a complex pair e^{±iθ} leaving the
+//! - the least stable Floquet multiplier μ through the unit circle, with hysteresis: the curve
+//!   is taken as stable until a point's |μ| exceeds 1 + [`MULTIPLIER_TOLERANCE`] (the verdict's
+//!   bound), and unstable until one's is at most 1, so |μ| hovering about 1 within the
+//!   multipliers' own error marks nothing; located by regula falsi (Illinois) on ln|μ| along the
+//!   step where that happens (where |μ| entered the band before it, on ln|μ| = ln(1 + tolerance)),
+//!   and named by the crossing multiplier's angle: a complex pair e^{±iθ} leaving the
 //!   unit circle is a **Neimark–Sacker** point (the motion turns quasi-periodic, with the second
 //!   frequency θ/(2π) of Ω's), a real multiplier through −1 a **period doubling**, one through +1
 //!   without a turn of the curve a **branch point** (a symmetry-breaking pitchfork).
@@ -20,9 +23,7 @@ use std::f64::consts::{PI, TAU};
 use nalgebra::DVector;
 
 use super::peak::maximise;
-use super::stability;
-#[cfg(doc)]
-use super::stability::MULTIPLIER_TOLERANCE;
+use super::stability::{self, MULTIPLIER_TOLERANCE};
 use super::{Hb, HbPoint, Solved};
 
 /// What happens to the periodic solution at a located point of the curve.
@@ -74,34 +75,55 @@ pub const REAL_ANGLE: f64 = 1e-3;
 /// The chord parameter is bisected to this share of the step.
 const CHORD_TOL: f64 = 1e-9;
 
-/// Both ends' |ln|μ|| below this is no crossing: multipliers 1 to rounding on both sides.
-const NOISE: f64 = 1e-9;
+/// Which side of the unit circle a multiplier modulus `mu` is clearly on: stable at most 1,
+/// unstable beyond 1 + [`MULTIPLIER_TOLERANCE`], `None` between (the multipliers' own error
+/// near 1, where |μ| hovering about 1 would otherwise mark a crossing at every step).
+pub fn side(mu: f64) -> Option<bool> {
+    if mu <= 1.0 {
+        Some(true)
+    } else if mu > 1.0 + MULTIPLIER_TOLERANCE {
+        Some(false)
+    } else {
+        None
+    }
+}
 
 /// Most trial points of one crossing's regula falsi.
 const MAX_TRIALS: usize = 60;
 
 impl Hb {
-    /// The bifurcation between the accepted solutions `a` (with unit tangent `t_a`, and its
-    /// point's verdict and multiplier `judged_a`) and `b` (tangent `t_b`, its point `pb`): a
-    /// fold where the tangent's Ω turns, else where the verdict changes.
+    /// The bifurcation between the accepted solutions `a` (with unit tangent `t_a` and
+    /// multiplier modulus `ma`) and `b` (tangent `t_b`, its point `pb`), given the stability
+    /// the curve had up to `a` (`state`; `None` before it is known): a fold where the tangent's
+    /// Ω turns, else where `b` is clearly on the other side ([`side`]); and the stability the
+    /// curve has from `b` on.
     pub(super) fn bifurcation_between(
         &self,
-        a: &DVector<f64>,
-        t_a: &DVector<f64>,
-        judged_a: (Option<bool>, f64),
-        b: &DVector<f64>,
-        t_b: &DVector<f64>,
-        pb: &HbPoint,
-    ) -> Option<HbPoint> {
+        (a, t_a, ma): (&DVector<f64>, &DVector<f64>, f64),
+        (b, t_b, pb): (&DVector<f64>, &DVector<f64>, &HbPoint),
+        state: Option<bool>,
+    ) -> (Option<HbPoint>, Option<bool>) {
         let m = self.balance.unknowns();
+        let now = pb.stable.and_then(|_| side(pb.multiplier));
         if t_a[m] * t_b[m] < 0.0 {
-            return self.fold_between(a, b, t_a[m].signum());
+            // A saddle-node turns the stability over, as far as `b` does not say.
+            return (
+                self.fold_between(a, b, t_a[m].signum()),
+                now.or(state.map(|s| !s)),
+            );
         }
-        let (la, lb) = (judged_a.1.ln(), pb.multiplier.ln());
-        let judged = judged_a.0.is_some() && pb.stable.is_some();
-        (judged && la * lb < 0.0 && la.abs().max(lb.abs()) > NOISE)
-            .then(|| self.crossing_between(a, judged_a.1, b, pb))
-            .flatten()
+        match (state, now) {
+            (Some(before), Some(after)) if before != after => {
+                // Into instability from the band (1, 1 + tolerance]: where |μ| leaves it.
+                let level = if ma.ln() * pb.multiplier.ln() < 0.0 {
+                    0.0
+                } else {
+                    MULTIPLIER_TOLERANCE.ln_1p()
+                };
+                (self.crossing_between(a, ma, b, pb, level), now)
+            }
+            _ => (None, now.or(state)),
+        }
     }
 
     /// The solution on the curve between `a` and `b` at chord parameter `u`: Newton from
@@ -191,17 +213,18 @@ impl Hb {
     }
 
     /// Where the least stable multiplier crosses the unit circle between `a` (multiplier
-    /// modulus `ma`) and `b` (whose point is `pb`): the root of ln|μ| by regula falsi with the
-    /// Illinois rule, named by the crossing multiplier's angle.
+    /// modulus `ma`) and `b` (whose point is `pb`): the root of ln|μ| − `level` by regula falsi
+    /// with the Illinois rule, named by the crossing multiplier's angle.
     fn crossing_between(
         &self,
         a: &DVector<f64>,
         ma: f64,
         b: &DVector<f64>,
         pb: &HbPoint,
+        level: f64,
     ) -> Option<HbPoint> {
-        let f = |pt: &HbPoint| pt.multiplier.ln();
-        let (mut lo, mut hi) = ((0.0, ma.ln()), (1.0, f(pb)));
+        let f = |pt: &HbPoint| pt.multiplier.ln() - level;
+        let (mut lo, mut hi) = ((0.0, ma.ln() - level), (1.0, f(pb)));
         if lo.1 * hi.1 > 0.0 {
             return None;
         }

@@ -236,8 +236,9 @@ pub struct Hb {
     /// Whether bifurcations between points are located (not on coarse runs, which only
     /// bracket peaks).
     locate: bool,
-    /// The verdict and multiplier modulus of the last point reported.
-    judged: (Option<bool>, f64),
+    /// The multiplier modulus of the last point, and the stability of the curve there as the
+    /// bifurcations follow it (see [`bifurcation::side`]).
+    judged: (f64, Option<bool>),
     /// Points found and not yet reported (a located bifurcation, then the step's point).
     pending: VecDeque<HbPoint>,
 }
@@ -321,7 +322,7 @@ impl Hb {
             residual_tol: 1e-10 * f_ref,
             corrector_tol: 1e-10 * f_ref,
             locate: true,
-            judged: (None, f64::NAN),
+            judged: (f64::NAN, None),
             pending: VecDeque::new(),
         })
     }
@@ -601,7 +602,10 @@ impl Hb {
                 None => return Err(self.stopped("the Jacobian is singular at the first point")),
             }
             let pt = self.point(&s);
-            self.judged = (pt.stable, pt.multiplier);
+            self.judged = (
+                pt.multiplier,
+                pt.stable.and_then(|_| bifurcation::side(pt.multiplier)),
+            );
             return Ok(Some(pt));
         }
         if self.finished {
@@ -668,12 +672,16 @@ impl Hb {
                 };
             }
             let pt = self.point(&s);
-            let located = if self.locate {
-                self.bifurcation_between(&self.y, &self.tangent, self.judged, &s.y, &t_new, &pt)
+            let (located, state) = if self.locate {
+                self.bifurcation_between(
+                    (&self.y, &self.tangent, self.judged.0),
+                    (&s.y, &t_new, &pt),
+                    self.judged.1,
+                )
             } else {
-                None
+                (None, None)
             };
-            self.judged = (pt.stable, pt.multiplier);
+            self.judged = (pt.multiplier, state);
             self.tangent = t_new;
             self.secant = secant;
             self.y = s.y.clone();

@@ -1,9 +1,11 @@
 //! How the responses of one curve are told apart without relying on colour: the first drawn
 //! solid, the second dashed, and the key naming them in the chart's bottom border.
 
+use ratatui::style::Modifier;
 use ratatui::text::{Line, Span};
 
-use crate::tui::theme::{STEADY, Theme, UNSTABLE};
+use crate::sim::hb::Bifurcation;
+use crate::tui::theme::{BIFURCATION, STEADY, Theme, UNSTABLE};
 
 /// `series` cut into dashes: the pieces whose frequency falls in the first two thirds of each
 /// `period_hz` counted from `f0` (two cells on, one off on the screen).
@@ -26,13 +28,15 @@ pub fn dashed(series: &[(f64, f64)], f0: f64, period_hz: f64) -> Vec<Vec<(f64, f
 }
 
 /// The key of the line styles, " a1 ━━━  a2 ╍╍╍  grey: steady (HB) ", if it fits in `width`.
-/// `steady` is `None` when no steady curve is drawn, else whether any of it is unstable.
+/// `steady` is `None` when no steady curve is drawn, else whether any of it is unstable;
+/// `bifurcations` the kinds marked on it (each named by its letter).
 /// `lag` is the sweep rate [rad/s²] where the current sweep stayed well below the steady
 /// curve it passed (see [`sweep_lags`]): the key then says so, in the long or the short form,
 /// before it drops the words.
 pub fn style_key(
     names: &[&str],
     steady: Option<bool>,
+    bifurcations: &[Bifurcation],
     lag: Option<f64>,
     theme: &Theme,
     width: usize,
@@ -76,6 +80,21 @@ pub fn style_key(
             long.push(span(unstable_long, 1));
             short.push(span(unstable_short, 1));
         }
+        for &kind in bifurcations {
+            let letter = bifurcation_letter(kind);
+            let (name, brief) = match kind {
+                Bifurcation::Fold => ("fold", "fold"),
+                Bifurcation::NeimarkSacker => ("Neimark-Sacker", "NS"),
+                Bifurcation::PeriodDoubling => ("period doubling", "PD"),
+                Bifurcation::BranchPoint => ("branch point", "BP"),
+                Bifurcation::StabilityChange => ("stability changes", "change"),
+            };
+            let bold = theme.fg(BIFURCATION).add_modifier(Modifier::BOLD);
+            long.push(Span::styled(letter.to_string(), bold));
+            long.push(Span::raw(format!(": {name} ")));
+            short.push(Span::styled(letter.to_string(), bold));
+            short.push(Span::raw(format!(" {brief} ")));
+        }
     }
     let mut lines = Vec::new();
     if let Some(accel) = lag.filter(|_| steady.is_some()) {
@@ -117,6 +136,17 @@ pub fn sweep_lags(
     passed && sweep_peak < 0.8 * steady_peak
 }
 
+/// The letter that marks a bifurcation on the chart.
+pub fn bifurcation_letter(kind: Bifurcation) -> char {
+    match kind {
+        Bifurcation::Fold => 'F',
+        Bifurcation::NeimarkSacker => 'N',
+        Bifurcation::PeriodDoubling => 'P',
+        Bifurcation::BranchPoint => 'B',
+        Bifurcation::StabilityChange => '?',
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -124,8 +154,9 @@ mod tests {
     #[test]
     fn the_key_says_when_the_sweep_lags_and_drops_it_before_the_styles() {
         let theme = Theme::new(&crate::tui::display::DisplayOptions::default());
-        let key =
-            |lag, width| style_key(&["a1"], Some(false), lag, &theme, width).map(|l| l.to_string());
+        let key = |lag, width| {
+            style_key(&["a1"], Some(false), &[], lag, &theme, width).map(|l| l.to_string())
+        };
         let long = key(Some(2.0), 200).unwrap();
         let middle = key(Some(2.0), 50).unwrap();
         assert!(
@@ -143,7 +174,7 @@ mod tests {
         );
         assert!(!key(None, 200).unwrap().contains("lags"));
         // No steady curve drawn: nothing to lag.
-        let bare = style_key(&["a1"], None, Some(2.0), &theme, 200)
+        let bare = style_key(&["a1"], None, &[], Some(2.0), &theme, 200)
             .unwrap()
             .to_string();
         assert!(!bare.contains("lags"), "{bare}");

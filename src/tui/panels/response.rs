@@ -12,13 +12,14 @@ use ratatui::widgets::{Dataset, GraphType, Widget};
 
 use crate::model::Params;
 use crate::model::channel::Read;
+use crate::sim::hb::Bifurcation;
 use crate::tui::app::App;
 use crate::tui::axis::{DB_SPAN, db_re_1mm, label, nice_step, rounded_top, ticks_within};
 use crate::tui::curves::{Curve, curve_labels};
-use crate::tui::theme::{KEPT, RESPONSE, STEADY, Theme, UNSTABLE};
+use crate::tui::theme::{BIFURCATION, KEPT, RESPONSE, STEADY, Theme, UNSTABLE};
 use crate::tui::view::{peak, responses as set_channels, value, value_at};
 
-use super::legend::{dashed, style_key, sweep_lags};
+use super::legend::{bifurcation_letter, dashed, style_key, sweep_lags};
 use super::plot::{AxisSpec, Graph, Plot};
 use super::readout::{Readout, ReadoutRow};
 
@@ -276,6 +277,28 @@ impl ResponseChart<'_> {
                 }
             }
         }
+        // The steady curves' bifurcations, each a letter on the curve (drawn last, over the
+        // sweeps): F fold, N Neimark–Sacker, P period doubling, B branch point.
+        let mut marks: Vec<(Series, Marker, GraphType, ratatui::style::Style)> = Vec::new();
+        let mut kinds: Vec<Bifurcation> = Vec::new();
+        for (_, c) in &steady {
+            for r in responses.iter().filter(|r| has(c, **r)) {
+                for (kind, (f, v)) in c.steady_bifurcations(*r) {
+                    if f < f_lo || f > f_hi {
+                        continue;
+                    }
+                    marks.push((
+                        vec![(f, to_plot(v))],
+                        Marker::Custom(bifurcation_letter(kind)),
+                        GraphType::Scatter,
+                        theme.fg(BIFURCATION).add_modifier(Modifier::BOLD),
+                    ));
+                    if !kinds.contains(&kind) {
+                        kinds.push(kind);
+                    }
+                }
+            }
+        }
         let kept_marker = theme.marker(app.display.marker, true);
         for (k, c) in curves.iter().enumerate() {
             let (colour, mark) = match roles[k] {
@@ -319,6 +342,7 @@ impl ResponseChart<'_> {
                 ));
             }
         }
+        owned.extend(marks);
         let datasets: Vec<Dataset> = owned
             .iter()
             .map(|(s, m, gt, st)| {
@@ -460,6 +484,7 @@ impl ResponseChart<'_> {
         if let Some(key) = style_key(
             &names,
             (!steady.is_empty()).then_some(any_unstable),
+            &kinds,
             lag,
             theme,
             area.width.saturating_sub(4) as usize,
