@@ -72,8 +72,9 @@ impl Bifurcation {
 /// turn the motion quasi-periodic with a second frequency below 1.6e-4 of Ω's).
 pub const REAL_ANGLE: f64 = 1e-3;
 
-/// The chord parameter is bisected to this share of the step.
-const CHORD_TOL: f64 = 1e-9;
+/// A crossing is bracketed to this share of the step (a step near a resonance spans 0.01 …
+/// 0.05 Hz: 1e-6 of it is below the multipliers' own resolution of where |μ| = 1).
+const CHORD_TOL: f64 = 1e-6;
 
 /// Which side of the unit circle a multiplier modulus `mu` is clearly on: stable at most 1,
 /// unstable beyond 1 + [`MULTIPLIER_TOLERANCE`], `None` between (the multipliers' own error
@@ -87,6 +88,10 @@ pub fn side(mu: f64) -> Option<bool> {
         None
     }
 }
+
+/// A trial point whose ln|μ| is this close to the level is the crossing (the integrated
+/// monodromy resolves |μ| to ~1e-6, Hill's method near a crossing to ~1e-5).
+const MULTIPLIER_RESOLUTION: f64 = 1e-7;
 
 /// Most trial points of one crossing's regula falsi.
 const MAX_TRIALS: usize = 60;
@@ -248,7 +253,7 @@ impl Hb {
             if nearest.as_ref().is_none_or(|(g, _)| fu.abs() < g.abs()) {
                 nearest = Some((fu, pt));
             }
-            if fu == 0.0 {
+            if fu.abs() < MULTIPLIER_RESOLUTION {
                 break;
             }
             // Illinois: the end kept twice in a row has its value halved.
