@@ -241,3 +241,43 @@ fn the_command_prints_both_peaks_and_writes_the_backbone_and_its_figure() {
     assert_eq!(csv.lines().count(), 31);
     assert!(dir.path().join("m.svg").exists());
 }
+
+#[test]
+fn the_explorer_s_backbone_follows_the_mode_the_forcing_excites() {
+    // A Jenkins couple (kt 2000 N/m): at ls/lr = 0.5 the forcing is anti-phase, and the
+    // backbone starts stuck at ω² = (k + 2kt)/m and falls towards √(k/m) as the contact slips;
+    // at ls/lr = 1 it is in phase, the contact never slides, and every point is √(k/m).
+    use blade_couple::report::modes::{BACKBONE_POINTS, backbone_points, excited_shape};
+    let (m, k, kt) = (0.2f64, 1e5f64, 2000.0f64);
+    let anti = params(&[("law", "jenkins"), ("kt", "2000"), ("ratio", "0.5")]);
+    let same = params(&[("law", "jenkins"), ("kt", "2000"), ("ratio", "1")]);
+    assert_eq!(excited_shape(&anti), Shape::AntiPhase);
+    assert_eq!(excited_shape(&same), Shape::InPhase);
+    let top = 5e-3;
+    let stuck = ((k + 2.0 * kt) / m).sqrt() / TAU;
+    let free = (k / m).sqrt() / TAU;
+    let a = backbone_points(&anti, top).unwrap();
+    assert_eq!(a.len(), BACKBONE_POINTS, "every amplitude converged");
+    assert!(
+        (a[0].f_hz / stuck - 1.0).abs() < 1e-9,
+        "{} vs {stuck}",
+        a[0].f_hz
+    );
+    assert!((a[0].amp_m[0] / (top * 1e-3) - 1.0).abs() < 1e-6);
+    assert!(
+        a.windows(2).all(|w| w[1].f_hz <= w[0].f_hz + 1e-9),
+        "softening"
+    );
+    let last = a.last().unwrap();
+    assert!(last.f_hz < stuck && last.f_hz > free);
+    // (The amplitudes are the first harmonic's; amp_m the largest displacement, a little off
+    // it where the contact slips.)
+    assert!(
+        (last.amp_m[0] / top - 1.0).abs() < 1e-2,
+        "{}",
+        last.amp_m[0]
+    );
+    for q in backbone_points(&same, top).unwrap() {
+        assert!((q.f_hz / free - 1.0).abs() < 1e-9, "{}", q.f_hz);
+    }
+}

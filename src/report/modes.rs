@@ -11,6 +11,7 @@ use super::mistuning::WheelPeak;
 use super::mistuning::peak::peak_as_set;
 use crate::model::params::{ParamError, Params};
 use crate::model::topology;
+use crate::sim::PeriodPoint;
 use crate::sim::hb::HbSettings;
 use crate::sim::hb::epmc::{Epmc, ModalPoint, Shape};
 use crate::sim::run::RunError;
@@ -107,6 +108,71 @@ fn synthesise(epmc: &Epmc, backbone: &[ModalPoint], blades: usize) -> Option<Syn
         }
     }
     best
+}
+
+/// The mode `p`'s forcing excites most: for a couple, the blades' anti-phase mode where the
+/// second blade's delay φ has cos φ ≤ 0 (the forcing holds more of F₁ − F₂ than of F₁ + F₂),
+/// else the in-phase one; a wheel's travelling wave either way.
+pub fn excited_shape(p: &Params) -> Shape {
+    let system = topology::build(p);
+    let delay = (system.forcing.iter())
+        .find(|f| f.body == 1)
+        .map_or(0.0, |f| f.cos_sin_delay().0);
+    if delay <= 0.0 {
+        Shape::AntiPhase
+    } else {
+        Shape::InPhase
+    }
+}
+
+/// Points on a backbone [`backbone_points`] draws.
+pub const BACKBONE_POINTS: usize = 60;
+
+/// [`backbone_points`] leaves out points damped more than this: rigid stick's modal damping
+/// grows like 1/amplitude, and beyond ~0.1 the artificial damping moves the frequency
+/// (docs/MODES.md), so the mode no longer says where a forced peak sits.
+pub const DRAWN_DAMPING: f64 = 0.05;
+
+/// The backbone of `p`'s excited mode ([`excited_shape`]) for the first blade's first-harmonic
+/// amplitudes from `top_m`/1000 to `top_m` (log-spaced), each point as a period point of the model (its
+/// frequency, amplitudes and relative displacements), to be drawn over the forced curves.
+/// Points where the mode does not converge, or is damped more than [`DRAWN_DAMPING`], are left
+/// out.
+pub fn backbone_points(p: &Params, top_m: f64) -> Result<Vec<PeriodPoint>, RunError> {
+    let amplitudes: Vec<f64> = (0..BACKBONE_POINTS)
+        .map(|i| top_m * 1e-3f64.powf(1.0 - i as f64 / (BACKBONE_POINTS - 1) as f64))
+        .collect();
+    let settings = HbSettings {
+        stability: false,
+        ..HbSettings::of(p)
+    };
+    let epmc = Epmc::new(p, settings, excited_shape(p))?;
+    let qs: Vec<f64> = (amplitudes.iter())
+        .map(|&y| epmc.q_of_blade_amplitude(y))
+        .collect();
+    let backbone = if topology::build(p).friction.jumps_at_zero() {
+        let rev: Vec<f64> = qs.iter().rev().copied().collect();
+        let mut b = epmc.backbone(&rev);
+        b.reverse();
+        b
+    } else {
+        epmc.backbone(&qs)
+    };
+    let balance = epmc.balance();
+    Ok(backbone
+        .iter()
+        .filter(|pt| pt.zeta <= DRAWN_DAMPING)
+        .map(|pt| {
+            let (amp_m, arel_m) = balance.amplitudes(&pt.coefficients);
+            PeriodPoint {
+                f_hz: pt.f_hz,
+                t_s: 0.0,
+                amp_m,
+                arel_m,
+                phase_deg: balance.phases_deg(&pt.coefficients),
+            }
+        })
+        .collect())
 }
 
 /// `from:to:count` blade amplitudes [m], log-spaced (count ≥ 2, 0 < from < to).

@@ -377,6 +377,7 @@ impl App {
                 self.current.steady_finished = finished;
             }
             Report::SteadyPeaks(peaks) => self.current.steady_peaks = peaks,
+            Report::Backbone(points) => self.current.backbone = points,
             Report::SteadyNote(note) => self.steady_note = Some(note),
             Report::Ring(frame) => self.screen.frame(frame),
             Report::Finished => {

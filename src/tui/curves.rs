@@ -29,6 +29,9 @@ pub struct Curve {
     /// The finished steady-state curve's peaks solved between its points: (read, f [Hz],
     /// value [m]); empty until then (and for a ring's summaries).
     pub steady_peaks: Vec<(Read, f64, f64)>,
+    /// The backbone of the nonlinear mode its forcing excites (empty until the steady curve
+    /// is finished, or where there is none).
+    pub backbone: Vec<PeriodPoint>,
     /// How many blades its model has (its points' first bodies).
     pub blades: usize,
     /// What its points keep ([`Channels::kept`](crate::model::channel::Channels::kept)).
@@ -47,6 +50,7 @@ impl Curve {
             steady: Vec::new(),
             steady_finished: false,
             steady_peaks: Vec::new(),
+            backbone: Vec::new(),
         }
     }
     /// Whether it has no points yet.
@@ -91,6 +95,13 @@ impl Curve {
             }
         }
         out
+    }
+
+    /// The backbone of `r` [m]: (f [Hz], value [m]) from the smallest amplitude up.
+    pub fn backbone_series(&self, r: Read) -> Vec<(f64, f64)> {
+        (self.backbone.iter())
+            .map(|p| (p.f_hz, value(r, p, self.blades)))
+            .collect()
     }
 
     /// The located bifurcations of the steady-state curve, with their points of `r`:

@@ -121,6 +121,10 @@ pub enum Report {
     /// points ([`crate::sim::hb::peak::curve_peak`]): (read, f [Hz], value [m]) per point read
     /// the curve keeps.
     SteadyPeaks(Vec<(Read, f64, f64)>),
+    /// The backbone of the nonlinear mode the forcing excites (EPMC), up to the finished steady
+    /// curve's highest amplitude: its points' frequencies and amplitudes (of a ring, their
+    /// summaries).
+    Backbone(Vec<PeriodPoint>),
     /// A note on the steady-state curve: it could not be computed or stopped early, or how a
     /// law was solved. The sweep is not affected.
     SteadyNote(String),

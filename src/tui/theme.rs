@@ -25,6 +25,8 @@ pub const RESPONSE: [Color; 3] = [Color::LightCyan, Color::LightYellow, Color::L
 pub const STEADY: Color = Color::Gray;
 /// Colour of its unstable stretches.
 pub const UNSTABLE: Color = Color::LightRed;
+/// Colour of the backbone of the current parameters' nonlinear mode.
+pub const BACKBONE: Color = Color::LightGreen;
 /// Colour of the letters that mark its bifurcations.
 pub const BIFURCATION: Color = Color::White;
 /// Colours of kept curves (the non-bright ANSI colours: dimmer, and theme-following).

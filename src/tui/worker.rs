@@ -15,6 +15,7 @@ use crate::model::channel::Read;
 use crate::model::friction::Law;
 use crate::model::params::Params;
 use crate::model::topology;
+use crate::report::modes;
 use crate::sim::hb::peak::curve_peak;
 use crate::sim::hb::{Hb, HbPoint, HbSettings};
 use crate::sim::{PeriodPoint, Snapshot, Study, Sweep};
@@ -207,6 +208,10 @@ pub struct Run {
     steady_peaks: Option<PeakSolve>,
     /// Notes on it not yet reported.
     steady_notes: Vec<String>,
+    /// The parameters whose nonlinear mode's backbone is drawn once the steady curve is
+    /// finished (a couple's, a tuned wheel's), and the largest first-blade amplitude of the
+    /// curve so far [m], which the backbone reaches.
+    backbone: Option<(Params, f64)>,
     /// A ring's per-blade amplitudes (its points are sent as their summaries).
     ring: Option<RingTracker>,
 }
@@ -287,6 +292,10 @@ impl Run {
                     });
                 }
                 self.steady = Some(hb);
+                let tuned = params.mistuning == 0.0 && params.deltas.is_none();
+                if !ring || tuned {
+                    self.backbone = Some((params.clone(), 0.0));
+                }
             }
             Err(e) => self.steady_notes.push(format!("no steady (HB): {e}")),
         }
@@ -319,7 +328,11 @@ impl Run {
         for _ in 0..steps {
             let blades = self.ring.as_ref().map(RingTracker::blades);
             let kept = &mut self.steady_peaks;
+            let top = &mut self.backbone;
             let r = hb.advance(1, &mut |p| {
+                if let Some((_, a)) = top.as_mut() {
+                    *a = a.max(p.point.amp_m[0]);
+                }
                 if let Some(k) = kept.as_mut() {
                     k.curve.push(p.clone());
                 }
@@ -350,6 +363,22 @@ impl Run {
         if finished && let Some(k) = self.steady_peaks.take() {
             out.push(tag(Report::SteadyPeaks(k.peaks())));
         }
+        // The nonlinear mode the forcing excites, up to the curve's highest amplitude (a few
+        // milliseconds: 60 amplitudes of one mode).
+        if finished
+            && let Some((p, top)) = self.backbone.take()
+            && top > 0.0
+            && let Ok(points) = modes::backbone_points(&p, top)
+        {
+            let blades = self.ring.as_ref().map(RingTracker::blades);
+            let points = (points.into_iter())
+                .map(|q| match blades {
+                    Some(n) => ring::summary(&q, n),
+                    None => q,
+                })
+                .collect();
+            out.push(tag(Report::Backbone(points)));
+        }
         if let Some(e) = error {
             out.push(tag(Report::SteadyNote(format!("steady (HB) {e}"))));
         }
@@ -368,6 +397,7 @@ impl Run {
             steady: None,
             steady_peaks: None,
             steady_notes: Vec::new(),
+            backbone: None,
             ring: (params.model.is_row()).then(|| RingTracker::new(params.ring_blades() as usize)),
         }
     }

@@ -5,7 +5,7 @@ use ratatui::style::Modifier;
 use ratatui::text::{Line, Span};
 
 use crate::sim::hb::Bifurcation;
-use crate::tui::theme::{BIFURCATION, STEADY, Theme, UNSTABLE};
+use crate::tui::theme::{BACKBONE, BIFURCATION, STEADY, Theme, UNSTABLE};
 
 /// `series` cut into dashes: the pieces whose frequency falls in the first two thirds of each
 /// `period_hz` counted from `f0` (two cells on, one off on the screen).
@@ -29,13 +29,15 @@ pub fn dashed(series: &[(f64, f64)], f0: f64, period_hz: f64) -> Vec<Vec<(f64, f
 
 /// The key of the line styles, " a1 ━━━  a2 ╍╍╍  grey: steady (HB) ", if it fits in `width`.
 /// `steady` is `None` when no steady curve is drawn, else whether any of it is unstable;
-/// `bifurcations` the kinds marked on it (each named by its letter).
+/// `backbone` whether the nonlinear mode's backbone is drawn over it; `bifurcations` the kinds
+/// marked on it (each named by its letter).
 /// `lag` is the sweep rate [rad/s²] where the current sweep stayed well below the steady
 /// curve it passed (see [`sweep_lags`]): the key then says so, in the long or the short form,
 /// before it drops the words.
 pub fn style_key(
     names: &[&str],
     steady: Option<bool>,
+    backbone: bool,
     bifurcations: &[Bifurcation],
     lag: Option<f64>,
     theme: &Theme,
@@ -110,6 +112,21 @@ pub fn style_key(
         lines.push(with(long.clone(), format!("{dot} the sweep lags it ")));
         lines.push(with(short.clone(), format!("{dot} sweep lags ")));
     }
+    // The backbone is named where the key has room beside the rest (not beside the lag).
+    if backbone && steady.is_some() {
+        let (long_text, short_text) = if theme.color {
+            ("green: backbone ", "green: NNM ")
+        } else {
+            ("o: backbone ", "o: NNM ")
+        };
+        let green = theme.fg(BACKBONE);
+        let with = |mut spans: Vec<Span<'static>>, text: &'static str| {
+            spans.push(Span::styled(text, green));
+            Line::from(spans)
+        };
+        lines.push(with(long.clone(), long_text));
+        lines.push(with(short.clone(), short_text));
+    }
     lines.extend([Line::from(long), Line::from(short)]);
     lines.into_iter().find(|l| l.width() <= width)
 }
@@ -155,7 +172,7 @@ mod tests {
     fn the_key_says_when_the_sweep_lags_and_drops_it_before_the_styles() {
         let theme = Theme::new(&crate::tui::display::DisplayOptions::default());
         let key = |lag, width| {
-            style_key(&["a1"], Some(false), &[], lag, &theme, width).map(|l| l.to_string())
+            style_key(&["a1"], Some(false), false, &[], lag, &theme, width).map(|l| l.to_string())
         };
         let long = key(Some(2.0), 200).unwrap();
         let middle = key(Some(2.0), 50).unwrap();
@@ -174,7 +191,7 @@ mod tests {
         );
         assert!(!key(None, 200).unwrap().contains("lags"));
         // No steady curve drawn: nothing to lag.
-        let bare = style_key(&["a1"], None, &[], Some(2.0), &theme, 200)
+        let bare = style_key(&["a1"], None, false, &[], Some(2.0), &theme, 200)
             .unwrap()
             .to_string();
         assert!(!bare.contains("lags"), "{bare}");

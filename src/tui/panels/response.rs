@@ -16,7 +16,7 @@ use crate::sim::hb::Bifurcation;
 use crate::tui::app::App;
 use crate::tui::axis::{DB_SPAN, db_re_1mm, label, nice_step, rounded_top, ticks_within};
 use crate::tui::curves::{Curve, curve_labels};
-use crate::tui::theme::{BIFURCATION, KEPT, RESPONSE, STEADY, Theme, UNSTABLE};
+use crate::tui::theme::{BACKBONE, BIFURCATION, KEPT, RESPONSE, STEADY, Theme, UNSTABLE};
 use crate::tui::view::{peak, responses as set_channels, value, value_at};
 
 use super::legend::{bifurcation_letter, dashed, style_key, sweep_lags};
@@ -277,6 +277,26 @@ impl ResponseChart<'_> {
                 }
             }
         }
+        // The current parameters' backbone (the nonlinear mode's frequency against its
+        // amplitude), dotted where there is no colour.
+        let backbone_drawn = !app.current.backbone.is_empty() && !steady.is_empty();
+        if backbone_drawn {
+            let c = &app.current;
+            for (j, r) in responses.iter().enumerate().filter(|(_, r)| has(c, **r)) {
+                let (marker, gt) = if theme.color && theme.unicode {
+                    (theme.marker(app.display.marker, false), GraphType::Line)
+                } else {
+                    (Marker::Custom('o'), GraphType::Scatter)
+                };
+                push(
+                    clip(&c.backbone_series(*r)),
+                    j,
+                    marker,
+                    gt,
+                    theme.fg(BACKBONE),
+                );
+            }
+        }
         // The steady curves' bifurcations, each a letter on the curve (drawn last, over the
         // sweeps): F fold, N Neimark–Sacker, P period doubling, B branch point.
         let mut marks: Vec<(Series, Marker, GraphType, ratatui::style::Style)> = Vec::new();
@@ -484,6 +504,7 @@ impl ResponseChart<'_> {
         if let Some(key) = style_key(
             &names,
             (!steady.is_empty()).then_some(any_unstable),
+            backbone_drawn,
             &kinds,
             lag,
             theme,
