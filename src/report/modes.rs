@@ -49,6 +49,28 @@ pub fn blade_peak(pt: &ModalPoint, blades: usize) -> f64 {
 /// The backbone of `p`'s mode `shape` over the first blade's amplitudes `amplitudes_m`
 /// (ascending), its synthesised forced peak and the full balance's.
 pub fn modes(p: &Params, shape: Shape, amplitudes_m: &[f64]) -> Result<Modes, RunError> {
+    let (epmc, backbone) = traced(p, shape, amplitudes_m)?;
+    let blades = topology::blades(p);
+    let synthesis = synthesise(&epmc, &backbone, blades);
+    let mut tuned = p.clone();
+    tuned.mistuning = 0.0;
+    tuned.deltas = None;
+    let forced = peak_as_set(&tuned)?;
+    Ok(Modes {
+        backbone,
+        blades,
+        synthesis,
+        forced,
+    })
+}
+
+/// The mode `shape` of `p` (without stability) and its backbone over the first blade's
+/// first-harmonic amplitudes `amplitudes_m` (ascending; converged points only).
+fn traced(
+    p: &Params,
+    shape: Shape,
+    amplitudes_m: &[f64],
+) -> Result<(Epmc, Vec<ModalPoint>), RunError> {
     let settings = HbSettings {
         stability: false,
         ..HbSettings::of(p)
@@ -66,18 +88,7 @@ pub fn modes(p: &Params, shape: Shape, amplitudes_m: &[f64]) -> Result<Modes, Ru
     } else {
         epmc.backbone(&qs)
     };
-    let blades = topology::blades(p);
-    let synthesis = synthesise(&epmc, &backbone, blades);
-    let mut tuned = p.clone();
-    tuned.mistuning = 0.0;
-    tuned.deltas = None;
-    let forced = peak_as_set(&tuned)?;
-    Ok(Modes {
-        backbone,
-        blades,
-        synthesis,
-        forced,
-    })
+    Ok((epmc, backbone))
 }
 
 /// The synthesised peak of a backbone under the model's forcing.
@@ -142,22 +153,7 @@ pub fn backbone_points(p: &Params, top_m: f64) -> Result<Vec<PeriodPoint>, RunEr
     let amplitudes: Vec<f64> = (0..BACKBONE_POINTS)
         .map(|i| top_m * 1e-3f64.powf(1.0 - i as f64 / (BACKBONE_POINTS - 1) as f64))
         .collect();
-    let settings = HbSettings {
-        stability: false,
-        ..HbSettings::of(p)
-    };
-    let epmc = Epmc::new(p, settings, excited_shape(p))?;
-    let qs: Vec<f64> = (amplitudes.iter())
-        .map(|&y| epmc.q_of_blade_amplitude(y))
-        .collect();
-    let backbone = if topology::build(p).friction.jumps_at_zero() {
-        let rev: Vec<f64> = qs.iter().rev().copied().collect();
-        let mut b = epmc.backbone(&rev);
-        b.reverse();
-        b
-    } else {
-        epmc.backbone(&qs)
-    };
+    let (epmc, backbone) = traced(p, excited_shape(p), &amplitudes)?;
     let balance = epmc.balance();
     Ok(backbone
         .iter()
