@@ -25,6 +25,7 @@ pub mod mistuning;
 mod panels;
 pub mod protocol;
 pub mod ring;
+pub mod sampler;
 pub mod scope;
 pub mod screen;
 pub mod stepping;
