@@ -189,26 +189,6 @@ impl SteadyLine {
 /// The colour of bifurcation markers (black: they sit on every series' colour).
 const BIFURCATION: RGBColor = RGBColor(0, 0, 0);
 
-/// The kinds of bifurcation in the order the key lists them.
-const BIFURCATION_KINDS: [Bifurcation; 5] = [
-    Bifurcation::Fold,
-    Bifurcation::NeimarkSacker,
-    Bifurcation::PeriodDoubling,
-    Bifurcation::BranchPoint,
-    Bifurcation::StabilityChange,
-];
-
-/// The key's text for a kind of bifurcation.
-fn bifurcation_name(kind: Bifurcation) -> &'static str {
-    match kind {
-        Bifurcation::Fold => "fold",
-        Bifurcation::NeimarkSacker => "Neimark-Sacker",
-        Bifurcation::PeriodDoubling => "period doubling",
-        Bifurcation::BranchPoint => "branch point",
-        Bifurcation::StabilityChange => "stability changes",
-    }
-}
-
 /// Draws bifurcations of one kind at `points` of `chart`, and where `key` their entry in the
 /// key: a triangle for a fold, a ring for a Neimark–Sacker point, a cross for a period
 /// doubling, a square for a branch point, a dot where the kind is unknown.
@@ -220,7 +200,7 @@ fn draw_bifurcations<'a, DB: DrawingBackend + 'a, CT: CoordTranslate<From = (f64
 ) -> Result<(), String> {
     let line = BIFURCATION.stroke_width(2);
     let fill = BIFURCATION.filled();
-    let name = bifurcation_name(kind);
+    let name = kind.name();
     let at = points.iter().copied();
     macro_rules! marks {
         ($shape:expr) => {{
@@ -615,7 +595,7 @@ fn draw_figure<DB: DrawingBackend>(
             }
         }
         // The bifurcations over every series, each kind once in the key.
-        for kind in BIFURCATION_KINDS {
+        for kind in Bifurcation::ALL {
             let points: Vec<(f64, f64)> = (fig.series.iter().enumerate())
                 .filter_map(|(i, s)| Some((i, s.steady.as_ref()?)))
                 .flat_map(|(i, line)| {

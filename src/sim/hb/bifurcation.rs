@@ -42,6 +42,26 @@ pub enum Bifurcation {
 }
 
 impl Bifurcation {
+    /// Every kind, in the order keys list them.
+    pub const ALL: [Bifurcation; 5] = [
+        Bifurcation::Fold,
+        Bifurcation::NeimarkSacker,
+        Bifurcation::PeriodDoubling,
+        Bifurcation::BranchPoint,
+        Bifurcation::StabilityChange,
+    ];
+
+    /// Its name in a figure's or the explorer's key.
+    pub fn name(self) -> &'static str {
+        match self {
+            Bifurcation::Fold => "fold",
+            Bifurcation::NeimarkSacker => "Neimark-Sacker",
+            Bifurcation::PeriodDoubling => "period doubling",
+            Bifurcation::BranchPoint => "branch point",
+            Bifurcation::StabilityChange => "stability changes",
+        }
+    }
+
     /// The word the CSV column `bifurcation` writes.
     pub fn word(self) -> &'static str {
         match self {

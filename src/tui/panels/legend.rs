@@ -84,13 +84,8 @@ pub fn style_key(
         }
         for &kind in bifurcations {
             let letter = bifurcation_letter(kind);
-            let (name, brief) = match kind {
-                Bifurcation::Fold => ("fold", "fold"),
-                Bifurcation::NeimarkSacker => ("Neimark-Sacker", "NS"),
-                Bifurcation::PeriodDoubling => ("period doubling", "PD"),
-                Bifurcation::BranchPoint => ("branch point", "BP"),
-                Bifurcation::StabilityChange => ("stability changes", "change"),
-            };
+            // Long: its name; short: the CSV's word.
+            let (name, brief) = (kind.name(), kind.word());
             let bold = theme.fg(BIFURCATION).add_modifier(Modifier::BOLD);
             long.push(Span::styled(letter.to_string(), bold));
             long.push(Span::raw(format!(": {name} ")));
