@@ -8,6 +8,7 @@ use blade_couple::model::Params;
 use blade_couple::model::samples::{linear_peak_hz, linear_peak_m};
 use blade_couple::report::damper::{DamperSpec, STUCK_FT_N};
 use blade_couple::report::map::parse_axis;
+use blade_couple::report::mistuning::peak::complex_solve;
 use blade_couple::sim::hb::{Hb, HbPoint, HbSettings};
 
 fn params(pairs: &[(&str, &str)]) -> Params {
@@ -124,20 +125,23 @@ fn largest(pt: &HbPoint, blades: usize) -> f64 {
 }
 
 #[test]
-fn each_peak_is_the_maximum_of_a_fine_scan_of_the_balance() {
-    // Brute force at five slip forces off the axis's grid: the whole curve traced by
-    // continuation, then 400 fixed-frequency solutions between the highest point's neighbours;
-    // the damper curve's peak is at least the scan's highest and within 1e-6 of it. At 4096
-    // samples a period: at the default 1024 the Jenkins balance's response ripples by ~3e-6
-    // along the frequency (its stick → slip anchored at a sampled reversal), so a fine scan
-    // finds ripple crests that high above a smooth maximum.
+fn each_tracked_peak_is_the_maximum_of_a_fine_scan_of_the_balance() {
+    // Brute force at five slip forces of one damper curve, off any round grid: the first the
+    // seed of the curve's peak branch, the others that branch continued in Ft. At each, the
+    // whole curve traced by continuation, then 400 fixed-frequency solutions between the
+    // highest point's neighbours; the tracked peak is within 1e-6 of the scan's highest. At
+    // 4096 samples a period: at the default 1024 the Jenkins balance's response ripples by
+    // ~3e-6 along the frequency (its stick → slip anchored at a sampled reversal), and the
+    // tracked extremum (the zero of the slope over ±0.02 bandwidths) sits below the ripple's
+    // crests by that much.
     let base = jenkins_ring(&[("samples", "4096")]);
-    let values = [0.37, 0.81, 1.13, 2.6, 7.3];
-    for v in values {
-        let curve = spec(base.clone(), &format!("ft={v}:{}:1", v + 1.0), 0)
-            .run(&|| {})
-            .unwrap();
-        let got = &curve.points[0].peak;
+    let curve = spec(base.clone(), "ft=0.37:7.37:0.44", 0)
+        .run(&|| {})
+        .unwrap();
+    assert!(curve.tracked);
+    for i in [0, 1, 2, 5, 15] {
+        let got = &curve.points[i].peak;
+        let v = curve.points[i].value;
         let mut p = base.clone();
         p.set("ft", &v.to_string()).unwrap();
         let hb = Hb::new(&p, HbSettings::of(&p)).unwrap().without_stability();
@@ -150,21 +154,109 @@ fn each_peak_is_the_maximum_of_a_fine_scan_of_the_balance() {
         let (f0, f1) = (lo.point.f_hz, hi.point.f_hz);
         let mut guess = lo.coefficients.clone();
         let mut best = largest(&pts[i], 24);
+        let mut f_best = pts[i].point.f_hz;
         for j in 0..=400 {
             let f = f0 + (f1 - f0) * j as f64 / 400.0;
             let q = solver.solve_point(&guess, f).expect("a scan point");
-            best = best.max(largest(&q, 24));
+            if largest(&q, 24) > best {
+                (best, f_best) = (largest(&q, 24), f);
+            }
             guess = q.coefficients;
         }
-        assert!(
-            got.peak_m >= best * (1.0 - 1e-9),
-            "ft {v}: peak {} below the scan's {best}",
-            got.peak_m
-        );
         assert!(
             (got.peak_m / best - 1.0).abs() < 1e-6,
             "ft {v}: peak {} vs the scan's {best}",
             got.peak_m
+        );
+        assert!(
+            (got.f_hz - f_best).abs() < 2.0 * (f1 - f0) / 400.0 + 1e-3,
+            "ft {v}: at {} Hz vs the scan's {f_best} Hz",
+            got.f_hz
+        );
+    }
+}
+
+/// The steady amplitude |X_j| of each blade of a linear couple joined by a spring `k_link`
+/// between the blades, at `f_hz`: the 2×2 complex solve of (K − ω²M + iωC)·X = F.
+fn linked_couple_amplitudes(p: &Params, k_link: f64, f_hz: f64) -> [f64; 2] {
+    let system = blade_couple::model::topology::build(p);
+    let (m, c, mut k) = system.linear_matrices();
+    k[(0, 0)] += k_link;
+    k[(1, 1)] += k_link;
+    k[(0, 1)] -= k_link;
+    k[(1, 0)] -= k_link;
+    let mut f = vec![(0.0, 0.0); 2];
+    for g in &system.forcing {
+        let (co, si) = g.cos_sin_delay();
+        f[g.body].0 += g.amplitude_n * co;
+        f[g.body].1 -= g.amplitude_n * si;
+    }
+    let x = complex_solve(&m, &c, &k, &f, 2.0 * PI * f_hz);
+    [x[0].0.hypot(x[0].1), x[1].0.hypot(x[1].1)]
+}
+
+/// The local maxima of blade `j`'s amplitude of the linked couple over a fine frequency grid.
+fn maxima_of_linked(p: &Params, k_link: f64, j: usize, (f0, f1): (f64, f64)) -> usize {
+    let n = 200_000;
+    let a: Vec<f64> = (0..=n)
+        .map(|i| linked_couple_amplitudes(p, k_link, f0 + (f1 - f0) * i as f64 / n as f64)[j])
+        .collect();
+    (1..n)
+        .filter(|&i| a[i] > a[i - 1] && a[i] >= a[i + 1])
+        .count()
+}
+
+#[test]
+fn a_fold_of_the_peak_curve_is_where_a_second_maximum_appears_in_closed_form() {
+    // A couple whose Jenkins contact never slips (Ft = 10 kN) is two blades joined by a spring
+    // kt; excited a quarter period apart (ratio 0.25) both modes respond, and as kt grows the
+    // second blade's single resonance maximum splits: a second maximum appears with a minimum
+    // between (a fold of the peak curve). Its kt, located by the damper curve from a grid of
+    // step 10, against the linear closed form's: the kt where blade 2's amplitude over a fine
+    // frequency grid (0.1 mHz) first has two maxima, by bisection.
+    let base = params(&[
+        ("model", "direct"),
+        ("law", "jenkins"),
+        ("ft", "10000"),
+        ("ratio", "0.25"),
+        ("f_start", "112"),
+        ("f_end", "114"),
+    ]);
+    let curve = spec(base.clone(), "kt=1:200:10", 0).run(&|| {}).unwrap();
+    assert!(curve.tracked);
+    let folds: Vec<_> = curve.folds.iter().filter(|f| f.blade == 1).collect();
+    assert_eq!(folds.len(), 1, "{:?}", curve.folds);
+    let fold = folds[0];
+    assert!(fold.appears);
+    let band = (112.5, 112.65);
+    let (mut lo, mut hi) = (41.0, 71.0);
+    assert_eq!(maxima_of_linked(&base, lo, 1, band), 1);
+    assert_eq!(maxima_of_linked(&base, hi, 1, band), 2);
+    for _ in 0..14 {
+        let mid = 0.5 * (lo + hi);
+        if maxima_of_linked(&base, mid, 1, band) == 2 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    assert!(
+        (fold.value - hi).abs() < 0.01,
+        "fold at kt {} vs the closed form's {hi}",
+        fold.value
+    );
+    // Either side of it the curve holds one maximum of blade 2 below and two above: the
+    // larger peak is continuous, so the damper curve has no jump there.
+    let peaks: Vec<f64> = curve.points.iter().map(|p| p.peak.peak_m).collect();
+    for (pt, &peak) in curve.points.iter().zip(&peaks) {
+        let kt = pt.value;
+        let want = (0..=20_000)
+            .map(|i| linked_couple_amplitudes(&base, kt, 112.0 + 2.0 * i as f64 / 20_000.0))
+            .map(|a| a[0].max(a[1]))
+            .fold(0.0, f64::max);
+        assert!(
+            (peak / want - 1.0).abs() < 1e-6,
+            "kt {kt}: {peak} vs {want}"
         );
     }
 }
@@ -246,7 +338,10 @@ fn the_command_prints_the_answer_and_writes_the_csv_and_the_figure() {
     assert!(stderr.contains("wrote"), "{stderr}");
     let csv = std::fs::read_to_string(&out).unwrap();
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some("ft,peak_m,f_hz,blade,stable,multiplier"));
+    assert_eq!(
+        lines.next(),
+        Some("ft,peak_m,f_hz,blade,stable,multiplier,event")
+    );
     assert_eq!(lines.count(), 5);
     let svg = std::fs::read_to_string(dir.path().join("ft.svg")).unwrap();
     assert!(svg.contains("<svg") && svg.contains("optimum"));

@@ -1,7 +1,7 @@
 //! The damper curve's figure: the tuned peak against the parameter (stable and unstable peaks
 //! told apart, the optimum marked, the free and fully stuck limits as dashed asymptotes, the
-//! mistuned wheels' mean, 95th percentile and largest peak beside it), and the peak's
-//! frequency against the parameter.
+//! mistuned wheels' mean, 95th percentile and largest peak beside it, the folds of the peak
+//! curve as triangles), and the peak's frequency against the parameter.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -33,6 +33,7 @@ const H: u32 = 480;
 const FREE: RGBColor = RGBColor(90, 90, 90);
 const STUCK: RGBColor = RGBColor(0, 0, 0);
 const UNSTABLE: RGBColor = RGBColor(200, 30, 30);
+const FOLD: RGBColor = RGBColor(120, 40, 160);
 
 impl super::Drawing for DamperFigure {
     fn size(&self) -> (u32, u32) {
@@ -165,24 +166,43 @@ fn draw<DB: DrawingBackend>(
             mm(o.peak.peak_m)
         ))
         .legend(|(x, y)| Circle::new((x + 9, y), 5, BLACK.stroke_width(2)));
+    if !c.folds.is_empty() {
+        chart
+            .draw_series(
+                c.folds
+                    .iter()
+                    .map(|f| TriangleMarker::new((f.value, mm(f.peak_m)), 6, FOLD.stroke_width(2))),
+            )
+            .map_err(err)?
+            .label("fold: a maximum appears or ends")
+            .legend(|(x, y)| TriangleMarker::new((x + 9, y), 5, FOLD.stroke_width(2)));
+    }
     legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     // The peak's frequency.
     let fs: Vec<(f64, f64)> = c.points.iter().map(|p| (p.value, p.peak.f_hz)).collect();
-    let (flo, fhi) = fs
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-            (a.min(p.1), b.max(p.1))
+    let (flo, fhi) = (fs.iter().map(|p| p.1))
+        .chain(c.folds.iter().map(|f| f.f_hz))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), f| {
+            (a.min(f), b.max(f))
         });
+    // Enough decimals that neighbouring ticks differ (about ten ticks over the span).
+    let decimals = (1.0 - ((fhi - flo).max(1e-9) / 10.0).log10().floor()).clamp(2.0, 8.0) as usize;
     let mut freq = panel(
         &areas[1],
         "frequency of the peak",
         padded(x0, x1),
         padded(flo, fhi),
     )?;
-    axes(&mut freq, (&x_desc, 2), ("f [Hz]", 2))?;
+    axes(&mut freq, (&x_desc, 2), ("f [Hz]", decimals))?;
     freq.draw_series(LineSeries::new(fs.clone(), colour.stroke_width(2)))
         .map_err(err)?;
     freq.draw_series(fs.iter().map(|&at| Circle::new(at, 3, colour.filled())))
         .map_err(err)?;
+    freq.draw_series(
+        c.folds
+            .iter()
+            .map(|f| TriangleMarker::new((f.value, f.f_hz), 6, FOLD.stroke_width(2))),
+    )
+    .map_err(err)?;
     Ok(())
 }

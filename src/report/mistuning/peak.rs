@@ -412,7 +412,7 @@ fn frictional_peak(p: &Params, full_ring: bool) -> Result<WheelPeak, RunError> {
 }
 
 /// The peak at `pt` with its stability ([`Hb::judge`]), the amplitudes those of `pt`.
-fn judged(q: &Params, solver: &Hb, pt: &HbPoint) -> WheelPeak {
+pub fn judged(q: &Params, solver: &Hb, pt: &HbPoint) -> WheelPeak {
     let verdict = solver.judge(pt).map_or(Verdict::NONE, |j| Verdict::of(&j));
     WheelPeak {
         verdict,
@@ -454,20 +454,26 @@ fn keep_higher(p: &Params, best: &mut Option<HbPoint>, pt: &HbPoint) {
     }
 }
 
-/// The passes of [`frictional_peak`]: the peak's point; `None` where the curve must be traced
-/// instead.
-fn scouted_peak(q: &Params, solver: &Hb) -> Option<HbPoint> {
-    let own = hb_settings(q);
-    if own.harmonics <= 1 {
-        return None;
-    }
+/// The scout of `q` (the first harmonic at [`SCOUT_SAMPLES`] a period, no stability) and its
+/// curve over the band in coarse steps; `None` where it stops.
+fn scout_curve(q: &Params) -> Option<(Hb, Vec<HbPoint>)> {
     let settings = HbSettings {
         harmonics: 1,
-        samples: SCOUT_SAMPLES.min(own.samples),
+        samples: SCOUT_SAMPLES.min(hb_settings(q).samples),
         stability: false,
     };
     let scout = Hb::new(q, settings).ok()?;
     let curve: Vec<HbPoint> = scout.clone().coarse().collect::<Result<_, _>>().ok()?;
+    Some((scout, curve))
+}
+
+/// The passes of [`frictional_peak`]: the peak's point; `None` where the curve must be traced
+/// instead.
+fn scouted_peak(q: &Params, solver: &Hb) -> Option<HbPoint> {
+    if hb_settings(q).harmonics <= 1 {
+        return None;
+    }
+    let (scout, curve) = scout_curve(q)?;
     let response = |pt: &HbPoint| largest_blade(q, pt);
     let env: Vec<f64> = curve.iter().map(response).collect();
     // Pass 2: the scout's own maxima, each coarse one's stretch scanned again finely (two
@@ -490,6 +496,56 @@ fn scouted_peak(q: &Params, solver: &Hb) -> Option<HbPoint> {
         keep_higher(q, &mut best, &pt);
     }
     best
+}
+
+/// A maximum of one blade's amplitude on the first-harmonic scout's curve (see
+/// [`scout_maxima`]).
+#[derive(Debug, Clone)]
+pub struct ScoutMaximum {
+    /// The blade (0-based).
+    pub blade: usize,
+    /// Its frequency on the scout's curve [Hz].
+    pub f_hz: f64,
+    /// The frequencies of the curve's points either side [Hz]: the maximum lies between.
+    pub bracket_hz: (f64, f64),
+    /// The blade's amplitude there [m] (the scout's).
+    pub amplitude_m: f64,
+    /// The scout's coefficients there (lift them with [`Hb::lift`]).
+    pub coefficients: Vec<f64>,
+}
+
+/// The scout of `q` (the first harmonic at [`SCOUT_SAMPLES`], coarse steps) and the local
+/// maxima of each of `blades`' own amplitudes along its curve within [`SCOUT_SHARE`] of the
+/// highest amplitude of any blade, each coarse maximum's stretch scanned again ([`rescan`]) so
+/// that two maxima one coarse step apart are told apart; `None` where the scout stops.
+pub fn scout_maxima(q: &Params, blades: &[usize]) -> Option<(Hb, Vec<ScoutMaximum>)> {
+    let (scout, curve) = scout_curve(q)?;
+    let top = curve
+        .iter()
+        .map(|pt| largest_blade(q, pt))
+        .fold(0.0, f64::max);
+    let mut out = Vec::new();
+    for &j in blades {
+        let env: Vec<f64> = curve.iter().map(|pt| pt.point.amp_m[j]).collect();
+        for i in candidates(&env, 0.0) {
+            if env[i] < SCOUT_SHARE * top {
+                continue;
+            }
+            let stretch = rescan(&scout, &curve, i);
+            let env_s: Vec<f64> = stretch.iter().map(|pt| pt.point.amp_m[j]).collect();
+            for k in candidates(&env_s, CANDIDATE_SHARE) {
+                let f = |k: usize| stretch[k].point.f_hz;
+                out.push(ScoutMaximum {
+                    blade: j,
+                    f_hz: f(k),
+                    bracket_hz: (f(k.saturating_sub(1)), f((k + 1).min(stretch.len() - 1))),
+                    amplitude_m: env_s[k],
+                    coefficients: stretch[k].coefficients.clone(),
+                });
+            }
+        }
+    }
+    Some((scout, out))
 }
 
 /// Points between which a coarse curve brackets its maximum `i`: its neighbours and

@@ -23,6 +23,7 @@ pub mod bloch;
 pub mod describe;
 pub mod epmc;
 pub mod expm;
+pub mod extremum;
 pub mod hill;
 pub mod jacobian;
 pub mod jenkins;
@@ -255,11 +256,27 @@ struct Solved {
 impl Hb {
     /// A run over `p`'s frequency range (f_start = f_end solves one frequency). Validates `p`.
     pub fn new(p: &Params, settings: HbSettings) -> Result<Self, ParamError> {
+        Self::build(p, settings, None)
+    }
+
+    /// A run of `p` with this run's settings, sharing its sample tables (cheaper than
+    /// [`Hb::new`] by their making): the same wheel at another parameter value, as a
+    /// continuation in a parameter solves it (the harmonics and samples keys of `p` are not
+    /// read).
+    pub fn retuned(&self, p: &Params) -> Result<Self, ParamError> {
+        Self::build(p, self.settings, Some(&self.balance))
+    }
+
+    /// [`Hb::new`], the balance's tables those of `like` where given.
+    fn build(p: &Params, settings: HbSettings, like: Option<&Balance>) -> Result<Self, ParamError> {
         p.validate()?;
         // (The balance solves the plain sign law as Coulomb with true stick, and its stability
         // is then that of true stick too.)
         let system = topology::build(p);
-        let balance = Balance::of(p, &system, settings)?;
+        let balance = match like {
+            Some(b) => Balance::of_like(p, &system, b)?,
+            None => Balance::of(p, &system, settings)?,
+        };
         let system = balance.system();
         let (fs, fe) = p.frequency_range_hz();
         let (omega_start, omega_end) = (TAU * fs, TAU * fe);

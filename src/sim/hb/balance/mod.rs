@@ -141,7 +141,8 @@ fn mul(a: &Block, b: &Block) -> Block {
 /// The harmonic balance of a system over S of its N sectors.
 #[derive(Debug, Clone)]
 pub struct Balance {
-    aft: Aft,
+    /// The sample tables (shared by balances of one wheel at other parameter values).
+    aft: std::sync::Arc<Aft>,
     /// The whole system (for the linear guesses and the synthesis of every body).
     system: System,
     /// Sectors of the system (N) and solved (S: N, or 1 under the cyclic reduction).
@@ -194,7 +195,19 @@ impl Balance {
         samples: usize,
         cyclic: bool,
     ) -> Result<Self, ParamError> {
-        let aft = Aft::new(harmonics, samples)?;
+        Self::with_tables(
+            system,
+            std::sync::Arc::new(Aft::new(harmonics, samples)?),
+            cyclic,
+        )
+    }
+
+    /// [`Balance::new`] on sample tables made already (another balance's, [`Balance::tables`]).
+    pub fn with_tables(
+        system: &System,
+        aft: std::sync::Arc<Aft>,
+        cyclic: bool,
+    ) -> Result<Self, ParamError> {
         let sec = &system.sectors;
         let n = sec.count.max(1);
         let engine_order = match sec.seam {
@@ -444,6 +457,17 @@ impl Balance {
     ) -> Result<Self, ParamError> {
         let cyclic = system.is_cyclic_symmetric() && !p.full_ring_hb;
         Self::new(system, settings.harmonics, settings.samples, cyclic)
+    }
+
+    /// [`Balance::of`] with the sample tables of `like` (a balance of the same harmonics and
+    /// samples): the same wheel at another parameter value without making the tables again.
+    pub fn of_like(
+        p: &crate::model::params::Params,
+        system: &System,
+        like: &Balance,
+    ) -> Result<Self, ParamError> {
+        let cyclic = system.is_cyclic_symmetric() && !p.full_ring_hb;
+        Self::with_tables(system, like.aft.clone(), cyclic)
     }
 
     /// The same balance without its forcing (the free motion of a nonlinear mode).

@@ -16,10 +16,14 @@
 //! every value, so the statistics change smoothly along the axis; each sample is the full
 //! ring's balance, and its amplification factor is its peak over the tuned peak of the value.
 
+pub mod track;
+
 use rayon::prelude::*;
 
+use self::track::{Found, PeakFold, Tracker};
+
 use super::map::Axis;
-use super::mistuning::peak::peak_as_set;
+use super::mistuning::peak::{is_linear, judged, peak_as_set};
 use super::mistuning::{MistuningSpec, Summary, WheelPeak, solve_sample};
 use crate::model::params::{ParamError, Params};
 use crate::preset::trim_num;
@@ -94,6 +98,12 @@ pub struct DamperCurve {
     pub optimum: Optimum,
     /// The limits, when the key is `ft`.
     pub limits: Option<Limits>,
+    /// The folds of the peak curve (where a resonance's maximum ends), in parameter order;
+    /// empty where the peaks were searched per value.
+    pub folds: Vec<PeakFold>,
+    /// Whether the peaks were continued in the parameter ([`track`]) rather than searched
+    /// afresh at every value (a whole-number key, or a wheel without friction).
+    pub tracked: bool,
 }
 
 impl DamperCurve {
@@ -157,13 +167,56 @@ impl DamperSpec {
         Ok(())
     }
 
-    /// The tuned peak at `value`: the base's mistuning (which the samples draw) and explicit
+    /// The tuned wheel at `value`: the base's mistuning (which the samples draw) and explicit
     /// blade deviations set aside.
-    fn peak(&self, value: f64) -> Result<WheelPeak, RunError> {
+    fn tuned(&self, value: f64) -> Result<Params, RunError> {
         let mut p = self.at(value)?;
         p.mistuning = 0.0;
         p.deltas = None;
-        peak_as_set(&p)
+        Ok(p)
+    }
+
+    /// The tuned peak at `value`, searched afresh ([`peak_as_set`]).
+    fn peak(&self, value: f64) -> Result<WheelPeak, RunError> {
+        peak_as_set(&self.tuned(value)?)
+    }
+
+    /// Whether the axis's key takes whole numbers only (`eo`, `blades`).
+    fn whole(&self) -> bool {
+        crate::model::params::spec(&self.axis.key)
+            .is_some_and(|s| matches!(s.kind, crate::model::params::Kind::Int { .. }))
+    }
+
+    /// Whether the tuned peaks are continued in the parameter: a real-valued key and a
+    /// wheel with friction at some value.
+    fn tracks(&self) -> Result<bool, RunError> {
+        if self.whole() {
+            return Ok(false);
+        }
+        for &v in &self.axis.values {
+            if !is_linear(&self.tuned(v)?) {
+                return Ok(true);
+            }
+        }
+        Ok(false)
+    }
+
+    /// The tuned peak of value `i` from the tracked maxima there (the highest, judged), or
+    /// searched afresh where the wheel is linear there or no maximum was found.
+    fn tracked_peak(
+        &self,
+        tracker: &mut Tracker,
+        value: f64,
+        found: &[Found],
+    ) -> Result<WheelPeak, RunError> {
+        let q = self.tuned(value)?;
+        let best = found
+            .iter()
+            .max_by(|a, b| a.point.point.amp_m[a.blade].total_cmp(&b.point.point.amp_m[b.blade]));
+        match (is_linear(&q), best, tracker.balance_at(value)) {
+            (false, Some(f), Some(hb)) => Ok(judged(&q, &hb, &f.point)),
+            _ => peak_as_set(&q),
+        }
     }
 
     /// Runs the curve (a request [`DamperSpec::check`] passed): every value's tuned peak (and
@@ -171,14 +224,29 @@ impl DamperSpec {
     /// (from any thread) as each job (a value's tuned peak, or one sample) finishes.
     pub fn run(&self, done: &(dyn Fn() + Sync)) -> Result<DamperCurve, RunError> {
         let values = &self.axis.values;
-        let tuned: Vec<WheelPeak> = values
-            .par_iter()
-            .map(|&v| {
-                let r = self.peak(v);
-                done();
-                r
-            })
-            .collect::<Result<_, _>>()?;
+        let tracking = self.tracks()?;
+        let (tuned, found, folds) = if tracking {
+            let mut tracker = Tracker::new(self)?;
+            let tracked = tracker.run(done)?;
+            let tuned: Vec<WheelPeak> = values
+                .iter()
+                .zip(&tracked.at)
+                .map(|(&v, f)| self.tracked_peak(&mut tracker, v, f))
+                .collect::<Result<_, _>>()?;
+            let mut folds = tracked.folds;
+            folds.sort_by(|a, b| a.value.total_cmp(&b.value));
+            (tuned, Some((tracker, tracked.at)), folds)
+        } else {
+            let tuned: Vec<WheelPeak> = values
+                .par_iter()
+                .map(|&v| {
+                    let r = self.peak(v);
+                    done();
+                    r
+                })
+                .collect::<Result<_, _>>()?;
+            (tuned, None, Vec::new())
+        };
         let studies: Vec<Option<MistuningSpec>> = values
             .iter()
             .map(|&v| self.study(v).ok().flatten())
@@ -209,7 +277,7 @@ impl DamperSpec {
                 }
             })
             .collect();
-        let optimum = self.optimum(&points)?;
+        let optimum = self.optimum(&points, found)?;
         let limits = match self.axis.key.as_str() {
             "ft" => Some(Limits {
                 free: self.peak(0.0)?,
@@ -222,13 +290,21 @@ impl DamperSpec {
             points,
             optimum,
             limits,
+            folds,
+            tracked: tracking,
         })
     }
 
     /// The lowest tuned peak: the grid's lowest, refined by Brent's method between its
     /// neighbours where it is inside the axis (the lowest trial kept; a trial whose peak
-    /// search fails counts as no lower).
-    fn optimum(&self, points: &[DamperPoint]) -> Result<Optimum, RunError> {
+    /// search fails counts as no lower). Each trial's peak is the tracked maxima of the
+    /// grid's lowest continued to the trial value where the peaks were tracked, else searched
+    /// afresh.
+    fn optimum(
+        &self,
+        points: &[DamperPoint],
+        mut tracked: Option<(Tracker, Vec<Vec<Found>>)>,
+    ) -> Result<Optimum, RunError> {
         let i = (0..points.len())
             .min_by(|&a, &b| points[a].peak.peak_m.total_cmp(&points[b].peak.peak_m))
             .expect("at least two values");
@@ -239,14 +315,23 @@ impl DamperSpec {
             refined: false,
             at_end,
         };
-        let whole = crate::model::params::spec(&self.axis.key)
-            .is_some_and(|s| matches!(s.kind, crate::model::params::Kind::Int { .. }));
-        if at_end || whole {
+        if at_end || self.whole() {
             return Ok(grid);
         }
         let mut best = grid;
         let mut trial = |v: f64| -> f64 {
-            match self.peak(v) {
+            let peak = match tracked.as_mut() {
+                Some((tracker, at)) => {
+                    let near: Vec<Found> = at[i].clone();
+                    let q = self.tuned(v);
+                    match (q, tracker.peak_at(v, &near), tracker.balance_at(v)) {
+                        (Ok(q), Some(pt), Some(hb)) if !is_linear(&q) => Ok(judged(&q, &hb, &pt)),
+                        _ => self.peak(v),
+                    }
+                }
+                None => self.peak(v),
+            };
+            match peak {
                 Ok(pk) => {
                     let a = pk.peak_m;
                     if a < best.peak.peak_m {
@@ -280,6 +365,7 @@ pub fn to_csv(curve: &DamperCurve, samples: usize) -> Vec<u8> {
         "blade",
         "stable",
         "multiplier",
+        "event",
     ]
     .iter()
     .map(|s| s.to_string())
@@ -294,7 +380,14 @@ pub fn to_csv(curve: &DamperCurve, samples: usize) -> Vec<u8> {
         );
     }
     w.write_record(&header).expect("memory");
+    let width = header.len();
+    let mut folds = curve.folds.iter().peekable();
+    let ascending = curve.points.first().map(|p| p.value) <= curve.points.last().map(|p| p.value);
+    let before = |f: &PeakFold, v: f64| if ascending { f.value < v } else { f.value > v };
     for p in &curve.points {
+        while let Some(f) = folds.next_if(|f| before(f, p.value)) {
+            w.write_record(fold_row(f, width)).expect("memory");
+        }
         let v = &p.peak.verdict;
         let mut r = vec![
             p.value.to_string(),
@@ -303,6 +396,7 @@ pub fn to_csv(curve: &DamperCurve, samples: usize) -> Vec<u8> {
             (p.peak.blade + 1).to_string(),
             crate::sim::hb::verdict_word(v.stable, v.neutral),
             crate::sim::hb::multiplier_text(v.multiplier),
+            String::new(),
         ];
         if samples > 0 {
             let s = p.mistuned.as_ref();
@@ -323,7 +417,31 @@ pub fn to_csv(curve: &DamperCurve, samples: usize) -> Vec<u8> {
         }
         w.write_record(&r).expect("memory");
     }
+    for f in folds {
+        w.write_record(fold_row(f, width)).expect("memory");
+    }
     w.into_inner().expect("memory")
+}
+
+/// A fold's CSV row: the value, the blade's amplitude and frequency there, the blade, the
+/// event `fold`, the other columns empty.
+fn fold_row(f: &PeakFold, width: usize) -> Vec<String> {
+    let mut r = vec![
+        f.value.to_string(),
+        f.peak_m.to_string(),
+        f.f_hz.to_string(),
+        (f.blade + 1).to_string(),
+        String::new(),
+        String::new(),
+        if f.appears {
+            "fold_appears"
+        } else {
+            "fold_ends"
+        }
+        .to_string(),
+    ];
+    r.resize(width, String::new());
+    r
 }
 
 /// The answer in words: the optimum, the limits and the mistuned optimum, one line each.
@@ -352,6 +470,17 @@ pub fn summary_text(curve: &DamperCurve) -> String {
             l.free.f_hz,
             mm(l.stuck.peak_m),
             l.stuck.f_hz
+        );
+    }
+    for f in &curve.folds {
+        s += &format!(
+            "fold of the peak curve: {} = {} (blade {}'s maximum at {:.4} Hz, {:.4} mm, {} there)\n",
+            curve.key,
+            trim_num(f.value),
+            f.blade + 1,
+            f.f_hz,
+            mm(f.peak_m),
+            if f.appears { "appears" } else { "ends" }
         );
     }
     if let Some((v, p95)) = curve.mistuned_optimum() {
