@@ -448,3 +448,42 @@ fn a_family_stopped_by_edits_keeps_every_member() {
         assert!(s.contains(label), "{label} missing:\n{s}");
     }
 }
+
+#[test]
+fn the_zzenf_panel_names_the_engine_order_s_modes_in_the_band() {
+    // ring-damper (24 blades, eo 6, Jenkins shrouds kt = 2000 N/m, no disk spring): `i` puts
+    // the interference diagram in the wheel panel's place. Engine order 6 excites ND 6; its
+    // free mode is the bare blade's √(k/m)/2π = 112.54 Hz, its stuck one
+    // √((k + 4kt·sin²(π·6/24))/m)/2π = 114.77 Hz, both in the band 111.5 … 116 Hz.
+    let mut a = app("ring-damper", &[]);
+    SyncDriver::new().run_for(&mut a, 2.0);
+    let (m, k, kt) = (0.2_f64, 1e5_f64, 2000.0_f64);
+    let free = (k / m).sqrt() / std::f64::consts::TAU;
+    let s6 = (std::f64::consts::PI * 6.0 / 24.0).sin().powi(2);
+    let stuck = ((k + 4.0 * kt * s6) / m).sqrt() / std::f64::consts::TAU;
+    assert_eq!((a.params.mass_kg[0], a.params.stiffness_n_m[0]), (m, k));
+    a.handle_key(&KeyEvent::new(KeyCode::Char('i'), KeyModifiers::NONE));
+    let s = screen(&a, 120, 40);
+    for k in [
+        "ZZENF: natural frequency per nodal diameter, EO 6".to_string(),
+        "EO 6 -> ND 6".to_string(),
+        format!("in the band: free {free:.2} Hz, stuck {stuck:.2} Hz"),
+        "ND".to_string(),
+    ] {
+        assert!(s.contains(&k), "{k} missing:\n{s}");
+    }
+    assert!(!s.contains("wheel: y now"), "{s}");
+    // At 80×24 the key is shortened to fit the border.
+    let s = screen(&a, 80, 24);
+    let short = format!("EO 6 -> ND 6 | band: {free:.2}, {stuck:.2} Hz");
+    assert!(s.contains(&short), "{short} missing:\n{s}");
+    // A model change keeps the diagram, for the new wheel: eo 5 excites ND 5.
+    set_by_typing(&mut a, "eo", "5");
+    let s = screen(&a, 120, 40);
+    assert!(s.contains("EO 5 -> ND 5"), "{s}");
+    // `i` again: the wheel.
+    a.handle_key(&KeyEvent::new(KeyCode::Char('i'), KeyModifiers::NONE));
+    let s = screen(&a, 120, 40);
+    assert!(!s.contains("ZZENF: natural frequency per"), "{s}");
+    assert!(s.contains("wheel panel shown"), "{s}");
+}

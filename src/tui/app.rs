@@ -157,6 +157,10 @@ pub struct App {
     pub commands: Vec<Command>,
     /// A ring's mistuning study (`M` opens its view); kept while the view is closed.
     pub mistuning: MistuningState,
+    /// The wheel view's interference diagram (`i`): the tuned wheel's natural frequencies per
+    /// nodal diameter, free and stuck, or why there are none; `None` while the wheel panel is
+    /// shown instead.
+    pub zzenf: Option<Result<Vec<crate::report::interference::Mode>, String>>,
 }
 
 impl App {
@@ -189,6 +193,7 @@ impl App {
             progress: 0.0,
             display,
             show_steady: true,
+            zzenf: None,
             steady_note: None,
             run_id: 0,
             should_quit: false,
@@ -324,6 +329,9 @@ impl App {
     /// Restarts the sweep with the current parameters.
     fn restart(&mut self) {
         self.current = Curve::new(self.params.clone());
+        if self.zzenf.is_some() {
+            self.zzenf = self.zzenf_of_params();
+        }
         self.steady_note = None;
         if self.screen.restart(&self.params) {
             self.commands.push(Command::StopMistuning);
@@ -336,6 +344,29 @@ impl App {
         self.commands.push(Command::Start {
             run_id: self.run_id,
             params: Box::new(self.params.clone()),
+        });
+    }
+
+    /// The interference diagram of the parameters' wheel, where it is a ring shown as a wheel
+    /// (`None` elsewhere: a couple, a chain, the mistuning view).
+    fn zzenf_of_params(&self) -> Option<Result<Vec<crate::report::interference::Mode>, String>> {
+        let wheel = crate::model::topology::is_wheel(&self.params)
+            && matches!(self.screen, crate::tui::screen::Screen::Wheel(_));
+        wheel.then(|| crate::report::interference::modes(&self.params, 0.0, 0.0).map_err(|e| e.0))
+    }
+
+    /// `i`: the wheel view's interference diagram on or off.
+    pub fn toggle_zzenf(&mut self) {
+        if self.zzenf.is_some() {
+            self.zzenf = None;
+            self.say("wheel panel shown");
+            return;
+        }
+        self.zzenf = self.zzenf_of_params();
+        self.say(if self.zzenf.is_some() {
+            "ZZENF: natural frequencies per nodal diameter (i: the wheel again)"
+        } else {
+            "ZZENF: a ring's wheel view only"
         });
     }
 

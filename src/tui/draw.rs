@@ -8,7 +8,7 @@ use ratatui::layout::{Constraint, Layout, Rect};
 use super::app::{App, InputMode};
 use super::panels::{
     Footer, HelpOverlay, HistoryChart, MistuningPanel, ParamPanel, PresetPicker, QuitQuestion,
-    ResponseChart, StatusBar, TooSmall, WheelPanel,
+    ResponseChart, StatusBar, TooSmall, WheelPanel, ZzenfPanel,
 };
 use super::screen::Screen;
 use super::theme::Theme;
@@ -44,6 +44,10 @@ pub fn draw(frame: &mut Frame, app: &App) {
                 // The study takes both charts' place.
                 let whole = history_area.union(response_area);
                 frame.render_widget(MistuningPanel::new(app, &theme), whole);
+            }
+            Screen::Wheel(_) if app.zzenf.is_some() => {
+                frame.render_widget(ZzenfPanel::new(app, &theme), history_area);
+                frame.render_widget(ResponseChart::new(app, &theme), response_area);
             }
             Screen::Wheel(_) => {
                 frame.render_widget(WheelPanel::new(app, &theme), history_area);

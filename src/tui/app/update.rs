@@ -248,6 +248,7 @@ impl App {
             CycleSignals => {}
             ToggleHelp => self.show_help = true,
             ToggleMistuning => self.toggle_mistuning(),
+            ToggleZzenf => self.toggle_zzenf(),
             MoreSamples => self.step_mistuning_samples(true),
             FewerSamples => self.step_mistuning_samples(false),
             Quit if self.unsaved_kept && !self.kept.is_empty() => self.confirm_quit = true,

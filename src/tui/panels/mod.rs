@@ -18,6 +18,7 @@ mod status;
 mod text;
 mod too_small;
 mod wheel;
+mod zzenf;
 
 pub use footer::Footer;
 pub use help::HelpOverlay;
@@ -30,3 +31,4 @@ pub use response::ResponseChart;
 pub use status::StatusBar;
 pub use too_small::TooSmall;
 pub use wheel::WheelPanel;
+pub use zzenf::ZzenfPanel;
