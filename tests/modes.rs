@@ -281,3 +281,89 @@ fn the_explorer_s_backbone_follows_the_mode_the_forcing_excites() {
         assert!((q.f_hz / free - 1.0).abs() < 1e-9, "{}", q.f_hz);
     }
 }
+
+#[test]
+fn a_wheel_s_mode_of_another_nodal_diameter_runs_from_stuck_to_free() {
+    // ring-damper with disk springs kc = 350 N/m (eo 6): the travelling wave of ND 2. At small
+    // amplitude its Jenkins shrouds stick, k_eff = k + 4(kc + kt)·sin²(π·2/24); at large ones
+    // they slide and k_eff → k + 4kc·sin²(π·2/24); ζ = b/(2mω) where stuck. The forcing (EO 6
+    // → ND 6) does not excite ND 2: no synthesis, and the summary says so.
+    use blade_couple::report::modes::{modes_of_diameter, parse_amplitudes, summary_text};
+    let p = params(&[
+        ("model", "ring"),
+        ("blades", "24"),
+        ("eo", "6"),
+        ("coupling", "shroud"),
+        ("law", "jenkins"),
+        ("kt", "2000"),
+        ("kc", "350"),
+        ("ft", "0.1"),
+        ("f_start", "111.5"),
+        ("f_end", "116"),
+    ]);
+    let (m, k, b) = (0.2f64, 1e5f64, 0.1f64);
+    let s2 = (PI * 2.0 / 24.0).sin().powi(2);
+    let stuck = ((k + 4.0 * (350.0 + 2000.0) * s2) / m).sqrt();
+    let free = ((k + 4.0 * 350.0 * s2) / m).sqrt();
+    let amps = parse_amplitudes("1e-7:3e-2:40").unwrap();
+    let modes = modes_of_diameter(&p, 2, &amps).unwrap();
+    assert_eq!(modes.other_diameter, Some((2, 6)));
+    assert!(modes.synthesis.is_none());
+    let first = modes.backbone.first().unwrap();
+    let last = modes.backbone.last().unwrap();
+    assert!(
+        (TAU * first.f_hz / stuck - 1.0).abs() < 1e-9,
+        "{} vs {}",
+        first.f_hz,
+        stuck / TAU
+    );
+    assert!((first.zeta / (b / (2.0 * m * stuck)) - 1.0).abs() < 1e-6);
+    // Sliding far past the slip limit (Ft = 0.1 N against kt·a = 60 N at 3 cm): within 0.1 %
+    // of the free frequency's distance from the stuck one.
+    let (fs, ff) = (stuck / TAU, free / TAU);
+    assert!(
+        (last.f_hz - ff).abs() < 1e-3 * (fs - ff),
+        "{} vs the free {ff}",
+        last.f_hz
+    );
+    for w in modes.backbone.windows(2) {
+        assert!(
+            w[1].f_hz <= w[0].f_hz + 1e-9,
+            "the frequency falls with amplitude"
+        );
+    }
+    assert!(summary_text(&modes).contains("mode of ND 2, not the engine order's ND 6"));
+    // ND 6 itself is the engine order's mode, with its synthesis.
+    let own = modes_of_diameter(&p, 6, &amps).unwrap();
+    assert_eq!(own.other_diameter, None);
+    assert!(own.synthesis.is_some());
+}
+
+#[test]
+fn a_nodal_diameter_off_the_wheel_is_refused() {
+    for (args, want) in [
+        (
+            vec!["modes", "--nd", "13"],
+            "--nd 13: a nodal diameter of this 24-blade wheel is 0 ... 12",
+        ),
+        (
+            vec!["modes", "--preset", "fig07", "--nd", "1"],
+            "--nd: model direct has no nodal diameters",
+        ),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_blade-couple"))
+            .args(&args)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(want), "{err}");
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            0,
+            "nothing written"
+        );
+    }
+}

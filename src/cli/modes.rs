@@ -37,6 +37,10 @@ pub struct ModesArgs {
     /// A couple's mode (a wheel's blades all move alike).
     #[arg(long, value_enum, default_value = "anti")]
     pub shape: ShapeArg,
+    /// A wheel's nodal diameter (0 … N/2): the travelling wave of that diameter instead of the
+    /// engine order's (the forcing's peak is then not synthesised from it).
+    #[arg(long, value_name = "ND")]
+    pub nd: Option<u64>,
     /// The first blade's amplitudes [m], FROM:TO:COUNT, log-spaced.
     #[arg(long, default_value = "1e-6:3e-2:60", value_name = "FROM:TO:COUNT")]
     pub amplitudes: String,
@@ -63,8 +67,27 @@ pub fn modes(args: ModesArgs) -> Result<(), CliError> {
         ShapeArg::Anti => Shape::AntiPhase,
         ShapeArg::In => Shape::InPhase,
     };
+    let half = p.ring_blades() / 2;
+    match args.nd {
+        Some(_) if !blade_couple::model::topology::is_wheel(&p) => {
+            return Err(CliError::bad(format!(
+                "--nd: model {} has no nodal diameters; it takes a ring (model = ring)",
+                p.model.name()
+            )));
+        }
+        Some(nd) if nd > half => {
+            return Err(CliError::bad(format!(
+                "--nd {nd}: a nodal diameter of this {}-blade wheel is 0 ... {half}",
+                p.ring_blades()
+            )));
+        }
+        _ => {}
+    }
     let started = Instant::now();
-    let m = modes::modes(&p, shape, &amplitudes)?;
+    let m = match args.nd {
+        Some(nd) => modes::modes_of_diameter(&p, nd as usize, &amplitudes)?,
+        None => modes::modes(&p, shape, &amplitudes)?,
+    };
     if let Some(path) = &figure_path {
         let settings = HbSettings {
             stability: false,

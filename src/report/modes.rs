@@ -39,6 +39,10 @@ pub struct Modes {
     pub synthesis: Option<Synthesis>,
     /// The full harmonic balance's forced peak over the band.
     pub forced: WheelPeak,
+    /// A wheel's mode of a nodal diameter other than the engine order's (see
+    /// [`modes_of_diameter`]): that diameter, and the engine order's; the synthesis is then
+    /// not made (the forcing does not excite the mode).
+    pub other_diameter: Option<(usize, usize)>,
 }
 
 /// The largest blade amplitude of a point [m].
@@ -61,6 +65,34 @@ pub fn modes(p: &Params, shape: Shape, amplitudes_m: &[f64]) -> Result<Modes, Ru
         blades,
         synthesis,
         forced,
+        other_diameter: None,
+    })
+}
+
+/// The backbone of a tuned wheel's travelling wave of nodal diameter `nd` (0 … N/2): the
+/// mode's balance has no forcing, so the wave is the cyclic reduction's with the seam turned
+/// by 2π·nd/N, the wheel with eo = nd. Where `nd` is the engine order's diameter (±eo mod N)
+/// this is [`modes`]; elsewhere no synthesis is made (the forcing does not excite that
+/// diameter) and the forced peak is the wheel's own.
+pub fn modes_of_diameter(p: &Params, nd: usize, amplitudes_m: &[f64]) -> Result<Modes, RunError> {
+    let n = topology::blades(p);
+    let own = crate::report::interference::aliased_nd(p.engine_order(), n);
+    if nd == own {
+        return modes(p, Shape::AntiPhase, amplitudes_m);
+    }
+    let mut wave = p.clone();
+    wave.set("eo", &nd.to_string())?;
+    wave.validate()?;
+    let (_, backbone) = traced(&wave, Shape::AntiPhase, amplitudes_m)?;
+    let mut tuned = p.clone();
+    tuned.mistuning = 0.0;
+    tuned.deltas = None;
+    Ok(Modes {
+        backbone,
+        blades: n,
+        synthesis: None,
+        forced: peak_as_set(&tuned)?,
+        other_diameter: Some((nd, own)),
     })
 }
 
@@ -244,6 +276,14 @@ pub fn summary_text(m: &Modes) -> String {
         s += "backbone: no point converged\n";
     }
     let f = &m.forced;
+    if let Some((nd, own)) = m.other_diameter {
+        return s + &format!(
+            "mode of ND {nd}, not the engine order's ND {own}: the forcing does not excite it \
+             (no synthesis); the wheel's forced peak (ND {own}): {:.4} mm at {:.4} Hz\n",
+            f.peak_m * 1e3,
+            f.f_hz
+        );
+    }
     match &m.synthesis {
         Some(x) => {
             s += &format!(
