@@ -487,3 +487,63 @@ fn the_zzenf_panel_names_the_engine_order_s_modes_in_the_band() {
     assert!(!s.contains("ZZENF: natural frequency per"), "{s}");
     assert!(s.contains("wheel panel shown"), "{s}");
 }
+
+#[test]
+fn the_damper_view_draws_the_engine_s_damper_curve_as_it_grows() {
+    // ring-damper: `D` holds the sweep and continues the peak over Ft = 0 … 4 N (41 values);
+    // after three values the curve has three, after all the lowest is the engine's damper
+    // curve's lowest grid value over the same axis (`damper --vary ft=0:4:0.1`).
+    use blade_couple::report::damper::DamperSpec;
+    use blade_couple::report::map::parse_axis;
+    let mut a = app("ring-damper", &[]);
+    let mut d = SyncDriver::new();
+    d.run_for(&mut a, 1.0);
+    a.handle_key(&KeyEvent::new(KeyCode::Char('D'), KeyModifiers::NONE));
+    assert_eq!(d.run_damper(&mut a, 3), 3);
+    let s = screen(&a, 120, 40);
+    assert!(s.contains("3/41 values"), "{s}");
+    assert!(s.contains("lowest so far"), "{s}");
+    d.run_damper(&mut a, 100);
+    let s = screen(&a, 120, 40);
+    assert!(s.contains("41/41 values"), "{s}");
+    assert!(s.contains("damper curve 41/41 │ curve done"), "{s}");
+    assert!(s.contains("sweep waits (D)"), "{s}");
+    let mut base = a.params.clone();
+    base.mistuning = 0.0;
+    let curve = DamperSpec {
+        base,
+        axis: parse_axis("--vary", "ft=0:4:0.1").unwrap(),
+        samples: 0,
+    }
+    .run(&|| {})
+    .unwrap();
+    let low = curve
+        .points
+        .iter()
+        .min_by(|x, y| x.peak.peak_m.total_cmp(&y.peak.peak_m))
+        .unwrap();
+    let want = format!(
+        "lowest Ft {} N: {:.4} mm, {:.3} Hz",
+        blade_couple::preset::trim_num(low.value),
+        low.peak.peak_m * 1e3,
+        low.peak.f_hz
+    );
+    assert!(s.contains(&want), "{want} missing:\n{s}");
+    assert!(!s.contains("so far"), "{s}");
+    // The cursor reads each value: three to the right is Ft = 0.3 N.
+    for _ in 0..3 {
+        a.handle_key(&KeyEvent::new(KeyCode::Char('.'), KeyModifiers::NONE));
+    }
+    let p3 = &curve.points[3].peak;
+    let read = format!(
+        "cursor Ft 0.3 N: {:.4} mm, {:.3} Hz",
+        p3.peak_m * 1e3,
+        p3.f_hz
+    );
+    assert!(screen(&a, 120, 40).contains(&read), "{read}");
+    // `D` again: the wheel view and its sweep.
+    a.handle_key(&KeyEvent::new(KeyCode::Char('D'), KeyModifiers::NONE));
+    assert!(!a.screen.is_damper());
+    let s = screen(&a, 80, 24);
+    assert!(s.contains("damper view closed"), "{s}");
+}

@@ -161,6 +161,8 @@ pub struct App {
     /// nodal diameter, free and stuck, or why there are none; `None` while the wheel panel is
     /// shown instead.
     pub zzenf: Option<Result<Vec<crate::report::interference::Mode>, String>>,
+    /// The damper view's curve (`D` opens the view); its own tags.
+    pub damper: crate::tui::damper::DamperState,
 }
 
 impl App {
@@ -194,6 +196,7 @@ impl App {
             display,
             show_steady: true,
             zzenf: None,
+            damper: Default::default(),
             steady_note: None,
             run_id: 0,
             should_quit: false,
@@ -332,6 +335,9 @@ impl App {
         if self.zzenf.is_some() {
             self.zzenf = self.zzenf_of_params();
         }
+        if self.screen.is_damper() {
+            self.start_damper();
+        }
         self.steady_note = None;
         if self.screen.restart(&self.params) {
             self.commands.push(Command::StopMistuning);
@@ -378,6 +384,7 @@ impl App {
             Report::MistuningTuned(_)
             | Report::MistuningSamples(_)
             | Report::MistuningFailed(_) => self.mistuning.id,
+            Report::DamperPeaks(_) | Report::DamperFailed(_) => self.damper.id,
             _ => self.run_id,
         };
         if tagged.run_id != current {
@@ -428,6 +435,9 @@ impl App {
             | Report::MistuningSamples(_)
             | Report::MistuningFailed(_)) => {
                 let _ = self.mistuning.apply(r);
+            }
+            r @ (Report::DamperPeaks(_) | Report::DamperFailed(_)) => {
+                let _ = self.damper.apply(r);
             }
         }
         true

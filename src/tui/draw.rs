@@ -7,8 +7,8 @@ use ratatui::layout::{Constraint, Layout, Rect};
 
 use super::app::{App, InputMode};
 use super::panels::{
-    Footer, HelpOverlay, HistoryChart, MistuningPanel, ParamPanel, PresetPicker, QuitQuestion,
-    ResponseChart, StatusBar, TooSmall, WheelPanel, ZzenfPanel,
+    DamperPanel, Footer, HelpOverlay, HistoryChart, MistuningPanel, ParamPanel, PresetPicker,
+    QuitQuestion, ResponseChart, StatusBar, TooSmall, WheelPanel, ZzenfPanel,
 };
 use super::screen::Screen;
 use super::theme::Theme;
@@ -40,6 +40,10 @@ pub fn draw(frame: &mut Frame, app: &App) {
         frame.render_widget(status, status_area);
         frame.render_widget(ParamPanel::new(app, &theme), panel);
         match &app.screen {
+            Screen::Damper => {
+                let whole = history_area.union(response_area);
+                frame.render_widget(DamperPanel::new(app, &theme), whole);
+            }
             Screen::Mistuning(_) => {
                 // The study takes both charts' place.
                 let whole = history_area.union(response_area);

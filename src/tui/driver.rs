@@ -5,6 +5,7 @@
 //! meanwhile; here [`SyncDriver::run_for`] steps the sweep whenever asked).
 
 use super::app::App;
+use super::damper::DamperRun;
 use super::mistuning::StudyRun;
 use super::protocol::{Command, Report, Tagged};
 use super::worker::Run;
@@ -14,6 +15,7 @@ use super::worker::Run;
 pub struct SyncDriver {
     run: Option<Run>,
     study: Option<StudyRun>,
+    damper: Option<DamperRun>,
 }
 
 impl SyncDriver {
@@ -45,6 +47,12 @@ impl SyncDriver {
                     tuned_m,
                 } => self.study = Some(StudyRun::start(study_id, &params, samples, next, tuned_m)),
                 Command::StopMistuning => self.study = None,
+                Command::StartDamper {
+                    study_id,
+                    params,
+                    axis,
+                } => self.damper = Some(DamperRun::start(study_id, &params, axis)),
+                Command::StopDamper => self.damper = None,
                 _ => {}
             }
         }
@@ -57,6 +65,22 @@ impl SyncDriver {
         while taken < steps {
             self.take_commands(app);
             let Some(t) = self.study.as_mut().and_then(StudyRun::step) else {
+                break;
+            };
+            app.apply_report(t);
+            taken += 1;
+        }
+        self.take_commands(app);
+        taken
+    }
+
+    /// Takes up to `steps` values of the damper view's curve, feeding every report to `app`;
+    /// returns the steps taken.
+    pub fn run_damper(&mut self, app: &mut App, steps: usize) -> usize {
+        let mut taken = 0;
+        while taken < steps {
+            self.take_commands(app);
+            let Some(t) = self.damper.as_mut().and_then(DamperRun::step) else {
                 break;
             };
             app.apply_report(t);

@@ -49,6 +49,8 @@ pub enum Action {
     CycleSignals,
     /// Open or close the help overlay.
     ToggleHelp,
+    /// The damper view (the resonance peak against Ft) on or off.
+    ToggleDamper,
     /// A ring's wheel panel ↔ its interference diagram (ZZENF).
     ToggleZzenf,
     /// A ring's wheel view ↔ its mistuning study.
@@ -184,6 +186,7 @@ pub static KEY_TABLE: &[KeyBinding] = &[
     kb(&[K::ch('t')], "t", Action::CycleSignals, "time history: y, v, g", Some("signals")),
     kb(&[K::ch('M')], "M", Action::ToggleMistuning, "ring: mistuning view on/off", Some("mistuning")),
     kb(&[K::ch('i')], "i", Action::ToggleZzenf, "ring: ZZENF diagram / wheel", Some("zzenf")),
+    kb(&[K::ch('D')], "D", Action::ToggleDamper, "damper view: peak against Ft", Some("damper")),
     kb(&[K::ch('N')], "N", Action::MoreSamples, "mistuning: more samples K", None),
     kb(&[K::ch('n')], "n", Action::FewerSamples, "mistuning: fewer samples K", None),
     kb(&[K::ch(',')], ",", Action::CursorLeft, "cursor left (fine)", None),

@@ -16,6 +16,7 @@
 pub mod app;
 pub mod axis;
 pub mod curves;
+pub mod damper;
 pub mod display;
 pub mod draw;
 pub mod driver;

@@ -88,6 +88,18 @@ pub enum Command {
     },
     /// Drop the mistuning study; the sweep goes on.
     StopMistuning,
+    /// (Re)start the damper curve of the [damper view](super::damper) (the sweep is held while
+    /// it is there).
+    StartDamper {
+        /// Tag of the study (the damper view's own counter).
+        study_id: u64,
+        /// The couple or wheel.
+        params: Box<Params>,
+        /// The values of Ft.
+        axis: crate::report::map::Axis,
+    },
+    /// Drop the damper curve; the sweep goes on.
+    StopDamper,
     /// End the worker thread.
     Stop,
 }
@@ -141,6 +153,11 @@ pub enum Report {
     MistuningSamples(Vec<WheelSample>),
     /// The mistuning study was refused.
     MistuningFailed(String),
+    /// Values of the damper curve: a value's tuned peak (or why it has none), the value just
+    /// taken and any earlier one it changed.
+    DamperPeaks(Vec<crate::report::damper::study::DamperUpdate>),
+    /// The damper curve was refused.
+    DamperFailed(String),
 }
 
 /// A report with the run it belongs to.

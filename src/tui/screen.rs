@@ -89,6 +89,8 @@ pub enum Screen {
     /// A wheel's mistuning study in place of both charts; the wheel's frame is kept for
     /// when the view closes.
     Mistuning(Option<RingFrame>),
+    /// The damper curve (the resonance peak against Ft) in place of both charts.
+    Damper,
 }
 
 /// What a screen did with a key it understands.
@@ -119,11 +121,17 @@ impl Screen {
         let row = params.model.is_row();
         let was_study = self.is_mistuning();
         match self {
+            Screen::Damper => {}
             Screen::Couple(h) if !row => h.samples.clear(),
             Screen::Wheel(frame) | Screen::Mistuning(frame) if row => *frame = None,
             _ => *self = Screen::of(params),
         }
         was_study && !self.is_mistuning()
+    }
+
+    /// Whether this is the damper view.
+    pub fn is_damper(&self) -> bool {
+        matches!(self, Screen::Damper)
     }
 
     /// Whether this is the mistuning study.
@@ -133,7 +141,7 @@ impl Screen {
 
     /// Whether the response chart is shown.
     pub fn has_response_chart(&self) -> bool {
-        !self.is_mistuning()
+        !self.is_mistuning() && !self.is_damper()
     }
 
     /// The couple's time history, if this view has one.
@@ -148,7 +156,7 @@ impl Screen {
     pub fn wheel(&self) -> Option<&RingFrame> {
         match self {
             Screen::Wheel(f) | Screen::Mistuning(f) => f.as_ref(),
-            Screen::Couple(_) => None,
+            Screen::Couple(_) | Screen::Damper => None,
         }
     }
 
@@ -160,7 +168,7 @@ impl Screen {
                 true
             }
             Screen::Mistuning(_) => true,
-            Screen::Couple(_) => false,
+            Screen::Couple(_) | Screen::Damper => false,
         }
     }
 
@@ -237,6 +245,7 @@ impl Screen {
                 Restart if self.is_mistuning() => Some(Reply::RestartStudy),
                 _ => None,
             },
+            Screen::Damper => None,
         }
     }
 
@@ -256,6 +265,7 @@ impl Screen {
         };
         match self {
             Screen::Couple(_) => vec![select, change, (", .", "cursor")],
+            Screen::Damper => vec![select, change, (", .", "read a value"), ("D", "back")],
             Screen::Wheel(_) => vec![select, change, (", .", "cursor"), ("M", "mistuning")],
             Screen::Mistuning(_) => vec![
                 select,

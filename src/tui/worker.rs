@@ -398,6 +398,8 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
     // The mistuning view's study: while there, it alone is stepped (a sample a pass) and the
     // sweep waits.
     let mut study: Option<StudyRun> = None;
+    // The damper view's curve: likewise, a value a pass.
+    let mut damper: Option<crate::tui::damper::DamperRun> = None;
     let mut paused = false;
     let mut speed: Option<f64> = Some(1.0);
     let mut max_chunk: u64 = 1000;
@@ -429,6 +431,21 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
                     next,
                     tuned_m,
                 }) => study = Some(StudyRun::start(study_id, &params, samples, next, tuned_m)),
+                Ok(Command::StartDamper {
+                    study_id,
+                    params,
+                    axis,
+                }) => {
+                    damper = Some(crate::tui::damper::DamperRun::start(
+                        study_id, &params, axis,
+                    ))
+                }
+                Ok(Command::StopDamper) => {
+                    damper = None;
+                    budget_s = 0.0;
+                    last = Instant::now();
+                    (window_start, window_sim_s) = (Instant::now(), 0.0);
+                }
                 Ok(Command::StopMistuning) => {
                     // The sweep goes on from now: no budget or speed window over the wait.
                     study = None;
@@ -447,15 +464,22 @@ fn worker_loop(commands: Receiver<Command>, reports: Sender<Tagged>) {
                 Err(TryRecvError::Empty) => break,
             }
         }
-        if let Some(s) = study.as_mut() {
-            // Samples for about a frame (one with friction, a few tenths of a second; a
-            // hundred or so without), then the commands again.
-            let until = Instant::now() + RING_FRAME_INTERVAL;
-            match if paused {
-                None
-            } else {
-                s.step_batch(usize::MAX, Some(until))
-            } {
+        // A view's study (the damper curve's value, or mistuning samples for about a frame:
+        // one with friction, a hundred or so without) holds the sweep.
+        let held = match (damper.as_mut(), study.as_mut()) {
+            (Some(d), _) => Some((!paused).then(|| d.step()).flatten()),
+            (None, Some(s)) => {
+                let until = Instant::now() + RING_FRAME_INTERVAL;
+                Some(
+                    (!paused)
+                        .then(|| s.step_batch(usize::MAX, Some(until)))
+                        .flatten(),
+                )
+            }
+            (None, None) => None,
+        };
+        if let Some(report) = held {
+            match report {
                 Some(t) => {
                     if reports.send(t).is_err() {
                         return; // The UI is gone.

@@ -16,6 +16,7 @@
 //! every value, so the statistics change smoothly along the axis; each sample is the full
 //! ring's balance, and its amplification factor is its peak over the tuned peak of the value.
 
+pub mod study;
 pub mod track;
 
 use rayon::prelude::*;
@@ -169,7 +170,7 @@ impl DamperSpec {
 
     /// The tuned wheel at `value`: the base's mistuning (which the samples draw) and explicit
     /// blade deviations set aside.
-    fn tuned(&self, value: f64) -> Result<Params, RunError> {
+    pub(crate) fn tuned(&self, value: f64) -> Result<Params, RunError> {
         let mut p = self.at(value)?;
         p.mistuning = 0.0;
         p.deltas = None;
@@ -177,7 +178,7 @@ impl DamperSpec {
     }
 
     /// The tuned peak at `value`, searched afresh ([`peak_as_set`]).
-    fn peak(&self, value: f64) -> Result<WheelPeak, RunError> {
+    pub(crate) fn peak(&self, value: f64) -> Result<WheelPeak, RunError> {
         peak_as_set(&self.tuned(value)?)
     }
 
@@ -189,7 +190,7 @@ impl DamperSpec {
 
     /// Whether the tuned peaks are continued in the parameter: a real-valued key and a
     /// wheel with friction at some value.
-    fn tracks(&self) -> Result<bool, RunError> {
+    pub(crate) fn tracks(&self) -> Result<bool, RunError> {
         if self.whole() {
             return Ok(false);
         }
@@ -203,7 +204,7 @@ impl DamperSpec {
 
     /// The tuned peak of value `i` from the tracked maxima there (the highest, judged), or
     /// searched afresh where the wheel is linear there or no maximum was found.
-    fn tracked_peak(
+    pub(crate) fn tracked_peak(
         &self,
         tracker: &mut Tracker,
         value: f64,
@@ -226,8 +227,7 @@ impl DamperSpec {
         let values = &self.axis.values;
         let tracking = self.tracks()?;
         let (tuned, found, folds) = if tracking {
-            let mut tracker = Tracker::new(self)?;
-            let tracked = tracker.run(done)?;
+            let (tracked, mut tracker) = Tracker::new(self.clone())?.run(done);
             let tuned: Vec<WheelPeak> = values
                 .iter()
                 .zip(&tracked.at)

@@ -21,7 +21,7 @@
 //! is always one blade's own maximum).
 
 use super::DamperSpec;
-use crate::report::mistuning::peak::{hb_settings, scout_maxima};
+use crate::report::mistuning::peak::{ScoutMaximum, hb_settings, scout_maxima};
 use crate::sim::hb::extremum::{SLOPE_STEP, Walk};
 use crate::sim::hb::{Hb, HbPoint};
 use crate::sim::run::RunError;
@@ -87,8 +87,8 @@ struct Branch {
 }
 
 /// The tracker of one damper curve.
-pub struct Tracker<'a> {
-    spec: &'a DamperSpec,
+pub struct Tracker {
+    spec: DamperSpec,
     /// The tracked blades: the first alone on a tuned ring (its blades move alike), else all.
     blades: Vec<usize>,
     /// The balance's bandwidth [Hz] (the frequency scale of every reach).
@@ -99,12 +99,16 @@ pub struct Tracker<'a> {
     band_hz: (f64, f64),
     /// The balances of the last few parameter values solved at.
     recent: Vec<(f64, Hb)>,
+    /// The branches still followed, what they found so far, and the next value to take.
+    live: Vec<Branch>,
+    out: Tracked,
+    next: usize,
 }
 
-impl<'a> Tracker<'a> {
+impl Tracker {
     /// The tracker of `spec`'s axis (every value's wheel checked).
-    pub fn new(spec: &'a DamperSpec) -> Result<Self, RunError> {
-        let values = &spec.axis.values;
+    pub fn new(spec: DamperSpec) -> Result<Self, RunError> {
+        let values = spec.axis.values.clone();
         let p = spec.tuned(values[0])?;
         let hb = Hb::new(&p, hb_settings(&p))?;
         let (fa, fb) = p.frequency_range_hz();
@@ -127,6 +131,13 @@ impl<'a> Tracker<'a> {
             },
             band_hz: (fa.min(fb), fa.max(fb)),
             recent: vec![(values[0], hb)],
+            live: Vec::new(),
+            out: Tracked {
+                at: vec![Vec::new(); values.len()],
+                folds: Vec::new(),
+                branches: 0,
+            },
+            next: 0,
         })
     }
 
@@ -267,126 +278,169 @@ impl<'a> Tracker<'a> {
     /// value to value (natural continuation of the extremum in the parameter) until its
     /// maximum ends (a fold, located) or leaves the band. `done` is called as each value is
     /// passed.
-    pub fn run(&mut self, done: &(dyn Fn() + Sync)) -> Result<Tracked, RunError> {
+    pub fn run(mut self, done: &(dyn Fn() + Sync)) -> (Tracked, Tracker) {
         use rayon::prelude::*;
         let values = self.spec.axis.values.clone();
         let blades = self.blades.clone();
+        let spec = &self.spec;
         let scouts: Vec<_> = values
             .par_iter()
-            .map(|&v| {
-                self.spec
-                    .tuned(v)
-                    .ok()
-                    .and_then(|q| scout_maxima(&q, &blades))
-            })
+            .map(|&v| spec.tuned(v).ok().and_then(|q| scout_maxima(&q, &blades)))
             .collect();
-        let mut out = Tracked {
-            at: vec![Vec::new(); values.len()],
-            folds: Vec::new(),
-            branches: 0,
-        };
-        let mut live: Vec<Branch> = Vec::new();
-        for (k, &value) in values.iter().enumerate() {
-            // The live branches, continued to this value.
-            let mut still = Vec::new();
-            for mut b in std::mem::take(&mut live) {
-                match self.advance(&mut b, value) {
-                    Ok((pt, _)) => {
-                        out.at[k].push(Found {
-                            blade: b.blade,
-                            point: pt,
-                            branch: b.id,
-                        });
-                        still.push(b);
-                    }
-                    Err(fold) => out.folds.extend(fold),
-                }
-            }
-            // Two branches that met the same maximum: one goes on.
-            // Two branches that reached the same maximum: the two met between the values
-            // (merged into one); the first goes on.
-            let mut kept: Vec<Branch> = Vec::new();
-            for b in still {
-                let at = |x: &Branch| x.last[x.last.len() - 1].1.point.f_hz;
-                match kept
-                    .iter()
-                    .find(|o| o.blade == b.blade && self.same(at(o), at(&b)))
-                {
-                    Some(o) if k > 0 => {
-                        let (id_a, id_b) = (o.id, b.id);
-                        out.at[k].retain(|f| f.branch != id_b);
-                        if let Some(f) = self.meeting(
-                            b.blade,
-                            &out.at[k - 1],
-                            values[k - 1],
-                            (id_a, id_b),
-                            value,
-                        ) {
-                            out.folds.push(f);
-                        }
-                    }
-                    Some(_) => {}
-                    None => kept.push(b),
-                }
-            }
-            live = kept;
-            // The guard: the scout's maxima no branch explains seed branches.
-            if let (Some((scout, maxima)), Some(hb)) = (&scouts[k], self.hb(value).cloned()) {
-                for m in maxima {
-                    let bw = self.bw_hz;
-                    let explained = out.at[k].iter().any(|f| {
-                        f.blade == m.blade
-                            && f.point.point.f_hz >= m.bracket_hz.0 - bw
-                            && f.point.point.f_hz <= m.bracket_hz.1 + bw
-                    });
-                    if explained {
-                        continue;
-                    }
-                    let guess = hb.lift(scout, &m.coefficients);
-                    let reach = (m.bracket_hz.1 - m.bracket_hz.0) + 4.0 * bw;
-                    match self.maximum(value, &guess, m.f_hz, m.blade, reach) {
-                        Some((pt, c)) => {
-                            let twin = out.at[k].iter().any(|f| {
-                                f.blade == m.blade
-                                    && (f.point.point.f_hz - pt.point.f_hz).abs() < 1e-6 * bw
-                            });
-                            if twin {
-                                continue;
-                            }
-                            let id = out.branches;
-                            out.branches += 1;
-                            out.at[k].push(Found {
-                                blade: m.blade,
-                                point: pt.clone(),
-                                branch: id,
-                            });
-                            let b = Branch {
-                                blade: m.blade,
-                                id,
-                                last: vec![(value, pt, c)],
-                            };
-                            if k > 0 {
-                                self.back(b.clone(), k, &mut out);
-                            }
-                            live.push(b);
-                        }
-                        // A maximum at an end of the band (the resonance outside it), or none
-                        // found: the scout's point solved with the study's harmonics.
-                        None => {
-                            if let Some(pt) = hb.solve_point(&guess, m.f_hz) {
-                                out.at[k].push(Found {
-                                    blade: m.blade,
-                                    point: pt,
-                                    branch: usize::MAX,
-                                });
-                            }
-                        }
-                    }
-                }
-            }
+        for scout in scouts {
+            self.step(scout);
             done();
         }
-        Ok(out)
+        (self.out.clone(), self)
+    }
+
+    /// Whether every value has been taken.
+    pub fn is_done(&self) -> bool {
+        self.next >= self.spec.axis.values.len()
+    }
+
+    /// Values taken so far.
+    pub fn taken(&self) -> usize {
+        self.next
+    }
+
+    /// The maxima found so far at each value.
+    pub fn found(&self) -> &Tracked {
+        &self.out
+    }
+
+    /// The next value's step with its scout made here: the indices of the values whose
+    /// maxima changed (this one, and earlier ones a branch continued back reached).
+    pub fn step_next(&mut self) -> Vec<usize> {
+        let Some(&v) = self.spec.axis.values.get(self.next) else {
+            return Vec::new();
+        };
+        let scout = self
+            .spec
+            .tuned(v)
+            .ok()
+            .and_then(|q| scout_maxima(&q, &self.blades));
+        self.step(scout)
+    }
+
+    /// The next value: the live branches continued to it, then the scout's maxima no branch
+    /// explains seeding branches (continued back too); the indices of the values whose maxima
+    /// changed.
+    fn step(&mut self, scout: Option<(Hb, Vec<ScoutMaximum>)>) -> Vec<usize> {
+        let k = self.next;
+        let values = self.spec.axis.values.clone();
+        let Some(&value) = values.get(k) else {
+            return Vec::new();
+        };
+        self.next += 1;
+        let before: Vec<usize> = self.out.at.iter().map(|f| f.len()).collect();
+        let mut out = std::mem::replace(
+            &mut self.out,
+            Tracked {
+                at: Vec::new(),
+                folds: Vec::new(),
+                branches: 0,
+            },
+        );
+        let mut live = std::mem::take(&mut self.live);
+        // The live branches, continued to this value.
+        let mut still = Vec::new();
+        for mut b in std::mem::take(&mut live) {
+            match self.advance(&mut b, value) {
+                Ok((pt, _)) => {
+                    out.at[k].push(Found {
+                        blade: b.blade,
+                        point: pt,
+                        branch: b.id,
+                    });
+                    still.push(b);
+                }
+                Err(fold) => out.folds.extend(fold),
+            }
+        }
+        // Two branches that met the same maximum: one goes on.
+        // Two branches that reached the same maximum: the two met between the values
+        // (merged into one); the first goes on.
+        let mut kept: Vec<Branch> = Vec::new();
+        for b in still {
+            let at = |x: &Branch| x.last[x.last.len() - 1].1.point.f_hz;
+            match kept
+                .iter()
+                .find(|o| o.blade == b.blade && self.same(at(o), at(&b)))
+            {
+                Some(o) if k > 0 => {
+                    let (id_a, id_b) = (o.id, b.id);
+                    out.at[k].retain(|f| f.branch != id_b);
+                    if let Some(f) =
+                        self.meeting(b.blade, &out.at[k - 1], values[k - 1], (id_a, id_b), value)
+                    {
+                        out.folds.push(f);
+                    }
+                }
+                Some(_) => {}
+                None => kept.push(b),
+            }
+        }
+        live = kept;
+        // The guard: the scout's maxima no branch explains seed branches.
+        if let (Some((scout, maxima)), Some(hb)) = (&scout, self.hb(value).cloned()) {
+            for m in maxima {
+                let bw = self.bw_hz;
+                let explained = out.at[k].iter().any(|f| {
+                    f.blade == m.blade
+                        && f.point.point.f_hz >= m.bracket_hz.0 - bw
+                        && f.point.point.f_hz <= m.bracket_hz.1 + bw
+                });
+                if explained {
+                    continue;
+                }
+                let guess = hb.lift(scout, &m.coefficients);
+                let reach = (m.bracket_hz.1 - m.bracket_hz.0) + 4.0 * bw;
+                match self.maximum(value, &guess, m.f_hz, m.blade, reach) {
+                    Some((pt, c)) => {
+                        let twin = out.at[k].iter().any(|f| {
+                            f.blade == m.blade
+                                && (f.point.point.f_hz - pt.point.f_hz).abs() < 1e-6 * bw
+                        });
+                        if twin {
+                            continue;
+                        }
+                        let id = out.branches;
+                        out.branches += 1;
+                        out.at[k].push(Found {
+                            blade: m.blade,
+                            point: pt.clone(),
+                            branch: id,
+                        });
+                        let b = Branch {
+                            blade: m.blade,
+                            id,
+                            last: vec![(value, pt, c)],
+                        };
+                        if k > 0 {
+                            self.back(b.clone(), k, &mut out);
+                        }
+                        live.push(b);
+                    }
+                    // A maximum at an end of the band (the resonance outside it), or none
+                    // found: the scout's point solved with the study's harmonics.
+                    None => {
+                        if let Some(pt) = hb.solve_point(&guess, m.f_hz) {
+                            out.at[k].push(Found {
+                                blade: m.blade,
+                                point: pt,
+                                branch: usize::MAX,
+                            });
+                        }
+                    }
+                }
+            }
+        }
+        self.out = out;
+        self.live = live;
+        (0..values.len())
+            .filter(|&j| j == k || self.out.at[j].len() != before[j])
+            .collect()
     }
 
     /// A branch seeded at value `k` (a maximum the earlier values' branches did not hold)

@@ -7,6 +7,36 @@ use crate::tui::protocol::Command;
 use super::App;
 
 impl App {
+    /// `D`: the damper view (the resonance peak against Ft) on or off. Opening it holds the
+    /// sweep and starts the curve of the current parameters; closing it drops the curve and
+    /// the model's own view comes back.
+    pub fn toggle_damper(&mut self) {
+        if self.screen.is_damper() {
+            self.commands.push(Command::StopDamper);
+            self.screen = crate::tui::screen::Screen::of(&self.params);
+            self.restart();
+            self.say("damper view closed");
+            return;
+        }
+        if self.screen.is_mistuning() {
+            self.close_mistuning();
+        }
+        self.screen = crate::tui::screen::Screen::Damper;
+        self.start_damper();
+        self.say("damper view: the peak against Ft (, . < > read a value, D: back)");
+    }
+
+    /// (Re)starts the damper curve of the current parameters.
+    pub(crate) fn start_damper(&mut self) {
+        let axis = crate::tui::damper::ft_axis(&self.params);
+        self.damper.reset(axis.values.clone());
+        self.commands.push(Command::StartDamper {
+            study_id: self.damper.id,
+            params: Box::new(self.params.clone()),
+            axis,
+        });
+    }
+
     /// Opens the mistuning view (a ring only; otherwise says why) and starts or continues
     /// its study.
     pub fn open_mistuning(&mut self) {

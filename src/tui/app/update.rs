@@ -119,6 +119,18 @@ impl App {
             Some(Reply::RestartStudy) => return self.restart_mistuning(),
             None => {}
         }
+        if self.screen.is_damper() {
+            let by = match action {
+                CursorLeft => Some(-1),
+                CursorRight => Some(1),
+                CursorLeftCoarse => Some(-5),
+                CursorRightCoarse => Some(5),
+                _ => None,
+            };
+            if let Some(by) = by {
+                return self.damper.move_cursor(by);
+            }
+        }
         let n = self.visible().len();
         match action {
             SelectNext => self.selected = (self.selected + 1) % n,
@@ -249,6 +261,7 @@ impl App {
             ToggleHelp => self.show_help = true,
             ToggleMistuning => self.toggle_mistuning(),
             ToggleZzenf => self.toggle_zzenf(),
+            ToggleDamper => self.toggle_damper(),
             MoreSamples => self.step_mistuning_samples(true),
             FewerSamples => self.step_mistuning_samples(false),
             Quit if self.unsaved_kept && !self.kept.is_empty() => self.confirm_quit = true,

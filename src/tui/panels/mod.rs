@@ -3,6 +3,7 @@
 //! [`Theme`](super::theme::Theme) and only reads them. [`draw`](super::draw::draw) lays them
 //! out.
 
+mod damper;
 mod footer;
 mod help;
 mod history;
@@ -20,6 +21,7 @@ mod too_small;
 mod wheel;
 mod zzenf;
 
+pub use damper::DamperPanel;
 pub use footer::Footer;
 pub use help::HelpOverlay;
 pub use history::HistoryChart;

@@ -99,6 +99,23 @@ impl<'a> StatusBar<'a> {
         let bold = Style::new().add_modifier(Modifier::BOLD);
         let run = if app.screen.is_mistuning() {
             study_pieces(app, theme)
+        } else if app.screen.is_damper() {
+            let d = &app.damper;
+            let (state, style) = if d.error.is_some() {
+                ("refused", theme.error())
+            } else if d.done() == d.values.len() {
+                ("curve done", theme.fg(Color::LightBlue))
+            } else {
+                ("solving", theme.fg(Color::LightGreen))
+            };
+            vec![
+                (
+                    format!("damper curve {}/{}", d.done(), d.values.len()),
+                    Style::new().add_modifier(Modifier::BOLD),
+                ),
+                (state.to_string(), style),
+                ("sweep waits (D)".to_string(), theme.dim()),
+            ]
         } else {
             vec![
                 (format!("f {:.3} Hz {dir}", app.frequency_hz), bold),
@@ -107,7 +124,7 @@ impl<'a> StatusBar<'a> {
                 (speed, Style::new()),
             ]
         };
-        let mut pieces: Vec<(String, Style)> = if app.screen.history().is_none() {
+        let mut pieces: Vec<(String, Style)> = if p.model.is_row() {
             // The wheel's own pieces, the run, then the ring's other parameters: so that at
             // 80 columns the frequency and the run state stay on the two lines.
             let (wave, extras) = ring_pieces(app, u);
