@@ -384,3 +384,33 @@ fn a_whole_number_key_is_taken_on_its_grid() {
     assert_eq!(o.value, 6.0);
     assert!(!o.refined && !o.at_end);
 }
+
+#[test]
+fn a_chain_s_peak_is_its_end_blade_s_tracked_on_every_blade() {
+    // An open chain's blades do not move alike: its end blades (one neighbour each) rise
+    // highest once friction binds the rest. The tracked curve follows every blade's maxima, so
+    // each value's peak is the one a fresh search over the whole envelope finds (blade and
+    // amplitude, to the Jenkins ripple at 4096 samples).
+    use blade_couple::report::mistuning::peak::peak_as_set;
+    let mut base = blade_couple::preset::Preset::load("chain", &[])
+        .unwrap()
+        .base;
+    base.set("samples", "4096").unwrap();
+    let curve = spec(base.clone(), "ft=0.25:1.75:0.5", 0)
+        .run(&|| {})
+        .unwrap();
+    assert!(curve.tracked);
+    for pt in &curve.points {
+        let mut p = base.clone();
+        p.set("ft", &pt.value.to_string()).unwrap();
+        let searched = peak_as_set(&p).unwrap();
+        assert_eq!(pt.peak.blade, searched.blade, "ft {}", pt.value);
+        assert!(
+            (pt.peak.peak_m / searched.peak_m - 1.0).abs() < 1e-6,
+            "ft {}: {} vs {}",
+            pt.value,
+            pt.peak.peak_m,
+            searched.peak_m
+        );
+    }
+}

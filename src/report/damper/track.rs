@@ -72,8 +72,8 @@ const MERGED: f64 = 1e-4;
 /// 2⁻¹⁶ of the axis's spacing).
 const FOLD_BISECTIONS: usize = 16;
 
-/// A continued maximum must fall within this many bandwidths of its prediction (plus
-/// a quarter of the prediction's own move), else the step is halved: a longer jump would land on another
+/// A continued maximum must fall within this many bandwidths of its prediction (plus a quarter
+/// of the prediction's own move), else the step is halved: a longer jump would land on another
 /// maximum.
 const CONTINUITY: f64 = 0.02;
 
@@ -89,7 +89,7 @@ struct Branch {
 /// The tracker of one damper curve.
 pub struct Tracker {
     spec: DamperSpec,
-    /// The tracked blades: the first alone on a tuned ring (its blades move alike), else all.
+    /// The tracked blades: the first alone on a tuned wheel (its blades move alike), else all.
     blades: Vec<usize>,
     /// The balance's bandwidth [Hz] (the frequency scale of every reach).
     bw_hz: f64,
@@ -113,7 +113,13 @@ impl Tracker {
         let hb = Hb::new(&p, hb_settings(&p))?;
         let (fa, fb) = p.frequency_range_hz();
         let n = crate::model::topology::blades(&p);
-        let blades = if n > 2 { vec![0] } else { (0..n).collect() };
+        // A tuned wheel's blades move alike (a chain's do not: its end blades have one
+        // neighbour each).
+        let blades = if crate::model::topology::is_wheel(&p) {
+            vec![0]
+        } else {
+            (0..n).collect()
+        };
         let spacing = values
             .windows(2)
             .map(|w| (w[1] - w[0]).abs())
