@@ -91,7 +91,7 @@ impl Hb {
                 .map(|(a, d)| a + sign * h * d)
                 .collect();
             let side = self.solve_at(&start, omega + sign * h)?;
-            Some(self.balance.amplitudes(&side.y.as_slice()[..m]).0[body])
+            Some(self.balance.body_amplitude(&side.y.as_slice()[..m], body))
         };
         let slope = (amp(1.0)? - amp(-1.0)?) / (2.0 * h);
         slope.is_finite().then_some((x, slope))
@@ -120,7 +120,7 @@ impl Hb {
         // than it began has passed a maximum and a minimum (the slope rising again towards
         // another maximum): it is halved, so the walk stays with the nearest maximum.
         let up = g.signum();
-        let amplitude = |x: &[f64]| self.balance.amplitudes(x).0[body];
+        let amplitude = |x: &[f64]| self.balance.body_amplitude(x, body);
         let mut a_near = amplitude(&x);
         let mut near = (f_hz, g, x);
         let first = walk.first_step_hz.min(0.25 * reach_hz);

@@ -67,6 +67,14 @@ impl Balance {
             .collect()
     }
 
+    /// max |y| of body `body` over the period [m], as [`Balance::amplitudes`] gives it: from
+    /// the solved body it repeats (a sector of the cyclic reduction is the first one shifted in
+    /// time, with the same max), synthesising that body alone.
+    pub fn body_amplitude(&self, x: &[f64], body: usize) -> f64 {
+        let at = self.bodies[self.expansion[body].0].at;
+        periodic_peak(&self.aft.synthesise(&x[at..at + 2 * self.nk()]))
+    }
+
     /// max |y| of every body and max |y_a − y_b| of every contact, in system order [m]. Under
     /// the cyclic reduction every sector is the first one shifted in time, with the same max
     /// over the period: the first sector's values, repeated.

@@ -139,3 +139,28 @@ fn the_jacobian_matches_finite_differences_on_the_couples() {
         }
     }
 }
+
+#[test]
+fn one_body_s_amplitude_is_the_one_every_body_s_gives() {
+    // body_amplitude (one body synthesised) against amplitudes (every shown one), on the
+    // cyclic reduction of an element ring (blades and elements, every sector a shifted copy)
+    // and on a couple.
+    let mut couple = Params::default();
+    couple.set("model", "element").unwrap();
+    for (p, cyclic) in [
+        (
+            ring(&[("blades", "6"), ("eo", "2"), ("coupling", "element")]),
+            true,
+        ),
+        (couple, false),
+    ] {
+        let b = Balance::new(&topology::build(&p), 5, 128, cyclic).unwrap();
+        let x: Vec<f64> = (0..b.unknowns())
+            .map(|i| 1e-3 * ((i as f64) * 0.7).sin())
+            .collect();
+        let all = b.amplitudes(&x).0;
+        for (body, &want) in all.iter().enumerate() {
+            assert_eq!(b.body_amplitude(&x, body), want, "body {body}");
+        }
+    }
+}
