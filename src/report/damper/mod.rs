@@ -215,7 +215,7 @@ impl DamperSpec {
             .iter()
             .max_by(|a, b| a.point.point.amp_m[a.blade].total_cmp(&b.point.point.amp_m[b.blade]));
         match (is_linear(&q), best, tracker.balance_at(value)) {
-            (false, Some(f), Some(hb)) => Ok(judged(&q, &hb, &f.point)),
+            (false, Some(f), Some(hb)) => Ok(judged(&q, hb, &f.point)),
             _ => peak_as_set(&q),
         }
     }
@@ -227,15 +227,16 @@ impl DamperSpec {
         let values = &self.axis.values;
         let tracking = self.tracks()?;
         let (tuned, found, folds) = if tracking {
-            let (tracked, mut tracker) = Tracker::new(self.clone())?.run(done);
+            let mut tracker = Tracker::new(self.clone())?.run(done);
+            let at = tracker.found().at.clone();
             let tuned: Vec<WheelPeak> = values
                 .iter()
-                .zip(&tracked.at)
+                .zip(&at)
                 .map(|(&v, f)| self.tracked_peak(&mut tracker, v, f))
                 .collect::<Result<_, _>>()?;
-            let mut folds = tracked.folds;
+            let mut folds = tracker.found().folds.clone();
             folds.sort_by(|a, b| a.value.total_cmp(&b.value));
-            (tuned, Some((tracker, tracked.at)), folds)
+            (tuned, Some((tracker, at)), folds)
         } else {
             let tuned: Vec<WheelPeak> = values
                 .par_iter()
@@ -322,10 +323,12 @@ impl DamperSpec {
         let mut trial = |v: f64| -> f64 {
             let peak = match tracked.as_mut() {
                 Some((tracker, at)) => {
-                    let near: Vec<Found> = at[i].clone();
                     let q = self.tuned(v);
-                    match (q, tracker.peak_at(v, &near), tracker.balance_at(v)) {
-                        (Ok(q), Some(pt), Some(hb)) if !is_linear(&q) => Ok(judged(&q, &hb, &pt)),
+                    match (q, tracker.peak_at(v, &at[i])) {
+                        (Ok(q), Some(pt)) if !is_linear(&q) => match tracker.balance_at(v) {
+                            Some(hb) => Ok(judged(&q, hb, &pt)),
+                            None => self.peak(v),
+                        },
                         _ => self.peak(v),
                     }
                 }

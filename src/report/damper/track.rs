@@ -284,7 +284,7 @@ impl Tracker {
     /// value to value (natural continuation of the extremum in the parameter) until its
     /// maximum ends (a fold, located) or leaves the band. `done` is called as each value is
     /// passed.
-    pub fn run(mut self, done: &(dyn Fn() + Sync)) -> (Tracked, Tracker) {
+    pub fn run(mut self, done: &(dyn Fn() + Sync)) -> Tracker {
         use rayon::prelude::*;
         let values = self.spec.axis.values.clone();
         let blades = self.blades.clone();
@@ -297,7 +297,7 @@ impl Tracker {
             self.step(scout);
             done();
         }
-        (self.out.clone(), self)
+        self
     }
 
     /// Whether every value has been taken.
@@ -569,8 +569,8 @@ impl Tracker {
     }
 
     /// The balance of the tuned wheel at `value`, for judging a point found there.
-    pub fn balance_at(&mut self, value: f64) -> Option<Hb> {
-        self.hb(value).cloned()
+    pub fn balance_at(&mut self, value: f64) -> Option<&Hb> {
+        self.hb(value)
     }
 }
 
