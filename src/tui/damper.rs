@@ -8,7 +8,7 @@
 use crate::model::params::Params;
 use crate::report::damper::DamperSpec;
 use crate::report::damper::study::{DamperStudy, DamperUpdate};
-use crate::report::map::Axis;
+use crate::report::map::{Axis, parse_axis};
 use crate::report::mistuning::WheelPeak;
 use crate::sim::study::Study;
 
@@ -20,18 +20,12 @@ pub const FT_VALUES: usize = 41;
 /// are of its order: the presets' optima lie at 1 … 2 F0).
 pub const FT_SPAN: f64 = 4.0;
 
-/// The view's Ft axis of `params`: 0 … 4·F0 in 40 steps.
+/// The view's Ft axis of `params`: 0 … 4·F0 in 40 steps (the command line's axis of
+/// `ft=0:TOP:STEP`).
 pub fn ft_axis(params: &Params) -> Axis {
     let top = FT_SPAN * params.f0_n.abs().max(1e-6);
     let step = top / (FT_VALUES - 1) as f64;
-    let values: Vec<f64> = (0..FT_VALUES)
-        .map(|i| (i as f64 * step * 1e9).round() / 1e9)
-        .collect();
-    Axis {
-        key: "ft".into(),
-        spec: format!("0:{top}:{step}"),
-        values,
-    }
+    parse_axis("D", &format!("ft=0:{top}:{step}")).expect("a valid range of ft")
 }
 
 /// What the UI knows of the damper curve.

@@ -95,26 +95,15 @@ impl Study for DamperStudy {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::Params;
     use crate::report::map::parse_axis;
 
     #[test]
     fn the_study_gives_the_command_s_peaks_value_by_value() {
         // The ring-damper wheel over Ft = 0.5 … 2 N: pulled one value a unit, every value's
         // last update is the damper curve's peak there.
-        let mut p = Params::default();
-        for (k, v) in [
-            ("model", "ring"),
-            ("blades", "24"),
-            ("eo", "6"),
-            ("coupling", "shroud"),
-            ("law", "jenkins"),
-            ("kt", "2000"),
-            ("f_start", "111.5"),
-            ("f_end", "116"),
-        ] {
-            p.set(k, v).unwrap();
-        }
+        let p = crate::preset::Preset::load("ring-damper", &[])
+            .unwrap()
+            .base;
         let spec = DamperSpec {
             base: p,
             axis: parse_axis("--vary", "ft=0.5:2:0.5").unwrap(),
