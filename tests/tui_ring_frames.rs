@@ -508,6 +508,8 @@ fn the_damper_view_draws_the_engine_s_damper_curve_as_it_grows() {
     assert!(s.contains("41/41 values"), "{s}");
     assert!(s.contains("damper curve 41/41 │ curve done"), "{s}");
     assert!(s.contains("sweep waits (D)"), "{s}");
+    // The footer names the view's own keys, not the response chart's.
+    assert!(s.contains("read a value") && !s.contains("z zoom"), "{s}");
     let mut base = a.params.clone();
     base.mistuning = 0.0;
     let curve = DamperSpec {

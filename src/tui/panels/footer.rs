@@ -66,7 +66,8 @@ impl<'a> Footer<'a> {
                 vec![("Enter", "play"), ("Esc", "cancel")],
             ),
             InputMode::Normal if app.show_help => (vec![], vec![("?/Esc", "close help")]),
-            InputMode::Normal if app.screen.is_mistuning() => (
+            // A view without the response chart has none of its keys (zoom, log …): its own only.
+            InputMode::Normal if !app.screen.has_response_chart() => (
                 app.screen.hints(theme.unicode),
                 vec![("?", "help"), ("q", "quit")],
             ),
