@@ -186,6 +186,7 @@ fn the_steady_curve_is_drawn_when_points_come_and_a_note_otherwise() {
                 amp_m,
                 arel_m: vec![1e-5; 24],
                 phase_deg: vec![0.0; 48],
+                contacts: Vec::new(),
             };
             SteadyPoint {
                 point: summary(&point, blades),

@@ -43,6 +43,7 @@ pub fn format_value(unit: Unit, x: f64) -> String {
     match unit {
         Unit::Degree => format!("{x:.3}"),
         Unit::Number => format!("{}", x as u64),
+        Unit::Share => format!("{x:.6}"),
         _ => format!("{x:e}"),
     }
 }
@@ -182,6 +183,7 @@ mod tests {
             amp_m: vec![1e-3, 3e-3, 2e-3, 9e-3, 0.0, 0.0],
             arel_m: vec![1e-4, 5e-4, 2e-4],
             phase_deg: vec![0.0; 6],
+            contacts: Vec::new(),
         };
         let ring = |n: &str| {
             topology::channels(&params(&[
@@ -243,6 +245,7 @@ mod tests {
             amp_m: vec![1e-3, 2e-3],
             arel_m: vec![5e-4],
             phase_deg: vec![-90.0, 45.5],
+            contacts: Vec::new(),
         };
         assert_eq!(
             point_row(&p, &members[0].point, members[0].blades, &columns),

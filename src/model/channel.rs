@@ -3,6 +3,8 @@
 //! ([`crate::model::topology::channels`]); the CSV writers, the figures, the explorer's curves
 //! and the mistuning peak iterate them, so a name (amax, arel, …) means one thing everywhere.
 
+use super::friction::ContactPeriod;
+
 /// The unit of a channel: its CSV column suffix and how its values are written.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Unit {
@@ -18,6 +20,8 @@ pub enum Unit {
     Newton,
     /// Joules (`_j`).
     Joule,
+    /// A share of the period, 0 … 1 (`_share`), six decimals.
+    Share,
 }
 
 impl Unit {
@@ -30,6 +34,7 @@ impl Unit {
             Unit::MetrePerSecond => "_m_s",
             Unit::Newton => "_n",
             Unit::Joule => "_j",
+            Unit::Share => "_share",
         }
     }
 }
@@ -75,6 +80,22 @@ pub enum Read {
     FrictionForce(usize),
     /// A term of the energy audit.
     Energy(EnergyTerm),
+    /// A 2-D contact i's smallest normal load over the period.
+    NormalMin(usize),
+    /// … its largest.
+    NormalMax(usize),
+    /// … the share of the period it is stuck.
+    StuckShare(usize),
+    /// … slipping.
+    SlipShare(usize),
+    /// … open.
+    OpenShare(usize),
+    /// The smallest normal load of any 2-D contact.
+    LeastNormal,
+    /// The largest normal load of any 2-D contact.
+    GreatestNormal,
+    /// The largest share of the period any 2-D contact is open.
+    LargestOpenShare,
 }
 
 impl Read {
@@ -88,6 +109,14 @@ impl Read {
                 | Read::Relative(_)
                 | Read::LargestRelative
                 | Read::Phase(_)
+                | Read::NormalMin(_)
+                | Read::NormalMax(_)
+                | Read::StuckShare(_)
+                | Read::SlipShare(_)
+                | Read::OpenShare(_)
+                | Read::LeastNormal
+                | Read::GreatestNormal
+                | Read::LargestOpenShare
         )
     }
 
@@ -101,15 +130,20 @@ impl Read {
     }
 
     /// The value of a point read from a point's body amplitudes `amp_m`, contact amplitudes
-    /// `arel_m` and phases `phase_deg`, of a model of `blades` blades (its first bodies);
-    /// `None` where the point has no such body or contact (or for a time read).
+    /// `arel_m`, phases `phase_deg` and 2-D contacts' periods `contacts`, of a model of
+    /// `blades` blades (its first bodies); `None` where the point has no such body or contact
+    /// (or for a time read).
     pub fn of_point(
         self,
         amp_m: &[f64],
         arel_m: &[f64],
         phase_deg: &[f64],
+        contacts: &[ContactPeriod],
         blades: usize,
     ) -> Option<f64> {
+        let over = |f: fn(&ContactPeriod) -> f64, pick: fn(f64, f64) -> f64| {
+            contacts.iter().map(f).reduce(pick)
+        };
         let blade_amps = &amp_m[..blades.min(amp_m.len())];
         match self {
             Read::Amplitude(i) => amp_m.get(i).copied(),
@@ -118,6 +152,14 @@ impl Read {
             Read::Relative(i) => arel_m.get(i).copied(),
             Read::LargestRelative => Some(largest(arel_m).0),
             Read::Phase(i) => phase_deg.get(i).copied(),
+            Read::NormalMin(i) => contacts.get(i).map(|c| c.normal_min_n),
+            Read::NormalMax(i) => contacts.get(i).map(|c| c.normal_max_n),
+            Read::StuckShare(i) => contacts.get(i).map(|c| c.stick),
+            Read::SlipShare(i) => contacts.get(i).map(|c| c.slip),
+            Read::OpenShare(i) => contacts.get(i).map(|c| c.open),
+            Read::LeastNormal => over(|c| c.normal_min_n, f64::min),
+            Read::GreatestNormal => over(|c| c.normal_max_n, f64::max),
+            Read::LargestOpenShare => over(|c| c.open, f64::max),
             _ => None,
         }
     }
@@ -205,7 +247,7 @@ impl Channels {
         arel_m: &[f64],
         phase_deg: &[f64],
     ) -> Option<f64> {
-        read.of_point(amp_m, arel_m, phase_deg, self.blades)
+        read.of_point(amp_m, arel_m, phase_deg, &[], self.blades)
     }
 
     /// The chart channels of `group`.
@@ -233,7 +275,7 @@ mod tests {
         let amp = [1e-3, 3e-3, 2e-3, 9e-3, 0.0, 0.0];
         let arel = [1e-4, 5e-4, 2e-4];
         let phase = [0.0; 6];
-        let at = |r: Read| r.of_point(&amp, &arel, &phase, 3);
+        let at = |r: Read| r.of_point(&amp, &arel, &phase, &[], 3);
         assert_eq!(at(Read::LargestBlade), Some(3e-3));
         assert_eq!(at(Read::LargestBladeNumber), Some(2.0));
         assert_eq!(at(Read::LargestRelative), Some(5e-4));
@@ -242,7 +284,7 @@ mod tests {
         assert_eq!(at(Read::Displacement(0)), None, "a time read");
         // Equal blades: the first is named.
         assert_eq!(
-            Read::LargestBladeNumber.of_point(&[2.0, 2.0], &[], &[], 2),
+            Read::LargestBladeNumber.of_point(&[2.0, 2.0], &[], &[], &[], 2),
             Some(1.0)
         );
     }

@@ -20,12 +20,23 @@ pub enum Law {
     /// relative displacement and w the slider's; it slips, at force ±Ft, once |kt·(u − w)|
     /// reaches Ft, and sticks again when the relative velocity changes sign.
     Jenkins,
+    /// A 2-D friction contact inclined at the angle α to the blades' motion: the Jenkins
+    /// element along the contact plane (tangential u cos α) under a normal load that follows
+    /// the motion, N = max(0, n0 + kn·u sin α); slip limit μN, open (no force) at N = 0.
+    Contact2d,
 }
 
 impl Law {
     /// Every parameter value of `law`, in the order the explorer's `f` cycles them.
-    pub const WORDS: &'static [&'static str] =
-        &["coulomb", "sign", "modified", "atan", "tanh", "jenkins"];
+    pub const WORDS: &'static [&'static str] = &[
+        "coulomb",
+        "sign",
+        "modified",
+        "atan",
+        "tanh",
+        "jenkins",
+        "contact2d",
+    ];
 
     /// The parameter value naming this law.
     pub fn name(self) -> &'static str {
@@ -36,6 +47,7 @@ impl Law {
             Law::Atan => "atan",
             Law::Tanh => "tanh",
             Law::Jenkins => "jenkins",
+            Law::Contact2d => "contact2d",
         }
     }
 
@@ -48,6 +60,7 @@ impl Law {
             "atan" => Law::Atan,
             "tanh" => Law::Tanh,
             "jenkins" => Law::Jenkins,
+            "contact2d" => Law::Contact2d,
             _ => return None,
         })
     }
@@ -72,6 +85,93 @@ impl Law {
     }
 }
 
+/// The normal side of a 2-D contact ([`Law::Contact2d`]): the contact plane inclined at α to
+/// the blades' motion, so that a relative displacement u (measured from the preloaded rest
+/// state) slides u_t = u cos α along the plane and presses u_n = u sin α into it.
+///
+/// Normal load N = max(0, n0 + kn·u_n), slip limit μN; the force on the blades' direction is
+/// g = T cos α + (N − n0) sin α (T the tangential force), −g on a contact's body a, +g on b.
+/// Each contact's rest slip force μ·n0 is its `ft_n`, so n0 = ft_n/μ.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Normal {
+    /// Normal contact stiffness kn [N/m].
+    pub kn_n_m: f64,
+    /// Friction coefficient μ (> 0).
+    pub mu: f64,
+    /// cos α and sin α of the contact angle.
+    pub cos_alpha: f64,
+    /// See `cos_alpha`.
+    pub sin_alpha: f64,
+}
+
+impl Normal {
+    /// The normal side of a contact at angle `alpha_deg` [deg], stiffness `kn_n_m`, friction
+    /// coefficient `mu`.
+    pub fn new(kn_n_m: f64, mu: f64, alpha_deg: f64) -> Self {
+        let (sin_alpha, cos_alpha) = alpha_deg.to_radians().sin_cos();
+        Normal {
+            kn_n_m,
+            mu,
+            cos_alpha,
+            sin_alpha,
+        }
+    }
+
+    /// The normal load N = max(0, n0 + kn·u sin α) of a contact of rest slip force `ft_n`
+    /// (n0 = ft_n/μ) at relative displacement `u` [N].
+    #[inline(always)]
+    pub fn load(&self, ft_n: f64, u: f64) -> f64 {
+        (ft_n / self.mu + self.kn_n_m * self.sin_alpha * u).max(0.0)
+    }
+
+    /// The slip limit μN at relative displacement `u` of a contact of rest slip force `ft_n`.
+    #[inline(always)]
+    pub fn limit(&self, ft_n: f64, u: f64) -> f64 {
+        (ft_n + self.mu * self.kn_n_m * self.sin_alpha * u).max(0.0)
+    }
+
+    /// d(μN)/du while the contact is closed: μ·kn·sin α [N/m].
+    #[inline(always)]
+    pub fn limit_slope(&self) -> f64 {
+        self.mu * self.kn_n_m * self.sin_alpha
+    }
+
+    /// The force on the blades' direction g = T cos α + (N − n0) sin α of tangential force
+    /// `t` and normal load `n` of a contact of rest slip force `ft_n`.
+    #[inline(always)]
+    pub fn along_motion(&self, ft_n: f64, t: f64, n: f64) -> f64 {
+        t * self.cos_alpha + (n - ft_n / self.mu) * self.sin_alpha
+    }
+
+    /// The potential energy of the normal spring and the preload's work from rest [J]:
+    /// ∫ (N − n0) du_n, ½kn·u_n² while closed, continued linearly (−n0·u_n − n0²/2kn) once open.
+    pub fn energy(&self, ft_n: f64, u: f64) -> f64 {
+        let n0 = ft_n / self.mu;
+        let un = u * self.sin_alpha;
+        if self.kn_n_m * un >= -n0 {
+            0.5 * self.kn_n_m * un * un
+        } else {
+            -n0 * un - 0.5 * n0 * n0 / self.kn_n_m
+        }
+    }
+}
+
+/// What a 2-D contact does over one period: its normal load's range and the shares of the
+/// period it is stuck, slipping and open (they add to 1).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactPeriod {
+    /// Smallest normal load N [N].
+    pub normal_min_n: f64,
+    /// Largest normal load N [N].
+    pub normal_max_n: f64,
+    /// Share of the period stuck.
+    pub stick: f64,
+    /// Share of the period slipping.
+    pub slip: f64,
+    /// Share of the period open (N = 0).
+    pub open: f64,
+}
+
 /// A friction law with its velocity scale, ready to evaluate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Friction {
@@ -80,8 +180,10 @@ pub struct Friction {
     rise_s_m: f64,
     /// 1/vr [s/m] (0 when vr = 0), so the hot loop multiplies instead of dividing.
     inv_vr: f64,
-    /// Tangential contact stiffness kt of the Jenkins law [N/m] (0 for the other laws).
+    /// Tangential contact stiffness kt of the Jenkins and 2-D laws [N/m] (0 for the others).
     kt_n_m: f64,
+    /// The 2-D law's normal side (`None` for the others).
+    normal: Option<Normal>,
 }
 
 impl Friction {
@@ -94,15 +196,30 @@ impl Friction {
             rise_s_m,
             inv_vr,
             kt_n_m: 0.0,
+            normal: None,
         }
     }
 
-    /// The Jenkins law with tangential contact stiffness `kt_n_m` [N/m] (other laws ignore it).
+    /// The Jenkins or 2-D law with tangential contact stiffness `kt_n_m` [N/m] (other laws
+    /// ignore it).
     pub fn with_tangential_stiffness(mut self, kt_n_m: f64) -> Self {
-        if self.law == Law::Jenkins {
+        if matches!(self.law, Law::Jenkins | Law::Contact2d) {
             self.kt_n_m = kt_n_m;
         }
         self
+    }
+
+    /// The 2-D law with its normal side (other laws ignore it).
+    pub fn with_normal(mut self, normal: Normal) -> Self {
+        if self.law == Law::Contact2d {
+            self.normal = Some(normal);
+        }
+        self
+    }
+
+    /// The 2-D law's tangential stiffness kt [N/m] and normal side; `None` for the others.
+    pub fn contact2d(&self) -> Option<(f64, Normal)> {
+        Some((self.kt_n_m, self.normal?))
     }
 
     /// The law.
@@ -134,7 +251,7 @@ impl Friction {
     /// or is no function of v at all (Jenkins, whose force has a memory): the laws a
     /// fixed-step integrator cannot resolve without event handling.
     pub fn jumps_at_zero(&self) -> bool {
-        self.has_stick() || matches!(self.law, Law::Sign | Law::Jenkins)
+        self.has_stick() || matches!(self.law, Law::Sign | Law::Jenkins | Law::Contact2d)
     }
 
     /// Multiplier of the slip force for |v| above the threshold `v_on`: 1 + rise·(|v| − v_on),
@@ -160,7 +277,9 @@ impl Friction {
     pub fn s(&self, v: f64) -> f64 {
         let speed = v.abs();
         match self.law {
-            Law::Coulomb | Law::Sign | Law::Jenkins => sign0(v) * self.rise_factor(speed, 0.0),
+            Law::Coulomb | Law::Sign | Law::Jenkins | Law::Contact2d => {
+                sign0(v) * self.rise_factor(speed, 0.0)
+            }
             Law::Modified => {
                 if speed < self.vr_m_s {
                     v * self.inv_vr
@@ -191,7 +310,7 @@ impl Friction {
         let speed = v.abs();
         let sg = sign0(v);
         match self.law {
-            Law::Coulomb | Law::Sign | Law::Jenkins => self.rise_slope(speed, 0.0),
+            Law::Coulomb | Law::Sign | Law::Jenkins | Law::Contact2d => self.rise_slope(speed, 0.0),
             Law::Modified => {
                 if speed < self.vr_m_s {
                     self.inv_vr

@@ -336,7 +336,7 @@ const PARAMS: &[Param] = &[
     Param { key: "model", unit: "", default: Some("direct"), help: "couple model: direct contact (2-DOF) or friction element (3-DOF); ring: a wheel of N blades; chain: N blades in a row, the ring without its closing gap",
         field: Field::Choice { words: &["direct", "element", "ring", "chain"], get: |p| p.model.name(),
             set: |p, w| p.model = Model::from_name(w) } },
-    Param { key: "law", unit: "", default: Some("coulomb"), help: "friction law: coulomb (true stick), sign (the paper's plain sign), modified (eq. 10), atan, tanh, jenkins (spring kt in series with a slider)",
+    Param { key: "law", unit: "", default: Some("coulomb"), help: "friction law: coulomb (true stick), sign (the paper's plain sign), modified (eq. 10), atan, tanh, jenkins (spring kt in series with a slider), contact2d (jenkins on a contact plane at angle alpha under a normal load n0 + kn u sin(alpha) that can open)",
         field: Field::Choice { words: Law::WORDS, get: |p| p.law.name(),
             // `w` is one of `Law::WORDS`, each of which names a law (a unit test sets every one).
             set: |p, w| p.law = Law::from_name(w).unwrap_or(p.law) } },
@@ -370,7 +370,11 @@ const PARAMS: &[Param] = &[
         field: Field::Choice { words: &["shroud", "element"], get: |p| p.coupling.name(),
             set: |p, w| p.coupling = if w == "shroud" { Coupling::Shroud } else { Coupling::Element } } },
     Param { key: "kc", unit: "N/m", default: Some("0"), help: "ring: linear disk coupling spring across each gap", field: real!(nonneg(1e9), kc_n_m) },
-    Param { key: "kt", unit: "N/m", default: Some("10000"), help: "jenkins law: tangential contact stiffness in series with the slider", field: real!(pos(1e10), kt_n_m) },
+    Param { key: "kt", unit: "N/m", default: Some("10000"), help: "jenkins and contact2d laws: tangential contact stiffness in series with the slider", field: real!(pos(1e10), kt_n_m) },
+    Param { key: "kn", unit: "N/m", default: Some("20000"), help: "contact2d law: normal contact stiffness", field: real!(pos(1e10), kn_n_m) },
+    Param { key: "n0", unit: "N", default: Some("1"), help: "contact2d law: normal preload of every contact at rest (its slip force at rest is mu n0)", field: real!(nonneg(1e5), n0_n) },
+    Param { key: "mu", unit: "", default: Some("0.3"), help: "contact2d law: friction coefficient, slip limit mu N", field: real!(closed(1e-6, 10.0), mu) },
+    Param { key: "alpha", unit: "deg", default: Some("30"), help: "contact2d law: angle between the blades' motion and the contact plane; the relative motion u slides u cos(alpha) and presses u sin(alpha)", field: real!(closed(-90.0, 90.0), alpha_deg) },
     Param { key: "mistuning", unit: "", default: Some("0"), help: "ring: relative standard deviation of the blade stiffnesses, k_j = k1 (1 + delta_j)", field: real!(nonneg(0.3), mistuning) },
     Param { key: "seed", unit: "", default: Some("1"), help: "ring: seed of the mistuning draw (the same seed, the same ring)", field: int!(0, u64::MAX - 1, seed) },
     Param { key: "deltas", unit: "", default: None, help: "ring: explicit relative stiffness deviations delta_1, ..., delta_N (replaces the draw)",
@@ -392,7 +396,7 @@ const PARAMS: &[Param] = &[
     Param { key: "tol", unit: "", default: Some("0.00001"), help: "steady state: relative change of the amplitudes that counts as settled", field: real!(pos(0.1), tol) },
     Param { key: "max_periods", unit: "", default: Some("20000"), help: "steady state: cap on excitation periods held at one frequency", field: int!(10, 10_000_000, max_periods) },
     Param { key: "decimate", unit: "", default: Some("10"), help: "time history: RK4 steps between written samples", field: int!(1, 1_000_000, decimate) },
-    Param { key: "harmonics", unit: "", default: Some("7"), help: "harmonic balance: highest odd harmonic H (harmonics 1, 3, ..., H)", field: int!(1, 99, harmonics) },
+    Param { key: "harmonics", unit: "", default: Some("7"), help: "harmonic balance: highest odd harmonic H (harmonics 1, 3, ..., H; under contact2d every harmonic 1, 2, ..., H and the mean)", field: int!(1, 99, harmonics) },
     Param { key: "reduction", unit: "", default: Some("cyclic"), help: "ring harmonic balance: cyclic (one sector: the tuned travelling wave at the cost of one blade; a mistuned ring is solved full) or full (every blade)",
         field: Field::Choice { words: &["cyclic", "full"], get: |p| if p.full_ring_hb { "full" } else { "cyclic" },
             set: |p, w| p.full_ring_hb = w == "full" } },
@@ -501,8 +505,16 @@ pub struct Params {
     pub coupling: Coupling,
     /// Ring: linear coupling spring across each gap [N/m].
     pub kc_n_m: f64,
-    /// Jenkins law: tangential contact stiffness [N/m].
+    /// Jenkins and 2-D laws: tangential contact stiffness [N/m].
     pub kt_n_m: f64,
+    /// 2-D law: normal contact stiffness kn [N/m].
+    pub kn_n_m: f64,
+    /// 2-D law: normal preload n0 of every contact [N].
+    pub n0_n: f64,
+    /// 2-D law: friction coefficient μ.
+    pub mu: f64,
+    /// 2-D law: contact angle α [deg].
+    pub alpha_deg: f64,
     /// Ring: relative standard deviation of the blade stiffnesses.
     pub mistuning: f64,
     /// Ring: seed of the mistuning draw.
@@ -641,6 +653,10 @@ impl Params {
             coupling: Coupling::Shroud,
             kc_n_m: nan,
             kt_n_m: nan,
+            kn_n_m: nan,
+            n0_n: nan,
+            mu: nan,
+            alpha_deg: nan,
             mistuning: nan,
             seed: u64::MAX,
             deltas: None,
@@ -713,6 +729,21 @@ impl Params {
     pub fn friction(&self) -> super::friction::Friction {
         super::friction::Friction::new(self.law, self.vr_m_s, self.rise_s_m)
             .with_tangential_stiffness(self.kt_n_m)
+            .with_normal(super::friction::Normal::new(
+                self.kn_n_m,
+                self.mu,
+                self.alpha_deg,
+            ))
+    }
+
+    /// The slip force at rest of contact `i` (0: the direct contact or contact 1, 1: contact
+    /// 2) [N]: `ft`/`ft1`/`ft2`, or μ·n0 under the 2-D law.
+    pub fn slip_force_n(&self, i: usize) -> f64 {
+        if self.law == Law::Contact2d {
+            self.mu * self.n0_n
+        } else {
+            self.ft_n[i]
+        }
     }
 
     /// Number of contacts of the model.

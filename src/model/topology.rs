@@ -34,10 +34,13 @@ pub fn build(p: &Params) -> System {
     };
     let mut bodies = vec![blade(0), blade(1)];
     let contacts = match p.model {
-        Model::Direct => vec![contact(0, 1, p.ft_n[0])],
+        Model::Direct => vec![contact(0, 1, p.slip_force_n(0))],
         Model::Element | Model::Ring | Model::Chain => {
             bodies.push(element(p));
-            vec![contact(0, 2, p.ft_n[0]), contact(1, 2, p.ft_n[1])]
+            vec![
+                contact(0, 2, p.slip_force_n(0)),
+                contact(1, 2, p.slip_force_n(1)),
+            ]
         }
     };
     let sectors = Sectors {
@@ -106,14 +109,16 @@ fn row(p: &Params, closed: bool) -> System {
         Vec::new()
     };
     let contacts: Vec<Contact> = match p.coupling {
-        GapFriction::Shroud => (0..gaps).map(|j| contact(j, next(j), p.ft_n[0])).collect(),
+        GapFriction::Shroud => (0..gaps)
+            .map(|j| contact(j, next(j), p.slip_force_n(0)))
+            .collect(),
         GapFriction::Element => {
             bodies.extend((0..gaps).map(|_| element(p)));
             (0..gaps)
                 .flat_map(|j| {
                     [
-                        contact(j, n + j, p.ft_n[0]),
-                        contact(next(j), n + j, p.ft_n[1]),
+                        contact(j, n + j, p.slip_force_n(0)),
+                        contact(next(j), n + j, p.slip_force_n(1)),
                     ]
                 })
                 .collect()
@@ -167,12 +172,15 @@ pub fn applies(p: &Params, key: &str) -> bool {
     };
     match key {
         "m2" | "k2" | "b2" => !row,
-        "ft" => !element,
-        "ft1" | "ft2" | "m3" | "k3" => element,
+        // Under the 2-D law every contact's slip force is μ·n0.
+        "ft" => !element && p.law != Law::Contact2d,
+        "ft1" | "ft2" => element && p.law != Law::Contact2d,
+        "m3" | "k3" => element,
         "blades" | "eo" | "coupling" | "kc" | "mistuning" | "seed" | "deltas" => row,
         // Only a closed, tuned wheel has the cyclic reduction.
         "reduction" => is_wheel(p),
-        "kt" => p.law == Law::Jenkins,
+        "kt" => matches!(p.law, Law::Jenkins | Law::Contact2d),
+        "kn" | "n0" | "mu" | "alpha" => p.law == Law::Contact2d,
         "vr" => matches!(p.law, Law::Modified | Law::Atan | Law::Tanh),
         _ => true,
     }
@@ -180,9 +188,9 @@ pub fn applies(p: &Params, key: &str) -> bool {
 
 /// Whether setting `key` changes anything for the model and law of `p`: the keys that
 /// [`applies`] lists, and `ft`, which sets every contact's friction force (a friction
-/// element's ft1 and ft2 too).
+/// element's ft1 and ft2 too; not under the 2-D law, whose slip force is μ·n0).
 pub fn reads(p: &Params, key: &str) -> bool {
-    key == "ft" || applies(p, key)
+    (key == "ft" && p.law != Law::Contact2d) || applies(p, key)
 }
 
 /// Whether `key` is derived from other keys for the model of `p` rather than set (a ring's
@@ -280,6 +288,45 @@ pub fn channels(p: &Params) -> Channels {
     );
     let group =
         |g: Group, cs: &[&Channel]| cs.iter().map(|c| (g, (*c).clone())).collect::<Vec<_>>();
+    // Under the 2-D law, each contact's normal-load range and shares of the period stuck,
+    // slipping and open (`suffix` "" for the one contact of a direct couple, else its
+    // number); a row's as the extremes over its contacts.
+    let contact2d = |i: usize, suffix: &str| {
+        let of = |what: &str| format!("{what} of contact {}", i + 1);
+        vec![
+            Channel::new(
+                format!("n_min{suffix}"),
+                Unit::Newton,
+                of("smallest normal load"),
+                NormalMin(i),
+            ),
+            Channel::new(
+                format!("n_max{suffix}"),
+                Unit::Newton,
+                of("largest normal load"),
+                NormalMax(i),
+            ),
+            Channel::new(
+                format!("stick{suffix}"),
+                Unit::Share,
+                of("share of the period stuck"),
+                StuckShare(i),
+            ),
+            Channel::new(
+                format!("slip{suffix}"),
+                Unit::Share,
+                of("share of the period slipping"),
+                SlipShare(i),
+            ),
+            Channel::new(
+                format!("open{suffix}"),
+                Unit::Share,
+                of("share of the period open"),
+                OpenShare(i),
+            ),
+        ]
+    };
+    let two_d = p.law == Law::Contact2d;
     match p.model {
         Model::Direct => {
             let arel = metre("arel".into(), "relative |u1 - u2|".into(), Relative(0));
@@ -288,7 +335,10 @@ pub fn channels(p: &Params) -> Channels {
             chart.extend(group(Group::Relative, &[&arel]));
             let mut time = vec![y(0), y(1), v(0), v(1), vrel("vrel", 0), g("g", 0)];
             time.extend(energy);
-            let point = vec![a1.clone(), a2.clone(), arel.clone(), phase(0), phase(1)];
+            let mut point = vec![a1.clone(), a2.clone(), arel.clone(), phase(0), phase(1)];
+            if two_d {
+                point.extend(contact2d(0, ""));
+            }
             Channels {
                 blades: 2,
                 kept: point.clone(),
@@ -311,6 +361,10 @@ pub fn channels(p: &Params) -> Channels {
             time.extend(energy);
             let mut point = vec![a1.clone(), a2.clone(), a3.clone(), arel1, arel2];
             point.extend((0..3).map(phase));
+            if two_d {
+                point.extend(contact2d(0, "1"));
+                point.extend(contact2d(1, "2"));
+            }
             Channels {
                 blades: 2,
                 kept: point.clone(),
@@ -333,6 +387,28 @@ pub fn channels(p: &Params) -> Channels {
             ];
             point.extend((0..n).map(blade));
             point.push(arel_max.clone());
+            if two_d {
+                point.extend([
+                    Channel::new(
+                        "n_min",
+                        Unit::Newton,
+                        "smallest normal load of any contact",
+                        LeastNormal,
+                    ),
+                    Channel::new(
+                        "n_max",
+                        Unit::Newton,
+                        "largest normal load of any contact",
+                        GreatestNormal,
+                    ),
+                    Channel::new(
+                        "open_max",
+                        Unit::Share,
+                        "largest share of the period a contact is open",
+                        LargestOpenShare,
+                    ),
+                ]);
+            }
             let mut time: Vec<Channel> = (0..n).map(y).collect();
             time.extend(energy);
             let mut chart = group(Group::Blades, &[&amax]);

@@ -198,6 +198,7 @@ pub fn backbone_points(p: &Params, top_m: f64) -> Result<Vec<PeriodPoint>, RunEr
                 amp_m,
                 arel_m,
                 phase_deg: balance.phases_deg(&pt.coefficients),
+                contacts: balance.contact_periods(&pt.coefficients),
             }
         })
         .collect())

@@ -12,12 +12,14 @@
 //! also `sign`), *rigid* stick (Coulomb, modified with vr = 0: a stuck contact joins its bodies
 //! into a group that moves as one, see [`Groups`]) or *Jenkins* (a spring kt in series with a
 //! slider: stuck, g = kt·(u − w) with the slider's anchor w; slipping, g = ±Ft; it never joins
-//! bodies).
+//! bodies), or *2-D* (the Jenkins element along a contact plane inclined at α under the normal
+//! load N(u) = max(0, n0 + kn·u sin α): slip limit μN, open at N = 0; see
+//! [`crate::model::friction::Normal`]).
 
 use std::fmt::Debug;
 
 pub use super::layout::{Any, BodyBuf, Buf, ContactBuf, Item, Layout, Pair, Slots, Star, State};
-use crate::model::friction::Friction;
+use crate::model::friction::{Friction, Normal};
 use crate::model::system::{Coupling, System};
 
 /// State of a contact under a stick law.
@@ -27,6 +29,8 @@ pub enum ContactState {
     Slip(f64),
     /// Stuck: zero relative velocity (rigid), or the Jenkins spring holding.
     Stick,
+    /// Open: a 2-D contact whose normal load is zero transmits no force (its slider follows).
+    Open,
 }
 
 /// How the contacts of a system behave (one kind for all: the law is the system's).
@@ -38,6 +42,8 @@ pub enum ContactKind {
     Rigid,
     /// A tangential spring of stiffness kt [N/m] in series with a Coulomb slider.
     Jenkins(f64),
+    /// The 2-D contact: a tangential spring kt [N/m] and slider under a normal load.
+    Contact2d(f64, Normal),
 }
 
 /// [`ContactKind`] as a compile-time constant of the hot loop: smooth.
@@ -46,6 +52,8 @@ pub const SMOOTH: u8 = 0;
 pub const RIGID: u8 = 1;
 /// … Jenkins.
 pub const JENKINS: u8 = 2;
+/// … the 2-D contact.
+pub const CONTACT2D: u8 = 3;
 
 impl ContactKind {
     /// The kind's compile-time code ([`SMOOTH`], [`RIGID`], [`JENKINS`]).
@@ -54,6 +62,40 @@ impl ContactKind {
             ContactKind::Smooth => SMOOTH,
             ContactKind::Rigid => RIGID,
             ContactKind::Jenkins(_) => JENKINS,
+            ContactKind::Contact2d(..) => CONTACT2D,
+        }
+    }
+
+    /// Whether a contact of rest slip force `ft_n` takes part in the friction at all: any
+    /// force under the 2-D law (a contact without preload can still be pressed shut), a
+    /// positive one under the others.
+    #[inline(always)]
+    pub fn acts(self, ft_n: f64) -> bool {
+        ft_n > 0.0 || matches!(self, ContactKind::Contact2d(..))
+    }
+}
+
+/// A 2-D contact's tangential force T, normal load N and friction power T·ẇ [W] in `state`, at
+/// relative displacement `u` and velocity `v`, rest slip force `ft`, slider position `w`.
+#[inline(always)]
+pub fn contact2d_forces(
+    kt: f64,
+    n: &Normal,
+    ft: f64,
+    state: ContactState,
+    u: f64,
+    v: f64,
+    w: f64,
+) -> (f64, f64, f64) {
+    match state {
+        ContactState::Open => (0.0, 0.0, 0.0),
+        ContactState::Stick => (kt * (u * n.cos_alpha - w), n.load(ft, u), 0.0),
+        ContactState::Slip(d) => {
+            let limit = n.limit(ft, u);
+            let t = d * limit;
+            // The slider moves at ẇ = u̇_t − Ṫ/kt, Ṫ = d·μ·kn·u̇_n.
+            let w_dot = v * (n.cos_alpha - d * n.limit_slope() / kt);
+            (t, limit / n.mu, t * w_dot)
         }
     }
 }
@@ -526,10 +568,14 @@ impl<L: Layout> Dynamics<L> {
         for (c, k) in system.contacts.iter().enumerate() {
             ft[c] = k.ft_n;
         }
-        let kind = match system.friction.tangential_stiffness() {
-            Some(kt) => ContactKind::Jenkins(kt),
-            None if system.friction.has_stick() => ContactKind::Rigid,
-            None => ContactKind::Smooth,
+        let kind = match (
+            system.friction.tangential_stiffness(),
+            system.friction.contact2d(),
+        ) {
+            (Some(kt), _) => ContactKind::Jenkins(kt),
+            (None, Some((kt, normal))) => ContactKind::Contact2d(kt, normal),
+            (None, None) if system.friction.has_stick() => ContactKind::Rigid,
+            (None, None) => ContactKind::Smooth,
         };
         let mut d = Dynamics {
             system: system.clone(),
@@ -644,6 +690,9 @@ impl<L: Layout> Dynamics<L> {
             ContactKind::Jenkins(_) => {
                 self.eval_for::<JENKINS, true>(s, f, modes, anchor, groups, out)
             }
+            ContactKind::Contact2d(..) => {
+                self.eval_for::<CONTACT2D, true>(s, f, modes, anchor, groups, out)
+            }
         }
     }
 
@@ -691,25 +740,37 @@ impl<L: Layout> Dynamics<L> {
         for c in 0..self.contacts() {
             let (a, b) = ends[c];
             let v = s.v[a] - s.v[b];
-            let (g, dissipates) = match (KIND, modes[c]) {
-                (SMOOTH, _) => (self.ft[c] * self.friction.s(v), true),
-                (RIGID, ContactState::Slip(d)) => {
-                    (self.ft[c] * d * self.friction.coulomb_slip(v.abs()), true)
+            let (g, power) = match (KIND, modes[c]) {
+                (SMOOTH, _) => {
+                    let g = self.ft[c] * self.friction.s(v);
+                    (g, g * v)
                 }
-                (RIGID, ContactState::Stick) => (0.0, true),
-                (_, ContactState::Slip(d)) => (self.ft[c] * d, true),
-                (_, ContactState::Stick) => {
+                (RIGID, ContactState::Slip(d)) => {
+                    let g = self.ft[c] * d * self.friction.coulomb_slip(v.abs());
+                    (g, g * v)
+                }
+                (CONTACT2D, m) => {
+                    let ContactKind::Contact2d(kt, n) = self.kind else {
+                        unreachable!("a 2-D law")
+                    };
+                    let (t, load, p) =
+                        contact2d_forces(kt, &n, self.ft[c], m, s.y[a] - s.y[b], v, anchor[c]);
+                    (n.along_motion(self.ft[c], t, load), p)
+                }
+                (_, ContactState::Slip(d)) => (self.ft[c] * d, self.ft[c] * d * v),
+                (JENKINS, ContactState::Stick) => {
                     let ContactKind::Jenkins(kt) = self.kind else {
                         unreachable!("a stuck contact of a Jenkins law")
                     };
-                    (kt * (s.y[a] - s.y[b] - anchor[c]), false)
+                    (kt * (s.y[a] - s.y[b] - anchor[c]), 0.0)
                 }
+                (_, ContactState::Stick | ContactState::Open) => (0.0, 0.0),
             };
             out.g[c] = g;
             force[a] -= g;
             force[b] += g;
-            if POWERS && dissipates {
-                p_fric += g * v;
+            if POWERS {
+                p_fric += power;
             }
         }
         {

@@ -33,10 +33,11 @@
 //! removed when a contact is snapped to a common velocity is booked as friction dissipation.
 
 use super::dynamics::{
-    BodyBuf, ContactBuf, ContactKind, ContactState, Dynamics, Eval, Groups, JENKINS, Layout, RIGID,
-    SMOOTH, Slots, State, components,
+    BodyBuf, CONTACT2D, ContactBuf, ContactKind, ContactState, Dynamics, Eval, Groups, JENKINS,
+    Layout, RIGID, SMOOTH, Slots, State, components, contact2d_forces,
 };
 use crate::model::excitation::{Chirp, Phasor};
+use crate::model::friction::Normal;
 use crate::model::system::System;
 
 /// Cumulative energies since the start [J].
@@ -236,23 +237,57 @@ fn min_event<L: Layout, const KIND: u8>(
     }
     let mut least = f64::INFINITY;
     for c in 0..d.contacts() {
-        if d.ft[c] == 0.0 {
+        if !d.kind.acts(d.ft[c]) {
             continue;
         }
-        let e = match m.state[c] {
-            ContactState::Slip(dir) => dir * d.relative_velocity(s, c),
-            ContactState::Stick if KIND == JENKINS => {
-                let ContactKind::Jenkins(kt) = d.kind else {
-                    unreachable!("a Jenkins law")
-                };
-                let u = d.relative_displacement(s, c);
-                d.ft[c] - (kt * (u - m.anchor[c])).abs()
-            }
-            ContactState::Stick => d.ft[c] - probe.g[c].abs(),
-        };
-        least = least.min(e);
+        least = least.min(event_of::<L, KIND>(d, m, &probe.g, s, c));
     }
     least
+}
+
+/// The event function of contact `c` at `s` in modes `m` (≥ 0 while its mode holds), given
+/// the rigid constraint forces `g` where groups exist:
+/// - slipping in sense d: d·v (rigid, Jenkins); the 2-D slider's d·ẇ, and its normal load;
+/// - stuck: Ft − |g| (rigid: the constraint force), Ft − |kt·(u − w)| (Jenkins),
+///   μN − |T| (2-D, with N = n0 + kn·u sin α unclamped, so that it turns negative on opening);
+/// - open (2-D): −(n0 + kn·u sin α), which turns positive when the contact closes.
+#[inline(always)]
+fn event_of<L: Layout, const KIND: u8>(
+    d: &Dynamics<L>,
+    m: &Modes<L>,
+    g: &ContactBuf<L>,
+    s: &State<L>,
+    c: usize,
+) -> f64 {
+    if KIND == CONTACT2D {
+        let ContactKind::Contact2d(kt, n) = d.kind else {
+            unreachable!("a 2-D law")
+        };
+        let u = d.relative_displacement(s, c);
+        // n0 + kn·u sin α, unclamped; μ times it is the slip limit while positive.
+        let load = d.ft[c] / n.mu + n.kn_n_m * n.sin_alpha * u;
+        return match m.state[c] {
+            ContactState::Slip(dir) => {
+                let v = d.relative_velocity(s, c);
+                let w_dot = v * (dir * n.cos_alpha - n.limit_slope() / kt);
+                w_dot.min(load)
+            }
+            ContactState::Stick => n.mu * load - (kt * (u * n.cos_alpha - m.anchor[c])).abs(),
+            ContactState::Open => -load,
+        };
+    }
+    match m.state[c] {
+        ContactState::Slip(dir) => dir * d.relative_velocity(s, c),
+        ContactState::Stick if KIND == JENKINS => {
+            let ContactKind::Jenkins(kt) = d.kind else {
+                unreachable!("a Jenkins law")
+            };
+            let u = d.relative_displacement(s, c);
+            d.ft[c] - (kt * (u - m.anchor[c])).abs()
+        }
+        ContactState::Stick => d.ft[c] - g[c].abs(),
+        ContactState::Open => unreachable!("only 2-D contacts open"),
+    }
 }
 
 fn sign(x: f64) -> f64 {
@@ -268,7 +303,7 @@ impl<L: Layout> Integrator<L> {
         let (nb, nc) = (layout.bodies(), layout.contacts());
         let mut state = nc.buf(ContactState::Stick);
         for c in 0..nc.count() {
-            if dynamics.kind == ContactKind::Smooth || dynamics.ft[c] == 0.0 {
+            if dynamics.kind == ContactKind::Smooth || !dynamics.kind.acts(dynamics.ft[c]) {
                 state[c] = ContactState::Slip(1.0);
             }
         }
@@ -307,7 +342,8 @@ impl<L: Layout> Integrator<L> {
     /// An integrator started at `state` at t = `chirp.t0_s`: rigid contacts in `may_stick`
     /// stick where the forces allow (their bodies taking a common velocity), the others slip
     /// in the sense of their relative velocity; a Jenkins contact whose force
-    /// `jenkins_force_n` [N] lies inside ±Ft is stuck with the anchor that gives that force.
+    /// `jenkins_force_n` [N] lies inside ±Ft is stuck with the anchor that gives that force (a
+    /// 2-D contact: its tangential force T there, inside ±μN; open where N = 0).
     pub fn from_state(
         system: &System,
         h: f64,
@@ -344,6 +380,22 @@ impl<L: Layout> Integrator<L> {
                     }
                 }
                 // Stuck Jenkins contacts are springs, not rigid groups.
+            }
+            ContactKind::Contact2d(kt, n) => {
+                for k in 0..c {
+                    let t = jenkins_force_n.get(k).copied().unwrap_or(0.0);
+                    let u = it.dynamics.relative_displacement(&it.state, k);
+                    let ft = it.dynamics.ft[k];
+                    it.modes.state[k] = if ft / n.mu + n.kn_n_m * n.sin_alpha * u <= 0.0 {
+                        it.modes.anchor[k] = u * n.cos_alpha;
+                        ContactState::Open
+                    } else if t.abs() < n.limit(ft, u) {
+                        it.modes.anchor[k] = u * n.cos_alpha - t / kt;
+                        ContactState::Stick
+                    } else {
+                        ContactState::Slip(sign(t))
+                    };
+                }
             }
         }
         it.work = [0.0; 3];
@@ -433,7 +485,10 @@ impl<L: Layout> Integrator<L> {
         })
     }
 
-    /// Bodies, couplings and Jenkins springs ½ g²/kt [J].
+    /// Bodies, couplings and Jenkins springs ½ g²/kt [J]; a 2-D contact's tangential spring
+    /// ½ T²/kt and its normal spring with the preload's work ([`Normal::energy`]).
+    ///
+    /// [`Normal::energy`]: crate::model::friction::Normal::energy
     fn stored_energy(&self) -> f64 {
         let base = self.dynamics.stored_energy(&self.state);
         match self.dynamics.kind {
@@ -441,8 +496,40 @@ impl<L: Layout> Integrator<L> {
                 let e = self.eval_now();
                 base + e.g.as_ref().iter().map(|g| 0.5 * g * g / kt).sum::<f64>()
             }
+            ContactKind::Contact2d(kt, n) => {
+                let d = &self.dynamics;
+                base + (0..d.contacts())
+                    .map(|c| {
+                        let u = d.relative_displacement(&self.state, c);
+                        let (t, _, _) = self.contact2d_now(c);
+                        0.5 * t * t / kt + n.energy(d.ft[c], u)
+                    })
+                    .sum::<f64>()
+            }
             _ => base,
         }
+    }
+
+    /// A 2-D contact `c`'s tangential force T, normal load N and friction power now (zeros
+    /// under the other laws).
+    pub fn contact2d_now(&self, c: usize) -> (f64, f64, f64) {
+        let d = &self.dynamics;
+        let ContactKind::Contact2d(kt, n) = d.kind else {
+            return (0.0, 0.0, 0.0);
+        };
+        let (u, v) = (
+            d.relative_displacement(&self.state, c),
+            d.relative_velocity(&self.state, c),
+        );
+        contact2d_forces(
+            kt,
+            &n,
+            d.ft[c],
+            self.modes.state[c],
+            u,
+            v,
+            self.modes.anchor[c],
+        )
     }
 
     /// Holds the frequency at `omega_rad_s` from now on, with the phase continuous.
@@ -477,9 +564,11 @@ impl<L: Layout> Integrator<L> {
             (ContactKind::Smooth, false) => self.step_for::<SMOOTH, false>(),
             (ContactKind::Rigid, false) => self.step_for::<RIGID, false>(),
             (ContactKind::Jenkins(_), false) => self.step_for::<JENKINS, false>(),
+            (ContactKind::Contact2d(..), false) => self.step_for::<CONTACT2D, false>(),
             (ContactKind::Smooth, true) => self.step_for::<SMOOTH, true>(),
             (ContactKind::Rigid, true) => self.step_for::<RIGID, true>(),
             (ContactKind::Jenkins(_), true) => self.step_for::<JENKINS, true>(),
+            (ContactKind::Contact2d(..), true) => self.step_for::<CONTACT2D, true>(),
         }
     }
 
@@ -540,17 +629,15 @@ impl<L: Layout> Integrator<L> {
             e
         });
         let mut out = d.layout.contacts().buf(f64::INFINITY);
+        let g = e.map_or_else(|| d.layout.contacts().buf(0.0), |e| e.g);
         for c in 0..d.contacts() {
-            if d.ft[c] == 0.0 || d.kind == ContactKind::Smooth {
+            if !d.kind.acts(d.ft[c]) || d.kind == ContactKind::Smooth {
                 continue;
             }
-            out[c] = match (self.modes.state[c], d.kind) {
-                (ContactState::Slip(dir), _) => dir * d.relative_velocity(s, c),
-                (ContactState::Stick, ContactKind::Jenkins(kt)) => {
-                    let u = d.relative_displacement(s, c);
-                    d.ft[c] - (kt * (u - self.modes.anchor[c])).abs()
-                }
-                (ContactState::Stick, _) => d.ft[c] - e.as_ref().map_or(0.0, |e| e.g[c]).abs(),
+            out[c] = match d.kind {
+                ContactKind::Contact2d(..) => event_of::<L, CONTACT2D>(d, &self.modes, &g, s, c),
+                ContactKind::Jenkins(_) => event_of::<L, JENKINS>(d, &self.modes, &g, s, c),
+                _ => event_of::<L, RIGID>(d, &self.modes, &g, s, c),
             };
         }
         out
@@ -682,6 +769,9 @@ impl<L: Layout> Integrator<L> {
     /// Switches the Jenkins contacts whose event function went negative: a stuck one slips in
     /// the sense of its force; a slipping one sticks with the anchor that keeps its force.
     fn switch_jenkins(&mut self, s: &State<L>, f: &BodyBuf<L>, ev: &[f64]) {
+        if let ContactKind::Contact2d(kt, n) = self.dynamics.kind {
+            return self.switch_contact2d(s, ev, kt, &n);
+        }
         let ContactKind::Jenkins(kt) = self.dynamics.kind else {
             return;
         };
@@ -701,7 +791,55 @@ impl<L: Layout> Integrator<L> {
                     self.modes.anchor[c] = u - dir * self.dynamics.ft[c] / kt;
                     self.modes.state[c] = ContactState::Stick;
                 }
+                ContactState::Open => unreachable!("only 2-D contacts open"),
             }
+        }
+    }
+
+    /// Switches the 2-D contacts whose event function went negative (located just past it):
+    /// one whose normal load n0 + kn·u sin α is no longer positive opens (its slider follows,
+    /// the spring's little excess dissipated); a stuck one slips in the sense of its force; a
+    /// slipping one sticks with the anchor that keeps its force; an open one closes, stuck
+    /// unless the tangential force would outgrow the slip limit at once (kt·|u̇ cos α| >
+    /// μ·kn·u̇ sin α), then slipping in the sense of u̇ cos α.
+    fn switch_contact2d(&mut self, s: &State<L>, ev: &[f64], kt: f64, n: &Normal) {
+        for c in (0..ev.len()).filter(|&c| ev[c] < 0.0) {
+            let d = &self.dynamics;
+            let (u, v, ft) = (
+                d.relative_displacement(s, c),
+                d.relative_velocity(s, c),
+                d.ft[c],
+            );
+            let load = ft / n.mu + n.kn_n_m * n.sin_alpha * u;
+            let ut = u * n.cos_alpha;
+            let (t, _, _) =
+                contact2d_forces(kt, n, ft, self.modes.state[c], u, v, self.modes.anchor[c]);
+            let limit = n.limit(ft, u);
+            let next = match self.modes.state[c] {
+                _ if load <= 0.0 && self.modes.state[c] != ContactState::Open => {
+                    self.work[2] += (0.5 * t * t / kt).max(0.0);
+                    self.modes.anchor[c] = ut;
+                    ContactState::Open
+                }
+                ContactState::Stick => {
+                    self.work[2] += (0.5 * (t * t - limit * limit) / kt).max(0.0);
+                    ContactState::Slip(sign(t))
+                }
+                ContactState::Slip(dir) => {
+                    self.modes.anchor[c] = ut - dir * limit / kt;
+                    ContactState::Stick
+                }
+                ContactState::Open => {
+                    let (rate_t, rate_limit) = (kt * v * n.cos_alpha, n.limit_slope() * v);
+                    if rate_t.abs() <= rate_limit {
+                        self.modes.anchor[c] = ut;
+                        ContactState::Stick
+                    } else {
+                        ContactState::Slip(sign(rate_t))
+                    }
+                }
+            };
+            self.modes.state[c] = next;
         }
     }
 

@@ -1,13 +1,16 @@
 //! Per-period response measures: amplitude a_i = max |y_i| over each excitation period, the
 //! relative displacement amplitude of each contact, and the phase of each response's first
-//! harmonic against F1.
+//! harmonic against F1; under the 2-D law each contact's normal-load range and the shares of
+//! the period it sticks, slips and is open (by samples).
 
 use std::f64::consts::TAU;
 
 use crate::model::channel::Read;
-use crate::model::friction::Friction;
+use crate::model::friction::{ContactPeriod, Friction, Normal};
 
-use super::dynamics::{BodyBuf, ContactBuf, Dynamics, Layout, Slots, State};
+use super::dynamics::{
+    BodyBuf, ContactBuf, ContactKind, ContactState, Dynamics, Layout, Slots, State,
+};
 
 /// Amplitudes and phases over one excitation period (or one held frequency).
 #[derive(Debug, Clone, PartialEq)]
@@ -23,13 +26,22 @@ pub struct PeriodPoint {
     /// Phase of each body's first harmonic relative to F1, in (−180°, 180°]
     /// (negative: the response lags the force).
     pub phase_deg: Vec<f64>,
+    /// Under the 2-D law, each contact's normal-load range and shares of the period stuck,
+    /// slipping and open; empty under the other laws.
+    pub contacts: Vec<ContactPeriod>,
 }
 
 impl PeriodPoint {
     /// The value of a point channel's `read` for a model of `blades` blades; `None` where
     /// the point has no such body or contact.
     pub fn read(&self, read: Read, blades: usize) -> Option<f64> {
-        read.of_point(&self.amp_m, &self.arel_m, &self.phase_deg, blades)
+        read.of_point(
+            &self.amp_m,
+            &self.arel_m,
+            &self.phase_deg,
+            &self.contacts,
+            blades,
+        )
     }
 }
 
@@ -56,6 +68,26 @@ pub struct PeriodTracker<L: Layout> {
     prev_y: [BodyBuf<L>; 2],
     prev_u: [ContactBuf<L>; 2],
     samples: u64,
+    /// The 2-D contacts' normal-load ranges and counts of samples stuck, slipping and open
+    /// this period (empty under the other laws).
+    contacts: Vec<ContactCount>,
+}
+
+/// A 2-D contact's normal-load range and its samples per state over the period so far.
+#[derive(Debug, Clone, Copy)]
+struct ContactCount {
+    normal_min_n: f64,
+    normal_max_n: f64,
+    /// Samples stuck, slipping, open.
+    states: [u64; 3],
+}
+
+impl ContactCount {
+    const EMPTY: ContactCount = ContactCount {
+        normal_min_n: f64::INFINITY,
+        normal_max_n: f64::NEG_INFINITY,
+        states: [0; 3],
+    };
 }
 
 impl<L: Layout> Clone for PeriodTracker<L> {
@@ -73,6 +105,7 @@ impl<L: Layout> Clone for PeriodTracker<L> {
             prev_y: self.prev_y.clone(),
             prev_u: self.prev_u.clone(),
             samples: self.samples,
+            contacts: self.contacts.clone(),
         }
     }
 }
@@ -118,6 +151,7 @@ impl<L: Layout> PeriodTracker<L> {
             prev_y: [nb.buf(0.0), nb.buf(0.0)],
             prev_u: [nc.buf(0.0), nc.buf(0.0)],
             samples: 0,
+            contacts: Vec::new(),
         }
     }
 
@@ -141,15 +175,19 @@ impl<L: Layout> PeriodTracker<L> {
         ] {
             x.fill(0.0);
         }
+        self.contacts.fill(ContactCount::EMPTY);
     }
 
-    /// Adds the sample at time `t` with phase `theta` (and its cos, sin). Returns the finished
-    /// period when `theta` has crossed into the next multiple of 2π. `omega_at` gives ω(t) [rad/s].
+    /// Adds the sample at time `t` with phase `theta` (and its cos, sin) and contact modes
+    /// `modes`. Returns the finished period when `theta` has crossed into the next multiple of
+    /// 2π. `omega_at` gives ω(t) [rad/s].
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     pub fn observe(
         &mut self,
         dynamics: &Dynamics<L>,
         state: &State<L>,
+        modes: &[ContactState],
         t: f64,
         theta: f64,
         cos_sin: (f64, f64),
@@ -165,6 +203,9 @@ impl<L: Layout> PeriodTracker<L> {
             self.start_period(theta, t);
         }
         self.t_last = t;
+        if let ContactKind::Contact2d(_, n) = dynamics.kind {
+            self.count_contacts(dynamics, state, modes, &n);
+        }
         if self.refine {
             self.take::<true>(dynamics, state, cos_sin);
             self.samples += 1;
@@ -194,6 +235,32 @@ impl<L: Layout> PeriodTracker<L> {
         }
     }
 
+    /// Takes a 2-D law's sample into each contact's normal-load range and state counts.
+    #[inline(never)]
+    fn count_contacts(
+        &mut self,
+        dynamics: &Dynamics<L>,
+        state: &State<L>,
+        modes: &[ContactState],
+        n: &Normal,
+    ) {
+        let nc = dynamics.contacts();
+        if self.contacts.len() != nc {
+            self.contacts = vec![ContactCount::EMPTY; nc];
+        }
+        for (c, count) in self.contacts.iter_mut().enumerate() {
+            let load = n.load(dynamics.ft[c], dynamics.relative_displacement(state, c));
+            count.normal_min_n = count.normal_min_n.min(load);
+            count.normal_max_n = count.normal_max_n.max(load);
+            let k = match modes[c] {
+                ContactState::Stick => 0,
+                ContactState::Slip(_) => 1,
+                ContactState::Open => 2,
+            };
+            count.states[k] += 1;
+        }
+    }
+
     fn finish(&self, omega_at: &impl Fn(f64) -> f64) -> PeriodPoint {
         let t_mid = 0.5 * (self.t_first + self.t_last);
         let peak_y = self.peak_y.as_ref();
@@ -208,6 +275,20 @@ impl<L: Layout> PeriodTracker<L> {
                         0.0
                     } else {
                         (-self.s[i]).atan2(self.c[i]).to_degrees()
+                    }
+                })
+                .collect(),
+            contacts: self
+                .contacts
+                .iter()
+                .map(|c| {
+                    let total = c.states.iter().sum::<u64>().max(1) as f64;
+                    ContactPeriod {
+                        normal_min_n: c.normal_min_n,
+                        normal_max_n: c.normal_max_n,
+                        stick: c.states[0] as f64 / total,
+                        slip: c.states[1] as f64 / total,
+                        open: c.states[2] as f64 / total,
                     }
                 })
                 .collect(),

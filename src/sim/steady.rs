@@ -1,6 +1,7 @@
 //! Stepped-sine steady state: each frequency is held until the per-period amplitudes settle,
 //! starting from the previous frequency's final state.
 
+use crate::model::friction::ContactPeriod;
 use std::f64::consts::{FRAC_PI_2, TAU};
 
 use super::dynamics::{Any, BodyBuf, ContactBuf, Layout, Pair, Slots, Star, State};
@@ -83,6 +84,7 @@ impl<L: Layout> Core<L> {
             let done = h.tracker.observe(
                 it.dynamics(),
                 it.state(),
+                it.modes(),
                 it.time_s(),
                 it.theta_rad(),
                 it.cos_sin_theta(),
@@ -310,11 +312,12 @@ impl<L: Layout> Strobe<L> {
     }
 }
 
-/// Maxima over a settling window of periods.
+/// Maxima over a settling window of periods (and the 2-D contacts' last period).
 #[derive(Debug)]
 struct Window<L: Layout> {
     amp: BodyBuf<L>,
     arel: ContactBuf<L>,
+    contacts: Vec<ContactPeriod>,
     count: u64,
 }
 
@@ -323,6 +326,7 @@ impl<L: Layout> Clone for Window<L> {
         Window {
             amp: self.amp.clone(),
             arel: self.arel.clone(),
+            contacts: self.contacts.clone(),
             count: self.count,
         }
     }
@@ -333,6 +337,7 @@ impl<L: Layout> Window<L> {
         Window {
             amp: layout.bodies().buf(0.0),
             arel: layout.contacts().buf(0.0),
+            contacts: Vec::new(),
             count: 0,
         }
     }
@@ -350,6 +355,7 @@ impl<L: Layout> Window<L> {
         for (a, x) in self.arel.as_mut().iter_mut().zip(&p.arel_m) {
             *a = a.max(*x);
         }
+        self.contacts.clone_from(&p.contacts);
         self.count += 1;
     }
 
@@ -360,6 +366,7 @@ impl<L: Layout> Window<L> {
             amp_m: self.amp.as_ref().to_vec(),
             arel_m: self.arel.as_ref().to_vec(),
             phase_deg,
+            contacts: self.contacts.clone(),
         }
     }
 }

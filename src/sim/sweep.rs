@@ -80,6 +80,7 @@ impl<L: Layout> Core<L> {
             let point = self.tracker.observe(
                 it.dynamics(),
                 it.state(),
+                it.modes(),
                 it.time_s(),
                 it.theta_rad(),
                 it.cos_sin_theta(),

@@ -501,6 +501,7 @@ mod tests {
             amp_m: vec![1e-3, 1e-3, 0.0],
             arel_m: vec![0.0; 2],
             phase_deg: vec![0.0; 3],
+            contacts: Vec::new(),
         });
     }
 

@@ -93,6 +93,7 @@ mod tests {
             amp_m: vec![1e-3, 1e-3, 2e-5],
             arel_m: vec![5e-4, 3e-4],
             phase_deg: vec![0.0; 3],
+            contacts: Vec::new(),
         }
     }
 
@@ -166,6 +167,7 @@ mod tests {
             amp_m: vec![4e-3],
             arel_m: vec![6e-4],
             phase_deg: vec![0.0],
+            contacts: Vec::new(),
         });
         let mut direct = Curve::new(Params::default());
         direct.push(PeriodPoint {

@@ -50,6 +50,7 @@ pub fn summary(p: &PeriodPoint, blades: usize) -> PeriodPoint {
         amp_m: vec![read(Read::LargestBlade)],
         arel_m: vec![read(Read::LargestRelative)],
         phase_deg: vec![p.phase_deg.get(j).copied().unwrap_or(0.0)],
+        contacts: Vec::new(),
     }
 }
 
@@ -134,6 +135,7 @@ mod tests {
             t_s: 1.0,
             arel_m: vec![1e-5, 4e-5, 2e-5],
             phase_deg: (0..k).map(|i| -(i as f64)).collect(),
+            contacts: Vec::new(),
             amp_m,
         }
     }

@@ -86,6 +86,7 @@ impl Balance {
                 amp_m,
                 arel_m,
                 phase_deg: self.phases_deg(x),
+                contacts: self.contact_periods(x),
             },
             stable,
             multiplier,

@@ -116,30 +116,10 @@ pub fn force(aft: &Aft, u: &[f64], ft: f64, kt: f64) -> (Vec<f64>, Vec<f64>, DMa
         }
     }
     // The anchors' share, doubled for the half period left out.
-    let mut run_sum = vec![0.0; 2 * nk];
-    let mut j = 0;
-    while j < hs {
-        let Some(Anchor::Sample(a)) = march.anchor[j] else {
-            j += 1;
-            continue;
-        };
-        run_sum.iter_mut().for_each(|v| *v = 0.0);
-        while j < hs && march.anchor[j] == Some(Anchor::Sample(a)) {
-            for k in 0..nk {
-                run_sum[2 * k] += aft.cos(k)[j];
-                run_sum[2 * k + 1] += aft.sin(k)[j];
-            }
-            j += 1;
-        }
-        let f = 2.0 * scale * kt;
-        for l in 0..nk {
-            let (ca, sa) = (aft.cos(l)[a], aft.sin(l)[a]);
-            for (r, &sum) in run_sum.iter().enumerate() {
-                dg[(r, 2 * l)] -= f * sum * ca;
-                dg[(r, 2 * l + 1)] -= f * sum * sa;
-            }
-        }
-    }
+    aft.add_anchor_runs(&mut dg, hs, |j| match march.anchor[j] {
+        Some(Anchor::Sample(a)) => Some((a, -2.0 * kt)),
+        _ => None,
+    });
     let gh = aft.harmonics_of(&march.g);
     (march.g, gh, dg)
 }

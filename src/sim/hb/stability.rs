@@ -88,13 +88,31 @@ fn multiplier_on<L: Layout>(
         .iter()
         .map(|c| (v0[c.a] - v0[c.b]).abs() <= 1e-6 * vmax)
         .collect();
-    let kt = system.friction.tangential_stiffness();
-    // Jenkins contacts stuck at τ = 0: their slider positions are state too.
+    // The sliders' laws: Jenkins (kt), or the 2-D contact (kt and its normal side, whose
+    // `jenkins_force_n` is the tangential force T).
+    let kt = system
+        .friction
+        .tangential_stiffness()
+        .or(system.friction.contact2d().map(|(kt, _)| kt));
+    let normal = system.friction.contact2d().map(|(_, n)| n);
+    let along = normal.map_or(1.0, |n| n.cos_alpha);
+    // Jenkins and 2-D contacts stuck at τ = 0: their slider positions are state too.
     let stuck: Vec<usize> = match kt {
         Some(_) => (0..system.contacts.len())
             .filter(|&c| {
                 let g = jenkins_force_n.get(c).copied().unwrap_or(0.0);
-                g.abs() < system.contacts[c].ft_n * (1.0 - 1e-9)
+                let ct = &system.contacts[c];
+                let limit = match normal {
+                    Some(n) => {
+                        let u = y0[ct.a] - y0[ct.b];
+                        if n.load(ct.ft_n, u) <= 0.0 {
+                            return false;
+                        }
+                        n.limit(ct.ft_n, u)
+                    }
+                    None => ct.ft_n,
+                };
+                g.abs() < limit * (1.0 - 1e-9)
             })
             .collect(),
         None => Vec::new(),
@@ -113,7 +131,8 @@ fn multiplier_on<L: Layout>(
             s.v[k - n] += d * omega;
         }
         // Stuck: the solution's anchor (moved by d for the slider perturbed), so a perturbed
-        // relative displacement stretches the spring; slipping: the force stays ±Ft.
+        // relative displacement stretches the spring; slipping: the force stays ±Ft (a 2-D
+        // contact: beyond any limit in its sense, so that it slips on at its own).
         let forces: Vec<f64> = match kt {
             Some(kt) => system
                 .contacts
@@ -125,17 +144,15 @@ fn multiplier_on<L: Layout>(
                         Some(q) => {
                             let du = (s.y[c.a] - y0[c.a]) - (s.y[c.b] - y0[c.b]);
                             let dw = if k == 2 * n + q { d } else { 0.0 };
-                            g + kt * (du - dw)
+                            g + kt * (along * du - dw)
                         }
+                        None if normal.is_some() => f64::INFINITY.copysign(g),
                         None => c.ft_n * g.signum(),
                     }
                 })
                 .collect(),
             None => jenkins_force_n.to_vec(),
         };
-        // Rigid contacts: events located to 1e-14 of a step, else each run's snap to a common
-        // velocity leaves a ~1e-4 relative scatter that the difference quotient divides by d.
-        // (Jenkins switches are continuous and keep the default location.)
         let mut it =
             Integrator::<L>::from_state(system, h, chirp, s, &may_stick, &forces).without_audit();
         if kt.is_none() {
@@ -155,7 +172,12 @@ fn multiplier_on<L: Layout>(
             let g = it.eval_now().g;
             for &c in &stuck {
                 let (a, b) = (system.contacts[c].a, system.contacts[c].b);
-                out.push(st.y[a] - st.y[b] - g[c] / kt);
+                let t = if normal.is_some() {
+                    it.contact2d_now(c).0
+                } else {
+                    g[c]
+                };
+                out.push(along * (st.y[a] - st.y[b]) - t / kt);
             }
         }
         out

@@ -562,6 +562,15 @@ mod tests {
             "Jenkins shows kt"
         );
         press(&mut a, KeyCode::Char('f'));
+        assert_eq!(a.params.law, Law::Contact2d);
+        assert!(
+            ["kt", "kn", "n0", "mu", "alpha"]
+                .iter()
+                .all(|k| a.visible().iter().any(|s| s.key == *k)),
+            "the 2-D contact shows its keys"
+        );
+        assert!(!a.visible().iter().any(|s| s.key == "ft"), "and not ft");
+        press(&mut a, KeyCode::Char('f'));
         assert_eq!(a.params.law, Law::Coulomb, "and round again");
         press(&mut a, KeyCode::Char('d'));
         assert_eq!(a.params.direction, Direction::Down);

@@ -30,6 +30,10 @@
 //!   between the switches, located off the samples ([`super::projection`]).
 //! - Jenkins (a spring kt in series with a slider Ft): the hysteresis marched over one period
 //!   from the largest relative displacement, where the slider is known to slip forward.
+//! - the 2-D contact (Jenkins along a plane inclined at α, slip limit μN with the normal load
+//!   following the motion, open at N = 0; [`super::contact2d`]): its march breaks the
+//!   half-wave symmetry, so this law alone takes every harmonic 1, 2, …, H and the mean
+//!   ([`Aft::with_every_harmonic`]).
 //!
 //! Unknowns sector by sector (a wheel's in the order 0, S−1, 1, S−2, … so that its
 //! neighbours are at most two blocks apart, an open structure's in order): the Jacobian is
@@ -45,7 +49,7 @@ use super::aft::Aft;
 use super::band::BandMatrix;
 use super::jacobian::Jacobian;
 use crate::model::excitation::cos_sin_turns;
-use crate::model::friction::{Friction, Law};
+use crate::model::friction::{Friction, Law, Normal};
 use crate::model::params::ParamError;
 use crate::model::system::{Seam, System};
 
@@ -59,6 +63,7 @@ enum Kind {
     Smooth,
     Stick,
     Jenkins(f64),
+    Contact2d(f64, Normal),
 }
 
 /// One end of a contact or coupling: a solved body, and whether it lies across the seam (its
@@ -186,20 +191,22 @@ pub struct Evaluation {
 }
 
 impl Balance {
-    /// The balance of `system` with odd harmonics up to `harmonics` and `samples` per period,
-    /// over all its sectors (`cyclic = false`) or, for a tuned wheel, over one sector with the
-    /// twisted seam (`cyclic = true`).
+    /// The balance of `system` with odd harmonics up to `harmonics` and `samples` per period
+    /// (every harmonic up to `harmonics` and the mean under the 2-D law), over all its sectors
+    /// (`cyclic = false`) or, for a tuned wheel, over one sector with the twisted seam
+    /// (`cyclic = true`).
     pub fn new(
         system: &System,
         harmonics: usize,
         samples: usize,
         cyclic: bool,
     ) -> Result<Self, ParamError> {
-        Self::with_tables(
-            system,
-            std::sync::Arc::new(Aft::new(harmonics, samples)?),
-            cyclic,
-        )
+        let aft = if system.friction.law() == Law::Contact2d {
+            Aft::with_every_harmonic(harmonics, samples)?
+        } else {
+            Aft::new(harmonics, samples)?
+        };
+        Self::with_tables(system, std::sync::Arc::new(aft), cyclic)
     }
 
     /// [`Balance::new`] on sample tables made already (another balance's, [`Balance::tables`]).
@@ -238,11 +245,26 @@ impl Balance {
             system.friction = Friction::new(Law::Coulomb, f.vr_m_s(), f.rise_s_m());
         }
         let friction = system.friction;
-        let kind = match friction.tangential_stiffness() {
-            Some(kt) => Kind::Jenkins(kt),
-            None if friction.jumps_at_zero() => Kind::Stick,
-            None => Kind::Smooth,
+        let kind = match (friction.tangential_stiffness(), friction.contact2d()) {
+            (Some(kt), _) => Kind::Jenkins(kt),
+            (None, Some((kt, normal))) => Kind::Contact2d(kt, normal),
+            (None, None) if friction.jumps_at_zero() => Kind::Stick,
+            (None, None) => Kind::Smooth,
         };
+        if matches!(kind, Kind::Contact2d(..)) == aft.is_odd() {
+            return Err(ParamError::BadValue {
+                key: "harmonics".into(),
+                value: if aft.is_odd() {
+                    "odd only"
+                } else {
+                    "every harmonic"
+                }
+                .into(),
+                allowed:
+                    "every harmonic and the mean for the contact2d law, odd ones for the others"
+                        .into(),
+            });
+        }
         let sectors = if cyclic { 1 } else { n };
         // Where each sector's block goes: a wheel's interleaved, an open structure's in order.
         let position: Vec<usize> = (0..sectors)
@@ -263,7 +285,11 @@ impl Balance {
         let active: Vec<Vec<usize>> = (0..sectors)
             .map(|s| {
                 (0..system.contacts.len())
-                    .filter(|&c| sec.of_contact[c] == s && system.contacts[c].ft_n > 0.0)
+                    .filter(|&c| {
+                        sec.of_contact[c] == s
+                            && (system.contacts[c].ft_n > 0.0
+                                || matches!(kind, Kind::Contact2d(..)))
+                    })
                     .collect()
             })
             .collect();
@@ -635,6 +661,11 @@ impl Balance {
                     let c = self.jenkins(&u, g.ft, kt);
                     self.scatter(&mut r, &mut jac, g.a, g.b, &c.gh, &c.dg);
                     c.g
+                }
+                (Kind::Contact2d(kt, n), _) => {
+                    let (march, gh, dg) = super::contact2d::force(&self.aft, &u, g.ft, kt, &n);
+                    self.scatter(&mut r, &mut jac, g.a, g.b, &gh, &dg);
+                    march.g
                 }
                 (Kind::Stick, Some(slot)) => {
                     self.lagrangian(x, omega, g, slot, &u, &mut r, &mut jac, &mut d_omega)

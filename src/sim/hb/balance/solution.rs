@@ -4,9 +4,10 @@
 
 use std::f64::consts::{PI, TAU};
 
-use super::super::{jenkins, periodic_peak};
+use super::super::{contact2d, jenkins, periodic_peak};
 use super::{Balance, Kind, apply, complex};
 use crate::model::excitation::cos_sin_turns;
+use crate::model::friction::ContactPeriod;
 
 impl Balance {
     /// Every body's coefficients in system order: (a_h, b_h) per harmonic; under the cyclic
@@ -53,7 +54,7 @@ impl Balance {
             };
             let total: f64 = (0..nk).map(e).sum();
             if total > 0.0 {
-                top = top.max(e(nk - 1) / total);
+                top = top.max(e(self.aft.highest()) / total);
             }
         }
         top
@@ -184,10 +185,41 @@ impl Balance {
         ]
     }
 
+    /// Under the 2-D law, each contact's period in system order: its normal-load range and the
+    /// shares stuck, slipping and open (under the cyclic reduction sector 0's, repeated: the
+    /// others are it delayed); empty under the other laws.
+    pub fn contact_periods(&self, x: &[f64]) -> Vec<ContactPeriod> {
+        let Kind::Contact2d(kt, n) = self.kind else {
+            return Vec::new();
+        };
+        let coefficients = self.expand(x);
+        let of = |c: usize| {
+            let ct = &self.system.contacts[c];
+            let u: Vec<f64> = coefficients[ct.a]
+                .iter()
+                .zip(&coefficients[ct.b])
+                .map(|(p, q)| p - q)
+                .collect();
+            contact2d::march(&self.aft.synthesise(&u), ct.ft_n, kt, &n).period()
+        };
+        let solved: Vec<Option<ContactPeriod>> = (0..self.system.contacts.len())
+            .map(|c| {
+                (self.counterpart_contact[c] == c || self.sectors == self.total_sectors)
+                    .then(|| of(c))
+            })
+            .collect();
+        (0..self.system.contacts.len())
+            .map(|c| match solved[c] {
+                Some(p) => p,
+                None => solved[self.counterpart_contact[c]].unwrap_or_else(|| of(c)),
+            })
+            .collect()
+    }
+
     /// Each contact's friction force at τ = 0, in system order [N] (the Jenkins springs'
-    /// state; zero under the other laws).
+    /// state, a 2-D contact's tangential force T; zero under the other laws).
     fn contact_forces_at_zero(&self, x: &[f64]) -> Vec<f64> {
-        if !self.is_jenkins() {
+        if !matches!(self.kind, Kind::Jenkins(_) | Kind::Contact2d(..)) {
             return vec![0.0; self.system.contacts.len()];
         }
         let y = self.synthesise_all(x);
@@ -198,6 +230,7 @@ impl Balance {
                 let u: Vec<f64> = y[c.a].iter().zip(&y[c.b]).map(|(p, q)| p - q).collect();
                 match self.kind {
                     Kind::Jenkins(kt) => jenkins::hysteresis(&u, c.ft_n, kt).g[0],
+                    Kind::Contact2d(kt, n) => contact2d::march(&u, c.ft_n, kt, &n).tangential_n[0],
                     _ => 0.0,
                 }
             })
@@ -235,7 +268,8 @@ impl Balance {
 
     /// The state at τ = 0 of the solution X at Ω, every body in system order: displacements
     /// [m], velocities [m/s], and each contact's friction force [N] (the Jenkins springs'
-    /// state; zero under the other laws), to start a time integration on the solution.
+    /// state, a 2-D contact's tangential force; zero under the other laws), to start a time
+    /// integration on the solution.
     pub fn state_at_zero(&self, x: &[f64], omega: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         let full = self.expand(x);
         let h = self.aft.harmonics();

@@ -53,6 +53,10 @@ impl Balance {
     pub fn linear_guesses(&self, omega: f64) -> Vec<Vec<f64>> {
         let k_stuck = match self.kind {
             Kind::Jenkins(kt) => kt,
+            // Stuck and closed: the tangential and the normal spring along the motion.
+            Kind::Contact2d(kt, n) => {
+                kt * n.cos_alpha * n.cos_alpha + n.kn_n_m * n.sin_alpha * n.sin_alpha
+            }
             Kind::Stick => 1e3 * self.bodies[0].stiffness,
             Kind::Smooth => 0.0,
         };
