@@ -24,10 +24,10 @@ pub const EMBEDDED: &[(&str, &str)] = &[
     ("fig14", include_str!("../presets/fig14.toml")),
 ];
 
-/// The embedded ring presets, (name, TOML text): loaded by name and listed by `presets`, kept
-/// apart from [`EMBEDDED`] (which the explorer and the reproduction report play) until those
-/// can show a wheel.
-pub const EMBEDDED_RINGS: &[(&str, &str)] = &[
+/// The embedded presets beyond the paper's figures (the wheels, the 2-D contact), (name, TOML
+/// text): loaded by name and listed by `presets`, kept apart from [`EMBEDDED`] (which the
+/// reproduction report plays).
+pub const EMBEDDED_BEYOND: &[(&str, &str)] = &[
     ("ring-eo", include_str!("../presets/ring-eo.toml")),
     ("ring-damper", include_str!("../presets/ring-damper.toml")),
     (
@@ -39,6 +39,9 @@ pub const EMBEDDED_RINGS: &[(&str, &str)] = &[
         include_str!("../presets/ring-mistuning.toml"),
     ),
     ("chain", include_str!("../presets/chain.toml")),
+    ("zshroud", include_str!("../presets/zshroud.toml")),
+    ("zshroud-ring", include_str!("../presets/zshroud-ring.toml")),
+    ("ring-speed", include_str!("../presets/ring-speed.toml")),
 ];
 
 /// A problem with a preset.
@@ -604,7 +607,7 @@ impl Preset {
     pub fn load(name_or_path: &str, overrides: &[(String, String)]) -> Result<Self, PresetError> {
         if let Some((name, text)) = EMBEDDED
             .iter()
-            .chain(EMBEDDED_RINGS)
+            .chain(EMBEDDED_BEYOND)
             .find(|(n, _)| *n == name_or_path)
         {
             return Self::parse(name, text, overrides);
@@ -625,7 +628,7 @@ impl Preset {
             name: name_or_path.to_string(),
             known: EMBEDDED
                 .iter()
-                .chain(EMBEDDED_RINGS)
+                .chain(EMBEDDED_BEYOND)
                 .map(|(n, _)| *n)
                 .collect::<Vec<_>>()
                 .join(", "),

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use blade_couple::model::Params;
 use blade_couple::model::params::SPECS;
-use blade_couple::preset::{EMBEDDED, EMBEDDED_RINGS};
+use blade_couple::preset::{EMBEDDED, EMBEDDED_BEYOND};
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
@@ -43,7 +43,7 @@ fn cli_manual_lists_every_parameter_key_with_unit_and_default() {
 #[test]
 fn cli_manual_lists_every_preset() {
     let text = read(CLI_MANUAL);
-    for (name, _) in EMBEDDED.iter().chain(EMBEDDED_RINGS) {
+    for (name, _) in EMBEDDED.iter().chain(EMBEDDED_BEYOND) {
         assert!(
             text.contains(&format!("`{name}`")),
             "{CLI_MANUAL} does not name preset {name}"

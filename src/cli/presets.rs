@@ -2,14 +2,14 @@
 
 use std::io::Write;
 
-use blade_couple::preset::{EMBEDDED, EMBEDDED_RINGS, Preset};
+use blade_couple::preset::{EMBEDDED, EMBEDDED_BEYOND, Preset};
 
 use super::error::CliError;
 
 /// Lists every embedded preset: name, title, description and what it varies.
 pub fn presets() -> Result<(), CliError> {
     let mut out = std::io::stdout().lock();
-    for (name, text) in EMBEDDED.iter().chain(EMBEDDED_RINGS) {
+    for (name, text) in EMBEDDED.iter().chain(EMBEDDED_BEYOND) {
         let p = Preset::parse(name, text, &[])?;
         let vary = match &p.vary_key {
             Some(k) => {

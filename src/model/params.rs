@@ -375,6 +375,9 @@ const PARAMS: &[Param] = &[
     Param { key: "n0", unit: "N", default: Some("1"), help: "contact2d law: normal preload of every contact at rest (its slip force at rest is mu n0)", field: real!(nonneg(1e5), n0_n) },
     Param { key: "mu", unit: "", default: Some("0.3"), help: "contact2d law: friction coefficient, slip limit mu N", field: real!(closed(1e-6, 10.0), mu) },
     Param { key: "alpha", unit: "deg", default: Some("30"), help: "contact2d law: angle between the blades' motion and the contact plane; the relative motion u slides u cos(alpha) and presses u sin(alpha)", field: real!(closed(-90.0, 90.0), alpha_deg) },
+    Param { key: "md", unit: "kg", default: Some("0"), help: "contact2d law: mass pressed onto each contact by the rotor's speed (an under-platform damper); > 0 sets n0 = md radius (2 pi speed / 60)^2", field: real!(nonneg(10.0), md_kg) },
+    Param { key: "radius", unit: "m", default: Some("0.25"), help: "contact2d law: radius of the pressed mass md", field: real!(pos(10.0), radius_m) },
+    Param { key: "speed", unit: "1/min", default: Some("6000"), help: "contact2d law: rotor speed that presses the mass md onto each contact", field: real!(nonneg(1e6), speed_rpm) },
     Param { key: "mistuning", unit: "", default: Some("0"), help: "ring: relative standard deviation of the blade stiffnesses, k_j = k1 (1 + delta_j)", field: real!(nonneg(0.3), mistuning) },
     Param { key: "seed", unit: "", default: Some("1"), help: "ring: seed of the mistuning draw (the same seed, the same ring)", field: int!(0, u64::MAX - 1, seed) },
     Param { key: "deltas", unit: "", default: None, help: "ring: explicit relative stiffness deviations delta_1, ..., delta_N (replaces the draw)",
@@ -515,6 +518,12 @@ pub struct Params {
     pub mu: f64,
     /// 2-D law: contact angle α [deg].
     pub alpha_deg: f64,
+    /// 2-D law: the mass pressed onto each contact by the rotor's speed [kg] (0: `n0` holds).
+    pub md_kg: f64,
+    /// 2-D law: its radius [m].
+    pub radius_m: f64,
+    /// 2-D law: the rotor speed [1/min].
+    pub speed_rpm: f64,
     /// Ring: relative standard deviation of the blade stiffnesses.
     pub mistuning: f64,
     /// Ring: seed of the mistuning draw.
@@ -657,6 +666,9 @@ impl Params {
             n0_n: nan,
             mu: nan,
             alpha_deg: nan,
+            md_kg: nan,
+            radius_m: nan,
+            speed_rpm: nan,
             mistuning: nan,
             seed: u64::MAX,
             deltas: None,
@@ -740,9 +752,20 @@ impl Params {
     /// 2) [N]: `ft`/`ft1`/`ft2`, or μ·n0 under the 2-D law.
     pub fn slip_force_n(&self, i: usize) -> f64 {
         if self.law == Law::Contact2d {
-            self.mu * self.n0_n
+            self.mu * self.preload_n()
         } else {
             self.ft_n[i]
+        }
+    }
+
+    /// The 2-D law's preload of every contact [N]: `n0`, or where a mass `md` is pressed on by
+    /// the rotor's speed its centrifugal force md·r·Ω², Ω = 2π·speed/60.
+    pub fn preload_n(&self) -> f64 {
+        if self.md_kg > 0.0 {
+            let omega = std::f64::consts::TAU * self.speed_rpm / 60.0;
+            self.md_kg * self.radius_m * omega * omega
+        } else {
+            self.n0_n
         }
     }
 

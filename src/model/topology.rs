@@ -180,7 +180,10 @@ pub fn applies(p: &Params, key: &str) -> bool {
         // Only a closed, tuned wheel has the cyclic reduction.
         "reduction" => is_wheel(p),
         "kt" => matches!(p.law, Law::Jenkins | Law::Contact2d),
-        "kn" | "n0" | "mu" | "alpha" => p.law == Law::Contact2d,
+        "kn" | "mu" | "alpha" | "md" => p.law == Law::Contact2d,
+        // A pressed mass sets the preload from the speed.
+        "n0" => p.law == Law::Contact2d && p.md_kg == 0.0,
+        "radius" | "speed" => p.law == Law::Contact2d && p.md_kg > 0.0,
         "vr" => matches!(p.law, Law::Modified | Law::Atan | Law::Tanh),
         _ => true,
     }

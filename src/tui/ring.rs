@@ -39,8 +39,9 @@ pub fn nodal_diameter(eo: u64, blades: u64) -> (u64, Wave) {
 /// The response point a ring's curve keeps: `amp_m = [amax]`, the largest amplitude of the
 /// first `blades` bodies (the blades; an element ring's friction elements follow them and are
 /// left out), `arel_m = [the largest relative displacement of any contact]` and `phase_deg`
-/// the phase of the blade that moves most. Sweep and steady (HB) points alike, so the curves
-/// stay small whatever N is.
+/// the phase of the blade that moves most, and under the 2-D law one contact's period: the
+/// normal load's range over every contact, with the shares of the contact that opens most.
+/// Sweep and steady (HB) points alike, so the curves stay small whatever N is.
 pub fn summary(p: &PeriodPoint, blades: usize) -> PeriodPoint {
     let read = |r: Read| p.read(r, blades).unwrap_or(0.0);
     let j = read(Read::LargestBladeNumber) as usize - 1;
@@ -50,7 +51,21 @@ pub fn summary(p: &PeriodPoint, blades: usize) -> PeriodPoint {
         amp_m: vec![read(Read::LargestBlade)],
         arel_m: vec![read(Read::LargestRelative)],
         phase_deg: vec![p.phase_deg.get(j).copied().unwrap_or(0.0)],
-        contacts: Vec::new(),
+        contacts: p
+            .contacts
+            .iter()
+            .copied()
+            .reduce(|a, b| {
+                let (low, high) = (
+                    a.normal_min_n.min(b.normal_min_n),
+                    a.normal_max_n.max(b.normal_max_n),
+                );
+                let mut most = if b.open > a.open { b } else { a };
+                (most.normal_min_n, most.normal_max_n) = (low, high);
+                most
+            })
+            .into_iter()
+            .collect(),
     }
 }
 

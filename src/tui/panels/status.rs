@@ -8,6 +8,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
 use crate::model::Direction;
+use crate::model::friction::Law;
 use crate::model::params::Params;
 use crate::model::topology;
 use crate::tui::app::{App, RunState};
@@ -87,7 +88,9 @@ impl<'a> StatusBar<'a> {
         );
         // Two friction forces where a friction element sits between the blades.
         let two_contacts = topology::applies(p, "ft1");
-        let ft = if two_contacts {
+        let ft = if p.law == Law::Contact2d {
+            contact2d_piece(app, u)
+        } else if two_contacts {
             format!(
                 "Ft {}/{} N",
                 format_number(p.ft_n[0]),
@@ -333,10 +336,52 @@ fn speed_text(x: f64, u: bool) -> String {
     format!("{v}{times}")
 }
 
+/// The 2-D contact's preload, friction coefficient and angle, and what the last period's
+/// contacts did: the normal load's range and the largest share of the period open (over the
+/// contacts). "n0 1 N μ 0.3 α 30° │ N 0–2.05 N open 14%".
+fn contact2d_piece(app: &App, u: bool) -> String {
+    let p = &app.params;
+    let (mu, deg) = if u { ("μ", "°") } else { ("mu", " deg") };
+    let mut text = format!(
+        "n0 {} N {mu} {} {} {}{deg}",
+        format_number(p.preload_n()),
+        format_number(p.mu),
+        if u { "α" } else { "alpha" },
+        format_number(p.alpha_deg)
+    );
+    if let Some(last) = app.current.points.last().filter(|q| !q.contacts.is_empty()) {
+        let low = last
+            .contacts
+            .iter()
+            .map(|c| c.normal_min_n)
+            .fold(f64::INFINITY, f64::min);
+        let high = last
+            .contacts
+            .iter()
+            .map(|c| c.normal_max_n)
+            .fold(0.0, f64::max);
+        let open = last.contacts.iter().map(|c| c.open).fold(0.0, f64::max);
+        text.push_str(&format!(
+            " N {:.2}{}{:.2} N open {:.0}%",
+            low,
+            if u { "–" } else { "-" },
+            high,
+            100.0 * open
+        ));
+    }
+    text
+}
+
 /// The law's own parameter, where it has one: the contact stiffness kt (jenkins) or the
 /// velocity scale vr (modified, atan, tanh).
 fn law_piece(p: &Params) -> Option<String> {
-    if topology::applies(p, "kt") {
+    if topology::applies(p, "kn") {
+        Some(format!(
+            "kt {} kn {} N/m",
+            format_number(p.kt_n_m),
+            format_number(p.kn_n_m)
+        ))
+    } else if topology::applies(p, "kt") {
         Some(format!("kt {} N/m", format_number(p.kt_n_m)))
     } else if topology::applies(p, "vr") {
         Some(format!("vr {} m/s", format_number(p.vr_m_s)))
