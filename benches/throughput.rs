@@ -258,6 +258,40 @@ fn ring_hb_with_stability(c: &mut Criterion) {
     g.finish();
 }
 
+/// What `run --mode hb` does under the 2-D contact law (stability included, as the command
+/// line's default): the `zshroud` preset's couple at α = 30° (the integrated monodromy judges
+/// it) against the same couple under the Jenkins law it becomes at α = 0 (Ft = μ·n0 = 0.3 N,
+/// the exact switching monodromy); and the `zshroud-ring` preset's 24-blade ring at α = 30°
+/// by its cyclic reduction, the curve alone and with stability.
+fn contact2d_curves(c: &mut Criterion) {
+    use blade_couple::sim::hb::{Hb, HbSettings};
+    let couple = |sets: &[(&str, &str)]| preset_base("zshroud", sets);
+    let jenkins = couple(&[("law", "jenkins"), ("ft", "0.3")]);
+    let contact = couple(&[("alpha", "30")]);
+    let ring = preset_base("zshroud-ring", &[("alpha", "30")]);
+    let mut g = c.benchmark_group("contact2d_curve");
+    g.sample_size(10);
+    let curve = |p: &Params, settings: HbSettings| {
+        Hb::new(p, settings)
+            .unwrap()
+            .map(|r| r.unwrap().point.amp_m[0])
+            .fold(0.0, f64::max)
+    };
+    for (name, p, stability) in [
+        ("couple_jenkins", &jenkins, true),
+        ("couple_contact2d", &contact, true),
+        ("ring_n24_cyclic", &ring, false),
+        ("ring_n24_cyclic_stability", &ring, true),
+    ] {
+        let settings = HbSettings {
+            stability,
+            ..HbSettings::of(p)
+        };
+        g.bench_function(name, |b| b.iter(|| curve(p, settings)));
+    }
+    g.finish();
+}
+
 /// The mistuning study's samples in samples per second: one frictional wheel of the
 /// `ring-mistuning` preset (24 blades, Jenkins shrouds, mistuning 0.02), the same wheel without
 /// friction (linear, by its modes), and 8 frictional samples on a pool of 1 and of 2 threads
@@ -391,6 +425,6 @@ criterion_group! {
     name = benches;
     config = Criterion::default().without_plots();
     targets = sweeps, rings, hb_curves, ring_hb_curves, ring_hb_with_stability,
-        explorer_steady_curves, mistuning_samples, damper_curves, backbones
+        explorer_steady_curves, mistuning_samples, damper_curves, backbones, contact2d_curves
 }
 criterion_main!(benches);

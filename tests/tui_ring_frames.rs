@@ -346,6 +346,7 @@ fn the_bars_scale_keeps_off_the_panel_border() {
             .map(|j| if j == 4 { 2.3e-3 } else { 1.7e-3 })
             .collect(),
         y_m: (0..blades).map(|j| 1.5e-3 * (j as f64).cos()).collect(),
+        open: Vec::new(),
     };
     a.apply_report(Tagged {
         run_id,

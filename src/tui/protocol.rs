@@ -54,6 +54,10 @@ pub struct RingFrame {
     pub peak_m: Vec<f64>,
     /// Each blade's displacement at `t_s` [m].
     pub y_m: Vec<f64>,
+    /// Under the 2-D law, the share of the latest finished period that each gap's contact was
+    /// open (the larger of a friction element's two; gap j between blades j and j + 1); empty
+    /// under the other laws.
+    pub open: Vec<f64>,
 }
 
 /// UI → worker.

@@ -82,6 +82,7 @@ pub struct RingTracker {
     period_m: Vec<f64>,
     peak_m: Vec<f64>,
     f_hz: f64,
+    open: Vec<f64>,
 }
 
 impl RingTracker {
@@ -92,6 +93,7 @@ impl RingTracker {
             period_m: vec![0.0; blades],
             peak_m: vec![0.0; blades],
             f_hz: 0.0,
+            open: Vec::new(),
         }
     }
 
@@ -108,6 +110,20 @@ impl RingTracker {
             *peak = peak.max(*a);
         }
         self.f_hz = p.f_hz;
+        // A gap's contacts are consecutive: one a gap (shroud), two (an element's).
+        let gaps = if p.contacts.len() >= n {
+            n
+        } else {
+            n.saturating_sub(1)
+        };
+        let per = p.contacts.len().checked_div(gaps).unwrap_or(0);
+        self.open = (0..if per > 0 { gaps } else { 0 })
+            .map(|g| {
+                (p.contacts[g * per..(g + 1) * per].iter())
+                    .map(|c| c.open)
+                    .fold(0.0, f64::max)
+            })
+            .collect();
     }
 
     /// The frame to show, with the blades' displacements `y_m` now (the first `blades` of the
@@ -120,6 +136,7 @@ impl RingTracker {
             period_m: self.period_m.clone(),
             peak_m: self.peak_m.clone(),
             y_m: y_m[..n].to_vec(),
+            open: self.open.clone(),
         }
     }
 }

@@ -25,6 +25,8 @@ use super::plot::{AxisSpec, Graph, Plot};
 const NOW: Color = RESPONSE[0];
 /// Colour of the peak so far and of the envelope.
 const PEAK: Color = Color::DarkGray;
+/// Colour of the mark of a gap whose 2-D contact opened.
+const OPEN: Color = Color::LightRed;
 
 /// The wheel panel of `app`.
 pub struct WheelPanel<'a> {
@@ -313,14 +315,23 @@ fn bars_key(
         jp + 1
     );
     let max_short = format!("{dot}max {} at {}", value_text(an * scale), jn + 1);
+    let opens = frame.open.iter().any(|&o| o > 0.0);
     let make = |period: &str, peak: &str, bins: &str, max: &str| {
-        Line::from(vec![
+        let mut spans = vec![
             Span::raw(format!(" bars a [{unit}]: ")),
             Span::styled(swatch_now, theme.fg(NOW)),
             Span::raw(format!(" {period} ")),
             Span::styled(swatch_peak, theme.fg(PEAK)),
             Span::raw(format!(" {peak}{bins}{max} ")),
-        ])
+        ];
+        if opens {
+            spans.push(Span::styled(
+                if theme.unicode { "◦" } else { "o" },
+                theme.fg(OPEN),
+            ));
+            spans.push(Span::raw(" gap opened "));
+        }
+        Line::from(spans)
     };
     [
         make("this period", "peak so far", &bins, &max),
@@ -416,6 +427,13 @@ pub(super) fn draw_bars(
     for c in 0..width as usize {
         let (js, gap) = column_blades(c, n, width as usize);
         if gap {
+            // A gap whose contact opened in the last period: its mark at the foot.
+            let opened = js.end.checked_sub(1).and_then(|j| frame.open.get(j));
+            if opened.is_some_and(|&o| o > 0.0) {
+                buf[(left + c as u16, area.bottom() - 1)]
+                    .set_symbol(if theme.unicode { "◦" } else { "o" })
+                    .set_style(theme.fg(OPEN));
+            }
             continue;
         }
         let levels = bar_levels(
