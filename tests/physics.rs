@@ -287,8 +287,14 @@ fn audit_tolerance_j(p: &Params, steps: f64, max_stored_j: f64) -> f64 {
 #[test]
 fn energy_audit_closes_for_both_models_and_every_law() {
     let mut report = Vec::new();
+    // The 2-D contact too: pressing and lifting off (the stored energy holds its normal
+    // spring's potential and the preload's work), and with a small preload opening often.
+    let contact2d = [
+        vec![("law", "contact2d"), ("alpha", "30")],
+        vec![("law", "contact2d"), ("alpha", "40"), ("n0", "0.2")],
+    ];
     for model in ["direct", "element"] {
-        for law in all_laws() {
+        for law in all_laws().into_iter().chain(contact2d.iter().cloned()) {
             let sets = [
                 law.as_slice(),
                 &[

@@ -160,6 +160,31 @@ mod tests {
         assert_eq!(nodal_diameter(4, 7), (3, Wave::Backward));
     }
 
+    /// A gap's mark is its contact's open share: one contact a gap on a shroud ring, the
+    /// larger of a friction element's two.
+    #[test]
+    fn each_gap_carries_the_open_share_of_its_contacts() {
+        use crate::model::friction::ContactPeriod;
+        let open = |o: f64| ContactPeriod {
+            open: o,
+            ..ContactPeriod::default()
+        };
+        let mut shroud = point(vec![1e-3; 3]);
+        shroud.contacts = vec![open(0.0), open(0.25), open(0.5)];
+        let mut t = RingTracker::new(3);
+        t.observe(&shroud);
+        assert_eq!(t.frame(0.0, &[0.0; 3]).open, vec![0.0, 0.25, 0.5]);
+        let mut element = point(vec![1e-3; 6]);
+        element.contacts = [0.1, 0.0, 0.0, 0.3, 0.0, 0.0].map(open).to_vec();
+        t.observe(&element);
+        assert_eq!(t.frame(0.0, &[0.0; 3]).open, vec![0.1, 0.3, 0.0]);
+        t.observe(&point(vec![1e-3; 3]));
+        assert!(
+            t.frame(0.0, &[0.0; 3]).open.is_empty(),
+            "no 2-D contacts, no marks"
+        );
+    }
+
     fn point(amp_m: Vec<f64>) -> PeriodPoint {
         let k = amp_m.len();
         PeriodPoint {
