@@ -332,3 +332,181 @@ fn the_balance_agrees_with_the_time_integration() {
         }
     }
 }
+
+/// A couple's state (y1, y2, ẏ1, ẏ2) at phase `tau` from its blades' coefficients `c` at Ω:
+/// y from the harmonics, ẏ = Ω·dy/dτ.
+fn section_state(
+    aft: &blade_couple::sim::hb::aft::Aft,
+    c: &[Vec<f64>],
+    tau: f64,
+    omega: f64,
+) -> [f64; 4] {
+    let velocity = |k: &[f64]| -> Vec<f64> {
+        (0..k.len())
+            .map(|i| {
+                let h = aft.harmonics()[i / 2];
+                if i % 2 == 0 {
+                    omega * h * k[i + 1]
+                } else {
+                    -omega * h * k[i - 1]
+                }
+            })
+            .collect()
+    };
+    [
+        aft.value_at(&c[0], tau),
+        aft.value_at(&c[1], tau),
+        aft.value_at(&velocity(&c[0]), tau),
+        aft.value_at(&velocity(&c[1]), tau),
+    ]
+}
+
+/// The balance against an independent periodic solve: shooting on the period map of the
+/// event-driven integrator (Newton on P(z) − z, its Jacobian by central differences), at a
+/// point that stays closed (stuck half the period, slipping the other half) and at one open
+/// almost half the period. The section is a phase where the contact slips or is open, where
+/// the state is the blades' (y, ẏ) alone (a slipping or open contact forgets its slider).
+/// The balance's state there is the shooting solution's to 1e-6 of the motion: at H = 31 at
+/// the closed point (6.3e-7; 3.6e-6 at H = 15), at H = 47 at the open one (3.4e-7; at H = 31
+/// it is 2.4e-6, the opening's kinks converging more slowly), and closer at H = 63 in both
+/// (1.3e-8, 1.4e-7; the shooting itself is converged in its step to 1e-12).
+#[test]
+fn the_balance_is_the_shooting_solution_of_the_period_map() {
+    use blade_couple::model::excitation::Chirp;
+    use blade_couple::model::topology;
+    use blade_couple::sim::hb::contact2d::march;
+    use blade_couple::sim::layout::{Any, Layout};
+    use blade_couple::sim::{Integrator, State};
+    type Case<'a> = (&'a [(&'a str, &'a str)], f64, usize);
+    let cases: [Case; 2] = [(&[("n0", "2")], 114.0, 31), (&[("n0", "1")], 115.3, 47)];
+    for (extra, f, harmonics) in cases {
+        let fs = format!("{f}");
+        let mut sets = vec![
+            ("model", "direct"),
+            ("law", "contact2d"),
+            ("alpha", "30"),
+            ("ratio", "0.5"),
+            ("f_start", fs.as_str()),
+            ("f_end", fs.as_str()),
+        ];
+        sets.extend_from_slice(extra);
+        let p = params(&sets);
+        let solve = |harmonics: usize| {
+            let settings = HbSettings {
+                harmonics,
+                samples: 8192,
+                ..no_stability()
+            };
+            let hb = Hb::new(&p, settings).unwrap();
+            let balance = hb.balance().clone();
+            let q = Hb::new(&p, settings).unwrap().next().unwrap().unwrap();
+            (balance, q.coefficients)
+        };
+        let (balance, coefficients) = solve(harmonics);
+        let aft = balance.aft();
+        let c = balance.expand(&coefficients);
+        let omega = TAU * f;
+        // The section: the middle of the longest run of samples that slip or are open.
+        let u: Vec<f64> = c[0].iter().zip(&c[1]).map(|(a, b)| a - b).collect();
+        let n = Normal::new(p.kn_n_m, p.mu, p.alpha_deg);
+        let m = march(&aft.synthesise(&u), p.slip_force_n(0), p.kt_n_m, &n);
+        let ns = m.state.len();
+        let free = |j: usize| !matches!(m.state[j % ns], Sample::Stick(_));
+        let (mut best, mut at) = (0, 0);
+        for j in 0..ns {
+            let run = (0..ns).take_while(|&i| free(j + i)).count();
+            if run > best {
+                (best, at) = (run, j + run / 2);
+            }
+        }
+        assert!(best > ns / 20, "a stretch that slips or is open");
+        let j = at % ns;
+        let tau = TAU * j as f64 / ns as f64;
+        let state_of = |k: usize| -> Sample { m.state[k] };
+        let force_at = match state_of(j) {
+            Sample::Slip(d) => f64::INFINITY.copysign(d),
+            _ => 0.0,
+        };
+        let z_hb = section_state(aft, &c, tau, omega);
+        let system = topology::build(&p);
+        let layout = Any::of(&system).unwrap();
+        let steps = 4000;
+        let h = TAU / omega / steps as f64;
+        let chirp = Chirp {
+            theta0_rad: tau,
+            omega0_rad_s: omega,
+            alpha_rad_s2: 0.0,
+            t0_s: 0.0,
+        };
+        let period_map = |z: &[f64; 4]| -> [f64; 4] {
+            let s = State::from_slices(&layout, &z[..2], &z[2..]);
+            let mut it = Integrator::<Any>::from_state(&system, h, chirp, s, &[false], &[force_at])
+                .with_precise_events()
+                .without_audit();
+            for _ in 0..steps {
+                it.step();
+            }
+            let s = it.state();
+            [s.y[0], s.y[1], s.v[0], s.v[1]]
+        };
+        let scale = z_hb[..2].iter().map(|v| v.abs()).fold(0.0, f64::max).max(
+            z_hb[2..]
+                .iter()
+                .map(|v| v.abs() / omega)
+                .fold(0.0, f64::max),
+        );
+        // Velocities weighed by 1/Ω so that every entry is a displacement.
+        let weight = [1.0, 1.0, omega, omega];
+        let mut z = z_hb;
+        for _ in 0..8 {
+            let pz = period_map(&z);
+            let r: Vec<f64> = (0..4).map(|i| pz[i] - z[i]).collect();
+            if (0..4).all(|i| r[i].abs() / weight[i] < 1e-13 * scale) {
+                break;
+            }
+            let mut jac = nalgebra::Matrix4::<f64>::zeros();
+            for k in 0..4 {
+                let d = 1e-6 * scale * weight[k];
+                let (mut zp, mut zm) = (z, z);
+                zp[k] += d;
+                zm[k] -= d;
+                let (a, b) = (period_map(&zp), period_map(&zm));
+                for i in 0..4 {
+                    jac[(i, k)] = (a[i] - b[i]) / (2.0 * d) - if i == k { 1.0 } else { 0.0 };
+                }
+            }
+            let dz = jac
+                .lu()
+                .solve(&nalgebra::Vector4::from_column_slice(&r))
+                .unwrap();
+            for i in 0..4 {
+                z[i] -= dz[i];
+            }
+        }
+        let pz = period_map(&z);
+        assert!(
+            (0..4).all(|i| (pz[i] - z[i]).abs() / weight[i] < 1e-11 * scale),
+            "{f} Hz: shooting converged"
+        );
+        let off_at = |z_hb: &[f64; 4]| {
+            (0..4)
+                .map(|i| (z[i] - z_hb[i]).abs() / weight[i])
+                .fold(0.0, f64::max)
+                / scale
+        };
+        let off = off_at(&z_hb);
+        assert!(
+            off < 1e-6,
+            "{f} Hz {extra:?}: the balance is {off:e} off the shooting solution"
+        );
+        // And closer with more harmonics.
+        let (fine, x) = solve(63);
+        let c = fine.expand(&x);
+        let z63 = section_state(fine.aft(), &c, tau, omega);
+        let off63 = off_at(&z63);
+        assert!(
+            off63 < off,
+            "{f} Hz: H = 63 {off63:e}, H = {harmonics} {off:e}"
+        );
+    }
+}
