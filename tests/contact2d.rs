@@ -510,3 +510,21 @@ fn the_balance_is_the_shooting_solution_of_the_period_map() {
         );
     }
 }
+
+/// The 2-D law's verdicts come from integrating the perturbed periods: drawn live on a couple,
+/// left to `run --mode hb` on a wheel (2·(2N + sliders) periods a point).
+#[test]
+fn its_stability_is_judged_live_on_couples_only() {
+    let judged = |sets: &[(&str, &str)]| {
+        let mut all = sets.to_vec();
+        all.push(("law", "contact2d"));
+        let p = params(&all);
+        Hb::new(&p, HbSettings::of(&p))
+            .unwrap()
+            .balance()
+            .judges_cheaply()
+    };
+    assert!(judged(&[("model", "direct")]));
+    assert!(judged(&[("model", "element")]));
+    assert!(!judged(&[("model", "ring"), ("blades", "24"), ("eo", "6")]));
+}

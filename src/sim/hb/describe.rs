@@ -37,6 +37,11 @@ pub const CHEAP_SWITCHING_BODIES: usize = 24;
 /// 24-blade Coulomb ring's curve above is 2.3 ms a point.
 pub const CHEAP_RIGID_BODIES: usize = 24;
 
+/// The integrated monodromy (the 2-D law's) is cheap enough to draw live up to this many
+/// bodies: the couples (`zshroud`'s curve, stability included, 35.0 ms; its 24-blade ring's
+/// 7.45 s, `cargo bench --bench throughput -- contact2d`, 2026-12-25).
+pub const CHEAP_INTEGRATED_BODIES: usize = 3;
+
 /// A solution's reported quantities.
 pub struct Described {
     /// Amplitudes, relative displacements and phases.
@@ -196,11 +201,15 @@ impl Balance {
     /// Hill's method on a cell of at most [`hill::MAX_CELL_BODIES`] bodies (the couples, a
     /// tuned smooth-law wheel per wave number), an exact switching monodromy on a cell of at
     /// most [`CHEAP_SWITCHING_BODIES`] (Jenkins) or [`CHEAP_RIGID_BODIES`] (rigid stick)
-    /// bodies: a tuned wheel's cell of N/gcd(eo, N) sectors, else the whole system.
+    /// bodies: a tuned wheel's cell of N/gcd(eo, N) sectors, else the whole system; the
+    /// integrated monodromy of the 2-D law on at most [`CHEAP_INTEGRATED_BODIES`] bodies.
     pub fn judges_cheaply(&self) -> bool {
         let system = self.system();
         let per_sector = self.per_wave_number();
-        if self.is_jenkins() {
+        if self.is_contact2d() {
+            // The integrated monodromy (2·(2n + stuck sliders) periods a point): the couples.
+            system.dof() <= CHEAP_INTEGRATED_BODIES
+        } else if self.is_jenkins() {
             Split::cell_bodies(system) <= CHEAP_SWITCHING_BODIES
         } else if self.has_stick() {
             Split::cell_bodies(system) <= CHEAP_RIGID_BODIES

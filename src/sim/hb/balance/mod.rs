@@ -522,6 +522,11 @@ impl Balance {
         self.kind == Kind::Stick
     }
 
+    /// Whether the contacts follow the 2-D law (normal load, contact angle, lift-off).
+    pub fn is_contact2d(&self) -> bool {
+        matches!(self.kind, Kind::Contact2d(..))
+    }
+
     /// Whether the contacts follow the Jenkins law.
     pub fn is_jenkins(&self) -> bool {
         matches!(self.kind, Kind::Jenkins(_))
