@@ -121,7 +121,14 @@ impl Normal {
     /// (n0 = ft_n/μ) at relative displacement `u` [N].
     #[inline(always)]
     pub fn load(&self, ft_n: f64, u: f64) -> f64 {
-        (ft_n / self.mu + self.kn_n_m * self.sin_alpha * u).max(0.0)
+        self.pressing(ft_n, u).max(0.0)
+    }
+
+    /// n0 + kn·u sin α unclamped [N]: the normal load while positive, how far the contact is
+    /// from closing once not (the event function of opening and closing).
+    #[inline(always)]
+    pub fn pressing(&self, ft_n: f64, u: f64) -> f64 {
+        ft_n / self.mu + self.kn_n_m * self.sin_alpha * u
     }
 
     /// The slip limit μN at relative displacement `u` of a contact of rest slip force `ft_n`.

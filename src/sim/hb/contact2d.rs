@@ -65,27 +65,17 @@ pub fn march(u: &[f64], ft: f64, kt: f64, n: &Normal) -> March {
             (trial, None)
         }
     };
-    // First pass from sample 0 with the slider at rest, looking for a sample that forgets.
+    // First pass from sample 0 with the slider at rest (its force the spring's, unless that
+    // is beyond the limit already), looking for a sample that forgets.
     let mut prev = kt * ut[0];
-    let mut anchor = None;
-    let mut start = None;
-    for i in 0..ns {
-        let j = i;
-        let jp = if j == 0 { ns - 1 } else { j - 1 };
-        let (tj, s) = if i == 0 {
-            // The slider at rest: the spring's force, unless it is already beyond the limit.
-            step(0, prev, 0)
-        } else {
-            step(j, prev, jp)
-        };
+    let (mut anchor, mut start) = (None, None);
+    for j in 0..ns {
+        let (tj, s) = step(j, prev, j.saturating_sub(1));
         prev = tj;
-        if s.is_some() {
-            start = Some(j);
-        }
         t[j] = tj;
         state[j] = s.unwrap_or(Sample::Stick(anchor));
         if s.is_some() {
-            anchor = Some(j);
+            (anchor, start) = (Some(j), Some(j));
         }
     }
     let g_of = |t: &[f64]| -> Vec<f64> {

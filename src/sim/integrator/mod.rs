@@ -297,7 +297,7 @@ impl<L: Layout> Integrator<L> {
                     let t = jenkins_force_n.get(k).copied().unwrap_or(0.0);
                     let u = it.dynamics.relative_displacement(&it.state, k);
                     let ft = it.dynamics.ft[k];
-                    it.modes.state[k] = if ft / n.mu + n.kn_n_m * n.sin_alpha * u <= 0.0 {
+                    it.modes.state[k] = if n.pressing(ft, u) <= 0.0 {
                         it.modes.anchor[k] = u * n.cos_alpha;
                         ContactState::Open
                     } else if t.abs() < n.limit(ft, u) {

@@ -75,8 +75,8 @@ fn event_of<L: Layout, const KIND: u8>(
             unreachable!("a 2-D law")
         };
         let u = d.relative_displacement(s, c);
-        // n0 + kn·u sin α, unclamped; μ times it is the slip limit while positive.
-        let load = d.ft[c] / n.mu + n.kn_n_m * n.sin_alpha * u;
+        // Unclamped: μ times it is the slip limit while positive.
+        let load = n.pressing(d.ft[c], u);
         return match m.state[c] {
             ContactState::Slip(dir) => {
                 let v = d.relative_velocity(s, c);
@@ -171,7 +171,7 @@ impl<L: Layout> Integrator<L> {
                 d.relative_velocity(s, c),
                 d.ft[c],
             );
-            let load = ft / n.mu + n.kn_n_m * n.sin_alpha * u;
+            let load = n.pressing(ft, u);
             let ut = u * n.cos_alpha;
             let (t, _, _) =
                 contact2d_forces(kt, n, ft, self.modes.state[c], u, v, self.modes.anchor[c]);

@@ -202,18 +202,22 @@ impl Balance {
                 .collect();
             contact2d::march(&self.aft.synthesise(&u), ct.ft_n, kt, &n).period()
         };
-        let solved: Vec<Option<ContactPeriod>> = (0..self.system.contacts.len())
+        // Sector 0's contacts marched (every contact where every sector is solved), the others
+        // their counterparts'.
+        let counterpart = &self.counterpart_contact;
+        let mut periods: Vec<ContactPeriod> = (0..self.system.contacts.len())
             .map(|c| {
-                (self.counterpart_contact[c] == c || self.sectors == self.total_sectors)
-                    .then(|| of(c))
+                if counterpart[c] == c {
+                    of(c)
+                } else {
+                    ContactPeriod::default()
+                }
             })
             .collect();
-        (0..self.system.contacts.len())
-            .map(|c| match solved[c] {
-                Some(p) => p,
-                None => solved[self.counterpart_contact[c]].unwrap_or_else(|| of(c)),
-            })
-            .collect()
+        for c in 0..periods.len() {
+            periods[c] = periods[counterpart[c]];
+        }
+        periods
     }
 
     /// Each contact's friction force at τ = 0, in system order [N] (the Jenkins springs'
