@@ -80,12 +80,22 @@ fn element(p: &Params) -> Body {
     }
 }
 
+/// How many gaps a row of blades has: gap j lies between blade j and blade j + 1 (mod N), N
+/// of them on a ring, N − 1 on a chain (0 on a couple, which is no row).
+pub fn gaps(p: &Params) -> usize {
+    let n = p.ring_blades() as usize;
+    match p.model {
+        Model::Ring => n,
+        Model::Chain => n.saturating_sub(1),
+        Model::Direct | Model::Element => 0,
+    }
+}
+
 /// The ring of `p` (`closed`), or the chain: the ring without gap N − 1, from the last blade
 /// back to the first (see the module docs); blade j's stiffness is k1·(1 + δ_j).
 fn row(p: &Params, closed: bool) -> System {
     let n = p.ring_blades() as usize;
-    // Gap j lies between blade j and blade j + 1 (mod N); a chain has gaps 0 … N − 2.
-    let gaps = if closed { n } else { n.saturating_sub(1) };
+    let gaps = gaps(p);
     let eo = p.engine_order();
     let deltas = p.blade_deltas();
     let mut bodies: Vec<Body> = (0..n)

@@ -79,6 +79,7 @@ pub fn blades_per_column(blades: usize, columns: usize) -> usize {
 #[derive(Debug, Clone, PartialEq)]
 pub struct RingTracker {
     blades: usize,
+    gaps: usize,
     period_m: Vec<f64>,
     peak_m: Vec<f64>,
     f_hz: f64,
@@ -86,10 +87,11 @@ pub struct RingTracker {
 }
 
 impl RingTracker {
-    /// A tracker of a ring of `blades` blades, nothing seen yet.
-    pub fn new(blades: usize) -> Self {
+    /// A tracker of a row of `blades` blades and `gaps` gaps, nothing seen yet.
+    pub fn new(blades: usize, gaps: usize) -> Self {
         Self {
             blades,
+            gaps,
             period_m: vec![0.0; blades],
             peak_m: vec![0.0; blades],
             f_hz: 0.0,
@@ -111,11 +113,7 @@ impl RingTracker {
         }
         self.f_hz = p.f_hz;
         // A gap's contacts are consecutive: one a gap (shroud), two (an element's).
-        let gaps = if p.contacts.len() >= n {
-            n
-        } else {
-            n.saturating_sub(1)
-        };
+        let gaps = self.gaps;
         let per = p.contacts.len().checked_div(gaps).unwrap_or(0);
         self.open = (0..if per > 0 { gaps } else { 0 })
             .map(|g| {
@@ -171,7 +169,7 @@ mod tests {
         };
         let mut shroud = point(vec![1e-3; 3]);
         shroud.contacts = vec![open(0.0), open(0.25), open(0.5)];
-        let mut t = RingTracker::new(3);
+        let mut t = RingTracker::new(3, 3);
         t.observe(&shroud);
         assert_eq!(t.frame(0.0, &[0.0; 3]).open, vec![0.0, 0.25, 0.5]);
         let mut element = point(vec![1e-3; 6]);
@@ -183,6 +181,12 @@ mod tests {
             t.frame(0.0, &[0.0; 3]).open.is_empty(),
             "no 2-D contacts, no marks"
         );
+        // A chain of three blades with a friction element in each of its two gaps.
+        let mut chain = RingTracker::new(3, 2);
+        let mut elements = point(vec![1e-3; 5]);
+        elements.contacts = [0.0, 0.2, 0.4, 0.0].map(open).to_vec();
+        chain.observe(&elements);
+        assert_eq!(chain.frame(0.0, &[0.0; 3]).open, vec![0.2, 0.4]);
     }
 
     fn point(amp_m: Vec<f64>) -> PeriodPoint {
@@ -210,7 +214,7 @@ mod tests {
 
     #[test]
     fn the_peak_so_far_never_falls_below_the_period() {
-        let mut t = RingTracker::new(3);
+        let mut t = RingTracker::new(3, 3);
         t.observe(&point(vec![1e-3, 5e-3, 2e-3]));
         t.observe(&point(vec![2e-3, 1e-3, 2e-3]));
         let f = t.frame(0.5, &[1e-4, -2e-4, 3e-4, 7.0]);

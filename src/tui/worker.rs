@@ -308,7 +308,8 @@ impl Run {
             steady_peaks: None,
             steady_notes: Vec::new(),
             backbone: None,
-            ring: (params.model.is_row()).then(|| RingTracker::new(params.ring_blades() as usize)),
+            ring: (params.model.is_row())
+                .then(|| RingTracker::new(params.ring_blades() as usize, topology::gaps(params))),
         }
     }
 
