@@ -12,18 +12,8 @@ use blade_couple::sim::hb::contact2d::{self, Sample};
 use blade_couple::sim::hb::{Hb, HbPoint, HbSettings};
 use nalgebra::{Complex, Matrix2, Vector2};
 
-fn params(sets: &[(&str, &str)]) -> Params {
-    let mut p = Params::default();
-    for (k, v) in sets {
-        p.set(k, v).unwrap();
-    }
-    p.validate().unwrap();
-    p
-}
-
-fn curve(p: &Params, settings: HbSettings) -> Vec<HbPoint> {
-    Hb::new(p, settings).unwrap().map(|r| r.unwrap()).collect()
-}
+mod setup;
+use setup::{curve, params};
 
 fn at(sets: &[(&str, &str)], f_hz: f64, settings: HbSettings) -> HbPoint {
     let f = format!("{f_hz}");

@@ -13,18 +13,8 @@ use blade_couple::sim::hb::balance::Balance;
 use blade_couple::sim::hb::bloch::Split;
 use blade_couple::sim::hb::{Hb, HbPoint, HbSettings};
 
-fn params(sets: &[(&str, &str)]) -> Params {
-    let mut p = Params::default();
-    for (k, v) in sets {
-        p.set(k, v).unwrap();
-    }
-    p.validate().unwrap();
-    p
-}
-
-fn curve(p: &Params, settings: HbSettings) -> Vec<HbPoint> {
-    Hb::new(p, settings).unwrap().map(|r| r.unwrap()).collect()
-}
+mod setup;
+use setup::{curve, params};
 
 #[test]
 fn jacobian_matches_finite_differences() {
