@@ -147,8 +147,16 @@ impl<'a> StatusBar<'a> {
                 (delay, Style::new()),
                 (ft, Style::new()),
             ];
-            v.extend(law_piece(p).map(|t| (t, Style::new())));
-            v.extend(run);
+            // The 2-D law's piece is long: after the run's, so that the frequency and the run
+            // state keep their place on the two lines.
+            let law = law_piece(p, u).map(|t| (t, Style::new()));
+            if p.law == Law::Contact2d {
+                v.extend(run);
+                v.extend(law);
+            } else {
+                v.extend(law);
+                v.extend(run);
+            }
             v
         };
         if let Some(f) = &app.family {
@@ -308,7 +316,7 @@ fn ring_pieces(app: &App, u: bool) -> (Vec<String>, Vec<String>) {
             app.delay_s() * 1e3
         ),
     ];
-    let mut out: Vec<String> = law_piece(p).into_iter().collect();
+    let mut out: Vec<String> = law_piece(p, u).into_iter().collect();
     if p.kc_n_m > 0.0 {
         out.push(format!("kc {} N/m", format_number(p.kc_n_m)));
     }
@@ -336,19 +344,12 @@ fn speed_text(x: f64, u: bool) -> String {
     format!("{v}{times}")
 }
 
-/// The 2-D contact's preload, friction coefficient and angle, and what the last period's
-/// contacts did: the normal load's range and the largest share of the period open (over the
-/// contacts). "n0 1 N μ 0.3 α 30° │ N 0–2.05 N open 14%".
+/// The 2-D contact's preload and what the last period's contacts did: the normal load's range
+/// and the largest share of the period open (over the contacts), "n0 1 N: N 0.00–2.94 N open
+/// 35%" (μ and α are the law's piece, after the run's).
 fn contact2d_piece(app: &App, u: bool) -> String {
     let p = &app.params;
-    let (mu, deg) = if u { ("μ", "°") } else { ("mu", " deg") };
-    let mut text = format!(
-        "n0 {} N {mu} {} {} {}{deg}",
-        format_number(p.preload_n()),
-        format_number(p.mu),
-        if u { "α" } else { "alpha" },
-        format_number(p.alpha_deg)
-    );
+    let mut text = format!("n0 {} N", format_number(p.preload_n()));
     if let Some(last) = app.current.points.last().filter(|q| !q.contacts.is_empty()) {
         let low = last
             .contacts
@@ -362,7 +363,7 @@ fn contact2d_piece(app: &App, u: bool) -> String {
             .fold(0.0, f64::max);
         let open = last.contacts.iter().map(|c| c.open).fold(0.0, f64::max);
         text.push_str(&format!(
-            " N {:.2}{}{:.2} N open {:.0}%",
+            ": N {:.2}{}{:.2} N open {:.0}%",
             low,
             if u { "–" } else { "-" },
             high,
@@ -372,12 +373,19 @@ fn contact2d_piece(app: &App, u: bool) -> String {
     text
 }
 
-/// The law's own parameter, where it has one: the contact stiffness kt (jenkins) or the
-/// velocity scale vr (modified, atan, tanh).
-fn law_piece(p: &Params) -> Option<String> {
+/// The law's own parameters, where it has them: the contact stiffness kt (jenkins), μ, α, kt
+/// and kn (contact2d) or the velocity scale vr (modified, atan, tanh).
+fn law_piece(p: &Params, u: bool) -> Option<String> {
     if topology::applies(p, "kn") {
+        let (mu, alpha, deg) = if u {
+            ("μ", "α", "°")
+        } else {
+            ("mu", "alpha", " deg")
+        };
         Some(format!(
-            "kt {} kn {} N/m",
+            "{mu} {} {alpha} {}{deg} kt {} kn {} N/m",
+            format_number(p.mu),
+            format_number(p.alpha_deg),
             format_number(p.kt_n_m),
             format_number(p.kn_n_m)
         ))
