@@ -26,18 +26,20 @@ fn args(v: &[String]) -> Vec<&str> {
     v.iter().map(String::as_str).collect()
 }
 
-fn tmp(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("bc-mistuning-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A scratch folder, removed when the test ends (pass or fail).
+fn tmp(name: &str) -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix(&format!("bc-mistuning-{name}-"))
+        .tempdir()
+        .unwrap()
 }
 
 const LINEAR: [&str; 4] = ["--set", "ft=0", "--set", "mistuning=0.03"];
 
 #[test]
 fn the_same_seed_gives_the_same_bytes_and_shards_merge_into_them() {
-    let d = tmp("shards");
+    let scratch = tmp("shards");
+    let d = scratch.path();
     let with = |extra: &[&str]| {
         let mut a = vec!["mistuning", "--samples", "11"];
         a.extend(LINEAR);
@@ -144,7 +146,8 @@ fn the_same_seed_gives_the_same_bytes_and_shards_merge_into_them() {
 
 #[test]
 fn an_interrupted_run_resumes_from_its_journal_to_the_same_bytes() {
-    let d = tmp("resume");
+    let scratch = tmp("resume");
+    let d = scratch.path();
     let args = ["mistuning", "--samples", "16", "--set", "mistuning=0.02"];
     // Run to the end once, for the reference.
     let mut full = args.to_vec();
@@ -212,7 +215,8 @@ fn an_interrupted_run_resumes_from_its_journal_to_the_same_bytes() {
 
 #[test]
 fn bad_requests_exit_2_naming_the_value_and_write_nothing() {
-    let d = tmp("bad");
+    let scratch = tmp("bad");
+    let d = scratch.path();
     for (args, needle) in [
         (vec!["--samples", "0"], "--samples 0"),
         (vec!["--set", "mistuning=-0.1"], "mistuning"),
@@ -243,7 +247,8 @@ fn bad_requests_exit_2_naming_the_value_and_write_nothing() {
 
 #[test]
 fn a_device_output_stays_a_device_and_gets_no_journal_or_siblings() {
-    let d = tmp("dev");
+    let scratch = tmp("dev");
+    let d = scratch.path();
     let mut a = vec!["mistuning", "--samples", "3", "--out", "/dev/null"];
     a.extend(LINEAR);
     ok(&a, &d);
@@ -261,7 +266,8 @@ fn a_device_output_stays_a_device_and_gets_no_journal_or_siblings() {
 
 #[test]
 fn the_strength_sweep_writes_a_row_per_family_and_strength() {
-    let d = tmp("strength");
+    let scratch = tmp("strength");
+    let d = scratch.path();
     ok(
         &[
             "mistuning",
@@ -295,7 +301,8 @@ fn a_merge_is_checked_whole_before_a_row_is_written() {
     // The merge reads its shards a row at a time (none held): every shard is checked to the
     // last row first, so a shard cut short, or one whose rows are out of order, leaves nothing
     // written, not even on standard output.
-    let d = tmp("merge-check");
+    let scratch = tmp("merge-check");
+    let d = scratch.path();
     let mut base = vec!["mistuning", "--samples", "9"];
     base.extend(LINEAR);
     for i in 0..3 {
