@@ -39,7 +39,7 @@ const LINEAR: [&str; 4] = ["--set", "ft=0", "--set", "mistuning=0.03"];
 #[test]
 fn the_same_seed_gives_the_same_bytes_and_shards_merge_into_them() {
     let scratch = tmp("shards");
-    let d = scratch.path();
+    let d = scratch.path().to_path_buf();
     let with = |extra: &[&str]| {
         let mut a = vec!["mistuning", "--samples", "11"];
         a.extend(LINEAR);
@@ -147,7 +147,7 @@ fn the_same_seed_gives_the_same_bytes_and_shards_merge_into_them() {
 #[test]
 fn an_interrupted_run_resumes_from_its_journal_to_the_same_bytes() {
     let scratch = tmp("resume");
-    let d = scratch.path();
+    let d = scratch.path().to_path_buf();
     let args = ["mistuning", "--samples", "16", "--set", "mistuning=0.02"];
     // Run to the end once, for the reference.
     let mut full = args.to_vec();
@@ -216,7 +216,7 @@ fn an_interrupted_run_resumes_from_its_journal_to_the_same_bytes() {
 #[test]
 fn bad_requests_exit_2_naming_the_value_and_write_nothing() {
     let scratch = tmp("bad");
-    let d = scratch.path();
+    let d = scratch.path().to_path_buf();
     for (args, needle) in [
         (vec!["--samples", "0"], "--samples 0"),
         (vec!["--set", "mistuning=-0.1"], "mistuning"),
@@ -248,7 +248,7 @@ fn bad_requests_exit_2_naming_the_value_and_write_nothing() {
 #[test]
 fn a_device_output_stays_a_device_and_gets_no_journal_or_siblings() {
     let scratch = tmp("dev");
-    let d = scratch.path();
+    let d = scratch.path().to_path_buf();
     let mut a = vec!["mistuning", "--samples", "3", "--out", "/dev/null"];
     a.extend(LINEAR);
     ok(&a, &d);
@@ -267,7 +267,7 @@ fn a_device_output_stays_a_device_and_gets_no_journal_or_siblings() {
 #[test]
 fn the_strength_sweep_writes_a_row_per_family_and_strength() {
     let scratch = tmp("strength");
-    let d = scratch.path();
+    let d = scratch.path().to_path_buf();
     ok(
         &[
             "mistuning",
@@ -302,7 +302,7 @@ fn a_merge_is_checked_whole_before_a_row_is_written() {
     // last row first, so a shard cut short, or one whose rows are out of order, leaves nothing
     // written, not even on standard output.
     let scratch = tmp("merge-check");
-    let d = scratch.path();
+    let d = scratch.path().to_path_buf();
     let mut base = vec!["mistuning", "--samples", "9"];
     base.extend(LINEAR);
     for i in 0..3 {
