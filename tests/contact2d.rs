@@ -518,3 +518,62 @@ fn its_stability_is_judged_live_on_couples_only() {
     assert!(judged(&[("model", "element")]));
     assert!(!judged(&[("model", "ring"), ("blades", "24"), ("eo", "6")]));
 }
+
+/// A mistuned 24-blade Z-shroud ring (α = 30°; the blades' stiffness deviations of a
+/// mistuning-study sample, mistuning 0.03): its curve meets sample switches where it turns
+/// sharply, at 120.4168 Hz a reversal at a fold that no corrector plane normal to the old
+/// tangent cuts (the continuation stopped there), and after the band's end it turns back and
+/// runs down through the band on a second branch. Traced whole: past every corner, to the
+/// edge half a band before the start (not, as it did, on to 0 Hz and negative frequencies),
+/// in small steps between solutions.
+#[test]
+fn a_mistuned_contact_ring_s_curve_passes_its_corners_and_ends_before_the_band() {
+    let deltas = "0.014893297333365153,-0.005941258077375176,-0.007022266882564132,\
+        0.03433858405467355,0.019844143749496713,-0.07605627153045728,-0.03711515273259598,\
+        0.013759929547497971,0.03175597946681884,-0.04387730504539539,0.012134442064380892,\
+        -0.011169402644006465,-0.02745986058090774,-0.015607234111038688,0.04533141231730088,\
+        0.0009571369022179744,-0.0068871921445021085,-0.011863135940295089,\
+        -0.042144689142893446,0.015991816696858115,-0.004945368701805151,0.02090594377485374,\
+        -0.005351356246821736,0.017432167350966074";
+    let p = params(&[
+        ("model", "ring"),
+        ("blades", "24"),
+        ("eo", "6"),
+        ("coupling", "shroud"),
+        ("reduction", "full"),
+        ("law", "contact2d"),
+        ("kt", "10000"),
+        ("kn", "20000"),
+        ("n0", "1"),
+        ("mu", "0.3"),
+        ("alpha", "30"),
+        ("f_start", "110"),
+        ("f_end", "124"),
+        ("deltas", deltas),
+    ]);
+    let pts = curve(&p, no_stability());
+    let f: Vec<f64> = pts.iter().map(|q| q.point.f_hz).collect();
+    let top = f.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let turn = f.iter().position(|&v| v == top).unwrap();
+    // Up through the corner at 120.4168 Hz to the curve's highest frequency, inside the band.
+    assert!(top > 121.5 && top < 124.0, "highest frequency {top} Hz");
+    assert!(f[..turn].iter().any(|&v| v > 120.42), "not past 120.42 Hz");
+    // Back down, through the band, to its edge 7 Hz (half the band) before the start.
+    assert!(
+        (f[f.len() - 1] - 103.0).abs() < 1e-9,
+        "ends at {} Hz",
+        f[f.len() - 1]
+    );
+    assert!(f.iter().all(|&v| v >= 103.0 - 1e-9));
+    // Small steps between neighbours: no jump across a corner.
+    let largest = |q: &HbPoint| q.point.amp_m.iter().copied().fold(0.0, f64::max);
+    for w in pts.windows(2) {
+        let df = (w[1].point.f_hz - w[0].point.f_hz).abs();
+        let da = (largest(&w[1]) - largest(&w[0])).abs();
+        assert!(
+            df < 2.5 && da < 0.25 * largest(&w[0]).max(largest(&w[1])),
+            "a jump at {} Hz: {df} Hz, {da} m",
+            w[0].point.f_hz
+        );
+    }
+}

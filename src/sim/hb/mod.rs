@@ -178,6 +178,12 @@ const MAX_NEWTON: usize = 40;
 const MAX_CORRECTOR: usize = 12;
 const MIN_STEP: f64 = 1e-7;
 const TURN_FREE_STEP: f64 = 0.05;
+/// How far before the band's start a curve that turned back ends: this share of the band, or
+/// [`BACK_OUT_FREQUENCY_SHARE`] of the start frequency where that is further (a fold near the
+/// start of a narrow band may overhang it by more than half the band).
+const BACK_OUT_SHARE: f64 = 0.5;
+/// See [`BACK_OUT_SHARE`].
+const BACK_OUT_FREQUENCY_SHARE: f64 = 0.05;
 
 /// How far one continuation step may go: the largest turn of the curve (as the cosine between
 /// successive secants), the largest relative change of the amplitude, and the turn below which
@@ -243,6 +249,8 @@ pub struct Hb {
     judged: (f64, Option<bool>),
     /// Points found and not yet reported (a located bifurcation, then the step's point).
     pending: VecDeque<HbPoint>,
+    /// The corners passed ([`Hb::corner_way`]): the point and the direction taken from it.
+    corners: Vec<(DVector<f64>, DVector<f64>)>,
 }
 
 /// The result of a Newton solve.
@@ -342,6 +350,7 @@ impl Hb {
             locate: true,
             judged: (f64::NAN, None),
             pending: VecDeque::new(),
+            corners: Vec::new(),
         })
     }
 
@@ -553,6 +562,69 @@ impl Hb {
         None
     }
 
+    /// The way past a corner of the curve where the corrector fails at every step: a stick
+    /// law's residual is piecewise smooth, and where the curve meets a sample's switch it may
+    /// go on in a new direction, back at a sharp angle (on a mistuned 2-D contact ring a
+    /// reversal at a fold), that no plane normal to the old tangent cuts near the point.
+    ///
+    /// Along the tangent the residual stays at the curve's until the switch; just past it
+    /// the Jacobian is the other side's, whose tangent (either sign) is the new direction if
+    /// the corrector finds a point along it that is not on the way back. Returns the
+    /// direction and the step to take along it, or `None`.
+    fn corner_way(&self) -> Option<(DVector<f64>, f64)> {
+        let m = self.balance.unknowns();
+        let along = |h: f64, d: &DVector<f64>| -> DVector<f64> {
+            let mut q = self.y.clone();
+            for c in 0..=m {
+                q[c] += h * d[c] * self.scale[c];
+            }
+            q
+        };
+        let residual = |q: &DVector<f64>| {
+            self.balance
+                .evaluate(&q.as_slice()[..m], q[m])
+                .residual
+                .norm()
+        };
+        // The switch: the first step along the tangent where the residual leaves the curve's.
+        let beyond = (0..12)
+            .map(|i| MIN_STEP * 4f64.powi(i))
+            .find(|&h| residual(&along(h, &self.tangent)) > self.corrector_tol)?;
+        // The other side's tangents, just past the switch and a little further (where a
+        // second switch follows closely).
+        let ways: Vec<DVector<f64>> = [1.0, 4.0, 16.0]
+            .iter()
+            .filter_map(|&f| {
+                let probe = along(f * beyond, &self.tangent);
+                let other = self
+                    .balance
+                    .evaluate(&probe.as_slice()[..m], probe[m])
+                    .jacobian;
+                self.tangent_at(&other, &self.tangent)
+            })
+            .flat_map(|t| [t.clone(), -t])
+            .collect();
+        for h in [1e-6, 1e-5, 1e-4, 1e-3].map(|h: f64| h.max(4.0 * beyond)) {
+            for d in ways.iter().cloned() {
+                let Some(s) = self.correct_on(&along(h, &d), &d) else {
+                    continue;
+                };
+                // Not the way back: the step's secant must not run straight against the old
+                // tangent (the curve before the switch is straight to rounding; a reversal
+                // may fold back at a small angle to it).
+                let mut secant = DVector::zeros(m + 1);
+                for c in 0..=m {
+                    secant[c] = self.metric[c] * (s.y[c] - self.y[c]) / self.scale[c];
+                }
+                let norm = secant.norm();
+                if norm > 0.0 && secant.dot(&self.tangent) / norm > -(1.0 - 1e-9) {
+                    return Some((d, h));
+                }
+            }
+        }
+        None
+    }
+
     /// Largest blade amplitude of a solution [m].
     fn amplitude(&self, y: &DVector<f64>) -> f64 {
         self.balance
@@ -630,7 +702,26 @@ impl Hb {
             return Ok(None);
         }
         let old_amp = self.amplitude(&self.y);
+        let mut corner_passed = false;
         loop {
+            if self.step < MIN_STEP && !corner_passed {
+                corner_passed = true;
+                if let Some((direction, step)) = self.corner_way() {
+                    // A corner passed before the same way: the curve is a closed loop, whole.
+                    let again = self.corners.iter().any(|(y, d)| {
+                        d.dot(&direction) > 0.999
+                            && (0..=m).all(|c| (y[c] - self.y[c]).abs() <= 1e-6 * self.scale[c])
+                    });
+                    if again {
+                        self.finished = true;
+                        return Ok(None);
+                    }
+                    self.corners.push((self.y.clone(), direction.clone()));
+                    self.tangent = direction;
+                    self.step = step;
+                    continue;
+                }
+            }
             if self.step < MIN_STEP {
                 return Err(self.stopped(
                     "the continuation step fell below its minimum (a branch point or a \
@@ -673,20 +764,33 @@ impl Hb {
                 self.step *= 0.5;
                 continue;
             }
-            // Past the end of the band: finish exactly on it.
+            // Past the end of the band, or far back before its start: finish exactly on that
+            // edge. A curve may overhang the start a little (a fold just inside the band, the
+            // curve back out of it and in again), but one that turns back and runs out of the
+            // band the way it came would, followed on, reach 0 Hz and negative frequencies;
+            // it ends [`BACK_OUT_SHARE`] of the band or [`BACK_OUT_FREQUENCY_SHARE`] of the
+            // start frequency before the start, whichever is further (at most half-way to 0).
             let w_new = s.y[m];
-            if (w_new - self.omega_end) * self.direction() >= 0.0 {
-                let u = (self.omega_end - self.y[m]) / (w_new - self.y[m]);
+            let back_edge = self.omega_start
+                - self.direction()
+                    * (BACK_OUT_SHARE * (self.omega_end - self.omega_start).abs())
+                        .max(BACK_OUT_FREQUENCY_SHARE * self.omega_start)
+                        .min(0.5 * self.omega_start);
+            let past_end = (w_new - self.omega_end) * self.direction() >= 0.0;
+            let back_out = (w_new - back_edge) * self.direction() <= 0.0;
+            if past_end || back_out {
+                let edge = if past_end { self.omega_end } else { back_edge };
+                let u = (edge - self.y[m]) / (w_new - self.y[m]);
                 let guess: Vec<f64> = (0..m)
                     .map(|c| self.y[c] + u * (s.y[c] - self.y[c]))
                     .collect();
                 self.finished = true;
-                return match self.solve_at(&guess, self.omega_end) {
+                return match self.solve_at(&guess, edge) {
                     Some(end) => {
                         self.y = end.y.clone();
                         Ok(Some(self.point(&end)))
                     }
-                    None => Err(self.stopped("Newton found no solution at the band's end")),
+                    None => Err(self.stopped("Newton found no solution at the band's edge")),
                 };
             }
             let pt = self.point(&s);
