@@ -163,8 +163,8 @@ fn the_mode_s_synthesised_peak_is_the_forced_balance_s() {
     // Single-nonlinear-mode synthesis: at resonance the modal force balances the modal
     // damping, 2ζω²q = |φᴴF|. Against the full harmonic balance's forced peak (an independent
     // solve over the band, with all its harmonics and both families of motion): the ring-damper
-    // wheel where friction barely damps (Ft 0.3 N) and at its optimum (1.05 N), and a Jenkins
-    // couple forced anti-phase (ratio 0.5).
+    // wheel where friction barely damps (Ft 0.3 N) and at its optimum (1.05 N), a Jenkins
+    // couple forced anti-phase (ratio 0.5), and the 2-D contact's couple and ring.
     use blade_couple::report::modes::{modes, parse_amplitudes};
     let ring = |ft: &'static str| {
         vec![
@@ -189,6 +189,32 @@ fn the_mode_s_synthesised_peak_is_the_forced_balance_s() {
                 ("ratio", "0.5"),
             ],
             1e-4,
+        ),
+        // The 2-D contact inclined at 30°: the Z-shroud couple, and its ring with the
+        // contacts open half the period (kt 2000 N/m, the resonance beyond 116 Hz).
+        (
+            vec![
+                ("law", "contact2d"),
+                ("kt", "10000"),
+                ("alpha", "30"),
+                ("ratio", "0.5"),
+                ("f_start", "110"),
+                ("f_end", "124"),
+            ],
+            1e-3,
+        ),
+        (
+            vec![
+                ("model", "ring"),
+                ("blades", "24"),
+                ("eo", "6"),
+                ("law", "contact2d"),
+                ("kt", "2000"),
+                ("alpha", "30"),
+                ("f_start", "114"),
+                ("f_end", "122"),
+            ],
+            2e-3,
         ),
     ] {
         let p = params(&sets);
@@ -366,4 +392,41 @@ fn a_nodal_diameter_off_the_wheel_is_refused() {
             "nothing written"
         );
     }
+}
+
+/// Where the full balance's peak is the band's edge, the comparison means nothing, and the
+/// summary says so: the 2-D contact ring above, its band cut at 116 Hz below its resonance.
+#[test]
+fn a_forced_peak_on_the_band_s_edge_is_called_so() {
+    use blade_couple::report::modes::{modes, parse_amplitudes, summary_text};
+    let mut sets = vec![
+        ("model", "ring"),
+        ("blades", "24"),
+        ("eo", "6"),
+        ("law", "contact2d"),
+        ("kt", "2000"),
+        ("alpha", "30"),
+        ("f_start", "111.5"),
+    ];
+    let amplitudes = parse_amplitudes("1e-6:3e-2:20").unwrap();
+    let cut = modes(
+        &params(&[sets.clone(), vec![("f_end", "116")]].concat()),
+        Shape::AntiPhase,
+        &amplitudes,
+    )
+    .unwrap();
+    assert!(
+        (cut.forced.f_hz - 116.0).abs() < 1e-9,
+        "{}",
+        cut.forced.f_hz
+    );
+    assert!(summary_text(&cut).contains("peak lies on the band's edge (116.0000 Hz)"));
+    sets.push(("f_end", "122"));
+    let whole = modes(&params(&sets), Shape::AntiPhase, &amplitudes).unwrap();
+    assert!(
+        whole.forced.f_hz > 116.1 && whole.forced.f_hz < 116.3,
+        "{}",
+        whole.forced.f_hz
+    );
+    assert!(!summary_text(&whole).contains("band's edge"));
 }

@@ -43,6 +43,8 @@ pub struct Modes {
     /// [`modes_of_diameter`]): that diameter, and the engine order's; the synthesis is then
     /// not made (the forcing does not excite the mode).
     pub other_diameter: Option<(usize, usize)>,
+    /// The band the forced peak was sought over, f_start and f_end [Hz].
+    pub band_hz: (f64, f64),
 }
 
 /// The largest blade amplitude of a point [m].
@@ -66,6 +68,7 @@ pub fn modes(p: &Params, shape: Shape, amplitudes_m: &[f64]) -> Result<Modes, Ru
         synthesis,
         forced,
         other_diameter: None,
+        band_hz: (p.f_start_hz, p.f_end_hz),
     })
 }
 
@@ -93,6 +96,7 @@ pub fn modes_of_diameter(p: &Params, nd: usize, amplitudes_m: &[f64]) -> Result<
         synthesis: None,
         forced: peak_as_set(&tuned)?,
         other_diameter: Some((nd, own)),
+        band_hz: (p.f_start_hz, p.f_end_hz),
     })
 }
 
@@ -285,6 +289,20 @@ pub fn summary_text(m: &Modes) -> String {
             f.f_hz
         );
     }
+    let (lo, hi) = (m.band_hz.0.min(m.band_hz.1), m.band_hz.0.max(m.band_hz.1));
+    let on_edge = [lo, hi]
+        .iter()
+        .any(|&e| (f.f_hz - e).abs() <= 1e-6 * e.abs().max(1.0));
+    let edge_warning = if on_edge {
+        format!(
+            "warning: the full balance's peak lies on the band's edge ({:.4} Hz): the \
+             resonance may lie beyond it (set f_start/f_end around the backbone's {:.4} Hz)\n",
+            f.f_hz,
+            m.synthesis.map_or(f.f_hz, |x| x.f_hz)
+        )
+    } else {
+        String::new()
+    };
     match &m.synthesis {
         Some(x) => {
             s += &format!(
@@ -307,5 +325,5 @@ pub fn summary_text(m: &Modes) -> String {
             )
         }
     }
-    s
+    s + &edge_warning
 }
