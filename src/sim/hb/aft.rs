@@ -336,12 +336,13 @@ impl Aft {
         (cw, sw)
     }
 
-    /// [`Aft::spectrum`] of 0/1 weights (the stuck samples), run by run: over a run of
-    /// consecutive samples j0 … j0 + L − 1 the sum of e^{iqτ_j} is the geometric series
-    /// e^{iqτ_j0}·(1 − e^{iqθL})/(1 − e^{iqθ}), θ = 2π/N, so the cost goes with the number
-    /// of stick–slip switches instead of the samples (only the first half period is read).
-    /// (With every harmonic kept: the whole period, every q.)
-    pub fn indicator_spectrum(&self, w: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    /// [`Aft::spectrum`] of a piecewise-constant weight (the stuck samples' 1 of the Jenkins
+    /// law; the 2-D contact's stuck, slipping and open slopes), run by run: over a run of
+    /// consecutive samples j0 … j0 + L − 1 of the weight v the sum of v·e^{iqτ_j} is v times
+    /// the geometric series e^{iqτ_j0}·(1 − e^{iqθL})/(1 − e^{iqθ}), θ = 2π/N, so the cost
+    /// goes with the number of switches instead of the samples (only the first half period
+    /// is read). (With every harmonic kept: the whole period, every q.)
+    pub fn runs_spectrum(&self, w: &[f64]) -> (Vec<f64>, Vec<f64>) {
         let ns = self.samples;
         let (hs, reps, step) = if self.odd {
             (ns / 2, 2.0, 2)
@@ -357,17 +358,19 @@ impl Aft {
                 j += 1;
                 continue;
             }
-            let j0 = j;
-            while j < hs && w[j] != 0.0 {
+            let (j0, v) = (j, w[j]);
+            while j < hs && w[j] == v {
                 j += 1;
             }
             let len = j - j0;
+            let reps = reps * v;
             cw[0] += reps * len as f64;
             for q in (step..nq).step_by(step) {
                 let row = q * ns;
-                // e^{iqθ j0}, e^{iqθ L} and e^{iqθ} from the tables (L < N).
+                // e^{iqθ j0}, e^{iqθ L} and e^{iqθ} from the tables (L ≤ N; e^{iqθN} = 1: a
+                // run over the whole period, as a contact that never slips, sums to 0).
                 let (c0, s0) = (self.cos_q[row + j0], self.sin_q[row + j0]);
-                let (cl, sl) = (self.cos_q[row + len], self.sin_q[row + len]);
+                let (cl, sl) = (self.cos_q[row + len % ns], self.sin_q[row + len % ns]);
                 let (c1, s1) = (self.cos_q[row + 1], self.sin_q[row + 1]);
                 // (1 − e^{iqθL}) / (1 − e^{iqθ})
                 let (nr, ni) = (1.0 - cl, -sl);
@@ -488,7 +491,7 @@ mod tests {
             .map(|j| f64::from(u8::from(pattern(j % 32))))
             .collect();
         let (c1, s1) = a.spectrum(&w);
-        let (c2, s2) = a.indicator_spectrum(&w);
+        let (c2, s2) = a.runs_spectrum(&w);
         for q in 0..c1.len() {
             assert!(
                 (c1[q] - c2[q]).abs() < 1e-12,
@@ -498,6 +501,44 @@ mod tests {
             );
             assert!(
                 (s1[q] - s2[q]).abs() < 1e-12,
+                "sin q = {q}: {} vs {}",
+                s1[q],
+                s2[q]
+            );
+        }
+    }
+
+    #[test]
+    fn the_run_by_run_spectrum_of_any_piecewise_constant_weight_is_the_sample_sum() {
+        // Every harmonic, the whole period: runs of four values (the 2-D contact's open 0,
+        // stuck, and slipping either way), one across the period's end, single samples.
+        let a = Aft::with_every_harmonic(7, 64).unwrap();
+        let w: Vec<f64> = (0..64)
+            .map(|j| match j {
+                0..=4 | 60..=63 => 2.5,
+                5 | 9 => -1.3,
+                10..=30 => 7.0,
+                31 => 2.5,
+                _ => 0.0,
+            })
+            .collect();
+        let (c1, s1) = a.spectrum(&w);
+        let (c2, s2) = a.runs_spectrum(&w);
+        assert_eq!(c1.len(), 15);
+        // One run over the whole period: the mean alone.
+        let (cf, sf) = a.runs_spectrum(&[3.0; 64]);
+        assert_eq!(cf[0], 3.0 * 64.0);
+        assert!(cf[1..].iter().chain(&sf).all(|v| v.abs() < 1e-12));
+        for q in 0..c1.len() {
+            let scale = 1e-12 * (1.0 + c1[q].abs() + s1[q].abs());
+            assert!(
+                (c1[q] - c2[q]).abs() < scale,
+                "cos q = {q}: {} vs {}",
+                c1[q],
+                c2[q]
+            );
+            assert!(
+                (s1[q] - s2[q]).abs() < scale,
                 "sin q = {q}: {} vs {}",
                 s1[q],
                 s2[q]

@@ -162,7 +162,7 @@ pub fn force(
             Sample::Stick(_) => stuck,
         })
         .collect();
-    let (cw, sw) = aft.spectrum(&own);
+    let (cw, sw) = aft.runs_spectrum(&own);
     let mut dg = DMatrix::zeros(2 * nk, 2 * nk);
     for k in 0..nk {
         let f = aft.projection(k);

@@ -104,7 +104,7 @@ pub fn force(aft: &Aft, u: &[f64], ft: f64, kt: f64) -> (Vec<f64>, Vec<f64>, DMa
         .iter()
         .map(|a| f64::from(u8::from(a.is_some())))
         .collect();
-    let (cw, sw) = aft.indicator_spectrum(&stuck);
+    let (cw, sw) = aft.runs_spectrum(&stuck);
     for k in 0..nk {
         for l in 0..nk {
             let [cc, cs, sc, ss] = aft.products(&cw, &sw, k, l);
