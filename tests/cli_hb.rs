@@ -383,3 +383,80 @@ fn a_tuned_wheel_s_hb_csv_names_its_least_stable_wave_number() {
     assert!((m - bare).abs() < 1e-6, "{m} vs {bare}");
     assert_eq!(first[wave], "4");
 }
+
+/// `map --mode hb` under the 2-D contact: at α = 0 each cell is the Jenkins couple's with
+/// Ft = μ·n0 (a map of that law, kt the same), to the CSV's digits; inclined at 30° the normal
+/// spring kn·sin²α stiffens the contact, so the peak moves above the α = 0 one; every cell is
+/// judged, and stable.
+#[test]
+fn map_hb_under_the_2d_contact_is_the_jenkins_map_at_zero_angle() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |name: &str, args: &[&str]| -> Vec<Vec<String>> {
+        let out = dir.path().join(name);
+        let o = bin()
+            .args(["map", "--mode", "hb", "--set", "ratio=0.5"])
+            .args([
+                "--set",
+                "f_start=110",
+                "--set",
+                "f_end=124",
+                "--set",
+                "kt=10000",
+            ])
+            .args(args)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = std::fs::read_to_string(&out).unwrap();
+        text.lines()
+            .skip(1)
+            .map(|l| l.split(',').map(str::to_string).collect())
+            .collect()
+    };
+    let contact = run(
+        "contact.csv",
+        &[
+            "--set",
+            "law=contact2d",
+            "--set",
+            "mu=0.3",
+            "--x",
+            "alpha=0:30:30",
+            "--y",
+            "n0=1:2:1",
+        ],
+    );
+    let jenkins = run(
+        "jenkins.csv",
+        &[
+            "--set",
+            "law=jenkins",
+            // One column: mu (which the Jenkins law does not read) as the x axis.
+            "--x",
+            "mu=0.3:0.3:1",
+            "--y",
+            "ft=0.3:0.6:0.3",
+        ],
+    );
+    assert_eq!(contact.len(), 4);
+    let cell = |ix: &str, iy: &str| {
+        contact
+            .iter()
+            .find(|r| r[0] == ix && r[1] == iy)
+            .unwrap()
+            .clone()
+    };
+    for (iy, j) in jenkins.iter().enumerate() {
+        let flat = cell("0", &iy.to_string());
+        // a1_peak_m … arel_f_hz, stable: the same digits.
+        assert_eq!(flat[4..11], j[4..11], "n0 = {}: {flat:?} vs {j:?}", flat[3]);
+        let inclined = cell("1", &iy.to_string());
+        let f = |r: &[String]| r[5].parse::<f64>().unwrap();
+        assert!(f(&inclined) > f(&flat) + 2.0, "{inclined:?} vs {flat:?}");
+    }
+    for r in &contact {
+        assert_eq!(r[10], "1", "{r:?}");
+    }
+}
