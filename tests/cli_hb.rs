@@ -460,3 +460,44 @@ fn map_hb_under_the_2d_contact_is_the_jenkins_map_at_zero_angle() {
         assert_eq!(r[10], "1", "{r:?}");
     }
 }
+
+/// A curve that turns back at a fold and runs out of the band by its start ends half a band
+/// (here 5 % of f_start, the larger) before it, and `run` says so: a 12-blade ring whose
+/// friction elements (the 2-D contact at 45°, pressed by 10 mg at 9000 1/min) open as the
+/// amplitude grows and soften the resonance from 112.11 Hz down past 110 Hz.
+#[test]
+fn a_curve_that_leaves_the_band_by_its_start_is_said_to() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("ring.csv");
+    let o = bin()
+        .args(["run", "--mode", "hb"])
+        .args(["--set", "model=ring", "--set", "blades=12", "--set", "eo=3"])
+        .args(["--set", "coupling=element", "--set", "law=contact2d"])
+        .args([
+            "--set",
+            "alpha=45",
+            "--set",
+            "md=1e-5",
+            "--set",
+            "speed=9000",
+        ])
+        .args(["--set", "f_start=110", "--set", "f_end=118", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("left the band by its start: it ends at 104.5000 Hz, before f_start = 110"),
+        "{err}"
+    );
+    let text = std::fs::read_to_string(&out).unwrap();
+    let f: Vec<f64> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert!((f[f.len() - 1] - 104.5).abs() < 1e-9, "{}", f[f.len() - 1]);
+    assert!(f.iter().all(|&v| v >= 104.5 - 1e-9));
+    assert!(f.iter().copied().fold(0.0, f64::max) > 112.0);
+}

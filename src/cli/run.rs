@@ -229,4 +229,21 @@ fn hb_notes(params: &[Params], outputs: &[RunOutput]) {
             blade_couple::sim::hb::HARMONIC_SHARE_WARNING
         );
     }
+    // A curve that turned back at a fold and ran out of the band by its start ends there
+    // (see docs/HARMONIC-BALANCE.md); it may come round again further out.
+    for (p, o) in params.iter().zip(outputs) {
+        let RunOutput::Hb { points, .. } = o else {
+            continue;
+        };
+        let Some(last) = points.last() else { continue };
+        let f = last.point.f_hz;
+        let (start, end) = (p.f_start_hz, p.f_end_hz);
+        if (f - start) * (end - start).signum() < -1e-9 * start {
+            eprintln!(
+                "warning: the curve turned back at a fold and left the band by its start: it \
+                 ends at {f:.4} Hz, before f_start = {start} Hz; move f_start further out to \
+                 follow it"
+            );
+        }
+    }
 }
