@@ -570,16 +570,9 @@ impl Hb {
     /// Along the tangent the residual stays at the curve's until the switch; just past it
     /// the Jacobian is the other side's, whose tangent (either sign) is the new direction if
     /// the corrector finds a point along it that is not on the way back. Returns the
-    /// direction and the step to take along it, or `None`.
-    fn corner_way(&self) -> Option<(DVector<f64>, f64)> {
+    /// direction, the step taken along it and the point found there, or `None`.
+    fn corner_way(&self) -> Option<(DVector<f64>, f64, Solved)> {
         let m = self.balance.unknowns();
-        let along = |h: f64, d: &DVector<f64>| -> DVector<f64> {
-            let mut q = self.y.clone();
-            for c in 0..=m {
-                q[c] += h * d[c] * self.scale[c];
-            }
-            q
-        };
         let residual = |q: &DVector<f64>| {
             self.balance
                 .evaluate(&q.as_slice()[..m], q[m])
@@ -589,13 +582,13 @@ impl Hb {
         // The switch: the first step along the tangent where the residual leaves the curve's.
         let beyond = (0..12)
             .map(|i| MIN_STEP * 4f64.powi(i))
-            .find(|&h| residual(&along(h, &self.tangent)) > self.corrector_tol)?;
+            .find(|&h| residual(&self.ahead(h, &self.tangent)) > self.corrector_tol)?;
         // The other side's tangents, just past the switch and a little further (where a
         // second switch follows closely).
         let ways: Vec<DVector<f64>> = [1.0, 4.0, 16.0]
             .iter()
             .filter_map(|&f| {
-                let probe = along(f * beyond, &self.tangent);
+                let probe = self.ahead(f * beyond, &self.tangent);
                 let other = self
                     .balance
                     .evaluate(&probe.as_slice()[..m], probe[m])
@@ -606,23 +599,49 @@ impl Hb {
             .collect();
         for h in [1e-6, 1e-5, 1e-4, 1e-3].map(|h: f64| h.max(4.0 * beyond)) {
             for d in ways.iter().cloned() {
-                let Some(s) = self.correct_on(&along(h, &d), &d) else {
+                let Some(s) = self.correct_on(&self.ahead(h, &d), &d) else {
                     continue;
                 };
                 // Not the way back: the step's secant must not run straight against the old
                 // tangent (the curve before the switch is straight to rounding; a reversal
                 // may fold back at a small angle to it).
-                let mut secant = DVector::zeros(m + 1);
-                for c in 0..=m {
-                    secant[c] = self.metric[c] * (s.y[c] - self.y[c]) / self.scale[c];
-                }
+                let secant = self.secant_to(&s.y);
                 let norm = secant.norm();
                 if norm > 0.0 && secant.dot(&self.tangent) / norm > -(1.0 - 1e-9) {
-                    return Some((d, h));
+                    return Some((d, h, s));
                 }
             }
         }
         None
+    }
+
+    /// The point `h` along the unit direction `d` (scaled unknowns) from the current one.
+    fn ahead(&self, h: f64, d: &DVector<f64>) -> DVector<f64> {
+        let mut q = self.y.clone();
+        for c in 0..q.len() {
+            q[c] += h * d[c] * self.scale[c];
+        }
+        q
+    }
+
+    /// The step from the current point to `y`, in scaled unknowns measured on the motion (not
+    /// normalised).
+    fn secant_to(&self, y: &DVector<f64>) -> DVector<f64> {
+        DVector::from_fn(y.len(), |c, _| {
+            self.metric[c] * (y[c] - self.y[c]) / self.scale[c]
+        })
+    }
+
+    /// Where a curve that turns back and runs out of the band by its start ends: before the
+    /// start by [`BACK_OUT_SHARE`] of the band or [`BACK_OUT_FREQUENCY_SHARE`] of the start
+    /// frequency, whichever is further, at most half-way to 0 [rad/s]. A curve may overhang
+    /// the start a little (a fold just inside the band, the curve back out of it and in
+    /// again); one that runs on out would reach 0 Hz and negative frequencies.
+    fn back_edge(&self) -> f64 {
+        let reach = (BACK_OUT_SHARE * (self.omega_end - self.omega_start).abs())
+            .max(BACK_OUT_FREQUENCY_SHARE * self.omega_start)
+            .min(0.5 * self.omega_start);
+        self.omega_start - self.direction() * reach
     }
 
     /// Largest blade amplitude of a solution [m].
@@ -703,10 +722,12 @@ impl Hb {
         }
         let old_amp = self.amplitude(&self.y);
         let mut corner_passed = false;
+        // The point past a corner, found there (the step's corrector result).
+        let mut past_corner: Option<Solved> = None;
         loop {
             if self.step < MIN_STEP && !corner_passed {
                 corner_passed = true;
-                if let Some((direction, step)) = self.corner_way() {
+                if let Some((direction, step, s)) = self.corner_way() {
                     // A corner passed before the same way: the curve is a closed loop, whole.
                     let again = self.corners.iter().any(|(y, d)| {
                         d.dot(&direction) > 0.999
@@ -719,7 +740,7 @@ impl Hb {
                     self.corners.push((self.y.clone(), direction.clone()));
                     self.tangent = direction;
                     self.step = step;
-                    continue;
+                    past_corner = Some(s);
                 }
             }
             if self.step < MIN_STEP {
@@ -728,11 +749,10 @@ impl Hb {
                      non-smooth corner the corrector cannot pass)",
                 ));
             }
-            let mut predicted = self.y.clone();
-            for c in 0..=m {
-                predicted[c] += self.step * self.tangent[c] * self.scale[c];
-            }
-            let Some(s) = self.correct(&predicted) else {
+            let Some(s) = past_corner
+                .take()
+                .or_else(|| self.correct(&self.ahead(self.step, &self.tangent)))
+            else {
                 self.step *= 0.5;
                 continue;
             };
@@ -744,10 +764,7 @@ impl Hb {
             // last one (against the tangent on the first step): the tangent itself jumps a
             // little wherever a sample of a stick law changes between stick and slip, the
             // secants do not.
-            let mut secant = DVector::zeros(m + 1);
-            for c in 0..=m {
-                secant[c] = self.metric[c] * (s.y[c] - self.y[c]) / self.scale[c];
-            }
+            let secant = self.secant_to(&s.y);
             let secant = &secant / secant.norm().max(1e-300);
             let reference = if self.secant.norm() > 0.0 {
                 &self.secant
@@ -764,18 +781,10 @@ impl Hb {
                 self.step *= 0.5;
                 continue;
             }
-            // Past the end of the band, or far back before its start: finish exactly on that
-            // edge. A curve may overhang the start a little (a fold just inside the band, the
-            // curve back out of it and in again), but one that turns back and runs out of the
-            // band the way it came would, followed on, reach 0 Hz and negative frequencies;
-            // it ends [`BACK_OUT_SHARE`] of the band or [`BACK_OUT_FREQUENCY_SHARE`] of the
-            // start frequency before the start, whichever is further (at most half-way to 0).
+            // Past the end of the band, or back out of it far before its start
+            // ([`Hb::back_edge`]): finish exactly on that edge.
             let w_new = s.y[m];
-            let back_edge = self.omega_start
-                - self.direction()
-                    * (BACK_OUT_SHARE * (self.omega_end - self.omega_start).abs())
-                        .max(BACK_OUT_FREQUENCY_SHARE * self.omega_start)
-                        .min(0.5 * self.omega_start);
+            let back_edge = self.back_edge();
             let past_end = (w_new - self.omega_end) * self.direction() >= 0.0;
             let back_out = (w_new - back_edge) * self.direction() <= 0.0;
             if past_end || back_out {
