@@ -384,62 +384,64 @@ fn a_tuned_wheel_s_hb_csv_names_its_least_stable_wave_number() {
     assert_eq!(first[wave], "4");
 }
 
+/// Runs the binary with `args` and `--out` a file in a scratch folder; asserts success and
+/// returns its standard error and the CSV's rows after the header, split at the commas.
+fn run_to_csv(args: &[&str]) -> (String, Vec<Vec<String>>) {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out.csv");
+    let o = bin().args(args).arg("--out").arg(&out).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(o.status.success(), "{args:?}: {err}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    let rows = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    (err, rows)
+}
+
 /// `map --mode hb` under the 2-D contact: at α = 0 each cell is the Jenkins couple's with
 /// Ft = μ·n0 (a map of that law, kt the same), to the CSV's digits; inclined at 30° the normal
 /// spring kn·sin²α stiffens the contact, so the peak moves above the α = 0 one; every cell is
 /// judged, and stable.
 #[test]
 fn map_hb_under_the_2d_contact_is_the_jenkins_map_at_zero_angle() {
-    let dir = tempfile::tempdir().unwrap();
-    let run = |name: &str, args: &[&str]| -> Vec<Vec<String>> {
-        let out = dir.path().join(name);
-        let o = bin()
-            .args(["map", "--mode", "hb", "--set", "ratio=0.5"])
-            .args([
-                "--set",
-                "f_start=110",
-                "--set",
-                "f_end=124",
-                "--set",
-                "kt=10000",
-            ])
-            .args(args)
-            .arg("--out")
-            .arg(&out)
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let text = std::fs::read_to_string(&out).unwrap();
-        text.lines()
-            .skip(1)
-            .map(|l| l.split(',').map(str::to_string).collect())
-            .collect()
+    let run = |args: &[&str]| -> Vec<Vec<String>> {
+        let common = [
+            "map",
+            "--mode",
+            "hb",
+            "--set",
+            "ratio=0.5",
+            "--set",
+            "f_start=110",
+            "--set",
+            "f_end=124",
+            "--set",
+            "kt=10000",
+        ];
+        run_to_csv(&[&common[..], args].concat()).1
     };
-    let contact = run(
-        "contact.csv",
-        &[
-            "--set",
-            "law=contact2d",
-            "--set",
-            "mu=0.3",
-            "--x",
-            "alpha=0:30:30",
-            "--y",
-            "n0=1:2:1",
-        ],
-    );
-    let jenkins = run(
-        "jenkins.csv",
-        &[
-            "--set",
-            "law=jenkins",
-            // One column: mu (which the Jenkins law does not read) as the x axis.
-            "--x",
-            "mu=0.3:0.3:1",
-            "--y",
-            "ft=0.3:0.6:0.3",
-        ],
-    );
+    let contact = run(&[
+        "--set",
+        "law=contact2d",
+        "--set",
+        "mu=0.3",
+        "--x",
+        "alpha=0:30:30",
+        "--y",
+        "n0=1:2:1",
+    ]);
+    let jenkins = run(&[
+        "--set",
+        "law=jenkins",
+        // One column: mu (which the Jenkins law does not read) as the x axis.
+        "--x",
+        "mu=0.3:0.3:1",
+        "--y",
+        "ft=0.3:0.6:0.3",
+    ]);
     assert_eq!(contact.len(), 4);
     let cell = |ix: &str, iy: &str| {
         contact
@@ -467,36 +469,36 @@ fn map_hb_under_the_2d_contact_is_the_jenkins_map_at_zero_angle() {
 /// amplitude grows and soften the resonance from 112.11 Hz down past 110 Hz.
 #[test]
 fn a_curve_that_leaves_the_band_by_its_start_is_said_to() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("ring.csv");
-    let o = bin()
-        .args(["run", "--mode", "hb"])
-        .args(["--set", "model=ring", "--set", "blades=12", "--set", "eo=3"])
-        .args(["--set", "coupling=element", "--set", "law=contact2d"])
-        .args([
-            "--set",
-            "alpha=45",
-            "--set",
-            "md=1e-5",
-            "--set",
-            "speed=9000",
-        ])
-        .args(["--set", "f_start=110", "--set", "f_end=118", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let err = String::from_utf8_lossy(&o.stderr);
+    let (err, rows) = run_to_csv(&[
+        "run",
+        "--mode",
+        "hb",
+        "--set",
+        "model=ring",
+        "--set",
+        "blades=12",
+        "--set",
+        "eo=3",
+        "--set",
+        "coupling=element",
+        "--set",
+        "law=contact2d",
+        "--set",
+        "alpha=45",
+        "--set",
+        "md=1e-5",
+        "--set",
+        "speed=9000",
+        "--set",
+        "f_start=110",
+        "--set",
+        "f_end=118",
+    ]);
     assert!(
         err.contains("left the band by its start: it ends at 104.5000 Hz, before f_start = 110"),
         "{err}"
     );
-    let text = std::fs::read_to_string(&out).unwrap();
-    let f: Vec<f64> = text
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').next().unwrap().parse().unwrap())
-        .collect();
+    let f: Vec<f64> = rows.iter().map(|r| r[0].parse().unwrap()).collect();
     assert!((f[f.len() - 1] - 104.5).abs() < 1e-9, "{}", f[f.len() - 1]);
     assert!(f.iter().all(|&v| v >= 104.5 - 1e-9));
     assert!(f.iter().copied().fold(0.0, f64::max) > 112.0);

@@ -158,6 +158,19 @@ fn the_anti_phase_coulomb_ring_s_damping_is_its_energy_balance() {
     }
 }
 
+/// A tuned 24-blade ring (engine order 6) with 2-D shroud contacts at 30°, kt 2000 N/m: the
+/// contacts open half the period, and the resonance lies beyond 116 Hz.
+fn open_contact_ring() -> Vec<(&'static str, &'static str)> {
+    vec![
+        ("model", "ring"),
+        ("blades", "24"),
+        ("eo", "6"),
+        ("law", "contact2d"),
+        ("kt", "2000"),
+        ("alpha", "30"),
+    ]
+}
+
 #[test]
 fn the_mode_s_synthesised_peak_is_the_forced_balance_s() {
     // Single-nonlinear-mode synthesis: at resonance the modal force balances the modal
@@ -204,16 +217,11 @@ fn the_mode_s_synthesised_peak_is_the_forced_balance_s() {
             1e-3,
         ),
         (
-            vec![
-                ("model", "ring"),
-                ("blades", "24"),
-                ("eo", "6"),
-                ("law", "contact2d"),
-                ("kt", "2000"),
-                ("alpha", "30"),
-                ("f_start", "114"),
-                ("f_end", "122"),
-            ],
+            [
+                open_contact_ring(),
+                vec![("f_start", "114"), ("f_end", "122")],
+            ]
+            .concat(),
             2e-3,
         ),
     ] {
@@ -399,15 +407,7 @@ fn a_nodal_diameter_off_the_wheel_is_refused() {
 #[test]
 fn a_forced_peak_on_the_band_s_edge_is_called_so() {
     use blade_couple::report::modes::{modes, parse_amplitudes, summary_text};
-    let mut sets = vec![
-        ("model", "ring"),
-        ("blades", "24"),
-        ("eo", "6"),
-        ("law", "contact2d"),
-        ("kt", "2000"),
-        ("alpha", "30"),
-        ("f_start", "111.5"),
-    ];
+    let mut sets = [open_contact_ring(), vec![("f_start", "111.5")]].concat();
     let amplitudes = parse_amplitudes("1e-6:3e-2:20").unwrap();
     let cut = modes(
         &params(&[sets.clone(), vec![("f_end", "116")]].concat()),

@@ -28,6 +28,11 @@ const PEAK: Color = Color::DarkGray;
 /// Colour of the mark of a gap whose 2-D contact opened.
 const OPEN: Color = Color::LightRed;
 
+/// The mark of a gap whose 2-D contact opened (under the bars, and in their key).
+fn open_mark(theme: &Theme) -> Span<'static> {
+    Span::styled(if theme.unicode { "◦" } else { "o" }, theme.fg(OPEN))
+}
+
 /// The wheel panel of `app`.
 pub struct WheelPanel<'a> {
     app: &'a App,
@@ -325,10 +330,7 @@ fn bars_key(
             Span::raw(format!(" {peak}{bins}{max} ")),
         ];
         if opens {
-            spans.push(Span::styled(
-                if theme.unicode { "◦" } else { "o" },
-                theme.fg(OPEN),
-            ));
+            spans.push(open_mark(theme));
             spans.push(Span::raw(" gap opened "));
         }
         Line::from(spans)
@@ -430,9 +432,10 @@ pub(super) fn draw_bars(
             // A gap whose contact opened in the last period: its mark at the foot.
             let opened = js.end.checked_sub(1).and_then(|j| frame.open.get(j));
             if opened.is_some_and(|&o| o > 0.0) {
+                let mark = open_mark(theme);
                 buf[(left + c as u16, area.bottom() - 1)]
-                    .set_symbol(if theme.unicode { "◦" } else { "o" })
-                    .set_style(theme.fg(OPEN));
+                    .set_symbol(&mark.content)
+                    .set_style(mark.style);
             }
             continue;
         }
