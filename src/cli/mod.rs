@@ -15,6 +15,7 @@ mod mistuning;
 mod modes;
 mod presets;
 mod progress;
+mod reduce;
 mod report;
 mod run;
 mod screen;
@@ -61,6 +62,9 @@ enum Command {
     /// The tuned wheel's natural frequencies against rotor speed with the engine-order rays
     /// (Campbell diagram): CSV of the curves and of every resonance crossing, figure.
     Campbell(interference::CampbellArgs),
+    /// A blade's Craig–Bampton reduction, from Matrix Market files or the built-in beam: the
+    /// reduced matrices (Matrix Market) and the DOF map (CSV), the frequencies printed.
+    Reduce(reduce::ReduceArgs),
     /// Monte-Carlo amplification factors of mistuned wheels: CSV, summary, figure; shards,
     /// merge and resume; the sweep of the mistuning strength.
     Mistuning(mistuning::MistuningArgs),
@@ -85,6 +89,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Modes(args)) => modes::modes(args),
         Some(Command::Zzenf(args)) => interference::zzenf(args),
         Some(Command::Campbell(args)) => interference::campbell_diagram(args),
+        Some(Command::Reduce(args)) => reduce::reduce(args),
         Some(Command::Completions(args)) => shell::completions(args),
         Some(Command::Man(args)) => shell::man(args),
         None => screen::tui(Some("demo"), &[], screen::ScreenArgs::default()),

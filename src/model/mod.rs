@@ -1,6 +1,7 @@
 //! What is simulated: parameters, friction laws, excitation and delay, the general system
 //! description, the one builder of shapes, mistuning draws, and RK4 stability limits.
 
+pub mod blade;
 pub mod channel;
 pub mod excitation;
 pub mod friction;

@@ -10,6 +10,7 @@ pub mod map;
 pub mod mistuning;
 pub mod modes;
 pub mod queue;
+pub mod reduce;
 pub mod steady;
 pub mod verdict;
 

@@ -1,0 +1,203 @@
+//! A blade from matrices: the Matrix Market reader against any bytes, and `reduce` from the
+//! command line (files, the built-in beam, bad matrices refused with exit 2 and nothing
+//! written).
+
+use std::path::Path;
+use std::process::Command;
+
+use blade_couple::model::blade::beam::Beam;
+use blade_couple::model::blade::market::{parse, write_symmetric};
+use nalgebra::DMatrix;
+use proptest::prelude::*;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_blade-couple"))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    /// Any bytes: a matrix or an error naming the file, never a panic.
+    #[test]
+    fn the_reader_takes_any_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..200)) {
+        if let Err(e) = parse(&bytes, "x.mtx") {
+            prop_assert!(e.0.starts_with("x.mtx, line "), "{}", e.0);
+        }
+    }
+
+    /// A valid header and size line followed by random text.
+    #[test]
+    fn the_reader_takes_any_body(
+        body in "[0-9 .eE+\\-\\n%a-z]{0,120}",
+        dense in any::<bool>(),
+        symmetric in any::<bool>(),
+    ) {
+        let text = format!(
+            "%%MatrixMarket matrix {} real {}\n{body}",
+            if dense { "array" } else { "coordinate" },
+            if symmetric { "symmetric" } else { "general" }
+        );
+        if let Ok(a) = parse(text.as_bytes(), "y.mtx") {
+            prop_assert!(a.iter().all(|x| x.is_finite()));
+            prop_assert!(a.nrows() <= 4000 && a.ncols() <= 4000);
+        }
+    }
+}
+
+/// Writes `a` as a symmetric Matrix Market file at `path`.
+fn save(path: &Path, a: &DMatrix<f64>) {
+    std::fs::write(path, write_symmetric(a, "test")).unwrap();
+}
+
+fn run(args: &[&str], dir: &Path) -> (i32, String, String) {
+    let out = bin().args(args).current_dir(dir).output().unwrap();
+    (
+        out.status.code().unwrap(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+#[test]
+fn files_and_the_built_in_beam_reduce_alike() {
+    // The beam's full matrices written as files and reduced from them give the same reduced
+    // matrices as the built-in beam (the DOF numbers in place of the names).
+    let dir = tempfile::tempdir().unwrap();
+    let beam = Beam {
+        elements: 12,
+        ..Beam::default()
+    };
+    let full = beam.structure();
+    save(&dir.path().join("m.mtx"), &full.mass);
+    save(&dir.path().join("k.mtx"), &full.stiffness);
+    let (code, text, _) = run(
+        &[
+            "reduce",
+            "--mass",
+            "m.mtx",
+            "--stiffness",
+            "k.mtx",
+            "--keep",
+            "23,11",
+            "--modes",
+            "10",
+            "--out",
+            "files",
+        ],
+        dir.path(),
+    );
+    assert_eq!(code, 0);
+    assert!(text.starts_with("m.mtx and k.mtx: 24 DOFs reduced to 12 (2 kept: 23, 11;"));
+    let (code, text, _) = run(
+        &[
+            "reduce",
+            "--beam",
+            "elements=12",
+            "--keep",
+            "w12,w6",
+            "--modes",
+            "10",
+            "--out",
+            "beam",
+        ],
+        dir.path(),
+    );
+    assert_eq!(code, 0, "{text}");
+    for part in ["mass", "stiffness"] {
+        let read = |prefix: &str| {
+            let p = dir.path().join(format!("{prefix}.{part}.mtx"));
+            parse(&std::fs::read(&p).unwrap(), "r").unwrap()
+        };
+        assert_eq!(read("files"), read("beam"), "{part}");
+    }
+    let map = std::fs::read_to_string(dir.path().join("beam.dofs.csv")).unwrap();
+    assert!(map.starts_with("reduced_dof,name,kind,full_dof,frequency_hz\n1,w12,kept,23,\n"));
+    // The first mode's line: the reduced frequency beside the full one, within 1e-6.
+    let first: Vec<f64> = text
+        .lines()
+        .nth(2)
+        .unwrap()
+        .split_whitespace()
+        .take(3)
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert!((first[2] / first[1] - 1.0).abs() < 1e-6, "{text}");
+    assert!((first[1] / beam.exact_frequency_hz(1) - 1.0).abs() < 1e-4);
+}
+
+#[test]
+fn bad_matrices_are_refused_naming_the_file_and_the_rule() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let two = |a: f64, b: f64, c: f64| DMatrix::from_row_slice(2, 2, &[a, b, b, c]);
+    save(&d.join("m.mtx"), &two(1.0, 0.0, 1.0));
+    save(&d.join("k.mtx"), &two(3.0, -1.0, 1.0));
+    save(&d.join("indefinite.mtx"), &two(1.0, 2.0, 1.0));
+    save(&d.join("big.mtx"), &DMatrix::identity(3, 3));
+    std::fs::write(
+        d.join("unsym.mtx"),
+        "%%MatrixMarket matrix array real general\n2 2\n3 -1 -1.5 1\n",
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("nan.mtx"),
+        "%%MatrixMarket matrix coordinate real general\n2 2 1\n1 1 NaN\n",
+    )
+    .unwrap();
+    let cases: [(&[&str], &str); 7] = [
+        (
+            &["m.mtx", "indefinite.mtx"],
+            "indefinite.mtx is not positive semi-definite",
+        ),
+        (
+            &["indefinite.mtx", "k.mtx"],
+            "indefinite.mtx is not positive definite",
+        ),
+        (
+            &["m.mtx", "unsym.mtx"],
+            "unsym.mtx is not symmetric: entry (2, 1)",
+        ),
+        (
+            &["m.mtx", "nan.mtx"],
+            "nan.mtx, line 3: `NaN`: every value must be a finite",
+        ),
+        (&["m.mtx", "big.mtx"], "m.mtx is 2×2 but big.mtx is 3×3"),
+        (&["m.mtx", "none.mtx"], "none.mtx: cannot be read"),
+        (
+            &["m.mtx", "k.mtx", "--keep", "3"],
+            "--keep `3` is no DOF of this 2-DOF model",
+        ),
+    ];
+    for (files, want) in cases {
+        let mut args = vec!["reduce", "--mass", files[0], "--stiffness", files[1]];
+        if files.len() > 2 {
+            args.extend(&files[2..]);
+        } else {
+            args.extend(["--keep", "1"]);
+        }
+        args.extend(["--modes", "1", "--out", "bad"]);
+        let (code, _, err) = run(&args, d);
+        assert_eq!(code, 2, "{files:?}: {err}");
+        assert!(err.contains(want), "{files:?}: {err}");
+        assert!(
+            !d.join("bad.mass.mtx").exists(),
+            "nothing written for {files:?}"
+        );
+    }
+    let (code, _, err) = run(&["reduce", "--beam", "elements=0"], d);
+    assert_eq!(code, 2);
+    assert!(err.contains("--beam: beam elements = `0` is not allowed: number of elements, 1"));
+    let (code, _, err) = run(&["reduce", "--modes", "99"], d);
+    assert_eq!(code, 2);
+    assert!(err.contains("99 fixed-interface modes asked for, but the interior has 19 DOFs"));
+    let (code, _, err) = run(&["reduce", "--out", "-"], d);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("--out: a reduction writes three files"),
+        "{err}"
+    );
+    assert!(std::fs::read_dir(d).unwrap().all(|e| {
+        let n = e.unwrap().file_name();
+        !n.to_string_lossy().starts_with("blade")
+    }));
+}
