@@ -42,6 +42,8 @@ pub const EMBEDDED_BEYOND: &[(&str, &str)] = &[
     ("zshroud", include_str!("../presets/zshroud.toml")),
     ("zshroud-ring", include_str!("../presets/zshroud-ring.toml")),
     ("ring-speed", include_str!("../presets/ring-speed.toml")),
+    ("beam-couple", include_str!("../presets/beam-couple.toml")),
+    ("beam-ring", include_str!("../presets/beam-ring.toml")),
 ];
 
 /// A problem with a preset.

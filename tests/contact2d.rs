@@ -13,23 +13,7 @@ use blade_couple::sim::hb::{Hb, HbPoint, HbSettings};
 use nalgebra::{Complex, Matrix2, Vector2};
 
 mod setup;
-use setup::{curve, params};
-
-fn at(sets: &[(&str, &str)], f_hz: f64, settings: HbSettings) -> HbPoint {
-    let f = format!("{f_hz}");
-    let mut all = sets.to_vec();
-    all.extend([("f_start", f.as_str()), ("f_end", f.as_str())]);
-    let pts = curve(&params(&all), settings);
-    assert_eq!(pts.len(), 1);
-    pts[0].clone()
-}
-
-fn no_stability() -> HbSettings {
-    HbSettings {
-        stability: false,
-        ..HbSettings::default()
-    }
-}
+use setup::{at, curve, no_stability, params};
 
 /// At α = 0 the normal load never changes: the 2-D law is the Jenkins law with Ft = μ·n0,
 /// in the harmonic balance (which then solves every harmonic and finds the even ones and the

@@ -14,7 +14,7 @@ use blade_couple::sim::hb::bloch::Split;
 use blade_couple::sim::hb::{Hb, HbPoint, HbSettings};
 
 mod setup;
-use setup::{curve, params};
+use setup::{at, curve, params};
 
 #[test]
 fn jacobian_matches_finite_differences() {
@@ -107,15 +107,6 @@ fn frictionless_curve_is_the_linear_closed_form_and_stable() {
     }
 }
 
-fn one_frequency(sets: &[(&str, &str)], f_hz: f64, settings: HbSettings) -> HbPoint {
-    let f = format!("{f_hz}");
-    let mut all = sets.to_vec();
-    all.extend([("f_start", f.as_str()), ("f_end", f.as_str())]);
-    let pts = curve(&params(&all), settings);
-    assert_eq!(pts.len(), 1);
-    pts[0].clone()
-}
-
 #[test]
 fn anti_phase_direct_contact_matches_the_coulomb_energy_balance() {
     let (m, k, b, f0, ft) = (0.2_f64, 1e5_f64, 0.1, 1.0, 0.3);
@@ -126,7 +117,7 @@ fn anti_phase_direct_contact_matches_the_coulomb_energy_balance() {
             samples: 1024,
             ..HbSettings::default()
         };
-        let q = one_frequency(
+        let q = at(
             &[("ratio", "0.5"), ("ft", "0.3"), ("law", law)],
             f_res,
             settings,
@@ -143,7 +134,7 @@ fn anti_phase_direct_contact_matches_the_coulomb_energy_balance() {
 fn a_contact_above_the_lock_threshold_is_the_glued_pair() {
     let sets = [("ratio", "0.9"), ("ft", "0.4")];
     for f in [112.3, 112.5, 112.54, 112.7] {
-        let q = one_frequency(&sets, f, HbSettings::default());
+        let q = at(&sets, f, HbSettings::default());
         let exact = locked_pair_amplitude_m(0.2, 1e5, 0.1, 1.0, 0.9, f);
         assert!(
             (q.point.amp_m[0] / exact - 1.0).abs() < 1e-9,
@@ -280,7 +271,7 @@ fn results_settle_as_harmonics_and_samples_grow() {
     for (model, ratio, f) in cases {
         let sets = [("model", model), ("ratio", ratio), ("ft", "0.3")];
         let at = |h: usize, n: usize| {
-            one_frequency(
+            at(
                 &sets,
                 f,
                 HbSettings {
@@ -532,7 +523,7 @@ fn a_sweep_started_on_the_steady_state_has_no_start_up_transient() {
                 f0,
             )
         } else {
-            one_frequency(&sets, f0, HbSettings::default()).point.amp_m[0]
+            at(&sets, f0, HbSettings::default()).point.amp_m[0]
         };
         for a in &first {
             assert!((a - want).abs() < 2e-3 * want, "Ft {ft}: {a} vs {want}");
@@ -909,7 +900,7 @@ fn den_hartog_error_law(f: f64, harmonics: usize, samples: usize, law: &str) -> 
         samples,
         stability: false,
     };
-    let q = one_frequency(
+    let q = at(
         &[("ratio", "0.5"), ("ft", "0.3"), ("law", law)],
         f,
         settings,
@@ -963,7 +954,7 @@ fn a_rigid_stick_peak_is_one_smooth_maximum() {
     let sets = [("model", "direct"), ("ratio", "0.7"), ("ft", "0.3")];
     let a: Vec<f64> = (0..41)
         .map(|i| {
-            one_frequency(&sets, 112.545 + 0.00025 * i as f64, settings)
+            at(&sets, 112.545 + 0.00025 * i as f64, settings)
                 .point
                 .amp_m[0]
         })

@@ -247,8 +247,8 @@ fn the_study_s_parameters_lead_its_panel_and_the_selection_follows_the_view() {
     assert_eq!(a.selected_spec().key, "mistuning");
     let keys: Vec<&str> = a.visible().iter().map(|s| s.key).collect();
     assert_eq!(
-        &keys[..3],
-        ["model", "law", "m1"],
+        &keys[..4],
+        ["model", "law", "blade", "m1"],
         "the wheel view's usual order"
     );
     press(&mut a, 'M');

@@ -238,11 +238,21 @@ fn hb_notes(params: &[Params], outputs: &[RunOutput]) {
         let Some(last) = points.last() else { continue };
         let f = last.point.f_hz;
         let (start, end) = (p.f_start_hz, p.f_end_hz);
-        if (f - start) * (end - start).signum() < -1e-9 * start {
+        let along = (end - start).signum();
+        if (f - start) * along < -1e-9 * start {
             eprintln!(
                 "warning: the curve turned back at a fold and left the band by its start: it \
                  ends at {f:.4} Hz, before f_start = {start} Hz; move f_start further out to \
                  follow it"
+            );
+        } else if start != end && (end - f) * along > 1e-9 * end {
+            // Ended inside the band without an error: it came back to a corner it had passed
+            // the same way (see docs/HARMONIC-BALANCE.md).
+            eprintln!(
+                "warning: the curve ends at {f:.4} Hz, inside the band (f_end = {end} Hz): it \
+                 came back to a corner it had passed the same way, a closed loop; the rest of \
+                 the band lies on another branch (start nearer f_end, or `--mode steady`, to \
+                 follow it)"
             );
         }
     }

@@ -14,5 +14,5 @@ pub mod system;
 pub mod topology;
 
 pub use friction::{Friction, Law};
-pub use params::{Coupling, Direction, Model, ParamError, Params};
+pub use params::{BladeModel, Coupling, Direction, Model, ParamError, Params};
 pub use system::System;

@@ -7,7 +7,13 @@
 
 use std::fmt;
 
+use super::blade::beam::Beam;
 use super::friction::Law;
+
+mod field;
+
+use field::{Field, Param, closed, nonneg, pos};
+pub use field::{Kind, Spec};
 
 /// Which couple is simulated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -66,6 +72,26 @@ impl Coupling {
         match self {
             Coupling::Shroud => "shroud",
             Coupling::Element => "element",
+        }
+    }
+}
+
+/// What a blade is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BladeModel {
+    /// One bending mode, a 1-DOF oscillator (m1, k1, b1): the paper's blade.
+    Mode,
+    /// The built-in clamped–free Euler–Bernoulli beam (`beam_*` keys), reduced by
+    /// Craig–Bampton onto its contact and forcing nodes.
+    Beam,
+}
+
+impl BladeModel {
+    /// The parameter value naming this blade model.
+    pub fn name(self) -> &'static str {
+        match self {
+            BladeModel::Mode => "mode",
+            BladeModel::Beam => "beam",
         }
     }
 }
@@ -129,193 +155,6 @@ impl ParamError {
     }
 }
 
-/// What kind of value a parameter takes.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Kind {
-    /// A real number within `[min, max]`; `min_open` excludes `min` itself.
-    Real {
-        /// Lower bound.
-        min: f64,
-        /// Upper bound (inclusive).
-        max: f64,
-        /// Whether `min` itself is excluded.
-        min_open: bool,
-    },
-    /// A whole number within `[min, max]`.
-    Int {
-        /// Lower bound (inclusive).
-        min: u64,
-        /// Upper bound (inclusive).
-        max: u64,
-    },
-    /// One word of a fixed list.
-    Choice(&'static [&'static str]),
-    /// A comma-separated list of real numbers, each within `[min, max]` (presets and `--set`).
-    List {
-        /// Lower bound of every entry (inclusive).
-        min: f64,
-        /// Upper bound of every entry (inclusive).
-        max: f64,
-    },
-}
-
-/// Description of one parameter key.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Spec {
-    /// The key as written in presets and `--set`.
-    pub key: &'static str,
-    /// Unit as shown to people ("" for dimensionless).
-    pub unit: &'static str,
-    /// One line saying what it is.
-    pub help: &'static str,
-    /// Allowed values.
-    pub kind: Kind,
-}
-
-/// The allowed interval of a real parameter: `(min, max]` when `min_open`, else `[min, max]`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Range {
-    min: f64,
-    max: f64,
-    min_open: bool,
-}
-
-const fn pos(max: f64) -> Range {
-    Range {
-        min: 0.0,
-        max,
-        min_open: true,
-    }
-}
-const fn nonneg(max: f64) -> Range {
-    Range {
-        min: 0.0,
-        max,
-        min_open: false,
-    }
-}
-const fn closed(min: f64, max: f64) -> Range {
-    Range {
-        min,
-        max,
-        min_open: false,
-    }
-}
-
-/// Where a parameter lives in [`Params`]: the type and allowed values of its text, how to read
-/// the field and how to store a checked value. `get` gives `None` for an unset option.
-#[derive(Clone, Copy)]
-enum Field {
-    /// A real number within a range.
-    Real {
-        range: Range,
-        get: fn(&Params) -> Option<f64>,
-        set: fn(&mut Params, f64),
-    },
-    /// A whole number within `[min, max]`.
-    Int {
-        min: u64,
-        max: u64,
-        get: fn(&Params) -> Option<u64>,
-        set: fn(&mut Params, u64),
-    },
-    /// One word of a fixed list; `set` is given one of `words`.
-    Choice {
-        words: &'static [&'static str],
-        get: fn(&Params) -> &'static str,
-        set: fn(&mut Params, &str),
-    },
-    /// A real number whose store can refuse it (a relation with another field).
-    Checked {
-        range: Range,
-        get: fn(&Params) -> Option<f64>,
-        set: fn(&mut Params, &str, f64) -> Result<(), ParamError>,
-    },
-    /// A list of reals, each within `[min, max]`; `get` gives `None` while unset.
-    List {
-        min: f64,
-        max: f64,
-        get: fn(&Params) -> Option<&[f64]>,
-        set: fn(&mut Params, Vec<f64>),
-    },
-}
-
-impl Field {
-    /// The allowed values, as the spec shows them.
-    const fn kind(&self) -> Kind {
-        match *self {
-            Field::Real { range, .. } => Kind::Real {
-                min: range.min,
-                max: range.max,
-                min_open: range.min_open,
-            },
-            Field::Int { min, max, .. } => Kind::Int { min, max },
-            Field::Choice { words, .. } => Kind::Choice(words),
-            Field::Checked { range, .. } => Kind::Real {
-                min: range.min,
-                max: range.max,
-                min_open: range.min_open,
-            },
-            Field::List { min, max, .. } => Kind::List { min, max },
-        }
-    }
-
-    /// Parses and range-checks `value`, then stores it.
-    fn write(&self, p: &mut Params, key: &str, value: &str) -> Result<(), ParamError> {
-        match *self {
-            Field::Real { range, set, .. } => set(p, parse_real(key, value, range)?),
-            Field::Int { min, max, set, .. } => set(p, parse_int(key, value, min, max)?),
-            Field::Choice { words, set, .. } => set(p, parse_choice(key, value, words)?),
-            Field::Checked { range, set, .. } => {
-                let x = parse_real(key, value, range)?;
-                let mut q = p.clone();
-                set(&mut q, value, x)?;
-                *p = q;
-            }
-            Field::List { min, max, set, .. } => set(p, parse_list(key, value, min, max)?),
-        }
-        Ok(())
-    }
-
-    /// The value as text, in the form `write` accepts: reals by `Display`, which round-trips.
-    fn read(&self, p: &Params) -> Option<String> {
-        match *self {
-            Field::Real { get, .. } => get(p).map(|x| format!("{x}")),
-            Field::Int { get, .. } => get(p).map(|x| x.to_string()),
-            Field::Choice { get, .. } => Some(get(p).to_string()),
-            Field::Checked { get, .. } => get(p).map(|x| format!("{x}")),
-            Field::List { get, .. } => get(p).map(|xs| {
-                xs.iter()
-                    .map(|x| format!("{x}"))
-                    .collect::<Vec<_>>()
-                    .join(",")
-            }),
-        }
-    }
-}
-
-/// One parameter, declared once: its spec, its default and its field.
-struct Param {
-    key: &'static str,
-    unit: &'static str,
-    help: &'static str,
-    /// The default as text, applied through the field's own setter by [`Params::default`];
-    /// `None` leaves an option unset. Written as `get` reports it (a unit test checks).
-    default: Option<&'static str>,
-    field: Field,
-}
-
-impl Param {
-    const fn spec(&self) -> Spec {
-        Spec {
-            key: self.key,
-            unit: self.unit,
-            help: self.help,
-            kind: self.field.kind(),
-        }
-    }
-}
-
 /// A plain real field of [`Params`] (`$($place)+` after `p.`), read and written in place.
 macro_rules! real {
     ($range:expr, $($place:tt)+) => {
@@ -340,12 +179,27 @@ const PARAMS: &[Param] = &[
         field: Field::Choice { words: Law::WORDS, get: |p| p.law.name(),
             // `w` is one of `Law::WORDS`, each of which names a law (a unit test sets every one).
             set: |p, w| p.law = Law::from_name(w).unwrap_or(p.law) } },
+    Param { key: "blade", unit: "", default: Some("mode"), help: "blade model: mode (one bending mode m1, k1, b1: the paper's) or beam (a clamped-free Euler-Bernoulli beam, the beam_* keys, touching at contact_node and forced at force_node)",
+        field: Field::Choice { words: &["mode", "beam"], get: |p| p.blade.name(),
+            set: |p, w| p.blade = if w == "beam" { BladeModel::Beam } else { BladeModel::Mode } } },
     Param { key: "m1", unit: "kg", default: Some("0.2"), help: "modal mass of blade 1", field: real!(pos(1e3), mass_kg[0]) },
     Param { key: "m2", unit: "kg", default: Some("0.2"), help: "modal mass of blade 2", field: real!(pos(1e3), mass_kg[1]) },
     Param { key: "k1", unit: "N/m", default: Some("100000"), help: "bending stiffness of blade 1", field: real!(pos(1e9), stiffness_n_m[0]) },
     Param { key: "k2", unit: "N/m", default: Some("100000"), help: "bending stiffness of blade 2", field: real!(pos(1e9), stiffness_n_m[1]) },
     Param { key: "b1", unit: "N s/m", default: Some("0.1"), help: "viscous damping of blade 1", field: real!(nonneg(1e4), damping_ns_m[0]) },
     Param { key: "b2", unit: "N s/m", default: Some("0.1"), help: "viscous damping of blade 2", field: real!(nonneg(1e4), damping_ns_m[1]) },
+    Param { key: "beam_length", unit: "m", default: Some("0.2"), help: "beam blade: length from the clamped root to the tip", field: real!(pos(100.0), beam.length_m) },
+    Param { key: "beam_width", unit: "m", default: Some("0.094"), help: "beam blade: width, across the bending plane", field: real!(pos(10.0), beam.width_m) },
+    Param { key: "beam_thickness", unit: "m", default: Some("0.0054"), help: "beam blade: thickness in the bending direction (I = width thickness^3 / 12)", field: real!(pos(10.0), beam.thickness_m) },
+    Param { key: "beam_e", unit: "Pa", default: Some("210000000000"), help: "beam blade: Young's modulus E", field: real!(pos(1e13), beam.youngs_pa) },
+    Param { key: "beam_density", unit: "kg/m^3", default: Some("7850"), help: "beam blade: density", field: real!(pos(1e5), beam.density_kg_m3) },
+    Param { key: "beam_elements", unit: "", default: Some("10"), help: "beam blade: number of finite elements (cubic Hermite, consistent mass)",
+        field: Field::Int { min: 1, max: 200, get: |p| Some(p.beam.elements as u64), set: |p, x| p.beam.elements = x as usize } },
+    Param { key: "beam_modes", unit: "", default: Some("3"), help: "beam blade: fixed-interface modes its Craig-Bampton reduction keeps beside the contact and forcing nodes' deflections", field: int!(0, 399, beam_modes) },
+    Param { key: "contact_node", unit: "", default: Some("0"), help: "beam blade: the node, 1 ... beam_elements from the root (0: the tip), where the contacts and disk springs act; its deflection is the blade's amplitude", field: int!(0, 200, contact_node) },
+    Param { key: "force_node", unit: "", default: Some("0"), help: "beam blade: the node, 1 ... beam_elements (0: the tip), that the force F0 acts on", field: int!(0, 200, force_node) },
+    Param { key: "rayleigh_a", unit: "1/s", default: Some("0"), help: "beam blade: mass-proportional damping, D = rayleigh_a M + rayleigh_b K", field: real!(nonneg(1e4), rayleigh_a) },
+    Param { key: "rayleigh_b", unit: "s", default: Some("0.000001"), help: "beam blade: stiffness-proportional damping (0.000001: the paper's damping ratio in the first mode)", field: real!(nonneg(1.0), rayleigh_b) },
     Param { key: "f0", unit: "N", default: Some("1"), help: "excitation force amplitude on each blade", field: real!(nonneg(1e4), f0_n) },
     // Reads the ratio in force (ls/lr when both are given; eo/blades on a ring); writing it
     // drops the blade counts, and on a ring sets eo (ratio·blades must be whole).
@@ -451,6 +305,20 @@ pub struct Params {
     pub stiffness_n_m: [f64; 2],
     /// Blade viscous damping b1, b2 [N s/m].
     pub damping_ns_m: [f64; 2],
+    /// What a blade is: one mode (m1, k1, b1) or the built-in beam.
+    pub blade: BladeModel,
+    /// The beam blade's geometry, material and elements.
+    pub beam: Beam,
+    /// The beam blade's fixed-interface modes kept.
+    pub beam_modes: u64,
+    /// The beam blade's contact node (0: the tip).
+    pub contact_node: u64,
+    /// The beam blade's forced node (0: the tip).
+    pub force_node: u64,
+    /// The beam blade's Rayleigh damping α [1/s].
+    pub rayleigh_a: f64,
+    /// The beam blade's Rayleigh damping β [s].
+    pub rayleigh_b: f64,
     /// Force amplitude F0 [N].
     pub f0_n: f64,
     /// Blade-number ratio ls/lr when no blade counts are given.
@@ -548,46 +416,6 @@ impl Default for Params {
     }
 }
 
-fn parse_real(key: &str, value: &str, range: Range) -> Result<f64, ParamError> {
-    let Range { min, max, min_open } = range;
-    let range = if min_open {
-        format!("a number > {min} and <= {max}")
-    } else {
-        format!("a number >= {min} and <= {max}")
-    };
-    let x: f64 = value
-        .trim()
-        .parse()
-        .map_err(|_| ParamError::bad(key, value, range.clone()))?;
-    let below = if min_open { x <= min } else { x < min };
-    if !x.is_finite() || below || x > max {
-        return Err(ParamError::bad(key, value, range));
-    }
-    Ok(x)
-}
-
-fn parse_int(key: &str, value: &str, min: u64, max: u64) -> Result<u64, ParamError> {
-    let range = format!("a whole number from {min} to {max}");
-    let x: u64 = value
-        .trim()
-        .parse()
-        .map_err(|_| ParamError::bad(key, value, range.clone()))?;
-    if x < min || x > max {
-        return Err(ParamError::bad(key, value, range));
-    }
-    Ok(x)
-}
-
-fn parse_list(key: &str, value: &str, min: f64, max: f64) -> Result<Vec<f64>, ParamError> {
-    let allowed = format!("a comma-separated list of numbers, each >= {min} and <= {max}");
-    let inner = value.trim().trim_start_matches('[').trim_end_matches(']');
-    let xs: Result<Vec<f64>, _> = inner.split(',').map(|t| t.trim().parse::<f64>()).collect();
-    match xs {
-        Ok(xs) if xs.iter().all(|x| x.is_finite() && (min..=max).contains(x)) => Ok(xs),
-        _ => Err(ParamError::bad(key, value, allowed)),
-    }
-}
-
 /// Stores `ratio`: on a ring it must be a whole number of engine orders per blade count
 /// (ratio·blades whole), and sets eo; elsewhere it is the ratio itself. Drops ls and lr.
 fn set_ratio(p: &mut Params, text: &str, x: f64) -> Result<(), ParamError> {
@@ -613,15 +441,6 @@ fn set_ratio(p: &mut Params, text: &str, x: f64) -> Result<(), ParamError> {
     Ok(())
 }
 
-fn parse_choice<'a>(key: &str, value: &str, choices: &[&'a str]) -> Result<&'a str, ParamError> {
-    let v = value.trim();
-    choices
-        .iter()
-        .copied()
-        .find(|c| *c == v)
-        .ok_or_else(|| ParamError::bad(key, value, format!("one of {}", choices.join(", "))))
-}
-
 impl Params {
     /// The set [`Params::default`] starts from: every real NaN and every count `u64::MAX`, so a
     /// field no parameter's default reaches shows (a unit test looks for them).
@@ -633,6 +452,20 @@ impl Params {
             mass_kg: [nan; 2],
             stiffness_n_m: [nan; 2],
             damping_ns_m: [nan; 2],
+            blade: BladeModel::Mode,
+            beam: Beam {
+                length_m: nan,
+                width_m: nan,
+                thickness_m: nan,
+                youngs_pa: nan,
+                density_kg_m3: nan,
+                elements: usize::MAX,
+            },
+            beam_modes: u64::MAX,
+            contact_node: u64::MAX,
+            force_node: u64::MAX,
+            rayleigh_a: nan,
+            rayleigh_b: nan,
             f0_n: nan,
             ratio: nan,
             ls: None,
@@ -817,6 +650,9 @@ impl Params {
             ));
         }
         self.check_direction()?;
+        if self.blade == BladeModel::Beam {
+            self.check_beam()?;
+        }
         if self.model.is_row() {
             self.check_ring()?;
         }
@@ -866,6 +702,50 @@ impl Params {
         match self.rpm_frequency_hz() {
             Some(f) => (f, f),
             None => (self.f_start_hz, self.f_end_hz),
+        }
+    }
+
+    /// The beam blade's nodes and modes, which depend on its element count.
+    fn check_beam(&self) -> Result<(), ParamError> {
+        let n = self.beam.elements as u64;
+        for (key, node) in [
+            ("contact_node", self.contact_node),
+            ("force_node", self.force_node),
+        ] {
+            if node > n {
+                return Err(ParamError::bad(
+                    key,
+                    node,
+                    format!("a node of the {n}-element beam: 1 ... {n}, or 0 for the tip"),
+                ));
+            }
+        }
+        let interior = 2 * n - self.beam_kept_dofs().len() as u64;
+        if self.beam_modes > interior {
+            return Err(ParamError::bad(
+                "beam_modes",
+                self.beam_modes,
+                format!(
+                    "0 ... {interior}: the {n}-element beam has {} DOFs, {} of them kept",
+                    2 * n,
+                    2 * n - interior
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The beam blade's kept DOFs (0-based): the contact node's deflection, then the forced
+    /// node's where it is another.
+    pub fn beam_kept_dofs(&self) -> Vec<usize> {
+        let n = self.beam.elements;
+        let node = |k: u64| if k == 0 { n } else { k as usize };
+        let contact = Beam::deflection_dof(node(self.contact_node));
+        let force = Beam::deflection_dof(node(self.force_node));
+        if force == contact {
+            vec![contact]
+        } else {
+            vec![contact, force]
         }
     }
 

@@ -15,9 +15,11 @@
 //! Blade 1 is forced by F0 cos θ and blade 2 by F0 cos(θ − 2π·ls/lr) (eq. 5); on a ring blade
 //! j + 1 by F0 cos(θ − 2π·eo·j/N).
 
+use super::blade::bodies::{BladeBodies, BladeBody, Rayleigh, contact_coordinates};
+use super::blade::reduce::craig_bampton;
 use super::channel::{Channel, Channels, EnergyTerm, Group, Read, Unit};
 use super::friction::Law;
-use super::params::{Coupling as GapFriction, Model, Params};
+use super::params::{BladeModel, Coupling as GapFriction, Model, Params};
 use super::system::{Body, Contact, Coupling, Forcing, Seam, Sectors, System};
 
 /// The system described by `p` (its values are not validated here).
@@ -27,12 +29,9 @@ pub fn build(p: &Params) -> System {
         Model::Chain => return row(p, false),
         Model::Direct | Model::Element => {}
     }
-    let blade = |i: usize| Body {
-        mass_kg: p.mass_kg[i],
-        stiffness_n_m: p.stiffness_n_m[i],
-        damping_ns_m: p.damping_ns_m[i],
-    };
-    let mut bodies = vec![blade(0), blade(1)];
+    let parts = |i: usize| blade(p, i, 1.0);
+    let blades = [parts(0), parts(1)];
+    let mut bodies: Vec<Body> = blades.iter().map(|b| b.head).collect();
     let contacts = match p.model {
         Model::Direct => vec![contact(0, 1, p.slip_force_n(0))],
         Model::Element | Model::Ring | Model::Chain => {
@@ -43,32 +42,133 @@ pub fn build(p: &Params) -> System {
             ]
         }
     };
+    let delays = [0.0, p.blade_ratio()];
+    let mut forcing = Vec::new();
+    let mut couplings = Vec::new();
+    for (i, b) in blades.iter().enumerate() {
+        b.attach(
+            i,
+            &mut bodies,
+            &mut couplings,
+            &mut forcing,
+            p.f0_n,
+            delays[i],
+        );
+    }
     let sectors = Sectors {
         count: 1,
         of_body: vec![0; bodies.len()],
         of_contact: vec![0; contacts.len()],
-        of_coupling: Vec::new(),
+        of_coupling: vec![0; couplings.len()],
         seam: Seam::Open,
     };
     System {
         bodies,
-        couplings: Vec::new(),
+        couplings,
         contacts,
-        forcing: vec![
-            Forcing {
-                body: 0,
-                amplitude_n: p.f0_n,
-                delay_turns: 0.0,
-            },
-            Forcing {
-                body: 1,
-                amplitude_n: p.f0_n,
-                delay_turns: p.blade_ratio(),
-            },
-        ],
+        forcing,
         friction: p.friction(),
         sectors,
     }
+}
+
+/// One blade as bodies: its head (the body its contacts and disk springs act on, whose
+/// displacement is the blade's amplitude) and, for a beam blade, the bodies of its modes with
+/// the head held, the springs and dampers between them, and the force on each per newton.
+struct BladeParts {
+    head: Body,
+    /// The modal bodies (none for a one-mode blade).
+    inner: Vec<Body>,
+    /// Springs and dampers (a, b, stiffness, damping): local bodies, 0 the head.
+    springs: Vec<(usize, usize, f64, f64)>,
+    /// The force on each local body per newton of F0 (0 the head).
+    forcing: Vec<f64>,
+}
+
+impl BladeParts {
+    /// Adds the blade's forcing (F0 = `f0_n`, delayed by `delay_turns`), modal bodies and
+    /// springs to a system whose body `head` is its head.
+    fn attach(
+        &self,
+        head: usize,
+        bodies: &mut Vec<Body>,
+        couplings: &mut Vec<Coupling>,
+        forcing: &mut Vec<Forcing>,
+        f0_n: f64,
+        delay_turns: f64,
+    ) {
+        let first = bodies.len();
+        let global = |l: usize| if l == 0 { head } else { first + l - 1 };
+        bodies.extend(&self.inner);
+        for (l, &w) in self.forcing.iter().enumerate() {
+            if w != 0.0 || l == 0 {
+                forcing.push(Forcing {
+                    body: global(l),
+                    amplitude_n: f0_n * w,
+                    delay_turns,
+                });
+            }
+        }
+        couplings.extend(self.springs.iter().map(|&(a, b, k, d)| Coupling {
+            a: global(a),
+            b: global(b),
+            stiffness_n_m: k,
+            damping_ns_m: d,
+        }));
+    }
+}
+
+/// Blade `i` of `p` (a couple's blade 2 has m2, k2, b2; a row's blades are all blade 1's)
+/// with its stiffness scaled by `stiffness_scale` (a mistuned blade's 1 + δ): one mode, or the
+/// beam reduced by Craig–Bampton onto its contact and forcing nodes and put in contact
+/// coordinates (see `blade::bodies`).
+fn blade(p: &Params, i: usize, stiffness_scale: f64) -> BladeParts {
+    match p.blade {
+        BladeModel::Mode => BladeParts {
+            head: Body {
+                mass_kg: p.mass_kg[i],
+                stiffness_n_m: p.stiffness_n_m[i] * stiffness_scale,
+                damping_ns_m: p.damping_ns_m[i],
+            },
+            inner: Vec::new(),
+            springs: Vec::new(),
+            forcing: vec![1.0],
+        },
+        BladeModel::Beam => {
+            let parts = beam_bodies(p);
+            let body = |b: &BladeBody| Body {
+                mass_kg: b.mass,
+                stiffness_n_m: b.stiffness * stiffness_scale,
+                damping_ns_m: b.damping,
+            };
+            BladeParts {
+                head: body(&parts.bodies[0]),
+                inner: parts.bodies[1..].iter().map(body).collect(),
+                springs: (parts.couplings.iter())
+                    .map(|&(a, b, k, d)| (a, b, k * stiffness_scale, d))
+                    .collect(),
+                forcing: parts.forcing,
+            }
+        }
+    }
+}
+
+/// The beam blade of `p` in contact coordinates: the beam reduced by Craig–Bampton onto its
+/// contact node's deflection (reduced DOF 0) and its forced node's, with `beam_modes`
+/// fixed-interface modes, and Rayleigh damping. The parameters are validated first, so the
+/// beam's matrices keep every rule.
+pub fn beam_bodies(p: &Params) -> BladeBodies {
+    let kept = p.beam_kept_dofs();
+    let full = p.beam.structure();
+    let reduced = craig_bampton(&full, &kept, p.beam_modes as usize)
+        .expect("a validated beam reduces")
+        .structure;
+    let force = kept.len() - 1;
+    let damping = Rayleigh {
+        alpha_per_s: p.rayleigh_a,
+        beta_s: p.rayleigh_b,
+    };
+    contact_coordinates(&reduced, 0, force, damping).expect("a beam's mass is positive definite")
 }
 
 /// The friction element of the element couple and of each gap of an element ring.
@@ -98,15 +198,12 @@ fn row(p: &Params, closed: bool) -> System {
     let gaps = gaps(p);
     let eo = p.engine_order();
     let deltas = p.blade_deltas();
-    let mut bodies: Vec<Body> = (0..n)
-        .map(|j| Body {
-            mass_kg: p.mass_kg[0],
-            stiffness_n_m: p.stiffness_n_m[0] * (1.0 + deltas.get(j).copied().unwrap_or(0.0)),
-            damping_ns_m: p.damping_ns_m[0],
-        })
+    let blades: Vec<BladeParts> = (0..n)
+        .map(|j| blade(p, 0, 1.0 + deltas.get(j).copied().unwrap_or(0.0)))
         .collect();
+    let mut bodies: Vec<Body> = blades.iter().map(|b| b.head).collect();
     let next = |j: usize| (j + 1) % n;
-    let couplings = if p.kc_n_m > 0.0 {
+    let mut couplings = if p.kc_n_m > 0.0 {
         (0..gaps)
             .map(|j| Coupling {
                 a: j,
@@ -134,23 +231,26 @@ fn row(p: &Params, closed: bool) -> System {
                 .collect()
         }
     };
-    // The delay eo·j/N in turns, reduced to [0, 1) in whole numbers first so that it is exact.
-    let forcing = (0..n)
-        .map(|j| Forcing {
-            body: j,
-            amplitude_n: p.f0_n,
-            delay_turns: ((eo % n as u64) * j as u64 % n as u64) as f64 / n as f64,
-        })
+    // Sector j: blade j, the element of gap j, and gap j's contacts and disk spring; then blade
+    // j's modal bodies and springs.
+    let mut of_body: Vec<usize> = (0..bodies.len())
+        .map(|b| if b < n { b } else { b - n })
         .collect();
-    // Sector j: blade j, the element of gap j, and gap j's contacts and disk spring.
+    let mut of_coupling: Vec<usize> = (0..couplings.len()).collect();
+    // The delay eo·j/N in turns, reduced to [0, 1) in whole numbers first so that it is exact.
+    let mut forcing = Vec::new();
+    for (j, b) in blades.iter().enumerate() {
+        let delay = ((eo % n as u64) * j as u64 % n as u64) as f64 / n as f64;
+        b.attach(j, &mut bodies, &mut couplings, &mut forcing, p.f0_n, delay);
+        of_body.resize(bodies.len(), j);
+        of_coupling.resize(couplings.len(), j);
+    }
     let per_gap = contacts.len() / gaps.max(1);
     let sectors = Sectors {
         count: n,
-        of_body: (0..bodies.len())
-            .map(|b| if b < n { b } else { b - n })
-            .collect(),
+        of_body,
         of_contact: (0..contacts.len()).map(|c| c / per_gap.max(1)).collect(),
-        of_coupling: (0..couplings.len()).collect(),
+        of_coupling,
         seam: if closed {
             Seam::Cyclic { engine_order: eo }
         } else {
@@ -172,7 +272,7 @@ fn row(p: &Params, closed: bool) -> System {
 /// ring's blades are all m1, k1, b1); one friction force `ft` where each gap has one contact,
 /// `ft1` and `ft2` and the element's `m3`, `k3` where a friction element sits between the
 /// blades; the wheel's keys on a ring; `kt` under the Jenkins law; `vr` under the laws it
-/// shapes.
+/// shapes; a beam blade's `beam_*`, nodes and damping in place of m1, k1, b1 (and m2, k2, b2).
 pub fn applies(p: &Params, key: &str) -> bool {
     let row = p.model.is_row();
     let element = match p.model {
@@ -180,8 +280,13 @@ pub fn applies(p: &Params, key: &str) -> bool {
         Model::Element => true,
         Model::Ring | Model::Chain => p.coupling == GapFriction::Element,
     };
+    let beam = p.blade == BladeModel::Beam;
     match key {
-        "m2" | "k2" | "b2" => !row,
+        "m1" | "k1" | "b1" => !beam,
+        "m2" | "k2" | "b2" => !row && !beam,
+        "beam_length" | "beam_width" | "beam_thickness" | "beam_e" | "beam_density"
+        | "beam_elements" | "beam_modes" | "contact_node" | "force_node" | "rayleigh_a"
+        | "rayleigh_b" => beam,
         // Under the 2-D law every contact's slip force is μ·n0.
         "ft" => !element && p.law != Law::Contact2d,
         "ft1" | "ft2" => element && p.law != Law::Contact2d,
@@ -210,6 +315,17 @@ pub fn reads(p: &Params, key: &str) -> bool {
 /// delay ratio is eo/N): shown, but never the key that tells two runs apart.
 pub fn derived(p: &Params, key: &str) -> bool {
     key == "ratio" && p.model.is_row()
+}
+
+/// The first of a beam blade's modal bodies in the system of `p`: they follow the blades'
+/// heads and the friction elements (the system's length where there are none).
+pub fn first_modal_body(p: &Params) -> usize {
+    let elements = match p.model {
+        Model::Element => 1,
+        Model::Ring | Model::Chain if p.coupling == GapFriction::Element => gaps(p),
+        _ => 0,
+    };
+    blades(p) + elements
 }
 
 /// How many blades the model of `p` has: its first bodies (a couple's two; a row's N, before

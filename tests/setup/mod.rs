@@ -18,3 +18,21 @@ pub fn params(sets: &[(&str, &str)]) -> Params {
 pub fn curve(p: &Params, settings: HbSettings) -> Vec<HbPoint> {
     Hb::new(p, settings).unwrap().map(|r| r.unwrap()).collect()
 }
+
+/// The one point of `sets` (on the defaults) at `f_hz`: the balance solved at one frequency.
+pub fn at(sets: &[(&str, &str)], f_hz: f64, settings: HbSettings) -> HbPoint {
+    let f = format!("{f_hz}");
+    let mut all = sets.to_vec();
+    all.extend([("f_start", f.as_str()), ("f_end", f.as_str())]);
+    let pts = curve(&params(&all), settings);
+    assert_eq!(pts.len(), 1);
+    pts[0].clone()
+}
+
+/// The default settings without stability.
+pub fn no_stability() -> HbSettings {
+    HbSettings {
+        stability: false,
+        ..HbSettings::default()
+    }
+}

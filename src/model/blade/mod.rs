@@ -6,10 +6,12 @@
 //! - [`beam`]: the clamped–free Euler–Bernoulli beam built in (cubic Hermite elements,
 //!   consistent mass);
 //! - [`reduce`]: the Craig–Bampton reduction onto kept (interface) DOFs and fixed-interface
-//!   modes.
+//!   modes;
+//! - [`bodies`]: a blade as the bodies every solver takes (its contact DOF and its modes with
+//!   that DOF held, springs and dampers between them).
 
 pub mod beam;
-
+pub mod bodies;
 pub mod market;
 pub mod reduce;
 

@@ -84,6 +84,36 @@ impl Epmc {
                 Shape::InPhase => 1.0,
             };
         }
+        // A beam blade's modal bodies follow its head statically (the stiffness with the
+        // contacts as springs, the rest held), so that the start is its first mode's shape.
+        let k_sp = system.stiffness_with_contact_springs();
+        let inner: Vec<usize> = (topology::first_modal_body(p)..system.dof())
+            .filter(|&b| !cyclic || system.sectors.of_body[b] == 0)
+            .collect();
+        if !inner.is_empty() {
+            let held: Vec<usize> = (0..system.dof()).filter(|b| !inner.contains(b)).collect();
+            // The heads as set above; everything else held still.
+            let value = |b: usize| -> f64 {
+                if b < blades && (!cyclic || system.sectors.of_body[b] == 0) {
+                    start[solved[balance.solved_of(b)].0]
+                } else {
+                    0.0
+                }
+            };
+            let k_rr =
+                DMatrix::from_fn(inner.len(), inner.len(), |r, c| k_sp[(inner[r], inner[c])]);
+            let rhs = DVector::from_fn(inner.len(), |r, _| {
+                -held
+                    .iter()
+                    .map(|&h| k_sp[(inner[r], h)] * value(h))
+                    .sum::<f64>()
+            });
+            if let Some(y_inner) = k_rr.lu().solve(&rhs) {
+                for (r, &b) in inner.iter().enumerate() {
+                    start[solved[balance.solved_of(b)].0] = y_inner[r];
+                }
+            }
+        }
         let norm = solved
             .iter()
             .map(|&(at, m)| m * (start[at].powi(2) + start[at + 1].powi(2)))
@@ -93,9 +123,10 @@ impl Epmc {
         // The frequency guess: the Rayleigh quotient of the start on the stiffness with the
         // contacts as springs (Jenkins) or free.
         let (mass, _, _) = system.linear_matrices();
-        let k = system.stiffness_with_contact_springs();
+        let k = k_sp;
         let mut y = DVector::zeros(system.dof());
-        for b in 0..blades.min(system.dof()) {
+        let guessed = (0..blades.min(system.dof())).chain(inner.iter().copied());
+        for b in guessed {
             let (at, _) = solved[balance.solved_of(b)];
             y[b] = start[at];
         }
@@ -103,7 +134,7 @@ impl Epmc {
         // neighbours are out of phase by the seam, which the Rayleigh quotient of equal values
         // does not see; the bare blade's ω then (the balance finds the rest).
         let omega_guess = if cyclic {
-            (system.bodies[0].stiffness_n_m / system.bodies[0].mass_kg).sqrt()
+            blade_mode(&system).0
         } else {
             let ky = &k * &y;
             let my = &mass * &y;
@@ -149,9 +180,8 @@ impl Epmc {
     /// the blades' viscous damping.
     pub fn start(&self, q: f64) -> (Vec<f64>, f64, f64) {
         let x: Vec<f64> = self.start.iter().map(|v| v * q).collect();
-        let sys = self.balance.system();
-        let zeta = sys.bodies[0].damping_ns_m / (2.0 * sys.bodies[0].mass_kg * self.omega_guess);
-        (x, self.omega_guess, zeta)
+        let (omega, zeta) = blade_mode(self.balance.system());
+        (x, self.omega_guess, zeta * omega / self.omega_guess)
     }
 
     /// The residual of the EPMC equations at (X, Ω, ζ) for amplitude `q`, and its dense
@@ -209,7 +239,8 @@ impl Epmc {
         let (mut x, mut omega, mut zeta) = (guess.0.to_vec(), guess.1, guess.2);
         let sys = self.balance.system();
         // Scales: X's displacements by q/√m, its forces by k·q/√m; Ω; ζ by 1.
-        let (k0, m0) = (sys.bodies[0].stiffness_n_m, sys.bodies[0].mass_kg);
+        let m0 = sys.bodies[0].mass_kg;
+        let k0 = m0 * blade_mode(sys).0.powi(2);
         let disp = q / m0.sqrt();
         let scale: Vec<f64> = (0..m)
             .map(|i| {
@@ -281,4 +312,43 @@ impl Epmc {
         }
         out
     }
+}
+
+/// The first blade's own mode (ω [rad/s], ζ): of the bodies of sector 0 with the couplings
+/// among them, the mode that gives the first blade's body (body 0) its largest static
+/// flexibility — for a one-mode
+/// blade its √(k/m) and b/(2mω), for a beam blade its first bending mode seen at the contact.
+fn blade_mode(system: &crate::model::System) -> (f64, f64) {
+    let (mass, damping, stiffness) = system.linear_matrices();
+    let own: Vec<usize> = (0..system.dof())
+        .filter(|&b| system.sectors.of_body[b] == 0)
+        .collect();
+    let block =
+        |a: &DMatrix<f64>| DMatrix::from_fn(own.len(), own.len(), |r, c| a[(own[r], own[c])]);
+    let (m, d, k) = (block(&mass), block(&damping), block(&stiffness));
+    let fallback = || {
+        let b = &system.bodies[0];
+        let w = (b.stiffness_n_m / b.mass_kg).sqrt();
+        (w, b.damping_ns_m / (2.0 * b.mass_kg * w))
+    };
+    let structure = crate::model::blade::Structure {
+        mass: m.clone(),
+        stiffness: k,
+        dof_names: own.iter().map(|b| b.to_string()).collect(),
+    };
+    let Some(modes) = structure.modes() else {
+        return fallback();
+    };
+    let head = own.iter().position(|&b| b == 0).unwrap_or(0);
+    // The mode that gives the blade's body its largest static flexibility φ²/ω².
+    let flexibility = |c: usize| modes.shapes[(head, c)].powi(2) / modes.omega_sq[c].max(1e-300);
+    let best = (0..own.len())
+        .max_by(|&i, &j| flexibility(i).total_cmp(&flexibility(j)))
+        .unwrap_or(0);
+    let w = modes.omega_sq[best].max(0.0).sqrt();
+    if w <= 0.0 {
+        return fallback();
+    }
+    let phi = modes.shapes.column(best);
+    (w, (phi.transpose() * &d * phi)[(0, 0)] / (2.0 * w))
 }

@@ -237,6 +237,8 @@ pub struct Hb {
     started: bool,
     finished: bool,
     failed: bool,
+    /// The residual a point is converged to [N]: 1e-10 of the force scale, or the rounding
+    /// floor of the equations where that is higher.
     residual_tol: f64,
     /// The corrector's tolerance on the residual along the curve (`residual_tol`, or looser
     /// for coarse steps, whose points only bracket peaks).
@@ -320,6 +322,8 @@ impl Hb {
             .fold(0.0, f64::max)
             .max(system.max_ft_n())
             .max(1e-12);
+        let rounding = balance.rounding_floor(x_ref);
+        let residual_tol = (1e-10 * f_ref).max(rounding);
         let mut scale = DVector::from_element(m + 1, x_ref);
         let mut metric = DVector::from_element(m + 1, 1.0);
         for i in 0..m {
@@ -345,8 +349,8 @@ impl Hb {
             started: false,
             finished: false,
             failed: false,
-            residual_tol: 1e-10 * f_ref,
-            corrector_tol: 1e-10 * f_ref,
+            residual_tol,
+            corrector_tol: residual_tol,
             locate: true,
             judged: (f64::NAN, None),
             pending: VecDeque::new(),

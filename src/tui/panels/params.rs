@@ -34,9 +34,13 @@ impl Widget for ParamPanel<'_> {
         let inner = block.inner(area);
         block.render(area, buf);
         let w = inner.width as usize;
-        let (key_w, unit_w) = (9, 7);
-        let value_w = w.saturating_sub(key_w + unit_w + 2).max(4);
         let specs = app.visible();
+        // The key column fits the longest key shown (a beam blade's `beam_thickness`), as far
+        // as the values keep room for eight characters.
+        let unit_w = 7;
+        let longest = specs.iter().map(|s| s.key.len()).max().unwrap_or(0);
+        let key_w = longest.clamp(9, w.saturating_sub(unit_w + 10).max(9));
+        let value_w = w.saturating_sub(key_w + unit_w + 2).max(4);
         let selected = app.selected.min(specs.len() - 1);
         let mut rows: Vec<Line> = Vec::new();
         let (mut sel_first, mut sel_last) = (0, 0);

@@ -85,12 +85,13 @@ struct Gap {
     lambda: Option<usize>,
 }
 
-/// A solved coupling: a linear spring between two ends.
+/// A solved coupling: a linear spring and damper between two ends.
 #[derive(Debug, Clone, Copy)]
 struct Spring {
     a: End,
     b: End,
     stiffness_n_m: f64,
+    damping_ns_m: f64,
 }
 
 /// A solved body: where its coefficients start in X, and its linear data.
@@ -229,13 +230,6 @@ impl Balance {
                     .into(),
             });
         }
-        if system.couplings.iter().any(|c| c.damping_ns_m != 0.0) {
-            return Err(ParamError::BadValue {
-                key: "coupling damping".into(),
-                value: "a damper between two bodies".into(),
-                allowed: "0 (the harmonic balance takes coupling springs only)".into(),
-            });
-        }
         let mut system = system.clone();
         if system.friction.law() == Law::Sign {
             // The plain sign law is solved as Coulomb with true stick: its chatter is an
@@ -371,11 +365,13 @@ impl Balance {
         let mut springs = Vec::new();
         for s in 0..sectors {
             for (c, coupling) in system.couplings.iter().enumerate() {
-                if sec.of_coupling[c] == s && coupling.stiffness_n_m != 0.0 {
+                let linear = coupling.stiffness_n_m != 0.0 || coupling.damping_ns_m != 0.0;
+                if sec.of_coupling[c] == s && linear {
                     springs.push(Spring {
                         a: end(s, coupling.a),
                         b: end(s, coupling.b),
                         stiffness_n_m: coupling.stiffness_n_m,
+                        damping_ns_m: coupling.damping_ns_m,
                     });
                 }
             }
@@ -452,6 +448,22 @@ impl Balance {
         };
         balance.bandwidth = balance.reach();
         Ok(balance)
+    }
+
+    /// The residual's rounding floor [N] at displacements of `x_ref` [m]: a body's equation
+    /// sums stiffness terms of up to k_max·x_ref that cancel (a matrix blade's contact body
+    /// carries its modes' strain in springs that nearly balance its own ground stiffness), so
+    /// below about 2⁸·ε·k_max·x_ref no Newton step can reduce it (k_max the largest row sum
+    /// of |K|, or a contact's tangential stiffness).
+    pub fn rounding_floor(&self, x_ref: f64) -> f64 {
+        let (_, _, stiff) = self.system.linear_matrices();
+        let k_max = (0..stiff.nrows())
+            .map(|i| stiff.row(i).iter().map(|k| k.abs()).sum::<f64>())
+            .fold(
+                self.system.friction.tangential_stiffness().unwrap_or(0.0),
+                f64::max,
+            );
+        256.0 * f64::EPSILON * k_max * x_ref
     }
 
     /// The band half-width: the largest distance between two unknowns one term joins.
@@ -639,12 +651,26 @@ impl Balance {
                 }
             }
         }
-        // The couplings (disk springs kc): a linear force k·U between their ends.
+        // The couplings (disk springs kc; a matrix blade's springs and dampers): a linear
+        // force k·U + d·U̇ between their ends, harmonic k of U̇ being hω(b cos − a sin).
         for c in &self.springs {
-            let kc = c.stiffness_n_m;
-            let dg = DMatrix::from_diagonal_element(2 * nk, 2 * nk, kc);
+            let (kc, dc) = (c.stiffness_n_m, c.damping_ns_m);
+            let mut dg = DMatrix::from_diagonal_element(2 * nk, 2 * nk, kc);
             let u = self.gap_displacement(x, c.a, c.b);
-            let gh: Vec<f64> = u.iter().map(|v| kc * v).collect();
+            let mut gh: Vec<f64> = u.iter().map(|v| kc * v).collect();
+            if dc != 0.0 {
+                let mut dgw = vec![0.0; 2 * nk];
+                for k in 0..nk {
+                    let hd = h[k] * omega * dc;
+                    gh[2 * k] += hd * u[2 * k + 1];
+                    gh[2 * k + 1] -= hd * u[2 * k];
+                    dg[(2 * k, 2 * k + 1)] += hd;
+                    dg[(2 * k + 1, 2 * k)] -= hd;
+                    dgw[2 * k] = h[k] * dc * u[2 * k + 1];
+                    dgw[2 * k + 1] = -h[k] * dc * u[2 * k];
+                }
+                self.scatter_omega(&mut d_omega, (c.a, c.b), &dgw);
+            }
             self.scatter(&mut r, &mut jac, c.a, c.b, &gh, &dg);
         }
         // Friction, contact by contact.
@@ -659,7 +685,7 @@ impl Balance {
                 (Kind::Smooth, _) => {
                     let c = self.smooth(&u, omega, g.ft);
                     self.scatter(&mut r, &mut jac, g.a, g.b, &c.gh, &c.dg);
-                    self.scatter_omega(&mut d_omega, g, &c.dg_domega);
+                    self.scatter_omega(&mut d_omega, (g.a, g.b), &c.dg_domega);
                     c.g
                 }
                 (Kind::Jenkins(kt), _) => {
@@ -786,8 +812,8 @@ impl Balance {
     }
 
     /// Adds a contact force's derivative by Ω into the Ω column (as [`Balance::scatter`]).
-    fn scatter_omega(&self, d_omega: &mut DVector<f64>, g: &Gap, dgw: &[f64]) {
-        for (e, sign) in [(g.a, 1.0), (g.b, -1.0)] {
+    fn scatter_omega(&self, d_omega: &mut DVector<f64>, (a, b): (End, End), dgw: &[f64]) {
+        for (e, sign) in [(a, 1.0), (b, -1.0)] {
             let rot = self.rotation(e);
             for k in 0..self.nk() {
                 let v = apply(&transpose(&rot[k]), [dgw[2 * k], dgw[2 * k + 1]]);

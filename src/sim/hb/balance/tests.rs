@@ -164,3 +164,31 @@ fn one_body_s_amplitude_is_the_one_every_body_s_gives() {
         }
     }
 }
+
+#[test]
+fn the_jacobian_matches_finite_differences_on_beam_blades() {
+    // A beam blade's springs and dampers between its bodies (Rayleigh damping, a mid-span
+    // force), on the couples and on a ring, cyclic and full.
+    let beam = [
+        ("blade", "beam"),
+        ("beam_elements", "4"),
+        ("beam_modes", "2"),
+        ("force_node", "2"),
+        ("rayleigh_a", "3"),
+        ("rayleigh_b", "0.00002"),
+        ("law", "jenkins"),
+        ("kt", "20000"),
+        ("ft", "0.05"),
+    ];
+    for model in ["direct", "element"] {
+        let mut p = Params::default();
+        p.set("model", model).unwrap();
+        for (k, v) in beam {
+            p.set(k, v).unwrap();
+        }
+        check_jacobian(&p, false);
+    }
+    let p = ring(&[&beam[..], &[("blades", "5"), ("eo", "2"), ("kc", "300")]].concat());
+    check_jacobian(&p, true);
+    check_jacobian(&p, false);
+}

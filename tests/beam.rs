@@ -1,0 +1,280 @@
+//! The beam blade (`blade = beam`) in the studies, against independent truth: the linear
+//! forced response of the full beam matrices (a direct complex solve), the event-driven time
+//! integration of the Jenkins beam couple, and the cyclic reduction of a beam ring against
+//! the whole ring.
+
+use std::f64::consts::TAU;
+
+use blade_couple::model::blade::beam::Beam;
+use blade_couple::sim::Steady;
+use blade_couple::sim::hb::HbSettings;
+use nalgebra::{Complex, DMatrix, DVector};
+
+mod setup;
+use setup::{at, curve, no_stability, params};
+
+fn beam_sets() -> Vec<(&'static str, &'static str)> {
+    vec![
+        ("blade", "beam"),
+        ("force_node", "6"),
+        ("rayleigh_a", "0.5"),
+    ]
+}
+
+/// The full beam's tip amplitude per newton at node 6, |(K − ω²M + iωD)⁻¹ f|_tip, from the
+/// unreduced matrices.
+fn full_receptance(beam: &Beam, alpha: f64, beta: f64, f_hz: f64) -> f64 {
+    let s = beam.structure();
+    let w = TAU * f_hz;
+    let c = |a: &DMatrix<f64>, x: f64| a.map(|v| Complex::new(v * x, 0.0));
+    let d = &s.mass * alpha + &s.stiffness * beta;
+    let a = c(&s.stiffness, 1.0) - c(&s.mass, w * w) + d.map(|v| Complex::new(0.0, w * v));
+    let mut f = DVector::zeros(s.dof());
+    f[Beam::deflection_dof(6)] = Complex::new(1.0, 0.0);
+    a.lu().solve(&f).unwrap()[Beam::deflection_dof(beam.elements)].norm()
+}
+
+#[test]
+fn a_free_beam_couple_is_the_full_beam_s_linear_response() {
+    // Without friction each blade is the beam alone, forced at mid-span (node 6) and read at
+    // its tip. With every fixed-interface mode kept (18 of 20 DOFs besides the two kept) the
+    // reduction is exact: the balance equals the direct complex solve of the full matrices
+    // to 1e-7 (measured: 1e-10 off resonance, 1.3e-8 at 112.77 Hz, where the resonance
+    // amplifies rounding by its Q of 1400); with 3 and 6 modes the error shrinks, within
+    // 3e-3 at 3 (measured 1.3e-3 on the resonance's flank).
+    let beam = Beam::default();
+    let error = |modes: &str, f: f64| -> f64 {
+        let mut sets = beam_sets();
+        sets.extend([("ft", "0"), ("beam_modes", modes)]);
+        let q = at(&sets, f, no_stability());
+        let want = full_receptance(&beam, 0.5, 1e-6, f);
+        q.point.amp_m[..2]
+            .iter()
+            .map(|a| (a / want - 1.0).abs())
+            .fold(0.0, f64::max)
+    };
+    for f in [97.31, 112.77, 113.9, 131.7] {
+        let (e18, e6, e3) = (error("18", f), error("6", f), error("3", f));
+        assert!(e18 < 1e-7, "18 modes, {f} Hz: {e18:e}");
+        assert!(e3 < 3e-3, "3 modes, {f} Hz: {e3:e}");
+        assert!(e6 < e3 && e18 < e6, "{f} Hz: {e3:e}, {e6:e}, {e18:e}");
+    }
+}
+
+#[test]
+fn the_jenkins_beam_couple_matches_the_time_integration() {
+    // The stepped sine (event-driven RK4 of the reduced beams in contact coordinates) against
+    // the balance at three frequencies around the peak, on direct contact and the element:
+    // within 1 % at H = 7 (measured: 4.8e-4 at worst), and converging in H — at H = 31 within
+    // 2e-5 of it everywhere (measured: 6e-6 at worst, the stepped sine settled to 1e-7).
+    let (mut worst7, mut worst31) = (0.0f64, 0.0f64);
+    for model in ["direct", "element"] {
+        let mut sets = beam_sets();
+        // (The element's stuck spring raises the highest frequency to 6.6 kHz: dt 5e-5 s.)
+        sets.extend([
+            ("model", model),
+            ("law", "jenkins"),
+            ("tol", "1e-7"),
+            ("dt", "0.00005"),
+        ]);
+        for f in [112.31, 112.79, 113.17] {
+            let fs = format!("{f}");
+            let mut all = sets.clone();
+            all.extend([("f_start", fs.as_str()), ("f_end", fs.as_str())]);
+            let st = Steady::new(&params(&all))
+                .unwrap()
+                .next()
+                .unwrap()
+                .unwrap()
+                .point;
+            let solve = |h: usize| {
+                let settings = HbSettings {
+                    harmonics: h,
+                    samples: 2048,
+                    ..no_stability()
+                };
+                at(&sets, f, settings).point.amp_m
+            };
+            let (a7, a31) = (solve(7), solve(31));
+            for i in 0..2 {
+                let (e7, e31) = (
+                    (a7[i] / st.amp_m[i] - 1.0).abs(),
+                    (a31[i] / st.amp_m[i] - 1.0).abs(),
+                );
+                assert!(e7 < 1e-2, "{model} {f} Hz a{}: H = 7 off by {e7:e}", i + 1);
+                assert!(
+                    e31 < 2e-5,
+                    "{model} {f} Hz a{}: H = 31 off by {e31:e}",
+                    i + 1
+                );
+                (worst7, worst31) = (worst7.max(e7), worst31.max(e31));
+            }
+        }
+    }
+    assert!(
+        worst31 < worst7 / 10.0,
+        "H = 7: {worst7:e}, H = 31: {worst31:e}"
+    );
+}
+
+#[test]
+fn a_beam_ring_s_cyclic_balance_is_the_whole_ring_s() {
+    // Eight beam blades with tip shrouds (Jenkins), a disk spring, engine order 3: the one
+    // sector with its twisted seam against every blade solved, at three frequencies.
+    let mut sets = beam_sets();
+    sets.extend([
+        ("model", "ring"),
+        ("blades", "8"),
+        ("eo", "3"),
+        ("kc", "2000"),
+        ("law", "jenkins"),
+    ]);
+    let mut full = sets.clone();
+    full.push(("reduction", "full"));
+    for f in [111.93, 112.81, 113.4] {
+        let (c, w) = (at(&sets, f, no_stability()), at(&full, f, no_stability()));
+        for (a, b) in c.point.amp_m.iter().zip(&w.point.amp_m) {
+            assert!(
+                (a - b).abs() <= 1e-9 * b.abs().max(1e-9),
+                "{f} Hz: {a:e} against {b:e}"
+            );
+        }
+    }
+    // And the curve with stability goes through the band with a verdict at its points.
+    let pts = curve(&params(&sets), HbSettings::default());
+    assert!((pts.last().unwrap().point.f_hz - 113.25).abs() < 1e-9);
+    assert!(pts.iter().filter(|q| q.stable.is_some()).count() > pts.len() / 2);
+}
+
+#[test]
+fn bad_beam_keys_are_refused_naming_the_key_and_the_range() {
+    let params = |sets: &[(&str, &str)]| {
+        let mut p = blade_couple::model::Params::default();
+        for (k, v) in sets {
+            p.set(k, v).unwrap();
+        }
+        p
+    };
+    let p = params(&[("blade", "beam"), ("contact_node", "11")]);
+    let e = p.validate().unwrap_err().to_string();
+    assert!(e.contains("`contact_node` = `11`"), "{e}");
+    assert!(
+        e.contains("a node of the 10-element beam: 1 ... 10, or 0 for the tip"),
+        "{e}"
+    );
+    let p = params(&[("blade", "beam"), ("beam_modes", "20")]);
+    let e = p.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("0 ... 19: the 10-element beam has 20 DOFs, 1 of them kept"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_mistuned_beam_ring_is_the_full_matrices_linear_response() {
+    // Four beam blades (every mode kept: exact), tip disk springs kc, blade j's stiffness
+    // scaled by 1 + δ_j, forced at the tips with the engine order's delays, no friction: each
+    // blade's tip amplitude against the direct complex solve of the assembled full matrices
+    // (80 DOFs), at three frequencies.
+    let beam = Beam::default();
+    let deltas = [0.02, -0.015, 0.0, 0.03];
+    let (n, eo, kc, alpha, beta) = (4usize, 1usize, 5000.0, 0.5, 1e-6);
+    let mut sets = beam_sets();
+    sets.retain(|(k, _)| *k != "force_node");
+    let d = "0.02,-0.015,0,0.03";
+    sets.extend([
+        ("model", "ring"),
+        ("blades", "4"),
+        ("eo", "1"),
+        ("kc", "5000"),
+        ("ft", "0"),
+        ("beam_modes", "19"),
+        ("deltas", d),
+    ]);
+    let s = beam.structure();
+    let nd = s.dof();
+    let tip = Beam::deflection_dof(beam.elements);
+    let big = n * nd;
+    let (mut m, mut k, mut c) = (
+        DMatrix::zeros(big, big),
+        DMatrix::zeros(big, big),
+        DMatrix::zeros(big, big),
+    );
+    for (j, delta) in deltas.iter().enumerate() {
+        for r in 0..nd {
+            for q in 0..nd {
+                let (gr, gq) = (j * nd + r, j * nd + q);
+                m[(gr, gq)] = s.mass[(r, q)];
+                k[(gr, gq)] = s.stiffness[(r, q)] * (1.0 + delta);
+                c[(gr, gq)] = alpha * s.mass[(r, q)] + beta * s.stiffness[(r, q)];
+            }
+        }
+    }
+    // The disk springs between neighbouring tips, once every blade's block is in place.
+    for j in 0..n {
+        let (a, b) = (j * nd + tip, ((j + 1) % n) * nd + tip);
+        k[(a, a)] += kc;
+        k[(b, b)] += kc;
+        k[(a, b)] -= kc;
+        k[(b, a)] -= kc;
+    }
+    for f in [111.9, 112.83, 113.6] {
+        let w = TAU * f;
+        let a = k.map(|v| Complex::new(v, 0.0)) - m.map(|v| Complex::new(w * w * v, 0.0))
+            + c.map(|v| Complex::new(0.0, w * v));
+        // Blade j forced by cos(θ − 2π eo j/N): the complex amplitude e^{−iφ}.
+        let force = DVector::from_fn(big, |i, _| {
+            let (j, r) = (i / nd, i % nd);
+            if r == tip {
+                Complex::from_polar(1.0, -TAU * (eo * j) as f64 / n as f64)
+            } else {
+                Complex::new(0.0, 0.0)
+            }
+        });
+        let y = a.lu().solve(&force).unwrap();
+        let q = at(&sets, f, no_stability());
+        for j in 0..n {
+            let want = y[j * nd + tip].norm();
+            let got = q.point.amp_m[j];
+            assert!(
+                (got / want - 1.0).abs() < 1e-7,
+                "{f} Hz blade {}: {got:e} against {want:e}",
+                j + 1
+            );
+        }
+    }
+}
+
+#[test]
+fn the_beam_ring_s_nonlinear_mode_predicts_its_forced_peak() {
+    // EPMC on the tuned beam ring with Jenkins tip shrouds at Ft = 1 N (near the damper
+    // optimum): the forced peak synthesised from the mode against the full balance's, 1e-3
+    // (measured +0.07 %, as ring-damper's own blades give +0.01 %).
+    use blade_couple::report::modes::{modes, parse_amplitudes};
+    use blade_couple::sim::hb::epmc::Shape;
+    let p = params(&[
+        ("model", "ring"),
+        ("blade", "beam"),
+        ("blades", "24"),
+        ("eo", "6"),
+        ("law", "jenkins"),
+        ("kt", "2000"),
+        ("ft", "1"),
+        ("f_start", "111.5"),
+        ("f_end", "116.5"),
+    ]);
+    let m = modes(
+        &p,
+        Shape::AntiPhase,
+        &parse_amplitudes("1e-6:3e-2:60").unwrap(),
+    )
+    .unwrap();
+    let s = m.synthesis.expect("the mode predicts a peak");
+    let e = s.peak_m / m.forced.peak_m - 1.0;
+    assert!(
+        e.abs() < 1e-3,
+        "{} against {} m ({e:+e})",
+        s.peak_m,
+        m.forced.peak_m
+    );
+}
