@@ -451,6 +451,15 @@ impl Preset {
             .collect();
         // In file order, so that messages name the earlier line first.
         base_layer.sort_by_key(|g| g.line());
+        // A preset file's own files (a matrix blade's `mass_file`, …) lie beside it.
+        if let Source::File(path) = &source {
+            let dir = Path::new(path).parent().unwrap_or(Path::new(""));
+            for g in base_layer.iter_mut().filter(|g| g.key.ends_with("_file")) {
+                if Path::new(&g.value).is_relative() {
+                    g.value = dir.join(&g.value).to_string_lossy().into_owned();
+                }
+            }
+        }
         let set_layer: Vec<Given> = overrides
             .iter()
             .map(|(k, v)| Given {

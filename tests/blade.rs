@@ -201,3 +201,200 @@ fn bad_matrices_are_refused_naming_the_file_and_the_rule() {
         !n.to_string_lossy().starts_with("blade")
     }));
 }
+
+/// Runs `blade-couple run` with `args` in `dir`, the CSV to standard output; its bytes.
+fn csv(dir: &Path, args: &[&str]) -> Vec<u8> {
+    let out = bin()
+        .arg("run")
+        .args(args)
+        .args(["--out", "-"])
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out.stdout
+}
+
+#[test]
+fn a_one_dof_blade_of_1x1_matrices_is_the_paper_s_blade() {
+    // M = [0.2], K = [100000], D = 0.5 M = [0.1]: the matrix blade is the one-mode blade
+    // m1, k1, b1, so every study gives the same CSV, byte for byte — couples and rings,
+    // tuned and mistuned, every law family.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    save(&d.join("m.mtx"), &DMatrix::from_element(1, 1, 0.2));
+    save(&d.join("k.mtx"), &DMatrix::from_element(1, 1, 1e5));
+    let matrices = [
+        "--set",
+        "blade=matrices",
+        "--set",
+        "mass_file=m.mtx",
+        "--set",
+        "stiffness_file=k.mtx",
+        "--set",
+        "rayleigh_a=0.5",
+        "--set",
+        "rayleigh_b=0",
+    ];
+    let cases: [&[&str]; 7] = [
+        &["--mode", "sweep"],
+        &["--mode", "steady", "--set", "f_step=0.25"],
+        &[
+            "--mode",
+            "hb",
+            "--set",
+            "model=element",
+            "--set",
+            "law=tanh",
+            "--set",
+            "vr=0.05",
+        ],
+        &[
+            "--mode",
+            "time",
+            "--set",
+            "duration=0.2",
+            "--set",
+            "law=jenkins",
+        ],
+        &[
+            "--mode",
+            "hb",
+            "--set",
+            "model=ring",
+            "--set",
+            "blades=6",
+            "--set",
+            "eo=2",
+            "--set",
+            "kc=500",
+            "--set",
+            "law=jenkins",
+            "--set",
+            "f_end=114",
+        ],
+        &[
+            "--mode",
+            "hb",
+            "--set",
+            "model=ring",
+            "--set",
+            "blades=5",
+            "--set",
+            "eo=1",
+            "--set",
+            "law=jenkins",
+            "--set",
+            "deltas=0.01,-0.02,0,0.015,0.005",
+        ],
+        &[
+            "--mode",
+            "hb",
+            "--set",
+            "law=contact2d",
+            "--set",
+            "alpha=30",
+            "--set",
+            "f_end=115",
+        ],
+    ];
+    for case in cases {
+        let mut with = case.to_vec();
+        with.extend(matrices);
+        assert_eq!(csv(d, case), csv(d, &with), "{case:?}");
+    }
+}
+
+#[test]
+fn a_reduced_beam_s_files_are_the_built_in_beam() {
+    // `reduce` writes the beam's Craig–Bampton model; a preset pointing at those files (paths
+    // beside the preset) runs exactly as `blade = beam` with the same reduction.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::create_dir(d.join("blade")).unwrap();
+    let (code, _, err) = run(
+        &[
+            "reduce", "--keep", "w10,w6", "--modes", "4", "--out", "blade/cb",
+        ],
+        d,
+    );
+    assert_eq!(code, 0, "{err}");
+    std::fs::write(
+        d.join("blade/mine.toml"),
+        "[base]\nblade = \"matrices\"\nmass_file = \"cb.mass.mtx\"\n\
+         stiffness_file = \"cb.stiffness.mtx\"\ncontact_dof = 1\nforce_dof = 2\n\
+         law = \"jenkins\"\n",
+    )
+    .unwrap();
+    let files = csv(d, &["--preset", "blade/mine.toml", "--mode", "hb"]);
+    let beam = csv(
+        d,
+        &[
+            "--mode",
+            "hb",
+            "--set",
+            "blade=beam",
+            "--set",
+            "law=jenkins",
+            "--set",
+            "force_node=6",
+            "--set",
+            "beam_modes=4",
+        ],
+    );
+    assert_eq!(files, beam);
+}
+
+#[test]
+fn bad_matrix_blades_are_refused_naming_the_key_and_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    save(&d.join("m.mtx"), &DMatrix::identity(2, 2));
+    save(&d.join("k3.mtx"), &DMatrix::identity(3, 3));
+    std::fs::write(
+        d.join("bad.mtx"),
+        "%%MatrixMarket matrix array real general\n1 1\nx\n",
+    )
+    .unwrap();
+    let cases: [(&[&str], &str); 5] = [
+        (
+            &["blade=matrices", "mass_file=m.mtx"],
+            "`stiffness_file` = `unset`",
+        ),
+        (
+            &["blade=matrices", "mass_file=none.mtx"],
+            "`mass_file` = `none.mtx` is not allowed: none.mtx: cannot be read",
+        ),
+        (
+            &["blade=matrices", "mass_file=bad.mtx"],
+            "bad.mtx, line 3: `x` is not a number",
+        ),
+        (
+            &["blade=matrices", "mass_file=m.mtx", "stiffness_file=k3.mtx"],
+            "`mass_file` = `m.mtx` is not allowed: m.mtx is 2×2 but k3.mtx is 3×3",
+        ),
+        (
+            &[
+                "blade=matrices",
+                "mass_file=m.mtx",
+                "stiffness_file=m.mtx",
+                "contact_dof=3",
+            ],
+            "`contact_dof` = `3` is not allowed: a DOF of the 2-DOF matrices: 1 ... 2",
+        ),
+    ];
+    for (sets, want) in cases {
+        let mut args = vec!["run", "--out", "out.csv"];
+        for s in sets {
+            args.extend(["--set", s]);
+        }
+        let (code, _, err) = run(&args, d);
+        assert_eq!(code, 2, "{sets:?}: {err}");
+        assert!(err.contains(want), "{sets:?}: {err}");
+        assert!(!d.join("out.csv").exists());
+    }
+}

@@ -8,6 +8,7 @@
 use std::fmt;
 
 use super::blade::beam::Beam;
+use super::blade::{MatrixFile, Structure};
 use super::friction::Law;
 
 mod field;
@@ -84,6 +85,8 @@ pub enum BladeModel {
     /// The built-in clamped–free Euler–Bernoulli beam (`beam_*` keys), reduced by
     /// Craig–Bampton onto its contact and forcing nodes.
     Beam,
+    /// The engineer's own matrices (`mass_file`, `stiffness_file`), used as given.
+    Matrices,
 }
 
 impl BladeModel {
@@ -92,6 +95,7 @@ impl BladeModel {
         match self {
             BladeModel::Mode => "mode",
             BladeModel::Beam => "beam",
+            BladeModel::Matrices => "matrices",
         }
     }
 }
@@ -179,9 +183,9 @@ const PARAMS: &[Param] = &[
         field: Field::Choice { words: Law::WORDS, get: |p| p.law.name(),
             // `w` is one of `Law::WORDS`, each of which names a law (a unit test sets every one).
             set: |p, w| p.law = Law::from_name(w).unwrap_or(p.law) } },
-    Param { key: "blade", unit: "", default: Some("mode"), help: "blade model: mode (one bending mode m1, k1, b1: the paper's) or beam (a clamped-free Euler-Bernoulli beam, the beam_* keys, touching at contact_node and forced at force_node)",
-        field: Field::Choice { words: &["mode", "beam"], get: |p| p.blade.name(),
-            set: |p, w| p.blade = if w == "beam" { BladeModel::Beam } else { BladeModel::Mode } } },
+    Param { key: "blade", unit: "", default: Some("mode"), help: "blade model: mode (one bending mode m1, k1, b1: the paper's), beam (a clamped-free Euler-Bernoulli beam, the beam_* keys, touching at contact_node and forced at force_node) or matrices (your own M and K: mass_file, stiffness_file, touching at contact_dof and forced at force_dof)",
+        field: Field::Choice { words: &["mode", "beam", "matrices"], get: |p| p.blade.name(),
+            set: |p, w| p.blade = match w { "beam" => BladeModel::Beam, "matrices" => BladeModel::Matrices, _ => BladeModel::Mode } } },
     Param { key: "m1", unit: "kg", default: Some("0.2"), help: "modal mass of blade 1", field: real!(pos(1e3), mass_kg[0]) },
     Param { key: "m2", unit: "kg", default: Some("0.2"), help: "modal mass of blade 2", field: real!(pos(1e3), mass_kg[1]) },
     Param { key: "k1", unit: "N/m", default: Some("100000"), help: "bending stiffness of blade 1", field: real!(pos(1e9), stiffness_n_m[0]) },
@@ -198,8 +202,14 @@ const PARAMS: &[Param] = &[
     Param { key: "beam_modes", unit: "", default: Some("3"), help: "beam blade: fixed-interface modes its Craig-Bampton reduction keeps beside the contact and forcing nodes' deflections", field: int!(0, 399, beam_modes) },
     Param { key: "contact_node", unit: "", default: Some("0"), help: "beam blade: the node, 1 ... beam_elements from the root (0: the tip), where the contacts and disk springs act; its deflection is the blade's amplitude", field: int!(0, 200, contact_node) },
     Param { key: "force_node", unit: "", default: Some("0"), help: "beam blade: the node, 1 ... beam_elements (0: the tip), that the force F0 acts on", field: int!(0, 200, force_node) },
-    Param { key: "rayleigh_a", unit: "1/s", default: Some("0"), help: "beam blade: mass-proportional damping, D = rayleigh_a M + rayleigh_b K", field: real!(nonneg(1e4), rayleigh_a) },
-    Param { key: "rayleigh_b", unit: "s", default: Some("0.000001"), help: "beam blade: stiffness-proportional damping (0.000001: the paper's damping ratio in the first mode)", field: real!(nonneg(1.0), rayleigh_b) },
+    Param { key: "mass_file", unit: "", default: None, help: "matrix blade: its mass matrix, a Matrix Market file (a preset's path relative to the preset), e.g. written by `blade-couple reduce`",
+        field: Field::File { get: |p| p.mass_file.as_ref().map(|f| f.path.clone()), set: |p, v| { p.mass_file = Some(read_matrix("mass_file", v)?); Ok(()) } } },
+    Param { key: "stiffness_file", unit: "", default: None, help: "matrix blade: its stiffness matrix, a Matrix Market file of the mass matrix's size",
+        field: Field::File { get: |p| p.stiffness_file.as_ref().map(|f| f.path.clone()), set: |p, v| { p.stiffness_file = Some(read_matrix("stiffness_file", v)?); Ok(()) } } },
+    Param { key: "contact_dof", unit: "", default: Some("1"), help: "matrix blade: the DOF (1-based) where the contacts and disk springs act; its displacement is the blade's amplitude", field: int!(1, 4000, contact_dof) },
+    Param { key: "force_dof", unit: "", default: Some("1"), help: "matrix blade: the DOF (1-based) that the force F0 acts on", field: int!(1, 4000, force_dof) },
+    Param { key: "rayleigh_a", unit: "1/s", default: Some("0"), help: "beam and matrix blades: mass-proportional damping, D = rayleigh_a M + rayleigh_b K", field: real!(nonneg(1e4), rayleigh_a) },
+    Param { key: "rayleigh_b", unit: "s", default: Some("0.000001"), help: "beam and matrix blades: stiffness-proportional damping (0.000001: the paper's damping ratio in the beam's first mode)", field: real!(nonneg(1.0), rayleigh_b) },
     Param { key: "f0", unit: "N", default: Some("1"), help: "excitation force amplitude on each blade", field: real!(nonneg(1e4), f0_n) },
     // Reads the ratio in force (ls/lr when both are given; eo/blades on a ring); writing it
     // drops the blade counts, and on a ring sets eo (ratio·blades must be whole).
@@ -315,9 +325,17 @@ pub struct Params {
     pub contact_node: u64,
     /// The beam blade's forced node (0: the tip).
     pub force_node: u64,
-    /// The beam blade's Rayleigh damping α [1/s].
+    /// The matrix blade's mass matrix.
+    pub mass_file: Option<MatrixFile>,
+    /// The matrix blade's stiffness matrix.
+    pub stiffness_file: Option<MatrixFile>,
+    /// The matrix blade's contact DOF (1-based).
+    pub contact_dof: u64,
+    /// The matrix blade's forced DOF (1-based).
+    pub force_dof: u64,
+    /// The beam or matrix blade's Rayleigh damping α [1/s].
     pub rayleigh_a: f64,
-    /// The beam blade's Rayleigh damping β [s].
+    /// The beam or matrix blade's Rayleigh damping β [s].
     pub rayleigh_b: f64,
     /// Force amplitude F0 [N].
     pub f0_n: f64,
@@ -416,6 +434,11 @@ impl Default for Params {
     }
 }
 
+/// Reads the Matrix Market file `path` for the key `key`, or names its fault.
+fn read_matrix(key: &str, path: &str) -> Result<MatrixFile, ParamError> {
+    MatrixFile::read(path).map_err(|e| ParamError::bad(key, path, e.0))
+}
+
 /// Stores `ratio`: on a ring it must be a whole number of engine orders per blade count
 /// (ratio·blades whole), and sets eo; elsewhere it is the ratio itself. Drops ls and lr.
 fn set_ratio(p: &mut Params, text: &str, x: f64) -> Result<(), ParamError> {
@@ -464,6 +487,10 @@ impl Params {
             beam_modes: u64::MAX,
             contact_node: u64::MAX,
             force_node: u64::MAX,
+            mass_file: None,
+            stiffness_file: None,
+            contact_dof: u64::MAX,
+            force_dof: u64::MAX,
             rayleigh_a: nan,
             rayleigh_b: nan,
             f0_n: nan,
@@ -650,8 +677,12 @@ impl Params {
             ));
         }
         self.check_direction()?;
-        if self.blade == BladeModel::Beam {
-            self.check_beam()?;
+        match self.blade {
+            BladeModel::Beam => self.check_beam()?,
+            BladeModel::Matrices => {
+                self.matrix_blade()?;
+            }
+            BladeModel::Mode => {}
         }
         if self.model.is_row() {
             self.check_ring()?;
@@ -733,6 +764,50 @@ impl Params {
             ));
         }
         Ok(())
+    }
+
+    /// The matrix blade's structure (DOFs named 1 … n), its matrices checked (each fault
+    /// named by the file and the rule) and its contact and forced DOFs in range.
+    pub fn matrix_blade(&self) -> Result<Structure, ParamError> {
+        let (Some(m), Some(k)) = (&self.mass_file, &self.stiffness_file) else {
+            let missing = if self.mass_file.is_none() {
+                "mass_file"
+            } else {
+                "stiffness_file"
+            };
+            return Err(ParamError::bad(
+                missing,
+                "unset",
+                "blade = matrices needs both mass_file and stiffness_file (Matrix Market files)",
+            ));
+        };
+        let n = m.matrix.nrows();
+        let s = Structure {
+            mass: (*m.matrix).clone(),
+            stiffness: (*k.matrix).clone(),
+            dof_names: (1..=n).map(|i| i.to_string()).collect(),
+        };
+        s.check(&m.path, &k.path).map_err(|e| {
+            let (key, path) = if e.0.starts_with(&m.path) && m.path != k.path {
+                ("mass_file", &m.path)
+            } else {
+                ("stiffness_file", &k.path)
+            };
+            ParamError::bad(key, path, e.0)
+        })?;
+        for (key, dof) in [
+            ("contact_dof", self.contact_dof),
+            ("force_dof", self.force_dof),
+        ] {
+            if dof as usize > n {
+                return Err(ParamError::bad(
+                    key,
+                    dof,
+                    format!("a DOF of the {n}-DOF matrices: 1 ... {n}"),
+                ));
+            }
+        }
+        Ok(s)
     }
 
     /// The beam blade's kept DOFs (0-based): the contact node's deflection, then the forced

@@ -134,8 +134,12 @@ fn blade(p: &Params, i: usize, stiffness_scale: f64) -> BladeParts {
             springs: Vec::new(),
             forcing: vec![1.0],
         },
-        BladeModel::Beam => {
-            let parts = beam_bodies(p);
+        BladeModel::Beam | BladeModel::Matrices => {
+            let parts = if p.blade == BladeModel::Beam {
+                beam_bodies(p)
+            } else {
+                matrix_bodies(p)
+            };
             let body = |b: &BladeBody| Body {
                 mass_kg: b.mass,
                 stiffness_n_m: b.stiffness * stiffness_scale,
@@ -151,6 +155,24 @@ fn blade(p: &Params, i: usize, stiffness_scale: f64) -> BladeParts {
             }
         }
     }
+}
+
+/// The matrix blade of `p` in contact coordinates: its files' matrices as given, touching at
+/// `contact_dof` and forced at `force_dof`, with Rayleigh damping. The parameters are
+/// validated first.
+pub fn matrix_bodies(p: &Params) -> BladeBodies {
+    let s = p.matrix_blade().expect("a validated matrix blade");
+    let damping = Rayleigh {
+        alpha_per_s: p.rayleigh_a,
+        beta_s: p.rayleigh_b,
+    };
+    contact_coordinates(
+        &s,
+        p.contact_dof as usize - 1,
+        p.force_dof as usize - 1,
+        damping,
+    )
+    .expect("a checked mass matrix is positive definite")
 }
 
 /// The beam blade of `p` in contact coordinates: the beam reduced by Craig–Bampton onto its
@@ -272,7 +294,8 @@ fn row(p: &Params, closed: bool) -> System {
 /// ring's blades are all m1, k1, b1); one friction force `ft` where each gap has one contact,
 /// `ft1` and `ft2` and the element's `m3`, `k3` where a friction element sits between the
 /// blades; the wheel's keys on a ring; `kt` under the Jenkins law; `vr` under the laws it
-/// shapes; a beam blade's `beam_*`, nodes and damping in place of m1, k1, b1 (and m2, k2, b2).
+/// shapes; a beam blade's `beam_*`, nodes and damping, a matrix blade's files, DOFs and
+/// damping, in place of m1, k1, b1 (and m2, k2, b2).
 pub fn applies(p: &Params, key: &str) -> bool {
     let row = p.model.is_row();
     let element = match p.model {
@@ -280,13 +303,16 @@ pub fn applies(p: &Params, key: &str) -> bool {
         Model::Element => true,
         Model::Ring | Model::Chain => p.coupling == GapFriction::Element,
     };
-    let beam = p.blade == BladeModel::Beam;
+    let (mode, beam) = (p.blade == BladeModel::Mode, p.blade == BladeModel::Beam);
     match key {
-        "m1" | "k1" | "b1" => !beam,
-        "m2" | "k2" | "b2" => !row && !beam,
+        "m1" | "k1" | "b1" => mode,
+        "m2" | "k2" | "b2" => !row && mode,
         "beam_length" | "beam_width" | "beam_thickness" | "beam_e" | "beam_density"
-        | "beam_elements" | "beam_modes" | "contact_node" | "force_node" | "rayleigh_a"
-        | "rayleigh_b" => beam,
+        | "beam_elements" | "beam_modes" | "contact_node" | "force_node" => beam,
+        "mass_file" | "stiffness_file" | "contact_dof" | "force_dof" => {
+            p.blade == BladeModel::Matrices
+        }
+        "rayleigh_a" | "rayleigh_b" => !mode,
         // Under the 2-D law every contact's slip force is μ·n0.
         "ft" => !element && p.law != Law::Contact2d,
         "ft1" | "ft2" => element && p.law != Law::Contact2d,

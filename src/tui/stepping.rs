@@ -113,7 +113,7 @@ pub(super) fn stepped(params: &Params, spec: &Spec, steps: i32, coarse: bool) ->
             let n = options.len() as i32;
             Some(options[(i + steps).rem_euclid(n) as usize].to_string())
         }
-        Kind::List { .. } => None,
+        Kind::List { .. } | Kind::File => None,
         Kind::Int { min, max } => {
             // In i128: the seed's range reaches u64::MAX − 1.
             let v: i128 = now.parse().ok()?;

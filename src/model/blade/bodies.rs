@@ -202,7 +202,9 @@ mod tests {
     #[test]
     fn the_forced_tip_moves_as_the_direct_complex_solve_says() {
         // A force at mid-span: the tip's complex amplitude from the bodies equals the full
-        // matrices' (K − ω²M + iωD)⁻¹ f at three frequencies around the first two modes.
+        // matrices' (K − ω²M + iωD)⁻¹ f at three frequencies around the first two modes, to
+        // 1e-7 (measured 2.4e-10 at 50 Hz: the rounding of the 20-DOF beam's eigenproblem,
+        // whose ω² span 1e7; 2.1e-8 at 112.3 Hz, where the resonance's Q of 1400 amplifies it).
         let beam = Beam::default();
         let s = beam.structure();
         let damping = Rayleigh {
@@ -226,7 +228,7 @@ mod tests {
             let full = solve(&s.mass, &d_full, &s.stiffness, &f_full, w)[tip];
             let ours = solve(&m, &d, &k, &f_bodies, w)[0];
             assert!(
-                (full - ours).norm() < 1e-9 * full.norm(),
+                (full - ours).norm() < 1e-7 * full.norm(),
                 "{hz} Hz: {full} against {ours}"
             );
         }

@@ -17,6 +17,27 @@ pub mod reduce;
 
 use nalgebra::{DMatrix, SymmetricEigen};
 
+/// A matrix read from a file: the path as given and its values (shared between the runs of a
+/// family).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MatrixFile {
+    /// The path as given (a preset's relative to its file).
+    pub path: String,
+    /// The matrix read.
+    pub matrix: std::sync::Arc<DMatrix<f64>>,
+}
+
+impl MatrixFile {
+    /// Reads the Matrix Market file at `path` (see [`market`]).
+    pub fn read(path: &str) -> Result<Self, StructureError> {
+        let matrix = market::read(std::path::Path::new(path))?;
+        Ok(MatrixFile {
+            path: path.to_string(),
+            matrix: std::sync::Arc::new(matrix),
+        })
+    }
+}
+
 /// A linear, undamped structure: mass and stiffness matrices [kg, N/m; for rotations kg m²,
 /// N m/rad] over named degrees of freedom.
 #[derive(Debug, Clone, PartialEq)]

@@ -31,6 +31,8 @@ pub enum Kind {
         /// Upper bound of every entry (inclusive).
         max: f64,
     },
+    /// A file's path (read when set).
+    File,
 }
 
 /// Description of one parameter key.
@@ -112,6 +114,12 @@ pub(super) enum Field {
         get: fn(&Params) -> Option<&[f64]>,
         set: fn(&mut Params, Vec<f64>),
     },
+    /// A file's path, read (and refused with its fault) by `set`; `get` gives `None` while
+    /// unset.
+    File {
+        get: fn(&Params) -> Option<String>,
+        set: fn(&mut Params, &str) -> Result<(), ParamError>,
+    },
 }
 
 impl Field {
@@ -131,6 +139,7 @@ impl Field {
                 min_open: range.min_open,
             },
             Field::List { min, max, .. } => Kind::List { min, max },
+            Field::File { .. } => Kind::File,
         }
     }
 
@@ -147,6 +156,7 @@ impl Field {
                 *p = q;
             }
             Field::List { min, max, set, .. } => set(p, parse_list(key, value, min, max)?),
+            Field::File { set, .. } => set(p, value.trim())?,
         }
         Ok(())
     }
@@ -164,6 +174,7 @@ impl Field {
                     .collect::<Vec<_>>()
                     .join(",")
             }),
+            Field::File { get, .. } => get(p),
         }
     }
 }

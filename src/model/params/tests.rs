@@ -126,6 +126,10 @@ fn out_of_range_values_are_rejected_naming_the_key() {
                 rejected(p.key, &format!("{},0", min * 2.0));
                 rejected(p.key, "0,abc");
             }
+            Kind::File => {
+                rejected(p.key, "/no/such/file.mtx");
+                rejected(p.key, "");
+            }
         }
     }
 }
@@ -141,7 +145,7 @@ fn unknown_keys_are_named_with_the_known_ones() {
             known: known_keys(),
         }
     );
-    assert!(known_keys().starts_with("model, law, m1, m2,"));
+    assert!(known_keys().starts_with("model, law, blade, m1, m2,"));
     assert_eq!(d.get("nope"), None);
 }
 

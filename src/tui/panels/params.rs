@@ -71,7 +71,7 @@ impl Widget for ParamPanel<'_> {
                 ]));
             } else {
                 let text = match s.kind {
-                    Kind::Choice(_) => format!(
+                    Kind::Choice(_) | Kind::File => format!(
                         "{:<key_w$} {:<vw$}",
                         s.key,
                         shown,
