@@ -292,6 +292,38 @@ fn contact2d_curves(c: &mut Criterion) {
     g.finish();
 }
 
+/// What `run --mode hb` does on beam blades (stability included, as the command line's
+/// default): the `beam-couple` preset's couple at ls/lr = 0.75 under the Jenkins law (the
+/// 10-element beam reduced onto its tip with 3 modes, and with every mode kept: 20 DOFs a
+/// blade) against the one-mode blade's couple; and
+/// the `beam-ring` preset's 24-blade ring at Ft = 1 N by its cyclic reduction.
+fn beam_curves(c: &mut Criterion) {
+    use blade_couple::sim::hb::{Hb, HbSettings};
+    let jenkins = [("law", "jenkins"), ("ratio", "0.75")];
+    let couple = |sets: &[(&str, &str)]| preset_base("beam-couple", &[&jenkins[..], sets].concat());
+    let mode = couple(&[("blade", "mode")]);
+    let beam = couple(&[]);
+    let beam_all = couple(&[("beam_modes", "19")]);
+    let ring = preset_base("beam-ring", &[("ft", "1")]);
+    let mut g = c.benchmark_group("beam_curve");
+    g.sample_size(10);
+    let curve = |p: &Params| {
+        Hb::new(p, HbSettings::of(p))
+            .unwrap()
+            .map(|r| r.unwrap().point.amp_m[0])
+            .fold(0.0, f64::max)
+    };
+    for (name, p) in [
+        ("couple_mode_blade", &mode),
+        ("couple_beam_3_modes", &beam),
+        ("couple_beam_20_dof", &beam_all),
+        ("ring_n24_beam", &ring),
+    ] {
+        g.bench_function(name, |b| b.iter(|| curve(p)));
+    }
+    g.finish();
+}
+
 /// The mistuning study's samples in samples per second: one frictional wheel of the
 /// `ring-mistuning` preset (24 blades, Jenkins shrouds, mistuning 0.02), the same wheel without
 /// friction (linear, by its modes), and 8 frictional samples on a pool of 1 and of 2 threads
@@ -425,6 +457,6 @@ criterion_group! {
     name = benches;
     config = Criterion::default().without_plots();
     targets = sweeps, rings, hb_curves, ring_hb_curves, ring_hb_with_stability,
-        explorer_steady_curves, mistuning_samples, damper_curves, backbones, contact2d_curves
+        explorer_steady_curves, mistuning_samples, damper_curves, backbones, contact2d_curves, beam_curves
 }
 criterion_main!(benches);

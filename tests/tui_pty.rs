@@ -135,8 +135,8 @@ fn switches_model_changes_a_parameter_and_quits_cleanly() {
     s.wait_for("element model", |t| {
         t.contains("friction element") && t.contains("y1 y2 y3 [mm]") && t.contains("ft2")
     });
-    // Select `ft1` (the 11th row of the element panel) and type a value.
-    let down = "j".repeat(10);
+    // Select `ft1` (the 12th row of the element panel) and type a value.
+    let down = "j".repeat(11);
     s.send(down.as_bytes());
     s.send(b"\r0.5\r");
     s.wait_for("ft1 = 0.5", |t| t.contains("Ft 0.5/0.3 N"));

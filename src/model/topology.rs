@@ -29,8 +29,7 @@ pub fn build(p: &Params) -> System {
         Model::Chain => return row(p, false),
         Model::Direct | Model::Element => {}
     }
-    let parts = |i: usize| blade(p, i, 1.0);
-    let blades = [parts(0), parts(1)];
+    let blades = [blade(p, 0), blade(p, 1)];
     let mut bodies: Vec<Body> = blades.iter().map(|b| b.head).collect();
     let contacts = match p.model {
         Model::Direct => vec![contact(0, 1, p.slip_force_n(0))],
@@ -86,6 +85,23 @@ struct BladeParts {
 }
 
 impl BladeParts {
+    /// The same blade with its stiffness scaled by `scale` (a mistuned blade's 1 + δ): every
+    /// spring of it, to ground and between its bodies; masses and damping as they were.
+    fn scaled(&self, scale: f64) -> BladeParts {
+        let body = |b: &Body| Body {
+            stiffness_n_m: b.stiffness_n_m * scale,
+            ..*b
+        };
+        BladeParts {
+            head: body(&self.head),
+            inner: self.inner.iter().map(body).collect(),
+            springs: (self.springs.iter())
+                .map(|&(a, b, k, d)| (a, b, k * scale, d))
+                .collect(),
+            forcing: self.forcing.clone(),
+        }
+    }
+
     /// Adds the blade's forcing (F0 = `f0_n`, delayed by `delay_turns`), modal bodies and
     /// springs to a system whose body `head` is its head.
     fn attach(
@@ -118,42 +134,36 @@ impl BladeParts {
     }
 }
 
-/// Blade `i` of `p` (a couple's blade 2 has m2, k2, b2; a row's blades are all blade 1's)
-/// with its stiffness scaled by `stiffness_scale` (a mistuned blade's 1 + δ): one mode, or the
-/// beam reduced by Craig–Bampton onto its contact and forcing nodes and put in contact
-/// coordinates (see `blade::bodies`).
-fn blade(p: &Params, i: usize, stiffness_scale: f64) -> BladeParts {
-    match p.blade {
-        BladeModel::Mode => BladeParts {
-            head: Body {
-                mass_kg: p.mass_kg[i],
-                stiffness_n_m: p.stiffness_n_m[i] * stiffness_scale,
-                damping_ns_m: p.damping_ns_m[i],
-            },
-            inner: Vec::new(),
-            springs: Vec::new(),
-            forcing: vec![1.0],
-        },
-        BladeModel::Beam | BladeModel::Matrices => {
-            let parts = if p.blade == BladeModel::Beam {
-                beam_bodies(p)
-            } else {
-                matrix_bodies(p)
+/// Blade `i` of `p` (a couple's blade 2 has m2, k2, b2; a row's blades are all blade 1's):
+/// one mode, or the beam reduced by Craig–Bampton onto its contact and forcing nodes, or the
+/// files' matrices, put in contact coordinates (see `blade::bodies`).
+fn blade(p: &Params, i: usize) -> BladeParts {
+    let parts = match p.blade {
+        BladeModel::Mode => {
+            return BladeParts {
+                head: Body {
+                    mass_kg: p.mass_kg[i],
+                    stiffness_n_m: p.stiffness_n_m[i],
+                    damping_ns_m: p.damping_ns_m[i],
+                },
+                inner: Vec::new(),
+                springs: Vec::new(),
+                forcing: vec![1.0],
             };
-            let body = |b: &BladeBody| Body {
-                mass_kg: b.mass,
-                stiffness_n_m: b.stiffness * stiffness_scale,
-                damping_ns_m: b.damping,
-            };
-            BladeParts {
-                head: body(&parts.bodies[0]),
-                inner: parts.bodies[1..].iter().map(body).collect(),
-                springs: (parts.couplings.iter())
-                    .map(|&(a, b, k, d)| (a, b, k * stiffness_scale, d))
-                    .collect(),
-                forcing: parts.forcing,
-            }
         }
+        BladeModel::Beam => beam_bodies(p),
+        BladeModel::Matrices => matrix_bodies(p),
+    };
+    let body = |b: &BladeBody| Body {
+        mass_kg: b.mass,
+        stiffness_n_m: b.stiffness,
+        damping_ns_m: b.damping,
+    };
+    BladeParts {
+        head: body(&parts.bodies[0]),
+        inner: parts.bodies[1..].iter().map(body).collect(),
+        springs: parts.couplings,
+        forcing: parts.forcing,
     }
 }
 
@@ -220,8 +230,10 @@ fn row(p: &Params, closed: bool) -> System {
     let gaps = gaps(p);
     let eo = p.engine_order();
     let deltas = p.blade_deltas();
+    // One blade made (a beam's reduction once), each scaled by its 1 + δ_j.
+    let tuned = blade(p, 0);
     let blades: Vec<BladeParts> = (0..n)
-        .map(|j| blade(p, 0, 1.0 + deltas.get(j).copied().unwrap_or(0.0)))
+        .map(|j| tuned.scaled(1.0 + deltas.get(j).copied().unwrap_or(0.0)))
         .collect();
     let mut bodies: Vec<Body> = blades.iter().map(|b| b.head).collect();
     let next = |j: usize| (j + 1) % n;
