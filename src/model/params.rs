@@ -8,6 +8,7 @@
 use std::fmt;
 
 use super::blade::beam::Beam;
+use super::blade::bodies::Rayleigh;
 use super::blade::{MatrixFile, Structure};
 use super::friction::Law;
 
@@ -679,9 +680,7 @@ impl Params {
         self.check_direction()?;
         match self.blade {
             BladeModel::Beam => self.check_beam()?,
-            BladeModel::Matrices => {
-                self.matrix_blade()?;
-            }
+            BladeModel::Matrices => self.check_matrix_blade()?,
             BladeModel::Mode => {}
         }
         if self.model.is_row() {
@@ -766,9 +765,20 @@ impl Params {
         Ok(())
     }
 
-    /// The matrix blade's structure (DOFs named 1 … n), its matrices checked (each fault
-    /// named by the file and the rule) and its contact and forced DOFs in range.
-    pub fn matrix_blade(&self) -> Result<Structure, ParamError> {
+    /// The matrix blade's structure (DOFs named 1 … n), where both files are given; not
+    /// checked here ([`Params::validate`] does that, once).
+    pub fn matrix_structure(&self) -> Option<Structure> {
+        let (m, k) = (self.mass_file.as_ref()?, self.stiffness_file.as_ref()?);
+        Some(Structure {
+            mass: (*m.matrix).clone(),
+            stiffness: (*k.matrix).clone(),
+            dof_names: (1..=m.matrix.nrows()).map(|i| i.to_string()).collect(),
+        })
+    }
+
+    /// The matrix blade's rules: both files given, their matrices checked (each fault named
+    /// by the file and the rule), the contact and forced DOFs in range.
+    fn check_matrix_blade(&self) -> Result<(), ParamError> {
         let (Some(m), Some(k)) = (&self.mass_file, &self.stiffness_file) else {
             let missing = if self.mass_file.is_none() {
                 "mass_file"
@@ -781,12 +791,8 @@ impl Params {
                 "blade = matrices needs both mass_file and stiffness_file (Matrix Market files)",
             ));
         };
-        let n = m.matrix.nrows();
-        let s = Structure {
-            mass: (*m.matrix).clone(),
-            stiffness: (*k.matrix).clone(),
-            dof_names: (1..=n).map(|i| i.to_string()).collect(),
-        };
+        let s = self.matrix_structure().expect("both files are given");
+        let n = s.dof();
         s.check(&m.path, &k.path).map_err(|e| {
             let (key, path) = if e.0.starts_with(&m.path) && m.path != k.path {
                 ("mass_file", &m.path)
@@ -807,7 +813,15 @@ impl Params {
                 ));
             }
         }
-        Ok(s)
+        Ok(())
+    }
+
+    /// A beam or matrix blade's Rayleigh damping.
+    pub fn rayleigh(&self) -> Rayleigh {
+        Rayleigh {
+            alpha_per_s: self.rayleigh_a,
+            beta_s: self.rayleigh_b,
+        }
     }
 
     /// The beam blade's kept DOFs (0-based): the contact node's deflection, then the forced

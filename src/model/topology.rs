@@ -15,12 +15,12 @@
 //! Blade 1 is forced by F0 cos θ and blade 2 by F0 cos(θ − 2π·ls/lr) (eq. 5); on a ring blade
 //! j + 1 by F0 cos(θ − 2π·eo·j/N).
 
-use super::blade::bodies::{BladeBodies, BladeBody, Rayleigh, contact_coordinates};
+use super::blade::bodies::{BladeBodies, contact_coordinates};
 use super::blade::reduce::craig_bampton;
 use super::channel::{Channel, Channels, EnergyTerm, Group, Read, Unit};
 use super::friction::Law;
 use super::params::{BladeModel, Coupling as GapFriction, Model, Params};
-use super::system::{Body, Contact, Coupling, Forcing, Seam, Sectors, System};
+use super::system::{Body, Contact, Coupling, Seam, Sectors, System};
 
 /// The system described by `p` (its values are not validated here).
 pub fn build(p: &Params) -> System {
@@ -29,8 +29,14 @@ pub fn build(p: &Params) -> System {
         Model::Chain => return row(p, false),
         Model::Direct | Model::Element => {}
     }
-    let blades = [blade(p, 0), blade(p, 1)];
-    let mut bodies: Vec<Body> = blades.iter().map(|b| b.head).collect();
+    // A beam or matrix couple's two blades are one blade made once.
+    let first = blade(p, 0);
+    let second = match p.blade {
+        BladeModel::Mode => blade(p, 1),
+        BladeModel::Beam | BladeModel::Matrices => first.clone(),
+    };
+    let blades = [first, second];
+    let mut bodies: Vec<Body> = blades.iter().map(|b| b.bodies[0]).collect();
     let contacts = match p.model {
         Model::Direct => vec![contact(0, 1, p.slip_force_n(0))],
         Model::Element | Model::Ring | Model::Chain => {
@@ -71,136 +77,36 @@ pub fn build(p: &Params) -> System {
     }
 }
 
-/// One blade as bodies: its head (the body its contacts and disk springs act on, whose
-/// displacement is the blade's amplitude) and, for a beam blade, the bodies of its modes with
-/// the head held, the springs and dampers between them, and the force on each per newton.
-struct BladeParts {
-    head: Body,
-    /// The modal bodies (none for a one-mode blade).
-    inner: Vec<Body>,
-    /// Springs and dampers (a, b, stiffness, damping): local bodies, 0 the head.
-    springs: Vec<(usize, usize, f64, f64)>,
-    /// The force on each local body per newton of F0 (0 the head).
-    forcing: Vec<f64>,
-}
-
-impl BladeParts {
-    /// The same blade with its stiffness scaled by `scale` (a mistuned blade's 1 + δ): every
-    /// spring of it, to ground and between its bodies; masses and damping as they were.
-    fn scaled(&self, scale: f64) -> BladeParts {
-        let body = |b: &Body| Body {
-            stiffness_n_m: b.stiffness_n_m * scale,
-            ..*b
-        };
-        BladeParts {
-            head: body(&self.head),
-            inner: self.inner.iter().map(body).collect(),
-            springs: (self.springs.iter())
-                .map(|&(a, b, k, d)| (a, b, k * scale, d))
-                .collect(),
-            forcing: self.forcing.clone(),
-        }
-    }
-
-    /// Adds the blade's forcing (F0 = `f0_n`, delayed by `delay_turns`), modal bodies and
-    /// springs to a system whose body `head` is its head.
-    fn attach(
-        &self,
-        head: usize,
-        bodies: &mut Vec<Body>,
-        couplings: &mut Vec<Coupling>,
-        forcing: &mut Vec<Forcing>,
-        f0_n: f64,
-        delay_turns: f64,
-    ) {
-        let first = bodies.len();
-        let global = |l: usize| if l == 0 { head } else { first + l - 1 };
-        bodies.extend(&self.inner);
-        for (l, &w) in self.forcing.iter().enumerate() {
-            if w != 0.0 || l == 0 {
-                forcing.push(Forcing {
-                    body: global(l),
-                    amplitude_n: f0_n * w,
-                    delay_turns,
-                });
-            }
-        }
-        couplings.extend(self.springs.iter().map(|&(a, b, k, d)| Coupling {
-            a: global(a),
-            b: global(b),
-            stiffness_n_m: k,
-            damping_ns_m: d,
-        }));
-    }
-}
-
 /// Blade `i` of `p` (a couple's blade 2 has m2, k2, b2; a row's blades are all blade 1's):
 /// one mode, or the beam reduced by Craig–Bampton onto its contact and forcing nodes, or the
 /// files' matrices, put in contact coordinates (see `blade::bodies`).
-fn blade(p: &Params, i: usize) -> BladeParts {
-    let parts = match p.blade {
+fn blade(p: &Params, i: usize) -> BladeBodies {
+    let (structure, contact, force) = match p.blade {
         BladeModel::Mode => {
-            return BladeParts {
-                head: Body {
-                    mass_kg: p.mass_kg[i],
-                    stiffness_n_m: p.stiffness_n_m[i],
-                    damping_ns_m: p.damping_ns_m[i],
-                },
-                inner: Vec::new(),
-                springs: Vec::new(),
-                forcing: vec![1.0],
-            };
+            return BladeBodies::one(Body {
+                mass_kg: p.mass_kg[i],
+                stiffness_n_m: p.stiffness_n_m[i],
+                damping_ns_m: p.damping_ns_m[i],
+            });
         }
-        BladeModel::Beam => beam_bodies(p),
-        BladeModel::Matrices => matrix_bodies(p),
+        // The beam reduced onto its contact node's deflection (reduced DOF 0) and its forced
+        // node's (the last kept), with `beam_modes` fixed-interface modes.
+        BladeModel::Beam => {
+            let kept = p.beam_kept_dofs();
+            let reduced = craig_bampton(&p.beam.structure(), &kept, p.beam_modes as usize)
+                .expect("a validated beam reduces");
+            (reduced.structure, 0, kept.len() - 1)
+        }
+        BladeModel::Matrices => (
+            p.matrix_structure()
+                .expect("a validated matrix blade has both files"),
+            p.contact_dof as usize - 1,
+            p.force_dof as usize - 1,
+        ),
     };
-    let body = |b: &BladeBody| Body {
-        mass_kg: b.mass,
-        stiffness_n_m: b.stiffness,
-        damping_ns_m: b.damping,
-    };
-    BladeParts {
-        head: body(&parts.bodies[0]),
-        inner: parts.bodies[1..].iter().map(body).collect(),
-        springs: parts.couplings,
-        forcing: parts.forcing,
-    }
-}
-
-/// The matrix blade of `p` in contact coordinates: its files' matrices as given, touching at
-/// `contact_dof` and forced at `force_dof`, with Rayleigh damping. The parameters are
-/// validated first.
-pub fn matrix_bodies(p: &Params) -> BladeBodies {
-    let s = p.matrix_blade().expect("a validated matrix blade");
-    let damping = Rayleigh {
-        alpha_per_s: p.rayleigh_a,
-        beta_s: p.rayleigh_b,
-    };
-    contact_coordinates(
-        &s,
-        p.contact_dof as usize - 1,
-        p.force_dof as usize - 1,
-        damping,
-    )
-    .expect("a checked mass matrix is positive definite")
-}
-
-/// The beam blade of `p` in contact coordinates: the beam reduced by Craig–Bampton onto its
-/// contact node's deflection (reduced DOF 0) and its forced node's, with `beam_modes`
-/// fixed-interface modes, and Rayleigh damping. The parameters are validated first, so the
-/// beam's matrices keep every rule.
-pub fn beam_bodies(p: &Params) -> BladeBodies {
-    let kept = p.beam_kept_dofs();
-    let full = p.beam.structure();
-    let reduced = craig_bampton(&full, &kept, p.beam_modes as usize)
-        .expect("a validated beam reduces")
-        .structure;
-    let force = kept.len() - 1;
-    let damping = Rayleigh {
-        alpha_per_s: p.rayleigh_a,
-        beta_s: p.rayleigh_b,
-    };
-    contact_coordinates(&reduced, 0, force, damping).expect("a beam's mass is positive definite")
+    contact_coordinates(&structure, contact, force, p.rayleigh())
+        .expect("a validated blade's mass is positive definite")
+        .0
 }
 
 /// The friction element of the element couple and of each gap of an element ring.
@@ -232,10 +138,10 @@ fn row(p: &Params, closed: bool) -> System {
     let deltas = p.blade_deltas();
     // One blade made (a beam's reduction once), each scaled by its 1 + δ_j.
     let tuned = blade(p, 0);
-    let blades: Vec<BladeParts> = (0..n)
+    let blades: Vec<BladeBodies> = (0..n)
         .map(|j| tuned.scaled(1.0 + deltas.get(j).copied().unwrap_or(0.0)))
         .collect();
-    let mut bodies: Vec<Body> = blades.iter().map(|b| b.head).collect();
+    let mut bodies: Vec<Body> = blades.iter().map(|b| b.bodies[0]).collect();
     let next = |j: usize| (j + 1) % n;
     let mut couplings = if p.kc_n_m > 0.0 {
         (0..gaps)

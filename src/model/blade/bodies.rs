@@ -14,6 +14,7 @@
 use nalgebra::DMatrix;
 
 use super::{Structure, StructureError};
+use crate::model::system::{Body, Coupling, Forcing};
 
 /// Rayleigh damping D = α M + β K.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,38 +25,89 @@ pub struct Rayleigh {
     pub beta_s: f64,
 }
 
-/// One body of a blade: mass, stiffness and damping to ground (any sign but the mass's).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BladeBody {
-    /// Mass [kg] (1 for a modal body, whose coordinate is mass-normalised).
-    pub mass: f64,
-    /// Stiffness to ground.
-    pub stiffness: f64,
-    /// Damping to ground.
-    pub damping: f64,
-}
-
-/// A blade in contact coordinates (see the module docs).
+/// A blade in contact coordinates (see the module docs): bodies and couplings as the system
+/// has them, with indices local to the blade.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BladeBodies {
-    /// Body 0 the contact DOF, then one per held-contact mode.
-    pub bodies: Vec<BladeBody>,
-    /// Springs and dampers (a, b, stiffness, damping) between bodies (local indices).
-    pub couplings: Vec<(usize, usize, f64, f64)>,
+    /// Body 0 the contact DOF (the blade's head), then one per held-contact mode (mass 1, its
+    /// coordinate mass-normalised; ground stiffness and damping of any sign).
+    pub bodies: Vec<Body>,
+    /// Springs and dampers between the bodies (local indices).
+    pub couplings: Vec<Coupling>,
     /// The force on each body per newton at the forcing DOF.
     pub forcing: Vec<f64>,
-    /// T: the blade's DOFs from the bodies' coordinates (DOFs × bodies).
-    pub transform: DMatrix<f64>,
+}
+
+impl BladeBodies {
+    /// A blade of one body `head`, forced at it (the paper's one-mode blade).
+    pub fn one(head: Body) -> Self {
+        BladeBodies {
+            bodies: vec![head],
+            couplings: Vec::new(),
+            forcing: vec![1.0],
+        }
+    }
+
+    /// The same blade with its stiffness scaled by `scale` (a mistuned blade's 1 + δ): every
+    /// spring of it, to ground and between its bodies; masses and damping as they were.
+    pub fn scaled(&self, scale: f64) -> Self {
+        BladeBodies {
+            bodies: (self.bodies.iter())
+                .map(|b| Body {
+                    stiffness_n_m: b.stiffness_n_m * scale,
+                    ..*b
+                })
+                .collect(),
+            couplings: (self.couplings.iter())
+                .map(|c| Coupling {
+                    stiffness_n_m: c.stiffness_n_m * scale,
+                    ..*c
+                })
+                .collect(),
+            forcing: self.forcing.clone(),
+        }
+    }
+
+    /// Adds the blade to a system whose body `head` is already its head: its modal bodies,
+    /// its springs and its forcing (F0 = `f0_n`, delayed by `delay_turns`).
+    pub fn attach(
+        &self,
+        head: usize,
+        bodies: &mut Vec<Body>,
+        couplings: &mut Vec<Coupling>,
+        forcing: &mut Vec<Forcing>,
+        f0_n: f64,
+        delay_turns: f64,
+    ) {
+        let first = bodies.len();
+        let global = |l: usize| if l == 0 { head } else { first + l - 1 };
+        bodies.extend(&self.bodies[1..]);
+        for (l, &w) in self.forcing.iter().enumerate() {
+            if w != 0.0 || l == 0 {
+                forcing.push(Forcing {
+                    body: global(l),
+                    amplitude_n: f0_n * w,
+                    delay_turns,
+                });
+            }
+        }
+        couplings.extend(self.couplings.iter().map(|c| Coupling {
+            a: global(c.a),
+            b: global(c.b),
+            ..*c
+        }));
+    }
 }
 
 /// The blade `s` in contact coordinates for the contact DOF `contact` and the forcing DOF
-/// `force` (0-based), with Rayleigh damping `damping`.
+/// `force` (0-based), with Rayleigh damping `damping`; also T, the blade's DOFs from the
+/// bodies' coordinates (DOFs × bodies).
 pub fn contact_coordinates(
     s: &Structure,
     contact: usize,
     force: usize,
     damping: Rayleigh,
-) -> Result<BladeBodies, StructureError> {
+) -> Result<(BladeBodies, DMatrix<f64>), StructureError> {
     let n = s.dof();
     if contact >= n || force >= n {
         return Err(StructureError(format!(
@@ -109,53 +161,58 @@ pub fn contact_coordinates(
     let mut bodies = Vec::with_capacity(n);
     for i in 0..n {
         let row: f64 = (0..n).map(|j| stiffness(i, j)).sum();
-        bodies.push(BladeBody {
-            mass: mass(i),
-            stiffness: row,
-            damping: damping.alpha_per_s * mass(i) + damping.beta_s * row,
+        bodies.push(Body {
+            mass_kg: mass(i),
+            stiffness_n_m: row,
+            damping_ns_m: damping.alpha_per_s * mass(i) + damping.beta_s * row,
         });
     }
     let couplings = (1..n)
         .filter(|&j| k_c[j] != 0.0)
-        .map(|j| (0, j, -k_c[j], -damping.beta_s * k_c[j]))
+        .map(|j| Coupling {
+            a: 0,
+            b: j,
+            stiffness_n_m: -k_c[j],
+            damping_ns_m: -damping.beta_s * k_c[j],
+        })
         .collect();
     let forcing = t.row(force).iter().copied().collect();
-    Ok(BladeBodies {
-        bodies,
-        couplings,
-        forcing,
-        transform: t,
-    })
+    Ok((
+        BladeBodies {
+            bodies,
+            couplings,
+            forcing,
+        },
+        t,
+    ))
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::beam::Beam;
     use super::*;
+    use crate::model::friction::{Friction, Law};
+    use crate::model::system::{Seam, Sectors, System};
     use nalgebra::{Complex, DVector};
 
-    /// The bodies' M, D, K assembled as the system does (ground terms plus couplings).
+    /// The bodies' M, D, K, assembled by the system.
     fn assembled(b: &BladeBodies) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
-        let n = b.bodies.len();
-        let (mut m, mut d, mut k) = (
-            DMatrix::zeros(n, n),
-            DMatrix::zeros(n, n),
-            DMatrix::zeros(n, n),
-        );
-        for (i, body) in b.bodies.iter().enumerate() {
-            m[(i, i)] = body.mass;
-            d[(i, i)] = body.damping;
-            k[(i, i)] = body.stiffness;
-        }
-        for &(a, c, ks, ds) in &b.couplings {
-            for (mat, x) in [(&mut k, ks), (&mut d, ds)] {
-                mat[(a, a)] += x;
-                mat[(c, c)] += x;
-                mat[(a, c)] -= x;
-                mat[(c, a)] -= x;
-            }
-        }
-        (m, d, k)
+        let mut system = System {
+            bodies: b.bodies.clone(),
+            couplings: b.couplings.clone(),
+            contacts: Vec::new(),
+            forcing: Vec::new(),
+            friction: Friction::new(Law::Coulomb, 0.0, 0.0),
+            sectors: Sectors {
+                count: 1,
+                of_body: Vec::new(),
+                of_contact: Vec::new(),
+                of_coupling: Vec::new(),
+                seam: Seam::Open,
+            },
+        };
+        system.sectors = Sectors::single(&system);
+        system.linear_matrices()
     }
 
     #[test]
@@ -170,9 +227,9 @@ mod tests {
             beta_s: 2e-6,
         };
         let tip = Beam::deflection_dof(6);
-        let b = contact_coordinates(&s, tip, Beam::deflection_dof(3), damping).unwrap();
+        let (b, t) = contact_coordinates(&s, tip, Beam::deflection_dof(3), damping).unwrap();
         let (m, d, k) = assembled(&b);
-        let t = &b.transform;
+        let t = &t;
         let scale = |a: &DMatrix<f64>| a.amax();
         let close = |x: &DMatrix<f64>, y: &DMatrix<f64>| (x - y).amax() <= 1e-10 * scale(y);
         assert!(close(&m, &(t.transpose() * &s.mass * t)));
@@ -212,7 +269,7 @@ mod tests {
             beta_s: 1e-6,
         };
         let (tip, mid) = (Beam::deflection_dof(10), Beam::deflection_dof(5));
-        let b = contact_coordinates(&s, tip, mid, damping).unwrap();
+        let (b, _) = contact_coordinates(&s, tip, mid, damping).unwrap();
         let (m, d, k) = assembled(&b);
         let solve = |m: &DMatrix<f64>, d: &DMatrix<f64>, k: &DMatrix<f64>, f: &DVector<f64>, w| {
             let a = k.map(|x| Complex::new(x, 0.0)) - m.map(|x| Complex::new(w * w * x, 0.0))
