@@ -56,6 +56,8 @@ pub struct Epmc {
     start: Vec<f64>,
     /// The start's Ω [rad/s].
     omega_guess: f64,
+    /// The first blade's own linear mode (ω [rad/s], ζ): the damping guess and the scales.
+    blade_mode: (f64, f64),
     /// The forcing the model has (the balance solves without it), per solved body at h = 1
     /// (cosine, sine) [N]: the modal force of [`Epmc::modal_force`].
     forcing: Vec<[f64; 2]>,
@@ -133,8 +135,9 @@ impl Epmc {
         // Under the cyclic reduction the blades all carry the first's value: the wave's
         // neighbours are out of phase by the seam, which the Rayleigh quotient of equal values
         // does not see; the bare blade's ω then (the balance finds the rest).
+        let own_mode = blade_mode(&system);
         let omega_guess = if cyclic {
-            blade_mode(&system).0
+            own_mode.0
         } else {
             let ky = &k * &y;
             let my = &mass * &y;
@@ -145,6 +148,7 @@ impl Epmc {
             balance,
             start,
             omega_guess,
+            blade_mode: own_mode,
             forcing,
         })
     }
@@ -180,7 +184,7 @@ impl Epmc {
     /// the blades' viscous damping.
     pub fn start(&self, q: f64) -> (Vec<f64>, f64, f64) {
         let x: Vec<f64> = self.start.iter().map(|v| v * q).collect();
-        let (omega, zeta) = blade_mode(self.balance.system());
+        let (omega, zeta) = self.blade_mode;
         (x, self.omega_guess, zeta * omega / self.omega_guess)
     }
 
@@ -240,7 +244,7 @@ impl Epmc {
         let sys = self.balance.system();
         // Scales: X's displacements by q/√m, its forces by k·q/√m; Ω; ζ by 1.
         let m0 = sys.bodies[0].mass_kg;
-        let k0 = m0 * blade_mode(sys).0.powi(2);
+        let k0 = m0 * self.blade_mode.0.powi(2);
         let disp = q / m0.sqrt();
         let scale: Vec<f64> = (0..m)
             .map(|i| {
