@@ -7,7 +7,7 @@ use std::path::Path;
 use serde::Deserialize;
 use toml::Spanned;
 
-use crate::model::params::{Direction, ParamError, Params};
+use crate::model::params::{Direction, Kind, ParamError, Params, spec};
 use crate::report::claim::Claim;
 
 /// The embedded presets: (name, TOML text).
@@ -454,7 +454,8 @@ impl Preset {
         // A preset file's own files (a matrix blade's `mass_file`, …) lie beside it.
         if let Source::File(path) = &source {
             let dir = Path::new(path).parent().unwrap_or(Path::new(""));
-            for g in base_layer.iter_mut().filter(|g| g.key.ends_with("_file")) {
+            let is_file = |key: &str| spec(key).is_some_and(|s| s.kind == Kind::File);
+            for g in base_layer.iter_mut().filter(|g| is_file(&g.key)) {
                 if Path::new(&g.value).is_relative() {
                     g.value = dir.join(&g.value).to_string_lossy().into_owned();
                 }

@@ -91,8 +91,8 @@ fn files_and_the_built_in_beam_reduce_alike() {
     let (code, text, _) = run(
         &[
             "reduce",
-            "--beam",
-            "elements=12",
+            "--set",
+            "beam_elements=12",
             "--keep",
             "w12,w6",
             "--modes",
@@ -184,9 +184,26 @@ fn bad_matrices_are_refused_naming_the_file_and_the_rule() {
             "nothing written for {files:?}"
         );
     }
-    let (code, _, err) = run(&["reduce", "--beam", "elements=0"], d);
-    assert_eq!(code, 2);
-    assert!(err.contains("--beam: beam elements = `0` is not allowed: number of elements, 1"));
+    // The beam's keys are the parameters' own, refused naming the key, the value and the
+    // range; another key is refused naming the beam's.
+    for (set, want) in [
+        (
+            "beam_elements=0",
+            "parameter `beam_elements` = `0` is not allowed: a whole number from 1 to 200",
+        ),
+        (
+            "beam_length=-1",
+            "parameter `beam_length` = `-1` is not allowed: a number > 0 and <= 100",
+        ),
+        (
+            "colour=red",
+            "--set colour: reduce takes the beam's keys, beam_length",
+        ),
+    ] {
+        let (code, _, err) = run(&["reduce", "--set", set], d);
+        assert_eq!(code, 2, "{set}");
+        assert!(err.contains(want), "{set}: {err}");
+    }
     let (code, _, err) = run(&["reduce", "--modes", "99"], d);
     assert_eq!(code, 2);
     assert!(err.contains("99 fixed-interface modes asked for, but the interior has 19 DOFs"));

@@ -5,12 +5,22 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use blade_couple::model::blade::beam::Beam;
+use blade_couple::model::Params;
 use blade_couple::model::blade::{Structure, market};
 use blade_couple::report::reduce::reduce as reduce_structure;
 
-use super::args::{Out, check_writable, write};
+use super::args::{check_out, check_writable, parse_sets, write};
 use super::error::CliError;
+
+/// The parameters' keys of the built-in beam's geometry, material and mesh.
+const BEAM_KEYS: [&str; 6] = [
+    "beam_length",
+    "beam_width",
+    "beam_thickness",
+    "beam_e",
+    "beam_density",
+    "beam_elements",
+];
 
 /// Arguments of `reduce`.
 #[derive(Debug, clap::Args)]
@@ -22,10 +32,15 @@ pub struct ReduceArgs {
     /// The full stiffness matrix, a Matrix Market file (with --mass).
     #[arg(long, value_name = "FILE", requires = "mass")]
     pub stiffness: Option<PathBuf>,
-    /// A key of the built-in beam, key=value (repeatable): length, width, thickness [m], e
-    /// [Pa], density [kg/m³], elements.
-    #[arg(long = "beam", value_name = "KEY=VALUE", conflicts_with = "mass")]
-    pub beam: Vec<String>,
+    /// A key of the built-in beam, key=value (repeatable), the parameters' own: beam_length,
+    /// beam_width, beam_thickness [m], beam_e [Pa], beam_density [kg/m³], beam_elements.
+    #[arg(
+        long = "set",
+        value_name = "KEY=VALUE",
+        conflicts_with = "mass",
+        allow_hyphen_values = true
+    )]
+    pub set: Vec<String>,
     /// The DOFs kept (contacts, forcing, response), comma-separated: 1-based numbers, or the
     /// beam's names (w10 a node's deflection, r10 its rotation); the beam's tip deflection if
     /// not given.
@@ -53,9 +68,9 @@ pub fn reduce(args: ReduceArgs) -> Result<(), CliError> {
         PathBuf::from(s)
     };
     let files = [path(".mass.mtx"), path(".stiffness.mtx"), path(".dofs.csv")];
-    for f in &files {
-        check_writable(f)?;
-    }
+    check_writable(&files[0])?;
+    check_writable(&files[1])?;
+    let out = check_out(&files[2])?;
     let (full, names, source) = match (&args.mass, &args.stiffness) {
         (Some(m), Some(k)) => {
             let structure = read_pair(m, k)?;
@@ -64,20 +79,22 @@ pub fn reduce(args: ReduceArgs) -> Result<(), CliError> {
             (structure, names, source)
         }
         _ => {
-            let mut beam = Beam::default();
-            for kv in &args.beam {
-                let (k, v) = kv.split_once('=').ok_or_else(|| {
-                    CliError::bad(format!("--beam `{kv}` is not of the form key=value"))
-                })?;
-                beam.set(k.trim(), v)
-                    .map_err(|e| CliError::bad(format!("--beam: {e}")))?;
+            let mut p = Params::default();
+            for (k, v) in parse_sets(&args.set)? {
+                if !BEAM_KEYS.contains(&k.as_str()) {
+                    return Err(CliError::bad(format!(
+                        "--set {k}: reduce takes the beam's keys, {}",
+                        BEAM_KEYS.join(", ")
+                    )));
+                }
+                p.set(&k, &v).map_err(CliError::bad)?;
             }
             let source = format!(
                 "the beam ({} elements, {} m long)",
-                beam.elements, beam.length_m
+                p.beam.elements, p.beam.length_m
             );
             (
-                beam.structure(),
+                p.beam.structure(),
                 ("mass".into(), "stiffness".into()),
                 source,
             )
@@ -115,10 +132,6 @@ pub fn reduce(args: ReduceArgs) -> Result<(), CliError> {
         .map_err(CliError::bad)?;
     write(&files[0], r.mass_file().as_bytes())?;
     write(&files[1], r.stiffness_file().as_bytes())?;
-    let out = Out::Path(
-        files[2].clone(),
-        blade_couple::export::output::plan(&files[2]).map_err(CliError::bad)?,
-    );
     super::args::write_out(&out, r.dof_map_csv().as_bytes())?;
     let beside: Vec<&Path> = files[..2].iter().map(PathBuf::as_path).collect();
     super::args::answer(&out, &r.summary_text(), &beside, started);

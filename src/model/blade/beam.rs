@@ -53,54 +53,7 @@ impl Default for Beam {
     }
 }
 
-/// The beam's keys, their meaning and the range each is allowed.
-pub const KEYS: [(&str, &str); 6] = [
-    ("length", "length L [m], > 0"),
-    ("width", "width b [m], > 0"),
-    ("thickness", "thickness h in the bending direction [m], > 0"),
-    ("e", "Young's modulus E [Pa], > 0"),
-    ("density", "density ρ [kg/m³], > 0"),
-    ("elements", "number of elements, 1 … 500"),
-];
-
 impl Beam {
-    /// Sets the key `key` (see [`KEYS`]) from `value`, or says which keys and values are
-    /// allowed.
-    pub fn set(&mut self, key: &str, value: &str) -> Result<(), String> {
-        let allowed = || {
-            KEYS.iter()
-                .map(|(k, what)| format!("{k}: {what}"))
-                .collect::<Vec<_>>()
-                .join("; ")
-        };
-        let range = KEYS
-            .iter()
-            .find(|(k, _)| *k == key)
-            .map(|(_, what)| *what)
-            .ok_or_else(|| format!("beam key `{key}` is unknown; the keys are {}", allowed()))?;
-        let bad = || format!("beam {key} = `{value}` is not allowed: {range}");
-        if key == "elements" {
-            let n: usize = value.trim().parse().map_err(|_| bad())?;
-            if !(1..=500).contains(&n) {
-                return Err(bad());
-            }
-            self.elements = n;
-            return Ok(());
-        }
-        let x: f64 = value.trim().parse().map_err(|_| bad())?;
-        if !(x.is_finite() && x > 0.0) {
-            return Err(bad());
-        }
-        match key {
-            "length" => self.length_m = x,
-            "width" => self.width_m = x,
-            "thickness" => self.thickness_m = x,
-            "e" => self.youngs_pa = x,
-            _ => self.density_kg_m3 = x,
-        }
-        Ok(())
-    }
-
     /// Bending stiffness EI [N m²].
     pub fn bending_stiffness_n_m2(&self) -> f64 {
         self.youngs_pa * self.width_m * self.thickness_m.powi(3) / 12.0
@@ -264,19 +217,5 @@ mod tests {
         assert!((s.mass[(0, 0)] / (156.0 / 420.0 * rho_al) - 1.0).abs() < 1e-14);
         assert!((s.mass[(1, 1)] / (4.0 * l * l / 420.0 * rho_al) - 1.0).abs() < 1e-14);
         assert!((s.mass[(0, 1)] / (-22.0 * l / 420.0 * rho_al) - 1.0).abs() < 1e-14);
-    }
-
-    #[test]
-    fn bad_keys_name_the_key_and_the_range() {
-        let mut b = Beam::default();
-        b.set("elements", "20").unwrap();
-        assert_eq!(b.elements, 20);
-        assert!(b.set("elements", "0").unwrap_err().contains("1 … 500"));
-        let e = b.set("length", "-1").unwrap_err();
-        assert!(
-            e.contains("beam length = `-1` is not allowed: length L [m], > 0"),
-            "{e}"
-        );
-        assert!(b.set("colour", "red").unwrap_err().contains("unknown"));
     }
 }
