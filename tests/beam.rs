@@ -278,3 +278,87 @@ fn the_beam_ring_s_nonlinear_mode_predicts_its_forced_peak() {
         m.forced.peak_m
     );
 }
+
+#[test]
+fn the_condensed_balance_is_the_whole_balance() {
+    // The balance's solve eliminates a matrix blade's modal bodies onto its contact body (the
+    // frequency-domain condensation). Newton's method with it against Newton's method on the
+    // *whole* Jacobian, dense and uneliminated, both from the solved point 10 % off and run
+    // to convergence, at three frequencies off the grid, H = 7, forced off the contact:
+    // Jenkins with 3, 8 and 18 modes a blade (18: every one of the 10-element beam's 20 DOFs)
+    // and the element couple (tanh) with 5. Both end at the same residual, the equations'
+    // rounding floor (the contact body's large ground stiffness nearly cancels its springs to
+    // the modes, and more so the stiffer the modes kept), and at the same solution to 1e-9 with
+    // 3 and 5 modes (measured 2.0e-10 at worst) — to 1e-9 and 1e-7 with 8 and 18, where that
+    // floor is 10 and 1000 times higher (measured 1.7e-9 and 5.2e-8 with either solve).
+    let cases = [
+        ("direct", "jenkins", "3", 1e-9),
+        ("element", "tanh", "5", 1e-9),
+        ("direct", "jenkins", "8", 1e-8),
+        ("direct", "jenkins", "18", 1e-7),
+    ];
+    for (model, law, modes, bound) in cases {
+        let mut sets = beam_sets();
+        sets.extend([
+            ("model", model),
+            ("law", law),
+            ("beam_modes", modes),
+            ("vr", "0.002"),
+        ]);
+        for f in [112.417, 112.803, 113.291] {
+            let pt = at(&sets, f, no_stability());
+            let hb = blade_couple::sim::hb::Hb::new(&params(&sets), no_stability()).unwrap();
+            let balance = hb.balance();
+            let m = balance.unknowns();
+            assert_eq!(pt.coefficients.len(), m);
+            let omega = TAU * f;
+            let start: Vec<f64> = (pt.coefficients.iter().enumerate())
+                .map(|(i, v)| v * if i % 2 == 0 { 1.1 } else { 0.9 })
+                .collect();
+            let scale = pt.coefficients.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let newton = |dense: bool| {
+                let mut x = start.clone();
+                for _ in 0..40 {
+                    let ev = balance.evaluate(&x, omega);
+                    let dx = if dense {
+                        let j = DMatrix::from_fn(m, m, |r, c| ev.jacobian.x.get(r, c));
+                        j.lu().solve(&(-&ev.residual)).expect("regular")
+                    } else {
+                        ev.jacobian.solve_x(&(-&ev.residual)).expect("regular")
+                    };
+                    x.iter_mut().zip(dx.iter()).for_each(|(x, d)| *x += d);
+                    if dx.amax() < 1e-14 * scale {
+                        break;
+                    }
+                }
+                x
+            };
+            let (condensed, whole) = (newton(false), newton(true));
+            let residual = |x: &[f64]| balance.evaluate(x, omega).residual.amax();
+            let floor = balance.rounding_floor(scale);
+            let (rc, rw) = (residual(&condensed), residual(&whole));
+            assert!(
+                rc <= floor && rw <= floor,
+                "{model} {modes} modes {f} Hz: residuals {rc:e} (condensed), {rw:e} (whole), \
+                 floor {floor:e}"
+            );
+            let worst = (condensed.iter().zip(&whole))
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                worst < bound * scale,
+                "{model} {modes} modes {f} Hz: condensed and whole differ by {:e}",
+                worst / scale
+            );
+            // Both are the point the balance solved (to its tolerance, a residual of 1e-10 of
+            // the force: at the peak 1e-5 of the amplitude).
+            let off = (whole.iter().zip(&pt.coefficients))
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                off < 1e-4 * scale,
+                "{model} {f} Hz: {off:e} from the solved point"
+            );
+        }
+    }
+}

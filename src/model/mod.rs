@@ -6,6 +6,7 @@ pub mod channel;
 pub mod excitation;
 pub mod friction;
 pub mod grid;
+pub mod leaves;
 pub mod mistuning;
 pub mod params;
 pub mod samples;

@@ -7,6 +7,7 @@ use super::balance::Balance;
 use super::bloch::Split;
 use super::stability::Leading;
 use super::{HbSettings, hill, rigid, stability, switching};
+use crate::model::System;
 use crate::sim::period::PeriodPoint;
 
 /// The exact switching monodromy of rigid stick up to this many bodies of the cell it is
@@ -41,6 +42,14 @@ pub const CHEAP_RIGID_BODIES: usize = 24;
 /// bodies: the couples (`zshroud`'s curve, stability included, 35.0 ms; its 24-blade ring's
 /// 7.45 s, `cargo bench --bench throughput -- contact2d`, 2026-12-25).
 pub const CHEAP_INTEGRATED_BODIES: usize = 3;
+
+/// A matrix blade's modes above this many times the highest harmonic are held quasi-static in
+/// the stability analysis, at first (their error then (1/8)⁴ of their share at that harmonic).
+pub const HELD_ABOVE: f64 = 8.0;
+
+/// The cut of the held modes is doubled until the least stable multiplier moves by at most
+/// this: a thousandth of the verdict's tolerance [`stability::MULTIPLIER_TOLERANCE`].
+pub const HELD_SETTLED: f64 = 1e-7;
 
 /// A solution's reported quantities.
 pub struct Described {
@@ -118,6 +127,11 @@ impl Balance {
     ///   contacts stuck all period (neutral);
     /// - else (the other wheels; a slip force that changes with the speed) the monodromy of the
     ///   event-driven integrator over one period, with steps of about `dt_s`.
+    ///
+    /// A matrix blade's modal bodies far above the motion's harmonics are held quasi-static
+    /// for the first three ([`System::holding_static`], exact to O((hΩ/ω)⁴)): held above
+    /// [`HELD_ABOVE`] times the highest harmonic first, the cut doubled until the multiplier
+    /// moves by at most [`HELD_SETTLED`], the whole blade where the cut passes every mode.
     pub fn least_stable(
         &self,
         x: &[f64],
@@ -127,19 +141,63 @@ impl Balance {
         dt_s: f64,
     ) -> Option<Multiplier> {
         let system = self.system();
-        let whole = |mu: Option<Leading>| {
-            mu.map(|l| Multiplier {
+        let coefficients = self.expand(x);
+        let leaf_frequency = self.leaf_frequencies();
+        if !self.is_contact2d() && leaf_frequency.iter().any(Option::is_some) {
+            let mut cut =
+                HELD_ABOVE * self.aft().harmonics().last().copied().unwrap_or(1.0) * omega;
+            let mut last: Option<Multiplier> = None;
+            loop {
+                let hold: Vec<bool> = (leaf_frequency.iter())
+                    .map(|f| f.is_some_and(|f| f > cut))
+                    .collect();
+                if !hold.contains(&true) {
+                    break;
+                }
+                let (held, kept) = system.holding_static(&hold);
+                let kept_coefficients: Vec<Vec<f64>> =
+                    kept.iter().map(|&b| coefficients[b].clone()).collect();
+                let Some(mu) =
+                    self.linearised(&held, &kept_coefficients, omega, force_n, harmonics)
+                else {
+                    break;
+                };
+                if last.is_some_and(|l| (l.multiplier - mu.multiplier).abs() <= HELD_SETTLED) {
+                    return Some(mu);
+                }
+                last = Some(mu);
+                cut *= 2.0;
+            }
+        }
+        if let Some(mu) = self.linearised(system, &coefficients, omega, force_n, harmonics) {
+            return Some(mu);
+        }
+        let (y0, v0, g0) = self.state_at_zero(x, omega);
+        stability::leading_multiplier(system, &y0, &v0, &g0, omega, dt_s).map(|l: Leading| {
+            Multiplier {
                 multiplier: l.modulus,
                 angle_rad: l.angle_rad,
                 wave_offset: None,
                 neutral: false,
-            })
-        };
-        let coefficients = self.expand(x);
+            }
+        })
+    }
+
+    /// The least stable multiplier of the motion with every body's `coefficients` on `system`
+    /// (this balance's, or it with leaves held) by the switching monodromies or Hill's method,
+    /// as [`Balance::least_stable`] chooses; `None` where neither applies.
+    fn linearised(
+        &self,
+        system: &System,
+        coefficients: &[Vec<f64>],
+        omega: f64,
+        force_n: &[Vec<f64>],
+        harmonics: usize,
+    ) -> Option<Multiplier> {
         let per_sector = self.per_wave_number();
         // The cell the switching monodromies are taken on, made once.
         let split =
-            (self.is_jenkins() || self.has_stick()).then(|| Split::new(system, &coefficients));
+            (self.is_jenkins() || self.has_stick()).then(|| Split::new(system, coefficients));
         let cell_within = |max_bodies: usize| split.as_ref().filter(|s| s.cell.dof() <= max_bodies);
         if self.is_jenkins()
             && let Some(split) = cell_within(SWITCHING_MAX_BODIES)
@@ -158,7 +216,7 @@ impl Balance {
             let hill = hill::least_stable(
                 system,
                 self.aft(),
-                &coefficients,
+                coefficients,
                 omega,
                 harmonics,
                 per_sector,
@@ -189,10 +247,7 @@ impl Balance {
                 });
             }
         }
-        let (y0, v0, g0) = self.state_at_zero(x, omega);
-        whole(stability::leading_multiplier(
-            system, &y0, &v0, &g0, omega, dt_s,
-        ))
+        None
     }
 }
 
@@ -244,5 +299,79 @@ fn verdict(mu: Option<f64>) -> (Option<bool>, f64) {
     match mu {
         Some(mu) => (Some(mu <= 1.0 + stability::MULTIPLIER_TOLERANCE), mu),
         None => (None, f64::NAN),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::f64::consts::TAU;
+
+    use super::super::{Hb, HbSettings};
+    use crate::model::params::Params;
+
+    /// The multiplier with a beam blade's fast modes held quasi-static equals the whole
+    /// blade's exact switching monodromy: every mode of the 10-element beam (18 modal bodies a
+    /// blade beside the tip and mid-span), Jenkins on the direct couple and the element, and
+    /// an 8-blade ring's (8 modes, engine order 2: per Bloch wave of a 4-blade cell), at three frequencies off the grid, to 1e-6
+    /// (a hundredth of the verdict's tolerance).
+    #[test]
+    fn held_fast_modes_give_the_whole_blade_s_multiplier() {
+        let mut worst = 0.0f64;
+        let ring = [
+            ("model", "ring"),
+            ("blades", "8"),
+            ("eo", "2"),
+            ("coupling", "shroud"),
+            ("ft", "1"),
+            ("beam_modes", "8"),
+        ];
+        for (name, sets) in [
+            ("direct", &[("model", "direct"), ("beam_modes", "18")][..]),
+            ("element", &[("model", "element"), ("beam_modes", "18")][..]),
+            ("8-blade ring", &ring[..]),
+        ] {
+            for f in [112.383, 112.781, 113.207] {
+                let mut p = Params::default();
+                let fs = format!("{f}");
+                for (k, v) in [
+                    ("blade", "beam"),
+                    ("force_node", "6"),
+                    ("law", "jenkins"),
+                    ("ratio", "0.75"),
+                    ("f_start", &fs),
+                    ("f_end", &fs),
+                ]
+                .iter()
+                .chain(sets)
+                {
+                    p.set(k, v).unwrap();
+                }
+                p.validate().unwrap();
+                let settings = HbSettings {
+                    stability: false,
+                    ..HbSettings::default()
+                };
+                let hb = Hb::new(&p, settings).unwrap();
+                let balance = hb.balance().clone();
+                let pt = hb.into_iter().next().unwrap().unwrap();
+                let (x, omega) = (&pt.coefficients, TAU * f);
+                let forces = balance.evaluate(x, omega).force_n;
+                let h = settings.harmonics;
+                let held = balance.least_stable(x, omega, &forces, h, 1e-5).unwrap();
+                let system = balance.system();
+                let whole = balance
+                    .linearised(system, &balance.expand(x), omega, &forces, h)
+                    .unwrap();
+                let e = (held.multiplier - whole.multiplier).abs();
+                assert!(
+                    e < 1e-6,
+                    "{name} {f} Hz: held {} against whole {}",
+                    held.multiplier,
+                    whole.multiplier
+                );
+                worst = worst.max(e);
+            }
+        }
+        eprintln!("worst {worst:e}");
     }
 }

@@ -198,9 +198,7 @@ impl Epmc {
         for i in 0..m {
             r[i] = e.residual[i];
             for c in 0..m {
-                if e.jacobian.x.in_band(i, c) {
-                    j[(i, c)] = e.jacobian.x.get(i, c);
-                }
+                j[(i, c)] = e.jacobian.x.get(i, c);
             }
             j[(i, m)] = e.jacobian.omega[i];
         }

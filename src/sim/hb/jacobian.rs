@@ -3,13 +3,14 @@
 
 use nalgebra::DVector;
 
-use super::band::BandMatrix;
+use super::leaves::LeafBand;
 
-/// ∂R/∂(X, Ω): by X banded (sectors touch only their neighbours), and the column by Ω.
+/// ∂R/∂(X, Ω): by X banded (sectors touch only their neighbours) with leaves (a matrix
+/// blade's modal bodies, condensed in each solve), and the column by Ω.
 #[derive(Debug, Clone)]
 pub struct Jacobian {
     /// ∂R/∂X.
-    pub x: BandMatrix,
+    pub x: LeafBand,
     /// ∂R/∂Ω.
     pub omega: DVector<f64>,
 }
@@ -18,7 +19,7 @@ impl Jacobian {
     /// dx with ∂R/∂X·dx = rhs; `None` if singular.
     pub fn solve_x(&self, rhs: &DVector<f64>) -> Option<DVector<f64>> {
         let mut b = rhs.as_slice().to_vec();
-        self.x.clone().lu()?.solve(&mut b);
+        self.x.lu()?.solve(&mut b);
         Some(DVector::from_vec(b))
     }
 
@@ -33,7 +34,7 @@ impl Jacobian {
     ) -> Option<DVector<f64>> {
         // Bordering: p = A⁻¹·rhs, q = A⁻¹·(∂R/∂Ω·scale_Ω), then z_Ω from the border row.
         let m = self.x.size();
-        let lu = self.x.clone().lu()?;
+        let lu = self.x.lu()?;
         let mut p = rhs_x.as_slice().to_vec();
         lu.solve(&mut p);
         let mut q: Vec<f64> = self.omega.iter().map(|v| v * scale[m]).collect();

@@ -28,6 +28,7 @@ pub mod extremum;
 pub mod hill;
 pub mod jacobian;
 pub mod jenkins;
+pub mod leaves;
 pub mod peak;
 pub mod projection;
 pub mod rigid;

@@ -6,7 +6,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::{Balance, FORCE_PIVOT, Gap, apply, mul, transpose};
-use crate::sim::hb::band::BandMatrix;
+use crate::sim::hb::leaves::LeafBand;
 use crate::sim::hb::{jenkins, projection};
 
 impl Balance {
@@ -73,7 +73,7 @@ impl Balance {
         slot: usize,
         u: &[f64],
         r: &mut DVector<f64>,
-        jac: &mut BandMatrix,
+        jac: &mut LeafBand,
         d_omega: &mut DVector<f64>,
     ) -> Vec<f64> {
         let nk = self.nk();

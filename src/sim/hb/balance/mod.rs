@@ -46,8 +46,8 @@ mod solution;
 mod starts;
 
 use super::aft::Aft;
-use super::band::BandMatrix;
 use super::jacobian::Jacobian;
+use super::leaves::LeafBand;
 use crate::model::excitation::cos_sin_turns;
 use crate::model::friction::{Friction, Law, Normal};
 use crate::model::params::ParamError;
@@ -163,9 +163,15 @@ pub struct Balance {
     /// Per harmonic: the identity, and the rotation e^{−ih·S·σ} of an end across the seam.
     identity: Vec<Block>,
     seam: Vec<Block>,
-    /// Length of X and the Jacobian's band half-width.
+    /// Length of X, of its banded core (the leaves follow) and the core's band half-width.
     unknowns: usize,
+    core: usize,
     bandwidth: usize,
+    /// Per leaf ([`System::leaf_hosts`]: a matrix blade's modal body), in X's order after the
+    /// core: its host's first unknown.
+    hosts: Vec<usize>,
+    /// Per system body, its natural frequency with its host held where it is a leaf [rad/s].
+    leaf_frequencies: Vec<Option<f64>>,
     /// Per system body: the solved body it is, or is a delayed copy of, and that delay in
     /// turns (0 where every sector is solved).
     expansion: Vec<(usize, f64)>,
@@ -287,18 +293,33 @@ impl Balance {
                     .collect()
             })
             .collect();
-        // Blocks in position order: the sector's bodies, then its contacts' forces.
+        // Blocks in position order: the sector's bodies but its leaves, then its contacts'
+        // forces; the leaves after them all, each beside its host in the Jacobian's structure.
+        let host_of = system.leaf_hosts();
         let mut body_at = vec![vec![0; 0]; sectors];
         let mut lambda_at = vec![vec![0; 0]; sectors];
         let mut at = 0;
         for &s in &by_position {
-            for _ in &members[s] {
+            for &b in &members[s] {
                 body_at[s].push(at);
-                at += 2 * nk;
+                if host_of[b].is_none() {
+                    at += 2 * nk;
+                }
             }
             if kind == Kind::Stick {
                 for _ in &active[s] {
                     lambda_at[s].push(at);
+                    at += 2 * nk;
+                }
+            }
+        }
+        let core = at;
+        let mut hosts = Vec::new();
+        for s in 0..sectors {
+            for (l, &b) in members[s].iter().enumerate() {
+                if let Some(host) = host_of[b] {
+                    body_at[s][l] = at;
+                    hosts.push(body_at[s][local[host]]);
                     at += 2 * nk;
                 }
             }
@@ -438,7 +459,10 @@ impl Balance {
             identity,
             seam,
             unknowns,
+            core,
             bandwidth: 0,
+            hosts,
+            leaf_frequencies: system.leaf_frequencies(),
             expansion,
             counterpart_body,
             counterpart_contact,
@@ -481,9 +505,13 @@ impl Balance {
             widen(&starts);
         }
         for k in &self.springs {
-            widen(&[self.bodies[k.a.body].at, self.bodies[k.b.body].at]);
+            let ends = [self.bodies[k.a.body].at, self.bodies[k.b.body].at];
+            // A leaf's coupling lies in its own blocks, not in the band.
+            if ends.iter().all(|&at| at < self.core) {
+                widen(&ends);
+            }
         }
-        w.min(self.unknowns.max(1) - 1)
+        w.min(self.core.max(1) - 1)
     }
 
     /// The balance of `system` (built from `p`) with `settings`' harmonics and samples: a
@@ -527,6 +555,12 @@ impl Balance {
     /// The whole system.
     pub fn system(&self) -> &System {
         &self.system
+    }
+
+    /// Per system body, its natural frequency with its host held where it is a leaf
+    /// ([`System::leaf_frequencies`]) [rad/s].
+    pub fn leaf_frequencies(&self) -> &[Option<f64>] {
+        &self.leaf_frequencies
     }
 
     /// Whether contacts are solved with true stick.
@@ -626,7 +660,7 @@ impl Balance {
         let nk = self.nk();
         let w = self.bandwidth;
         let mut r = DVector::zeros(m);
-        let mut jac = BandMatrix::zeros(m, w, w);
+        let mut jac = LeafBand::zeros(self.core, w, 2 * nk, &self.hosts);
         let mut d_omega = DVector::zeros(m);
         let h = self.aft.harmonics().to_vec();
         // Linear part: each body to ground, and its forcing.
@@ -720,7 +754,7 @@ impl Balance {
     fn scatter(
         &self,
         r: &mut DVector<f64>,
-        jac: &mut BandMatrix,
+        jac: &mut LeafBand,
         a: End,
         b: End,
         gh: &[f64],
@@ -745,6 +779,11 @@ impl Balance {
                             [dg[(2 * k, 2 * l)], dg[(2 * k, 2 * l + 1)]],
                             [dg[(2 * k + 1, 2 * l)], dg[(2 * k + 1, 2 * l + 1)]],
                         ];
+                        // (A linear coupling's harmonics do not mix: its blocks off k = l are
+                        // zero.)
+                        if d == [[0.0; 2]; 2] {
+                            continue;
+                        }
                         let b = mul(&mul(&rt, &d), &rot_c[l]);
                         let f = sign_r * sign_c;
                         for i in 0..2 {
@@ -772,7 +811,7 @@ impl Balance {
         u: &[f64],
         x: &[f64],
         r: &mut DVector<f64>,
-        jac: &mut BandMatrix,
+        jac: &mut LeafBand,
     ) {
         let nk = self.nk();
         let Some(slot) = g.lambda else {
