@@ -295,7 +295,7 @@ fn contact2d_curves(c: &mut Criterion) {
 /// What `run --mode hb` does on beam blades (stability included, as the command line's
 /// default): the `beam-couple` preset's couple at ls/lr = 0.75 under the Jenkins law (the
 /// 10-element beam reduced onto its tip with 3 modes, and with every mode kept: 20 DOFs a
-/// blade) against the one-mode blade's couple; and
+/// blade; a 20-element beam with every mode: 40 DOFs) against the one-mode blade's couple; and
 /// the `beam-ring` preset's 24-blade ring at Ft = 1 N by its cyclic reduction.
 fn beam_curves(c: &mut Criterion) {
     use blade_couple::sim::hb::{Hb, HbSettings};
@@ -304,6 +304,7 @@ fn beam_curves(c: &mut Criterion) {
     let mode = couple(&[("blade", "mode")]);
     let beam = couple(&[]);
     let beam_all = couple(&[("beam_modes", "19")]);
+    let beam_40 = couple(&[("beam_elements", "20"), ("beam_modes", "39")]);
     let ring = preset_base("beam-ring", &[("ft", "1")]);
     let mut g = c.benchmark_group("beam_curve");
     g.sample_size(10);
@@ -317,6 +318,7 @@ fn beam_curves(c: &mut Criterion) {
         ("couple_mode_blade", &mode),
         ("couple_beam_3_modes", &beam),
         ("couple_beam_20_dof", &beam_all),
+        ("couple_beam_40_dof", &beam_40),
         ("ring_n24_beam", &ring),
     ] {
         g.bench_function(name, |b| b.iter(|| curve(p)));
