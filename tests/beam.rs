@@ -288,14 +288,16 @@ fn the_condensed_balance_is_the_whole_balance() {
     // Jenkins with 3, 8 and 18 modes a blade (18: every one of the 10-element beam's 20 DOFs)
     // and the element couple (tanh) with 5. Both end at the same residual, the equations'
     // rounding floor (the contact body's large ground stiffness nearly cancels its springs to
-    // the modes, and more so the stiffer the modes kept), and at the same solution to 1e-9 with
-    // 3 and 5 modes (measured 2.0e-10 at worst) — to 1e-9 and 1e-7 with 8 and 18, where that
-    // floor is 10 and 1000 times higher (measured 1.7e-9 and 5.2e-8 with either solve).
+    // the modes, and more so the stiffer the modes kept), and at the same solution to 1e-9 of
+    // the coefficients (measured 2.9e-10 at worst with 3 and 5 modes) — or, with 8 and 18
+    // modes, where that floor is 10 and 1000 times higher, to within 10 times the whole
+    // solve's own spread from two starts (measured: at most 2.8 times it; the spread up to
+    // 1.9e-9 and 1.9e-7).
     let cases = [
         ("direct", "jenkins", "3", 1e-9),
         ("element", "tanh", "5", 1e-9),
-        ("direct", "jenkins", "8", 1e-8),
-        ("direct", "jenkins", "18", 1e-7),
+        ("direct", "jenkins", "8", 1e-9),
+        ("direct", "jenkins", "18", 1e-9),
     ];
     for (model, law, modes, bound) in cases {
         let mut sets = beam_sets();
@@ -312,12 +314,14 @@ fn the_condensed_balance_is_the_whole_balance() {
             let m = balance.unknowns();
             assert_eq!(pt.coefficients.len(), m);
             let omega = TAU * f;
-            let start: Vec<f64> = (pt.coefficients.iter().enumerate())
-                .map(|(i, v)| v * if i % 2 == 0 { 1.1 } else { 0.9 })
-                .collect();
+            let start = |up: f64| -> Vec<f64> {
+                (pt.coefficients.iter().enumerate())
+                    .map(|(i, v)| v * if i % 2 == 0 { 1.0 + up } else { 1.0 - up })
+                    .collect()
+            };
             let scale = pt.coefficients.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-            let newton = |dense: bool| {
-                let mut x = start.clone();
+            let newton = |dense: bool, up: f64| {
+                let mut x = start(up);
                 for _ in 0..40 {
                     let ev = balance.evaluate(&x, omega);
                     let dx = if dense {
@@ -333,7 +337,12 @@ fn the_condensed_balance_is_the_whole_balance() {
                 }
                 x
             };
-            let (condensed, whole) = (newton(false), newton(true));
+            let (condensed, whole) = (newton(false, 0.1), newton(true, 0.1));
+            // The whole solve's own spread from another start: the precision the equations
+            // allow.
+            let spread = (whole.iter().zip(newton(true, -0.1)))
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
             let residual = |x: &[f64]| balance.evaluate(x, omega).residual.amax();
             let floor = balance.rounding_floor(scale);
             let (rc, rw) = (residual(&condensed), residual(&whole));
@@ -346,9 +355,11 @@ fn the_condensed_balance_is_the_whole_balance() {
                 .map(|(a, b)| (a - b).abs())
                 .fold(0.0, f64::max);
             assert!(
-                worst < bound * scale,
-                "{model} {modes} modes {f} Hz: condensed and whole differ by {:e}",
-                worst / scale
+                worst < bound * scale || worst < 10.0 * spread,
+                "{model} {modes} modes {f} Hz: condensed and whole differ by {:e}, the whole \
+                 from two starts by {:e}",
+                worst / scale,
+                spread / scale
             );
             // Both are the point the balance solved (to its tolerance, a residual of 1e-10 of
             // the force: at the peak 1e-5 of the amplitude).

@@ -5,28 +5,32 @@
 //! added to its host's diagonal block, the frequency-domain condensation of the linear
 //! degrees of freedom onto the contacts' — so the banded factorisation has the size of the
 //! core, whatever the size of the blade, and the leaves cost one small solve each.
-
-use nalgebra::DMatrix;
-use nalgebra::linalg::LU;
+//!
+//! A leaf is linear, so its harmonics do not mix: each of its three blocks is block-diagonal,
+//! one 2×2 block (cosine, sine) per harmonic, and its solve is one 2×2 solve per harmonic.
 
 use super::band::{BandLu, BandMatrix};
 
-/// One leaf: its block's first unknown, its host block's, and the three blocks that join them
-/// (each `span`×`span`).
+/// A 2×2 block.
+type Block = [[f64; 2]; 2];
+
+/// One leaf: its block's first unknown, its host block's, and per harmonic the three 2×2
+/// blocks that join them.
 #[derive(Debug, Clone)]
 struct Leaf {
     at: usize,
     host: usize,
     /// ∂R_leaf/∂X_leaf.
-    own: DMatrix<f64>,
+    own: Vec<Block>,
     /// ∂R_leaf/∂X_host.
-    to_host: DMatrix<f64>,
+    to_host: Vec<Block>,
     /// ∂R_host/∂X_leaf.
-    from_host: DMatrix<f64>,
+    from_host: Vec<Block>,
 }
 
 /// A square matrix of a banded core of size `core` followed by leaves of `span` unknowns
-/// each, every leaf touching itself and one block of the core.
+/// each (`span`/2 harmonics of a cosine and a sine), every leaf touching itself and one
+/// block of the core, harmonic by harmonic.
 #[derive(Debug, Clone)]
 pub struct LeafBand {
     core: BandMatrix,
@@ -39,13 +43,15 @@ impl LeafBand {
     /// and one leaf of `span` unknowns per entry of `hosts` (its host block's first unknown in
     /// the core), the leaves' unknowns after the core's in that order.
     pub fn zeros(core: usize, bandwidth: usize, span: usize, hosts: &[usize]) -> Self {
+        assert!(span.is_multiple_of(2), "a cosine and a sine per harmonic");
+        let zero = vec![[[0.0; 2]; 2]; span / 2];
         let leaves = (hosts.iter().enumerate())
             .map(|(l, &host)| Leaf {
                 at: core + l * span,
                 host,
-                own: DMatrix::zeros(span, span),
-                to_host: DMatrix::zeros(span, span),
-                from_host: DMatrix::zeros(span, span),
+                own: zero.clone(),
+                to_host: zero.clone(),
+                from_host: zero.clone(),
             })
             .collect();
         LeafBand {
@@ -65,50 +71,51 @@ impl LeafBand {
         (i - self.core.size()) / self.span
     }
 
-    /// Where (i, j) is stored: `None` outside the structure.
-    fn slot(&self, i: usize, j: usize) -> Option<(Option<usize>, Part, usize, usize)> {
+    /// Where (i, j) is stored: the core's (i, j), or a leaf's part, harmonic and place in
+    /// its 2×2 block; `None` outside the structure.
+    fn slot(&self, i: usize, j: usize) -> Option<Slot> {
         let core = self.core.size();
+        // A leaf's entry: within one harmonic of its block and of the host's.
+        let within = |r: usize, c: usize| (r / 2 == c / 2).then_some((r / 2, r % 2, c % 2));
         match (i < core, j < core) {
-            (true, true) => self.core.in_band(i, j).then_some((None, Part::Core, i, j)),
+            (true, true) => self.core.in_band(i, j).then_some(Slot::Core),
             (false, false) => {
                 let l = self.leaf(i);
                 let at = self.leaves[l].at;
-                (self.leaf(j) == l).then_some((Some(l), Part::Own, i - at, j - at))
+                let (k, r, c) = within(i - at, j.checked_sub(at)?)?;
+                (self.leaf(j) == l).then_some(Slot::Leaf(l, Part::Own, k, r, c))
             }
             (false, true) => {
                 let l = self.leaf(i);
                 let (at, host) = (self.leaves[l].at, self.leaves[l].host);
-                (host..host + self.span).contains(&j).then_some((
-                    Some(l),
-                    Part::ToHost,
-                    i - at,
-                    j - host,
-                ))
+                let (k, r, c) = within(i - at, j.checked_sub(host)?)?;
+                (j < host + self.span).then_some(Slot::Leaf(l, Part::ToHost, k, r, c))
             }
             (true, false) => {
                 let l = self.leaf(j);
                 let (at, host) = (self.leaves[l].at, self.leaves[l].host);
-                (host..host + self.span).contains(&i).then_some((
-                    Some(l),
-                    Part::FromHost,
-                    i - host,
-                    j - at,
-                ))
+                let (k, r, c) = within(i.checked_sub(host)?, j - at)?;
+                (i < host + self.span).then_some(Slot::Leaf(l, Part::FromHost, k, r, c))
             }
+        }
+    }
+
+    fn block_mut(&mut self, l: usize, part: Part, k: usize) -> &mut Block {
+        let leaf = &mut self.leaves[l];
+        match part {
+            Part::Own => &mut leaf.own[k],
+            Part::ToHost => &mut leaf.to_host[k],
+            Part::FromHost => &mut leaf.from_host[k],
         }
     }
 
     /// Adds `v` to entry (i, j), which must lie in the structure.
     #[inline]
     pub fn add(&mut self, i: usize, j: usize, v: f64) {
-        let Some((leaf, part, r, c)) = self.slot(i, j) else {
-            panic!("({i}, {j}) outside the band and its leaves");
-        };
-        match (leaf, part) {
-            (None, _) => self.core.add(r, c, v),
-            (Some(l), Part::Own) => self.leaves[l].own[(r, c)] += v,
-            (Some(l), Part::ToHost) => self.leaves[l].to_host[(r, c)] += v,
-            (Some(l), _) => self.leaves[l].from_host[(r, c)] += v,
+        match self.slot(i, j) {
+            Some(Slot::Core) => self.core.add(i, j, v),
+            Some(Slot::Leaf(l, part, k, r, c)) => self.block_mut(l, part, k)[r][c] += v,
+            None => panic!("({i}, {j}) outside the band and its leaves"),
         }
     }
 
@@ -116,39 +123,44 @@ impl LeafBand {
     pub fn get(&self, i: usize, j: usize) -> f64 {
         match self.slot(i, j) {
             None => 0.0,
-            Some((None, _, r, c)) => self.core.get(r, c),
-            Some((Some(l), Part::Own, r, c)) => self.leaves[l].own[(r, c)],
-            Some((Some(l), Part::ToHost, r, c)) => self.leaves[l].to_host[(r, c)],
-            Some((Some(l), _, r, c)) => self.leaves[l].from_host[(r, c)],
+            Some(Slot::Core) => self.core.get(i, j),
+            Some(Slot::Leaf(l, part, k, r, c)) => {
+                let leaf = &self.leaves[l];
+                let block = match part {
+                    Part::Own => &leaf.own[k],
+                    Part::ToHost => &leaf.to_host[k],
+                    Part::FromHost => &leaf.from_host[k],
+                };
+                block[r][c]
+            }
         }
     }
 
-    /// The factorisation: every leaf's own block, and the core with the leaves' Schur
-    /// complements; `None` if a leaf's block or the condensed core is singular.
+    /// The factorisation: every leaf's own blocks inverted, and the core with the leaves'
+    /// Schur complements; `None` if a leaf's block or the condensed core is singular.
     pub fn lu(&self) -> Option<LeafBandLu> {
         let mut core = self.core.clone();
-        let span = self.span;
         let mut leaves = Vec::with_capacity(self.leaves.len());
         for leaf in &self.leaves {
-            let lu = leaf.own.clone().lu();
+            let inverse: Vec<Block> = leaf.own.iter().map(invert).collect::<Option<_>>()?;
             // own⁻¹·to_host, and the host's block less from_host·own⁻¹·to_host.
-            let mut g = leaf.to_host.clone();
-            if !lu.solve_mut(&mut g) || g.iter().any(|v| !v.is_finite()) {
-                return None;
-            }
-            let schur = &leaf.from_host * &g;
-            for r in 0..span {
-                for c in 0..span {
-                    let v = schur[(r, c)];
-                    if v != 0.0 {
-                        core.add(leaf.host + r, leaf.host + c, -v);
+            let g: Vec<Block> = (inverse.iter().zip(&leaf.to_host))
+                .map(|(a, b)| mul(a, b))
+                .collect();
+            for (k, (f, g)) in leaf.from_host.iter().zip(&g).enumerate() {
+                let schur = mul(f, g);
+                for (r, row) in schur.iter().enumerate() {
+                    for (c, &v) in row.iter().enumerate() {
+                        if v != 0.0 {
+                            core.add(leaf.host + 2 * k + r, leaf.host + 2 * k + c, -v);
+                        }
                     }
                 }
             }
             leaves.push(FactoredLeaf {
                 at: leaf.at,
                 host: leaf.host,
-                lu,
+                inverse,
                 g,
                 from_host: leaf.from_host.clone(),
             });
@@ -161,10 +173,45 @@ impl LeafBand {
     }
 }
 
+/// The inverse of a 2×2 block; `None` if it is singular.
+fn invert(a: &Block) -> Option<Block> {
+    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    (det != 0.0 && det.is_finite()).then(|| {
+        [
+            [a[1][1] / det, -a[0][1] / det],
+            [-a[1][0] / det, a[0][0] / det],
+        ]
+    })
+}
+
+fn mul(a: &Block, b: &Block) -> Block {
+    let mut c = [[0.0; 2]; 2];
+    for i in 0..2 {
+        for j in 0..2 {
+            c[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j];
+        }
+    }
+    c
+}
+
+fn apply(a: &Block, v: [f64; 2]) -> [f64; 2] {
+    [
+        a[0][0] * v[0] + a[0][1] * v[1],
+        a[1][0] * v[0] + a[1][1] * v[1],
+    ]
+}
+
+/// Where an entry is stored.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Slot {
+    Core,
+    /// A leaf's part, harmonic, and row and column in its 2×2 block.
+    Leaf(usize, Part, usize, usize, usize),
+}
+
 /// Which block of a leaf an entry lies in.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Part {
-    Core,
     Own,
     ToHost,
     FromHost,
@@ -175,10 +222,10 @@ enum Part {
 struct FactoredLeaf {
     at: usize,
     host: usize,
-    lu: LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
-    /// own⁻¹·to_host.
-    g: DMatrix<f64>,
-    from_host: DMatrix<f64>,
+    /// own⁻¹, own⁻¹·to_host and from_host, per harmonic.
+    inverse: Vec<Block>,
+    g: Vec<Block>,
+    from_host: Vec<Block>,
 }
 
 /// A factorised [`LeafBand`].
@@ -195,36 +242,40 @@ impl LeafBandLu {
     pub fn solve(&self, b: &mut [f64]) {
         let mut own_solutions = Vec::with_capacity(self.leaves.len());
         for leaf in &self.leaves {
-            let span = leaf.g.nrows();
-            let mut y = nalgebra::DVector::from_column_slice(&b[leaf.at..leaf.at + span]);
-            leaf.lu.solve_mut(&mut y);
-            let push = &leaf.from_host * &y;
-            for r in 0..span {
-                b[leaf.host + r] -= push[r];
+            let y: Vec<[f64; 2]> = (leaf.inverse.iter().enumerate())
+                .map(|(k, inv)| apply(inv, [b[leaf.at + 2 * k], b[leaf.at + 2 * k + 1]]))
+                .collect();
+            for (k, (f, y)) in leaf.from_host.iter().zip(&y).enumerate() {
+                let push = apply(f, *y);
+                b[leaf.host + 2 * k] -= push[0];
+                b[leaf.host + 2 * k + 1] -= push[1];
             }
             own_solutions.push(y);
         }
         self.core.solve(&mut b[..self.core_size]);
         for (leaf, y) in self.leaves.iter().zip(own_solutions) {
-            let span = leaf.g.nrows();
-            let host = nalgebra::DVector::from_column_slice(&b[leaf.host..leaf.host + span]);
-            let x = y - &leaf.g * host;
-            b[leaf.at..leaf.at + span].copy_from_slice(x.as_slice());
+            for (k, (g, y)) in leaf.g.iter().zip(y).enumerate() {
+                let host = apply(g, [b[leaf.host + 2 * k], b[leaf.host + 2 * k + 1]]);
+                b[leaf.at + 2 * k] = y[0] - host[0];
+                b[leaf.at + 2 * k + 1] = y[1] - host[1];
+            }
         }
     }
 }
 
 #[cfg(test)]
 mod tests {
+    use nalgebra::DMatrix;
+
     use super::*;
 
     /// A banded core with two leaves on one host and one on another solves as the dense
-    /// matrix does.
+    /// matrix does, every entry of the structure random.
     #[test]
     fn solves_as_the_dense_matrix() {
-        let (core, span) = (6, 2);
+        let (core, span) = (8, 4);
         let hosts = [0, 0, 4];
-        let mut a = LeafBand::zeros(core, 2, span, &hosts);
+        let mut a = LeafBand::zeros(core, 3, span, &hosts);
         let n = a.size();
         let mut dense = DMatrix::zeros(n, n);
         let mut seed = 1u64;
