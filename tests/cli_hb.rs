@@ -503,3 +503,38 @@ fn a_curve_that_leaves_the_band_by_its_start_is_said_to() {
     assert!(f.iter().all(|&v| v >= 104.5 - 1e-9));
     assert!(f.iter().copied().fold(0.0, f64::max) > 112.0);
 }
+
+#[test]
+fn run_hb_warns_where_a_blade_s_stiffest_modes_blunt_the_balance() {
+    // Every mode of a 40-element beam (79 beside the tip): the rounding floor is 2.8e-2 of the
+    // force and the peak 2.6 % off the converged one (docs/BLADE.md); the default 3 modes:
+    // 5e-8, no warning.
+    let warned = |sets: &[&str]| {
+        let mut cmd = bin();
+        cmd.args([
+            "run",
+            "--preset",
+            "beam-couple",
+            "--mode",
+            "hb",
+            "--out",
+            "/dev/null",
+        ]);
+        cmd.args([
+            "--set",
+            "law=jenkins",
+            "--set",
+            "f_start=112.7",
+            "--set",
+            "f_end=112.9",
+        ]);
+        for s in sets {
+            cmd.args(["--set", s]);
+        }
+        let o = cmd.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stderr).contains("rounding floor")
+    };
+    assert!(warned(&["beam_elements=40", "beam_modes=79"]));
+    assert!(!warned(&[]));
+}

@@ -198,6 +198,10 @@ fn hb_peaks(preset: &blade_couple::preset::Preset, outputs: &[RunOutput]) {
     }
 }
 
+/// A balance whose residual tolerance is above this share of the force gets a warning: on the
+/// beam couple the peak was 2e-6 off at 1.8e-3 (39 modes) but 1.1 % off at 8.8e-3 (60 modes).
+const STIFF_MODES_WARNING: f64 = 1e-3;
+
 /// More bifurcations than this on one curve get a warning.
 const NOISY_BIFURCATIONS: usize = 12;
 
@@ -227,6 +231,18 @@ fn hb_notes(params: &[Params], outputs: &[RunOutput]) {
             "warning: at {coarse} points the highest harmonic holds more than {:e} of the \
              response's energy: raise `harmonics`",
             blade_couple::sim::hb::HARMONIC_SHARE_WARNING
+        );
+    }
+    // A matrix blade's stiffest modes raise the equations' rounding floor (docs/BLADE.md, "A
+    // limit"): above 1e-3 of the force the amplitudes can be off by a percent.
+    let floor = params
+        .iter()
+        .filter_map(|p| Hb::new(p, HbSettings::of(p)).ok())
+        .map(|hb| hb.relative_tolerance())
+        .fold(0.0, f64::max);
+    if floor > STIFF_MODES_WARNING {
+        eprintln!(
+            "warning: the blade's stiffest modes put the balance's rounding floor at {floor:.1e}              of the force: the amplitudes may be off by up to about that share; keep fewer of              its modes (beam_modes, or `reduce --modes`)"
         );
     }
     // A curve that turned back at a fold and ran out of the band by its start ends there

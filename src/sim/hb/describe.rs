@@ -44,8 +44,9 @@ pub const CHEAP_RIGID_BODIES: usize = 24;
 pub const CHEAP_INTEGRATED_BODIES: usize = 3;
 
 /// A matrix blade's modes above this many times the highest harmonic are held quasi-static in
-/// the stability analysis, at first (their error then (1/8)⁴ of their share at that harmonic).
-pub const HELD_ABOVE: f64 = 8.0;
+/// the stability analysis, at first (their error then (1/4)⁴ of their share at that harmonic;
+/// the settling check doubles the cut from there).
+pub const HELD_ABOVE: f64 = 4.0;
 
 /// The cut of the held modes is doubled until the least stable multiplier moves by at most
 /// this: a thousandth of the verdict's tolerance [`stability::MULTIPLIER_TOLERANCE`].

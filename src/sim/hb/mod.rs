@@ -241,6 +241,8 @@ pub struct Hb {
     /// The residual a point is converged to [N]: 1e-10 of the force scale, or the rounding
     /// floor of the equations where that is higher.
     residual_tol: f64,
+    /// The force scale that tolerance is measured against [N].
+    force_ref: f64,
     /// The corrector's tolerance on the residual along the curve (`residual_tol`, or looser
     /// for coarse steps, whose points only bracket peaks).
     corrector_tol: f64,
@@ -351,6 +353,7 @@ impl Hb {
             finished: false,
             failed: false,
             residual_tol,
+            force_ref: f_ref,
             corrector_tol: residual_tol,
             locate: true,
             judged: (f64::NAN, None),
@@ -434,6 +437,13 @@ impl Hb {
     /// (the Jenkins springs' state), to start a time integration on it.
     pub fn state_at_zero(&self, x: &[f64], f_hz: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         self.balance.state_at_zero(x, TAU * f_hz)
+    }
+
+    /// The residual a point is converged to as a share of the force scale: 1e-10, more where
+    /// the equations' rounding floor is higher (a matrix blade's stiffest modes; see
+    /// [`Balance::rounding_floor`]).
+    pub fn relative_tolerance(&self) -> f64 {
+        self.residual_tol / self.force_ref
     }
 
     /// The discretised balance (for checks and the energy audit).

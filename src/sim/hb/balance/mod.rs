@@ -689,23 +689,25 @@ impl Balance {
         // force k·U + d·U̇ between their ends, harmonic k of U̇ being hω(b cos − a sin).
         for c in &self.springs {
             let (kc, dc) = (c.stiffness_n_m, c.damping_ns_m);
-            let mut dg = DMatrix::from_diagonal_element(2 * nk, 2 * nk, kc);
             let u = self.gap_displacement(x, c.a, c.b);
-            let mut gh: Vec<f64> = u.iter().map(|v| kc * v).collect();
+            // Per harmonic the complex stiffness kc + i·hω·dc: harmonics do not mix.
+            let blocks: Vec<Block> = h.iter().map(|&h| complex(kc, h * omega * dc)).collect();
+            let mut gh = vec![0.0; 2 * nk];
+            for k in 0..nk {
+                let g = apply(&blocks[k], [u[2 * k], u[2 * k + 1]]);
+                gh[2 * k] = g[0];
+                gh[2 * k + 1] = g[1];
+            }
             if dc != 0.0 {
                 let mut dgw = vec![0.0; 2 * nk];
                 for k in 0..nk {
-                    let hd = h[k] * omega * dc;
-                    gh[2 * k] += hd * u[2 * k + 1];
-                    gh[2 * k + 1] -= hd * u[2 * k];
-                    dg[(2 * k, 2 * k + 1)] += hd;
-                    dg[(2 * k + 1, 2 * k)] -= hd;
                     dgw[2 * k] = h[k] * dc * u[2 * k + 1];
                     dgw[2 * k + 1] = -h[k] * dc * u[2 * k];
                 }
                 self.scatter_omega(&mut d_omega, (c.a, c.b), &dgw);
             }
-            self.scatter(&mut r, &mut jac, c.a, c.b, &gh, &dg);
+            self.scatter_residual(&mut r, c.a, c.b, &gh);
+            self.scatter_harmonicwise(&mut jac, c.a, c.b, &blocks);
         }
         // Friction, contact by contact.
         let mut forces = Vec::new();
@@ -761,15 +763,8 @@ impl Balance {
         dg: &DMatrix<f64>,
     ) {
         let nk = self.nk();
+        self.scatter_residual(r, a, b, gh);
         let rows = [(a, self.rotation(a), 1.0), (b, self.rotation(b), -1.0)];
-        for (e, rot, sign) in &rows {
-            for k in 0..nk {
-                let rt = transpose(&rot[k]);
-                let v = apply(&rt, [gh[2 * k], gh[2 * k + 1]]);
-                r[self.index(*e, k, 0)] += sign * v[0];
-                r[self.index(*e, k, 1)] += sign * v[1];
-            }
-        }
         for (er, rot_r, sign_r) in &rows {
             for (ec, rot_c, sign_c) in &rows {
                 for k in 0..nk {
@@ -779,8 +774,7 @@ impl Balance {
                             [dg[(2 * k, 2 * l)], dg[(2 * k, 2 * l + 1)]],
                             [dg[(2 * k + 1, 2 * l)], dg[(2 * k + 1, 2 * l + 1)]],
                         ];
-                        // (A linear coupling's harmonics do not mix: its blocks off k = l are
-                        // zero.)
+                        // (A law whose harmonics do not mix has zero blocks off k = l.)
                         if d == [[0.0; 2]; 2] {
                             continue;
                         }
@@ -795,6 +789,43 @@ impl Balance {
                                         f * b[i][j],
                                     );
                                 }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Adds a gap force's harmonics `gh` into the residual: R_aᴴ·G on end a, −R_bᴴ·G on b.
+    fn scatter_residual(&self, r: &mut DVector<f64>, a: End, b: End, gh: &[f64]) {
+        for (e, sign) in [(a, 1.0), (b, -1.0)] {
+            let rot = self.rotation(e);
+            for k in 0..self.nk() {
+                let v = apply(&transpose(&rot[k]), [gh[2 * k], gh[2 * k + 1]]);
+                r[self.index(e, k, 0)] += sign * v[0];
+                r[self.index(e, k, 1)] += sign * v[1];
+            }
+        }
+    }
+
+    /// Adds the Jacobian of a linear force between two ends whose derivative by U is
+    /// `blocks`, one 2×2 block per harmonic (a coupling: its harmonics do not mix), as
+    /// [`Balance::scatter`] does for any derivative.
+    fn scatter_harmonicwise(&self, jac: &mut LeafBand, a: End, b: End, blocks: &[Block]) {
+        let rows = [(a, self.rotation(a), 1.0), (b, self.rotation(b), -1.0)];
+        for (er, rot_r, sign_r) in &rows {
+            for (ec, rot_c, sign_c) in &rows {
+                for (k, d) in blocks.iter().enumerate() {
+                    let m = mul(&mul(&transpose(&rot_r[k]), d), &rot_c[k]);
+                    for (i, row) in m.iter().enumerate() {
+                        for (j, &v) in row.iter().enumerate() {
+                            if v != 0.0 {
+                                jac.add(
+                                    self.index(*er, k, i),
+                                    self.index(*ec, k, j),
+                                    sign_r * sign_c * v,
+                                );
                             }
                         }
                     }

@@ -78,13 +78,18 @@ impl Balance {
 
     /// max |y| of every body and max |y_a − y_b| of every contact, in system order [m]. Under
     /// the cyclic reduction every sector is the first one shifted in time, with the same max
-    /// over the period: the first sector's values, repeated.
+    /// over the period: the first sector's values, repeated. A leaf's is left 0: a matrix
+    /// blade's modal body is a modal coordinate, no displacement a study shows (synthesising
+    /// them was a sixth of a 40-DOF beam couple's curve).
     pub fn amplitudes(&self, x: &[f64]) -> (Vec<f64>, Vec<f64>) {
         let sec = &self.system.sectors;
         let shown = self.sectors;
         let coefficients = self.expand(x);
         let y: Vec<Option<Vec<f64>>> = (0..coefficients.len())
-            .map(|b| (sec.of_body[b] < shown).then(|| self.aft.synthesise(&coefficients[b])))
+            .map(|b| {
+                let synthesised = sec.of_body[b] < shown && self.leaf_frequencies[b].is_none();
+                synthesised.then(|| self.aft.synthesise(&coefficients[b]))
+            })
             .collect();
         let mut amp: Vec<f64> = y
             .iter()
