@@ -132,7 +132,8 @@ impl Balance {
     /// A matrix blade's modal bodies far above the motion's harmonics are held quasi-static
     /// for the first three ([`System::holding_static`], exact to O((hΩ/ω)⁴)): held above
     /// [`HELD_ABOVE`] times the highest harmonic first, the cut doubled until the multiplier
-    /// moves by at most [`HELD_SETTLED`], the whole blade where the cut passes every mode.
+    /// moves by at most [`HELD_SETTLED`], the whole blade where the doubled cut would hold no
+    /// mode.
     pub fn least_stable(
         &self,
         x: &[f64],
@@ -152,7 +153,12 @@ impl Balance {
                 let hold: Vec<bool> = (leaf_frequency.iter())
                     .map(|f| f.is_some_and(|f| f > cut))
                     .collect();
-                if !hold.contains(&true) {
+                // Where the doubled cut holds nothing, its check would be the whole blade's
+                // own multiplier: take that at once.
+                if !leaf_frequency
+                    .iter()
+                    .any(|f| f.is_some_and(|f| f > 2.0 * cut))
+                {
                     break;
                 }
                 let (held, kept) = system.holding_static(&hold);
