@@ -28,6 +28,24 @@ struct Leaf {
     from_host: Vec<Block>,
 }
 
+impl Leaf {
+    fn part(&self, part: Part) -> &[Block] {
+        match part {
+            Part::Own => &self.own,
+            Part::ToHost => &self.to_host,
+            Part::FromHost => &self.from_host,
+        }
+    }
+
+    fn part_mut(&mut self, part: Part) -> &mut [Block] {
+        match part {
+            Part::Own => &mut self.own,
+            Part::ToHost => &mut self.to_host,
+            Part::FromHost => &mut self.from_host,
+        }
+    }
+}
+
 /// A square matrix of a banded core of size `core` followed by leaves of `span` unknowns
 /// each (`span`/2 harmonics of a cosine and a sine), every leaf touching itself and one
 /// block of the core, harmonic by harmonic.
@@ -100,21 +118,12 @@ impl LeafBand {
         }
     }
 
-    fn block_mut(&mut self, l: usize, part: Part, k: usize) -> &mut Block {
-        let leaf = &mut self.leaves[l];
-        match part {
-            Part::Own => &mut leaf.own[k],
-            Part::ToHost => &mut leaf.to_host[k],
-            Part::FromHost => &mut leaf.from_host[k],
-        }
-    }
-
     /// Adds `v` to entry (i, j), which must lie in the structure.
     #[inline]
     pub fn add(&mut self, i: usize, j: usize, v: f64) {
         match self.slot(i, j) {
             Some(Slot::Core) => self.core.add(i, j, v),
-            Some(Slot::Leaf(l, part, k, r, c)) => self.block_mut(l, part, k)[r][c] += v,
+            Some(Slot::Leaf(l, part, k, r, c)) => self.leaves[l].part_mut(part)[k][r][c] += v,
             None => panic!("({i}, {j}) outside the band and its leaves"),
         }
     }
@@ -124,15 +133,7 @@ impl LeafBand {
         match self.slot(i, j) {
             None => 0.0,
             Some(Slot::Core) => self.core.get(i, j),
-            Some(Slot::Leaf(l, part, k, r, c)) => {
-                let leaf = &self.leaves[l];
-                let block = match part {
-                    Part::Own => &leaf.own[k],
-                    Part::ToHost => &leaf.to_host[k],
-                    Part::FromHost => &leaf.from_host[k],
-                };
-                block[r][c]
-            }
+            Some(Slot::Leaf(l, part, k, r, c)) => self.leaves[l].part(part)[k][r][c],
         }
     }
 
