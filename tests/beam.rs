@@ -64,19 +64,31 @@ fn a_free_beam_couple_is_the_full_beam_s_linear_response() {
 #[test]
 fn the_jenkins_beam_couple_matches_the_time_integration() {
     // The stepped sine (event-driven RK4 of the reduced beams in contact coordinates) against
-    // the balance at three frequencies around the peak, on direct contact and the element:
-    // within 1 % at H = 7 (measured: 4.8e-4 at worst), and converging in H — at H = 31 within
-    // 2e-5 of it everywhere (measured: 6e-6 at worst, the stepped sine settled to 1e-7).
+    // the balance at three frequencies around the peak, on direct contact and the element,
+    // and on the full model of a 3-element beam forced at its tip (all 5 modes with the tip
+    // held kept: the reduction exact, the integrator's 6 coordinates a change of the
+    // finite-element model's, the balance's modal bodies condensed onto the tip): within 1 %
+    // at H = 7 (measured: 4.8e-4 at worst; 4.1e-5 on the full 3-element beam), and
+    // converging in H — at H = 31 within 2e-5 of it everywhere (measured: 5.4e-6 at worst,
+    // 4.1e-6 on the full beam; the stepped sine settled to 1e-7).
     let (mut worst7, mut worst31) = (0.0f64, 0.0f64);
-    for model in ["direct", "element"] {
+    let full = [
+        ("model", "direct"),
+        ("beam_elements", "3"),
+        ("force_node", "0"),
+        ("beam_modes", "5"),
+        // (Its highest natural frequency, 16.9 kHz, wants a step below 2.7e-5 s.)
+        ("dt", "0.000025"),
+    ];
+    // (The element's stuck spring raises the highest frequency to 6.6 kHz: dt 5e-5 s.)
+    let direct = [("model", "direct"), ("dt", "0.00005")];
+    let element = [("model", "element"), ("dt", "0.00005")];
+    for case in [&direct[..], &element[..], &full[..]] {
         let mut sets = beam_sets();
-        // (The element's stuck spring raises the highest frequency to 6.6 kHz: dt 5e-5 s.)
-        sets.extend([
-            ("model", model),
-            ("law", "jenkins"),
-            ("tol", "1e-7"),
-            ("dt", "0.00005"),
-        ]);
+        sets.retain(|(k, _)| !case.iter().any(|(c, _)| c == k));
+        sets.extend([("law", "jenkins"), ("tol", "1e-7")]);
+        sets.extend(case);
+        let model = format!("{case:?}");
         for f in [112.31, 112.79, 113.17] {
             let fs = format!("{f}");
             let mut all = sets.clone();

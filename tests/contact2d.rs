@@ -493,10 +493,7 @@ fn its_stability_is_judged_live_on_couples_only() {
         let mut all = sets.to_vec();
         all.push(("law", "contact2d"));
         let p = params(&all);
-        Hb::new(&p, HbSettings::of(&p))
-            .unwrap()
-            .balance()
-            .judges_cheaply()
+        Hb::new(&p, HbSettings::of(&p)).unwrap().judges_cheaply()
     };
     assert!(judged(&[("model", "direct")]));
     assert!(judged(&[("model", "element")]));

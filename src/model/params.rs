@@ -769,11 +769,10 @@ impl Params {
     /// checked here ([`Params::validate`] does that, once).
     pub fn matrix_structure(&self) -> Option<Structure> {
         let (m, k) = (self.mass_file.as_ref()?, self.stiffness_file.as_ref()?);
-        Some(Structure {
-            mass: (*m.matrix).clone(),
-            stiffness: (*k.matrix).clone(),
-            dof_names: (1..=m.matrix.nrows()).map(|i| i.to_string()).collect(),
-        })
+        Some(Structure::numbered(
+            (*m.matrix).clone(),
+            (*k.matrix).clone(),
+        ))
     }
 
     /// The matrix blade's rules: both files given, their matrices checked (each fault named

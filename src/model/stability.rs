@@ -37,14 +37,24 @@ pub fn linear_eigenvalues(sys: &System) -> Vec<Complex<f64>> {
     a.complex_eigenvalues().iter().copied().collect()
 }
 
-/// Checks that RK4 with step `dt_s` [s] is stable on `sys`; the error names `dt`, its value,
-/// the largest stable step and what limits it.
-pub fn check_step(sys: &System, dt_s: f64) -> Result<(), ParamError> {
-    let eig = if sys.dof() > EXACT_DOF {
+/// The eigenvalues the step is checked on: exact up to [`EXACT_DOF`] bodies, else bounds.
+fn checked_eigenvalues(sys: &System) -> Vec<Complex<f64>> {
+    if sys.dof() > EXACT_DOF {
         eigenvalue_bounds(sys)
     } else {
         linear_eigenvalues(sys)
-    };
+    }
+}
+
+/// The largest step [s] [`check_step`] allows on `sys`.
+pub fn max_step(sys: &System) -> f64 {
+    rk4_max_step(&checked_eigenvalues(sys))
+}
+
+/// Checks that RK4 with step `dt_s` [s] is stable on `sys`; the error names `dt`, its value,
+/// the largest stable step and what limits it.
+pub fn check_step(sys: &System, dt_s: f64) -> Result<(), ParamError> {
+    let eig = checked_eigenvalues(sys);
     let h_max = rk4_max_step(&eig);
     if dt_s > h_max {
         let cause = dominant_cause(&eig, sys);

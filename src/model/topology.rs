@@ -16,7 +16,9 @@
 //! j + 1 by F0 cos(θ − 2π·eo·j/N).
 
 use super::blade::bodies::{BladeBodies, contact_coordinates};
+use super::blade::made::{self, Recipe};
 use super::blade::reduce::craig_bampton;
+use super::blade::{MatrixFile, Structure};
 use super::channel::{Channel, Channels, EnergyTerm, Group, Read, Unit};
 use super::friction::Law;
 use super::params::{BladeModel, Coupling as GapFriction, Model, Params};
@@ -81,7 +83,8 @@ pub fn build(p: &Params) -> System {
 /// one mode, or the beam reduced by Craig–Bampton onto its contact and forcing nodes, or the
 /// files' matrices, put in contact coordinates (see `blade::bodies`).
 fn blade(p: &Params, i: usize) -> BladeBodies {
-    let (structure, contact, force) = match p.blade {
+    let damping = p.rayleigh();
+    let recipe = match p.blade {
         BladeModel::Mode => {
             return BladeBodies::one(Body {
                 mass_kg: p.mass_kg[i],
@@ -89,22 +92,59 @@ fn blade(p: &Params, i: usize) -> BladeBodies {
                 damping_ns_m: p.damping_ns_m[i],
             });
         }
-        // The beam reduced onto its contact node's deflection (reduced DOF 0) and its forced
-        // node's (the last kept), with `beam_modes` fixed-interface modes.
-        BladeModel::Beam => {
-            let kept = p.beam_kept_dofs();
-            let reduced = craig_bampton(&p.beam.structure(), &kept, p.beam_modes as usize)
-                .expect("a validated beam reduces");
-            (reduced.structure, 0, kept.len() - 1)
+        BladeModel::Beam => Recipe::Beam {
+            beam: p.beam,
+            kept: p.beam_kept_dofs(),
+            modes: p.beam_modes as usize,
+            damping,
+        },
+        BladeModel::Matrices => {
+            let file = |f: &Option<MatrixFile>| {
+                f.as_ref()
+                    .map(|f| f.matrix.clone())
+                    .expect("a validated matrix blade has both files")
+            };
+            Recipe::Matrices {
+                mass: file(&p.mass_file),
+                stiffness: file(&p.stiffness_file),
+                contact: p.contact_dof as usize - 1,
+                force: p.force_dof as usize - 1,
+                damping,
+            }
         }
-        BladeModel::Matrices => (
-            p.matrix_structure()
-                .expect("a validated matrix blade has both files"),
-            p.contact_dof as usize - 1,
-            p.force_dof as usize - 1,
+    };
+    made::blade(recipe, make_blade)
+}
+
+/// A beam or matrix blade made from its recipe: the beam reduced by Craig–Bampton onto its
+/// contact node's deflection (reduced DOF 0) and its forced node's (the last kept), with its
+/// fixed-interface modes, or the files' matrices; put in contact coordinates.
+fn make_blade(recipe: &Recipe) -> BladeBodies {
+    let (structure, contact, force, damping) = match recipe {
+        Recipe::Beam {
+            beam,
+            kept,
+            modes,
+            damping,
+        } => {
+            let reduced =
+                craig_bampton(&beam.structure(), kept, *modes).expect("a validated beam reduces");
+            (reduced.structure, 0, kept.len() - 1, *damping)
+        }
+        Recipe::Matrices {
+            mass,
+            stiffness,
+            contact,
+            force,
+            damping,
+        } => (
+            Structure::numbered((**mass).clone(), (**stiffness).clone()),
+            *contact,
+            *force,
+            *damping,
         ),
     };
-    contact_coordinates(&structure, contact, force, p.rayleigh())
+    contact_coordinates(&structure, contact, force, damping)
         .expect("a validated blade's mass is positive definite")
         .0
 }

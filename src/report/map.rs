@@ -395,7 +395,7 @@ fn compute_cell(spec: &MapSpec, c: usize) -> Result<Cell, RunError> {
             // `Balance::judges_cheaply`), else none.
             let start = |p: &Params| {
                 Hb::new(p, HbSettings::of(p)).map(|hb| {
-                    if hb.balance().judges_cheaply() {
+                    if hb.judges_cheaply() {
                         hb
                     } else {
                         hb.without_stability()

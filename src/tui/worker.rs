@@ -174,7 +174,7 @@ impl Run {
         };
         match Hb::new(params, settings) {
             Ok(hb) => {
-                let judged = !ring || hb.balance().judges_cheaply();
+                let judged = !ring || hb.judges_cheaply();
                 let hb = if judged { hb } else { hb.without_stability() };
                 if !judged {
                     self.steady_notes.push(format!(

@@ -8,10 +8,12 @@
 //! - [`reduce`]: the Craig–Bampton reduction onto kept (interface) DOFs and fixed-interface
 //!   modes;
 //! - [`bodies`]: a blade as the bodies every solver takes (its contact DOF and its modes with
-//!   that DOF held, springs and dampers between them).
+//!   that DOF held, springs and dampers between them);
+//! - [`made`]: the blades made in this process, kept for the next request of the same recipe.
 
 pub mod beam;
 pub mod bodies;
+pub mod made;
 pub mod market;
 pub mod reduce;
 
@@ -89,6 +91,16 @@ impl std::error::Error for StructureError {}
 pub const CHECK_TOLERANCE: f64 = 1e-9;
 
 impl Structure {
+    /// The structure of `mass` and `stiffness` (not checked), its DOFs named 1, 2, … .
+    pub fn numbered(mass: DMatrix<f64>, stiffness: DMatrix<f64>) -> Self {
+        let dof_names = (1..=mass.nrows()).map(|i| i.to_string()).collect();
+        Structure {
+            mass,
+            stiffness,
+            dof_names,
+        }
+    }
+
     /// Number of DOFs.
     pub fn dof(&self) -> usize {
         self.mass.nrows()
@@ -149,7 +161,36 @@ impl Structure {
     /// The natural modes (ω² ascending, mass-normalised shapes) of the generalised problem
     /// K φ = ω² M φ, by the Cholesky factor of M (M = L Lᵀ, then the symmetric L⁻¹ K L⁻ᵀ).
     /// `None` where M is not positive definite.
+    /// Diagonal M and K (a Craig–Bampton model's fixed-interface block, as contact
+    /// coordinates hold its interface) give their modes at once: ω² = k_ii/m_ii, φ = e_i/√m_ii.
     pub fn modes(&self) -> Option<Modes> {
+        if is_diagonal(&self.mass) && is_diagonal(&self.stiffness) {
+            return self.diagonal_modes();
+        }
+        self.modes_by_cholesky()
+    }
+
+    /// [`Structure::modes`] of diagonal matrices.
+    fn diagonal_modes(&self) -> Option<Modes> {
+        let n = self.dof();
+        if (0..n).any(|i| !(self.mass[(i, i)] > 0.0 && self.mass[(i, i)].is_finite())) {
+            return None;
+        }
+        let omega_sq = |i: usize| self.stiffness[(i, i)] / self.mass[(i, i)];
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&i, &j| omega_sq(i).total_cmp(&omega_sq(j)));
+        let mut shapes = DMatrix::zeros(n, n);
+        for (col, &i) in order.iter().enumerate() {
+            shapes[(i, col)] = 1.0 / self.mass[(i, i)].sqrt();
+        }
+        Some(Modes {
+            omega_sq: order.iter().map(|&i| omega_sq(i)).collect(),
+            shapes,
+        })
+    }
+
+    /// [`Structure::modes`] by the Cholesky factor of M.
+    fn modes_by_cholesky(&self) -> Option<Modes> {
         let l = self.mass.clone().cholesky()?.l();
         let l_inv = l.clone().try_inverse()?;
         let mut a = &l_inv * &self.stiffness * l_inv.transpose();
@@ -184,6 +225,11 @@ impl Structure {
                 .map(|i| i - 1)
         })
     }
+}
+
+/// Whether every entry of `a` off its diagonal is zero.
+fn is_diagonal(a: &DMatrix<f64>) -> bool {
+    (0..a.ncols()).all(|j| (0..a.nrows()).all(|i| i == j || a[(i, j)] == 0.0))
 }
 
 /// The largest |entry| of `a` (1 for an all-zero matrix, so that tolerances stay positive).
@@ -242,6 +288,25 @@ fn check_square_finite_symmetric(a: &DMatrix<f64>, name: &str) -> Result<(), Str
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Diagonal matrices' modes, given at once, are the Cholesky path's: ω² ascending to
+    /// 1e-14, shapes to 1e-14 (signs alike: the largest entry positive).
+    #[test]
+    fn diagonal_modes_are_the_general_ones() {
+        let s = Structure::numbered(
+            DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![2.0, 0.5, 1.0, 3.0])),
+            DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![8.0, 0.5, 9.0, 0.0])),
+        );
+        let (quick, general) = (s.modes().unwrap(), s.modes_by_cholesky().unwrap());
+        for (a, b) in quick.omega_sq.iter().zip(&general.omega_sq) {
+            assert!((a - b).abs() < 1e-14, "{a} against {b}");
+        }
+        assert_eq!(quick.omega_sq, vec![0.0, 1.0, 4.0, 9.0]);
+        assert!((&quick.shapes - &general.shapes).amax() < 1e-14);
+        let mut bad = s.clone();
+        bad.mass[(1, 1)] = 0.0;
+        assert!(bad.modes().is_none());
+    }
 
     fn two_masses() -> Structure {
         // Two unit masses: the first on a spring 2 to ground, a spring 1 between them.

@@ -103,8 +103,21 @@ pub fn craig_bampton(
         omega_sq = fixed.omega_sq[..modes].to_vec();
     }
     let symmetric = |a: DMatrix<f64>| (&a + a.transpose()) * 0.5;
-    let mass = symmetric(t.transpose() * &s.mass * &t);
-    let stiffness = symmetric(t.transpose() * &s.stiffness * &t);
+    let mut mass = symmetric(t.transpose() * &s.mass * &t);
+    let mut stiffness = symmetric(t.transpose() * &s.stiffness * &t);
+    // The modal block is exactly I and diag(ω²), and the constraint modes K-orthogonal to the
+    // fixed-interface ones (Kᵢᵢψ = −Kᵢ_b): set so, not left to the products' rounding, the
+    // modes of the interface held are then read off the diagonal (`Structure::modes`).
+    for a in 0..modes {
+        for b in 0..modes {
+            mass[(nb + a, nb + b)] = if a == b { 1.0 } else { 0.0 };
+            stiffness[(nb + a, nb + b)] = if a == b { omega_sq[a] } else { 0.0 };
+        }
+        for c in 0..nb {
+            stiffness[(c, nb + a)] = 0.0;
+            stiffness[(nb + a, c)] = 0.0;
+        }
+    }
     let mut dof_names: Vec<String> = kept.iter().map(|&k| s.dof_names[k].clone()).collect();
     dof_names.extend((1..=modes).map(|m| format!("mode{m}")));
     Ok(Reduction {

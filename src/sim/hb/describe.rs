@@ -48,9 +48,23 @@ pub const CHEAP_INTEGRATED_BODIES: usize = 3;
 /// the settling check doubles the cut from there).
 pub const HELD_ABOVE: f64 = 4.0;
 
-/// The cut of the held modes is doubled until the least stable multiplier moves by at most
-/// this: a thousandth of the verdict's tolerance [`stability::MULTIPLIER_TOLERANCE`].
+/// The cut of the held modes is doubled until the least stable multiplier's estimated error is
+/// at most this: a thousandth of the verdict's tolerance [`stability::MULTIPLIER_TOLERANCE`].
 pub const HELD_SETTLED: f64 = 1e-7;
+
+/// The held modes' error falls with the cut: as its fourth power where the motion's own
+/// harmonics dominate ([`System::holding_static`]; successive moves of the multiplier 2.35e-7
+/// then 1.49e-8 at cuts 3.1, 6.3 and 12.5 kHz on the 20-DOF beam ring and the 40-DOF beam
+/// couple, Jenkins, a ratio 15.8), more slowly further on, where the switches' kinks do (the
+/// element couple's third and fourth moves: ratios 6.9, 3.6). The multiplier at a doubled cut
+/// is taken to be off by its move over r − 1, r the last ratio of successive moves within
+/// [`HELD_RATIO`], and this where only one move is known: the error falling at least as the
+/// cut's square.
+pub const HELD_FIRST_RATIO: f64 = 4.0;
+
+/// The range the ratio of successive moves is taken within: from an error that halves with
+/// the doubled cut to one that falls as its fourth power.
+pub const HELD_RATIO: (f64, f64) = (2.0, 16.0);
 
 /// A solution's reported quantities.
 pub struct Described {
@@ -131,9 +145,9 @@ impl Balance {
     ///
     /// A matrix blade's modal bodies far above the motion's harmonics are held quasi-static
     /// for the first three ([`System::holding_static`], exact to O((hΩ/ω)⁴)): held above
-    /// [`HELD_ABOVE`] times the highest harmonic first, the cut doubled until the multiplier
-    /// moves by at most [`HELD_SETTLED`], the whole blade where the doubled cut would hold no
-    /// mode.
+    /// [`HELD_ABOVE`] times the highest harmonic first, the cut doubled until the multiplier's
+    /// error estimated from its moves ([`HELD_FIRST_RATIO`]) is at most [`HELD_SETTLED`]; the
+    /// whole blade where the doubled cut would hold no mode.
     pub fn least_stable(
         &self,
         x: &[f64],
@@ -149,6 +163,7 @@ impl Balance {
             let mut cut =
                 HELD_ABOVE * self.aft().harmonics().last().copied().unwrap_or(1.0) * omega;
             let mut last: Option<Multiplier> = None;
+            let mut last_move: Option<f64> = None;
             loop {
                 let hold: Vec<bool> = (leaf_frequency.iter())
                     .map(|f| f.is_some_and(|f| f > cut))
@@ -169,8 +184,15 @@ impl Balance {
                 else {
                     break;
                 };
-                if last.is_some_and(|l| (l.multiplier - mu.multiplier).abs() <= HELD_SETTLED) {
-                    return Some(mu);
+                if let Some(l) = last {
+                    let moved = (l.multiplier - mu.multiplier).abs();
+                    let ratio = last_move.map_or(HELD_FIRST_RATIO, |m| {
+                        (m / moved).clamp(HELD_RATIO.0, HELD_RATIO.1)
+                    });
+                    if moved / (ratio - 1.0) <= HELD_SETTLED {
+                        return Some(mu);
+                    }
+                    last_move = Some(moved);
                 }
                 last = Some(mu);
                 cut *= 2.0;
@@ -259,24 +281,47 @@ impl Balance {
 }
 
 impl Balance {
-    /// Whether [`Balance::least_stable`] judges a point for about what solving it costs:
+    /// Whether [`Balance::least_stable`] judges a point at Ω (a band's highest: the fewest
+    /// modes held) for about what solving it costs:
     /// Hill's method on a cell of at most [`hill::MAX_CELL_BODIES`] bodies (the couples, a
     /// tuned smooth-law wheel per wave number), an exact switching monodromy on a cell of at
     /// most [`CHEAP_SWITCHING_BODIES`] (Jenkins) or [`CHEAP_RIGID_BODIES`] (rigid stick)
     /// bodies: a tuned wheel's cell of N/gcd(eo, N) sectors, else the whole system; the
-    /// integrated monodromy of the 2-D law on at most [`CHEAP_INTEGRATED_BODIES`] bodies.
-    pub fn judges_cheaply(&self) -> bool {
+    /// integrated monodromy of the 2-D law on at most [`CHEAP_INTEGRATED_BODIES`] bodies. A
+    /// matrix blade's bodies are counted as the stability takes them, the modes above the
+    /// second cut held ([`Balance::least_stable`]).
+    pub fn judges_cheaply(&self, omega: f64) -> bool {
         let system = self.system();
         let per_sector = self.per_wave_number();
+        let kept = |cell: usize| {
+            let dof = system.dof().max(1);
+            (cell * (dof - self.held_at_second_cut(omega))).div_ceil(dof)
+        };
         if self.is_contact2d() {
             // The integrated monodromy (2·(2n + stuck sliders) periods a point): the couples.
             system.dof() <= CHEAP_INTEGRATED_BODIES
         } else if self.is_jenkins() {
-            Split::cell_bodies(system) <= CHEAP_SWITCHING_BODIES
+            kept(Split::cell_bodies(system)) <= CHEAP_SWITCHING_BODIES
         } else if self.has_stick() {
-            Split::cell_bodies(system) <= CHEAP_RIGID_BODIES
+            kept(Split::cell_bodies(system)) <= CHEAP_RIGID_BODIES
         } else {
-            hill::cell_bodies(system, per_sector).is_some_and(|n| n <= hill::MAX_CELL_BODIES)
+            hill::cell_bodies(system, per_sector).is_some_and(|n| kept(n) <= hill::MAX_CELL_BODIES)
+        }
+    }
+
+    /// How many bodies [`Balance::least_stable`] holds quasi-static at Ω at its second cut
+    /// (where most points settle), 0 where it takes the whole blade.
+    fn held_at_second_cut(&self, omega: f64) -> usize {
+        let first = HELD_ABOVE * self.aft().harmonics().last().copied().unwrap_or(1.0) * omega;
+        let above = |cut: f64| {
+            (self.leaf_frequencies().iter())
+                .filter(|f| f.is_some_and(|f| f > cut))
+                .count()
+        };
+        if self.is_contact2d() || above(2.0 * first) == 0 {
+            0
+        } else {
+            above(2.0 * first)
         }
     }
 

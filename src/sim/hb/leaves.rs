@@ -12,7 +12,7 @@
 use super::band::{BandLu, BandMatrix};
 
 /// A 2×2 block.
-type Block = [[f64; 2]; 2];
+pub type Block = [[f64; 2]; 2];
 
 /// One leaf: its block's first unknown, its host block's, and per harmonic the three 2×2
 /// blocks that join them.
@@ -125,6 +125,36 @@ impl LeafBand {
             Some(Slot::Core) => self.core.add(i, j, v),
             Some(Slot::Leaf(l, part, k, r, c)) => self.leaves[l].part_mut(part)[k][r][c] += v,
             None => panic!("({i}, {j}) outside the band and its leaves"),
+        }
+    }
+
+    /// Adds `blocks`, one 2×2 block per harmonic k (a cosine and a sine each), at rows
+    /// i + 2k, i + 2k + 1 and columns j + 2k, j + 2k + 1 (i and j a body's first unknowns, or
+    /// a harmonic's of it): a derivative whose harmonics do not mix, each block of which must
+    /// lie in the structure. The place is looked up once for every harmonic.
+    #[inline]
+    pub fn add_harmonics(&mut self, i: usize, j: usize, blocks: impl IntoIterator<Item = Block>) {
+        match self.slot(i, j) {
+            Some(Slot::Core) => {
+                for (k, v) in blocks.into_iter().enumerate() {
+                    for (r, row) in v.iter().enumerate() {
+                        for (c, &x) in row.iter().enumerate() {
+                            self.core.add(i + 2 * k + r, j + 2 * k + c, x);
+                        }
+                    }
+                }
+            }
+            Some(Slot::Leaf(l, part, first, 0, 0)) => {
+                let own = &mut self.leaves[l].part_mut(part)[first..];
+                for (b, v) in own.iter_mut().zip(blocks) {
+                    for (r, row) in v.iter().enumerate() {
+                        for (c, &x) in row.iter().enumerate() {
+                            b[r][c] += x;
+                        }
+                    }
+                }
+            }
+            _ => panic!("({i}, {j}) is not a harmonic's block of the band or its leaves"),
         }
     }
 

@@ -326,6 +326,13 @@ impl Hb {
         (points, None)
     }
 
+    /// Whether each point's stability costs about what the point costs over this band
+    /// ([`Balance::judges_cheaply`] at its highest frequency).
+    pub fn judges_cheaply(&self) -> bool {
+        self.balance
+            .judges_cheaply(self.omega_start.max(self.omega_end))
+    }
+
     /// The same balance without each point's stability (for solving points whose amplitudes
     /// alone are wanted, as [`peak::curve_peak`] does).
     pub fn without_stability(mut self) -> Self {

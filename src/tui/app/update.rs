@@ -399,11 +399,14 @@ impl App {
     /// A refusal changes nothing and is shown in place. Returns whether it was accepted.
     pub fn change(&mut self, key: &str, value: &str) -> bool {
         match self.try_change(key, value) {
-            Ok(p) => {
+            Ok((p, lowered)) => {
                 if p != self.params {
                     self.params = p;
                     self.param_error = None;
                     self.parameters_changed();
+                }
+                if let Some(note) = lowered {
+                    self.say(note);
                 }
                 true
             }
@@ -414,7 +417,32 @@ impl App {
         }
     }
 
-    fn try_change(&self, key: &str, value: &str) -> Result<Params, ParamError> {
+    /// The parameters with `key` = `value`, checked. A change of another key that makes the
+    /// step `dt` too large for RK4 (a stiffer contact, more of a blade's modes) lowers `dt` to
+    /// a round step below the limit and says so (the second value), instead of refusing: a
+    /// step the user set themselves too large is refused.
+    fn try_change(&self, key: &str, value: &str) -> Result<(Params, Option<String>), ParamError> {
+        let p = self.changed(key, value)?;
+        match run::check(&p, StudyKind::Sweep) {
+            Ok(()) => Ok((p, None)),
+            Err(ParamError::BadValue { key: dt, .. }) if dt == "dt" && key != "dt" => {
+                let limit = crate::model::stability::max_step(&topology::build(&p));
+                let step = round_step_below(limit);
+                let mut lowered = p.clone();
+                lowered.set("dt", &format!("{step:e}"))?;
+                run::check(&lowered, StudyKind::Sweep)?;
+                let note = format!(
+                    "dt lowered from {} to {} s: RK4 needs a step <= {limit:.3e} s here",
+                    p.dt_s, lowered.dt_s
+                );
+                Ok((lowered, Some(note)))
+            }
+            Err(e) => Err(e),
+        }
+    }
+
+    /// The parameters with `key` = `value` (the direction's band turned with it), unchecked.
+    fn changed(&self, key: &str, value: &str) -> Result<Params, ParamError> {
         let mut p = self.params.clone();
         p.set(key, value)?;
         if key == "direction" {
@@ -428,7 +456,6 @@ impl App {
                 (p.f_start_hz, p.f_end_hz) = (b, a);
             }
         }
-        run::check(&p, StudyKind::Sweep)?;
         Ok(p)
     }
 
@@ -468,6 +495,18 @@ impl App {
         self.restart();
         self.mistuning_params_changed(was_open);
     }
+}
+
+/// The largest step 1, 2 or 5 × 10ᵏ s at most 0.95 of `limit` [s].
+fn round_step_below(limit: f64) -> f64 {
+    let k = (0.95 * limit).log10().floor() as i32;
+    // (Read from its decimal text, so that 5e-5 is the double nearest 5·10⁻⁵.)
+    let step = |m: u32, k: i32| format!("{m}e{k}").parse::<f64>().unwrap_or(f64::NAN);
+    [5, 2, 1]
+        .into_iter()
+        .map(|m| step(m, k))
+        .find(|&h| h <= 0.95 * limit)
+        .unwrap_or_else(|| step(5, k - 1))
 }
 
 #[cfg(test)]
@@ -539,6 +578,34 @@ mod tests {
         let err = a.param_error.clone().expect("unstable dt refused in place");
         assert!(err.contains("`dt`") && err.contains("unstable"), "{err}");
         assert!(a.params.validate().is_ok());
+    }
+
+    /// Keeping more of a beam's modes raises its highest frequency past the step's RK4 limit:
+    /// the explorer lowers `dt` to a round step below the limit, says so, and restarts;
+    /// a too-large `dt` typed by the user is still refused.
+    #[test]
+    fn more_modes_lower_the_step_and_say_so() {
+        let mut a = app();
+        assert!(a.change("blade", "beam"));
+        let before = a.params.dt_s;
+        let id = a.run_id;
+        assert!(a.change("beam_modes", "8"));
+        let limit = crate::model::stability::max_step(&topology::build(&a.params));
+        assert!(a.params.dt_s < before && a.params.dt_s <= 0.95 * limit);
+        assert!(
+            a.params.dt_s > 0.4 * limit,
+            "{} against {limit}",
+            a.params.dt_s
+        );
+        assert_eq!(a.params.beam_modes, 8);
+        assert_eq!(a.run_id, id + 1);
+        let said = a.message.clone().unwrap_or_default();
+        assert!(said.contains("dt lowered"), "{said}");
+        assert!(!a.change("dt", &format!("{}", 2.0 * limit)));
+        assert!(a.param_error.as_deref().unwrap_or("").contains("unstable"));
+        assert_eq!(round_step_below(6.875e-5), 5e-5);
+        assert_eq!(round_step_below(2.0e-5), 1e-5);
+        assert_eq!(round_step_below(2.2e-5), 2e-5);
     }
 
     #[test]

@@ -666,6 +666,11 @@ impl Balance {
         // Linear part: each body to ground, and its forcing.
         for body in &self.bodies {
             let (mk, kk, dk) = (body.mass, body.stiffness, body.damping);
+            // Per harmonic the dynamic stiffness k − (hΩ)²m + i·hΩ·d.
+            let blocks = h
+                .iter()
+                .map(|&h| complex(kk - h * h * omega * omega * mk, h * omega * dk));
+            jac.add_harmonics(body.at, body.at, blocks);
             for k in 0..nk {
                 let (ia, ib) = (body.at + 2 * k, body.at + 2 * k + 1);
                 let (a, b) = (x[ia], x[ib]);
@@ -673,10 +678,6 @@ impl Balance {
                 let hd = h[k] * omega * dk;
                 r[ia] += dyn_ * a + hd * b;
                 r[ib] += dyn_ * b - hd * a;
-                jac.add(ia, ia, dyn_);
-                jac.add(ia, ib, hd);
-                jac.add(ib, ib, dyn_);
-                jac.add(ib, ia, -hd);
                 d_omega[ia] += -2.0 * h[k] * h[k] * omega * mk * a + h[k] * dk * b;
                 d_omega[ib] += -2.0 * h[k] * h[k] * omega * mk * b - h[k] * dk * a;
                 if k == 0 && body.force != [0.0; 2] {
@@ -816,20 +817,11 @@ impl Balance {
         let rows = [(a, self.rotation(a), 1.0), (b, self.rotation(b), -1.0)];
         for (er, rot_r, sign_r) in &rows {
             for (ec, rot_c, sign_c) in &rows {
-                for (k, d) in blocks.iter().enumerate() {
-                    let m = mul(&mul(&transpose(&rot_r[k]), d), &rot_c[k]);
-                    for (i, row) in m.iter().enumerate() {
-                        for (j, &v) in row.iter().enumerate() {
-                            if v != 0.0 {
-                                jac.add(
-                                    self.index(*er, k, i),
-                                    self.index(*ec, k, j),
-                                    sign_r * sign_c * v,
-                                );
-                            }
-                        }
-                    }
-                }
+                let f = sign_r * sign_c;
+                let turned = blocks.iter().enumerate().map(|(k, d)| {
+                    mul(&mul(&transpose(&rot_r[k]), d), &rot_c[k]).map(|row| row.map(|v| f * v))
+                });
+                jac.add_harmonics(self.index(*er, 0, 0), self.index(*ec, 0, 0), turned);
             }
         }
     }
