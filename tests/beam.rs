@@ -61,6 +61,68 @@ fn a_free_beam_couple_is_the_full_beam_s_linear_response() {
     }
 }
 
+/// The full beam's tip receptance for a force at node 6 with modal damping added to
+/// Rayleigh's: D = αM + βK + M Φ diag(2ζᵢωᵢ) Φᵀ M over the full beam's own modes (the last
+/// ratio for every higher mode).
+fn full_modal_receptance(beam: &Beam, ratios: &[f64], f_hz: f64) -> f64 {
+    let s = beam.structure();
+    let modes = s.modes().unwrap();
+    let n = s.dof();
+    let rates = DMatrix::from_fn(n, n, |i, j| {
+        let zeta = ratios.get(i).copied().unwrap_or(ratios[ratios.len() - 1]);
+        if i == j {
+            2.0 * zeta * modes.omega_sq[i].sqrt()
+        } else {
+            0.0
+        }
+    });
+    let m_phi = &s.mass * &modes.shapes;
+    let d = &s.mass * 0.5 + &s.stiffness * 1e-6 + &m_phi * rates * m_phi.transpose();
+    let w = TAU * f_hz;
+    let c = |a: &DMatrix<f64>, x: f64| a.map(|v| Complex::new(v * x, 0.0));
+    let a = c(&s.stiffness, 1.0) - c(&s.mass, w * w) + d.map(|v| Complex::new(0.0, w * v));
+    let mut f = DVector::zeros(n);
+    f[Beam::deflection_dof(6)] = Complex::new(1.0, 0.0);
+    a.lu().solve(&f).unwrap()[Beam::deflection_dof(beam.elements)].norm()
+}
+
+#[test]
+fn modal_damping_is_the_full_beam_s_modal_damping() {
+    // `modal_damping` = 0.002, 0.001, 0.0005 (the last for every higher mode) beside Rayleigh's
+    // α 0.5, β 1e-6, every mode kept: the free couple's balance equals the direct complex
+    // solve of the full beam with D = αM + βK + MΦ diag(2ζω)ΦᵀM, at frequencies around the
+    // first two modes, off the grid, to 1e-7 (measured 7.7e-9 at worst); and the damping
+    // is the modes' own — each ratio moves the response near its mode, and not near the other.
+    let beam = Beam::default();
+    let ratios = [0.002, 0.001, 0.0005];
+    let tip = |modal: &str, f: f64| -> f64 {
+        let mut sets = beam_sets();
+        sets.extend([("ft", "0"), ("beam_modes", "18"), ("modal_damping", modal)]);
+        at(&sets, f, no_stability()).point.amp_m[0]
+    };
+    let mut worst = 0.0f64;
+    for f in [97.31, 112.77, 113.9, 703.3, 707.17] {
+        let want = full_modal_receptance(&beam, &ratios, f);
+        let e = (tip("0.002,0.001,0.0005", f) / want - 1.0).abs();
+        assert!(e < 1e-7, "{f} Hz: {e:e}");
+        worst = worst.max(e);
+    }
+    // The first ratio halved: at the first resonance the amplitude grows as 1/ζ, ζ the mode's
+    // whole ratio (the modal one, α/2ω and βω/2: 2.71e-3 → 1.71e-3, a factor 1.586; 1 %),
+    // and near the second resonance it does not move (its ratio unchanged; 1e-4).
+    let first = tip("0.001,0.001,0.0005", 112.79) / tip("0.002,0.001,0.0005", 112.79);
+    let second = tip("0.001,0.001,0.0005", 707.17) / tip("0.002,0.001,0.0005", 707.17);
+    let w1 = TAU * beam.structure().modes().unwrap().frequencies_hz()[0];
+    let rest = 0.5 / (2.0 * w1) + 1e-6 * w1 / 2.0;
+    let expected = (0.002 + rest) / (0.001 + rest);
+    assert!(
+        (first / expected - 1.0).abs() < 1e-2,
+        "first mode {first} against {expected}"
+    );
+    assert!((second - 1.0).abs() < 1e-4, "second mode {second}");
+    eprintln!("worst {worst:e}, first {first}, second {second}");
+}
+
 #[test]
 fn the_jenkins_beam_couple_matches_the_time_integration() {
     // The stepped sine (event-driven RK4 of the reduced beams in contact coordinates) against

@@ -8,7 +8,7 @@
 use std::fmt;
 
 use super::blade::beam::Beam;
-use super::blade::bodies::Rayleigh;
+use super::blade::bodies::{BladeDamping, Rayleigh};
 use super::blade::{MatrixFile, Structure};
 use super::friction::Law;
 
@@ -211,6 +211,8 @@ const PARAMS: &[Param] = &[
     Param { key: "force_dof", unit: "", default: Some("1"), help: "matrix blade: the DOF (1-based) that the force F0 acts on", field: int!(1, 4000, force_dof) },
     Param { key: "rayleigh_a", unit: "1/s", default: Some("0"), help: "beam and matrix blades: mass-proportional damping, D = rayleigh_a M + rayleigh_b K", field: real!(nonneg(1e4), rayleigh_a) },
     Param { key: "rayleigh_b", unit: "s", default: Some("0.000001"), help: "beam and matrix blades: stiffness-proportional damping (0.000001: the paper's damping ratio in the beam's first mode)", field: real!(nonneg(1.0), rayleigh_b) },
+    Param { key: "modal_damping", unit: "", default: None, help: "beam and matrix blades: damping ratios of the blade's natural modes (root held, contacts free), lowest first, the last for every higher mode, added to Rayleigh's (e.g. 0.002,0.001); couples every modal body, so large blades solve more slowly",
+        field: Field::List { min: 0.0, max: 1.0, get: |p| p.modal_damping.as_deref(), set: |p, xs| p.modal_damping = Some(xs) } },
     Param { key: "f0", unit: "N", default: Some("1"), help: "excitation force amplitude on each blade", field: real!(nonneg(1e4), f0_n) },
     // Reads the ratio in force (ls/lr when both are given; eo/blades on a ring); writing it
     // drops the blade counts, and on a ring sets eo (ratio·blades must be whole).
@@ -338,6 +340,8 @@ pub struct Params {
     pub rayleigh_a: f64,
     /// The beam or matrix blade's Rayleigh damping β [s].
     pub rayleigh_b: f64,
+    /// The beam or matrix blade's modal damping ratios (lowest mode first; `None`: none).
+    pub modal_damping: Option<Vec<f64>>,
     /// Force amplitude F0 [N].
     pub f0_n: f64,
     /// Blade-number ratio ls/lr when no blade counts are given.
@@ -494,6 +498,7 @@ impl Params {
             force_dof: u64::MAX,
             rayleigh_a: nan,
             rayleigh_b: nan,
+            modal_damping: None,
             f0_n: nan,
             ratio: nan,
             ls: None,
@@ -813,6 +818,14 @@ impl Params {
             }
         }
         Ok(())
+    }
+
+    /// A beam or matrix blade's damping: Rayleigh's and its modal ratios.
+    pub fn blade_damping(&self) -> BladeDamping {
+        BladeDamping {
+            rayleigh: self.rayleigh(),
+            modal_ratios: self.modal_damping.clone().unwrap_or_default(),
+        }
     }
 
     /// A beam or matrix blade's Rayleigh damping.

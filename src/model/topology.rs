@@ -83,7 +83,7 @@ pub fn build(p: &Params) -> System {
 /// one mode, or the beam reduced by Craig–Bampton onto its contact and forcing nodes, or the
 /// files' matrices, put in contact coordinates (see `blade::bodies`).
 fn blade(p: &Params, i: usize) -> BladeBodies {
-    let damping = p.rayleigh();
+    let damping = p.blade_damping();
     let recipe = match p.blade {
         BladeModel::Mode => {
             return BladeBodies::one(Body {
@@ -129,7 +129,7 @@ fn make_blade(recipe: &Recipe) -> BladeBodies {
         } => {
             let reduced =
                 craig_bampton(&beam.structure(), kept, *modes).expect("a validated beam reduces");
-            (reduced.structure, 0, kept.len() - 1, *damping)
+            (reduced.structure, 0, kept.len() - 1, damping)
         }
         Recipe::Matrices {
             mass,
@@ -141,7 +141,7 @@ fn make_blade(recipe: &Recipe) -> BladeBodies {
             Structure::numbered((**mass).clone(), (**stiffness).clone()),
             *contact,
             *force,
-            *damping,
+            damping,
         ),
     };
     contact_coordinates(&structure, contact, force, damping)
@@ -270,7 +270,7 @@ pub fn applies(p: &Params, key: &str) -> bool {
         "mass_file" | "stiffness_file" | "contact_dof" | "force_dof" => {
             p.blade == BladeModel::Matrices
         }
-        "rayleigh_a" | "rayleigh_b" => !mode,
+        "rayleigh_a" | "rayleigh_b" | "modal_damping" => !mode,
         // Under the 2-D law every contact's slip force is μ·n0.
         "ft" => !element && p.law != Law::Contact2d,
         "ft1" | "ft2" => element && p.law != Law::Contact2d,

@@ -9,7 +9,10 @@
 //! contacts between contact bodies and true stick keep their meaning, and the contact body's
 //! displacement is the contact DOF's own. The stiffness is diagonal but for the row of the
 //! contact body (K_cz = ψᵀ K Z), written as springs between it and each modal body; Rayleigh
-//! damping αM + βK has the same pattern. A force at DOF f enters body j as T_fj times it.
+//! damping αM + βK has the same pattern. Modal damping (ratios ζ of the blade's natural modes,
+//! D = M Φ diag(2ζω) Φᵀ M) is full in these coordinates: a damper between every pair of
+//! bodies, exact, but then no modal body hangs on the contact body alone and the balance
+//! solves the blade whole. A force at DOF f enters body j as T_fj times it.
 
 use nalgebra::DMatrix;
 
@@ -23,6 +26,51 @@ pub struct Rayleigh {
     pub alpha_per_s: f64,
     /// β [s].
     pub beta_s: f64,
+}
+
+/// A blade's damping: Rayleigh's and, added to it, ratios of its natural modes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BladeDamping {
+    /// D = α M + β K.
+    pub rayleigh: Rayleigh,
+    /// ζ of the natural modes, lowest first, the last for every higher mode (none: no modal
+    /// damping): D adds M Φ diag(2ζᵢωᵢ) Φᵀ M, Φ the mass-normalised modes.
+    pub modal_ratios: Vec<f64>,
+}
+
+impl BladeDamping {
+    /// Rayleigh damping alone.
+    pub fn rayleigh(rayleigh: Rayleigh) -> Self {
+        BladeDamping {
+            rayleigh,
+            modal_ratios: Vec::new(),
+        }
+    }
+
+    /// The modal part of D for `s` (its modes), `None` without modal ratios; an error where
+    /// the mass is not positive definite.
+    pub fn modal_matrix(&self, s: &Structure) -> Result<Option<DMatrix<f64>>, StructureError> {
+        let Some(&last) = self.modal_ratios.last() else {
+            return Ok(None);
+        };
+        if self.modal_ratios.iter().all(|&z| z == 0.0) {
+            return Ok(None);
+        }
+        let modes = s
+            .modes()
+            .ok_or_else(|| StructureError("the mass matrix is not positive definite".into()))?;
+        let rates = DMatrix::from_fn(s.dof(), s.dof(), |i, j| {
+            let zeta = self.modal_ratios.get(i).copied().unwrap_or(last);
+            if i == j {
+                2.0 * zeta * modes.omega_sq[i].max(0.0).sqrt()
+            } else {
+                0.0
+            }
+        });
+        let m_phi = &s.mass * &modes.shapes;
+        let d = &m_phi * rates * m_phi.transpose();
+        Ok(Some((&d + d.transpose()) * 0.5))
+    }
 }
 
 /// A blade in contact coordinates (see the module docs): bodies and couplings as the system
@@ -100,14 +148,16 @@ impl BladeBodies {
 }
 
 /// The blade `s` in contact coordinates for the contact DOF `contact` and the forcing DOF
-/// `force` (0-based), with Rayleigh damping `damping`; also T, the blade's DOFs from the
-/// bodies' coordinates (DOFs × bodies).
+/// `force` (0-based), with damping `damping`; also T, the blade's DOFs from the bodies'
+/// coordinates (DOFs × bodies).
 pub fn contact_coordinates(
     s: &Structure,
     contact: usize,
     force: usize,
-    damping: Rayleigh,
+    damping: &BladeDamping,
 ) -> Result<(BladeBodies, DMatrix<f64>), StructureError> {
+    let modal = damping.modal_matrix(s)?;
+    let damping = damping.rayleigh;
     let n = s.dof();
     if contact >= n || force >= n {
         return Err(StructureError(format!(
@@ -167,7 +217,7 @@ pub fn contact_coordinates(
             damping_ns_m: damping.alpha_per_s * mass(i) + damping.beta_s * row,
         });
     }
-    let couplings = (1..n)
+    let mut couplings: Vec<Coupling> = (1..n)
         .filter(|&j| k_c[j] != 0.0)
         .map(|j| Coupling {
             a: 0,
@@ -176,6 +226,9 @@ pub fn contact_coordinates(
             damping_ns_m: -damping.beta_s * k_c[j],
         })
         .collect();
+    if let Some(d) = modal {
+        add_dampers(&mut bodies, &mut couplings, &(t.transpose() * d * &t));
+    }
     let forcing = t.row(force).iter().copied().collect();
     Ok((
         BladeBodies {
@@ -185,6 +238,36 @@ pub fn contact_coordinates(
         },
         t,
     ))
+}
+
+/// Adds the damping matrix `d` (in the bodies' coordinates) as dampers: each body's row sum to
+/// ground, and −d_ij between bodies i and j (into their spring where there is one), entries
+/// below 1e-13 of the largest left out (rounding of a product that is zero).
+fn add_dampers(bodies: &mut [Body], couplings: &mut Vec<Coupling>, d: &DMatrix<f64>) {
+    let n = bodies.len();
+    let cut = 1e-13 * d.amax();
+    for (i, body) in bodies.iter_mut().enumerate() {
+        body.damping_ns_m += (0..n)
+            .filter(|&j| d[(i, j)].abs() > cut || i == j)
+            .map(|j| d[(i, j)])
+            .sum::<f64>();
+    }
+    for i in 0..n {
+        for j in i + 1..n {
+            if d[(i, j)].abs() <= cut {
+                continue;
+            }
+            match couplings.iter_mut().find(|c| (c.a, c.b) == (i, j)) {
+                Some(c) => c.damping_ns_m -= d[(i, j)],
+                None => couplings.push(Coupling {
+                    a: i,
+                    b: j,
+                    stiffness_n_m: 0.0,
+                    damping_ns_m: -d[(i, j)],
+                }),
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -227,7 +310,13 @@ mod tests {
             beta_s: 2e-6,
         };
         let tip = Beam::deflection_dof(6);
-        let (b, t) = contact_coordinates(&s, tip, Beam::deflection_dof(3), damping).unwrap();
+        let (b, t) = contact_coordinates(
+            &s,
+            tip,
+            Beam::deflection_dof(3),
+            &BladeDamping::rayleigh(damping),
+        )
+        .unwrap();
         let (m, d, k) = assembled(&b);
         let t = &t;
         let scale = |a: &DMatrix<f64>| a.amax();
@@ -269,7 +358,7 @@ mod tests {
             beta_s: 1e-6,
         };
         let (tip, mid) = (Beam::deflection_dof(10), Beam::deflection_dof(5));
-        let (b, _) = contact_coordinates(&s, tip, mid, damping).unwrap();
+        let (b, _) = contact_coordinates(&s, tip, mid, &BladeDamping::rayleigh(damping)).unwrap();
         let (m, d, k) = assembled(&b);
         let solve = |m: &DMatrix<f64>, d: &DMatrix<f64>, k: &DMatrix<f64>, f: &DVector<f64>, w| {
             let a = k.map(|x| Complex::new(x, 0.0)) - m.map(|x| Complex::new(w * w * x, 0.0))

@@ -11,7 +11,7 @@ use std::sync::{Arc, Mutex};
 use nalgebra::DMatrix;
 
 use super::beam::Beam;
-use super::bodies::{BladeBodies, Rayleigh};
+use super::bodies::{BladeBodies, BladeDamping};
 
 /// What a beam or matrix blade's bodies are made from.
 #[derive(Debug, Clone, PartialEq)]
@@ -22,7 +22,7 @@ pub enum Recipe {
         beam: Beam,
         kept: Vec<usize>,
         modes: usize,
-        damping: Rayleigh,
+        damping: BladeDamping,
     },
     /// The files' matrices with their contact and forced DOFs (0-based).
     Matrices {
@@ -30,7 +30,7 @@ pub enum Recipe {
         stiffness: Arc<DMatrix<f64>>,
         contact: usize,
         force: usize,
-        damping: Rayleigh,
+        damping: BladeDamping,
     },
 }
 
@@ -109,10 +109,10 @@ mod tests {
             beam,
             kept: vec![6],
             modes,
-            damping: Rayleigh {
+            damping: BladeDamping::rayleigh(super::super::bodies::Rayleigh {
                 alpha_per_s: 0.0,
                 beta_s: 1e-6,
-            },
+            }),
         };
         let mut made = 0;
         let mut make = |_: &Recipe| {

@@ -123,7 +123,7 @@ fn out_of_range_values_are_rejected_naming_the_key() {
             Kind::Choice(_) => rejected(p.key, "nonsense"),
             Kind::List { min, max } => {
                 rejected(p.key, &format!("0,{}", max * 2.0));
-                rejected(p.key, &format!("{},0", min * 2.0));
+                rejected(p.key, &format!("{},0", min - 1.0 - min.abs()));
                 rejected(p.key, "0,abc");
             }
             Kind::File => {
