@@ -456,7 +456,8 @@ impl Preset {
             let dir = Path::new(path).parent().unwrap_or(Path::new(""));
             let is_file = |key: &str| spec(key).is_some_and(|s| s.kind == Kind::File);
             for g in base_layer.iter_mut().filter(|g| is_file(&g.key)) {
-                if Path::new(&g.value).is_relative() {
+                let inline = crate::model::blade::inline::is_inline(&g.value);
+                if !inline && Path::new(&g.value).is_relative() {
                     g.value = dir.join(&g.value).to_string_lossy().into_owned();
                 }
             }

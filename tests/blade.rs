@@ -6,6 +6,7 @@ use std::path::Path;
 use std::process::Command;
 
 use blade_couple::model::blade::beam::Beam;
+use blade_couple::model::blade::inline;
 use blade_couple::model::blade::market::{parse, write_symmetric};
 use nalgebra::DMatrix;
 use proptest::prelude::*;
@@ -22,6 +23,15 @@ proptest! {
     fn the_reader_takes_any_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..200)) {
         if let Err(e) = parse(&bytes, "x.mtx") {
             prop_assert!(e.0.starts_with("x.mtx, line "), "{}", e.0);
+        }
+    }
+
+    /// Any text as an inline matrix: a square finite matrix or an error, never a panic.
+    #[test]
+    fn the_inline_reader_takes_any_text(text in "[\\[\\], 0-9.eE+\\-a-z\n]{0,80}") {
+        match inline::parse(&text) {
+            Ok(a) => prop_assert!(a.is_square() && a.iter().all(|x| x.is_finite())),
+            Err(e) => prop_assert!(e.0.starts_with("inline matrix: "), "{}", e.0),
         }
     }
 
@@ -324,6 +334,31 @@ fn a_one_dof_blade_of_1x1_matrices_is_the_paper_s_blade() {
         with.extend(matrices);
         assert_eq!(csv(d, case), csv(d, &with), "{case:?}");
     }
+    // The same matrices written inline, in a preset's TOML arrays and after `--set`.
+    std::fs::write(
+        d.join("inline.toml"),
+        "title = \"inline\"\n[base]\nblade = \"matrices\"\nmass_file = [[0.2]]\n\
+         stiffness_file = [[100000.0]]\nrayleigh_a = 0.5\nrayleigh_b = 0\n",
+    )
+    .unwrap();
+    let sweep = ["--mode", "sweep"];
+    let inline_set = [
+        "--mode",
+        "sweep",
+        "--set",
+        "blade=matrices",
+        "--set",
+        "mass_file=[[0.2]]",
+        "--set",
+        "stiffness_file=[[1e5]]",
+        "--set",
+        "rayleigh_a=0.5",
+        "--set",
+        "rayleigh_b=0",
+    ];
+    let preset = ["--mode", "sweep", "--preset", "inline.toml"];
+    assert_eq!(csv(d, &sweep), csv(d, &inline_set));
+    assert_eq!(csv(d, &sweep), csv(d, &preset));
 }
 
 #[test]
@@ -377,7 +412,23 @@ fn bad_matrix_blades_are_refused_naming_the_key_and_the_file() {
         "%%MatrixMarket matrix array real general\n1 1\nx\n",
     )
     .unwrap();
-    let cases: [(&[&str], &str); 5] = [
+    let cases: [(&[&str], &str); 8] = [
+        (
+            &["blade=matrices", "mass_file=[[1, 2], [3]]"],
+            "`mass_file` = `[[1, 2], [3]]` is not allowed: inline matrix: row 2 has 1 entries, row 1 has 2",
+        ),
+        (
+            &["blade=matrices", "stiffness_file=[[1e5, x]]"],
+            "inline matrix: row 1, column 2: `x` is not a finite number",
+        ),
+        (
+            &[
+                "blade=matrices",
+                "mass_file=[[1, 0.1], [0, 1]]",
+                "stiffness_file=[[1e5, 0], [0, 1e5]]",
+            ],
+            "is not symmetric: entry (2, 1)",
+        ),
         (
             &["blade=matrices", "mass_file=m.mtx"],
             "`stiffness_file` = `unset`",

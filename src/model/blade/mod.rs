@@ -9,10 +9,12 @@
 //!   modes;
 //! - [`bodies`]: a blade as the bodies every solver takes (its contact DOF and its modes with
 //!   that DOF held, springs and dampers between them);
+//! - [`inline`]: a small matrix written as rows in place of a file;
 //! - [`made`]: the blades made in this process, kept for the next request of the same recipe.
 
 pub mod beam;
 pub mod bodies;
+pub mod inline;
 pub mod made;
 pub mod market;
 pub mod reduce;
@@ -23,7 +25,7 @@ use nalgebra::{DMatrix, SymmetricEigen};
 /// family).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MatrixFile {
-    /// The path as given (a preset's relative to its file).
+    /// The path as given (a preset's relative to its file), or the inline rows.
     pub path: String,
     /// The matrix read.
     pub matrix: std::sync::Arc<DMatrix<f64>>,
@@ -31,8 +33,13 @@ pub struct MatrixFile {
 
 impl MatrixFile {
     /// Reads the Matrix Market file at `path` (see [`market`]).
+    /// Or, where `path` starts with `[`, the inline matrix it writes as rows ([`inline`]).
     pub fn read(path: &str) -> Result<Self, StructureError> {
-        let matrix = market::read(std::path::Path::new(path))?;
+        let matrix = if inline::is_inline(path) {
+            inline::parse(path)?
+        } else {
+            market::read(std::path::Path::new(path))?
+        };
         Ok(MatrixFile {
             path: path.to_string(),
             matrix: std::sync::Arc::new(matrix),
