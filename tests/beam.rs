@@ -244,18 +244,19 @@ fn bad_beam_keys_are_refused_naming_the_key_and_the_range() {
     );
 }
 
-#[test]
-fn a_mistuned_beam_ring_is_the_full_matrices_linear_response() {
-    // Four beam blades (every mode kept: exact), tip disk springs kc, blade j's stiffness
-    // scaled by 1 + δ_j, forced at the tips with the engine order's delays, no friction: each
-    // blade's tip amplitude against the direct complex solve of the assembled full matrices
-    // (80 DOFs), at three frequencies.
+/// Four beam blades (every mode kept: exact), tip disk springs kc 5000 N/m, forced at the
+/// tips with eo 1's delays, no friction, mistuned by `deltas` as `mistuned_mode` says: each
+/// blade's tip amplitude against the direct complex solve of the assembled full matrices (80
+/// DOFs) whose blade j has the stiffness and damping `blade(j)`, at `frequencies`, to 1e-7.
+fn ring_against_full_matrices(
+    mistuned_mode: &str,
+    blade: impl Fn(usize) -> (DMatrix<f64>, DMatrix<f64>),
+    frequencies: &[f64],
+) {
     let beam = Beam::default();
-    let deltas = [0.02, -0.015, 0.0, 0.03];
-    let (n, eo, kc, alpha, beta) = (4usize, 1usize, 5000.0, 0.5, 1e-6);
+    let (n, eo, kc) = (4usize, 1usize, 5000.0);
     let mut sets = beam_sets();
     sets.retain(|(k, _)| *k != "force_node");
-    let d = "0.02,-0.015,0,0.03";
     sets.extend([
         ("model", "ring"),
         ("blades", "4"),
@@ -263,7 +264,8 @@ fn a_mistuned_beam_ring_is_the_full_matrices_linear_response() {
         ("kc", "5000"),
         ("ft", "0"),
         ("beam_modes", "19"),
-        ("deltas", d),
+        ("deltas", "0.02,-0.015,0,0.03"),
+        ("mistuned_mode", mistuned_mode),
     ]);
     let s = beam.structure();
     let nd = s.dof();
@@ -274,13 +276,14 @@ fn a_mistuned_beam_ring_is_the_full_matrices_linear_response() {
         DMatrix::zeros(big, big),
         DMatrix::zeros(big, big),
     );
-    for (j, delta) in deltas.iter().enumerate() {
+    for j in 0..n {
+        let (kj, dj) = blade(j);
         for r in 0..nd {
             for q in 0..nd {
                 let (gr, gq) = (j * nd + r, j * nd + q);
                 m[(gr, gq)] = s.mass[(r, q)];
-                k[(gr, gq)] = s.stiffness[(r, q)] * (1.0 + delta);
-                c[(gr, gq)] = alpha * s.mass[(r, q)] + beta * s.stiffness[(r, q)];
+                k[(gr, gq)] = kj[(r, q)];
+                c[(gr, gq)] = dj[(r, q)];
             }
         }
     }
@@ -292,7 +295,7 @@ fn a_mistuned_beam_ring_is_the_full_matrices_linear_response() {
         k[(a, b)] -= kc;
         k[(b, a)] -= kc;
     }
-    for f in [111.9, 112.83, 113.6] {
+    for &f in frequencies {
         let w = TAU * f;
         let a = k.map(|v| Complex::new(v, 0.0)) - m.map(|v| Complex::new(w * w * v, 0.0))
             + c.map(|v| Complex::new(0.0, w * v));
@@ -312,11 +315,77 @@ fn a_mistuned_beam_ring_is_the_full_matrices_linear_response() {
             let got = q.point.amp_m[j];
             assert!(
                 (got / want - 1.0).abs() < 1e-7,
-                "{f} Hz blade {}: {got:e} against {want:e}",
+                "mode {mistuned_mode}, {f} Hz blade {}: {got:e} against {want:e}",
                 j + 1
             );
         }
     }
+}
+
+const RING_DELTAS: [f64; 4] = [0.02, -0.015, 0.0, 0.03];
+
+#[test]
+fn a_mistuned_beam_ring_is_the_full_matrices_linear_response() {
+    // Blade j's stiffness scaled by 1 + δ_j (`mistuned_mode` 0), its damping the tuned
+    // blade's 0.5 M + 1e-6 K.
+    let s = Beam::default().structure();
+    let d = &s.mass * 0.5 + &s.stiffness * 1e-6;
+    ring_against_full_matrices(
+        "0",
+        |j| (&s.stiffness * (1.0 + RING_DELTAS[j]), d.clone()),
+        &[111.9, 112.83, 113.6],
+    );
+}
+
+#[test]
+fn a_ring_mistuned_in_one_mode_is_the_full_matrices_linear_response() {
+    // `mistuned_mode` 2: blade j's second natural frequency times 1 + δ_j, its other modes
+    // as they were — K_j = K + ((1 + δ_j)² − 1)·ω₂²·(Mφ₂)(Mφ₂)ᵀ from the full beam's own
+    // second mode, Rayleigh's damping 0.5 M + 1e-6 K_j that of the mistuned stiffness (so
+    // every mode keeps its damping law at its frequency) — near the first and the second
+    // resonance, off the grid.
+    let s = Beam::default().structure();
+    let modes = s.modes().unwrap();
+    let m_phi = &s.mass * modes.shapes.column(1);
+    let shifted = |j: usize| {
+        let c = ((1.0 + RING_DELTAS[j]).powi(2) - 1.0) * modes.omega_sq[1];
+        let kj = &s.stiffness + &m_phi * m_phi.transpose() * c;
+        let dj = &s.mass * 0.5 + &kj * 1e-6;
+        (kj, dj)
+    };
+    ring_against_full_matrices("2", shifted, &[112.83, 695.3, 706.1, 721.7]);
+}
+
+#[test]
+fn a_one_mode_blade_mistuned_in_its_mode_is_its_stiffness_squared() {
+    // On the paper's blade, f_1 (1 + δ) is k (1 + δ)²: `mistuned_mode` 1 with δ_j equals
+    // `mistuned_mode` 0 with (1 + δ_j)² − 1, on a 5-blade Jenkins ring (1e-12).
+    let ring = |mode: &str, d: &str| {
+        let sets = [
+            ("model", "ring"),
+            ("blades", "5"),
+            ("eo", "1"),
+            ("law", "jenkins"),
+            ("deltas", d),
+            ("mistuned_mode", mode),
+        ];
+        at(&sets, 112.71, no_stability()).point.amp_m
+    };
+    let squared: Vec<String> = [0.01, -0.02, 0.0, 0.015, 0.005]
+        .iter()
+        .map(|d: &f64| format!("{}", (1.0 + d) * (1.0 + d) - 1.0))
+        .collect();
+    let (a, b) = (
+        ring("1", "0.01,-0.02,0,0.015,0.005"),
+        ring("0", &squared.join(",")),
+    );
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x / y - 1.0).abs() < 1e-12, "{x:e} against {y:e}");
+    }
+    assert!(
+        a.iter().any(|x| (x / a[2] - 1.0).abs() > 1e-3),
+        "the ring is mistuned"
+    );
 }
 
 #[test]

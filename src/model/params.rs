@@ -245,6 +245,7 @@ const PARAMS: &[Param] = &[
     Param { key: "md", unit: "kg", default: Some("0"), help: "contact2d law: mass pressed onto each contact by the rotor's speed (an under-platform damper); > 0 sets n0 = md radius (2 pi speed / 60)^2", field: real!(nonneg(10.0), md_kg) },
     Param { key: "radius", unit: "m", default: Some("0.25"), help: "contact2d law: radius of the pressed mass md", field: real!(pos(10.0), radius_m) },
     Param { key: "speed", unit: "1/min", default: Some("6000"), help: "contact2d law: rotor speed that presses the mass md onto each contact", field: real!(nonneg(1e6), speed_rpm) },
+    Param { key: "mistuned_mode", unit: "", default: Some("0"), help: "ring: what delta_j mistunes: 0 every blade's stiffness, k_j = k (1 + delta_j); m >= 1 the natural frequency of the blade's mode m alone, f_m,j = f_m (1 + delta_j) (beam and matrix blades; on the one-mode blade m = 1 is k (1 + delta_j)^2)", field: int!(0, 4000, mistuned_mode) },
     Param { key: "mistuning", unit: "", default: Some("0"), help: "ring: relative standard deviation of the blade stiffnesses, k_j = k1 (1 + delta_j)", field: real!(nonneg(0.3), mistuning) },
     Param { key: "seed", unit: "", default: Some("1"), help: "ring: seed of the mistuning draw (the same seed, the same ring)", field: int!(0, u64::MAX - 1, seed) },
     Param { key: "deltas", unit: "", default: None, help: "ring: explicit relative stiffness deviations delta_1, ..., delta_N (replaces the draw)",
@@ -340,6 +341,8 @@ pub struct Params {
     pub rayleigh_a: f64,
     /// The beam or matrix blade's Rayleigh damping β [s].
     pub rayleigh_b: f64,
+    /// What a ring's δ_j mistune: 0 the blade's stiffness, m ≥ 1 the frequency of its mode m.
+    pub mistuned_mode: u64,
     /// The beam or matrix blade's modal damping ratios (lowest mode first; `None`: none).
     pub modal_damping: Option<Vec<f64>>,
     /// Force amplitude F0 [N].
@@ -499,6 +502,7 @@ impl Params {
             rayleigh_a: nan,
             rayleigh_b: nan,
             modal_damping: None,
+            mistuned_mode: u64::MAX,
             f0_n: nan,
             ratio: nan,
             ls: None,
@@ -712,6 +716,20 @@ impl Params {
                 "deltas",
                 format!("{} values", d.len()),
                 format!("one deviation per blade: {n} values"),
+            ));
+        }
+        let modes = match self.blade {
+            BladeModel::Mode => 1,
+            BladeModel::Beam => self.beam_kept_dofs().len() as u64 + self.beam_modes,
+            BladeModel::Matrices => {
+                (self.mass_file.as_ref()).map_or(u64::MAX, |m| m.matrix.nrows() as u64)
+            }
+        };
+        if self.mistuned_mode > modes {
+            return Err(ParamError::bad(
+                "mistuned_mode",
+                self.mistuned_mode,
+                format!("0 (the stiffness) or a mode of the blade's {modes}: 1 ... {modes}"),
             ));
         }
         if let Some((j, dj)) = self

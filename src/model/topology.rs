@@ -16,7 +16,7 @@
 //! j + 1 by F0 cos(θ − 2π·eo·j/N).
 
 use super::blade::bodies::{BladeBodies, contact_coordinates};
-use super::blade::made::{self, Recipe};
+use super::blade::made::{self, Recipe, Source};
 use super::blade::reduce::craig_bampton;
 use super::blade::{MatrixFile, Structure};
 use super::channel::{Channel, Channels, EnergyTerm, Group, Read, Unit};
@@ -83,20 +83,25 @@ pub fn build(p: &Params) -> System {
 /// one mode, or the beam reduced by Craig–Bampton onto its contact and forcing nodes, or the
 /// files' matrices, put in contact coordinates (see `blade::bodies`).
 fn blade(p: &Params, i: usize) -> BladeBodies {
-    let damping = p.blade_damping();
-    let recipe = match p.blade {
+    blade_shifted(p, i, None)
+}
+
+/// [`blade`] with the frequency of its natural mode `shift.0` (0-based) multiplied by
+/// `shift.1` (a blade mistuned in that mode; the one-mode blade's stiffness by its square).
+fn blade_shifted(p: &Params, i: usize, shift: Option<(usize, f64)>) -> BladeBodies {
+    let source = match p.blade {
         BladeModel::Mode => {
+            let factor = shift.map_or(1.0, |(_, f)| f * f);
             return BladeBodies::one(Body {
                 mass_kg: p.mass_kg[i],
-                stiffness_n_m: p.stiffness_n_m[i],
+                stiffness_n_m: p.stiffness_n_m[i] * factor,
                 damping_ns_m: p.damping_ns_m[i],
             });
         }
-        BladeModel::Beam => Recipe::Beam {
+        BladeModel::Beam => Source::Beam {
             beam: p.beam,
             kept: p.beam_kept_dofs(),
             modes: p.beam_modes as usize,
-            damping,
         },
         BladeModel::Matrices => {
             let file = |f: &Option<MatrixFile>| {
@@ -104,47 +109,51 @@ fn blade(p: &Params, i: usize) -> BladeBodies {
                     .map(|f| f.matrix.clone())
                     .expect("a validated matrix blade has both files")
             };
-            Recipe::Matrices {
+            Source::Matrices {
                 mass: file(&p.mass_file),
                 stiffness: file(&p.stiffness_file),
                 contact: p.contact_dof as usize - 1,
                 force: p.force_dof as usize - 1,
-                damping,
             }
         }
+    };
+    let recipe = Recipe {
+        source,
+        damping: p.blade_damping(),
+        shift,
     };
     made::blade(recipe, make_blade)
 }
 
 /// A beam or matrix blade made from its recipe: the beam reduced by Craig–Bampton onto its
 /// contact node's deflection (reduced DOF 0) and its forced node's (the last kept), with its
-/// fixed-interface modes, or the files' matrices; put in contact coordinates.
+/// fixed-interface modes, or the files' matrices; a mode's frequency shifted; put in contact
+/// coordinates.
 fn make_blade(recipe: &Recipe) -> BladeBodies {
-    let (structure, contact, force, damping) = match recipe {
-        Recipe::Beam {
-            beam,
-            kept,
-            modes,
-            damping,
-        } => {
+    let (structure, contact, force) = match &recipe.source {
+        Source::Beam { beam, kept, modes } => {
             let reduced =
                 craig_bampton(&beam.structure(), kept, *modes).expect("a validated beam reduces");
-            (reduced.structure, 0, kept.len() - 1, damping)
+            (reduced.structure, 0, kept.len() - 1)
         }
-        Recipe::Matrices {
+        Source::Matrices {
             mass,
             stiffness,
             contact,
             force,
-            damping,
         } => (
             Structure::numbered((**mass).clone(), (**stiffness).clone()),
             *contact,
             *force,
-            damping,
         ),
     };
-    contact_coordinates(&structure, contact, force, damping)
+    let structure = match recipe.shift {
+        Some((mode, factor)) => structure
+            .with_mode_scaled(mode, factor)
+            .expect("a validated blade's mass is positive definite"),
+        None => structure,
+    };
+    contact_coordinates(&structure, contact, force, &recipe.damping)
         .expect("a validated blade's mass is positive definite")
         .0
 }
@@ -176,10 +185,16 @@ fn row(p: &Params, closed: bool) -> System {
     let gaps = gaps(p);
     let eo = p.engine_order();
     let deltas = p.blade_deltas();
-    // One blade made (a beam's reduction once), each scaled by its 1 + δ_j.
+    // One blade made (a beam's reduction once), each scaled by its 1 + δ_j; or, mistuned in
+    // one mode, each made with that mode's frequency times 1 + δ_j.
     let tuned = blade(p, 0);
+    let delta = |j: usize| deltas.get(j).copied().unwrap_or(0.0);
     let blades: Vec<BladeBodies> = (0..n)
-        .map(|j| tuned.scaled(1.0 + deltas.get(j).copied().unwrap_or(0.0)))
+        .map(|j| match p.mistuned_mode {
+            _ if delta(j) == 0.0 => tuned.clone(),
+            0 => tuned.scaled(1.0 + delta(j)),
+            m => blade_shifted(p, 0, Some((m as usize - 1, 1.0 + delta(j)))),
+        })
         .collect();
     let mut bodies: Vec<Body> = blades.iter().map(|b| b.bodies[0]).collect();
     let next = |j: usize| (j + 1) % n;
@@ -275,7 +290,9 @@ pub fn applies(p: &Params, key: &str) -> bool {
         "ft" => !element && p.law != Law::Contact2d,
         "ft1" | "ft2" => element && p.law != Law::Contact2d,
         "m3" | "k3" => element,
-        "blades" | "eo" | "coupling" | "kc" | "mistuning" | "seed" | "deltas" => row,
+        "blades" | "eo" | "coupling" | "kc" | "mistuning" | "seed" | "deltas" | "mistuned_mode" => {
+            row
+        }
         // Only a closed, tuned wheel has the cyclic reduction.
         "reduction" => is_wheel(p),
         "kt" => matches!(p.law, Law::Jenkins | Law::Contact2d),

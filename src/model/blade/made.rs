@@ -13,16 +13,27 @@ use nalgebra::DMatrix;
 use super::beam::Beam;
 use super::bodies::{BladeBodies, BladeDamping};
 
-/// What a beam or matrix blade's bodies are made from.
+/// What a beam or matrix blade's bodies are made from: its structure, its damping, and the
+/// one mode whose frequency is shifted (a blade mistuned in that mode).
 #[derive(Debug, Clone, PartialEq)]
-pub enum Recipe {
+pub struct Recipe {
+    /// The structure's source and its contact and forced DOFs.
+    pub source: Source,
+    /// Its damping.
+    pub damping: BladeDamping,
+    /// The natural mode (0-based) whose frequency is multiplied by the factor, if any.
+    pub shift: Option<(usize, f64)>,
+}
+
+/// Where a blade's structure comes from.
+#[derive(Debug, Clone)]
+pub enum Source {
     /// The built-in beam reduced onto its `kept` DOFs with `modes` fixed-interface modes
     /// (contact DOF first, forced DOF last).
     Beam {
         beam: Beam,
         kept: Vec<usize>,
         modes: usize,
-        damping: BladeDamping,
     },
     /// The files' matrices with their contact and forced DOFs (0-based).
     Matrices {
@@ -30,13 +41,45 @@ pub enum Recipe {
         stiffness: Arc<DMatrix<f64>>,
         contact: usize,
         force: usize,
-        damping: BladeDamping,
     },
 }
 
+impl PartialEq for Source {
+    /// Equal recipes; shared matrices (a family's, a ring's blades') compare by their address
+    /// first, so that finding a kept blade does not read a large matrix through.
+    fn eq(&self, other: &Self) -> bool {
+        let same = |a: &Arc<DMatrix<f64>>, b: &Arc<DMatrix<f64>>| Arc::ptr_eq(a, b) || a == b;
+        match (self, other) {
+            (
+                Source::Beam { beam, kept, modes },
+                Source::Beam {
+                    beam: b,
+                    kept: k,
+                    modes: m,
+                },
+            ) => beam == b && kept == k && modes == m,
+            (
+                Source::Matrices {
+                    mass,
+                    stiffness,
+                    contact,
+                    force,
+                },
+                Source::Matrices {
+                    mass: m,
+                    stiffness: k,
+                    contact: c,
+                    force: f,
+                },
+            ) => contact == c && force == f && same(mass, m) && same(stiffness, k),
+            _ => false,
+        }
+    }
+}
+
 /// How many recipes are kept (the most recently used first): a family's members that differ in
-/// the blade, and the explorer's last few.
-const KEPT: usize = 4;
+/// the blade, the explorer's last few, and a ring's blades mistuned each in one mode.
+const KEPT: usize = 64;
 
 /// Blades kept by their recipes.
 pub struct Made {
@@ -105,14 +148,17 @@ mod tests {
             density_kg_m3: 7800.0,
             elements: 3,
         };
-        let recipe = |modes| Recipe::Beam {
-            beam,
-            kept: vec![6],
-            modes,
+        let recipe = |modes| Recipe {
+            source: Source::Beam {
+                beam,
+                kept: vec![6],
+                modes,
+            },
             damping: BladeDamping::rayleigh(super::super::bodies::Rayleigh {
                 alpha_per_s: 0.0,
                 beta_s: 1e-6,
             }),
+            shift: None,
         };
         let mut made = 0;
         let mut make = |_: &Recipe| {

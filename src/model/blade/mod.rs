@@ -177,6 +177,25 @@ impl Structure {
         self.modes_by_cholesky()
     }
 
+    /// The structure with the frequency of its natural mode `mode` (0-based, ascending)
+    /// multiplied by `factor` and every other mode kept: K + (factor² − 1)·ω²·(Mφ)(Mφ)ᵀ, φ the
+    /// mass-normalised mode (Kφ gains (factor² − 1)ω²Mφ, and each other mode, M-orthogonal to
+    /// φ, nothing). `None` where M is not positive definite or there is no such mode.
+    pub fn with_mode_scaled(&self, mode: usize, factor: f64) -> Option<Structure> {
+        let modes = self.modes()?;
+        if mode >= modes.omega_sq.len() {
+            return None;
+        }
+        let m_phi = &self.mass * modes.shapes.column(mode);
+        let c = (factor * factor - 1.0) * modes.omega_sq[mode].max(0.0);
+        let mut stiffness = &self.stiffness + &m_phi * m_phi.transpose() * c;
+        stiffness = (&stiffness + stiffness.transpose()) * 0.5;
+        Some(Structure {
+            stiffness,
+            ..self.clone()
+        })
+    }
+
     /// [`Structure::modes`] of diagonal matrices.
     fn diagonal_modes(&self) -> Option<Modes> {
         let n = self.dof();
@@ -313,6 +332,26 @@ mod tests {
         let mut bad = s.clone();
         bad.mass[(1, 1)] = 0.0;
         assert!(bad.modes().is_none());
+    }
+
+    /// A mode's frequency scaled: that mode's frequency times the factor, every other mode's
+    /// frequency and shape unchanged (1e-10), on the 10-element beam's second mode.
+    #[test]
+    fn one_mode_shifts_alone() {
+        let s = beam::Beam::default().structure();
+        let before = s.modes().unwrap();
+        let after = s.with_mode_scaled(1, 1.03).unwrap().modes().unwrap();
+        for (i, (a, b)) in before.omega_sq.iter().zip(&after.omega_sq).enumerate() {
+            let want = if i == 1 { a * 1.03 * 1.03 } else { *a };
+            assert!(
+                (b / want - 1.0).abs() < 1e-10,
+                "mode {}: {b} against {want}",
+                i + 1
+            );
+        }
+        let shape = |m: &Modes, i: usize| m.shapes.column(i).clone_owned();
+        assert!((shape(&before, 0) - shape(&after, 0)).amax() < 1e-10 * shape(&before, 0).amax());
+        assert!(s.with_mode_scaled(s.dof(), 1.1).is_none());
     }
 
     fn two_masses() -> Structure {
