@@ -432,8 +432,8 @@ impl App {
                 lowered.set("dt", &format!("{step:e}"))?;
                 run::check(&lowered, StudyKind::Sweep)?;
                 let note = format!(
-                    "dt lowered from {} to {} s: RK4 needs a step <= {limit:.3e} s here",
-                    p.dt_s, lowered.dt_s
+                    "dt lowered to {} s (RK4 needs <= {limit:.3e} s here)",
+                    lowered.dt_s
                 );
                 Ok((lowered, Some(note)))
             }
