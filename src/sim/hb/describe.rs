@@ -318,7 +318,7 @@ impl Balance {
                 .filter(|f| f.is_some_and(|f| f > cut))
                 .count()
         };
-        if self.is_contact2d() || above(2.0 * first) == 0 {
+        if self.is_contact2d() {
             0
         } else {
             above(2.0 * first)
