@@ -69,22 +69,20 @@ pub fn check_step(sys: &System, dt_s: f64) -> Result<(), ParamError> {
 
 /// The bounds i·ω_max and −δ_max of the linearised system's eigenvalues (see the module docs).
 pub fn eigenvalue_bounds(sys: &System) -> Vec<Complex<f64>> {
-    let (mass, damp, _) = sys.linear_matrices();
-    let stiff = sys.stiffness_with_contact_springs();
-    let damp = sys.damping_with_friction_slope().unwrap_or(damp);
-    let n = sys.dof();
-    let row_bound = |a: &DMatrix<f64>| {
-        (0..n)
-            .map(|i| {
-                (0..n)
-                    .map(|j| a[(i, j)].abs() / (mass[(i, i)] * mass[(j, j)]).sqrt())
+    // (Sparse rows: a wheel of hundreds of bodies has a few links a body.)
+    let mass: Vec<f64> = sys.bodies.iter().map(|b| b.mass_kg).collect();
+    let row_bound = |rows: Vec<Vec<(usize, f64)>>| {
+        (rows.iter().enumerate())
+            .map(|(i, row)| {
+                (row.iter())
+                    .map(|&(j, x)| x.abs() / (mass[i] * mass[j]).sqrt())
                     .sum::<f64>()
             })
             .fold(0.0, f64::max)
     };
     vec![
-        Complex::new(0.0, row_bound(&stiff).sqrt()),
-        Complex::new(-row_bound(&damp), 0.0),
+        Complex::new(0.0, row_bound(sys.stiffness_rows(true)).sqrt()),
+        Complex::new(-row_bound(sys.damping_rows(true)), 0.0),
     ]
 }
 

@@ -238,6 +238,41 @@ impl System {
         k
     }
 
+    /// The rows of K (with each contact's tangential spring kt where `contact_springs`, as
+    /// [`System::stiffness_with_contact_springs`]) as sparse (column, entry) lists, a pair's
+    /// terms summed: what bounds over rows read without the dense n × n matrix.
+    pub fn stiffness_rows(&self, contact_springs: bool) -> Vec<Vec<(usize, f64)>> {
+        let kt = (self.friction.tangential_stiffness())
+            .filter(|_| contact_springs)
+            .map(|kt| {
+                (self.contacts.iter())
+                    .filter(|c| c.ft_n > 0.0)
+                    .map(|c| (c.a, c.b, kt))
+                    .collect::<Vec<_>>()
+            })
+            .unwrap_or_default();
+        let own = self.bodies.iter().map(|b| b.stiffness_n_m);
+        let links = self.couplings.iter().map(|c| (c.a, c.b, c.stiffness_n_m));
+        sparse_rows(own, links.chain(kt))
+    }
+
+    /// The rows of D (with the smooth laws' friction slope, as
+    /// [`System::damping_with_friction_slope`], where `friction_slope` and the law has one) as
+    /// sparse (column, entry) lists.
+    pub fn damping_rows(&self, friction_slope: bool) -> Vec<Vec<(usize, f64)>> {
+        let slope = (self.friction.slope_at_zero())
+            .filter(|_| friction_slope)
+            .map(|slope| {
+                (self.contacts.iter())
+                    .map(|c| (c.a, c.b, c.ft_n * slope))
+                    .collect::<Vec<_>>()
+            })
+            .unwrap_or_default();
+        let own = self.bodies.iter().map(|b| b.damping_ns_m);
+        let links = self.couplings.iter().map(|c| (c.a, c.b, c.damping_ns_m));
+        sparse_rows(own, links.chain(slope))
+    }
+
     /// Kinetic plus potential energy [J] of displacements `y` [m] and velocities `v` [m/s].
     pub fn stored_energy(&self, y: &[f64], v: &[f64]) -> f64 {
         let bodies: f64 = self
@@ -305,6 +340,25 @@ impl System {
 }
 
 /// Adds `x` between bodies a and b: +x on the diagonal entries, −x off the diagonal.
+/// Sparse rows of the matrix with `diagonal` to ground and each link (a, b, x) between a and b
+/// (x on both diagonals, −x between), a pair's terms summed, columns ascending.
+fn sparse_rows(
+    diagonal: impl Iterator<Item = f64>,
+    links: impl Iterator<Item = (usize, usize, f64)>,
+) -> Vec<Vec<(usize, f64)>> {
+    let mut rows: Vec<std::collections::BTreeMap<usize, f64>> = diagonal
+        .enumerate()
+        .map(|(i, x)| std::collections::BTreeMap::from([(i, x)]))
+        .collect();
+    for (a, b, x) in links {
+        *rows[a].entry(a).or_default() += x;
+        *rows[b].entry(b).or_default() += x;
+        *rows[a].entry(b).or_default() -= x;
+        *rows[b].entry(a).or_default() -= x;
+    }
+    rows.into_iter().map(|r| r.into_iter().collect()).collect()
+}
+
 fn add_between(m: &mut DMatrix<f64>, a: usize, b: usize, x: f64) {
     m[(a, a)] += x;
     m[(b, b)] += x;
@@ -315,6 +369,30 @@ fn add_between(m: &mut DMatrix<f64>, a: usize, b: usize, x: f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The sparse rows are the dense matrices' rows, entry for entry (a pair's terms summed).
+    #[test]
+    fn sparse_rows_are_the_dense_matrices() {
+        let mut s = two_bodies();
+        s.couplings.push(s.couplings[0]);
+        let (_, d, k) = s.linear_matrices();
+        for (rows, dense) in [(s.stiffness_rows(false), &k), (s.damping_rows(false), &d)] {
+            let mut from_rows = DMatrix::zeros(s.dof(), s.dof());
+            for (i, row) in rows.iter().enumerate() {
+                for &(j, x) in row {
+                    from_rows[(i, j)] = x;
+                }
+            }
+            assert_eq!(&from_rows, dense);
+        }
+        let with_kt = s.stiffness_rows(true);
+        let dense_kt = s.stiffness_with_contact_springs();
+        for (i, row) in with_kt.iter().enumerate() {
+            for &(j, x) in row {
+                assert_eq!(x, dense_kt[(i, j)]);
+            }
+        }
+    }
     use crate::model::friction::Law;
 
     fn two_bodies() -> System {

@@ -246,10 +246,12 @@ impl Hb {
             }
         }
         let x_ref = if x_ref > 0.0 { x_ref } else { 1e-6 };
-        let (mass, damping, _) = system.linear_matrices();
-        let bandwidth = (0..system.dof())
-            .filter(|&i| damping[(i, i)] > 0.0)
-            .map(|i| damping[(i, i)] / mass[(i, i)])
+        // The narrowest half-power band D_ii/M_ii of the bodies.
+        let bandwidth = (system.damping_rows(false).iter().enumerate())
+            .filter_map(|(i, row)| {
+                let d = row.iter().find(|&&(j, _)| j == i)?.1;
+                (d > 0.0).then(|| d / system.bodies[i].mass_kg)
+            })
             .fold(f64::INFINITY, f64::min);
         let omega_scale = if bandwidth.is_finite() {
             bandwidth.max(1e-6 * omega_start)

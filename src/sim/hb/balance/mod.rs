@@ -480,9 +480,8 @@ impl Balance {
     /// below about 2⁸·ε·k_max·x_ref no Newton step can reduce it (k_max the largest row sum
     /// of |K|, or a contact's tangential stiffness).
     pub fn rounding_floor(&self, x_ref: f64) -> f64 {
-        let (_, _, stiff) = self.system.linear_matrices();
-        let k_max = (0..stiff.nrows())
-            .map(|i| stiff.row(i).iter().map(|k| k.abs()).sum::<f64>())
+        let k_max = (self.system.stiffness_rows(false).iter())
+            .map(|row| row.iter().map(|(_, k)| k.abs()).sum::<f64>())
             .fold(
                 self.system.friction.tangential_stiffness().unwrap_or(0.0),
                 f64::max,
