@@ -242,6 +242,21 @@ fn bad_beam_keys_are_refused_naming_the_key_and_the_range() {
         e.contains("0 ... 19: the 10-element beam has 20 DOFs, 1 of them kept"),
         "{e}"
     );
+    // A mistuned mode the blade does not have: the 3-mode beam kept at its tip has 4; the
+    // one-mode blade 1.
+    let ring = [("model", "ring"), ("blades", "4"), ("eo", "1")];
+    for (blade, mode, modes) in [("beam", "5", 4), ("mode", "2", 1)] {
+        let mut sets = ring.to_vec();
+        sets.extend([("blade", blade), ("mistuned_mode", mode)]);
+        let e = params(&sets).validate().unwrap_err().to_string();
+        let want = format!(
+            "`mistuned_mode` = `{mode}` is not allowed: 0 (the stiffness) or a mode of the blade's {modes}: 1 ... {modes}"
+        );
+        assert!(e.contains(&want), "{e}");
+        sets.pop();
+        sets.push(("mistuned_mode", "1"));
+        assert!(params(&sets).validate().is_ok());
+    }
 }
 
 /// Four beam blades (every mode kept: exact), tip disk springs kc 5000 N/m, forced at the
