@@ -533,7 +533,16 @@ fn run_hb_warns_where_a_blade_s_stiffest_modes_blunt_the_balance() {
         }
         let o = cmd.output().unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        String::from_utf8_lossy(&o.stderr).contains("rounding floor")
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        // One sentence, words single-spaced (a broken string literal once padded it).
+        if let Some(line) = err.lines().find(|l| l.contains("rounding floor")) {
+            assert!(!line.contains("  "), "{line}");
+            assert!(
+                line.contains("of the force: the amplitudes may be off"),
+                "{line}"
+            );
+        }
+        err.contains("rounding floor")
     };
     assert!(warned(&["beam_elements=40", "beam_modes=79"]));
     assert!(!warned(&[]));

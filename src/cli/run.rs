@@ -242,7 +242,9 @@ fn hb_notes(params: &[Params], outputs: &[RunOutput]) {
         .fold(0.0, f64::max);
     if floor > STIFF_MODES_WARNING {
         eprintln!(
-            "warning: the blade's stiffest modes put the balance's rounding floor at {floor:.1e}              of the force: the amplitudes may be off by up to about that share; keep fewer of              its modes (beam_modes, or `reduce --modes`)"
+            "warning: the blade's stiffest modes put the balance's rounding floor at {floor:.1e} \
+             of the force: the amplitudes may be off by up to about that share; keep fewer of \
+             its modes (beam_modes, or `reduce --modes`)"
         );
     }
     // A curve that turned back at a fold and ran out of the band by its start ends there
