@@ -10,9 +10,7 @@
 //! one 2×2 block (cosine, sine) per harmonic, and its solve is one 2×2 solve per harmonic.
 
 use super::band::{BandLu, BandMatrix};
-
-/// A 2×2 block.
-pub type Block = [[f64; 2]; 2];
+use super::block::{Block, apply, invert, mul};
 
 /// One leaf: its block's first unknown, its host block's, and per harmonic the three 2×2
 /// blocks that join them.
@@ -202,34 +200,6 @@ impl LeafBand {
             leaves,
         })
     }
-}
-
-/// The inverse of a 2×2 block; `None` if it is singular.
-fn invert(a: &Block) -> Option<Block> {
-    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
-    (det != 0.0 && det.is_finite()).then(|| {
-        [
-            [a[1][1] / det, -a[0][1] / det],
-            [-a[1][0] / det, a[0][0] / det],
-        ]
-    })
-}
-
-fn mul(a: &Block, b: &Block) -> Block {
-    let mut c = [[0.0; 2]; 2];
-    for i in 0..2 {
-        for j in 0..2 {
-            c[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j];
-        }
-    }
-    c
-}
-
-fn apply(a: &Block, v: [f64; 2]) -> [f64; 2] {
-    [
-        a[0][0] * v[0] + a[0][1] * v[1],
-        a[1][0] * v[0] + a[1][1] * v[1],
-    ]
 }
 
 /// Where an entry is stored.

@@ -20,6 +20,7 @@ pub mod balance;
 pub mod band;
 pub mod bifurcation;
 pub mod bloch;
+pub mod block;
 pub mod contact2d;
 pub mod describe;
 pub mod epmc;

@@ -5,7 +5,8 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::{Balance, FORCE_PIVOT, Gap, apply, mul, transpose};
+use super::super::block::{apply, mul, transpose};
+use super::{Balance, FORCE_PIVOT, Gap};
 use crate::sim::hb::leaves::LeafBand;
 use crate::sim::hb::{jenkins, projection};
 

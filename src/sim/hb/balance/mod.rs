@@ -46,6 +46,7 @@ mod solution;
 mod starts;
 
 use super::aft::Aft;
+use super::block::{Block, apply, complex, mul, transpose};
 use super::jacobian::Jacobian;
 use super::leaves::LeafBand;
 use crate::model::excitation::cos_sin_turns;
@@ -114,34 +115,6 @@ fn rank_in_sector(members: &[Vec<usize>], count: usize) -> Vec<usize> {
         }
     }
     rank
-}
-
-/// A 2×2 block acting on (a, b) with Y = a − i·b: multiplication by the complex re + i·im.
-type Block = [[f64; 2]; 2];
-
-fn complex(re: f64, im: f64) -> Block {
-    [[re, im], [-im, re]]
-}
-
-fn apply(m: &Block, v: [f64; 2]) -> [f64; 2] {
-    [
-        m[0][0] * v[0] + m[0][1] * v[1],
-        m[1][0] * v[0] + m[1][1] * v[1],
-    ]
-}
-
-fn transpose(m: &Block) -> Block {
-    [[m[0][0], m[1][0]], [m[0][1], m[1][1]]]
-}
-
-fn mul(a: &Block, b: &Block) -> Block {
-    let mut c = [[0.0; 2]; 2];
-    for i in 0..2 {
-        for j in 0..2 {
-            c[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j];
-        }
-    }
-    c
 }
 
 /// The harmonic balance of a system over S of its N sectors.
@@ -666,17 +639,15 @@ impl Balance {
         for body in &self.bodies {
             let (mk, kk, dk) = (body.mass, body.stiffness, body.damping);
             // Per harmonic the dynamic stiffness k − (hΩ)²m + i·hΩ·d.
-            let blocks = h
-                .iter()
-                .map(|&h| complex(kk - h * h * omega * omega * mk, h * omega * dk));
-            jac.add_harmonics(body.at, body.at, blocks);
-            for k in 0..nk {
+            let blocks: Vec<Block> = (h.iter())
+                .map(|&h| complex(kk - h * h * omega * omega * mk, h * omega * dk))
+                .collect();
+            for (k, block) in blocks.iter().enumerate() {
                 let (ia, ib) = (body.at + 2 * k, body.at + 2 * k + 1);
                 let (a, b) = (x[ia], x[ib]);
-                let dyn_ = kk - h[k] * h[k] * omega * omega * mk;
-                let hd = h[k] * omega * dk;
-                r[ia] += dyn_ * a + hd * b;
-                r[ib] += dyn_ * b - hd * a;
+                let [ra, rb] = apply(block, [a, b]);
+                r[ia] += ra;
+                r[ib] += rb;
                 d_omega[ia] += -2.0 * h[k] * h[k] * omega * mk * a + h[k] * dk * b;
                 d_omega[ib] += -2.0 * h[k] * h[k] * omega * mk * b - h[k] * dk * a;
                 if k == 0 && body.force != [0.0; 2] {
@@ -684,6 +655,7 @@ impl Balance {
                     r[ib] -= body.force[1];
                 }
             }
+            jac.add_harmonics(body.at, body.at, blocks);
         }
         // The couplings (disk springs kc; a matrix blade's springs and dampers): a linear
         // force k·U + d·U̇ between their ends, harmonic k of U̇ being hω(b cos − a sin).
@@ -704,9 +676,9 @@ impl Balance {
                     dgw[2 * k] = h[k] * dc * u[2 * k + 1];
                     dgw[2 * k + 1] = -h[k] * dc * u[2 * k];
                 }
-                self.scatter_omega(&mut d_omega, (c.a, c.b), &dgw);
+                self.scatter_ends(&mut d_omega, c.a, c.b, &dgw);
             }
-            self.scatter_residual(&mut r, c.a, c.b, &gh);
+            self.scatter_ends(&mut r, c.a, c.b, &gh);
             self.scatter_harmonicwise(&mut jac, c.a, c.b, &blocks);
         }
         // Friction, contact by contact.
@@ -721,7 +693,7 @@ impl Balance {
                 (Kind::Smooth, _) => {
                     let c = self.smooth(&u, omega, g.ft);
                     self.scatter(&mut r, &mut jac, g.a, g.b, &c.gh, &c.dg);
-                    self.scatter_omega(&mut d_omega, (g.a, g.b), &c.dg_domega);
+                    self.scatter_ends(&mut d_omega, g.a, g.b, &c.dg_domega);
                     c.g
                 }
                 (Kind::Jenkins(kt), _) => {
@@ -763,7 +735,7 @@ impl Balance {
         dg: &DMatrix<f64>,
     ) {
         let nk = self.nk();
-        self.scatter_residual(r, a, b, gh);
+        self.scatter_ends(r, a, b, gh);
         let rows = [(a, self.rotation(a), 1.0), (b, self.rotation(b), -1.0)];
         for (er, rot_r, sign_r) in &rows {
             for (ec, rot_c, sign_c) in &rows {
@@ -793,18 +765,6 @@ impl Balance {
                         }
                     }
                 }
-            }
-        }
-    }
-
-    /// Adds a gap force's harmonics `gh` into the residual: R_aᴴ·G on end a, −R_bᴴ·G on b.
-    fn scatter_residual(&self, r: &mut DVector<f64>, a: End, b: End, gh: &[f64]) {
-        for (e, sign) in [(a, 1.0), (b, -1.0)] {
-            let rot = self.rotation(e);
-            for k in 0..self.nk() {
-                let v = apply(&transpose(&rot[k]), [gh[2 * k], gh[2 * k + 1]]);
-                r[self.index(e, k, 0)] += sign * v[0];
-                r[self.index(e, k, 1)] += sign * v[1];
             }
         }
     }
@@ -872,14 +832,15 @@ impl Balance {
         }
     }
 
-    /// Adds a contact force's derivative by Ω into the Ω column (as [`Balance::scatter`]).
-    fn scatter_omega(&self, d_omega: &mut DVector<f64>, (a, b): (End, End), dgw: &[f64]) {
+    /// Adds a gap quantity's harmonics `gh` into a vector over X: R_aᵀ·G on end a, −R_bᵀ·G on
+    /// end b (a force into the residual, its derivative by Ω into the Ω column).
+    fn scatter_ends(&self, v: &mut DVector<f64>, a: End, b: End, gh: &[f64]) {
         for (e, sign) in [(a, 1.0), (b, -1.0)] {
             let rot = self.rotation(e);
             for k in 0..self.nk() {
-                let v = apply(&transpose(&rot[k]), [dgw[2 * k], dgw[2 * k + 1]]);
-                d_omega[self.index(e, k, 0)] += sign * v[0];
-                d_omega[self.index(e, k, 1)] += sign * v[1];
+                let g = apply(&transpose(&rot[k]), [gh[2 * k], gh[2 * k + 1]]);
+                v[self.index(e, k, 0)] += sign * g[0];
+                v[self.index(e, k, 1)] += sign * g[1];
             }
         }
     }

@@ -4,8 +4,9 @@
 
 use std::f64::consts::{PI, TAU};
 
+use super::super::block::{apply, complex};
 use super::super::{contact2d, jenkins, periodic_peak};
-use super::{Balance, Kind, apply, complex};
+use super::{Balance, Kind};
 use crate::model::excitation::cos_sin_turns;
 use crate::model::friction::ContactPeriod;
 
