@@ -199,43 +199,39 @@ impl System {
     /// Mass, damping and stiffness matrices (M, D, K) of the linear part: bodies and couplings,
     /// friction left out.
     pub fn linear_matrices(&self) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
-        let n = self.dof();
-        let mut m = DMatrix::zeros(n, n);
-        let mut d = DMatrix::zeros(n, n);
-        let mut k = DMatrix::zeros(n, n);
-        for (i, b) in self.bodies.iter().enumerate() {
-            m[(i, i)] = b.mass_kg;
-            d[(i, i)] = b.damping_ns_m;
-            k[(i, i)] = b.stiffness_n_m;
-        }
-        for c in &self.couplings {
-            add_between(&mut k, c.a, c.b, c.stiffness_n_m);
-            add_between(&mut d, c.a, c.b, c.damping_ns_m);
-        }
-        (m, d, k)
+        let m = DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
+            self.dof(),
+            self.bodies.iter().map(|b| b.mass_kg),
+        ));
+        (
+            m,
+            self.dense(&self.damping_rows(false)),
+            self.dense(&self.stiffness_rows(false)),
+        )
     }
 
     /// The damping matrix with each contact's friction replaced by its stiffest linear slope
     /// Ft·s′(0) (smooth laws only; `None` for the stick and sign laws, whose slope is unbounded).
     pub fn damping_with_friction_slope(&self) -> Option<DMatrix<f64>> {
-        let slope = self.friction.slope_at_zero()?;
-        let (_, mut d, _) = self.linear_matrices();
-        for c in &self.contacts {
-            add_between(&mut d, c.a, c.b, c.ft_n * slope);
-        }
-        Some(d)
+        self.friction.slope_at_zero()?;
+        Some(self.dense(&self.damping_rows(true)))
     }
 
     /// The stiffness matrix with each contact's tangential spring kt added between its bodies
     /// (the Jenkins law, whose stuck contacts are springs; the other laws add nothing).
     pub fn stiffness_with_contact_springs(&self) -> DMatrix<f64> {
-        let (_, _, mut k) = self.linear_matrices();
-        if let Some(kt) = self.friction.tangential_stiffness() {
-            for c in self.contacts.iter().filter(|c| c.ft_n > 0.0) {
-                add_between(&mut k, c.a, c.b, kt);
+        self.dense(&self.stiffness_rows(true))
+    }
+
+    /// The dense matrix of sparse `rows`.
+    fn dense(&self, rows: &[Vec<(usize, f64)>]) -> DMatrix<f64> {
+        let mut a = DMatrix::zeros(self.dof(), self.dof());
+        for (i, row) in rows.iter().enumerate() {
+            for &(j, x) in row {
+                a[(i, j)] = x;
             }
         }
-        k
+        a
     }
 
     /// The rows of K (with each contact's tangential spring kt where `contact_springs`, as
@@ -359,40 +355,9 @@ fn sparse_rows(
     rows.into_iter().map(|r| r.into_iter().collect()).collect()
 }
 
-fn add_between(m: &mut DMatrix<f64>, a: usize, b: usize, x: f64) {
-    m[(a, a)] += x;
-    m[(b, b)] += x;
-    m[(a, b)] -= x;
-    m[(b, a)] -= x;
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// The sparse rows are the dense matrices' rows, entry for entry (a pair's terms summed).
-    #[test]
-    fn sparse_rows_are_the_dense_matrices() {
-        let mut s = two_bodies();
-        s.couplings.push(s.couplings[0]);
-        let (_, d, k) = s.linear_matrices();
-        for (rows, dense) in [(s.stiffness_rows(false), &k), (s.damping_rows(false), &d)] {
-            let mut from_rows = DMatrix::zeros(s.dof(), s.dof());
-            for (i, row) in rows.iter().enumerate() {
-                for &(j, x) in row {
-                    from_rows[(i, j)] = x;
-                }
-            }
-            assert_eq!(&from_rows, dense);
-        }
-        let with_kt = s.stiffness_rows(true);
-        let dense_kt = s.stiffness_with_contact_springs();
-        for (i, row) in with_kt.iter().enumerate() {
-            for &(j, x) in row {
-                assert_eq!(x, dense_kt[(i, j)]);
-            }
-        }
-    }
     use crate::model::friction::Law;
 
     fn two_bodies() -> System {
@@ -424,6 +389,29 @@ mod tests {
                 seam: Seam::Open,
             },
         }
+    }
+
+    /// The sparse rows, by hand: a body's own term and a link's on the diagonal, −(the pair's
+    /// terms summed) between, columns ascending; the friction slope's damper where asked.
+    #[test]
+    fn sparse_rows_sum_a_pair_s_terms() {
+        let mut s = two_bodies();
+        s.couplings.push(s.couplings[0]);
+        assert_eq!(
+            s.stiffness_rows(false),
+            vec![
+                vec![(0, 1e5 + 100.0), (1, -100.0)],
+                vec![(0, -100.0), (1, 1e5 + 100.0)]
+            ]
+        );
+        assert_eq!(
+            s.damping_rows(false),
+            vec![vec![(0, 0.1), (1, 0.0)], vec![(0, 0.0), (1, 0.1)]]
+        );
+        let slope = 0.3 / 0.5;
+        assert_eq!(s.damping_rows(true)[0], vec![(0, 0.1 + slope), (1, -slope)]);
+        // (Tanh has no tangential spring: the contact adds none.)
+        assert_eq!(s.stiffness_rows(true), s.stiffness_rows(false));
     }
 
     #[test]
