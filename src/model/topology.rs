@@ -16,7 +16,7 @@
 //! j + 1 by F0 cos(θ − 2π·eo·j/N).
 
 use super::blade::bodies::{BladeBodies, contact_coordinates};
-use super::blade::made::{self, Recipe, Source};
+use super::blade::made::{self, Recipe, Shared, Source};
 use super::blade::reduce::craig_bampton;
 use super::blade::{MatrixFile, Structure};
 use super::channel::{Channel, Channels, EnergyTerm, Group, Read, Unit};
@@ -106,7 +106,7 @@ fn blade_shifted(p: &Params, i: usize, shift: Option<(usize, f64)>) -> BladeBodi
         BladeModel::Matrices => {
             let file = |f: &Option<MatrixFile>| {
                 f.as_ref()
-                    .map(|f| f.matrix.clone())
+                    .map(|f| Shared(f.matrix.clone()))
                     .expect("a validated matrix blade has both files")
             };
             Source::Matrices {
@@ -142,7 +142,7 @@ fn make_blade(recipe: &Recipe) -> BladeBodies {
             contact,
             force,
         } => (
-            Structure::numbered((**mass).clone(), (**stiffness).clone()),
+            Structure::numbered((*mass.0).clone(), (*stiffness.0).clone()),
             *contact,
             *force,
         ),

@@ -26,7 +26,7 @@ pub struct Recipe {
 }
 
 /// Where a blade's structure comes from.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Source {
     /// The built-in beam reduced onto its `kept` DOFs with `modes` fixed-interface modes
     /// (contact DOF first, forced DOF last).
@@ -37,43 +37,22 @@ pub enum Source {
     },
     /// The files' matrices with their contact and forced DOFs (0-based).
     Matrices {
-        mass: Arc<DMatrix<f64>>,
-        stiffness: Arc<DMatrix<f64>>,
+        mass: Shared,
+        stiffness: Shared,
         contact: usize,
         force: usize,
     },
 }
 
-impl PartialEq for Source {
-    /// Equal recipes; shared matrices (a family's, a ring's blades') compare by their address
-    /// first, so that finding a kept blade does not read a large matrix through.
+/// A matrix shared between the parameters that read it (a family's, a ring's blades), equal
+/// to another by its address first, so that finding a kept blade does not read a large matrix
+/// through.
+#[derive(Debug, Clone)]
+pub struct Shared(pub Arc<DMatrix<f64>>);
+
+impl PartialEq for Shared {
     fn eq(&self, other: &Self) -> bool {
-        let same = |a: &Arc<DMatrix<f64>>, b: &Arc<DMatrix<f64>>| Arc::ptr_eq(a, b) || a == b;
-        match (self, other) {
-            (
-                Source::Beam { beam, kept, modes },
-                Source::Beam {
-                    beam: b,
-                    kept: k,
-                    modes: m,
-                },
-            ) => beam == b && kept == k && modes == m,
-            (
-                Source::Matrices {
-                    mass,
-                    stiffness,
-                    contact,
-                    force,
-                },
-                Source::Matrices {
-                    mass: m,
-                    stiffness: k,
-                    contact: c,
-                    force: f,
-                },
-            ) => contact == c && force == f && same(mass, m) && same(stiffness, k),
-            _ => false,
-        }
+        Arc::ptr_eq(&self.0, &other.0) || self.0 == other.0
     }
 }
 
