@@ -160,8 +160,7 @@ impl Balance {
         let coefficients = self.expand(x);
         let leaf_frequency = self.leaf_frequencies();
         if !self.is_contact2d() && leaf_frequency.iter().any(Option::is_some) {
-            let mut cut =
-                HELD_ABOVE * self.aft().harmonics().last().copied().unwrap_or(1.0) * omega;
+            let mut cut = self.first_held_cut(omega);
             let mut last: Option<Multiplier> = None;
             let mut last_move: Option<f64> = None;
             loop {
@@ -312,17 +311,19 @@ impl Balance {
     /// How many bodies [`Balance::least_stable`] holds quasi-static at Ω at its second cut
     /// (where most points settle), 0 where it takes the whole blade.
     fn held_at_second_cut(&self, omega: f64) -> usize {
-        let first = HELD_ABOVE * self.aft().harmonics().last().copied().unwrap_or(1.0) * omega;
-        let above = |cut: f64| {
-            (self.leaf_frequencies().iter())
-                .filter(|f| f.is_some_and(|f| f > cut))
-                .count()
-        };
         if self.is_contact2d() {
-            0
-        } else {
-            above(2.0 * first)
+            return 0;
         }
+        let second = 2.0 * self.first_held_cut(omega);
+        (self.leaf_frequencies().iter())
+            .filter(|f| f.is_some_and(|f| f > second))
+            .count()
+    }
+
+    /// The first cut [rad/s] above which [`Balance::least_stable`] holds modes at Ω:
+    /// [`HELD_ABOVE`] times the highest harmonic.
+    fn first_held_cut(&self, omega: f64) -> f64 {
+        HELD_ABOVE * self.aft().harmonics().last().copied().unwrap_or(1.0) * omega
     }
 
     /// Whether the balance solves one sector of a wheel (the cyclic reduction), whose
