@@ -371,8 +371,8 @@ impl App {
                 return;
             };
             match self.try_change(spec.key, &v) {
-                Ok(_) => {
-                    self.change(spec.key, &v);
+                Ok(changed) => {
+                    self.accept(changed);
                     if let Some((_, why)) = skipped.first() {
                         let words: Vec<&str> = skipped.iter().map(|(w, _)| w.as_str()).collect();
                         self.say(format!("skipped {}: {why}", words.join(", ")));
@@ -399,21 +399,27 @@ impl App {
     /// A refusal changes nothing and is shown in place. Returns whether it was accepted.
     pub fn change(&mut self, key: &str, value: &str) -> bool {
         match self.try_change(key, value) {
-            Ok((p, lowered)) => {
-                if p != self.params {
-                    self.params = p;
-                    self.param_error = None;
-                    self.parameters_changed();
-                }
-                if let Some(note) = lowered {
-                    self.say(note);
-                }
+            Ok(changed) => {
+                self.accept(changed);
                 true
             }
             Err(e) => {
                 self.param_error = Some(e.to_string());
                 false
             }
+        }
+    }
+
+    /// Takes checked parameters from [`App::try_change`] (restarting where they differ) and
+    /// says what was lowered with them.
+    fn accept(&mut self, (p, lowered): (Params, Option<String>)) {
+        if p != self.params {
+            self.params = p;
+            self.param_error = None;
+            self.parameters_changed();
+        }
+        if let Some(note) = lowered {
+            self.say(note);
         }
     }
 
