@@ -59,16 +59,13 @@ impl BladeDamping {
         let modes = s
             .modes()
             .ok_or_else(|| StructureError("the mass matrix is not positive definite".into()))?;
-        let rates = DMatrix::from_fn(s.dof(), s.dof(), |i, j| {
+        // 2ζᵢωᵢ of mode i, the last ratio for every mode beyond the list.
+        let rates = nalgebra::DVector::from_fn(s.dof(), |i, _| {
             let zeta = self.modal_ratios.get(i).copied().unwrap_or(last);
-            if i == j {
-                2.0 * zeta * modes.omega_sq[i].max(0.0).sqrt()
-            } else {
-                0.0
-            }
+            2.0 * zeta * modes.omega_sq[i].max(0.0).sqrt()
         });
         let m_phi = &s.mass * &modes.shapes;
-        let d = &m_phi * rates * m_phi.transpose();
+        let d = &m_phi * DMatrix::from_diagonal(&rates) * m_phi.transpose();
         Ok(Some((&d + d.transpose()) * 0.5))
     }
 }
